@@ -1,0 +1,74 @@
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: 2026 The sphocc authors
+# sphocc: fast global illumination with spherical occluders.
+cmake_minimum_required(VERSION 3.20)
+project(sphocc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPHOCC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+option(SPHOCC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPHOCC_BUILD_BENCH "Build the benchmarks" ON)
+option(SPHOCC_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(SPHOCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SPHOCC_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SphoccModule)
+
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(SPHOCC_WERROR)
+    add_compile_options(-Werror)
+endif()
+if(SPHOCC_NATIVE)
+    add_compile_options(-march=native)
+endif()
+if(SPHOCC_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(src)
+
+if(SPHOCC_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+endif()
+if(SPHOCC_BUILD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(bench)
+endif()
+if(SPHOCC_BUILD_FUZZ)
+    add_subdirectory(fuzz)
+endif()
+
+# Installation: libraries, public headers, and a CMake package so that other projects can
+# find_package(sphocc) and link sphocc::core, sphocc::occlusion, ...
+include(CMakePackageConfigHelpers)
+install(EXPORT sphoccTargets NAMESPACE sphocc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphocc)
+configure_package_config_file(cmake/sphoccConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/sphoccConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphocc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sphoccConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sphoccConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/sphoccConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphocc)

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: 2026 The sphocc authors
+# Installs everything sphocc needs to build, test and benchmark on Debian 12 (idempotent).
+#   scripts/install-deps.sh            build + test dependencies
+#   scripts/install-deps.sh --report   also the plotting tools bench/reproduce uses
+set -euo pipefail
+
+want_report=0
+for arg in "$@"; do
+    case "$arg" in
+        --report) want_report=1 ;;
+        -h|--help) sed -n '4,6p' "$0"; exit 0 ;;
+        *) echo "install-deps.sh: unknown option '$arg'" >&2; exit 2 ;;
+    esac
+done
+
+packages=(
+    build-essential g++ cmake ninja-build pkg-config git ca-certificates
+    clang libclang-rt-14-dev clang-format
+    libembree-dev libtbb-dev libassimp-dev libopenexr-dev libpng-dev zlib1g-dev
+    nlohmann-json3-dev libcli11-dev libnanoflann-dev
+    libgtest-dev libgmock-dev googletest libbenchmark-dev
+    python3
+)
+if [ "$want_report" = 1 ]; then
+    packages+=(python3-matplotlib python3-numpy)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing+=("$p")
+    fi
+done
+if [ "${#missing[@]}" -eq 0 ]; then
+    echo "install-deps.sh: all ${#packages[@]} packages already installed"
+    exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+    sudo="sudo"
+fi
+echo "install-deps.sh: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,12 @@
+# The sphocc executable: main.cpp plus every cmd_<name>.cpp (each registers one subcommand).
+file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(sphocc main.cpp ${cmd_sources})
+set(cli_deps)
+foreach(m core math mesh exact delaunay spheres occlusion image scene render)
+    if(TARGET sphocc_${m})
+        list(APPEND cli_deps sphocc_${m})
+    endif()
+endforeach()
+target_link_libraries(sphocc PRIVATE ${cli_deps} CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(sphocc PRIVATE ${PROJECT_SOURCE_DIR}/src)
+install(TARGETS sphocc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,4 @@
+sphocc_module(core
+    SOURCES log.cpp file.cpp
+    HEADERS error.h log.h timer.h file.h
+    DEPS TBB::tbb)

@@ -1,0 +1,1 @@
+sphocc_module(math HEADERS vec.h rng.h sampling.h sphere.h)
