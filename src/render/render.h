@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The renderer (paper sections 1 and 4): direct light from area-light point samples plus indirect
+// light by indirect photon mapping (photon hits become VPLs), every connection through Visibility.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/error.h"
+#include "image/image.h"
+#include "render/visibility.h"
+#include "scene/scene.h"
+
+namespace sphocc {
+
+class ExactScene;
+
+struct RenderOptions {
+    int threads = 0;  // 0 = all hardware threads
+    // Called from the rendering threads (serialised) with the fraction done in [0, 1].
+    std::function<void(double)> progress;
+};
+
+struct RenderStats {
+    int width = 0, height = 0;
+    int photons = 0;
+    size_t vpls = 0;
+    int lightSamples = 0;
+    int spp = 0;
+    int threads = 0;
+    uint64_t seed = 0;
+    double timeTotalS = 0, timeVplS = 0, timeRenderS = 0, timeVisibilityS = 0;
+    uint64_t visibilityQueries = 0;
+    uint64_t blockedQueries = 0;
+    std::string visibilityMode;
+};
+
+// Scene geometry prepared for rendering: an Embree scene of every object (geomId = object index)
+// used for camera rays and photon tracing whatever the visibility mode, plus light sampling data.
+class RenderScene;
+Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene);
+const ExactScene& GetExactScene(const RenderScene& rs);
+
+// The exact back-end: Embree occlusion rays against every object.
+std::unique_ptr<Visibility> MakeExactVisibility(std::shared_ptr<const RenderScene> rs);
+
+// Renders scene.camera's image. Deterministic for scene.render.seed whatever options.threads.
+Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rs,
+                     const Visibility& visibility, const RenderOptions& options,
+                     RenderStats* stats = nullptr);
+
+}  // namespace sphocc
