@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: 2026 The sphocc authors
+# Images: EXR/PNG I/O, tone mapping and comparison metrics (docs/image-metrics.md).
+sphocc_module(image
+    SOURCES image_io.cpp metrics.cpp
+    HEADERS image.h image_io.h metrics.h
+    DEPS sphocc_core sphocc_math
+    PRIVATE_DEPS OpenEXR::OpenEXR OpenEXR::OpenEXRUtil PNG::PNG)
