@@ -27,27 +27,26 @@ void AddQuadFacing(TriangleMesh& m, Vec3f a, Vec3f b, Vec3f c, Vec3f d, Vec3f to
     }
 }
 
-// A block from its four floor corners and height; sides face outward.
+// A closed block from its four floor corners and height, sharing its 8 vertices, faces outward.
+// The bottom is not in the published data (the blocks stand on the floor); it closes the blocks
+// so that they are solids for sphere generation.
 TriangleMesh Block(const Vec3f corners[4], float height) {
     TriangleMesh m;
+    for (int i = 0; i < 4; ++i) m.positions.push_back(corners[i]);
+    for (int i = 0; i < 4; ++i) m.positions.push_back({corners[i].x, height, corners[i].z});
     Vec3f centre(0.0f);
-    for (int i = 0; i < 4; ++i) centre += corners[i];
-    centre = centre * 0.25f;
-    centre.y = height * 0.5f;
-    auto up = [&](Vec3f p) { return Vec3f(p.x, height, p.z); };
-    // Top: face up (away from the centre).
-    Vec3f away;
-    {
-        Vec3f a = up(corners[0]), b = up(corners[1]), c = up(corners[2]), d = up(corners[3]);
-        Vec3f n = Cross(b - a, c - a);
-        if (n.y < 0) AddQuad(m, a, d, c, b); else AddQuad(m, a, b, c, d);
-    }
-    for (int i = 0; i < 4; ++i) {
-        Vec3f a = corners[i], b = corners[(i + 1) % 4], c = up(b), d = up(a);
-        Vec3f mid = (a + b + c + d) * 0.25f;
-        away = mid + (mid - centre);
-        AddQuadFacing(m, a, b, c, d, away);
-    }
+    for (const auto& p : m.positions) centre += p;
+    centre = centre / 8.0f;
+    auto quad = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+        Vec3f n = Cross(m.positions[b] - m.positions[a], m.positions[c] - m.positions[a]);
+        Vec3f mid = (m.positions[a] + m.positions[b] + m.positions[c] + m.positions[d]) * 0.25f;
+        if (Dot(n, mid - centre) < 0) std::swap(b, d);
+        m.triangles.push_back({a, b, c});
+        m.triangles.push_back({a, c, d});
+    };
+    quad(0, 1, 2, 3);
+    quad(4, 5, 6, 7);
+    for (uint32_t i = 0; i < 4; ++i) quad(i, (i + 1) % 4, 4 + (i + 1) % 4, 4 + i);
     return m;
 }
 

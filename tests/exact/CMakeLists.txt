@@ -1,0 +1,1 @@
+sphocc_test(exact_test SOURCES exact_scene_test.cpp DEPS sphocc_exact)

@@ -1,0 +1,1 @@
+sphocc_test(mesh_test SOURCES triangle_mesh_test.cpp DEPS sphocc_mesh)

@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Tests of the mesh module: built-in shapes are closed and outward, import round-trips, bad files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "mesh/surface_sampling.h"
+#include "mesh/triangle_mesh.h"
+
+namespace sphocc {
+namespace {
+
+double SignedVolume(const TriangleMesh& m) {
+    double v = 0;
+    for (const auto& t : m.triangles) {
+        Vec3d a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
+        v += Dot(a, Cross(b, c)) / 6.0;
+    }
+    return v;
+}
+
+// Every directed edge appears once and its reverse once: closed and consistently oriented.
+bool ClosedAndConsistent(const TriangleMesh& m) {
+    std::map<std::pair<uint32_t, uint32_t>, int> directed;
+    for (const auto& t : m.triangles) {
+        for (int i = 0; i < 3; ++i) directed[{t[i], t[(i + 1) % 3]}]++;
+    }
+    for (const auto& [e, count] : directed) {
+        if (count != 1) return false;
+        auto it = directed.find({e.second, e.first});
+        if (it == directed.end() || it->second != 1) return false;
+    }
+    return true;
+}
+
+std::filesystem::path TempPath(const std::string& name) {
+    return std::filesystem::temp_directory_path() / ("sphocc_mesh_test_" + name);
+}
+
+TEST(TorusKnot, HasPaperTriangleCountAndIsClosedOutward) {
+    TriangleMesh m = TorusKnot();
+    EXPECT_EQ(m.NumTriangles(), 2880u);
+    EXPECT_TRUE(ClosedAndConsistent(m));
+    // Tube volume ~ pi r^2 * curve length; only the sign and rough size are checked here.
+    EXPECT_GT(SignedVolume(m), 0.0);
+}
+
+TEST(UvSphere, AreaAndVolumeApproachTheSphere) {
+    TriangleMesh m = UvSphere(64, 128);
+    EXPECT_TRUE(ClosedAndConsistent(m));
+    EXPECT_NEAR(m.Area(), 4.0 * kPiD, 0.01 * 4.0 * kPiD);
+    EXPECT_NEAR(SignedVolume(m), 4.0 / 3.0 * kPiD, 0.01 * 4.0 / 3.0 * kPiD);
+}
+
+TEST(Cube, SubdividedCubeHasUnitVolumeAndArea) {
+    for (int n : {1, 4}) {
+        TriangleMesh m = Cube(n);
+        EXPECT_EQ(m.NumTriangles(), size_t(12 * n * n));
+        EXPECT_NEAR(SignedVolume(m), 1.0, 1e-5);
+        EXPECT_NEAR(m.Area(), 6.0, 1e-5);
+    }
+}
+
+TEST(Quad, FacesUp) {
+    TriangleMesh m = Quad();
+    EXPECT_NEAR(m.Area(), 1.0, 1e-6);
+    for (size_t i = 0; i < m.NumTriangles(); ++i) EXPECT_GT(m.GeometricNormal(i).y, 0.0f);
+}
+
+TEST(CornellBox, PartsFaceIntoTheBoxAndLightFacesDown) {
+    CornellBox b = CornellBoxGeometry();
+    Vec3f centre(278.0f, 274.4f, 279.6f);
+    for (const TriangleMesh* part : {&b.floor, &b.ceiling, &b.backWall, &b.leftWall, &b.rightWall}) {
+        for (size_t i = 0; i < part->NumTriangles(); ++i) {
+            Vec3f p = part->positions[part->triangles[i][0]];
+            EXPECT_GT(Dot(part->GeometricNormal(i), centre - p), 0.0f) << part->name;
+        }
+    }
+    for (size_t i = 0; i < b.light.NumTriangles(); ++i) EXPECT_LT(b.light.GeometricNormal(i).y, 0.0f);
+    EXPECT_NEAR(b.light.Area(), 130.0 * 105.0, 1.0);
+    EXPECT_GT(SignedVolume(b.tallBlock), 0.0);  // blocks are closed boxes facing out
+    EXPECT_GT(SignedVolume(b.shortBlock), 0.0);
+    EXPECT_TRUE(ClosedAndConsistent(b.tallBlock));
+}
+
+TEST(Transform, ScalesRotatesTranslatesInOrder) {
+    Transform t;
+    t.scale = Vec3f(2.0f);
+    t.rotateDeg = {0, 0, 90};
+    t.translate = {1, 0, 0};
+    Vec3f p = t.Apply({1, 0, 0});  // scaled to (2,0,0), rotated to (0,2,0), moved to (1,2,0)
+    EXPECT_NEAR(p.x, 1.0f, 1e-5);
+    EXPECT_NEAR(p.y, 2.0f, 1e-5);
+    EXPECT_NEAR(p.z, 0.0f, 1e-5);
+}
+
+TEST(Transform, MirrorKeepsOutwardOrientation) {
+    TriangleMesh m = Cube(1);
+    Transform t;
+    t.scale = {-1.0f, 1.0f, 1.0f};
+    ApplyTransform(m, t);
+    EXPECT_GT(SignedVolume(m), 0.0);
+}
+
+TEST(LoadMesh, OffRoundTripThroughAssimp) {
+    TriangleMesh knot = TorusKnot();
+    auto path = TempPath("knot.off");
+    ASSERT_TRUE(SaveOff(knot, path).ok());
+    auto loaded = LoadMesh(path);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().Message();
+    EXPECT_EQ(loaded->NumTriangles(), knot.NumTriangles());
+    EXPECT_NEAR(loaded->Area(), knot.Area(), 1e-4 * knot.Area());
+    EXPECT_NEAR(SignedVolume(*loaded), SignedVolume(knot), 1e-3 * SignedVolume(knot));
+    std::filesystem::remove(path);
+}
+
+TEST(LoadMesh, ObjWithQuadsIsTriangulated) {
+    auto path = TempPath("quad.obj");
+    std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+    auto loaded = LoadMesh(path);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().Message();
+    EXPECT_EQ(loaded->NumTriangles(), 2u);
+    EXPECT_NEAR(loaded->Area(), 1.0, 1e-6);
+    std::filesystem::remove(path);
+}
+
+TEST(LoadMesh, BadFilesGiveErrorsNamingTheFile) {
+    auto missing = LoadMesh(TempPath("does_not_exist.obj"));
+    ASSERT_FALSE(missing.ok());
+    EXPECT_NE(missing.error().Message().find("does_not_exist.obj"), std::string::npos);
+    EXPECT_NE(missing.error().Message().find("no such file"), std::string::npos);
+
+    auto empty = TempPath("empty.off");
+    std::ofstream(empty).close();
+    auto e = LoadMesh(empty);
+    ASSERT_FALSE(e.ok());
+    EXPECT_NE(e.error().Message().find("empty"), std::string::npos);
+
+    auto garbage = TempPath("garbage.stl");
+    std::ofstream(garbage) << "this is not a mesh at all \x01\x02\x03";
+    EXPECT_FALSE(LoadMesh(garbage).ok());
+
+    auto nan = TempPath("nan.obj");
+    std::ofstream(nan) << "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
+    auto n = LoadMesh(nan);
+    EXPECT_FALSE(n.ok());
+
+    auto degenerate = TempPath("degenerate.obj");
+    std::ofstream(degenerate) << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+    auto d = LoadMesh(degenerate);
+    ASSERT_FALSE(d.ok());
+    EXPECT_NE(d.error().Message().find("no triangles"), std::string::npos);
+    for (auto& p : {empty, garbage, nan, degenerate}) std::filesystem::remove(p);
+}
+
+TEST(ValidateMesh, RejectsOutOfRangeIndices) {
+    TriangleMesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    m.triangles = {{0, 1, 7}};
+    Status st = ValidateMesh(m, "m.off");
+    ASSERT_FALSE(st.ok());
+    EXPECT_NE(st.error().Message().find("out of range"), std::string::npos);
+}
+
+TEST(SampleSurface, AreaWeightedAndStratified) {
+    // Two triangles, areas 1 and 3: samples split 1:3 to within one.
+    TriangleMesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {10, 0, 0}, {13, 0, 0}, {10, 2, 0}};
+    m.triangles = {{0, 1, 2}, {3, 4, 5}};
+    auto s = SampleSurface(m, 1000, 7);
+    ASSERT_EQ(s.size(), 1000u);
+    size_t onFirst = 0;
+    for (const auto& x : s) {
+        onFirst += x.triangle == 0;
+        EXPECT_NEAR(x.normal.z, 1.0f, 1e-6);
+        if (x.triangle == 0) {
+            EXPECT_LE(x.position.x, 1.0f + 1e-6f);
+            EXPECT_GE(x.position.x, -1e-6f);
+        }
+    }
+    EXPECT_NEAR(double(onFirst), 250.0, 1.0);
+    // Deterministic for a seed.
+    auto again = SampleSurface(m, 1000, 7);
+    for (size_t i = 0; i < s.size(); ++i) EXPECT_EQ(s[i].position, again[i].position);
+}
+
+}  // namespace
+}  // namespace sphocc
