@@ -10,13 +10,15 @@ function(sphocc_module name)
         add_library(${target} STATIC ${M_SOURCES})
         target_include_directories(${target} PUBLIC
             $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
-            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sphocc>)
+            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sphocc>
+            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
         target_link_libraries(${target} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
     else()
         add_library(${target} INTERFACE)
         target_include_directories(${target} INTERFACE
             $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
-            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sphocc>)
+            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sphocc>
+            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
         target_link_libraries(${target} INTERFACE ${M_DEPS})
     endif()
     set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})

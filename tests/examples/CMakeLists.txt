@@ -1,0 +1,7 @@
+# Installs sphocc into a scratch prefix, builds examples/ against it with find_package, runs it.
+add_test(NAME example_find_package
+    COMMAND ${CMAKE_COMMAND}
+        -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+        -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/build_example.cmake)
+set_tests_properties(example_find_package PROPERTIES LABELS "smoke" TIMEOUT 600)
