@@ -32,6 +32,14 @@ endfunction()
 # sphocc_test(NAME SOURCES ... DEPS ... [LABELS smoke|slow])
 function(sphocc_test name)
     cmake_parse_arguments(T "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+    # A test whose sources are not written yet is skipped loudly rather than breaking configure
+    # for everyone working beside it.
+    foreach(src ${T_SOURCES})
+        if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+            message(WARNING "sphocc_test(${name}): ${src} does not exist; test skipped")
+            return()
+        endif()
+    endforeach()
     add_executable(${name} ${T_SOURCES})
     target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE

@@ -36,6 +36,12 @@ struct RenderStats {
     uint64_t visibilityQueries = 0;
     uint64_t blockedQueries = 0;
     std::string visibilityMode;
+    // Added by the renderer module: the split of the queries by kind, the VPL geometry-term clamp
+    // used, and the time summed over threads (timeVisibilityS is also a sum over threads; its
+    // share of the shading work is timeVisibilityS / timeRenderThreadS).
+    uint64_t directQueries = 0, indirectQueries = 0;
+    float clamp = 0;
+    double timeRenderThreadS = 0;
 };
 
 // Scene geometry prepared for rendering: an Embree scene of every object (geomId = object index)
@@ -43,6 +49,11 @@ struct RenderStats {
 class RenderScene;
 Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene);
 const ExactScene& GetExactScene(const RenderScene& rs);
+
+// The clamp of the VPL geometry term cos x cos / d^2 that Render uses: settings.clamp when > 0
+// (+inf disables clamping), else 1 / (kDefaultClampDistance x rs.Scale())^2 (docs/rendering.md).
+inline constexpr float kDefaultClampDistance = 0.05f;
+float VplClamp(const RenderSettings& settings, const RenderScene& rs);
 
 // The exact back-end: Embree occlusion rays against every object.
 std::unique_ptr<Visibility> MakeExactVisibility(std::shared_ptr<const RenderScene> rs);

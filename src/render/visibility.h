@@ -29,6 +29,8 @@ class Visibility {
     // on surfaces too; implementations offset both ends (documented in docs/rendering.md).
     virtual void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
                           std::span<uint8_t> blocked) const = 0;
+    // A short name for stats ("exact", "spheres", ...).
+    virtual const char* Name() const { return "custom"; }
 };
 
 }  // namespace sphocc

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// OccluderQuery: the sphere-occluder visibility test for one shading point (paper sections 2, 4).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "math/vec.h"
+#include "occlusion/culling.h"
+#include "occlusion/occluder_set.h"
+
+namespace sphocc {
+
+// Self-shadowing policies (paper section 4.2). The renderer's "exact rays against the own object"
+// mode is ExcludeObject here plus its own exact ray.
+enum class SelfShadow {
+    None,           // test every sphere
+    ExcludeObject,  // skip the spheres whose object id is QueryOptions::object
+    DoubleRadius,   // skip spheres whose centre is closer to x than twice their radius
+};
+
+// How a query finds the spheres to test. Every search gives the same answers bit for bit.
+enum class OccluderSearch {
+    Linear,  // test every sphere that survives the per-point rejections
+    Tree,    // per light vector, cull the sphere hierarchy against the hull of x and the lights
+    Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear
+};
+
+// Sphere count from which Auto picks Tree (measured: docs/occlusion.md).
+inline constexpr size_t kAutoTreeMinSpheres = 64;
+
+struct QueryOptions {
+    SelfShadow selfShadow = SelfShadow::None;
+    uint32_t object = kNoObject;  // the shading point's object, for ExcludeObject
+    OccluderSearch search = OccluderSearch::Auto;
+    // Width of the soft edge for Transmittance(), as a fraction of the cone's chord, in (0, 1).
+    float softness = 0.25f;
+};
+
+OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres);
+
+// Per shading point x with unit normal n (n = 0 disables the tangent-plane rejection): the
+// precomputed u, t and cone chord per sphere (cone_test.h), then any number of light queries.
+// Reset() reuses the buffers, so one query per thread serves every shading point without
+// allocating. Not thread-safe (scratch buffers); the OccluderSet must outlive it.
+class OccluderQuery {
+  public:
+    OccluderQuery() = default;
+    OccluderQuery(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options = {}) {
+        Reset(set, x, n, options);
+    }
+    void Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options = {});
+
+    // Whether the segment from x to light y is blocked (the test of cone_test.h).
+    bool Occluded(Vec3f y) const;
+    // blocked[i] = 1 if lights[i] is blocked, else 0; blocked.size() >= lights.size(). Lights are
+    // tested N = kNativeWidth at a time; for the Tree search, consecutive lights should be close
+    // to one another (each vector of N lights is culled as one ball).
+    void Occluded(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+
+    // Soft occlusion: the product over spheres of (1 - coverage), coverage = 1 -
+    // smoothstep(1 - w, 1 + w, |v - u| / sqrt(K)) for lights at least as far as the centre
+    // (w = options.softness; coverage 1 when x is inside the sphere). 0 = fully blocked.
+    float Transmittance(Vec3f y) const;
+    void Transmittance(std::span<const Vec3f> lights, std::span<float> transmittance) const;
+
+    OccluderSearch Search() const { return search_; }
+    // Spheres left after the per-point rejections (Linear search only; else 0).
+    size_t Survivors() const { return nTerms_; }
+    // Sphere-light tests performed so far (lanes of each vector count, padding included).
+    uint64_t Tests() const { return tests_; }
+
+  private:
+    bool Keep(size_t i) const;
+    void AppendTerms(size_t i, AlignedVector<float>* soa) const;
+    void LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+    void TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+    void DeriveLights(std::span<const Vec3f> lights) const;
+    size_t CullCandidates(const BallD& lightBall) const;
+
+    const OccluderSet* set_ = nullptr;
+    Vec3f x_, n_;
+    QueryOptions options_;
+    OccluderSearch search_ = OccluderSearch::Linear;
+
+    // Linear: the surviving spheres' terms, 5 arrays of stride_ floats (ux, uy, uz, k, t).
+    AlignedVector<float> terms_;
+    size_t nTerms_ = 0, stride_ = 0;
+    // Scratch: light terms (4 arrays of lightStride_), compacted or culled sphere terms.
+    mutable AlignedVector<float> lightTerms_, scratch_;
+    mutable size_t lightStride_ = 0, scratchStride_ = 0;
+    mutable std::vector<uint32_t> stack_, candidates_;
+    mutable uint64_t tests_ = 0;
+};
+
+// The plain scalar reference: every sphere, every light, one at a time, no precomputation kept.
+// Defines the answers that every search and kernel must reproduce.
+bool OccludedReference(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options,
+                       Vec3f y);
+
+}  // namespace sphocc

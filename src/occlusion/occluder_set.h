@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// OccluderSet: the spheres of a scene as packed SoA arrays with an object id each, plus a
+// bounding-ball hierarchy over them for culled searches (paper sections 2 and 4.1).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "math/sphere.h"
+#include "math/vec.h"
+
+namespace sphocc {
+
+// std::allocator with 64-byte alignment, so SoA arrays can be loaded with aligned vector loads.
+template <typename T>
+struct AlignedAllocator {
+    using value_type = T;
+    static constexpr std::size_t kAlign = 64;
+    AlignedAllocator() = default;
+    template <typename U>
+    AlignedAllocator(const AlignedAllocator<U>&) {}
+    T* allocate(std::size_t n) {
+        std::size_t bytes = (n * sizeof(T) + kAlign - 1) / kAlign * kAlign;
+        void* p = std::aligned_alloc(kAlign, bytes == 0 ? kAlign : bytes);
+        if (!p) throw std::bad_alloc();
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, std::size_t) { std::free(p); }
+    template <typename U>
+    bool operator==(const AlignedAllocator<U>&) const {
+        return true;
+    }
+};
+template <typename T>
+using AlignedVector = std::vector<T, AlignedAllocator<T>>;
+
+// A node of the sphere hierarchy: a ball that contains every sphere below it. Children of an
+// inner node are at index + 1 and at `right`; a leaf holds `count` entries of the order array
+// starting at `first`.
+struct SphereNode {
+    float cx, cy, cz, radius;
+    uint32_t first;  // leaf: first entry in Order(); inner: index of the right child
+    uint32_t count;  // leaf: number of spheres (> 0); inner: 0
+};
+
+inline constexpr uint32_t kNoObject = 0xffffffffu;
+
+// The spheres of every occluding object. Indices are those of the input span; sphere i belongs to
+// object ObjectId(i). The SoA arrays are 64-byte aligned and padded to a multiple of 16 entries
+// with zero-radius spheres (which block nothing). Immutable after Create; safe to share between
+// threads.
+class OccluderSet {
+  public:
+    OccluderSet() = default;
+
+    // Spheres must have finite centres and finite radii >= 0 (radius 0 blocks nothing).
+    // objectIds is empty (every sphere gets object 0) or one id per sphere. `where` names the
+    // source (a file) in errors.
+    static Result<OccluderSet> Create(std::span<const Sphere> spheres,
+                                      std::span<const uint32_t> objectIds = {},
+                                      const std::string& where = "spheres");
+
+    size_t Size() const { return size_; }
+    bool Empty() const { return size_ == 0; }
+    Sphere At(size_t i) const { return {{cx_[i], cy_[i], cz_[i]}, r_[i]}; }
+    uint32_t ObjectId(size_t i) const { return object_[i]; }
+
+    const float* Cx() const { return cx_.data(); }
+    const float* Cy() const { return cy_.data(); }
+    const float* Cz() const { return cz_.data(); }
+    const float* Radius() const { return r_.data(); }
+
+    // The hierarchy: node 0 is the root (absent when the set is empty).
+    std::span<const SphereNode> Nodes() const { return nodes_; }
+    std::span<const uint32_t> Order() const { return order_; }
+
+  private:
+    void BuildTree();
+    uint32_t BuildNode(uint32_t begin, uint32_t end);
+
+    size_t size_ = 0;
+    AlignedVector<float> cx_, cy_, cz_, r_;
+    std::vector<uint32_t> object_;
+    std::vector<SphereNode> nodes_;
+    std::vector<uint32_t> order_;
+};
+
+}  // namespace sphocc

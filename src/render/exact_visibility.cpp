@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The exact Visibility back-end: Embree occlusion rays with self-intersection offsets.
+#include <vector>
+
+#include "render/render.h"
+#include "render/render_scene.h"
+
+namespace sphocc {
+
+namespace {
+
+// Both ends of a connection lie on surfaces. The origin moves off its surface along the shading
+// normal by rs.Offset(); the far end is pulled back along the segment by the same distance
+// (tfar = 1 - offset / length with the unnormalised direction y - origin). Segments shorter than
+// twice the offset are reported unblocked. See docs/rendering.md, "Self-intersection offsets".
+class ExactVisibility final : public Visibility {
+  public:
+    explicit ExactVisibility(std::shared_ptr<const RenderScene> rs) : rs_(std::move(rs)) {}
+
+    void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
+                  std::span<uint8_t> blocked) const override {
+        thread_local std::vector<Vec3f> dirs;
+        thread_local std::vector<float> tfar;
+        thread_local std::vector<uint32_t> index;
+        thread_local std::vector<uint8_t> result;
+        const float eps = rs_->Offset();
+        const Vec3f org = x.p + x.n * eps;
+        dirs.clear();
+        tfar.clear();
+        index.clear();
+        for (size_t i = 0; i < lights.size(); ++i) {
+            Vec3f d = lights[i] - org;
+            float len = Length(d);
+            blocked[i] = 0;
+            if (!(len > 2.0f * eps)) continue;
+            dirs.push_back(d);
+            tfar.push_back(1.0f - eps / len);
+            index.push_back(uint32_t(i));
+        }
+        if (dirs.empty()) return;
+        result.assign(dirs.size(), 0);
+        rs_->Exact().OccludedBatch(org, dirs, tfar, 0.0f, result);
+        for (size_t j = 0; j < index.size(); ++j) blocked[index[j]] = result[j];
+    }
+
+    const char* Name() const override { return "exact"; }
+
+  private:
+    std::shared_ptr<const RenderScene> rs_;
+};
+
+}  // namespace
+
+std::unique_ptr<Visibility> MakeExactVisibility(std::shared_ptr<const RenderScene> rs) {
+    return std::make_unique<ExactVisibility>(std::move(rs));
+}
+
+}  // namespace sphocc

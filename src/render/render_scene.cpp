@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// RenderScene construction (Embree scene, materials, emitter distribution), camera rays and
+// emitter sampling.
+#include "render/render_scene.h"
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "core/log.h"
+
+namespace sphocc {
+
+namespace {
+
+std::string ObjectWhere(const Scene& scene, size_t i) {
+    std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
+    where += ": objects[" + std::to_string(i) + "]";
+    if (!scene.objects[i].name.empty()) where += " (\"" + scene.objects[i].name + "\")";
+    return where;
+}
+
+bool InUnitRange(const Vec3f& v) {
+    return IsFinite(v) && v.x >= 0 && v.y >= 0 && v.z >= 0 && v.x <= 1 && v.y <= 1 && v.z <= 1;
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
+    // Validate what the renderer relies on.
+    if (scene.objects.empty()) {
+        return MakeError(scene.file.empty() ? "scene" : scene.file.string(),
+                         "the scene has no objects");
+    }
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& o = scene.objects[i];
+        if (o.mesh.triangles.empty()) return MakeError(ObjectWhere(scene, i), "mesh has no triangles");
+        if (!InUnitRange(o.albedo)) {
+            return MakeError(ObjectWhere(scene, i), "albedo must be three numbers in [0, 1]");
+        }
+        if (!IsFinite(o.emission) || o.emission.x < 0 || o.emission.y < 0 || o.emission.z < 0) {
+            return MakeError(ObjectWhere(scene, i), "emission must be three finite numbers >= 0");
+        }
+        for (const Vec3f& p : o.mesh.positions) {
+            if (!IsFinite(p)) return MakeError(ObjectWhere(scene, i), "mesh has a non-finite vertex");
+        }
+    }
+
+    // Embree scene, geomId = object index.
+    std::vector<const TriangleMesh*> meshPtrs;
+    meshPtrs.reserve(scene.objects.size());
+    for (const SceneObject& o : scene.objects) meshPtrs.push_back(&o.mesh);
+    SPHOCC_TRY(ExactScene exact, ExactScene::Build(meshPtrs, BuildQuality::High));
+
+    std::shared_ptr<RenderScene> rs(new RenderScene(std::move(exact)));
+    rs->meshes_.reserve(scene.objects.size());
+    for (const SceneObject& o : scene.objects) {
+        rs->meshes_.push_back(o.mesh);
+        rs->materials_.push_back({o.albedo, o.emission, o.IsEmitter()});
+        rs->bounds_.Extend(o.mesh.Bounds());
+    }
+    rs->scale_ = std::max(Length(rs->bounds_.Diagonal()), 1e-20f);
+    rs->offset_ = RenderScene::kOffsetRelative * rs->scale_;
+
+    // Emitter triangles, weighted by area x radiance (mean of RGB).
+    std::vector<double> weights;
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& o = scene.objects[i];
+        if (!o.IsEmitter()) continue;
+        for (size_t t = 0; t < o.mesh.triangles.size(); ++t) {
+            const auto& tri = o.mesh.triangles[t];
+            Vec3f p0 = o.mesh.positions[tri[0]];
+            Vec3f e1 = o.mesh.positions[tri[1]] - p0;
+            Vec3f e2 = o.mesh.positions[tri[2]] - p0;
+            Vec3f ng = Cross(e1, e2);
+            float len = Length(ng);
+            if (!(len > 0)) continue;
+            EmitterTriangle et{uint32_t(i), uint32_t(t), p0, e1, e2, ng / len, 0.5f * len,
+                               o.emission};
+            rs->emitters_.push_back(et);
+            weights.push_back(double(et.area) * EmitterWeight(o.emission));
+            rs->emittedPower_ += Vec3d(o.emission) * (double(et.area) * kPiD);
+        }
+    }
+    rs->emitterDist_ = Distribution1D(weights);
+    rs->weightTotal_ = rs->emitterDist_.Total();
+    if (rs->emitters_.empty()) LogWarning("%s: the scene has no emitters; the image will be black",
+                                          scene.file.empty() ? "scene" : scene.file.c_str());
+    return std::shared_ptr<const RenderScene>(std::move(rs));
+}
+
+const ExactScene& GetExactScene(const RenderScene& rs) { return rs.Exact(); }
+
+EmitterSample RenderScene::SampleEmitter(double u, float u2) const {
+    double remapped = 0;
+    size_t i = emitterDist_.Sample(u, &remapped);
+    const EmitterTriangle& et = emitters_[i];
+    Vec2f b = SampleUniformTriangle(float(remapped), u2);
+    // p = b0 p0 + b1 p1 + b2 p2 with p1 = p0 + e1, p2 = p0 + e2.
+    float b2 = 1.0f - b.x - b.y;
+    EmitterSample s;
+    s.p = et.p0 + et.e1 * b.y + et.e2 * b2;
+    s.n = et.normal;
+    // pdf(area) = weight(radiance) / weightTotal: the triangle's area cancels.
+    s.radianceOverPdf = et.radiance * float(weightTotal_ / EmitterWeight(et.radiance));
+    return s;
+}
+
+bool RenderScene::Trace(const Vec3f& org, const Vec3f& dir, SurfaceHit* hit) const {
+    RayHit h = exact_.Intersect(org, dir, 0.0f, std::numeric_limits<float>::infinity());
+    if (!h.Hit()) return false;
+    const TriangleMesh& mesh = meshes_[h.geomId];
+    const auto& tri = mesh.triangles[h.primId];
+    // Rebuild the point from barycentrics: more accurate than org + t dir far from the origin.
+    const Vec3f& p0 = mesh.positions[tri[0]];
+    const Vec3f& p1 = mesh.positions[tri[1]];
+    const Vec3f& p2 = mesh.positions[tri[2]];
+    hit->p = p0 * (1.0f - h.u - h.v) + p1 * h.u + p2 * h.v;
+    Vec3f ng = Cross(p1 - p0, p2 - p0);
+    float len = Length(ng);
+    hit->ng = len > 0 ? ng / len : Normalize(-dir);
+    hit->object = h.geomId;
+    return true;
+}
+
+std::vector<uint32_t> RenderScene::PixelObjects(const Camera& camera, bool interiorOnly) const {
+    CameraRays rays(camera);
+    auto objectAt = [&](float x, float y) {
+        SurfaceHit hit;
+        return Trace(rays.Origin(), rays.Direction(x, y), &hit) ? hit.object : kNoObject;
+    };
+    std::vector<uint32_t> ids(size_t(camera.width) * camera.height, kNoObject);
+    for (int y = 0; y < camera.height; ++y) {
+        for (int x = 0; x < camera.width; ++x) {
+            uint32_t id = objectAt(x + 0.5f, y + 0.5f);
+            if (interiorOnly) {
+                for (int c = 0; c < 4 && id != kNoObject; ++c) {
+                    if (objectAt(float(x + (c & 1)), float(y + (c >> 1))) != id) id = kNoObject;
+                }
+            }
+            ids[size_t(y) * camera.width + x] = id;
+        }
+    }
+    return ids;
+}
+
+CameraRays::CameraRays(const Camera& camera)
+    : origin_(camera.position), width_(camera.width), height_(camera.height) {
+    forward_ = Normalize(camera.lookAt - camera.position);
+    right_ = Normalize(Cross(forward_, camera.up));
+    up_ = Cross(right_, forward_);
+    tanHalfY_ = std::tan(0.5f * camera.fovYDeg * kPi / 180.0f);
+    aspect_ = float(camera.width) / float(camera.height);
+}
+
+Vec3f CameraRays::Direction(float x, float y) const {
+    float sx = (2.0f * x / float(width_) - 1.0f) * tanHalfY_ * aspect_;
+    float sy = (1.0f - 2.0f * y / float(height_)) * tanHalfY_;
+    return forward_ + right_ * sx + up_ * sy;
+}
+
+void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
+                              std::vector<EmitterSample>& out, std::vector<uint32_t>& perm) {
+    out.clear();
+    if (n <= 0 || !rs.HasEmitters()) return;
+    perm.resize(size_t(n));
+    for (int i = 0; i < n; ++i) perm[i] = uint32_t(i);
+    for (int i = n - 1; i > 0; --i) std::swap(perm[i], perm[rng.UniformInt(uint32_t(i + 1))]);
+    double invN = 1.0 / n;
+    for (int i = 0; i < n; ++i) {
+        double u = (i + rng.UniformD()) * invN;
+        float u2 = float((perm[i] + rng.UniformD()) * invN);
+        out.push_back(rs.SampleEmitter(std::min(u, 0x1.fffffffffffffp-1),
+                                       std::min(u2, 0x1.fffffep-1f)));
+    }
+}
+
+}  // namespace sphocc

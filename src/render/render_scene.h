@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// RenderScene: the Embree scene, per-object materials and the emitter distribution shared by the
+// VPL renderer, the reference path tracer and the exact visibility back-end.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "exact/exact_scene.h"
+#include "math/rng.h"
+#include "math/sampling.h"
+#include "math/vec.h"
+#include "mesh/triangle_mesh.h"
+#include "render/render.h"
+#include "scene/scene.h"
+
+namespace sphocc {
+
+// One emitting triangle: world-space corner and edges, unit front normal (v1-v0)x(v2-v0), area
+// and the constant radiance it emits from its front side.
+struct EmitterTriangle {
+    uint32_t object = 0;
+    uint32_t triangle = 0;
+    Vec3f p0, e1, e2;
+    Vec3f normal;
+    float area = 0;
+    Vec3f radiance;
+};
+
+// A point sampled on the emitters: position, unit front normal, and radiance / pdf(area), the
+// per-sample weight of the area estimator (pdf is per unit area over all emitters).
+struct EmitterSample {
+    Vec3f p;
+    Vec3f n;
+    Vec3f radianceOverPdf;
+};
+
+// A surface hit with everything shading needs: position rebuilt from barycentrics, unit geometric
+// normal (front orientation, not yet flipped towards anyone) and the object hit.
+struct SurfaceHit {
+    Vec3f p;
+    Vec3f ng;
+    uint32_t object = 0;
+};
+
+// The emitter weight of a radiance: the mean of its RGB components (docs/rendering.md).
+inline float EmitterWeight(const Vec3f& radiance) {
+    return (radiance.x + radiance.y + radiance.z) / 3.0f;
+}
+
+class RenderScene {
+  public:
+    struct Material {
+        Vec3f albedo;
+        Vec3f emission;
+        bool emitter = false;
+    };
+
+    const ExactScene& Exact() const { return exact_; }
+    size_t NumObjects() const { return materials_.size(); }
+    const Material& MaterialOf(uint32_t object) const { return materials_[object]; }
+    std::span<const EmitterTriangle> Emitters() const { return emitters_; }
+    bool HasEmitters() const { return !emitters_.empty(); }
+    // Sum over emitter triangles of area x EmitterWeight(radiance).
+    double EmitterWeightTotal() const { return weightTotal_; }
+    // Total power emitted, sum of area x pi x radiance (Lambertian emitters, one side).
+    Vec3d EmittedPower() const { return emittedPower_; }
+    Bounds3f Bounds() const { return bounds_; }
+    // Length of the scene's bounding-box diagonal.
+    float Scale() const { return scale_; }
+    // Self-intersection offset, in scene units: kOffsetRelative x Scale() (docs/rendering.md).
+    float Offset() const { return offset_; }
+    static constexpr float kOffsetRelative = 1e-4f;
+
+    // A point on the emitters chosen by area x radiance: u picks the triangle through the CDF
+    // (its remapped value and u2 pick the point inside it). u, u2 in [0, 1).
+    EmitterSample SampleEmitter(double u, float u2) const;
+
+    // Closest hit along org + t dir, t in (0, inf); false on a miss.
+    bool Trace(const Vec3f& org, const Vec3f& dir, SurfaceHit* hit) const;
+
+    // The object seen through each pixel of the camera's image, used to compare images region by
+    // region: kNoObject where the ray through the centre misses or, with interiorOnly, where the
+    // rays through the pixel's four corners do not all see that object too (mixed pixels).
+    static constexpr uint32_t kNoObject = 0xffffffffu;
+    std::vector<uint32_t> PixelObjects(const Camera& camera, bool interiorOnly = true) const;
+
+  private:
+    friend Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene);
+    explicit RenderScene(ExactScene exact) : exact_(std::move(exact)) {}
+
+    ExactScene exact_;
+    std::vector<TriangleMesh> meshes_;
+    std::vector<Material> materials_;
+    std::vector<EmitterTriangle> emitters_;
+    Distribution1D emitterDist_;
+    double weightTotal_ = 0;
+    Vec3d emittedPower_;
+    Bounds3f bounds_;
+    float scale_ = 1, offset_ = 1e-4f;
+};
+
+// Checks the camera and render settings and that rs was prepared from this scene; errors name
+// the scene file and field.
+Status CheckRenderable(const Scene& scene, const RenderScene* rs);
+
+// A pinhole camera ray generator (image x along forward x up, image y along -up, pixel (0,0)
+// top-left, fovYDeg the full vertical field of view).
+class CameraRays {
+  public:
+    explicit CameraRays(const Camera& camera);
+    // Direction (not normalised) through image position (x, y) in pixels, (0, 0) the top-left
+    // corner of pixel (0, 0).
+    Vec3f Direction(float x, float y) const;
+    Vec3f Origin() const { return origin_; }
+
+  private:
+    Vec3f origin_, forward_, right_, up_;
+    float tanHalfY_ = 0, aspect_ = 1;
+    int width_ = 1, height_ = 1;
+};
+
+// Fills `out` with n stratified emitter samples: the CDF coordinate is stratified in n strata and
+// the in-triangle coordinate takes the strata in a random permutation (Latin hypercube).
+void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
+                              std::vector<EmitterSample>& out, std::vector<uint32_t>& permScratch);
+
+}  // namespace sphocc

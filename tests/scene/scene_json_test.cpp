@@ -1,0 +1,412 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Tests for scene_json.h: the example scenes, defaults, transforms, and a table of bad scenes.
+#include "scene/scene_json.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/file.h"
+
+namespace sphocc {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kScenes = fs::path(SPHOCC_SOURCE_DIR) / "data" / "scenes";
+
+// A minimal valid scene with `objects` spliced in.
+std::string WithObjects(const std::string& objects, const std::string& extra = "") {
+    return R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "objects": )" + objects +
+           extra + "}";
+}
+const std::string kLight = R"({"builtin": "quad", "emission": 1})";
+
+std::string ManyLights(int n) {
+    std::string s = "[";
+    for (int i = 0; i < n; ++i) {
+        if (i) s += ", ";
+        s += kLight;
+    }
+    s += "]";
+    return s;
+}
+
+Result<Scene> Parse(const std::string& text) { return ParseScene(text, "dir/bad.json"); }
+
+const SceneObject* Find(const Scene& s, const std::string& name) {
+    for (const auto& o : s.objects) {
+        if (o.name == name) return &o;
+    }
+    return nullptr;
+}
+
+TEST(SceneJson, DemoSceneMatchesItsDataFile) {
+    Scene demo = DemoScene();
+    auto file = LoadScene(kScenes / "knot_in_box.json");
+    ASSERT_TRUE(file) << file.error().Message();
+    ASSERT_EQ(file->objects.size(), demo.objects.size());
+    for (size_t i = 0; i < demo.objects.size(); ++i) {
+        EXPECT_EQ(file->objects[i].name, demo.objects[i].name);
+        EXPECT_EQ(file->objects[i].mesh.positions.size(), demo.objects[i].mesh.positions.size());
+        EXPECT_EQ(file->objects[i].mesh.triangles, demo.objects[i].mesh.triangles);
+        EXPECT_EQ(file->objects[i].emission, demo.objects[i].emission);
+        EXPECT_EQ(file->objects[i].albedo, demo.objects[i].albedo);
+    }
+    EXPECT_EQ(file->render.lightSamples, demo.render.lightSamples);
+    EXPECT_EQ(file->render.photons, demo.render.photons);
+    EXPECT_EQ(file->camera.width, demo.camera.width);
+    EXPECT_TRUE(demo.file.empty());
+}
+
+TEST(SceneJson, DemoSceneIsTheKnotInsideTheBoxUnderTheLight) {
+    Scene demo = DemoScene();
+    const SceneObject* knot = Find(demo, "knot");
+    const SceneObject* light = Find(demo, "box/light");
+    const SceneObject* floor = Find(demo, "box/floor");
+    ASSERT_TRUE(knot && light && floor);
+    EXPECT_EQ(knot->mesh.NumTriangles(), 2880u);  // the paper's knot
+    EXPECT_EQ(Find(demo, "box/tall_block"), nullptr);
+    EXPECT_TRUE(light->IsEmitter());
+    EXPECT_FALSE(knot->IsEmitter());
+    Bounds3f k = knot->mesh.Bounds(), l = light->mesh.Bounds();
+    // Inside the box, clear of every wall, below the light.
+    EXPECT_GT(k.lower.x, 10.0f);
+    EXPECT_LT(k.upper.x, 546.0f);
+    EXPECT_GT(k.lower.y, 10.0f);
+    EXPECT_LT(k.upper.y, l.lower.y - 10.0f);
+    EXPECT_GT(k.lower.z, 10.0f);
+    EXPECT_LT(k.upper.z, 549.0f);
+    // The light faces down onto the knot.
+    EXPECT_LT(light->mesh.GeometricNormal(0).y, 0.0f);
+}
+
+TEST(SceneJson, CornellBoxExampleHasThePublishedParts) {
+    auto s = LoadScene(kScenes / "cornell_box.json");
+    ASSERT_TRUE(s) << s.error().Message();
+    EXPECT_EQ(s->objects.size(), 8u);
+    int emitters = 0;
+    for (const auto& o : s->objects) emitters += o.IsEmitter();
+    EXPECT_EQ(emitters, 1);
+    const SceneObject* red = Find(*s, "box/left_wall");
+    ASSERT_TRUE(red);
+    EXPECT_GT(red->albedo.x, 3 * red->albedo.y);
+    EXPECT_EQ(Find(*s, "box/light")->emission, Vec3f(17, 12, 4));
+    EXPECT_EQ(s->camera.position, Vec3f(278, 273, -800));
+    EXPECT_FLOAT_EQ(s->camera.fovYDeg, 39.3f);
+    EXPECT_EQ(s->render.maxBounces, 8);
+    EXPECT_EQ(s->file, kScenes / "cornell_box.json");
+}
+
+TEST(SceneJson, MeshScenesResolvePathsRelativeToTheSceneFile) {
+    auto s = LoadScene(kScenes / "rock_on_floor.json");
+    ASSERT_TRUE(s) << s.error().Message();
+    const SceneObject* rock = Find(*s, "rock");
+    ASSERT_TRUE(rock);
+    EXPECT_EQ(rock->mesh.NumTriangles(), 80u);
+    EXPECT_EQ(rock->occluder, OccluderMode::Spheres);
+    ASSERT_TRUE(rock->nSpheres);
+    EXPECT_EQ(*rock->nSpheres, 50);
+    EXPECT_EQ(fs::path(rock->source).filename(), "rock.obj");
+    EXPECT_TRUE(fs::exists(rock->source));
+    // Rock is closed and wound outward: positive signed volume.
+    double volume = 0;
+    for (const auto& t : rock->mesh.triangles) {
+        Vec3d a(rock->mesh.positions[t[0]]), b(rock->mesh.positions[t[1]]),
+            c(rock->mesh.positions[t[2]]);
+        volume += Dot(a - Vec3d(0, 0.65, 0), Cross(b - a, c - a)) / 6.0;
+    }
+    EXPECT_GT(volume, 0.5);
+    EXPECT_EQ(Find(*s, "light")->occluder, OccluderMode::None);
+    EXPECT_LT(Find(*s, "light")->mesh.GeometricNormal(0).y, 0.0f);
+}
+
+TEST(SceneJson, DefaultsApplyWithoutFormatAndVersion) {
+    auto s = Parse(WithObjects("[" + kLight + "]"));
+    ASSERT_TRUE(s) << s.error().Message();
+    EXPECT_EQ(s->camera.width, 256);
+    EXPECT_EQ(s->camera.height, 256);
+    EXPECT_EQ(s->camera.up, Vec3f(0, 1, 0));
+    EXPECT_EQ(s->render.photons, 500);
+    EXPECT_EQ(s->render.lightSamples, 100);
+    EXPECT_EQ(s->render.spp, 1);
+    EXPECT_EQ(s->render.seed, 1u);
+    EXPECT_EQ(s->objects[0].name, "quad#0");
+    EXPECT_EQ(s->objects[0].albedo, Vec3f(0.8f));
+    EXPECT_EQ(s->objects[0].emission, Vec3f(1.0f));
+    EXPECT_EQ(s->objects[0].occluder, OccluderMode::Exact);
+}
+
+TEST(SceneJson, TransformScalesRotatesThenTranslates) {
+    auto s = Parse(WithObjects(
+        R"([{"builtin": "cube", "emission": [1, 2, 3], "transform": {"scale": [2, 4, 6],
+            "rotate_deg": [0, 90, 0], "translate": [10, 20, 30]}}])"));
+    ASSERT_TRUE(s) << s.error().Message();
+    Bounds3f b = s->objects[0].mesh.Bounds();
+    // Scale to 2 x 4 x 6, a quarter turn about y swaps the x and z extents, then translate.
+    EXPECT_NEAR(b.lower.x, 10 - 3, 1e-4);
+    EXPECT_NEAR(b.upper.x, 10 + 3, 1e-4);
+    EXPECT_NEAR(b.lower.y, 20 - 2, 1e-4);
+    EXPECT_NEAR(b.upper.z, 30 + 1, 1e-4);
+    EXPECT_EQ(s->objects[0].transform.scale, Vec3f(2, 4, 6));
+    EXPECT_EQ(s->objects[0].emission, Vec3f(1, 2, 3));
+}
+
+TEST(SceneJson, BuiltinParamsAreApplied) {
+    auto s = Parse(WithObjects(
+        R"([{"builtin": "torus_knot", "params": {"segments": 20, "sides": 5, "p": 3, "q": 2}},
+            {"builtin": "sphere", "params": {"stacks": 4, "slices": 6}},
+            {"builtin": "cube", "params": {"subdivisions": 3}}, )" +
+        kLight + "]"));
+    ASSERT_TRUE(s) << s.error().Message();
+    EXPECT_EQ(s->objects[0].mesh.NumTriangles(), 200u);
+    EXPECT_EQ(s->objects[1].mesh.NumTriangles(), 2u * 4 * 6 - 2 * 6);
+    EXPECT_EQ(s->objects[2].mesh.NumTriangles(), 6u * 2 * 9);
+    EXPECT_NE(s->objects[0].source.find("segments"), std::string::npos);
+}
+
+TEST(SceneJson, RenderSettingsAreRead) {
+    auto s = Parse(WithObjects("[" + kLight + "]",
+                               R"(, "render": {"photons": 0, "light_samples": 16, "spp": 4,
+                                  "seed": 18446744073709551615, "clamp": 0.5, "max_bounces": 3})"));
+    ASSERT_TRUE(s) << s.error().Message();
+    EXPECT_EQ(s->render.photons, 0);
+    EXPECT_EQ(s->render.lightSamples, 16);
+    EXPECT_EQ(s->render.spp, 4);
+    EXPECT_EQ(s->render.seed, 18446744073709551615ull);
+    EXPECT_FLOAT_EQ(s->render.clamp, 0.5f);
+    EXPECT_EQ(s->render.maxBounces, 3);
+    auto none =
+        Parse(WithObjects("[" + kLight + "]", R"(, "render": {"clamp": "none", "photons": 1e3})"));
+    ASSERT_TRUE(none) << none.error().Message();
+    EXPECT_TRUE(std::isinf(none->render.clamp));
+    EXPECT_EQ(none->render.photons, 1000);
+}
+
+TEST(SceneJson, ValidateSceneSettingsChecksOverrides) {
+    Scene s = DemoScene();
+    EXPECT_TRUE(ValidateSceneSettings(s, "demo"));
+    s.camera.width = 0;
+    auto e = ValidateSceneSettings(s, "demo");
+    ASSERT_FALSE(e);
+    EXPECT_NE(e.error().Message().find("camera"), std::string::npos);
+    s = DemoScene();
+    s.render.photons = kMaxPhotons + 1;
+    e = ValidateSceneSettings(s, "demo");
+    ASSERT_FALSE(e);
+    EXPECT_NE(e.error().Message().find("render.photons"), std::string::npos);
+}
+
+TEST(SceneJson, FilesThatCannotBeReadNameTheFile) {
+    auto missing = LoadScene("/nonexistent/dir/scene.json");
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.error().Message().find("/nonexistent/dir/scene.json"), std::string::npos);
+    EXPECT_NE(missing.error().Message().find("no such file"), std::string::npos);
+    auto dir = LoadScene(kScenes);
+    ASSERT_FALSE(dir);
+    EXPECT_NE(dir.error().Message().find("directory"), std::string::npos);
+}
+
+// Every bad scene gives a one-line error naming the file and the field (or line) and the problem.
+struct BadCase {
+    const char* label;
+    std::string text;
+    std::string expect;  // substring of the message after "dir/bad.json"
+};
+
+TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
+    const std::string L = kLight;
+    const std::vector<BadCase> cases = {
+        {"empty", "", "file is empty"},
+        {"whitespace", "  \n ", "file is empty"},
+        {"garbage", "\x01\x02garbage", ":1:1: malformed JSON"},
+        {"truncated", R"({"camera": {"position": [0, 0)", "malformed JSON"},
+        {"trailing comma", "{\"camera\": {},\n}", ":2:1: malformed JSON"},
+        {"NaN literal", WithObjects("[{\"builtin\": \"quad\", \"emission\": NaN}]"),
+         "malformed JSON"},
+        {"top level array", "[1, 2]", "expected an object, got an array"},
+        {"unknown top key", WithObjects("[" + L + "]", R"(, "lights": [])"), "lights: unknown key"},
+        {"duplicate key", R"({"camera": {"position": [0,0,1], "position": [0,0,2]}})",
+         "camera.position: duplicate key"},
+        {"deep nesting", "{\"description\": " + std::string(100, '[') + std::string(100, ']') + "}",
+         "nested deeper than the limit of 32"},
+        {"wrong format", WithObjects("[" + L + "]", R"(, "format": "mitsuba")"),
+         "format: expected \"sphocc-scene\""},
+        {"future version", WithObjects("[" + L + "]", R"(, "version": 2)"),
+         "version: version 2 is newer"},
+        {"version zero", WithObjects("[" + L + "]", R"(, "version": 0)"), "version: 0 is below"},
+        {"no camera", R"({"objects": [{"builtin": "quad", "emission": 1}]})", "camera: missing"},
+        {"no objects", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0]}})",
+         "objects: missing"},
+        {"empty objects", WithObjects("[]"), "objects: must contain at least one object"},
+        {"objects not array", WithObjects("{}"), "objects: expected an array"},
+        {"camera position short", R"({"camera": {"position": [0, 0], "look_at": [0,0,0]},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.position: expected an array of 3 numbers, got an array of 2"},
+        {"camera position string", R"({"camera": {"position": [0, "a", 0], "look_at": [0,0,0]},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.position[1]: expected a number, got a string"},
+        {"camera same point", R"({"camera": {"position": [1, 2, 3], "look_at": [1, 2, 3]},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.look_at: is the same point as position"},
+        {"camera up parallel", R"({"camera": {"position": [0, 5, 0], "look_at": [0, 0, 0]},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.up: is parallel"},
+        {"width zero", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0], "width": 0},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.width: 0 is below the minimum of 1"},
+        {"width negative", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0], "width": -5},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.width: -5 is below"},
+        {"width absurd", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0], "width": 1e9},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.width: 1e+09 exceeds the limit of 16384"},
+        {"too many pixels", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0],
+             "width": 16384, "height": 16384}, "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera: image size 16384 x 16384 exceeds the limit"},
+        {"width fractional", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0], "width": 2.5},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.width: expected an integer, got 2.5"},
+        {"fov zero", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0], "fov_y_deg": 0},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.fov_y_deg: 0 is outside the allowed range"},
+        {"huge coordinate", R"({"camera": {"position": [0,0,1e400], "look_at": [0,0,0]},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "malformed JSON: number overflow parsing '1e400'"},
+        {"1e38 coordinate", R"({"camera": {"position": [0,0,1e38], "look_at": [0,0,0]},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.position[2]: 1e+38 is outside the allowed range"},
+        {"unknown camera key", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0], "fov": 3},
+             "objects": [{"builtin": "quad", "emission": 1}]})",
+         "camera.fov: unknown key (expected one of: position, look_at"},
+        {"object not object", WithObjects("[" + L + ", 3]"),
+         "objects[1]: expected an object, got an integer"},
+        {"mesh and builtin", WithObjects(R"([{"mesh": "a.obj", "builtin": "quad"}])"),
+         "objects[0]: give either"},
+        {"neither mesh nor builtin", WithObjects(R"([{"albedo": 0.5}])"),
+         "objects[0]: needs a \"mesh\""},
+        {"missing mesh file", WithObjects("[" + L + R"(, {"mesh": "nothere.obj"}])"),
+         "objects[1].mesh: dir/nothere.obj: no such file"},
+        {"unknown builtin", WithObjects(R"([{"builtin": "teapot"}])"),
+         "objects[0].builtin: unknown built-in shape \"teapot\""},
+        {"params on mesh", WithObjects(R"([{"mesh": "a.obj", "params": {}}])"),
+         "objects[0].params: is only for built-in shapes"},
+        {"unknown param", WithObjects(R"([{"builtin": "torus_knot", "params": {"turns": 3}}])"),
+         "objects[0].params.turns: unknown key"},
+        {"param wrong type",
+         WithObjects(R"([{"builtin": "sphere", "params": {"stacks": "many"}}])"),
+         "objects[0].params.stacks: expected an integer, got a string"},
+        {"param absurd", WithObjects(R"([{"builtin": "torus_knot",
+             "params": {"segments": 100000, "sides": 1000}}])"),
+         "objects[0].params: segments x sides x 2 = 200000000 triangles exceeds the limit"},
+        {"cube subdivisions zero",
+         WithObjects(R"([{"builtin": "cube", "params": {"subdivisions": 0}}])"),
+         "objects[0].params.subdivisions: 0 is below the minimum of 1"},
+        {"scale wrong type", WithObjects("[" + L + R"(, {"builtin": "cube",
+             "transform": {"scale": "big"}}])"),
+         "objects[1].transform.scale: expected a number or an array of 3 numbers, got a string"},
+        {"scale 2 elements", WithObjects("[" + L + ", " + L + ", " + R"({"builtin": "cube",
+             "transform": {"scale": [1, 2]}}])"),
+         "objects[2].transform.scale: expected a number or an array of 3 numbers, got an array of "
+         "2"},
+        {"scale negative", WithObjects(R"([{"builtin": "cube", "transform": {"scale": -1}}])"),
+         "objects[0].transform.scale: each scale factor must lie in"},
+        {"scale zero", WithObjects(R"([{"builtin": "cube", "transform": {"scale": [1, 0, 1]}}])"),
+         "objects[0].transform.scale: each scale factor"},
+        {"rotate wrong", WithObjects(R"([{"builtin": "cube", "transform": {"rotate_deg": 90}}])"),
+         "objects[0].transform.rotate_deg: expected an array of 3 numbers, got an integer"},
+        {"unknown transform key",
+         WithObjects(R"([{"builtin": "cube", "transform": {"translate": [0,0,0], "shear": 1}}])"),
+         "objects[0].transform.shear: unknown key"},
+        {"albedo above one", WithObjects(R"([{"builtin": "cube", "albedo": [0.5, 1.5, 0.5]}])"),
+         "objects[0].albedo[1]: 1.5 is outside the allowed range [0, 1]"},
+        {"emission negative", WithObjects(R"([{"builtin": "cube", "emission": -1}])"),
+         "objects[0].emission: -1 is outside the allowed range"},
+        {"emission null", WithObjects(R"([{"builtin": "cube", "emission": null}])"),
+         "objects[0].emission: expected a number or an array of 3 numbers, got null"},
+        {"albedo on cornell box", WithObjects(R"([{"builtin": "cornell_box", "albedo": 0.5}])"),
+         "objects[0].albedo: not allowed for cornell_box"},
+        {"no light", WithObjects(R"([{"builtin": "cube"}])"), "objects: no object emits light"},
+        {"cornell box without light",
+         WithObjects(R"([{"builtin": "cornell_box", "params": {"light": false}}])"),
+         "objects: no object emits light"},
+        {"duplicate name", WithObjects(R"([{"name": "a", "builtin": "cube", "emission": 1},
+             {"name": "a", "builtin": "quad"}])"),
+         "objects[1].name: \"a\" is already used by objects[0]"},
+        {"empty name", WithObjects(R"([{"name": "", "builtin": "cube", "emission": 1}])"),
+         "objects[0].name: must not be empty"},
+        {"bad occluder",
+         WithObjects(R"([{"builtin": "cube", "emission": 1, "occluder": "approx"}])"),
+         "objects[0].occluder: \"approx\" is not one of: exact, spheres, none"},
+        {"spheres zero", WithObjects(R"([{"builtin": "cube", "emission": 1, "spheres": 0}])"),
+         "objects[0].spheres: 0 is below the minimum of 1"},
+        {"spheres absurd", WithObjects(R"([{"builtin": "cube", "emission": 1, "spheres": 1e12}])"),
+         "objects[0].spheres: 1e+12 exceeds the limit"},
+        {"missing spheres file",
+         WithObjects(R"([{"builtin": "cube", "emission": 1, "spheres_file": "k.spheres"}])"),
+         "objects[0].spheres_file: dir/k.spheres: no such file"},
+        {"render not object", WithObjects("[" + L + "]", R"(, "render": 5)"),
+         "render: expected an object, got an integer"},
+        {"photons negative", WithObjects("[" + L + "]", R"(, "render": {"photons": -5})"),
+         "render.photons: -5 is below the minimum of 0"},
+        {"photons absurd", WithObjects("[" + L + "]", R"(, "render": {"photons": 1000000000})"),
+         "render.photons: 1000000000 exceeds the limit of 10000000"},
+        {"spp zero", WithObjects("[" + L + "]", R"(, "render": {"spp": 0})"),
+         "render.spp: 0 is below the minimum of 1"},
+        {"light samples absurd",
+         WithObjects("[" + L + "]", R"(, "render": {"light_samples": 99999999999999999999})"),
+         "render.light_samples"},
+        {"seed negative", WithObjects("[" + L + "]", R"(, "render": {"seed": -1})"),
+         "render.seed: expected a non-negative integer"},
+        {"clamp negative", WithObjects("[" + L + "]", R"(, "render": {"clamp": -1})"),
+         "render.clamp: -1 is outside the allowed range"},
+        {"clamp word", WithObjects("[" + L + "]", R"(, "render": {"clamp": "off"})"),
+         "render.clamp: expected a number or \"none\""},
+        {"nothing lit",
+         WithObjects("[" + L + "]", R"(, "render": {"photons": 0, "light_samples": 0})"),
+         "photons and light_samples are both 0"},
+        {"unknown render key", WithObjects("[" + L + "]", R"(, "render": {"samples": 4})"),
+         "render.samples: unknown key"},
+        {"bounces zero", WithObjects("[" + L + "]", R"(, "render": {"max_bounces": 0})"),
+         "render.max_bounces: 0 is below the minimum of 1"},
+        {"too many objects", WithObjects(ManyLights(kMaxSceneObjects + 1)),
+         "objects: 10001 objects exceed the limit of 10000"},
+    };
+    for (const BadCase& c : cases) {
+        SCOPED_TRACE(c.label);
+        auto r = Parse(c.text);
+        ASSERT_FALSE(r) << c.label;
+        const std::string m = r.error().Message();
+        EXPECT_EQ(m.rfind("dir/bad.json", 0), 0u) << m;
+        EXPECT_NE(m.find(c.expect), std::string::npos) << "got: " << m;
+        EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+    EXPECT_GE(cases.size(), 60u);
+}
+
+TEST(SceneJson, MeshesWithNoTrianglesAreRejectedNamingBothFiles) {
+    fs::path dir = fs::temp_directory_path() / ("sphocc-scene-test-" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    {
+        std::ofstream(dir / "empty.off") << "OFF\n0 0 0\n";
+        std::ofstream(dir / "nan.obj") << "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n";
+        std::ofstream(dir / "s.json") << WithObjects("[" + kLight + R"(, {"mesh": "empty.off"}])");
+        std::ofstream(dir / "n.json") << WithObjects("[" + kLight + R"(, {"mesh": "nan.obj"}])");
+    }
+    for (const char* scene : {"s.json", "n.json"}) {
+        auto r = LoadScene(dir / scene);
+        ASSERT_FALSE(r) << scene;
+        const std::string m = r.error().Message();
+        EXPECT_NE(m.find(scene), std::string::npos) << m;
+        EXPECT_NE(m.find("objects[1].mesh"), std::string::npos) << m;
+        EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+    fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sphocc

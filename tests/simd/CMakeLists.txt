@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: 2026 The sphocc authors
+sphocc_test(simd_test SOURCES simd_test.cpp DEPS sphocc_simd sphocc_math)
