@@ -2,7 +2,7 @@
 file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(sphocc main.cpp ${cmd_sources})
 set(cli_deps)
-foreach(m core math mesh exact delaunay spheres occlusion image scene render)
+foreach(m core math simd mesh exact delaunay spheres occlusion image scene render visibility)
     if(TARGET sphocc_${m})
         list(APPEND cli_deps sphocc_${m})
     endif()
