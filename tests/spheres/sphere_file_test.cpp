@@ -53,7 +53,8 @@ TEST(SphereFile, BadFilesGiveErrorsNamingTheField) {
     ExpectError(R"({"format": "sphocc-spheres", "spheres": [[0,0,0,1]]})", "\"version\"");
     ExpectError(head + R"("spheres": []})", "is empty");
     ExpectError(head + R"("mesh": 3, "spheres": [[0,0,0,1]]})", "\"mesh\"");
-    ExpectError(head + "}", "\"spheres\"");
+    ExpectError(R"({"format": "sphocc-spheres", "version": 1})", "\"spheres\"");
+    ExpectError(head + R"("spheres": {"a": 1}})", "\"spheres\"");
     ExpectError(head + R"("spheres": [[0,0,0,1], [0,0,1]]})", "\"spheres\"[1]");
     ExpectError(head + R"("spheres": [[0,0,0,-1]]})", "radius must be > 0");
     ExpectError(head + R"("spheres": [[0,0,0,0]]})", "radius must be > 0");

@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Mesh preparation: orientation repair, hole capping, BVH distance and winding number.
+#include "spheres/mesh_prep.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "math/rng.h"
+
+namespace sphocc {
+namespace {
+
+double SignedVolume(const TriangleMesh& m) {
+    double v = 0;
+    for (const auto& t : m.triangles) {
+        Vec3d a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
+        v += Dot(a, Cross(b, c)) / 6.0;
+    }
+    return v;
+}
+
+// A cube whose every triangle references its own copy of the vertices (STL-like).
+TriangleMesh Unwelded(const TriangleMesh& m) {
+    TriangleMesh out;
+    for (const auto& t : m.triangles) {
+        uint32_t base = uint32_t(out.positions.size());
+        for (int k = 0; k < 3; ++k) out.positions.push_back(m.positions[t[k]]);
+        out.triangles.push_back({base, base + 1, base + 2});
+    }
+    return out;
+}
+
+TEST(OrientOutward, RepairsFlippedTrianglesAndInsideOutMeshes) {
+    TriangleMesh cube = Cube(3);
+    const double volume = SignedVolume(cube);
+    ASSERT_NEAR(volume, 1.0, 1e-5);
+    // Flip every third triangle, then the whole mesh.
+    TriangleMesh broken = cube;
+    for (size_t t = 0; t < broken.triangles.size(); t += 3) {
+        std::swap(broken.triangles[t][1], broken.triangles[t][2]);
+    }
+    for (bool insideOut : {false, true}) {
+        if (insideOut) {
+            for (auto& t : broken.triangles) std::swap(t[1], t[2]);
+        }
+        OrientationReport rep;
+        TriangleMesh fixed = OrientOutward(broken, &rep);
+        EXPECT_TRUE(rep.Closed());
+        EXPECT_EQ(rep.nComponents, 1u);
+        EXPECT_EQ(rep.nConflicts, 0u);
+        EXPECT_GT(rep.nFlipped, 0u);
+        EXPECT_NEAR(SignedVolume(fixed), volume, 1e-5);
+        // Every triangle's winding now agrees with the original outward cube.
+        for (size_t t = 0; t < cube.triangles.size(); ++t) {
+            Vec3f n0 = Normalize(cube.GeometricNormal(t)), n1 = Normalize(fixed.GeometricNormal(t));
+            EXPECT_GT(Dot(n0, n1), 0.99f) << t;
+        }
+    }
+}
+
+TEST(OrientOutward, WeldsUnweldedInput) {
+    TriangleMesh soup = Unwelded(UvSphere(8, 16));
+    for (size_t t = 0; t < soup.triangles.size(); t += 2) {
+        std::swap(soup.triangles[t][1], soup.triangles[t][2]);
+    }
+    OrientationReport rep;
+    TriangleMesh fixed = OrientOutward(soup, &rep);
+    EXPECT_GT(rep.nWelded, 0u);
+    EXPECT_EQ(rep.nBoundaryEdges, 0u);
+    EXPECT_GT(SignedVolume(fixed), 0.0);
+}
+
+TEST(CapHoles, ClosesAnOpenCube) {
+    TriangleMesh cube = Cube(2);
+    // Drop the faces whose normal points +y (one face of the cube: 8 triangles).
+    TriangleMesh open = cube;
+    open.triangles.clear();
+    for (size_t t = 0; t < cube.triangles.size(); ++t) {
+        Vec3f n = Normalize(cube.GeometricNormal(t));
+        if (n.y < 0.9f) open.triangles.push_back(cube.triangles[t]);
+    }
+    ASSERT_EQ(open.triangles.size(), cube.triangles.size() - 8);
+    OrientationReport rep;
+    TriangleMesh oriented = OrientOutward(open, &rep);
+    EXPECT_FALSE(rep.Closed());
+    EXPECT_EQ(rep.nBoundaryEdges, 8u);
+    size_t nHoles = 0;
+    TriangleMesh capped = CapHoles(oriented, &nHoles);
+    EXPECT_EQ(nHoles, 1u);
+    OrientationReport rep2;
+    TriangleMesh again = OrientOutward(capped, &rep2);
+    EXPECT_TRUE(rep2.Closed());
+    EXPECT_EQ(rep2.nFlipped, 0u);  // the cap was wound to match
+    EXPECT_NEAR(SignedVolume(capped), 1.0, 1e-5);
+    // Inside the capped cube the winding number is 1; without the cap, near the hole it is not.
+    TriangleBvh bvh(capped), openBvh(oriented);
+    EXPECT_NEAR(bvh.WindingNumber({0, 0.45, 0}), 1.0, 1e-3);
+    EXPECT_LT(openBvh.WindingNumber({0, 0.45, 0}), 0.8);
+}
+
+TEST(TriangleBvh, DistanceMatchesBruteForce) {
+    TriangleMesh m = UvSphere(12, 24);
+    ApplyTransform(m, Transform{{1.0f, 0.5f, 2.0f}, {10.0f, 20.0f, 30.0f}, {0.3f, 0, 0}});
+    TriangleBvh bvh(m);
+    Rng rng(5);
+    for (int i = 0; i < 200; ++i) {
+        Vec3d p(rng.UniformD() * 6 - 3, rng.UniformD() * 6 - 3, rng.UniformD() * 6 - 3);
+        // Brute force: the distance to the closest of many points on each triangle is an upper
+        // bound; the vertex-free check uses the BVH's own per-triangle routine via a one-triangle
+        // BVH.
+        double best = std::numeric_limits<double>::infinity();
+        for (size_t t = 0; t < m.triangles.size(); ++t) {
+            TriangleMesh one;
+            one.positions = {m.positions[m.triangles[t][0]], m.positions[m.triangles[t][1]],
+                             m.positions[m.triangles[t][2]]};
+            one.triangles = {{0, 1, 2}};
+            best = std::min(best, TriangleBvh(one).SquaredDistance(p));
+        }
+        EXPECT_NEAR(bvh.SquaredDistance(p), best, 1e-9 * (1 + best));
+    }
+}
+
+TEST(TriangleBvh, PointToTriangleDistanceIsExactOnKnownCases) {
+    TriangleMesh one;
+    one.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    one.triangles = {{0, 1, 2}};
+    TriangleBvh bvh(one);
+    EXPECT_NEAR(bvh.SquaredDistance({0.2, 0.2, 3}), 9.0, 1e-12);  // face
+    EXPECT_NEAR(bvh.SquaredDistance({-1, -1, 0}), 2.0, 1e-12);    // vertex
+    EXPECT_NEAR(bvh.SquaredDistance({0.5, -2, 0}), 4.0, 1e-12);   // edge
+    EXPECT_NEAR(bvh.SquaredDistance({1, 1, 0}), 0.5, 1e-12);      // hypotenuse
+}
+
+TEST(TriangleBvh, WindingNumberInsideAndOutside) {
+    TriangleMesh sphere = UvSphere(24, 48);
+    TriangleBvh bvh(sphere);
+    Rng rng(7);
+    for (int i = 0; i < 300; ++i) {
+        Vec3d p(rng.UniformD() * 4 - 2, rng.UniformD() * 4 - 2, rng.UniformD() * 4 - 2);
+        double r = Length(p);
+        if (std::fabs(r - 1.0) < 0.05) continue;
+        // The default far-field (dipole) approximation is within a few percent; a larger
+        // opening distance converges to the exact solid-angle sum.
+        double w = bvh.WindingNumber(p);
+        double wFine = bvh.WindingNumber(p, 8.0);
+        double want = r < 1.0 ? 1.0 : 0.0;
+        EXPECT_NEAR(w, want, 0.05) << r;
+        EXPECT_NEAR(wFine, want, 0.005) << r;
+    }
+    // A reversed mesh gives -1 inside.
+    TriangleMesh inv = sphere;
+    for (auto& t : inv.triangles) std::swap(t[1], t[2]);
+    EXPECT_NEAR(TriangleBvh(inv).WindingNumber({0.1, 0.2, 0.1}), -1.0, 0.02);
+}
+
+}  // namespace
+}  // namespace sphocc
