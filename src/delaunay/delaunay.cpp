@@ -1,0 +1,450 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Bowyer-Watson incremental Delaunay tetrahedralisation (paper section 3, [Fil96]) with an
+// infinite vertex, exact filtered predicates and symbolic perturbation for cospherical points.
+//
+// Layout: two flat arrays of 4 x uint32 per tetrahedron, vertices and neighbours; a neighbour is
+// stored as (tet << 2 | mirror face) so that crossing a face needs no search. The convex hull is
+// closed by "infinite" tetrahedra that join each hull face to a symbolic vertex at infinity; they
+// make every insertion the same cavity-and-star operation, and the paper's "tetrahedra touching
+// the enclosing initial tessellation" are exactly the output tetrahedra with a kNoTet neighbour.
+//
+// Orientation: a finite tetrahedron (a, b, c, d) has Orient3D(a, b, c, d) > 0. An infinite one
+// has its finite vertices ordered so that replacing the infinite vertex by any point strictly
+// beyond the hull face gives a positive orientation.
+#include "delaunay/delaunay.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <string>
+
+#include "delaunay/predicates.h"
+#include "delaunay/predicates_filter.h"
+#include "delaunay/spatial_sort.h"
+
+namespace sphocc {
+namespace {
+
+using Quad = std::array<uint32_t, 4>;
+
+constexpr uint32_t kInf = 0xffffffffu;   // the infinite vertex
+constexpr uint32_t kDead = 0xfffffffeu;  // vertex 0 of a tetrahedron on the free list
+// Neighbour codes are tet << 2 | face, so tetrahedra are limited to 2^30; with about 6.5 tets per
+// point that is well above this point limit.
+constexpr size_t kMaxPoints = size_t(100) * 1000 * 1000;
+
+std::string PointName(size_t i) { return "point " + std::to_string(i); }
+
+class Builder {
+  public:
+    explicit Builder(std::span<const Vec3d> points) : p_(points) {}
+
+    // Builds the first tetrahedron from four non-coplanar points and its four infinite
+    // neighbours. Returns false when no such four points exist (error text in `why`).
+    bool Init(const std::vector<uint32_t>& order, std::string& why, std::vector<uint8_t>& used);
+    void Insert(uint32_t pi);
+    void Finish(Tetrahedralization& out);
+
+    std::vector<uint32_t> rep;  // rep[i]: the inserted vertex point i coincides with
+    size_t nDuplicates = 0;
+
+  private:
+    bool IsInfinite(uint32_t t) const {
+        const Quad& v = tv_[t];
+        return v[0] == kInf || v[1] == kInf || v[2] == kInf || v[3] == kInf;
+    }
+    const Vec3d& P(uint32_t v) const { return p_[v]; }
+    uint32_t NewTet() {
+        if (!free_.empty()) {
+            const uint32_t t = free_.back();
+            free_.pop_back();
+            return t;
+        }
+        tv_.push_back({});
+        tn_.push_back({});
+        mark_.push_back(0);
+        return uint32_t(tv_.size() - 1);
+    }
+    void Link(uint32_t t, int i, uint32_t u, int j) {
+        tn_[t][i] = u << 2 | uint32_t(j);
+        tn_[u][j] = t << 2 | uint32_t(i);
+    }
+    uint32_t Locate(uint32_t start, const Vec3d& q);
+    uint32_t LocateBruteForce(const Vec3d& q);
+    bool ConflictFinite(uint32_t t, const Vec3d& q) const;
+    bool Conflict(uint32_t t, const Vec3d& q) const;
+    uint32_t NextRandom() {
+        rng_ ^= rng_ << 13;
+        rng_ ^= rng_ >> 17;
+        rng_ ^= rng_ << 5;
+        return rng_;
+    }
+
+    std::span<const Vec3d> p_;
+    std::vector<Quad> tv_;        // vertices
+    std::vector<Quad> tn_;        // neighbour codes
+    std::vector<uint32_t> mark_;  // 2 * stamp: in the cavity; 2 * stamp + 1: tested, outside
+    std::vector<uint32_t> free_;
+    uint32_t stamp_ = 0;
+    uint32_t last_ = 0;  // a tetrahedron made by the last insertion: where the next walk starts
+    uint32_t rng_ = 0x9e3779b9u;
+
+    // Per-insertion scratch, kept to avoid allocation.
+    struct Boundary {
+        Quad v;          // the new tetrahedron: the cavity tet with vertex `face` replaced by q
+        uint32_t outer;  // neighbour code of the tetrahedron outside the cavity
+        int face;        // position of the new point in v
+    };
+    std::vector<uint32_t> stack_, cavity_, made_;
+    std::vector<Boundary> boundary_;
+    std::vector<uint64_t> edgeKey_;
+    std::vector<uint32_t> edgeVal_, edgeStamp_;
+};
+
+bool Builder::Init(const std::vector<uint32_t>& order, std::string& why,
+                   std::vector<uint8_t>& used) {
+    const size_t n = order.size();
+    const uint32_t a = order[0];
+    size_t ib = 1;
+    while (ib < n && P(order[ib]) == P(a)) ++ib;
+    if (ib == n) {
+        why = "degenerate input: fewer than four distinct points (all coincide)";
+        return false;
+    }
+    const uint32_t b = order[ib];
+    size_t ic = ib + 1;
+    while (ic < n && Collinear(P(a), P(b), P(order[ic]))) ++ic;
+    if (ic == n) {
+        why = "degenerate input: all points are collinear";
+        return false;
+    }
+    uint32_t c = order[ic];
+    size_t id = ic + 1;
+    while (id < n && Orient3D(P(a), P(b), P(c), P(order[id])) == 0) ++id;
+    if (id == n) {
+        why = "degenerate input: all points are coplanar";
+        return false;
+    }
+    uint32_t d = order[id];
+    if (Orient3D(P(a), P(b), P(c), P(d)) < 0) std::swap(c, d);
+    used[a] = used[b] = used[c] = used[d] = 1;
+
+    // One finite tetrahedron and, across each of its faces, an infinite one. The infinite tet
+    // across face i is the finite one with vertex i replaced by kInf, then two finite vertices
+    // swapped: replacing kInf by a point beyond face i must give a positive orientation.
+    tv_.assign(5, {});
+    tn_.assign(5, {});
+    mark_.assign(5, 0);
+    tv_[0] = {a, b, c, d};
+    for (int i = 0; i < 4; ++i) {
+        Quad v = tv_[0];
+        v[i] = kInf;
+        const int s0 = (i + 1) & 3, s1 = (i + 2) & 3;
+        std::swap(v[s0], v[s1]);
+        tv_[1 + i] = v;
+        Link(0, i, uint32_t(1 + i), i);
+    }
+    // Infinite tets share faces that hold kInf and a hull edge; match them by vertex sets.
+    for (uint32_t t = 1; t < 5; ++t) {
+        for (int i = 0; i < 4; ++i) {
+            if (tv_[t][i] == kInf) continue;
+            for (uint32_t u = 1; u < 5; ++u) {
+                if (u == t) continue;
+                for (int j = 0; j < 4; ++j) {
+                    if (tv_[u][j] == kInf) continue;
+                    // Faces match when the vertex each omits is the only one the other lacks.
+                    int shared = 0;
+                    for (int x = 0; x < 4; ++x) {
+                        if (x == i) continue;
+                        for (int y = 0; y < 4; ++y)
+                            if (y != j && tv_[t][x] == tv_[u][y]) ++shared;
+                    }
+                    if (shared == 3) tn_[t][i] = u << 2 | uint32_t(j);
+                }
+            }
+        }
+    }
+    last_ = 0;
+    return true;
+}
+
+// Finite tetrahedron t in conflict with q: q strictly inside its circumsphere, ties broken by
+// the symbolic perturbation of InSphereSoS (consistent for the whole run).
+bool Builder::ConflictFinite(uint32_t t, const Vec3d& q) const {
+    const Quad& v = tv_[t];
+    const Vec3d &a = P(v[0]), &b = P(v[1]), &c = P(v[2]), &d = P(v[3]);
+    const int s = detail::InSphereFiltered(a, b, c, d, q);
+    if (s != 0) return s > 0;
+    return InSphereSoS(a, b, c, d, q) > 0;
+}
+
+// Infinite tetrahedra are in conflict when q is strictly beyond their hull face. When q lies in
+// the face's plane the limit sphere is the face's circumcircle, which is also where the sphere of
+// the finite tetrahedron across the face meets that plane, so the finite neighbour decides:
+// both sides of a hull face then always agree for coplanar q and the cavity never gets a flat
+// boundary face.
+bool Builder::Conflict(uint32_t t, const Vec3d& q) const {
+    const Quad& v = tv_[t];
+    int k = -1;
+    for (int i = 0; i < 4; ++i)
+        if (v[i] == kInf) k = i;
+    if (k < 0) return ConflictFinite(t, q);
+    const Vec3d* w[4];
+    for (int i = 0; i < 4; ++i) w[i] = i == k ? &q : &P(v[i]);
+    const int o = detail::Orient3DFiltered(*w[0], *w[1], *w[2], *w[3]);
+    if (o != 0) return o > 0;
+    return ConflictFinite(tn_[t][k] >> 2, q);
+}
+
+// Visibility walk (stochastic: the first face tried is random, so it cannot cycle) from `start`
+// to a finite tetrahedron whose closure holds q, or to an infinite tetrahedron whose hull face q
+// sees strictly (which is then in conflict with q).
+uint32_t Builder::Locate(uint32_t start, const Vec3d& q) {
+    uint32_t t = start;
+    if (IsInfinite(t)) {
+        for (int i = 0; i < 4; ++i)
+            if (tv_[t][i] == kInf) t = tn_[t][i] >> 2;
+    }
+    uint32_t prev = kNoTet;
+    const size_t maxSteps = 4 * tv_.size() + 64;
+    for (size_t step = 0; step < maxSteps; ++step) {
+        if (IsInfinite(t)) return t;
+        const Quad& v = tv_[t];
+        const uint32_t r = NextRandom();
+        bool moved = false;
+        for (int k = 0; k < 4; ++k) {
+            const int i = int((r + uint32_t(k)) & 3u);
+            const uint32_t u = tn_[t][i] >> 2;
+            if (u == prev) continue;
+            const Vec3d* w[4] = {&P(v[0]), &P(v[1]), &P(v[2]), &P(v[3])};
+            w[i] = &q;
+            if (detail::Orient3DFiltered(*w[0], *w[1], *w[2], *w[3]) < 0) {
+                prev = t;
+                t = u;
+                moved = true;
+                break;
+            }
+        }
+        if (!moved) {
+            // The face we came through was skipped; q is on its inner side by construction.
+            return t;
+        }
+    }
+    // Not expected for a Delaunay tetrahedralisation; stay correct rather than loop.
+    return LocateBruteForce(q);
+}
+
+uint32_t Builder::LocateBruteForce(const Vec3d& q) {
+    for (uint32_t t = 0; t < tv_.size(); ++t) {
+        if (tv_[t][0] == kDead) continue;
+        if (IsInfinite(t)) {
+            if (Conflict(t, q)) return t;
+            continue;
+        }
+        bool inside = true;
+        for (int i = 0; i < 4 && inside; ++i) {
+            const Vec3d* w[4] = {&P(tv_[t][0]), &P(tv_[t][1]), &P(tv_[t][2]), &P(tv_[t][3])};
+            w[i] = &q;
+            inside = Orient3D(*w[0], *w[1], *w[2], *w[3]) >= 0;
+        }
+        if (inside) return t;
+    }
+    CHECK(false);
+    return 0;
+}
+
+void Builder::Insert(uint32_t pi) {
+    const Vec3d& q = P(pi);
+
+    // Locate.
+    const uint32_t t0 = Locate(last_, q);
+    if (!IsInfinite(t0)) {
+        for (uint32_t v : tv_[t0]) {
+            if (P(v) == q) {
+                rep[pi] = v;
+                ++nDuplicates;
+                return;
+            }
+        }
+    }
+
+    // Cavity: breadth-first over the tetrahedra in conflict. t0 is in conflict: q lies in its
+    // closure but is no vertex, so strictly inside its circumsphere (or beyond its hull face).
+    ++stamp_;
+    const uint32_t in = 2 * stamp_, out = 2 * stamp_ + 1;
+    stack_.clear();
+    cavity_.clear();
+    boundary_.clear();
+    stack_.push_back(t0);
+    mark_[t0] = in;
+    while (!stack_.empty()) {
+        const uint32_t t = stack_.back();
+        stack_.pop_back();
+        cavity_.push_back(t);
+        for (int i = 0; i < 4; ++i) {
+            const uint32_t code = tn_[t][i];
+            const uint32_t u = code >> 2;
+            if (mark_[u] != in && mark_[u] != out) {
+                if (Conflict(u, q)) {
+                    mark_[u] = in;
+                    stack_.push_back(u);
+                    continue;
+                }
+                mark_[u] = out;
+            }
+            if (mark_[u] == out) {
+                Boundary b{tv_[t], code, i};
+                b.v[i] = pi;
+                boundary_.push_back(b);
+            }
+        }
+    }
+
+    // Star: one new tetrahedron per boundary face, reusing the cavity's slots.
+    for (uint32_t t : cavity_) {
+        tv_[t][0] = kDead;
+        free_.push_back(t);
+    }
+    made_.clear();
+    for (const Boundary& b : boundary_) {
+        const uint32_t t = NewTet();
+        tv_[t] = b.v;
+        Link(t, b.face, b.outer >> 2, int(b.outer & 3u));
+        made_.push_back(t);
+    }
+
+    // Neighbour linking among the new tetrahedra: the face opposite vertex k (k != the new
+    // point) holds q and a boundary edge; each boundary edge is in exactly two boundary faces.
+    const size_t nKeys = 3 * boundary_.size();
+    const size_t cap = std::bit_ceil(std::max<size_t>(2 * nKeys, 16));
+    if (edgeKey_.size() < cap) {
+        edgeKey_.assign(cap, 0);
+        edgeVal_.assign(cap, 0);
+        edgeStamp_.assign(cap, 0);
+    }
+    const size_t mask = cap - 1;
+    for (size_t m = 0; m < made_.size(); ++m) {
+        const uint32_t t = made_[m];
+        const int f = boundary_[m].face;
+        const Quad& v = tv_[t];
+        for (int k = 0; k < 4; ++k) {
+            if (k == f) continue;
+            // The two vertices other than q and v[k].
+            uint32_t e[2];
+            int ne = 0;
+            for (int x = 0; x < 4; ++x)
+                if (x != k && x != f) e[ne++] = v[x];
+            const uint32_t lo = std::min(e[0], e[1]), hi = std::max(e[0], e[1]);
+            const uint64_t key = uint64_t(lo) << 32 | hi;
+            size_t h = size_t((key * 0x9e3779b97f4a7c15ull) >> 40) & mask;
+            while (true) {
+                if (edgeStamp_[h] != stamp_) {
+                    edgeStamp_[h] = stamp_;
+                    edgeKey_[h] = key;
+                    edgeVal_[h] = t << 2 | uint32_t(k);
+                    break;
+                }
+                if (edgeKey_[h] == key) {
+                    const uint32_t other = edgeVal_[h];
+                    Link(t, k, other >> 2, int(other & 3u));
+                    break;
+                }
+                h = (h + 1) & mask;
+            }
+        }
+    }
+    last_ = made_.back();
+}
+
+void Builder::Finish(Tetrahedralization& out) {
+    const size_t nt = tv_.size();
+    // New ids for the finite tetrahedra, kNoTet for infinite and freed ones.
+    std::vector<uint32_t> id(nt, kNoTet);
+    uint32_t nFinite = 0;
+    for (size_t t = 0; t < nt; ++t)
+        if (tv_[t][0] != kDead && !IsInfinite(uint32_t(t))) id[t] = nFinite++;
+    mark_ = {};
+    free_ = {};
+    // Compact in place (id[t] <= t), turning neighbour codes into tetrahedron ids.
+    for (size_t t = 0; t < nt; ++t) {
+        const uint32_t nid = id[t];
+        if (nid == kNoTet) continue;
+        Quad nb;
+        for (int i = 0; i < 4; ++i) nb[i] = id[tn_[t][i] >> 2];
+        tv_[nid] = tv_[t];
+        tn_[nid] = nb;
+    }
+    tv_.resize(nFinite);
+    tn_.resize(nFinite);
+    out.tets = std::move(tv_);
+    out.neighbours = std::move(tn_);
+}
+
+}  // namespace
+
+Result<Tetrahedralization> Delaunay3D(std::span<const Vec3d> points,
+                                      const DelaunayOptions& options) {
+    const size_t n = points.size();
+    // Validate: the predicates are exact only inside their coordinate range (predicates.h).
+    if (n > kMaxPoints) {
+        return MakeError("Delaunay3D", std::to_string(n) + " points exceed the limit of " +
+                                           std::to_string(kMaxPoints));
+    }
+    for (size_t i = 0; i < n; ++i) {
+        const Vec3d& p = points[i];
+        for (int c = 0; c < 3; ++c) {
+            if (!PredicateCoordinateOk(p[c])) {
+                const char* axis = c == 0 ? "x" : (c == 1 ? "y" : "z");
+                const std::string what =
+                    std::isfinite(p[c])
+                        ? "coordinate " + std::string(axis) + " = " + std::to_string(p[c]) +
+                              " is outside the supported magnitude range (0 or 1e-40 .. 1e40)"
+                        : "coordinate " + std::string(axis) + " is not finite";
+                return MakeError(PointName(i), what);
+            }
+        }
+    }
+    if (n < 4) {
+        return MakeError("Delaunay3D",
+                         "degenerate input: fewer than four points (" + std::to_string(n) + ")");
+    }
+
+    std::vector<uint32_t> order;
+    if (options.spatialSort) {
+        order = SpatialOrder(points, true, 0);
+    } else {
+        order.resize(n);
+        for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+    }
+
+    Builder builder(points);
+    builder.rep.resize(n);
+    for (size_t i = 0; i < n; ++i) builder.rep[i] = uint32_t(i);
+    std::vector<uint8_t> used(n, 0);
+    std::string why;
+    if (!builder.Init(order, why, used)) return MakeError("Delaunay3D", why);
+
+    // Insert (section 3: Bowyer-Watson), in spatial order.
+    for (uint32_t pi : order)
+        if (!used[pi]) builder.Insert(pi);
+
+    Tetrahedralization out;
+    builder.Finish(out);
+    out.nDuplicates = builder.nDuplicates;
+    out.representative = std::move(builder.rep);
+    if (out.nDuplicates > 0) {
+        // The kept copy of a duplicated point is the one inserted first; report the smallest
+        // input index of each group instead, in the tetrahedra too.
+        std::vector<uint32_t>& rep = out.representative;
+        std::vector<uint32_t> canon(n);
+        for (size_t i = 0; i < n; ++i) canon[i] = uint32_t(i);
+        for (size_t i = 0; i < n; ++i) canon[rep[i]] = std::min(canon[rep[i]], uint32_t(i));
+        for (size_t i = 0; i < n; ++i) rep[i] = canon[rep[i]];
+        for (auto& t : out.tets)
+            for (uint32_t& v : t) v = canon[v];
+    }
+    return out;
+}
+
+}  // namespace sphocc

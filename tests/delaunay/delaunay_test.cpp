@@ -1,0 +1,398 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Delaunay3D: empty circumspheres by brute force, combinatorial consistency, hull and volume,
+// Euler characteristic, duplicates, degenerate inputs and errors.
+#include "delaunay/delaunay.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "delaunay/predicates.h"
+#include "math/rng.h"
+
+namespace sphocc {
+namespace {
+
+using Tri = std::array<uint32_t, 3>;
+
+Tri FaceOf(const std::array<uint32_t, 4>& t, int i) {
+    Tri f;
+    int k = 0;
+    for (int j = 0; j < 4; ++j)
+        if (j != i) f[k++] = t[j];
+    std::sort(f.begin(), f.end());
+    return f;
+}
+
+double Volume(const std::vector<Vec3d>& p, const std::array<uint32_t, 4>& t) {
+    return Orient3DNaive(p[t[0]], p[t[1]], p[t[2]], p[t[3]]) / 6.0;
+}
+
+// Everything a Delaunay tetrahedralisation of `p` must satisfy, checked exactly; returns the
+// number of hull faces. `bruteSphere` runs the O(tets * points) empty-sphere check.
+size_t CheckTetrahedralization(const std::vector<Vec3d>& p, const Tetrahedralization& d,
+                               bool bruteSphere = true) {
+    const size_t n = p.size();
+    const size_t nt = d.tets.size();
+    EXPECT_EQ(d.neighbours.size(), nt);
+    EXPECT_EQ(d.representative.size(), n);
+
+    // Representatives: identical coordinates, the smallest such index, a fixed point.
+    std::map<std::array<double, 3>, uint32_t> first;
+    for (size_t i = 0; i < n; ++i) first.emplace(std::array{p[i].x, p[i].y, p[i].z}, uint32_t(i));
+    size_t nDup = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const uint32_t r = d.representative[i];
+        EXPECT_EQ(r, (first[{p[i].x, p[i].y, p[i].z}])) << "point " << i;
+        if (r != i) ++nDup;
+    }
+    EXPECT_EQ(d.nDuplicates, nDup);
+    const size_t nDistinct = n - nDup;
+
+    // Orientation, and every distinct point used, and only representatives.
+    std::vector<uint8_t> used(n, 0);
+    for (size_t t = 0; t < nt; ++t) {
+        const auto& v = d.tets[t];
+        for (uint32_t x : v) {
+            EXPECT_LT(x, n);
+            if (x >= n) return 0;
+            EXPECT_EQ(d.representative[x], x);
+            used[x] = 1;
+        }
+        EXPECT_EQ(Orient3D(p[v[0]], p[v[1]], p[v[2]], p[v[3]]), 1) << "tet " << t;
+    }
+    size_t nUsed = 0;
+    for (uint8_t u : used) nUsed += u;
+    EXPECT_EQ(nUsed, nDistinct);
+
+    // Neighbour symmetry and face sharing: each face in exactly two tets, or one and kNoTet.
+    std::map<Tri, std::vector<std::pair<uint32_t, int>>> faces;
+    for (size_t t = 0; t < nt; ++t)
+        for (int i = 0; i < 4; ++i) faces[FaceOf(d.tets[t], i)].push_back({uint32_t(t), i});
+    size_t nHull = 0;
+    std::map<std::pair<uint32_t, uint32_t>, int> hullEdges;
+    for (const auto& [f, owners] : faces) {
+        EXPECT_LE(owners.size(), 2u);
+        if (owners.size() == 1) {
+            const auto [t, i] = owners[0];
+            EXPECT_EQ(d.neighbours[t][i], kNoTet);
+            ++nHull;
+            hullEdges[{f[0], f[1]}]++;
+            hullEdges[{f[0], f[2]}]++;
+            hullEdges[{f[1], f[2]}]++;
+            // Convexity, exactly: the hull face's plane has every point on the tet's side.
+            const auto& v = d.tets[t];
+            for (size_t q = 0; q < n; q += 1) {
+                const Vec3d* w[4] = {&p[v[0]], &p[v[1]], &p[v[2]], &p[v[3]]};
+                w[i] = &p[q];
+                EXPECT_GE(Orient3D(*w[0], *w[1], *w[2], *w[3]), 0)
+                    << "point " << q << " beyond hull face of tet " << t;
+            }
+        } else if (owners.size() == 2) {
+            const auto [t, i] = owners[0];
+            const auto [u, j] = owners[1];
+            EXPECT_EQ(d.neighbours[t][i], u);
+            EXPECT_EQ(d.neighbours[u][j], t);
+        }
+    }
+    // The hull is a closed surface: each hull edge in exactly two hull faces.
+    for (const auto& [e, count] : hullEdges) EXPECT_EQ(count, 2);
+
+    // Euler characteristic of a triangulated 3-ball: V - E + F - T = 1.
+    std::set<std::pair<uint32_t, uint32_t>> edges;
+    for (const auto& v : d.tets)
+        for (int a = 0; a < 4; ++a)
+            for (int b = a + 1; b < 4; ++b)
+                edges.insert({std::min(v[a], v[b]), std::max(v[a], v[b])});
+    EXPECT_EQ(int64_t(nDistinct) - int64_t(edges.size()) + int64_t(faces.size()) - int64_t(nt), 1);
+
+    // Empty circumspheres: no point strictly inside any tetrahedron's sphere (exact).
+    if (bruteSphere) {
+        for (size_t t = 0; t < nt; ++t) {
+            const auto& v = d.tets[t];
+            for (size_t q = 0; q < n; ++q) {
+                if (d.representative[q] != q) continue;
+                EXPECT_LE(InSphere(p[v[0]], p[v[1]], p[v[2]], p[v[3]], p[q]), 0)
+                    << "point " << q << " inside the sphere of tet " << t;
+            }
+        }
+    }
+    return nHull;
+}
+
+double TotalVolume(const std::vector<Vec3d>& p, const Tetrahedralization& d) {
+    double sum = 0.0;
+    for (const auto& t : d.tets) sum += Volume(p, t);
+    return sum;
+}
+
+std::vector<Vec3d> RandomPoints(size_t n, uint64_t seed) {
+    Rng rng(seed);
+    std::vector<Vec3d> p(n);
+    for (auto& q : p) q = Vec3d(rng.UniformD(), rng.UniformD(), rng.UniformD());
+    return p;
+}
+
+std::vector<Vec3d> Grid(int k) {
+    std::vector<Vec3d> p;
+    for (int x = 0; x < k; ++x)
+        for (int y = 0; y < k; ++y)
+            for (int z = 0; z < k; ++z) p.push_back(Vec3d(x, y, z));
+    return p;
+}
+
+// All integer points with x^2 + y^2 + z^2 == r2: exactly cospherical.
+std::vector<Vec3d> LatticeSphere(int r2) {
+    std::vector<Vec3d> p;
+    const int r = int(std::sqrt(double(r2))) + 1;
+    for (int x = -r; x <= r; ++x)
+        for (int y = -r; y <= r; ++y)
+            for (int z = -r; z <= r; ++z)
+                if (x * x + y * y + z * z == r2) p.push_back(Vec3d(x, y, z));
+    return p;
+}
+
+// Sorted vertex sets of the tetrahedra, for comparing two runs.
+std::set<std::array<uint32_t, 4>> TetSet(const Tetrahedralization& d) {
+    std::set<std::array<uint32_t, 4>> s;
+    for (auto t : d.tets) {
+        std::sort(t.begin(), t.end());
+        s.insert(t);
+    }
+    return s;
+}
+
+TEST(Delaunay3D, SingleTetrahedron) {
+    const std::vector<Vec3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    ASSERT_EQ(d->tets.size(), 1u);
+    for (uint32_t nb : d->neighbours[0]) EXPECT_EQ(nb, kNoTet);
+    EXPECT_EQ(CheckTetrahedralization(p, *d), 4u);
+    EXPECT_DOUBLE_EQ(TotalVolume(p, *d), 1.0 / 6.0);
+}
+
+TEST(Delaunay3D, RandomPointsMatchBruteForceHull) {
+    // In general position the hull faces are exactly the triples with all other points strictly
+    // on one side; their volume (against an interior point) must equal the tets' total.
+    const std::vector<Vec3d> p = RandomPoints(60, 7);
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    const size_t nHull = CheckTetrahedralization(p, *d);
+    std::set<Tri> hull;
+    Vec3d centroid(0.0);
+    for (const Vec3d& q : p) centroid += q / double(p.size());
+    double hullVolume = 0.0;
+    const uint32_t n = uint32_t(p.size());
+    for (uint32_t a = 0; a < n; ++a)
+        for (uint32_t b = a + 1; b < n; ++b)
+            for (uint32_t c = b + 1; c < n; ++c) {
+                int pos = 0, neg = 0;
+                for (uint32_t q = 0; q < n; ++q) {
+                    if (q == a || q == b || q == c) continue;
+                    const int o = Orient3D(p[a], p[b], p[c], p[q]);
+                    pos += o > 0;
+                    neg += o < 0;
+                }
+                if (pos == 0 || neg == 0) {
+                    hull.insert({a, b, c});
+                    hullVolume += std::fabs(Orient3DNaive(p[a], p[b], p[c], centroid)) / 6.0;
+                }
+            }
+    EXPECT_EQ(hull.size(), nHull);
+    std::set<Tri> delHull;
+    for (size_t t = 0; t < d->tets.size(); ++t)
+        for (int i = 0; i < 4; ++i)
+            if (d->neighbours[t][i] == kNoTet) delHull.insert(FaceOf(d->tets[t], i));
+    EXPECT_EQ(delHull, hull);
+    EXPECT_NEAR(TotalVolume(p, *d), hullVolume, 1e-12);
+}
+
+TEST(Delaunay3D, RandomPointsLarger) {
+    const std::vector<Vec3d> p = RandomPoints(1500, 11);
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    CheckTetrahedralization(p, *d);
+    // Random points in the unit cube: about 6.5 tetrahedra per point.
+    EXPECT_GT(d->tets.size(), 5 * p.size());
+    EXPECT_LT(d->tets.size(), 7 * p.size());
+}
+
+TEST(Delaunay3D, RegularGrid) {
+    // Every unit cube of the grid is cospherical: the worst case for the tie-breaking.
+    const std::vector<Vec3d> p = Grid(6);
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    CheckTetrahedralization(p, *d);
+    EXPECT_NEAR(TotalVolume(p, *d), 125.0, 1e-9);
+}
+
+TEST(Delaunay3D, CubeCorners) {
+    std::vector<Vec3d> p = Grid(2);
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    CheckTetrahedralization(p, *d);
+    EXPECT_TRUE(d->tets.size() == 5 || d->tets.size() == 6) << d->tets.size();
+    EXPECT_NEAR(TotalVolume(p, *d), 1.0, 1e-12);
+    p.push_back(Vec3d(0.5, 0.5, 0.5));  // the centre: 12 tetrahedra around it
+    auto c = Delaunay3D(p);
+    ASSERT_TRUE(c.ok()) << c.error().Message();
+    CheckTetrahedralization(p, *c);
+    EXPECT_EQ(c->tets.size(), 12u);
+}
+
+TEST(Delaunay3D, CosphericalLatticePoints) {
+    // x^2 + y^2 + z^2 = 81: 102 points exactly on one sphere, many coplanar subsets on the hull.
+    std::vector<Vec3d> p = LatticeSphere(81);
+    ASSERT_EQ(p.size(), 102u);
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    CheckTetrahedralization(p, *d);
+    p.push_back(Vec3d(0, 0, 0));
+    auto c = Delaunay3D(p);
+    ASSERT_TRUE(c.ok()) << c.error().Message();
+    CheckTetrahedralization(p, *c);
+    // With the centre, every tetrahedron is a cone from it over a hull face.
+    size_t withCentre = 0;
+    for (const auto& t : c->tets) withCentre += std::count(t.begin(), t.end(), 102u);
+    EXPECT_EQ(withCentre, c->tets.size());
+}
+
+TEST(Delaunay3D, TwoConcentricLatticeSpheres) {
+    std::vector<Vec3d> p = LatticeSphere(81);
+    for (const Vec3d& q : LatticeSphere(25)) p.push_back(q);
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    CheckTetrahedralization(p, *d);
+}
+
+TEST(Delaunay3D, CubeFacesSampledOnGrid) {
+    // The surface of [0, 6]^3 on the integer grid: coplanar and cospherical everywhere, nothing
+    // inside; hull volume 216.
+    std::vector<Vec3d> p;
+    for (const Vec3d& q : Grid(7))
+        if (q.x == 0 || q.x == 6 || q.y == 0 || q.y == 6 || q.z == 0 || q.z == 6) p.push_back(q);
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    CheckTetrahedralization(p, *d);
+    EXPECT_NEAR(TotalVolume(p, *d), 216.0, 1e-9);
+}
+
+TEST(Delaunay3D, CoplanarSubsetsAndRandom) {
+    // Random points plus a flat grid layer and a line of points: coplanar and collinear subsets.
+    std::vector<Vec3d> p = RandomPoints(200, 3);
+    for (int x = 0; x <= 8; ++x)
+        for (int y = 0; y <= 8; ++y) p.push_back(Vec3d(x / 8.0, y / 8.0, 0.5));
+    for (int k = 0; k <= 16; ++k) p.push_back(Vec3d(k / 16.0, 0.25, 0.75));
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    CheckTetrahedralization(p, *d);
+}
+
+TEST(Delaunay3D, InsertionOrderDoesNotMatter) {
+    // The symbolic perturbation makes the result the unique Delaunay tetrahedralisation of the
+    // perturbed points, whatever the order.
+    for (const auto& p : {Grid(5), LatticeSphere(81), RandomPoints(300, 5)}) {
+        auto a = Delaunay3D(p, {.spatialSort = true});
+        auto b = Delaunay3D(p, {.spatialSort = false});
+        std::vector<Vec3d> r(p.rbegin(), p.rend());
+        auto c = Delaunay3D(r, {.spatialSort = false});
+        ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+        EXPECT_EQ(TetSet(*a), TetSet(*b));
+        // Map the reversed run's indices back.
+        const uint32_t n = uint32_t(p.size());
+        Tetrahedralization back = *c;
+        for (auto& t : back.tets)
+            for (uint32_t& v : t) v = n - 1 - v;
+        EXPECT_EQ(TetSet(*a), TetSet(back));
+    }
+}
+
+TEST(Delaunay3D, Duplicates) {
+    // 150 distinct points, each appearing three times in scrambled order.
+    const std::vector<Vec3d> base = RandomPoints(150, 9);
+    std::vector<Vec3d> p;
+    for (int k = 0; k < 3; ++k)
+        for (size_t i = 0; i < base.size(); ++i) p.push_back(base[(i * 37 + size_t(k) * 11) % 150]);
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    EXPECT_EQ(d->nDuplicates, 300u);
+    CheckTetrahedralization(p, *d);
+    // Same tetrahedra as without the copies, up to the index map.
+    auto ref = Delaunay3D(base);
+    ASSERT_TRUE(ref.ok());
+    EXPECT_EQ(d->tets.size(), ref->tets.size());
+    // Duplicates of a grid (cospherical) too.
+    std::vector<Vec3d> g = Grid(4);
+    const std::vector<Vec3d> g0 = g;
+    g.insert(g.end(), g0.begin(), g0.end());
+    auto dg = Delaunay3D(g);
+    ASSERT_TRUE(dg.ok()) << dg.error().Message();
+    EXPECT_EQ(dg->nDuplicates, 64u);
+    CheckTetrahedralization(g, *dg);
+}
+
+TEST(Delaunay3D, DuplicatesOfTheFirstPoints) {
+    std::vector<Vec3d> p = {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {0, 1, 0},
+                            {0, 0, 1}, {0, 1, 0}, {0, 0, 0}, {0, 0, 1}};
+    auto d = Delaunay3D(p);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    EXPECT_EQ(d->nDuplicates, 5u);
+    EXPECT_EQ(d->tets.size(), 1u);
+    CheckTetrahedralization(p, *d);
+}
+
+TEST(Delaunay3D, LargeAndSmallCoordinates) {
+    // Far from the origin (differences inexact) and tiny scales: still exact.
+    for (const Vec3d& offset : {Vec3d(0.0), Vec3d(1.0, 2.0, 3.0)}) {
+        std::vector<Vec3d> p = Grid(4);
+        const double scale = offset.x == 0.0 ? 1e-30 : 1e-9;
+        for (Vec3d& q : p) q = q * scale + offset;
+        auto d = Delaunay3D(p);
+        ASSERT_TRUE(d.ok()) << d.error().Message();
+        CheckTetrahedralization(p, *d);
+    }
+    std::vector<Vec3d> r = RandomPoints(200, 4);
+    for (Vec3d& q : r) q = q * 1e30 - Vec3d(1e29);
+    auto e = Delaunay3D(r);
+    ASSERT_TRUE(e.ok()) << e.error().Message();
+    CheckTetrahedralization(r, *e);
+}
+
+TEST(Delaunay3D, DegenerateInputIsAnError) {
+    auto expectError = [](const std::vector<Vec3d>& p, const std::string& needle) {
+        auto d = Delaunay3D(p);
+        ASSERT_FALSE(d.ok());
+        EXPECT_NE(d.error().Message().find(needle), std::string::npos) << d.error().Message();
+    };
+    expectError({}, "fewer than four");
+    expectError({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "fewer than four");
+    expectError({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}, "coincide");
+    std::vector<Vec3d> line, plane;
+    for (int i = 0; i < 20; ++i) line.push_back(Vec3d(i, 2 * i, 3 * i));
+    expectError(line, "collinear");
+    for (int i = 0; i < 10; ++i)
+        for (int j = 0; j < 10; ++j) plane.push_back(Vec3d(i, j, i + j));
+    expectError(plane, "coplanar");
+    // Coplanar plus duplicates of the plane's points only.
+    plane.insert(plane.end(), plane.begin(), plane.begin() + 5);
+    expectError(plane, "coplanar");
+}
+
+TEST(Delaunay3D, BadCoordinatesAreAnError) {
+    const double bad[] = {std::nan(""), INFINITY, -INFINITY, 1e300, -1e41, 1e-300, 4.9e-324};
+    for (double b : bad) {
+        std::vector<Vec3d> p = RandomPoints(10, 1);
+        p[6].y = b;
+        auto d = Delaunay3D(p);
+        ASSERT_FALSE(d.ok()) << b;
+        EXPECT_NE(d.error().Message().find("point 6"), std::string::npos) << d.error().Message();
+    }
+}
+
+}  // namespace
+}  // namespace sphocc

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Spatial order: a permutation, deterministic, Hilbert keys a bijection with unit steps.
+#include "delaunay/spatial_sort.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <vector>
+
+#include "math/rng.h"
+
+namespace sphocc {
+namespace {
+
+TEST(SpatialSort, HilbertCurveVisitsNeighbouringCells) {
+    // On a 8^3 grid the keys are a bijection onto [0, 512) and consecutive keys are face
+    // neighbours: the defining property of a Hilbert curve.
+    constexpr int bits = 3, side = 1 << bits;
+    std::vector<int> cellOfKey(side * side * side, -1);
+    for (int x = 0; x < side; ++x)
+        for (int y = 0; y < side; ++y)
+            for (int z = 0; z < side; ++z) {
+                const uint64_t k = HilbertIndex3(uint32_t(x), uint32_t(y), uint32_t(z), bits);
+                ASSERT_LT(k, cellOfKey.size());
+                ASSERT_EQ(cellOfKey[k], -1);
+                cellOfKey[k] = (x * side + y) * side + z;
+            }
+    for (size_t k = 1; k < cellOfKey.size(); ++k) {
+        const int a = cellOfKey[k - 1], b = cellOfKey[k];
+        const int d =
+            std::abs(a / 64 - b / 64) + std::abs(a / 8 % 8 - b / 8 % 8) + std::abs(a % 8 - b % 8);
+        EXPECT_EQ(d, 1) << "key " << k;
+    }
+}
+
+TEST(SpatialSort, PermutationAndDeterministic) {
+    Rng rng(1);
+    std::vector<Vec3d> p(5000);
+    for (auto& q : p) q = Vec3d(rng.UniformD(), rng.UniformD(), rng.UniformD());
+    for (bool brio : {false, true}) {
+        std::vector<uint32_t> o = SpatialOrder(p, brio, 7);
+        EXPECT_EQ(o, SpatialOrder(p, brio, 7));
+        std::vector<uint32_t> s = o;
+        std::sort(s.begin(), s.end());
+        for (size_t i = 0; i < s.size(); ++i) ASSERT_EQ(s[i], i);
+    }
+    EXPECT_TRUE(SpatialOrder(std::vector<Vec3d>{}, true, 0).empty());
+}
+
+}  // namespace
+}  // namespace sphocc
