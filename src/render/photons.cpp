@@ -14,7 +14,28 @@
 namespace sphocc {
 
 namespace {
+
 constexpr uint64_t kPhotonStream = 0x70686f746f6e73ull;  // "photons"
+
+// Radical inverse of i in a prime base (the Halton/Hammersley coordinates), in [0, 1).
+double RadicalInverse(uint32_t base, uint64_t i) {
+    const double inv = 1.0 / base;
+    double f = inv, r = 0;
+    while (i > 0) {
+        r += double(i % base) * f;
+        i /= base;
+        f *= inv;
+    }
+    return std::min(r, 0x1.fffffffffffffp-1);
+}
+
+// x + shift modulo 1 (Cranley-Patterson rotation), kept below 1.
+double Rotate(double x, double shift) {
+    double r = x + shift;
+    if (r >= 1.0) r -= 1.0;
+    return std::min(r, 0x1.fffffffffffffp-1);
+}
+
 }  // namespace
 
 std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounces, uint64_t seed) {
@@ -23,37 +44,55 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
     const double invN = 1.0 / nPhotons;
     std::vector<std::vector<Vpl>> perPath(static_cast<size_t>(nPhotons));
 
-    tbb::parallel_for(tbb::blocked_range<int>(0, nPhotons, 16), [&](const tbb::blocked_range<int>& r) {
-        for (int i = r.begin(); i != r.end(); ++i) {
-            Rng rng(HashCombine(seed, kPhotonStream, uint64_t(i)), kPhotonStream);
-            std::vector<Vpl>& out = perPath[size_t(i)];
+    // The photons' emission coordinates (emitter CDF, point in the triangle, two for the
+    // direction) form a Hammersley point set, i / N and the radical inverses of i in bases 2, 3
+    // and 5, randomly shifted per seed (Cranley-Patterson rotation: each photon stays uniformly
+    // distributed, so the estimate stays unbiased). As in Keller's instant radiosity, the
+    // first-bounce VPLs then cover the scene far more evenly than independent samples would;
+    // on the Cornell box it cuts the noise of the faces lit only indirectly several times.
+    Rng shiftRng(HashCombine(seed, kPhotonStream), kPhotonStream);
+    double shift[4];
+    for (double& s : shift) s = shiftRng.UniformD();
 
-            // Emission: y by area x radiance (stratified across paths), cosine direction about
-            // the front normal. Flux = Le cos / (pdf(y) pdf(w)) / N = Le pi W / weight(Le) / N.
-            double u = std::min((i + rng.UniformD()) * invN, 0x1.fffffffffffffp-1);
-            EmitterSample y = rs.SampleEmitter(u, rng.Uniform());
-            Vec3f flux = y.radianceOverPdf * float(kPiD * invN);
-            Vec3f dir = Frame::FromZ(y.n).ToWorld(SampleCosineHemisphere(rng.Uniform(), rng.Uniform()));
-            Vec3f org = y.p + y.n * eps;
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, nPhotons, 16), [&](const tbb::blocked_range<int>& r) {
+            for (int i = r.begin(); i != r.end(); ++i) {
+                Rng rng(HashCombine(seed, kPhotonStream, uint64_t(i)), kPhotonStream);
+                std::vector<Vpl>& out = perPath[size_t(i)];
 
-            // Diffuse bounces: every hit is a VPL re-emitting flux x albedo.
-            for (int depth = 1; depth <= maxBounces; ++depth) {
-                SurfaceHit hit;
-                if (!rs.Trace(org, dir, &hit)) break;
-                Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
-                const Vec3f& albedo = rs.MaterialOf(hit.object).albedo;
-                Vec3f power = flux * albedo;
-                if (MaxComponent(power) > 0) out.push_back({hit.p, n, power, hit.object, depth});
-                if (depth == maxBounces) break;
-                // Russian roulette by the largest albedo component; survivors carry flux x albedo / q.
-                float q = std::min(1.0f, MaxComponent(albedo));
-                if (!(q > 0) || rng.Uniform() >= q) break;
-                flux = power / q;
-                dir = Frame::FromZ(n).ToWorld(SampleCosineHemisphere(rng.Uniform(), rng.Uniform()));
-                org = hit.p + n * eps;
+                // Emission: y by area x radiance, cosine direction about the front normal.
+                // Flux = Le cos / (pdf(y) pdf(w)) / N = Le pi W / weight(Le) / N.
+                const double u = Rotate((i + 0.5) * invN, shift[0]);
+                const float u2 = float(Rotate(RadicalInverse(2, uint64_t(i)), shift[1]));
+                const float u3 = float(Rotate(RadicalInverse(3, uint64_t(i)), shift[2]));
+                const float u4 = float(Rotate(RadicalInverse(5, uint64_t(i)), shift[3]));
+                EmitterSample y = rs.SampleEmitter(u, std::min(u2, 0x1.fffffep-1f));
+                Vec3f flux = y.radianceOverPdf * float(kPiD * invN);
+                Vec3f dir = Frame::FromZ(y.n).ToWorld(SampleCosineHemisphere(
+                    std::min(u3, 0x1.fffffep-1f), std::min(u4, 0x1.fffffep-1f)));
+                Vec3f org = y.p + y.n * eps;
+
+                // Diffuse bounces: every hit is a VPL re-emitting flux x albedo.
+                for (int depth = 1; depth <= maxBounces; ++depth) {
+                    SurfaceHit hit;
+                    if (!rs.Trace(org, dir, &hit)) break;
+                    Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
+                    const Vec3f& albedo = rs.MaterialOf(hit.object).albedo;
+                    Vec3f power = flux * albedo;
+                    if (MaxComponent(power) > 0)
+                        out.push_back({hit.p, n, power, hit.object, depth});
+                    if (depth == maxBounces) break;
+                    // Russian roulette by the largest albedo component; survivors carry flux x
+                    // albedo / q.
+                    float q = std::min(1.0f, MaxComponent(albedo));
+                    if (!(q > 0) || rng.Uniform() >= q) break;
+                    flux = power / q;
+                    dir = Frame::FromZ(n).ToWorld(
+                        SampleCosineHemisphere(rng.Uniform(), rng.Uniform()));
+                    org = hit.p + n * eps;
+                }
             }
-        }
-    });
+        });
 
     size_t total = 0;
     for (const auto& v : perPath) total += v.size();

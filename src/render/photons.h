@@ -24,12 +24,12 @@ struct Vpl {
     int depth = 1;
 };
 
-// Shoots nPhotons photon paths (positions by area x radiance, stratified over the emitter CDF
-// across paths; cosine-distributed directions), with Russian roulette by the largest albedo
-// component after each hit and at most maxBounces hits per path. The emitter point itself is not
-// a VPL (direct light is sampled separately); every diffuse hit, the first included, is.
-// Deterministic for a seed whatever the thread count (each path has its own random stream and
-// the VPLs are listed in path order). Call inside the task arena that should run it.
+// Shoots nPhotons photon paths (positions by area x radiance and cosine-distributed directions,
+// their four coordinates a randomly shifted Hammersley set across the paths), with Russian roulette
+// by the largest albedo component after each hit and at most maxBounces hits per path. The emitter
+// point itself is not a VPL (direct light is sampled separately); every diffuse hit, the first
+// included, is. Deterministic for a seed whatever the thread count (each path has its own random
+// stream and the VPLs are listed in path order). Call inside the task arena that should run it.
 std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounces, uint64_t seed);
 
 }  // namespace sphocc

@@ -35,7 +35,8 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
     }
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& o = scene.objects[i];
-        if (o.mesh.triangles.empty()) return MakeError(ObjectWhere(scene, i), "mesh has no triangles");
+        if (o.mesh.triangles.empty())
+            return MakeError(ObjectWhere(scene, i), "mesh has no triangles");
         if (!InUnitRange(o.albedo)) {
             return MakeError(ObjectWhere(scene, i), "albedo must be three numbers in [0, 1]");
         }
@@ -43,7 +44,8 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
             return MakeError(ObjectWhere(scene, i), "emission must be three finite numbers >= 0");
         }
         for (const Vec3f& p : o.mesh.positions) {
-            if (!IsFinite(p)) return MakeError(ObjectWhere(scene, i), "mesh has a non-finite vertex");
+            if (!IsFinite(p))
+                return MakeError(ObjectWhere(scene, i), "mesh has a non-finite vertex");
         }
     }
 
@@ -76,8 +78,8 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
             Vec3f ng = Cross(e1, e2);
             float len = Length(ng);
             if (!(len > 0)) continue;
-            EmitterTriangle et{uint32_t(i), uint32_t(t), p0, e1, e2, ng / len, 0.5f * len,
-                               o.emission};
+            EmitterTriangle et{uint32_t(i), uint32_t(t), p0,         e1,
+                               e2,          ng / len,    0.5f * len, o.emission};
             rs->emitters_.push_back(et);
             weights.push_back(double(et.area) * EmitterWeight(o.emission));
             rs->emittedPower_ += Vec3d(o.emission) * (double(et.area) * kPiD);
@@ -85,8 +87,9 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
     }
     rs->emitterDist_ = Distribution1D(weights);
     rs->weightTotal_ = rs->emitterDist_.Total();
-    if (rs->emitters_.empty()) LogWarning("%s: the scene has no emitters; the image will be black",
-                                          scene.file.empty() ? "scene" : scene.file.c_str());
+    if (rs->emitters_.empty())
+        LogWarning("%s: the scene has no emitters; the image will be black",
+                   scene.file.empty() ? "scene" : scene.file.c_str());
     return std::shared_ptr<const RenderScene>(std::move(rs));
 }
 
@@ -126,17 +129,20 @@ bool RenderScene::Trace(const Vec3f& org, const Vec3f& dir, SurfaceHit* hit) con
 
 std::vector<uint32_t> RenderScene::PixelObjects(const Camera& camera, bool interiorOnly) const {
     CameraRays rays(camera);
-    auto objectAt = [&](float x, float y) {
-        SurfaceHit hit;
-        return Trace(rays.Origin(), rays.Direction(x, y), &hit) ? hit.object : kNoObject;
-    };
     std::vector<uint32_t> ids(size_t(camera.width) * camera.height, kNoObject);
     for (int y = 0; y < camera.height; ++y) {
         for (int x = 0; x < camera.width; ++x) {
-            uint32_t id = objectAt(x + 0.5f, y + 0.5f);
+            SurfaceHit centre;
+            if (!Trace(rays.Origin(), rays.Direction(x + 0.5f, y + 0.5f), &centre)) continue;
+            uint32_t id = centre.object;
             if (interiorOnly) {
                 for (int c = 0; c < 4 && id != kNoObject; ++c) {
-                    if (objectAt(float(x + (c & 1)), float(y + (c >> 1))) != id) id = kNoObject;
+                    SurfaceHit corner;
+                    const bool same =
+                        Trace(rays.Origin(),
+                              rays.Direction(float(x + (c & 1)), float(y + (c >> 1))), &corner) &&
+                        corner.object == id && std::abs(Dot(corner.ng, centre.ng)) >= kInteriorCos;
+                    if (!same) id = kNoObject;
                 }
             }
             ids[size_t(y) * camera.width + x] = id;
@@ -171,8 +177,8 @@ void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
     for (int i = 0; i < n; ++i) {
         double u = (i + rng.UniformD()) * invN;
         float u2 = float((perm[i] + rng.UniformD()) * invN);
-        out.push_back(rs.SampleEmitter(std::min(u, 0x1.fffffffffffffp-1),
-                                       std::min(u2, 0x1.fffffep-1f)));
+        out.push_back(
+            rs.SampleEmitter(std::min(u, 0x1.fffffffffffffp-1), std::min(u2, 0x1.fffffep-1f)));
     }
 }
 

@@ -84,8 +84,13 @@ class RenderScene {
 
     // The object seen through each pixel of the camera's image, used to compare images region by
     // region: kNoObject where the ray through the centre misses or, with interiorOnly, where the
-    // rays through the pixel's four corners do not all see that object too (mixed pixels).
+    // rays through the pixel's four corners do not all see that object on a face of the same
+    // orientation (|cos| >= kInteriorCos between their geometric normals). Such mixed pixels (an
+    // object's silhouette, or the edge between a block's top and front) average very different
+    // radiances, and a render with few jittered rays per pixel matches a converged one there only
+    // in expectation; region means over them would measure sampling noise, not the light transport.
     static constexpr uint32_t kNoObject = 0xffffffffu;
+    static constexpr float kInteriorCos = 0.9f;
     std::vector<uint32_t> PixelObjects(const Camera& camera, bool interiorOnly = true) const;
 
   private:

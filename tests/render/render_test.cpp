@@ -229,15 +229,39 @@ TEST(Render, EmitterSeenOnlyFromItsFront) {
 
 TEST(Render, CameraOrientation) {
     // Pixel (0,0) is top-left: with the Cornell camera the red wall (x = 556) is on the left.
+    // The standard camera frames the box's open front to within a pixel, so the corners of the
+    // border pixels look past the walls: test the pixel centres (interiorOnly = false), and map
+    // a miss to a name instead of indexing the objects with kNoObject.
     Scene scene = MakeCornellScene({});
+    ASSERT_EQ(scene.camera.width, 64);
+    ASSERT_EQ(scene.camera.height, 64);
     auto rs = PrepareScene(scene);
     ASSERT_TRUE(rs.ok());
-    std::vector<uint32_t> ids = (*rs)->PixelObjects(scene.camera);
-    auto idAt = [&](int x, int y) { return scene.objects[ids[size_t(y) * 64 + x]].name; };
+    std::vector<uint32_t> ids = (*rs)->PixelObjects(scene.camera, false);
+    auto idAt = [&](int x, int y) -> std::string {
+        uint32_t id = ids[size_t(y) * 64 + x];
+        return id < scene.objects.size() ? scene.objects[id].name : std::string("(miss)");
+    };
     EXPECT_EQ(idAt(1, 32), "left_wall");
     EXPECT_EQ(idAt(62, 32), "right_wall");
     EXPECT_EQ(idAt(32, 1), "ceiling");
     EXPECT_EQ(idAt(32, 62), "floor");
+    EXPECT_EQ(idAt(32, 20), "back_wall");
+    // The corner pixel's centre looks past the box's front edges.
+    EXPECT_EQ(idAt(0, 0), "(miss)");
+
+    // Interior pixels: the border pixels whose corners miss, and the edge between the short
+    // block's top and front faces, are left out.
+    std::vector<uint32_t> interior = (*rs)->PixelObjects(scene.camera, true);
+    size_t left = 0;
+    for (size_t i = 0; i < ids.size(); ++i) {
+        if (interior[i] != RenderScene::kNoObject) {
+            EXPECT_EQ(interior[i], ids[i]);
+            ++left;
+        }
+    }
+    EXPECT_GT(left, ids.size() * 3 / 4);
+    EXPECT_LT(left, ids.size());
 }
 
 TEST(Render, BadInputIsAnError) {
