@@ -47,7 +47,8 @@ inline bool SphereMayBlock(const BallD& points, const BallD& lights, Vec3d c, do
     double slack = kCullAllowance * (r + distB + rho + len + sigma);
     double reach = r + slack;
     // Farther than every light: t >= |c - b| - rho, z <= |l - b| + rho + sigma.
-    if (distB - centreSpread - rho > (len + rho + sigma) * (1 + kCullAllowance) + slack) return false;
+    if (distB - centreSpread - rho > (len + rho + sigma) * (1 + kCullAllowance) + slack)
+        return false;
     double k = sigma - rho;
     if (len <= std::abs(k) * (1 + 1e-12) || len == 0) {
         // One ball contains the other: the hull is the larger ball.

@@ -9,6 +9,7 @@
 //  - AnyKernel: one light against N spheres per vector, returning at the first blocker.
 // Both compute exactly the formula of cone_test.h; see there for what "blocked" means.
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 
@@ -37,11 +38,13 @@ struct LightTermsSoA {
 
 namespace detail {
 
-// Tests light vectors [first, first + L) against spheres [0, nSpheres). acc[l] holds, per lane,
-// a value whose sign bit is clear once the lane is blocked.
-template <int N, int L>
+// Tests light vectors [first, first + L) against spheres [0, nSpheres) (sphere i is idx[i] when
+// an index list is given). acc[l] holds, per lane, a value whose sign bit is clear once the lane
+// is blocked.
+template <int N, int L, bool kIndexed>
 inline void TestLightVectors(const LightTermsSoA& lights, size_t first, const SphereTermsSoA& s,
-                             size_t nSpheres, uint32_t doneBits, vfloat<N>* acc) {
+                             const uint32_t* idx, size_t nSpheres, uint32_t doneBits,
+                             vfloat<N>* acc) {
     using vf = vfloat<N>;
     vf vx[L], vy[L], vz[L], z[L];
     for (int l = 0; l < L; ++l) {
@@ -55,10 +58,12 @@ inline void TestLightVectors(const LightTermsSoA& lights, size_t first, const Sp
     for (size_t i0 = 0; i0 < nSpheres; i0 += kCheckEvery) {
         size_t i1 = i0 + kCheckEvery < nSpheres ? i0 + kCheckEvery : nSpheres;
         // Test: f = K - |v - u|^2 and g = z - t; a lane is blocked when both sign bits are clear.
+        // One sphere's terms are broadcast and reused by the L light vectors.
         for (size_t i = i0; i < i1; ++i) {
-            vf ux = vf::Broadcast(s.ux[i]), uy = vf::Broadcast(s.uy[i]);
-            vf uz = vf::Broadcast(s.uz[i]), k = vf::Broadcast(s.k[i]);
-            vf t = vf::Broadcast(s.t[i]);
+            size_t j = kIndexed ? idx[i] : i;
+            vf ux = vf::Broadcast(s.ux[j]), uy = vf::Broadcast(s.uy[j]);
+            vf uz = vf::Broadcast(s.uz[j]), k = vf::Broadcast(s.k[j]);
+            vf t = vf::Broadcast(s.t[j]);
             for (int l = 0; l < L; ++l) {
                 vf ex = vx[l] - ux, ey = vy[l] - uy, ez = vz[l] - uz;
                 vf f = Fnma(ez, ez, Fnma(ey, ey, Fnma(ex, ex, k)));
@@ -102,12 +107,12 @@ void BatchKernel(const LightTermsSoA& lights, size_t nLights, const SphereTermsS
     for (; v + 4 <= nVectors; v += 4) {
         vfloat<N> acc[4];
         for (int l = 0; l < 4; ++l) acc[l] = detail::InitialAcc<N>((v + l) * N, nLights);
-        detail::TestLightVectors<N, 4>(lights, v, spheres, nSpheres, kAll, acc);
+        detail::TestLightVectors<N, 4, false>(lights, v, spheres, nullptr, nSpheres, kAll, acc);
         for (int l = 0; l < 4; ++l) detail::StoreBlocked<N>(acc[l], (v + l) * N, nLights, blocked);
     }
     for (; v < nVectors; ++v) {
         vfloat<N> acc[1] = {detail::InitialAcc<N>(v * N, nLights)};
-        detail::TestLightVectors<N, 1>(lights, v, spheres, nSpheres, kAll, acc);
+        detail::TestLightVectors<N, 1, false>(lights, v, spheres, nullptr, nSpheres, kAll, acc);
         detail::StoreBlocked<N>(acc[0], v * N, nLights, blocked);
     }
 }
@@ -118,8 +123,86 @@ template <int N>
 void VectorKernel(const LightTermsSoA& lights, size_t vector, size_t nLights,
                   const SphereTermsSoA& spheres, size_t nSpheres, uint8_t* blocked) {
     vfloat<N> acc[1] = {detail::InitialAcc<N>(vector * N, nLights)};
-    detail::TestLightVectors<N, 1>(lights, vector, spheres, nSpheres, AllLanes<N>(), acc);
+    detail::TestLightVectors<N, 1, false>(lights, vector, spheres, nullptr, nSpheres, AllLanes<N>(),
+                                          acc);
     detail::StoreBlocked<N>(acc[0], vector * N, nLights, blocked);
+}
+
+// Same, with the spheres given by an index list idx[0 .. nSpheres) into the SoA arrays.
+template <int N>
+void IndexedVectorKernel(const LightTermsSoA& lights, size_t vector, size_t nLights,
+                         const SphereTermsSoA& spheres, const uint32_t* idx, size_t nSpheres,
+                         uint8_t* blocked) {
+    vfloat<N> acc[1] = {detail::InitialAcc<N>(vector * N, nLights)};
+    detail::TestLightVectors<N, 1, true>(lights, vector, spheres, idx, nSpheres, AllLanes<N>(),
+                                         acc);
+    detail::StoreBlocked<N>(acc[0], vector * N, nLights, blocked);
+}
+
+// Relative allowance of the per-vector cone cull below; the float test's own rounding is below
+// 20 ulp (docs/occlusion.md derives the bound), this is about 170.
+inline constexpr float kConeCullAllowance = 1e-5f;
+
+// The per-light-vector cone cull (a conservative pre-test, exact in its answers): a light
+// vector whose directions v_j lie within chord distance cMax of the point m (|v_j - m| <= cMax,
+// m need not be a unit vector) and whose distances are at most zMax can be blocked by a sphere
+// only if |u - m| <= sqrt(K) + cMax (triangle inequality of the chord metric: |v - u| <= sqrt(K)
+// for a blocked light) and t <= zMax. Writes the indices i < nSpheres that pass to out and
+// returns their count. sk[i] = sqrt(K); the arrays are padded to a multiple of N.
+template <int N>
+size_t ConeCull(const SphereTermsSoA& s, const float* sk, size_t nSpheres, Vec3f m, float cMax,
+                float zMax, uint32_t* out) {
+    using vf = vfloat<N>;
+    vf mx = vf::Broadcast(m.x), my = vf::Broadcast(m.y), mz = vf::Broadcast(m.z);
+    vf c = vf::Broadcast(cMax), zm = vf::Broadcast(zMax);
+    vf grow = vf::Broadcast(1.0f + kConeCullAllowance), tiny = vf::Broadcast(1e-30f);
+    size_t n = 0;
+    for (size_t i = 0; i < nSpheres; i += N) {
+        vf dx = vf::Load(s.ux + i) - mx, dy = vf::Load(s.uy + i) - my;
+        vf dz = vf::Load(s.uz + i) - mz;
+        vf d2 = Fma(dz, dz, Fma(dy, dy, dx * dx));
+        vf bound = vf::Load(sk + i) + c;
+        vf keep2 = Fma(bound * bound, grow, tiny);
+        uint32_t bits = ((d2 <= keep2) & (vf::Load(s.t + i) <= zm)).Bits();
+        if (nSpheres - i < size_t(N)) bits &= LowLanes<N>(int(nSpheres - i));
+        while (bits) {
+            out[n++] = uint32_t(i + std::countr_zero(bits));
+            bits &= bits - 1;
+        }
+    }
+    return n;
+}
+
+// The per-sphere terms of cone_test.h's DeriveSphere for spheres [i, i + N) of a packed set,
+// vectorised with the same float operations (so identical bit for bit). Returns the lanes that
+// survive the rejections: radius > 0, not behind the tangent plane (n = 0 disables it), and with
+// doubleRadius, not nearer than 2r (paper section 4.2). out: ux, uy, uz, k, t, sqrt(k), N each.
+template <int N>
+uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, const float* cz,
+                            const float* r, size_t i, bool doubleRadius, float* out) {
+    using vf = vfloat<N>;
+    vf zero(0.0f);
+    vf dx = vf::Load(cx + i) - vf::Broadcast(x.x), dy = vf::Load(cy + i) - vf::Broadcast(x.y);
+    vf dz = vf::Load(cz + i) - vf::Broadcast(x.z), rad = vf::Load(r + i);
+    vf tt = Fma(dz, dz, Fma(dy, dy, dx * dx));
+    vf t = Sqrt(tt);
+    vf rr = rad * rad;
+    vbool<N> inside = tt <= rr;
+    vf rho2 = rr / tt;
+    vf cosGamma = Sqrt(vf(1.0f) - rho2);
+    vf k = Select(inside, vf(kInsideK), (vf(2.0f) * rho2) / (vf(1.0f) + cosGamma));
+    vbool<N> positive = t > zero;
+    Select(positive, dx / t, zero).Store(out);
+    Select(positive, dy / t, zero).Store(out + N);
+    Select(positive, dz / t, zero).Store(out + 2 * N);
+    k.Store(out + 3 * N);
+    t.Store(out + 4 * N);
+    Sqrt(k).Store(out + 5 * N);
+    // Rejections.
+    vf nd = Fma(vf::Broadcast(n.z), dz, Fma(vf::Broadcast(n.y), dy, vf::Broadcast(n.x) * dx));
+    vbool<N> keep = (rad > zero) & ~(nd < zero - rad);
+    if (doubleRadius) keep = keep & ~(tt < vf(4.0f) * rr);
+    return keep.Bits() & AllLanes<N>();
 }
 
 // Whether one light is blocked by any of nSpheres spheres; the sphere arrays are padded to N.

@@ -5,6 +5,7 @@
 #include "occlusion/occluder_query.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -22,11 +23,15 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 size_t RoundUp(size_t n) { return std::max(kPad, (n + kPad - 1) / kPad * kPad); }
 
+// Sphere terms are kTermArrays arrays of `stride` floats: ux, uy, uz, k, t, sqrt(k).
+constexpr int kTermArrays = 6;
+
 void PadTerms(float* base, size_t stride, size_t from, size_t to) {
     for (size_t j = from; j < to; ++j) {
         base[j] = base[stride + j] = base[2 * stride + j] = 0;
         base[3 * stride + j] = -1.0f;
         base[4 * stride + j] = kInf;
+        base[5 * stride + j] = -1.0f;
     }
 }
 
@@ -40,6 +45,7 @@ void StoreTerms(float* base, size_t stride, size_t j, const SphereTerms& s) {
     base[2 * stride + j] = s.uz;
     base[3 * stride + j] = s.k;
     base[4 * stride + j] = s.t;
+    base[5 * stride + j] = std::sqrt(s.k);
 }
 
 // The per-point rejections of cone_test.h and the self-shadow policy, in one place.
@@ -79,17 +85,27 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     nTerms_ = 0;
     if (search_ != OccluderSearch::Linear) return;
 
-    // Precompute u, t and the cone chord of every surviving sphere (paper section 2).
+    // Precompute u, t and the cone chord of every surviving sphere (paper section 2), N spheres
+    // at a time; the survivors of the rejections are compacted to the front.
     size_t stride = RoundUp(set.Size());
-    if (stride_ != stride || terms_.size() != 5 * stride) {
+    if (stride_ != stride || terms_.size() != kTermArrays * stride) {
         stride_ = stride;
-        terms_.assign(5 * stride, 0.0f);
+        terms_.assign(kTermArrays * stride, 0.0f);
     }
     float* base = terms_.data();
     const float *cx = set.Cx(), *cy = set.Cy(), *cz = set.Cz(), *r = set.Radius();
-    for (size_t i = 0; i < set.Size(); ++i) {
-        if (!Keep(i)) continue;
-        StoreTerms(base, stride_, nTerms_++, DeriveSphere(x, cx[i], cy[i], cz[i], r[i]));
+    const bool doubleRadius = options.selfShadow == SelfShadow::DoubleRadius;
+    const bool exclude = options.selfShadow == SelfShadow::ExcludeObject;
+    alignas(64) float lanes[kTermArrays * N];
+    for (size_t i = 0; i < set.Size(); i += N) {
+        uint32_t keep = DeriveSphereVector<N>(x, n, cx, cy, cz, r, i, doubleRadius, lanes);
+        while (keep) {
+            int j = std::countr_zero(keep);
+            keep &= keep - 1;
+            if (exclude && set.ObjectId(i + j) == options.object) continue;
+            for (int a = 0; a < kTermArrays; ++a) base[a * stride_ + nTerms_] = lanes[a * N + j];
+            ++nTerms_;
+        }
     }
     PadTerms(base, stride_, nTerms_, RoundUp(nTerms_));
 }
@@ -145,11 +161,8 @@ void OccluderQuery::LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t
     SphereTermsSoA spheres = TermsView(terms_.data(), stride_);
     size_t nSpheres = nTerms_;
     if (lights.size() >= size_t(2 * N)) {
-        if (scratch_.size() < 5 * stride_) {
-            scratchStride_ = stride_;
-            scratch_.assign(5 * stride_, 0.0f);
-        }
-        scratchStride_ = scratch_.size() / 5;
+        if (scratch_.size() < kTermArrays * stride_) scratch_.assign(kTermArrays * stride_, 0.0f);
+        scratchStride_ = scratch_.size() / kTermArrays;
         float* dst = scratch_.data();
         const float* src = terms_.data();
         size_t m = 0;
@@ -165,11 +178,13 @@ void OccluderQuery::LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t
     BatchKernel<N>(lv, lights.size(), spheres, nSpheres, blocked.data());
 }
 
+// Section 4.1's acceleration, first level: the spheres that may block any segment from x to the
+// ball of the batch's lights, found by descending the hierarchy; their terms go to scratch_.
 size_t OccluderQuery::CullCandidates(const BallD& lightBall) const {
     const OccluderSet& set = *set_;
     size_t stride = RoundUp(set.Size());
-    if (scratch_.size() < 5 * stride) scratch_.assign(5 * stride, 0.0f);
-    scratchStride_ = scratch_.size() / 5;
+    if (scratch_.size() < kTermArrays * stride) scratch_.assign(kTermArrays * stride, 0.0f);
+    scratchStride_ = scratch_.size() / kTermArrays;
     float* dst = scratch_.data();
     std::span<const SphereNode> nodes = set.Nodes();
     std::span<const uint32_t> order = set.Order();
@@ -209,31 +224,59 @@ void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> 
     DeriveLights(lights);
     const float* lb = lightTerms_.data();
     LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
+
+    // Level 1: the hierarchy against the ball of every (non-degenerate) light of the batch.
+    Bounds3d box;
+    for (size_t i = 0; i < lights.size(); ++i) {
+        if (lv.z[i] >= 0) box.Extend(Vec3d(lights[i]));
+    }
+    if (box.Empty()) {
+        for (size_t i = 0; i < lights.size(); ++i) blocked[i] = 0;
+        return;
+    }
+    BallD ball{box.Centre(), 0.0};
+    for (size_t i = 0; i < lights.size(); ++i) {
+        if (lv.z[i] >= 0) {
+            ball.radius = std::max(ball.radius, Distance(ball.centre, Vec3d(lights[i])));
+        }
+    }
+    size_t m = CullCandidates(ball);
+    SphereTermsSoA spheres = TermsView(scratch_.data(), scratchStride_);
+    if (lights.size() == 1) {
+        tests_ += RoundUp(m);
+        blocked[0] = AnyKernel<N>(LightTerms{lv.vx[0], lv.vy[0], lv.vz[0], lv.z[0]}, spheres, m);
+        return;
+    }
+
+    // Level 2: per vector of N lights, the cone cull of kernels.h, then the test on the rest.
+    const float* sk = scratch_.data() + 5 * scratchStride_;
+    if (candidates_.size() < m) candidates_.resize(m);
     size_t nVectors = (lights.size() + N - 1) / N;
     for (size_t v = 0; v < nVectors; ++v) {
-        // The ball of this vector's (non-degenerate) lights.
         size_t begin = v * N, end = std::min(lights.size(), begin + N);
-        Bounds3d box;
+        float mx = 0, my = 0, mz = 0, zMax = -1.0f;
+        int real = 0;
         for (size_t i = begin; i < end; ++i) {
-            if (lv.z[i] >= 0) box.Extend(Vec3d(lights[i]));
+            if (!(lv.z[i] >= 0)) continue;
+            mx += lv.vx[i], my += lv.vy[i], mz += lv.vz[i];
+            zMax = std::max(zMax, lv.z[i]);
+            ++real;
         }
-        if (box.Empty()) {
+        if (real == 0) {
             for (size_t i = begin; i < end; ++i) blocked[i] = 0;
             continue;
         }
-        BallD ball{box.Centre(), 0.0};
+        Vec3f mean = Vec3f(mx, my, mz) / float(real);
+        float c2 = 0;
         for (size_t i = begin; i < end; ++i) {
-            if (lv.z[i] >= 0) ball.radius = std::max(ball.radius, Distance(ball.centre, Vec3d(lights[i])));
+            if (!(lv.z[i] >= 0)) continue;
+            Vec3f d(lv.vx[i] - mean.x, lv.vy[i] - mean.y, lv.vz[i] - mean.z);
+            c2 = std::max(c2, LengthSquared(d));
         }
-        size_t m = CullCandidates(ball);
-        SphereTermsSoA spheres = TermsView(scratch_.data(), scratchStride_);
-        if (lights.size() == 1) {
-            tests_ += RoundUp(m);
-            blocked[0] = AnyKernel<N>(LightTerms{lv.vx[0], lv.vy[0], lv.vz[0], lv.z[0]}, spheres, m);
-            return;
-        }
-        tests_ += uint64_t(N) * m;
-        VectorKernel<N>(lv, v, lights.size(), spheres, m, blocked.data());
+        size_t nc = ConeCull<N>(spheres, sk, m, mean, std::sqrt(c2), zMax, candidates_.data());
+        tests_ += uint64_t(N) * nc;
+        IndexedVectorKernel<N>(lv, v, lights.size(), spheres, candidates_.data(), nc,
+                               blocked.data());
     }
 }
 

@@ -24,7 +24,8 @@ enum class SelfShadow {
 // How a query finds the spheres to test. Every search gives the same answers bit for bit.
 enum class OccluderSearch {
     Linear,  // test every sphere that survives the per-point rejections
-    Tree,    // per light vector, cull the sphere hierarchy against the hull of x and the lights
+    Tree,    // cull the sphere hierarchy against the hull of x and the batch's lights, then each
+             // vector of N lights against the cones of the candidates (docs/occlusion.md)
     Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear
 };
 
@@ -85,7 +86,8 @@ class OccluderQuery {
     QueryOptions options_;
     OccluderSearch search_ = OccluderSearch::Linear;
 
-    // Linear: the surviving spheres' terms, 5 arrays of stride_ floats (ux, uy, uz, k, t).
+    // Linear: the surviving spheres' terms, 6 arrays of stride_ floats (ux, uy, uz, k, t,
+    // sqrt(k)).
     AlignedVector<float> terms_;
     size_t nTerms_ = 0, stride_ = 0;
     // Scratch: light terms (4 arrays of lightStride_), compacted or culled sphere terms.

@@ -20,8 +20,8 @@ Result<OccluderSet> OccluderSet::Create(std::span<const Sphere> spheres,
                                         std::span<const uint32_t> objectIds,
                                         const std::string& where) {
     if (!objectIds.empty() && objectIds.size() != spheres.size()) {
-        return MakeError(where, "object ids: " + std::to_string(objectIds.size()) +
-                                    " given for " + std::to_string(spheres.size()) + " spheres");
+        return MakeError(where, "object ids: " + std::to_string(objectIds.size()) + " given for " +
+                                    std::to_string(spheres.size()) + " spheres");
     }
     for (size_t i = 0; i < spheres.size(); ++i) {
         const Sphere& s = spheres[i];
@@ -90,8 +90,9 @@ uint32_t OccluderSet::BuildNode(uint32_t begin, uint32_t end) {
     int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
     const float* key = axis == 0 ? cx_.data() : (axis == 1 ? cy_.data() : cz_.data());
     uint32_t half = begin + (end - begin) / 2;
-    std::nth_element(order_.begin() + begin, order_.begin() + half, order_.begin() + end,
-                     [key](uint32_t a, uint32_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
+    std::nth_element(
+        order_.begin() + begin, order_.begin() + half, order_.begin() + end,
+        [key](uint32_t a, uint32_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
     BuildNode(begin, half);
     uint32_t right = BuildNode(half, end);
     nodes_[index].first = right;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// A thin width-generic SIMD layer: vfloat<N>/vbool<N> for N = 1 (scalar), 8 (AVX2) and 16 (AVX-512).
+// A thin width-generic SIMD layer: vfloat<N>/vbool<N> for N = 1 (scalar), 8 (AVX2) and 16
+// (AVX-512).
 #pragma once
 
 // Which widths exist follows the target flags (-march=native by default). kNativeWidth is the
@@ -79,7 +80,9 @@ struct vfloat<1> {
     friend vbool<1> operator>=(vfloat a, vfloat b) { return vbool<1>(a.v >= b.v); }
 };
 
-inline vfloat<1> Fma(vfloat<1> a, vfloat<1> b, vfloat<1> c) { return vfloat<1>(std::fma(a.v, b.v, c.v)); }
+inline vfloat<1> Fma(vfloat<1> a, vfloat<1> b, vfloat<1> c) {
+    return vfloat<1>(std::fma(a.v, b.v, c.v));
+}
 inline vfloat<1> Fnma(vfloat<1> a, vfloat<1> b, vfloat<1> c) {
     return vfloat<1>(std::fma(-a.v, b.v, c.v));
 }
@@ -89,11 +92,14 @@ inline vfloat<1> Max(vfloat<1> a, vfloat<1> b) { return vfloat<1>(a.v < b.v ? b.
 inline vfloat<1> Select(vbool<1> m, vfloat<1> a, vfloat<1> b) { return m.m ? a : b; }
 // Bitwise acc & (a | b) on the float bit patterns.
 inline vfloat<1> AndOr(vfloat<1> acc, vfloat<1> a, vfloat<1> b) {
-    return vfloat<1>(std::bit_cast<float>(std::bit_cast<uint32_t>(acc.v) &
-                                          (std::bit_cast<uint32_t>(a.v) | std::bit_cast<uint32_t>(b.v))));
+    return vfloat<1>(
+        std::bit_cast<float>(std::bit_cast<uint32_t>(acc.v) &
+                             (std::bit_cast<uint32_t>(a.v) | std::bit_cast<uint32_t>(b.v))));
 }
 // Lanes whose sign bit is clear (+0, positive, +inf, and NaNs with a clear sign bit).
-inline vbool<1> SignClear(vfloat<1> a) { return vbool<1>((std::bit_cast<uint32_t>(a.v) >> 31) == 0); }
+inline vbool<1> SignClear(vfloat<1> a) {
+    return vbool<1>((std::bit_cast<uint32_t>(a.v) >> 31) == 0);
+}
 
 #if defined(SPHOCC_SIMD_HAS8)
 // ---------------------------------------------------------------------------------------------
@@ -163,8 +169,8 @@ inline vfloat<8> AndOr(vfloat<8> acc, vfloat<8> a, vfloat<8> b) {
     return vfloat<8>(_mm256_and_ps(acc.v, _mm256_or_ps(a.v, b.v)));
 }
 inline vbool<8> SignClear(vfloat<8> a) {
-    return vbool<8>(_mm256_castsi256_ps(
-        _mm256_cmpgt_epi32(_mm256_castps_si256(a.v), _mm256_set1_epi32(-1))));
+    return vbool<8>(
+        _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_castps_si256(a.v), _mm256_set1_epi32(-1))));
 }
 #endif
 
@@ -223,9 +229,15 @@ inline vfloat<16> Fma(vfloat<16> a, vfloat<16> b, vfloat<16> c) {
 inline vfloat<16> Fnma(vfloat<16> a, vfloat<16> b, vfloat<16> c) {
     return vfloat<16>(_mm512_fnmadd_ps(a.v, b.v, c.v));
 }
-inline vfloat<16> Sqrt(vfloat<16> a) { return vfloat<16>(_mm512_sqrt_ps(a.v)); }
-inline vfloat<16> Min(vfloat<16> a, vfloat<16> b) { return vfloat<16>(_mm512_min_ps(b.v, a.v)); }
-inline vfloat<16> Max(vfloat<16> a, vfloat<16> b) { return vfloat<16>(_mm512_max_ps(b.v, a.v)); }
+// The zero-masked forms with a full mask: the same instructions, without GCC 12's spurious
+// -Wmaybe-uninitialized on the _mm512_undefined_ps() inside the unmasked intrinsics.
+inline vfloat<16> Sqrt(vfloat<16> a) { return vfloat<16>(_mm512_maskz_sqrt_ps(0xffff, a.v)); }
+inline vfloat<16> Min(vfloat<16> a, vfloat<16> b) {
+    return vfloat<16>(_mm512_maskz_min_ps(0xffff, b.v, a.v));
+}
+inline vfloat<16> Max(vfloat<16> a, vfloat<16> b) {
+    return vfloat<16>(_mm512_maskz_max_ps(0xffff, b.v, a.v));
+}
 inline vfloat<16> Select(vbool<16> m, vfloat<16> a, vfloat<16> b) {
     return vfloat<16>(_mm512_mask_blend_ps(m.m, b.v, a.v));
 }

@@ -149,7 +149,8 @@ TEST(ConeTest, ConeAndExactAgreeForLightsFarBeyondTheSphere) {
         float t = Distance(c, x);
         Vec3f u = Normalize(c - x);
         float gamma = std::asin(r / t);
-        Vec3f y = x + testing::DirectionAtAngle(u, gamma * 2.0f * rng.Uniform(), rng) * (t + 2 * r + 3.0f);
+        Vec3f y = x + testing::DirectionAtAngle(u, gamma * 2.0f * rng.Uniform(), rng) *
+                          (t + 2 * r + 3.0f);
         bool cone = ConeBlocks(DeriveSphere(x, c.x, c.y, c.z, r), DeriveLight(x, y));
         bool exact = SegmentHitsSphere(Vec3d(x), Vec3d(y), Vec3d(c), r);
         disagree += cone != exact;

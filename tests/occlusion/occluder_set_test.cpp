@@ -63,7 +63,10 @@ TEST(OccluderSet, TreeNodesContainTheirSpheresAndCoverAll) {
     ASSERT_FALSE(nodes.empty());
     std::vector<int> seen(spheres.size(), 0);
     // Walk the tree, checking each sphere lies in every ancestor's ball.
-    struct Item { uint32_t node; std::vector<uint32_t> ancestors; };
+    struct Item {
+        uint32_t node;
+        std::vector<uint32_t> ancestors;
+    };
     std::vector<Item> stack = {{0, {}}};
     while (!stack.empty()) {
         Item item = stack.back();

@@ -38,16 +38,25 @@ void CheckWidthAgainstScalar() {
                     << what << " lane " << j << " width " << N;
             }
         };
-        check(va + vb, [](auto x, auto y, auto) { return x + y; }, "add");
-        check(va - vb, [](auto x, auto y, auto) { return x - y; }, "sub");
-        check(va * vb, [](auto x, auto y, auto) { return x * y; }, "mul");
-        check(Fma(va, vb, vc), [](auto x, auto y, auto z) { return Fma(x, y, z); }, "fma");
-        check(Fnma(va, vb, vc), [](auto x, auto y, auto z) { return Fnma(x, y, z); }, "fnma");
-        check(Min(va, vb), [](auto x, auto y, auto) { return Min(x, y); }, "min");
-        check(Max(va, vb), [](auto x, auto y, auto) { return Max(x, y); }, "max");
-        check(AndOr(va, vb, vc), [](auto x, auto y, auto z) { return AndOr(x, y, z); }, "andor");
-        check(Select(va < vb, vc, va),
-              [](auto x, auto y, auto z) { return Select(x < y, z, x); }, "select");
+        check(
+            va + vb, [](auto x, auto y, auto) { return x + y; }, "add");
+        check(
+            va - vb, [](auto x, auto y, auto) { return x - y; }, "sub");
+        check(
+            va * vb, [](auto x, auto y, auto) { return x * y; }, "mul");
+        check(
+            Fma(va, vb, vc), [](auto x, auto y, auto z) { return Fma(x, y, z); }, "fma");
+        check(
+            Fnma(va, vb, vc), [](auto x, auto y, auto z) { return Fnma(x, y, z); }, "fnma");
+        check(
+            Min(va, vb), [](auto x, auto y, auto) { return Min(x, y); }, "min");
+        check(
+            Max(va, vb), [](auto x, auto y, auto) { return Max(x, y); }, "max");
+        check(
+            AndOr(va, vb, vc), [](auto x, auto y, auto z) { return AndOr(x, y, z); }, "andor");
+        check(
+            Select(va < vb, vc, va), [](auto x, auto y, auto z) { return Select(x < y, z, x); },
+            "select");
         uint32_t lt = (va < vb).Bits(), ge = (va >= vb).Bits(), sc = SignClear(vc).Bits();
         for (int j = 0; j < N; ++j) {
             EXPECT_EQ((lt >> j) & 1u, a[j] < b[j] ? 1u : 0u);
