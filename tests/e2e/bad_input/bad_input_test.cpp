@@ -1,0 +1,516 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The bad-input corpus (tests/corpus/) run through the sphocc CLI, one test per case: bad input
+// exits 1 and bad usage 2 with a single stderr line naming the file, flag or field; nothing is
+// left in the output folder; no signal; at most kTimeoutS seconds. A few degenerate-but-valid
+// inputs must succeed instead. A case whose subcommand is not in this build is skipped.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+#include "image/image_io.h"
+
+namespace sphocc::test {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr double kTimeoutS = 20;
+const fs::path kCorpus = fs::path(SPHOCC_SOURCE_DIR) / "tests" / "corpus";
+const fs::path kData = fs::path(SPHOCC_SOURCE_DIR) / "data";
+const fs::path kWork = fs::path(SPHOCC_BINARY_DIR) / "test-work" / "bad_input";
+const fs::path kInputs = kWork / "inputs";  // inputs generated at test time
+
+enum class Expect {
+    Fail,     // exit 1, one line naming the input
+    Usage,    // exit 2, one line naming the flag
+    Succeed,  // exit 0, the listed outputs exist and are sane
+    Either,   // degenerate input: succeed with sane output or fail cleanly
+};
+
+struct Case {
+    std::string name;
+    std::vector<std::string> args;  // {corpus}, {data}, {in}, {out} are substituted
+    Expect expect;
+    std::vector<std::string> mention;  // substrings stderr must contain when the run fails
+    std::vector<std::string> outputs;  // files under {out} a success must leave
+};
+
+// Shorthands for the commands the cases use.
+std::vector<std::string> Spheres(const std::string& mesh) {
+    return {"spheres", mesh, "-n", "8", "--samples", "2000", "-o", "{out}/s.json"};
+}
+std::vector<std::string> Render(const std::string& scene) {
+    return {"render", scene, "-o", "{out}/img.png", "--threads", "2"};
+}
+std::vector<std::string> Gssa(const std::string& spheres) {
+    return {"gssa", "{data}/meshes/rock.obj", spheres, "--lines", "2000"};
+}
+std::vector<std::string> Compare(const std::string& a, const std::string& b) {
+    return {"compare", a, b, "--diff", "{out}/diff.png"};
+}
+
+Case MeshFail(const std::string& file, std::vector<std::string> mention = {}) {
+    mention.insert(mention.begin(), file);
+    return {"mesh_" + file, Spheres("{corpus}/mesh/" + file), Expect::Fail, mention, {}};
+}
+Case SceneFail(const std::string& file, std::vector<std::string> mention = {}) {
+    mention.insert(mention.begin(), file);
+    return {"scene_" + file, Render("{corpus}/scene/" + file), Expect::Fail, mention, {}};
+}
+Case SpheresFail(const std::string& file, std::vector<std::string> mention = {}) {
+    mention.insert(mention.begin(), file);
+    return {"spheres_" + file, Gssa("{corpus}/spheres/" + file), Expect::Fail, mention, {}};
+}
+Case ImageFail(const std::string& a, const std::string& b, const std::string& named,
+               std::vector<std::string> mention = {}) {
+    mention.insert(mention.begin(), fs::path(named).filename().string());
+    return {
+        "image_" + fs::path(named).filename().string(), Compare(a, b), Expect::Fail, mention, {}};
+}
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
+std::string CaseName(const std::string& s) {
+    std::string n;
+    for (char c : s) n += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+    return n;
+}
+
+std::vector<Case> Cases() {
+    const std::string good = "{corpus}/image/good_8x8.png";
+    std::vector<Case> c = {
+        // Meshes, through `sphocc spheres` (assimp import + ValidateMesh). ----------------------
+        MeshFail("empty.off", {"empty"}),
+        MeshFail("truncated.off"),
+        MeshFail("wrong_magic.off"),
+        MeshFail("counts_too_many_faces.off"),
+        MeshFail("counts_too_few_vertices.off"),
+        MeshFail("index_out_of_range.off"),
+        MeshFail("index_out_of_range.obj"),
+        MeshFail("negative_index.obj"),
+        MeshFail("nan_coord.off"),
+        MeshFail("inf_coord.obj"),
+        MeshFail("coord_1e38.off", {"1e18"}),
+        MeshFail("polygon_1_vertex.off"),
+        MeshFail("polygon_2_vertices.off"),
+        MeshFail("zero_area.off", {"non-zero area"}),
+        MeshFail("collinear.obj", {"non-zero area"}),
+        MeshFail("only_vertices.obj"),
+        MeshFail("garbage.off"),
+        MeshFail("garbage.stl"),
+        MeshFail("truncated_binary.stl"),
+        MeshFail("nan_ascii.stl"),
+        MeshFail("counts_mismatch.ply"),
+        MeshFail("index_out_of_range.ply"),
+        MeshFail("wrong_magic.ply"),
+        MeshFail("binary_ply_truncated.ply"),
+        MeshFail("unknown_format.xyz"),
+        MeshFail("header_claims_60M_faces.off"),
+        {"mesh_missing_file",
+         Spheres("{corpus}/mesh/no_such_mesh.off"),
+         Expect::Fail,
+         {"no_such_mesh.off", "no such file"},
+         {}},
+        {"mesh_is_a_directory", Spheres("{corpus}/mesh"), Expect::Fail, {"mesh", "directory"}, {}},
+        {"mesh_million_copies_of_one_point",
+         Spheres("{in}/million_copies.off"),
+         Expect::Fail,
+         {"million_copies.off", "non-zero area"},
+         {}},
+        {"mesh_polygon_100_vertices",
+         Spheres("{corpus}/mesh/polygon_100_vertices.off"),
+         Expect::Succeed,
+         {},
+         {"s.json"}},
+        {"mesh_duplicate_triangles",
+         Spheres("{corpus}/mesh/duplicate_triangles.off"),
+         Expect::Succeed,
+         {},
+         {"s.json"}},
+        {"mesh_one_triangle",
+         Spheres("{corpus}/mesh/one_triangle.off"),
+         Expect::Either,
+         {"one_triangle.off"},
+         {"s.json"}},
+        {"mesh_coplanar_grid",
+         Spheres("{corpus}/mesh/coplanar_grid.off"),
+         Expect::Either,
+         {"coplanar_grid.off"},
+         {"s.json"}},
+
+        // Scenes, through `sphocc render`. -----------------------------------------------------
+        SceneFail("empty.json"),
+        SceneFail("truncated.json"),
+        SceneFail("not_an_object.json"),
+        SceneFail("width_string.json", {"camera.width"}),
+        SceneFail("width_zero.json", {"camera.width"}),
+        SceneFail("unknown_key.json", {"camra"}),
+        SceneFail("deeply_nested.json", {"32"}),
+        SceneFail("photons_1e9.json", {"render.photons"}),
+        SceneFail("spp_negative.json", {"render.spp"}),
+        SceneFail("light_samples_over_limit.json", {"render.light_samples"}),
+        SceneFail("bounces_over_limit.json", {"render.max_bounces"}),
+        SceneFail("image_over_limit.json"),
+        SceneFail("image_side_over_limit.json", {"camera.width"}),
+        SceneFail("missing_mesh_file.json", {"no_such_mesh.obj"}),
+        SceneFail("bad_mesh_nan.json", {"objects[2]"}),
+        SceneFail("nan_literal.json"),
+        SceneFail("number_overflow.json"),
+        SceneFail("coordinate_over_limit.json", {"camera.position"}),
+        SceneFail("wrong_format.json", {"format"}),
+        SceneFail("future_version.json", {"version"}),
+        SceneFail("no_objects.json", {"objects"}),
+        SceneFail("objects_not_array.json", {"objects"}),
+        SceneFail("unknown_builtin.json", {"teapot"}),
+        SceneFail("builtin_over_limit.json", {"limit"}),
+        SceneFail("duplicate_name.json", {"floor"}),
+        SceneFail("garbage.json"),
+        SceneFail("spheres_file_missing.json", {"no_such_spheres.json"}),
+        {"scene_spheres_file_bad",
+         {"render", "{corpus}/scene/spheres_file_bad.json", "-o", "{out}/img.png", "--visibility",
+          "spheres"},
+         Expect::Fail,
+         {"negative_radius.json", "radius"},
+         {}},
+        {"scene_missing_file",
+         Render("{corpus}/scene/no_such_scene.json"),
+         Expect::Fail,
+         {"no_such_scene.json", "no such file"},
+         {}},
+        {"scene_over_file_size_limit",
+         Render("{in}/huge_scene.json"),
+         Expect::Fail,
+         {"huge_scene.json", "limit"},
+         {}},
+        {"scene_over_object_limit",
+         Render("{in}/many_objects.json"),
+         Expect::Fail,
+         {"many_objects.json", "objects"},
+         {}},
+        {"scene_one_triangle_mesh",
+         Render("{corpus}/scene/one_triangle_mesh.json"),
+         Expect::Succeed,
+         {},
+         {"img.png"}},
+        {"scene_duplicate_triangles_mesh",
+         Render("{corpus}/scene/duplicate_triangles_mesh.json"),
+         Expect::Succeed,
+         {},
+         {"img.png"}},
+
+        // Sphere files, through `sphocc gssa MESH SPHERES`. -------------------------------------
+        SpheresFail("empty.json"),
+        SpheresFail("malformed.json"),
+        SpheresFail("negative_radius.json", {"spheres\"[1]", "radius"}),
+        SpheresFail("zero_radius.json", {"radius"}),
+        SpheresFail("nan_radius.json"),
+        SpheresFail("radius_overflows_float.json", {"spheres\"[0]"}),
+        SpheresFail("radius_string.json", {"spheres\"[0]"}),
+        SpheresFail("three_numbers.json", {"spheres\"[0]"}),
+        SpheresFail("wrong_version.json", {"version"}),
+        SpheresFail("wrong_format.json", {"format"}),
+        SpheresFail("no_spheres.json", {"spheres"}),
+        SpheresFail("garbage.json"),
+        {"spheres_good", Gssa("{corpus}/spheres/good.json"), Expect::Succeed, {}, {}},
+        {"spheres_missing_file",
+         Gssa("{corpus}/spheres/no_such.json"),
+         Expect::Fail,
+         {"no_such.json", "no such file"},
+         {}},
+
+        // Images, through `sphocc compare A B --diff OUT`. --------------------------------------
+        ImageFail(good, "{corpus}/image/truncated.png", "truncated.png"),
+        ImageFail("{corpus}/image/empty.png", good, "empty.png"),
+        ImageFail(good, "{corpus}/image/garbage.png", "garbage.png"),
+        ImageFail(good, "{corpus}/image/wrong_magic.png", "wrong_magic.png"),
+        ImageFail(good, "{corpus}/image/huge_header.png", "huge_header.png"),
+        ImageFail(good, "{corpus}/image/bad_crc.png", "bad_crc.png"),
+        ImageFail(good, "{corpus}/image/garbage.exr", "garbage.exr"),
+        ImageFail(good, "{in}/truncated.exr", "truncated.exr"),
+        ImageFail("{in}/empty.exr", good, "empty.exr"),
+        ImageFail(good, "{corpus}/image/no_such.png", "no_such.png", {"no such file"}),
+        {"image_size_mismatch",
+         Compare(good, "{corpus}/image/good_9x8.png"),
+         Expect::Fail,
+         {"good_9x8.png", "9"},
+         {}},
+        {"image_size_mismatch_exr",
+         Compare(good, "{in}/good_8x9.exr"),
+         Expect::Fail,
+         {"good_8x9.exr"},
+         {}},
+        {"image_compare_good",
+         Compare(good, "{corpus}/image/good_8x8_b.png"),
+         Expect::Succeed,
+         {},
+         {"diff.png"}},
+        {"image_diff_unwritable",
+         {"compare", good, "{corpus}/image/good_8x8_b.png", "--diff", "/nonexistent/dir/d.png"},
+         Expect::Fail,
+         {"/nonexistent/dir/d.png"},
+         {}},
+
+        // Command-line arguments. ----------------------------------------------------------------
+        {"cli_no_command", {}, Expect::Usage, {}, {}},
+        {"cli_unknown_command", {"frobnicate"}, Expect::Usage, {"frobnicate"}, {}},
+        {"cli_unknown_flag",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/i.png", "--frobnicate"},
+         Expect::Usage,
+         {"--frobnicate"},
+         {}},
+        {"cli_spheres_n_negative",
+         {"spheres", "{data}/meshes/rock.obj", "-n", "-5", "-o", "{out}/s.json"},
+         Expect::Usage,
+         {"-n"},
+         {}},
+        {"cli_spheres_n_zero",
+         {"spheres", "{data}/meshes/rock.obj", "-n", "0", "-o", "{out}/s.json"},
+         Expect::Usage,
+         {"-n"},
+         {}},
+        {"cli_spheres_n_not_a_number",
+         {"spheres", "{data}/meshes/rock.obj", "-n", "many", "-o", "{out}/s.json"},
+         Expect::Usage,
+         {"-n"},
+         {}},
+        {"cli_spheres_n_overflow",
+         {"spheres", "{data}/meshes/rock.obj", "-n", "99999999999999", "-o", "{out}/s.json"},
+         Expect::Usage,
+         {"-n"},
+         {}},
+        {"cli_spheres_no_output",
+         {"spheres", "{data}/meshes/rock.obj", "-n", "8"},
+         Expect::Usage,
+         {"-o"},
+         {}},
+        {"cli_render_width_negative",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/i.png", "--width", "-1"},
+         Expect::Usage,
+         {"--width"},
+         {}},
+        {"cli_render_threads_negative",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/i.png", "--threads", "-3"},
+         Expect::Usage,
+         {"--threads"},
+         {}},
+        {"cli_render_spp_zero",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/i.png", "--spp", "0"},
+         Expect::Usage,
+         {"--spp"},
+         {}},
+        {"cli_render_photons_over_limit",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/i.png", "--photons",
+          "1000000000"},
+         Expect::Usage,
+         {"--photons"},
+         {}},
+        {"cli_render_unwritable_output",
+         {"render", "{corpus}/scene/good_small.json", "-o", "/nonexistent/dir/out.png"},
+         Expect::Fail,
+         {"/nonexistent/dir/out.png"},
+         {}},
+        {"cli_render_output_is_directory",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}"},
+         Expect::Fail,
+         {},
+         {}},
+        {"cli_render_output_bad_extension",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/img.txt"},
+         Expect::Usage,
+         {"img.txt"},
+         {}},
+        {"cli_render_stats_unwritable",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/i.png", "--stats",
+          "/nonexistent/dir/stats.json"},
+         Expect::Fail,
+         {"/nonexistent/dir/stats.json"},
+         {}},
+        {"cli_spheres_unwritable_output",
+         {"spheres", "{data}/meshes/rock.obj", "-n", "8", "-o", "/nonexistent/dir/s.json"},
+         Expect::Fail,
+         {"/nonexistent/dir/s.json"},
+         {}},
+        {"cli_demo_unwritable_dir",
+         {"demo", "--out", "/nonexistent/dir"},
+         Expect::Fail,
+         {"/nonexistent/dir"},
+         {}},
+        {"cli_render_good",
+         Render("{corpus}/scene/good_small.json"),
+         Expect::Succeed,
+         {},
+         {"img.png"}},
+    };
+    return c;
+}
+
+// Inputs too big to commit, or binary files only the image module writes, made once.
+void MakeGeneratedInputs() {
+    static bool done = false;
+    if (done) return;
+    done = true;
+    fs::create_directories(kInputs);
+    {
+        // A million copies of one point, with triangles that use them.
+        std::ofstream f(kInputs / "million_copies.off");
+        const int n = 1'000'000;
+        f << "OFF\n" << n << " " << n / 3 << " 0\n";
+        for (int i = 0; i < n; ++i) f << "0.25 0.5 0.75\n";
+        for (int i = 0; i + 2 < n; i += 3) f << "3 " << i << " " << i + 1 << " " << i + 2 << "\n";
+    }
+    {
+        // Over the 16 MiB scene-file limit (valid JSON otherwise).
+        std::ofstream f(kInputs / "huge_scene.json");
+        f << R"({"description": ")" << std::string(17 << 20, 'x') << R"("})";
+    }
+    {
+        // 10001 objects, one more than the limit.
+        std::ofstream f(kInputs / "many_objects.json");
+        f << R"({"camera": {"position": [0, 1, 4], "look_at": [0, 0, 0]}, "objects": [)";
+        for (int i = 0; i < 10001; ++i) {
+            f << (i ? ", " : "") << R"({"builtin": "quad", "emission": 1})";
+        }
+        f << "]}";
+    }
+    Image img(8, 8), tall(8, 9);
+    for (float& v : img.rgb) v = 0.5f;
+    ASSERT_TRUE(WriteExr(kInputs / "good_8x8.exr", img));
+    ASSERT_TRUE(WriteExr(kInputs / "good_8x9.exr", tall));
+    std::string exr = SlurpFile(kInputs / "good_8x8.exr");
+    std::ofstream(kInputs / "truncated.exr", std::ios::binary) << exr.substr(0, exr.size() / 2);
+    std::ofstream(kInputs / "empty.exr", std::ios::binary);
+}
+
+std::string Substitute(std::string s, const fs::path& out) {
+    auto replace = [&](const std::string& key, const std::string& value) {
+        for (size_t p; (p = s.find(key)) != std::string::npos;) s.replace(p, key.size(), value);
+    };
+    replace("{corpus}", kCorpus.string());
+    replace("{data}", kData.string());
+    replace("{in}", kInputs.string());
+    replace("{out}", out.string());
+    return s;
+}
+
+// One line: exactly one newline, at the end, and the line says it is an error.
+void ExpectOneErrorLine(const std::string& err) {
+    EXPECT_FALSE(err.empty()) << "no message";
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "not one line:\n" << err;
+    EXPECT_EQ(err.rfind("sphocc: error: ", 0), 0u) << err;
+}
+
+// A success left sane outputs: images are readable with finite, non-negative pixels; JSON parses.
+void ExpectSaneOutputs(const Case& c, const fs::path& out) {
+    for (const std::string& name : c.outputs) {
+        fs::path p = out / name;
+        ASSERT_TRUE(fs::exists(p)) << name << " missing";
+        EXPECT_GT(fs::file_size(p), 0u) << name;
+        std::string ext = p.extension().string();
+        if (ext == ".png" || ext == ".exr") {
+            auto img = ReadImage(p);
+            ASSERT_TRUE(img) << img.error().Message();
+            EXPECT_GT(img->width, 0);
+            for (float v : img->rgb) {
+                ASSERT_TRUE(std::isfinite(v) && v >= 0) << name << " has pixel value " << v;
+            }
+        } else if (ext == ".json") {
+            auto doc = nlohmann::json::parse(SlurpFile(p), nullptr, false);
+            ASSERT_FALSE(doc.is_discarded()) << name << " is not valid JSON";
+            if (doc.contains("spheres")) {
+                ASSERT_TRUE(doc["spheres"].is_array());
+                EXPECT_GT(doc["spheres"].size(), 0u);
+                for (const auto& s : doc["spheres"]) {
+                    ASSERT_EQ(s.size(), 4u);
+                    for (int k = 0; k < 4; ++k) ASSERT_TRUE(std::isfinite(s[k].get<double>()));
+                    EXPECT_GT(s[3].get<double>(), 0);
+                }
+            }
+        }
+    }
+    // Nothing but the expected outputs (no temporaries).
+    for (const std::string& f : FilesUnder(out)) {
+        EXPECT_NE(std::find(c.outputs.begin(), c.outputs.end(), f), c.outputs.end())
+            << "unexpected file left: " << f;
+    }
+}
+
+class BadInput : public testing::TestWithParam<Case> {};
+
+TEST_P(BadInput, ExitsCleanly) {
+    const Case& c = GetParam();
+    const std::string exe = SPHOCC_EXE;
+    if (!c.args.empty() && c.args[0] != "frobnicate" && !HasCommand(exe, c.args[0], kWork)) {
+        GTEST_SKIP() << "sphocc " << c.args[0] << " is not in this build";
+    }
+    MakeGeneratedInputs();
+    const fs::path out = kWork / "out" / c.name;
+    fs::remove_all(out);
+    fs::create_directories(out);
+    std::vector<std::string> args;
+    for (const auto& a : c.args) args.push_back(Substitute(a, out));
+    CliRun r = RunCli(exe, args, kWork / "logs" / c.name, kTimeoutS);
+    SCOPED_TRACE(Describe(r));
+    ASSERT_FALSE(r.timedOut) << "ran past " << kTimeoutS << " s";
+    ASSERT_FALSE(r.signaled) << "crashed";
+
+    Expect expect = c.expect;
+    if (expect == Expect::Either) expect = r.exitCode == 0 ? Expect::Succeed : Expect::Fail;
+    switch (expect) {
+        case Expect::Succeed:
+            EXPECT_EQ(r.exitCode, 0);
+            ExpectSaneOutputs(c, out);
+            return;
+        case Expect::Fail:
+            EXPECT_EQ(r.exitCode, 1);
+            break;
+        case Expect::Usage:
+            EXPECT_EQ(r.exitCode, 2);
+            break;
+        case Expect::Either:
+            break;
+    }
+    ExpectOneErrorLine(r.err);
+    for (const std::string& m : c.mention) {
+        EXPECT_NE(r.err.find(Substitute(m, out)), std::string::npos)
+            << "the message does not mention '" << m << "'";
+    }
+    EXPECT_TRUE(FilesUnder(out).empty()) << "output left behind: " << FilesUnder(out)[0];
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, testing::ValuesIn(Cases()),
+                         [](const testing::TestParamInfo<Case>& info) {
+                             return CaseName(info.param.name);
+                         });
+
+// Every file in tests/corpus is used by some case (so the corpus and the table stay in step).
+TEST(BadInputCorpus, EveryFileHasACase) {
+    std::string all;
+    for (const Case& c : Cases()) {
+        for (const auto& a : c.args) all += a + "\n";
+    }
+    // Also referenced from scene files in the corpus.
+    for (const auto& e : fs::directory_iterator(kCorpus / "scene")) all += SlurpFile(e.path());
+    size_t n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(kCorpus)) {
+        if (!e.is_regular_file() || e.path().extension() == ".py" ||
+            e.path().extension() == ".md") {
+            continue;
+        }
+        ++n;
+        std::string name = e.path().filename().string();
+        EXPECT_NE(all.find(name), std::string::npos) << name << " is in no case";
+    }
+    EXPECT_GE(n, 40u);
+    EXPECT_GE(Cases().size(), 40u);
+}
+
+}  // namespace
+}  // namespace sphocc::test

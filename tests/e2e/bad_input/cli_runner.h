@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Runs the sphocc executable as a child process with a time limit and captures what it printed.
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace sphocc::test {
+
+struct CliRun {
+    int exitCode = -1;  // valid when !signaled && !timedOut
+    bool signaled = false;
+    int signal = 0;
+    bool timedOut = false;
+    double seconds = 0;
+    std::string out, err;
+};
+
+inline std::string SlurpFile(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Starts `exe args...` with stdout and stderr redirected to files in `logDir`. If `onStarted` is
+// given it is called with the child's pid (for tests that send signals). The child is killed
+// (SIGKILL) after `timeoutS` seconds and the run counts as timed out.
+template <typename OnStarted>
+CliRun RunCli(const std::string& exe, const std::vector<std::string>& args,
+              const std::filesystem::path& logDir, double timeoutS, OnStarted onStarted) {
+    namespace fs = std::filesystem;
+    fs::create_directories(logDir);
+    const fs::path outPath = logDir / "stdout.txt", errPath = logDir / "stderr.txt";
+    std::vector<std::string> argvStore;
+    argvStore.push_back(exe);
+    argvStore.insert(argvStore.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argvStore) argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    auto start = std::chrono::steady_clock::now();
+    pid_t pid = fork();
+    if (pid == 0) {
+        int o = open(outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int e = open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int in = open("/dev/null", O_RDONLY);
+        if (o < 0 || e < 0 || in < 0) _exit(127);
+        dup2(in, 0);
+        dup2(o, 1);
+        dup2(e, 2);
+        // A fresh process group so that a kill reaches any helper threads' children too.
+        setpgid(0, 0);
+        execv(exe.c_str(), argv.data());
+        _exit(127);
+    }
+    CliRun r;
+    if (pid < 0) return r;
+    onStarted(pid);
+    int status = 0;
+    for (;;) {
+        pid_t w = waitpid(pid, &status, WNOHANG);
+        if (w == pid) break;
+        double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (t > timeoutS) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &status, 0);
+            r.timedOut = true;
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!r.timedOut) {
+        if (WIFSIGNALED(status)) {
+            r.signaled = true;
+            r.signal = WTERMSIG(status);
+        } else if (WIFEXITED(status)) {
+            r.exitCode = WEXITSTATUS(status);
+        }
+    }
+    r.out = SlurpFile(outPath);
+    r.err = SlurpFile(errPath);
+    return r;
+}
+
+inline CliRun RunCli(const std::string& exe, const std::vector<std::string>& args,
+                     const std::filesystem::path& logDir, double timeoutS = 20) {
+    return RunCli(exe, args, logDir, timeoutS, [](pid_t) {});
+}
+
+// Whether the subcommand exists in this build: `sphocc <command> --help` exits 0 and prints that
+// command's usage (without it, CLI11 prints the top-level help instead).
+inline bool HasCommand(const std::string& exe, const std::string& command,
+                       const std::filesystem::path& logDir) {
+    CliRun r = RunCli(exe, {command, "--help"}, logDir / ("has_" + command), 20);
+    return !r.timedOut && !r.signaled && r.exitCode == 0 &&
+           r.out.find("sphocc " + command) != std::string::npos;
+}
+
+// Files (recursively) under `dir`, as paths relative to it.
+inline std::vector<std::string> FilesUnder(const std::filesystem::path& dir) {
+    std::vector<std::string> files;
+    std::error_code ec;
+    if (!std::filesystem::exists(dir, ec)) return files;
+    for (auto& e : std::filesystem::recursive_directory_iterator(dir, ec)) {
+        files.push_back(std::filesystem::relative(e.path(), dir).string());
+    }
+    return files;
+}
+
+inline std::string Describe(const CliRun& r) {
+    std::ostringstream s;
+    if (r.timedOut) {
+        s << "timed out after " << r.seconds << " s";
+    } else if (r.signaled) {
+        s << "killed by signal " << r.signal << " (" << strsignal(r.signal) << ")";
+    } else {
+        s << "exit " << r.exitCode;
+    }
+    s << " in " << r.seconds << " s\n--- stderr ---\n" << r.err << "--- stdout ---\n" << r.out;
+    return s.str();
+}
+
+}  // namespace sphocc::test
