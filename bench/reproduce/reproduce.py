@@ -1,0 +1,1363 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: 2026 The sphocc authors
+"""Reproduces the paper's results (Szecsi & Szirmay-Kalos, WSCG 2004) on this machine.
+
+One command runs the sphocc CLI and the benchmark programs and writes a report (results.md) with
+its images and plots (results/) under --out:
+
+    bench/reproduce/reproduce.py [--quick] [--build DIR] [--out DIR]
+
+Every number in the report comes from the run that wrote it. A part whose tool is missing or fails
+says so in the report (and the command exits 1 at the end) instead of showing made-up numbers.
+--quick is the CI smoke test: small images, few photons and samples, output to a temporary
+directory unless --out is given. Needs Python 3 with numpy and matplotlib (Debian's
+python3-numpy and python3-matplotlib: scripts/install-deps.sh --report). See docs/results.md.
+"""
+
+import argparse
+import csv
+import datetime
+import glob
+import json
+import math
+import os
+import platform
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+DEBIAN_PYTHON = "/usr/bin/python3"
+
+
+def _import_plotting():
+    """numpy + matplotlib (Agg). Re-executes under Debian's python3 when the interpreter that runs
+    the script lacks them (e.g. a pyenv python3 ahead in PATH)."""
+    try:
+        import matplotlib  # noqa: F401
+        import numpy  # noqa: F401
+    except ImportError:
+        if (os.path.exists(DEBIAN_PYTHON) and os.path.realpath(sys.executable) !=
+                os.path.realpath(DEBIAN_PYTHON) and not os.environ.get("SPHOCC_REPRODUCE_REEXEC")):
+            os.environ["SPHOCC_REPRODUCE_REEXEC"] = "1"
+            os.execv(DEBIAN_PYTHON, [DEBIAN_PYTHON, os.path.abspath(__file__)] + sys.argv[1:])
+        sys.stderr.write("reproduce.py: error: numpy and matplotlib are missing; install "
+                         "python3-numpy python3-matplotlib (scripts/install-deps.sh --report)\n")
+        sys.exit(2)
+    import matplotlib
+    matplotlib.use("Agg")
+
+
+# The paper's figures (NOTES.md section 4; paper sections 3.5, 4.1-4.3). Athlon XP 2600+, 2.08 GHz,
+# except figure 9 (Athlon 950 MHz). Seconds at 600x600, 500 photons, 100 direct light samples.
+PAPER = {
+    "gen_dragon_s": 2.28, "gen_knot_s": 3.92,
+    "ref_dragon_s": 26.95, "ref_knot_s": 43.7,
+    "fig9_crossover": 800,
+    "fig10": [("exact direct + 200? occluders indirect", None, 52.25),
+              ("occluders, double radius", 200, 46.32),
+              ("occluders, double radius", 150, 23.00),
+              ("occluders, double radius", 50, 16.20)],
+    "fig11": [("shadow rays", None, 52.08), ("150 occluders (indirect)", 150, 21.6),
+              ("50 occluders (indirect)", 50, 10.34), ("10 occluders (indirect)", 10, 5.48)],
+}
+SPHERE_COUNTS = [1000, 250, 100, 25, 10]
+
+
+class ToolError(Exception):
+    """A command failed or a tool is missing; the message is one line for the report."""
+
+
+# Settings --------------------------------------------------------------------------------------
+
+def settings_for(args):
+    if args.quick:
+        s = dict(size=96, photons=50, light_samples=8, view_size=128, fig9_size=48,
+                 fig9_photons=30, fig9_counts=[10, 100, 1000, 5000], gssa_lines=20000,
+                 panel_px=150, meshes_table=1)
+    else:
+        s = dict(size=600, photons=500, light_samples=100, view_size=240, fig9_size=200,
+                 fig9_photons=500, fig9_counts=[10, 25, 50, 100, 250, 500, 1000, 2000, 5000],
+                 gssa_lines=200000, panel_px=240, meshes_table=5)
+    for key in ("size", "photons", "light_samples"):
+        value = getattr(args, key)
+        if value is not None:
+            s[key] = value
+    s["threads"] = args.threads
+    return s
+
+
+# Running commands ------------------------------------------------------------------------------
+
+class Runner:
+    def __init__(self, work, verbose):
+        self.work = work
+        self.verbose = verbose
+        self.log = []  # (display command, seconds, status)
+
+    def show(self, argv):
+        text = " ".join(shlex.quote(a) for a in argv)
+        text = text.replace(self.work + "/", "$WORK/").replace(REPO + "/", "")
+        return text
+
+    def run(self, argv, timeout=900, check=True):
+        argv = [str(a) for a in argv]
+        shown = self.show(argv)
+        if self.verbose:
+            sys.stderr.write("+ " + shown + "\n")
+        t0 = time.perf_counter()
+        try:
+            p = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               timeout=timeout)
+        except FileNotFoundError:
+            self.log.append((shown, 0.0, "not found"))
+            raise ToolError("not found: " + argv[0])
+        except subprocess.TimeoutExpired:
+            self.log.append((shown, time.perf_counter() - t0, "timed out"))
+            raise ToolError("timed out after %d s: %s" % (timeout, shown))
+        dt = time.perf_counter() - t0
+        self.log.append((shown, dt, "exit %d" % p.returncode))
+        if check and p.returncode != 0:
+            lines = [l for l in (p.stderr or p.stdout).strip().splitlines() if l.strip()]
+            last = lines[-1] if lines else "(no output)"
+            raise ToolError("`%s` exited %d: %s" % (shown, p.returncode, last[:300]))
+        p.wall_s = dt
+        return p
+
+
+class Sphocc:
+    """The CLI, with the subcommands and flags its --help lists (interfaces may still grow)."""
+
+    def __init__(self, runner, exe):
+        self.r = runner
+        self.exe = exe
+        self._flags = {}
+        p = runner.run([exe, "--help"], check=False)
+        text = p.stdout + p.stderr
+        self.commands = set()
+        in_sub = False
+        for line in text.splitlines():
+            if re.match(r"^\s*SUBCOMMANDS?:", line, re.I):
+                in_sub = True
+                continue
+            if in_sub:
+                m = re.match(r"^\s+([a-z][a-z0-9_-]*)\s", line + " ")
+                if m:
+                    self.commands.add(m.group(1))
+                elif line.strip() and not line.startswith(" "):
+                    in_sub = False
+
+    def has(self, cmd):
+        return cmd in self.commands
+
+    def flags(self, cmd):
+        if cmd not in self._flags:
+            p = self.r.run([self.exe, cmd, "--help"], check=False)
+            self._flags[cmd] = set(re.findall(r"(--[a-z][a-z0-9-]*)", p.stdout + p.stderr))
+        return self._flags[cmd]
+
+    def need(self, cmd, *flags):
+        if not self.has(cmd):
+            raise ToolError("`sphocc %s` does not exist in this build" % cmd)
+        missing = [f for f in flags if f not in self.flags(cmd)]
+        if missing:
+            raise ToolError("`sphocc %s` has no %s" % (cmd, ", ".join(missing)))
+
+    def __call__(self, *argv, **kw):
+        return self.r.run([self.exe] + list(argv), **kw)
+
+
+# Small helpers ---------------------------------------------------------------------------------
+
+def norm_key(k):
+    return re.sub(r"[^a-z0-9]", "", str(k).lower())
+
+
+def getk(d, *names, default=None):
+    """d[name] for the first of names present, comparing keys without case and punctuation."""
+    if not isinstance(d, dict):
+        return default
+    table = {norm_key(k): v for k, v in d.items()}
+    for n in names:
+        v = table.get(norm_key(n))
+        if v is not None:
+            return v
+    return default
+
+
+def find_numbers(obj, *names):
+    """All values of keys matching names anywhere in a JSON tree (depth first)."""
+    out = []
+    wanted = {norm_key(n) for n in names}
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            if norm_key(k) in wanted and isinstance(v, (int, float)):
+                out.append(v)
+            out.extend(find_numbers(v, *names))
+    elif isinstance(obj, list):
+        for v in obj:
+            out.extend(find_numbers(v, *names))
+    return out
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def fmt(x, digits=3):
+    if x is None:
+        return "n/a"
+    if isinstance(x, int):
+        return str(x)
+    if x == 0:
+        return "0"
+    if abs(x) >= 100:
+        return "%.0f" % x
+    return "%.*g" % (digits, x)
+
+
+def fmt_s(x):
+    return "n/a" if x is None else ("%.3f" % x if x < 10 else "%.1f" % x)
+
+
+def md_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for r in rows:
+        lines.append("| " + " | ".join("" if c is None else str(c) for c in r) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def crossover(counts, linear, tree):
+    """Where the tree search starts to beat the linear one, from throughputs (higher is better)
+    at increasing counts: the sphere count interpolated in log space between the last count where
+    linear wins and the first where the tree wins. (None, why) when there is no crossover."""
+    pts = [(c, l, t) for c, l, t in zip(counts, linear, tree) if l and t]
+    if not pts:
+        return None, "no data"
+    if pts[0][2] >= pts[0][1]:
+        return pts[0][0], "the tree is already as fast at %d spheres" % pts[0][0]
+    for (c0, l0, t0), (c1, l1, t1) in zip(pts, pts[1:]):
+        if t1 >= l1:
+            g0 = math.log(t0 / l0)
+            g1 = math.log(t1 / l1)
+            f = g0 / (g0 - g1) if g0 != g1 else 0.0
+            x = math.exp(math.log(c0) + f * (math.log(c1) - math.log(c0)))
+            return x, "between %d and %d spheres" % (c0, c1)
+    return None, "the linear search is faster at every count up to %d" % pts[-1][0]
+
+
+# Meshes and scenes -----------------------------------------------------------------------------
+
+def mesh_vertices(path):
+    """Vertex positions of an OFF or OBJ file (for placing the mesh in a scene)."""
+    pts = []
+    if path.lower().endswith(".off"):
+        with open(path) as f:
+            tokens = []
+            for line in f:
+                line = line.split("#", 1)[0]
+                tokens.extend(line.split())
+                if len(tokens) > 4 and len(tokens) >= 4 + 3 * int(tokens[1]):
+                    break
+        n = int(tokens[1])
+        for i in range(n):
+            pts.append(tuple(float(tokens[4 + 3 * i + j]) for j in range(3)))
+    else:
+        with open(path) as f:
+            for line in f:
+                if line.startswith("v "):
+                    pts.append(tuple(float(v) for v in line.split()[1:4]))
+    return pts
+
+
+def rotate(p, deg):
+    """Transform::Apply's rotation (src/mesh/triangle_mesh.cpp): about x, then y, then z."""
+    ax, ay, az = (math.radians(d) for d in deg)
+    x, y, z = p
+    y, z = math.cos(ax) * y - math.sin(ax) * z, math.sin(ax) * y + math.cos(ax) * z
+    x, z = math.cos(ay) * x + math.sin(ay) * z, -math.sin(ay) * x + math.cos(ay) * z
+    x, y = math.cos(az) * x - math.sin(az) * y, math.sin(az) * x + math.cos(az) * y
+    return (x, y, z)
+
+
+def place_on_floor(path, rotate_deg, size_mm=330.0, centre=(278.0, 279.6)):
+    """A transform that stands the mesh on the Cornell box floor, largest extent size_mm."""
+    pts = [rotate(p, rotate_deg) for p in mesh_vertices(path)]
+    lo = [min(p[i] for p in pts) for i in range(3)]
+    hi = [max(p[i] for p in pts) for i in range(3)]
+    s = size_mm / max(hi[i] - lo[i] for i in range(3))
+    tx = centre[0] - s * 0.5 * (lo[0] + hi[0])
+    ty = 0.5 - s * lo[1]
+    tz = centre[1] - s * 0.5 * (lo[2] + hi[2])
+    return {"scale": s, "rotate_deg": list(rotate_deg), "translate": [tx, ty, tz]}
+
+
+KNOT_TRANSFORM = {"scale": 95, "rotate_deg": [-30, 20, 0], "translate": [278, 230, 280]}
+# Orientation of the shared meshes (unit boxes about the origin) so that they stand upright.
+MESH_ROTATION = {"bunny00": [0, 0, 0], "bull": [0, -30, 0], "cow": [0, -30, 0],
+                 "fandisk": [0, 30, 0], "knot1": [0, 20, 0], "rock": [0, 30, 0]}
+
+
+def box_scene(obj, size, photons, light_samples, spheres=None):
+    """The Cornell box (no blocks) with one object in it. The box casts no shadows in the sphere
+    modes ("occluder": "none"): its interior is convex, so it cannot block a connection between
+    two points inside it, and exact rays against it would only add cost."""
+    o = dict(obj)
+    o["occluder"] = "spheres"
+    if spheres is not None:
+        o["spheres"] = spheres
+    return {
+        "format": "sphocc-scene", "version": 1,
+        "description": "written by bench/reproduce/reproduce.py",
+        "camera": {"position": [278, 273, -800], "look_at": [278, 273, 0], "up": [0, 1, 0],
+                   "fov_y_deg": 39.3, "width": size, "height": size},
+        "objects": [{"name": "box", "builtin": "cornell_box", "params": {"blocks": False},
+                     "occluder": "none"}, o],
+        "render": {"photons": photons, "light_samples": light_samples, "spp": 1, "seed": 1},
+    }
+
+
+class Model:
+    """A mesh for the figures: a file (OFF/OBJ) or the built-in torus knot."""
+
+    def __init__(self, name, label, path=None, builtin=None, triangles=None):
+        self.name, self.label, self.path, self.builtin = name, label, path, builtin
+        self.triangles = triangles
+
+    def scene_object(self):
+        if self.builtin:
+            return {"name": self.name, "builtin": self.builtin,
+                    "transform": KNOT_TRANSFORM, "albedo": [0.75, 0.75, 0.75]}
+        rot = MESH_ROTATION.get(self.name, [0, 0, 0])
+        return {"name": self.name, "mesh": os.path.abspath(self.path),
+                "transform": place_on_floor(self.path, rot), "albedo": [0.75, 0.75, 0.75]}
+
+
+def off_triangles(path):
+    try:
+        with open(path) as f:
+            head = f.readline().strip()
+            line = f.readline()
+            while line.strip().startswith("#") or not line.strip():
+                line = f.readline()
+        if head.startswith("OFF"):
+            return int(line.split()[1])
+    except (OSError, ValueError, IndexError):
+        pass
+    if path.endswith(".obj"):
+        with open(path) as f:
+            return sum(1 for l in f if l.startswith("f "))
+    return None
+
+
+def models(args, sphocc, work):
+    """The models of the figures: shared meshes when ../shared/data exists, else the repository's."""
+    data = args.data
+    found = {}
+    if data and os.path.isdir(data):
+        for f in sorted(glob.glob(os.path.join(data, "*.off"))):
+            n = os.path.splitext(os.path.basename(f))[0]
+            found[n] = Model(n, n, path=f, triangles=off_triangles(f))
+    rock = os.path.join(REPO, "data", "meshes", "rock.obj")
+    if os.path.exists(rock):
+        found.setdefault("rock", Model("rock", "rock (data/meshes)", path=rock,
+                                       triangles=off_triangles(rock)))
+    return found
+
+
+def write_torus_knot_off(path, p=2, q=3, major=1.0, minor=0.5, tube=0.18, ns=144, nt=10):
+    """The built-in torus knot (TorusKnot() in src/mesh/builtin_shapes.cpp, same construction and
+    defaults: 144 x 10 segments = 2880 triangles) as an OFF file, because the mesh commands
+    (`sphocc spheres`, `gssa`, `view`) read mesh files only."""
+    def curve(s):
+        phi = 2.0 * math.pi * s
+        rr = major + minor * math.cos(q * phi)
+        return (rr * math.cos(p * phi), rr * math.sin(p * phi), minor * math.sin(q * phi))
+
+    def sub(a, b):
+        return tuple(x - y for x, y in zip(a, b))
+
+    def dot(a, b):
+        return sum(x * y for x, y in zip(a, b))
+
+    def normalize(a):
+        n = math.sqrt(dot(a, a))
+        return tuple(x / n for x in a)
+
+    def cross(a, b):
+        return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+    pos = []
+    for i in range(ns):
+        s = i / ns
+        h = 1e-4
+        c = curve(s)
+        tangent = normalize(sub(curve(s + h), curve(s - h)))
+        acc = tuple(a + b - 2 * x for a, b, x in zip(curve(s + h), curve(s - h), c))
+        normal = normalize(tuple(a - t_ * dot(acc, tangent) for a, t_ in zip(acc, tangent)))
+        binormal = cross(tangent, normal)
+        for j in range(nt):
+            a = 2.0 * math.pi * j / nt
+            pos.append(tuple(c[k] + (normal[k] * math.cos(a) + binormal[k] * math.sin(a)) * tube
+                             for k in range(3)))
+    tris = []
+    for i in range(ns):
+        for j in range(nt):
+            a, b = i * nt + j, ((i + 1) % ns) * nt + j
+            c, d = ((i + 1) % ns) * nt + (j + 1) % nt, i * nt + (j + 1) % nt
+            tris += [(a, b, c), (a, c, d)]
+    t0 = tris[0]
+    n = cross(sub(pos[t0[1]], pos[t0[0]]), sub(pos[t0[2]], pos[t0[0]]))
+    centroid = tuple(sum(pos[v][k] for v in t0) / 3 for k in range(3))
+    if dot(n, sub(centroid, curve(0.5 / ns))) < 0:
+        tris = [(a, c, b) for a, b, c in tris]
+    with open(path, "w") as f:
+        f.write("OFF\n%d %d 0\n" % (len(pos), len(tris)))
+        f.writelines("%.7g %.7g %.7g\n" % v for v in pos)
+        f.writelines("3 %d %d %d\n" % t_ for t_ in tris)
+    return len(tris)
+
+
+def knot_model(sphocc, work):
+    """The built-in torus knot: scenes use "builtin": "torus_knot"; the mesh commands get the same
+    mesh as an OFF file."""
+    path = os.path.join(work, "torus_knot.off")
+    n = write_torus_knot_off(path)
+    return Model("knot", "torus knot (built-in, %d triangles)" % n, path=path,
+                 builtin="torus_knot", triangles=n)
+
+
+# Images ----------------------------------------------------------------------------------------
+
+def montage(panels, out_png, cols, panel_px, title=None):
+    """Panels [(png path or None, caption)] in a grid, each about panel_px wide, as one PNG."""
+    import matplotlib.pyplot as plt
+    import matplotlib.image as mpimg
+    rows = (len(panels) + cols - 1) // cols
+    dpi = 100
+    w_in = panel_px / dpi
+    fig, axes = plt.subplots(rows, cols, figsize=(cols * w_in, rows * (w_in + 0.32) +
+                                                  (0.3 if title else 0)), dpi=dpi, squeeze=False)
+    for i, ax in enumerate(axes.flat):
+        ax.set_axis_off()
+        if i >= len(panels):
+            continue
+        path, caption = panels[i]
+        if path and os.path.exists(path):
+            ax.imshow(mpimg.imread(path), interpolation="lanczos")
+        else:
+            ax.text(0.5, 0.5, "missing", ha="center", va="center", transform=ax.transAxes)
+        ax.set_title(caption, fontsize=6.5)
+    if title:
+        fig.suptitle(title, fontsize=8)
+    fig.subplots_adjust(left=0.005, right=0.995, bottom=0.005, top=0.92 if title else 0.95,
+                        wspace=0.02, hspace=0.18)
+    fig.savefig(out_png, dpi=dpi)
+    plt.close(fig)
+
+
+# The report ------------------------------------------------------------------------------------
+
+class Report:
+    def __init__(self, results_dir):
+        self.results_dir = results_dir
+        self.sections = []
+        self.problems = []
+        self.data = {}
+
+    def section(self, title, body):
+        self.sections.append("## %s\n\n%s" % (title, body.rstrip() + "\n"))
+
+    def missing(self, title, what, err):
+        self.problems.append("%s: %s" % (title, err))
+        self.section(title, "**Not reproduced in this run.** %s\n\nReason: %s\n" % (what, err))
+
+    def img(self, name):
+        return "results/" + name
+
+
+def machine_info(runner, build, args):
+    info = {}
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    info["cpu"] = cpu
+    info["cores"] = os.cpu_count()
+    try:
+        with open("/proc/meminfo") as f:
+            kb = int(f.readline().split()[1])
+        info["memory"] = "%.1f GiB" % (kb / 1048576)
+    except (OSError, ValueError, IndexError):
+        info["memory"] = "unknown"
+    flags = ""
+    try:
+        with open("/proc/cpuinfo") as f:
+            flags = next((l for l in f if l.startswith("flags")), "")
+    except OSError:
+        pass
+    info["simd"] = ("AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else "SSE")
+    os_name = platform.system()
+    try:
+        with open("/etc/os-release") as f:
+            for line in f:
+                if line.startswith("PRETTY_NAME="):
+                    os_name = line.split("=", 1)[1].strip().strip('"')
+    except OSError:
+        pass
+    info["os"] = os_name
+    cache = {}
+    try:
+        with open(os.path.join(build, "CMakeCache.txt")) as f:
+            for line in f:
+                m = re.match(r"^([A-Za-z_0-9]+):[A-Z]+=(.*)$", line.strip())
+                if m:
+                    cache[m.group(1)] = m.group(2)
+    except OSError:
+        pass
+    cxx = cache.get("CMAKE_CXX_COMPILER", "c++")
+    try:
+        info["compiler"] = subprocess.run([cxx, "--version"], stdout=subprocess.PIPE,
+                                          text=True).stdout.splitlines()[0]
+    except (OSError, IndexError):
+        info["compiler"] = cxx
+    info["build_type"] = cache.get("CMAKE_BUILD_TYPE", "unknown")
+    info["native"] = cache.get("SPHOCC_NATIVE", "unknown")
+    try:
+        v = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "libembree-dev"],
+                           stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True).stdout
+        info["embree"] = v.strip() or "unknown"
+    except OSError:
+        info["embree"] = "unknown"
+    try:
+        commit = subprocess.run(["git", "-C", REPO, "rev-parse", "HEAD"], stdout=subprocess.PIPE,
+                                stderr=subprocess.DEVNULL, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", REPO, "status", "--porcelain", "--untracked-files=no",
+                                "--", "src", "bench", "CMakeLists.txt", "cmake"],
+                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                               text=True).stdout.strip()
+        info["commit"] = (commit or "unknown") + (" (with uncommitted changes to the sources)"
+                                                  if dirty else "")
+    except OSError:
+        info["commit"] = "unknown"
+    info["date"] = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    return info
+
+
+# Figures 7 and 8: sphere sets ------------------------------------------------------------------
+
+def spheres_for(sphocc, model, work, counts, stats_path, seed=1):
+    """Runs `sphocc spheres` once for all counts; returns ({count: sphere file}, stats, wall s)."""
+    out = os.path.join(work, "%s.spheres.json" % model.name)
+    argv = ["spheres", model.path, "-n", ",".join(str(c) for c in counts), "-o", out]
+    if "--stats" in sphocc.flags("spheres"):
+        argv += ["--stats", stats_path]
+    if "--seed" in sphocc.flags("spheres"):
+        argv += ["--seed", str(seed)]
+    p = sphocc(*argv)
+    files = {}
+    for c in counts:
+        f = out[:-len(".json")] + ".%d.json" % c
+        if os.path.exists(f):
+            files[c] = f
+    if len(counts) == 1 and os.path.exists(out):
+        files[counts[0]] = out
+    if not files:
+        raise ToolError("`sphocc spheres` wrote none of the expected files %s" %
+                        (out[:-5] + ".N.json"))
+    stats = read_json(stats_path) if os.path.exists(stats_path) else {}
+    return files, stats, p.wall_s
+
+
+def generation_time(stats, wall):
+    """Sphere generation time (all counts, one merge tree) from the stats; the wall time of the
+    command (which also measures quality with random lines) when the stats lack it."""
+    t = getk(getk(stats, "time_s", default={}), "total")
+    if isinstance(t, (int, float)):
+        return t
+    return getk(stats, "time_total_s", default=wall)
+
+
+def count_entries(stats):
+    """{count: entry} from a spheres stats JSON: any list of objects that carry a sphere count."""
+    out = {}
+
+    def walk(o):
+        if isinstance(o, list):
+            for e in o:
+                if isinstance(e, dict):
+                    c = getk(e, "requested", "count", "n", "spheres")
+                    if isinstance(c, int):
+                        out.setdefault(c, e)
+                walk(e)
+        elif isinstance(o, dict):
+            for v in o.values():
+                walk(v)
+
+    walk(stats)
+    return out
+
+
+def gssa_of(sphocc, model, sphere_file, lines):
+    argv = ["gssa", model.path, sphere_file, "--json"]
+    if "--lines" in sphocc.flags("gssa"):
+        argv += ["--lines", str(lines)]
+    p = sphocc(*argv)
+    try:
+        j = json.loads(p.stdout)
+    except ValueError:
+        raise ToolError("`sphocc gssa --json` did not print JSON")
+    return (getk(j, "ratio", "gssa_ratio", "gssa"), getk(j, "jaccard", "line_jaccard"))
+
+
+def section_fig78(rep, sphocc, work, s, knot, real):
+    title = "Figures 7 and 8: sphere sets (paper section 3)"
+    try:
+        sphocc.need("spheres", "-o")
+    except ToolError as e:
+        rep.missing(title, "Sphere sets of the torus knot and a real mesh.", str(e))
+        return
+    can_view = sphocc.has("view")
+    body = []
+    body.append("Each model is reduced to 1000, 250, 100, 25 and 10 spheres by one `sphocc spheres` "
+                "run (one merge tree cut at every count). GSSA ratio = P(random line hits the "
+                "spheres) / P(it hits the mesh); Jaccard = overlap of the two sets of lines hit "
+                "(1 = the same lines). Paper: dragon (108588 triangles) 2.28 s, torus knot (2880) "
+                "3.92 s on a 2.08 GHz Athlon XP, \"irrespective of the number of occluders\".\n")
+    table_rows = []
+    fig_models = [m for m in (knot, real) if m]
+    for idx, model in enumerate(fig_models):
+        fig_no = 8 if model.builtin else 7
+        try:
+            files, stats, wall = spheres_for(sphocc, model, work, SPHERE_COUNTS,
+                                             os.path.join(work, model.name + ".spheres.stats.json"))
+        except ToolError as e:
+            body.append("- %s: **failed**: %s\n" % (model.label, e))
+            rep.problems.append("%s spheres: %s" % (model.label, e))
+            continue
+        entries = count_entries(stats)
+        gen_s = generation_time(stats, wall)
+        for c in SPHERE_COUNTS:
+            e = entries.get(c, {})
+            ratio = getk(e, "gssa_ratio", "ratio")
+            jac = getk(e, "jaccard", "line_jaccard")
+            if (ratio is None or jac is None) and c in files and sphocc.has("gssa"):
+                try:
+                    ratio, jac = gssa_of(sphocc, model, files[c], s["gssa_lines"])
+                except ToolError as err:
+                    rep.problems.append("gssa %s %d: %s" % (model.name, c, err))
+            table_rows.append([model.label if c == SPHERE_COUNTS[0] else "",
+                               fmt_s(gen_s) if c == SPHERE_COUNTS[0] else "", c,
+                               fmt(ratio), fmt(jac)])
+        rep.data.setdefault("spheres", {})[model.name] = {"time_s": gen_s, "files": files}
+        if can_view:
+            panels = []
+            try:
+                orig = os.path.join(work, "%s.view.png" % model.name)
+                vs = str(s["view_size"])
+                sphocc("view", model.path, "-o", orig, "--width", vs, "--height", vs)
+                panels.append((orig, "original (%s triangles)" % fmt(model.triangles)))
+                for c in SPHERE_COUNTS:
+                    if c in files:
+                        png = os.path.join(work, "%s.view.%d.png" % (model.name, c))
+                        sphocc("view", model.path, files[c], "-o", png, "--width", vs,
+                               "--height", vs)
+                        panels.append((png, "%d spheres" % c))
+                name = "fig%d_%s_spheres.png" % (fig_no, model.name)
+                montage(panels, os.path.join(rep.results_dir, name), cols=6,
+                        panel_px=s["panel_px"] * 2 // 3)
+                body.append("**Figure %d** (%s): original and sphere sets.\n\n![figure %d](%s)\n" %
+                            (fig_no, model.label, fig_no, rep.img(name)))
+            except ToolError as e:
+                body.append("- images of %s: **failed**: %s\n" % (model.label, e))
+                rep.problems.append("view %s: %s" % (model.name, e))
+        else:
+            rep.problems.append("`sphocc view` does not exist: no sphere-set images")
+    if not can_view:
+        body.append("Images: **not reproduced**: `sphocc view` does not exist in this build.\n")
+    body.append(md_table(["model", "generation time (s, all counts)", "spheres", "GSSA ratio",
+                          "line Jaccard"], table_rows))
+    rep.section(title, "\n".join(body))
+
+
+def section_meshes(rep, sphocc, work, s, mods):
+    """GSSA quality on every available real mesh (one table; no images)."""
+    title = "Sphere-set quality on the other meshes"
+    names = [n for n in sorted(mods) if n != "rock"][: s["meshes_table"]]
+    if not names or not sphocc.has("spheres"):
+        return
+    rows = []
+    for n in names:
+        m = mods[n]
+        if n in rep.data.get("spheres", {}):
+            continue
+        try:
+            files, stats, wall = spheres_for(sphocc, m, work, SPHERE_COUNTS,
+                                             os.path.join(work, n + ".spheres.stats.json"))
+        except ToolError as e:
+            rows.append([n, fmt(m.triangles), "failed: %s" % e, "", ""])
+            continue
+        entries = count_entries(stats)
+        gen_s = generation_time(stats, wall)
+        cells = []
+        for c in SPHERE_COUNTS:
+            e = entries.get(c, {})
+            ratio, jac = getk(e, "gssa_ratio", "ratio"), getk(e, "jaccard", "line_jaccard")
+            if (ratio is None or jac is None) and c in files and sphocc.has("gssa"):
+                try:
+                    ratio, jac = gssa_of(sphocc, m, files[c], s["gssa_lines"])
+                except ToolError:
+                    pass
+            cells.append("%s / %s" % (fmt(ratio), fmt(jac)))
+        rows.append([n, fmt(m.triangles), fmt_s(gen_s)] + cells)
+    if rows:
+        rep.section(title, "GSSA ratio / line Jaccard per sphere count.\n\n" + md_table(
+            ["mesh", "triangles", "time (s)"] + ["%d" % c for c in SPHERE_COUNTS], rows))
+
+
+# Section 3.3: the GSSA estimators --------------------------------------------------------------
+
+def find_gssa_table(sphocc, runner, build, work, s):
+    """The Monte-Carlo table of section 3.3.5: `sphocc gssa --fit` or a bench/gssa_fit program.
+    Returns (csv path, how it was made)."""
+    out = os.path.join(work, "gssa_fit.csv")
+    if sphocc.has("gssa") and "--fit" in sphocc.flags("gssa"):
+        argv = ["gssa", "--fit", "-o", out] if "-o" in sphocc.flags("gssa") or "--output" in \
+            sphocc.flags("gssa") else ["gssa", "--fit", out]
+        sphocc(*argv, timeout=900)
+        cands = [out] + glob.glob(out[:-4] + "*.csv")
+        for c in cands:
+            if os.path.exists(c):
+                return c, "sphocc " + " ".join(argv[:2])
+    for exe in bench_programs(build, "gssa"):
+        argv = [exe]
+        p = runner.run([exe, "--help"], check=False)
+        if "--csv" in p.stdout + p.stderr:
+            argv += ["--csv", out]
+        else:
+            argv += ["--out", out]
+        runner.run(argv, timeout=900)
+        if os.path.exists(out):
+            return out, runner.show(argv)
+    raise ToolError("no GSSA fit table: neither `sphocc gssa --fit` nor a bench/gssa_fit "
+                    "program exists in this build")
+
+
+def section_gssa(rep, sphocc, runner, build, work, s):
+    title = "Section 3.3: GSSA estimators against Monte Carlo"
+    try:
+        path, how = find_gssa_table(sphocc, runner, build, work, s)
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        if not rows:
+            raise ToolError("the GSSA table %s is empty" % path)
+    except (ToolError, OSError) as e:
+        rep.missing(title, "The sum/union/hull/min/fit estimators against measured GSSA.", str(e))
+        return
+    import matplotlib.pyplot as plt
+    cols = rows[0].keys()
+    ck = {norm_key(c): c for c in cols}
+
+    def col(*names):
+        for n in names:
+            if norm_key(n) in ck:
+                return ck[norm_key(n)]
+        return None
+
+    c_rho = col("r_over_R", "rho", "r/R", "rR")
+    c_delta = col("d_over_R", "delta", "d/R", "dR")
+    c_meas = col("measured", "mc", "monte_carlo", "montecarlo")
+    est = [(label, col(*names)) for label, names in [
+        ("sum", ("sum",)), ("union", ("union",)), ("hull", ("hull",)),
+        ("min(sum, union, hull)", ("min",)), ("paper's fit", ("paper_fit", "paper")),
+        ("our fit", ("own_fit", "our_fit", "fit"))]]
+    est = [(l, c) for l, c in est if c]
+    if not (c_rho and c_delta and c_meas):
+        rep.missing(title, "GSSA estimators.", "the table %s lacks r/R, d/R or measured columns "
+                    "(has %s)" % (how, ", ".join(cols)))
+        return
+    data = []
+    for r in rows:
+        try:
+            d = {"rho": float(r[c_rho]), "delta": float(r[c_delta]), "meas": float(r[c_meas])}
+            for l, c in est:
+                d[l] = float(r[c]) if r[c] not in ("", None) else float("nan")
+            data.append(d)
+        except (ValueError, KeyError):
+            continue
+    rhos = sorted({d["rho"] for d in data})
+    show = rhos if len(rhos) <= 4 else [rhos[0], rhos[len(rhos) // 3], rhos[2 * len(rhos) // 3],
+                                          rhos[-1]]
+    fig, axes = plt.subplots(1, len(show), figsize=(3.0 * len(show), 2.8), dpi=100, sharey=False,
+                             squeeze=False)
+    styles = {"sum": ":", "union": "--", "hull": "-.", "min(sum, union, hull)": "-",
+              "paper's fit": (0, (5, 1)), "our fit": "-"}
+    for ax, rho in zip(axes.flat, show):
+        pts = sorted((d for d in data if d["rho"] == rho), key=lambda d: d["delta"])
+        xs = [d["delta"] for d in pts]
+        ax.plot(xs, [d["meas"] for d in pts], "ko", ms=3, label="Monte Carlo")
+        for l, _ in est:
+            ax.plot(xs, [d[l] for d in pts], linestyle=styles.get(l, "-"), lw=1.2, label=l)
+        ax.set_title("r/R = %g" % rho, fontsize=9)
+        ax.set_xlabel("d/R", fontsize=8)
+        ax.tick_params(labelsize=7)
+    axes.flat[0].set_ylabel("GSSA", fontsize=8)
+    axes.flat[0].legend(fontsize=6)
+    fig.tight_layout()
+    name = "gssa_estimators.png"
+    fig.savefig(os.path.join(rep.results_dir, name))
+    plt.close(fig)
+    err_rows = []
+    for l, _ in est:
+        rel = [(d[l] - d["meas"]) / d["meas"] for d in data if d["meas"] > 0 and
+               not math.isnan(d[l])]
+        if rel:
+            err_rows.append([l, "%+.2f%%" % (100 * max(rel, key=abs)),
+                             "%.2f%%" % (100 * sum(abs(x) for x in rel) / len(rel)),
+                             "%+.2f%%" % (100 * sum(rel) / len(rel))])
+    body = ("Measured GSSA of two spheres (radii R >= r, centre distance d) by random lines, "
+            "against each estimator; %d parameter pairs from `%s`. Units as in the table "
+            "(the paper normalises by 4 pi R^2).\n\n![GSSA estimators](%s)\n\n" %
+            (len(data), how, rep.img(name)))
+    body += md_table(["estimator", "largest error", "mean abs error", "mean error (bias)"],
+                     err_rows)
+    rep.section(title, body)
+
+
+# Figure 9: occluder search, linear vs culling ---------------------------------------------------
+
+def bench_programs(build, topic):
+    """Executables under BUILD/bench/<topic>*/."""
+    out = []
+    for d in sorted(glob.glob(os.path.join(build, "bench", topic + "*"))):
+        for f in sorted(glob.glob(os.path.join(d, "*"))):
+            if os.path.isfile(f) and os.access(f, os.X_OK) and not f.endswith((".sh", ".py")):
+                out.append(f)
+    return out
+
+
+def parse_occlusion_json(j):
+    """{search: {count: queries/s}} and the Embree baseline (rays/s) from the bench's JSON."""
+    series, embree = {}, {}
+    recs = j if isinstance(j, list) else getk(j, "results", "rows", "runs", "benchmarks",
+                                              default=[])
+    for r in recs if isinstance(recs, list) else []:
+        if not isinstance(r, dict):
+            continue
+        name = str(getk(r, "method", "search", "kind", "name", default="")).lower()
+        count = getk(r, "spheres", "count", "n")
+        qps = getk(r, "queries_per_s", "qps", "queries_per_second", "rate", "rays_per_s",
+                   "items_per_second")
+        if qps is None:
+            continue
+        if "embree" in name or "exact" in name:
+            embree[name] = qps
+        elif count is not None:
+            key = "tree" if "tree" in name else "linear" if "linear" in name else name
+            series.setdefault(key, {})[int(count)] = qps
+    for k, v in (j.items() if isinstance(j, dict) else []):
+        if "embree" in norm_key(k) and isinstance(v, (int, float)):
+            embree[k] = v
+        if "embree" in norm_key(k) and isinstance(v, dict):
+            for kk, vv in v.items():
+                if isinstance(vv, (int, float)):
+                    embree[kk] = vv
+    return series, embree
+
+
+def section_fig9(rep, sphocc, runner, build, work, s, knot):
+    title = "Figure 9: occluder search, linear against culling (paper section 4.1)"
+    body = []
+    import matplotlib.pyplot as plt
+    # (a) the kernel benchmark.
+    bench = None
+    for exe in bench_programs(build, "occlusion"):
+        p = runner.run([exe, "--help"], check=False)
+        if "--json" in p.stdout + p.stderr:
+            bench = exe
+            break
+    series, embree = {}, {}
+    if bench:
+        out = os.path.join(work, "occlusion.json")
+        argv = [bench, "--json", out]
+        if "--quick" in runner.run([bench, "--help"], check=False).stdout and s.get("quick"):
+            argv.append("--quick")
+        try:
+            runner.run(argv, timeout=900)
+            series, embree = parse_occlusion_json(read_json(out))
+            body.append("Kernel benchmark: `%s` (its shading points, lights and spheres; one "
+                        "thread unless it says otherwise).\n" % runner.show(argv))
+        except (ToolError, ValueError, OSError) as e:
+            rep.problems.append("occlusion bench: %s" % e)
+            body.append("Kernel benchmark: **failed**: %s\n" % e)
+    else:
+        rep.problems.append("no bench/occlusion program with --json in this build")
+        body.append("Kernel benchmark: **not reproduced**: no bench/occlusion program with a "
+                    "--json option in this build.\n")
+    if series:
+        fig, ax = plt.subplots(figsize=(5.2, 3.4), dpi=100)
+        for key in sorted(series):
+            pts = sorted(series[key].items())
+            ax.plot([c for c, _ in pts], [q / 1e6 for _, q in pts], "o-", ms=3, label=key)
+        for k, v in sorted(embree.items()):
+            ax.axhline(v / 1e6, ls="--", lw=0.8, color="grey")
+            ax.text(10, v / 1e6 * 1.05, "Embree " + k, fontsize=6, color="grey")
+        rows = []
+        cx = None
+        if "linear" in series and "tree" in series:
+            counts = sorted(set(series["linear"]) & set(series["tree"]))
+            cx, why = crossover(counts, [series["linear"][c] for c in counts],
+                                [series["tree"][c] for c in counts])
+            if cx:
+                ax.axvline(cx, color="red", lw=0.8)
+                ax.text(cx * 1.05, ax.get_ylim()[1] * 0.5, "crossover ~%d" % cx, color="red",
+                        fontsize=7)
+            body.append("Crossover (tree as fast as linear): %s (%s); the paper measured about "
+                        "800 spheres with a generic k-d tree.\n" %
+                        ("~%d spheres" % cx if cx else "none", why))
+            for c in counts:
+                rows.append([c, fmt(series["linear"][c] / 1e6), fmt(series["tree"][c] / 1e6),
+                             fmt(series["tree"][c] / series["linear"][c])])
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("spheres")
+        ax.set_ylabel("million queries / s")
+        ax.legend(fontsize=7)
+        ax.grid(True, which="both", lw=0.3)
+        fig.tight_layout()
+        name = "fig9_occlusion_bench.png"
+        fig.savefig(os.path.join(rep.results_dir, name))
+        plt.close(fig)
+        body.append("![figure 9, kernel](%s)\n" % rep.img(name))
+        if rows:
+            body.append(md_table(["spheres", "linear (M queries/s)", "tree (M queries/s)",
+                                  "tree / linear"], rows))
+        if embree:
+            body.append("Embree shadow rays in the same run: " + ", ".join(
+                "%s %s M rays/s" % (k, fmt(v / 1e6)) for k, v in sorted(embree.items())) + ".\n")
+    # (b) the paper's own measurement: the knot scene, indirect light only, time vs count.
+    try:
+        sphocc.need("render", "--visibility", "--spheres", "--occluder-search", "--stats")
+        rows, lin, tre = [], [], []
+        scene = os.path.join(work, "fig9_knot.json")
+        sc = box_scene(knot.scene_object(), s["fig9_size"], s["fig9_photons"], 0)
+        with open(scene, "w") as f:
+            json.dump(sc, f, indent=1)
+        counts = s["fig9_counts"]
+        vis_t = {"linear": {}, "tree": {}}
+        for c in counts:
+            for search in ("linear", "tree"):
+                st = render(sphocc, work, scene, "fig9_%d_%s" % (c, search), s,
+                            ["--visibility", "spheres", "--spheres", str(c),
+                             "--occluder-search", search, "--light-samples", "0"],
+                            photons=s["fig9_photons"], size=s["fig9_size"])
+                vis_t[search][c] = st["render_s"]
+        counts = [c for c in counts if c in vis_t["linear"] and c in vis_t["tree"]]
+        cx, why = crossover(counts, [1 / vis_t["linear"][c] for c in counts],
+                            [1 / vis_t["tree"][c] for c in counts])
+        fig, ax = plt.subplots(figsize=(5.2, 3.4), dpi=100)
+        for search in ("linear", "tree"):
+            ax.plot(counts, [vis_t[search][c] for c in counts], "o-", ms=3, label=search)
+        if cx:
+            ax.axvline(cx, color="red", lw=0.8)
+            ax.text(cx * 1.05, min(vis_t["linear"].values()), "crossover ~%d" % cx, color="red",
+                    fontsize=7)
+        ax.set_xscale("log")
+        ax.set_xlabel("spheres")
+        ax.set_ylabel("render time (s)")
+        ax.legend(fontsize=7)
+        ax.grid(True, which="both", lw=0.3)
+        fig.tight_layout()
+        name = "fig9_render_time.png"
+        fig.savefig(os.path.join(rep.results_dir, name))
+        plt.close(fig)
+        for c in counts:
+            rows.append([c, fmt_s(vis_t["linear"][c]), fmt_s(vis_t["tree"][c])])
+        body.append("\nThe paper's setting: the torus knot in the Cornell box, indirect light only "
+                    "(no direct light samples), %dx%d, %d photons, sphere visibility for every "
+                    "query, %d threads. Render time (VPL tracing + shading) against the sphere "
+                    "count. Crossover: %s (%s).\n\n![figure 9, renders](%s)\n" %
+                    (s["fig9_size"], s["fig9_size"], s["fig9_photons"], s["threads"],
+                     "~%d spheres" % cx if cx else "none", why, rep.img(name)))
+        body.append(md_table(["spheres", "linear (s)", "tree (s)"], rows))
+    except ToolError as e:
+        rep.problems.append("figure 9 renders: %s" % e)
+        body.append("\nRender-time sweep: **not reproduced**: %s\n" % e)
+    rep.section(title, "\n".join(body))
+
+
+# Rendering: figures 10 and 11 ------------------------------------------------------------------
+
+def render(sphocc, work, scene, tag, s, extra, photons=None, size=None):
+    """Renders scene to $WORK/tag.png; returns the stats with render_s (VPL tracing + shading
+    time) and the image path. One PNG per render: the metrics are computed on the PNGs (sRGB,
+    8 bits), which keeps every configuration to a single timed render."""
+    size = size or s["size"]
+    png = os.path.join(work, tag + ".png")
+    stats_path = os.path.join(work, tag + ".stats.json")
+    argv = ["render", scene, "-o", png, "--width", size, "--height", size,
+            "--photons", photons if photons is not None else s["photons"],
+            "--threads", s["threads"], "--seed", 1, "--stats", stats_path]
+    if "--light-samples" not in extra:
+        argv += ["--light-samples", s["light_samples"]]
+    argv = ["--quiet"] + argv  # the global flag: no progress bar
+    sphocc(*(argv + list(extra)), timeout=1800)
+    st = read_json(stats_path)
+    vpl = getk(st, "time_vpl_s", default=0) or 0
+    ren = getk(st, "time_render_s")
+    total = getk(st, "time_total_s")
+    st["render_s"] = (vpl + ren) if ren is not None else total
+    st["png"] = png
+    return st
+
+
+def compare(sphocc, test, ref, diff_png=None):
+    argv = ["compare", test, ref, "--json"]
+    if diff_png:
+        argv += ["--diff", diff_png]
+    p = sphocc(*argv)
+    try:
+        j = json.loads(p.stdout)
+    except ValueError:
+        raise ToolError("`sphocc compare --json` did not print JSON")
+    return {"rmse": getk(j, "rmse"), "relmse": getk(j, "relmse", "rel_mse"),
+            "ssim": getk(j, "ssim")}
+
+
+def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, paper_rows):
+    """variants: [(tag, caption, extra flags, spheres or None, paper seconds)]; the first is the
+    reference. Writes the montage (images + inverted differences) and the table."""
+    try:
+        sphocc.need("render", "--stats", "--visibility", "--spheres", "--self-shadow")
+        sphocc.need("compare", "--json", "--diff")
+    except ToolError as e:
+        rep.missing(title, what, str(e))
+        return None
+    scene = os.path.join(work, "fig%d_%s.json" % (fig_no, model.name))
+    with open(scene, "w") as f:
+        json.dump(box_scene(model.scene_object(), s["size"], s["photons"], s["light_samples"],
+                            spheres=100), f, indent=1)
+    results = []
+    try:
+        for tag, caption, extra, n, paper_s in variants:
+            flags = list(extra) + (["--spheres", str(n)] if n else [])
+            # Generate (and cache) the sphere set before the timed render.
+            if n and s.get("warm_cache", True):
+                render(sphocc, work, scene, "warm_%d_%s" % (fig_no, tag), s, flags, photons=0,
+                       size=16)
+            st = render(sphocc, work, scene, "fig%d_%s" % (fig_no, tag), s, flags)
+            results.append((tag, caption, n, paper_s, st))
+    except ToolError as e:
+        rep.missing(title, what, str(e))
+        return None
+    ref = results[0][4]
+    panels_top, panels_bottom, rows = [], [], []
+    for tag, caption, n, paper_s, st in results:
+        m = None
+        diff = os.path.join(work, "fig%d_%s.diff.png" % (fig_no, tag))
+        if st is not ref:
+            m = compare(sphocc, st["png"], ref["png"], diff)
+        t = st["render_s"]
+        panels_top.append((st["png"], "%s\n%.2f s" % (caption, t)))
+        panels_bottom.append((diff if m else None,
+                              ("inverted difference\nrelMSE %s, SSIM %s" %
+                               (fmt(m["relmse"]), fmt(m["ssim"], 4))) if m else "reference"))
+        vq = getk(st, "visibility_queries")
+        rows.append([caption, fmt_s(t), fmt(ref["render_s"] / t, 3) if t else "n/a",
+                     fmt(m["relmse"]) if m else "(reference)", fmt(m["ssim"], 4) if m else "",
+                     fmt(m["rmse"]) if m else "", fmt_s(paper_s) if paper_s else "",
+                     fmt(paper_rows[0] / paper_s, 3) if paper_s and paper_rows else ""])
+    name = "fig%d_%s.png" % (fig_no, model.name)
+    panels = panels_top + [p if p[0] else (None, p[1]) for p in panels_bottom]
+    montage(panels, os.path.join(rep.results_dir, name), cols=len(results),
+            panel_px=s["panel_px"])
+    st0 = ref
+    body = ("%s\n\nModel: %s in the Cornell box, %dx%d, %s photons (%s VPLs), %s direct light "
+            "samples per pixel, %s spp, %s threads. Times are VPL tracing + shading from the "
+            "render's stats (sphere sets were generated and cached by a warm-up render first). "
+            "Errors against the first image: relMSE (mean of (a-b)^2/(b^2+0.01)), SSIM, RMSE on "
+            "the rendered PNGs. Difference images: white = equal, 4x amplified.\n\n"
+            "![figure %d](%s)\n\n" %
+            (what, model.label, getk(st0, "width"), getk(st0, "height"), getk(st0, "photons"),
+             getk(st0, "vpls"), getk(st0, "light_samples"), getk(st0, "spp"),
+             getk(st0, "threads"), fig_no, rep.img(name)))
+    body += md_table(["image", "time (s)", "speed-up", "relMSE", "SSIM", "RMSE",
+                      "paper time (s)", "paper speed-up"], rows)
+    rep.section(title, body)
+    return results
+
+
+def section_fig10(rep, sphocc, work, s, model):
+    variants = [
+        ("exact", "exact (Embree) everywhere", ["--visibility", "exact"], None, None),
+        ("hybrid200", "exact direct + 200 spheres indirect",
+         ["--visibility", "hybrid", "--self-shadow", "exact"], 200, 52.25),
+        ("dr200", "200 spheres, double radius",
+         ["--visibility", "spheres", "--self-shadow", "double-radius"], 200, 46.32),
+        ("dr150", "150 spheres, double radius",
+         ["--visibility", "spheres", "--self-shadow", "double-radius"], 150, 23.00),
+        ("dr50", "50 spheres, double radius",
+         ["--visibility", "spheres", "--self-shadow", "double-radius"], 50, 16.20),
+    ]
+    title = "Figure 10: self-shadowing (paper section 4.2)"
+    res = render_figure(rep, sphocc, work, s, title,
+                        "The paper's figure 10 (dragon, 108588 triangles): exact direct light with "
+                        "occluders for indirect light (upper left, 52.25 s), then occluders for "
+                        "both with the double-radius heuristic at 200, 150 and 50 spheres (46.32, "
+                        "23.00, 16.20 s). Ours adds the exact render as the reference; the paper's "
+                        "speed-up column is relative to its first image (52.25 s), its dragon "
+                        "reference with shadow rays took 26.95 s (figure 7).",
+                        model, variants, 10, [52.25])
+    rep.data["fig10"] = res
+
+
+def section_fig11(rep, sphocc, work, s, model):
+    variants = [("exact", "shadow rays (Embree)", ["--visibility", "exact"], None, 52.08)] + [
+        ("hybrid%d" % n, "%d spheres (indirect)" % n, ["--visibility", "hybrid"], n, p)
+        for n, p in ((150, 21.6), (50, 10.34), (10, 5.48))]
+    title = "Figure 11: indirect light through occluders (paper section 4.3)"
+    res = render_figure(rep, sphocc, work, s, title,
+                        "The paper's figure 11 (33094 triangles): shadow rays (52.08 s), then "
+                        "occluders for the indirect visibility only with 150, 50 and 10 spheres "
+                        "(21.6, 10.34, 5.48 s). Direct light keeps exact rays.",
+                        model, variants, 11, [52.08])
+    rep.data["fig11"] = res
+
+
+def section_paper_table(rep, s):
+    title = "Against the paper's timings"
+    rows = []
+    for key, label, pref in (("fig10", "Fig. 10", 52.25), ("fig11", "Fig. 11", 52.08)):
+        res = rep.data.get(key)
+        if not res:
+            continue
+        ref_t = res[0][4]["render_s"]
+        for tag, caption, n, paper_s, st in res:
+            t = st["render_s"]
+            rows.append(["%s %s" % (label, caption), fmt_s(paper_s) if paper_s else "",
+                         fmt(pref / paper_s, 3) if paper_s else "", fmt_s(t),
+                         fmt(ref_t / t, 3) if t else ""])
+    if not rows:
+        rep.missing(title, "The paper's times next to ours.", "no renders were made")
+        return
+    body = ("The paper ran on an AMD Athlon XP 2600+ (2.08 GHz, one core) with a k-d tree for its "
+            "shadow rays; we run on the machine above with Embree 3 for the exact rays and "
+            "%s threads. Paper speed-up: against its first image of the figure (52.25 s for "
+            "figure 10, shadow rays 52.08 s for figure 11). Our speed-up: against our exact "
+            "Embree render of the same scene. Settings: %dx%d, %d photons, %d direct light "
+            "samples per pixel (paper: 600x600, 500, 100).\n\n" %
+            (s["threads"], s["size"], s["size"], s["photons"], s["light_samples"]))
+    body += md_table(["image", "paper time (s)", "paper speed-up", "our time (s)",
+                      "our speed-up over Embree"], rows)
+    rep.section(title, body)
+
+
+# Self-test (ctest: tests/e2e/reproduce) -------------------------------------------------------
+
+def self_test():
+    """Checks the harness's own logic without sphocc or matplotlib; returns 0 when it holds."""
+    fails = []
+
+    def check(cond, what):
+        if not cond:
+            fails.append(what)
+
+    x, _ = crossover([10, 100, 1000], [10.0, 5.0, 1.0], [1.0, 5.0, 10.0])
+    check(x is not None and abs(x - 100) < 1e-6, "crossover at an equal point: %r" % x)
+    x, _ = crossover([10, 100], [2.0, 1.0], [1.0, 2.0])
+    check(x is not None and abs(x - math.sqrt(1000)) < 1e-6, "log-space crossover: %r" % x)
+    x, why = crossover([10, 100], [2.0, 2.0], [1.0, 1.0])
+    check(x is None and "linear" in why, "no crossover")
+    q = rotate((1.0, 0.0, 0.0), [0, 90, 0])
+    check(max(abs(a - b) for a, b in zip(q, (0.0, 0.0, -1.0))) < 1e-12, "rotation about y: %r" % (q,))
+    q = rotate((0.0, 1.0, 0.0), [90, 0, 0])
+    check(max(abs(a - b) for a, b in zip(q, (0.0, 0.0, 1.0))) < 1e-12, "rotation about x: %r" % (q,))
+    d = tempfile.mkdtemp(prefix="sphocc-reproduce-selftest-")
+    try:
+        off = os.path.join(d, "knot.off")
+        n = write_torus_knot_off(off)
+        check(n == 2880 and off_triangles(off) == 2880, "torus knot triangles: %d" % n)
+        pts = mesh_vertices(off)
+        check(len(pts) == 1440, "torus knot vertices: %d" % len(pts))
+        rmax = max(math.hypot(p_[0], p_[1]) for p_ in pts)
+        check(abs(rmax - (1.5 + 0.18)) < 1e-3, "torus knot extent: %r" % rmax)
+        tr = place_on_floor(off, [0, 30, 0], size_mm=300.0)
+        lo = min(rotate(p_, [0, 30, 0])[1] * tr["scale"] + tr["translate"][1] for p_ in pts)
+        check(abs(lo - 0.5) < 1e-6, "mesh stands on the floor: %r" % lo)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+    series, embree = parse_occlusion_json({"results": [
+        {"method": "linear", "spheres": 10, "queries_per_s": 5e8},
+        {"method": "tree", "spheres": 10, "queries_per_s": 2e8}],
+        "embree": {"rtcOccluded1": 1e7}})
+    check(series == {"linear": {10: 5e8}, "tree": {10: 2e8}}, "occlusion JSON: %r" % series)
+    check(embree == {"rtcOccluded1": 1e7}, "Embree baseline: %r" % embree)
+    e = count_entries({"counts": [{"requested": 250, "spheres": 240, "gssa_ratio": 1.0}]})
+    check(list(e) == [250], "count entries: %r" % e)
+    check(generation_time({"time_s": {"total": 0.5}}, 9.0) == 0.5, "generation time")
+    check(getk({"Rel_MSE": 2}, "relmse") == 2, "key matching")
+    check(md_table(["a", "b"], [[1, None]]) == "| a | b |\n|---|---|\n| 1 |  |\n", "table")
+    for f in fails:
+        sys.stderr.write("reproduce.py --self-test: FAILED: %s\n" % f)
+    if not fails:
+        sys.stderr.write("reproduce.py --self-test: all checks passed\n")
+    return 1 if fails else 0
+
+
+# Main ------------------------------------------------------------------------------------------
+
+def find_sphocc(build):
+    for c in ("src/cli/sphocc", "sphocc", "bin/sphocc"):
+        p = os.path.join(build, c)
+        if os.path.isfile(p) and os.access(p, os.X_OK):
+            return p
+    return None
+
+
+def write_atomic(path, text):
+    tmp = path + ".tmp%d" % os.getpid()
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true",
+                    help="smoke test: small images, few samples (< 5 minutes on 2 cores); "
+                         "writes to a temporary directory unless --out is given")
+    ap.add_argument("--build", default=os.path.join(REPO, "build"),
+                    help="the CMake build directory with sphocc and the benchmarks "
+                         "(default: build/)")
+    ap.add_argument("--out", default=None,
+                    help="where results.md and results/ go (default: docs/, with --quick a "
+                         "temporary directory)")
+    ap.add_argument("--data", default=os.path.join(os.path.dirname(REPO), "shared", "data"),
+                    help="real meshes (OFF); default ../shared/data, skipped when absent")
+    ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--size", type=int, help="image width and height of figures 10 and 11")
+    ap.add_argument("--photons", type=int)
+    ap.add_argument("--light-samples", type=int, dest="light_samples")
+    ap.add_argument("--keep-work", action="store_true", help="keep the intermediate files")
+    ap.add_argument("--verbose", action="store_true", help="print each command")
+    ap.add_argument("--self-test", action="store_true",
+                    help="check the harness's own logic (no sphocc needed) and exit")
+    args = ap.parse_args(argv)
+    if args.self_test:
+        return self_test()
+    _import_plotting()
+
+    t_start = time.perf_counter()
+    build = os.path.abspath(args.build)
+    exe = find_sphocc(build)
+    if not exe:
+        sys.stderr.write("reproduce.py: error: no sphocc executable in %s (build it first: cmake "
+                         "--build %s)\n" % (build, args.build))
+        return 2
+    if args.out is None:
+        out = tempfile.mkdtemp(prefix="sphocc-reproduce-") if args.quick else \
+            os.path.join(REPO, "docs")
+    else:
+        out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    work = tempfile.mkdtemp(prefix="sphocc-reproduce-work-")
+    staging = tempfile.mkdtemp(prefix=".results-", dir=out)
+    s = settings_for(args)
+    s["quick"] = args.quick
+    runner = Runner(work, args.verbose)
+    rep = Report(staging)
+    sphocc = Sphocc(runner, exe)
+    info = machine_info(runner, build, args)
+    mods = models(args, sphocc, work)
+    knot = knot_model(sphocc, work)
+    real7 = mods.get("bunny00") or mods.get("rock")
+    real10 = mods.get("bunny00") or mods.get("rock")
+    real11 = mods.get("bull") or mods.get("fandisk") or knot
+
+    def step(name, fn, *a):
+        t0 = time.perf_counter()
+        sys.stderr.write("reproduce: %s ...\n" % name)
+        try:
+            fn(*a)
+        except ToolError as e:
+            rep.missing(name, "", str(e))
+        except Exception as e:  # a harness bug must not lose the other sections
+            rep.missing(name, "", "harness error: %s: %s" % (type(e).__name__, e))
+        sys.stderr.write("reproduce: %s done in %.1f s\n" % (name, time.perf_counter() - t0))
+
+    step("Figures 7 and 8", section_fig78, rep, sphocc, work, s, knot, real7)
+    step("Sphere-set quality", section_meshes, rep, sphocc, work, s, mods)
+    step("Section 3.3", section_gssa, rep, sphocc, runner, build, work, s)
+    step("Figure 9", section_fig9, rep, sphocc, runner, build, work, s, knot)
+    step("Figure 10", section_fig10, rep, sphocc, work, s, real10)
+    step("Figure 11", section_fig11, rep, sphocc, work, s, real11)
+    step("Paper table", section_paper_table, rep, s)
+
+    total = time.perf_counter() - t_start
+    cmd = "bench/reproduce/reproduce.py" + "".join(" " + shlex.quote(a) for a in
+                                                  (argv if argv is not None else sys.argv[1:]))
+    head = ["# Results: the paper's figures reproduced on this machine", "",
+            "Generated by `%s` in %.0f s on %s. **Every number and image below comes from the run "
+            "that produced this report**; nothing is typed in except the paper's own figures, "
+            "which are labelled as such. Regenerate with the same command (docs/results.md "
+            "explains the settings)." % (cmd, total, info["date"]), ""]
+    if args.quick:
+        head += ["**Quick mode** (smoke test): small images and few samples; the numbers only "
+                 "show that the pipeline runs.", ""]
+    elif s["size"] != 600 or s["photons"] != 500 or s["light_samples"] != 100:
+        head += ["**Scaled down** from the paper's 600x600, 500 photons, 100 light samples to "
+                 "%dx%d, %d photons, %d light samples so that the whole run fits in about 15 "
+                 "minutes on this machine." % (s["size"], s["size"], s["photons"],
+                                               s["light_samples"]), ""]
+    head += [md_table(["", ""], [
+        ["machine", "%s, %d logical cores, %s, %s" % (info["cpu"], info["cores"], info["memory"],
+                                                      info["simd"])],
+        ["system", info["os"]],
+        ["compiler", "%s (%s, SPHOCC_NATIVE=%s)" % (info["compiler"], info["build_type"],
+                                                     info["native"])],
+        ["Embree", info["embree"]],
+        ["threads", str(s["threads"])],
+        ["commit", "`%s`" % info["commit"]],
+        ["command", "`%s`" % cmd],
+    ])]
+    if rep.problems:
+        head += ["**Not everything was reproduced in this run:**", ""] + \
+            ["- " + p for p in rep.problems] + [""]
+    tail = ["## Commands run", "", "Every command of this run with its wall time ($WORK is a "
+            "temporary directory).", "", "```"] + \
+        ["%7.2f s  %s%s" % (dt, c, "" if st == "exit 0" else "   [%s]" % st)
+         for c, dt, st in runner.log if "--help" not in c] + ["```", ""]
+    text = "\n".join(head) + "\n" + "\n".join(rep.sections) + "\n" + "\n".join(tail)
+
+    results = os.path.join(out, "results")
+    old = results + ".old%d" % os.getpid()
+    if os.path.exists(results):
+        os.rename(results, old)
+    os.rename(staging, results)
+    if os.path.exists(old):
+        shutil.rmtree(old)
+    write_atomic(os.path.join(out, "results.md"), text)
+    if not args.keep_work:
+        shutil.rmtree(work, ignore_errors=True)
+    else:
+        sys.stderr.write("reproduce: intermediate files kept in %s\n" % work)
+    sys.stderr.write("reproduce: wrote %s (%d problems) in %.0f s\n" %
+                     (os.path.join(out, "results.md"), len(rep.problems), total))
+    return 1 if rep.problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
