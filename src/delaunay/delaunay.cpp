@@ -14,6 +14,8 @@
 // beyond the hull face gives a positive orientation.
 #include "delaunay/delaunay.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -28,8 +30,13 @@ namespace {
 
 using Quad = std::array<uint32_t, 4>;
 
-constexpr uint32_t kInf = 0xffffffffu;   // the infinite vertex
-constexpr uint32_t kDead = 0xfffffffeu;  // vertex 0 of a tetrahedron on the free list
+constexpr uint32_t kInf = 0x7fffffffu;   // the infinite vertex
+constexpr uint32_t kDead = 0x7ffffffeu;  // vertex 0 of a tetrahedron on the free list
+// During one insertion, the top bit of vertex word 0 marks a tetrahedron in the cavity and that of
+// word 1 one tested and found outside: the flags live in the cache line the in-sphere test reads
+// anyway. Both are clear between insertions.
+constexpr uint32_t kFlag = 0x80000000u;
+constexpr uint32_t kIdMask = 0x7fffffffu;
 // Neighbour codes are tet << 2 | face, so tetrahedra are limited to 2^30; with about 6.5 tets per
 // point that is well above this point limit.
 constexpr size_t kMaxPoints = size_t(100) * 1000 * 1000;
@@ -38,11 +45,19 @@ std::string PointName(size_t i) { return "point " + std::to_string(i); }
 
 class Builder {
   public:
-    explicit Builder(std::span<const Vec3d> points) : p_(points) {}
+    // `points` in insertion order: vertex ids inside the builder are positions in that order, so
+    // that the spatial sort also makes the coordinate accesses local.
+    explicit Builder(std::vector<Vec3d> points) : p_(std::move(points)) {
+        const size_t expected = 7 * p_.size() + 64;  // about 6.5 tets per point, plus slack
+        tv_.reserve(expected);
+        tn_.reserve(expected);
+        AdviseHugePages(tv_.data(), tv_.capacity() * sizeof(Quad));
+        AdviseHugePages(tn_.data(), tn_.capacity() * sizeof(Quad));
+    }
 
     // Builds the first tetrahedron from four non-coplanar points and its four infinite
     // neighbours. Returns false when no such four points exist (error text in `why`).
-    bool Init(const std::vector<uint32_t>& order, std::string& why, std::vector<uint8_t>& used);
+    bool Init(std::string& why, std::vector<uint8_t>& used);
     void Insert(uint32_t pi);
     void Finish(Tetrahedralization& out);
 
@@ -55,17 +70,29 @@ class Builder {
         return v[0] == kInf || v[1] == kInf || v[2] == kInf || v[3] == kInf;
     }
     const Vec3d& P(uint32_t v) const { return p_[v]; }
-    uint32_t NewTet() {
+    // Transparent huge pages for the big arrays: a million points fill ~200 MiB, and 4 KiB page
+    // faults cost more than the predicates. Advice only; harmless where unsupported.
+    static void AdviseHugePages(void* data, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+        constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+        const uintptr_t lo = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+        const uintptr_t hi = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
+        if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#endif
+    }
+    uint32_t NewTet(const Quad& v) {
         if (!free_.empty()) {
             const uint32_t t = free_.back();
             free_.pop_back();
+            tv_[t] = v;
             return t;
         }
-        tv_.push_back({});
-        tn_.push_back({});
-        mark_.push_back(0);
+        tv_.push_back(v);
+        tn_.emplace_back();
         return uint32_t(tv_.size() - 1);
     }
+    bool InCavity(uint32_t t) const { return tv_[t][0] & kFlag; }
+    bool Outside(uint32_t t) const { return tv_[t][1] & kFlag; }
     void Link(uint32_t t, int i, uint32_t u, int j) {
         tn_[t][i] = u << 2 | uint32_t(j);
         tn_[u][j] = t << 2 | uint32_t(i);
@@ -81,10 +108,9 @@ class Builder {
         return rng_;
     }
 
-    std::span<const Vec3d> p_;
-    std::vector<Quad> tv_;        // vertices
-    std::vector<Quad> tn_;        // neighbour codes
-    std::vector<uint32_t> mark_;  // 2 * stamp: in the cavity; 2 * stamp + 1: tested, outside
+    std::vector<Vec3d> p_;
+    std::vector<Quad> tv_;  // vertices
+    std::vector<Quad> tn_;  // neighbour codes
     std::vector<uint32_t> free_;
     uint32_t stamp_ = 0;
     uint32_t last_ = 0;  // a tetrahedron made by the last insertion: where the next walk starts
@@ -96,46 +122,44 @@ class Builder {
         uint32_t outer;  // neighbour code of the tetrahedron outside the cavity
         int face;        // position of the new point in v
     };
-    std::vector<uint32_t> stack_, cavity_, made_;
+    std::vector<uint32_t> stack_, cavity_, outside_, made_;
     std::vector<Boundary> boundary_;
     std::vector<uint64_t> edgeKey_;
     std::vector<uint32_t> edgeVal_, edgeStamp_;
 };
 
-bool Builder::Init(const std::vector<uint32_t>& order, std::string& why,
-                   std::vector<uint8_t>& used) {
-    const size_t n = order.size();
-    const uint32_t a = order[0];
+bool Builder::Init(std::string& why, std::vector<uint8_t>& used) {
+    const size_t n = p_.size();
+    const uint32_t a = 0;
     size_t ib = 1;
-    while (ib < n && P(order[ib]) == P(a)) ++ib;
+    while (ib < n && P(uint32_t(ib)) == P(a)) ++ib;
     if (ib == n) {
         why = "degenerate input: fewer than four distinct points (all coincide)";
         return false;
     }
-    const uint32_t b = order[ib];
+    const uint32_t b = uint32_t(ib);
     size_t ic = ib + 1;
-    while (ic < n && Collinear(P(a), P(b), P(order[ic]))) ++ic;
+    while (ic < n && Collinear(P(a), P(b), P(uint32_t(ic)))) ++ic;
     if (ic == n) {
         why = "degenerate input: all points are collinear";
         return false;
     }
-    uint32_t c = order[ic];
+    uint32_t c = uint32_t(ic);
     size_t id = ic + 1;
-    while (id < n && Orient3D(P(a), P(b), P(c), P(order[id])) == 0) ++id;
+    while (id < n && Orient3D(P(a), P(b), P(c), P(uint32_t(id))) == 0) ++id;
     if (id == n) {
         why = "degenerate input: all points are coplanar";
         return false;
     }
-    uint32_t d = order[id];
+    uint32_t d = uint32_t(id);
     if (Orient3D(P(a), P(b), P(c), P(d)) < 0) std::swap(c, d);
     used[a] = used[b] = used[c] = used[d] = 1;
 
     // One finite tetrahedron and, across each of its faces, an infinite one. The infinite tet
     // across face i is the finite one with vertex i replaced by kInf, then two finite vertices
     // swapped: replacing kInf by a point beyond face i must give a positive orientation.
-    tv_.assign(5, {});
-    tn_.assign(5, {});
-    mark_.assign(5, 0);
+    tv_.resize(5);
+    tn_.resize(5);
     tv_[0] = {a, b, c, d};
     for (int i = 0; i < 4; ++i) {
         Quad v = tv_[0];
@@ -170,10 +194,10 @@ bool Builder::Init(const std::vector<uint32_t>& order, std::string& why,
 }
 
 // Finite tetrahedron t in conflict with q: q strictly inside its circumsphere, ties broken by
-// the symbolic perturbation of InSphereSoS (consistent for the whole run).
+// the symbolic perturbation of InSphereSoS (consistent for the whole run). t may carry flags.
 bool Builder::ConflictFinite(uint32_t t, const Vec3d& q) const {
     const Quad& v = tv_[t];
-    const Vec3d &a = P(v[0]), &b = P(v[1]), &c = P(v[2]), &d = P(v[3]);
+    const Vec3d &a = P(v[0] & kIdMask), &b = P(v[1] & kIdMask), &c = P(v[2]), &d = P(v[3]);
     const int s = detail::InSphereFiltered(a, b, c, d, q);
     if (s != 0) return s > 0;
     return InSphereSoS(a, b, c, d, q) > 0;
@@ -200,7 +224,7 @@ bool Builder::Conflict(uint32_t t, const Vec3d& q) const {
 // Visibility walk (stochastic: the first face tried is random, so it cannot cycle) from `start`
 // to a finite tetrahedron whose closure holds q, or to an infinite tetrahedron whose hull face q
 // sees strictly (which is then in conflict with q).
-uint32_t Builder::Locate(uint32_t start, const Vec3d& q) {
+__attribute__((noinline)) uint32_t Builder::Locate(uint32_t start, const Vec3d& q) {
     uint32_t t = start;
     if (IsInfinite(t)) {
         for (int i = 0; i < 4; ++i)
@@ -272,12 +296,12 @@ void Builder::Insert(uint32_t pi) {
     // Cavity: breadth-first over the tetrahedra in conflict. t0 is in conflict: q lies in its
     // closure but is no vertex, so strictly inside its circumsphere (or beyond its hull face).
     ++stamp_;
-    const uint32_t in = 2 * stamp_, out = 2 * stamp_ + 1;
     stack_.clear();
     cavity_.clear();
+    outside_.clear();
     boundary_.clear();
     stack_.push_back(t0);
-    mark_[t0] = in;
+    tv_[t0][0] |= kFlag;
     while (!stack_.empty()) {
         const uint32_t t = stack_.back();
         stack_.pop_back();
@@ -285,21 +309,24 @@ void Builder::Insert(uint32_t pi) {
         for (int i = 0; i < 4; ++i) {
             const uint32_t code = tn_[t][i];
             const uint32_t u = code >> 2;
-            if (mark_[u] != in && mark_[u] != out) {
+            if (InCavity(u)) continue;
+            if (!Outside(u)) {
+                // Test: flags are clear on u here, so the predicates see plain ids.
                 if (Conflict(u, q)) {
-                    mark_[u] = in;
+                    tv_[u][0] |= kFlag;
                     stack_.push_back(u);
                     continue;
                 }
-                mark_[u] = out;
+                tv_[u][1] |= kFlag;
+                outside_.push_back(u);
             }
-            if (mark_[u] == out) {
-                Boundary b{tv_[t], code, i};
-                b.v[i] = pi;
-                boundary_.push_back(b);
-            }
+            Boundary b{tv_[t], code, i};
+            b.v[0] &= kIdMask;
+            b.v[i] = pi;
+            boundary_.push_back(b);
         }
     }
+    for (uint32_t u : outside_) tv_[u][1] &= kIdMask;
 
     // Star: one new tetrahedron per boundary face, reusing the cavity's slots.
     for (uint32_t t : cavity_) {
@@ -308,8 +335,7 @@ void Builder::Insert(uint32_t pi) {
     }
     made_.clear();
     for (const Boundary& b : boundary_) {
-        const uint32_t t = NewTet();
-        tv_[t] = b.v;
+        const uint32_t t = NewTet(b.v);
         Link(t, b.face, b.outer >> 2, int(b.outer & 3u));
         made_.push_back(t);
     }
@@ -364,7 +390,6 @@ void Builder::Finish(Tetrahedralization& out) {
     uint32_t nFinite = 0;
     for (size_t t = 0; t < nt; ++t)
         if (tv_[t][0] != kDead && !IsInfinite(uint32_t(t))) id[t] = nFinite++;
-    mark_ = {};
     free_ = {};
     // Compact in place (id[t] <= t), turning neighbour codes into tetrahedron ids.
     for (size_t t = 0; t < nt; ++t) {
@@ -418,32 +443,34 @@ Result<Tetrahedralization> Delaunay3D(std::span<const Vec3d> points,
         for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
     }
 
-    Builder builder(points);
+    std::vector<Vec3d> sorted(n);
+    for (size_t k = 0; k < n; ++k) sorted[k] = points[order[k]];
+    Builder builder(std::move(sorted));
     builder.rep.resize(n);
-    for (size_t i = 0; i < n; ++i) builder.rep[i] = uint32_t(i);
+    for (size_t k = 0; k < n; ++k) builder.rep[k] = uint32_t(k);
     std::vector<uint8_t> used(n, 0);
     std::string why;
-    if (!builder.Init(order, why, used)) return MakeError("Delaunay3D", why);
+    if (!builder.Init(why, used)) return MakeError("Delaunay3D", why);
 
     // Insert (section 3: Bowyer-Watson), in spatial order.
-    for (uint32_t pi : order)
-        if (!used[pi]) builder.Insert(pi);
+    for (uint32_t k = 0; k < n; ++k)
+        if (!used[k]) builder.Insert(k);
 
     Tetrahedralization out;
     builder.Finish(out);
     out.nDuplicates = builder.nDuplicates;
-    out.representative = std::move(builder.rep);
-    if (out.nDuplicates > 0) {
-        // The kept copy of a duplicated point is the one inserted first; report the smallest
-        // input index of each group instead, in the tetrahedra too.
-        std::vector<uint32_t>& rep = out.representative;
-        std::vector<uint32_t> canon(n);
-        for (size_t i = 0; i < n; ++i) canon[i] = uint32_t(i);
-        for (size_t i = 0; i < n; ++i) canon[rep[i]] = std::min(canon[rep[i]], uint32_t(i));
-        for (size_t i = 0; i < n; ++i) rep[i] = canon[rep[i]];
-        for (auto& t : out.tets)
-            for (uint32_t& v : t) v = canon[v];
-    }
+
+    // Back to input indices. The kept copy of a duplicated point is the one inserted first;
+    // report the smallest input index of each group instead, in the tetrahedra too.
+    const std::vector<uint32_t>& rep = builder.rep;  // by insertion position
+    std::vector<uint32_t> canon(n);                  // insertion position -> input index
+    for (size_t k = 0; k < n; ++k) canon[k] = order[k];
+    if (out.nDuplicates > 0)
+        for (size_t k = 0; k < n; ++k) canon[rep[k]] = std::min(canon[rep[k]], order[k]);
+    out.representative.resize(n);
+    for (size_t k = 0; k < n; ++k) out.representative[order[k]] = canon[rep[k]];
+    for (auto& t : out.tets)
+        for (uint32_t& v : t) v = canon[v];
     return out;
 }
 

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Delaunay3D speed and peak memory on uniform random points and mesh surface samples, single
+// thread, optionally against CGAL's Delaunay_triangulation_3 on the same points.
+//
+//   delaunay_bench [--sizes 10000,100000,1000000] [--data DIR] [--no-cgal] [--repeat K]
+//
+// Each case runs in a forked child so that its peak RSS (getrusage) is its own.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/timer.h"
+#include "delaunay/delaunay.h"
+#include "math/rng.h"
+#include "mesh/surface_sampling.h"
+#include "mesh/triangle_mesh.h"
+
+#ifdef SPHOCC_HAVE_CGAL
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#endif
+
+namespace {
+
+using namespace sphocc;
+
+struct Case {
+    std::string name;
+    std::string mesh;  // empty: uniform random in the unit cube
+    size_t n;
+};
+
+std::vector<Vec3d> MakePoints(const Case& c) {
+    std::vector<Vec3d> p;
+    if (c.mesh.empty()) {
+        Rng rng(12345);
+        p.resize(c.n);
+        for (auto& q : p) q = Vec3d(rng.UniformD(), rng.UniformD(), rng.UniformD());
+        return p;
+    }
+    auto mesh = LoadMesh(c.mesh);
+    if (!mesh) {
+        std::fprintf(stderr, "%s\n", mesh.error().Message().c_str());
+        std::exit(1);
+    }
+    for (const SurfaceSample& s : SampleSurface(*mesh, c.n, 1)) p.push_back(Vec3d(s.position));
+    return p;
+}
+
+// User + system CPU seconds of this process: on a shared machine the honest speed measure.
+double CpuSeconds() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+           1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+double PeakRssMiB() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return double(ru.ru_maxrss) / 1024.0;
+}
+
+// Runs in the child: one library (0 = sphocc, 1 = CGAL), prints one table row.
+void RunCase(const Case& c, int lib, int repeat) {
+    const std::vector<Vec3d> p = MakePoints(c);
+    const double rssPoints = PeakRssMiB();
+    double best = 1e30, bestCpu = 1e30;
+    size_t nTets = 0;
+    for (int r = 0; r < repeat; ++r) {
+        Timer timer;
+        double cpu0 = CpuSeconds();
+        if (lib == 0) {
+            auto d = Delaunay3D(p);
+            if (!d) {
+                std::fprintf(stderr, "%s\n", d.error().Message().c_str());
+                std::exit(1);
+            }
+            nTets = d->tets.size();
+        } else {
+#ifdef SPHOCC_HAVE_CGAL
+            using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+            std::vector<K::Point_3> cp;
+            cp.reserve(p.size());
+            for (const Vec3d& q : p) cp.emplace_back(q.x, q.y, q.z);
+            timer.Reset();  // CGAL's input conversion is not counted
+            cpu0 = CpuSeconds();
+            CGAL::Delaunay_triangulation_3<K> dt(cp.begin(), cp.end());
+            nTets = dt.number_of_finite_cells();
+#endif
+        }
+        best = std::min(best, timer.Seconds());
+        bestCpu = std::min(bestCpu, CpuSeconds() - cpu0);
+    }
+    std::printf("%-8s %-14s %9zu %10zu %9.3f %9.3f %9.0f %9.0f\n", lib == 0 ? "sphocc" : "CGAL",
+                c.name.c_str(), p.size(), nTets, best, bestCpu, PeakRssMiB(),
+                PeakRssMiB() - rssPoints);
+    std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<size_t> sizes = {10000, 100000, 1000000};
+    std::string data = std::string(SPHOCC_SOURCE_DIR) + "/../shared/data";
+    bool cgal = true;
+    int repeat = 3;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--sizes" && i + 1 < argc) {
+            sizes.clear();
+            for (char* s = std::strtok(argv[++i], ","); s; s = std::strtok(nullptr, ","))
+                sizes.push_back(size_t(std::strtoull(s, nullptr, 10)));
+        } else if (a == "--data" && i + 1 < argc) {
+            data = argv[++i];
+        } else if (a == "--no-cgal") {
+            cgal = false;
+        } else if (a == "--repeat" && i + 1 < argc) {
+            repeat = std::max(1, std::atoi(argv[++i]));
+        } else {
+            std::fprintf(stderr,
+                         "usage: delaunay_bench [--sizes a,b,c] [--data DIR] [--no-cgal] "
+                         "[--repeat K]\n");
+            return 2;
+        }
+    }
+#ifndef SPHOCC_HAVE_CGAL
+    cgal = false;
+#endif
+    std::vector<Case> cases;
+    for (size_t n : sizes) cases.push_back({"uniform", "", n});
+    for (const char* m : {"bunny00", "knot1"}) {
+        const std::string path = data + "/" + m + ".off";
+        if (!std::filesystem::exists(path)) {
+            std::printf("# %s not found, skipped\n", path.c_str());
+            continue;
+        }
+        for (size_t n : sizes) cases.push_back({m, path, n});
+    }
+    std::printf(
+        "# single thread; wall_s, cpu_s = best of %d; peak = process peak RSS, delta = peak minus "
+        "after making the points\n",
+        repeat);
+    std::printf("%-8s %-14s %9s %10s %9s %9s %9s %9s\n", "library", "points", "n", "tets", "wall_s",
+                "cpu_s", "peakMiB", "deltaMiB");
+    std::fflush(stdout);
+    for (const Case& c : cases) {
+        for (int lib = 0; lib < (cgal ? 2 : 1); ++lib) {
+            const pid_t pid = fork();
+            if (pid == 0) {
+                RunCase(c, lib, c.n >= 1000000 ? 1 : repeat);
+                std::_Exit(0);
+            }
+            int status = 0;
+            waitpid(pid, &status, 0);
+            if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+                std::fprintf(stderr, "case %s %zu failed\n", c.name.c_str(), c.n);
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
