@@ -120,20 +120,29 @@ const char* ToString(MergeDistance d) { return d == MergeDistance::D1 ? "d1" : "
 
 const char* ToString(AreaEstimator a) {
     switch (a) {
-        case AreaEstimator::Min: return "min";
-        case AreaEstimator::Sum: return "sum";
-        case AreaEstimator::Union: return "union";
-        case AreaEstimator::Hull: return "hull";
-        case AreaEstimator::Fit: return "fit";
-        case AreaEstimator::Exact: return "exact";
+        case AreaEstimator::Min:
+            return "min";
+        case AreaEstimator::Sum:
+            return "sum";
+        case AreaEstimator::Union:
+            return "union";
+        case AreaEstimator::Hull:
+            return "hull";
+        case AreaEstimator::Fit:
+            return "fit";
+        case AreaEstimator::Exact:
+            return "exact";
     }
     return "?";
 }
 
 bool ParseMergeDistance(const char* s, MergeDistance* out) {
-    if (std::strcmp(s, "d1") == 0) *out = MergeDistance::D1;
-    else if (std::strcmp(s, "d2") == 0) *out = MergeDistance::D2;
-    else return false;
+    if (std::strcmp(s, "d1") == 0)
+        *out = MergeDistance::D1;
+    else if (std::strcmp(s, "d2") == 0)
+        *out = MergeDistance::D2;
+    else
+        return false;
     return true;
 }
 
@@ -211,12 +220,18 @@ double GssaExact(double R, double r, double d) {
 
 double Gssa(AreaEstimator estimator, double R, double r, double d) {
     switch (estimator) {
-        case AreaEstimator::Min: return GssaMin(R, r, d);
-        case AreaEstimator::Sum: return GssaSum(R, r, d);
-        case AreaEstimator::Union: return GssaUnion(R, r, d);
-        case AreaEstimator::Hull: return GssaHull(R, r, d);
-        case AreaEstimator::Fit: return GssaFit(R, r, d);
-        case AreaEstimator::Exact: return GssaExact(R, r, d);
+        case AreaEstimator::Min:
+            return GssaMin(R, r, d);
+        case AreaEstimator::Sum:
+            return GssaSum(R, r, d);
+        case AreaEstimator::Union:
+            return GssaUnion(R, r, d);
+        case AreaEstimator::Hull:
+            return GssaHull(R, r, d);
+        case AreaEstimator::Fit:
+            return GssaFit(R, r, d);
+        case AreaEstimator::Exact:
+            return GssaExact(R, r, d);
     }
     return GssaMin(R, r, d);
 }

@@ -36,12 +36,12 @@ bool ParseAreaEstimator(const char* s, AreaEstimator* out);
 
 // GSSA estimators for radii R >= r >= 0 and centre distance d >= 0 (any order of R, r accepted:
 // they are swapped). All return an area (the 4 pi R_eq^2 of the equivalent sphere).
-double GssaSum(double R, double r, double d);      // 3.3.2: 4 pi R^2 + 4 pi r^2
-double GssaUnion(double R, double r, double d);    // 3.3.3: surface area of the union
-double GssaHull(double R, double r, double d);     // 3.3.4: surface area of the convex hull
-double GssaMin(double R, double r, double d);      // min of the three
+double GssaSum(double R, double r, double d);          // 3.3.2: 4 pi R^2 + 4 pi r^2
+double GssaUnion(double R, double r, double d);        // 3.3.3: surface area of the union
+double GssaHull(double R, double r, double d);         // 3.3.4: surface area of the convex hull
+double GssaMin(double R, double r, double d);          // min of the three
 double GssaPaperFitRaw(double R, double r, double d);  // 3.3.5 closed form as read, unclamped
-double GssaFit(double R, double r, double d);      // paper fit clamped (see AreaEstimator::Fit)
+double GssaFit(double R, double r, double d);          // paper fit clamped (see AreaEstimator::Fit)
 // The exact line measure by quadrature (slow, about 1 us); GssaExact interpolates a table of it.
 double GssaExactQuadrature(double R, double r, double d);
 double GssaExact(double R, double r, double d);

@@ -10,6 +10,7 @@
 #include "core/log.h"
 #include "core/timer.h"
 #include "delaunay/delaunay.h"
+#include "math/rng.h"
 #include "mesh/surface_sampling.h"
 #include "spheres/sphere_set.h"
 
@@ -41,8 +42,8 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tets.size(), 512), [&](const auto& range) {
         for (size_t t = range.begin(); t < range.end(); ++t) {
             const auto& tet = tets[t];
-            SphereD s = Circumsphere(points[tet[0]], points[tet[1]], points[tet[2]],
-                                     points[tet[3]]);
+            SphereD s =
+                Circumsphere(points[tet[0]], points[tet[1]], points[tet[2]], points[tet[3]]);
             // Section 3.1: inner when the sphere's outward normal (p - c) and the surface
             // normal n make an angle of at most pi/2 at all four nodes. A non-finite centre
             // fails this comparison and is counted below.
@@ -59,8 +60,8 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
             spheres[t] = s;
             // Filters, cheapest first (NOTES.md section 6).
             const Vec3d& c = s.centre;
-            if (c.x < box.lower.x || c.y < box.lower.y || c.z < box.lower.z ||
-                c.x > box.upper.x || c.y > box.upper.y || c.z > box.upper.z) {
+            if (c.x < box.lower.x || c.y < box.lower.y || c.z < box.lower.z || c.x > box.upper.x ||
+                c.y > box.upper.y || c.z > box.upper.z) {
                 verdict[t] = kOutsideBox;
                 continue;
             }
@@ -82,12 +83,23 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
     SphereGenStats local;
     for (size_t t = 0; t < tets.size(); ++t) {
         switch (verdict[t]) {
-            case kKept: out.push_back(spheres[t]); break;
-            case kNonFinite: local.nNonFinite++; break;
-            case kOutsideBox: local.nOutsideBox++; break;
-            case kProtruding: local.nProtruding++; break;
-            case kOutside: local.nOutside++; break;
-            default: break;
+            case kKept:
+                out.push_back(spheres[t]);
+                break;
+            case kNonFinite:
+                local.nNonFinite++;
+                break;
+            case kOutsideBox:
+                local.nOutsideBox++;
+                break;
+            case kProtruding:
+                local.nProtruding++;
+                break;
+            case kOutside:
+                local.nOutside++;
+                break;
+            default:
+                break;
         }
         if (verdict[t] != kRejected && verdict[t] != kNonFinite) local.nNormalTest++;
     }
@@ -114,13 +126,14 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
     Timer timer;
     TriangleMesh oriented = OrientOutward(mesh, &st.orientation);
     const OrientationReport& o = st.orientation;
-    TriangleMesh filterMesh = params.capHoles ? CapHoles(oriented, &st.orientation.nHoles)
-                                              : oriented;
+    TriangleMesh filterMesh =
+        params.capHoles ? CapHoles(oriented, &st.orientation.nHoles) : oriented;
     if (o.nBoundaryEdges > 0 || o.nNonManifoldEdges > 0) {
-        LogWarning("%s is not closed (%zu boundary, %zu non-manifold edges, %zu holes%s); inner "
-                   "spheres are filtered against the mesh with its holes capped",
-                   where.c_str(), o.nBoundaryEdges, o.nNonManifoldEdges, o.nHoles,
-                   params.capHoles ? " capped" : ", not capped");
+        LogWarning(
+            "%s is not closed (%zu boundary, %zu non-manifold edges, %zu holes%s); inner "
+            "spheres are filtered against the mesh with its holes capped",
+            where.c_str(), o.nBoundaryEdges, o.nNonManifoldEdges, o.nHoles,
+            params.capHoles ? " capped" : ", not capped");
     }
     if (o.nConflicts > 0) {
         LogWarning("%s: %zu edges join triangles that cannot be oriented consistently",
@@ -156,7 +169,8 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
 
     // 3-4. Inner tetrahedra and their circumspheres, filtered.
     timer.Reset();
-    std::vector<SphereD> initial = InnerSpheres(points, normals, del->tets, filterMesh, params, &st);
+    std::vector<SphereD> initial =
+        InnerSpheres(points, normals, del->tets, filterMesh, params, &st);
     st.tFilter = timer.Seconds();
     if (initial.empty()) {
         return MakeError(where, "no interior sphere survived the filters (" +
@@ -168,8 +182,29 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
     timer.Reset();
     result.tree = GreedyMerge(initial, params.distance, params.area);
     st.tMerge = timer.Seconds();
+
+    // Lines for the per-cut radius factor (against the mesh as given, holes and all: the factor
+    // matches what a line test of the original mesh measures).
+    if (params.calibrate) {
+        timer.Reset();
+        SPHOCC_TRY(GssaMeter meter, GssaMeter::Build(mesh, params.calibrationLines,
+                                                     HashCombine(params.seed, 0xca1ull)));
+        result.calibration = std::make_shared<const GssaMeter>(std::move(meter));
+        st.tCalibrate = timer.Seconds();
+    }
     st.tTotal = total.Seconds();
     return result;
+}
+
+std::vector<Sphere> GeneratedSpheres::Spheres(size_t n, double* factor) const {
+    std::vector<Sphere> spheres = tree.Cut(n);
+    double f = 1.0;
+    if (calibration && !spheres.empty()) {
+        f = RadiusFactor(calibration->Lines(), spheres, calibration->MeshProbability());
+        ScaleRadii(spheres, f);
+    }
+    if (factor) *factor = f;
+    return spheres;
 }
 
 }  // namespace sphocc

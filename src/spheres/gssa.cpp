@@ -120,10 +120,9 @@ class SphereBvh {
         Vec3f ext = cbox.Diagonal();
         int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
         uint32_t mid = (begin + end) / 2;
-        std::nth_element(spheres_.begin() + begin, spheres_.begin() + mid, spheres_.begin() + end,
-                         [axis](const Sphere& x, const Sphere& y) {
-                             return x.centre[axis] < y.centre[axis];
-                         });
+        std::nth_element(
+            spheres_.begin() + begin, spheres_.begin() + mid, spheres_.begin() + end,
+            [axis](const Sphere& x, const Sphere& y) { return x.centre[axis] < y.centre[axis]; });
         Build(begin, mid);
         uint32_t right = uint32_t(nodes_.size());
         Build(mid, end);

@@ -103,7 +103,7 @@ class SphereKdTree {
             if (node.leaf != kNone) {
                 for (uint32_t j : leafItems_[node.leaf]) {
                     if (j == id) continue;
-                    double d = SphereDistance(kind_, q, spheres_[j]);
+                    double d = Dist(q, spheres_[j]);
                     if (d < bestD || (d == bestD && j < best)) {
                         bestD = d;
                         best = j;
@@ -136,6 +136,11 @@ class SphereKdTree {
         uint32_t leaf = kNone;  // index into leafItems_ for leaves
     };
 
+    double Dist(const SphereD& a, const SphereD& b) const {
+        double d = Distance(a.centre, b.centre);
+        return kind_ == MergeDistance::D1 ? d : d - std::fabs(a.radius - b.radius);
+    }
+
     double Bound(const SphereD& q, const Node& node) const {
         if (node.live == 0) return std::numeric_limits<double>::infinity();
         Vec3d lo = node.box.lower - q.centre, hi = q.centre - node.box.upper;
@@ -155,14 +160,26 @@ class SphereKdTree {
             for (size_t i = begin; i < end; ++i) Insert(ids[i], n);
             return n;
         }
+        // Split in (x, y, z, r): D2 counts a radius difference like a centre distance, so
+        // nodes with a narrow radius range give tight bounds (a node holding one large sphere
+        // among small ones would otherwise be opened by every query within that radius).
         Bounds3d box;
-        for (size_t i = begin; i < end; ++i) box.Extend(spheres_[ids[i]].centre);
+        double rLo = std::numeric_limits<double>::infinity(), rHi = -rLo;
+        for (size_t i = begin; i < end; ++i) {
+            box.Extend(spheres_[ids[i]].centre);
+            rLo = std::min(rLo, spheres_[ids[i]].radius);
+            rHi = std::max(rHi, spheres_[ids[i]].radius);
+        }
         Vec3d ext = box.Diagonal();
         int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+        if (kind_ == MergeDistance::D2 && rHi - rLo > ext[axis]) axis = 3;
+        auto key = [&](uint32_t i) {
+            return axis == 3 ? spheres_[i].radius : spheres_[i].centre[axis];
+        };
         size_t mid = (begin + end) / 2;
         std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
                          [&](uint32_t a, uint32_t b) {
-                             double ca = spheres_[a].centre[axis], cb = spheres_[b].centre[axis];
+                             double ca = key(a), cb = key(b);
                              return ca < cb || (ca == cb && a < b);
                          });
         uint32_t left = Build(ids, begin, mid, n);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Greedy sphere merging (paper section 3.2) recorded as a merge tree that any count can be cut from.
+// Greedy sphere merging (paper section 3.2) recorded as a merge tree that any count can be cut
+// from.
 #pragma once
 
 #include <cstddef>
@@ -53,8 +54,7 @@ class MergeTree {
 // (section 3.2): only the new sphere and spheres whose partner disappeared are searched again.
 // Ties are broken by sphere id, so the result depends only on the input. Precondition: finite
 // centres and radii >= 0.
-MergeTree GreedyMerge(std::span<const SphereD> initial, MergeDistance distance,
-                      AreaEstimator area);
+MergeTree GreedyMerge(std::span<const SphereD> initial, MergeDistance distance, AreaEstimator area);
 
 std::vector<Sphere> ToFloat(std::span<const SphereD> spheres);
 

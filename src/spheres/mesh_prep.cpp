@@ -15,9 +15,9 @@ namespace sphocc {
 namespace {
 
 struct EdgeUse {
-    uint64_t key;      // (min vertex << 32) | max vertex
+    uint64_t key;  // (min vertex << 32) | max vertex
     uint32_t tri;
-    bool forward;      // the triangle walks the edge from min to max
+    bool forward;  // the triangle walks the edge from min to max
 };
 
 std::vector<EdgeUse> SortedEdges(const TriangleMesh& mesh) {
@@ -152,8 +152,10 @@ TriangleMesh CapHoles(const TriangleMesh& oriented, size_t* nHoles) {
         while (j < edges.size() && edges[j].key == edges[i].key) ++j;
         if (j - i == 1) {
             uint32_t lo = uint32_t(edges[i].key >> 32), hi = uint32_t(edges[i].key);
-            if (edges[i].forward) next.emplace(lo, hi);
-            else next.emplace(hi, lo);
+            if (edges[i].forward)
+                next.emplace(lo, hi);
+            else
+                next.emplace(hi, lo);
         }
         i = j;
     }
@@ -318,8 +320,8 @@ double TriangleBvh::SquaredDistance(const Vec3d& p) const {
         if (BoxDistanceSquared(node.box, p) >= best) continue;
         if (node.count > 0) {
             for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-                Vec3d q = ClosestPointOnTriangle(p, ToD(tris_[i][0]), ToD(tris_[i][1]),
-                                                 ToD(tris_[i][2]));
+                Vec3d q =
+                    ClosestPointOnTriangle(p, ToD(tris_[i][0]), ToD(tris_[i][1]), ToD(tris_[i][2]));
                 best = std::min(best, LengthSquared(q - p));
             }
             continue;
@@ -355,8 +357,8 @@ double TriangleBvh::WindingNumber(const Vec3d& p, double beta) const {
         }
         if (node.count > 0) {
             for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-                omega += SolidAngle(ToD(tris_[i][0]) - p, ToD(tris_[i][1]) - p,
-                                    ToD(tris_[i][2]) - p);
+                omega +=
+                    SolidAngle(ToD(tris_[i][0]) - p, ToD(tris_[i][1]) - p, ToD(tris_[i][2]) - p);
             }
             continue;
         }

@@ -14,13 +14,13 @@
 namespace sphocc {
 
 struct OrientationReport {
-    size_t nWelded = 0;           // vertices merged with an identical earlier position
-    size_t nComponents = 0;       // edge-connected components
-    size_t nBoundaryEdges = 0;    // edges used by one triangle (the mesh is open)
-    size_t nNonManifoldEdges = 0; // edges used by more than two triangles
-    size_t nConflicts = 0;        // manifold edges left inconsistent (non-orientable surface)
-    size_t nFlipped = 0;          // triangles whose winding was reversed
-    size_t nHoles = 0;            // boundary loops found (and capped by CapHoles)
+    size_t nWelded = 0;            // vertices merged with an identical earlier position
+    size_t nComponents = 0;        // edge-connected components
+    size_t nBoundaryEdges = 0;     // edges used by one triangle (the mesh is open)
+    size_t nNonManifoldEdges = 0;  // edges used by more than two triangles
+    size_t nConflicts = 0;         // manifold edges left inconsistent (non-orientable surface)
+    size_t nFlipped = 0;           // triangles whose winding was reversed
+    size_t nHoles = 0;             // boundary loops found (and capped by CapHoles)
     bool Closed() const { return nBoundaryEdges == 0 && nNonManifoldEdges == 0; }
 };
 
@@ -49,9 +49,9 @@ class TriangleBvh {
   private:
     struct Node {
         Bounds3f box;
-        Vec3d centre;       // area-weighted centroid of the triangles below
-        Vec3d vectorArea;   // sum of the triangles' area-weighted normals
-        double radius = 0;  // of a ball around `centre` holding every triangle below
+        Vec3d centre;                   // area-weighted centroid of the triangles below
+        Vec3d vectorArea;               // sum of the triangles' area-weighted normals
+        double radius = 0;              // of a ball around `centre` holding every triangle below
         uint32_t first = 0, count = 0;  // leaf: triangle range in order_; inner: count = 0
         uint32_t right = 0;             // inner: second child (first child is the next node)
     };

@@ -47,8 +47,8 @@ Result<SphereFile> ParseSphereFile(const std::string& text, const std::string& w
     if (version->get<long long>() != kSphereFormatVersion) {
         return MakeError(where + ": field \"version\"",
                          "unsupported version " + std::to_string(version->get<long long>()) +
-                             " (this build reads version " +
-                             std::to_string(kSphereFormatVersion) + ")");
+                             " (this build reads version " + std::to_string(kSphereFormatVersion) +
+                             ")");
     }
     SphereFile out;
     if (auto mesh = doc.find("mesh"); mesh != doc.end()) {

@@ -4,10 +4,9 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "math/sphere.h"
@@ -20,7 +19,7 @@ inline constexpr int kSphereFormatVersion = 1;
 // What a sphere file holds. `parameters` and `stats` are free-form objects (how the set was made
 // and its measured quality); readers must not depend on their keys.
 struct SphereFile {
-    std::string mesh;                        // name of the mesh the set approximates
+    std::string mesh;  // name of the mesh the set approximates
     nlohmann::json parameters = nlohmann::json::object();
     nlohmann::json stats = nlohmann::json::object();
     std::vector<Sphere> spheres;

@@ -5,18 +5,20 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 
 #include "core/error.h"
 #include "mesh/triangle_mesh.h"
+#include "spheres/gssa.h"
 #include "spheres/merge_tree.h"
 #include "spheres/mesh_prep.h"
 
 namespace sphocc {
 
 struct SphereGenParams {
-    size_t nSamples = 0;                            // 0: DefaultSampleCount(mesh)
-    MergeDistance distance = MergeDistance::D2;     // D2 beat D1 in every measurement
-    AreaEstimator area = AreaEstimator::Exact;      // see docs/sphere-generation.md
+    size_t nSamples = 0;                         // 0: DefaultSampleCount(mesh)
+    MergeDistance distance = MergeDistance::D2;  // D2 beat D1 in every measurement
+    AreaEstimator area = AreaEstimator::Exact;   // see docs/sphere-generation.md
     uint64_t seed = 1;
     // Filters on the inner tetrahedra's circumspheres (docs/sphere-generation.md). A sphere is
     // dropped when its centre is outside the mesh (winding number < 0.5, holes capped) or when
@@ -25,6 +27,11 @@ struct SphereGenParams {
     double protrusion = 0.15;
     bool insideTest = true;
     bool capHoles = true;
+    // NOTES.md section 6: one global radius factor per cut, chosen so that the set's hit
+    // probability on `calibrationLines` isotropic random lines (independent of any evaluation
+    // lines) equals the mesh's. Applied by GeneratedSpheres::Spheres, not stored in the tree.
+    bool calibrate = true;
+    size_t calibrationLines = 100000;
 };
 
 // What each stage kept and how long it took (seconds, wall clock).
@@ -33,20 +40,26 @@ struct SphereGenStats {
     OrientationReport orientation;
     size_t nSamples = 0, nDuplicates = 0;
     size_t nTets = 0;
-    size_t nHullTets = 0;        // finite tetrahedra with a face on the convex hull
-    size_t nNormalTest = 0;      // passed the normal test at all four nodes (section 3.1)
-    size_t nNonFinite = 0;       // of those: circumcentre not finite
-    size_t nOutsideBox = 0;      // ... centre outside the mesh's bounding box ("far off")
-    size_t nProtruding = 0;      // ... reaching beyond the triangles by more than the bound
-    size_t nOutside = 0;         // ... centre outside the mesh (winding number)
-    size_t nInitial = 0;         // initial spheres = survivors
-    double tPrepare = 0, tSample = 0, tDelaunay = 0, tFilter = 0, tMerge = 0;
+    size_t nHullTets = 0;    // finite tetrahedra with a face on the convex hull
+    size_t nNormalTest = 0;  // passed the normal test at all four nodes (section 3.1)
+    size_t nNonFinite = 0;   // of those: circumcentre not finite
+    size_t nOutsideBox = 0;  // ... centre outside the mesh's bounding box ("far off")
+    size_t nProtruding = 0;  // ... reaching beyond the triangles by more than the bound
+    size_t nOutside = 0;     // ... centre outside the mesh (winding number)
+    size_t nInitial = 0;     // initial spheres = survivors
+    double tPrepare = 0, tSample = 0, tDelaunay = 0, tFilter = 0, tMerge = 0, tCalibrate = 0;
     double tTotal = 0;
 };
 
 struct GeneratedSpheres {
     MergeTree tree;
     SphereGenStats stats;
+    // Lines and mesh hits for the radius calibration; null when params.calibrate is false.
+    std::shared_ptr<const GssaMeter> calibration;
+
+    // The set of n spheres cut from the tree (clamped to [tree.MinCount(), InitialCount()]),
+    // radii scaled by the calibration factor when there is one (*factor receives it, else 1).
+    std::vector<Sphere> Spheres(size_t n, double* factor = nullptr) const;
 };
 
 // Errors: an empty mesh, too few distinct or all-coplanar samples (the Delaunay's message), or

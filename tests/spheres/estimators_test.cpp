@@ -19,9 +19,9 @@ constexpr double kFourPi = 4.0 * kPiD;
 
 // Spheres at (0,0,0) radius R and (d,0,0) radius r; lines through a ball holding both.
 struct McCounts {
-    double hitEither = 0;   // x 4 pi Rb^2 = exact line measure of the union
-    double hitHull = 0;     // x 4 pi Rb^2 = area of the convex hull (convex: Cauchy-Crofton)
-    double intervals = 0;   // mean number of disjoint chords x 4 pi Rb^2 = union surface area
+    double hitEither = 0;  // x 4 pi Rb^2 = exact line measure of the union
+    double hitHull = 0;    // x 4 pi Rb^2 = area of the convex hull (convex: Cauchy-Crofton)
+    double intervals = 0;  // mean number of disjoint chords x 4 pi Rb^2 = union surface area
     double ballArea = 0;
 };
 
@@ -53,8 +53,10 @@ McCounts MonteCarlo(double R, double r, double d, size_t nLines, uint64_t seed) 
         double a0, a1, b0, b1;
         bool h1 = Chord(p, u, c1, R, &a0, &a1), h2 = Chord(p, u, c2, r, &b0, &b1);
         if (h1 || h2) either++;
-        if (h1 && h2) intervals += (a1 < b0 || b1 < a0) ? 2 : 1;
-        else if (h1 || h2) intervals += 1;
+        if (h1 && h2)
+            intervals += (a1 < b0 || b1 < a0) ? 2 : 1;
+        else if (h1 || h2)
+            intervals += 1;
         // Convex hull = union of balls B(c(t), rad(t)), t in [0, 1]; dist(line, c(t)) - rad(t)
         // is convex in t, so a ternary search finds its minimum.
         auto f = [&](double t) {
@@ -66,7 +68,10 @@ McCounts MonteCarlo(double R, double r, double d, size_t nLines, uint64_t seed) 
         double lo = 0, hi = 1;
         for (int it = 0; it < 60; ++it) {
             double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
-            if (f(m1) < f(m2)) hi = m2; else lo = m1;
+            if (f(m1) < f(m2))
+                hi = m2;
+            else
+                lo = m1;
         }
         if (std::min({f(0), f(1), f(0.5 * (lo + hi))}) <= 0) hull++;
     }

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Validating speed run of sphere-set generation (paper section 3) on the meshes in
+// ../shared/data (skipped when absent): per-stage times on one thread, and the GSSA ratio and
+// line Jaccard of the sets cut at 1000, 250, 100, 25 and 10 spheres.
+//   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
+//                 [--lines L] [--json FILE] [MESH...]
+#include <tbb/global_control.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/log.h"
+#include "core/timer.h"
+#include "mesh/triangle_mesh.h"
+#include "spheres/gssa.h"
+#include "spheres/sphere_set.h"
+
+using namespace sphocc;
+
+int main(int argc, char** argv) {
+    std::filesystem::path data = SPHOCC_SOURCE_DIR "/../shared/data";
+    std::vector<std::string> meshes;
+    SphereGenParams params;
+    int threads = 1;
+    size_t nLines = 200000;
+    std::string jsonOut;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        auto next = [&]() -> const char* {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "missing value after %s\n", a.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--data")
+            data = next();
+        else if (a == "--area") {
+            if (!ParseAreaEstimator(next(), &params.area)) return 2;
+        } else if (a == "--distance") {
+            if (!ParseMergeDistance(next(), &params.distance)) return 2;
+        } else if (a == "--samples")
+            params.nSamples = std::strtoull(next(), nullptr, 10);
+        else if (a == "--threads")
+            threads = std::atoi(next());
+        else if (a == "--lines")
+            nLines = std::strtoull(next(), nullptr, 10);
+        else if (a == "--protrusion")
+            params.protrusion = std::atof(next());
+        else if (a == "--calibrate")
+            params.calibrate = std::atoi(next()) != 0;
+        else if (a == "--json")
+            jsonOut = next();
+        else
+            meshes.push_back(a);
+    }
+    if (meshes.empty()) {
+        for (const char* m : {"knot1", "fandisk", "cow", "bull", "bunny00"}) {
+            auto p = data / (std::string(m) + ".off");
+            if (std::filesystem::exists(p)) meshes.push_back(p.string());
+        }
+    }
+    if (meshes.empty()) {
+        std::printf("spheres_bench: no meshes (looked in %s); nothing to do\n", data.c_str());
+        return 0;
+    }
+    SetLogLevel(LogLevel::Warning);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    std::printf("# spheres_bench: compiler %s, %d thread(s), area %s, distance %s, lines %zu\n",
+                __VERSION__, threads, ToString(params.area), ToString(params.distance), nLines);
+    nlohmann::json all = nlohmann::json::array();
+    const size_t counts[] = {1000, 250, 100, 25, 10};
+    for (const std::string& path : meshes) {
+        Timer load;
+        auto mesh = LoadMesh(path);
+        if (!mesh) {
+            std::fprintf(stderr, "%s\n", mesh.error().Message().c_str());
+            continue;
+        }
+        double tLoad = load.Seconds();
+        auto gen = GenerateSpheres(*mesh, params);
+        if (!gen) {
+            std::fprintf(stderr, "%s\n", gen.error().Message().c_str());
+            continue;
+        }
+        Timer cut;
+        auto s100 = gen->tree.Cut(100);
+        double tCut = cut.Seconds();
+        const SphereGenStats& st = gen->stats;
+        std::printf(
+            "\n## %s: %zu triangles, %zu samples, %zu tets (%zu on hull), %zu pass the "
+            "normal test, filtered: %zu non-finite, %zu outside box, %zu protruding, "
+            "%zu outside; %zu initial spheres\n",
+            std::filesystem::path(path).filename().c_str(), st.nTriangles, st.nSamples, st.nTets,
+            st.nHullTets, st.nNormalTest, st.nNonFinite, st.nOutsideBox, st.nProtruding,
+            st.nOutside, st.nInitial);
+        std::printf(
+            "time (s): load %.3f prepare %.3f sample %.3f delaunay %.3f filter %.3f merge "
+            "%.3f calibrate %.3f | pipeline %.3f (+ load = %.3f), cut(100) %.4f\n",
+            tLoad, st.tPrepare, st.tSample, st.tDelaunay, st.tFilter, st.tMerge, st.tCalibrate,
+            st.tTotal, st.tTotal + tLoad, tCut);
+        auto meter = GssaMeter::Build(*mesh, nLines, 12345);
+        if (!meter) return 1;
+        nlohmann::json rec = {{"mesh", std::filesystem::path(path).stem().string()},
+                              {"triangles", st.nTriangles},
+                              {"initial", st.nInitial},
+                              {"time_load", tLoad},
+                              {"time_pipeline", st.tTotal},
+                              {"time_delaunay", st.tDelaunay},
+                              {"time_filter", st.tFilter},
+                              {"time_merge", st.tMerge}};
+        GssaResult r0 = meter->Measure(gen->tree.Cut(gen->tree.InitialCount()));
+        std::printf(
+            "| count | GSSA ratio | Jaccard |\n|---|---|---|\n| %zu (initial) | %.3f | "
+            "%.3f |\n",
+            st.nInitial, r0.ratio, r0.jaccard);
+        for (size_t n : counts) {
+            if (n > gen->tree.InitialCount()) continue;
+            GssaResult r = meter->Measure(gen->Spheres(n));
+            std::printf("| %zu | %.3f | %.3f |\n", n, r.ratio, r.jaccard);
+            rec["ratio"][std::to_string(n)] = r.ratio;
+            rec["jaccard"][std::to_string(n)] = r.jaccard;
+        }
+        all.push_back(rec);
+        std::fflush(stdout);
+    }
+    if (!jsonOut.empty()) std::ofstream(jsonOut) << all.dump(2) << "\n";
+    return 0;
+}
