@@ -151,7 +151,7 @@ inline constexpr float kConeCullAllowance = 1e-5f;
 // returns their count. sk[i] = sqrt(K); the arrays are padded to a multiple of N.
 template <int N>
 size_t ConeCull(const SphereTermsSoA& s, const float* sk, size_t nSpheres, Vec3f m, float cMax,
-                float zMax, uint32_t* out) {
+                float zMax, uint32_t* out, uint32_t indexBase = 0) {
     using vf = vfloat<N>;
     vf mx = vf::Broadcast(m.x), my = vf::Broadcast(m.y), mz = vf::Broadcast(m.z);
     vf c = vf::Broadcast(cMax), zm = vf::Broadcast(zMax);
@@ -166,7 +166,7 @@ size_t ConeCull(const SphereTermsSoA& s, const float* sk, size_t nSpheres, Vec3f
         uint32_t bits = ((d2 <= keep2) & (vf::Load(s.t + i) <= zm)).Bits();
         if (nSpheres - i < size_t(N)) bits &= LowLanes<N>(int(nSpheres - i));
         while (bits) {
-            out[n++] = uint32_t(i + std::countr_zero(bits));
+            out[n++] = indexBase + uint32_t(i + std::countr_zero(bits));
             bits &= bits - 1;
         }
     }
@@ -202,6 +202,43 @@ uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, 
     vf nd = Fma(vf::Broadcast(n.z), dz, Fma(vf::Broadcast(n.y), dy, vf::Broadcast(n.x) * dx));
     vbool<N> keep = (rad > zero) & ~(nd < zero - rad);
     if (doubleRadius) keep = keep & ~(tt < vf(4.0f) * rr);
+    return keep.Bits() & AllLanes<N>();
+}
+
+// Absolute allowance of the cluster cone: the float directions u and v are within about 3e-7 of
+// exact unit vectors, so the float test accepts lights up to about 1e-6 (in chord) outside the
+// exact cone of a sphere, which the exact cluster cone must cover (docs/occlusion.md).
+inline constexpr float kClusterChordAllowance = 4e-6f;
+
+// Cluster terms for clusters [i, i + N) (balls of centre c and radius R, each containing its
+// spheres): the direction u to c, a chord bound sk with |v - u| <= sk for every light direction
+// v that the float test of any sphere inside can accept, and tMin <= t of every sphere inside.
+// With x inside the ball, sk = 3 (every direction). The lanes returned are the clusters not
+// entirely behind the tangent plane of x (nScale >= max(1, |n|); n = 0 disables the rejection) and
+// with R > 0. out: ux, uy, uz, sk, tMin, N each. Used with ConeCull (the tMin array as t).
+template <int N>
+uint32_t DeriveClusterVector(Vec3f x, Vec3f n, float nScale, const float* cx, const float* cy,
+                             const float* cz, const float* radius, size_t i, float* out) {
+    using vf = vfloat<N>;
+    vf zero(0.0f), margin(1e-5f);
+    vf dx = vf::Load(cx + i) - vf::Broadcast(x.x), dy = vf::Load(cy + i) - vf::Broadcast(x.y);
+    vf dz = vf::Load(cz + i) - vf::Broadcast(x.z), rad = vf::Load(radius + i);
+    vf tt = Fma(dz, dz, Fma(dy, dy, dx * dx));
+    vf t = Sqrt(tt);
+    vf rr = rad * rad;
+    vbool<N> inside = tt <= rr * vf(1.0f + 1e-5f);
+    vf rho2 = rr / tt;
+    vf cosGamma = Sqrt(vf(1.0f) - rho2);
+    vf sk = Sqrt((vf(2.0f) * rho2) / (vf(1.0f) + cosGamma)) + vf(kClusterChordAllowance);
+    vbool<N> positive = t > zero;
+    Select(positive, dx / t, zero).Store(out);
+    Select(positive, dy / t, zero).Store(out + N);
+    Select(positive, dz / t, zero).Store(out + 2 * N);
+    Select(inside, vf(3.0f), sk).Store(out + 3 * N);
+    (t - rad - margin * (t + rad)).Store(out + 4 * N);
+    vf nd = Fma(vf::Broadcast(n.z), dz, Fma(vf::Broadcast(n.y), dy, vf::Broadcast(n.x) * dx));
+    vf behind = zero - (rad + margin * (t + rad)) * vf::Broadcast(nScale);
+    vbool<N> keep = (rad > zero) & ~(nd < behind);
     return keep.Bits() & AllLanes<N>();
 }
 

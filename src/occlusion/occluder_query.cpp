@@ -83,7 +83,10 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     options_ = options;
     search_ = ResolveSearch(options.search, set.Size());
     nTerms_ = 0;
-    if (search_ != OccluderSearch::Linear) return;
+    if (search_ != OccluderSearch::Linear) {
+        ResetClusters();
+        return;
+    }
 
     // Precompute u, t and the cone chord of every surviving sphere (paper section 2), N spheres
     // at a time; the survivors of the rejections are compacted to the front.
@@ -110,7 +113,10 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     PadTerms(base, stride_, nTerms_, RoundUp(nTerms_));
 }
 
+// The light terms of cone_test.h's DeriveLight, N lights at a time (bit-identical: the same
+// float operations; padding lanes have w = 0 and come out degenerate).
 void OccluderQuery::DeriveLights(std::span<const Vec3f> lights) const {
+    using vf = vfloat<N>;
     size_t stride = RoundUp(lights.size());
     if (lightStride_ < stride) {
         lightStride_ = stride;
@@ -118,12 +124,21 @@ void OccluderQuery::DeriveLights(std::span<const Vec3f> lights) const {
     }
     float* base = lightTerms_.data();
     size_t s = lightStride_;
-    for (size_t i = 0; i < stride; ++i) {
-        LightTerms l = i < lights.size() ? DeriveLight(x_, lights[i]) : LightTerms{0, 0, 0, -1};
-        base[i] = l.vx;
-        base[s + i] = l.vy;
-        base[2 * s + i] = l.vz;
-        base[3 * s + i] = l.z;
+    float *vx = base, *vy = base + s, *vz = base + 2 * s, *z = base + 3 * s;
+    for (size_t i = 0; i < lights.size(); ++i) {
+        vx[i] = lights[i].x - x_.x, vy[i] = lights[i].y - x_.y, vz[i] = lights[i].z - x_.z;
+    }
+    for (size_t i = lights.size(); i < stride; ++i) vx[i] = vy[i] = vz[i] = 0;
+    const vf zero(0.0f), inf(kInf);
+    for (size_t i = 0; i < stride; i += N) {
+        vf wx = vf::Load(vx + i), wy = vf::Load(vy + i), wz = vf::Load(vz + i);
+        vf zz = Fma(wz, wz, Fma(wy, wy, wx * wx));
+        vf d = Sqrt(zz);
+        vbool<N> valid = (d > zero) & (zz < inf);
+        Select(valid, wx / d, zero).Store(vx + i);
+        Select(valid, wy / d, zero).Store(vy + i);
+        Select(valid, wz / d, zero).Store(vz + i);
+        Select(valid, d, vf(-1.0f)).Store(z + i);
     }
 }
 
@@ -178,81 +193,99 @@ void OccluderQuery::LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t
     BatchKernel<N>(lv, lights.size(), spheres, nSpheres, blocked.data());
 }
 
-// Section 4.1's acceleration, first level: the spheres that may block any segment from x to the
-// ball of the batch's lights, found by descending the hierarchy; their terms go to scratch_.
-size_t OccluderQuery::CullCandidates(const BallD& lightBall) const {
+// Tree, per point (paper section 4.1's acceleration): the cluster cones of every cluster not
+// entirely behind the tangent plane, N clusters at a time, compacted.
+void OccluderQuery::ResetClusters() {
     const OccluderSet& set = *set_;
-    size_t stride = RoundUp(set.Size());
-    if (scratch_.size() < kTermArrays * stride) scratch_.assign(kTermArrays * stride, 0.0f);
-    scratchStride_ = scratch_.size() / kTermArrays;
-    float* dst = scratch_.data();
-    std::span<const SphereNode> nodes = set.Nodes();
-    std::span<const uint32_t> order = set.Order();
-    const float *cx = set.Cx(), *cy = set.Cy(), *cz = set.Cz(), *r = set.Radius();
-    BallD point{Vec3d(x_), 0.0};
-    size_t m = 0;
-    if (!nodes.empty()) {
-        stack_.clear();
-        stack_.push_back(0);
-        while (!stack_.empty()) {
-            uint32_t index = stack_.back();
-            stack_.pop_back();
-            const SphereNode& node = nodes[index];
-            // Cull the node's ball; at a leaf, each sphere.
-            if (!SphereMayBlock(point, lightBall, Vec3d(node.cx, node.cy, node.cz), node.radius,
-                                node.radius)) {
-                continue;
-            }
-            if (node.count == 0) {
-                stack_.push_back(node.first);
-                stack_.push_back(index + 1);
-                continue;
-            }
-            for (uint32_t k = node.first; k < node.first + node.count; ++k) {
-                uint32_t i = order[k];
-                if (!Keep(i)) continue;
-                if (!SphereMayBlock(point, lightBall, Vec3d(cx[i], cy[i], cz[i]), r[i])) continue;
-                StoreTerms(dst, scratchStride_, m++, DeriveSphere(x_, cx[i], cy[i], cz[i], r[i]));
+    size_t nClusters = set.NumClusters();
+    size_t stride = RoundUp(nClusters);
+    if (clusterStride_ != stride || clusterTerms_.size() != 5 * stride) {
+        clusterStride_ = stride;
+        clusterTerms_.assign(5 * stride, 0.0f);
+        clusterIds_.assign(stride, 0);
+    }
+    size_t lanes = nClusters * OccluderSet::kClusterSize;
+    if (clusterLanes_ != lanes || clusterSpheres_.size() != kTermArrays * lanes) {
+        clusterLanes_ = lanes;
+        clusterSpheres_.assign(kTermArrays * lanes, 0.0f);
+        derivedEpoch_.assign(nClusters, 0);
+        epoch_ = 0;
+    }
+    if (++epoch_ == 0) {
+        std::fill(derivedEpoch_.begin(), derivedEpoch_.end(), 0u);
+        epoch_ = 1;
+    }
+    float nScale = std::max(1.0f, Length(n_)) * (1.0f + 1e-6f);
+    float* base = clusterTerms_.data();
+    alignas(64) float lanesOut[5 * N];
+    nLiveClusters_ = 0;
+    for (size_t i = 0; i < nClusters; i += N) {
+        uint32_t keep = DeriveClusterVector<N>(x_, n_, nScale, set.ClusterCx(), set.ClusterCy(),
+                                               set.ClusterCz(), set.ClusterRadius(), i, lanesOut);
+        if (nClusters - i < size_t(N)) keep &= LowLanes<N>(int(nClusters - i));
+        while (keep) {
+            int j = std::countr_zero(keep);
+            keep &= keep - 1;
+            for (int a = 0; a < 5; ++a) base[a * stride + nLiveClusters_] = lanesOut[a * N + j];
+            clusterIds_[nLiveClusters_++] = uint32_t(i + j);
+        }
+    }
+    // Padding: tMin = inf never passes the cull's t test.
+    for (size_t j = nLiveClusters_; j < stride; ++j) {
+        base[j] = base[stride + j] = base[2 * stride + j] = 0;
+        base[3 * stride + j] = -1.0f;
+        base[4 * stride + j] = kInf;
+    }
+    nTerms_ = nLiveClusters_;
+}
+
+// The terms of one cluster's spheres (its kClusterSize lanes), rejected lanes neutralised.
+void OccluderQuery::DeriveCluster(uint32_t cluster) const {
+    const OccluderSet& set = *set_;
+    constexpr size_t kLanes = OccluderSet::kClusterSize;
+    const bool doubleRadius = options_.selfShadow == SelfShadow::DoubleRadius;
+    const bool exclude = options_.selfShadow == SelfShadow::ExcludeObject;
+    const uint32_t* index = set.ClusterSphereIndex();
+    float* base = clusterSpheres_.data();
+    size_t stride = clusterLanes_;
+    alignas(64) float lanes[kTermArrays * N];
+    for (size_t o = 0; o < kLanes; o += N) {
+        size_t i = cluster * kLanes + o;
+        uint32_t keep = DeriveSphereVector<N>(x_, n_, set.ClusterSphereCx(), set.ClusterSphereCy(),
+                                              set.ClusterSphereCz(), set.ClusterSphereRadius(), i,
+                                              doubleRadius, lanes);
+        for (int j = 0; j < N; ++j) {
+            bool kept = (keep >> j) & 1u;
+            if (kept && exclude && set.ObjectId(index[i + j]) == options_.object) kept = false;
+            if (kept) {
+                for (int a = 0; a < kTermArrays; ++a) base[a * stride + i + j] = lanes[a * N + j];
+            } else {
+                PadTerms(base, stride, i + j, i + j + 1);
             }
         }
     }
-    PadTerms(dst, scratchStride_, m, RoundUp(m));
-    return m;
+    derivedEpoch_[cluster] = epoch_;
 }
 
 void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
     DeriveLights(lights);
     const float* lb = lightTerms_.data();
     LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
+    const float* cb = clusterTerms_.data();
+    size_t cs = clusterStride_;
+    // The cluster terms in ConeCull's layout: sk in the k slot is unused there, tMin as t.
+    SphereTermsSoA clusters{cb, cb + cs, cb + 2 * cs, cb + 3 * cs, cb + 4 * cs};
+    const float* clusterSk = cb + 3 * cs;
+    const float* sb = clusterSpheres_.data();
+    size_t ss = clusterLanes_;
+    SphereTermsSoA spheres = TermsView(sb, ss);
+    const float* sphereSk = sb + 5 * ss;
+    if (clusterHits_.size() < nLiveClusters_) clusterHits_.resize(nLiveClusters_);
+    if (candidates_.size() < clusterLanes_) candidates_.resize(clusterLanes_);
 
-    // Level 1: the hierarchy against the ball of every (non-degenerate) light of the batch.
-    Bounds3d box;
-    for (size_t i = 0; i < lights.size(); ++i) {
-        if (lv.z[i] >= 0) box.Extend(Vec3d(lights[i]));
-    }
-    if (box.Empty()) {
-        for (size_t i = 0; i < lights.size(); ++i) blocked[i] = 0;
-        return;
-    }
-    BallD ball{box.Centre(), 0.0};
-    for (size_t i = 0; i < lights.size(); ++i) {
-        if (lv.z[i] >= 0) {
-            ball.radius = std::max(ball.radius, Distance(ball.centre, Vec3d(lights[i])));
-        }
-    }
-    size_t m = CullCandidates(ball);
-    SphereTermsSoA spheres = TermsView(scratch_.data(), scratchStride_);
-    if (lights.size() == 1) {
-        tests_ += RoundUp(m);
-        blocked[0] = AnyKernel<N>(LightTerms{lv.vx[0], lv.vy[0], lv.vz[0], lv.z[0]}, spheres, m);
-        return;
-    }
-
-    // Level 2: per vector of N lights, the cone cull of kernels.h, then the test on the rest.
-    const float* sk = scratch_.data() + 5 * scratchStride_;
-    if (candidates_.size() < m) candidates_.resize(m);
     size_t nVectors = (lights.size() + N - 1) / N;
     for (size_t v = 0; v < nVectors; ++v) {
+        // The vector's lights: mean direction m, chord radius cMax around it, farthest z.
         size_t begin = v * N, end = std::min(lights.size(), begin + N);
         float mx = 0, my = 0, mz = 0, zMax = -1.0f;
         int real = 0;
@@ -266,14 +299,27 @@ void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> 
             for (size_t i = begin; i < end; ++i) blocked[i] = 0;
             continue;
         }
-        Vec3f mean = Vec3f(mx, my, mz) / float(real);
+        Vec3f m = Vec3f(mx, my, mz) / float(real);
         float c2 = 0;
         for (size_t i = begin; i < end; ++i) {
             if (!(lv.z[i] >= 0)) continue;
-            Vec3f d(lv.vx[i] - mean.x, lv.vy[i] - mean.y, lv.vz[i] - mean.z);
+            Vec3f d(lv.vx[i] - m.x, lv.vy[i] - m.y, lv.vz[i] - m.z);
             c2 = std::max(c2, LengthSquared(d));
         }
-        size_t nc = ConeCull<N>(spheres, sk, m, mean, std::sqrt(c2), zMax, candidates_.data());
+        float cMax = std::sqrt(c2);
+        // Level 1: the clusters' cones; level 2: the spheres of each cluster that passes.
+        size_t nHits =
+            ConeCull<N>(clusters, clusterSk, nLiveClusters_, m, cMax, zMax, clusterHits_.data());
+        size_t nc = 0;
+        for (size_t h = 0; h < nHits; ++h) {
+            uint32_t cluster = clusterIds_[clusterHits_[h]];
+            if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+            size_t o = size_t(cluster) * OccluderSet::kClusterSize;
+            SphereTermsSoA local{spheres.ux + o, spheres.uy + o, spheres.uz + o, spheres.k + o,
+                                 spheres.t + o};
+            nc += ConeCull<N>(local, sphereSk + o, OccluderSet::kClusterSize, m, cMax, zMax,
+                              candidates_.data() + nc, uint32_t(o));
+        }
         tests_ += uint64_t(N) * nc;
         IndexedVectorKernel<N>(lv, v, lights.size(), spheres, candidates_.data(), nc,
                                blocked.data());

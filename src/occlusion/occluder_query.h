@@ -8,7 +8,6 @@
 #include <span>
 
 #include "math/vec.h"
-#include "occlusion/culling.h"
 #include "occlusion/occluder_set.h"
 
 namespace sphocc {
@@ -68,18 +67,18 @@ class OccluderQuery {
     void Transmittance(std::span<const Vec3f> lights, std::span<float> transmittance) const;
 
     OccluderSearch Search() const { return search_; }
-    // Spheres left after the per-point rejections (Linear search only; else 0).
+    // Spheres (Linear) or clusters (Tree) left after the per-point rejections.
     size_t Survivors() const { return nTerms_; }
     // Sphere-light tests performed so far (lanes of each vector count, padding included).
     uint64_t Tests() const { return tests_; }
 
   private:
     bool Keep(size_t i) const;
-    void AppendTerms(size_t i, AlignedVector<float>* soa) const;
     void LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     void TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     void DeriveLights(std::span<const Vec3f> lights) const;
-    size_t CullCandidates(const BallD& lightBall) const;
+    void ResetClusters();
+    void DeriveCluster(uint32_t cluster) const;
 
     const OccluderSet* set_ = nullptr;
     Vec3f x_, n_;
@@ -90,10 +89,20 @@ class OccluderQuery {
     // sqrt(k)).
     AlignedVector<float> terms_;
     size_t nTerms_ = 0, stride_ = 0;
-    // Scratch: light terms (4 arrays of lightStride_), compacted or culled sphere terms.
+    // Tree: the terms of the clusters not behind the tangent plane (5 arrays of clusterStride_:
+    // ux, uy, uz, sk, tMin) and their cluster ids; per cluster, its spheres' terms (6 arrays of
+    // clusterLanes_), derived on first use in this point's queries (epoch_).
+    AlignedVector<float> clusterTerms_;
+    std::vector<uint32_t> clusterIds_;
+    size_t nLiveClusters_ = 0, clusterStride_ = 0;
+    mutable AlignedVector<float> clusterSpheres_;
+    mutable std::vector<uint32_t> derivedEpoch_;
+    mutable size_t clusterLanes_ = 0;
+    uint32_t epoch_ = 0;
+    // Scratch: light terms (4 arrays of lightStride_), compacted sphere terms, candidate lists.
     mutable AlignedVector<float> lightTerms_, scratch_;
     mutable size_t lightStride_ = 0, scratchStride_ = 0;
-    mutable std::vector<uint32_t> stack_, candidates_;
+    mutable std::vector<uint32_t> candidates_, clusterHits_;
     mutable uint64_t tests_ = 0;
 };
 

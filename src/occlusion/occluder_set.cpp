@@ -12,7 +12,7 @@ namespace sphocc {
 namespace {
 
 constexpr size_t kPad = 16;
-constexpr uint32_t kLeafSize = 4;
+constexpr uint32_t kLeafSize = uint32_t(OccluderSet::kClusterSize);
 
 }  // namespace
 
@@ -57,8 +57,29 @@ void OccluderSet::BuildTree() {
     order_.resize(size_);
     for (size_t i = 0; i < size_; ++i) order_[i] = uint32_t(i);
     if (size_ == 0) return;
-    nodes_.reserve(2 * size_ / kLeafSize + 2);
+    nodes_.reserve(4 * size_ / kLeafSize + 2);
     BuildNode(0, uint32_t(size_));
+
+    // The leaves become the clusters, in depth-first order (neighbours stay close in memory).
+    nClusters_ = 0;
+    for (const SphereNode& node : nodes_) nClusters_ += node.count > 0;
+    size_t lanes = nClusters_ * kClusterSize, padded = (nClusters_ + kPad - 1) / kPad * kPad;
+    kcx_.assign(lanes, 0.0f), kcy_.assign(lanes, 0.0f), kcz_.assign(lanes, 0.0f);
+    kr_.assign(lanes, 0.0f), kIndex_.assign(lanes, kNoObject);
+    bx_.assign(padded, 0.0f), by_.assign(padded, 0.0f), bz_.assign(padded, 0.0f);
+    br_.assign(padded, 0.0f);
+    size_t c = 0;
+    for (const SphereNode& node : nodes_) {
+        if (node.count == 0) continue;
+        bx_[c] = node.cx, by_[c] = node.cy, bz_[c] = node.cz, br_[c] = node.radius;
+        for (uint32_t k = 0; k < node.count; ++k) {
+            uint32_t i = order_[node.first + k];
+            size_t lane = c * kClusterSize + k;
+            kcx_[lane] = cx_[i], kcy_[lane] = cy_[i], kcz_[lane] = cz_[i], kr_[lane] = r_[i];
+            kIndex_[lane] = i;
+        }
+        ++c;
+    }
 }
 
 // Top-down median split of the centres along the widest axis. The node ball is centred on the

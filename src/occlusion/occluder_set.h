@@ -81,6 +81,24 @@ class OccluderSet {
     std::span<const SphereNode> Nodes() const { return nodes_; }
     std::span<const uint32_t> Order() const { return order_; }
 
+    // Clusters: the hierarchy's leaves (at most kClusterSize spheres each, spatially close), as
+    // a second SoA copy of the spheres in which cluster c occupies lanes [c * kClusterSize,
+    // (c + 1) * kClusterSize), padded with zero-radius spheres (index kNoObject). The cluster
+    // balls (centre, radius; each contains its spheres) are SoA too, padded to a multiple of 16
+    // with radius 0. Used by the Tree search (docs/occlusion.md).
+    static constexpr size_t kClusterSize = 16;
+    size_t NumClusters() const { return nClusters_; }
+    const float* ClusterSphereCx() const { return kcx_.data(); }
+    const float* ClusterSphereCy() const { return kcy_.data(); }
+    const float* ClusterSphereCz() const { return kcz_.data(); }
+    const float* ClusterSphereRadius() const { return kr_.data(); }
+    // The input index of each cluster lane (kNoObject for padding).
+    const uint32_t* ClusterSphereIndex() const { return kIndex_.data(); }
+    const float* ClusterCx() const { return bx_.data(); }
+    const float* ClusterCy() const { return by_.data(); }
+    const float* ClusterCz() const { return bz_.data(); }
+    const float* ClusterRadius() const { return br_.data(); }
+
   private:
     void BuildTree();
     uint32_t BuildNode(uint32_t begin, uint32_t end);
@@ -90,6 +108,9 @@ class OccluderSet {
     std::vector<uint32_t> object_;
     std::vector<SphereNode> nodes_;
     std::vector<uint32_t> order_;
+    size_t nClusters_ = 0;
+    AlignedVector<float> kcx_, kcy_, kcz_, kr_, bx_, by_, bz_, br_;
+    std::vector<uint32_t> kIndex_;
 };
 
 }  // namespace sphocc
