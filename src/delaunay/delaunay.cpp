@@ -41,6 +41,20 @@ constexpr uint32_t kIdMask = 0x7fffffffu;
 // point that is well above this point limit.
 constexpr size_t kMaxPoints = size_t(100) * 1000 * 1000;
 
+// kOtherThan[f]: the three positions other than f; kEdgeOf[f][k]: the two positions other than
+// f and k (k != f).
+constexpr int kOtherThan[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+constexpr auto kEdgeOf = [] {
+    std::array<std::array<std::array<int, 2>, 4>, 4> e{};
+    for (int f = 0; f < 4; ++f)
+        for (int k = 0; k < 4; ++k) {
+            int n = 0;
+            for (int x = 0; x < 4; ++x)
+                if (x != f && x != k && n < 2) e[f][k][n++] = x;
+        }
+    return e;
+}();
+
 std::string PointName(size_t i) { return "point " + std::to_string(i); }
 
 class Builder {
@@ -124,8 +138,12 @@ class Builder {
     };
     std::vector<uint32_t> stack_, cavity_, outside_, made_;
     std::vector<Boundary> boundary_;
-    std::vector<uint64_t> edgeKey_;
-    std::vector<uint32_t> edgeVal_, edgeStamp_;
+    struct EdgeSlot {
+        uint64_t key = 0;   // the edge's two vertex ids, smaller first
+        uint32_t code = 0;  // the new tetrahedron and face that hold it and q
+        uint32_t stamp = 0;
+    };
+    std::vector<EdgeSlot> edges_;
 };
 
 bool Builder::Init(std::string& why, std::vector<uint8_t>& used) {
@@ -306,6 +324,8 @@ void Builder::Insert(uint32_t pi) {
         const uint32_t t = stack_.back();
         stack_.pop_back();
         cavity_.push_back(t);
+        // Load: the four neighbours' vertex words at once, so their cache misses overlap.
+        for (int i = 0; i < 4; ++i) __builtin_prefetch(&tv_[tn_[t][i] >> 2]);
         for (int i = 0; i < 4; ++i) {
             const uint32_t code = tn_[t][i];
             const uint32_t u = code >> 2;
@@ -343,37 +363,28 @@ void Builder::Insert(uint32_t pi) {
     // Neighbour linking among the new tetrahedra: the face opposite vertex k (k != the new
     // point) holds q and a boundary edge; each boundary edge is in exactly two boundary faces.
     const size_t nKeys = 3 * boundary_.size();
-    const size_t cap = std::bit_ceil(std::max<size_t>(2 * nKeys, 16));
-    if (edgeKey_.size() < cap) {
-        edgeKey_.assign(cap, 0);
-        edgeVal_.assign(cap, 0);
-        edgeStamp_.assign(cap, 0);
-    }
+    const size_t cap = std::bit_ceil(std::max<size_t>(2 * nKeys, 64));
+    if (edges_.size() < cap) edges_.assign(cap, EdgeSlot{});
     const size_t mask = cap - 1;
     for (size_t m = 0; m < made_.size(); ++m) {
         const uint32_t t = made_[m];
         const int f = boundary_[m].face;
         const Quad& v = tv_[t];
-        for (int k = 0; k < 4; ++k) {
-            if (k == f) continue;
+        for (int j = 0; j < 3; ++j) {
+            const int k = kOtherThan[f][j];
             // The two vertices other than q and v[k].
-            uint32_t e[2];
-            int ne = 0;
-            for (int x = 0; x < 4; ++x)
-                if (x != k && x != f) e[ne++] = v[x];
-            const uint32_t lo = std::min(e[0], e[1]), hi = std::max(e[0], e[1]);
+            const uint32_t e0 = v[kEdgeOf[f][k][0]], e1 = v[kEdgeOf[f][k][1]];
+            const uint32_t lo = std::min(e0, e1), hi = std::max(e0, e1);
             const uint64_t key = uint64_t(lo) << 32 | hi;
             size_t h = size_t((key * 0x9e3779b97f4a7c15ull) >> 40) & mask;
             while (true) {
-                if (edgeStamp_[h] != stamp_) {
-                    edgeStamp_[h] = stamp_;
-                    edgeKey_[h] = key;
-                    edgeVal_[h] = t << 2 | uint32_t(k);
+                EdgeSlot& slot = edges_[h];
+                if (slot.stamp != stamp_) {
+                    slot = {key, t << 2 | uint32_t(k), stamp_};
                     break;
                 }
-                if (edgeKey_[h] == key) {
-                    const uint32_t other = edgeVal_[h];
-                    Link(t, k, other >> 2, int(other & 3u));
+                if (slot.key == key) {
+                    Link(t, k, slot.code >> 2, int(slot.code & 3u));
                     break;
                 }
                 h = (h + 1) & mask;
