@@ -3,6 +3,12 @@
 # The sphere-occluder Visibility back-end and the factory that picks exact / spheres / hybrid
 # (issue 4; paper sections 2 and 4).
 sphocc_module(visibility
-    SOURCES visibility_factory.cpp
-    HEADERS visibility_factory.h
-    DEPS sphocc_core sphocc_math sphocc_render sphocc_occlusion sphocc_spheres sphocc_scene)
+    SOURCES visibility_factory.cpp sphere_visibility.cpp sphere_cache.cpp
+    HEADERS visibility_factory.h sphere_visibility.h sphere_cache.h
+    DEPS sphocc_core sphocc_math sphocc_exact sphocc_render sphocc_occlusion sphocc_spheres
+         sphocc_scene
+    PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# GenerateSpheres links only once the delaunay module is in the build.
+if(TARGET sphocc_delaunay)
+    target_compile_definitions(sphocc_visibility PRIVATE SPHOCC_HAVE_SPHERE_GENERATION=1)
+endif()

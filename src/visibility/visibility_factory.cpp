@@ -4,9 +4,18 @@
 #include "visibility/visibility_factory.h"
 
 #include <array>
+#include <optional>
 #include <string>
 
+#include "core/log.h"
+#include "core/timer.h"
+#include "spheres/sphere_file.h"
+#include "visibility/sphere_cache.h"
+#include "visibility/sphere_visibility.h"
+
 namespace sphocc {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -65,17 +74,70 @@ const char* ToString(OccluderSearch search) { return NameOf(search, kSearches); 
 Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,
                                                    const Scene& scene, const VisibilityOptions& opt,
                                                    VisibilityInfo* info) {
-    if (!rs) return MakeError("visibility", "no prepared scene");
-    if (info) *info = VisibilityInfo{};
+    const std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
+    if (!rs) return MakeError(where, "no prepared scene");
+    VisibilityInfo local;
+    VisibilityInfo& inf = info ? *info : local;
+    inf = VisibilityInfo{};
+    inf.mode = ToString(opt.mode);
     if (opt.mode == VisibilityMode::Exact) {
-        if (info) info->mode = "exact";
         return std::unique_ptr<Visibility>(MakeExactVisibility(std::move(rs)));
     }
-    const std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
-    return MakeError(where,
-                     std::string("--visibility ") + ToString(opt.mode) + " is not implemented yet");
+
+    // One sphere set per "spheres" object, in world space.
+    Timer timer;
+    std::vector<std::vector<Sphere>> spheres(scene.objects.size());
+    std::optional<fs::path> cacheDir;  // resolved on the first generated set
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& o = scene.objects[i];
+        if (o.occluder != OccluderMode::Spheres) continue;
+        const std::string ow = where + ": object \"" + o.name + "\"";
+        if (opt.spheresOverride < 0 && !o.spheresFile.empty()) {
+            fs::path file = o.spheresFile;
+            if (file.is_relative() && !scene.file.empty()) file = scene.file.parent_path() / file;
+            Result<SphereFile> sf = ReadSphereFile(file);
+            if (!sf) return MakeError(ow, sf.error().Message());
+            spheres[i] = TransformSpheres(sf->spheres, o.transform);
+        } else {
+            const int n = opt.spheresOverride >= 0 ? opt.spheresOverride
+                                                   : o.nSpheres.value_or(kDefaultSpheresPerObject);
+            if (n == 0) {
+                LogWarning("%s: 0 spheres: it casts no sphere shadows", ow.c_str());
+            } else {
+                if (!cacheDir) {
+                    cacheDir = ResolveSphereCacheDir(opt.cacheDir, scene.file);
+                    if (cacheDir->empty()) {
+                        LogWarning(
+                            "no writable sphere cache directory%s; sphere sets are not cached",
+                            opt.cacheDir.empty() ? ""
+                                                 : (" (" + opt.cacheDir.string() + ")").c_str());
+                    }
+                }
+                SphereGenParams params;
+                params.seed = opt.seed;
+                params.nSamples = opt.nSamples;
+                bool hit = false;
+                Result<MergeTree> tree =
+                    CachedSphereTree(o.mesh, params, *cacheDir, GenerateSphereTree, &hit);
+                if (!tree) return MakeError(ow, tree.error().Message());
+                (hit ? inf.cacheHits : inf.cacheMisses)++;
+                if (tree->InitialCount() < size_t(n)) {
+                    LogWarning("%s: only %zu spheres available (asked for %d)", ow.c_str(),
+                               tree->InitialCount(), n);
+                }
+                spheres[i] = tree->Cut(size_t(n));
+            }
+        }
+        inf.spheresPerObject.emplace_back(o.name, spheres[i].size());
+    }
+    inf.tSpheresS = timer.Seconds();
+    SPHOCC_TRY(auto v, SphereVisibility::Create(std::move(rs), scene, spheres, opt));
+    return std::unique_ptr<Visibility>(std::move(v));
 }
 
-VisibilityCounters GetVisibilityCounters(const Visibility&) { return {}; }
+VisibilityCounters GetVisibilityCounters(const Visibility& visibility) {
+    if (const auto* s = dynamic_cast<const SphereVisibility*>(&visibility)) return s->Counters();
+    return {};
+}
 
 }  // namespace sphocc

@@ -39,6 +39,9 @@ enum class SelfShadowMode {
     DoubleRadius,  // skip any sphere whose centre is closer to the point than twice its radius
 };
 
+// Sphere count of a "spheres" object that gives neither "spheres" nor "spheres_file".
+inline constexpr int kDefaultSpheresPerObject = 100;
+
 struct VisibilityOptions {
     VisibilityMode mode = VisibilityMode::Exact;
     // >= 0: the sphere count of every "spheres" object, overriding "spheres" and "spheres_file"
@@ -56,8 +59,10 @@ struct VisibilityOptions {
     // use the user cache directly. When no cache directory is writable, sets are regenerated
     // every time (a warning is logged).
     std::filesystem::path cacheDir;
-    // Sphere-generation seed (part of the cache key).
+    // Sphere-generation seed and surface sample count (0: the generator's default), both part of
+    // the cache key.
     uint64_t seed = 1;
+    size_t nSamples = 0;
 };
 
 // What MakeVisibility did, for the render stats (JSON).
@@ -83,8 +88,9 @@ struct VisibilityCounters {
 // MakeExactVisibility(rs). Spheres and Hybrid: every "spheres" object gets its set from
 // "spheres_file" (read relative to the scene file, in mesh coordinates, transformed by the
 // object's transform; non-uniform scales use the largest factor for the radius) or, when it
-// gives "spheres": N (or opt.spheresOverride >= 0), from GenerateSpheres on its world-space mesh,
-// cached on disk (docs/visibility.md). Errors name the scene file and object, or the sphere file.
+// gives "spheres": N (or opt.spheresOverride >= 0, or neither: kDefaultSpheresPerObject), cut
+// from the merge tree of GenerateSpheres on its world-space mesh, cached on disk
+// (docs/visibility.md). Errors name the scene file and object, or the sphere file.
 // The returned object is thread-safe and deterministic (the answer depends only on the query).
 // info may be null.
 Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,

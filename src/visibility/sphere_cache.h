@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The on-disk cache of generated sphere sets (issue 4): merge trees keyed by mesh content and
+// generation parameters, so a second render cuts its count from the cached tree instead of
+// running the paper's section 3 pipeline again. docs/visibility.md describes the files.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "core/error.h"
+#include "mesh/triangle_mesh.h"
+#include "spheres/merge_tree.h"
+#include "spheres/sphere_set.h"
+
+namespace sphocc {
+
+// Bumped whenever the cache file layout or the generator's output for the same parameters
+// changes, so old entries miss instead of being trusted.
+inline constexpr int kSphereCacheVersion = 1;
+inline constexpr const char* kSphereCacheFormat = "sphocc-sphere-cache";
+
+// 128-bit key (32 hex digits) of a mesh (positions and triangles, bit for bit) and every field
+// of params, plus kSphereCacheVersion and kSphereFormatVersion.
+std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params);
+
+// The cache directory to use: `requested` when not empty; else <dir of sceneFile>/.sphocc-cache
+// when sceneFile is not empty and that folder can be created and written; else
+// $XDG_CACHE_HOME/sphocc, else $HOME/.cache/sphocc. Empty when none is writable.
+std::filesystem::path ResolveSphereCacheDir(const std::filesystem::path& requested,
+                                            const std::filesystem::path& sceneFile);
+
+// The cache entry's file name for a key: <dir>/spheres-<key>.json.
+std::filesystem::path SphereCachePath(const std::filesystem::path& dir, const std::string& key);
+
+// The tree as the cache stores it (JSON text with the key and a checksum of the numbers) and
+// back. ParseSphereCache fails on malformed text, another format/version, a key other than
+// `key`, a checksum mismatch or merge ids out of range; the error names `where`.
+std::string FormatSphereCache(const MergeTree& tree, const std::string& key,
+                              const std::string& meshName);
+Result<MergeTree> ParseSphereCache(const std::string& text, const std::string& key,
+                                   const std::string& where);
+
+using SphereGenerator =
+    std::function<Result<MergeTree>(const TriangleMesh& mesh, const SphereGenParams& params)>;
+
+// The merge tree for (mesh, params): read from `dir` when a valid entry exists (*hit = true),
+// else made by `generate` and written there atomically (*hit = false). A stale or corrupt entry
+// logs a warning and is regenerated and overwritten. An empty `dir` disables the cache; a failed
+// write logs a warning and still returns the tree. Errors are the generator's.
+Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenParams& params,
+                                   const std::filesystem::path& dir,
+                                   const SphereGenerator& generate, bool* hit = nullptr);
+
+// GenerateSpheres(mesh, params).tree, or an error when this build has no sphere generation
+// (the delaunay module absent).
+Result<MergeTree> GenerateSphereTree(const TriangleMesh& mesh, const SphereGenParams& params);
+
+}  // namespace sphocc

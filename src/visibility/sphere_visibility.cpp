@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The sphere-occluder back-end: per shading point one OccluderQuery (paper section 2's
+// precomputation), exact rays for the rest, and the self-shadowing policies of section 4.2.
+#include "visibility/sphere_visibility.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "occlusion/occluder_query.h"
+
+namespace sphocc {
+
+namespace {
+
+SelfShadow QuerySelfShadow(SelfShadowMode mode) {
+    switch (mode) {
+        case SelfShadowMode::None:
+            return SelfShadow::None;
+        case SelfShadowMode::Exclude:
+        case SelfShadowMode::Exact:
+            return SelfShadow::ExcludeObject;
+        case SelfShadowMode::DoubleRadius:
+            return SelfShadow::DoubleRadius;
+    }
+    return SelfShadow::None;
+}
+
+constexpr auto kRelaxed = std::memory_order_relaxed;
+
+}  // namespace
+
+std::vector<Sphere> TransformSpheres(std::span<const Sphere> spheres, const Transform& t) {
+    const float s = std::max({std::abs(t.scale.x), std::abs(t.scale.y), std::abs(t.scale.z)});
+    std::vector<Sphere> out;
+    out.reserve(spheres.size());
+    for (const Sphere& sp : spheres) out.push_back({t.Apply(sp.centre), sp.radius * s});
+    return out;
+}
+
+Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
+    std::shared_ptr<const RenderScene> rs, const Scene& scene,
+    const std::vector<std::vector<Sphere>>& spheres, const VisibilityOptions& opt) {
+    const std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
+    if (!rs) return MakeError(where, "no prepared scene");
+    if (rs->NumObjects() != scene.objects.size()) {
+        return MakeError(where, "the prepared scene does not match the scene");
+    }
+    std::unique_ptr<SphereVisibility> v(new SphereVisibility());
+    v->opt_ = opt;
+    v->hasSpheres_.assign(scene.objects.size(), 0);
+
+    // Gather every sphere object's set into one OccluderSet (object id = scene object index).
+    std::vector<Sphere> all;
+    std::vector<uint32_t> ids;
+    std::vector<const TriangleMesh*> exactMeshes;
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& o = scene.objects[i];
+        if (o.occluder == OccluderMode::Exact) exactMeshes.push_back(&o.mesh);
+        if (o.occluder != OccluderMode::Spheres || i >= spheres.size() || spheres[i].empty()) {
+            continue;
+        }
+        v->hasSpheres_[i] = 1;
+        all.insert(all.end(), spheres[i].begin(), spheres[i].end());
+        ids.insert(ids.end(), spheres[i].size(), uint32_t(i));
+    }
+    SPHOCC_TRY(v->set_, OccluderSet::Create(all, ids, where));
+    if (!exactMeshes.empty()) {
+        SPHOCC_TRY(ExactScene exact, ExactScene::Build(exactMeshes));
+        v->exactObjects_.emplace(std::move(exact));
+    }
+    v->rs_ = std::move(rs);
+    return v;
+}
+
+const char* SphereVisibility::Name() const {
+    return opt_.mode == VisibilityMode::Hybrid ? "hybrid" : "spheres";
+}
+
+VisibilityCounters SphereVisibility::Counters() const {
+    VisibilityCounters c;
+    c.directQueries = direct_.load(kRelaxed);
+    c.indirectQueries = indirect_.load(kRelaxed);
+    c.blocked = blocked_.load(kRelaxed);
+    c.sphereQueries = sphereQueries_.load(kRelaxed);
+    c.exactRays = exactRays_.load(kRelaxed);
+    return c;
+}
+
+void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> lights,
+                                LightKind kind, std::span<uint8_t> blocked) const {
+    (kind == LightKind::Direct ? direct_ : indirect_).fetch_add(lights.size(), kRelaxed);
+    if (opt_.mode == VisibilityMode::Hybrid && kind == LightKind::Direct) {
+        ExactQuery(rs_->Exact(), x, lights, blocked);
+    } else {
+        SphereQuery(x, lights, blocked);
+    }
+    uint64_t n = 0;
+    for (size_t i = 0; i < lights.size(); ++i) n += blocked[i];
+    blocked_.fetch_add(n, kRelaxed);
+}
+
+// Offsets as the exact back-end (docs/rendering.md): origin moved off the surface by eps along
+// the normal, far end pulled back by eps, segments shorter than 2 eps unblocked.
+void SphereVisibility::ExactQuery(const ExactScene& scene, const ShadingPoint& x,
+                                  std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
+    thread_local std::vector<Vec3f> dirs;
+    thread_local std::vector<float> tfar;
+    thread_local std::vector<uint32_t> index;
+    thread_local std::vector<uint8_t> result;
+    const float eps = rs_->Offset();
+    const Vec3f org = x.p + x.n * eps;
+    dirs.clear();
+    tfar.clear();
+    index.clear();
+    for (size_t i = 0; i < lights.size(); ++i) {
+        Vec3f d = lights[i] - org;
+        float len = Length(d);
+        blocked[i] = 0;
+        if (!(len > 2.0f * eps)) continue;
+        dirs.push_back(d);
+        tfar.push_back(1.0f - eps / len);
+        index.push_back(uint32_t(i));
+    }
+    if (dirs.empty()) return;
+    result.assign(dirs.size(), 0);
+    scene.OccludedBatch(org, dirs, tfar, 0.0f, result);
+    exactRays_.fetch_add(dirs.size(), kRelaxed);
+    for (size_t j = 0; j < index.size(); ++j) blocked[index[j]] = result[j];
+}
+
+void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
+                                   std::span<uint8_t> blocked) const {
+    // One query object per thread: Reset() reuses its buffers for every shading point.
+    thread_local OccluderQuery query;
+    thread_local std::vector<Vec3f> points, dirs;
+    thread_local std::vector<float> tfar, trans;
+    thread_local std::vector<uint32_t> index, rayIndex;
+    thread_local std::vector<uint8_t> result;
+
+    const float eps = rs_->Offset();
+    const Vec3f org = x.p + x.n * eps;
+    points.clear();
+    index.clear();
+    for (size_t i = 0; i < lights.size(); ++i) {
+        blocked[i] = 0;
+        if (!(Distance(lights[i], org) > 2.0f * eps)) continue;
+        points.push_back(lights[i]);
+        index.push_back(uint32_t(i));
+    }
+    if (points.empty()) return;
+
+    // Sphere test (section 2), with the section 4.2 self-shadowing policy.
+    result.assign(points.size(), 0);
+    if (!set_.Empty()) {
+        QueryOptions qo;
+        qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
+        qo.object = x.object;
+        qo.search = opt_.search;
+        query.Reset(set_, org, x.n, qo);
+        if (opt_.soft) {
+            trans.assign(points.size(), 1.0f);
+            query.Transmittance(points, trans);
+            for (size_t j = 0; j < points.size(); ++j) result[j] = trans[j] < 0.5f;
+        } else {
+            query.Occluded(points, result);
+        }
+        sphereQueries_.fetch_add(points.size(), kRelaxed);
+    }
+
+    // Exact rays for what the spheres left open: the "exact" objects, and under the "exact"
+    // self-shadow policy the shading point's own sphere object.
+    const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact &&
+                          x.object < hasSpheres_.size() && hasSpheres_[x.object];
+    if (!exactObjects_ && !ownExact) {
+        for (size_t j = 0; j < points.size(); ++j) blocked[index[j]] = result[j];
+        return;
+    }
+    dirs.clear();
+    tfar.clear();
+    rayIndex.clear();
+    for (size_t j = 0; j < points.size(); ++j) {
+        if (result[j]) {
+            blocked[index[j]] = 1;
+            continue;
+        }
+        Vec3f d = points[j] - org;
+        dirs.push_back(d);
+        tfar.push_back(1.0f - eps / Length(d));
+        rayIndex.push_back(index[j]);
+    }
+    if (dirs.empty()) return;
+    thread_local std::vector<uint8_t> rays;
+    rays.assign(dirs.size(), 0);
+    if (exactObjects_) {
+        exactObjects_->OccludedBatch(org, dirs, tfar, 0.0f, rays);
+        exactRays_.fetch_add(dirs.size(), kRelaxed);
+    }
+    if (ownExact) {
+        const ExactScene& full = rs_->Exact();
+        uint64_t n = 0;
+        for (size_t k = 0; k < dirs.size(); ++k) {
+            if (rays[k]) continue;
+            rays[k] = full.OccludedGeometry(x.object, org, dirs[k], 0.0f, tfar[k]) ? 1 : 0;
+            ++n;
+        }
+        exactRays_.fetch_add(n, kRelaxed);
+    }
+    for (size_t k = 0; k < dirs.size(); ++k) blocked[rayIndex[k]] = rays[k];
+}
+
+}  // namespace sphocc

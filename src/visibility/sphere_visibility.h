@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// SphereVisibility: the sphere-occluder Visibility back-end (paper sections 2 and 4), with exact
+// Embree rays for the objects that stay exact and for the hybrid mode's direct light.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "exact/exact_scene.h"
+#include "math/sphere.h"
+#include "occlusion/occluder_set.h"
+#include "render/render_scene.h"
+#include "visibility/visibility_factory.h"
+
+namespace sphocc {
+
+class SphereVisibility final : public Visibility {
+  public:
+    // spheres[i]: the world-space sphere set of scene object i (ignored unless its occluder is
+    // "spheres"; empty: it casts no sphere shadows). opt.mode must be Spheres or Hybrid.
+    // rs must be PrepareScene(scene). Errors: non-finite spheres, Embree failures.
+    static Result<std::unique_ptr<SphereVisibility>> Create(
+        std::shared_ptr<const RenderScene> rs, const Scene& scene,
+        const std::vector<std::vector<Sphere>>& spheres, const VisibilityOptions& opt);
+
+    // Spheres mode, or Hybrid's Indirect queries: the sphere test (offset origin x.p + n eps, the
+    // segment shorter than 2 eps unblocked, as the exact back-end), then for the lights it left
+    // unblocked an exact ray against the "exact" objects and, with SelfShadowMode::Exact on a
+    // sphere object, against that object's own triangles. Hybrid's Direct queries: exact rays
+    // against every object, as MakeExactVisibility.
+    void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
+                  std::span<uint8_t> blocked) const override;
+    const char* Name() const override;
+
+    VisibilityCounters Counters() const;
+    const OccluderSet& Set() const { return set_; }
+
+  private:
+    SphereVisibility() = default;
+    void SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
+                     std::span<uint8_t> blocked) const;
+    void ExactQuery(const ExactScene& scene, const ShadingPoint& x, std::span<const Vec3f> lights,
+                    std::span<uint8_t> blocked) const;
+
+    std::shared_ptr<const RenderScene> rs_;
+    VisibilityOptions opt_;
+    OccluderSet set_;
+    std::optional<ExactScene> exactObjects_;  // the "exact" objects only; absent when none
+    std::vector<uint8_t> hasSpheres_;         // per object: casts shadows through spheres
+    mutable std::atomic<uint64_t> direct_{0}, indirect_{0}, blocked_{0}, sphereQueries_{0},
+        exactRays_{0};
+};
+
+// World-space spheres of a sphere file given in mesh coordinates: centres through t, radii times
+// the largest |scale| factor (exact for uniform scales, conservative otherwise).
+std::vector<Sphere> TransformSpheres(std::span<const Sphere> spheres, const Transform& t);
+
+}  // namespace sphocc

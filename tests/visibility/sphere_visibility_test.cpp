@@ -1,0 +1,255 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The sphere back-end against exact rays, the self-shadowing policies (paper section 4.2), the
+// hybrid split and determinism across thread counts.
+#include "visibility/sphere_visibility.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "render/cornell_scene.h"
+#include "render/render_scene.h"
+#include "visibility_test_util.h"
+
+namespace sphocc {
+namespace {
+
+using namespace test;
+
+struct Ball3 {
+    Vec3f c;
+    float r;
+};
+
+// Exact Embree rays against finely tessellated spheres (the spheres themselves as geometry) and
+// the sphere test against the same spheres agree except near silhouettes, where the cone test's
+// approximation and the tessellation differ (paper section 2).
+TEST(SphereVisibility, AgreesWithExactRaysAgainstTheSpheresAsGeometry) {
+    TempDir dir("agree");
+    const std::vector<Ball3> balls{{{-2.5f, 1.2f, -1.5f}, 0.9f}, {{1.5f, 2.0f, -2.0f}, 1.0f},
+                                   {{0.0f, 3.5f, 1.5f}, 0.7f},   {{2.5f, 0.8f, 2.0f}, 0.6f},
+                                   {{-1.5f, 2.5f, 2.5f}, 0.8f},  {{0.5f, 1.0f, 0.0f}, 0.5f}};
+    Scene scene;
+    scene.objects.push_back(Floor(6));
+    for (size_t i = 0; i < balls.size(); ++i) {
+        scene.objects.push_back(
+            Ball(dir.Path(), "ball" + std::to_string(i), balls[i].c, balls[i].r, 96));
+    }
+    scene.objects.push_back(Lamp(8));
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok()) << rs.error().Message();
+    auto exact = MakeExactVisibility(*rs);
+
+    for (OccluderSearch search : {OccluderSearch::Linear, OccluderSearch::Tree}) {
+        VisibilityOptions opt;
+        opt.mode = VisibilityMode::Spheres;
+        opt.selfShadow = SelfShadowMode::Exclude;
+        opt.search = search;
+        auto vis = MakeVisibility(*rs, scene, opt, nullptr);
+        ASSERT_TRUE(vis.ok()) << vis.error().Message();
+
+        std::mt19937 gen(7);
+        std::uniform_real_distribution<float> u(0.0f, 1.0f);
+        auto outside = [&](Vec3f p) {
+            for (const Ball3& b : balls)
+                if (Distance(p, b.c) < b.r * 1.01f) return false;
+            return true;
+        };
+        size_t total = 0, agree = 0, blockedExact = 0;
+        std::vector<Vec3f> lights;
+        std::vector<uint8_t> a, b;
+        for (int k = 0; k < 3000; ++k) {
+            ShadingPoint x;
+            if (k % 2 == 0) {  // on the floor
+                x = {{u(gen) * 10 - 5, 0, u(gen) * 10 - 5}, {0, 1, 0}, 0};
+                if (!outside(x.p)) continue;
+            } else {  // on a ball, facing out
+                size_t i = size_t(u(gen) * balls.size()) % balls.size();
+                float z = 2 * u(gen) - 1, phi = 2 * kPi * u(gen), s = std::sqrt(1 - z * z);
+                Vec3f n(s * std::cos(phi), s * std::sin(phi), z);
+                x = {balls[i].c + n * balls[i].r, n, uint32_t(i + 1)};
+                if (x.p.y < 0.05f) continue;
+            }
+            lights.clear();
+            while (lights.size() < 16) {
+                Vec3f y(u(gen) * 12 - 6, 0.05f + u(gen) * 7, u(gen) * 12 - 6);
+                if (outside(y) && Dot(y - x.p, x.n) > 0) lights.push_back(y);
+            }
+            a.assign(lights.size(), 9);
+            b.assign(lights.size(), 9);
+            exact->Occluded(x, lights, LightKind::Indirect, a);
+            (*vis)->Occluded(x, lights, LightKind::Indirect, b);
+            for (size_t j = 0; j < lights.size(); ++j) {
+                ++total;
+                agree += a[j] == b[j];
+                blockedExact += a[j];
+            }
+        }
+        double rate = double(agree) / double(total);
+        EXPECT_GT(rate, 0.99) << ToString(search) << ": " << agree << " of " << total;
+        EXPECT_GT(double(blockedExact) / double(total), 0.05);  // not a trivial workload
+        EXPECT_LT(double(blockedExact) / double(total), 0.6);
+    }
+}
+
+// Two balls in one object ("pair", the right one's sphere deliberately larger than its mesh) and
+// a lone ball ("hover") over the floor; each policy on a case built to separate it.
+class SelfShadowTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        TriangleMesh pair = UvSphere(32, 64), right = UvSphere(32, 64);
+        Transform tl, tr;
+        tl.translate = Vec3f(-2, 1.5f, 0);
+        tr.translate = Vec3f(2, 1.5f, 0);
+        ApplyTransform(pair, tl);
+        ApplyTransform(right, tr);
+        pair.Append(right);
+        Transform th;
+        th.translate = Vec3f(0, 1.5f, 4);
+        scene_.objects.push_back(Floor(8));
+        scene_.objects.push_back(Object("pair", pair, OccluderMode::Spheres));
+        scene_.objects.push_back(Object("hover", UvSphere(32, 64), OccluderMode::Spheres, th));
+        scene_.objects.push_back(Lamp(9));
+        spheres_.resize(scene_.objects.size());
+        spheres_[1] = {{{-2, 1.5f, 0}, 1.0f}, {{2, 1.5f, 0}, 1.3f}};
+        spheres_[2] = {{{0, 1.5f, 4}, 1.0f}};
+        auto rs = PrepareScene(scene_);
+        ASSERT_TRUE(rs.ok()) << rs.error().Message();
+        rs_ = *rs;
+    }
+    // Blocked flags of the three cases under one policy.
+    std::vector<int> Run(SelfShadowMode mode) {
+        VisibilityOptions opt;
+        opt.mode = VisibilityMode::Spheres;
+        opt.selfShadow = mode;
+        auto vis = SphereVisibility::Create(rs_, scene_, spheres_, opt);
+        EXPECT_TRUE(vis.ok()) << vis.error().Message();
+        std::vector<int> out;
+        auto query = [&](ShadingPoint x, Vec3f y) {
+            uint8_t b = 9;
+            (*vis)->Occluded(x, std::span<const Vec3f>(&y, 1), LightKind::Indirect, {&b, 1});
+            out.push_back(b);
+        };
+        // A: from the left ball towards the right one, straight through its centre.
+        query({{-1, 1.5f, 0}, {1, 0, 0}, 1}, {4, 1.5f, 0});
+        // C: from the left ball past the right one: its sphere (r 1.3) is hit, its mesh (r 1)
+        // is missed (closest approach 1.15 from its centre).
+        query({{-1, 1.5f, 0}, {1, 0, 0}, 1}, {5, 3.99f, 0});
+        // B: from the floor up through "hover", whose centre is 1.5 < 2 r away.
+        query({{0, 0, 4}, {0, 1, 0}, 0}, {0, 5, 4});
+        return out;
+    }
+    Scene scene_;
+    std::vector<std::vector<Sphere>> spheres_;
+    std::shared_ptr<const RenderScene> rs_;
+};
+
+TEST_F(SelfShadowTest, NoneTestsEverySphere) {
+    EXPECT_EQ(Run(SelfShadowMode::None), (std::vector<int>{1, 1, 1}));
+}
+
+TEST_F(SelfShadowTest, ExcludeSkipsTheOwnObject) {
+    EXPECT_EQ(Run(SelfShadowMode::Exclude), (std::vector<int>{0, 0, 1}));
+}
+
+TEST_F(SelfShadowTest, ExactCastsARayAgainstTheOwnTriangles) {
+    EXPECT_EQ(Run(SelfShadowMode::Exact), (std::vector<int>{1, 0, 1}));
+}
+
+TEST_F(SelfShadowTest, DoubleRadiusSkipsNearSpheresOfAnyObject) {
+    EXPECT_EQ(Run(SelfShadowMode::DoubleRadius), (std::vector<int>{1, 1, 0}));
+}
+
+// Hybrid: the mesh and its sphere set are put in different places, so the answer shows which
+// back-end gave it.
+TEST(SphereVisibility, HybridUsesExactRaysForDirectAndSpheresForIndirect) {
+    Scene scene;
+    Transform t;
+    t.translate = Vec3f(0, 1.5f, 0);
+    scene.objects.push_back(Floor(8));
+    scene.objects.push_back(Object("ball", UvSphere(32, 64), OccluderMode::Spheres, t));
+    scene.objects.push_back(Lamp(9));
+    std::vector<std::vector<Sphere>> spheres(3);
+    spheres[1] = {{{3, 1.5f, 0}, 1.0f}};
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Hybrid;
+    auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+    EXPECT_STREQ((*vis)->Name(), "hybrid");
+    ShadingPoint x{{0, 0, 0}, {0, 1, 0}, 0};
+    std::vector<Vec3f> lights{{0, 5, 0}, {6, 3, 0}};
+    std::vector<uint8_t> direct(2, 9), indirect(2, 9);
+    (*vis)->Occluded(x, lights, LightKind::Direct, direct);
+    (*vis)->Occluded(x, lights, LightKind::Indirect, indirect);
+    EXPECT_EQ(direct, (std::vector<uint8_t>{1, 0}));    // the mesh at (0, 1.5, 0)
+    EXPECT_EQ(indirect, (std::vector<uint8_t>{0, 1}));  // the sphere at (3, 1.5, 0)
+    VisibilityCounters c = (*vis)->Counters();
+    EXPECT_EQ(c.directQueries, 2u);
+    EXPECT_EQ(c.indirectQueries, 2u);
+    EXPECT_EQ(c.sphereQueries, 2u);
+    EXPECT_EQ(c.blocked, 2u);
+}
+
+TEST(SphereVisibility, TransformSpheresUsesTheLargestScale) {
+    Transform t;
+    t.scale = Vec3f(2, -3, 1);
+    t.translate = Vec3f(1, 0, 0);
+    std::vector<Sphere> in{{{1, 1, 1}, 0.5f}};
+    std::vector<Sphere> out = TransformSpheres(in, t);
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_FLOAT_EQ(out[0].radius, 1.5f);
+    EXPECT_FLOAT_EQ(out[0].centre.x, 3);
+    EXPECT_FLOAT_EQ(out[0].centre.y, -3);
+    EXPECT_FLOAT_EQ(out[0].centre.z, 1);
+}
+
+// A small Cornell render with the blocks as sphere occluders and the walls casting nothing:
+// the same image bit for bit with 1 and 2 threads, in spheres and hybrid mode.
+TEST(SphereVisibility, RenderIsDeterministicAcrossThreadCounts) {
+    CornellSceneOptions co;
+    co.width = co.height = 20;
+    Scene scene = MakeCornellScene(co);
+    scene.render.photons = 60;
+    scene.render.lightSamples = 8;
+    std::vector<std::vector<Sphere>> spheres(scene.objects.size());
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        SceneObject& o = scene.objects[i];
+        if (o.name == "short_block" || o.name == "tall_block") {
+            o.occluder = OccluderMode::Spheres;
+            Bounds3f b = o.mesh.Bounds();
+            Vec3f d = b.Diagonal();
+            float r = 0.5f * std::min(d.x, d.z);
+            for (float y = b.lower.y + r; y <= b.upper.y; y += r) {
+                spheres[i].push_back({{b.Centre().x, y, b.Centre().z}, r});
+            }
+        } else if (!o.IsEmitter()) {
+            o.occluder = OccluderMode::None;
+        }
+    }
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    for (VisibilityMode mode : {VisibilityMode::Spheres, VisibilityMode::Hybrid}) {
+        VisibilityOptions opt;
+        opt.mode = mode;
+        auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+        ASSERT_TRUE(vis.ok()) << vis.error().Message();
+        std::vector<Image> images;
+        for (int threads : {1, 2}) {
+            RenderOptions ro;
+            ro.threads = threads;
+            RenderStats stats;
+            auto image = Render(scene, *rs, **vis, ro, &stats);
+            ASSERT_TRUE(image.ok()) << image.error().Message();
+            EXPECT_EQ(stats.visibilityMode, ToString(mode));
+            EXPECT_GT(stats.blockedQueries, 0u);
+            images.push_back(std::move(image).value());
+        }
+        EXPECT_EQ(images[0].rgb, images[1].rgb) << ToString(mode);
+    }
+}
+
+}  // namespace
+}  // namespace sphocc
