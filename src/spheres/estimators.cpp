@@ -197,10 +197,27 @@ double GssaPaperFitRaw(double R, double r, double d) {
     return kFourPi * R * R * (1.1824 * decay * std::pow(rho, 1.972) + 0.991);
 }
 
-double GssaFit(double R, double r, double d) {
+double GssaPaperFit(double R, double r, double d) {
     Order(R, r);
     double lo = kFourPi * R * R;
     return std::clamp(GssaPaperFitRaw(R, r, d), lo, std::max(lo, GssaMin(R, r, d)));
+}
+
+// Coefficients from bench/gssa_fit (100000 lines per pair, 130 pairs, relative least squares).
+double GssaOwnFitRaw(double R, double r, double d) {
+    Order(R, r);
+    if (R <= 0) return 0.0;
+    constexpr double a = 2.045673, b = 0.943533, c = 1.109002;
+    double rho = r / R, e = d / R - (1.0 - rho);
+    if (e <= 0) return kFourPi * R * R;
+    double ea = std::pow(e, a);
+    return kFourPi * R * R * (1.0 + rho * rho * ea / (ea + b * std::pow(rho, c)));
+}
+
+double GssaFit(double R, double r, double d) {
+    Order(R, r);
+    double lo = kFourPi * R * R;
+    return std::clamp(GssaOwnFitRaw(R, r, d), lo, std::max(lo, GssaMin(R, r, d)));
 }
 
 double GssaExactQuadrature(double R, double r, double d) {

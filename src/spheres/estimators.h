@@ -21,8 +21,9 @@ enum class MergeDistance { D1, D2 };
 // How the radius of a merged sphere is chosen (paper section 3.3): 4 pi R_new^2 = A(R, r, d).
 //   Sum, Union, Hull: the paper's geometric estimators (3.3.2-3.3.4), all over-estimates.
 //   Min: the smallest of the three (the paper's choice).
-//   Fit: the paper's Monte-Carlo closed form (3.3.5, NOTES.md reading), clamped to
-//        [4 pi R^2, min(sum, union, hull)] (raw, it can shrink the larger sphere).
+//   Fit: a Monte-Carlo-fitted closed form (3.3.5), clamped to [4 pi R^2, min(sum, union,
+//        hull)] (raw, a fit can shrink the larger sphere): sphocc's own fit, which beat the
+//        paper's (NOTES.md reading) on the bench/gssa_fit table; GssaPaperFit keeps the latter.
 //   Exact: sphocc's own estimator: the exact measure of lines hitting the union of the two balls
 //        (Cauchy-Crofton: mean projected area over directions), tabulated once and interpolated;
 //        docs/sphere-generation.md compares it with the Monte-Carlo measurements.
@@ -41,7 +42,12 @@ double GssaUnion(double R, double r, double d);        // 3.3.3: surface area of
 double GssaHull(double R, double r, double d);         // 3.3.4: surface area of the convex hull
 double GssaMin(double R, double r, double d);          // min of the three
 double GssaPaperFitRaw(double R, double r, double d);  // 3.3.5 closed form as read, unclamped
-double GssaFit(double R, double r, double d);          // paper fit clamped (see AreaEstimator::Fit)
+double GssaPaperFit(double R, double r, double d);     // paper fit clamped like GssaFit
+// sphocc's own closed form, fitted by bench/gssa_fit to the Monte-Carlo table (it has about
+// half the paper fit's mean error there, docs/sphere-generation.md): A / (4 pi R^2) =
+// 1 + rho^2 e^a / (e^a + b rho^c), rho = r/R, e = d/R - (1 - rho), unclamped.
+double GssaOwnFitRaw(double R, double r, double d);
+double GssaFit(double R, double r, double d);  // own fit clamped (see AreaEstimator::Fit)
 // The exact line measure by quadrature (slow, about 1 us); GssaExact interpolates a table of it.
 double GssaExactQuadrature(double R, double r, double d);
 double GssaExact(double R, double r, double d);

@@ -163,6 +163,25 @@ TEST(GssaEstimators, FitIsClampedBetweenLargerSphereAndMinOfThree) {
     EXPECT_NEAR(GssaExactQuadrature(1, 1, 2) / kFourPi, 1.846, 0.01);
 }
 
+TEST(GssaEstimators, OwnFitTracksTheExactMeasureBetterThanThePaperFit) {
+    // The own fit (bench/gssa_fit) against the exact line measure over a grid: close
+    // everywhere, and a smaller mean error than the paper's closed form as read.
+    double ownErr = 0, paperErr = 0;
+    int n = 0;
+    for (double rho = 0.1; rho <= 1.0001; rho += 0.1) {
+        for (double delta = 0.1; delta <= 5.0; delta += 0.3) {
+            double exact = GssaExactQuadrature(1, rho, delta);
+            double own = (GssaOwnFitRaw(1, rho, delta) - exact) / exact;
+            EXPECT_LT(std::fabs(own), 0.07) << rho << " " << delta;
+            ownErr += std::fabs(own);
+            paperErr += std::fabs((GssaPaperFitRaw(1, rho, delta) - exact) / exact);
+            ++n;
+        }
+    }
+    EXPECT_LT(ownErr / n, 0.012);
+    EXPECT_LT(ownErr, 0.7 * paperErr);
+}
+
 TEST(MergePair, KeepsContainingSphereAndWeightsCentre) {
     SphereD big{{0, 0, 0}, 2.0}, small{{0.5, 0, 0}, 0.5};
     SphereD m = MergePair(big, small, AreaEstimator::Min);
