@@ -54,19 +54,6 @@ def _import_plotting():
     matplotlib.use("Agg")
 
 
-# The paper's figures (NOTES.md section 4; paper sections 3.5, 4.1-4.3). Athlon XP 2600+, 2.08 GHz,
-# except figure 9 (Athlon 950 MHz). Seconds at 600x600, 500 photons, 100 direct light samples.
-PAPER = {
-    "gen_dragon_s": 2.28, "gen_knot_s": 3.92,
-    "ref_dragon_s": 26.95, "ref_knot_s": 43.7,
-    "fig9_crossover": 800,
-    "fig10": [("exact direct + 200? occluders indirect", None, 52.25),
-              ("occluders, double radius", 200, 46.32),
-              ("occluders, double radius", 150, 23.00),
-              ("occluders, double radius", 50, 16.20)],
-    "fig11": [("shadow rays", None, 52.08), ("150 occluders (indirect)", 150, 21.6),
-              ("50 occluders (indirect)", 50, 10.34), ("10 occluders (indirect)", 10, 5.48)],
-}
 SPHERE_COUNTS = [1000, 250, 100, 25, 10]
 
 
@@ -78,11 +65,11 @@ class ToolError(Exception):
 
 def settings_for(args):
     if args.quick:
-        s = dict(size=96, photons=50, light_samples=8, view_size=128, fig9_size=48,
+        s = dict(size=96, photons=50, light_samples=8, view_size=120, fig9_size=48,
                  fig9_photons=30, fig9_counts=[10, 100, 1000, 5000], gssa_lines=20000,
                  panel_px=150, meshes_table=1)
     else:
-        s = dict(size=600, photons=500, light_samples=100, view_size=240, fig9_size=200,
+        s = dict(size=600, photons=500, light_samples=100, view_size=200, fig9_size=200,
                  fig9_photons=500, fig9_counts=[10, 25, 50, 100, 250, 500, 1000, 2000, 5000],
                  gssa_lines=200000, panel_px=240, meshes_table=5)
     for key in ("size", "photons", "light_samples"):
@@ -221,6 +208,11 @@ def fmt(x, digits=3):
     if abs(x) >= 100:
         return "%.0f" % x
     return "%.*g" % (digits, x)
+
+
+def fmt_paper(x):
+    """A figure from the paper, as printed there."""
+    return "" if x is None else "%g" % x
 
 
 def fmt_s(x):
@@ -437,28 +429,29 @@ def knot_model(sphocc, work):
 # Images ----------------------------------------------------------------------------------------
 
 def montage(panels, out_png, cols, panel_px, title=None):
-    """Panels [(png path or None, caption)] in a grid, each about panel_px wide, as one PNG."""
+    """Panels [(png path or None for an empty cell, caption)] in a grid, each panel_px wide, as
+    one PNG (the images are resampled to that size, which keeps the report light)."""
     import matplotlib.pyplot as plt
     import matplotlib.image as mpimg
     rows = (len(panels) + cols - 1) // cols
     dpi = 100
-    w_in = panel_px / dpi
-    fig, axes = plt.subplots(rows, cols, figsize=(cols * w_in, rows * (w_in + 0.32) +
-                                                  (0.3 if title else 0)), dpi=dpi, squeeze=False)
-    for i, ax in enumerate(axes.flat):
+    w = panel_px / dpi
+    cap = 0.3  # inches for a two-line caption
+    head = 0.25 if title else 0.0
+    fig_w, fig_h = cols * w, rows * (w + cap) + head
+    fig = plt.figure(figsize=(fig_w, fig_h), dpi=dpi)
+    for i, (path, caption) in enumerate(panels):
+        r, c = divmod(i, cols)
+        bottom = fig_h - head - (r + 1) * (w + cap)
+        ax = fig.add_axes([c * w / fig_w + 0.002, bottom / fig_h, w / fig_w - 0.004, w / fig_h])
         ax.set_axis_off()
-        if i >= len(panels):
-            continue
-        path, caption = panels[i]
         if path and os.path.exists(path):
-            ax.imshow(mpimg.imread(path), interpolation="lanczos")
-        else:
+            ax.imshow(mpimg.imread(path), interpolation="antialiased")
+        elif path:
             ax.text(0.5, 0.5, "missing", ha="center", va="center", transform=ax.transAxes)
-        ax.set_title(caption, fontsize=6.5)
+        ax.set_title(caption, fontsize=6.5, pad=2)
     if title:
-        fig.suptitle(title, fontsize=8)
-    fig.subplots_adjust(left=0.005, right=0.995, bottom=0.005, top=0.92 if title else 0.95,
-                        wspace=0.02, hspace=0.18)
+        fig.suptitle(title, fontsize=8, y=1 - 0.02)
     fig.savefig(out_png, dpi=dpi)
     plt.close(fig)
 
@@ -625,7 +618,7 @@ def gssa_of(sphocc, model, sphere_file, lines):
 def section_fig78(rep, sphocc, work, s, knot, real):
     title = "Figures 7 and 8: sphere sets (paper section 3)"
     try:
-        sphocc.need("spheres", "-o")
+        sphocc.need("spheres", "--output")
     except ToolError as e:
         rep.missing(title, "Sphere sets of the torus knot and a real mesh.", str(e))
         return
@@ -668,7 +661,7 @@ def section_fig78(rep, sphocc, work, s, knot, real):
                 orig = os.path.join(work, "%s.view.png" % model.name)
                 vs = str(s["view_size"])
                 sphocc("view", model.path, "-o", orig, "--width", vs, "--height", vs)
-                panels.append((orig, "original (%s triangles)" % fmt(model.triangles)))
+                panels.append((orig, "original\n%s triangles" % fmt(model.triangles)))
                 for c in SPHERE_COUNTS:
                     if c in files:
                         png = os.path.join(work, "%s.view.%d.png" % (model.name, c))
@@ -677,7 +670,7 @@ def section_fig78(rep, sphocc, work, s, knot, real):
                         panels.append((png, "%d spheres" % c))
                 name = "fig%d_%s_spheres.png" % (fig_no, model.name)
                 montage(panels, os.path.join(rep.results_dir, name), cols=6,
-                        panel_px=s["panel_px"] * 2 // 3)
+                        panel_px=s["view_size"])
                 body.append("**Figure %d** (%s): original and sphere sets.\n\n![figure %d](%s)\n" %
                             (fig_no, model.label, fig_no, rep.img(name)))
             except ToolError as e:
@@ -848,33 +841,31 @@ def bench_programs(build, topic):
     return out
 
 
+def embree_label(method):
+    return {"embree1": "Embree rtcOccluded1", "embree16": "Embree rtcOccluded16"}.get(
+        method, "Embree " + method)
+
+
 def parse_occlusion_json(j):
-    """{search: {count: queries/s}} and the Embree baseline (rays/s) from the bench's JSON."""
-    series, embree = {}, {}
-    recs = j if isinstance(j, list) else getk(j, "results", "rows", "runs", "benchmarks",
-                                              default=[])
+    """{workload: ({search: {count: M queries/s}}, {embree method: M rays/s})} from
+    occlusion_bench --json (rows of workload, method, spheres, mqps; per core)."""
+    out = {}
+    recs = j if isinstance(j, list) else getk(j, "rows", "results", default=[])
     for r in recs if isinstance(recs, list) else []:
         if not isinstance(r, dict):
             continue
-        name = str(getk(r, "method", "search", "kind", "name", default="")).lower()
-        count = getk(r, "spheres", "count", "n")
-        qps = getk(r, "queries_per_s", "qps", "queries_per_second", "rate", "rays_per_s",
-                   "items_per_second")
-        if qps is None:
+        wl = str(getk(r, "workload", default=""))
+        name = str(getk(r, "method", "search", default="")).lower()
+        count = getk(r, "spheres", "count")
+        mq = getk(r, "mqps")
+        if mq is None:
             continue
-        if "embree" in name or "exact" in name:
-            embree[name] = qps
+        series, embree = out.setdefault(wl, ({}, {}))
+        if "embree" in name:
+            embree[name] = mq
         elif count is not None:
-            key = "tree" if "tree" in name else "linear" if "linear" in name else name
-            series.setdefault(key, {})[int(count)] = qps
-    for k, v in (j.items() if isinstance(j, dict) else []):
-        if "embree" in norm_key(k) and isinstance(v, (int, float)):
-            embree[k] = v
-        if "embree" in norm_key(k) and isinstance(v, dict):
-            for kk, vv in v.items():
-                if isinstance(vv, (int, float)):
-                    embree[kk] = vv
-    return series, embree
+            series.setdefault(name, {})[int(count)] = mq
+    return out
 
 
 def section_fig9(rep, sphocc, runner, build, work, s, knot):
@@ -888,17 +879,22 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
         if "--json" in p.stdout + p.stderr:
             bench = exe
             break
-    series, embree = {}, {}
+    workloads = {}
     if bench:
         out = os.path.join(work, "occlusion.json")
         argv = [bench, "--json", out]
-        if "--quick" in runner.run([bench, "--help"], check=False).stdout and s.get("quick"):
-            argv.append("--quick")
+        if s.get("quick"):
+            argv += ["--seconds", "0.05", "--counts", "10,100,1000,5000", "--no-threads"]
         try:
             runner.run(argv, timeout=900)
-            series, embree = parse_occlusion_json(read_json(out))
-            body.append("Kernel benchmark: `%s` (its shading points, lights and spheres; one "
-                        "thread unless it says otherwise).\n" % runner.show(argv))
+            workloads = parse_occlusion_json(read_json(out))
+            body.append("Kernel benchmark `%s`: the built-in torus knot on a floor under a large "
+                        "area light with N spheres placed on its surface; workload \"area\" = "
+                        "shading points on the floor against area-light samples, \"vpl\" = points "
+                        "on the floor and the knot against VPLs on both (only pairs facing each "
+                        "other). Million queries per second per core (thread CPU time), with "
+                        "Embree shadow rays against the knot's triangles on the same queries in "
+                        "the same run.\n" % runner.show(argv))
         except (ToolError, ValueError, OSError) as e:
             rep.problems.append("occlusion bench: %s" % e)
             body.append("Kernel benchmark: **failed**: %s\n" % e)
@@ -906,47 +902,56 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
         rep.problems.append("no bench/occlusion program with --json in this build")
         body.append("Kernel benchmark: **not reproduced**: no bench/occlusion program with a "
                     "--json option in this build.\n")
-    if series:
-        fig, ax = plt.subplots(figsize=(5.2, 3.4), dpi=100)
-        for key in sorted(series):
-            pts = sorted(series[key].items())
-            ax.plot([c for c, _ in pts], [q / 1e6 for _, q in pts], "o-", ms=3, label=key)
-        for k, v in sorted(embree.items()):
-            ax.axhline(v / 1e6, ls="--", lw=0.8, color="grey")
-            ax.text(10, v / 1e6 * 1.05, "Embree " + k, fontsize=6, color="grey")
-        rows = []
-        cx = None
-        if "linear" in series and "tree" in series:
-            counts = sorted(set(series["linear"]) & set(series["tree"]))
-            cx, why = crossover(counts, [series["linear"][c] for c in counts],
-                                [series["tree"][c] for c in counts])
-            if cx:
-                ax.axvline(cx, color="red", lw=0.8)
-                ax.text(cx * 1.05, ax.get_ylim()[1] * 0.5, "crossover ~%d" % cx, color="red",
-                        fontsize=7)
-            body.append("Crossover (tree as fast as linear): %s (%s); the paper measured about "
-                        "800 spheres with a generic k-d tree.\n" %
-                        ("~%d spheres" % cx if cx else "none", why))
-            for c in counts:
-                rows.append([c, fmt(series["linear"][c] / 1e6), fmt(series["tree"][c] / 1e6),
-                             fmt(series["tree"][c] / series["linear"][c])])
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("spheres")
-        ax.set_ylabel("million queries / s")
-        ax.legend(fontsize=7)
-        ax.grid(True, which="both", lw=0.3)
+    wls = [w for w in sorted(workloads) if workloads[w][0]]
+    if wls:
+        fig, axes = plt.subplots(1, len(wls), figsize=(4.6 * len(wls), 3.4), dpi=100,
+                                 squeeze=False)
+        for ax, wl in zip(axes.flat, wls):
+            series, embree = workloads[wl]
+            for key in sorted(series):
+                pts = sorted(series[key].items())
+                ax.plot([c for c, _ in pts], [q for _, q in pts], "o-", ms=3, label=key)
+            for k, v in sorted(embree.items()):
+                ax.axhline(v, ls="--", lw=0.8, color="grey")
+                ax.text(11, v * 1.08, embree_label(k), fontsize=6, color="grey")
+            rows = []
+            if "linear" in series and "tree" in series:
+                counts = sorted(set(series["linear"]) & set(series["tree"]))
+                cx, why = crossover(counts, [series["linear"][c] for c in counts],
+                                    [series["tree"][c] for c in counts])
+                if cx:
+                    ax.axvline(cx, color="red", lw=0.8)
+                    ax.text(cx * 1.05, max(series["linear"].values()) * 0.6,
+                            "crossover ~%d" % cx, color="red", fontsize=7)
+                e1 = embree.get("embree1")
+                for c in counts:
+                    best = max(series["linear"][c], series["tree"][c])
+                    rows.append([c, fmt(series["linear"][c]), fmt(series["tree"][c]),
+                                 fmt(series["tree"][c] / series["linear"][c]),
+                                 ("%sx" % fmt(best / e1)) if e1 else "n/a"])
+                body.append("**Workload %s.** Crossover (tree as fast as linear): %s (%s). "
+                            "Embree on the same queries: %s.\n" %
+                            (wl, "about %d spheres" % cx if cx else "none", why,
+                             ", ".join("%s %s M rays/s" % (embree_label(k), fmt(v))
+                                       for k, v in sorted(embree.items())) or "n/a"))
+                body.append(md_table(["spheres", "linear (M queries/s)", "tree (M queries/s)",
+                                      "tree / linear", "best / Embree rtcOccluded1"], rows))
+                rep.data.setdefault("crossover", {})[wl] = cx
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_title("workload " + wl, fontsize=9)
+            ax.set_xlabel("spheres", fontsize=8)
+            ax.set_ylabel("million queries / s per core", fontsize=8)
+            ax.tick_params(labelsize=7)
+            ax.legend(fontsize=7)
+            ax.grid(True, which="both", lw=0.3)
         fig.tight_layout()
         name = "fig9_occlusion_bench.png"
         fig.savefig(os.path.join(rep.results_dir, name))
         plt.close(fig)
-        body.append("![figure 9, kernel](%s)\n" % rep.img(name))
-        if rows:
-            body.append(md_table(["spheres", "linear (M queries/s)", "tree (M queries/s)",
-                                  "tree / linear"], rows))
-        if embree:
-            body.append("Embree shadow rays in the same run: " + ", ".join(
-                "%s %s M rays/s" % (k, fmt(v / 1e6)) for k, v in sorted(embree.items())) + ".\n")
+        body.insert(1, "![figure 9, kernel](%s)\n" % rep.img(name))
+        body.append("The paper measured the crossover at about 800 spheres with a generic k-d "
+                    "tree against its tuned linear loop (Athlon 950 MHz).\n")
     # (b) the paper's own measurement: the knot scene, indirect light only, time vs count.
     try:
         sphocc.need("render", "--visibility", "--spheres", "--occluder-search", "--stats")
@@ -1001,8 +1006,9 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
 # Rendering: figures 10 and 11 ------------------------------------------------------------------
 
 def render(sphocc, work, scene, tag, s, extra, photons=None, size=None):
-    """Renders scene to $WORK/tag.png; returns the stats with render_s (VPL tracing + shading
-    time) and the image path. One PNG per render: the metrics are computed on the PNGs (sRGB,
+    """Renders scene to $WORK/tag.png; returns the stats with render_s (the render's
+    time_total_s: VPL tracing + shading, without loading, sphere sets or writing) and the image
+    path. One PNG per render: the metrics are computed on the PNGs (sRGB,
     8 bits), which keeps every configuration to a single timed render."""
     size = size or s["size"]
     png = os.path.join(work, tag + ".png")
@@ -1015,10 +1021,10 @@ def render(sphocc, work, scene, tag, s, extra, photons=None, size=None):
     argv = ["--quiet"] + argv  # the global flag: no progress bar
     sphocc(*(argv + list(extra)), timeout=1800)
     st = read_json(stats_path)
-    vpl = getk(st, "time_vpl_s", default=0) or 0
-    ren = getk(st, "time_render_s")
     total = getk(st, "time_total_s")
-    st["render_s"] = (vpl + ren) if ren is not None else total
+    if total is None:
+        total = (getk(st, "time_vpl_s", default=0) or 0) + (getk(st, "time_render_s") or 0)
+    st["render_s"] = total
     st["png"] = png
     return st
 
@@ -1053,10 +1059,6 @@ def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, pa
     try:
         for tag, caption, extra, n, paper_s in variants:
             flags = list(extra) + (["--spheres", str(n)] if n else [])
-            # Generate (and cache) the sphere set before the timed render.
-            if n and s.get("warm_cache", True):
-                render(sphocc, work, scene, "warm_%d_%s" % (fig_no, tag), s, flags, photons=0,
-                       size=16)
             st = render(sphocc, work, scene, "fig%d_%s" % (fig_no, tag), s, flags)
             results.append((tag, caption, n, paper_s, st))
     except ToolError as e:
@@ -1074,10 +1076,11 @@ def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, pa
         panels_bottom.append((diff if m else None,
                               ("inverted difference\nrelMSE %s, SSIM %s" %
                                (fmt(m["relmse"]), fmt(m["ssim"], 4))) if m else "reference"))
-        vq = getk(st, "visibility_queries")
+        sph = getk(st, "time_spheres_s")
         rows.append([caption, fmt_s(t), fmt(ref["render_s"] / t, 3) if t else "n/a",
+                     fmt_s(sph) if n and sph is not None else "",
                      fmt(m["relmse"]) if m else "(reference)", fmt(m["ssim"], 4) if m else "",
-                     fmt(m["rmse"]) if m else "", fmt_s(paper_s) if paper_s else "",
+                     fmt(m["rmse"]) if m else "", fmt_paper(paper_s),
                      fmt(paper_rows[0] / paper_s, 3) if paper_s and paper_rows else ""])
     name = "fig%d_%s.png" % (fig_no, model.name)
     panels = panels_top + [p if p[0] else (None, p[1]) for p in panels_bottom]
@@ -1085,16 +1088,17 @@ def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, pa
             panel_px=s["panel_px"])
     st0 = ref
     body = ("%s\n\nModel: %s in the Cornell box, %dx%d, %s photons (%s VPLs), %s direct light "
-            "samples per pixel, %s spp, %s threads. Times are VPL tracing + shading from the "
-            "render's stats (sphere sets were generated and cached by a warm-up render first). "
+            "samples per pixel, %s spp, %s threads. Times are the render's own (VPL tracing + "
+            "shading); getting the sphere sets (generated, or read from the cache) is the "
+            "separate \"sphere sets\" column. "
             "Errors against the first image: relMSE (mean of (a-b)^2/(b^2+0.01)), SSIM, RMSE on "
             "the rendered PNGs. Difference images: white = equal, 4x amplified.\n\n"
             "![figure %d](%s)\n\n" %
             (what, model.label, getk(st0, "width"), getk(st0, "height"), getk(st0, "photons"),
              getk(st0, "vpls"), getk(st0, "light_samples"), getk(st0, "spp"),
              getk(st0, "threads"), fig_no, rep.img(name)))
-    body += md_table(["image", "time (s)", "speed-up", "relMSE", "SSIM", "RMSE",
-                      "paper time (s)", "paper speed-up"], rows)
+    body += md_table(["image", "time (s)", "speed-up", "sphere sets (s)", "relMSE", "SSIM",
+                      "RMSE", "paper time (s)", "paper speed-up"], rows)
     rep.section(title, body)
     return results
 
@@ -1121,6 +1125,7 @@ def section_fig10(rep, sphocc, work, s, model):
                         "reference with shadow rays took 26.95 s (figure 7).",
                         model, variants, 10, [52.25])
     rep.data["fig10"] = res
+    rep.data["fig10_model"] = "%s (%s triangles), Embree" % (model.name, fmt(model.triangles))
 
 
 def section_fig11(rep, sphocc, work, s, model):
@@ -1136,9 +1141,27 @@ def section_fig11(rep, sphocc, work, s, model):
     rep.data["fig11"] = res
 
 
-def section_paper_table(rep, s):
+def section_paper_table(rep, sphocc, work, s, knot):
     title = "Against the paper's timings"
     rows = []
+    # The paper's reference renders (section 3.5): shadow rays through its k-d tree.
+    knot_t = None
+    try:
+        sphocc.need("render", "--stats")
+        scene = os.path.join(work, "paper_knot.json")
+        with open(scene, "w") as f:
+            json.dump(box_scene(knot.scene_object(), s["size"], s["photons"], s["light_samples"]),
+                      f, indent=1)
+        knot_t = render(sphocc, work, scene, "paper_knot_exact", s,
+                        ["--visibility", "exact"])["render_s"]
+    except ToolError as e:
+        rep.problems.append("torus knot reference render: %s" % e)
+    rows.append(["Fig. 8 reference: torus knot (2880 triangles), shadow rays", "43.7", "",
+                 fmt_s(knot_t), ""])
+    res10 = rep.data.get("fig10")
+    rows.append(["Fig. 7 reference: dragon (108588 triangles), shadow rays; ours: %s" %
+                 (rep.data.get("fig10_model") or "n/a"), "26.95", "",
+                 fmt_s(res10[0][4]["render_s"]) if res10 else "n/a", ""])
     for key, label, pref in (("fig10", "Fig. 10", 52.25), ("fig11", "Fig. 11", 52.08)):
         res = rep.data.get(key)
         if not res:
@@ -1146,7 +1169,7 @@ def section_paper_table(rep, s):
         ref_t = res[0][4]["render_s"]
         for tag, caption, n, paper_s, st in res:
             t = st["render_s"]
-            rows.append(["%s %s" % (label, caption), fmt_s(paper_s) if paper_s else "",
+            rows.append(["%s %s" % (label, caption), fmt_paper(paper_s),
                          fmt(pref / paper_s, 3) if paper_s else "", fmt_s(t),
                          fmt(ref_t / t, 3) if t else ""])
     if not rows:
@@ -1198,12 +1221,12 @@ def self_test():
         check(abs(lo - 0.5) < 1e-6, "mesh stands on the floor: %r" % lo)
     finally:
         shutil.rmtree(d, ignore_errors=True)
-    series, embree = parse_occlusion_json({"results": [
-        {"method": "linear", "spheres": 10, "queries_per_s": 5e8},
-        {"method": "tree", "spheres": 10, "queries_per_s": 2e8}],
-        "embree": {"rtcOccluded1": 1e7}})
-    check(series == {"linear": {10: 5e8}, "tree": {10: 2e8}}, "occlusion JSON: %r" % series)
-    check(embree == {"rtcOccluded1": 1e7}, "Embree baseline: %r" % embree)
+    wl = parse_occlusion_json({"rows": [
+        {"workload": "area", "method": "embree1", "spheres": 0, "mqps": 10.0},
+        {"workload": "area", "method": "linear", "spheres": 10, "mqps": 500.0},
+        {"workload": "area", "method": "tree", "spheres": 10, "mqps": 200.0}]})
+    check(wl == {"area": ({"linear": {10: 500.0}, "tree": {10: 200.0}}, {"embree1": 10.0})},
+          "occlusion JSON: %r" % wl)
     e = count_entries({"counts": [{"requested": 250, "spheres": 240, "gssa_ratio": 1.0}]})
     check(list(e) == [250], "count entries: %r" % e)
     check(generation_time({"time_s": {"total": 0.5}}, 9.0) == 0.5, "generation time")
@@ -1275,6 +1298,7 @@ def main(argv=None):
     os.makedirs(out, exist_ok=True)
     work = tempfile.mkdtemp(prefix="sphocc-reproduce-work-")
     staging = tempfile.mkdtemp(prefix=".results-", dir=out)
+    os.chmod(staging, 0o755)
     s = settings_for(args)
     s["quick"] = args.quick
     runner = Runner(work, args.verbose)
@@ -1304,7 +1328,7 @@ def main(argv=None):
     step("Figure 9", section_fig9, rep, sphocc, runner, build, work, s, knot)
     step("Figure 10", section_fig10, rep, sphocc, work, s, real10)
     step("Figure 11", section_fig11, rep, sphocc, work, s, real11)
-    step("Paper table", section_paper_table, rep, s)
+    step("Paper table", section_paper_table, rep, sphocc, work, s, knot)
 
     total = time.perf_counter() - t_start
     cmd = "bench/reproduce/reproduce.py" + "".join(" " + shlex.quote(a) for a in
@@ -1312,8 +1336,8 @@ def main(argv=None):
     head = ["# Results: the paper's figures reproduced on this machine", "",
             "Generated by `%s` in %.0f s on %s. **Every number and image below comes from the run "
             "that produced this report**; nothing is typed in except the paper's own figures, "
-            "which are labelled as such. Regenerate with the same command (docs/results.md "
-            "explains the settings)." % (cmd, total, info["date"]), ""]
+            "which are labelled as such. Regenerate with the same command (\"How this report is "
+            "made\" at the end explains the settings)." % (cmd, total, info["date"]), ""]
     if args.quick:
         head += ["**Quick mode** (smoke test): small images and few samples; the numbers only "
                  "show that the pipeline runs.", ""]
@@ -1336,7 +1360,28 @@ def main(argv=None):
     if rep.problems:
         head += ["**Not everything was reproduced in this run:**", ""] + \
             ["- " + p for p in rep.problems] + [""]
-    tail = ["## Commands run", "", "Every command of this run with its wall time ($WORK is a "
+    how = ["## How this report is made", "",
+           "- `bench/reproduce/reproduce.py` (Python 3 with numpy and matplotlib from Debian: "
+           "`scripts/install-deps.sh --report`) drives the `sphocc` executable and the benchmark "
+           "programs of the build directory given by `--build` (default `build/`) and writes "
+           "`results.md` and `results/` under `--out` (default `docs/`). The previous "
+           "`results/` is replaced only when the run completes.",
+           "- `--quick` is the smoke test (under 5 minutes on 2 cores): 96x96 images, 50 photons, "
+           "8 light samples, fewer sphere counts in figure 9; it writes to a temporary directory "
+           "unless `--out` is given. `--size`, `--photons` and `--light-samples` override the "
+           "render settings of figures 10 and 11; `--threads` the thread count (default: all).",
+           "- Meshes: the real meshes come from `--data` (default `../shared/data`, the "
+           "project's development meshes) when it exists, else the repository's "
+           "`data/meshes/rock.obj` stands in. The torus knot is the built-in one "
+           "(`builtin: torus_knot`), written out as an OFF file for the mesh commands.",
+           "- Renders are of the Cornell box (without its blocks, lit by its ceiling light) with "
+           "one object; the scenes are written by the harness (their JSON is in the work "
+           "directory, kept with `--keep-work`). Render times are the renders' own stats "
+           "(VPL tracing + shading, without scene loading, sphere generation or image "
+           "writing; the time to get the sphere sets is listed beside it). Image errors: `sphocc compare --json` on the PNGs.",
+           "- A part whose tool is missing or fails is marked **not reproduced** with the reason; "
+           "the harness then exits 1.", ""]
+    tail = how + ["## Commands run", "", "Every command of this run with its wall time ($WORK is a "
             "temporary directory).", "", "```"] + \
         ["%7.2f s  %s%s" % (dt, c, "" if st == "exit 0" else "   [%s]" % st)
          for c, dt, st in runner.log if "--help" not in c] + ["```", ""]
