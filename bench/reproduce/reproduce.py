@@ -67,11 +67,12 @@ def settings_for(args):
     if args.quick:
         s = dict(size=96, photons=50, light_samples=8, view_size=120, fig9_size=48,
                  fig9_photons=30, fig9_counts=[10, 100, 1000, 5000], gssa_lines=20000,
+                 gssa_fit_lines=10000,
                  panel_px=150, meshes_table=1)
     else:
         s = dict(size=600, photons=500, light_samples=100, view_size=200, fig9_size=200,
                  fig9_photons=500, fig9_counts=[10, 25, 50, 100, 250, 500, 1000, 2000, 5000],
-                 gssa_lines=200000, panel_px=240, meshes_table=5)
+                 gssa_lines=200000, gssa_fit_lines=100000, panel_px=240, meshes_table=5)
     for key in ("size", "photons", "light_samples"):
         value = getattr(args, key)
         if value is not None:
@@ -733,17 +734,18 @@ def find_gssa_table(sphocc, runner, build, work, s):
         cands = [out] + glob.glob(out[:-4] + "*.csv")
         for c in cands:
             if os.path.exists(c):
-                return c, "sphocc " + " ".join(argv[:2])
+                return c, "sphocc " + " ".join(argv[:2]), None
     for exe in bench_programs(build, "gssa"):
         argv = [exe]
         p = runner.run([exe, "--help"], check=False)
-        if "--csv" in p.stdout + p.stderr:
-            argv += ["--csv", out]
-        else:
-            argv += ["--out", out]
-        runner.run(argv, timeout=900)
+        usage = p.stdout + p.stderr
+        argv += ["--csv", out] if "--csv" in usage else ["--out", out]
+        if "--lines" in usage:
+            argv += ["--lines", str(s["gssa_fit_lines"])]
+        p = runner.run(argv, timeout=900)
         if os.path.exists(out):
-            return out, runner.show(argv)
+            fit = re.search(r"own fit (a = \S+ b = \S+ c = \S+)", p.stdout)
+            return out, runner.show(argv), (fit.group(1) if fit else None)
     raise ToolError("no GSSA fit table: neither `sphocc gssa --fit` nor a bench/gssa_fit "
                     "program exists in this build")
 
@@ -751,7 +753,7 @@ def find_gssa_table(sphocc, runner, build, work, s):
 def section_gssa(rep, sphocc, runner, build, work, s):
     title = "Section 3.3: GSSA estimators against Monte Carlo"
     try:
-        path, how = find_gssa_table(sphocc, runner, build, work, s)
+        path, how, fit_constants = find_gssa_table(sphocc, runner, build, work, s)
         with open(path) as f:
             rows = list(csv.DictReader(f))
         if not rows:
@@ -772,10 +774,14 @@ def section_gssa(rep, sphocc, runner, build, work, s):
     c_rho = col("r_over_R", "rho", "r/R", "rR")
     c_delta = col("d_over_R", "delta", "d/R", "dR")
     c_meas = col("measured", "mc", "monte_carlo", "montecarlo")
+    c_sigma = col("measured_sigma", "sigma")
     est = [(label, col(*names)) for label, names in [
         ("sum", ("sum",)), ("union", ("union",)), ("hull", ("hull",)),
-        ("min(sum, union, hull)", ("min",)), ("paper's fit", ("paper_fit", "paper")),
-        ("our fit", ("own_fit", "our_fit", "fit"))]]
+        ("min(sum, union, hull)", ("min",)), ("paper's fit (raw)", ("paper_fit", "paper")),
+        ("paper's fit, clamped", ("paper_fit_clamped",)),
+        ("our fit (raw)", ("own_fit", "our_fit", "fit")),
+        ("our fit, clamped (--area fit)", ("own_fit_clamped",)),
+        ("exact (quadrature)", ("exact",))]]
     est = [(l, c) for l, c in est if c]
     if not (c_rho and c_delta and c_meas):
         rep.missing(title, "GSSA estimators.", "the table %s lacks r/R, d/R or measured columns "
@@ -784,29 +790,36 @@ def section_gssa(rep, sphocc, runner, build, work, s):
     data = []
     for r in rows:
         try:
-            d = {"rho": float(r[c_rho]), "delta": float(r[c_delta]), "meas": float(r[c_meas])}
+            d = {"rho": float(r[c_rho]), "delta": float(r[c_delta]), "meas": float(r[c_meas]),
+                 "sigma": float(r[c_sigma]) if c_sigma and r.get(c_sigma) else 0.0}
             for l, c in est:
                 d[l] = float(r[c]) if r[c] not in ("", None) else float("nan")
             data.append(d)
         except (ValueError, KeyError):
             continue
     rhos = sorted({d["rho"] for d in data})
-    show = rhos if len(rhos) <= 4 else [rhos[0], rhos[len(rhos) // 3], rhos[2 * len(rhos) // 3],
-                                          rhos[-1]]
-    fig, axes = plt.subplots(1, len(show), figsize=(3.0 * len(show), 2.8), dpi=100, sharey=False,
+    show = [r for r in (0.2, 0.5, 1.0) if r in rhos] or rhos[:: max(1, len(rhos) // 3)]
+    fig, axes = plt.subplots(1, len(show), figsize=(3.2 * len(show), 3.0), dpi=100, sharey=False,
                              squeeze=False)
-    styles = {"sum": ":", "union": "--", "hull": "-.", "min(sum, union, hull)": "-",
-              "paper's fit": (0, (5, 1)), "our fit": "-"}
+    styles = {"sum": (":", "C0"), "union": ("--", "C1"), "hull": ("-.", "C2"),
+              "min(sum, union, hull)": ("-", "C3"), "paper's fit (raw)": ((0, (5, 1)), "C4"),
+              "our fit, clamped (--area fit)": ("-", "C5"),
+              "exact (quadrature)": ((0, (1, 1)), "k")}
     for ax, rho in zip(axes.flat, show):
         pts = sorted((d for d in data if d["rho"] == rho), key=lambda d: d["delta"])
         xs = [d["delta"] for d in pts]
-        ax.plot(xs, [d["meas"] for d in pts], "ko", ms=3, label="Monte Carlo")
         for l, _ in est:
-            ax.plot(xs, [d[l] for d in pts], linestyle=styles.get(l, "-"), lw=1.2, label=l)
+            if l in styles:
+                ls, colour = styles[l]
+                ax.plot(xs, [d[l] for d in pts], linestyle=ls, color=colour, lw=1.1, label=l)
+        ax.errorbar(xs, [d["meas"] for d in pts], yerr=[2 * d["sigma"] for d in pts], fmt="ko",
+                    ms=2.5, lw=0.8, label="Monte Carlo (2 sigma)", zorder=5)
+        lo, hi = min(d["meas"] for d in pts), max(d["meas"] for d in pts)
+        ax.set_ylim(lo - 0.05 * (hi - lo) - 0.01, hi + 0.25 * (hi - lo) + 0.02)
         ax.set_title("r/R = %g" % rho, fontsize=9)
         ax.set_xlabel("d/R", fontsize=8)
         ax.tick_params(labelsize=7)
-    axes.flat[0].set_ylabel("GSSA", fontsize=8)
+    axes.flat[0].set_ylabel("A(R, r, d) / (4 pi R^2)", fontsize=8)
     axes.flat[0].legend(fontsize=6)
     fig.tight_layout()
     name = "gssa_estimators.png"
@@ -820,12 +833,19 @@ def section_gssa(rep, sphocc, runner, build, work, s):
             err_rows.append([l, "%+.2f%%" % (100 * max(rel, key=abs)),
                              "%.2f%%" % (100 * sum(abs(x) for x in rel) / len(rel)),
                              "%+.2f%%" % (100 * sum(rel) / len(rel))])
-    body = ("Measured GSSA of two spheres (radii R >= r, centre distance d) by random lines, "
-            "against each estimator; %d parameter pairs from `%s`. Units as in the table "
-            "(the paper normalises by 4 pi R^2).\n\n![GSSA estimators](%s)\n\n" %
-            (len(data), how, rep.img(name)))
+    body = ("The generalised shadowing surface area A(R, r, d) of two spheres (radii R >= r, "
+            "centre distance d), measured with isotropic random lines (lines through two uniform "
+            "points on the sphere enclosing both, section 3.3.5), against each estimator of "
+            "sections 3.3.2-3.3.5, in units of 4 pi R^2, on %d (r/R, d/R) pairs from `%s`. "
+            "\"Paper's fit\" is the closed form as read from the garbled text "
+            "(1.1824 * 0.42615^(R/d) * (r/R)^1.972 + 0.991); \"our fit\" is refitted to this "
+            "run's measurements%s; the clamped forms are limited to [4 pi R^2, min(sum, union, "
+            "hull)] as the sphere merging uses them.\n\n![GSSA estimators](%s)\n\n"
+            "Relative error against the measurement over all pairs:\n\n" %
+            (len(data), how, " (%s)" % fit_constants if fit_constants else "", rep.img(name)))
     body += md_table(["estimator", "largest error", "mean abs error", "mean error (bias)"],
                      err_rows)
+    rep.data["gssa_errors"] = err_rows
     rep.section(title, body)
 
 
