@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -33,13 +34,25 @@ namespace {
 using namespace sphocc;
 
 struct Case {
-    std::string name;
-    std::string mesh;  // empty: uniform random in the unit cube
+    std::string name;  // "uniform", "grid" (n^3 lattice), "cubefaces" (a cube's faces on a grid)
+    std::string mesh;  // a mesh file: its surface samples
     size_t n;
 };
 
 std::vector<Vec3d> MakePoints(const Case& c) {
     std::vector<Vec3d> p;
+    if (c.name == "grid" || c.name == "cubefaces") {
+        // Degenerate inputs: every lattice cube cospherical; the faces coplanar too.
+        const int k = c.name == "grid" ? int(std::lround(std::cbrt(double(c.n))))
+                                       : int(std::lround(std::sqrt(double(c.n) / 6.0)));
+        for (int x = 0; x <= k; ++x)
+            for (int y = 0; y <= k; ++y)
+                for (int z = 0; z <= k; ++z) {
+                    const bool face = x == 0 || x == k || y == 0 || y == k || z == 0 || z == k;
+                    if (c.name == "grid" || face) p.push_back(Vec3d(x, y, z));
+                }
+        return p;
+    }
     if (c.mesh.empty()) {
         Rng rng(12345);
         p.resize(c.n);
@@ -137,6 +150,8 @@ int main(int argc, char** argv) {
 #endif
     std::vector<Case> cases;
     for (size_t n : sizes) cases.push_back({"uniform", "", n});
+    cases.push_back({"grid", "", 27000});
+    cases.push_back({"cubefaces", "", 21000});
     for (const char* m : {"bunny00", "knot1"}) {
         const std::string path = data + "/" + m + ".off";
         if (!std::filesystem::exists(path)) {

@@ -218,7 +218,7 @@ bool Builder::ConflictFinite(uint32_t t, const Vec3d& q) const {
     const Vec3d &a = P(v[0] & kIdMask), &b = P(v[1] & kIdMask), &c = P(v[2]), &d = P(v[3]);
     const int s = detail::InSphereFiltered(a, b, c, d, q);
     if (s != 0) return s > 0;
-    return InSphereSoS(a, b, c, d, q) > 0;
+    return InSphereTieBreak(a, b, c, d, q) > 0;
 }
 
 // Infinite tetrahedra are in conflict when q is strictly beyond their hull face. When q lies in

@@ -7,10 +7,13 @@
 // its last component. TwoSum and TwoProduct (via FMA) are error-free transformations, so every
 // expansion below holds the exact value of the determinant (Shewchuk 1997, sections 2.3-2.6).
 // Buffer sizes are the worst-case component counts, so no allocation takes place.
-#include <algorithm>
-#include <cmath>
-
 #include "delaunay/predicates.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
 #include "delaunay/predicates_filter.h"
 
 namespace sphocc {
@@ -39,8 +42,14 @@ int Sum(int elen, const double* e, int flen, const double* f, double* h) {
     int ei = 0, fi = 0, hi = 0;
     double q, qn, hh;
     double en = e[0], fn = f[0];
-    auto nextE = [&] { ++ei; en = ei < elen ? e[ei] : 0.0; };
-    auto nextF = [&] { ++fi; fn = fi < flen ? f[fi] : 0.0; };
+    auto nextE = [&] {
+        ++ei;
+        en = ei < elen ? e[ei] : 0.0;
+    };
+    auto nextF = [&] {
+        ++fi;
+        fn = fi < flen ? f[fi] : 0.0;
+    };
     if ((fn > en) == (fn > -en)) {
         q = en;
         nextE();
@@ -205,6 +214,45 @@ int Orient2Raw(const Vec3d& a, const Vec3d& b, const Vec3d& c, int u, int v, dou
     return Sum(ns, s, n2, m2, h);
 }
 
+// When the n values are all integer multiples of one power of two 2^q with quotients below
+// 2^maxBits in magnitude, writes the quotients and returns true. The usual case for grids and
+// other lattice input, whose exact determinants then fit a 128-bit integer.
+bool ScaledIntegers(const double* v, int n, int maxBits, int64_t* out) {
+    // v = +-mant 2^exp with an integer significand (bit patterns: no library calls here).
+    uint64_t mant[12];
+    int exp[12];
+    int lo = 1 << 20, hi = -(1 << 20);
+    for (int i = 0; i < n; ++i) {
+        const uint64_t bits = std::bit_cast<uint64_t>(v[i]);
+        const int field = int((bits >> 52) & 0x7ff);
+        const uint64_t frac = bits & ((uint64_t(1) << 52) - 1);
+        mant[i] = field == 0 ? frac : frac | (uint64_t(1) << 52);
+        exp[i] = (field == 0 ? 1 : field) - 1075;
+        if (mant[i] == 0) continue;
+        lo = std::min(lo, exp[i] + int(std::countr_zero(mant[i])));
+        hi = std::max(hi, exp[i] + int(std::bit_width(mant[i])));
+    }
+    if (hi == -(1 << 20)) lo = hi = 0;  // all zero
+    if (hi - lo > maxBits) return false;
+    for (int i = 0; i < n; ++i) {
+        const int sh = exp[i] - lo;  // the bits shifted out when sh < 0 are zero
+        const int64_t q = int64_t(sh >= 0 ? mant[i] << sh : mant[i] >> -sh);
+        out[i] = v[i] < 0 ? -q : q;
+    }
+    return true;
+}
+
+using I128 = __int128;
+
+int SignOf(I128 v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
+
+// det[p; q; r] for integer rows.
+I128 Det3Int(const int64_t* p, const int64_t* q, const int64_t* r) {
+    return I128(p[2]) * (I128(q[0]) * r[1] - I128(r[0]) * q[1]) -
+           I128(q[2]) * (I128(p[0]) * r[1] - I128(r[0]) * p[1]) +
+           I128(r[2]) * (I128(p[0]) * q[1] - I128(q[0]) * p[1]);
+}
+
 }  // namespace
 
 bool PredicateCoordinateOk(double x) {
@@ -218,6 +266,10 @@ int Orient3DExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d
     // polynomial in single doubles; otherwise expand the raw 4x4 determinant.
     Vec3d ad, bd, cd;
     if (ExactDiff(a, d, ad) && ExactDiff(b, d, bd) && ExactDiff(c, d, cd)) {
+        // Quotients below 2^40: each of the six products is below 2^120, the sum below 2^123.
+        const double v[9] = {ad.x, ad.y, ad.z, bd.x, bd.y, bd.z, cd.x, cd.y, cd.z};
+        int64_t iv[9];
+        if (ScaledIntegers(v, 9, 40, iv)) return -SignOf(Det3Int(iv, iv + 3, iv + 6));
         double h[24];
         const int n = Det3(ad, bd, cd, h);
         return -Sign(n, h);  // det[a-d; b-d; c-d] is Shewchuk's sign, the negation of ours
@@ -227,11 +279,28 @@ int Orient3DExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d
     return Sign(n, h);
 }
 
-int InSphereExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d,
-                  const Vec3d& e) {
+int InSphereExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, const Vec3d& e) {
     Vec3d ae, be, ce, de;
-    if (ExactDiff(a, e, ae) && ExactDiff(b, e, be) && ExactDiff(c, e, ce) &&
-        ExactDiff(d, e, de)) {
+    if (ExactDiff(a, e, ae) && ExactDiff(b, e, be) && ExactDiff(c, e, ce) && ExactDiff(d, e, de)) {
+        // Quotients below 2^24: lifts below 3 2^48, minors below 6 2^72, the four terms' sum
+        // below 72 2^120 < 2^127.
+        const double v[12] = {ae.x, ae.y, ae.z, be.x, be.y, be.z,
+                              ce.x, ce.y, ce.z, de.x, de.y, de.z};
+        int64_t iv[12];
+        if (ScaledIntegers(v, 12, 24, iv)) {
+            const int64_t* r[4] = {iv, iv + 3, iv + 6, iv + 9};
+            I128 det = 0;
+            for (int i = 0; i < 4; ++i) {
+                const int64_t* o[3];
+                for (int k = 0, m = 0; k < 4; ++k)
+                    if (k != i) o[m++] = r[k];
+                const I128 lift =
+                    I128(r[i][0]) * r[i][0] + I128(r[i][1]) * r[i][1] + I128(r[i][2]) * r[i][2];
+                const I128 term = lift * Det3Int(o[0], o[1], o[2]);
+                det += (i % 2 == 0) ? -term : term;
+            }
+            return -SignOf(det);
+        }
         // Shewchuk's insphere on exact differences:
         //   -alift det3(b,c,d) + blift det3(a,c,d) - clift det3(a,b,d) + dlift det3(a,b,c).
         const Vec3d* r[4] = {&ae, &be, &ce, &de};
@@ -293,6 +362,11 @@ int InSphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, con
 int InSphereSoS(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, const Vec3d& e) {
     const int s = detail::InSphereFiltered(a, b, c, d, e);
     if (s != 0) return s;
+    return InSphereTieBreak(a, b, c, d, e);
+}
+
+int InSphereTieBreak(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d,
+                     const Vec3d& e) {
     // Points from the largest perturbation (lexicographically largest) to the smallest.
     const Vec3d* p[5] = {&a, &b, &c, &d, &e};
     int order[5] = {0, 1, 2, 3, 4};

@@ -10,7 +10,8 @@
 // returned. No epsilon is involved anywhere.
 //
 // Preconditions (all predicates):
-//   - every coordinate is finite and either 0 or of magnitude in [kPredicateMinAbs, kPredicateMaxAbs]
+//   - every coordinate is finite and either 0 or of magnitude in [kPredicateMinAbs,
+//   kPredicateMaxAbs]
 //     (1e-40 .. 1e40). This keeps every intermediate product of degree <= 5 inside the normal
 //     double range, so neither the filter's error bound nor the exact expansions can be broken by
 //     underflow or overflow. Delaunay3D checks it and returns an Error naming the point otherwise;
@@ -27,8 +28,8 @@
 //     when Orient3D(a, b, c, d) > 0; Delaunay3D outputs only such tetrahedra.
 //   InSphere(a, b, c, d, e) = sign of the lifted 5x5 determinant, normalised so that, for a
 //     positively oriented abcd, +1 means e is strictly inside the circumsphere of abcd, -1 strictly
-//     outside, 0 on it. For a negatively oriented abcd the sign flips; for a coplanar abcd the value
-//     is the (orientation-free) degenerate determinant, rarely useful.
+//     outside, 0 on it. For a negatively oriented abcd the sign flips; for a coplanar abcd the
+//     value is the (orientation-free) degenerate determinant, rarely useful.
 #pragma once
 
 #include <cstdint>
@@ -59,6 +60,11 @@ int InSphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, con
 // unperturbed points, and is independent of insertion order.
 // Preconditions: a, b, c, d not coplanar; the five points pairwise distinct.
 int InSphereSoS(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, const Vec3d& e);
+
+// The perturbation's decision alone: equals InSphereSoS when InSphere(a, b, c, d, e) == 0, so a
+// caller that has already evaluated InSphere need not evaluate it again. Same preconditions.
+int InSphereTieBreak(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d,
+                     const Vec3d& e);
 
 // Exact: true when a, b, c lie on one line (including coincident points).
 bool Collinear(const Vec3d& a, const Vec3d& b, const Vec3d& c);

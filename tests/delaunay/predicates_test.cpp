@@ -161,6 +161,49 @@ TEST(Predicates, SymbolicPerturbationIsConsistent) {
     (void)perm;
 }
 
+TEST(Predicates, ExactDifferencesBeyondTheIntegerPath) {
+    // Integer coordinates up to 2^40: differences exact but too wide for the 128-bit integer
+    // shortcut, so the expansion arithmetic on differences decides. Exact zeros by construction
+    // (reflection through z = 0 keeps a sphere centred on that plane; a plane x + y + z = K),
+    // signs against plain doubles where those are far from zero.
+    Rng rng(8);
+    auto big = [&] { return std::floor(rng.UniformD() * 0x1p40) - 0x1p39; };
+    int signs = 0;
+    for (int it = 0; it < 500; ++it) {
+        const Vec3d a(big(), big(), big()), c(big(), big(), big()), d(big(), big(), big());
+        const Vec3d b(a.x, a.y, -a.z), e(c.x, c.y, -c.z);
+        ASSERT_EQ(InSphereExact(a, b, c, d, e), 0);
+        ASSERT_EQ(InSphere(a, b, c, d, e), 0);
+        Vec3d p[4];
+        for (auto& q : p) {
+            const double u = big(), v = big();
+            q = Vec3d(u, v, 0x1p41 - u - v);
+        }
+        ASSERT_EQ(Orient3DExact(p[0], p[1], p[2], p[3]), 0);
+        ASSERT_EQ(Orient3D(p[0], p[1], p[2], p[3]), 0);
+        const Vec3d f(big(), big(), big());
+        const double o = Orient3DNaive(a, c, d, f);
+        if (std::fabs(o) > 1e30) {
+            ASSERT_EQ(Orient3DExact(a, c, d, f), o > 0 ? 1 : -1);
+            ++signs;
+        }
+    }
+    EXPECT_GT(signs, 100);
+    // In-sphere signs: e moved off the sphere along z by a whole unit changes the exact sign the
+    // same way for every configuration: inside when it moves towards the centre's plane.
+    for (int it = 0; it < 200; ++it) {
+        const Vec3d a(big(), big(), big()), c(big(), big(), big()), d(big(), big(), big());
+        const Vec3d b(a.x, a.y, -a.z);
+        if (std::fabs(c.z) < 4.0) continue;
+        const double towards = c.z > 0 ? 1.0 : -1.0;  // e = refl(c) has z = -c.z
+        const Vec3d eIn(c.x, c.y, -c.z + towards), eOut(c.x, c.y, -c.z - towards);
+        const int o = Orient3D(a, b, c, d);
+        if (o == 0) continue;
+        ASSERT_EQ(o * InSphereExact(a, b, c, d, eIn), 1);
+        ASSERT_EQ(o * InSphereExact(a, b, c, d, eOut), -1);
+    }
+}
+
 TEST(Predicates, CollinearAndCoordinateRange) {
     EXPECT_TRUE(Collinear({0, 0, 0}, {1, 2, 3}, {2, 4, 6}));
     EXPECT_TRUE(Collinear({1, 1, 1}, {1, 1, 1}, {5, 0, 2}));
