@@ -10,12 +10,12 @@
 // returned. No epsilon is involved anywhere.
 //
 // Preconditions (all predicates):
-//   - every coordinate is finite and either 0 or of magnitude in [kPredicateMinAbs,
-//   kPredicateMaxAbs]
-//     (1e-40 .. 1e40). This keeps every intermediate product of degree <= 5 inside the normal
-//     double range, so neither the filter's error bound nor the exact expansions can be broken by
-//     underflow or overflow. Delaunay3D checks it and returns an Error naming the point otherwise;
-//     callers of these functions must check it themselves (PredicateCoordinateOk).
+//   - every coordinate is finite and either 0 or of magnitude in
+//     [kPredicateMinAbs, kPredicateMaxAbs] (1e-40 .. 1e40). This keeps every intermediate
+//     product of degree <= 5 inside the normal double range, so neither the filter's error
+//     bound nor the exact expansions can be broken by underflow or overflow. Delaunay3D checks
+//     it and returns an Error naming the point otherwise; callers of these functions must check
+//     it themselves (PredicateCoordinateOk).
 //   - the floating-point environment is the default one (round to nearest even, no flush-to-zero).
 //     The implementation is compiled with -ffp-contract=off so that the filters' error analysis
 //     matches the code (FMA contraction would change the rounding sequence).
