@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// End-to-end tests of `sphocc render`, `sphocc compare` and `sphocc demo` at tiny sizes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "image/image_io.h"
+
+namespace sphocc {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+    int code = -1;
+    std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string Quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+class RenderCli : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::path(SPHOCC_BINARY_DIR) / "e2e-render" / info->name();
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+
+    CliResult Sphocc(const std::string& args) {
+        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+        std::string cmd = Quote(SPHOCC_EXE) + " " + args + " >" + Quote(out.string()) + " 2>" +
+                          Quote(err.string()) + " </dev/null";
+        int status = std::system(cmd.c_str());
+        CliResult r;
+        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        r.out = Slurp(out);
+        r.err = Slurp(err);
+        return r;
+    }
+
+    std::string ScenePath(const char* name) {
+        return Quote((fs::path(SPHOCC_SOURCE_DIR) / "data/scenes" / name).string());
+    }
+    std::string P(const char* name) { return Quote((dir_ / name).string()); }
+
+    fs::path dir_;
+};
+
+constexpr const char* kSmall = "--width 24 --height 20 --photons 40 --light-samples 8";
+
+TEST_F(RenderCli, RenderWritesImageAndStats) {
+    CliResult r =
+        Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("a.exr") + " " +
+               kSmall + " --seed 3 --threads 2 --stats " + P("a.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto image = ReadImage(dir_ / "a.exr");
+    ASSERT_TRUE(image.ok()) << image.error().Message();
+    EXPECT_EQ(image->width, 24);
+    EXPECT_EQ(image->height, 20);
+    double sum = 0;
+    for (float v : image->rgb) sum += v;
+    EXPECT_GT(sum, 0.0);
+
+    auto stats = nlohmann::json::parse(Slurp(dir_ / "a.json"));
+    EXPECT_EQ(stats["format"], "sphocc-render-stats");
+    EXPECT_EQ(stats["width"], 24);
+    EXPECT_EQ(stats["height"], 20);
+    EXPECT_EQ(stats["photons"], 40);
+    EXPECT_EQ(stats["light_samples"], 8);
+    EXPECT_EQ(stats["spp"], 1);
+    EXPECT_EQ(stats["threads"], 2);
+    EXPECT_EQ(stats["seed"], 3);
+    EXPECT_GT(stats["vpls"].get<int>(), 40);
+    EXPECT_GT(stats["visibility_queries"].get<double>(), 0);
+    EXPECT_EQ(stats["visibility_queries"].get<double>(),
+              stats["direct_queries"].get<double>() + stats["indirect_queries"].get<double>());
+    EXPECT_GT(stats["blocked_fraction"].get<double>(), 0);
+    EXPECT_LT(stats["blocked_fraction"].get<double>(), 1);
+    for (const char* key : {"time_total_s", "time_vpl_s", "time_render_s", "time_visibility_s"}) {
+        EXPECT_TRUE(stats.contains(key)) << key;
+    }
+    EXPECT_EQ(stats["visibility"]["mode"], "exact");
+
+    // The same render as PNG, from one thread: compare says the two are equal (bit-identical
+    // radiance; the PNG is 8-bit so compare the EXRs) and writes the difference image.
+    r = Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("b.exr") + " " +
+               kSmall + " --seed 3 --threads 1");
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Sphocc("compare " + P("a.exr") + " " + P("b.exr") + " --json --diff " + P("d.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto m = nlohmann::json::parse(r.out);
+    EXPECT_EQ(m["rmse"].get<double>(), 0.0);
+    EXPECT_EQ(m["relmse"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(m["ssim"].get<double>(), 1.0);
+    EXPECT_TRUE(fs::exists(dir_ / "d.png"));
+
+    // Another seed differs, and the text output names the metrics.
+    r = Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("c.png") + " " +
+               kSmall + " --seed 4 --exposure 1");
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("c.exr") + " " +
+               kSmall + " --seed 4");
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Sphocc("compare " + P("c.exr") + " " + P("a.exr"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("relMSE"), std::string::npos);
+    EXPECT_NE(r.out.find("SSIM"), std::string::npos);
+    EXPECT_EQ(r.out.find("RMSE    0\n"), std::string::npos);
+}
+
+TEST_F(RenderCli, FlagsOverrideTheScene) {
+    CliResult r = Sphocc(
+        std::string("render ") + ScenePath("knot_in_box.json") + " -o " + P("k.exr") +
+        " --width 16 --height 12 --photons 0 --light-samples 4 --spp 2 --stats " + P("k.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto stats = nlohmann::json::parse(Slurp(dir_ / "k.json"));
+    EXPECT_EQ(stats["width"], 16);
+    EXPECT_EQ(stats["height"], 12);
+    EXPECT_EQ(stats["vpls"], 0);
+    EXPECT_EQ(stats["indirect_queries"], 0);
+    EXPECT_EQ(stats["spp"], 2);
+}
+
+TEST_F(RenderCli, BadUsageAndBadInput) {
+    // Bad usage: exit 2.
+    EXPECT_EQ(Sphocc("render").code, 2);
+    EXPECT_EQ(Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("x.exr") +
+                     " --width 20000")
+                  .code,
+              2);
+    EXPECT_EQ(
+        Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("x.tiff")).code,
+        2);
+    EXPECT_EQ(Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("x.exr") +
+                     " --visibility maybe")
+                  .code,
+              2);
+    EXPECT_EQ(Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("x.exr") +
+                     " --clamp -1")
+                  .code,
+              2);
+    // Bad input: exit 1, one line naming the file, no output file.
+    CliResult r = Sphocc("render " + P("missing.json") + " -o " + P("x.exr"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+    std::ofstream(dir_ / "bad.json")
+        << R"({"camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": -4}})";
+    r = Sphocc("render " + P("bad.json") + " -o " + P("x.exr"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("width"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    r = Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " +
+               Quote((dir_ / "no/such/dir/x.exr").string()) + " " + kSmall);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_FALSE(fs::exists(dir_ / "x.exr"));
+    // Sizes differ: compare refuses with a clear error.
+    ASSERT_EQ(Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("s1.exr") +
+                     " --width 8 --height 8 --photons 0 --light-samples 2")
+                  .code,
+              0);
+    ASSERT_EQ(Sphocc(std::string("render ") + ScenePath("cornell_box.json") + " -o " + P("s2.exr") +
+                     " --width 9 --height 8 --photons 0 --light-samples 2")
+                  .code,
+              0);
+    r = Sphocc("compare " + P("s1.exr") + " " + P("s2.exr"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("size"), std::string::npos) << r.err;
+    // Nothing but the inputs and the logs is left behind (no temporaries).
+    for (const auto& e : fs::directory_iterator(dir_)) {
+        std::string name = e.path().filename().string();
+        EXPECT_TRUE(name == "bad.json" || name == "s1.exr" || name == "s2.exr" ||
+                    name == "stdout.txt" || name == "stderr.txt")
+            << name;
+    }
+}
+
+TEST_F(RenderCli, DemoWritesItsFiles) {
+    CliResult r = Sphocc("demo --out " + P("demo") +
+                         " --width 20 --height 20 --photons 30 --light-samples 4 --spheres 20");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("demo"), std::string::npos);
+    for (const char* f : {"exact.png", "exact.exr", "exact-stats.json", "summary.json"}) {
+        EXPECT_TRUE(fs::exists(dir_ / "demo" / f)) << f;
+    }
+    auto summary = nlohmann::json::parse(Slurp(dir_ / "demo" / "summary.json"));
+    EXPECT_EQ(summary["width"], 20);
+    if (summary.contains("spheres")) {
+        EXPECT_TRUE(fs::exists(dir_ / "demo" / "difference.png"));
+        EXPECT_GT(summary["spheres"]["ssim"].get<double>(), 0.0);
+    }
+}
+
+}  // namespace
+}  // namespace sphocc
