@@ -12,7 +12,9 @@
 //         vector of 16 a 4 x 4 block of strata);
 //   vpl:  shading points on the floor and on the object, 256 VPLs on both (sorted along a Morton
 //         curve), only the pairs that face each other.
-// Times are thread CPU seconds (the machine is shared); queries/s are per core.
+// Times are thread CPU seconds (the machine is shared); queries/s are per core, from the fastest
+// pass over the shading points (passes repeat for --seconds), which filters out the passes that
+// other processes slowed down.
 #include <pthread.h>
 #include <time.h>
 
@@ -209,15 +211,18 @@ Row RunSpheres(const Workload& w, const OccluderSet& set, OccluderSearch search,
                std::vector<uint8_t>* answers, bool compare) {
     Row row;
     row.workload = w.name;
-    row.method = search == OccluderSearch::Linear ? "linear" : "tree";
+    row.method = search == OccluderSearch::Linear ? "linear"
+                 : search == OccluderSearch::Tree ? "tree"
+                                                  : "auto";
     row.spheres = set.Size();
     OccluderQuery q;
     std::vector<uint8_t> blocked(1024);
     size_t queries = 0, nBlocked = 0, mismatches = 0;
     uint64_t tests = 0;
-    double t0 = ThreadSeconds(), elapsed = 0;
+    double t0 = ThreadSeconds(), elapsed = 0, best = 1e30;
     for (int pass = 0; pass == 0 || elapsed < minSeconds; ++pass) {
         size_t at = 0;
+        double passStart = ThreadSeconds();
         for (size_t p = 0; p < w.x.size(); ++p) {
             QueryOptions o;
             o.search = search;
@@ -242,10 +247,12 @@ Row RunSpheres(const Workload& w, const OccluderSet& set, OccluderSearch search,
             }
             queries += lights.size();
         }
-        elapsed = ThreadSeconds() - t0;
+        double now = ThreadSeconds();
+        best = std::min(best, now - passStart);
+        elapsed = now - t0;
     }
     size_t first = w.Queries();
-    row.mqps = double(queries) / elapsed * 1e-6;
+    row.mqps = double(first) / best * 1e-6;
     row.testsPerQuery = double(tests) / double(queries);
     row.blocked = double(nBlocked) / double(first);
     row.mismatches = mismatches;
@@ -260,9 +267,10 @@ Row RunEmbree(const Workload& w, const ExactScene& scene, bool batch, double min
     std::vector<Vec3f> dirs;
     std::vector<float> tfar;
     std::vector<uint8_t> blocked;
-    size_t queries = 0, nBlocked = 0;
-    double t0 = ThreadSeconds(), elapsed = 0;
+    size_t nBlocked = 0;
+    double t0 = ThreadSeconds(), elapsed = 0, best = 1e30;
     for (int pass = 0; pass == 0 || elapsed < minSeconds; ++pass) {
+        double passStart = ThreadSeconds();
         for (size_t p = 0; p < w.x.size(); ++p) {
             const auto& lights = w.lights[p];
             Vec3f x = w.x[p];
@@ -284,11 +292,12 @@ Row RunEmbree(const Workload& w, const ExactScene& scene, bool batch, double min
                     if (answers) answers->push_back(b);
                 }
             }
-            queries += lights.size();
         }
-        elapsed = ThreadSeconds() - t0;
+        double now = ThreadSeconds();
+        best = std::min(best, now - passStart);
+        elapsed = now - t0;
     }
-    row.mqps = double(queries) / elapsed * 1e-6;
+    row.mqps = double(w.Queries()) / best * 1e-6;
     row.blocked = double(nBlocked) / double(w.Queries());
     return row;
 }
@@ -482,18 +491,21 @@ int Main(int argc, char** argv) {
             std::vector<uint8_t> answers;
             Row lin = RunSpheres(w, *set, OccluderSearch::Linear, o.minSeconds, &answers, false);
             Row tree = RunSpheres(w, *set, OccluderSearch::Tree, o.minSeconds, &answers, true);
+            Row autoRow = RunSpheres(w, *set, OccluderSearch::Auto, o.minSeconds, &answers, true);
             size_t agree = 0;
             for (size_t i = 0; i < answers.size(); ++i) agree += answers[i] == exact[i];
-            lin.agreement = tree.agreement = double(agree) / double(answers.size());
-            if (tree.mismatches != 0) ok = false;
-            std::printf("| %zu | %.1f | %.1f | %.2f | %.1fx | %.1f, %.1f | %.3f | %.3f |%s\n", ns,
-                        lin.mqps, tree.mqps, tree.mqps / lin.mqps,
-                        std::max(lin.mqps, tree.mqps) / e1.mqps, lin.testsPerQuery,
-                        tree.testsPerQuery, lin.blocked, lin.agreement,
-                        tree.mismatches ? " TREE DIFFERS FROM LINEAR" : "");
+            lin.agreement = tree.agreement = autoRow.agreement =
+                double(agree) / double(answers.size());
+            if (tree.mismatches != 0 || autoRow.mismatches != 0) ok = false;
+            std::printf(
+                "| %zu | %.1f | %.1f | %.1f | %.2f | %.1fx | %.1f, %.1f | %.3f | %.3f |%s\n", ns,
+                lin.mqps, tree.mqps, autoRow.mqps, tree.mqps / lin.mqps, autoRow.mqps / e1.mqps,
+                lin.testsPerQuery, tree.testsPerQuery, lin.blocked, lin.agreement,
+                tree.mismatches || autoRow.mismatches ? " DIFFERS FROM LINEAR" : "");
             std::fflush(stdout);
             rows.push_back(lin);
             rows.push_back(tree);
+            rows.push_back(autoRow);
         }
         if (o.threads && w.name == "area") {
             std::printf("\nthreads (wall clock, Auto search): ");

@@ -81,14 +81,26 @@ template <int N>
 inline vfloat<N> InitialAcc(size_t firstLight, size_t nLights) {
     // Real lanes start "not blocked" (sign set); padding lanes start "blocked" (+0) so that the
     // early out only waits for real lights.
-    alignas(64) float init[N];
-    for (int j = 0; j < N; ++j) init[j] = firstLight + j < nLights ? -1.0f : 0.0f;
-    return vfloat<N>::Load(init);
+    static constexpr float kSigns[32] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
+                                         -1, -1, -1, -1, -1, 0,  0,  0,  0,  0,  0,
+                                         0,  0,  0,  0,  0,  0,  0,  0,  0,  0};
+    size_t real = nLights - firstLight;
+    if (real >= size_t(N)) return vfloat<N>(-1.0f);
+    return vfloat<N>::LoadU(kSigns + (16 - real));
 }
 
 template <int N>
 inline void StoreBlocked(vfloat<N> acc, size_t firstLight, size_t nLights, uint8_t* blocked) {
     uint32_t bits = SignClear(acc).Bits();
+#if defined(__AVX512BW__) && defined(__AVX512VL__)
+    if constexpr (N == 16) {
+        if (nLights - firstLight >= 16) {
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(blocked + firstLight),
+                             _mm_maskz_set1_epi8(__mmask16(bits), 1));
+            return;
+        }
+    }
+#endif
     for (int j = 0; j < N && firstLight + j < nLights; ++j) {
         blocked[firstLight + j] = uint8_t((bits >> j) & 1u);
     }
@@ -139,6 +151,17 @@ void IndexedVectorKernel(const LightTermsSoA& lights, size_t vector, size_t nLig
     detail::StoreBlocked<N>(acc[0], vector * N, nLights, blocked);
 }
 
+// Light vectors [first, first + 4) against one index list, each sphere's terms loaded once.
+template <int N>
+void IndexedBatchKernel4(const LightTermsSoA& lights, size_t first, size_t nLights,
+                         const SphereTermsSoA& spheres, const uint32_t* idx, size_t nSpheres,
+                         uint8_t* blocked) {
+    vfloat<N> acc[4];
+    for (int l = 0; l < 4; ++l) acc[l] = detail::InitialAcc<N>((first + l) * N, nLights);
+    detail::TestLightVectors<N, 4, true>(lights, first, spheres, idx, nSpheres, AllLanes<N>(), acc);
+    for (int l = 0; l < 4; ++l) detail::StoreBlocked<N>(acc[l], (first + l) * N, nLights, blocked);
+}
+
 // Relative allowance of the per-vector cone cull below; the float test's own rounding is below
 // 20 ulp (docs/occlusion.md derives the bound), this is about 170.
 inline constexpr float kConeCullAllowance = 1e-5f;
@@ -176,10 +199,12 @@ size_t ConeCull(const SphereTermsSoA& s, const float* sk, size_t nSpheres, Vec3f
 // The per-sphere terms of cone_test.h's DeriveSphere for spheres [i, i + N) of a packed set,
 // vectorised with the same float operations (so identical bit for bit). Returns the lanes that
 // survive the rejections: radius > 0, not behind the tangent plane (n = 0 disables it), and with
-// doubleRadius, not nearer than 2r (paper section 4.2). out: ux, uy, uz, k, t, sqrt(k), N each.
+// doubleRadius, not nearer than 2r (paper section 4.2). out: ux, uy, uz, k, t, sqrt(k), N each,
+// array a at out + a * outStride.
 template <int N>
 uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, const float* cz,
-                            const float* r, size_t i, bool doubleRadius, float* out) {
+                            const float* r, size_t i, bool doubleRadius, float* out,
+                            size_t outStride = N) {
     using vf = vfloat<N>;
     vf zero(0.0f);
     vf dx = vf::Load(cx + i) - vf::Broadcast(x.x), dy = vf::Load(cy + i) - vf::Broadcast(x.y);
@@ -192,12 +217,12 @@ uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, 
     vf cosGamma = Sqrt(vf(1.0f) - rho2);
     vf k = Select(inside, vf(kInsideK), (vf(2.0f) * rho2) / (vf(1.0f) + cosGamma));
     vbool<N> positive = t > zero;
-    Select(positive, dx / t, zero).Store(out);
-    Select(positive, dy / t, zero).Store(out + N);
-    Select(positive, dz / t, zero).Store(out + 2 * N);
-    k.Store(out + 3 * N);
-    t.Store(out + 4 * N);
-    Sqrt(k).Store(out + 5 * N);
+    Select(positive, dx / t, zero).StoreU(out);
+    Select(positive, dy / t, zero).StoreU(out + outStride);
+    Select(positive, dz / t, zero).StoreU(out + 2 * outStride);
+    k.StoreU(out + 3 * outStride);
+    t.StoreU(out + 4 * outStride);
+    Sqrt(k).StoreU(out + 5 * outStride);
     // Rejections.
     vf nd = Fma(vf::Broadcast(n.z), dz, Fma(vf::Broadcast(n.y), dy, vf::Broadcast(n.x) * dx));
     vbool<N> keep = (rad > zero) & ~(nd < zero - rad);

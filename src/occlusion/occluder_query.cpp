@@ -20,6 +20,12 @@ namespace {
 constexpr int N = kNativeWidth;
 constexpr size_t kPad = 16;
 constexpr float kInf = std::numeric_limits<float>::infinity();
+#ifndef SPHOCC_WIDE_VECTOR
+#define SPHOCC_WIDE_VECTOR 0.6f
+#endif
+// Chord radius of a light vector beyond which Tree culls at cluster level only, four vectors at
+// a time (measured: docs/occlusion.md).
+constexpr float kWideVector = SPHOCC_WIDE_VECTOR;
 
 size_t RoundUp(size_t n) { return std::max(kPad, (n + kPad - 1) / kPad * kPad); }
 
@@ -39,15 +45,6 @@ SphereTermsSoA TermsView(const float* base, size_t stride) {
     return {base, base + stride, base + 2 * stride, base + 3 * stride, base + 4 * stride};
 }
 
-void StoreTerms(float* base, size_t stride, size_t j, const SphereTerms& s) {
-    base[j] = s.ux;
-    base[stride + j] = s.uy;
-    base[2 * stride + j] = s.uz;
-    base[3 * stride + j] = s.k;
-    base[4 * stride + j] = s.t;
-    base[5 * stride + j] = std::sqrt(s.k);
-}
-
 // The per-point rejections of cone_test.h and the self-shadow policy, in one place.
 bool KeepSphere(const OccluderSet& set, size_t i, Vec3f x, Vec3f n, const QueryOptions& o) {
     float r = set.Radius()[i];
@@ -60,6 +57,34 @@ bool KeepSphere(const OccluderSet& set, size_t i, Vec3f x, Vec3f n, const QueryO
         if (tt < 4.0f * (r * r)) return false;
     }
     return !BehindTangentPlane(x, n, cx, cy, cz, r);
+}
+
+// The bounds of light vector v: mean direction m, chord radius cMax around it, farthest z
+// (real = 0: no light that could be blocked).
+struct VectorBounds {
+    Vec3f m;
+    float cMax = 0, zMax = -1;
+    int real = 0;
+};
+
+template <int W>
+VectorBounds VectorBoundsOf(const LightTermsSoA& lv, size_t v) {
+    using vf = vfloat<W>;
+    size_t o = v * W;
+    vf vx = vf::Load(lv.vx + o), vy = vf::Load(lv.vy + o), vz = vf::Load(lv.vz + o);
+    vf z = vf::Load(lv.z + o), zero(0.0f);
+    vbool<W> valid = z >= zero;
+    VectorBounds b;
+    b.real = std::popcount(valid.Bits());
+    if (b.real == 0) return b;
+    // Degenerate and padding lanes have v = 0 and add nothing to the sum.
+    float inv = 1.0f / float(b.real);
+    b.m = Vec3f(ReduceAdd(vx) * inv, ReduceAdd(vy) * inv, ReduceAdd(vz) * inv);
+    vf dx = vx - vf::Broadcast(b.m.x), dy = vy - vf::Broadcast(b.m.y);
+    vf dz = vz - vf::Broadcast(b.m.z);
+    b.cMax = std::sqrt(ReduceMax(Select(valid, Fma(dz, dz, Fma(dy, dy, dx * dx)), zero)));
+    b.zMax = ReduceMax(z);
+    return b;
 }
 
 float SmoothStep(float a, float b, float v) {
@@ -82,14 +107,22 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     n_ = n;
     options_ = options;
     search_ = ResolveSearch(options.search, set.Size());
+    // Auto sends wide batches (incoherent lights, e.g. VPLs) to Linear even when the count picks
+    // Tree: there the cones cull too little to pay for themselves (docs/occlusion.md).
+    wideToLinear_ = options.search == OccluderSearch::Auto && search_ == OccluderSearch::Tree;
+    linearReady_ = false;
     nTerms_ = 0;
-    if (search_ != OccluderSearch::Linear) {
+    if (search_ == OccluderSearch::Linear) {
+        DeriveLinearTerms();
+    } else {
         ResetClusters();
-        return;
     }
+}
 
-    // Precompute u, t and the cone chord of every surviving sphere (paper section 2), N spheres
-    // at a time; the survivors of the rejections are compacted to the front.
+// Precompute u, t and the cone chord of every surviving sphere (paper section 2), N spheres at
+// a time; the survivors of the rejections are compacted to the front.
+void OccluderQuery::DeriveLinearTerms() const {
+    const OccluderSet& set = *set_;
     size_t stride = RoundUp(set.Size());
     if (stride_ != stride || terms_.size() != kTermArrays * stride) {
         stride_ = stride;
@@ -97,20 +130,22 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     }
     float* base = terms_.data();
     const float *cx = set.Cx(), *cy = set.Cy(), *cz = set.Cz(), *r = set.Radius();
-    const bool doubleRadius = options.selfShadow == SelfShadow::DoubleRadius;
-    const bool exclude = options.selfShadow == SelfShadow::ExcludeObject;
+    const bool doubleRadius = options_.selfShadow == SelfShadow::DoubleRadius;
+    const bool exclude = options_.selfShadow == SelfShadow::ExcludeObject;
     alignas(64) float lanes[kTermArrays * N];
+    nTerms_ = 0;
     for (size_t i = 0; i < set.Size(); i += N) {
-        uint32_t keep = DeriveSphereVector<N>(x, n, cx, cy, cz, r, i, doubleRadius, lanes);
+        uint32_t keep = DeriveSphereVector<N>(x_, n_, cx, cy, cz, r, i, doubleRadius, lanes);
         while (keep) {
             int j = std::countr_zero(keep);
             keep &= keep - 1;
-            if (exclude && set.ObjectId(i + j) == options.object) continue;
+            if (exclude && set.ObjectId(i + j) == options_.object) continue;
             for (int a = 0; a < kTermArrays; ++a) base[a * stride_ + nTerms_] = lanes[a * N + j];
             ++nTerms_;
         }
     }
     PadTerms(base, stride_, nTerms_, RoundUp(nTerms_));
+    linearReady_ = true;
 }
 
 // The light terms of cone_test.h's DeriveLight, N lights at a time (bit-identical: the same
@@ -152,10 +187,22 @@ void OccluderQuery::Occluded(std::span<const Vec3f> lights, std::span<uint8_t> b
     DCHECK(blocked.size() >= lights.size());
     if (lights.empty()) return;
     if (search_ == OccluderSearch::Linear) {
+        if (lights.size() > 1) DeriveLights(lights);
         LinearBatch(lights, blocked);
-    } else {
-        TreeBatch(lights, blocked);
+        return;
     }
+    DeriveLights(lights);
+    if (wideToLinear_ && lights.size() >= size_t(2 * N)) {
+        const float* lb = lightTerms_.data();
+        LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
+        if (VectorBoundsOf<N>(lv, 0).cMax > kWideVector ||
+            VectorBoundsOf<N>(lv, 1).cMax > kWideVector) {
+            if (!linearReady_) DeriveLinearTerms();
+            LinearBatch(lights, blocked);
+            return;
+        }
+    }
+    TreeBatch(lights, blocked);
 }
 
 void OccluderQuery::LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
@@ -165,7 +212,6 @@ void OccluderQuery::LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t
         blocked[0] = AnyKernel<N>(l, TermsView(terms_.data(), stride_), nTerms_) ? 1 : 0;
         return;
     }
-    DeriveLights(lights);
     const float* lb = lightTerms_.data();
     LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
     const float* zs = lv.z;
@@ -236,7 +282,6 @@ void OccluderQuery::ResetClusters() {
         base[3 * stride + j] = -1.0f;
         base[4 * stride + j] = kInf;
     }
-    nTerms_ = nLiveClusters_;
 }
 
 // The terms of one cluster's spheres (its kClusterSize lanes), rejected lanes neutralised.
@@ -248,27 +293,27 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
     const uint32_t* index = set.ClusterSphereIndex();
     float* base = clusterSpheres_.data();
     size_t stride = clusterLanes_;
-    alignas(64) float lanes[kTermArrays * N];
     for (size_t o = 0; o < kLanes; o += N) {
         size_t i = cluster * kLanes + o;
         uint32_t keep = DeriveSphereVector<N>(x_, n_, set.ClusterSphereCx(), set.ClusterSphereCy(),
                                               set.ClusterSphereCz(), set.ClusterSphereRadius(), i,
-                                              doubleRadius, lanes);
-        for (int j = 0; j < N; ++j) {
-            bool kept = (keep >> j) & 1u;
-            if (kept && exclude && set.ObjectId(index[i + j]) == options_.object) kept = false;
-            if (kept) {
-                for (int a = 0; a < kTermArrays; ++a) base[a * stride + i + j] = lanes[a * N + j];
-            } else {
-                PadTerms(base, stride, i + j, i + j + 1);
+                                              doubleRadius, base + i, stride);
+        if (exclude) {
+            for (uint32_t bits = keep; bits; bits &= bits - 1) {
+                int j = std::countr_zero(bits);
+                if (set.ObjectId(index[i + j]) == options_.object) keep &= ~(1u << j);
             }
+        }
+        // Rejected lanes (and the cluster's padding) never pass the cull nor the test.
+        for (uint32_t bits = ~keep & AllLanes<N>(); bits; bits &= bits - 1) {
+            size_t j = i + size_t(std::countr_zero(bits));
+            PadTerms(base, stride, j, j + 1);
         }
     }
     derivedEpoch_[cluster] = epoch_;
 }
 
 void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
-    DeriveLights(lights);
     const float* lb = lightTerms_.data();
     LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
     const float* cb = clusterTerms_.data();
@@ -283,47 +328,81 @@ void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> 
     if (clusterHits_.size() < nLiveClusters_) clusterHits_.resize(nLiveClusters_);
     if (candidates_.size() < clusterLanes_) candidates_.resize(clusterLanes_);
 
-    size_t nVectors = (lights.size() + N - 1) / N;
-    for (size_t v = 0; v < nVectors; ++v) {
-        // The vector's lights: mean direction m, chord radius cMax around it, farthest z.
-        size_t begin = v * N, end = std::min(lights.size(), begin + N);
-        float mx = 0, my = 0, mz = 0, zMax = -1.0f;
-        int real = 0;
-        for (size_t i = begin; i < end; ++i) {
-            if (!(lv.z[i] >= 0)) continue;
-            mx += lv.vx[i], my += lv.vy[i], mz += lv.vz[i];
-            zMax = std::max(zMax, lv.z[i]);
-            ++real;
-        }
-        if (real == 0) {
-            for (size_t i = begin; i < end; ++i) blocked[i] = 0;
-            continue;
-        }
-        Vec3f m = Vec3f(mx, my, mz) / float(real);
-        float c2 = 0;
-        for (size_t i = begin; i < end; ++i) {
-            if (!(lv.z[i] >= 0)) continue;
-            Vec3f d(lv.vx[i] - m.x, lv.vy[i] - m.y, lv.vz[i] - m.z);
-            c2 = std::max(c2, LengthSquared(d));
-        }
-        float cMax = std::sqrt(c2);
-        // Level 1: the clusters' cones; level 2: the spheres of each cluster that passes.
-        size_t nHits =
-            ConeCull<N>(clusters, clusterSk, nLiveClusters_, m, cMax, zMax, clusterHits_.data());
+    using Bounds = VectorBounds;
+    auto bounds = [&](size_t v) { return VectorBoundsOf<N>(lv, v); };
+    // Level 1: the clusters' cones. Level 2 (tight bounds only): the spheres' own cones.
+    auto gather = [&](const Bounds& b, bool sphereLevel) {
+        size_t nHits = ConeCull<N>(clusters, clusterSk, nLiveClusters_, b.m, b.cMax, b.zMax,
+                                   clusterHits_.data());
         size_t nc = 0;
         for (size_t h = 0; h < nHits; ++h) {
             uint32_t cluster = clusterIds_[clusterHits_[h]];
             if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
-            size_t o = size_t(cluster) * OccluderSet::kClusterSize;
-            SphereTermsSoA local{spheres.ux + o, spheres.uy + o, spheres.uz + o, spheres.k + o,
-                                 spheres.t + o};
-            nc += ConeCull<N>(local, sphereSk + o, OccluderSet::kClusterSize, m, cMax, zMax,
-                              candidates_.data() + nc, uint32_t(o));
+            size_t first = size_t(cluster) * OccluderSet::kClusterSize;
+            if (!sphereLevel) {
+                // Rejected and padding lanes are neutralised: they cost a test, never a block.
+                for (size_t j = 0; j < OccluderSet::kClusterSize; ++j) {
+                    candidates_[nc++] = uint32_t(first + j);
+                }
+                continue;
+            }
+            SphereTermsSoA local{spheres.ux + first, spheres.uy + first, spheres.uz + first,
+                                 spheres.k + first, spheres.t + first};
+            nc += ConeCull<N>(local, sphereSk + first, OccluderSet::kClusterSize, b.m, b.cMax,
+                              b.zMax, candidates_.data() + nc, uint32_t(first));
         }
+        return nc;
+    };
+    auto single = [&](size_t v, const Bounds& b) {
+        if (b.real == 0) {
+            for (size_t i = v * N, end = std::min(lights.size(), i + N); i < end; ++i) {
+                blocked[i] = 0;
+            }
+            return;
+        }
+        size_t nc = gather(b, b.cMax <= kWideVector);
         tests_ += uint64_t(N) * nc;
         IndexedVectorKernel<N>(lv, v, lights.size(), spheres, candidates_.data(), nc,
                                blocked.data());
+    };
+
+    size_t nVectors = (lights.size() + N - 1) / N;
+    size_t v = 0;
+    for (; v + 4 <= nVectors; v += 4) {
+        Bounds b[4];
+        bool wide = false;
+        for (int l = 0; l < 4; ++l) {
+            b[l] = bounds(v + l);
+            wide |= b[l].real > 0 && b[l].cMax > kWideVector;
+        }
+        if (!wide) {
+            for (int l = 0; l < 4; ++l) single(v + l, b[l]);
+            continue;
+        }
+        // Wide vectors cull little one by one: cull once for the four (|y - m| <= |y - m_l| +
+        // |m_l - m|) and test them together, each sphere's terms loaded once for four vectors.
+        Bounds g;
+        Vec3f sum(0.0f);
+        for (int l = 0; l < 4; ++l) {
+            sum += b[l].m * float(b[l].real);
+            g.real += b[l].real;
+            g.zMax = std::max(g.zMax, b[l].zMax);
+        }
+        if (g.real == 0) {
+            for (int l = 0; l < 4; ++l) single(v + l, b[l]);
+            continue;
+        }
+        g.m = sum / float(g.real);
+        for (int l = 0; l < 4; ++l) {
+            if (b[l].real > 0) g.cMax = std::max(g.cMax, b[l].cMax + Length(b[l].m - g.m));
+        }
+        g.cMax *= 1.0f + 1e-6f;
+        size_t nc = gather(g, false);
+        tests_ += uint64_t(4 * N) * nc;
+        IndexedBatchKernel4<N>(lv, v, lights.size(), spheres, candidates_.data(), nc,
+                               blocked.data());
     }
+    for (; v < nVectors; ++v) single(v, bounds(v));
 }
 
 float OccluderQuery::Transmittance(Vec3f y) const {

@@ -25,11 +25,12 @@ enum class OccluderSearch {
     Linear,  // test every sphere that survives the per-point rejections
     Tree,    // cull the sphere hierarchy against the hull of x and the batch's lights, then each
              // vector of N lights against the cones of the candidates (docs/occlusion.md)
-    Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear
+    Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear; and Linear for batches
+             // whose first light vectors are wide (incoherent lights such as VPLs)
 };
 
 // Sphere count from which Auto picks Tree (measured: docs/occlusion.md).
-inline constexpr size_t kAutoTreeMinSpheres = 64;
+inline constexpr size_t kAutoTreeMinSpheres = 40;
 
 struct QueryOptions {
     SelfShadow selfShadow = SelfShadow::None;
@@ -68,7 +69,9 @@ class OccluderQuery {
 
     OccluderSearch Search() const { return search_; }
     // Spheres (Linear) or clusters (Tree) left after the per-point rejections.
-    size_t Survivors() const { return nTerms_; }
+    size_t Survivors() const {
+        return search_ == OccluderSearch::Linear ? nTerms_ : nLiveClusters_;
+    }
     // Sphere-light tests performed so far (lanes of each vector count, padding included).
     uint64_t Tests() const { return tests_; }
 
@@ -77,6 +80,7 @@ class OccluderQuery {
     void LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     void TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     void DeriveLights(std::span<const Vec3f> lights) const;
+    void DeriveLinearTerms() const;
     void ResetClusters();
     void DeriveCluster(uint32_t cluster) const;
 
@@ -87,8 +91,10 @@ class OccluderQuery {
 
     // Linear: the surviving spheres' terms, 6 arrays of stride_ floats (ux, uy, uz, k, t,
     // sqrt(k)).
-    AlignedVector<float> terms_;
-    size_t nTerms_ = 0, stride_ = 0;
+    mutable AlignedVector<float> terms_;
+    mutable size_t nTerms_ = 0, stride_ = 0;
+    mutable bool linearReady_ = false;
+    bool wideToLinear_ = false;
     // Tree: the terms of the clusters not behind the tangent plane (5 arrays of clusterStride_:
     // ux, uy, uz, sk, tMin) and their cluster ids; per cluster, its spheres' terms (6 arrays of
     // clusterLanes_), derived on first use in this point's queries (epoch_).

@@ -96,6 +96,11 @@ inline vfloat<1> AndOr(vfloat<1> acc, vfloat<1> a, vfloat<1> b) {
         std::bit_cast<float>(std::bit_cast<uint32_t>(acc.v) &
                              (std::bit_cast<uint32_t>(a.v) | std::bit_cast<uint32_t>(b.v))));
 }
+// Horizontal sum and maximum of the lanes. The order of the sum differs between widths, so
+// unlike every other operation these are not bit-identical across widths: use them only where
+// the result need not be (bounds with an allowance).
+inline float ReduceAdd(vfloat<1> a) { return a.v; }
+inline float ReduceMax(vfloat<1> a) { return a.v; }
 // Lanes whose sign bit is clear (+0, positive, +inf, and NaNs with a clear sign bit).
 inline vbool<1> SignClear(vfloat<1> a) {
     return vbool<1>((std::bit_cast<uint32_t>(a.v) >> 31) == 0);
@@ -167,6 +172,18 @@ inline vfloat<8> Select(vbool<8> m, vfloat<8> a, vfloat<8> b) {
 }
 inline vfloat<8> AndOr(vfloat<8> acc, vfloat<8> a, vfloat<8> b) {
     return vfloat<8>(_mm256_and_ps(acc.v, _mm256_or_ps(a.v, b.v)));
+}
+inline float ReduceAdd(vfloat<8> a) {
+    __m128 s = _mm_add_ps(_mm256_castps256_ps128(a.v), _mm256_extractf128_ps(a.v, 1));
+    s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+    s = _mm_add_ss(s, _mm_movehdup_ps(s));
+    return _mm_cvtss_f32(s);
+}
+inline float ReduceMax(vfloat<8> a) {
+    __m128 s = _mm_max_ps(_mm256_castps256_ps128(a.v), _mm256_extractf128_ps(a.v, 1));
+    s = _mm_max_ps(s, _mm_movehl_ps(s, s));
+    s = _mm_max_ss(s, _mm_movehdup_ps(s));
+    return _mm_cvtss_f32(s);
 }
 inline vbool<8> SignClear(vfloat<8> a) {
     return vbool<8>(
@@ -246,6 +263,8 @@ inline vfloat<16> AndOr(vfloat<16> acc, vfloat<16> a, vfloat<16> b) {
     return vfloat<16>(_mm512_castsi512_ps(_mm512_ternarylogic_epi32(
         _mm512_castps_si512(acc.v), _mm512_castps_si512(a.v), _mm512_castps_si512(b.v), 0xE0)));
 }
+inline float ReduceAdd(vfloat<16> a) { return _mm512_reduce_add_ps(a.v); }
+inline float ReduceMax(vfloat<16> a) { return _mm512_reduce_max_ps(a.v); }
 inline vbool<16> SignClear(vfloat<16> a) {
     return vbool<16>(_mm512_cmpge_epi32_mask(_mm512_castps_si512(a.v), _mm512_setzero_si512()));
 }

@@ -33,7 +33,8 @@ std::vector<uint8_t> AllPaths(const OccluderSet& set, Vec3f x, Vec3f n, QueryOpt
     for (size_t i = 0; i < lights.size(); ++i) {
         expect[i] = OccludedReference(set, x, n, o, lights[i]) ? 1 : 0;
     }
-    for (OccluderSearch search : {OccluderSearch::Linear, OccluderSearch::Tree}) {
+    for (OccluderSearch search :
+         {OccluderSearch::Linear, OccluderSearch::Tree, OccluderSearch::Auto}) {
         o.search = search;
         OccluderQuery q(set, x, n, o);
         std::vector<uint8_t> batch(lights.size(), 9);
