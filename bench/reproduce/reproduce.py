@@ -70,7 +70,7 @@ def settings_for(args):
                  gssa_fit_lines=10000,
                  panel_px=150, meshes_table=1)
     else:
-        s = dict(size=600, photons=500, light_samples=100, view_size=200, fig9_size=200,
+        s = dict(size=600, photons=500, light_samples=100, view_size=200, fig9_size=150,
                  fig9_photons=500, fig9_counts=[10, 25, 50, 100, 250, 500, 1000, 2000, 5000],
                  gssa_lines=200000, gssa_fit_lines=100000, panel_px=240, meshes_table=5)
     for key in ("size", "photons", "light_samples"):
@@ -992,6 +992,7 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
         counts = [c for c in counts if c in vis_t["linear"] and c in vis_t["tree"]]
         cx, why = crossover(counts, [1 / vis_t["linear"][c] for c in counts],
                             [1 / vis_t["tree"][c] for c in counts])
+        rep.data.setdefault("crossover", {})["render"] = cx
         fig, ax = plt.subplots(figsize=(5.2, 3.4), dpi=100)
         for search in ("linear", "tree"):
             ax.plot(counts, [vis_t[search][c] for c in counts], "o-", ms=3, label=search)
@@ -1049,10 +1050,12 @@ def render(sphocc, work, scene, tag, s, extra, photons=None, size=None):
     return st
 
 
-def compare(sphocc, test, ref, diff_png=None):
+def compare(sphocc, test, ref, diff_png=None, diff_scale=None):
     argv = ["compare", test, ref, "--json"]
     if diff_png:
         argv += ["--diff", diff_png]
+        if diff_scale and "--diff-scale" in sphocc.flags("compare"):
+            argv += ["--diff-scale", str(diff_scale)]
     p = sphocc(*argv)
     try:
         j = json.loads(p.stdout)
@@ -1062,7 +1065,8 @@ def compare(sphocc, test, ref, diff_png=None):
             "ssim": getk(j, "ssim")}
 
 
-def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, paper_rows):
+def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, paper_rows,
+                  diff_scale=4):
     """variants: [(tag, caption, extra flags, spheres or None, paper seconds)]; the first is the
     reference. Writes the montage (images + inverted differences) and the table."""
     try:
@@ -1090,7 +1094,8 @@ def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, pa
         m = None
         diff = os.path.join(work, "fig%d_%s.diff.png" % (fig_no, tag))
         if st is not ref:
-            m = compare(sphocc, st["png"], ref["png"], diff)
+            m = compare(sphocc, st["png"], ref["png"], diff, diff_scale)
+            st["metrics"] = m
         t = st["render_s"]
         panels_top.append((st["png"], "%s\n%.2f s" % (caption, t)))
         panels_bottom.append((diff if m else None,
@@ -1112,11 +1117,11 @@ def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, pa
             "shading); getting the sphere sets (generated, or read from the cache) is the "
             "separate \"sphere sets\" column. "
             "Errors against the first image: relMSE (mean of (a-b)^2/(b^2+0.01)), SSIM, RMSE on "
-            "the rendered PNGs. Difference images: white = equal, 4x amplified.\n\n"
+            "the rendered PNGs. Difference images: white = equal, %gx amplified.\n\n"
             "![figure %d](%s)\n\n" %
             (what, model.label, getk(st0, "width"), getk(st0, "height"), getk(st0, "photons"),
              getk(st0, "vpls"), getk(st0, "light_samples"), getk(st0, "spp"),
-             getk(st0, "threads"), fig_no, rep.img(name)))
+             getk(st0, "threads"), diff_scale, fig_no, rep.img(name)))
     body += md_table(["image", "time (s)", "speed-up", "sphere sets (s)", "relMSE", "SSIM",
                       "RMSE", "paper time (s)", "paper speed-up"], rows)
     rep.section(title, body)
@@ -1157,8 +1162,42 @@ def section_fig11(rep, sphocc, work, s, model):
                         "The paper's figure 11 (33094 triangles): shadow rays (52.08 s), then "
                         "occluders for the indirect visibility only with 150, 50 and 10 spheres "
                         "(21.6, 10.34, 5.48 s). Direct light keeps exact rays.",
-                        model, variants, 11, [52.08])
+                        model, variants, 11, [52.08], diff_scale=16)
     rep.data["fig11"] = res
+
+
+def summary(rep, s):
+    """A few lines at the top, all taken from this run's data."""
+    out = []
+    sp = rep.data.get("spheres", {})
+    if sp:
+        out.append("- Sphere generation (all five counts from one merge tree, quality measurement "
+                   "included): " + ", ".join("%s %s s" % (n, fmt_s(v["time_s"]))
+                                             for n, v in sp.items()) +
+                   " (paper: torus knot 3.92 s, dragon 2.28 s on a 2.08 GHz Athlon XP).")
+    cx = rep.data.get("crossover", {})
+    if cx:
+        out.append("- Linear/tree crossover: " + ", ".join(
+            "%s %s" % ({"render": "renders"}.get(k, "kernel workload " + k),
+                       "about %d spheres" % v if v else "none up to 5000")
+            for k, v in sorted(cx.items())) + " (paper: about 800).")
+    for key, label in (("fig10", "Figure 10"), ("fig11", "Figure 11")):
+        res = rep.data.get(key)
+        if not res:
+            continue
+        ref_t = res[0][4]["render_s"]
+        parts = []
+        for tag, caption, n, paper_s, st in res[1:]:
+            m = st.get("metrics") or {}
+            parts.append("%s: %sx, SSIM %s" % (caption, fmt(ref_t / st["render_s"], 3)
+                                              if st["render_s"] else "n/a",
+                                              fmt(m.get("ssim"), 4)))
+        out.append("- %s, speed-up over exact Embree visibility and SSIM against it: %s." %
+                   (label, "; ".join(parts)))
+    if rep.data.get("gssa_errors"):
+        out.append("- GSSA estimators, largest relative error against Monte Carlo: " + ", ".join(
+            "%s %s" % (r[0], r[1]) for r in rep.data["gssa_errors"]) + ".")
+    return "\n".join(out) + "\n" if out else ""
 
 
 def section_paper_table(rep, sphocc, work, s, knot):
@@ -1295,6 +1334,8 @@ def main(argv=None):
     ap.add_argument("--photons", type=int)
     ap.add_argument("--light-samples", type=int, dest="light_samples")
     ap.add_argument("--keep-work", action="store_true", help="keep the intermediate files")
+    ap.add_argument("--note", action="append", default=[],
+                    help="a line to print at the top of the report (e.g. about the machine's load)")
     ap.add_argument("--verbose", action="store_true", help="print each command")
     ap.add_argument("--self-test", action="store_true",
                     help="check the harness's own logic (no sphocc needed) and exit")
@@ -1358,6 +1399,8 @@ def main(argv=None):
             "that produced this report**; nothing is typed in except the paper's own figures, "
             "which are labelled as such. Regenerate with the same command (\"How this report is "
             "made\" at the end explains the settings)." % (cmd, total, info["date"]), ""]
+    for note in args.note:
+        head += ["**Note:** " + note, ""]
     if args.quick:
         head += ["**Quick mode** (smoke test): small images and few samples; the numbers only "
                  "show that the pipeline runs.", ""]
@@ -1377,6 +1420,9 @@ def main(argv=None):
         ["commit", "`%s`" % info["commit"]],
         ["command", "`%s`" % cmd],
     ])]
+    summ = summary(rep, s)
+    if summ:
+        head += ["## Summary", "", summ]
     if rep.problems:
         head += ["**Not everything was reproduced in this run:**", ""] + \
             ["- " + p for p in rep.problems] + [""]
