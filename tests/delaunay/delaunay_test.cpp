@@ -262,6 +262,28 @@ TEST(Delaunay3D, CosphericalLatticePoints) {
     EXPECT_EQ(withCentre, c->tets.size());
 }
 
+TEST(Delaunay3D, NearlyDegenerateInputs) {
+    // Points on a unit sphere rounded to doubles (almost cospherical: the filters fail often),
+    // and a grid jittered by a few ulps.
+    std::vector<Vec3d> s;
+    const int n = 200;
+    for (int i = 0; i < n; ++i) {
+        const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z);
+        const double phi = 2.399963229728653 * i;
+        s.push_back(Vec3d(r * std::cos(phi), r * std::sin(phi), z));
+    }
+    auto d = Delaunay3D(s);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    CheckTetrahedralization(s, *d);
+    std::vector<Vec3d> g = Grid(6);
+    Rng rng(6);
+    for (Vec3d& q : g)
+        for (int c = 0; c < 3; ++c) q[c] = q[c] + (double(rng.UniformInt(9)) - 4.0) * 0x1p-50;
+    auto e = Delaunay3D(g);
+    ASSERT_TRUE(e.ok()) << e.error().Message();
+    CheckTetrahedralization(g, *e);
+}
+
 TEST(Delaunay3D, TwoConcentricLatticeSpheres) {
     std::vector<Vec3d> p = LatticeSphere(81);
     for (const Vec3d& q : LatticeSphere(25)) p.push_back(q);
@@ -361,6 +383,48 @@ TEST(Delaunay3D, LargeAndSmallCoordinates) {
     auto e = Delaunay3D(r);
     ASSERT_TRUE(e.ok()) << e.error().Message();
     CheckTetrahedralization(r, *e);
+}
+
+TEST(Delaunay3D, RandomDegenerateSmallSets) {
+    // Many small sets drawn from a 3^3 or 4^3 lattice (duplicates, coplanar hull faces, points
+    // coplanar with and on the circumcircle of hull faces), or a plane plus a few points off it:
+    // the cases where a hull face and the sphere through it must agree.
+    Rng rng(2024);
+    int built = 0;
+    for (int it = 0; it < 400; ++it) {
+        std::vector<Vec3d> p;
+        const int n = 4 + int(rng.UniformInt(40));
+        const int side = it % 3 == 0 ? 4 : 3;
+        for (int i = 0; i < n; ++i) {
+            if (it % 5 == 4 && i >= 3) {
+                // Mostly on the plane z = 1, a few points above or below.
+                const double z = rng.UniformInt(6) == 0 ? double(rng.UniformInt(3)) : 1.0;
+                p.push_back(Vec3d(rng.UniformInt(5), rng.UniformInt(5), z));
+            } else {
+                p.push_back(
+                    Vec3d(rng.UniformInt(side), rng.UniformInt(side), rng.UniformInt(side)));
+            }
+        }
+        auto d = Delaunay3D(p);
+        if (!d.ok()) {
+            // Only for truly degenerate sets: check by brute force that no 4 points span space.
+            bool spans = false;
+            for (size_t a = 0; a < p.size() && !spans; ++a)
+                for (size_t b = 0; b < p.size() && !spans; ++b)
+                    for (size_t c = 0; c < p.size() && !spans; ++c)
+                        for (size_t e = 0; e < p.size() && !spans; ++e)
+                            spans = Orient3D(p[a], p[b], p[c], p[e]) != 0;
+            EXPECT_FALSE(spans) << "iteration " << it << ": " << d.error().Message();
+            continue;
+        }
+        ++built;
+        CheckTetrahedralization(p, *d);
+        if (::testing::Test::HasFailure()) {
+            ADD_FAILURE() << "iteration " << it;
+            return;
+        }
+    }
+    EXPECT_GT(built, 300);
 }
 
 TEST(Delaunay3D, DegenerateInputIsAnError) {
