@@ -55,15 +55,21 @@ TEST(Reference, CornellDirectLightWithinTwoPercent) {
     ExpectRegionsWithin(scene, RenderBoth(scene, pt), 0.02);
 }
 
+// The blocks' visible faces get no direct light: their indirect light comes from the VPLs on the
+// floor and walls next to them, few at any budget, so their region means carry the VPL set's
+// noise (about 10% at 2000 photons, 5% at 8000, 1-2% at 32000; docs/rendering.md). 32000 photons
+// bring that noise well below the 5% bound, so what the test measures is the bias (the clamp's,
+// under 1% in every region when converged). The path tracer needs 1024 paths per pixel to be
+// converged to about 1% in the blocks' regions.
 TEST(Reference, CornellGlobalIlluminationWithinFivePercent) {
     CornellSceneOptions co;
     co.width = co.height = 32;
     Scene scene = MakeCornellScene(co);
-    scene.render.photons = 2000;
+    scene.render.photons = 32000;
     scene.render.lightSamples = 16;
     scene.render.spp = 1;
     PathTracerOptions pt;
-    pt.spp = 256;
+    pt.spp = 1024;
     pt.lightSamples = 2;
     ExpectRegionsWithin(scene, RenderBoth(scene, pt), 0.05);
 }
