@@ -986,7 +986,8 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
             for search in ("linear", "tree"):
                 st = render(sphocc, work, scene, "fig9_%d_%s" % (c, search), s,
                             ["--visibility", "spheres", "--spheres", str(c),
-                             "--occluder-search", search, "--light-samples", "0"],
+                             "--self-shadow", "double-radius", "--occluder-search", search,
+                             "--light-samples", "0"],
                             photons=s["fig9_photons"], size=s["fig9_size"])
                 vis_t[search][c] = st["render_s"]
         counts = [c for c in counts if c in vis_t["linear"] and c in vis_t["tree"]]
@@ -1013,7 +1014,8 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
             rows.append([c, fmt_s(vis_t["linear"][c]), fmt_s(vis_t["tree"][c])])
         body.append("\nThe paper's setting: the torus knot in the Cornell box, indirect light only "
                     "(no direct light samples), %dx%d, %d photons, sphere visibility for every "
-                    "query, %d threads. Render time (VPL tracing + shading) against the sphere "
+                    "query (self-shadowing by the double-radius heuristic, so that no exact "
+                    "rays are cast), %d threads. Render time (VPL tracing + shading) against the sphere "
                     "count. Crossover: %s (%s).\n\n![figure 9, renders](%s)\n" %
                     (s["fig9_size"], s["fig9_size"], s["fig9_photons"], s["threads"],
                      "~%d spheres" % cx if cx else "none", why, rep.img(name)))
@@ -1155,13 +1157,16 @@ def section_fig10(rep, sphocc, work, s, model):
 
 def section_fig11(rep, sphocc, work, s, model):
     variants = [("exact", "shadow rays (Embree)", ["--visibility", "exact"], None, 52.08)] + [
-        ("hybrid%d" % n, "%d spheres (indirect)" % n, ["--visibility", "hybrid"], n, p)
+        ("hybrid%d" % n, "%d spheres (indirect)" % n,
+         ["--visibility", "hybrid", "--self-shadow", "double-radius"], n, p)
         for n, p in ((150, 21.6), (50, 10.34), (10, 5.48))]
     title = "Figure 11: indirect light through occluders (paper section 4.3)"
     res = render_figure(rep, sphocc, work, s, title,
                         "The paper's figure 11 (33094 triangles): shadow rays (52.08 s), then "
                         "occluders for the indirect visibility only with 150, 50 and 10 spheres "
-                        "(21.6, 10.34, 5.48 s). Direct light keeps exact rays.",
+                        "(21.6, 10.34, 5.48 s). Direct light keeps exact rays; the indirect queries "
+                        "use the spheres with the double-radius self-shadowing heuristic (paper "
+                        "section 4.2), so that they cast no exact rays at all.",
                         model, variants, 11, [52.08], diff_scale=16)
     rep.data["fig11"] = res
 
@@ -1171,16 +1176,16 @@ def summary(rep, s):
     out = []
     sp = rep.data.get("spheres", {})
     if sp:
-        out.append("- Sphere generation (all five counts from one merge tree, quality measurement "
-                   "included): " + ", ".join("%s %s s" % (n, fmt_s(v["time_s"]))
+        out.append("- Sphere generation (one merge tree cut at all five counts): " + ", ".join("%s %s s" % (n, fmt_s(v["time_s"]))
                                              for n, v in sp.items()) +
                    " (paper: torus knot 3.92 s, dragon 2.28 s on a 2.08 GHz Athlon XP).")
     cx = rep.data.get("crossover", {})
     if cx:
-        out.append("- Linear/tree crossover: " + ", ".join(
+        out.append("- Linear/tree occluder search crossover: " + ", ".join(
             "%s %s" % ({"render": "renders"}.get(k, "kernel workload " + k),
                        "about %d spheres" % v if v else "none up to 5000")
-            for k, v in sorted(cx.items())) + " (paper: about 800).")
+            for k, v in sorted(cx.items(), key=lambda kv: (kv[0] == "render", kv[0]))) +
+            " (paper: about 800).")
     for key, label in (("fig10", "Figure 10"), ("fig11", "Figure 11")):
         res = rep.data.get(key)
         if not res:
