@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <new>
 #include <string>
 
 #include "delaunay/predicates.h"
@@ -419,8 +420,9 @@ void Builder::Finish(Tetrahedralization& out) {
 
 }  // namespace
 
-Result<Tetrahedralization> Delaunay3D(std::span<const Vec3d> points,
-                                      const DelaunayOptions& options) {
+namespace {
+
+Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOptions& options) {
     const size_t n = points.size();
     // Validate: the predicates are exact only inside their coordinate range (predicates.h).
     if (n > kMaxPoints) {
@@ -483,6 +485,19 @@ Result<Tetrahedralization> Delaunay3D(std::span<const Vec3d> points,
     for (auto& t : out.tets)
         for (uint32_t& v : t) v = canon[v];
     return out;
+}
+
+}  // namespace
+
+Result<Tetrahedralization> Delaunay3D(std::span<const Vec3d> points,
+                                      const DelaunayOptions& options) {
+    // About 300 bytes per point at the peak; a failed allocation is an error, not a crash.
+    try {
+        return Build(points, options);
+    } catch (const std::bad_alloc&) {
+        return MakeError("Delaunay3D",
+                         "out of memory for " + std::to_string(points.size()) + " points");
+    }
 }
 
 }  // namespace sphocc
