@@ -65,6 +65,16 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
         ids.insert(ids.end(), spheres[i].size(), uint32_t(i));
     }
     SPHOCC_TRY(v->set_, OccluderSet::Create(all, ids, where));
+    // The "exact" self-shadow policy's rays: one Embree scene per sphere object.
+    v->ownScenes_.resize(scene.objects.size());
+    if (opt.selfShadow == SelfShadowMode::Exact) {
+        for (size_t i = 0; i < scene.objects.size(); ++i) {
+            if (!v->hasSpheres_[i]) continue;
+            const TriangleMesh* mesh = &scene.objects[i].mesh;
+            SPHOCC_TRY(ExactScene own, ExactScene::Build(std::span(&mesh, 1)));
+            v->ownScenes_[i] = std::make_unique<ExactScene>(std::move(own));
+        }
+    }
     if (!exactMeshes.empty()) {
         SPHOCC_TRY(ExactScene exact, ExactScene::Build(exactMeshes));
         v->exactObjects_.emplace(std::move(exact));
@@ -140,18 +150,35 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
 
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
-    points.clear();
-    index.clear();
-    for (size_t i = 0; i < lights.size(); ++i) {
-        blocked[i] = 0;
-        if (!(Distance(lights[i], org) > 2.0f * eps)) continue;
-        points.push_back(lights[i]);
-        index.push_back(uint32_t(i));
+    const float minD2 = 4.0f * eps * eps;
+    // Usually every light is farther than 2 eps: then query the caller's arrays in place.
+    bool allFar = true;
+    for (const Vec3f& y : lights) {
+        if (!(LengthSquared(y - org) > minD2)) {
+            allFar = false;
+            break;
+        }
     }
-    if (points.empty()) return;
+    std::span<const Vec3f> pts = lights;
+    std::span<uint8_t> res = blocked.first(lights.size());
+    if (!allFar) {
+        points.clear();
+        index.clear();
+        for (size_t i = 0; i < lights.size(); ++i) {
+            blocked[i] = 0;
+            if (!(LengthSquared(lights[i] - org) > minD2)) continue;
+            points.push_back(lights[i]);
+            index.push_back(uint32_t(i));
+        }
+        if (points.empty()) return;
+        result.resize(points.size());
+        pts = points;
+        res = result;
+    }
+    auto out = [&](size_t j) -> uint8_t& { return allFar ? blocked[j] : blocked[index[j]]; };
+    std::fill(res.begin(), res.end(), uint8_t(0));
 
     // Sphere test (section 2), with the section 4.2 self-shadowing policy.
-    result.assign(points.size(), 0);
     if (!set_.Empty()) {
         QueryOptions qo;
         qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
@@ -159,13 +186,13 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
         qo.search = opt_.search;
         query.Reset(set_, org, x.n, qo);
         if (opt_.soft) {
-            trans.assign(points.size(), 1.0f);
-            query.Transmittance(points, trans);
-            for (size_t j = 0; j < points.size(); ++j) result[j] = trans[j] < 0.5f;
+            trans.assign(pts.size(), 1.0f);
+            query.Transmittance(pts, trans);
+            for (size_t j = 0; j < pts.size(); ++j) res[j] = trans[j] < 0.5f;
         } else {
-            query.Occluded(points, result);
+            query.Occluded(pts, res);
         }
-        sphereQueries_.fetch_add(points.size(), kRelaxed);
+        sphereQueries_.fetch_add(pts.size(), kRelaxed);
     }
 
     // Exact rays for what the spheres left open: the "exact" objects, and under the "exact"
@@ -173,21 +200,23 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
     const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact &&
                           x.object < hasSpheres_.size() && hasSpheres_[x.object];
     if (!exactObjects_ && !ownExact) {
-        for (size_t j = 0; j < points.size(); ++j) blocked[index[j]] = result[j];
+        if (!allFar) {
+            for (size_t j = 0; j < pts.size(); ++j) out(j) = res[j];
+        }
         return;
     }
     dirs.clear();
     tfar.clear();
     rayIndex.clear();
-    for (size_t j = 0; j < points.size(); ++j) {
-        if (result[j]) {
-            blocked[index[j]] = 1;
+    for (size_t j = 0; j < pts.size(); ++j) {
+        if (res[j]) {
+            out(j) = 1;
             continue;
         }
-        Vec3f d = points[j] - org;
+        Vec3f d = pts[j] - org;
         dirs.push_back(d);
         tfar.push_back(1.0f - eps / Length(d));
-        rayIndex.push_back(index[j]);
+        rayIndex.push_back(allFar ? uint32_t(j) : index[j]);
     }
     if (dirs.empty()) return;
     thread_local std::vector<uint8_t> rays;
@@ -197,14 +226,26 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
         exactRays_.fetch_add(dirs.size(), kRelaxed);
     }
     if (ownExact) {
-        const ExactScene& full = rs_->Exact();
-        uint64_t n = 0;
+        // The own object's triangles alone, 16 rays at a time: only the rays still open.
+        thread_local std::vector<Vec3f> ownDirs;
+        thread_local std::vector<float> ownTfar;
+        thread_local std::vector<uint32_t> ownIndex;
+        thread_local std::vector<uint8_t> ownRays;
+        ownDirs.clear();
+        ownTfar.clear();
+        ownIndex.clear();
         for (size_t k = 0; k < dirs.size(); ++k) {
             if (rays[k]) continue;
-            rays[k] = full.OccludedGeometry(x.object, org, dirs[k], 0.0f, tfar[k]) ? 1 : 0;
-            ++n;
+            ownDirs.push_back(dirs[k]);
+            ownTfar.push_back(tfar[k]);
+            ownIndex.push_back(uint32_t(k));
         }
-        exactRays_.fetch_add(n, kRelaxed);
+        if (!ownDirs.empty()) {
+            ownRays.assign(ownDirs.size(), 0);
+            ownScenes_[x.object]->OccludedBatch(org, ownDirs, ownTfar, 0.0f, ownRays);
+            for (size_t m = 0; m < ownIndex.size(); ++m) rays[ownIndex[m]] = ownRays[m];
+            exactRays_.fetch_add(ownDirs.size(), kRelaxed);
+        }
     }
     for (size_t k = 0; k < dirs.size(); ++k) blocked[rayIndex[k]] = rays[k];
 }

@@ -50,6 +50,8 @@ class SphereVisibility final : public Visibility {
     OccluderSet set_;
     std::optional<ExactScene> exactObjects_;  // the "exact" objects only; absent when none
     std::vector<uint8_t> hasSpheres_;         // per object: casts shadows through spheres
+    // Per sphere object, its triangles alone (SelfShadowMode::Exact only; else null).
+    std::vector<std::unique_ptr<ExactScene>> ownScenes_;
     mutable std::atomic<uint64_t> direct_{0}, indirect_{0}, blocked_{0}, sphereQueries_{0},
         exactRays_{0};
 };
