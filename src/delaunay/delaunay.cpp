@@ -137,7 +137,7 @@ class Builder {
         uint32_t outer;  // neighbour code of the tetrahedron outside the cavity
         int face;        // position of the new point in v
     };
-    std::vector<uint32_t> stack_, cavity_, outside_, made_;
+    std::vector<uint32_t> cavity_, outside_, made_;
     std::vector<Boundary> boundary_;
     struct EdgeSlot {
         uint64_t key = 0;   // the edge's two vertex ids, smaller first
@@ -312,19 +312,17 @@ void Builder::Insert(uint32_t pi) {
         }
     }
 
-    // Cavity: breadth-first over the tetrahedra in conflict. t0 is in conflict: q lies in its
-    // closure but is no vertex, so strictly inside its circumsphere (or beyond its hull face).
+    // Cavity: breadth-first over the tetrahedra in conflict (cavity_ is the queue). t0 is in
+    // conflict: q lies in its closure but is no vertex, so strictly inside its circumsphere (or
+    // beyond its hull face).
     ++stamp_;
-    stack_.clear();
     cavity_.clear();
     outside_.clear();
     boundary_.clear();
-    stack_.push_back(t0);
+    cavity_.push_back(t0);
     tv_[t0][0] |= kFlag;
-    while (!stack_.empty()) {
-        const uint32_t t = stack_.back();
-        stack_.pop_back();
-        cavity_.push_back(t);
+    for (size_t head = 0; head < cavity_.size(); ++head) {
+        const uint32_t t = cavity_[head];
         // Load: the four neighbours' vertex words at once, so their cache misses overlap.
         for (int i = 0; i < 4; ++i) __builtin_prefetch(&tv_[tn_[t][i] >> 2]);
         for (int i = 0; i < 4; ++i) {
@@ -335,7 +333,7 @@ void Builder::Insert(uint32_t pi) {
                 // Test: flags are clear on u here, so the predicates see plain ids.
                 if (Conflict(u, q)) {
                     tv_[u][0] |= kFlag;
-                    stack_.push_back(u);
+                    cavity_.push_back(u);
                     continue;
                 }
                 tv_[u][1] |= kFlag;
