@@ -631,6 +631,7 @@ def section_fig78(rep, sphocc, work, s, knot, real):
                 "(1 = the same lines). Paper: dragon (108588 triangles) 2.28 s, torus knot (2880) "
                 "3.92 s on a 2.08 GHz Athlon XP, \"irrespective of the number of occluders\".\n")
     table_rows = []
+    details = []
     fig_models = [m for m in (knot, real) if m]
     for idx, model in enumerate(fig_models):
         fig_no = 8 if model.builtin else 7
@@ -654,8 +655,21 @@ def section_fig78(rep, sphocc, work, s, knot, real):
                     rep.problems.append("gssa %s %d: %s" % (model.name, c, err))
             table_rows.append([model.label if c == SPHERE_COUNTS[0] else "",
                                fmt_s(gen_s) if c == SPHERE_COUNTS[0] else "", c,
+                               fmt(getk(e, "spheres")), fmt(getk(e, "radius_factor")),
                                fmt(ratio), fmt(jac)])
         rep.data.setdefault("spheres", {})[model.name] = {"time_s": gen_s, "files": files}
+        stages = getk(stats, "time_s", default={})
+        prep = getk(stats, "mesh_prep", default={})
+        if isinstance(stages, dict) and stages:
+            details.append("- %s: %s samples, %s tetrahedra, %s initial spheres; %s holes capped, "
+                           "%s boundary edges; stage times %s." % (
+                               model.label, fmt(getk(stats, "samples")),
+                               fmt(getk(stats, "tetrahedra")),
+                               fmt(getk(stats, "initial_spheres")),
+                               fmt(getk(prep, "holes_capped")),
+                               fmt(getk(prep, "boundary_edges")),
+                               ", ".join("%s %s s" % (k, fmt_s(v)) for k, v in stages.items()
+                                         if isinstance(v, (int, float)))))
         if can_view:
             panels = []
             try:
@@ -681,8 +695,16 @@ def section_fig78(rep, sphocc, work, s, knot, real):
             rep.problems.append("`sphocc view` does not exist: no sphere-set images")
     if not can_view:
         body.append("Images: **not reproduced**: `sphocc view` does not exist in this build.\n")
-    body.append(md_table(["model", "generation time (s, all counts)", "spheres", "GSSA ratio",
-                          "line Jaccard"], table_rows))
+    body.append(md_table(["model", "generation time (s, all counts)", "spheres asked",
+                          "spheres written", "radius factor", "GSSA ratio", "line Jaccard"],
+                         table_rows))
+    body.append("Radius factor: the one global factor each set's radii were scaled by so that its "
+                "GSSA on random lines matches the mesh's (docs/sphere-generation.md); the ratio "
+                "and Jaccard are measured on independent lines.\n")
+    if details:
+        body.append("From the stats of `sphocc spheres` (times in seconds; \"total\" is the "
+                    "generation, \"measure\" the quality measurement with random lines):\n\n" +
+                    "\n".join(details) + "\n")
     rep.section(title, "\n".join(body))
 
 
