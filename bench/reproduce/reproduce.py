@@ -1004,6 +1004,9 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
             json.dump(sc, f, indent=1)
         counts = s["fig9_counts"]
         vis_t = {"linear": {}, "tree": {}}
+        exact_t = render(sphocc, work, scene, "fig9_exact", s,
+                         ["--visibility", "exact", "--light-samples", "0"],
+                         photons=s["fig9_photons"], size=s["fig9_size"])["render_s"]
         for c in counts:
             for search in ("linear", "tree"):
                 st = render(sphocc, work, scene, "fig9_%d_%s" % (c, search), s,
@@ -1019,6 +1022,7 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
         fig, ax = plt.subplots(figsize=(5.2, 3.4), dpi=100)
         for search in ("linear", "tree"):
             ax.plot(counts, [vis_t[search][c] for c in counts], "o-", ms=3, label=search)
+        ax.axhline(exact_t, ls="--", lw=0.8, color="grey", label="exact (Embree rays)")
         if cx:
             ax.axvline(cx, color="red", lw=0.8)
             ax.text(cx * 1.05, min(vis_t["linear"].values()), "crossover ~%d" % cx, color="red",
@@ -1033,7 +1037,8 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
         fig.savefig(os.path.join(rep.results_dir, name))
         plt.close(fig)
         for c in counts:
-            rows.append([c, fmt_s(vis_t["linear"][c]), fmt_s(vis_t["tree"][c])])
+            rows.append([c, fmt_s(vis_t["linear"][c]), fmt_s(vis_t["tree"][c]),
+                         fmt(exact_t / min(vis_t["linear"][c], vis_t["tree"][c]), 3)])
         body.append("\nThe paper's setting: the torus knot in the Cornell box, indirect light only "
                     "(no direct light samples), %dx%d, %d photons, sphere visibility for every "
                     "query (self-shadowing by the double-radius heuristic, so that no exact "
@@ -1041,7 +1046,9 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
                     "count. Crossover: %s (%s).\n\n![figure 9, renders](%s)\n" %
                     (s["fig9_size"], s["fig9_size"], s["fig9_photons"], s["threads"],
                      "~%d spheres" % cx if cx else "none", why, rep.img(name)))
-        body.append(md_table(["spheres", "linear (s)", "tree (s)"], rows))
+        body.append("The same render with exact Embree rays took %s s.\n" % fmt_s(exact_t))
+        body.append(md_table(["spheres", "linear (s)", "tree (s)", "speed-up of the faster "
+                              "over exact"], rows))
     except ToolError as e:
         rep.problems.append("figure 9 renders: %s" % e)
         body.append("\nRender-time sweep: **not reproduced**: %s\n" % e)
