@@ -6,8 +6,9 @@
 // Layout: two flat arrays of 4 x uint32 per tetrahedron, vertices and neighbours; a neighbour is
 // stored as (tet << 2 | mirror face) so that crossing a face needs no search. The convex hull is
 // closed by "infinite" tetrahedra that join each hull face to a symbolic vertex at infinity; they
-// make every insertion the same cavity-and-star operation, and the paper's "tetrahedra touching
-// the enclosing initial tessellation" are exactly the output tetrahedra with a kNoTet neighbour.
+// make every insertion the same cavity-and-star operation. They play the part of the paper's
+// enclosing initial tessellation; the output tetrahedra next to them (a face on the convex hull)
+// are those with a kNoTet neighbour.
 //
 // Orientation: a finite tetrahedron (a, b, c, d) has Orient3D(a, b, c, d) > 0. An infinite one
 // has its finite vertices ordered so that replacing the infinite vertex by any point strictly
@@ -240,10 +241,11 @@ bool Builder::Conflict(uint32_t t, const Vec3d& q) const {
     return ConflictFinite(tn_[t][k] >> 2, q);
 }
 
-// Visibility walk (stochastic: the first face tried is random, so it cannot cycle) from `start`
+// Visibility walk (stochastic: the first face tried is random, so it ends with probability 1
+// even where a fixed face order could cycle) from `start`
 // to a finite tetrahedron whose closure holds q, or to an infinite tetrahedron whose hull face q
 // sees strictly (which is then in conflict with q).
-__attribute__((noinline)) uint32_t Builder::Locate(uint32_t start, const Vec3d& q) {
+uint32_t Builder::Locate(uint32_t start, const Vec3d& q) {
     uint32_t t = start;
     if (IsInfinite(t)) {
         for (int i = 0; i < 4; ++i)
@@ -278,13 +280,10 @@ __attribute__((noinline)) uint32_t Builder::Locate(uint32_t start, const Vec3d& 
     return LocateBruteForce(q);
 }
 
+// Finite tetrahedra first, so that a duplicate of a vertex is found as such.
 uint32_t Builder::LocateBruteForce(const Vec3d& q) {
     for (uint32_t t = 0; t < tv_.size(); ++t) {
-        if (tv_[t][0] == kDead) continue;
-        if (IsInfinite(t)) {
-            if (Conflict(t, q)) return t;
-            continue;
-        }
+        if (tv_[t][0] == kDead || IsInfinite(t)) continue;
         bool inside = true;
         for (int i = 0; i < 4 && inside; ++i) {
             const Vec3d* w[4] = {&P(tv_[t][0]), &P(tv_[t][1]), &P(tv_[t][2]), &P(tv_[t][3])};
@@ -293,6 +292,8 @@ uint32_t Builder::LocateBruteForce(const Vec3d& q) {
         }
         if (inside) return t;
     }
+    for (uint32_t t = 0; t < tv_.size(); ++t)
+        if (tv_[t][0] != kDead && IsInfinite(t) && Conflict(t, q)) return t;
     CHECK(false);
     return 0;
 }
