@@ -16,8 +16,18 @@
 #include <cmath>
 #include <cstdint>
 
+// GCC 12 warns "may be used uninitialized" about the _mm*_undefined_*() placeholders inside
+// several AVX-512 intrinsics once they are inlined and folded; the warning is spurious (the
+// placeholder lanes are never read). Suppressed for the intrinsic headers' lines only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #if defined(__AVX512F__) || (defined(__AVX2__) && defined(__FMA__))
 #include <immintrin.h>
+#endif
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
 #endif
 
 namespace sphocc {
@@ -263,8 +273,24 @@ inline vfloat<16> AndOr(vfloat<16> acc, vfloat<16> a, vfloat<16> b) {
     return vfloat<16>(_mm512_castsi512_ps(_mm512_ternarylogic_epi32(
         _mm512_castps_si512(acc.v), _mm512_castps_si512(a.v), _mm512_castps_si512(b.v), 0xE0)));
 }
-inline float ReduceAdd(vfloat<16> a) { return _mm512_reduce_add_ps(a.v); }
-inline float ReduceMax(vfloat<16> a) { return _mm512_reduce_max_ps(a.v); }
+// Halves, then quarters, ... (GCC 12's _mm512_reduce_*_ps warn spuriously, as above).
+inline __m128 ReduceQuarters(vfloat<16> a, bool max) {
+    __m512 h = _mm512_maskz_shuffle_f32x4(0xffff, a.v, a.v, _MM_SHUFFLE(1, 0, 3, 2));
+    h = max ? _mm512_maskz_max_ps(0xffff, a.v, h) : _mm512_add_ps(a.v, h);
+    __m512 q = _mm512_maskz_shuffle_f32x4(0xffff, h, h, _MM_SHUFFLE(2, 3, 0, 1));
+    q = max ? _mm512_maskz_max_ps(0xffff, h, q) : _mm512_add_ps(h, q);
+    return _mm512_castps512_ps128(q);
+}
+inline float ReduceAdd(vfloat<16> a) {
+    __m128 s = ReduceQuarters(a, false);
+    s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+    return _mm_cvtss_f32(_mm_add_ss(s, _mm_movehdup_ps(s)));
+}
+inline float ReduceMax(vfloat<16> a) {
+    __m128 s = ReduceQuarters(a, true);
+    s = _mm_max_ps(s, _mm_movehl_ps(s, s));
+    return _mm_cvtss_f32(_mm_max_ss(s, _mm_movehdup_ps(s)));
+}
 inline vbool<16> SignClear(vfloat<16> a) {
     return vbool<16>(_mm512_cmpge_epi32_mask(_mm512_castps_si512(a.v), _mm512_setzero_si512()));
 }

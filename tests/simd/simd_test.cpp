@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -57,6 +58,11 @@ void CheckWidthAgainstScalar() {
         check(
             Select(va < vb, vc, va), [](auto x, auto y, auto z) { return Select(x < y, z, x); },
             "select");
+        // Reductions: any order of the sum (within rounding), the exact maximum.
+        float sum = 0, max = a[0];
+        for (int j = 0; j < N; ++j) sum += a[j], max = std::max(max, a[j]);
+        EXPECT_NEAR(ReduceAdd(va), sum, 1e-5f * N * 2.0f);
+        EXPECT_EQ(ReduceMax(va), max);
         uint32_t lt = (va < vb).Bits(), ge = (va >= vb).Bits(), sc = SignClear(vc).Bits();
         for (int j = 0; j < N; ++j) {
             EXPECT_EQ((lt >> j) & 1u, a[j] < b[j] ? 1u : 0u);
