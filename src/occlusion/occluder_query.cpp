@@ -99,8 +99,6 @@ OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres) {
     return nSpheres >= kAutoTreeMinSpheres ? OccluderSearch::Tree : OccluderSearch::Linear;
 }
 
-bool OccluderQuery::Keep(size_t i) const { return KeepSphere(*set_, i, x_, n_, options_); }
-
 void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options) {
     set_ = &set;
     x_ = x;
@@ -406,19 +404,23 @@ void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> 
 }
 
 float OccluderQuery::Transmittance(Vec3f y) const {
-    const OccluderSet& set = *set_;
+    // Over the linear terms (every search derives them on demand): the spheres that pass the
+    // rejections, in input order.
+    if (!linearReady_) DeriveLinearTerms();
     LightTerms l = DeriveLight(x_, y);
     float w = std::clamp(options_.softness, 1e-3f, 0.999f);
+    const float* base = terms_.data();
+    const float *ux = base, *uy = base + stride_, *uz = base + 2 * stride_;
+    const float *k = base + 3 * stride_, *t = base + 4 * stride_;
     float transmittance = 1.0f;
-    for (size_t i = 0; i < set.Size() && transmittance > 0; ++i) {
-        if (!Keep(i)) continue;
-        SphereTerms s = DeriveSphere(x_, set.Cx()[i], set.Cy()[i], set.Cz()[i], set.Radius()[i]);
-        if (!(l.z >= s.t)) continue;
+    for (size_t j = 0; j < nTerms_ && transmittance > 0; ++j) {
+        if (!(l.z >= t[j])) continue;
         float coverage = 1.0f;
-        if (s.k != kInsideK) {
-            float ex = l.vx - s.ux, ey = l.vy - s.uy, ez = l.vz - s.uz;
+        if (k[j] != kInsideK) {
+            float ex = l.vx - ux[j], ey = l.vy - uy[j], ez = l.vz - uz[j];
             float chord2 = std::fma(ez, ez, std::fma(ey, ey, ex * ex));
-            coverage = 1.0f - SmoothStep(1.0f - w, 1.0f + w, std::sqrt(chord2 / s.k));
+            coverage =
+                k[j] > 0 ? 1.0f - SmoothStep(1.0f - w, 1.0f + w, std::sqrt(chord2 / k[j])) : 0.0f;
         }
         transmittance *= 1.0f - coverage;
     }

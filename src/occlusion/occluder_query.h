@@ -63,7 +63,8 @@ class OccluderQuery {
 
     // Soft occlusion: the product over spheres of (1 - coverage), coverage = 1 -
     // smoothstep(1 - w, 1 + w, |v - u| / sqrt(K)) for lights at least as far as the centre
-    // (w = options.softness; coverage 1 when x is inside the sphere). 0 = fully blocked.
+    // (w = options.softness; coverage 1 when x is inside the sphere). 0 = fully blocked. Tests
+    // every sphere that passes the rejections (no culling).
     float Transmittance(Vec3f y) const;
     void Transmittance(std::span<const Vec3f> lights, std::span<float> transmittance) const;
 
@@ -76,7 +77,6 @@ class OccluderQuery {
     uint64_t Tests() const { return tests_; }
 
   private:
-    bool Keep(size_t i) const;
     void LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     void TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     void DeriveLights(std::span<const Vec3f> lights) const;

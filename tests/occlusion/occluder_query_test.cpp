@@ -175,6 +175,17 @@ void CheckRandomScenes(size_t nSpheres, int nPoints, uint64_t seed) {
         std::vector<uint8_t> r =
             AllPaths(set, x, n, o, lights,
                      std::to_string(nSpheres) + " spheres, point " + std::to_string(p));
+        // Soft occlusion agrees with the hard test where they must: a blocked light is at least
+        // half covered, a fully covered one is blocked.
+        OccluderQuery soft(set, x, n, o);
+        std::vector<float> tr(lights.size());
+        soft.Transmittance(lights, tr);
+        for (size_t i = 0; i < lights.size(); ++i) {
+            EXPECT_TRUE(!r[i] || tr[i] <= 0.5f + 1e-6f) << "point " << p << " light " << i;
+            EXPECT_TRUE(tr[i] != 0.0f || r[i]) << "point " << p << " light " << i;
+            EXPECT_GE(tr[i], 0.0f);
+            EXPECT_LE(tr[i], 1.0f);
+        }
         if (::testing::Test::HasFailure()) return;
         for (uint8_t b : r) blocked += b;
         total += r.size();
