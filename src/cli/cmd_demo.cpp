@@ -84,10 +84,12 @@ int RunDemo(const DemoArgs& a) {
         return Fail(st.error());
     }
 
-    // Sphere visibility: the knot blocks light through its sphere set.
+    // Sphere visibility: the knot blocks light through its sphere set. The box without its blocks
+    // is convex, so its walls and light never block a connection between two points inside it
+    // (the exact render tests them anyway); as in the paper, only the object is an occluder.
     Scene sphereScene = scene;
     for (SceneObject& o : sphereScene.objects) {
-        if (o.name == "knot") o.occluder = OccluderMode::Spheres;
+        o.occluder = o.name == "knot" ? OccluderMode::Spheres : OccluderMode::None;
     }
     std::optional<RenderOutcome> spheres;
     std::optional<ImageMetrics> metrics;
