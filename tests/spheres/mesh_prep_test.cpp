@@ -120,6 +120,8 @@ TEST(TriangleBvh, DistanceMatchesBruteForce) {
             best = std::min(best, TriangleBvh(one).SquaredDistance(p));
         }
         EXPECT_NEAR(bvh.SquaredDistance(p), best, 1e-9 * (1 + best));
+        EXPECT_TRUE(bvh.AnyCloserThan(p, best * 1.001 + 1e-12));
+        EXPECT_FALSE(bvh.AnyCloserThan(p, best * 0.999));
     }
 }
 
