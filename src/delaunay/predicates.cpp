@@ -235,7 +235,11 @@ bool ScaledIntegers(const double* v, int n, int maxBits, int64_t* out) {
     if (hi == -(1 << 20)) lo = hi = 0;  // all zero
     if (hi - lo > maxBits) return false;
     for (int i = 0; i < n; ++i) {
-        const int sh = exp[i] - lo;  // the bits shifted out when sh < 0 are zero
+        if (mant[i] == 0) {
+            out[i] = 0;
+            continue;
+        }
+        const int sh = exp[i] - lo;  // in [-52, maxBits]; the bits shifted out when < 0 are zero
         const int64_t q = int64_t(sh >= 0 ? mant[i] << sh : mant[i] >> -sh);
         out[i] = v[i] < 0 ? -q : q;
     }
