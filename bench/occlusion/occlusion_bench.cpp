@@ -479,9 +479,9 @@ int Main(int argc, char** argv) {
         rows.push_back(e1);
         rows.push_back(e16);
         std::printf(
-            "| spheres | linear Mq/s | tree Mq/s | tree/linear | best/embree1 | tests per "
-            "query (linear, tree) | blocked | agrees with exact |\n");
-        std::printf("|---|---|---|---|---|---|---|---|\n");
+            "| spheres | linear Mq/s | tree Mq/s | auto Mq/s | tree/linear | auto/embree1 | tests "
+            "per query (linear, tree) | blocked | agrees with exact |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|\n");
         for (size_t ns : o.counts) {
             auto set = OccluderSet::Create(MakeSpheres(object, ns, o.mesh.empty()));
             if (!set) {
