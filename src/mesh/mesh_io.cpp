@@ -1,15 +1,21 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Mesh import through assimp (OBJ, PLY, OFF, STL, glTF, ...) and a plain OFF writer.
-#include <assimp/DefaultLogger.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <assimp/DefaultLogger.hpp>
+#include <assimp/Importer.hpp>
+#include <cctype>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <system_error>
+#include <vector>
 
 #include "core/file.h"
 #include "core/log.h"
@@ -46,6 +52,216 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
     }
 }
 
+// Structure checks of ASCII OFF and PLY files before assimp sees them. Assimp 5.2's readers trust
+// the header counts and the face indices (all found by fuzz/fuzz_mesh and the bad-input corpus,
+// tests/corpus/mesh): an OFF header declaring more faces than the file holds aborts the process
+// (an internal assertion; counts_too_many_faces.off) or spins for many seconds
+// (header_claims_60M_faces.off); an out-of-range PLY index crashes (index_out_of_range.ply); an
+// out-of-range OFF index and a truncated ASCII PLY are accepted silently (index_out_of_range.off,
+// counts_mismatch.ply); "nan" in an OFF file is read as 0 (nan_coord.off). Only what these
+// functions understand is checked; anything else (binary files, unusual headers) is left to
+// assimp.
+
+// Non-empty lines of a text without their '#' comments, split into tokens.
+class TokenLines {
+  public:
+    explicit TokenLines(const std::string& text) : text_(text) {}
+    bool Next() {
+        while (pos_ < text_.size()) {
+            size_t end = text_.find('\n', pos_);
+            if (end == std::string::npos) end = text_.size();
+            std::string_view line(text_.data() + pos_, end - pos_);
+            pos_ = end + 1;
+            if (size_t hash = line.find('#'); hash != std::string_view::npos) {
+                line = line.substr(0, hash);
+            }
+            tokens.clear();
+            size_t i = 0;
+            while (i < line.size()) {
+                while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+                size_t j = i;
+                while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
+                if (j > i) tokens.push_back(line.substr(i, j - i));
+                i = j;
+            }
+            if (!tokens.empty()) return true;
+        }
+        return false;
+    }
+    std::vector<std::string_view> tokens;
+
+  private:
+    const std::string& text_;
+    size_t pos_ = 0;
+};
+
+bool ParseCount(std::string_view t, size_t* n) {
+    auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), *n);
+    return ec == std::errc() && p == t.data() + t.size();
+}
+
+// A decimal number as mesh files write them ("nan", "inf" and garbage are not).
+bool IsFiniteNumber(std::string_view t) {
+    if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+    double x = 0;
+    auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
+    return ec == std::errc() && p == t.data() + t.size() && std::isfinite(x);
+}
+
+Status CheckOffStructure(const std::string& text, const std::string& where) {
+    TokenLines lines(text);
+    if (!lines.Next()) return {};
+    std::string_view magic = lines.tokens[0];
+    if (magic != "OFF" && magic != "COFF" && magic != "NOFF" && magic != "CNOFF" &&
+        magic != "STOFF") {
+        return {};  // not a header this check understands
+    }
+    size_t first = 1;
+    if (lines.tokens.size() > 1 && lines.tokens[1] == "BINARY") return {};
+    if (lines.tokens.size() == 1) {
+        if (!lines.Next()) return MakeError(where, "OFF file ends after its header keyword");
+        first = 0;
+    }
+    const auto& tk = lines.tokens;
+    size_t nVertices = 0, nFaces = 0;
+    if (tk.size() < first + 2 || !ParseCount(tk[first], &nVertices) ||
+        !ParseCount(tk[first + 1], &nFaces)) {
+        return {};
+    }
+    for (size_t i = 0; i < nVertices; ++i) {
+        if (!lines.Next()) {
+            return MakeError(where, "OFF header declares " + std::to_string(nVertices) +
+                                        " vertices but the file ends after " + std::to_string(i));
+        }
+        if (tk.size() < 3) {
+            return MakeError(where,
+                             "OFF vertex " + std::to_string(i) + " has fewer than 3 coordinates");
+        }
+        for (int k = 0; k < 3; ++k) {
+            if (!IsFiniteNumber(tk[k])) {
+                return MakeError(where, "OFF vertex " + std::to_string(i) + " coordinate '" +
+                                            std::string(tk[k]) + "' is not a finite number");
+            }
+        }
+    }
+    for (size_t f = 0; f < nFaces; ++f) {
+        if (!lines.Next()) {
+            return MakeError(where, "OFF header declares " + std::to_string(nFaces) +
+                                        " faces but the file ends after " + std::to_string(f));
+        }
+        size_t k = 0;
+        if (!ParseCount(tk[0], &k)) {
+            return MakeError(
+                where, "OFF face " + std::to_string(f) + " does not start with a vertex count");
+        }
+        if (tk.size() < k + 1) {
+            return MakeError(where, "OFF face " + std::to_string(f) + " declares " +
+                                        std::to_string(k) + " vertices but lists " +
+                                        std::to_string(tk.size() - 1));
+        }
+        for (size_t j = 1; j <= k; ++j) {
+            size_t index = 0;
+            if (!ParseCount(tk[j], &index) || index >= nVertices) {
+                return MakeError(where, "OFF face " + std::to_string(f) + " has vertex index '" +
+                                            std::string(tk[j]) + "', not in [0, " +
+                                            std::to_string(nVertices) + ")");
+            }
+        }
+    }
+    return {};
+}
+
+// ASCII PLY: element counts against the body, and face indices against the vertex count.
+Status CheckPlyStructure(const std::string& text, const std::string& where) {
+    TokenLines lines(text);
+    const auto& tk = lines.tokens;
+    if (!lines.Next() || tk[0] != "ply") return {};
+    struct Element {
+        std::string name;
+        size_t count = 0;
+        std::vector<bool> isList;  // per property
+        int indexList = -1;        // the vertex_indices / vertex_index list property
+    };
+    std::vector<Element> elements;
+    bool ascii = false, ended = false;
+    while (lines.Next()) {
+        if (tk[0] == "format") {
+            ascii = tk.size() > 1 && tk[1] == "ascii";
+            if (!ascii) return {};
+        } else if (tk[0] == "element" && tk.size() >= 3) {
+            Element e;
+            e.name = std::string(tk[1]);
+            if (!ParseCount(tk[2], &e.count)) return {};
+            elements.push_back(e);
+        } else if (tk[0] == "property" && !elements.empty()) {
+            Element& e = elements.back();
+            bool list = tk.size() > 1 && tk[1] == "list";
+            if (list && tk.size() >= 5 && (tk[4] == "vertex_indices" || tk[4] == "vertex_index")) {
+                e.indexList = int(e.isList.size());
+            }
+            e.isList.push_back(list);
+        } else if (tk[0] == "end_header") {
+            ended = true;
+            break;
+        }
+    }
+    if (!ended || !ascii) return {};
+    size_t nVertices = 0;
+    for (const Element& e : elements) {
+        if (e.name == "vertex") nVertices = e.count;
+    }
+    for (const Element& e : elements) {
+        for (size_t i = 0; i < e.count; ++i) {
+            if (!lines.Next()) {
+                return MakeError(where, "PLY header declares " + std::to_string(e.count) + " " +
+                                            e.name + " elements but the file ends after " +
+                                            std::to_string(i));
+            }
+            // Walk the properties: scalars take one token, lists a count and that many.
+            size_t t = 0;
+            for (size_t p = 0; p < e.isList.size(); ++p) {
+                if (t >= tk.size()) {
+                    return MakeError(where, "PLY " + e.name + " " + std::to_string(i) +
+                                                " has fewer values than its properties");
+                }
+                if (!e.isList[p]) {
+                    ++t;
+                    continue;
+                }
+                size_t n = 0;
+                if (!ParseCount(tk[t], &n) || t + 1 + n > tk.size()) {
+                    return MakeError(where, "PLY " + e.name + " " + std::to_string(i) +
+                                                " has a list shorter than its count");
+                }
+                if (int(p) == e.indexList && e.name == "face") {
+                    for (size_t j = t + 1; j <= t + n; ++j) {
+                        size_t index = 0;
+                        if (!ParseCount(tk[j], &index) || index >= nVertices) {
+                            return MakeError(where, "PLY face " + std::to_string(i) +
+                                                        " has vertex index '" + std::string(tk[j]) +
+                                                        "', not in [0, " +
+                                                        std::to_string(nVertices) + ")");
+                        }
+                    }
+                }
+                t += 1 + n;
+            }
+        }
+    }
+    return {};
+}
+
+std::string LowerExtension(const fs::path& file) {
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+bool StartsWithWord(const std::string& head, const char* word) {
+    size_t i = head.find_first_not_of(" \t\r\n");
+    return i != std::string::npos && head.compare(i, std::strlen(word), word) == 0;
+}
+
 }  // namespace
 
 Result<TriangleMesh> LoadMesh(const fs::path& file) {
@@ -58,10 +274,25 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         if (!probe) return MakeError(where, "cannot open for reading");
     }
     if (fs::file_size(file, ec) == 0) return MakeError(where, "empty file");
+    {
+        std::ifstream probe(file, std::ios::binary);
+        std::string head(64, '\0');
+        probe.read(head.data(), std::streamsize(head.size()));
+        head.resize(size_t(probe.gcount()));
+        const std::string ext = LowerExtension(file);
+        if (ext == ".off" || StartsWithWord(head, "OFF")) {
+            SPHOCC_TRY(std::string text, ReadFile(file));
+            SPHOCC_TRY_STATUS(CheckOffStructure(text, where));
+        } else if (ext == ".ply" || StartsWithWord(head, "ply")) {
+            SPHOCC_TRY(std::string text, ReadFile(file));
+            SPHOCC_TRY_STATUS(CheckPlyStructure(text, where));
+        }
+    }
 
     Assimp::Importer importer;
     // Triangulate polygons, merge identical vertices, and drop points and lines.
-    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                                aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                            aiProcess_SortByPType | aiProcess_FindDegenerates;
     const aiScene* scene = importer.ReadFile(file.string(), flags);
@@ -70,7 +301,8 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         for (char& c : msg) {
             if (c == '\n' || c == '\r') c = ' ';
         }
-        return MakeError(where, "cannot read mesh: " + (msg.empty() ? std::string("unknown format") : msg));
+        return MakeError(
+            where, "cannot read mesh: " + (msg.empty() ? std::string("unknown format") : msg));
     }
     TriangleMesh mesh;
     mesh.name = file.stem().string();
