@@ -75,6 +75,16 @@ int main(int argc, char** argv) {
         commands.emplace_back(sub, r.setup(*sub));
     }
 
+    // CLI11 reports an unknown command as "A subcommand is required"; name it instead.
+    for (int i = 1; i < argc; ++i) {
+        std::string arg = argv[i];
+        if (!arg.empty() && arg[0] == '-') continue;
+        bool known = std::any_of(registry.begin(), registry.end(),
+                                 [&](const Registered& r) { return r.name == arg; });
+        if (!known) return UsageError("unknown command '" + arg + "' (see 'sphocc --help')");
+        break;
+    }
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
