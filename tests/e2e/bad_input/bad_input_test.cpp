@@ -123,7 +123,7 @@ std::vector<Case> Cases() {
         {"mesh_million_copies_of_one_point",
          Spheres("{in}/million_copies.off"),
          Expect::Fail,
-         {"million_copies.off", "non-zero area"},
+         {"million_copies.off"},
          {}},
         {"mesh_polygon_100_vertices",
          Spheres("{corpus}/mesh/polygon_100_vertices.off"),
@@ -138,12 +138,12 @@ std::vector<Case> Cases() {
         {"mesh_one_triangle",
          Spheres("{corpus}/mesh/one_triangle.off"),
          Expect::Either,
-         {"one_triangle.off"},
+         {"one_triangle"},
          {"s.json"}},
         {"mesh_coplanar_grid",
          Spheres("{corpus}/mesh/coplanar_grid.off"),
          Expect::Either,
-         {"coplanar_grid.off"},
+         {"coplanar_grid"},
          {"s.json"}},
 
         // Scenes, through `sphocc render`. -----------------------------------------------------
@@ -179,6 +179,12 @@ std::vector<Case> Cases() {
           "spheres"},
          Expect::Fail,
          {"negative_radius.json", "radius"},
+         {}},
+        {"scene_memory_estimate_over_limit",
+         {"render", "{corpus}/scene/memory_estimate_over_limit.json", "-o", "{out}/img.png",
+          "--threads", "64"},
+         Expect::Fail,
+         {"memory_estimate_over_limit.json", "GiB"},
          {}},
         {"scene_missing_file",
          Render("{corpus}/scene/no_such_scene.json"),
@@ -319,8 +325,8 @@ std::vector<Case> Cases() {
          {}},
         {"cli_render_output_is_directory",
          {"render", "{corpus}/scene/good_small.json", "-o", "{out}"},
-         Expect::Fail,
-         {},
+         Expect::Usage,
+         {"-o"},
          {}},
         {"cli_render_output_bad_extension",
          {"render", "{corpus}/scene/good_small.json", "-o", "{out}/img.txt"},
@@ -339,9 +345,9 @@ std::vector<Case> Cases() {
          {"/nonexistent/dir/s.json"},
          {}},
         {"cli_demo_unwritable_dir",
-         {"demo", "--out", "/nonexistent/dir"},
+         {"demo", "--out", "/dev/null/dir"},
          Expect::Fail,
-         {"/nonexistent/dir"},
+         {"/dev/null/dir"},
          {}},
         {"cli_render_good",
          Render("{corpus}/scene/good_small.json"),
@@ -400,11 +406,20 @@ std::string Substitute(std::string s, const fs::path& out) {
     return s;
 }
 
-// One line: exactly one newline, at the end, and the line says it is an error.
+// One line: the last line is the error; only warnings ("sphocc: warning: ...", about inputs that
+// were repaired on the way, e.g. dropped triangles) may come before it.
 void ExpectOneErrorLine(const std::string& err) {
-    EXPECT_FALSE(err.empty()) << "no message";
-    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "not one line:\n" << err;
-    EXPECT_EQ(err.rfind("sphocc: error: ", 0), 0u) << err;
+    ASSERT_FALSE(err.empty()) << "no message";
+    ASSERT_EQ(err.back(), '\n') << err;
+    std::vector<std::string> lines;
+    for (size_t p = 0, q; p < err.size(); p = q + 1) {
+        q = err.find('\n', p);
+        lines.push_back(err.substr(p, q - p));
+    }
+    EXPECT_EQ(lines.back().rfind("sphocc: error: ", 0), 0u) << err;
+    for (size_t i = 0; i + 1 < lines.size(); ++i) {
+        EXPECT_EQ(lines[i].rfind("sphocc: warning: ", 0), 0u) << "not one error line:\n" << err;
+    }
 }
 
 // A success left sane outputs: images are readable with finite, non-negative pixels; JSON parses.

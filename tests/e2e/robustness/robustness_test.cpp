@@ -1,0 +1,392 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// End-to-end robustness of the sphocc CLI: an interrupted render (SIGINT, SIGTERM, and a signal
+// while the output is being written) leaves no file behind; outputs are byte-identical across
+// runs and thread counts; a corrupt sphere-cache entry is rebuilt, not trusted; degenerate
+// meshes (flat faces, a quad, one triangle, holes and flipped triangles, far-apart components)
+// go through `sphocc spheres` and `sphocc render --visibility spheres` without a crash or hang.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../bad_input/cli_runner.h"
+#include "image/image_io.h"
+#include "mesh/triangle_mesh.h"
+
+namespace sphocc::test {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kData = fs::path(SPHOCC_SOURCE_DIR) / "data";
+const fs::path kWork = fs::path(SPHOCC_BINARY_DIR) / "test-work" / "robustness";
+const std::string kExe = SPHOCC_EXE;
+
+#define REQUIRE_COMMAND(cmd)                                             \
+    do {                                                                 \
+        if (!HasCommand(kExe, cmd, kWork)) {                             \
+            GTEST_SKIP() << "sphocc " << cmd << " is not in this build"; \
+        }                                                                \
+    } while (0)
+
+// A fresh, empty folder for one test.
+fs::path Fresh(const std::string& name) {
+    fs::path d = kWork / name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+void WriteText(const fs::path& p, const std::string& text) {
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+}
+
+// A scene of a floor, a light and `object` (a JSON object), camera looking at the origin.
+std::string SceneWith(const std::string& object, int width, int height, int photons,
+                      int lightSamples) {
+    return R"({"camera": {"position": [0, 1.5, 4], "look_at": [0, 0.3, 0], "width": )" +
+           std::to_string(width) + R"(, "height": )" + std::to_string(height) +
+           R"(}, "objects": [
+  {"name": "floor", "builtin": "quad", "transform": {"scale": [6, 1, 6]}},
+  {"name": "light", "builtin": "quad", "transform": {"rotate_deg": [180, 0, 0],
+   "translate": [0, 2.5, 0]}, "albedo": 0, "emission": [8, 8, 8], "occluder": "none"})" +
+           (object.empty() ? "" : ",\n  " + object) + R"(],
+ "render": {"photons": )" +
+           std::to_string(photons) + R"(, "light_samples": )" + std::to_string(lightSamples) +
+           R"(, "spp": 1, "seed": 5}})";
+}
+
+std::string KnotObject(const std::string& occluder) {
+    return R"({"name": "knot", "builtin": "torus_knot", "transform": {"scale": 0.4,
+   "translate": [0, 0.6, 0]}, "albedo": 0.7, "occluder": ")" +
+           occluder + R"("})";
+}
+
+// Nothing lost --------------------------------------------------------------------------------
+
+// A render long enough to be interrupted (tens of seconds of work; it is killed after ~1 s).
+void InterruptRender(int sig) {
+    REQUIRE_COMMAND("render");
+    fs::path dir = Fresh(std::string("interrupt_") + strsignal(sig));
+    fs::path out = dir / "out";
+    fs::create_directories(out);
+    WriteText(dir / "scene" / "long.json", SceneWith(KnotObject("exact"), 1024, 1024, 20000, 256));
+    auto sent = std::chrono::steady_clock::time_point();
+    CliRun r =
+        RunCli(kExe,
+               {"render", (dir / "scene" / "long.json").string(), "-o", (out / "img.exr").string(),
+                "--stats", (out / "stats.json").string(), "--threads", "2"},
+               dir / "logs", 60, [&](pid_t pid) {
+                   std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+                   kill(pid, sig);
+                   sent = std::chrono::steady_clock::now();
+               });
+    SCOPED_TRACE(Describe(r));
+    ASSERT_FALSE(r.timedOut) << "did not stop after the signal";
+    // Either the handler's re-raise (killed by the signal) or a non-zero exit.
+    EXPECT_TRUE((r.signaled && r.signal == sig) || (!r.signaled && r.exitCode != 0));
+    EXPECT_TRUE(FilesUnder(out).empty()) << "left behind: " << FilesUnder(out)[0];
+}
+
+TEST(NothingLost, SigintMidRenderLeavesNoFiles) { InterruptRender(SIGINT); }
+TEST(NothingLost, SigtermMidRenderLeavesNoFiles) { InterruptRender(SIGTERM); }
+
+// A signal while the temporary output is on disk: the handler must remove it. The render is
+// quick and the image large, so the write takes a while; the test watches the folder and
+// signals as soon as a temporary appears. A run that finishes before one is seen must have
+// left exactly the complete image.
+TEST(NothingLost, SignalDuringWriteRemovesTemporary) {
+    REQUIRE_COMMAND("render");
+    bool caught = false;
+    for (int attempt = 0; attempt < 4 && !caught; ++attempt) {
+        fs::path dir = Fresh("interrupt_write_" + std::to_string(attempt));
+        fs::path out = dir / "out";
+        fs::create_directories(out);
+        WriteText(dir / "scene.json", SceneWith("", 2048, 2048, 0, 1));
+        CliRun r = RunCli(kExe,
+                          {"render", (dir / "scene.json").string(), "-o",
+                           (out / "img.exr").string(), "--threads", "2"},
+                          dir / "logs", 120, [&](pid_t pid) {
+                              for (;;) {
+                                  for (const auto& f : FilesUnder(out)) {
+                                      if (f.find(".tmp") != std::string::npos) {
+                                          kill(pid, SIGTERM);
+                                          caught = true;
+                                          return;
+                                      }
+                                  }
+                                  siginfo_t info{};
+                                  if (waitid(P_PID, pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+                                      info.si_pid == pid) {
+                                      return;  // finished before a temporary was seen
+                                  }
+                                  std::this_thread::sleep_for(std::chrono::microseconds(200));
+                              }
+                          });
+        SCOPED_TRACE(Describe(r));
+        ASSERT_FALSE(r.timedOut);
+        auto files = FilesUnder(out);
+        if (caught) {
+            EXPECT_TRUE(r.signaled || r.exitCode != 0);
+            // The rename may have won the race: then the complete image is there.
+            for (const auto& f : files) {
+                EXPECT_EQ(f, "img.exr") << "temporary left behind";
+                auto img = ReadImage(out / f);
+                EXPECT_TRUE(img) << img.error().Message();
+            }
+        } else {
+            ASSERT_EQ(r.exitCode, 0);
+            ASSERT_EQ(files, std::vector<std::string>{"img.exr"});
+        }
+    }
+    if (!caught) GTEST_SKIP() << "the write was too fast to interrupt on this machine";
+}
+
+// A corrupt cache entry (a truncated write by an older, killed run) is detected and rebuilt:
+// the render succeeds, gives the same image as with a fresh cache, and the entry is whole again.
+TEST(NothingLost, CorruptSphereCacheEntryIsRebuilt) {
+    REQUIRE_COMMAND("render");
+    fs::path dir = Fresh("stale_cache");
+    WriteText(dir / "scene.json", SceneWith(KnotObject("spheres"), 48, 36, 50, 8));
+    auto render = [&](const std::string& name) {
+        return RunCli(kExe,
+                      {"render", (dir / "scene.json").string(), "-o", (dir / name).string(),
+                       "--visibility", "spheres", "--threads", "2"},
+                      dir / ("logs_" + name), 120);
+    };
+    CliRun first = render("a.exr");
+    if (first.exitCode == 2) GTEST_SKIP() << "render has no --visibility yet: " << first.err;
+    ASSERT_EQ(first.exitCode, 0) << Describe(first);
+    fs::path cache = dir / ".sphocc-cache";
+    std::vector<fs::path> entries;
+    if (fs::exists(cache)) {
+        for (const auto& e : fs::directory_iterator(cache)) entries.push_back(e.path());
+    }
+    ASSERT_FALSE(entries.empty()) << "no cache entry in " << cache;
+    std::vector<std::string> whole;
+    for (const auto& e : entries) {
+        whole.push_back(SlurpFile(e));
+        WriteText(e, whole.back().substr(0, whole.back().size() / 2));
+    }
+    CliRun second = render("b.exr");
+    ASSERT_EQ(second.exitCode, 0) << Describe(second);
+    EXPECT_EQ(SlurpFile(dir / "a.exr"), SlurpFile(dir / "b.exr"));
+    for (size_t i = 0; i < entries.size(); ++i) {
+        EXPECT_EQ(SlurpFile(entries[i]), whole[i]) << entries[i] << " was not rebuilt";
+    }
+}
+
+// Determinism ---------------------------------------------------------------------------------
+
+// The "spheres" part of a sphere file (its stats may hold timings).
+std::string SpheresPart(const fs::path& file) {
+    std::string text = SlurpFile(file);
+    size_t p = text.find("\"spheres\"");
+    return p == std::string::npos ? std::string() : text.substr(p);
+}
+
+TEST(Determinism, SpheresIdenticalAcrossRunsAndThreads) {
+    REQUIRE_COMMAND("spheres");
+    fs::path dir = Fresh("determinism_spheres");
+    const std::string mesh = (kData / "meshes" / "rock.obj").string();
+    std::vector<std::string> parts;
+    for (std::string threads : {"1", "2", "2"}) {
+        fs::path out = dir / ("s" + std::to_string(parts.size()) + ".json");
+        std::vector<std::string> args = {"spheres", mesh,     "-n", "40,10", "--samples",
+                                         "3000",    "--seed", "9",  "-o",    out.string()};
+        CliRun r = RunCli(kExe, args, dir / "logs", 120);
+        // --threads is optional for `spheres`; use it when it is there.
+        args.push_back("--threads");
+        args.push_back(threads);
+        CliRun rt = RunCli(kExe, args, dir / "logs_t", 120);
+        if (rt.exitCode != 2) r = rt;
+        ASSERT_EQ(r.exitCode, 0) << Describe(r);
+        parts.push_back(SpheresPart(out));
+        ASSERT_FALSE(parts.back().empty());
+    }
+    EXPECT_EQ(parts[0], parts[1]) << "1 vs 2 threads";
+    EXPECT_EQ(parts[1], parts[2]) << "two runs";
+}
+
+void RenderDeterminism(const std::string& visibility) {
+    REQUIRE_COMMAND("render");
+    fs::path dir = Fresh("determinism_render_" + visibility);
+    WriteText(dir / "scene.json",
+              SceneWith(KnotObject(visibility == "exact" ? "exact" : "spheres"), 64, 48, 200, 16));
+    std::vector<std::string> images;
+    for (std::string threads : {"1", "2", "2"}) {
+        fs::path out = dir / ("img" + std::to_string(images.size()) + ".exr");
+        std::vector<std::string> args = {
+            "render", (dir / "scene.json").string(), "-o", out.string(), "--threads", threads};
+        if (visibility != "exact") {
+            args.push_back("--visibility");
+            args.push_back(visibility);
+        }
+        CliRun r = RunCli(kExe, args, dir / "logs", 120);
+        if (r.exitCode == 2 && visibility != "exact") {
+            GTEST_SKIP() << "render has no --visibility " << visibility << " yet";
+        }
+        ASSERT_EQ(r.exitCode, 0) << Describe(r);
+        images.push_back(SlurpFile(out));
+        ASSERT_FALSE(images.back().empty());
+    }
+    EXPECT_TRUE(images[0] == images[1]) << "1 vs 2 threads differ";
+    EXPECT_TRUE(images[1] == images[2]) << "two runs differ";
+}
+
+TEST(Determinism, RenderExactIdenticalAcrossRunsAndThreads) { RenderDeterminism("exact"); }
+TEST(Determinism, RenderSpheresIdenticalAcrossRunsAndThreads) { RenderDeterminism("spheres"); }
+
+// Degenerate geometry end to end ---------------------------------------------------------------
+
+struct Degenerate {
+    std::string name;
+    TriangleMesh mesh;
+};
+
+TriangleMesh OneTriangle() {
+    TriangleMesh m;
+    m.positions = {{-0.5f, 0, -0.5f}, {0.5f, 0, -0.5f}, {0, 0, 0.5f}};
+    m.triangles = {{0, 2, 1}};
+    return m;
+}
+
+// A sphere with a band of triangles removed (two holes' worth of boundary) and every seventh
+// remaining triangle flipped.
+TriangleMesh HolesAndFlips() {
+    TriangleMesh m = UvSphere(12, 24);
+    std::vector<std::array<uint32_t, 3>> kept;
+    for (size_t i = 0; i < m.triangles.size(); ++i) {
+        if (i % 53 == 0 || (i > 100 && i < 112)) continue;
+        auto t = m.triangles[i];
+        if (i % 7 == 0) std::swap(t[1], t[2]);
+        kept.push_back(t);
+    }
+    m.triangles = kept;
+    return m;
+}
+
+TriangleMesh FarApart() {
+    TriangleMesh a = Cube(2), b = Cube(2);
+    ApplyTransform(b, Transform{Vec3f(1.0f), Vec3f(0.0f), Vec3f(1000.0f, 0, 0)});
+    a.Append(b);
+    return a;
+}
+
+std::vector<Degenerate> DegenerateMeshes() {
+    return {{"cube", Cube(4)},
+            {"quad", Quad()},
+            {"one_triangle", OneTriangle()},
+            {"holes_and_flips", HolesAndFlips()},
+            {"far_apart", FarApart()}};
+}
+
+class DegenerateGeometry : public testing::TestWithParam<std::string> {
+  protected:
+    TriangleMesh Mesh() const {
+        for (auto& d : DegenerateMeshes()) {
+            if (d.name == GetParam()) return d.mesh;
+        }
+        return {};
+    }
+};
+
+// Either a clean success or a clean, one-line refusal.
+void ExpectCleanOutcome(const CliRun& r) {
+    ASSERT_FALSE(r.timedOut) << "hung";
+    ASSERT_FALSE(r.signaled) << "crashed";
+    if (r.exitCode != 0) {
+        EXPECT_EQ(r.exitCode, 1);
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_EQ(r.err.rfind("sphocc: error: ", 0), 0u) << r.err;
+    }
+}
+
+TEST_P(DegenerateGeometry, Spheres) {
+    REQUIRE_COMMAND("spheres");
+    fs::path dir = Fresh("degenerate_spheres_" + GetParam());
+    TriangleMesh mesh = Mesh();
+    ASSERT_TRUE(SaveOff(mesh, dir / "mesh.off"));
+    fs::path out = dir / "out";
+    fs::create_directories(out);
+    CliRun r = RunCli(kExe,
+                      {"spheres", (dir / "mesh.off").string(), "-n", "16", "--samples", "2000",
+                       "-o", (out / "s.json").string()},
+                      dir / "logs", 60);
+    SCOPED_TRACE(Describe(r));
+    ExpectCleanOutcome(r);
+    if (r.exitCode != 0) {
+        EXPECT_TRUE(FilesUnder(out).empty());
+        return;
+    }
+    // Sane: 1..16 finite spheres of positive radius near the mesh.
+    auto doc = nlohmann::json::parse(SlurpFile(out / "s.json"), nullptr, false);
+    ASSERT_FALSE(doc.is_discarded());
+    const auto& spheres = doc["spheres"];
+    ASSERT_TRUE(spheres.is_array());
+    EXPECT_GE(spheres.size(), 1u);
+    EXPECT_LE(spheres.size(), 16u);
+    Bounds3f b = mesh.Bounds();
+    float diag = Length(b.upper - b.lower);
+    for (const auto& s : spheres) {
+        Vec3f c(s[0].get<float>(), s[1].get<float>(), s[2].get<float>());
+        float rad = s[3].get<float>();
+        ASSERT_TRUE(IsFinite(c) && std::isfinite(rad));
+        EXPECT_GT(rad, 0);
+        EXPECT_LE(rad, diag);
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_GE(c[k], b.lower[k] - diag);
+            EXPECT_LE(c[k], b.upper[k] + diag);
+        }
+    }
+}
+
+TEST_P(DegenerateGeometry, RenderWithSphereVisibility) {
+    REQUIRE_COMMAND("render");
+    fs::path dir = Fresh("degenerate_render_" + GetParam());
+    TriangleMesh mesh = Mesh();
+    ASSERT_TRUE(SaveOff(mesh, dir / "mesh.off"));
+    // Scaled to sit above the floor; far_apart is mostly out of view, which is fine.
+    WriteText(dir / "scene.json",
+              SceneWith(R"({"name": "m", "mesh": "mesh.off", "transform": {"scale": 0.6,
+   "translate": [0, 0.6, 0]}, "occluder": "spheres", "spheres": 16})",
+                        40, 30, 100, 8));
+    fs::path out = dir / "out";
+    fs::create_directories(out);
+    CliRun r = RunCli(kExe,
+                      {"render", (dir / "scene.json").string(), "-o", (out / "img.exr").string(),
+                       "--visibility", "spheres", "--threads", "2"},
+                      dir / "logs", 60);
+    SCOPED_TRACE(Describe(r));
+    if (r.exitCode == 2) GTEST_SKIP() << "render has no --visibility yet";
+    ExpectCleanOutcome(r);
+    if (r.exitCode != 0) {
+        EXPECT_TRUE(FilesUnder(out).empty());
+        return;
+    }
+    auto img = ReadImage(out / "img.exr");
+    ASSERT_TRUE(img) << img.error().Message();
+    EXPECT_EQ(img->width, 40);
+    EXPECT_EQ(img->height, 30);
+    double sum = 0;
+    for (float v : img->rgb) {
+        ASSERT_TRUE(std::isfinite(v) && v >= 0) << v;
+        sum += v;
+    }
+    EXPECT_GT(sum, 0) << "black image: the floor under the light should be lit";
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, DegenerateGeometry,
+                         testing::Values("cube", "quad", "one_triangle", "holes_and_flips",
+                                         "far_apart"));
+
+}  // namespace
+}  // namespace sphocc::test
