@@ -427,6 +427,32 @@ TEST(Delaunay3D, RandomDegenerateSmallSets) {
     EXPECT_GT(built, 300);
 }
 
+TEST(Delaunay3D, WildMagnitudes) {
+    // What a fuzzer would send: coordinates spread over the whole supported range (1e-40 .. 1e40),
+    // random signs, zeros and repeats. Must be valid, not just not crash.
+    Rng rng(77);
+    for (int it = 0; it < 12; ++it) {
+        std::vector<Vec3d> p;
+        for (int i = 0; i < 40; ++i) {
+            Vec3d q;
+            for (int c = 0; c < 3; ++c) {
+                const uint32_t kind = rng.UniformInt(8);
+                const double mag = std::pow(10.0, -39.0 + 78.0 * rng.UniformD());
+                q[c] = kind == 0 ? 0.0 : (kind < 4 ? -mag : mag);
+            }
+            p.push_back(q);
+            if (rng.UniformInt(5) == 0) p.push_back(p[rng.UniformInt(uint32_t(p.size()))]);
+        }
+        auto d = Delaunay3D(p);
+        ASSERT_TRUE(d.ok()) << d.error().Message();
+        CheckTetrahedralization(p, *d);
+        if (::testing::Test::HasFailure()) {
+            ADD_FAILURE() << "iteration " << it;
+            return;
+        }
+    }
+}
+
 TEST(Delaunay3D, DegenerateInputIsAnError) {
     auto expectError = [](const std::vector<Vec3d>& p, const std::string& needle) {
         auto d = Delaunay3D(p);
