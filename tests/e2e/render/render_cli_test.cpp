@@ -47,7 +47,9 @@ class RenderCli : public ::testing::Test {
 
     CliResult Sphocc(const std::string& args) {
         const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-        std::string cmd = Quote(SPHOCC_EXE) + " " + args + " >" + Quote(out.string()) + " 2>" +
+        // Sphere sets of built-in scenes are cached in the user cache: keep it in the test folder.
+        std::string cmd = "XDG_CACHE_HOME=" + Quote((dir_ / "cache").string()) + " " +
+                          Quote(SPHOCC_EXE) + " " + args + " >" + Quote(out.string()) + " 2>" +
                           Quote(err.string()) + " </dev/null";
         int status = std::system(cmd.c_str());
         CliResult r;
@@ -189,7 +191,7 @@ TEST_F(RenderCli, BadUsageAndBadInput) {
     for (const auto& e : fs::directory_iterator(dir_)) {
         std::string name = e.path().filename().string();
         EXPECT_TRUE(name == "bad.json" || name == "s1.exr" || name == "s2.exr" ||
-                    name == "stdout.txt" || name == "stderr.txt")
+                    name == "stdout.txt" || name == "stderr.txt" || name == "cache")
             << name;
     }
 }
