@@ -92,6 +92,7 @@ class Runner:
     def show(self, argv):
         text = " ".join(shlex.quote(a) for a in argv)
         text = text.replace(self.work + "/", "$WORK/").replace(REPO + "/", "")
+        text = text.replace(os.path.join(os.path.dirname(REPO), "shared") + "/", "../shared/")
         return text
 
     def run(self, argv, timeout=900, check=True):
@@ -1394,6 +1395,18 @@ def main(argv=None):
     work = tempfile.mkdtemp(prefix="sphocc-reproduce-work-")
     staging = tempfile.mkdtemp(prefix=".results-", dir=out)
     os.chmod(staging, 0o755)
+    try:
+        return run_all(args, argv, t_start, build, exe, out, work, staging)
+    finally:
+        # Nothing half-written is left behind, whatever happened (an interrupt included).
+        shutil.rmtree(staging, ignore_errors=True)
+        if not args.keep_work:
+            shutil.rmtree(work, ignore_errors=True)
+        else:
+            sys.stderr.write("reproduce: intermediate files kept in %s\n" % work)
+
+
+def run_all(args, argv, t_start, build, exe, out, work, staging):
     s = settings_for(args)
     s["quick"] = args.quick
     runner = Runner(work, args.verbose)
@@ -1440,8 +1453,8 @@ def main(argv=None):
                  "show that the pipeline runs.", ""]
     elif s["size"] != 600 or s["photons"] != 500 or s["light_samples"] != 100:
         head += ["**Scaled down** from the paper's 600x600, 500 photons, 100 light samples to "
-                 "%dx%d, %d photons, %d light samples so that the whole run fits in about 15 "
-                 "minutes on this machine." % (s["size"], s["size"], s["photons"],
+                 "%dx%d, %d photons, %d light samples (the run's --size, --photons, "
+                 "--light-samples)." % (s["size"], s["size"], s["photons"],
                                                s["light_samples"]), ""]
     head += [md_table(["", ""], [
         ["machine", "%s, %d logical cores, %s, %s" % (info["cpu"], info["cores"], info["memory"],
@@ -1495,10 +1508,6 @@ def main(argv=None):
     if os.path.exists(old):
         shutil.rmtree(old)
     write_atomic(os.path.join(out, "results.md"), text)
-    if not args.keep_work:
-        shutil.rmtree(work, ignore_errors=True)
-    else:
-        sys.stderr.write("reproduce: intermediate files kept in %s\n" % work)
     sys.stderr.write("reproduce: wrote %s (%d problems) in %.0f s\n" %
                      (os.path.join(out, "results.md"), len(rep.problems), total))
     return 1 if rep.problems else 0
