@@ -4,13 +4,16 @@
 # Installs everything sphocc needs to build, test and benchmark on Debian 12 (idempotent).
 #   scripts/install-deps.sh            build + test dependencies
 #   scripts/install-deps.sh --report   also the plotting tools bench/reproduce uses
+#   scripts/install-deps.sh --bench    also CGAL, for bench/delaunay's optional comparison only
 set -euo pipefail
 
 want_report=0
+want_bench=0
 for arg in "$@"; do
     case "$arg" in
         --report) want_report=1 ;;
-        -h|--help) sed -n '4,6p' "$0"; exit 0 ;;
+        --bench) want_bench=1 ;;
+        -h|--help) sed -n '4,7p' "$0"; exit 0 ;;
         *) echo "install-deps.sh: unknown option '$arg'" >&2; exit 2 ;;
     esac
 done
@@ -27,6 +30,10 @@ packages=(
 )
 if [ "$want_report" = 1 ]; then
     packages+=(python3-matplotlib python3-numpy)
+fi
+if [ "$want_bench" = 1 ]; then
+    # CGAL's Delaunay_triangulation_3 is GPL: the library never links it; only the bench does.
+    packages+=(libcgal-dev)
 fi
 
 missing=()
