@@ -585,6 +585,14 @@ def generation_time(stats, wall):
     return getk(stats, "time_total_s", default=wall)
 
 
+STAGES = ["load", "prepare", "sample", "delaunay", "filter", "merge", "calibrate", "total",
+          "measure"]
+
+
+def stage_order(name):
+    return (STAGES.index(name) if name in STAGES else len(STAGES), name)
+
+
 def count_entries(stats):
     """{count: entry} from a spheres stats JSON: any list of objects that carry a sphere count."""
     out = {}
@@ -669,8 +677,9 @@ def section_fig78(rep, sphocc, work, s, knot, real):
                                fmt(getk(stats, "initial_spheres")),
                                fmt(getk(prep, "holes_capped")),
                                fmt(getk(prep, "boundary_edges")),
-                               ", ".join("%s %s s" % (k, fmt_s(v)) for k, v in stages.items()
-                                         if isinstance(v, (int, float)))))
+                               ", ".join("%s %s s" % (k, fmt_s(stages[k])) for k in sorted(
+                                   (k for k, v in stages.items() if isinstance(v, (int, float))),
+                                   key=stage_order))))
         if can_view:
             panels = []
             try:
