@@ -548,7 +548,17 @@ def machine_info(runner, build, args):
     except OSError:
         info["commit"] = "unknown"
     info["date"] = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    info["load_start"] = load_average()
     return info
+
+
+def load_average():
+    """The 1-minute load average (other work on the machine skews the timings)."""
+    try:
+        with open("/proc/loadavg") as f:
+            return float(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
 
 
 # Figures 7 and 8: sphere sets ------------------------------------------------------------------
@@ -1473,6 +1483,8 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
                                                      info["native"])],
         ["Embree", info["embree"]],
         ["threads", str(s["threads"])],
+        ["load average (1 min)", "%s at the start, %s at the end" % (fmt(info["load_start"]),
+                                                                     fmt(load_average()))],
         ["commit", "`%s`" % info["commit"]],
         ["command", "`%s`" % cmd],
     ])]
