@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// OccluderQuery: per-point precomputation, the linear and hierarchy-culled searches, soft
-// occlusion, and the scalar reference (paper sections 2, 4 and 4.2).
+// OccluderQuery: per-point precomputation, the linear and cone-culled (Tree) searches, soft
+// occlusion, and the scalar reference (paper sections 2, 4, 4.1 and 4.2).
 #include "occlusion/occluder_query.h"
 
 #include <algorithm>
@@ -20,12 +20,9 @@ namespace {
 constexpr int N = kNativeWidth;
 constexpr size_t kPad = 16;
 constexpr float kInf = std::numeric_limits<float>::infinity();
-#ifndef SPHOCC_WIDE_VECTOR
-#define SPHOCC_WIDE_VECTOR 0.6f
-#endif
 // Chord radius of a light vector beyond which Tree culls at cluster level only, four vectors at
-// a time (measured: docs/occlusion.md).
-constexpr float kWideVector = SPHOCC_WIDE_VECTOR;
+// a time (measured: docs/occlusion.md; 0.3 and no limit were slower).
+constexpr float kWideVector = 0.6f;
 
 size_t RoundUp(size_t n) { return std::max(kPad, (n + kPad - 1) / kPad * kPad); }
 

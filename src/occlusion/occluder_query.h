@@ -23,13 +23,14 @@ enum class SelfShadow {
 // How a query finds the spheres to test. Every search gives the same answers bit for bit.
 enum class OccluderSearch {
     Linear,  // test every sphere that survives the per-point rejections
-    Tree,    // cull the sphere hierarchy against the hull of x and the batch's lights, then each
-             // vector of N lights against the cones of the candidates (docs/occlusion.md)
+    Tree,    // per vector of N lights, cull the clusters' cones (hierarchy leaves of <= 16
+             // spheres), then the spheres' cones of the clusters that pass (docs/occlusion.md)
     Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear; and Linear for batches
              // whose first light vectors are wide (incoherent lights such as VPLs)
 };
 
-// Sphere count from which Auto picks Tree (measured: docs/occlusion.md).
+// Sphere count from which Auto picks Tree: the crossover on coherent area-light batches
+// (measured: docs/occlusion.md).
 inline constexpr size_t kAutoTreeMinSpheres = 40;
 
 struct QueryOptions {
