@@ -5,6 +5,8 @@
 // visibility queries per second and how the time splits. Prints a table and one JSON line.
 //   render_bench [--width W] [--height H] [--photons N] [--light-samples M] [--threads T]
 //                [--repeat R]
+#include <time.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +19,16 @@
 #include "scene/scene_json.h"
 
 using namespace sphocc;
+
+namespace {
+// CPU time of the whole process (all threads): on a shared machine wall times include waiting for
+// a core, CPU seconds do not.
+double ProcessCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
     int width = 96, height = 96, photons = 500, lightSamples = 100, threads = 0, repeat = 3;
@@ -59,14 +71,20 @@ int main(int argc, char** argv) {
 
     // The fastest of `repeat` runs (the first also warms caches).
     RenderStats best;
+    double bestCpuS = 0;
     for (int r = 0; r < std::max(1, repeat); ++r) {
         RenderStats stats;
+        const double cpu0 = ProcessCpuSeconds();
         auto image = Render(scene, *rs, *vis, options, &stats);
+        const double cpuS = ProcessCpuSeconds() - cpu0;
         if (!image) {
             std::fprintf(stderr, "render_bench: %s\n", image.error().Message().c_str());
             return 1;
         }
-        if (r == 0 || stats.timeTotalS < best.timeTotalS) best = stats;
+        if (r == 0 || stats.timeTotalS < best.timeTotalS) {
+            best = stats;
+            bestCpuS = cpuS;
+        }
     }
     const RenderStats& s = best;
     const double qps = double(s.visibilityQueries) / s.timeRenderS;
@@ -86,6 +104,8 @@ int main(int argc, char** argv) {
         100.0 * double(s.blockedQueries) / double(std::max<uint64_t>(1, s.visibilityQueries)));
     std::printf("  queries / s (render wall) %7.3g\n", qps);
     std::printf("  queries / s per thread   %8.3g (inside Visibility)\n", qpsThread);
+    std::printf("  CPU time                 %8.3f s (all threads); %.3g queries per CPU second\n",
+                bestCpuS, double(s.visibilityQueries) / bestCpuS);
     nlohmann::json j = {{"bench", "render"},
                         {"width", s.width},
                         {"height", s.height},
@@ -102,6 +122,8 @@ int main(int argc, char** argv) {
                         {"visibility_queries", s.visibilityQueries},
                         {"queries_per_s", qps},
                         {"queries_per_s_per_thread", qpsThread}};
+    j["time_cpu_s"] = bestCpuS;
+    j["queries_per_cpu_s"] = double(s.visibilityQueries) / bestCpuS;
     std::printf("%s\n", j.dump().c_str());
     return 0;
 }
