@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -23,6 +24,13 @@
 #include "spheres/sphere_set.h"
 
 using namespace sphocc;
+
+// CPU seconds of the whole process (on a shared machine wall time overstates one thread's work).
+static double CpuSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 int main(int argc, char** argv) {
     std::filesystem::path data = SPHOCC_SOURCE_DIR "/../shared/data";
@@ -85,7 +93,9 @@ int main(int argc, char** argv) {
             continue;
         }
         double tLoad = load.Seconds();
+        double cpu0 = CpuSeconds();
         auto gen = GenerateSpheres(*mesh, params);
+        double cpu = CpuSeconds() - cpu0;
         if (!gen) {
             std::fprintf(stderr, "%s\n", gen.error().Message().c_str());
             continue;
@@ -103,9 +113,15 @@ int main(int argc, char** argv) {
             st.nOutside, st.nInitial);
         std::printf(
             "time (s): load %.3f prepare %.3f sample %.3f delaunay %.3f filter %.3f merge "
-            "%.3f calibrate %.3f | pipeline %.3f (+ load = %.3f), cut(100) %.4f\n",
+            "%.3f calibrate %.3f | pipeline %.3f (+ load = %.3f), process CPU %.3f, cut(100) "
+            "%.4f\n",
             tLoad, st.tPrepare, st.tSample, st.tDelaunay, st.tFilter, st.tMerge, st.tCalibrate,
-            st.tTotal, st.tTotal + tLoad, tCut);
+            st.tTotal, st.tTotal + tLoad, cpu, tCut);
+        std::printf(
+            "process CPU (s): prepare %.3f sample %.3f delaunay %.3f filter %.3f merge %.3f "
+            "calibrate %.3f | pipeline %.3f\n",
+            st.cpuPrepare, st.cpuSample, st.cpuDelaunay, st.cpuFilter, st.cpuMerge, st.cpuCalibrate,
+            cpu);
         auto meter = GssaMeter::Build(*mesh, nLines, 12345);
         if (!meter) return 1;
         nlohmann::json rec = {{"mesh", std::filesystem::path(path).stem().string()},
@@ -115,7 +131,11 @@ int main(int argc, char** argv) {
                               {"time_pipeline", st.tTotal},
                               {"time_delaunay", st.tDelaunay},
                               {"time_filter", st.tFilter},
-                              {"time_merge", st.tMerge}};
+                              {"time_merge", st.tMerge},
+                              {"cpu_pipeline", cpu},
+                              {"cpu_delaunay", st.cpuDelaunay},
+                              {"cpu_filter", st.cpuFilter},
+                              {"cpu_merge", st.cpuMerge}};
         GssaResult r0 = meter->Measure(gen->tree.Cut(gen->tree.InitialCount()));
         std::printf(
             "| count | GSSA ratio | Jaccard |\n|---|---|---|\n| %zu (initial) | %.3f | "

@@ -18,13 +18,15 @@ namespace {
 struct GssaOptions {
     std::string mesh;
     std::string spheres;
-    size_t lines = 1000000;
+    long long lines = 1000000;
     uint64_t seed = 1;
     bool json = false;
 };
 
 int Run(const GssaOptions& o) {
-    if (o.lines == 0) return UsageError("--lines: must be at least 1");
+    if (o.lines < 1 || o.lines > 100'000'000) {
+        return UsageError("--lines: expected 1 to 100000000, got " + std::to_string(o.lines));
+    }
     auto mesh = LoadMesh(o.mesh);
     if (!mesh) return Fail(mesh.error());
     SphereFile set;
@@ -33,7 +35,7 @@ int Run(const GssaOptions& o) {
         if (!f) return Fail(f.error());
         set = std::move(*f);
     }
-    auto meter = GssaMeter::Build(*mesh, o.lines, o.seed);
+    auto meter = GssaMeter::Build(*mesh, size_t(o.lines), o.seed);
     if (!meter) return Fail(meter.error());
     nlohmann::json j = {{"mesh", o.mesh},
                         {"lines", o.lines},
@@ -52,7 +54,7 @@ int Run(const GssaOptions& o) {
         std::printf("%s\n", j.dump(2).c_str());
         return kExitOk;
     }
-    std::printf("lines            %zu (seed %llu)\n", o.lines, (unsigned long long)o.seed);
+    std::printf("lines                 %lld (seed %llu)\n", o.lines, (unsigned long long)o.seed);
     std::printf("P(line hits mesh)     %.6f\n", j["p_mesh"].get<double>());
     if (!o.spheres.empty()) {
         std::printf("P(line hits spheres)  %.6f  (%zu spheres)\n", j["p_spheres"].get<double>(),

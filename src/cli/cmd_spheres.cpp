@@ -26,12 +26,12 @@ struct SpheresOptions {
     std::string mesh;
     std::string counts;
     std::string out;
-    size_t samples = 0;
+    long long samples = 0;
     std::string distance = "d2";
     std::string area;
     uint64_t seed = 1;
     std::string stats;
-    size_t lines = 200000;
+    long long lines = 200000;
     bool noCalibrate = false;
     double protrusion = -2;
 };
@@ -93,6 +93,14 @@ nlohmann::json StatsJson(const SphereGenStats& st) {
           {"merge", st.tMerge},
           {"calibrate", st.tCalibrate},
           {"total", st.tTotal}}},
+        {"cpu_s",
+         {{"prepare", st.cpuPrepare},
+          {"sample", st.cpuSample},
+          {"delaunay", st.cpuDelaunay},
+          {"filter", st.cpuFilter},
+          {"merge", st.cpuMerge},
+          {"calibrate", st.cpuCalibrate},
+          {"total", st.cpuTotal}}},
     };
 }
 
@@ -110,8 +118,16 @@ int Run(const SpheresOptions& o) {
         return UsageError("--area: expected min, sum, union, hull, fit or exact, got '" + o.area +
                           "'");
     }
-    if (o.lines == 0) return UsageError("--lines: must be at least 1");
-    params.nSamples = o.samples;
+    if (o.lines < 1 || o.lines > 100'000'000) {
+        return UsageError("--lines: expected 1 to 100000000, got " + std::to_string(o.lines));
+    }
+    if (o.samples < 0 || (o.samples > 0 && o.samples < 4) || o.samples > 10'000'000) {
+        return UsageError("--samples: expected 4 to 10000000, got " + std::to_string(o.samples));
+    }
+    if (!(o.protrusion >= -2 && o.protrusion <= 1)) {
+        return UsageError("--protrusion: expected a number <= 1");
+    }
+    params.nSamples = size_t(o.samples);
     params.seed = o.seed;
     params.calibrate = !o.noCalibrate;
     if (o.protrusion > -2) params.protrusion = o.protrusion;
@@ -138,7 +154,7 @@ int Run(const SpheresOptions& o) {
 
     // Quality on lines independent of the calibration lines.
     Timer tMeasure;
-    auto meter = GssaMeter::Build(*mesh, o.lines, HashCombine(o.seed, 0x9551ull));
+    auto meter = GssaMeter::Build(*mesh, size_t(o.lines), HashCombine(o.seed, 0x9551ull));
     if (!meter) return Fail(meter.error());
 
     nlohmann::json stats = StatsJson(gen->stats);
@@ -210,7 +226,7 @@ const CommandRegistrar registrar(
             ->capture_default_str();
         sub.add_option("--area", o->area,
                        "Merged radius estimator: min, sum, union, hull, fit or exact (paper 3.3; "
-                       "default exact, see docs/sphere-generation.md)");
+                       "default min, see docs/sphere-generation.md)");
         sub.add_option("--seed", o->seed, "Random seed")->capture_default_str();
         sub.add_option("--stats", o->stats, "Write stage counts, times and quality as JSON");
         sub.add_option("--lines", o->lines, "Random lines for the quality measurement")

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <ctime>
 #include <string>
 
 #include "core/log.h"
@@ -15,6 +16,15 @@
 #include "spheres/sphere_set.h"
 
 namespace sphocc {
+namespace {
+
+double ProcessCpuSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+}  // namespace
 
 SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d) {
     Vec3d u = b - a, v = c - a, w = d - a;
@@ -23,6 +33,10 @@ SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d
                 Cross(u, v) * LengthSquared(w);
     Vec3d offset = num / (2.0 * det);
     return {a + offset, Length(offset)};
+}
+
+size_t DefaultSphereSamples(const TriangleMesh& mesh) {
+    return std::min<size_t>(kDefaultSphereSamples, DefaultSampleCount(mesh));
 }
 
 void ScaleRadii(std::vector<Sphere>& spheres, double factor) {
@@ -67,7 +81,7 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
             }
             if (params.protrusion >= 0) {
                 double reach = (1.0 - params.protrusion) * s.radius;
-                if (bvh.SquaredDistance(c) < reach * reach) {
+                if (bvh.AnyCloserThan(c, reach * reach)) {
                     verdict[t] = kProtruding;
                     continue;
                 }
@@ -116,6 +130,13 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
 
 Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereGenParams& params) {
     Timer total;
+    const double cpuStart = ProcessCpuSeconds();
+    double cpu = cpuStart;
+    auto lap = [&cpu]() {
+        double now = ProcessCpuSeconds(), d = now - cpu;
+        cpu = now;
+        return d;
+    };
     GeneratedSpheres result;
     SphereGenStats& st = result.stats;
     std::string where = mesh.name.empty() ? std::string("mesh") : mesh.name;
@@ -140,10 +161,11 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
                    where.c_str(), o.nConflicts);
     }
     st.tPrepare = timer.Seconds();
+    st.cpuPrepare = lap();
 
     // 1. Surface samples with (now outward) normals.
     timer.Reset();
-    size_t nSamples = params.nSamples > 0 ? params.nSamples : DefaultSampleCount(oriented);
+    size_t nSamples = params.nSamples > 0 ? params.nSamples : DefaultSphereSamples(oriented);
     std::vector<SurfaceSample> samples = SampleSurface(oriented, nSamples, params.seed);
     st.nSamples = samples.size();
     std::vector<Vec3d> points(samples.size());
@@ -153,6 +175,7 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
         normals[i] = samples[i].normal;
     }
     st.tSample = timer.Seconds();
+    st.cpuSample = lap();
 
     // 2. Delaunay tetrahedralisation.
     timer.Reset();
@@ -166,12 +189,14 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
         }
     }
     st.tDelaunay = timer.Seconds();
+    st.cpuDelaunay = lap();
 
     // 3-4. Inner tetrahedra and their circumspheres, filtered.
     timer.Reset();
     std::vector<SphereD> initial =
         InnerSpheres(points, normals, del->tets, filterMesh, params, &st);
     st.tFilter = timer.Seconds();
+    st.cpuFilter = lap();
     if (initial.empty()) {
         return MakeError(where, "no interior sphere survived the filters (" +
                                     std::to_string(st.nNormalTest) +
@@ -182,6 +207,7 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
     timer.Reset();
     result.tree = GreedyMerge(initial, params.distance, params.area);
     st.tMerge = timer.Seconds();
+    st.cpuMerge = lap();
 
     // Lines for the per-cut radius factor (against the mesh as given, holes and all: the factor
     // matches what a line test of the original mesh measures).
@@ -191,8 +217,10 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
                                                      HashCombine(params.seed, 0xca1ull)));
         result.calibration = std::make_shared<const GssaMeter>(std::move(meter));
         st.tCalibrate = timer.Seconds();
+        st.cpuCalibrate = lap();
     }
     st.tTotal = total.Seconds();
+    st.cpuTotal = ProcessCpuSeconds() - cpuStart;
     return result;
 }
 

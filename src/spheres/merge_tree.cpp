@@ -58,7 +58,15 @@ class SphereKdTree {
         : spheres_(spheres), kind_(kind), leafOf_(capacity, kNone) {
         std::vector<uint32_t> ids(spheres.size());
         std::iota(ids.begin(), ids.end(), 0u);
-        nodes_.reserve(2 * spheres.size() / kLeafSize + 2);
+        Rebuild(std::move(ids));
+    }
+
+    // A fresh topology over the given live ids: the grown bounds of a long run of merges
+    // would otherwise make every search slower (measured: superlinear total time).
+    void Rebuild(std::vector<uint32_t> ids) {
+        nodes_.clear();
+        leafItems_.clear();
+        nodes_.reserve(2 * ids.size() / kLeafSize + 2);
         if (!ids.empty()) Build(ids, 0, ids.size(), kNone);
     }
 
@@ -234,7 +242,7 @@ MergeTree GreedyMerge(std::span<const SphereD> initial, MergeDistance distance,
 
     std::vector<MergeTree::Merge> merges;
     merges.reserve(n0 - 1);
-    size_t nAlive = n0;
+    size_t nAlive = n0, nBuilt = n0;
     while (nAlive > 1 && !heap.empty()) {
         std::pop_heap(heap.begin(), heap.end());
         Candidate c = heap.back();
@@ -260,6 +268,15 @@ MergeTree GreedyMerge(std::span<const SphereD> initial, MergeDistance distance,
         tree.Insert(k, leaf);
         alive[k] = 1;
         --nAlive;
+        if (nAlive > 1 && nAlive * 2 <= nBuilt && nAlive > 64) {
+            std::vector<uint32_t> live;
+            live.reserve(nAlive);
+            for (uint32_t id = 0; id < spheres.size(); ++id) {
+                if (alive[id]) live.push_back(id);
+            }
+            tree.Rebuild(std::move(live));
+            nBuilt = nAlive;
+        }
         if (nAlive > 1) {
             auto [j, d] = tree.Nearest(k);
             partner[k] = j;

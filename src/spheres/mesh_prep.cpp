@@ -339,6 +339,34 @@ double TriangleBvh::SquaredDistance(const Vec3d& p) const {
     return best;
 }
 
+bool TriangleBvh::AnyCloserThan(const Vec3d& p, double r2) const {
+    if (nodes_.empty()) return false;
+    uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& node = nodes_[stack[--top]];
+        if (BoxDistanceSquared(node.box, p) >= r2) continue;
+        if (node.count > 0) {
+            for (uint32_t i = node.first; i < node.first + node.count; ++i) {
+                Vec3d q =
+                    ClosestPointOnTriangle(p, ToD(tris_[i][0]), ToD(tris_[i][1]), ToD(tris_[i][2]));
+                if (LengthSquared(q - p) < r2) return true;
+            }
+            continue;
+        }
+        uint32_t left = uint32_t(&node - nodes_.data()) + 1, right = node.right;
+        double dl = BoxDistanceSquared(nodes_[left].box, p);
+        double dr = BoxDistanceSquared(nodes_[right].box, p);
+        if (dl < dr) std::swap(left, right);
+        if (top + 2 <= 128) {
+            stack[top++] = left;
+            stack[top++] = right;
+        }
+    }
+    return false;
+}
+
 double TriangleBvh::WindingNumber(const Vec3d& p, double beta) const {
     if (nodes_.empty()) return 0.0;
     double omega = 0;

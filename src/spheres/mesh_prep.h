@@ -41,6 +41,8 @@ class TriangleBvh {
     explicit TriangleBvh(const TriangleMesh& mesh);
     // Squared distance from p to the closest point of any triangle.
     double SquaredDistance(const Vec3d& p) const;
+    // Whether some triangle is closer to p than sqrt(r2) (early exit: cheaper than the distance).
+    bool AnyCloserThan(const Vec3d& p, double r2) const;
     // Generalised winding number (Jacobson et al. 2013): the signed solid angle of the surface
     // seen from p over 4 pi, 1 inside a closed outward surface, 0 outside. Clusters farther than
     // `beta` times their radius use the dipole (first-order) expansion (Barill et al. 2018).
