@@ -352,7 +352,8 @@ def off_triangles(path):
 
 
 def models(args, sphocc, work):
-    """The models of the figures: shared meshes when ../shared/data exists, else the repository's."""
+    """The models of the figures: the shared meshes when ../shared/data exists, and the
+    repository's rock."""
     data = args.data
     found = {}
     if data and os.path.isdir(data):
@@ -644,7 +645,8 @@ def section_fig78(rep, sphocc, work, s, knot, real):
         return
     can_view = sphocc.has("view")
     body = []
-    body.append("Each model is reduced to 1000, 250, 100, 25 and 10 spheres by one `sphocc spheres` "
+    body.append("Each model is reduced to 1000, 250, 100, 25 and 10 spheres by one "
+                "`sphocc spheres` "
                 "run (one merge tree cut at every count). GSSA ratio = P(random line hits the "
                 "spheres) / P(it hits the mesh); Jaccard = overlap of the two sets of lines hit "
                 "(1 = the same lines). Paper: dragon (108588 triangles) 2.28 s, torus knot (2880) "
@@ -1062,7 +1064,8 @@ def section_fig9(rep, sphocc, runner, build, work, s, knot):
         body.append("\nThe paper's setting: the torus knot in the Cornell box, indirect light only "
                     "(no direct light samples), %dx%d, %d photons, sphere visibility for every "
                     "query (self-shadowing by the double-radius heuristic, so that no exact "
-                    "rays are cast), %d threads. Render time (VPL tracing + shading) against the sphere "
+                    "rays are cast), %d threads. Render time (VPL tracing + shading) against "
+                    "the sphere "
                     "count. Crossover: %s (%s).\n\n![figure 9, renders](%s)\n" %
                     (s["fig9_size"], s["fig9_size"], s["fig9_photons"], s["threads"],
                      "~%d spheres" % cx if cx else "none", why, rep.img(name)))
@@ -1173,8 +1176,8 @@ def render_figure(rep, sphocc, work, s, title, what, model, variants, fig_no, pa
             (what, model.label, getk(st0, "width"), getk(st0, "height"), getk(st0, "photons"),
              getk(st0, "vpls"), getk(st0, "light_samples"), getk(st0, "spp"),
              getk(st0, "threads"), diff_scale, fig_no, rep.img(name)))
-    body += md_table(["image", "time (s)", "speed-up", "sphere sets (s)", "relMSE", "SSIM",
-                      "RMSE", "paper time (s)", "paper speed-up"], rows)
+    body += md_table(["image", "time (s)", "speed-up over exact", "sphere sets (s)", "relMSE",
+                      "SSIM", "RMSE", "paper time (s)", "paper speed-up"], rows)
     rep.section(title, body)
     return results
 
@@ -1213,7 +1216,8 @@ def section_fig11(rep, sphocc, work, s, model):
     res = render_figure(rep, sphocc, work, s, title,
                         "The paper's figure 11 (33094 triangles): shadow rays (52.08 s), then "
                         "occluders for the indirect visibility only with 150, 50 and 10 spheres "
-                        "(21.6, 10.34, 5.48 s). Direct light keeps exact rays; the indirect queries "
+                        "(21.6, 10.34, 5.48 s). Direct light keeps exact rays; the indirect "
+                        "queries "
                         "use the spheres with the double-radius self-shadowing heuristic (paper "
                         "section 4.2), so that they cast no exact rays at all.",
                         model, variants, 11, [52.08], diff_scale=16)
@@ -1225,7 +1229,8 @@ def summary(rep, s):
     out = []
     sp = rep.data.get("spheres", {})
     if sp:
-        out.append("- Sphere generation (one merge tree cut at all five counts): " + ", ".join("%s %s s" % (n, fmt_s(v["time_s"]))
+        out.append("- Sphere generation (one merge tree cut at all five counts): " +
+                   ", ".join("%s %s s" % (n, fmt_s(v["time_s"]))
                                              for n, v in sp.items()) +
                    " (paper: torus knot 3.92 s, dragon 2.28 s on a 2.08 GHz Athlon XP).")
     cx = rep.data.get("crossover", {})
@@ -1270,33 +1275,36 @@ def section_paper_table(rep, sphocc, work, s, knot):
     except ToolError as e:
         rep.problems.append("torus knot reference render: %s" % e)
     rows.append(["Fig. 8 reference: torus knot (2880 triangles), shadow rays", "43.7", "",
-                 fmt_s(knot_t), ""])
+                 fmt_s(knot_t), "", ""])
     res10 = rep.data.get("fig10")
     rows.append(["Fig. 7 reference: dragon (108588 triangles), shadow rays; ours: %s" %
                  (rep.data.get("fig10_model") or "n/a"), "26.95", "",
-                 fmt_s(res10[0][4]["render_s"]) if res10 else "n/a", ""])
+                 fmt_s(res10[0][4]["render_s"]) if res10 else "n/a", "", ""])
     for key, label, pref in (("fig10", "Fig. 10", 52.25), ("fig11", "Fig. 11", 52.08)):
         res = rep.data.get(key)
         if not res:
             continue
-        ref_t = res[0][4]["render_s"]
+        exact_t = res[0][4]["render_s"]
+        # The paper's first image of the figure: figure 10's is the hybrid render (exact direct
+        # light, occluders for indirect light), figure 11's the shadow-ray render.
+        first_t = next((st["render_s"] for tag, caption, n, paper_s, st in res
+                        if paper_s == pref), None)
         for tag, caption, n, paper_s, st in res:
             t = st["render_s"]
             rows.append(["%s %s" % (label, caption), fmt_paper(paper_s),
                          fmt(pref / paper_s, 3) if paper_s else "", fmt_s(t),
-                         fmt(ref_t / t, 3) if t else ""])
-    if not rows:
-        rep.missing(title, "The paper's times next to ours.", "no renders were made")
-        return
+                         fmt(first_t / t, 3) if t and first_t and paper_s else "",
+                         fmt(exact_t / t, 3) if t else ""])
     body = ("The paper ran on an AMD Athlon XP 2600+ (2.08 GHz, one core) with a k-d tree for its "
             "shadow rays; we run on the machine above with Embree 3 for the exact rays and "
-            "%s threads. Paper speed-up: against its first image of the figure (52.25 s for "
-            "figure 10, shadow rays 52.08 s for figure 11). Our speed-up: against our exact "
-            "Embree render of the same scene. Settings: %dx%d, %d photons, %d direct light "
-            "samples per pixel (paper: 600x600, 500, 100).\n\n" %
+            "%s threads. Speed-ups side by side are against the figure's first image in the "
+            "paper (figure 10: exact direct light + occluders for indirect light, 52.25 s; "
+            "figure 11: shadow rays, 52.08 s), for the paper and for us alike; the last column "
+            "is ours against exact Embree visibility for every query. Settings: %dx%d, %d "
+            "photons, %d direct light samples per pixel (paper: 600x600, 500, 100).\n\n" %
             (s["threads"], s["size"], s["size"], s["photons"], s["light_samples"]))
     body += md_table(["image", "paper time (s)", "paper speed-up", "our time (s)",
-                      "our speed-up over Embree"], rows)
+                      "our speed-up", "our speed-up over exact Embree"], rows)
     rep.section(title, body)
 
 
@@ -1317,9 +1325,11 @@ def self_test():
     x, why = crossover([10, 100], [2.0, 2.0], [1.0, 1.0])
     check(x is None and "linear" in why, "no crossover")
     q = rotate((1.0, 0.0, 0.0), [0, 90, 0])
-    check(max(abs(a - b) for a, b in zip(q, (0.0, 0.0, -1.0))) < 1e-12, "rotation about y: %r" % (q,))
+    check(max(abs(a - b) for a, b in zip(q, (0.0, 0.0, -1.0))) < 1e-12,
+          "rotation about y: %r" % (q,))
     q = rotate((0.0, 1.0, 0.0), [90, 0, 0])
-    check(max(abs(a - b) for a, b in zip(q, (0.0, 0.0, 1.0))) < 1e-12, "rotation about x: %r" % (q,))
+    check(max(abs(a - b) for a, b in zip(q, (0.0, 0.0, 1.0))) < 1e-12,
+          "rotation about x: %r" % (q,))
     d = tempfile.mkdtemp(prefix="sphocc-reproduce-selftest-")
     try:
         off = os.path.join(d, "knot.off")
@@ -1512,7 +1522,8 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
            "one object; the scenes are written by the harness (their JSON is in the work "
            "directory, kept with `--keep-work`). Render times are the renders' own stats "
            "(VPL tracing + shading, without scene loading, sphere generation or image "
-           "writing; the time to get the sphere sets is listed beside it). Image errors: `sphocc compare --json` on the PNGs.",
+           "writing; the time to get the sphere sets is listed beside it). Image errors: "
+           "`sphocc compare --json` on the PNGs.",
            "- A part whose tool is missing or fails is marked **not reproduced** with the reason; "
            "the harness then exits 1.", ""]
     tail = how + ["## Commands run", "", "Every command of this run with its wall time ($WORK is a "
