@@ -12,12 +12,13 @@
 
 #include "core/file.h"
 #include "core/log.h"
+#include "math/rng.h"
+#include "spheres/gssa.h"
 #include "spheres/sphere_file.h"
 
 namespace sphocc {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 namespace {
 
@@ -79,11 +80,6 @@ bool Writable(const fs::path& dir) {
     return bool(CheckWritable(dir / "probe"));
 }
 
-double Number(const json& j, const std::string& where) {
-    if (!j.is_number()) throw std::runtime_error(where + ": not a number");
-    return j.get<double>();
-}
-
 }  // namespace
 
 std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params) {
@@ -102,6 +98,7 @@ std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& para
     h.Value(params.protrusion);
     h.Value(uint8_t(params.insideTest));
     h.Value(uint8_t(params.capHoles));
+    // calibrate / calibrationLines: applied to each cut (CalibrateCut), not part of the tree.
     return h.Hex();
 }
 
@@ -125,100 +122,131 @@ fs::path ResolveSphereCacheDir(const fs::path& requested, const fs::path& sceneF
 }
 
 fs::path SphereCachePath(const fs::path& dir, const std::string& key) {
-    return dir / ("spheres-" + key + ".json");
+    return dir / ("spheres-" + key + ".bin");
 }
+
+// Binary layout (native byte order: the cache is local to the machine), docs/visibility.md:
+//   "SPHOCCSC" | u32 version | u32 0 | key (32 ASCII hex) | u8 distance | u8 area | 6 x u8 0 |
+//   u64 nInitial | u64 nMerges | nInitial x (4 f64: centre, radius) |
+//   nMerges x (u32 a | u32 b | 5 f64: centre, radius, distance) | checksum (32 ASCII hex)
+namespace {
+
+constexpr char kMagic[8] = {'S', 'P', 'H', 'O', 'C', 'C', 'S', 'C'};
+constexpr size_t kHeaderBytes = 8 + 4 + 4 + 32 + 8 + 8 + 8;
+constexpr size_t kInitialBytes = 4 * 8, kMergeBytes = 4 + 4 + 5 * 8, kChecksumBytes = 32;
+
+template <typename T>
+void Put(std::string& out, const T& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+class Reader {
+  public:
+    explicit Reader(const std::string& bytes) : s_(bytes) {}
+    template <typename T>
+    T Get() {
+        T v;
+        std::memcpy(&v, s_.data() + at_, sizeof(T));
+        at_ += sizeof(T);
+        return v;
+    }
+    std::string Bytes(size_t n) {
+        std::string v = s_.substr(at_, n);
+        at_ += n;
+        return v;
+    }
+
+  private:
+    const std::string& s_;
+    size_t at_ = 0;
+};
+
+}  // namespace
 
 std::string FormatSphereCache(const MergeTree& tree, const std::string& key,
-                              const std::string& meshName) {
-    json j;
-    j["format"] = kSphereCacheFormat;
-    j["version"] = kSphereCacheVersion;
-    j["key"] = key;
-    j["mesh"] = meshName;
-    j["distance"] = ToString(tree.Distance());
-    j["area"] = ToString(tree.Area());
-    json initial = json::array();
-    for (const SphereD& s : tree.Initial()) {
-        initial.push_back({s.centre.x, s.centre.y, s.centre.z, s.radius});
+                              const std::string& /*meshName*/) {
+    std::string out;
+    out.reserve(kHeaderBytes + tree.InitialCount() * kInitialBytes +
+                tree.NumMerges() * kMergeBytes + kChecksumBytes);
+    out.append(kMagic, 8);
+    Put(out, uint32_t(kSphereCacheVersion));
+    Put(out, uint32_t(0));
+    std::string k = key;
+    k.resize(32, '0');
+    out += k;
+    Put(out, uint8_t(tree.Distance()));
+    Put(out, uint8_t(tree.Area()));
+    out.append(6, '\0');
+    Put(out, uint64_t(tree.InitialCount()));
+    Put(out, uint64_t(tree.NumMerges()));
+    for (const SphereD& sp : tree.Initial()) {
+        Put(out, sp.centre.x), Put(out, sp.centre.y), Put(out, sp.centre.z), Put(out, sp.radius);
     }
-    json merges = json::array();
     for (const MergeTree::Merge& m : tree.Merges()) {
-        merges.push_back({m.a, m.b, m.result.centre.x, m.result.centre.y, m.result.centre.z,
-                          m.result.radius, m.distance});
+        Put(out, m.a), Put(out, m.b);
+        Put(out, m.result.centre.x), Put(out, m.result.centre.y), Put(out, m.result.centre.z);
+        Put(out, m.result.radius), Put(out, m.distance);
     }
-    j["initial"] = std::move(initial);
-    j["merges"] = std::move(merges);
-    j["checksum"] = TreeChecksum(tree);
-    return j.dump() + "\n";
+    out += TreeChecksum(tree);
+    return out;
 }
 
-Result<MergeTree> ParseSphereCache(const std::string& text, const std::string& key,
+Result<MergeTree> ParseSphereCache(const std::string& bytes, const std::string& key,
                                    const std::string& where) {
-    json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded() || !j.is_object()) return MakeError(where, "not valid JSON");
-    try {
-        if (j.value("format", "") != kSphereCacheFormat) {
-            return MakeError(where,
-                             "\"format\" is not \"" + std::string(kSphereCacheFormat) + "\"");
-        }
-        if (!j.contains("version") || !j["version"].is_number_integer() ||
-            j["version"].get<int>() != kSphereCacheVersion) {
-            return MakeError(where, "\"version\" is not " + std::to_string(kSphereCacheVersion));
-        }
-        if (j.value("key", "") != key) return MakeError(where, "\"key\" does not match");
-        MergeDistance distance;
-        AreaEstimator area;
-        if (!ParseMergeDistance(j.value("distance", "").c_str(), &distance)) {
-            return MakeError(where, "\"distance\" is not a merge distance");
-        }
-        if (!ParseAreaEstimator(j.value("area", "").c_str(), &area)) {
-            return MakeError(where, "\"area\" is not an area estimator");
-        }
-        const json& ji = j.at("initial");
-        const json& jm = j.at("merges");
-        if (!ji.is_array() || !jm.is_array()) {
-            return MakeError(where, "\"initial\" and \"merges\" must be arrays");
-        }
-        std::vector<SphereD> initial;
-        initial.reserve(ji.size());
-        for (size_t i = 0; i < ji.size(); ++i) {
-            const json& e = ji[i];
-            std::string at = "initial[" + std::to_string(i) + "]";
-            if (!e.is_array() || e.size() != 4) return MakeError(where, at + ": not 4 numbers");
-            initial.push_back(
-                {{Number(e[0], at), Number(e[1], at), Number(e[2], at)}, Number(e[3], at)});
-        }
-        std::vector<MergeTree::Merge> merges;
-        merges.reserve(jm.size());
-        if (jm.size() >= initial.size() && !initial.empty()) {
-            return MakeError(where, "more merges than spheres");
-        }
-        for (size_t k = 0; k < jm.size(); ++k) {
-            const json& e = jm[k];
-            std::string at = "merges[" + std::to_string(k) + "]";
-            if (!e.is_array() || e.size() != 7) return MakeError(where, at + ": not 7 numbers");
-            if (!e[0].is_number_unsigned() || !e[1].is_number_unsigned()) {
-                return MakeError(where, at + ": ids are not unsigned integers");
-            }
-            uint64_t a = e[0].get<uint64_t>(), b = e[1].get<uint64_t>();
-            if (a >= initial.size() + k || b >= initial.size() + k || a == b) {
-                return MakeError(where, at + ": sphere id out of range");
-            }
-            MergeTree::Merge m;
-            m.a = uint32_t(a);
-            m.b = uint32_t(b);
-            m.result = {{Number(e[2], at), Number(e[3], at), Number(e[4], at)}, Number(e[5], at)};
-            m.distance = Number(e[6], at);
-            merges.push_back(m);
-        }
-        MergeTree tree(std::move(initial), std::move(merges), distance, area);
-        if (j.value("checksum", "") != TreeChecksum(tree)) {
-            return MakeError(where, "checksum mismatch");
-        }
-        return tree;
-    } catch (const std::exception& e) {
-        return MakeError(where, e.what());
+    if (bytes.size() < kHeaderBytes + kChecksumBytes) return MakeError(where, "truncated");
+    if (std::memcmp(bytes.data(), kMagic, 8) != 0) {
+        return MakeError(where, "not a sphocc sphere cache entry");
     }
+    Reader r(bytes);
+    r.Bytes(8);
+    uint32_t version = r.Get<uint32_t>();
+    r.Get<uint32_t>();
+    if (version != uint32_t(kSphereCacheVersion)) {
+        return MakeError(where, "version " + std::to_string(version) + " is not " +
+                                    std::to_string(kSphereCacheVersion));
+    }
+    if (r.Bytes(32) != key) return MakeError(where, "key does not match");
+    uint8_t distance = r.Get<uint8_t>(), area = r.Get<uint8_t>();
+    r.Bytes(6);
+    if (distance > uint8_t(MergeDistance::D2) || area > uint8_t(AreaEstimator::Exact)) {
+        return MakeError(where, "unknown merge distance or area estimator");
+    }
+    uint64_t nInitial = r.Get<uint64_t>(), nMerges = r.Get<uint64_t>();
+    // Sizes first, in a form that cannot overflow, then the numbers.
+    const uint64_t room = bytes.size() - kHeaderBytes - kChecksumBytes;
+    if (nInitial > room / kInitialBytes || nMerges > room / kMergeBytes ||
+        nInitial * kInitialBytes + nMerges * kMergeBytes != room) {
+        return MakeError(where, "size does not match its sphere and merge counts");
+    }
+    if (nInitial > 0 && nMerges >= nInitial) return MakeError(where, "more merges than spheres");
+    std::vector<SphereD> initial(nInitial);
+    for (SphereD& sp : initial) {
+        sp.centre.x = r.Get<double>(), sp.centre.y = r.Get<double>();
+        sp.centre.z = r.Get<double>(), sp.radius = r.Get<double>();
+        if (!IsFinite(sp.centre) || !(sp.radius >= 0)) {
+            return MakeError(where, "non-finite sphere or negative radius");
+        }
+    }
+    std::vector<MergeTree::Merge> merges(nMerges);
+    for (uint64_t k = 0; k < nMerges; ++k) {
+        MergeTree::Merge& m = merges[k];
+        m.a = r.Get<uint32_t>(), m.b = r.Get<uint32_t>();
+        m.result.centre.x = r.Get<double>(), m.result.centre.y = r.Get<double>();
+        m.result.centre.z = r.Get<double>(), m.result.radius = r.Get<double>();
+        m.distance = r.Get<double>();
+        if (m.a >= nInitial + k || m.b >= nInitial + k || m.a == m.b) {
+            return MakeError(where, "merges[" + std::to_string(k) + "]: sphere id out of range");
+        }
+        if (!IsFinite(m.result.centre) || !(m.result.radius >= 0)) {
+            return MakeError(where, "merges[" + std::to_string(k) + "]: non-finite sphere");
+        }
+    }
+    MergeTree tree(std::move(initial), std::move(merges), MergeDistance(distance),
+                   AreaEstimator(area));
+    if (r.Bytes(kChecksumBytes) != TreeChecksum(tree)) {
+        return MakeError(where, "checksum mismatch");
+    }
+    return tree;
 }
 
 Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenParams& params,
@@ -251,9 +279,21 @@ Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenPara
     return tree;
 }
 
+Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
+                    std::vector<Sphere>& spheres) {
+    if (!params.calibrate || spheres.empty()) return {};
+    // The same lines GenerateSpheres builds, so the factor is GeneratedSpheres::Spheres' one.
+    SPHOCC_TRY(GssaMeter meter,
+               GssaMeter::Build(mesh, params.calibrationLines, HashCombine(params.seed, 0xca1ull)));
+    ScaleRadii(spheres, RadiusFactor(meter.Lines(), spheres, meter.MeshProbability()));
+    return {};
+}
+
 Result<MergeTree> GenerateSphereTree(const TriangleMesh& mesh, const SphereGenParams& params) {
 #if SPHOCC_HAVE_SPHERE_GENERATION
-    SPHOCC_TRY(GeneratedSpheres gen, GenerateSpheres(mesh, params));
+    SphereGenParams treeOnly = params;
+    treeOnly.calibrate = false;  // the calibration is per cut (CalibrateCut), not in the tree
+    SPHOCC_TRY(GeneratedSpheres gen, GenerateSpheres(mesh, treeOnly));
     return std::move(gen.tree);
 #else
     (void)params;

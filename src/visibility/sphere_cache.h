@@ -19,11 +19,12 @@ namespace sphocc {
 
 // Bumped whenever the cache file layout or the generator's output for the same parameters
 // changes, so old entries miss instead of being trusted.
-inline constexpr int kSphereCacheVersion = 1;
+inline constexpr int kSphereCacheVersion = 2;
 inline constexpr const char* kSphereCacheFormat = "sphocc-sphere-cache";
 
 // 128-bit key (32 hex digits) of a mesh (positions and triangles, bit for bit) and every field
-// of params, plus kSphereCacheVersion and kSphereFormatVersion.
+// of params that shapes the tree (all but calibrate and calibrationLines), plus
+// kSphereCacheVersion and kSphereFormatVersion.
 std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params);
 
 // The cache directory to use: `requested` when not empty; else <dir of sceneFile>/.sphocc-cache
@@ -32,12 +33,13 @@ std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& para
 std::filesystem::path ResolveSphereCacheDir(const std::filesystem::path& requested,
                                             const std::filesystem::path& sceneFile);
 
-// The cache entry's file name for a key: <dir>/spheres-<key>.json.
+// The cache entry's file name for a key: <dir>/spheres-<key>.bin.
 std::filesystem::path SphereCachePath(const std::filesystem::path& dir, const std::string& key);
 
-// The tree as the cache stores it (JSON text with the key and a checksum of the numbers) and
-// back. ParseSphereCache fails on malformed text, another format/version, a key other than
-// `key`, a checksum mismatch or merge ids out of range; the error names `where`.
+// The tree as the cache stores it (binary, native byte order: the key, every double bit for bit
+// and a checksum of the numbers; layout in sphere_cache.cpp) and back. ParseSphereCache fails on
+// a truncated or resized entry, another magic/version, a key other than `key`, non-finite
+// numbers, merge ids out of range or a checksum mismatch; the error names `where`.
 std::string FormatSphereCache(const MergeTree& tree, const std::string& key,
                               const std::string& meshName);
 Result<MergeTree> ParseSphereCache(const std::string& text, const std::string& key,
@@ -54,8 +56,14 @@ Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenPara
                                    const std::filesystem::path& dir,
                                    const SphereGenerator& generate, bool* hit = nullptr);
 
-// GenerateSpheres(mesh, params).tree, or an error when this build has no sphere generation
-// (the delaunay module absent).
+// The per-cut radius calibration of GeneratedSpheres::Spheres (NOTES.md section 6): when
+// params.calibrate, scales `spheres` (a cut of the tree of mesh) by the factor that matches the
+// mesh's hit probability on the same random lines GenerateSpheres uses. Errors: the line meter's.
+Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
+                    std::vector<Sphere>& spheres);
+
+// GenerateSpheres(mesh, params).tree (calibration off: it is per cut), or an error when this build
+// has no sphere generation (the delaunay module absent).
 Result<MergeTree> GenerateSphereTree(const TriangleMesh& mesh, const SphereGenParams& params);
 
 }  // namespace sphocc

@@ -126,6 +126,8 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
                                tree->InitialCount(), n);
                 }
                 spheres[i] = tree->Cut(size_t(n));
+                Status cal = CalibrateCut(o.mesh, params, spheres[i]);
+                if (!cal) return MakeError(ow, cal.error().Message());
             }
         }
         inf.spheresPerObject.emplace_back(o.name, spheres[i].size());

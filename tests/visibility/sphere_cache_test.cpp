@@ -6,11 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include "core/file.h"
 #include "core/log.h"
 #include "render/render_scene.h"
+#include "visibility/sphere_visibility.h"
 #include "visibility/visibility_factory.h"
 #include "visibility_test_util.h"
 
@@ -71,18 +70,18 @@ TEST(SphereCache, KeyDependsOnMeshAndParameters) {
     q.protrusion = 0.2;
     EXPECT_NE(k, SphereCacheKey(mesh, q));
     q = p;
-    q.area = AreaEstimator::Min;
+    q.area = AreaEstimator::Exact;
     EXPECT_NE(k, SphereCacheKey(mesh, q));
     TriangleMesh moved = mesh;
     moved.positions[3].x = std::nextafter(moved.positions[3].x, 10.0f);
     EXPECT_NE(k, SphereCacheKey(moved, p));
 }
 
-// The entry with its first initial radius changed (still valid JSON of the right shape).
-std::string EditFirstRadius(const std::string& text) {
-    nlohmann::json j = nlohmann::json::parse(text);
-    j["initial"][0][3] = j["initial"][0][3].get<double>() + 0.5;
-    return j.dump();
+// The entry with one byte changed at `offset` (from the end when negative).
+std::string Flip(std::string bytes, long offset, char mask = 0x10) {
+    size_t at = offset >= 0 ? size_t(offset) : bytes.size() - size_t(-offset);
+    bytes[at] = char(bytes[at] ^ mask);
+    return bytes;
 }
 
 TEST(SphereCache, CorruptOrStaleEntriesAreRebuilt) {
@@ -101,14 +100,16 @@ TEST(SphereCache, CorruptOrStaleEntriesAreRebuilt) {
         return s;
     };
     const std::string key = SphereCacheKey(mesh, {});
+    // Header: magic 0-7, version 8-11, key 16-47; first initial sphere at 72-103; checksum last.
     const std::vector<std::string> bad{
-        good->substr(0, good->size() / 2),                       // truncated
-        "",                                                      // empty
-        replace(*good, key, std::string(32, '0')),               // another key
-        replace(*good, "\"version\":1", "\"version\":0"),        // old version
-        replace(*good, "\"initial\":[[", "\"initial\":[[1e3,"),  // five numbers
-        EditFirstRadius(*good),                                  // an edited number
-        replace(*good, "\"checksum\":\"", "\"checksum\":\"f"),   // bad checksum
+        good->substr(0, good->size() / 2),          // truncated
+        "",                                         // empty
+        *good + "x",                                // a byte too many
+        replace(*good, key, std::string(32, '0')),  // another key
+        Flip(*good, 0),                             // another magic
+        Flip(*good, 8, 0x01),                       // another version
+        Flip(*good, 93),                            // an edited number
+        Flip(*good, -1),                            // bad checksum
     };
     for (size_t i = 0; i < bad.size(); ++i) {
         ASSERT_TRUE(WriteFileAtomic(file, bad[i]).ok());
@@ -133,7 +134,8 @@ TEST(SphereCache, ParseRejectsOutOfRangeMergeIds) {
     std::vector<MergeTree::Merge> merges = tree->Merges();
     merges[0].a = 100000;
     MergeTree broken(tree->Initial(), merges, tree->Distance(), tree->Area());
-    auto parsed = ParseSphereCache(FormatSphereCache(broken, "k", "m"), "k", "entry.json");
+    auto parsed = ParseSphereCache(FormatSphereCache(broken, std::string(32, 'a'), "m"),
+                                   std::string(32, 'a'), "entry.json");
     ASSERT_FALSE(parsed.ok());
     EXPECT_NE(parsed.error().Message().find("entry.json"), std::string::npos);
     EXPECT_NE(parsed.error().Message().find("merges[0]"), std::string::npos);
@@ -204,6 +206,19 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
     (*v2)->Occluded(x, lights, LightKind::Indirect, b2);
     EXPECT_EQ(b1, (std::vector<uint8_t>{1, 0}));
     EXPECT_EQ(b1, b2);
+    // The same calibrated set GenerateSpheres itself gives for that count.
+    SphereGenParams params;
+    params.nSamples = opt.nSamples;
+    auto direct = GenerateSpheres(scene.objects[1].mesh, params);
+    ASSERT_TRUE(direct.ok()) << direct.error().Message();
+    std::vector<Sphere> expected = direct->Spheres(8);
+    const auto* sv = dynamic_cast<const SphereVisibility*>(v2->get());
+    ASSERT_NE(sv, nullptr);
+    ASSERT_EQ(sv->Set().Size(), expected.size());
+    for (size_t i = 0; i < expected.size(); ++i) {
+        EXPECT_EQ(sv->Set().At(i).centre, expected[i].centre) << i;
+        EXPECT_EQ(sv->Set().At(i).radius, expected[i].radius) << i;
+    }
     opt.spheresOverride = 2;
     auto v3 = MakeVisibility(*rs, scene, opt, &i3);
     ASSERT_TRUE(v3.ok());
