@@ -206,10 +206,17 @@ TEST_F(RenderCli, DemoWritesItsFiles) {
     }
     auto summary = nlohmann::json::parse(Slurp(dir_ / "demo" / "summary.json"));
     EXPECT_EQ(summary["width"], 20);
-    if (summary.contains("spheres")) {
-        EXPECT_TRUE(fs::exists(dir_ / "demo" / "difference.png"));
-        EXPECT_GT(summary["spheres"]["ssim"].get<double>(), 0.0);
-    }
+    ASSERT_TRUE(summary.contains("spheres")) << r.err;
+    EXPECT_TRUE(fs::exists(dir_ / "demo" / "difference.png"));
+    EXPECT_GT(summary["spheres"]["ssim"].get<double>(), 0.0);
+    auto stats = nlohmann::json::parse(Slurp(dir_ / "demo" / "spheres-stats.json"));
+    EXPECT_EQ(stats["visibility"]["mode"], "spheres");
+    EXPECT_EQ(stats["visibility"]["spheres_override"], 20);
+    EXPECT_TRUE(stats["visibility"]["spheres_per_object"].contains("knot"));
+    EXPECT_GT(stats["visibility"]["sphere_queries"].get<double>(), 0);
+    EXPECT_EQ(
+        nlohmann::json::parse(Slurp(dir_ / "demo" / "exact-stats.json"))["visibility"]["mode"],
+        "exact");
 }
 
 }  // namespace
