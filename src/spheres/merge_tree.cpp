@@ -72,8 +72,8 @@ class SphereKdTree {
 
     void Insert(uint32_t id, uint32_t leaf) {
         leafOf_[id] = leaf;
-        leafItems_[nodes_[leaf].leaf].push_back(id);
         const SphereD& s = spheres_[id];
+        leafItems_[nodes_[leaf].leaf].push_back({s.centre, s.radius, id});
         for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) {
             Node& node = nodes_[n];
             node.box.Extend(s.centre);
@@ -86,7 +86,8 @@ class SphereKdTree {
     void Remove(uint32_t id) {
         uint32_t leaf = leafOf_[id];
         auto& items = leafItems_[nodes_[leaf].leaf];
-        auto it = std::find(items.begin(), items.end(), id);
+        auto it = std::find_if(items.begin(), items.end(),
+                               [id](const Item& item) { return item.id == id; });
         DCHECK(it != items.end());
         *it = items.back();
         items.pop_back();
@@ -109,9 +110,12 @@ class SphereKdTree {
             const Node& node = nodes_[n];
             if (node.live == 0) continue;
             if (node.leaf != kNone) {
-                for (uint32_t j : leafItems_[node.leaf]) {
+                for (const Item& item : leafItems_[node.leaf]) {
+                    uint32_t j = item.id;
                     if (j == id) continue;
-                    double d = Dist(q, spheres_[j]);
+                    // Same arithmetic as SphereDistance, on the copy held in the leaf.
+                    double d = Distance(q.centre, item.centre);
+                    if (kind_ == MergeDistance::D2) d -= std::fabs(q.radius - item.radius);
                     if (d < bestD || (d == bestD && j < best)) {
                         bestD = d;
                         best = j;
@@ -143,11 +147,6 @@ class SphereKdTree {
         uint32_t left = kNone, right = kNone, parent = kNone;
         uint32_t leaf = kNone;  // index into leafItems_ for leaves
     };
-
-    double Dist(const SphereD& a, const SphereD& b) const {
-        double d = Distance(a.centre, b.centre);
-        return kind_ == MergeDistance::D1 ? d : d - std::fabs(a.radius - b.radius);
-    }
 
     double Bound(const SphereD& q, const Node& node) const {
         if (node.live == 0) return std::numeric_limits<double>::infinity();
@@ -200,7 +199,13 @@ class SphereKdTree {
     const std::vector<SphereD>& spheres_;
     MergeDistance kind_;
     std::vector<Node> nodes_;
-    std::vector<std::vector<uint32_t>> leafItems_;
+    // Live spheres per leaf, copied in so that a leaf scan reads contiguous memory.
+    struct Item {
+        Vec3d centre;
+        double radius;
+        uint32_t id;
+    };
+    std::vector<std::vector<Item>> leafItems_;
     std::vector<uint32_t> leafOf_;
     std::vector<std::pair<uint32_t, double>> stack_;
 };

@@ -16,15 +16,15 @@
 namespace sphocc {
 
 // Default surface samples: the mesh module's count (it scales with the triangles), capped at
-// 10000. More samples make more, tighter initial spheres but do not improve the merged sets
+// 5000. More samples make more, tighter initial spheres but barely improve the merged sets
 // (NOTES.md section 6; docs/sphere-generation.md), while merging time grows faster than linearly.
-inline constexpr size_t kDefaultSphereSamples = 10000;
+inline constexpr size_t kDefaultSphereSamples = 5000;
 size_t DefaultSphereSamples(const TriangleMesh& mesh);
 
 struct SphereGenParams {
     size_t nSamples = 0;                         // 0: DefaultSphereSamples(mesh)
     MergeDistance distance = MergeDistance::D2;  // D2 beat D1 in every measurement
-    AreaEstimator area = AreaEstimator::Min;  // the paper's; see docs/sphere-generation.md
+    AreaEstimator area = AreaEstimator::Min;     // the paper's; see docs/sphere-generation.md
     uint64_t seed = 1;
     // Filters on the inner tetrahedra's circumspheres (docs/sphere-generation.md). A sphere is
     // dropped when its centre is outside the mesh (winding number < 0.5, holes capped) or when
