@@ -221,7 +221,7 @@ const CommandRegistrar registrar(
                        "count before the extension, e.g. out.100.json")
             ->required();
         sub.add_option("--samples", o->samples,
-                       "Surface samples (default: scales with the mesh, 10k-30k)");
+                       "Surface samples (default: scales with the mesh, at most 5000)");
         sub.add_option("--distance", o->distance, "Merge distance d1 or d2 (paper 3.2)")
             ->capture_default_str();
         sub.add_option("--area", o->area,
