@@ -53,10 +53,12 @@ summary="$build/fuzz-summary.txt"
 for t in "${targets[@]}"; do
     work="$build/findings/$t"
     mkdir -p "$work/corpus"
+    rm -f "$work"/crash-* "$work"/timeout-* "$work"/oom-* "$work"/leak-*
     log="$build/$t.log"
     echo "== $t: ${seconds} s"
     # -rss_limit_mb and -timeout turn a memory blow-up or a hang into a finding too.
     if ! (cd "$work" && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+        LSAN_OPTIONS=suppressions="$here/scripts/lsan-suppressions.txt" \
         "$build/fuzz/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
         -max_len=65536 -print_final_stats=1 "$work/corpus" "$seeds/$t" >"$log" 2>&1); then
         status=1

@@ -406,20 +406,9 @@ std::string Substitute(std::string s, const fs::path& out) {
     return s;
 }
 
-// One line: the last line is the error; only warnings ("sphocc: warning: ...", about inputs that
-// were repaired on the way, e.g. dropped triangles) may come before it.
+// One error line, the last (cli_runner.h IsOneErrorLine).
 void ExpectOneErrorLine(const std::string& err) {
-    ASSERT_FALSE(err.empty()) << "no message";
-    ASSERT_EQ(err.back(), '\n') << err;
-    std::vector<std::string> lines;
-    for (size_t p = 0, q; p < err.size(); p = q + 1) {
-        q = err.find('\n', p);
-        lines.push_back(err.substr(p, q - p));
-    }
-    EXPECT_EQ(lines.back().rfind("sphocc: error: ", 0), 0u) << err;
-    for (size_t i = 0; i + 1 < lines.size(); ++i) {
-        EXPECT_EQ(lines[i].rfind("sphocc: warning: ", 0), 0u) << "not one error line:\n" << err;
-    }
+    EXPECT_TRUE(IsOneErrorLine(err)) << "not one error line at the end:\n" << err;
 }
 
 // A success left sane outputs: images are readable with finite, non-negative pixels; JSON parses.

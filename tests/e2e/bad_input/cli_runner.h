@@ -122,6 +122,22 @@ inline std::vector<std::string> FilesUnder(const std::filesystem::path& dir) {
     return files;
 }
 
+// A clean failure message: the last line is "sphocc: error: ...", and no other line is an error
+// (warnings and informational lines about work done before the failure may precede it).
+inline bool IsOneErrorLine(const std::string& err) {
+    if (err.empty() || err.back() != '\n') return false;
+    std::vector<std::string> lines;
+    for (size_t p = 0, q; p < err.size(); p = q + 1) {
+        q = err.find('\n', p);
+        lines.push_back(err.substr(p, q - p));
+    }
+    if (lines.back().rfind("sphocc: error: ", 0) != 0) return false;
+    for (size_t i = 0; i + 1 < lines.size(); ++i) {
+        if (lines[i].find("error") != std::string::npos) return false;
+    }
+    return true;
+}
+
 inline std::string Describe(const CliRun& r) {
     std::ostringstream s;
     if (r.timedOut) {

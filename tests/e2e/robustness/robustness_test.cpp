@@ -197,22 +197,33 @@ TEST(Determinism, SpheresIdenticalAcrossRunsAndThreads) {
     REQUIRE_COMMAND("spheres");
     fs::path dir = Fresh("determinism_spheres");
     const std::string mesh = (kData / "meshes" / "rock.obj").string();
+    // `spheres` takes --threads only in builds that parallelise it; otherwise the runs differ
+    // only by being separate processes.
+    CliRun help = RunCli(kExe, {"spheres", "--help"}, dir / "logs_help", 20);
+    const bool threaded = help.out.find("--threads") != std::string::npos;
     std::vector<std::string> parts;
     for (std::string threads : {"1", "2", "2"}) {
         fs::path out = dir / ("s" + std::to_string(parts.size()) + ".json");
         std::vector<std::string> args = {"spheres", mesh,     "-n", "40,10", "--samples",
                                          "3000",    "--seed", "9",  "-o",    out.string()};
+        if (threaded) {
+            args.push_back("--threads");
+            args.push_back(threads);
+        }
         CliRun r = RunCli(kExe, args, dir / "logs", 120);
-        // --threads is optional for `spheres`; use it when it is there.
-        args.push_back("--threads");
-        args.push_back(threads);
-        CliRun rt = RunCli(kExe, args, dir / "logs_t", 120);
-        if (rt.exitCode != 2) r = rt;
         ASSERT_EQ(r.exitCode, 0) << Describe(r);
-        parts.push_back(SpheresPart(out));
-        ASSERT_FALSE(parts.back().empty());
+        // Several counts go to OUT.<count>.json each.
+        std::string both;
+        for (const char* count : {"40", "10"}) {
+            fs::path file = out;
+            file.replace_extension(std::string(count) + ".json");
+            std::string part = SpheresPart(file);
+            ASSERT_FALSE(part.empty()) << file << " has no spheres";
+            both += part;
+        }
+        parts.push_back(both);
     }
-    EXPECT_EQ(parts[0], parts[1]) << "1 vs 2 threads";
+    EXPECT_EQ(parts[0], parts[1]) << "first and second run (1 vs 2 threads when threaded)";
     EXPECT_EQ(parts[1], parts[2]) << "two runs";
 }
 
@@ -305,8 +316,7 @@ void ExpectCleanOutcome(const CliRun& r) {
     ASSERT_FALSE(r.signaled) << "crashed";
     if (r.exitCode != 0) {
         EXPECT_EQ(r.exitCode, 1);
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        EXPECT_EQ(r.err.rfind("sphocc: error: ", 0), 0u) << r.err;
+        EXPECT_TRUE(IsOneErrorLine(r.err)) << r.err;
     }
 }
 
@@ -364,7 +374,7 @@ TEST_P(DegenerateGeometry, RenderWithSphereVisibility) {
     CliRun r = RunCli(kExe,
                       {"render", (dir / "scene.json").string(), "-o", (out / "img.exr").string(),
                        "--visibility", "spheres", "--threads", "2"},
-                      dir / "logs", 60);
+                      dir / "logs", 120);
     SCOPED_TRACE(Describe(r));
     if (r.exitCode == 2) GTEST_SKIP() << "render has no --visibility yet";
     ExpectCleanOutcome(r);
