@@ -58,7 +58,8 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
 // (an internal assertion; counts_too_many_faces.off) or spins for many seconds
 // (header_claims_60M_faces.off); an out-of-range PLY index crashes (index_out_of_range.ply); an
 // out-of-range OFF index and a truncated ASCII PLY are accepted silently (index_out_of_range.off,
-// counts_mismatch.ply); "nan" in an OFF file is read as 0 (nan_coord.off). Only what these
+// counts_mismatch.ply); "nan" in an OFF file is read as 0 (nan_coord.off); a PLY header without
+// end_header makes the reader scan for many seconds (ply_no_end_header.ply). Only what these
 // functions understand is checked; anything else (binary files, unusual headers) is left to
 // assimp.
 
@@ -187,7 +188,6 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
     while (lines.Next()) {
         if (tk[0] == "format") {
             ascii = tk.size() > 1 && tk[1] == "ascii";
-            if (!ascii) return {};
         } else if (tk[0] == "element" && tk.size() >= 3) {
             Element e;
             e.name = std::string(tk[1]);
@@ -205,7 +205,10 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
             break;
         }
     }
-    if (!ended || !ascii) return {};
+    // Without end_header assimp 5.2 scans on for a very long time (fuzz_mesh; regression case
+    // tests/corpus/mesh/ply_no_end_header.ply).
+    if (!ended) return MakeError(where, "PLY header has no end_header line");
+    if (!ascii) return {};
     size_t nVertices = 0;
     for (const Element& e : elements) {
         if (e.name == "vertex") nVertices = e.count;
