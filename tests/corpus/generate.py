@@ -206,3 +206,9 @@ put("image", "garbage.exr", b"\x76\x2f\x31\x01" + bytes(rng.getrandbits(8) for _
 put("scene", "memory_estimate_over_limit.json",
     scene(render=RENDER.replace('"photons": 20', '"photons": 10000000').replace(
         '"seed": 3', '"seed": 3, "max_bounces": 64')))
+
+# Found by fuzz/fuzz_mesh: a binary PLY whose header never ends made assimp scan for > 10 s.
+put("mesh", "ply_no_end_header.ply",
+    b"ply\nformat binary_little_endian 1.0\nelement vertex 100000\nproperty float x\n"
+    b"property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+    b"d_eedhaner\n" + b"\x00" * 14 + b"\x80?" + b"\x00" * 14 + b"\x80?" + b"\x00" * 4)

@@ -5,6 +5,7 @@
 // left in the output folder; no signal; at most kTimeoutS seconds. A few degenerate-but-valid
 // inputs must succeed instead. A case whose subcommand is not in this build is skipped.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -114,6 +115,8 @@ std::vector<Case> Cases() {
         MeshFail("binary_ply_truncated.ply"),
         MeshFail("unknown_format.xyz"),
         MeshFail("header_claims_60M_faces.off"),
+        // Regression cases found by fuzz/fuzz_mesh, named after what broke.
+        MeshFail("ply_no_end_header.ply", {"end_header"}),
         {"mesh_missing_file",
          Spheres("{corpus}/mesh/no_such_mesh.off"),
          Expect::Fail,
@@ -359,14 +362,18 @@ std::vector<Case> Cases() {
 }
 
 // Inputs too big to commit, or binary files only the image module writes, made once.
+// ctest runs every case in its own process, possibly two at once: the inputs are made once into
+// a private folder that is then renamed into place (a lost race just discards its copy).
 void MakeGeneratedInputs() {
     static bool done = false;
-    if (done) return;
+    if (done || fs::exists(kInputs / "complete")) return;
     done = true;
-    fs::create_directories(kInputs);
+    const fs::path tmp = kInputs.string() + ".tmp-" + std::to_string(getpid());
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
     {
         // A million copies of one point, with triangles that use them.
-        std::ofstream f(kInputs / "million_copies.off");
+        std::ofstream f(tmp / "million_copies.off");
         const int n = 1'000'000;
         f << "OFF\n" << n << " " << n / 3 << " 0\n";
         for (int i = 0; i < n; ++i) f << "0.25 0.5 0.75\n";
@@ -374,12 +381,12 @@ void MakeGeneratedInputs() {
     }
     {
         // Over the 16 MiB scene-file limit (valid JSON otherwise).
-        std::ofstream f(kInputs / "huge_scene.json");
+        std::ofstream f(tmp / "huge_scene.json");
         f << R"({"description": ")" << std::string(17 << 20, 'x') << R"("})";
     }
     {
         // 10001 objects, one more than the limit.
-        std::ofstream f(kInputs / "many_objects.json");
+        std::ofstream f(tmp / "many_objects.json");
         f << R"({"camera": {"position": [0, 1, 4], "look_at": [0, 0, 0]}, "objects": [)";
         for (int i = 0; i < 10001; ++i) {
             f << (i ? ", " : "") << R"({"builtin": "quad", "emission": 1})";
@@ -388,11 +395,15 @@ void MakeGeneratedInputs() {
     }
     Image img(8, 8), tall(8, 9);
     for (float& v : img.rgb) v = 0.5f;
-    ASSERT_TRUE(WriteExr(kInputs / "good_8x8.exr", img));
-    ASSERT_TRUE(WriteExr(kInputs / "good_8x9.exr", tall));
-    std::string exr = SlurpFile(kInputs / "good_8x8.exr");
-    std::ofstream(kInputs / "truncated.exr", std::ios::binary) << exr.substr(0, exr.size() / 2);
-    std::ofstream(kInputs / "empty.exr", std::ios::binary);
+    ASSERT_TRUE(WriteExr(tmp / "good_8x8.exr", img));
+    ASSERT_TRUE(WriteExr(tmp / "good_8x9.exr", tall));
+    std::string exr = SlurpFile(tmp / "good_8x8.exr");
+    std::ofstream(tmp / "truncated.exr", std::ios::binary) << exr.substr(0, exr.size() / 2);
+    std::ofstream(tmp / "empty.exr", std::ios::binary);
+    std::ofstream(tmp / "complete") << "1\n";
+    std::error_code ec;
+    fs::rename(tmp, kInputs, ec);
+    if (ec) fs::remove_all(tmp);
 }
 
 std::string Substitute(std::string s, const fs::path& out) {

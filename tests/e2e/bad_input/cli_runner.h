@@ -106,7 +106,8 @@ inline CliRun RunCli(const std::string& exe, const std::vector<std::string>& arg
 // command's usage (without it, CLI11 prints the top-level help instead).
 inline bool HasCommand(const std::string& exe, const std::string& command,
                        const std::filesystem::path& logDir) {
-    CliRun r = RunCli(exe, {command, "--help"}, logDir / ("has_" + command), 20);
+    CliRun r = RunCli(exe, {command, "--help"},
+                      logDir / ("has_" + command + "-" + std::to_string(getpid())), 20);
     return !r.timedOut && !r.signaled && r.exitCode == 0 &&
            r.out.find("sphocc " + command) != std::string::npos;
 }
