@@ -191,7 +191,12 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
         } else if (tk[0] == "element" && tk.size() >= 3) {
             Element e;
             e.name = std::string(tk[1]);
-            if (!ParseCount(tk[2], &e.count)) return {};
+            // assimp reads a malformed count by its leading digits and then crashes
+            // (fuzz_mesh; regression case ply_malformed_vertex_count.ply).
+            if (!ParseCount(tk[2], &e.count)) {
+                return MakeError(where, "PLY element '" + e.name + "' has a malformed count '" +
+                                            std::string(tk[2]) + "'");
+            }
             elements.push_back(e);
         } else if (tk[0] == "property" && !elements.empty()) {
             Element& e = elements.back();
