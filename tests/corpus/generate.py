@@ -212,3 +212,9 @@ put("mesh", "ply_no_end_header.ply",
     b"ply\nformat binary_little_endian 1.0\nelement vertex 100000\nproperty float x\n"
     b"property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
     b"d_eedhaner\n" + b"\x00" * 14 + b"\x80?" + b"\x00" * 14 + b"\x80?" + b"\x00" * 4)
+
+# Found by fuzz/fuzz_mesh: a malformed element count ("10nary_l0000") crashed assimp (SEGV).
+put("mesh", "ply_malformed_vertex_count.ply",
+    b"ply\nformat binary_little_endian 1.0\nelement vertex 10nary_l0000\nproperty float x\n"
+    b"property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+    b"end_header\n" + b"\x00" * 64)

@@ -117,6 +117,7 @@ std::vector<Case> Cases() {
         MeshFail("header_claims_60M_faces.off"),
         // Regression cases found by fuzz/fuzz_mesh, named after what broke.
         MeshFail("ply_no_end_header.ply", {"end_header"}),
+        MeshFail("ply_malformed_vertex_count.ply", {"malformed count"}),
         {"mesh_missing_file",
          Spheres("{corpus}/mesh/no_such_mesh.off"),
          Expect::Fail,
