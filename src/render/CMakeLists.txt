@@ -6,4 +6,4 @@ sphocc_module(render
             cornell_scene.cpp region_compare.cpp
     HEADERS render.h visibility.h render_scene.h photons.h path_tracer.h tiles.h cornell_scene.h
             region_compare.h
-    DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact TBB::tbb)
+    DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_simd TBB::tbb)

@@ -7,8 +7,11 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "core/timer.h"
@@ -16,6 +19,7 @@
 #include "render/photons.h"
 #include "render/render_scene.h"
 #include "render/tiles.h"
+#include "simd/simd.h"
 
 namespace sphocc {
 
@@ -30,28 +34,110 @@ struct ThreadState {
     std::vector<Vec3f> points;
     std::vector<Vec3f> contrib;
     std::vector<uint8_t> blocked;
+    size_t count = 0;  // connections in points/contrib (the vectors are sized for the most)
     uint64_t directQueries = 0, indirectQueries = 0, blockedQueries = 0;
     double visibilityS = 0, shadeS = 0;
 };
 
-// Sums the contributions of the unblocked connections and counts the queries.
+// Sums the contributions of the unblocked connections (the first ts.count of ts.points and
+// ts.contrib) and counts the queries.
 Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind kind,
               ThreadState& ts) {
-    if (ts.points.empty()) return Vec3f(0.0f);
-    ts.blocked.assign(ts.points.size(), 0);
+    const size_t n = ts.count;
+    if (n == 0) return Vec3f(0.0f);
+    if (ts.blocked.size() < n) ts.blocked.resize(n);
+    std::fill_n(ts.blocked.begin(), n, uint8_t(0));
     Timer timer;
-    visibility.Occluded(sp, ts.points, kind, ts.blocked);
+    visibility.Occluded(sp, std::span<const Vec3f>(ts.points.data(), n), kind,
+                        std::span<uint8_t>(ts.blocked.data(), n));
     ts.visibilityS += timer.Seconds();
-    (kind == LightKind::Direct ? ts.directQueries : ts.indirectQueries) += ts.points.size();
+    (kind == LightKind::Direct ? ts.directQueries : ts.indirectQueries) += n;
+    // Branch-free and in order: adding +0 for a blocked connection leaves the sum as it is (the
+    // sum starts at +0 and can never become -0), so the result is the skipping loop's.
     Vec3f sum(0.0f);
-    for (size_t i = 0; i < ts.points.size(); ++i) {
-        if (ts.blocked[i]) {
-            ++ts.blockedQueries;
-        } else {
-            sum += ts.contrib[i];
+    uint64_t nBlocked = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const bool b = ts.blocked[i] != 0;
+        nBlocked += b;
+        const Vec3f c = ts.contrib[i];
+        sum.x += b ? 0.0f : c.x;
+        sum.y += b ? 0.0f : c.y;
+        sum.z += b ? 0.0f : c.z;
+    }
+    ts.blockedQueries += nBlocked;
+    return sum;
+}
+
+// Makes room for n connections in ts.points and ts.contrib (never shrinks).
+void Reserve(ThreadState& ts, size_t n) {
+    if (ts.points.size() < n) {
+        ts.points.resize(n);
+        ts.contrib.resize(n);
+    }
+    ts.count = 0;
+}
+
+// The VPLs in structure-of-arrays form for GatherVpls, padded to a multiple of kNativeWidth.
+struct VplArrays {
+    size_t n = 0;
+    std::vector<float> px, py, pz, nx, ny, nz, ex, ey, ez;  // position, normal, power
+    std::vector<Vec3f> p;
+    explicit VplArrays(const std::vector<Vpl>& vpls) {
+        n = vpls.size();
+        size_t padded = (n + kNativeWidth - 1) / kNativeWidth * kNativeWidth;
+        for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &ex, &ey, &ez}) a->assign(padded, 0.0f);
+        p.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            const Vpl& v = vpls[i];
+            px[i] = v.p.x, py[i] = v.p.y, pz[i] = v.p.z;
+            nx[i] = v.n.x, ny[i] = v.n.y, nz[i] = v.n.z;
+            ex[i] = v.power.x, ey[i] = v.power.y, ez[i] = v.power.z;
+            p[i] = v.p;
         }
     }
-    return sum;
+};
+
+// The VPL connections of shading point x (normal n) into ts.points and ts.contrib, kNativeWidth
+// VPLs at a time: d = y - x, w = d / |d|, kept when |d|^2 > 0, cos_x = n.w > 0 and
+// cos_y = -n_y.w > 0, contribution power * min(cos_x cos_y / |d|^2, clamp) / pi. The fused
+// multiply-adds are spelled out so the result is the same at every SIMD width and compiler (the
+// products summed in the order the scalar loop was compiled to before).
+void GatherVpls(const VplArrays& vpls, Vec3f x, Vec3f n, float clamp, ThreadState& ts) {
+    constexpr int W = kNativeWidth;
+    using vf = vfloat<W>;
+    Reserve(ts, vpls.n);
+    Vec3f* points = ts.points.data();
+    Vec3f* contrib = ts.contrib.data();
+    const vf hx(x.x), hy(x.y), hz(x.z), sx(n.x), sy(n.y), sz(n.z);
+    const vf zero(0.0f), one(1.0f), clampV(clamp), invPi(1.0f / kPi);
+    alignas(64) float cx[W], cy[W], cz[W];
+    size_t m = 0;
+    for (size_t i = 0; i < vpls.n; i += W) {
+        vf dx = vf::LoadU(&vpls.px[i]) - hx, dy = vf::LoadU(&vpls.py[i]) - hy;
+        vf dz = vf::LoadU(&vpls.pz[i]) - hz;
+        vf d2 = Fma(dz, dz, Fma(dx, dx, dy * dy));
+        vf inv = one / Sqrt(d2);
+        vf wx = dx * inv, wy = dy * inv, wz = dz * inv;
+        vf cosX = Fma(sz, wz, Fma(sx, wx, sy * wy));
+        vf dotY = Fma(vf::LoadU(&vpls.nz[i]), wz,
+                      Fma(vf::LoadU(&vpls.ny[i]), wy, vf::LoadU(&vpls.nx[i]) * wx));
+        vf cosY = zero - dotY;  // = -dotY except at dotY = +0, which is not kept
+        vbool<W> keep = (d2 > zero) & ~(cosX <= zero) & ~(dotY >= zero);
+        uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, vpls.n - i)));
+        if (!bits) continue;
+        vf g = (cosX * cosY) / d2;
+        g = Select(clampV < g, clampV, g) * invPi;
+        (vf::LoadU(&vpls.ex[i]) * g).Store(cx);
+        (vf::LoadU(&vpls.ey[i]) * g).Store(cy);
+        (vf::LoadU(&vpls.ez[i]) * g).Store(cz);
+        for (; bits; bits &= bits - 1) {
+            int j = std::countr_zero(bits);
+            points[m] = vpls.p[i + j];
+            contrib[m] = Vec3f(cx[j], cy[j], cz[j]);
+            ++m;
+        }
+    }
+    ts.count = m;
 }
 
 }  // namespace
@@ -116,6 +202,7 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         // Photon paths -> VPLs (section 1).
         Timer vplTimer;
         vpls = TracePhotons(rs, settings.photons, settings.maxBounces, settings.seed);
+        const VplArrays vplSoA(vpls);
         timeVpl = vplTimer.Seconds();
 
         // Camera rays, direct light and VPL gathering, tile by tile.
@@ -147,36 +234,28 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                     // Direct light: area estimator over stratified emitter samples.
                     if (nLight > 0) {
                         SampleEmittersStratified(rs, nLight, rng, ts.samples, ts.perm);
-                        ts.points.clear();
-                        ts.contrib.clear();
+                        Reserve(ts, ts.samples.size());
+                        Vec3f* points = ts.points.data();
+                        Vec3f* contrib = ts.contrib.data();
+                        size_t m = 0;
+                        // Branch-free compaction: every sample is written, kept ones advance m.
                         for (const EmitterSample& e : ts.samples) {
                             Vec3f d = e.p - hit.p;
                             float d2 = LengthSquared(d);
-                            if (!(d2 > 0)) continue;
                             Vec3f w = d * (1.0f / std::sqrt(d2));
                             float cosX = Dot(n, w), cosY = -Dot(e.n, w);
-                            if (cosX <= 0 || cosY <= 0) continue;
-                            ts.points.push_back(e.p);
-                            ts.contrib.push_back(e.radianceOverPdf * (cosX * cosY / d2));
+                            const bool keep = (d2 > 0) & !(cosX <= 0) & !(cosY <= 0);
+                            points[m] = e.p;
+                            contrib[m] = e.radianceOverPdf * (cosX * cosY / d2);
+                            m += keep;
                         }
-                        L += brdf * Connect(visibility, sp, LightKind::Direct, ts) *
-                             (1.0f / nLight);
+                        ts.count = m;
+                        L +=
+                            brdf * Connect(visibility, sp, LightKind::Direct, ts) * (1.0f / nLight);
                     }
                     // Indirect light: every VPL, geometry term clamped.
                     if (!vpls.empty()) {
-                        ts.points.clear();
-                        ts.contrib.clear();
-                        for (const Vpl& v : vpls) {
-                            Vec3f d = v.p - hit.p;
-                            float d2 = LengthSquared(d);
-                            if (!(d2 > 0)) continue;
-                            Vec3f w = d * (1.0f / std::sqrt(d2));
-                            float cosX = Dot(n, w), cosY = -Dot(v.n, w);
-                            if (cosX <= 0 || cosY <= 0) continue;
-                            float g = std::min(cosX * cosY / d2, clamp);
-                            ts.points.push_back(v.p);
-                            ts.contrib.push_back(v.power * (g * (1.0f / kPi)));
-                        }
+                        GatherVpls(vplSoA, hit.p, n, clamp, ts);
                         L += brdf * Connect(visibility, sp, LightKind::Indirect, ts);
                     }
                 }

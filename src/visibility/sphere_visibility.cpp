@@ -87,33 +87,46 @@ const char* SphereVisibility::Name() const {
     return opt_.mode == VisibilityMode::Hybrid ? "hybrid" : "spheres";
 }
 
+SphereVisibility::CounterSlot& SphereVisibility::Slot() const {
+    static std::atomic<uint32_t> nextThread{0};
+    thread_local const uint32_t thread = nextThread.fetch_add(1, kRelaxed);
+    return counters_[thread % kSlots];
+}
+
 VisibilityCounters SphereVisibility::Counters() const {
     VisibilityCounters c;
-    c.directQueries = direct_.load(kRelaxed);
-    c.indirectQueries = indirect_.load(kRelaxed);
-    c.blocked = blocked_.load(kRelaxed);
-    c.sphereQueries = sphereQueries_.load(kRelaxed);
-    c.exactRays = exactRays_.load(kRelaxed);
+    for (const CounterSlot& s : counters_) {
+        c.directQueries += s.direct.load(kRelaxed);
+        c.indirectQueries += s.indirect.load(kRelaxed);
+        c.blocked += s.blocked.load(kRelaxed);
+        c.sphereQueries += s.sphereQueries.load(kRelaxed);
+        c.exactRays += s.exactRays.load(kRelaxed);
+    }
     return c;
 }
 
 void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> lights,
                                 LightKind kind, std::span<uint8_t> blocked) const {
-    (kind == LightKind::Direct ? direct_ : indirect_).fetch_add(lights.size(), kRelaxed);
+    uint64_t sphereTests = 0, rays = 0;
     if (opt_.mode == VisibilityMode::Hybrid && kind == LightKind::Direct) {
-        ExactQuery(rs_->Exact(), x, lights, blocked);
+        rays = ExactQuery(rs_->Exact(), x, lights, blocked);
     } else {
-        SphereQuery(x, lights, blocked);
+        rays = SphereQuery(x, lights, blocked, &sphereTests);
     }
     uint64_t n = 0;
     for (size_t i = 0; i < lights.size(); ++i) n += blocked[i];
-    blocked_.fetch_add(n, kRelaxed);
+    CounterSlot& slot = Slot();
+    (kind == LightKind::Direct ? slot.direct : slot.indirect).fetch_add(lights.size(), kRelaxed);
+    slot.blocked.fetch_add(n, kRelaxed);
+    if (sphereTests) slot.sphereQueries.fetch_add(sphereTests, kRelaxed);
+    if (rays) slot.exactRays.fetch_add(rays, kRelaxed);
 }
 
 // Offsets as the exact back-end (docs/rendering.md): origin moved off the surface by eps along
 // the normal, far end pulled back by eps, segments shorter than 2 eps unblocked.
-void SphereVisibility::ExactQuery(const ExactScene& scene, const ShadingPoint& x,
-                                  std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
+uint64_t SphereVisibility::ExactQuery(const ExactScene& scene, const ShadingPoint& x,
+                                      std::span<const Vec3f> lights,
+                                      std::span<uint8_t> blocked) const {
     thread_local std::vector<Vec3f> dirs;
     thread_local std::vector<float> tfar;
     thread_local std::vector<uint32_t> index;
@@ -132,15 +145,15 @@ void SphereVisibility::ExactQuery(const ExactScene& scene, const ShadingPoint& x
         tfar.push_back(1.0f - eps / len);
         index.push_back(uint32_t(i));
     }
-    if (dirs.empty()) return;
+    if (dirs.empty()) return 0;
     result.assign(dirs.size(), 0);
     scene.OccludedBatch(org, dirs, tfar, 0.0f, result);
-    exactRays_.fetch_add(dirs.size(), kRelaxed);
     for (size_t j = 0; j < index.size(); ++j) blocked[index[j]] = result[j];
+    return dirs.size();
 }
 
-void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
-                                   std::span<uint8_t> blocked) const {
+uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
+                                       std::span<uint8_t> blocked, uint64_t* sphereTests) const {
     // One query object per thread: Reset() reuses its buffers for every shading point.
     thread_local OccluderQuery query;
     thread_local std::vector<Vec3f> points, dirs;
@@ -170,7 +183,7 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
             points.push_back(lights[i]);
             index.push_back(uint32_t(i));
         }
-        if (points.empty()) return;
+        if (points.empty()) return 0;
         result.resize(points.size());
         pts = points;
         res = result;
@@ -192,7 +205,7 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
         } else {
             query.Occluded(pts, res);
         }
-        sphereQueries_.fetch_add(pts.size(), kRelaxed);
+        *sphereTests += pts.size();
     }
 
     // Exact rays for what the spheres left open: the "exact" objects, and under the "exact"
@@ -203,7 +216,7 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
         if (!allFar) {
             for (size_t j = 0; j < pts.size(); ++j) out(j) = res[j];
         }
-        return;
+        return 0;
     }
     dirs.clear();
     tfar.clear();
@@ -218,12 +231,13 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
         tfar.push_back(1.0f - eps / Length(d));
         rayIndex.push_back(allFar ? uint32_t(j) : index[j]);
     }
-    if (dirs.empty()) return;
+    if (dirs.empty()) return 0;
+    uint64_t nRays = 0;
     thread_local std::vector<uint8_t> rays;
     rays.assign(dirs.size(), 0);
     if (exactObjects_) {
         exactObjects_->OccludedBatch(org, dirs, tfar, 0.0f, rays);
-        exactRays_.fetch_add(dirs.size(), kRelaxed);
+        nRays += dirs.size();
     }
     if (ownExact) {
         // The own object's triangles alone, 16 rays at a time: only the rays still open.
@@ -244,10 +258,11 @@ void SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f>
             ownRays.assign(ownDirs.size(), 0);
             ownScenes_[x.object]->OccludedBatch(org, ownDirs, ownTfar, 0.0f, ownRays);
             for (size_t m = 0; m < ownIndex.size(); ++m) rays[ownIndex[m]] = ownRays[m];
-            exactRays_.fetch_add(ownDirs.size(), kRelaxed);
+            nRays += ownDirs.size();
         }
     }
     for (size_t k = 0; k < dirs.size(); ++k) blocked[rayIndex[k]] = rays[k];
+    return nRays;
 }
 
 }  // namespace sphocc

@@ -4,6 +4,7 @@
 // Embree rays for the objects that stay exact and for the hybrid mode's direct light.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -40,10 +41,11 @@ class SphereVisibility final : public Visibility {
 
   private:
     SphereVisibility() = default;
-    void SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
-                     std::span<uint8_t> blocked) const;
-    void ExactQuery(const ExactScene& scene, const ShadingPoint& x, std::span<const Vec3f> lights,
-                    std::span<uint8_t> blocked) const;
+    // Both return the exact rays they shot; SphereQuery adds its sphere tests to *sphereTests.
+    uint64_t SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
+                         std::span<uint8_t> blocked, uint64_t* sphereTests) const;
+    uint64_t ExactQuery(const ExactScene& scene, const ShadingPoint& x,
+                        std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
 
     std::shared_ptr<const RenderScene> rs_;
     VisibilityOptions opt_;
@@ -52,8 +54,14 @@ class SphereVisibility final : public Visibility {
     std::vector<uint8_t> hasSpheres_;         // per object: casts shadows through spheres
     // Per sphere object, its triangles alone (SelfShadowMode::Exact only; else null).
     std::vector<std::unique_ptr<ExactScene>> ownScenes_;
-    mutable std::atomic<uint64_t> direct_{0}, indirect_{0}, blocked_{0}, sphereQueries_{0},
-        exactRays_{0};
+    // Query counters, striped over cache-line-sized slots (one per thread, modulo kSlots) so
+    // concurrent threads do not contend for one line on every call; Counters() sums them.
+    struct alignas(64) CounterSlot {
+        std::atomic<uint64_t> direct{0}, indirect{0}, blocked{0}, sphereQueries{0}, exactRays{0};
+    };
+    static constexpr size_t kSlots = 32;
+    CounterSlot& Slot() const;
+    mutable std::array<CounterSlot, kSlots> counters_;
 };
 
 // World-space spheres of a sphere file given in mesh coordinates: centres through t, radii times
