@@ -31,7 +31,8 @@ Result<SphereFile> ParseSphereFile(const std::string& text, const std::string& w
     nlohmann::json doc;
     try {
         doc = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
+        // parse_error, and out_of_range for a number beyond double (found by fuzz_spheres).
         return MakeError(where, std::string("not valid JSON: ") + e.what());
     }
     if (!doc.is_object()) return MakeError(where, "expected a JSON object at the top level");
