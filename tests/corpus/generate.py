@@ -218,3 +218,7 @@ put("mesh", "ply_malformed_vertex_count.ply",
     b"ply\nformat binary_little_endian 1.0\nelement vertex 10nary_l0000\nproperty float x\n"
     b"property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
     b"end_header\n" + b"\x00" * 64)
+
+# Found by fuzz/fuzz_spheres: a number too large for a double threw nlohmann's out_of_range,
+# which escaped ParseSphereFile (only parse_error was caught).
+put("spheres", "number_overflow.json", spheres(["[0, 0, 0, 11111111111111e111222222]"]))

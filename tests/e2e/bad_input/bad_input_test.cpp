@@ -229,6 +229,8 @@ std::vector<Case> Cases() {
         SpheresFail("wrong_format.json", {"format"}),
         SpheresFail("no_spheres.json", {"spheres"}),
         SpheresFail("garbage.json"),
+        // Regression case found by fuzz/fuzz_spheres.
+        SpheresFail("number_overflow.json", {"number overflow"}),
         {"spheres_good", Gssa("{corpus}/spheres/good.json"), Expect::Succeed, {}, {}},
         {"spheres_missing_file",
          Gssa("{corpus}/spheres/no_such.json"),
