@@ -28,6 +28,13 @@ SelfShadow QuerySelfShadow(SelfShadowMode mode) {
 
 constexpr auto kRelaxed = std::memory_order_relaxed;
 
+// |y - o|^2 with the fused multiply-adds spelled out, so every use (and every vectorisation of
+// the loops below) gives the same answer.
+inline float Distance2(Vec3f y, Vec3f o) {
+    float dx = y.x - o.x, dy = y.y - o.y, dz = y.z - o.z;
+    return std::fma(dz, dz, std::fma(dx, dx, dy * dy));
+}
+
 }  // namespace
 
 std::vector<Sphere> TransformSpheres(std::span<const Sphere> spheres, const Transform& t) {
@@ -164,14 +171,11 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
     const float minD2 = 4.0f * eps * eps;
-    // Usually every light is farther than 2 eps: then query the caller's arrays in place.
-    bool allFar = true;
-    for (const Vec3f& y : lights) {
-        if (!(LengthSquared(y - org) > minD2)) {
-            allFar = false;
-            break;
-        }
-    }
+    // Usually every light is farther than 2 eps: then query the caller's arrays in place. (No
+    // early exit: the count vectorises, and the check is cheaper than a branch per light.)
+    uint32_t nNear = 0;
+    for (const Vec3f& y : lights) nNear += !(Distance2(y, org) > minD2);
+    const bool allFar = nNear == 0;
     std::span<const Vec3f> pts = lights;
     std::span<uint8_t> res = blocked.first(lights.size());
     if (!allFar) {
@@ -179,7 +183,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
         index.clear();
         for (size_t i = 0; i < lights.size(); ++i) {
             blocked[i] = 0;
-            if (!(LengthSquared(lights[i] - org) > minD2)) continue;
+            if (!(Distance2(lights[i], org) > minD2)) continue;
             points.push_back(lights[i]);
             index.push_back(uint32_t(i));
         }
