@@ -28,6 +28,10 @@ namespace fs = std::filesystem;
 // Defaults chosen so the two renders take well under a minute on 2 cores (docs/cli.md).
 constexpr int kDemoSide = 256;
 constexpr int kDemoSpheres = 100;
+// The demo's self-shadow policy unless --self-shadow says otherwise: on this scene double-radius
+// matches "exact" (own-object Embree rays) within noise (relMSE vs the exact render 0.00004 for
+// both, SSIM 0.9993 vs 0.9994) at about a fifth less CPU time (docs/cli.md).
+constexpr SelfShadowMode kDemoSelfShadow = SelfShadowMode::DoubleRadius;
 
 struct DemoArgs {
     std::string out = "sphocc-demo";
@@ -52,6 +56,7 @@ int RunDemo(const DemoArgs& a) {
     VisibilityOptions sphereVis;
     sphereVis.mode = VisibilityMode::Spheres;
     sphereVis.spheresOverride = a.spheres;
+    sphereVis.selfShadow = kDemoSelfShadow;
     if (!a.selfShadow.empty()) {
         auto ss = ParseSelfShadow(a.selfShadow);
         if (!ss) return UsageError(ss.error().Message());
@@ -194,7 +199,7 @@ const CommandRegistrar kRegisterDemo(
             ->check(CLI::Range(0, int(kMaxSpheresPerObject)))
             ->capture_default_str();
         sub.add_option("--self-shadow", a->selfShadow,
-                       "none | exclude | exact | double-radius (default exact)");
+                       "none | exclude | exact | double-radius (default double-radius)");
         sub.add_option("--threads", a->threads, "Worker threads (0 = all cores)")
             ->check(CLI::Range(0, 1024));
         sub.add_flag("--exact-only", a->exactOnly, "Only the exact render");
