@@ -18,30 +18,9 @@ class ExactVisibility final : public Visibility {
   public:
     explicit ExactVisibility(std::shared_ptr<const RenderScene> rs) : rs_(std::move(rs)) {}
 
-    void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
+    void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind,
                   std::span<uint8_t> blocked) const override {
-        thread_local std::vector<Vec3f> dirs;
-        thread_local std::vector<float> tfar;
-        thread_local std::vector<uint32_t> index;
-        thread_local std::vector<uint8_t> result;
-        const float eps = rs_->Offset();
-        const Vec3f org = x.p + x.n * eps;
-        dirs.clear();
-        tfar.clear();
-        index.clear();
-        for (size_t i = 0; i < lights.size(); ++i) {
-            Vec3f d = lights[i] - org;
-            float len = Length(d);
-            blocked[i] = 0;
-            if (!(len > 2.0f * eps)) continue;
-            dirs.push_back(d);
-            tfar.push_back(1.0f - eps / len);
-            index.push_back(uint32_t(i));
-        }
-        if (dirs.empty()) return;
-        result.assign(dirs.size(), 0);
-        rs_->Exact().OccludedBatch(org, dirs, tfar, 0.0f, result);
-        for (size_t j = 0; j < index.size(); ++j) blocked[index[j]] = result[j];
+        OccludedExact(rs_->Exact(), rs_->Offset(), x, lights, blocked);
     }
 
     const char* Name() const override { return "exact"; }
@@ -51,6 +30,33 @@ class ExactVisibility final : public Visibility {
 };
 
 }  // namespace
+
+uint64_t OccludedExact(const ExactScene& scene, float offset, const ShadingPoint& x,
+                       std::span<const Vec3f> lights, std::span<uint8_t> blocked) {
+    thread_local std::vector<Vec3f> dirs;
+    thread_local std::vector<float> tfar;
+    thread_local std::vector<uint32_t> index;
+    thread_local std::vector<uint8_t> result;
+    const float eps = offset;
+    const Vec3f org = x.p + x.n * eps;
+    dirs.clear();
+    tfar.clear();
+    index.clear();
+    for (size_t i = 0; i < lights.size(); ++i) {
+        Vec3f d = lights[i] - org;
+        float len = Length(d);
+        blocked[i] = 0;
+        if (!(len > 2.0f * eps)) continue;
+        dirs.push_back(d);
+        tfar.push_back(1.0f - eps / len);
+        index.push_back(uint32_t(i));
+    }
+    if (dirs.empty()) return 0;
+    result.assign(dirs.size(), 0);
+    scene.OccludedBatch(org, dirs, tfar, 0.0f, result);
+    for (size_t j = 0; j < index.size(); ++j) blocked[index[j]] = result[j];
+    return dirs.size();
+}
 
 std::unique_ptr<Visibility> MakeExactVisibility(std::shared_ptr<const RenderScene> rs) {
     return std::make_unique<ExactVisibility>(std::move(rs));

@@ -55,6 +55,12 @@ const ExactScene& GetExactScene(const RenderScene& rs);
 inline constexpr float kDefaultClampDistance = 0.05f;
 float VplClamp(const RenderSettings& settings, const RenderScene& rs);
 
+// Embree occlusion of the connections from x to each light against `scene`, with the renderer's
+// self-intersection offsets (docs/rendering.md): blocked[i] = 1 where blocked; segments shorter
+// than 2 x offset are unblocked. Returns the number of rays cast. Thread-safe.
+uint64_t OccludedExact(const ExactScene& scene, float offset, const ShadingPoint& x,
+                       std::span<const Vec3f> lights, std::span<uint8_t> blocked);
+
 // The exact back-end: Embree occlusion rays against every object.
 std::unique_ptr<Visibility> MakeExactVisibility(std::shared_ptr<const RenderScene> rs);
 

@@ -116,7 +116,7 @@ void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> li
                                 LightKind kind, std::span<uint8_t> blocked) const {
     uint64_t sphereTests = 0, rays = 0;
     if (opt_.mode == VisibilityMode::Hybrid && kind == LightKind::Direct) {
-        rays = ExactQuery(rs_->Exact(), x, lights, blocked);
+        rays = OccludedExact(rs_->Exact(), rs_->Offset(), x, lights, blocked);
     } else {
         rays = SphereQuery(x, lights, blocked, &sphereTests);
     }
@@ -127,36 +127,6 @@ void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> li
     slot.blocked.fetch_add(n, kRelaxed);
     if (sphereTests) slot.sphereQueries.fetch_add(sphereTests, kRelaxed);
     if (rays) slot.exactRays.fetch_add(rays, kRelaxed);
-}
-
-// Offsets as the exact back-end (docs/rendering.md): origin moved off the surface by eps along
-// the normal, far end pulled back by eps, segments shorter than 2 eps unblocked.
-uint64_t SphereVisibility::ExactQuery(const ExactScene& scene, const ShadingPoint& x,
-                                      std::span<const Vec3f> lights,
-                                      std::span<uint8_t> blocked) const {
-    thread_local std::vector<Vec3f> dirs;
-    thread_local std::vector<float> tfar;
-    thread_local std::vector<uint32_t> index;
-    thread_local std::vector<uint8_t> result;
-    const float eps = rs_->Offset();
-    const Vec3f org = x.p + x.n * eps;
-    dirs.clear();
-    tfar.clear();
-    index.clear();
-    for (size_t i = 0; i < lights.size(); ++i) {
-        Vec3f d = lights[i] - org;
-        float len = Length(d);
-        blocked[i] = 0;
-        if (!(len > 2.0f * eps)) continue;
-        dirs.push_back(d);
-        tfar.push_back(1.0f - eps / len);
-        index.push_back(uint32_t(i));
-    }
-    if (dirs.empty()) return 0;
-    result.assign(dirs.size(), 0);
-    scene.OccludedBatch(org, dirs, tfar, 0.0f, result);
-    for (size_t j = 0; j < index.size(); ++j) blocked[index[j]] = result[j];
-    return dirs.size();
 }
 
 uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,

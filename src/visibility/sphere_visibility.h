@@ -41,11 +41,9 @@ class SphereVisibility final : public Visibility {
 
   private:
     SphereVisibility() = default;
-    // Both return the exact rays they shot; SphereQuery adds its sphere tests to *sphereTests.
+    // Returns the exact rays it shot and adds its sphere tests to *sphereTests.
     uint64_t SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
                          std::span<uint8_t> blocked, uint64_t* sphereTests) const;
-    uint64_t ExactQuery(const ExactScene& scene, const ShadingPoint& x,
-                        std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
 
     std::shared_ptr<const RenderScene> rs_;
     VisibilityOptions opt_;
