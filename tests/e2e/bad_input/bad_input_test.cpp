@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_runner.h"
+#include "../cli_runner.h"
 #include "image/image_io.h"
 
 namespace sphocc::test {

@@ -2,15 +2,14 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // End-to-end tests of `sphocc render`, `sphocc compare` and `sphocc demo` at tiny sizes.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "../cli_runner.h"
 #include "image/image_io.h"
 
 namespace sphocc {
@@ -23,12 +22,8 @@ struct CliResult {
     std::string out, err;
 };
 
-std::string Slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+// A generous limit against hangs (sanitizer builds run several times slower).
+constexpr double kTimeLimitS = 300;
 
 std::string Quote(const std::string& s) {
     std::string q = "'";
@@ -45,17 +40,16 @@ class RenderCli : public ::testing::Test {
         fs::create_directories(dir_);
     }
 
+    // Runs sphocc with the words of `args` (single quotes as in Quote), with a time limit.
     CliResult Sphocc(const std::string& args) {
-        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
         // Sphere sets of built-in scenes are cached in the user cache: keep it in the test folder.
-        std::string cmd = "XDG_CACHE_HOME=" + Quote((dir_ / "cache").string()) + " " +
-                          Quote(SPHOCC_EXE) + " " + args + " >" + Quote(out.string()) + " 2>" +
-                          Quote(err.string()) + " </dev/null";
-        int status = std::system(cmd.c_str());
+        const test::CliRun run =
+            test::RunCli(SPHOCC_EXE, test::SplitCommandLine(args), dir_, kTimeLimitS, [](pid_t) {},
+                         {"XDG_CACHE_HOME=" + (dir_ / "cache").string()});
         CliResult r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        r.out = Slurp(out);
-        r.err = Slurp(err);
+        r.code = run.timedOut ? -1 : (run.signaled ? 128 + run.signal : run.exitCode);
+        r.out = run.out;
+        r.err = run.timedOut ? test::Describe(run) : run.err;
         return r;
     }
 
@@ -82,7 +76,7 @@ TEST_F(RenderCli, RenderWritesImageAndStats) {
     for (float v : image->rgb) sum += v;
     EXPECT_GT(sum, 0.0);
 
-    auto stats = nlohmann::json::parse(Slurp(dir_ / "a.json"));
+    auto stats = nlohmann::json::parse(test::SlurpFile(dir_ / "a.json"));
     EXPECT_EQ(stats["format"], "sphocc-render-stats");
     EXPECT_EQ(stats["width"], 24);
     EXPECT_EQ(stats["height"], 20);
@@ -134,7 +128,7 @@ TEST_F(RenderCli, FlagsOverrideTheScene) {
         std::string("render ") + ScenePath("knot_in_box.json") + " -o " + P("k.exr") +
         " --width 16 --height 12 --photons 0 --light-samples 4 --spp 2 --stats " + P("k.json"));
     ASSERT_EQ(r.code, 0) << r.err;
-    auto stats = nlohmann::json::parse(Slurp(dir_ / "k.json"));
+    auto stats = nlohmann::json::parse(test::SlurpFile(dir_ / "k.json"));
     EXPECT_EQ(stats["width"], 16);
     EXPECT_EQ(stats["height"], 12);
     EXPECT_EQ(stats["vpls"], 0);
@@ -204,19 +198,19 @@ TEST_F(RenderCli, DemoWritesItsFiles) {
     for (const char* f : {"exact.png", "exact.exr", "exact-stats.json", "summary.json"}) {
         EXPECT_TRUE(fs::exists(dir_ / "demo" / f)) << f;
     }
-    auto summary = nlohmann::json::parse(Slurp(dir_ / "demo" / "summary.json"));
+    auto summary = nlohmann::json::parse(test::SlurpFile(dir_ / "demo" / "summary.json"));
     EXPECT_EQ(summary["width"], 20);
     ASSERT_TRUE(summary.contains("spheres")) << r.err;
     EXPECT_TRUE(fs::exists(dir_ / "demo" / "difference.png"));
     EXPECT_GT(summary["spheres"]["ssim"].get<double>(), 0.0);
-    auto stats = nlohmann::json::parse(Slurp(dir_ / "demo" / "spheres-stats.json"));
+    auto stats = nlohmann::json::parse(test::SlurpFile(dir_ / "demo" / "spheres-stats.json"));
     EXPECT_EQ(stats["visibility"]["mode"], "spheres");
     EXPECT_EQ(stats["visibility"]["spheres_override"], 20);
     EXPECT_TRUE(stats["visibility"]["spheres_per_object"].contains("knot"));
     EXPECT_GT(stats["visibility"]["sphere_queries"].get<double>(), 0);
-    EXPECT_EQ(
-        nlohmann::json::parse(Slurp(dir_ / "demo" / "exact-stats.json"))["visibility"]["mode"],
-        "exact");
+    EXPECT_EQ(nlohmann::json::parse(
+                  test::SlurpFile(dir_ / "demo" / "exact-stats.json"))["visibility"]["mode"],
+              "exact");
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "../bad_input/cli_runner.h"
+#include "../cli_runner.h"
 #include "image/image_io.h"
 #include "mesh/triangle_mesh.h"
 

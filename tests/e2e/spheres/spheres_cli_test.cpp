@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../cli_runner.h"
 #include "core/file.h"
 #include "mesh/triangle_mesh.h"
 #include "spheres/sphere_file.h"
@@ -39,16 +40,15 @@ class SpheresCli : public ::testing::Test {
     }
     void TearDown() override { fs::remove_all(dir_); }
 
+    // Runs sphocc with the blank-separated words of `args`, with a time limit; its stdout and
+    // stderr go to files in a sub-folder (not counted by CountFiles).
     Outcome Sphocc(const std::string& args) {
-        std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
-        std::string cmd = std::string(SPHOCC_EXE) + " " + args + " >" + out + " 2>" + err;
-        int status = std::system(cmd.c_str());
+        const test::CliRun run =
+            test::RunCli(SPHOCC_EXE, test::SplitCommandLine(args), dir_ / "log", 300);
         Outcome r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = ReadFile(out).ok() ? ReadFile(out).value() : "";
-        r.err = ReadFile(err).ok() ? ReadFile(err).value() : "";
-        fs::remove(out);
-        fs::remove(err);
+        r.code = run.timedOut || run.signaled ? -1 : run.exitCode;
+        r.out = run.out;
+        r.err = run.timedOut || run.signaled ? test::Describe(run) : run.err;
         return r;
     }
     std::string P(const std::string& name) const { return (dir_ / name).string(); }

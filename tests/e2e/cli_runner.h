@@ -36,12 +36,48 @@ inline std::string SlurpFile(const std::filesystem::path& p) {
     return s.str();
 }
 
+// Splits a command line written the way a POSIX shell reads it, for the subset the tests use:
+// words separated by blanks, single-quoted parts taken literally, and outside quotes a backslash
+// taking the next character literally (so 'it'\''s' is one word, it's).
+inline std::vector<std::string> SplitCommandLine(const std::string& line) {
+    std::vector<std::string> words;
+    std::string word;
+    bool inWord = false, quoted = false, escaped = false;
+    for (char c : line) {
+        if (escaped) {
+            word += c;
+            escaped = false;
+        } else if (quoted) {
+            if (c == '\'') {
+                quoted = false;
+            } else {
+                word += c;
+            }
+        } else if (c == '\'') {
+            quoted = inWord = true;
+        } else if (c == '\\') {
+            escaped = inWord = true;  // the next character, taken literally
+        } else if (c == ' ' || c == '\t' || c == '\n') {
+            if (inWord) words.push_back(word);
+            word.clear();
+            inWord = false;
+        } else {
+            word += c;
+            inWord = true;
+        }
+    }
+    if (inWord) words.push_back(word);
+    return words;
+}
+
 // Starts `exe args...` with stdout and stderr redirected to files in `logDir`. If `onStarted` is
 // given it is called with the child's pid (for tests that send signals). The child is killed
-// (SIGKILL) after `timeoutS` seconds and the run counts as timed out.
+// (SIGKILL) after `timeoutS` seconds and the run counts as timed out. `env` holds "NAME=value"
+// entries set in the child on top of the inherited environment.
 template <typename OnStarted>
 CliRun RunCli(const std::string& exe, const std::vector<std::string>& args,
-              const std::filesystem::path& logDir, double timeoutS, OnStarted onStarted) {
+              const std::filesystem::path& logDir, double timeoutS, OnStarted onStarted,
+              const std::vector<std::string>& env = {}) {
     namespace fs = std::filesystem;
     fs::create_directories(logDir);
     const fs::path outPath = logDir / "stdout.txt", errPath = logDir / "stderr.txt";
@@ -64,6 +100,10 @@ CliRun RunCli(const std::string& exe, const std::vector<std::string>& args,
         dup2(e, 2);
         // A fresh process group so that a kill reaches any helper threads' children too.
         setpgid(0, 0);
+        for (const std::string& kv : env) {
+            const size_t eq = kv.find('=');
+            if (eq != std::string::npos) setenv(kv.substr(0, eq).c_str(), kv.c_str() + eq + 1, 1);
+        }
         execv(exe.c_str(), argv.data());
         _exit(127);
     }
