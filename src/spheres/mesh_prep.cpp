@@ -309,8 +309,8 @@ uint32_t TriangleBvh::Build(uint32_t begin, uint32_t end, std::vector<Vec3f>& ce
     return index;
 }
 
-double TriangleBvh::SquaredDistance(const Vec3d& p) const {
-    double best = std::numeric_limits<double>::infinity();
+double TriangleBvh::Nearest(const Vec3d& p, double bound, bool firstBelow) const {
+    double best = bound;
     if (nodes_.empty()) return best;
     uint32_t stack[128];
     int top = 0;
@@ -323,6 +323,7 @@ double TriangleBvh::SquaredDistance(const Vec3d& p) const {
                 Vec3d q =
                     ClosestPointOnTriangle(p, ToD(tris_[i][0]), ToD(tris_[i][1]), ToD(tris_[i][2]));
                 best = std::min(best, LengthSquared(q - p));
+                if (firstBelow && best < bound) return best;
             }
             continue;
         }
@@ -339,32 +340,12 @@ double TriangleBvh::SquaredDistance(const Vec3d& p) const {
     return best;
 }
 
+double TriangleBvh::SquaredDistance(const Vec3d& p) const {
+    return Nearest(p, std::numeric_limits<double>::infinity(), false);
+}
+
 bool TriangleBvh::AnyCloserThan(const Vec3d& p, double r2) const {
-    if (nodes_.empty()) return false;
-    uint32_t stack[128];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const Node& node = nodes_[stack[--top]];
-        if (BoxDistanceSquared(node.box, p) >= r2) continue;
-        if (node.count > 0) {
-            for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-                Vec3d q =
-                    ClosestPointOnTriangle(p, ToD(tris_[i][0]), ToD(tris_[i][1]), ToD(tris_[i][2]));
-                if (LengthSquared(q - p) < r2) return true;
-            }
-            continue;
-        }
-        uint32_t left = uint32_t(&node - nodes_.data()) + 1, right = node.right;
-        double dl = BoxDistanceSquared(nodes_[left].box, p);
-        double dr = BoxDistanceSquared(nodes_[right].box, p);
-        if (dl < dr) std::swap(left, right);
-        if (top + 2 <= 128) {
-            stack[top++] = left;
-            stack[top++] = right;
-        }
-    }
-    return false;
+    return Nearest(p, r2, true) < r2;
 }
 
 double TriangleBvh::WindingNumber(const Vec3d& p, double beta) const {

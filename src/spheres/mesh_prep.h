@@ -49,6 +49,10 @@ class TriangleBvh {
     double WindingNumber(const Vec3d& p, double beta = 2.0) const;
 
   private:
+    // The smallest squared distance from p to a triangle if it is below `bound`, else `bound`;
+    // with firstBelow, returns as soon as any triangle is closer than `bound`.
+    double Nearest(const Vec3d& p, double bound, bool firstBelow) const;
+
     struct Node {
         Bounds3f box;
         Vec3d centre;                   // area-weighted centroid of the triangles below
