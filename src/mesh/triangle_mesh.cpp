@@ -35,7 +35,8 @@ double TriangleMesh::Area() const {
 void TriangleMesh::Append(const TriangleMesh& other) {
     uint32_t base = static_cast<uint32_t>(positions.size());
     positions.insert(positions.end(), other.positions.begin(), other.positions.end());
-    for (const auto& t : other.triangles) triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    for (const auto& t : other.triangles)
+        triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
 }
 
 Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped) {
@@ -46,7 +47,8 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
         if (!IsFinite(p)) {
             return MakeError(where, "vertex " + std::to_string(i) + " has a non-finite coordinate");
         }
-        if (std::fabs(p.x) > kMaxCoord || std::fabs(p.y) > kMaxCoord || std::fabs(p.z) > kMaxCoord) {
+        if (std::fabs(p.x) > kMaxCoord || std::fabs(p.y) > kMaxCoord ||
+            std::fabs(p.z) > kMaxCoord) {
             return MakeError(where, "vertex " + std::to_string(i) +
                                         " has a coordinate beyond +-1e18, the supported range");
         }
@@ -61,8 +63,9 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
     for (size_t i = 0; i < mesh.triangles.size(); ++i) {
         const auto& t = mesh.triangles[i];
         if (t[0] >= n || t[1] >= n || t[2] >= n) {
-            return MakeError(where, "triangle " + std::to_string(i) + " has a vertex index out of range (" +
-                                        std::to_string(n) + " vertices)");
+            return MakeError(where, "triangle " + std::to_string(i) +
+                                        " has a vertex index out of range (" + std::to_string(n) +
+                                        " vertices)");
         }
         bool degenerate = t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
                           LengthSquared(mesh.GeometricNormal(i)) == 0.0f;
@@ -72,8 +75,8 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
     mesh.triangles.resize(kept);
     if (nDropped) *nDropped = dropped;
     if (mesh.triangles.empty()) {
-        return MakeError(where, dropped ? "mesh has no triangles with non-zero area"
-                                        : "mesh has no triangles");
+        return MakeError(
+            where, dropped ? "mesh has no triangles with non-zero area" : "mesh has no triangles");
     }
     return {};
 }
@@ -87,6 +90,15 @@ Vec3f Transform::Apply(const Vec3f& p) const {
     q = {std::cos(ay) * q.x + std::sin(ay) * q.z, q.y, -std::sin(ay) * q.x + std::cos(ay) * q.z};
     q = {std::cos(az) * q.x - std::sin(az) * q.y, std::sin(az) * q.x + std::cos(az) * q.y, q.z};
     return Vec3f(q) + translate;
+}
+
+double SignedVolume(const TriangleMesh& mesh) {
+    double v = 0;
+    for (const auto& t : mesh.triangles) {
+        const Vec3d a(mesh.positions[t[0]]), b(mesh.positions[t[1]]), c(mesh.positions[t[2]]);
+        v += Dot(a, Cross(b, c)) / 6.0;
+    }
+    return v;
 }
 
 void ApplyTransform(TriangleMesh& mesh, const Transform& t) {

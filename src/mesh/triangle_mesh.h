@@ -23,9 +23,9 @@ struct TriangleMesh {
 
     size_t NumTriangles() const { return triangles.size(); }
     Bounds3f Bounds() const;
-    double Area() const;                       // total surface area
+    double Area() const;  // total surface area
     double TriangleArea(size_t i) const;
-    Vec3f GeometricNormal(size_t i) const;     // unnormalised (v1-v0)x(v2-v0)
+    Vec3f GeometricNormal(size_t i) const;  // unnormalised (v1-v0)x(v2-v0)
     // Appends `other` (indices shifted).
     void Append(const TriangleMesh& other);
 };
@@ -54,6 +54,11 @@ struct Transform {
 };
 void ApplyTransform(TriangleMesh& mesh, const Transform& t);
 
+// The volume enclosed by a closed mesh, positive when its triangles face outwards (counter-
+// clockwise seen from outside); for an open mesh, the signed volume of the cone it spans with the
+// origin. Summed in double precision.
+double SignedVolume(const TriangleMesh& mesh);
+
 // Built-in shapes. -------------------------------------------------------------------------------
 
 // A (p, q) torus knot tube. Default: 144 x 10 segments = 2880 triangles, like the paper's knot;
@@ -61,11 +66,11 @@ void ApplyTransform(TriangleMesh& mesh, const Transform& t);
 // before the tube is added.
 struct TorusKnotParams {
     int p = 2, q = 3;
-    float majorRadius = 1.0f;   // R of the torus the curve winds around
-    float minorRadius = 0.5f;   // r of that torus
-    float tubeRadius = 0.18f;   // thickness of the tube
-    int segments = 144;         // along the curve
-    int sides = 10;             // around the tube
+    float majorRadius = 1.0f;  // R of the torus the curve winds around
+    float minorRadius = 0.5f;  // r of that torus
+    float tubeRadius = 0.18f;  // thickness of the tube
+    int segments = 144;        // along the curve
+    int sides = 10;            // around the tube
 };
 TriangleMesh TorusKnot(const TorusKnotParams& params = {});
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests of the mesh module: built-in shapes are closed and outward, import round-trips, bad files.
+#include "mesh/triangle_mesh.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,19 +10,9 @@
 #include <map>
 
 #include "mesh/surface_sampling.h"
-#include "mesh/triangle_mesh.h"
 
 namespace sphocc {
 namespace {
-
-double SignedVolume(const TriangleMesh& m) {
-    double v = 0;
-    for (const auto& t : m.triangles) {
-        Vec3d a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
-        v += Dot(a, Cross(b, c)) / 6.0;
-    }
-    return v;
-}
 
 // Every directed edge appears once and its reverse once: closed and consistently oriented.
 bool ClosedAndConsistent(const TriangleMesh& m) {
@@ -73,13 +65,15 @@ TEST(Quad, FacesUp) {
 TEST(CornellBox, PartsFaceIntoTheBoxAndLightFacesDown) {
     CornellBox b = CornellBoxGeometry();
     Vec3f centre(278.0f, 274.4f, 279.6f);
-    for (const TriangleMesh* part : {&b.floor, &b.ceiling, &b.backWall, &b.leftWall, &b.rightWall}) {
+    for (const TriangleMesh* part :
+         {&b.floor, &b.ceiling, &b.backWall, &b.leftWall, &b.rightWall}) {
         for (size_t i = 0; i < part->NumTriangles(); ++i) {
             Vec3f p = part->positions[part->triangles[i][0]];
             EXPECT_GT(Dot(part->GeometricNormal(i), centre - p), 0.0f) << part->name;
         }
     }
-    for (size_t i = 0; i < b.light.NumTriangles(); ++i) EXPECT_LT(b.light.GeometricNormal(i).y, 0.0f);
+    for (size_t i = 0; i < b.light.NumTriangles(); ++i)
+        EXPECT_LT(b.light.GeometricNormal(i).y, 0.0f);
     EXPECT_NEAR(b.light.Area(), 130.0 * 105.0, 1.0);
     EXPECT_GT(SignedVolume(b.tallBlock), 0.0);  // blocks are closed boxes facing out
     EXPECT_GT(SignedVolume(b.shortBlock), 0.0);

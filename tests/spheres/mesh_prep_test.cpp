@@ -9,18 +9,10 @@
 #include <limits>
 
 #include "math/rng.h"
+#include "mesh/triangle_mesh.h"
 
 namespace sphocc {
 namespace {
-
-double SignedVolume(const TriangleMesh& m) {
-    double v = 0;
-    for (const auto& t : m.triangles) {
-        Vec3d a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
-        v += Dot(a, Cross(b, c)) / 6.0;
-    }
-    return v;
-}
 
 // A cube whose every triangle references its own copy of the vertices (STL-like).
 TriangleMesh Unwelded(const TriangleMesh& m) {
