@@ -30,7 +30,8 @@ namespace {
 struct Row {
     double rho, delta;
     double measured = 0, sigma = 0;
-    double sum, uni, hull, min, paper, paperClamped, own, ownClamped, exact;
+    double sum = 0, uni = 0, hull = 0, min = 0, paper = 0, paperClamped = 0, own = 0,
+           ownClamped = 0, exact = 0;
 };
 
 // A / (4 pi R^2) measured with n lines; R = 1 at the origin, r = rho at (delta, 0, 0).
