@@ -4,6 +4,7 @@
 // thread, optionally against CGAL's Delaunay_triangulation_3 on the same points.
 //
 //   delaunay_bench [--sizes 10000,100000,1000000] [--data DIR] [--no-cgal] [--repeat K]
+//                  [--cases uniform,grid,cubefaces,fibsphere,bunny00,knot1]
 //
 // Each case runs in a forked child so that its peak RSS (getrusage) is its own.
 #include <sys/resource.h>
@@ -34,7 +35,8 @@ namespace {
 using namespace sphocc;
 
 struct Case {
-    std::string name;  // "uniform", "grid" (n^3 lattice), "cubefaces" (a cube's faces on a grid)
+    std::string name;  // "uniform", "grid" (n^3 lattice), "cubefaces" (a cube's faces on a grid),
+                       // "fibsphere" (a Fibonacci sphere)
     std::string mesh;  // a mesh file: its surface samples
     size_t n;
 };
@@ -51,6 +53,18 @@ std::vector<Vec3d> MakePoints(const Case& c) {
                     const bool face = x == 0 || x == k || y == 0 || y == k || z == 0 || z == k;
                     if (c.name == "grid" || face) p.push_back(Vec3d(x, y, z));
                 }
+        return p;
+    }
+    if (c.name == "fibsphere") {
+        // Nearly cospherical: a Fibonacci lattice on the unit sphere in doubles (inexact
+        // coordinate differences, determinants at rounding-noise level).
+        p.resize(c.n);
+        const double golden = M_PI * (3.0 - std::sqrt(5.0));
+        for (size_t i = 0; i < c.n; ++i) {
+            const double z = 1.0 - 2.0 * (double(i) + 0.5) / double(c.n);
+            const double r = std::sqrt(1.0 - z * z);
+            p[i] = Vec3d(r * std::cos(golden * double(i)), r * std::sin(golden * double(i)), z);
+        }
         return p;
     }
     if (c.mesh.empty()) {
@@ -126,6 +140,7 @@ int main(int argc, char** argv) {
     std::string data = std::string(SPHOCC_SOURCE_DIR) + "/../shared/data";
     bool cgal = true;
     int repeat = 3;
+    std::string only;  // comma-separated case names; empty: all
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--sizes" && i + 1 < argc) {
@@ -134,6 +149,8 @@ int main(int argc, char** argv) {
                 sizes.push_back(size_t(std::strtoull(s, nullptr, 10)));
         } else if (a == "--data" && i + 1 < argc) {
             data = argv[++i];
+        } else if (a == "--cases" && i + 1 < argc) {
+            only = "," + std::string(argv[++i]) + ",";
         } else if (a == "--no-cgal") {
             cgal = false;
         } else if (a == "--repeat" && i + 1 < argc) {
@@ -141,7 +158,7 @@ int main(int argc, char** argv) {
         } else {
             std::fprintf(stderr,
                          "usage: delaunay_bench [--sizes a,b,c] [--data DIR] [--no-cgal] "
-                         "[--repeat K]\n");
+                         "[--repeat K] [--cases a,b]\n");
             return 2;
         }
     }
@@ -152,6 +169,8 @@ int main(int argc, char** argv) {
     for (size_t n : sizes) cases.push_back({"uniform", "", n});
     cases.push_back({"grid", "", 27000});
     cases.push_back({"cubefaces", "", 21000});
+    cases.push_back({"fibsphere", "", 20000});
+    cases.push_back({"fibsphere", "", 100000});
     for (const char* m : {"bunny00", "knot1"}) {
         const std::string path = data + "/" + m + ".off";
         if (!std::filesystem::exists(path)) {
@@ -168,6 +187,7 @@ int main(int argc, char** argv) {
                 "cpu_s", "peakMiB", "deltaMiB");
     std::fflush(stdout);
     for (const Case& c : cases) {
+        if (!only.empty() && only.find("," + c.name + ",") == std::string::npos) continue;
         for (int lib = 0; lib < (cgal ? 2 : 1); ++lib) {
             const pid_t pid = fork();
             if (pid == 0) {

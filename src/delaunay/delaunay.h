@@ -25,11 +25,11 @@ struct Tetrahedralization {
     std::vector<std::array<uint32_t, 4>> neighbours;
     // representative[i] = the input index that point i was merged into (itself if unique).
     std::vector<uint32_t> representative;
-    size_t nDuplicates = 0;   // input points merged into an earlier identical point
+    size_t nDuplicates = 0;  // input points merged into an earlier identical point
 };
 
 struct DelaunayOptions {
-    bool spatialSort = true;   // BRIO/Hilbert order before insertion
+    bool spatialSort = true;  // BRIO/Hilbert order before insertion
 };
 
 // Preconditions: every coordinate finite (else an Error naming the first bad index). Fewer than

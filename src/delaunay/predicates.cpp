@@ -257,6 +257,55 @@ I128 Det3Int(const int64_t* p, const int64_t* q, const int64_t* r) {
            I128(r[2]) * (I128(p[0]) * q[1] - I128(q[0]) * p[1]);
 }
 
+// Shewchuk's insphere determinant of four difference rows taken as exact doubles:
+//   -alift det3(b,c,d) + blift det3(a,c,d) - clift det3(a,b,d) + dlift det3(a,b,c),
+// exactly, as an expansion in h (up to 1152 components). Returns its length.
+int InSphereOnDiffs(const Vec3d* const r[4], double* h) {
+    double next[1152], term[288], tmp[288], scratch[48];
+    int nacc = 0;
+    for (int i = 0; i < 4; ++i) {
+        const Vec3d* o[3];
+        for (int k = 0, m = 0; k < 4; ++k)
+            if (k != i) o[m++] = r[k];
+        double det3[24], lift[6];
+        const int nd = Det3(*o[0], *o[1], *o[2], det3);
+        const int nl = Lift(*r[i], lift);
+        int nt = Product(nd, det3, nl, lift, term, tmp, scratch);
+        if (i % 2 == 0) Negate(nt, term);  // signs -, +, -, + for rows a, b, c, d
+        if (nacc == 0) {
+            std::copy(term, term + nt, h);
+            nacc = nt;
+        } else {
+            nacc = Sum(nacc, h, nt, term, next);
+            std::copy(next, next + nacc, h);
+        }
+    }
+    return nacc;
+}
+
+// Shewchuk's Two_Two_Diff: (a1 + a0) - (b1 + b0) exactly as x3 + x2 + x1 + x0; only the most
+// significant component x3 is kept (the stage-C formula uses it as the 2x2 minor's value).
+inline double TwoTwoDiffTop(double a1, double a0, double b1, double b0) {
+    double i, j, zero, x0, x1, x2, x3;
+    TwoSum(a0, -b0, i, x0);
+    TwoSum(a1, i, j, zero);
+    TwoSum(zero, -b1, i, x1);
+    TwoSum(j, i, x3, x2);
+    (void)x0;
+    (void)x1;
+    (void)x2;
+    return x3;
+}
+
+inline double DiffTail(double a, double b, double x) {
+    // The rounding error of x = fl(a - b): a - b = x + tail exactly (Shewchuk's Two_Diff_Tail).
+    const double bvirt = a - x;
+    const double avirt = x + bvirt;
+    const double bround = bvirt - b;
+    const double around = a - avirt;
+    return around + bround;
+}
+
 }  // namespace
 
 bool PredicateCoordinateOk(double x) {
@@ -305,29 +354,9 @@ int InSphereExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d
             }
             return -SignOf(det);
         }
-        // Shewchuk's insphere on exact differences:
-        //   -alift det3(b,c,d) + blift det3(a,c,d) - clift det3(a,b,d) + dlift det3(a,b,c).
+        double acc[1152];
         const Vec3d* r[4] = {&ae, &be, &ce, &de};
-        double acc[1152], next[1152], term[288], tmp[288], scratch[48];
-        int nacc = 0;
-        for (int i = 0; i < 4; ++i) {
-            const Vec3d* o[3];
-            for (int k = 0, m = 0; k < 4; ++k)
-                if (k != i) o[m++] = r[k];
-            double det3[24], lift[6];
-            const int nd = Det3(*o[0], *o[1], *o[2], det3);
-            const int nl = Lift(*r[i], lift);
-            int nt = Product(nd, det3, nl, lift, term, tmp, scratch);
-            if (i % 2 == 0) Negate(nt, term);  // signs -, +, -, + for rows a, b, c, d
-            if (nacc == 0) {
-                std::copy(term, term + nt, acc);
-                nacc = nt;
-            } else {
-                nacc = Sum(nacc, acc, nt, term, next);
-                std::copy(next, next + nacc, acc);
-            }
-        }
-        return -Sign(nacc, acc);
+        return -Sign(InSphereOnDiffs(r, acc), acc);
     }
     // Raw 5x5 determinant expanded along the lift column (our sign):
     //   -wa O(b,c,d,e) + wb O(a,c,d,e) - wc O(a,b,d,e) + wd O(a,b,c,e) - we O(a,b,c,d),
@@ -355,12 +384,206 @@ int InSphereExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d
     return Sign(nacc, acc);
 }
 
+namespace {
+
+// A double-double value hi + lo with a bound on its absolute error: the exact value x satisfies
+// |x - (hi + lo)| <= err, up to the rounding of err's own computation (sums and products of
+// non-negative numbers, a relative excess below 2^-45 over the few dozen operations of one
+// determinant, which the caller's final inflation covers). Inputs must keep every intermediate
+// in the normal range (DoubleDoubleOk).
+struct DD {
+    double hi, lo, err;
+};
+
+inline DD DDProduct(double a, double b) {
+    DD r;
+    TwoProduct(a, b, r.hi, r.lo);  // exact
+    r.err = 0.0;
+    return r;
+}
+
+inline DD DDAdd(const DD& x, const DD& y) {
+    double s, t;
+    TwoSum(x.hi, y.hi, s, t);  // exact
+    const double l = x.lo + y.lo;
+    const double l2 = l + t;
+    DD r;
+    TwoSum(s, l2, r.hi, r.lo);  // exact
+    r.err = (x.err + y.err) + detail::kEps * (std::fabs(l) + std::fabs(l2));
+    return r;
+}
+
+inline DD DDNeg(const DD& x) { return {-x.hi, -x.lo, x.err}; }
+inline DD DDSub(const DD& x, const DD& y) { return DDAdd(x, DDNeg(y)); }
+
+inline DD DDMul(const DD& x, const DD& y) {
+    double p1, p0;
+    TwoProduct(x.hi, y.hi, p1, p0);  // exact
+    const double u = x.hi * y.lo, v = x.lo * y.hi;
+    const double c = u + v;
+    const double c2 = p0 + c;
+    DD r;
+    TwoSum(p1, c2, r.hi, r.lo);  // exact
+    // Dropped: x.lo * y.lo; rounded: u, v, c, c2; propagated: the operands' errors.
+    const double ax = std::fabs(x.hi) + std::fabs(x.lo), ay = std::fabs(y.hi) + std::fabs(y.lo);
+    r.err = ((ax + x.err) * y.err + ay * x.err) + std::fabs(x.lo * y.lo) +
+            detail::kEps * (((std::fabs(u) + std::fabs(v)) + std::fabs(c)) + std::fabs(c2));
+    return r;
+}
+
+inline DD DDScale(const DD& x, double a) { return DDMul(x, DD{a, 0.0, 0.0}); }
+
+// Every difference 0 or of magnitude in [2^-180, 2^180]: then no product in the double-double
+// determinant below underflows except in its last level (lift times 3x3 minor), where an underflow
+// costs at most 2^-1074 per operation (covered by an absolute 2^-1060 in the bound), and none
+// overflows.
+inline bool DoubleDoubleOk(const double* v, int n) {
+    for (int i = 0; i < n; ++i) {
+        const double m = std::fabs(v[i]);
+        if (m != 0.0 && (m < 0x1p-180 || m > 0x1p180)) return false;
+    }
+    return true;
+}
+
+// Shewchuk's insphere determinant of the difference rows (taken as exact doubles), in
+// double-double arithmetic: the value with an error about eps^2 times the permanent, where the
+// stage-A filter's is 16 eps times it.
+DD InSphereDoubleDouble(const Vec3d& ae, const Vec3d& be, const Vec3d& ce, const Vec3d& de) {
+    auto minor = [](const Vec3d& u, const Vec3d& v) {
+        return DDSub(DDProduct(u.x, v.y), DDProduct(v.x, u.y));
+    };
+    const DD ab = minor(ae, be), bc = minor(be, ce), cd = minor(ce, de);
+    const DD da = minor(de, ae), ac = minor(ae, ce), bd = minor(be, de);
+    // abc = aez bc - bez ac + cez ab, ... as in the stage-A filter.
+    const DD abc = DDAdd(DDSub(DDScale(bc, ae.z), DDScale(ac, be.z)), DDScale(ab, ce.z));
+    const DD bcd = DDAdd(DDSub(DDScale(cd, be.z), DDScale(bd, ce.z)), DDScale(bc, de.z));
+    const DD cda = DDAdd(DDAdd(DDScale(da, ce.z), DDScale(ac, de.z)), DDScale(cd, ae.z));
+    const DD dab = DDAdd(DDAdd(DDScale(ab, de.z), DDScale(bd, ae.z)), DDScale(da, be.z));
+    auto lift = [](const Vec3d& u) {
+        return DDAdd(DDAdd(DDProduct(u.x, u.x), DDProduct(u.y, u.y)), DDProduct(u.z, u.z));
+    };
+    const DD alift = lift(ae), blift = lift(be), clift = lift(ce), dlift = lift(de);
+    return DDAdd(DDSub(DDMul(dlift, abc), DDMul(clift, dab)),
+                 DDSub(DDMul(blift, cda), DDMul(alift, bcd)));
+}
+
+}  // namespace
+
+namespace detail {
+
+// Adaptive in-sphere after a failed stage-A filter, after Shewchuk's insphereadapt ("Adaptive
+// precision floating-point arithmetic and fast robust geometric predicates", 1997, section 4.4;
+// the constants are his isperrboundB/C and resulterrbound). `permanent` is stage A's.
+//   B: D, the determinant of the ROUNDED differences. Shewchuk evaluates it exactly as an
+//      expansion; here it is evaluated in double-double arithmetic with a rigorous error bound
+//      (InSphereDoubleDouble), which is as decisive for these tests at a fraction of the cost.
+//      D differs from the true determinant only through the differences' rounding errors, at
+//      most isperrboundB * permanent.
+//   C: D plus the first-order terms in those rounding errors (the tails, exact by
+//      Two_Diff_Tail), in floating point; what is left is second order, bounded by
+//      isperrboundC * permanent + resulterrbound * |D|.
+// When the differences are exact, D is the true determinant: its double-double value decides
+// unless the determinant is (nearly) zero, and then the exact evaluation runs. Nearly cospherical
+// points (surface samples of a sphere, where most differences are exact by Sterbenz' lemma)
+// are decided here at a small fraction of the exact expansion's cost.
+int InSphereAdapt(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, const Vec3d& e,
+                  double permanent) {
+    constexpr double eps = kEps;
+    constexpr double kBoundB = (5.0 + 72.0 * eps) * eps;
+    constexpr double kBoundC = (71.0 + 1408.0 * eps) * eps * eps;
+    constexpr double kResult = (3.0 + 8.0 * eps) * eps;
+    // Covers the rounding of the error bounds' own evaluation.
+    constexpr double kMargin = 1.0 + 0x1p-40;
+    constexpr double kUnderflow = 0x1p-1060;
+
+    const double aex = a.x - e.x, bex = b.x - e.x, cex = c.x - e.x, dex = d.x - e.x;
+    const double aey = a.y - e.y, bey = b.y - e.y, cey = c.y - e.y, dey = d.y - e.y;
+    const double aez = a.z - e.z, bez = b.z - e.z, cez = c.z - e.z, dez = d.z - e.z;
+    const double aext = DiffTail(a.x, e.x, aex), bext = DiffTail(b.x, e.x, bex);
+    const double cext = DiffTail(c.x, e.x, cex), dext = DiffTail(d.x, e.x, dex);
+    const double aeyt = DiffTail(a.y, e.y, aey), beyt = DiffTail(b.y, e.y, bey);
+    const double ceyt = DiffTail(c.y, e.y, cey), deyt = DiffTail(d.y, e.y, dey);
+    const double aezt = DiffTail(a.z, e.z, aez), bezt = DiffTail(b.z, e.z, bez);
+    const double cezt = DiffTail(c.z, e.z, cez), dezt = DiffTail(d.z, e.z, dez);
+    const bool exactDiffs = aext == 0.0 && bext == 0.0 && cext == 0.0 && dext == 0.0 &&
+                            aeyt == 0.0 && beyt == 0.0 && ceyt == 0.0 && deyt == 0.0 &&
+                            aezt == 0.0 && bezt == 0.0 && cezt == 0.0 && dezt == 0.0;
+    const double v[12] = {aex, aey, aez, bex, bey, bez, cex, cey, cez, dex, dey, dez};
+    const Vec3d ae(aex, aey, aez), be(bex, bey, bez), ce(cex, cey, cez), de(dex, dey, dez);
+    if (exactDiffs) {
+        int64_t iv[12];
+        // Lattice-like input: the exact 128-bit integer path costs no more than the estimate.
+        if (ScaledIntegers(v, 12, 24, iv)) return InSphereExact(a, b, c, d, e);
+    }
+    if (!DoubleDoubleOk(v, 12)) return InSphereExact(a, b, c, d, e);
+
+    // Stage B.
+    const DD dd = InSphereDoubleDouble(ae, be, ce, de);
+    double det = dd.hi + dd.lo;
+    const double errDD = dd.err * kMargin + kUnderflow;
+    const double bMag = std::fabs(dd.hi) - 2.0 * std::fabs(dd.lo);  // below |hi + lo|
+    if (exactDiffs) {
+        // D is the exact determinant, and hi + lo within errDD of it.
+        if (bMag > errDD) return dd.hi > 0.0 ? -1 : 1;  // Shewchuk's sign; ours is its negation
+        const Vec3d* r[4] = {&ae, &be, &ce, &de};
+        double fin[1152];
+        return -Sign(InSphereOnDiffs(r, fin), fin);
+    }
+    const double errB = kBoundB * permanent * kMargin + errDD;
+    if (bMag > errB) return dd.hi > 0.0 ? -1 : 1;
+
+    // Stage C: first-order corrections from the tails.
+    double p1, p0, q1, q0;
+    auto minorTop = [&](double ux, double uy, double vx, double vy) {
+        TwoProduct(ux, vy, p1, p0);
+        TwoProduct(vx, uy, q1, q0);
+        return TwoTwoDiffTop(p1, p0, q1, q0);
+    };
+    const double ab3 = minorTop(aex, aey, bex, bey), bc3 = minorTop(bex, bey, cex, cey);
+    const double cd3 = minorTop(cex, cey, dex, dey), da3 = minorTop(dex, dey, aex, aey);
+    const double ac3 = minorTop(aex, aey, cex, cey), bd3 = minorTop(bex, bey, dex, dey);
+    // Shewchuk's bound with |D| (here bounded by |det| + errDD), plus the error of our D.
+    const double errC =
+        (kBoundC * permanent + kResult * (std::fabs(det) + errDD)) * kMargin + errDD;
+    const double abeps = (aex * beyt + bey * aext) - (aey * bext + bex * aeyt);
+    const double bceps = (bex * ceyt + cey * bext) - (bey * cext + cex * beyt);
+    const double cdeps = (cex * deyt + dey * cext) - (cey * dext + dex * ceyt);
+    const double daeps = (dex * aeyt + aey * dext) - (dey * aext + aex * deyt);
+    const double aceps = (aex * ceyt + cey * aext) - (aey * cext + cex * aeyt);
+    const double bdeps = (bex * deyt + dey * bext) - (bey * dext + dex * beyt);
+    det +=
+        (((bex * bex + bey * bey + bez * bez) *
+              ((cez * daeps + dez * aceps + aez * cdeps) + (cezt * da3 + dezt * ac3 + aezt * cd3)) +
+          (dex * dex + dey * dey + dez * dez) * ((aez * bceps - bez * aceps + cez * abeps) +
+                                                 (aezt * bc3 - bezt * ac3 + cezt * ab3))) -
+         ((aex * aex + aey * aey + aez * aez) *
+              ((bez * cdeps - cez * bdeps + dez * bceps) + (bezt * cd3 - cezt * bd3 + dezt * bc3)) +
+          (cex * cex + cey * cey + cez * cez) * ((dez * abeps + aez * bdeps + bez * daeps) +
+                                                 (dezt * ab3 + aezt * bd3 + bezt * da3)))) +
+        2.0 * (((bex * bext + bey * beyt + bez * bezt) * (cez * da3 + dez * ac3 + aez * cd3) +
+                (dex * dext + dey * deyt + dez * dezt) * (aez * bc3 - bez * ac3 + cez * ab3)) -
+               ((aex * aext + aey * aeyt + aez * aezt) * (bez * cd3 - cez * bd3 + dez * bc3) +
+                (cex * cext + cey * ceyt + cez * cezt) * (dez * ab3 + aez * bd3 + bez * da3)));
+    if (det > errC) return -1;
+    if (-det > errC) return 1;
+    return InSphereExact(a, b, c, d, e);
+}
+
+}  // namespace detail
+
 int Orient3D(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d) {
     return detail::Orient3DFiltered(a, b, c, d);
 }
 
 int InSphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, const Vec3d& e) {
     return detail::InSphereFiltered(a, b, c, d, e);
+}
+
+int InSphereAdaptive(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d,
+                     const Vec3d& e) {
+    double permanent;
+    (void)detail::InSphereStageA(a, b, c, d, e, permanent);
+    return detail::InSphereAdapt(a, b, c, d, e, permanent);
 }
 
 int InSphereSoS(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, const Vec3d& e) {

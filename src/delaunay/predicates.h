@@ -73,6 +73,11 @@ bool Collinear(const Vec3d& a, const Vec3d& b, const Vec3d& c);
 int Orient3DExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d);
 int InSphereExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, const Vec3d& e);
 
+// Shewchuk's adaptive stages B and C (then the exact evaluation) without the stage-A filter in
+// front: what InSphere runs when that filter cannot decide. For tests of those stages.
+int InSphereAdaptive(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d,
+                     const Vec3d& e);
+
 // Plain double evaluation of the same determinants (no filter, may have the wrong sign near
 // degeneracy). For tests that show why the exact versions exist, and for inexact walks.
 double Orient3DNaive(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d);

@@ -10,6 +10,11 @@
 
 namespace sphocc::detail {
 
+// Shewchuk's stages B and C after a failed stage-A filter, then the exact evaluation
+// (predicates.cpp). Our sign convention; `permanent` is the stage-A permanent.
+int InSphereAdapt(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d, const Vec3d& e,
+                  double permanent);
+
 // Shewchuk's machine epsilon for doubles (half an ulp of 1) and his stage-A error bounds: when
 // |det| exceeds bound * permanent, the sign of the computed det is the sign of the exact one.
 // The bounds account for the rounding of the coordinate differences and of every product and sum.
@@ -36,9 +41,10 @@ inline int Orient3DFiltered(const Vec3d& a, const Vec3d& b, const Vec3d& c, cons
     return Orient3DExact(a, b, c, d);
 }
 
-// InSphere with the filter first; see predicates.h for the sign convention.
-inline int InSphereFiltered(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d,
-                            const Vec3d& e) {
+// Shewchuk's insphere determinant of the rounded differences in doubles (the negation of ours)
+// and its permanent, the stage-A filter's error scale.
+inline double InSphereStageA(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d,
+                             const Vec3d& e, double& permanent) {
     const double aex = a.x - e.x, bex = b.x - e.x, cex = c.x - e.x, dex = d.x - e.x;
     const double aey = a.y - e.y, bey = b.y - e.y, cey = c.y - e.y, dey = d.y - e.y;
     const double aez = a.z - e.z, bez = b.z - e.z, cez = c.z - e.z, dez = d.z - e.z;
@@ -62,9 +68,6 @@ inline int InSphereFiltered(const Vec3d& a, const Vec3d& b, const Vec3d& c, cons
     const double clift = cex * cex + cey * cey + cez * cez;
     const double dlift = dex * dex + dey * dey + dez * dez;
 
-    // Shewchuk's insphere (positive inside for his positive orientation); ours is its negation.
-    const double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-
     const double aezp = std::fabs(aez), bezp = std::fabs(bez);
     const double cezp = std::fabs(cez), dezp = std::fabs(dez);
     const double abp = std::fabs(aexbey) + std::fabs(bexaey);
@@ -73,14 +76,23 @@ inline int InSphereFiltered(const Vec3d& a, const Vec3d& b, const Vec3d& c, cons
     const double dap = std::fabs(dexaey) + std::fabs(aexdey);
     const double acp = std::fabs(aexcey) + std::fabs(cexaey);
     const double bdp = std::fabs(bexdey) + std::fabs(dexbey);
-    const double permanent = ((cdp * bezp + bdp * cezp) + bcp * dezp) * alift +
-                             ((dap * cezp + acp * dezp) + cdp * aezp) * blift +
-                             ((abp * dezp + bdp * aezp) + dap * bezp) * clift +
-                             ((bcp * aezp + acp * bezp) + abp * cezp) * dlift;
+    permanent = ((cdp * bezp + bdp * cezp) + bcp * dezp) * alift +
+                ((dap * cezp + acp * dezp) + cdp * aezp) * blift +
+                ((abp * dezp + bdp * aezp) + dap * bezp) * clift +
+                ((bcp * aezp + acp * bezp) + abp * cezp) * dlift;
+    return (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+}
+
+// InSphere with the filter first; see predicates.h for the sign convention.
+inline int InSphereFiltered(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d,
+                            const Vec3d& e) {
+    double permanent;
+    // Shewchuk's insphere (positive inside for his positive orientation); ours is its negation.
+    const double det = InSphereStageA(a, b, c, d, e, permanent);
     const double bound = kInSphereBound * permanent;
     if (det > bound) return -1;
     if (-det > bound) return 1;
-    return InSphereExact(a, b, c, d, e);
+    return InSphereAdapt(a, b, c, d, e, permanent);
 }
 
 }  // namespace sphocc::detail

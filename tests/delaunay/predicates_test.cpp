@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "math/rng.h"
 
@@ -131,6 +132,77 @@ TEST(Predicates, RawExpansionPath) {
         ASSERT_EQ(InSphereExact(a, b, c, d, e), 0);
         ASSERT_EQ(InSphere(a, b, c, d, e), 0);
         ASSERT_NE(InSphereSoS(a, b, c, d, e), 0);
+    }
+}
+
+// Nearly cospherical inputs: the adaptive stages behind the stage-A filter (a double-double
+// evaluation with an error bound, Shewchuk's stage C) must give the exact sign every time.
+TEST(Predicates, AdaptiveStagesAgreeWithExact) {
+    constexpr int kN = 3000;
+    std::vector<Vec3d> fib(kN);
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < kN; ++i) {
+        const double z = 1.0 - 2.0 * (i + 0.5) / kN;
+        const double r = std::sqrt(1.0 - z * z);
+        fib[i] = Vec3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    }
+    auto exactDiffs = [](const Vec3d* p) {
+        for (int k = 0; k < 4; ++k)
+            for (int c = 0; c < 3; ++c) {
+                const double x = p[k][c] - p[4][c];
+                if (x + p[4][c] != p[k][c] || p[k][c] - x != p[4][c]) return false;
+            }
+        return true;
+    };
+    Rng rng(11);
+    int nExact = 0, nInexact = 0, nFilterFails = 0;
+    const double scales[] = {1.0, 1e-38, 1e38, 3.0};
+    const double shifts[] = {0.0, 0.0, 0.0, 1.0 / 3.0};
+    for (int it = 0; it < 40000; ++it) {
+        // Five neighbours on the sphere: nearby indices and the adjacent spiral turns (~sqrt(N)
+        // apart), scaled and shifted (the shift rounds, making the differences inexact).
+        const int i = 60 + int(rng.UniformInt(kN - 120));
+        const int offs[] = {0, 1, 2, 21, 34, 55, -21, -34, -1, 13, -13};
+        Vec3d p[5];
+        const double sc = scales[it % 4], sh = shifts[it % 4];
+        for (int k = 0; k < 5; ++k) {
+            const Vec3d& q = fib[i + offs[rng.UniformInt(11)]];
+            p[k] = Vec3d(q.x * sc + sh, q.y * sc + sh, q.z * sc + sh);
+        }
+        if (Orient3D(p[0], p[1], p[2], p[3]) == 0) continue;
+        const int s = InSphereExact(p[0], p[1], p[2], p[3], p[4]);
+        ASSERT_EQ(InSphereAdaptive(p[0], p[1], p[2], p[3], p[4]), s) << it;
+        ASSERT_EQ(InSphere(p[0], p[1], p[2], p[3], p[4]), s) << it;
+        (exactDiffs(p) ? nExact : nInexact) += 1;
+        const double naive = InSphereNaive(p[0], p[1], p[2], p[3], p[4]);
+        nFilterFails += naive == 0.0 || (naive > 0) != (s > 0) ||
+                        std::fabs(naive) < 1e-13 * sc * sc * sc * sc * sc;
+    }
+    EXPECT_GT(nExact, 2000);
+    EXPECT_GT(nInexact, 2000);
+    EXPECT_GT(nFilterFails, 1000);  // many of them are beyond a plain double evaluation
+    // Exactly cospherical (reflection through z = 0, see RawExpansionPath) and one ulp off.
+    for (int it = 0; it < 2000; ++it) {
+        const double sc = it % 2 ? 1.0 : 1e-20;
+        const Vec3d a = fib[rng.UniformInt(kN)] * sc, c = fib[rng.UniformInt(kN)] * sc;
+        const Vec3d d = fib[rng.UniformInt(kN)] * sc;
+        const Vec3d b(a.x, a.y, -a.z), e(c.x, c.y, -c.z);
+        if (Orient3D(a, b, c, d) == 0) continue;
+        ASSERT_EQ(InSphereAdaptive(a, b, c, d, e), 0);
+        const Vec3d e1(e.x, e.y, std::nextafter(e.z, it % 4 < 2 ? 2.0 : -2.0));
+        const Vec3d e2(std::nextafter(e.x, 2.0), e.y, e.z);
+        for (const Vec3d& q : {e1, e2}) {
+            const int s = InSphereExact(a, b, c, d, q);
+            ASSERT_EQ(InSphereAdaptive(a, b, c, d, q), s);
+            ASSERT_EQ(InSphere(a, b, c, d, q), s);
+        }
+    }
+    // General position: the adaptive stages alone agree with the exact sign.
+    for (int it = 0; it < 5000; ++it) {
+        Vec3d p[5];
+        for (auto& q : p) q = Vec3d(rng.UniformD(), rng.UniformD(), rng.UniformD() * 1e-6);
+        ASSERT_EQ(InSphereAdaptive(p[0], p[1], p[2], p[3], p[4]),
+                  InSphereExact(p[0], p[1], p[2], p[3], p[4]));
     }
 }
 
