@@ -8,6 +8,7 @@
 #include <numeric>
 #include <utility>
 
+#include "core/error.h"
 #include "math/rng.h"
 
 namespace sphocc {
@@ -44,22 +45,68 @@ uint64_t HilbertIndex3(uint32_t x, uint32_t y, uint32_t z, int bits) {
 
 namespace {
 
-void SortRange(std::vector<std::pair<uint64_t, uint32_t>>& keyed, size_t lo, size_t hi) {
-    std::sort(keyed.begin() + lo, keyed.begin() + hi);
+// Hilbert grid resolution: 2^12 cells per axis (2^36 cells) is far finer than any point set this
+// module accepts needs for locality, and keeps the keys to 36 bits.
+constexpr int kBits = 12;
+// A sort entry: the Hilbert key above the point index (indices below 2^27 > the module's point
+// limit), so one 64-bit word carries both.
+constexpr int kIndexBits = 27;
+constexpr uint64_t kIndexMask = (uint64_t(1) << kIndexBits) - 1;
+
+// Stable LSD radix sort of v[lo, hi) by the key bits (3 passes of 12 bits); small ranges by
+// std::sort of the whole words (equal keys, which are rare, then by index). Deterministic.
+void SortRange(std::vector<uint64_t>& v, std::vector<uint64_t>& tmp, size_t lo, size_t hi) {
+    const size_t n = hi - lo;
+    if (n < 1024) {
+        std::sort(v.begin() + lo, v.begin() + hi);
+        return;
+    }
+    constexpr int kDigit = 12;
+    constexpr size_t kBuckets = size_t(1) << kDigit;
+    std::vector<uint32_t> count(kBuckets);
+    uint64_t* src = v.data() + lo;
+    uint64_t* dst = tmp.data() + lo;
+    for (int pass = 0; pass < 3 * kBits / kDigit; ++pass) {
+        const int shift = kIndexBits + pass * kDigit;
+        std::fill(count.begin(), count.end(), 0u);
+        for (size_t i = 0; i < n; ++i) ++count[(src[i] >> shift) & (kBuckets - 1)];
+        uint32_t sum = 0;
+        for (uint32_t& c : count) {
+            const uint32_t k = c;
+            c = sum;
+            sum += k;
+        }
+        for (size_t i = 0; i < n; ++i) dst[count[(src[i] >> shift) & (kBuckets - 1)]++] = src[i];
+        std::swap(src, dst);
+    }
+    // Three passes: the result is in tmp; equal keys keep their shuffled order (stable).
+    if (src != v.data() + lo) std::copy(src, src + n, v.data() + lo);
 }
 
 }  // namespace
 
 std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uint64_t seed) {
     const size_t n = points.size();
+    CHECK(n <= kIndexMask + 1);
     Bounds3d bounds;
     for (const Vec3d& p : points) bounds.Extend(p);
-    constexpr int kBits = 16;
     const double cells = double(1u << kBits);
     const Vec3d diag = n > 0 ? bounds.Diagonal() : Vec3d(0.0);
     const double extent = std::max(MaxComponent(diag), 1e-300);
     const double scale = (cells - 1.0) / extent;
 
+    // Keys in input order (sequential reads of the points), then the shuffle.
+    std::vector<uint64_t> key(n);
+    for (size_t i = 0; i < n; ++i) {
+        const Vec3d& p = points[i];
+        auto cell = [&](double v, double lo) {
+            const double c = std::floor((v - lo) * scale);
+            return uint32_t(std::clamp(c, 0.0, cells - 1.0));
+        };
+        key[i] = HilbertIndex3(cell(p.x, bounds.lower.x), cell(p.y, bounds.lower.y),
+                               cell(p.z, bounds.lower.z), kBits)
+                 << kIndexBits;
+    }
     std::vector<uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
     if (brio && n > 1) {
@@ -69,30 +116,22 @@ std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uin
             std::swap(order[i], order[j]);
         }
     }
-    std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
-    for (size_t i = 0; i < n; ++i) {
-        const Vec3d& p = points[order[i]];
-        auto cell = [&](double v, double lo) {
-            const double c = std::floor((v - lo) * scale);
-            return uint32_t(std::clamp(c, 0.0, cells - 1.0));
-        };
-        keyed[i] = {HilbertIndex3(cell(p.x, bounds.lower.x), cell(p.y, bounds.lower.y),
-                                  cell(p.z, bounds.lower.z), kBits),
-                    order[i]};
-    }
+    std::vector<uint64_t> keyed(n), tmp(n);
+    for (size_t i = 0; i < n; ++i) keyed[i] = key[order[i]] | order[i];
+    key = {};
     if (brio) {
         constexpr size_t kMinRound = 64;
         size_t hi = n;
         while (hi > kMinRound) {
             const size_t lo = hi / 4;
-            SortRange(keyed, lo, hi);
+            SortRange(keyed, tmp, lo, hi);
             hi = lo;
         }
-        SortRange(keyed, 0, hi);
+        SortRange(keyed, tmp, 0, hi);
     } else {
-        SortRange(keyed, 0, n);
+        SortRange(keyed, tmp, 0, n);
     }
-    for (size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
+    for (size_t i = 0; i < n; ++i) order[i] = uint32_t(keyed[i] & kIndexMask);
     return order;
 }
 

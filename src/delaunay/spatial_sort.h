@@ -19,6 +19,7 @@ uint64_t HilbertIndex3(uint32_t x, uint32_t y, uint32_t z, int bits);
 // Choi, Rote 2003) whose rounds are each sorted along a Hilbert curve. The points are shuffled with
 // a PCG32 stream of `seed`; the last 3/4 form the final round, the first 1/4 is split the same way
 // recursively down to 64 points. With brio = false, one Hilbert sort of all points. Deterministic.
+// The keys are cells of a 2^12 grid over the bounding box (a radix sort); at most 2^27 points.
 std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio = true,
                                    uint64_t seed = 0);
 

@@ -47,6 +47,14 @@ TEST(SpatialSort, PermutationAndDeterministic) {
         for (size_t i = 0; i < s.size(); ++i) ASSERT_EQ(s[i], i);
     }
     EXPECT_TRUE(SpatialOrder(std::vector<Vec3d>{}, true, 0).empty());
+    // Spatially coherent: consecutive points along one Hilbert sort are close (random order:
+    // about 0.66 apart on average in the unit cube).
+    std::vector<Vec3d> big(20000);
+    for (auto& q : big) q = Vec3d(rng.UniformD(), rng.UniformD(), rng.UniformD());
+    const std::vector<uint32_t> o = SpatialOrder(big, false, 0);
+    double sum = 0.0;
+    for (size_t i = 1; i < o.size(); ++i) sum += Length(big[o[i]] - big[o[i - 1]]);
+    EXPECT_LT(sum / double(o.size() - 1), 0.06);
 }
 
 }  // namespace
