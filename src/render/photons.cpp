@@ -7,6 +7,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 
 #include "math/rng.h"
 #include "math/sampling.h"
@@ -100,6 +102,63 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
     vpls.reserve(total);
     for (const auto& v : perPath) vpls.insert(vpls.end(), v.begin(), v.end());
     return vpls;
+}
+
+uint64_t HilbertKey3(uint32_t x, uint32_t y, uint32_t z, int bits) {
+    // J. Skilling, "Programming the Hilbert curve" (AIP Conf. Proc. 707, 2004): axes to the
+    // "transposed" Hilbert index, whose bits interleaved (x's first) are the key.
+    uint32_t X[3] = {x, y, z};
+    const uint32_t M = 1u << (bits - 1);
+    for (uint32_t Q = M; Q > 1; Q >>= 1) {  // inverse undo excess work
+        const uint32_t P = Q - 1;
+        for (uint32_t& xi : X) {
+            if (xi & Q) {
+                X[0] ^= P;
+            } else {
+                const uint32_t t = (X[0] ^ xi) & P;
+                X[0] ^= t;
+                xi ^= t;
+            }
+        }
+    }
+    X[1] ^= X[0];  // Gray encode
+    X[2] ^= X[1];
+    uint32_t t = 0;
+    for (uint32_t Q = M; Q > 1; Q >>= 1) {
+        if (X[2] & Q) t ^= Q - 1;
+    }
+    for (uint32_t& xi : X) xi ^= t;
+    uint64_t key = 0;
+    for (int b = bits - 1; b >= 0; --b) {
+        for (uint32_t xi : X) key = (key << 1) | ((xi >> b) & 1u);
+    }
+    return key;
+}
+
+void OrderVplsSpatially(std::vector<Vpl>& vpls) {
+    if (vpls.size() < 2) return;
+    constexpr int kBits = 21;
+    constexpr float kCells = float((1u << kBits) - 1);
+    Bounds3f box;
+    for (const Vpl& v : vpls) box.Extend(v.p);
+    const Vec3f lo = box.lower, ext = box.upper - box.lower;
+    auto cell = [&](float p, float l, float e) {
+        if (!(e > 0)) return uint32_t(0);
+        const float c = (p - l) / e * kCells;  // in [0, kCells] up to rounding
+        return uint32_t(std::clamp(c, 0.0f, kCells));
+    };
+    std::vector<std::pair<uint64_t, uint32_t>> order(vpls.size());
+    for (size_t i = 0; i < vpls.size(); ++i) {
+        const Vec3f& p = vpls[i].p;
+        order[i] = {HilbertKey3(cell(p.x, lo.x, ext.x), cell(p.y, lo.y, ext.y),
+                                cell(p.z, lo.z, ext.z), kBits),
+                    uint32_t(i)};
+    }
+    std::sort(order.begin(), order.end());  // (key, index): a total order, so ties stay in order
+    std::vector<Vpl> sorted;
+    sorted.reserve(vpls.size());
+    for (const auto& [key, i] : order) sorted.push_back(vpls[i]);
+    vpls = std::move(sorted);
 }
 
 }  // namespace sphocc

@@ -202,6 +202,8 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         // Photon paths -> VPLs (section 1).
         Timer vplTimer;
         vpls = TracePhotons(rs, settings.photons, settings.maxBounces, settings.seed);
+        // Spatially coherent order: consecutive lights handed to Visibility::Occluded are close.
+        OrderVplsSpatially(vpls);
         const VplArrays vplSoA(vpls);
         timeVpl = vplTimer.Seconds();
 

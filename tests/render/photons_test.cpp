@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "render/render_scene.h"
 #include "test_scenes.h"
@@ -86,6 +90,55 @@ TEST(Photons, EmitterSamplingFollowsAreaTimesRadiance) {
         EXPECT_NEAR(s.n.y, 1.0f, 1e-6f);
     }
     EXPECT_EQ(bright, 750);  // stratified: exact up to one stratum
+}
+
+// The Hilbert key is a bijection of the 2^3-per-axis grid onto [0, 512) whose consecutive keys are
+// face neighbours (the curve property the VPL order relies on).
+TEST(Photons, HilbertKeyVisitsNeighbouringCells) {
+    constexpr int kBits = 3, kSide = 1 << kBits;
+    std::vector<std::array<int, 3>> byKey(kSide * kSide * kSide, {-1, -1, -1});
+    for (int x = 0; x < kSide; ++x)
+        for (int y = 0; y < kSide; ++y)
+            for (int z = 0; z < kSide; ++z) {
+                uint64_t k = HilbertKey3(uint32_t(x), uint32_t(y), uint32_t(z), kBits);
+                ASSERT_LT(k, byKey.size());
+                ASSERT_EQ(byKey[k][0], -1) << "key " << k << " taken twice";
+                byKey[k] = {x, y, z};
+            }
+    for (size_t k = 1; k < byKey.size(); ++k) {
+        int d = std::abs(byKey[k][0] - byKey[k - 1][0]) + std::abs(byKey[k][1] - byKey[k - 1][1]) +
+                std::abs(byKey[k][2] - byKey[k - 1][2]);
+        EXPECT_EQ(d, 1) << "keys " << k - 1 << " and " << k;
+    }
+}
+
+// The spatial order is a permutation of the VPLs (same fluxes, deterministic) and makes
+// consecutive VPLs far closer together than the photon-path order does.
+TEST(Photons, SpatialOrderIsCoherentPermutation) {
+    Scene scene = test::FurnaceBox(Vec3f(0.5f), 1.0f);
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    const std::vector<Vpl> original = TracePhotons(**rs, 2000, 4, 5);
+    std::vector<Vpl> sorted = original, again = original;
+    OrderVplsSpatially(sorted);
+    OrderVplsSpatially(again);
+    ASSERT_EQ(sorted.size(), original.size());
+    auto key = [](const Vpl& v) { return std::tuple(v.p.x, v.p.y, v.p.z, v.depth, v.power.x); };
+    std::vector<std::tuple<float, float, float, int, float>> a, b;
+    for (const Vpl& v : original) a.push_back(key(v));
+    for (const Vpl& v : sorted) b.push_back(key(v));
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b);
+    for (size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(key(sorted[i]), key(again[i]));
+    auto path = [](const std::vector<Vpl>& v) {
+        double len = 0;
+        for (size_t i = 1; i < v.size(); ++i) len += Length(Vec3d(v[i].p - v[i - 1].p));
+        return len;
+    };
+    // Path order: consecutive VPLs are independent points in the box (mean distance ~1.4 for
+    // points on the faces of [-1, 1]^3); a space-filling curve through ~4000 points: ~0.05.
+    EXPECT_LT(path(sorted), 0.1 * path(original));
 }
 
 }  // namespace
