@@ -203,7 +203,10 @@ TEST(Determinism, SpheresIdenticalAcrossRunsAndThreads) {
     const bool threaded = help.out.find("--threads") != std::string::npos;
     std::vector<std::string> parts;
     for (std::string threads : {"1", "2", "2"}) {
-        fs::path out = dir / ("s" + std::to_string(parts.size()) + ".json");
+        std::string name = "s";  // appended piecewise: GCC 12 warns (-Wrestrict) on "s" + ...
+        name += std::to_string(parts.size());
+        name += ".json";
+        fs::path out = dir / name;
         std::vector<std::string> args = {"spheres", mesh,     "-n", "40,10", "--samples",
                                          "3000",    "--seed", "9",  "-o",    out.string()};
         if (threaded) {
