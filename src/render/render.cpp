@@ -29,114 +29,191 @@ constexpr uint64_t kCameraStream = 0x63616d657261ull;  // "camera"
 
 // Per-thread scratch buffers and counters.
 struct ThreadState {
-    std::vector<EmitterSample> samples;
-    std::vector<uint32_t> perm;
+    LightArrays emitterSamples;
+    // The kept connections: light points (for Visibility), their index in the light arrays, and
+    // the contributions in structure-of-arrays form, zero-padded to a multiple of kNativeWidth.
     std::vector<Vec3f> points;
-    std::vector<Vec3f> contrib;
+    std::vector<uint32_t> index;
+    std::vector<float> cx, cy, cz;
     std::vector<uint8_t> blocked;
-    size_t count = 0;  // connections in points/contrib (the vectors are sized for the most)
+    size_t count = 0;  // connections in points and cx, cy, cz
     uint64_t directQueries = 0, indirectQueries = 0, blockedQueries = 0;
     double visibilityS = 0, shadeS = 0;
 };
 
+// Makes room for n connections plus a vector of padding (never shrinks).
+void Reserve(ThreadState& ts, size_t n) {
+    const size_t room = n + 2 * kNativeWidth;
+    if (ts.cx.size() < room) {
+        ts.points.resize(room);
+        ts.index.resize(room);
+        ts.cx.resize(room);
+        ts.cy.resize(room);
+        ts.cz.resize(room);
+        ts.blocked.resize(room);
+    }
+    ts.count = 0;
+}
+
+// Lane masks and compaction at each SIMD width. Compact(v, bits, out) writes the lanes set in
+// bits, in lane order, to out[0..popcount) and may write anything up to out[W - 1].
+template <int W>
+vbool<W> MaskFromBits(uint32_t bits);
+template <int W>
+void Compact(vfloat<W> v, uint32_t bits, float* out);
+template <int W>
+void CompactIndex(uint32_t first, uint32_t bits, uint32_t* out);
+
+template <>
+[[maybe_unused]] vbool<1> MaskFromBits<1>(uint32_t bits) {
+    return vbool<1>((bits & 1u) != 0);
+}
+template <>
+[[maybe_unused]] void Compact<1>(vfloat<1> v, uint32_t, float* out) {
+    out[0] = v.v;
+}
+template <>
+[[maybe_unused]] void CompactIndex<1>(uint32_t first, uint32_t, uint32_t* out) {
+    out[0] = first;
+}
+#if defined(SPHOCC_SIMD_HAS8)
+template <>
+[[maybe_unused]] vbool<8> MaskFromBits<8>(uint32_t bits) {
+    const __m256i lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    const __m256i b = _mm256_and_si256(_mm256_set1_epi32(int(bits)), lane);
+    return vbool<8>(_mm256_castsi256_ps(_mm256_cmpeq_epi32(b, lane)));
+}
+template <>
+[[maybe_unused]] void Compact<8>(vfloat<8> v, uint32_t bits, float* out) {
+    alignas(32) float tmp[8];
+    v.Store(tmp);
+    for (int m = 0; bits; bits &= bits - 1) out[m++] = tmp[std::countr_zero(bits)];
+}
+template <>
+[[maybe_unused]] void CompactIndex<8>(uint32_t first, uint32_t bits, uint32_t* out) {
+    for (int m = 0; bits; bits &= bits - 1) out[m++] = first + uint32_t(std::countr_zero(bits));
+}
+#endif
+#if defined(SPHOCC_SIMD_HAS16)
+template <>
+[[maybe_unused]] vbool<16> MaskFromBits<16>(uint32_t bits) {
+    return vbool<16>(__mmask16(bits));
+}
+// Register compress and a full store (the memory form of vcompressps is slow on some cores).
+template <>
+[[maybe_unused]] void Compact<16>(vfloat<16> v, uint32_t bits, float* out) {
+    _mm512_storeu_ps(out, _mm512_maskz_compress_ps(__mmask16(bits), v.v));
+}
+template <>
+[[maybe_unused]] void CompactIndex<16>(uint32_t first, uint32_t bits, uint32_t* out) {
+    const __m512i idx =
+        _mm512_add_epi32(_mm512_set1_epi32(int(first)),
+                         _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+    _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(__mmask16(bits), idx));
+}
+#endif
+
+// Bit j set when blocked[j] != 0, for the W bytes at blocked.
+template <int W>
+uint32_t BlockedBits(const uint8_t* blocked) {
+#if defined(__SSE2__)
+    if constexpr (W == 16 || W == 8) {
+        const __m128i b = W == 16 ? _mm_loadu_si128(reinterpret_cast<const __m128i*>(blocked))
+                                  : _mm_loadl_epi64(reinterpret_cast<const __m128i*>(blocked));
+        const uint32_t zero = uint32_t(_mm_movemask_epi8(_mm_cmpeq_epi8(b, _mm_setzero_si128())));
+        return ~zero & LowLanes<W>(W);
+    }
+#endif
+    uint32_t bits = 0;
+    for (int j = 0; j < W; ++j) bits |= uint32_t(blocked[j] != 0) << j;
+    return bits;
+}
+
 // Sums the contributions of the unblocked connections (the first ts.count of ts.points and
-// ts.contrib) and counts the queries.
+// ts.cx, cy, cz) and counts the queries. The sum runs in kNativeWidth lane-wise partial sums
+// (connection i into lane i mod W, in order; a blocked connection adds +0, which leaves a sum
+// that starts at +0 as it is), then the W lane sums added in lane order: the same for any thread
+// count, but not across SIMD widths (docs/rendering.md).
 Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind kind,
               ThreadState& ts) {
+    constexpr int W = kNativeWidth;
+    using vf = vfloat<W>;
     const size_t n = ts.count;
     if (n == 0) return Vec3f(0.0f);
-    if (ts.blocked.size() < n) ts.blocked.resize(n);
     std::fill_n(ts.blocked.begin(), n, uint8_t(0));
     Timer timer;
     visibility.Occluded(sp, std::span<const Vec3f>(ts.points.data(), n), kind,
                         std::span<uint8_t>(ts.blocked.data(), n));
     ts.visibilityS += timer.Seconds();
     (kind == LightKind::Direct ? ts.directQueries : ts.indirectQueries) += n;
-    // Branch-free and in order: adding +0 for a blocked connection leaves the sum as it is (the
-    // sum starts at +0 and can never become -0), so the result is the skipping loop's.
-    Vec3f sum(0.0f);
+    const vf zero(0.0f);
+    vf sx = zero, sy = zero, sz = zero;
     uint64_t nBlocked = 0;
-    for (size_t i = 0; i < n; ++i) {
-        const bool b = ts.blocked[i] != 0;
-        nBlocked += b;
-        const Vec3f c = ts.contrib[i];
-        sum.x += b ? 0.0f : c.x;
-        sum.y += b ? 0.0f : c.y;
-        sum.z += b ? 0.0f : c.z;
+    for (size_t i = 0; i < n; i += W) {
+        // Lanes past n hold zero contributions (Gather pads them); their blocked bytes are stale.
+        const uint32_t bits =
+            BlockedBits<W>(&ts.blocked[i]) & LowLanes<W>(int(std::min<size_t>(W, n - i)));
+        nBlocked += uint64_t(std::popcount(bits));
+        const vbool<W> b = MaskFromBits<W>(bits);
+        sx = sx + Select(b, zero, vf::LoadU(&ts.cx[i]));
+        sy = sy + Select(b, zero, vf::LoadU(&ts.cy[i]));
+        sz = sz + Select(b, zero, vf::LoadU(&ts.cz[i]));
     }
     ts.blockedQueries += nBlocked;
+    alignas(64) float lx[W], ly[W], lz[W];
+    sx.Store(lx);
+    sy.Store(ly);
+    sz.Store(lz);
+    Vec3f sum(0.0f);
+    for (int j = 0; j < W; ++j) sum += Vec3f(lx[j], ly[j], lz[j]);
     return sum;
 }
 
-// Makes room for n connections in ts.points and ts.contrib (never shrinks).
-void Reserve(ThreadState& ts, size_t n) {
-    if (ts.points.size() < n) {
-        ts.points.resize(n);
-        ts.contrib.resize(n);
-    }
-    ts.count = 0;
-}
-
-// The VPLs in structure-of-arrays form for GatherVpls, padded to a multiple of kNativeWidth.
-struct VplArrays {
-    size_t n = 0;
-    std::vector<float> px, py, pz, nx, ny, nz, ex, ey, ez;  // position, normal, power
-    std::vector<Vec3f> p;
-    explicit VplArrays(const std::vector<Vpl>& vpls) {
-        n = vpls.size();
-        size_t padded = (n + kNativeWidth - 1) / kNativeWidth * kNativeWidth;
-        for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &ex, &ey, &ez}) a->assign(padded, 0.0f);
-        p.resize(n);
-        for (size_t i = 0; i < n; ++i) {
-            const Vpl& v = vpls[i];
-            px[i] = v.p.x, py[i] = v.p.y, pz[i] = v.p.z;
-            nx[i] = v.n.x, ny[i] = v.n.y, nz[i] = v.n.z;
-            ex[i] = v.power.x, ey[i] = v.power.y, ez[i] = v.power.z;
-            p[i] = v.p;
-        }
-    }
-};
-
-// The VPL connections of shading point x (normal n) into ts.points and ts.contrib, kNativeWidth
-// VPLs at a time: d = y - x, w = d / |d|, kept when |d|^2 > 0, cos_x = n.w > 0 and
-// cos_y = -n_y.w > 0, contribution power * min(cos_x cos_y / |d|^2, clamp) / pi. The fused
-// multiply-adds are spelled out so the result is the same at every SIMD width and compiler (the
-// products summed in the order the scalar loop was compiled to before).
-void GatherVpls(const VplArrays& vpls, Vec3f x, Vec3f n, float clamp, ThreadState& ts) {
+// The connections of shading point x (normal n) to the lights into ts (points, index, cx, cy, cz),
+// kNativeWidth lights at a time: d = y - x, w = d / |d|, kept when |d|^2 > 0, cos_x = n.w > 0 and
+// cos_y = -n_y.w > 0, contribution weight * min(cos_x cos_y / |d|^2, clamp) * scale (VPLs: power,
+// the clamp, 1 / pi; emitter samples: radiance / pdf, no clamp (+inf), 1). The fused multiply-adds
+// are spelled out so the result is the same at every SIMD width and compiler.
+void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scale,
+            ThreadState& ts) {
     constexpr int W = kNativeWidth;
     using vf = vfloat<W>;
-    Reserve(ts, vpls.n);
-    Vec3f* points = ts.points.data();
-    Vec3f* contrib = ts.contrib.data();
+    Reserve(ts, lights.n);
+    float* cx = ts.cx.data();
+    float* cy = ts.cy.data();
+    float* cz = ts.cz.data();
+    uint32_t* index = ts.index.data();
     const vf hx(x.x), hy(x.y), hz(x.z), sx(n.x), sy(n.y), sz(n.z);
-    const vf zero(0.0f), one(1.0f), clampV(clamp), invPi(1.0f / kPi);
-    alignas(64) float cx[W], cy[W], cz[W];
+    const vf zero(0.0f), one(1.0f), clampV(clamp), scaleV(scale);
     size_t m = 0;
-    for (size_t i = 0; i < vpls.n; i += W) {
-        vf dx = vf::LoadU(&vpls.px[i]) - hx, dy = vf::LoadU(&vpls.py[i]) - hy;
-        vf dz = vf::LoadU(&vpls.pz[i]) - hz;
+    for (size_t i = 0; i < lights.n; i += W) {
+        vf dx = vf::LoadU(&lights.px[i]) - hx, dy = vf::LoadU(&lights.py[i]) - hy;
+        vf dz = vf::LoadU(&lights.pz[i]) - hz;
         vf d2 = Fma(dz, dz, Fma(dx, dx, dy * dy));
         vf inv = one / Sqrt(d2);
         vf wx = dx * inv, wy = dy * inv, wz = dz * inv;
         vf cosX = Fma(sz, wz, Fma(sx, wx, sy * wy));
-        vf dotY = Fma(vf::LoadU(&vpls.nz[i]), wz,
-                      Fma(vf::LoadU(&vpls.ny[i]), wy, vf::LoadU(&vpls.nx[i]) * wx));
+        vf dotY = Fma(vf::LoadU(&lights.nz[i]), wz,
+                      Fma(vf::LoadU(&lights.ny[i]), wy, vf::LoadU(&lights.nx[i]) * wx));
         vf cosY = zero - dotY;  // = -dotY except at dotY = +0, which is not kept
         vbool<W> keep = (d2 > zero) & ~(cosX <= zero) & ~(dotY >= zero);
-        uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, vpls.n - i)));
+        uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, lights.n - i)));
         if (!bits) continue;
         vf g = (cosX * cosY) / d2;
-        g = Select(clampV < g, clampV, g) * invPi;
-        (vf::LoadU(&vpls.ex[i]) * g).Store(cx);
-        (vf::LoadU(&vpls.ey[i]) * g).Store(cy);
-        (vf::LoadU(&vpls.ez[i]) * g).Store(cz);
-        for (; bits; bits &= bits - 1) {
-            int j = std::countr_zero(bits);
-            points[m] = vpls.p[i + j];
-            contrib[m] = Vec3f(cx[j], cy[j], cz[j]);
-            ++m;
-        }
+        g = Select(clampV < g, clampV, g) * scaleV;
+        Compact<W>(vf::LoadU(&lights.wx[i]) * g, bits, cx + m);
+        Compact<W>(vf::LoadU(&lights.wy[i]) * g, bits, cy + m);
+        Compact<W>(vf::LoadU(&lights.wz[i]) * g, bits, cz + m);
+        CompactIndex<W>(uint32_t(i), bits, index + m);
+        m += size_t(std::popcount(bits));
     }
+    // Zero contributions in the padding lanes of the last vector Connect reads.
+    zero.StoreU(cx + m);
+    zero.StoreU(cy + m);
+    zero.StoreU(cz + m);
+    Vec3f* points = ts.points.data();
+    const Vec3f* p = lights.p.data();
+    for (size_t k = 0; k < m; ++k) points[k] = p[index[k]];
     ts.count = m;
 }
 
@@ -204,7 +281,10 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         vpls = TracePhotons(rs, settings.photons, settings.maxBounces, settings.seed);
         // Spatially coherent order: consecutive lights handed to Visibility::Occluded are close.
         OrderVplsSpatially(vpls);
-        const VplArrays vplSoA(vpls);
+        LightArrays vplArrays;
+        vplArrays.Resize(vpls.size());
+        for (size_t i = 0; i < vpls.size(); ++i)
+            vplArrays.Set(i, vpls[i].p, vpls[i].n, vpls[i].power);
         timeVpl = vplTimer.Seconds();
 
         // Camera rays, direct light and VPL gathering, tile by tile.
@@ -213,6 +293,8 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         const int width = scene.camera.width;
         const int spp = settings.spp;
         const int nLight = rs.HasEmitters() ? settings.lightSamples : 0;
+        const EmitterPattern emitterPattern(rs, nLight, settings.seed);
+        constexpr float kInf = std::numeric_limits<float>::infinity();
         RenderTiles(image, options.progress, [&](int px, int py) {
             ThreadState& ts = threadStates.local();
             Timer shadeTimer;
@@ -235,29 +317,14 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                 if (MaxComponent(m.albedo) > 0) {
                     // Direct light: area estimator over stratified emitter samples.
                     if (nLight > 0) {
-                        SampleEmittersStratified(rs, nLight, rng, ts.samples, ts.perm);
-                        Reserve(ts, ts.samples.size());
-                        Vec3f* points = ts.points.data();
-                        Vec3f* contrib = ts.contrib.data();
-                        size_t m = 0;
-                        // Branch-free compaction: every sample is written, kept ones advance m.
-                        for (const EmitterSample& e : ts.samples) {
-                            Vec3f d = e.p - hit.p;
-                            float d2 = LengthSquared(d);
-                            Vec3f w = d * (1.0f / std::sqrt(d2));
-                            float cosX = Dot(n, w), cosY = -Dot(e.n, w);
-                            const bool keep = (d2 > 0) & !(cosX <= 0) & !(cosY <= 0);
-                            points[m] = e.p;
-                            contrib[m] = e.radianceOverPdf * (cosX * cosY / d2);
-                            m += keep;
-                        }
-                        ts.count = m;
+                        emitterPattern.Sample(rng, ts.emitterSamples);
+                        Gather(ts.emitterSamples, hit.p, n, kInf, 1.0f, ts);
                         L +=
                             brdf * Connect(visibility, sp, LightKind::Direct, ts) * (1.0f / nLight);
                     }
                     // Indirect light: every VPL, geometry term clamped.
                     if (!vpls.empty()) {
-                        GatherVpls(vplSoA, hit.p, n, clamp, ts);
+                        Gather(vplArrays, hit.p, n, clamp, 1.0f / kPi, ts);
                         L += brdf * Connect(visibility, sp, LightKind::Indirect, ts);
                     }
                 }

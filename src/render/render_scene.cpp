@@ -4,11 +4,13 @@
 // emitter sampling.
 #include "render/render_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
 
 #include "core/log.h"
+#include "simd/simd.h"
 
 namespace sphocc {
 
@@ -179,6 +181,102 @@ void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
         float u2 = float((perm[i] + rng.UniformD()) * invN);
         out.push_back(
             rs.SampleEmitter(std::min(u, 0x1.fffffffffffffp-1), std::min(u2, 0x1.fffffep-1f)));
+    }
+}
+
+void LightArrays::Resize(size_t count) {
+    n = count;
+    const size_t padded = (count + kNativeWidth - 1) / kNativeWidth * kNativeWidth;
+    for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &wx, &wy, &wz}) {
+        a->resize(padded);
+        std::fill(a->begin() + count, a->end(), 0.0f);
+    }
+    p.resize(count);
+}
+
+namespace {
+constexpr uint64_t kPatternStream = 0x7061747465726eull;  // "pattern"
+}  // namespace
+
+EmitterPattern::EmitterPattern(const RenderScene& rs, int n, uint64_t seed)
+    : rs_(&rs), n_(std::max(0, n)) {
+    if (n_ == 0 || !rs.HasEmitters()) {
+        n_ = 0;
+        return;
+    }
+    // Fewer permutations for very many samples: at most ~1 M entries.
+    nPerms_ = std::clamp((1 << 20) / n_, 1, kPatterns);
+    perms_.resize(size_t(nPerms_) * n_);
+    Rng rng(HashCombine(seed, kPatternStream), kPatternStream);
+    for (int k = 0; k < nPerms_; ++k) {
+        uint32_t* perm = &perms_[size_t(k) * n_];
+        for (int i = 0; i < n_; ++i) perm[i] = uint32_t(i);
+        for (int i = n_ - 1; i > 0; --i) std::swap(perm[i], perm[rng.UniformInt(uint32_t(i + 1))]);
+    }
+    // The CDF of Distribution1D over the same weights (PrepareScene), with the remapping factor.
+    const auto emitters = rs.Emitters();
+    cdf_.assign(emitters.size() + 1, 0.0);
+    for (size_t t = 0; t < emitters.size(); ++t) {
+        const EmitterTriangle& et = emitters[t];
+        cdf_[t + 1] = cdf_[t] + std::max(0.0, double(et.area) * EmitterWeight(et.radiance));
+        weight_.push_back(et.radiance *
+                          float(rs.EmitterWeightTotal() / EmitterWeight(et.radiance)));
+    }
+    for (size_t t = 0; t < emitters.size(); ++t) {
+        const double w = cdf_[t + 1] - cdf_[t];
+        invWidth_.push_back(w > 0 ? 1.0 / w : 0.0);
+    }
+}
+
+void EmitterPattern::Points(double s, float t, int k,
+                            std::vector<std::pair<double, float>>& uv) const {
+    uv.resize(size_t(n_));
+    const double invN = 1.0 / n_;
+    const float invNf = 1.0f / float(n_);
+    const uint32_t* perm = &perms_[size_t(k) * n_];
+    for (int i = 0; i < n_; ++i) {
+        double u = (i + 0.5) * invN + s;
+        if (u >= 1.0) u -= 1.0;
+        float v = (float(perm[i]) + 0.5f) * invNf + t;
+        if (v >= 1.0f) v -= 1.0f;
+        uv[size_t(i)] = {std::min(u, 0x1.fffffffffffffp-1), std::min(v, 0x1.fffffep-1f)};
+    }
+}
+
+void EmitterPattern::Sample(Rng& rng, LightArrays& out) const {
+    out.Resize(size_t(n_));
+    if (n_ == 0) return;
+    const double s = rng.UniformD();
+    const float t = rng.Uniform();
+    const int k = int(rng.UniformInt(uint32_t(nPerms_)));
+    const double invN = 1.0 / n_;
+    const float invNf = 1.0f / float(n_);
+    const uint32_t* perm = &perms_[size_t(k) * n_];
+    const auto emitters = rs_->Emitters();
+    const double total = cdf_.back();
+    const size_t last = emitters.size() - 1;
+    size_t tri = 0;
+    double prevU = -1.0;
+    for (int i = 0; i < n_; ++i) {
+        double u = (i + 0.5) * invN + s;
+        if (u >= 1.0) u -= 1.0;
+        u = std::min(u, 0x1.fffffffffffffp-1);
+        float v = (float(perm[i]) + 0.5f) * invNf + t;
+        if (v >= 1.0f) v -= 1.0f;
+        v = std::min(v, 0x1.fffffep-1f);
+        // The triangle whose CDF bin holds u x total (zero-weight bins skipped), walking on from
+        // the previous sample's; back to the start after the one wrap of the shifted u.
+        const double target = u * total;
+        if (u < prevU) tri = 0;
+        prevU = u;
+        while (tri < last && cdf_[tri + 1] <= target) ++tri;
+        const float remapped =
+            std::min(float((target - cdf_[tri]) * invWidth_[tri]), 0x1.fffffep-1f);
+        const EmitterTriangle& et = emitters[tri];
+        // As SampleEmitter: p = b0 p0 + b1 p1 + b2 p2, barycentrics from SampleUniformTriangle.
+        const Vec2f b = SampleUniformTriangle(remapped, v);
+        const float b2 = 1.0f - b.x - b.y;
+        out.Set(size_t(i), et.p0 + et.e1 * b.y + et.e2 * b2, et.normal, weight_[tri]);
     }
 }
 

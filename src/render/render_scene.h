@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "exact/exact_scene.h"
@@ -132,5 +133,51 @@ class CameraRays {
 // the in-triangle coordinate takes the strata in a random permutation (Latin hypercube).
 void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
                               std::vector<EmitterSample>& out, std::vector<uint32_t>& permScratch);
+
+// Light points in structure-of-arrays form, padded with zeros to a multiple of the SIMD width:
+// position, unit normal of the surface they lie on, and the weight each connection is scaled by
+// (a VPL's power, an emitter sample's radiance / pdf). p holds the positions again as points, for
+// Visibility::Occluded. n is the number of real points.
+struct LightArrays {
+    size_t n = 0;
+    std::vector<float> px, py, pz, nx, ny, nz, wx, wy, wz;
+    std::vector<Vec3f> p;
+    // Sizes every array for n points (the padding lanes zero) and sets this->n.
+    void Resize(size_t count);
+    void Set(size_t i, const Vec3f& pos, const Vec3f& normal, const Vec3f& weight) {
+        px[i] = pos.x, py[i] = pos.y, pz[i] = pos.z;
+        nx[i] = normal.x, ny[i] = normal.y, nz[i] = normal.z;
+        wx[i] = weight.x, wy[i] = weight.y, wz[i] = weight.z;
+        p[i] = pos;
+    }
+};
+
+// Stratified emitter samples from a precomputed pattern (the direct light of the VPL renderer).
+// The pattern is n points (u_i, v_i) of the unit square with u_i = (i + 1/2) / n and
+// v_i = (pi_k(i) + 1/2) / n for one of kPatterns permutations pi_k drawn from the seed: a Latin
+// hypercube. Per camera sample, Sample() picks k and a shift (s, t) from the caller's stream and
+// uses (u_i + s mod 1, v_i + t mod 1) (Cranley-Patterson rotation): still one point per stratum
+// in each coordinate, and each point uniform on the square, so the estimator stays unbiased. u
+// picks the emitter triangle through the area x radiance CDF (walked in order, the shifted u_i
+// increase but for one wrap) and, remapped, the point in it with v, as RenderScene::SampleEmitter.
+class EmitterPattern {
+  public:
+    static constexpr int kPatterns = 32;
+    EmitterPattern(const RenderScene& rs, int n, uint64_t seed);
+    int Count() const { return n_; }
+    // out = the n samples for this camera sample (3 numbers drawn from rng). Weights are
+    // radiance / pdf(area).
+    void Sample(Rng& rng, LightArrays& out) const;
+    // The pattern's (u, v) for shift (s, t) and permutation k, as Sample() uses them (tests).
+    void Points(double s, float t, int k, std::vector<std::pair<double, float>>& uv) const;
+
+  private:
+    const RenderScene* rs_;
+    int n_ = 0, nPerms_ = 0;
+    std::vector<uint32_t> perms_;   // nPerms_ x n_
+    std::vector<double> cdf_;       // size T + 1, as the emitter distribution
+    std::vector<double> invWidth_;  // 1 / (cdf[t + 1] - cdf[t]), 0 for empty bins
+    std::vector<Vec3f> weight_;     // radiance / pdf(area) of each triangle
+};
 
 }  // namespace sphocc
