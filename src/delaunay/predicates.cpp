@@ -306,6 +306,23 @@ inline double DiffTail(double a, double b, double x) {
     return around + bround;
 }
 
+// Our in-sphere sign from the integer difference rows iv[0..11] (quotients below 2^24, see
+// InSphereExact).
+int InSphereIntegers(const int64_t* iv) {
+    const int64_t* r[4] = {iv, iv + 3, iv + 6, iv + 9};
+    I128 det = 0;
+    for (int i = 0; i < 4; ++i) {
+        const int64_t* o[3];
+        for (int k = 0, m = 0; k < 4; ++k)
+            if (k != i) o[m++] = r[k];
+        const I128 lift =
+            I128(r[i][0]) * r[i][0] + I128(r[i][1]) * r[i][1] + I128(r[i][2]) * r[i][2];
+        const I128 term = lift * Det3Int(o[0], o[1], o[2]);
+        det += (i % 2 == 0) ? -term : term;
+    }
+    return -SignOf(det);
+}
+
 }  // namespace
 
 bool PredicateCoordinateOk(double x) {
@@ -340,20 +357,7 @@ int InSphereExact(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d
         const double v[12] = {ae.x, ae.y, ae.z, be.x, be.y, be.z,
                               ce.x, ce.y, ce.z, de.x, de.y, de.z};
         int64_t iv[12];
-        if (ScaledIntegers(v, 12, 24, iv)) {
-            const int64_t* r[4] = {iv, iv + 3, iv + 6, iv + 9};
-            I128 det = 0;
-            for (int i = 0; i < 4; ++i) {
-                const int64_t* o[3];
-                for (int k = 0, m = 0; k < 4; ++k)
-                    if (k != i) o[m++] = r[k];
-                const I128 lift =
-                    I128(r[i][0]) * r[i][0] + I128(r[i][1]) * r[i][1] + I128(r[i][2]) * r[i][2];
-                const I128 term = lift * Det3Int(o[0], o[1], o[2]);
-                det += (i % 2 == 0) ? -term : term;
-            }
-            return -SignOf(det);
-        }
+        if (ScaledIntegers(v, 12, 24, iv)) return InSphereIntegers(iv);
         double acc[1152];
         const Vec3d* r[4] = {&ae, &be, &ce, &de};
         return -Sign(InSphereOnDiffs(r, acc), acc);
@@ -513,7 +517,7 @@ int InSphereAdapt(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d
     if (exactDiffs) {
         int64_t iv[12];
         // Lattice-like input: the exact 128-bit integer path costs no more than the estimate.
-        if (ScaledIntegers(v, 12, 24, iv)) return InSphereExact(a, b, c, d, e);
+        if (ScaledIntegers(v, 12, 24, iv)) return InSphereIntegers(iv);
     }
     if (!DoubleDoubleOk(v, 12)) return InSphereExact(a, b, c, d, e);
 
