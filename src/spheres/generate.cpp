@@ -215,6 +215,13 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
         timer.Reset();
         SPHOCC_TRY(GssaMeter meter, GssaMeter::Build(mesh, params.calibrationLines,
                                                      HashCombine(params.seed, 0xca1ull)));
+        const double hits = meter.MeshProbability() * double(meter.Lines().Size());
+        if (hits < double(kMinCalibrationHits)) {
+            LogWarning(
+                "%.0f of %zu calibration lines meet the mesh (fewer than %zu): radii are "
+                "not calibrated (the parts are small against their enclosing sphere)",
+                hits, meter.Lines().Size(), kMinCalibrationHits);
+        }
         result.calibration = std::make_shared<const GssaMeter>(std::move(meter));
         st.tCalibrate = timer.Seconds();
         st.cpuCalibrate = lap();

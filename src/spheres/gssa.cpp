@@ -193,7 +193,8 @@ double GssaMeter::MeshProbability() const {
 double RadiusFactor(const LineSet& lines, std::span<const Sphere> spheres,
                     double targetProbability) {
     size_t n = lines.Size();
-    if (n == 0 || spheres.empty()) return 1.0;
+    const size_t k = size_t(std::llround(std::clamp(targetProbability, 0.0, 1.0) * double(n)));
+    if (n == 0 || spheres.empty() || k < kMinCalibrationHits) return 1.0;
     // Per line, the smallest scale at which it meets a sphere.
     std::vector<float> scale(n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const auto& range) {
@@ -209,8 +210,6 @@ double RadiusFactor(const LineSet& lines, std::span<const Sphere> spheres,
             scale[i] = std::sqrt(best);
         }
     });
-    size_t k = size_t(std::llround(std::clamp(targetProbability, 0.0, 1.0) * double(n)));
-    if (k == 0) return 0.0;
     std::nth_element(scale.begin(), scale.begin() + (k - 1), scale.end());
     double s = scale[k - 1];
     return std::isfinite(s) && s > 0 ? s : 1.0;

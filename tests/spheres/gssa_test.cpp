@@ -124,5 +124,16 @@ TEST(RadiusFactor, ScalingHitsTheTargetProbability) {
     }
 }
 
+// A target that too few lines stand for (here none: a mesh no line met) leaves the radii alone
+// instead of scaling them to zero.
+TEST(RadiusFactor, TooFewTargetHitsMeansNoScaling) {
+    std::vector<Sphere> spheres = {{{0, 0, 0}, 0.5f}};
+    LineSet lines = LineSet::Random({0, 0, 0}, 2.5, 20000, 8);
+    EXPECT_EQ(RadiusFactor(lines, spheres, 0.0), 1.0);
+    EXPECT_EQ(RadiusFactor(lines, spheres, double(kMinCalibrationHits - 1) / lines.Size()), 1.0);
+    // At the threshold the factor is computed (a 0.5 sphere hits far more than 400 of the lines).
+    EXPECT_LT(RadiusFactor(lines, spheres, double(kMinCalibrationHits) / lines.Size()), 1.0);
+}
+
 }  // namespace
 }  // namespace sphocc
