@@ -30,10 +30,9 @@ constexpr uint64_t kCameraStream = 0x63616d657261ull;  // "camera"
 // Per-thread scratch buffers and counters.
 struct ThreadState {
     LightArrays emitterSamples;
-    // The kept connections: light points (for Visibility), their index in the light arrays, and
-    // the contributions in structure-of-arrays form, zero-padded to a multiple of kNativeWidth.
+    // The kept connections: light points (for Visibility) and the contributions in
+    // structure-of-arrays form, zero-padded to a multiple of kNativeWidth.
     std::vector<Vec3f> points;
-    std::vector<uint32_t> index;
     std::vector<float> cx, cy, cz;
     std::vector<uint8_t> blocked;
     size_t count = 0;  // connections in points and cx, cy, cz
@@ -46,7 +45,6 @@ void Reserve(ThreadState& ts, size_t n) {
     const size_t room = n + 2 * kNativeWidth;
     if (ts.cx.size() < room) {
         ts.points.resize(room);
-        ts.index.resize(room);
         ts.cx.resize(room);
         ts.cy.resize(room);
         ts.cz.resize(room);
@@ -61,8 +59,10 @@ template <int W>
 vbool<W> MaskFromBits(uint32_t bits);
 template <int W>
 void Compact(vfloat<W> v, uint32_t bits, float* out);
+// CompactPoints(x, y, z, bits, out): the points of the lanes set in bits to out[0..popcount), as
+// Vec3f, and may write anything up to out[W - 1].
 template <int W>
-void CompactIndex(uint32_t first, uint32_t bits, uint32_t* out);
+void CompactPoints(vfloat<W> x, vfloat<W> y, vfloat<W> z, uint32_t bits, Vec3f* out);
 
 template <>
 [[maybe_unused]] vbool<1> MaskFromBits<1>(uint32_t bits) {
@@ -73,8 +73,9 @@ template <>
     out[0] = v.v;
 }
 template <>
-[[maybe_unused]] void CompactIndex<1>(uint32_t first, uint32_t, uint32_t* out) {
-    out[0] = first;
+[[maybe_unused]] void CompactPoints<1>(vfloat<1> x, vfloat<1> y, vfloat<1> z, uint32_t,
+                                       Vec3f* out) {
+    out[0] = Vec3f(x.v, y.v, z.v);
 }
 #if defined(SPHOCC_SIMD_HAS8)
 template <>
@@ -90,8 +91,16 @@ template <>
     for (int m = 0; bits; bits &= bits - 1) out[m++] = tmp[std::countr_zero(bits)];
 }
 template <>
-[[maybe_unused]] void CompactIndex<8>(uint32_t first, uint32_t bits, uint32_t* out) {
-    for (int m = 0; bits; bits &= bits - 1) out[m++] = first + uint32_t(std::countr_zero(bits));
+[[maybe_unused]] void CompactPoints<8>(vfloat<8> x, vfloat<8> y, vfloat<8> z, uint32_t bits,
+                                       Vec3f* out) {
+    alignas(32) float tx[8], ty[8], tz[8];
+    x.Store(tx);
+    y.Store(ty);
+    z.Store(tz);
+    for (int m = 0; bits; bits &= bits - 1) {
+        const int j = std::countr_zero(bits);
+        out[m++] = Vec3f(tx[j], ty[j], tz[j]);
+    }
 }
 #endif
 #if defined(SPHOCC_SIMD_HAS16)
@@ -104,12 +113,38 @@ template <>
 [[maybe_unused]] void Compact<16>(vfloat<16> v, uint32_t bits, float* out) {
     _mm512_storeu_ps(out, _mm512_maskz_compress_ps(__mmask16(bits), v.v));
 }
+// Compress each coordinate, then interleave the three vectors into 16 Vec3f (48 floats, three
+// stores) with two two-source permutes per output vector.
 template <>
-[[maybe_unused]] void CompactIndex<16>(uint32_t first, uint32_t bits, uint32_t* out) {
-    const __m512i idx =
-        _mm512_add_epi32(_mm512_set1_epi32(int(first)),
-                         _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
-    _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(__mmask16(bits), idx));
+[[maybe_unused]] void CompactPoints<16>(vfloat<16> x, vfloat<16> y, vfloat<16> z, uint32_t bits,
+                                        Vec3f* out) {
+    const __mmask16 k = __mmask16(bits);
+    const __m512 cx = _mm512_maskz_compress_ps(k, x.v);
+    const __m512 cy = _mm512_maskz_compress_ps(k, y.v);
+    const __m512 cz = _mm512_maskz_compress_ps(k, z.v);
+    // Output float g = 16 j + e is coordinate g % 3 of point g / 3. First permute: x (index p) or
+    // y (16 + p), z's slots as 0; second: z (16 + p) into the z slots, the rest kept (e).
+    static const struct Tables {
+        alignas(64) int32_t xy[3][16];
+        alignas(64) int32_t z[3][16];
+        Tables() {
+            for (int j = 0; j < 3; ++j) {
+                for (int e = 0; e < 16; ++e) {
+                    const int g = 16 * j + e, point = g / 3, c = g % 3;
+                    xy[j][e] = c == 0 ? point : c == 1 ? 16 + point : 0;
+                    z[j][e] = c == 2 ? 16 + point : e;
+                }
+            }
+        }
+    } tables;
+    float* f = reinterpret_cast<float*>(out);
+    for (int j = 0; j < 3; ++j) {
+        const __m512 xy = _mm512_permutex2var_ps(
+            cx, _mm512_load_si512(reinterpret_cast<const void*>(tables.xy[j])), cy);
+        const __m512 v = _mm512_permutex2var_ps(
+            xy, _mm512_load_si512(reinterpret_cast<const void*>(tables.z[j])), cz);
+        _mm512_storeu_ps(f + 16 * j, v);
+    }
 }
 #endif
 
@@ -169,7 +204,7 @@ Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind ki
     return sum;
 }
 
-// The connections of shading point x (normal n) to the lights into ts (points, index, cx, cy, cz),
+// The connections of shading point x (normal n) to the lights into ts (points, cx, cy, cz),
 // kNativeWidth lights at a time: d = y - x, w = d / |d|, kept when |d|^2 > 0, cos_x = n.w > 0 and
 // cos_y = -n_y.w > 0, contribution weight * min(cos_x cos_y / |d|^2, clamp) * scale (VPLs: power,
 // the clamp, 1 / pi; emitter samples: radiance / pdf, no clamp (+inf), 1). The fused multiply-adds
@@ -182,7 +217,7 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
     float* cx = ts.cx.data();
     float* cy = ts.cy.data();
     float* cz = ts.cz.data();
-    uint32_t* index = ts.index.data();
+    Vec3f* points = ts.points.data();
     const vf hx(x.x), hy(x.y), hz(x.z), sx(n.x), sy(n.y), sz(n.z);
     const vf zero(0.0f), one(1.0f), clampV(clamp), scaleV(scale);
     size_t m = 0;
@@ -190,7 +225,8 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
         vf dx = vf::LoadU(&lights.px[i]) - hx, dy = vf::LoadU(&lights.py[i]) - hy;
         vf dz = vf::LoadU(&lights.pz[i]) - hz;
         vf d2 = Fma(dz, dz, Fma(dx, dx, dy * dy));
-        vf inv = one / Sqrt(d2);
+        vf inv2 = one / d2;  // 1 / |d|^2 and 1 / |d|: one division
+        vf inv = Sqrt(inv2);
         vf wx = dx * inv, wy = dy * inv, wz = dz * inv;
         vf cosX = Fma(sz, wz, Fma(sx, wx, sy * wy));
         vf dotY = Fma(vf::LoadU(&lights.nz[i]), wz,
@@ -199,21 +235,19 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
         vbool<W> keep = (d2 > zero) & ~(cosX <= zero) & ~(dotY >= zero);
         uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, lights.n - i)));
         if (!bits) continue;
-        vf g = (cosX * cosY) / d2;
+        vf g = (cosX * cosY) * inv2;
         g = Select(clampV < g, clampV, g) * scaleV;
         Compact<W>(vf::LoadU(&lights.wx[i]) * g, bits, cx + m);
         Compact<W>(vf::LoadU(&lights.wy[i]) * g, bits, cy + m);
         Compact<W>(vf::LoadU(&lights.wz[i]) * g, bits, cz + m);
-        CompactIndex<W>(uint32_t(i), bits, index + m);
+        CompactPoints<W>(vf::LoadU(&lights.px[i]), vf::LoadU(&lights.py[i]),
+                         vf::LoadU(&lights.pz[i]), bits, points + m);
         m += size_t(std::popcount(bits));
     }
     // Zero contributions in the padding lanes of the last vector Connect reads.
     zero.StoreU(cx + m);
     zero.StoreU(cy + m);
     zero.StoreU(cz + m);
-    Vec3f* points = ts.points.data();
-    const Vec3f* p = lights.p.data();
-    for (size_t k = 0; k < m; ++k) points[k] = p[index[k]];
     ts.count = m;
 }
 

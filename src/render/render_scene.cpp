@@ -186,12 +186,17 @@ void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
 
 void LightArrays::Resize(size_t count) {
     n = count;
-    const size_t padded = (count + kNativeWidth - 1) / kNativeWidth * kNativeWidth;
-    for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &wx, &wy, &wz}) {
-        a->resize(padded);
-        std::fill(a->begin() + count, a->end(), 0.0f);
+    const size_t room = (count + kNativeWidth - 1) / kNativeWidth * kNativeWidth + kNativeWidth;
+    for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &wx, &wy, &wz, &remapped}) {
+        if (a->size() != room) a->resize(room);
     }
-    p.resize(count);
+    if (triangle.size() != room) triangle.resize(room);
+    ClearPadding();
+}
+
+void LightArrays::ClearPadding() {
+    for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &wx, &wy, &wz})
+        std::fill(a->begin() + ptrdiff_t(n), a->end(), 0.0f);
 }
 
 namespace {
@@ -206,12 +211,14 @@ EmitterPattern::EmitterPattern(const RenderScene& rs, int n, uint64_t seed)
     }
     // Fewer permutations for very many samples: at most ~1 M entries.
     nPerms_ = std::clamp((1 << 20) / n_, 1, kPatterns);
-    perms_.resize(size_t(nPerms_) * n_);
+    vBase_.resize(size_t(nPerms_) * n_ + kNativeWidth);  // slack: vector loads past the end
     Rng rng(HashCombine(seed, kPatternStream), kPatternStream);
+    std::vector<uint32_t> perm(static_cast<size_t>(n_));
+    const float invNf = 1.0f / float(n_);
     for (int k = 0; k < nPerms_; ++k) {
-        uint32_t* perm = &perms_[size_t(k) * n_];
         for (int i = 0; i < n_; ++i) perm[i] = uint32_t(i);
         for (int i = n_ - 1; i > 0; --i) std::swap(perm[i], perm[rng.UniformInt(uint32_t(i + 1))]);
+        for (int i = 0; i < n_; ++i) vBase_[size_t(k) * n_ + i] = (float(perm[i]) + 0.5f) * invNf;
     }
     // The CDF of Distribution1D over the same weights (PrepareScene), with the remapping factor.
     const auto emitters = rs.Emitters();
@@ -232,52 +239,82 @@ void EmitterPattern::Points(double s, float t, int k,
                             std::vector<std::pair<double, float>>& uv) const {
     uv.resize(size_t(n_));
     const double invN = 1.0 / n_;
-    const float invNf = 1.0f / float(n_);
-    const uint32_t* perm = &perms_[size_t(k) * n_];
+    const float* vBase = &vBase_[size_t(k) * n_];
     for (int i = 0; i < n_; ++i) {
         double u = (i + 0.5) * invN + s;
         if (u >= 1.0) u -= 1.0;
-        float v = (float(perm[i]) + 0.5f) * invNf + t;
+        float v = vBase[i] + t;
         if (v >= 1.0f) v -= 1.0f;
         uv[size_t(i)] = {std::min(u, 0x1.fffffffffffffp-1), std::min(v, 0x1.fffffep-1f)};
     }
 }
 
 void EmitterPattern::Sample(Rng& rng, LightArrays& out) const {
+    constexpr int W = kNativeWidth;
+    using vf = vfloat<W>;
     out.Resize(size_t(n_));
     if (n_ == 0) return;
     const double s = rng.UniformD();
     const float t = rng.Uniform();
     const int k = int(rng.UniformInt(uint32_t(nPerms_)));
     const double invN = 1.0 / n_;
-    const float invNf = 1.0f / float(n_);
-    const uint32_t* perm = &perms_[size_t(k) * n_];
+    const float* vBase = &vBase_[size_t(k) * n_];
     const auto emitters = rs_->Emitters();
     const double total = cdf_.back();
     const size_t last = emitters.size() - 1;
+
+    // Pass 1 (scalar, double): the triangle whose CDF bin holds u_i x total (zero-weight bins
+    // skipped), walking on from the previous sample's and back to the start after the one wrap of
+    // the shifted u_i, and u_i remapped into that bin.
+    float* remapped = out.remapped.data();
+    uint32_t* triangle = out.triangle.data();
     size_t tri = 0;
     double prevU = -1.0;
     for (int i = 0; i < n_; ++i) {
         double u = (i + 0.5) * invN + s;
         if (u >= 1.0) u -= 1.0;
         u = std::min(u, 0x1.fffffffffffffp-1);
-        float v = (float(perm[i]) + 0.5f) * invNf + t;
-        if (v >= 1.0f) v -= 1.0f;
-        v = std::min(v, 0x1.fffffep-1f);
-        // The triangle whose CDF bin holds u x total (zero-weight bins skipped), walking on from
-        // the previous sample's; back to the start after the one wrap of the shifted u.
         const double target = u * total;
         if (u < prevU) tri = 0;
         prevU = u;
         while (tri < last && cdf_[tri + 1] <= target) ++tri;
-        const float remapped =
-            std::min(float((target - cdf_[tri]) * invWidth_[tri]), 0x1.fffffep-1f);
-        const EmitterTriangle& et = emitters[tri];
-        // As SampleEmitter: p = b0 p0 + b1 p1 + b2 p2, barycentrics from SampleUniformTriangle.
-        const Vec2f b = SampleUniformTriangle(remapped, v);
-        const float b2 = 1.0f - b.x - b.y;
-        out.Set(size_t(i), et.p0 + et.e1 * b.y + et.e2 * b2, et.normal, weight_[tri]);
+        remapped[i] = std::min(float((target - cdf_[tri]) * invWidth_[tri]), 0x1.fffffep-1f);
+        triangle[i] = uint32_t(tri);
     }
+
+    // Pass 2 (SIMD), run by run of samples on one triangle: the point in it as SampleEmitter
+    // (barycentrics (1 - sqrt(r), v sqrt(r)) of SampleUniformTriangle, p = p0 + e1 b1 + e2 b2).
+    // Vector stores run up to W - 1 lanes past a run's end; the next run (or ClearPadding)
+    // overwrites them.
+    const vf one(1.0f), vMax(0x1.fffffep-1f), tV(t);
+    for (int a = 0; a < n_;) {
+        int b = a + 1;
+        while (b < n_ && triangle[b] == triangle[a]) ++b;
+        const EmitterTriangle& et = emitters[triangle[a]];
+        const Vec3f& w = weight_[triangle[a]];
+        const vf p0x(et.p0.x), p0y(et.p0.y), p0z(et.p0.z);
+        const vf e1x(et.e1.x), e1y(et.e1.y), e1z(et.e1.z);
+        const vf e2x(et.e2.x), e2y(et.e2.y), e2z(et.e2.z);
+        const vf nx(et.normal.x), ny(et.normal.y), nz(et.normal.z), wx(w.x), wy(w.y), wz(w.z);
+        for (int i = a; i < b; i += W) {
+            vf v = vf::LoadU(&vBase[i]) + tV;  // lanes past n_ are unused
+            v = Min(Select(v >= one, v - one, v), vMax);
+            const vf su = Sqrt(vf::LoadU(&remapped[i]));
+            const vf b1 = v * su;
+            const vf b2 = (one - (one - su)) - b1;  // 1 - b0 - b1
+            Fma(e2x, b2, Fma(e1x, b1, p0x)).StoreU(&out.px[i]);
+            Fma(e2y, b2, Fma(e1y, b1, p0y)).StoreU(&out.py[i]);
+            Fma(e2z, b2, Fma(e1z, b1, p0z)).StoreU(&out.pz[i]);
+            nx.StoreU(&out.nx[i]);
+            ny.StoreU(&out.ny[i]);
+            nz.StoreU(&out.nz[i]);
+            wx.StoreU(&out.wx[i]);
+            wy.StoreU(&out.wy[i]);
+            wz.StoreU(&out.wz[i]);
+        }
+        a = b;
+    }
+    out.ClearPadding();
 }
 
 }  // namespace sphocc

@@ -134,22 +134,25 @@ class CameraRays {
 void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
                               std::vector<EmitterSample>& out, std::vector<uint32_t>& permScratch);
 
-// Light points in structure-of-arrays form, padded with zeros to a multiple of the SIMD width:
-// position, unit normal of the surface they lie on, and the weight each connection is scaled by
-// (a VPL's power, an emitter sample's radiance / pdf). p holds the positions again as points, for
-// Visibility::Occluded. n is the number of real points.
+// Light points in structure-of-arrays form, padded with zeros to a multiple of the SIMD width
+// (plus one vector of slack): position, unit normal of the surface they lie on, and the weight
+// each connection is scaled by (a VPL's power, an emitter sample's radiance / pdf). n is the
+// number of real points; remapped and triangle are EmitterPattern's scratch.
 struct LightArrays {
     size_t n = 0;
     std::vector<float> px, py, pz, nx, ny, nz, wx, wy, wz;
-    std::vector<Vec3f> p;
-    // Sizes every array for n points (the padding lanes zero) and sets this->n.
+    std::vector<float> remapped;
+    std::vector<uint32_t> triangle;
+    // Sizes every array for count points and zeroes the padding lanes.
     void Resize(size_t count);
+    // Zeroes the padding lanes (after vector stores that ran past n).
+    void ClearPadding();
     void Set(size_t i, const Vec3f& pos, const Vec3f& normal, const Vec3f& weight) {
         px[i] = pos.x, py[i] = pos.y, pz[i] = pos.z;
         nx[i] = normal.x, ny[i] = normal.y, nz[i] = normal.z;
         wx[i] = weight.x, wy[i] = weight.y, wz[i] = weight.z;
-        p[i] = pos;
     }
+    Vec3f Position(size_t i) const { return Vec3f(px[i], py[i], pz[i]); }
 };
 
 // Stratified emitter samples from a precomputed pattern (the direct light of the VPL renderer).
@@ -174,7 +177,7 @@ class EmitterPattern {
   private:
     const RenderScene* rs_;
     int n_ = 0, nPerms_ = 0;
-    std::vector<uint32_t> perms_;   // nPerms_ x n_
+    std::vector<float> vBase_;      // nPerms_ x n_: (pi_k(i) + 1/2) / n
     std::vector<double> cdf_;       // size T + 1, as the emitter distribution
     std::vector<double> invWidth_;  // 1 / (cdf[t + 1] - cdf[t]), 0 for empty bins
     std::vector<Vec3f> weight_;     // radiance / pdf(area) of each triangle

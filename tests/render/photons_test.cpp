@@ -141,5 +141,97 @@ TEST(Photons, SpatialOrderIsCoherentPermutation) {
     EXPECT_LT(path(sorted), 0.1 * path(original));
 }
 
+// Two unit quads in the y = 0 plane, the one at x = 5 three times as bright (as above).
+Scene TwoEmitterQuads() {
+    Scene scene;
+    TriangleMesh a = Quad(), b = Quad();
+    Transform tb;
+    tb.translate = Vec3f(5.0f, 0.0f, 0.0f);
+    ApplyTransform(b, tb);
+    scene.objects.push_back(test::MakeObject("dim", a, Vec3f(0.5f), Vec3f(1.0f)));
+    scene.objects.push_back(test::MakeObject("bright", b, Vec3f(0.5f), Vec3f(3.0f)));
+    return scene;
+}
+
+// The rotated pattern keeps one point per stratum in each coordinate, for any shift and
+// permutation (a Latin hypercube).
+TEST(Photons, EmitterPatternIsLatinHypercubeForAnyShift) {
+    auto rs = PrepareScene(TwoEmitterQuads());
+    ASSERT_TRUE(rs.ok());
+    const int n = 37;
+    EmitterPattern pattern(**rs, n, 9);
+    Rng rng(3);
+    std::vector<std::pair<double, float>> uv;
+    for (int trial = 0; trial < 50; ++trial) {
+        pattern.Points(rng.UniformD(), rng.Uniform(), trial % EmitterPattern::kPatterns, uv);
+        std::vector<int> inU(n, 0), inV(n, 0);
+        for (const auto& [u, v] : uv) {
+            ASSERT_GE(u, 0.0);
+            ASSERT_LT(u, 1.0);
+            ASSERT_GE(v, 0.0f);
+            ASSERT_LT(v, 1.0f);
+            ++inU[int(u * n)];
+            ++inV[std::min(n - 1, int(v * float(n)))];
+        }
+        for (int j = 0; j < n; ++j) {
+            EXPECT_EQ(inU[j], 1) << "u stratum " << j;
+            EXPECT_EQ(inV[j], 1) << "v stratum " << j;
+        }
+    }
+}
+
+// Sample() places point i where SampleEmitter puts the pattern's (u_i, v_i); the split between the
+// quads is exact up to one stratum; and the estimator of the integral of Le(y) z^2 over the
+// emitters (1/12 + 3/12 = 1/3) is unbiased over the per-sample rotations.
+TEST(Photons, EmitterPatternSamplesAreaTimesRadianceUnbiased) {
+    Scene scene = TwoEmitterQuads();
+    const Bounds3f qb = scene.objects[0].mesh.Bounds();
+    ASSERT_EQ(qb.lower, Vec3f(-0.5f, 0.0f, -0.5f));
+    ASSERT_EQ(qb.upper, Vec3f(0.5f, 0.0f, 0.5f));
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    const int n = 1000;
+    EmitterPattern pattern(**rs, n, 4);
+    LightArrays out;
+    Rng rng(11);
+    Rng copy = rng;  // the same three numbers Sample() draws
+    const double s = copy.UniformD();
+    const float t = copy.Uniform();
+    const int k = int(copy.UniformInt(uint32_t(EmitterPattern::kPatterns)));
+    pattern.Sample(rng, out);
+    ASSERT_EQ(out.n, size_t(n));
+    std::vector<std::pair<double, float>> uv;
+    pattern.Points(s, t, k, uv);
+    int bright = 0;
+    for (size_t i = 0; i < out.n; ++i) {
+        const EmitterSample e = (*rs)->SampleEmitter(uv[i].first, uv[i].second);
+        const Vec3f p = out.Position(i);
+        EXPECT_NEAR(p.x, e.p.x, 1e-5f);
+        EXPECT_NEAR(p.z, e.p.z, 1e-5f);
+        EXPECT_EQ(p.y, 0.0f);
+        EXPECT_NEAR(out.wx[i], e.radianceOverPdf.x, 1e-5f);
+        EXPECT_EQ(out.ny[i], 1.0f);
+        bright += p.x > 2.5f;
+    }
+    EXPECT_NEAR(bright, 750, 1);
+    for (size_t i = out.n; i < out.wx.size(); ++i) ASSERT_EQ(out.wx[i], 0.0f);  // padding
+
+    const int nSmall = 16, trials = 20000;
+    EmitterPattern small(**rs, nSmall, 4);
+    double sum = 0, sum2 = 0;
+    for (int trial = 0; trial < trials; ++trial) {
+        small.Sample(rng, out);
+        double est = 0;
+        for (size_t i = 0; i < out.n; ++i) est += double(out.wx[i]) * out.pz[i] * out.pz[i];
+        est /= nSmall;
+        sum += est;
+        sum2 += est * est;
+    }
+    const double mean = sum / trials;
+    const double sigma = std::sqrt(std::max(0.0, sum2 / trials - mean * mean) / trials);
+    EXPECT_NEAR(mean, 1.0 / 3.0, 4 * sigma + 1e-6) << "sigma of the mean " << sigma;
+    EXPECT_LT(sigma, 2e-3);  // the check above is sharp
+}
+
 }  // namespace
 }  // namespace sphocc
