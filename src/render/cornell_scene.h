@@ -9,8 +9,8 @@
 namespace sphocc {
 
 struct CornellSceneOptions {
-    bool blocks = true;     // the short and tall block
-    bool torusKnot = false; // a 2880-triangle torus knot floating under the light
+    bool blocks = true;      // the short and tall block
+    bool torusKnot = false;  // a 2880-triangle torus knot floating under the light
     int width = 64, height = 64;
 };
 

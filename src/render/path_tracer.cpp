@@ -45,8 +45,8 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
     const RenderScene& rs = *rsPtr;
     const std::unique_ptr<Visibility> visibility = MakeExactVisibility(rsPtr);
     const int nThreads = ResolveThreads(options.threads);
-    const int maxBounces = pt.directOnly ? 0 : (pt.maxBounces < 0 ? scene.render.maxBounces
-                                                                   : pt.maxBounces);
+    const int maxBounces =
+        pt.directOnly ? 0 : (pt.maxBounces < 0 ? scene.render.maxBounces : pt.maxBounces);
     const uint64_t seed = scene.render.seed;
     const float eps = rs.Offset();
 

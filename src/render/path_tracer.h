@@ -14,10 +14,10 @@
 namespace sphocc {
 
 struct PathTracerOptions {
-    int spp = 256;           // paths per pixel
-    int lightSamples = 1;    // stratified emitter samples per path vertex (next-event estimation)
-    bool directOnly = false; // only emission seen plus direct light at the camera hit
-    int maxBounces = -1;     // diffuse bounces after the camera hit; < 0 = scene.render.maxBounces
+    int spp = 256;            // paths per pixel
+    int lightSamples = 1;     // stratified emitter samples per path vertex (next-event estimation)
+    bool directOnly = false;  // only emission seen plus direct light at the camera hit
+    int maxBounces = -1;      // diffuse bounces after the camera hit; < 0 = scene.render.maxBounces
 };
 
 // Renders scene.camera's image by path tracing: emission is counted where the camera ray hits an

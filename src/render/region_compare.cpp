@@ -20,9 +20,11 @@ RegionComparison Finish(std::string name, const Accum& acc) {
     r.pixels = acc.n;
     r.meanA = acc.a / double(std::max<size_t>(acc.n, 1));
     r.meanB = acc.b / double(std::max<size_t>(acc.n, 1));
-    double ma = (r.meanA.x + r.meanA.y + r.meanA.z) / 3, mb = (r.meanB.x + r.meanB.y + r.meanB.z) / 3;
+    double ma = (r.meanA.x + r.meanA.y + r.meanA.z) / 3,
+           mb = (r.meanB.x + r.meanB.y + r.meanB.z) / 3;
     r.relDiff = mb > 0 ? (ma - mb) / mb : 0;
-    for (int c = 0; c < 3; ++c) r.relDiffRgb[c] = r.meanB[c] > 0 ? (r.meanA[c] - r.meanB[c]) / r.meanB[c] : 0;
+    for (int c = 0; c < 3; ++c)
+        r.relDiffRgb[c] = r.meanB[c] > 0 ? (r.meanA[c] - r.meanB[c]) / r.meanB[c] : 0;
     return r;
 }
 
@@ -44,9 +46,9 @@ std::vector<RegionComparison> CompareObjectRegions(const Image& a, const Image& 
     std::vector<RegionComparison> out;
     for (size_t i = 0; i < acc.size(); ++i) {
         if (acc[i].n < minPixels) continue;
-        out.push_back(Finish(scene.objects[i].name.empty() ? "object " + std::to_string(i)
-                                                           : scene.objects[i].name,
-                             acc[i]));
+        out.push_back(Finish(
+            scene.objects[i].name.empty() ? "object " + std::to_string(i) : scene.objects[i].name,
+            acc[i]));
     }
     return out;
 }
