@@ -546,9 +546,10 @@ int InSphereAdapt(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d
     const double ab3 = minorTop(aex, aey, bex, bey), bc3 = minorTop(bex, bey, cex, cey);
     const double cd3 = minorTop(cex, cey, dex, dey), da3 = minorTop(dex, dey, aex, aey);
     const double ac3 = minorTop(aex, aey, cex, cey), bd3 = minorTop(bex, bey, dex, dey);
-    // Shewchuk's bound with |D| (here bounded by |det| + errDD), plus the error of our D.
-    const double errC =
-        (kBoundC * permanent + kResult * (std::fabs(det) + errDD)) * kMargin + errDD;
+    // Shewchuk's bound with |D| (here bounded by |det| + errDD), plus the error of our D and the
+    // low half of the double-double value, which det = fl(hi + lo) = hi drops.
+    const double errC = (kBoundC * permanent + kResult * (std::fabs(det) + errDD)) * kMargin +
+                        errDD + std::fabs(dd.lo);
     const double abeps = (aex * beyt + bey * aext) - (aey * bext + bex * aeyt);
     const double bceps = (bex * ceyt + cey * bext) - (bey * cext + cex * beyt);
     const double cdeps = (cex * deyt + dey * cext) - (cey * dext + dex * ceyt);
