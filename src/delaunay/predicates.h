@@ -5,9 +5,12 @@
 // Every predicate here returns the EXACT sign of its determinant for inputs that meet the
 // preconditions below: a fast floating-point evaluation decides when its magnitude exceeds a proven
 // forward error bound (Shewchuk 1997, "Adaptive precision floating-point arithmetic and fast robust
-// geometric predicates", stage-A bounds), and otherwise the determinant is evaluated exactly with
-// floating-point expansions (two-sum / two-product, FMA-based) and the sign of the exact value is
-// returned. No epsilon is involved anywhere.
+// geometric predicates", stage-A bounds); for the in-sphere test, when that fails, a double-double
+// evaluation with a rigorous error bound and Shewchuk's stage C (first-order corrections for the
+// rounded coordinate differences) decide next (predicates.cpp, InSphereAdapt); otherwise the
+// determinant is evaluated exactly with floating-point expansions (two-sum / two-product,
+// FMA-based) or 128-bit integers and the sign of the exact value is returned. No epsilon is
+// involved anywhere.
 //
 // Preconditions (all predicates):
 //   - every coordinate is finite and either 0 or of magnitude in
