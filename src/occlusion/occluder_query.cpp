@@ -23,6 +23,13 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // Chord radius of a light vector beyond which Tree culls at cluster level only, four vectors at
 // a time (measured: docs/occlusion.md; 0.3 and no limit were slower).
 constexpr float kWideVector = 0.6f;
+// Tree buckets the lights by cone (BucketTreeBatch) for batches of at least kBucketMinVectors
+// light vectors, or on sets with at most kBucketMaxClusters live clusters; it culls per light
+// vector (TreeBatch) otherwise (measured: docs/occlusion.md).
+constexpr size_t kBucketMinVectors = 8;
+constexpr size_t kBucketMaxClusters = 16;
+// Live clusters per group of BucketTreeBatch's first level (measured: docs/occlusion.md).
+constexpr size_t kGroupClusters = 8;
 
 size_t RoundUp(size_t n) { return std::max(kPad, (n + kPad - 1) / kPad * kPad); }
 
@@ -89,6 +96,35 @@ float SmoothStep(float a, float b, float v) {
     return s * s * (3.0f - 2.0f * s);
 }
 
+// Appends the lanes `bits` of light vector [o, o + N) (terms and indices) to the gathered
+// arrays; returns how many. The AVX-512 version compresses in registers and stores whole
+// vectors (the arrays have N lanes of slack), without a branch per light.
+template <int W>
+inline size_t Gather(const LightTermsSoA& lv, size_t o, uint32_t bits, float* gx, float* gy,
+                     float* gz, float* gd, uint32_t* gi) {
+#if defined(SPHOCC_SIMD_HAS16)
+    if constexpr (W == 16) {
+        const __mmask16 m = __mmask16(bits);
+        _mm512_storeu_ps(gx, _mm512_maskz_compress_ps(m, _mm512_load_ps(lv.vx + o)));
+        _mm512_storeu_ps(gy, _mm512_maskz_compress_ps(m, _mm512_load_ps(lv.vy + o)));
+        _mm512_storeu_ps(gz, _mm512_maskz_compress_ps(m, _mm512_load_ps(lv.vz + o)));
+        _mm512_storeu_ps(gd, _mm512_maskz_compress_ps(m, _mm512_load_ps(lv.z + o)));
+        const __m512i iota =
+            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        const __m512i idx = _mm512_add_epi32(_mm512_set1_epi32(int(o)), iota);
+        _mm512_storeu_si512(gi, _mm512_maskz_compress_epi32(m, idx));
+        return size_t(std::popcount(bits));
+    }
+#endif
+    size_t n = 0;
+    for (; bits; bits &= bits - 1) {
+        const size_t i = o + size_t(std::countr_zero(bits));
+        gx[n] = lv.vx[i], gy[n] = lv.vy[i], gz[n] = lv.vz[i], gd[n] = lv.z[i];
+        gi[n++] = uint32_t(i);
+    }
+    return n;
+}
+
 }  // namespace
 
 OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres) {
@@ -102,9 +138,6 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     n_ = n;
     options_ = options;
     search_ = ResolveSearch(options.search, set.Size());
-    // Auto sends wide batches (incoherent lights, e.g. VPLs) to Linear even when the count picks
-    // Tree: there the cones cull too little to pay for themselves (docs/occlusion.md).
-    wideToLinear_ = options.search == OccluderSearch::Auto && search_ == OccluderSearch::Tree;
     linearReady_ = false;
     nTerms_ = 0;
     if (search_ == OccluderSearch::Linear) {
@@ -187,16 +220,6 @@ void OccluderQuery::Occluded(std::span<const Vec3f> lights, std::span<uint8_t> b
         return;
     }
     DeriveLights(lights);
-    if (wideToLinear_ && lights.size() >= size_t(2 * N)) {
-        const float* lb = lightTerms_.data();
-        LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
-        if (VectorBoundsOf<N>(lv, 0).cMax > kWideVector ||
-            VectorBoundsOf<N>(lv, 1).cMax > kWideVector) {
-            if (!linearReady_) DeriveLinearTerms();
-            LinearBatch(lights, blocked);
-            return;
-        }
-    }
     TreeBatch(lights, blocked);
 }
 
@@ -309,6 +332,12 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
 }
 
 void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
+    // Small batches on large sets cull per light vector: there the clusters are many and one cone
+    // cull per vector serves 16 lights; otherwise bucket (measured: docs/occlusion.md).
+    if ((lights.size() + N - 1) / N >= kBucketMinVectors || nLiveClusters_ <= kBucketMaxClusters) {
+        BucketTreeBatch(lights, blocked);
+        return;
+    }
     const float* lb = lightTerms_.data();
     LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
     const float* cb = clusterTerms_.data();
@@ -398,6 +427,140 @@ void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> 
                                blocked.data());
     }
     for (; v < nVectors; ++v) single(v, bounds(v));
+}
+
+// The Tree search for batches of many light vectors (VPLs, or many samples of an emitter): the
+// lights are bucketed by cone instead of the cones being culled per light vector, so it does not
+// need the lights of a vector to be close to one another (docs/occlusion.md):
+//  - level 0, per group of kGroupClusters consecutive live clusters (nearby in the hierarchy's
+//    leaf order): every open light against the group's cone (a cone containing the clusters'
+//    cones), N lights per SIMD operation; the lights inside are gathered into a dense bucket;
+//  - level 1, per cluster of the group: the group's open bucket lights against the cluster's cone
+//    (ConeCull's bound with cMax = 0), gathered into a second bucket;
+//  - level 2: that bucket against the cluster's spheres with the batch kernel's loop; the blocked
+//    lights are written back and skipped from then on.
+// A light outside every group cone costs one cull operation per group and no sphere test.
+void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
+                                    std::span<uint8_t> blocked) const {
+    using vf = vfloat<N>;
+    const size_t nLights = lights.size();
+    const size_t nV = (nLights + N - 1) / N;
+    const size_t stride = RoundUp(nLights);
+    const float* lb = lightTerms_.data();
+    LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
+    if (bucketStride_ < stride) {
+        bucketStride_ = stride;
+        // Two buckets of 4 arrays, N lanes of slack each: Gather stores whole vectors.
+        bucketTerms_.assign(8 * (stride + N), 0.0f);
+        bucketIndex_.assign(2 * (stride + N), 0);
+    }
+    if (blockedBits_.size() < 2 * nV) blockedBits_.resize(2 * nV);
+    uint32_t* lightOpen = blockedBits_.data();  // per light vector: lanes still open
+    uint32_t* groupOpen = lightOpen + nV;       // per group-bucket vector: lanes still open
+    std::fill_n(lightOpen, nV, AllLanes<N>());
+    lightOpen[nV - 1] = LowLanes<N>(int(nLights - (nV - 1) * N));  // padding lanes never open
+    std::fill_n(blocked.begin(), nLights, uint8_t(0));
+
+    const float* cb = clusterTerms_.data();
+    const size_t cs = clusterStride_;
+    const float *cux = cb, *cuy = cb + cs, *cuz = cb + 2 * cs, *csk = cb + 3 * cs;
+    const float* ctm = cb + 4 * cs;
+    const float* sb = clusterSpheres_.data();
+    const size_t ss = clusterLanes_;
+    const size_t bs = bucketStride_ + N;
+    float* qx = bucketTerms_.data();  // group bucket
+    float *qy = qx + bs, *qz = qy + bs, *qd = qz + bs;
+    float* gx = qx + 4 * bs;  // cluster bucket
+    float *gy = gx + bs, *gz = gy + bs, *gd = gz + bs;
+    uint32_t* qi = bucketIndex_.data();  // group bucket: light index
+    uint32_t* gi = qi + bs;              // cluster bucket: position in the group bucket
+    const LightTermsSoA group{qx, qy, qz, qd}, gathered{gx, gy, gz, gd};
+    const vf grow = vf::Broadcast(1.0f + kConeCullAllowance), tiny = vf::Broadcast(1e-30f);
+    // Gathers the open lanes of `from` (nVectors vectors, open lanes per vector) inside the cone
+    // (u, sk, tMin) into (tx, ty, tz, td, ti); returns the count, padded to whole vectors.
+    auto bucket = [&](const LightTermsSoA& from, size_t nVectors, const uint32_t* open, float ux,
+                      float uy, float uz, float sk, float tMin, float* tx, float* ty, float* tz,
+                      float* td, uint32_t* ti) {
+        const vf bx = vf::Broadcast(ux), by = vf::Broadcast(uy), bz = vf::Broadcast(uz);
+        const vf bt = vf::Broadcast(tMin), skv = vf::Broadcast(sk);
+        const vf keep2 = Fma(skv * skv, grow, tiny);
+        size_t n = 0;
+        for (size_t v = 0; v < nVectors; ++v) {
+            const size_t o = v * N;
+            vf dx = vf::Load(from.vx + o) - bx, dy = vf::Load(from.vy + o) - by;
+            vf dz = vf::Load(from.vz + o) - bz;
+            vf d2 = Fma(dz, dz, Fma(dy, dy, dx * dx));
+            const uint32_t bits = ((d2 <= keep2) & (bt <= vf::Load(from.z + o))).Bits() & open[v];
+            if (bits) n += Gather<N>(from, o, bits, tx + n, ty + n, tz + n, td + n, ti + n);
+        }
+        for (size_t j = n; j < RoundUp(n); ++j) tx[j] = ty[j] = tz[j] = 0, td[j] = -1.0f;
+        return n;
+    };
+
+    for (size_t g0 = 0; g0 < nLiveClusters_; g0 += kGroupClusters) {
+        const size_t g1 = std::min(nLiveClusters_, g0 + kGroupClusters);
+        // The group's cone: around m = the mean of the clusters' directions (any point serves:
+        // the chord is a metric of R^3), |v - m| <= |v - u_c| + |u_c - m| <= sk_c + |u_c - m|,
+        // rounded up; tMin the smallest of the clusters'.
+        Vec3f m(0.0f);
+        float tMin = kInf;
+        for (size_t h = g0; h < g1; ++h) {
+            m += Vec3f(cux[h], cuy[h], cuz[h]);
+            tMin = std::min(tMin, ctm[h]);
+        }
+        m = m / float(g1 - g0);
+        float sk = 0;
+        for (size_t h = g0; h < g1; ++h) {
+            sk = std::max(sk, csk[h] + Length(Vec3f(cux[h], cuy[h], cuz[h]) - m));
+        }
+        sk *= 1.0f + 1e-6f;
+        // Level 0.
+        const size_t nq = bucket(lv, nV, lightOpen, m.x, m.y, m.z, sk, tMin, qx, qy, qz, qd, qi);
+        if (nq == 0) continue;
+        const size_t nQV = (nq + N - 1) / N;
+        std::fill_n(groupOpen, nQV, AllLanes<N>());
+        groupOpen[nQV - 1] = LowLanes<N>(int(nq - (nQV - 1) * N));
+        for (size_t h = g0; h < g1; ++h) {
+            // Level 1.
+            const size_t nb = bucket(group, nQV, groupOpen, cux[h], cuy[h], cuz[h], csk[h], ctm[h],
+                                     gx, gy, gz, gd, gi);
+            if (nb == 0) continue;
+            // Level 2: the gathered lights against the cluster's spheres (rejected lanes never
+            // block), keeping the answers as lane bits: only the blocked lights are written back.
+            const uint32_t cluster = clusterIds_[h];
+            if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+            const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
+            SphereTermsSoA spheres{sb + first, sb + ss + first, sb + 2 * ss + first,
+                                   sb + 3 * ss + first, sb + 4 * ss + first};
+            const size_t nG = (nb + N - 1) / N;
+            tests_ += uint64_t(nG * N) * OccluderSet::kClusterSize;
+            auto scatter = [&](vf acc, size_t v) {
+                uint32_t bits =
+                    SignClear(acc).Bits() & LowLanes<N>(int(std::min<size_t>(N, nb - v * N)));
+                for (; bits; bits &= bits - 1) {
+                    const uint32_t p = gi[v * N + size_t(std::countr_zero(bits))];
+                    const uint32_t i = qi[p];
+                    blocked[i] = 1;
+                    groupOpen[p / N] &= ~(1u << (p % N));
+                    lightOpen[i / N] &= ~(1u << (i % N));
+                }
+            };
+            size_t v = 0;
+            for (; v + 4 <= nG; v += 4) {
+                vf acc[4];
+                for (int l = 0; l < 4; ++l) acc[l] = detail::InitialAcc<N>((v + l) * N, nb);
+                detail::TestLightVectors<N, 4, false>(
+                    gathered, v, spheres, nullptr, OccluderSet::kClusterSize, AllLanes<N>(), acc);
+                for (int l = 0; l < 4; ++l) scatter(acc[l], v + l);
+            }
+            for (; v < nG; ++v) {
+                vf acc[1] = {detail::InitialAcc<N>(v * N, nb)};
+                detail::TestLightVectors<N, 1, false>(
+                    gathered, v, spheres, nullptr, OccluderSet::kClusterSize, AllLanes<N>(), acc);
+                scatter(acc[0], v);
+            }
+        }
+    }
 }
 
 float OccluderQuery::Transmittance(Vec3f y) const {

@@ -23,14 +23,14 @@ enum class SelfShadow {
 // How a query finds the spheres to test. Every search gives the same answers bit for bit.
 enum class OccluderSearch {
     Linear,  // test every sphere that survives the per-point rejections
-    Tree,    // per vector of N lights, cull the clusters' cones (hierarchy leaves of <= 16
-             // spheres), then the spheres' cones of the clusters that pass (docs/occlusion.md)
-    Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear; and Linear for batches
-             // whose first light vectors are wide (incoherent lights such as VPLs)
+    Tree,    // cone culls through the hierarchy's leaves (clusters of <= 16 spheres): large batches
+             // bucket the lights by group and cluster cone, then test each cluster's bucket
+             // against its spheres; small ones cull per vector of N lights (docs/occlusion.md)
+    Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear
 };
 
-// Sphere count from which Auto picks Tree: the crossover on coherent area-light batches
-// (measured: docs/occlusion.md).
+// Sphere count from which Auto picks Tree: the crossover on the demo's VPL batches (25 spheres:
+// Linear faster, 50: even; area-light batches cross earlier; measured: docs/occlusion.md).
 inline constexpr size_t kAutoTreeMinSpheres = 40;
 
 struct QueryOptions {
@@ -80,6 +80,7 @@ class OccluderQuery {
   private:
     void LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     void TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+    void BucketTreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     void DeriveLights(std::span<const Vec3f> lights) const;
     void DeriveLinearTerms() const;
     void ResetClusters();
@@ -95,7 +96,6 @@ class OccluderQuery {
     mutable AlignedVector<float> terms_;
     mutable size_t nTerms_ = 0, stride_ = 0;
     mutable bool linearReady_ = false;
-    bool wideToLinear_ = false;
     // Tree: the terms of the clusters not behind the tangent plane (5 arrays of clusterStride_:
     // ux, uy, uz, sk, tMin) and their cluster ids; per cluster, its spheres' terms (6 arrays of
     // clusterLanes_), derived on first use in this point's queries (epoch_).
@@ -110,6 +110,12 @@ class OccluderQuery {
     mutable AlignedVector<float> lightTerms_, scratch_;
     mutable size_t lightStride_ = 0, scratchStride_ = 0;
     mutable std::vector<uint32_t> candidates_, clusterHits_;
+    // Bucketed Tree (batches of many lights): the lights gathered for one cluster (4 arrays of
+    // bucketStride_: vx, vy, vz, z), their indices, and per light vector the lanes
+    // already blocked.
+    mutable AlignedVector<float> bucketTerms_;
+    mutable size_t bucketStride_ = 0;
+    mutable std::vector<uint32_t> bucketIndex_, blockedBits_;
     mutable uint64_t tests_ = 0;
 };
 

@@ -53,14 +53,21 @@ std::vector<uint8_t> AllPaths(const OccluderSet& set, Vec3f x, Vec3f n, QueryOpt
 
 // A batch that repeats one light among degenerate ones (at x itself, never blocked), so the SIMD
 // paths see it in a full vector; returns the answer for that light.
+// Two batch sizes: 37 lights (Tree culls per light vector) and 101 (Tree buckets the lights by
+// cone, BucketTreeBatch).
 bool Batched(const OccluderSet& set, Vec3f x, Vec3f n, Vec3f y, QueryOptions o = {}) {
-    std::vector<Vec3f> lights;
-    for (int i = 0; i < 37; ++i) lights.push_back(i % 5 == 2 ? y : x);
-    std::vector<uint8_t> r = AllPaths(set, x, n, o, lights, "batched");
-    for (int i = 0; i < 37; ++i) {
-        EXPECT_EQ(r[i], i % 5 == 2 ? r[2] : 0);  // the light at x itself is degenerate
+    bool answer = false;
+    for (int size : {37, 101}) {
+        std::vector<Vec3f> lights;
+        for (int i = 0; i < size; ++i) lights.push_back(i % 5 == 2 ? y : x);
+        std::vector<uint8_t> r = AllPaths(set, x, n, o, lights, "batched");
+        for (int i = 0; i < size; ++i) {
+            EXPECT_EQ(r[i], i % 5 == 2 ? r[2] : 0);  // the light at x itself is degenerate
+        }
+        if (size == 37) answer = r[2] != 0;
+        EXPECT_EQ(r[2] != 0, answer) << "batch size " << size;
     }
-    return r[2] != 0;
+    return answer;
 }
 
 Vec3f AtAngle(float angle, float distance) {
@@ -144,7 +151,8 @@ void CheckRandomScenes(size_t nSpheres, int nPoints, uint64_t seed) {
                               1.5f / std::sqrt(float(nSpheres)));
     OccluderSet set = MakeSet(scene.spheres, scene.ids);
     size_t blocked = 0, total = 0;
-    const size_t batchSizes[] = {1, 5, 16, 37, 128};
+    // 128 and 700 lights take Tree's bucketed path (700: as many as the demo's VPL batches).
+    const size_t batchSizes[] = {1, 5, 16, 37, 128, 700};
     for (int p = 0; p < nPoints; ++p) {
         Vec3f x, n;
         switch (p % 4) {
@@ -170,7 +178,7 @@ void CheckRandomScenes(size_t nSpheres, int nPoints, uint64_t seed) {
         QueryOptions o;
         o.selfShadow = SelfShadow((p / 4) % 3);
         o.object = uint32_t(p % 5);
-        size_t nl = batchSizes[p % 5];
+        size_t nl = batchSizes[p % 6];
         std::vector<Vec3f> lights = RandomLights(rng, scene.spheres, x, nl, (p + p / 4) % 4);
         std::vector<uint8_t> r =
             AllPaths(set, x, n, o, lights,
@@ -218,6 +226,63 @@ TEST(OccluderQuery, TreeTestsFewerSpheresOnLargeSets) {
         EXPECT_EQ(bl, bt);
     }
     EXPECT_LT(qt.Tests() * 4, ql.Tests());
+}
+
+TEST(OccluderQuery, BucketedTreeKeepsLightsOnTheConeEdge) {
+    // A lone sphere is its own cluster, so the cluster and group cones are as tight as the
+    // sphere's cone: lights within 2e-4 (relative) of the cone's edge, both sides, must get the
+    // linear scan's answers in a batch large enough for BucketTreeBatch.
+    for (float r : {0.5f, 0.01f}) {
+        OccluderSet set = MakeSet({{{0.3f, -0.2f, 2.0f}, r}});
+        Rng rng(21, uint64_t(r * 1000));
+        const Vec3f x(0.05f, 0.1f, -0.1f);
+        const Vec3f c(0.3f, -0.2f, 2.0f);
+        const float t = Distance(c, x);
+        const Vec3f u = (c - x) / t;
+        const float gamma = std::asin(r / t);
+        std::vector<Vec3f> lights(700);
+        for (Vec3f& y : lights) {
+            float angle = gamma * (1.0f + 4e-4f * (rng.Uniform() - 0.5f));
+            y = x + testing::DirectionAtAngle(u, angle, rng) * (t * (1.0f + rng.Uniform()));
+        }
+        std::vector<uint8_t> r1 = AllPaths(set, x, {0, 0, 1}, {}, lights, "cone edge");
+        size_t blocked = 0;
+        for (uint8_t b : r1) blocked += b;
+        EXPECT_GT(blocked, 100u);
+        EXPECT_LT(blocked, 600u);
+    }
+}
+
+TEST(OccluderQuery, TreeTestsFewerSpheresOnWideBatches) {
+    // Not a timing: lights in every direction (as VPLs spread over a scene, in no particular
+    // order) cull badly per light vector; bucketing them by cone must still cut the tests to a
+    // fraction, with the same answers as the linear scan.
+    for (size_t nSpheres : {100, 1000}) {
+        Rng rng(11, nSpheres);
+        Scene scene = RandomScene(rng, nSpheres, 0.3f / std::sqrt(float(nSpheres)),
+                                  1.0f / std::sqrt(float(nSpheres)));
+        OccluderSet set = MakeSet(scene.spheres);
+        QueryOptions linear, tree;
+        linear.search = OccluderSearch::Linear;
+        tree.search = OccluderSearch::Tree;
+        OccluderQuery ql, qt;
+        size_t blocked = 0;
+        for (int p = 0; p < 10; ++p) {
+            // Points around the sphere cloud, lights spread over a large box around both.
+            Vec3f x = testing::RandomIn(rng, Vec3f(-1.0f), Vec3f(2.0f));
+            std::vector<Vec3f> lights(900);
+            for (Vec3f& y : lights) y = testing::RandomIn(rng, Vec3f(-3.0f), Vec3f(4.0f));
+            std::vector<uint8_t> bl(lights.size()), bt(lights.size());
+            ql.Reset(set, x, {0, 0, 0}, linear);
+            qt.Reset(set, x, {0, 0, 0}, tree);
+            ql.Occluded(lights, bl);
+            qt.Occluded(lights, bt);
+            ASSERT_EQ(bl, bt) << nSpheres << " spheres, point " << p;
+            for (uint8_t b : bl) blocked += b;
+        }
+        EXPECT_GT(blocked, 100u) << "the workload must block some lights";
+        EXPECT_LT(qt.Tests() * 3, ql.Tests()) << nSpheres << " spheres";
+    }
 }
 
 TEST(OccluderQuery, ResetReusesBuffersAcrossSetsAndPoints) {
