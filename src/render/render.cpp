@@ -327,7 +327,7 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         const int width = scene.camera.width;
         const int spp = settings.spp;
         const int nLight = rs.HasEmitters() ? settings.lightSamples : 0;
-        const EmitterPattern emitterPattern(rs, nLight, settings.seed);
+        const EmitterPattern emitterPattern(rs, nLight);
         constexpr float kInf = std::numeric_limits<float>::infinity();
         RenderTiles(image, options.progress, [&](int px, int py) {
             ThreadState& ts = threadStates.local();

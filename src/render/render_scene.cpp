@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 #include <string>
 #include <utility>
 
@@ -199,27 +201,34 @@ void LightArrays::ClearPadding() {
         std::fill(a->begin() + ptrdiff_t(n), a->end(), 0.0f);
 }
 
-namespace {
-constexpr uint64_t kPatternStream = 0x7061747465726eull;  // "pattern"
-}  // namespace
+int LatticeGenerator(int n) {
+    if (n <= 2) return 1;
+    const int centre = int(std::lround(n / 1.6180339887498949));
+    int best = 1;
+    int64_t bestD2 = -1;
+    for (int g = std::max(1, centre - 16); g <= std::min(n - 1, centre + 16); ++g) {
+        if (std::gcd(g, n) != 1) continue;
+        // Squared minimum distance, in units of 1/n, over the lattice points i = 1..n-1.
+        int64_t d2 = std::numeric_limits<int64_t>::max();
+        for (int64_t i = 1; i < n; ++i) {
+            const int64_t a = std::min<int64_t>(i, n - i);
+            const int64_t bRaw = (i * g) % n, b = std::min<int64_t>(bRaw, n - bRaw);
+            d2 = std::min(d2, a * a + b * b);
+        }
+        if (d2 > bestD2) bestD2 = d2, best = g;
+    }
+    return best;
+}
 
-EmitterPattern::EmitterPattern(const RenderScene& rs, int n, uint64_t seed)
-    : rs_(&rs), n_(std::max(0, n)) {
+EmitterPattern::EmitterPattern(const RenderScene& rs, int n) : rs_(&rs), n_(std::max(0, n)) {
     if (n_ == 0 || !rs.HasEmitters()) {
         n_ = 0;
         return;
     }
-    // Fewer permutations for very many samples: at most ~1 M entries.
-    nPerms_ = std::clamp((1 << 20) / n_, 1, kPatterns);
-    vBase_.resize(size_t(nPerms_) * n_ + kNativeWidth);  // slack: vector loads past the end
-    Rng rng(HashCombine(seed, kPatternStream), kPatternStream);
-    std::vector<uint32_t> perm(static_cast<size_t>(n_));
+    g_ = LatticeGenerator(n_);
+    vBase_.resize(size_t(n_) + kNativeWidth);  // slack: vector loads past the end
     const float invNf = 1.0f / float(n_);
-    for (int k = 0; k < nPerms_; ++k) {
-        for (int i = 0; i < n_; ++i) perm[i] = uint32_t(i);
-        for (int i = n_ - 1; i > 0; --i) std::swap(perm[i], perm[rng.UniformInt(uint32_t(i + 1))]);
-        for (int i = 0; i < n_; ++i) vBase_[size_t(k) * n_ + i] = (float(perm[i]) + 0.5f) * invNf;
-    }
+    for (int i = 0; i < n_; ++i) vBase_[size_t(i)] = (float((int64_t(i) * g_) % n_) + 0.5f) * invNf;
     // The CDF of Distribution1D over the same weights (PrepareScene), with the remapping factor.
     const auto emitters = rs.Emitters();
     cdf_.assign(emitters.size() + 1, 0.0);
@@ -235,11 +244,10 @@ EmitterPattern::EmitterPattern(const RenderScene& rs, int n, uint64_t seed)
     }
 }
 
-void EmitterPattern::Points(double s, float t, int k,
-                            std::vector<std::pair<double, float>>& uv) const {
+void EmitterPattern::Points(double s, float t, std::vector<std::pair<double, float>>& uv) const {
     uv.resize(size_t(n_));
     const double invN = 1.0 / n_;
-    const float* vBase = &vBase_[size_t(k) * n_];
+    const float* vBase = vBase_.data();
     for (int i = 0; i < n_; ++i) {
         double u = (i + 0.5) * invN + s;
         if (u >= 1.0) u -= 1.0;
@@ -256,9 +264,8 @@ void EmitterPattern::Sample(Rng& rng, LightArrays& out) const {
     if (n_ == 0) return;
     const double s = rng.UniformD();
     const float t = rng.Uniform();
-    const int k = int(rng.UniformInt(uint32_t(nPerms_)));
     const double invN = 1.0 / n_;
-    const float* vBase = &vBase_[size_t(k) * n_];
+    const float* vBase = vBase_.data();
     const auto emitters = rs_->Emitters();
     const double total = cdf_.back();
     const size_t last = emitters.size() - 1;

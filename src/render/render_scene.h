@@ -156,31 +156,38 @@ struct LightArrays {
 };
 
 // Stratified emitter samples from a precomputed pattern (the direct light of the VPL renderer).
-// The pattern is n points (u_i, v_i) of the unit square with u_i = (i + 1/2) / n and
-// v_i = (pi_k(i) + 1/2) / n for one of kPatterns permutations pi_k drawn from the seed: a Latin
-// hypercube. Per camera sample, Sample() picks k and a shift (s, t) from the caller's stream and
-// uses (u_i + s mod 1, v_i + t mod 1) (Cranley-Patterson rotation): still one point per stratum
-// in each coordinate, and each point uniform on the square, so the estimator stays unbiased. u
-// picks the emitter triangle through the area x radiance CDF (walked in order, the shifted u_i
-// increase but for one wrap) and, remapped, the point in it with v, as RenderScene::SampleEmitter.
+// The pattern is the n-point rank-1 lattice u_i = (i + 1/2) / n, v_i = (g i mod n + 1/2) / n, its
+// generator g coprime with n and chosen near n / golden ratio for the largest distance between
+// lattice points (LatticeGenerator): a Latin hypercube whose points also spread evenly over the
+// square. Per camera sample, Sample() draws a shift (s, t) from the caller's stream and uses
+// (u_i + s mod 1, v_i + t mod 1) (Cranley-Patterson rotation, a randomly shifted lattice rule):
+// still one point per stratum in each coordinate, and each point uniform on the square, so the
+// estimator stays unbiased. u picks the emitter triangle through the area x radiance CDF (walked
+// in order, the shifted u_i increase but for one wrap) and, remapped, the point in it with v, as
+// RenderScene::SampleEmitter.
 class EmitterPattern {
   public:
-    static constexpr int kPatterns = 32;
-    EmitterPattern(const RenderScene& rs, int n, uint64_t seed);
+    EmitterPattern(const RenderScene& rs, int n);
     int Count() const { return n_; }
-    // out = the n samples for this camera sample (3 numbers drawn from rng). Weights are
+    // out = the n samples for this camera sample (2 numbers drawn from rng). Weights are
     // radiance / pdf(area).
     void Sample(Rng& rng, LightArrays& out) const;
-    // The pattern's (u, v) for shift (s, t) and permutation k, as Sample() uses them (tests).
-    void Points(double s, float t, int k, std::vector<std::pair<double, float>>& uv) const;
+    // The pattern's (u, v) for shift (s, t), as Sample() uses them (tests).
+    void Points(double s, float t, std::vector<std::pair<double, float>>& uv) const;
+    int Generator() const { return g_; }
 
   private:
     const RenderScene* rs_;
-    int n_ = 0, nPerms_ = 0;
-    std::vector<float> vBase_;      // nPerms_ x n_: (pi_k(i) + 1/2) / n
+    int n_ = 0, g_ = 1;
+    std::vector<float> vBase_;      // (g i mod n + 1/2) / n
     std::vector<double> cdf_;       // size T + 1, as the emitter distribution
     std::vector<double> invWidth_;  // 1 / (cdf[t + 1] - cdf[t]), 0 for empty bins
     std::vector<Vec3f> weight_;     // radiance / pdf(area) of each triangle
 };
+
+// The generator of EmitterPattern's n-point lattice: among the g coprime with n within 16 of
+// n / golden ratio, the one whose lattice has the largest minimum (toroidal) distance between
+// points, the smallest such g on ties. 1 for n <= 2.
+int LatticeGenerator(int n);
 
 }  // namespace sphocc

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 #include <tuple>
 #include <vector>
 
@@ -159,11 +160,11 @@ TEST(Photons, EmitterPatternIsLatinHypercubeForAnyShift) {
     auto rs = PrepareScene(TwoEmitterQuads());
     ASSERT_TRUE(rs.ok());
     const int n = 37;
-    EmitterPattern pattern(**rs, n, 9);
+    EmitterPattern pattern(**rs, n);
     Rng rng(3);
     std::vector<std::pair<double, float>> uv;
     for (int trial = 0; trial < 50; ++trial) {
-        pattern.Points(rng.UniformD(), rng.Uniform(), trial % EmitterPattern::kPatterns, uv);
+        pattern.Points(rng.UniformD(), rng.Uniform(), uv);
         std::vector<int> inU(n, 0), inV(n, 0);
         for (const auto& [u, v] : uv) {
             ASSERT_GE(u, 0.0);
@@ -191,17 +192,16 @@ TEST(Photons, EmitterPatternSamplesAreaTimesRadianceUnbiased) {
     auto rs = PrepareScene(scene);
     ASSERT_TRUE(rs.ok());
     const int n = 1000;
-    EmitterPattern pattern(**rs, n, 4);
+    EmitterPattern pattern(**rs, n);
     LightArrays out;
     Rng rng(11);
-    Rng copy = rng;  // the same three numbers Sample() draws
+    Rng copy = rng;  // the same two numbers Sample() draws
     const double s = copy.UniformD();
     const float t = copy.Uniform();
-    const int k = int(copy.UniformInt(uint32_t(EmitterPattern::kPatterns)));
     pattern.Sample(rng, out);
     ASSERT_EQ(out.n, size_t(n));
     std::vector<std::pair<double, float>> uv;
-    pattern.Points(s, t, k, uv);
+    pattern.Points(s, t, uv);
     int bright = 0;
     for (size_t i = 0; i < out.n; ++i) {
         const EmitterSample e = (*rs)->SampleEmitter(uv[i].first, uv[i].second);
@@ -217,7 +217,7 @@ TEST(Photons, EmitterPatternSamplesAreaTimesRadianceUnbiased) {
     for (size_t i = out.n; i < out.wx.size(); ++i) ASSERT_EQ(out.wx[i], 0.0f);  // padding
 
     const int nSmall = 16, trials = 20000;
-    EmitterPattern small(**rs, nSmall, 4);
+    EmitterPattern small(**rs, nSmall);
     double sum = 0, sum2 = 0;
     for (int trial = 0; trial < trials; ++trial) {
         small.Sample(rng, out);
@@ -231,6 +231,27 @@ TEST(Photons, EmitterPatternSamplesAreaTimesRadianceUnbiased) {
     const double sigma = std::sqrt(std::max(0.0, sum2 / trials - mean * mean) / trials);
     EXPECT_NEAR(mean, 1.0 / 3.0, 4 * sigma + 1e-6) << "sigma of the mean " << sigma;
     EXPECT_LT(sigma, 2e-3);  // the check above is sharp
+}
+
+// The lattice generator: coprime with n (so the pattern is a Latin hypercube) and spreading the
+// points nearly as well as a hexagonal packing (minimum distance 1.07 / sqrt(n)) for every n >= 8
+// (the worst below 400 is n = 210, 0.68 / sqrt(n); the diagonal g = 1 would give 1.41 / n).
+TEST(Photons, LatticeGeneratorSpreadsPoints) {
+    double worst = 1e9;
+    for (int n = 3; n <= 400; ++n) {
+        const int g = LatticeGenerator(n);
+        ASSERT_GE(g, 1);
+        ASSERT_LT(g, n);
+        ASSERT_EQ(std::gcd(g, n), 1) << "n " << n;
+        double d2 = 1e9;
+        for (int i = 1; i < n; ++i) {
+            const int a = std::min(i, n - i), b0 = int((int64_t(i) * g) % n);
+            const int b = std::min(b0, n - b0);
+            d2 = std::min(d2, double(a) * a + double(b) * b);
+        }
+        if (n >= 8) worst = std::min(worst, std::sqrt(d2) / n * std::sqrt(double(n)));
+    }
+    EXPECT_GT(worst, 0.65);
 }
 
 }  // namespace
