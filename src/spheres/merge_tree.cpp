@@ -65,15 +65,25 @@ class SphereKdTree {
     // would otherwise make every search slower (measured: superlinear total time).
     void Rebuild(std::vector<uint32_t> ids) {
         nodes_.clear();
-        leafItems_.clear();
+        leaves_.clear();
         nodes_.reserve(2 * ids.size() / kLeafSize + 2);
+        leaves_.reserve(2 * ids.size() / kLeafSize + 2);
         if (!ids.empty()) Build(ids, 0, ids.size(), kNone);
     }
 
+    // A leaf never holds more than it was built with: a merged sphere goes into the leaf its
+    // larger parent was just removed from.
     void Insert(uint32_t id, uint32_t leaf) {
         leafOf_[id] = leaf;
         const SphereD& s = spheres_[id];
-        leafItems_[nodes_[leaf].leaf].push_back({s.centre, s.radius, id});
+        Leaf& l = leaves_[nodes_[leaf].leaf];
+        CHECK(l.count < kLeafSize);
+        const uint32_t k = l.count++;
+        l.x[k] = s.centre.x;
+        l.y[k] = s.centre.y;
+        l.z[k] = s.centre.z;
+        l.r[k] = s.radius;
+        l.id[k] = id;
         for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) {
             Node& node = nodes_[n];
             node.box.Extend(s.centre);
@@ -85,12 +95,17 @@ class SphereKdTree {
 
     void Remove(uint32_t id) {
         uint32_t leaf = leafOf_[id];
-        auto& items = leafItems_[nodes_[leaf].leaf];
-        auto it = std::find_if(items.begin(), items.end(),
-                               [id](const Item& item) { return item.id == id; });
-        DCHECK(it != items.end());
-        *it = items.back();
-        items.pop_back();
+        Leaf& l = leaves_[nodes_[leaf].leaf];
+        uint32_t k = 0;
+        while (k < l.count && l.id[k] != id) ++k;
+        DCHECK(k < l.count);
+        const uint32_t last = --l.count;
+        l.x[k] = l.x[last];
+        l.y[k] = l.y[last];
+        l.z[k] = l.z[last];
+        l.r[k] = l.r[last];
+        l.id[k] = l.id[last];
+        l.Clear(last);
         for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) nodes_[n].live--;
     }
 
@@ -110,14 +125,23 @@ class SphereKdTree {
             const Node& node = nodes_[n];
             if (node.live == 0) continue;
             if (node.leaf != kNone) {
-                for (const Item& item : leafItems_[node.leaf]) {
-                    uint32_t j = item.id;
+                // All kLeafSize slots at once (empty ones are infinitely far), then the
+                // smallest in slot order with ties to the smallest id. The same arithmetic as
+                // SphereDistance, on the copy held in the leaf.
+                const Leaf& l = leaves_[node.leaf];
+                alignas(64) double d[kLeafSize];
+                const double d2 = kind_ == MergeDistance::D2 ? 1.0 : 0.0;
+                for (size_t k = 0; k < kLeafSize; ++k) {
+                    const double dx = q.centre.x - l.x[k], dy = q.centre.y - l.y[k];
+                    const double dz = q.centre.z - l.z[k];
+                    d[k] =
+                        std::sqrt(dx * dx + dy * dy + dz * dz) - d2 * std::fabs(q.radius - l.r[k]);
+                }
+                for (uint32_t k = 0; k < l.count; ++k) {
+                    const uint32_t j = l.id[k];
                     if (j == id) continue;
-                    // Same arithmetic as SphereDistance, on the copy held in the leaf.
-                    double d = Distance(q.centre, item.centre);
-                    if (kind_ == MergeDistance::D2) d -= std::fabs(q.radius - item.radius);
-                    if (d < bestD || (d == bestD && j < best)) {
-                        bestD = d;
+                    if (d[k] < bestD || (d[k] == bestD && j < best)) {
+                        bestD = d[k];
                         best = j;
                     }
                 }
@@ -162,8 +186,8 @@ class SphereKdTree {
         nodes_.push_back({});
         nodes_[n].parent = parent;
         if (end - begin <= kLeafSize) {
-            nodes_[n].leaf = uint32_t(leafItems_.size());
-            leafItems_.emplace_back();
+            nodes_[n].leaf = uint32_t(leaves_.size());
+            leaves_.emplace_back();
             for (size_t i = begin; i < end; ++i) Insert(ids[i], n);
             return n;
         }
@@ -199,13 +223,23 @@ class SphereKdTree {
     const std::vector<SphereD>& spheres_;
     MergeDistance kind_;
     std::vector<Node> nodes_;
-    // Live spheres per leaf, copied in so that a leaf scan reads contiguous memory.
-    struct Item {
-        Vec3d centre;
-        double radius;
-        uint32_t id;
+    // Live spheres per leaf, copied in as structure of arrays so that a leaf scan is a few
+    // vector operations on one contiguous block. Free slots hold a far-away centre.
+    struct alignas(64) Leaf {
+        double x[kLeafSize], y[kLeafSize], z[kLeafSize], r[kLeafSize];
+        uint32_t id[kLeafSize];
+        uint32_t count = 0;
+        Leaf() {
+            for (uint32_t k = 0; k < kLeafSize; ++k) Clear(k);
+        }
+        void Clear(uint32_t k) {
+            x[k] = y[k] = z[k] = kFar;
+            r[k] = 0;
+            id[k] = kNone;
+        }
     };
-    std::vector<std::vector<Item>> leafItems_;
+    static constexpr double kFar = 1e300;  // its squared distance overflows to +inf
+    std::vector<Leaf> leaves_;
     std::vector<uint32_t> leafOf_;
     std::vector<std::pair<uint32_t, double>> stack_;
 };
