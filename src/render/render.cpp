@@ -205,10 +205,10 @@ Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind ki
 }
 
 // The connections of shading point x (normal n) to the lights into ts (points, cx, cy, cz),
-// kNativeWidth lights at a time: d = y - x, w = d / |d|, kept when |d|^2 > 0, cos_x = n.w > 0 and
-// cos_y = -n_y.w > 0, contribution weight * min(cos_x cos_y / |d|^2, clamp) * scale (VPLs: power,
-// the clamp, 1 / pi; emitter samples: radiance / pdf, no clamp (+inf), 1). The fused multiply-adds
-// are spelled out so the result is the same at every SIMD width and compiler.
+// kNativeWidth lights at a time: d = y - x, kept when |d|^2 > 0, cos_x = n.d / |d| > 0 and
+// cos_y = -n_y.d / |d| > 0, contribution weight * min(cos_x cos_y / |d|^2, clamp) * scale (VPLs:
+// power, the clamp, 1 / pi; emitter samples: radiance / pdf, no clamp (+inf), 1). The fused
+// multiply-adds are spelled out so the result is the same at every SIMD width and compiler.
 void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scale,
             ThreadState& ts) {
     constexpr int W = kNativeWidth;
@@ -225,17 +225,16 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
         vf dx = vf::LoadU(&lights.px[i]) - hx, dy = vf::LoadU(&lights.py[i]) - hy;
         vf dz = vf::LoadU(&lights.pz[i]) - hz;
         vf d2 = Fma(dz, dz, Fma(dx, dx, dy * dy));
-        vf inv2 = one / d2;  // 1 / |d|^2 and 1 / |d|: one division
-        vf inv = Sqrt(inv2);
-        vf wx = dx * inv, wy = dy * inv, wz = dz * inv;
-        vf cosX = Fma(sz, wz, Fma(sx, wx, sy * wy));
-        vf dotY = Fma(vf::LoadU(&lights.nz[i]), wz,
-                      Fma(vf::LoadU(&lights.ny[i]), wy, vf::LoadU(&lights.nx[i]) * wx));
-        vf cosY = zero - dotY;  // = -dotY except at dotY = +0, which is not kept
-        vbool<W> keep = (d2 > zero) & ~(cosX <= zero) & ~(dotY >= zero);
+        // cos_x / |d| = n.d / |d|^2 and cos_y / |d| = -n_y.d / |d|^2: one division, no square
+        // root, and each factor stays in range whatever the scene's scale.
+        vf inv2 = one / d2;
+        vf dotX = Fma(sz, dz, Fma(sx, dx, sy * dy));
+        vf dotY = Fma(vf::LoadU(&lights.nz[i]), dz,
+                      Fma(vf::LoadU(&lights.ny[i]), dy, vf::LoadU(&lights.nx[i]) * dx));
+        vbool<W> keep = (d2 > zero) & ~(dotX <= zero) & ~(dotY >= zero);
         uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, lights.n - i)));
         if (!bits) continue;
-        vf g = (cosX * cosY) * inv2;
+        vf g = (dotX * inv2) * ((zero - dotY) * inv2);  // cos_x cos_y / |d|^2
         g = Select(clampV < g, clampV, g) * scaleV;
         Compact<W>(vf::LoadU(&lights.wx[i]) * g, bits, cx + m);
         Compact<W>(vf::LoadU(&lights.wy[i]) * g, bits, cy + m);
