@@ -138,6 +138,7 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     n_ = n;
     options_ = options;
     search_ = ResolveSearch(options.search, set.Size());
+    autoSearch_ = options.search == OccluderSearch::Auto;
     linearReady_ = false;
     nTerms_ = 0;
     if (search_ == OccluderSearch::Linear) {
@@ -220,6 +221,18 @@ void OccluderQuery::Occluded(std::span<const Vec3f> lights, std::span<uint8_t> b
         return;
     }
     DeriveLights(lights);
+    // Auto: small batches of wide light vectors (a few dozen VPLs, say) are answered fastest by
+    // the linear scan; large ones by the bucketed Tree (docs/occlusion.md).
+    if (autoSearch_ && lights.size() >= size_t(2 * N) && lights.size() < kBucketMinVectors * N) {
+        const float* lb = lightTerms_.data();
+        LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
+        if (VectorBoundsOf<N>(lv, 0).cMax > kWideVector ||
+            VectorBoundsOf<N>(lv, 1).cMax > kWideVector) {
+            if (!linearReady_) DeriveLinearTerms();
+            LinearBatch(lights, blocked);
+            return;
+        }
+    }
     TreeBatch(lights, blocked);
 }
 

@@ -26,7 +26,8 @@ enum class OccluderSearch {
     Tree,    // cone culls through the hierarchy's leaves (clusters of <= 16 spheres): large batches
              // bucket the lights by group and cluster cone, then test each cluster's bucket
              // against its spheres; small ones cull per vector of N lights (docs/occlusion.md)
-    Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear
+    Auto,    // Tree from kAutoTreeMinSpheres spheres on, else Linear; and Linear for small
+             // batches (under 8 light vectors) whose first light vectors are wide
 };
 
 // Sphere count from which Auto picks Tree: the crossover on the demo's VPL batches (25 spheres:
@@ -96,6 +97,7 @@ class OccluderQuery {
     mutable AlignedVector<float> terms_;
     mutable size_t nTerms_ = 0, stride_ = 0;
     mutable bool linearReady_ = false;
+    bool autoSearch_ = false;
     // Tree: the terms of the clusters not behind the tangent plane (5 arrays of clusterStride_:
     // ux, uy, uz, sk, tMin) and their cluster ids; per cluster, its spheres' terms (6 arrays of
     // clusterLanes_), derived on first use in this point's queries (epoch_).
