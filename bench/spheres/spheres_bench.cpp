@@ -4,7 +4,7 @@
 // ../shared/data (skipped when absent): per-stage times on one thread, and the GSSA ratio and
 // line Jaccard of the sets cut at 1000, 250, 100, 25 and 10 spheres.
 //   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
-//                 [--lines L] [--json FILE] [MESH...]
+//                 [--lines L] [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]
 #include <tbb/global_control.h>
 
 #include <cstdio>
@@ -48,6 +48,16 @@ int main(int argc, char** argv) {
             }
             return argv[++i];
         };
+        if (a == "--help" || a == "-h") {
+            std::printf(
+                "usage: spheres_bench [--data DIR] [--area min|sum|union|hull|fit|exact]\n"
+                "       [--distance d1|d2] [--samples S] [--threads T] [--lines L]\n"
+                "       [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]\n"
+                "Generates sphere sets (1000, 250, 100, 25, 10) from each mesh (default: the\n"
+                "meshes in ../shared/data) and prints per-stage CPU times, GSSA ratio and line\n"
+                "Jaccard on L random lines.\n");
+            return 0;
+        }
         if (a == "--data")
             data = next();
         else if (a == "--area") {
@@ -66,7 +76,10 @@ int main(int argc, char** argv) {
             params.calibrate = std::atoi(next()) != 0;
         else if (a == "--json")
             jsonOut = next();
-        else
+        else if (a.size() > 1 && a[0] == '-') {
+            std::fprintf(stderr, "spheres_bench: unknown option %s (see --help)\n", a.c_str());
+            return 2;
+        } else
             meshes.push_back(a);
     }
     if (meshes.empty()) {
