@@ -506,7 +506,12 @@ void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
             const uint32_t bits = ((d2 <= keep2) & (bt <= vf::Load(from.z + o))).Bits() & open[v];
             if (bits) n += Gather<N>(from, o, bits, tx + n, ty + n, tz + n, td + n, ti + n);
         }
-        for (size_t j = n; j < RoundUp(n); ++j) tx[j] = ty[j] = tz[j] = 0, td[j] = -1.0f;
+        // Padding to RoundUp(n) with one vector store per array (N lanes of slack).
+        const vf zero(0.0f), minusOne(-1.0f);
+        zero.StoreU(tx + n);
+        zero.StoreU(ty + n);
+        zero.StoreU(tz + n);
+        minusOne.StoreU(td + n);
         return n;
     };
 
@@ -566,11 +571,27 @@ void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
                     gathered, v, spheres, nullptr, OccluderSet::kClusterSize, AllLanes<N>(), acc);
                 for (int l = 0; l < 4; ++l) scatter(acc[l], v + l);
             }
-            for (; v < nG; ++v) {
-                vf acc[1] = {detail::InitialAcc<N>(v * N, nb)};
-                detail::TestLightVectors<N, 1, false>(
+            // The last one to three vectors in one pass (independent accumulators: the tests of
+            // one vector alone would wait on each other's latency).
+            auto tail = [&]<int L>() {
+                vf acc[L];
+                for (int l = 0; l < L; ++l) acc[l] = detail::InitialAcc<N>((v + l) * N, nb);
+                detail::TestLightVectors<N, L, false>(
                     gathered, v, spheres, nullptr, OccluderSet::kClusterSize, AllLanes<N>(), acc);
-                scatter(acc[0], v);
+                for (int l = 0; l < L; ++l) scatter(acc[l], v + l);
+            };
+            switch (nG - v) {
+                case 3:
+                    tail.template operator()<3>();
+                    break;
+                case 2:
+                    tail.template operator()<2>();
+                    break;
+                case 1:
+                    tail.template operator()<1>();
+                    break;
+                default:
+                    break;
             }
         }
     }
