@@ -124,19 +124,22 @@ template <>
     const __m512 cz = _mm512_maskz_compress_ps(k, z.v);
     // Output float g = 16 j + e is coordinate g % 3 of point g / 3. First permute: x (index p) or
     // y (16 + p), z's slots as 0; second: z (16 + p) into the z slots, the rest kept (e).
-    static const struct Tables {
+    // (constexpr: no initialisation guard to check per call.)
+    struct Tables {
         alignas(64) int32_t xy[3][16];
         alignas(64) int32_t z[3][16];
-        Tables() {
-            for (int j = 0; j < 3; ++j) {
-                for (int e = 0; e < 16; ++e) {
-                    const int g = 16 * j + e, point = g / 3, c = g % 3;
-                    xy[j][e] = c == 0 ? point : c == 1 ? 16 + point : 0;
-                    z[j][e] = c == 2 ? 16 + point : e;
-                }
+    };
+    static constexpr Tables tables = [] {
+        Tables t{};
+        for (int j = 0; j < 3; ++j) {
+            for (int e = 0; e < 16; ++e) {
+                const int g = 16 * j + e, point = g / 3, c = g % 3;
+                t.xy[j][e] = c == 0 ? point : c == 1 ? 16 + point : 0;
+                t.z[j][e] = c == 2 ? 16 + point : e;
             }
         }
-    } tables;
+        return t;
+    }();
     float* f = reinterpret_cast<float*>(out);
     for (int j = 0; j < 3; ++j) {
         const __m512 xy = _mm512_permutex2var_ps(
@@ -220,27 +223,30 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
     Vec3f* points = ts.points.data();
     const vf hx(x.x), hy(x.y), hz(x.z), sx(n.x), sy(n.y), sz(n.z);
     const vf zero(0.0f), one(1.0f), clampV(clamp), scaleV(scale);
+    // The light arrays as local pointers: loaded once, not after every store.
+    const float *lpx = lights.px.data(), *lpy = lights.py.data(), *lpz = lights.pz.data();
+    const float *lnx = lights.nx.data(), *lny = lights.ny.data(), *lnz = lights.nz.data();
+    const float *lwx = lights.wx.data(), *lwy = lights.wy.data(), *lwz = lights.wz.data();
+    const size_t nLights = lights.n;
     size_t m = 0;
-    for (size_t i = 0; i < lights.n; i += W) {
-        vf dx = vf::LoadU(&lights.px[i]) - hx, dy = vf::LoadU(&lights.py[i]) - hy;
-        vf dz = vf::LoadU(&lights.pz[i]) - hz;
+    for (size_t i = 0; i < nLights; i += W) {
+        const vf px = vf::LoadU(lpx + i), py = vf::LoadU(lpy + i), pz = vf::LoadU(lpz + i);
+        vf dx = px - hx, dy = py - hy, dz = pz - hz;
         vf d2 = Fma(dz, dz, Fma(dx, dx, dy * dy));
         // cos_x / |d| = n.d / |d|^2 and cos_y / |d| = -n_y.d / |d|^2: one division, no square
         // root, and each factor stays in range whatever the scene's scale.
         vf inv2 = one / d2;
         vf dotX = Fma(sz, dz, Fma(sx, dx, sy * dy));
-        vf dotY = Fma(vf::LoadU(&lights.nz[i]), dz,
-                      Fma(vf::LoadU(&lights.ny[i]), dy, vf::LoadU(&lights.nx[i]) * dx));
+        vf dotY = Fma(vf::LoadU(lnz + i), dz, Fma(vf::LoadU(lny + i), dy, vf::LoadU(lnx + i) * dx));
         vbool<W> keep = (d2 > zero) & ~(dotX <= zero) & ~(dotY >= zero);
-        uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, lights.n - i)));
+        uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, nLights - i)));
         if (!bits) continue;
         vf g = (dotX * inv2) * ((zero - dotY) * inv2);  // cos_x cos_y / |d|^2
         g = Select(clampV < g, clampV, g) * scaleV;
-        Compact<W>(vf::LoadU(&lights.wx[i]) * g, bits, cx + m);
-        Compact<W>(vf::LoadU(&lights.wy[i]) * g, bits, cy + m);
-        Compact<W>(vf::LoadU(&lights.wz[i]) * g, bits, cz + m);
-        CompactPoints<W>(vf::LoadU(&lights.px[i]), vf::LoadU(&lights.py[i]),
-                         vf::LoadU(&lights.pz[i]), bits, points + m);
+        Compact<W>(vf::LoadU(lwx + i) * g, bits, cx + m);
+        Compact<W>(vf::LoadU(lwy + i) * g, bits, cy + m);
+        Compact<W>(vf::LoadU(lwz + i) * g, bits, cz + m);
+        CompactPoints<W>(px, py, pz, bits, points + m);
         m += size_t(std::popcount(bits));
     }
     // Zero contributions in the padding lanes of the last vector Connect reads.
