@@ -506,7 +506,7 @@ void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
             const uint32_t bits = ((d2 <= keep2) & (bt <= vf::Load(from.z + o))).Bits() & open[v];
             if (bits) n += Gather<N>(from, o, bits, tx + n, ty + n, tz + n, td + n, ti + n);
         }
-        // Padding to RoundUp(n) with one vector store per array (N lanes of slack).
+        // The padding lanes of the last vector, one vector store per array (N lanes of slack).
         const vf zero(0.0f), minusOne(-1.0f);
         zero.StoreU(tx + n);
         zero.StoreU(ty + n);
