@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Thread scaling and the non-visibility cost of the renderer (issue 4): the built-in scene (the
+// Thread scaling and the non-visibility cost of the renderer: the built-in scene (the
 // torus knot in the Cornell box, paper settings: 500 photons, 100 light samples) rendered with
 // exact visibility, with the knot's sphere occluders (double-radius self-shadowing, as `sphocc
 // demo`) and with a visibility that blocks nothing and costs nothing ("none": what every render

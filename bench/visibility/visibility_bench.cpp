@@ -2,7 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Renders one mesh on a floor under a large area light with exact visibility and with sphere
 // visibility (each count, each self-shadow policy, hybrid) and prints time and error against the
-// exact image (issue 4's measurement; results in docs/visibility.md).
+// exact image (the paper's figure 10/11 measurement; results in docs/visibility.md).
 //
 //   visibility_bench [--mesh file.off] [--size 96] [--photons 500] [--light-samples 100]
 //                    [--threads 2] [--spheres 10,25,50,100,250,1000] [--modes all|default]

@@ -47,7 +47,7 @@ class ExactScene {
     // blocked[i] = 1 when the segment org -> org + dir[i] * tfar[i] is blocked in (tnear, tfar[i]).
     void OccludedBatch(const Vec3f& org, std::span<const Vec3f> dirs, std::span<const float> tfar,
                        float tnear, std::span<uint8_t> blocked) const;
-    // Same, but only against one geometry (self-shadowing "exact" mode, issue 4).
+    // Same, but only against one geometry (self-shadowing "exact" mode, paper section 4.2).
     bool OccludedGeometry(uint32_t geomId, const Vec3f& org, const Vec3f& dir, float tnear,
                           float tfar) const;
 

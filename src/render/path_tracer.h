@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // A converged reference: a path tracer with next-event estimation and exact visibility, no clamp,
-// against which the VPL renderer's accuracy is measured (issue 2, "Accuracy").
+// against which the VPL renderer's accuracy is measured (docs/rendering.md, "Accuracy").
 #pragma once
 
 #include <memory>

@@ -27,7 +27,7 @@ struct Camera {
     int height = 256;
 };
 
-// How an object blocks light in the sphere and hybrid visibility modes (issue 4).
+// How an object blocks light in the sphere and hybrid visibility modes (docs/visibility.md).
 enum class OccluderMode { Exact, Spheres, None };
 
 struct SceneObject {

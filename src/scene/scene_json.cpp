@@ -506,7 +506,7 @@ class SceneReader {
                 emission = Vec3OrScalar(*e, Join(op, "emission"), 0.0, 1e9);
             }
 
-            // Occluder (issue 4).
+            // Occluder (paper section 4: exact, spheres or none).
             OccluderMode occluder = OccluderMode::Exact;
             if (const json* oc = Find(o, "occluder")) {
                 std::string mode = String(*oc, Join(op, "occluder"));

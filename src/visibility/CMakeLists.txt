@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
 # The sphere-occluder Visibility back-end and the factory that picks exact / spheres / hybrid
-# (issue 4; paper sections 2 and 4).
+# (paper sections 2 and 4).
 sphocc_module(visibility
     SOURCES visibility_factory.cpp sphere_visibility.cpp sphere_cache.cpp
     HEADERS visibility_factory.h sphere_visibility.h sphere_cache.h

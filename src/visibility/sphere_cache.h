@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// The on-disk cache of generated sphere sets (issue 4): merge trees keyed by mesh content and
+// The on-disk cache of generated sphere sets: merge trees keyed by mesh content and
 // generation parameters, so a second render cuts its count from the cached tree instead of
 // running the paper's section 3 pipeline again. docs/visibility.md describes the files.
 #pragma once

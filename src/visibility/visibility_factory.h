@@ -21,7 +21,7 @@
 
 namespace sphocc {
 
-// Which back-end answers which queries (issue 4, paper figure 10).
+// Which back-end answers which queries (paper figure 10).
 enum class VisibilityMode {
     Exact,    // Embree rays against every object, for every query (MakeExactVisibility)
     Spheres,  // per object: "spheres" objects through their sphere set, "exact" objects through
