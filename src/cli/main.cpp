@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "sphocc 0.1.0");
     app.add_flag("-q,--quiet", gGlobals.quiet, "No progress bar, warnings or informational output");
     app.add_flag("-v,--verbose", gGlobals.verbose, "More informational output");
-    app.footer("Run 'sphocc COMMAND --help' for a command's options. Docs: docs/ in the source tree.");
+    app.footer(
+        "Run 'sphocc COMMAND --help' for a command's options. Docs: docs/ in the source tree.");
 
     auto& registry = Registry();
     std::sort(registry.begin(), registry.end(),

@@ -68,18 +68,17 @@ inline Error MakeError(std::string where, std::string what) {
 // Propagate an error: SPHOCC_TRY(auto x, Foo()); or SPHOCC_TRY_STATUS(Bar());
 #define SPHOCC_CONCAT_INNER(a, b) a##b
 #define SPHOCC_CONCAT(a, b) SPHOCC_CONCAT_INNER(a, b)
-#define SPHOCC_TRY(decl, expr)                                              \
-    auto SPHOCC_CONCAT(_res_, __LINE__) = (expr);                          \
+#define SPHOCC_TRY(decl, expr)                                                          \
+    auto SPHOCC_CONCAT(_res_, __LINE__) = (expr);                                       \
     if (!SPHOCC_CONCAT(_res_, __LINE__)) return SPHOCC_CONCAT(_res_, __LINE__).error(); \
     decl = std::move(SPHOCC_CONCAT(_res_, __LINE__)).value()
-#define SPHOCC_TRY_STATUS(expr)                       \
-    do {                                              \
-        auto _st = (expr);                            \
-        if (!_st) return _st.error();                 \
+#define SPHOCC_TRY_STATUS(expr)       \
+    do {                              \
+        auto _st = (expr);            \
+        if (!_st) return _st.error(); \
     } while (0)
 
-#define CHECK(x) \
-    ((x) ? (void)0 : ::sphocc::CheckFailed(#x, __FILE__, __LINE__))
+#define CHECK(x) ((x) ? (void)0 : ::sphocc::CheckFailed(#x, __FILE__, __LINE__))
 #ifdef NDEBUG
 #define DCHECK(x) ((void)0)
 #else

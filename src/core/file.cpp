@@ -77,8 +77,9 @@ Result<std::string> ReadFile(const fs::path& file, size_t maxBytes) {
     if (!in) return MakeError(file.string(), std::string("cannot open: ") + std::strerror(errno));
     auto size = fs::file_size(file, ec);
     if (!ec && size > maxBytes) {
-        return MakeError(file.string(), "file is " + std::to_string(size) + " bytes, more than the " +
-                                            std::to_string(maxBytes) + "-byte limit");
+        return MakeError(file.string(), "file is " + std::to_string(size) +
+                                            " bytes, more than the " + std::to_string(maxBytes) +
+                                            "-byte limit");
     }
     std::ostringstream ss;
     ss << in.rdbuf();
@@ -92,11 +93,13 @@ Status CheckWritable(const fs::path& file) {
     if (dir.empty()) dir = ".";
     if (file.filename().empty()) return MakeError(file.string(), "output path names no file");
     if (!fs::is_directory(dir, ec)) {
-        return MakeError(file.string(), "cannot write: directory '" + dir.string() + "' does not exist");
+        return MakeError(file.string(),
+                         "cannot write: directory '" + dir.string() + "' does not exist");
     }
     if (fs::is_directory(file, ec)) return MakeError(file.string(), "cannot write: is a directory");
     if (access(dir.c_str(), W_OK) != 0) {
-        return MakeError(file.string(), "cannot write: directory '" + dir.string() + "' is not writable");
+        return MakeError(file.string(),
+                         "cannot write: directory '" + dir.string() + "' is not writable");
     }
     return {};
 }
@@ -120,7 +123,8 @@ Status WriteFileAtomicWith(const fs::path& file,
 Status WriteFileAtomic(const fs::path& file, std::string_view bytes) {
     return WriteFileAtomicWith(file, [&](const fs::path& tmp) -> Status {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) return MakeError(file.string(), std::string("cannot write: ") + std::strerror(errno));
+        if (!out)
+            return MakeError(file.string(), std::string("cannot write: ") + std::strerror(errno));
         out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
         out.flush();
         if (!out) return MakeError(file.string(), "write failed (disk full?)");

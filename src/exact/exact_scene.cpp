@@ -17,13 +17,20 @@ namespace {
 
 const char* EmbreeErrorName(RTCError code) {
     switch (code) {
-        case RTC_ERROR_NONE: return "no error";
-        case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-        case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-        case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-        case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-        case RTC_ERROR_CANCELLED: return "cancelled";
-        default: return "unknown error";
+        case RTC_ERROR_NONE:
+            return "no error";
+        case RTC_ERROR_INVALID_ARGUMENT:
+            return "invalid argument";
+        case RTC_ERROR_INVALID_OPERATION:
+            return "invalid operation";
+        case RTC_ERROR_OUT_OF_MEMORY:
+            return "out of memory";
+        case RTC_ERROR_UNSUPPORTED_CPU:
+            return "unsupported CPU";
+        case RTC_ERROR_CANCELLED:
+            return "cancelled";
+        default:
+            return "unknown error";
     }
 }
 
@@ -73,7 +80,8 @@ Result<ExactScene> ExactScene::Build(std::span<const TriangleMesh* const> meshes
     }
     rtcSetDeviceErrorFunction(impl->device, OnEmbreeError, &impl->errors);
     auto fail = [&](const std::string& what) -> Error {
-        std::string detail = impl->errors.message.empty() ? what : what + ": " + impl->errors.message;
+        std::string detail =
+            impl->errors.message.empty() ? what : what + ": " + impl->errors.message;
         return MakeError("embree", detail);
     };
     RTCBuildQuality q = quality == BuildQuality::High     ? RTC_BUILD_QUALITY_HIGH
@@ -85,12 +93,12 @@ Result<ExactScene> ExactScene::Build(std::span<const TriangleMesh* const> meshes
         if (!geom) return nullptr;
         rtcSetGeometryBuildQuality(geom, q);
         // Embree may read 16 bytes from the last vertex: allocate one float of padding.
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-            mesh.positions.size() + 1));
-        auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
-            mesh.triangles.size()));
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                              RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                              mesh.positions.size() + 1));
+        auto* idx = static_cast<uint32_t*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(uint32_t), mesh.triangles.size()));
         if (!v || !idx) {
             rtcReleaseGeometry(geom);
             return nullptr;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// ExactScene: the only place Embree appears. Exact ray casts and occlusion tests on triangle meshes.
+// ExactScene: the only place Embree appears. Exact ray casts and occlusion tests on triangle
+// meshes.
 #pragma once
 
 #include <cstdint>

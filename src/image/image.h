@@ -23,7 +23,9 @@ struct Image {
     }
     void Set(int x, int y, const Vec3f& c) {
         size_t i = 3 * (size_t(y) * width + x);
-        rgb[i] = c.x; rgb[i + 1] = c.y; rgb[i + 2] = c.z;
+        rgb[i] = c.x;
+        rgb[i + 1] = c.y;
+        rgb[i + 2] = c.z;
     }
 };
 

@@ -39,7 +39,8 @@ class Distribution1D {
     explicit Distribution1D(const std::vector<double>& weights) {
         cdf_.resize(weights.size() + 1);
         cdf_[0] = 0;
-        for (size_t i = 0; i < weights.size(); ++i) cdf_[i + 1] = cdf_[i] + std::max(0.0, weights[i]);
+        for (size_t i = 0; i < weights.size(); ++i)
+            cdf_[i + 1] = cdf_[i] + std::max(0.0, weights[i]);
         total_ = cdf_.back();
     }
     size_t Size() const { return cdf_.empty() ? 0 : cdf_.size() - 1; }
@@ -51,7 +52,10 @@ class Distribution1D {
         size_t lo = 0, hi = Size();
         while (hi - lo > 1) {
             size_t mid = (lo + hi) / 2;
-            if (cdf_[mid] <= target) lo = mid; else hi = mid;
+            if (cdf_[mid] <= target)
+                lo = mid;
+            else
+                hi = mid;
         }
         // Skip zero-weight bins that the search may land on at their left edge.
         while (lo + 1 < Size() && cdf_[lo + 1] <= target) ++lo;

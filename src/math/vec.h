@@ -36,6 +36,8 @@ struct Vec3 {
     constexpr Vec3 operator/(T s) const { return {x / s, y / s, z / s}; }
     constexpr Vec3 operator*(const Vec3& o) const { return {x * o.x, y * o.y, z * o.z}; }
     constexpr Vec3 operator/(const Vec3& o) const { return {x / o.x, y / o.y, z / o.z}; }
+    // Compact one-line operators and helpers, kept as written.
+    // clang-format off
     constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
     constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
     constexpr Vec3& operator*=(T s) { x *= s; y *= s; z *= s; return *this; }
@@ -87,6 +89,7 @@ struct Bounds3 {
     bool Empty() const { return lower.x > upper.x || lower.y > upper.y || lower.z > upper.z; }
     void Extend(const Vec3<T>& p) { lower = Min(lower, p); upper = Max(upper, p); }
     void Extend(const Bounds3& b) { lower = Min(lower, b.lower); upper = Max(upper, b.upper); }
+    // clang-format on
     Vec3<T> Diagonal() const { return upper - lower; }
     Vec3<T> Centre() const { return (lower + upper) * T(0.5); }
 };

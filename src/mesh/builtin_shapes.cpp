@@ -102,7 +102,8 @@ CornellBox CornellBoxGeometry() {
     // The Cornell Program of Computer Graphics' published measurements (millimetres).
     CornellBox box;
     Vec3f inside(278.0f, 274.4f, 279.6f);
-    AddQuadFacing(box.floor, {552.8f, 0, 0}, {0, 0, 0}, {0, 0, 559.2f}, {549.6f, 0, 559.2f}, inside);
+    AddQuadFacing(box.floor, {552.8f, 0, 0}, {0, 0, 0}, {0, 0, 559.2f}, {549.6f, 0, 559.2f},
+                  inside);
     AddQuadFacing(box.ceiling, {556.0f, 548.8f, 0}, {556.0f, 548.8f, 559.2f}, {0, 548.8f, 559.2f},
                   {0, 548.8f, 0}, inside);
     AddQuadFacing(box.backWall, {549.6f, 0, 559.2f}, {0, 0, 559.2f}, {0, 548.8f, 559.2f},
@@ -114,11 +115,11 @@ CornellBox CornellBoxGeometry() {
     // The light, slightly below the ceiling so it is not coplanar with it; front faces down.
     AddQuadFacing(box.light, {343.0f, 548.7f, 227.0f}, {343.0f, 548.7f, 332.0f},
                   {213.0f, 548.7f, 332.0f}, {213.0f, 548.7f, 227.0f}, {278.0f, 0.0f, 279.6f});
-    const Vec3f shortCorners[4] = {{130.0f, 0, 65.0f}, {82.0f, 0, 225.0f}, {240.0f, 0, 272.0f},
-                                   {290.0f, 0, 114.0f}};
+    const Vec3f shortCorners[4] = {
+        {130.0f, 0, 65.0f}, {82.0f, 0, 225.0f}, {240.0f, 0, 272.0f}, {290.0f, 0, 114.0f}};
     box.shortBlock = Block(shortCorners, 165.0f);
-    const Vec3f tallCorners[4] = {{423.0f, 0, 247.0f}, {265.0f, 0, 296.0f}, {314.0f, 0, 456.0f},
-                                  {472.0f, 0, 406.0f}};
+    const Vec3f tallCorners[4] = {
+        {423.0f, 0, 247.0f}, {265.0f, 0, 296.0f}, {314.0f, 0, 456.0f}, {472.0f, 0, 406.0f}};
     box.tallBlock = Block(tallCorners, 330.0f);
     box.floor.name = "floor";
     box.ceiling.name = "ceiling";

@@ -13,8 +13,8 @@ namespace sphocc {
 
 struct SurfaceSample {
     Vec3f position;
-    Vec3f normal;        // unit geometric normal of the triangle, after orientation
-    uint32_t triangle;   // index of the triangle it lies on
+    Vec3f normal;       // unit geometric normal of the triangle, after orientation
+    uint32_t triangle;  // index of the triangle it lies on
 };
 
 // nSamples area-weighted samples, stratified: the samples are placed by a 1D stratified sweep

@@ -32,26 +32,26 @@ enum class OccluderMode { Exact, Spheres, None };
 
 struct SceneObject {
     std::string name;
-    TriangleMesh mesh;                 // world space (transform applied)
-    Transform transform;               // as given, for sphere files in mesh coordinates
-    std::string source;                // "builtin:torus_knot" or the mesh path, for cache keys
-    Vec3f albedo{0.8f};                // two-sided Lambertian reflectance, each in [0, 1]
-    Vec3f emission{0.0f};              // radiance emitted from the front side; 0 = not a light
+    TriangleMesh mesh;     // world space (transform applied)
+    Transform transform;   // as given, for sphere files in mesh coordinates
+    std::string source;    // "builtin:torus_knot" or the mesh path, for cache keys
+    Vec3f albedo{0.8f};    // two-sided Lambertian reflectance, each in [0, 1]
+    Vec3f emission{0.0f};  // radiance emitted from the front side; 0 = not a light
     OccluderMode occluder = OccluderMode::Exact;
-    std::optional<int> nSpheres;       // "spheres": N
-    std::filesystem::path spheresFile; // "spheres_file": sphere set in mesh coordinates
+    std::optional<int> nSpheres;        // "spheres": N
+    std::filesystem::path spheresFile;  // "spheres_file": sphere set in mesh coordinates
     bool IsEmitter() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
 };
 
 struct RenderSettings {
-    int photons = 500;          // photon paths shot from the lights; 0 = direct light only
-    int lightSamples = 100;     // point samples on the emitters per camera sample
-    int spp = 1;                // jittered camera rays per pixel
+    int photons = 500;       // photon paths shot from the lights; 0 = direct light only
+    int lightSamples = 100;  // point samples on the emitters per camera sample
+    int spp = 1;             // jittered camera rays per pixel
     uint64_t seed = 1;
     // Clamp of the VPL geometry term cos*cos/d^2, in 1/(scene unit)^2; <= 0 means "derive from the
     // scene": 1 / (0.05 * bounding diagonal)^2 ... see docs/rendering.md.
     float clamp = 0.0f;
-    int maxBounces = 8;         // photon path length cap (Russian roulette decides before)
+    int maxBounces = 8;  // photon path length cap (Russian roulette decides before)
 };
 
 struct Scene {

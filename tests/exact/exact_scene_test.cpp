@@ -1,16 +1,18 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // ExactScene agrees with a brute-force ray-triangle test on random segments.
+#include "exact/exact_scene.h"
+
 #include <gtest/gtest.h>
 
-#include "exact/exact_scene.h"
 #include "math/rng.h"
 
 namespace sphocc {
 namespace {
 
 // Moller-Trumbore in double: t of the hit in (tnear, tfar), or -1.
-double BruteForceHit(const TriangleMesh& m, const Vec3d& o, const Vec3d& d, double tnear, double tfar) {
+double BruteForceHit(const TriangleMesh& m, const Vec3d& o, const Vec3d& d, double tnear,
+                     double tfar) {
     double best = -1;
     for (const auto& tri : m.triangles) {
         Vec3d a(m.positions[tri[0]]), b(m.positions[tri[1]]), c(m.positions[tri[2]]);

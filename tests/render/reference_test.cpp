@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// The accuracy check of docs/rendering.md: the VPL renderer against the converged path tracer on the
-// Cornell box, region by region (direct light within 2%, full global illumination within 5%).
+// The accuracy check of docs/rendering.md: the VPL renderer against the converged path tracer on
+// the Cornell box, region by region (direct light within 2%, full global illumination within 5%).
 #include <gtest/gtest.h>
 
 #include "render/cornell_scene.h"

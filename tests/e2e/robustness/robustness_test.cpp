@@ -338,7 +338,9 @@ TEST_P(DegenerateGeometry, Spheres) {
     ExpectCleanOutcome(r);
     // Two cubes 1000 apart: almost no calibration line meets them, which once scaled every
     // radius to 0; they must get spheres (uncalibrated, with a warning).
-    if (GetParam() == "far_apart") EXPECT_EQ(r.exitCode, 0);
+    if (GetParam() == "far_apart") {
+        EXPECT_EQ(r.exitCode, 0);
+    }
     if (r.exitCode != 0) {
         EXPECT_TRUE(FilesUnder(out).empty());
         return;
