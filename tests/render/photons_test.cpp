@@ -65,10 +65,8 @@ TEST(Photons, DeterministicAndZeroMeansNone) {
     }
 }
 
-TEST(Photons, EmitterSamplingFollowsAreaTimesRadiance) {
-    // Two unit quads, one 3x as bright: 3/4 of the samples land on the bright one, and the
-    // estimator weight radiance / pdf equals the total weight (area x mean radiance) for both
-    // (grey emitters).
+// Two unit quads in the y = 0 plane, the one at x = 5 three times as bright.
+Scene TwoEmitterQuads() {
     Scene scene;
     TriangleMesh a = Quad(), b = Quad();
     Transform tb;
@@ -76,6 +74,14 @@ TEST(Photons, EmitterSamplingFollowsAreaTimesRadiance) {
     ApplyTransform(b, tb);
     scene.objects.push_back(test::MakeObject("dim", a, Vec3f(0.5f), Vec3f(1.0f)));
     scene.objects.push_back(test::MakeObject("bright", b, Vec3f(0.5f), Vec3f(3.0f)));
+    return scene;
+}
+
+TEST(Photons, EmitterSamplingFollowsAreaTimesRadiance) {
+    // Two unit quads, one 3x as bright: 3/4 of the samples land on the bright one, and the
+    // estimator weight radiance / pdf equals the total weight (area x mean radiance) for both
+    // (grey emitters).
+    Scene scene = TwoEmitterQuads();
     auto rs = PrepareScene(scene);
     ASSERT_TRUE(rs.ok());
     EXPECT_NEAR((*rs)->EmitterWeightTotal(), 4.0, 1e-5);
@@ -140,18 +146,6 @@ TEST(Photons, SpatialOrderIsCoherentPermutation) {
     // Path order: consecutive VPLs are independent points in the box (mean distance ~1.4 for
     // points on the faces of [-1, 1]^3); a space-filling curve through ~4000 points: ~0.05.
     EXPECT_LT(path(sorted), 0.1 * path(original));
-}
-
-// Two unit quads in the y = 0 plane, the one at x = 5 three times as bright (as above).
-Scene TwoEmitterQuads() {
-    Scene scene;
-    TriangleMesh a = Quad(), b = Quad();
-    Transform tb;
-    tb.translate = Vec3f(5.0f, 0.0f, 0.0f);
-    ApplyTransform(b, tb);
-    scene.objects.push_back(test::MakeObject("dim", a, Vec3f(0.5f), Vec3f(1.0f)));
-    scene.objects.push_back(test::MakeObject("bright", b, Vec3f(0.5f), Vec3f(3.0f)));
-    return scene;
 }
 
 // The rotated pattern keeps one point per stratum in each coordinate, for any shift and
