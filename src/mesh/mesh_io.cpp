@@ -172,24 +172,135 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
     return {};
 }
 
+// PLY header declarations, for the structure checks.
+struct PlyScalar {
+    int size = 0;  // bytes
+    bool isFloat = false, isSigned = false;
+};
+struct PlyProperty {
+    bool list = false;
+    PlyScalar count, item;  // a scalar's type is `item`
+};
+struct PlyElement {
+    std::string name;
+    size_t count = 0;
+    std::vector<PlyProperty> properties;
+    int indexList = -1;  // the vertex_indices / vertex_index list property
+};
+
+bool PlyType(std::string_view t, PlyScalar* type) {
+    static const struct {
+        const char* name;
+        PlyScalar type;
+    } kTypes[] = {
+        {"char", {1, false, true}},    {"int8", {1, false, true}},    {"uchar", {1, false, false}},
+        {"uint8", {1, false, false}},  {"short", {2, false, true}},   {"int16", {2, false, true}},
+        {"ushort", {2, false, false}}, {"uint16", {2, false, false}}, {"int", {4, false, true}},
+        {"int32", {4, false, true}},   {"uint", {4, false, false}},   {"uint32", {4, false, false}},
+        {"float", {4, true, true}},    {"float32", {4, true, true}},  {"double", {8, true, true}},
+        {"float64", {8, true, true}}};
+    for (const auto& k : kTypes) {
+        if (t == k.name) {
+            *type = k.type;
+            return true;
+        }
+    }
+    return false;
+}
+
+// An integer of the given PLY type at body[at] (false for floating-point types and negative
+// values).
+bool ReadPlyCount(std::string_view body, size_t at, const PlyScalar& type, bool bigEndian,
+                  uint64_t* value) {
+    if (type.isFloat) return false;
+    uint64_t v = 0;
+    for (int b = 0; b < type.size; ++b) {
+        const int k = bigEndian ? b : type.size - 1 - b;
+        v = v << 8 | static_cast<unsigned char>(body[at + size_t(k)]);
+    }
+    if (type.isSigned && (v >> (8 * type.size - 1)) != 0) return false;
+    *value = v;
+    return true;
+}
+
+// Binary PLY: the body must hold every element the header declares, list counts must be
+// non-negative integers, and face indices must name existing vertices.
+Status CheckPlyBinaryBody(std::string_view body, const std::vector<PlyElement>& elements,
+                          bool bigEndian, const std::string& where) {
+    size_t nVertices = 0;
+    for (const PlyElement& e : elements) {
+        if (e.name == "vertex") nVertices = e.count;
+    }
+    size_t at = 0;
+    auto tooShort = [&](const PlyElement& e, size_t i) {
+        return MakeError(where, "PLY header declares " + std::to_string(e.count) + " " + e.name +
+                                    " elements but the binary body ends in element " +
+                                    std::to_string(i));
+    };
+    for (const PlyElement& e : elements) {
+        // Elements of scalars only: one size check for all of them.
+        bool scalars = true;
+        size_t stride = 0;
+        for (const PlyProperty& p : e.properties) {
+            scalars = scalars && !p.list;
+            stride += size_t(p.item.size);
+        }
+        if (scalars) {
+            if (stride > 0 && e.count > (body.size() - at) / stride) {
+                return tooShort(e, (body.size() - at) / stride);
+            }
+            at += e.count * stride;
+            continue;
+        }
+        for (size_t i = 0; i < e.count; ++i) {
+            for (size_t p = 0; p < e.properties.size(); ++p) {
+                const PlyProperty& prop = e.properties[p];
+                if (!prop.list) {
+                    if (body.size() - at < size_t(prop.item.size)) return tooShort(e, i);
+                    at += size_t(prop.item.size);
+                    continue;
+                }
+                uint64_t n = 0;
+                if (body.size() - at < size_t(prop.count.size)) return tooShort(e, i);
+                if (!ReadPlyCount(body, at, prop.count, bigEndian, &n)) {
+                    return MakeError(where, "PLY " + e.name + " " + std::to_string(i) +
+                                                " has a negative or non-integer list count");
+                }
+                at += size_t(prop.count.size);
+                if (n > (body.size() - at) / size_t(prop.item.size)) return tooShort(e, i);
+                if (int(p) == e.indexList && e.name == "face") {
+                    for (uint64_t j = 0; j < n; ++j) {
+                        uint64_t index = 0;
+                        if (!ReadPlyCount(body, at + j * size_t(prop.item.size), prop.item,
+                                          bigEndian, &index) ||
+                            index >= nVertices) {
+                            return MakeError(where, "PLY face " + std::to_string(i) +
+                                                        " has a vertex index not in [0, " +
+                                                        std::to_string(nVertices) + ")");
+                        }
+                    }
+                }
+                at += size_t(n) * size_t(prop.item.size);
+            }
+        }
+    }
+    return {};
+}
+
 // ASCII PLY: element counts against the body, and face indices against the vertex count.
 Status CheckPlyStructure(const std::string& text, const std::string& where) {
     TokenLines lines(text);
     const auto& tk = lines.tokens;
     if (!lines.Next() || tk[0] != "ply") return {};
-    struct Element {
-        std::string name;
-        size_t count = 0;
-        std::vector<bool> isList;  // per property
-        int indexList = -1;        // the vertex_indices / vertex_index list property
-    };
-    std::vector<Element> elements;
-    bool ascii = false, ended = false;
+    std::vector<PlyElement> elements;
+    bool ascii = false, bigEndian = false, ended = false, badType = false;
+    std::string typeName;
     while (lines.Next()) {
         if (tk[0] == "format") {
             ascii = tk.size() > 1 && tk[1] == "ascii";
+            bigEndian = tk.size() > 1 && tk[1] == "binary_big_endian";
         } else if (tk[0] == "element" && tk.size() >= 3) {
-            Element e;
+            PlyElement e;
             e.name = std::string(tk[1]);
             // assimp reads a malformed count by its leading digits and then crashes
             // (fuzz_mesh; regression case ply_malformed_vertex_count.ply).
@@ -199,12 +310,25 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
             }
             elements.push_back(e);
         } else if (tk[0] == "property" && !elements.empty()) {
-            Element& e = elements.back();
-            bool list = tk.size() > 1 && tk[1] == "list";
-            if (list && tk.size() >= 5 && (tk[4] == "vertex_indices" || tk[4] == "vertex_index")) {
-                e.indexList = int(e.isList.size());
+            PlyElement& e = elements.back();
+            PlyProperty prop;
+            prop.list = tk.size() > 1 && tk[1] == "list";
+            if (prop.list && tk.size() >= 5 &&
+                (tk[4] == "vertex_indices" || tk[4] == "vertex_index")) {
+                e.indexList = int(e.properties.size());
             }
-            e.isList.push_back(list);
+            // The binary layout: sizes of the scalar, or of the list's count and items.
+            if (!badType) {
+                const bool ok = prop.list ? tk.size() >= 4 && PlyType(tk[2], &prop.count) &&
+                                                PlyType(tk[3], &prop.item)
+                                          : tk.size() >= 2 && PlyType(tk[1], &prop.item);
+                if (!ok) {
+                    badType = true;
+                    typeName = std::string(tk.size() >= 2 ? tk[prop.list && tk.size() >= 4 ? 3 : 1]
+                                                          : std::string_view());
+                }
+            }
+            e.properties.push_back(prop);
         } else if (tk[0] == "end_header") {
             ended = true;
             break;
@@ -213,12 +337,20 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
     // Without end_header assimp 5.2 scans on for a very long time (fuzz_mesh; regression case
     // tests/corpus/mesh/ply_no_end_header.ply).
     if (!ended) return MakeError(where, "PLY header has no end_header line");
-    if (!ascii) return {};
+    if (!ascii) {
+        // Assimp 5.2 reads a binary body as the header describes it, past the end of a short
+        // file (fuzz_mesh; regression case binary_ply_garbled_property.ply).
+        if (badType) return MakeError(where, "PLY property type '" + typeName + "' is unknown");
+        size_t body = text.find("end_header");
+        body = body == std::string::npos ? text.size() : text.find('\n', body);
+        body = body == std::string::npos ? text.size() : body + 1;
+        return CheckPlyBinaryBody(std::string_view(text).substr(body), elements, bigEndian, where);
+    }
     size_t nVertices = 0;
-    for (const Element& e : elements) {
+    for (const PlyElement& e : elements) {
         if (e.name == "vertex") nVertices = e.count;
     }
-    for (const Element& e : elements) {
+    for (const PlyElement& e : elements) {
         for (size_t i = 0; i < e.count; ++i) {
             if (!lines.Next()) {
                 return MakeError(where, "PLY header declares " + std::to_string(e.count) + " " +
@@ -227,12 +359,12 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
             }
             // Walk the properties: scalars take one token, lists a count and that many.
             size_t t = 0;
-            for (size_t p = 0; p < e.isList.size(); ++p) {
+            for (size_t p = 0; p < e.properties.size(); ++p) {
                 if (t >= tk.size()) {
                     return MakeError(where, "PLY " + e.name + " " + std::to_string(i) +
                                                 " has fewer values than its properties");
                 }
-                if (!e.isList[p]) {
+                if (!e.properties[p].list) {
                     ++t;
                     continue;
                 }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -119,6 +120,50 @@ TEST(LoadMesh, ObjWithQuadsIsTriangulated) {
     EXPECT_EQ(loaded->NumTriangles(), 2u);
     EXPECT_NEAR(loaded->Area(), 1.0, 1e-6);
     std::filesystem::remove(path);
+}
+
+// Binary PLY in both byte orders: the pre-checks of the body (sizes, list counts, indices)
+// accept a valid file and name the face of a bad index.
+TEST(LoadMesh, BinaryPlyBothByteOrders) {
+    const auto dir = std::filesystem::temp_directory_path();
+    for (bool big : {false, true}) {
+        for (bool badIndex : {false, true}) {
+            std::string file = std::string(big ? "big" : "little") + (badIndex ? "_bad" : "");
+            const auto path = dir / ("sphocc_tet_" + file + ".ply");
+            std::ofstream out(path, std::ios::binary);
+            out << "ply\nformat " << (big ? "binary_big_endian" : "binary_little_endian")
+                << " 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+                   "end_header\n";
+            auto put = [&](uint32_t bits, int bytes) {
+                for (int b = 0; b < bytes; ++b) {
+                    const int shift = 8 * (big ? bytes - 1 - b : b);
+                    out.put(char((bits >> shift) & 0xffu));
+                }
+            };
+            const float v[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+            for (const auto& p : v) {
+                for (float c : p) put(std::bit_cast<uint32_t>(c), 4);
+            }
+            const uint32_t f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, badIndex ? 9u : 3u}};
+            for (const auto& t : f) {
+                put(3, 1);
+                for (uint32_t i : t) put(i, 4);
+            }
+            out.close();
+            auto mesh = LoadMesh(path);
+            if (badIndex) {
+                ASSERT_FALSE(mesh.ok()) << file;
+                EXPECT_NE(mesh.error().Message().find("PLY face 3"), std::string::npos)
+                    << mesh.error().Message();
+            } else {
+                ASSERT_TRUE(mesh.ok()) << file << ": " << mesh.error().Message();
+                EXPECT_EQ(mesh->triangles.size(), 4u);
+                EXPECT_NEAR(SignedVolume(*mesh), 1.0 / 6.0, 1e-6) << file;
+            }
+            std::filesystem::remove(path);
+        }
+    }
 }
 
 TEST(LoadMesh, BadFilesGiveErrorsNamingTheFile) {

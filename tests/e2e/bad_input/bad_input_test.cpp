@@ -118,6 +118,8 @@ std::vector<Case> Cases() {
         // Regression cases found by fuzz/fuzz_mesh, named after what broke.
         MeshFail("ply_no_end_header.ply", {"end_header"}),
         MeshFail("ply_malformed_vertex_count.ply", {"malformed count"}),
+        MeshFail("binary_ply_garbled_property.ply", {"binary body ends"}),
+        MeshFail("binary_ply_index_out_of_range.ply", {"vertex index"}),
         {"mesh_missing_file",
          Spheres("{corpus}/mesh/no_such_mesh.off"),
          Expect::Fail,
