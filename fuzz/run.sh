@@ -5,7 +5,8 @@
 # and runs each for a bounded time from a seed corpus made of tests/corpus and data/.
 # Usage: fuzz/run.sh [seconds-per-target] [target...]   (default 15 s each, all four targets)
 # Environment: SPHOCC_FUZZ_BUILD (build folder, default build-fuzz), SPHOCC_FUZZ_JOBS (build
-# parallelism, default 2). A crash leaves crash-* files in build-fuzz/findings/<target>/ and
+# parallelism, default 2), SPHOCC_FUZZ_SEED (libFuzzer's -seed; unset: a random seed per run, set
+# in CI so that a run explores the same inputs every time). A crash leaves crash-* files in build-fuzz/findings/<target>/ and
 # makes the script exit 1; the summary line per target gives executions per second.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -15,6 +16,8 @@ targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(fuzz_mesh fuzz_scene fuzz_spheres fuzz_delaunay)
 build="${SPHOCC_FUZZ_BUILD:-$here/build-fuzz}"
 jobs="${SPHOCC_FUZZ_JOBS:-2}"
+seed_flag=()
+[ -n "${SPHOCC_FUZZ_SEED:-}" ] && seed_flag=(-seed="$SPHOCC_FUZZ_SEED")
 
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -60,7 +63,7 @@ for t in "${targets[@]}"; do
     if ! (cd "$work" && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
         LSAN_OPTIONS=suppressions="$here/scripts/lsan-suppressions.txt" \
         "$build/fuzz/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-        -max_len=65536 -print_final_stats=1 "$work/corpus" "$seeds/$t" >"$log" 2>&1); then
+        -max_len=65536 -print_final_stats=1 "${seed_flag[@]}" "$work/corpus" "$seeds/$t" >"$log" 2>&1); then
         status=1
         echo "$t: FINDING (see $log and $work/crash-* / timeout-* / oom-*)"
         grep -m5 -E "ERROR|SUMMARY|runtime error" "$log" || true
