@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench_flags.h"
 #include "core/timer.h"
 #include "render/render.h"
 #include "render/render_scene.h"
@@ -32,25 +33,14 @@ double ProcessCpuSeconds() {
 
 int main(int argc, char** argv) {
     int width = 96, height = 96, photons = 500, lightSamples = 100, threads = 0, repeat = 3;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        const std::string flag = argv[i];
-        const int v = std::atoi(argv[i + 1]);
-        if (flag == "--width")
-            width = v;
-        else if (flag == "--height")
-            height = v;
-        else if (flag == "--photons")
-            photons = v;
-        else if (flag == "--light-samples")
-            lightSamples = v;
-        else if (flag == "--threads")
-            threads = v;
-        else if (flag == "--repeat")
-            repeat = v;
-        else {
-            std::fprintf(stderr, "render_bench: unknown flag %s\n", argv[i]);
-            return 2;
-        }
+    if (!bench::ParseFlags(argc, argv, "render_bench",
+                           {{"--width", &width},
+                            {"--height", &height},
+                            {"--photons", &photons},
+                            {"--light-samples", &lightSamples},
+                            {"--threads", &threads},
+                            {"--repeat", &repeat}})) {
+        return 2;
     }
     Scene scene = DemoScene();
     scene.camera.width = width;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_flags.h"
 #include "core/timer.h"
 #include "render/render.h"
 #include "render/render_scene.h"
@@ -52,29 +53,16 @@ int main(int argc, char** argv) {
     int width = 256, height = 256, photons = 500, lightSamples = 100, spheres = 100;
     int threadsMax = 2, repeat = 3;
     std::string only;  // --mode: one of exact, spheres, none (default: all three)
-    for (int i = 1; i + 1 < argc; i += 2) {
-        const std::string flag = argv[i];
-        const int v = std::atoi(argv[i + 1]);
-        if (flag == "--width")
-            width = v;
-        else if (flag == "--height")
-            height = v;
-        else if (flag == "--photons")
-            photons = v;
-        else if (flag == "--light-samples")
-            lightSamples = v;
-        else if (flag == "--spheres")
-            spheres = v;
-        else if (flag == "--threads-max")
-            threadsMax = v;
-        else if (flag == "--repeat")
-            repeat = v;
-        else if (flag == "--mode")
-            only = argv[i + 1];
-        else {
-            std::fprintf(stderr, "render_scaling: unknown flag %s\n", argv[i]);
-            return 2;
-        }
+    if (!bench::ParseFlags(argc, argv, "render_scaling",
+                           {{"--width", &width},
+                            {"--height", &height},
+                            {"--photons", &photons},
+                            {"--light-samples", &lightSamples},
+                            {"--spheres", &spheres},
+                            {"--threads-max", &threadsMax},
+                            {"--repeat", &repeat}},
+                           {{"--mode", &only}})) {
+        return 2;
     }
     Scene scene = DemoScene();
     scene.camera.width = width;
