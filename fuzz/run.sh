@@ -18,6 +18,7 @@ build="${SPHOCC_FUZZ_BUILD:-$here/build-fuzz}"
 jobs="${SPHOCC_FUZZ_JOBS:-2}"
 seed_flag=()
 [ -n "${SPHOCC_FUZZ_SEED:-}" ] && seed_flag=(-seed="$SPHOCC_FUZZ_SEED")
+[ -n "${SPHOCC_FUZZ_RUNS:-}" ] && seed_flag+=(-runs="$SPHOCC_FUZZ_RUNS")
 
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -109,6 +109,15 @@ bool IsFiniteNumber(std::string_view t) {
     return ec == std::errc() && p == t.data() + t.size() && std::isfinite(x);
 }
 
+// A text format must not hold NUL bytes in its first `n` bytes: assimp 5.2's text readers stop
+// at a NUL and then trip their own assertions on the half-read mesh (fuzz_mesh; regression case
+// off_nul_byte.off).
+Status CheckText(std::string_view text, size_t n, const std::string& where) {
+    const size_t nul = text.substr(0, n).find('\0');
+    if (nul == std::string_view::npos) return {};
+    return MakeError(where, "NUL byte at offset " + std::to_string(nul) + " in a text mesh file");
+}
+
 Status CheckOffStructure(const std::string& text, const std::string& where) {
     TokenLines lines(text);
     if (!lines.Next()) return {};
@@ -337,6 +346,10 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
     // Without end_header assimp 5.2 scans on for a very long time (fuzz_mesh; regression case
     // tests/corpus/mesh/ply_no_end_header.ply).
     if (!ended) return MakeError(where, "PLY header has no end_header line");
+    {
+        const size_t headerEnd = text.find("end_header");
+        SPHOCC_TRY_STATUS(CheckText(text, ascii ? text.size() : headerEnd, where));
+    }
     if (!ascii) {
         // Assimp 5.2 reads a binary body as the header describes it, past the end of a short
         // file (fuzz_mesh; regression case binary_ply_garbled_property.ply).
@@ -422,10 +435,14 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         const std::string ext = LowerExtension(file);
         if (ext == ".off" || StartsWithWord(head, "OFF")) {
             SPHOCC_TRY(std::string text, ReadFile(file));
+            SPHOCC_TRY_STATUS(CheckText(text, text.size(), where));
             SPHOCC_TRY_STATUS(CheckOffStructure(text, where));
         } else if (ext == ".ply" || StartsWithWord(head, "ply")) {
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckPlyStructure(text, where));
+        } else if (ext == ".obj") {
+            SPHOCC_TRY(std::string text, ReadFile(file));
+            SPHOCC_TRY_STATUS(CheckText(text, text.size(), where));
         }
     }
 

@@ -120,6 +120,7 @@ std::vector<Case> Cases() {
         MeshFail("ply_malformed_vertex_count.ply", {"malformed count"}),
         MeshFail("binary_ply_garbled_property.ply", {"binary body ends"}),
         MeshFail("binary_ply_index_out_of_range.ply", {"vertex index"}),
+        MeshFail("off_nul_byte.off", {"NUL byte"}),
         {"mesh_missing_file",
          Spheres("{corpus}/mesh/no_such_mesh.off"),
          Expect::Fail,
