@@ -70,7 +70,10 @@ for t in "${targets[@]}"; do
         grep -m5 -E "ERROR|SUMMARY|runtime error" "$log" || true
     fi
     runs=$(grep -m1 -oE "stat::number_of_executed_units: *[0-9]+" "$log" | grep -oE "[0-9]+$" || echo 0)
-    line="$t: $runs executions in ${seconds} s ($((runs / seconds)) exec/s), corpus $(ls "$work/corpus" | wc -l) files"
+    rate=$(grep -m1 -oE "stat::average_exec_per_sec: *[0-9]+" "$log" | grep -oE "[0-9]+$" || echo 0)
+    limit="${seconds} s"
+    [ -n "${SPHOCC_FUZZ_RUNS:-}" ] && limit="$SPHOCC_FUZZ_RUNS inputs (cap ${seconds} s)"
+    line="$t: $runs executions ($rate exec/s), limit $limit, corpus $(ls "$work/corpus" | wc -l) files"
     echo "$line" | tee -a "$summary"
 done
 exit $status
