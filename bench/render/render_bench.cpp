@@ -21,16 +21,6 @@
 
 using namespace sphocc;
 
-namespace {
-// CPU time of the whole process (all threads): on a shared machine wall times include waiting for
-// a core, CPU seconds do not.
-double ProcessCpuSeconds() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-}  // namespace
-
 int main(int argc, char** argv) {
     int width = 96, height = 96, photons = 500, lightSamples = 100, threads = 0, repeat = 3;
     if (!bench::ParseFlags(argc, argv, "render_bench",

@@ -29,12 +29,6 @@ using namespace sphocc;
 
 namespace {
 
-double ProcessCpuSeconds() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
 // Blocks nothing: the renderer's cost without any visibility work.
 class NoVisibility final : public Visibility {
   public:

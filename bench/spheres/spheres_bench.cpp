@@ -25,13 +25,6 @@
 
 using namespace sphocc;
 
-// CPU seconds of the whole process (on a shared machine wall time overstates one thread's work).
-static double CpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
 int main(int argc, char** argv) {
     std::filesystem::path data = SPHOCC_SOURCE_DIR "/../shared/data";
     std::vector<std::string> meshes;
@@ -106,9 +99,9 @@ int main(int argc, char** argv) {
             continue;
         }
         double tLoad = load.Seconds();
-        double cpu0 = CpuSeconds();
+        double cpu0 = ProcessCpuSeconds();
         auto gen = GenerateSpheres(*mesh, params);
-        double cpu = CpuSeconds() - cpu0;
+        double cpu = ProcessCpuSeconds() - cpu0;
         if (!gen) {
             std::fprintf(stderr, "%s\n", gen.error().Message().c_str());
             continue;

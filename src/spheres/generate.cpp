@@ -16,15 +16,6 @@
 #include "spheres/sphere_set.h"
 
 namespace sphocc {
-namespace {
-
-double ProcessCpuSeconds() {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-}  // namespace
 
 SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d) {
     Vec3d u = b - a, v = c - a, w = d - a;
