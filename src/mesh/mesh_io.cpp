@@ -164,6 +164,9 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
             return MakeError(
                 where, "OFF face " + std::to_string(f) + " does not start with a vertex count");
         }
+        // assimp 5.2 skips a face of no vertices but still counts it, and then reads past its
+        // face array when more lines follow (fuzz_mesh; regression case off_face_no_vertices.off).
+        if (k == 0) return MakeError(where, "OFF face " + std::to_string(f) + " has no vertices");
         if (tk.size() < k + 1) {
             return MakeError(where, "OFF face " + std::to_string(f) + " declares " +
                                         std::to_string(k) + " vertices but lists " +
@@ -404,6 +407,33 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
     return {};
 }
 
+// STL: assimp 5.2 takes a file as binary exactly when its size is 84 + 50 x (the triangle count at
+// byte 80), and as ASCII otherwise; an ASCII body goes through its text reader, which must not
+// meet a NUL byte (CheckText). A file that starts like a binary STL (not with "solid") but whose
+// size does not match its triangle count is refused with both numbers.
+Status CheckStlStructure(const std::string& text, const std::string& where) {
+    const size_t size = text.size();
+    if (size >= 84) {
+        uint32_t count = 0;
+        std::memcpy(&count, text.data() + 80, 4);
+        if (uint64_t(count) * 50 + 84 == size) return {};  // binary, sized as declared
+    }
+    size_t start = text.find_first_not_of(" \t\r\n");
+    const bool ascii = start != std::string::npos && text.compare(start, 5, "solid") == 0;
+    if (!ascii) {
+        if (size < 84) {
+            return MakeError(where, "STL file of " + std::to_string(size) +
+                                        " bytes: too short for a binary STL (84-byte header)");
+        }
+        uint32_t count = 0;
+        std::memcpy(&count, text.data() + 80, 4);
+        return MakeError(where, "binary STL header declares " + std::to_string(count) +
+                                    " triangles (" + std::to_string(uint64_t(count) * 50 + 84) +
+                                    " bytes) but the file has " + std::to_string(size) + " bytes");
+    }
+    return CheckText(text, size, where);
+}
+
 std::string LowerExtension(const fs::path& file) {
     std::string ext = file.extension().string();
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -440,6 +470,9 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         } else if (ext == ".ply" || StartsWithWord(head, "ply")) {
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckPlyStructure(text, where));
+        } else if (ext == ".stl") {
+            SPHOCC_TRY(std::string text, ReadFile(file));
+            SPHOCC_TRY_STATUS(CheckStlStructure(text, where));
         } else if (ext == ".obj") {
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckText(text, text.size(), where));

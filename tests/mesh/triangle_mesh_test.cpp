@@ -166,6 +166,53 @@ TEST(LoadMesh, BinaryPlyBothByteOrders) {
     }
 }
 
+// Binary STL: 80-byte header, triangle count, 50 bytes per triangle (normal, 3 vertices, 2 spare
+// bytes). A body that does not match the count is refused before assimp reads it; an ASCII STL
+// with a NUL byte too.
+TEST(LoadMesh, StlBodiesAreCheckedAgainstTheirHeader) {
+    auto binary = [](uint32_t declared, int written) {
+        std::string s(80, ' ');
+        s.append(reinterpret_cast<const char*>(&declared), 4);
+        const float tri[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+        for (int i = 0; i < written; ++i) {
+            s.append(reinterpret_cast<const char*>(tri), sizeof(tri));
+            s.append(2, '\0');
+        }
+        return s;
+    };
+    auto good = TempPath("good_binary.stl");
+    std::ofstream(good, std::ios::binary) << binary(1, 1);
+    auto g = LoadMesh(good);
+    ASSERT_TRUE(g.ok()) << g.error().Message();
+    EXPECT_EQ(g->NumTriangles(), 1u);
+
+    auto shortBody = TempPath("short_binary.stl");
+    std::ofstream(shortBody, std::ios::binary) << binary(100000, 1);
+    auto sb = LoadMesh(shortBody);
+    ASSERT_FALSE(sb.ok());
+    EXPECT_NE(sb.error().Message().find("short_binary.stl"), std::string::npos);
+    EXPECT_NE(sb.error().Message().find("declares 100000 triangles"), std::string::npos)
+        << sb.error().Message();
+
+    auto ascii = TempPath("good_ascii.stl");
+    const std::string text =
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+        "endloop\nendfacet\nendsolid t\n";
+    std::ofstream(ascii, std::ios::binary) << text;
+    auto a = LoadMesh(ascii);
+    ASSERT_TRUE(a.ok()) << a.error().Message();
+    EXPECT_EQ(a->NumTriangles(), 1u);
+
+    auto nul = TempPath("nul_ascii.stl");
+    std::string withNul = text;
+    withNul[text.find("vertex 1")] = '\0';
+    std::ofstream(nul, std::ios::binary) << withNul;
+    auto n = LoadMesh(nul);
+    ASSERT_FALSE(n.ok());
+    EXPECT_NE(n.error().Message().find("NUL byte"), std::string::npos) << n.error().Message();
+    for (auto& p : {good, shortBody, ascii, nul}) std::filesystem::remove(p);
+}
+
 TEST(LoadMesh, BadFilesGiveErrorsNamingTheFile) {
     auto missing = LoadMesh(TempPath("does_not_exist.obj"));
     ASSERT_FALSE(missing.ok());
