@@ -280,6 +280,9 @@ Status CheckPlyBinaryBody(std::string_view body, const std::vector<PlyElement>& 
                 }
                 at += size_t(prop.count.size);
                 if (n > (body.size() - at) / size_t(prop.item.size)) return tooShort(e, i);
+                if (int(p) == e.indexList && e.name == "face" && n == 0) {
+                    return MakeError(where, "PLY face " + std::to_string(i) + " has no vertices");
+                }
                 if (int(p) == e.indexList && e.name == "face") {
                     for (uint64_t j = 0; j < n; ++j) {
                         uint64_t index = 0;
@@ -305,13 +308,36 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
     const auto& tk = lines.tokens;
     if (!lines.Next() || tk[0] != "ply") return {};
     std::vector<PlyElement> elements;
-    bool ascii = false, bigEndian = false, ended = false, badType = false;
+    bool ascii = false, bigEndian = false, ended = false, badType = false, hasFormat = false;
     std::string typeName;
+    // The header is read strictly: assimp 5.2 reads a garbled format name or an unknown header
+    // line its own way, and a body checked under another reading than assimp's is no check
+    // (fuzz_mesh; regression case ply_garbled_format.ply).
+    size_t headerLine = 1;
     while (lines.Next()) {
+        ++headerLine;
         if (tk[0] == "format") {
-            ascii = tk.size() > 1 && tk[1] == "ascii";
-            bigEndian = tk.size() > 1 && tk[1] == "binary_big_endian";
-        } else if (tk[0] == "element" && tk.size() >= 3) {
+            if (tk.size() != 3 || (tk[1] != "ascii" && tk[1] != "binary_little_endian" &&
+                                   tk[1] != "binary_big_endian")) {
+                return MakeError(where, "PLY header line " + std::to_string(headerLine) +
+                                            ": format must be ascii, binary_little_endian or "
+                                            "binary_big_endian with a version");
+            }
+            hasFormat = true;
+            ascii = tk[1] == "ascii";
+            bigEndian = tk[1] == "binary_big_endian";
+        } else if (tk[0] == "comment" || tk[0] == "obj_info") {
+            continue;
+        } else if (tk[0] != "element" && tk[0] != "property" && tk[0] != "end_header") {
+            return MakeError(where, "PLY header line " + std::to_string(headerLine) +
+                                        ": unknown keyword '" + std::string(tk[0]) + "'");
+        } else if (tk[0] == "element" && tk.size() != 3) {
+            return MakeError(where, "PLY header line " + std::to_string(headerLine) +
+                                        ": an element needs a name and a count");
+        } else if (tk[0] == "property" && elements.empty()) {
+            return MakeError(where, "PLY header line " + std::to_string(headerLine) +
+                                        ": a property before any element");
+        } else if (tk[0] == "element") {
             PlyElement e;
             e.name = std::string(tk[1]);
             // assimp reads a malformed count by its leading digits and then crashes
@@ -321,10 +347,15 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
                                             std::string(tk[2]) + "'");
             }
             elements.push_back(e);
-        } else if (tk[0] == "property" && !elements.empty()) {
+        } else if (tk[0] == "property") {
             PlyElement& e = elements.back();
             PlyProperty prop;
             prop.list = tk.size() > 1 && tk[1] == "list";
+            if (tk.size() != (prop.list ? 5u : 3u)) {
+                return MakeError(where, "PLY header line " + std::to_string(headerLine) +
+                                            ": a property needs a type and a name (a list: two "
+                                            "types and a name)");
+            }
             if (prop.list && tk.size() >= 5 &&
                 (tk[4] == "vertex_indices" || tk[4] == "vertex_index")) {
                 e.indexList = int(e.properties.size());
@@ -349,6 +380,7 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
     // Without end_header assimp 5.2 scans on for a very long time (fuzz_mesh; regression case
     // tests/corpus/mesh/ply_no_end_header.ply).
     if (!ended) return MakeError(where, "PLY header has no end_header line");
+    if (!hasFormat) return MakeError(where, "PLY header has no format line");
     {
         const size_t headerEnd = text.find("end_header");
         SPHOCC_TRY_STATUS(CheckText(text, ascii ? text.size() : headerEnd, where));
@@ -388,6 +420,9 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
                 if (!ParseCount(tk[t], &n) || t + 1 + n > tk.size()) {
                     return MakeError(where, "PLY " + e.name + " " + std::to_string(i) +
                                                 " has a list shorter than its count");
+                }
+                if (int(p) == e.indexList && e.name == "face" && n == 0) {
+                    return MakeError(where, "PLY face " + std::to_string(i) + " has no vertices");
                 }
                 if (int(p) == e.indexList && e.name == "face") {
                     for (size_t j = t + 1; j <= t + n; ++j) {

@@ -274,4 +274,46 @@ TEST(SampleSurface, AreaWeightedAndStratified) {
 }
 
 }  // namespace
+
+// PLY headers are read strictly and empty faces refused: fuzz_mesh found a garbled format name
+// plus stray header lines for which assimp read the body differently from the check.
+TEST(LoadMesh, PlyHeadersAreStrictAndFacesNonEmpty) {
+    auto write = [](const std::string& name, const std::string& text) {
+        auto p = TempPath(name);
+        std::ofstream(p, std::ios::binary) << text;
+        return p;
+    };
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                             "property float y\nproperty float z\nelement face 1\n"
+                             "property list uchar int vertex_indices\nend_header\n";
+    const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    auto ok = LoadMesh(write("ok.ply", head + body));
+    ASSERT_TRUE(ok.ok()) << ok.error().Message();
+    struct Case {
+        std::string name, text, expect;
+    };
+    auto replace = [&](std::string s, const std::string& from, const std::string& to) {
+        s.replace(s.find(from), from.size(), to);
+        return s;
+    };
+    const Case cases[] = {
+        {"bad_format.ply", replace(head, "ascii", "binary_little\xc6" "endian") + body, "format"},
+        {"no_format.ply", replace(head, "format ascii 1.0\n", "") + body, "no format line"},
+        {"stray_line.ply", replace(head, "element face", "pr\nelement face") + body,
+         "unknown keyword 'pr'"},
+        {"short_property.ply", replace(head, "property float y", "property float") + body,
+         "property needs"},
+        {"empty_face.ply", head + replace(body, "3 0 1 2", "0"), "face 0 has no vertices"},
+    };
+    for (const Case& c : cases) {
+        auto r = LoadMesh(write(c.name, c.text));
+        ASSERT_FALSE(r.ok()) << c.name;
+        EXPECT_NE(r.error().Message().find(c.expect), std::string::npos)
+            << c.name << ": " << r.error().Message();
+        EXPECT_NE(r.error().Message().find(c.name), std::string::npos) << r.error().Message();
+        std::filesystem::remove(TempPath(c.name));
+    }
+    std::filesystem::remove(TempPath("ok.ply"));
+}
+
 }  // namespace sphocc

@@ -118,10 +118,12 @@ std::vector<Case> Cases() {
         // Regression cases found by fuzz/fuzz_mesh, named after what broke.
         MeshFail("ply_no_end_header.ply", {"end_header"}),
         MeshFail("ply_malformed_vertex_count.ply", {"malformed count"}),
-        MeshFail("binary_ply_garbled_property.ply", {"binary body ends"}),
+        MeshFail("binary_ply_garbled_property.ply", {"unknown keyword"}),
         MeshFail("binary_ply_index_out_of_range.ply", {"vertex index"}),
         MeshFail("off_nul_byte.off", {"NUL byte"}),
         MeshFail("off_face_no_vertices.off", {"no vertices"}),
+        MeshFail("ply_garbled_format.ply", {"format must be"}),
+        MeshFail("binary_ply_empty_faces.ply", {"face 0 has no vertices"}),
         MeshFail("ascii_stl_nul_byte.stl", {"NUL byte"}),
         {"mesh_missing_file",
          Spheres("{corpus}/mesh/no_such_mesh.off"),
