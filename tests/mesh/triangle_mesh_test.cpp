@@ -283,9 +283,10 @@ TEST(LoadMesh, PlyHeadersAreStrictAndFacesNonEmpty) {
         std::ofstream(p, std::ios::binary) << text;
         return p;
     };
-    const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                             "property float y\nproperty float z\nelement face 1\n"
-                             "property list uchar int vertex_indices\nend_header\n";
+    const std::string head =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 1\n"
+        "property list uchar int vertex_indices\nend_header\n";
     const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
     auto ok = LoadMesh(write("ok.ply", head + body));
     ASSERT_TRUE(ok.ok()) << ok.error().Message();
@@ -297,7 +298,12 @@ TEST(LoadMesh, PlyHeadersAreStrictAndFacesNonEmpty) {
         return s;
     };
     const Case cases[] = {
-        {"bad_format.ply", replace(head, "ascii", "binary_little\xc6" "endian") + body, "format"},
+        {"bad_format.ply",
+         replace(head, "ascii",
+                 "binary_little\xc6"
+                 "endian") +
+             body,
+         "format"},
         {"no_format.ply", replace(head, "format ascii 1.0\n", "") + body, "no format line"},
         {"stray_line.ply", replace(head, "element face", "pr\nelement face") + body,
          "unknown keyword 'pr'"},
