@@ -306,7 +306,12 @@ Status CheckPlyBinaryBody(std::string_view body, const std::vector<PlyElement>& 
 Status CheckPlyStructure(const std::string& text, const std::string& where) {
     TokenLines lines(text);
     const auto& tk = lines.tokens;
-    if (!lines.Next() || tk[0] != "ply") return {};
+    // assimp takes a .ply file (or one that starts with "ply") as PLY whatever follows the magic,
+    // so the checks below must not be skipped for a garbled first line (fuzz_mesh; regression
+    // case ply_garbled_magic.ply).
+    if (!lines.Next() || tk.size() != 1 || tk[0] != "ply") {
+        return MakeError(where, "PLY file does not start with a line 'ply'");
+    }
     std::vector<PlyElement> elements;
     bool ascii = false, bigEndian = false, ended = false, badType = false, hasFormat = false;
     std::string typeName;
