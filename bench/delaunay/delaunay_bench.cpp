@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Delaunay3D speed and peak memory on uniform random points and mesh surface samples, single
-// thread, optionally against CGAL's Delaunay_triangulation_3 on the same points.
+// Delaunay3D speed and peak memory on uniform random points and mesh surface samples, optionally
+// against CGAL's Delaunay_triangulation_3 (single thread) on the same points.
 //
 //   delaunay_bench [--sizes 10000,100000,1000000] [--data DIR] [--no-cgal] [--repeat K]
-//                  [--cases uniform,grid,cubefaces,fibsphere,bunny00,knot1]
+//                  [--cases uniform,grid,cubefaces,fibsphere,bunny00,knot1] [--threads T,...]
+//
+// --threads: Delaunay3D's thread counts to run (0 = all cores), each a row; wall_s and cpu_s (all
+// threads) are both reported.
 //
 // Each case runs in a forked child so that its peak RSS (getrusage) is its own.
 #include <sys/resource.h>
@@ -21,6 +24,7 @@
 
 #include "core/timer.h"
 #include "delaunay/delaunay.h"
+#include "delaunay/delaunay_internal.h"
 #include "math/rng.h"
 #include "mesh/surface_sampling.h"
 #include "mesh/triangle_mesh.h"
@@ -97,16 +101,18 @@ double PeakRssMiB() {
 }
 
 // Runs in the child: one library (0 = sphocc, 1 = CGAL), prints one table row.
-void RunCase(const Case& c, int lib, int repeat) {
+void RunCase(const Case& c, int lib, int repeat, int threads) {
     const std::vector<Vec3d> p = MakePoints(c);
     const double rssPoints = PeakRssMiB();
     double best = 1e30, bestCpu = 1e30;
     size_t nTets = 0;
+    detail::DelaunayStats stats;
     for (int r = 0; r < repeat; ++r) {
         Timer timer;
         double cpu0 = CpuSeconds();
         if (lib == 0) {
-            auto d = Delaunay3D(p);
+            stats = {};
+            auto d = detail::Delaunay3DTuned(p, {.threads = threads}, {}, &stats);
             if (!d) {
                 std::fprintf(stderr, "%s\n", d.error().Message().c_str());
                 std::exit(1);
@@ -127,9 +133,14 @@ void RunCase(const Case& c, int lib, int repeat) {
         best = std::min(best, timer.Seconds());
         bestCpu = std::min(bestCpu, CpuSeconds() - cpu0);
     }
-    std::printf("%-8s %-14s %9zu %10zu %9.3f %9.3f %9.0f %9.0f\n", lib == 0 ? "sphocc" : "CGAL",
-                c.name.c_str(), p.size(), nTets, best, bestCpu, PeakRssMiB(),
-                PeakRssMiB() - rssPoints);
+    std::printf("%-8s %-14s %9zu %7d %10zu %9.3f %9.3f %9.0f %9.0f\n", lib == 0 ? "sphocc" : "CGAL",
+                c.name.c_str(), p.size(), lib == 0 ? threads : 1, nTets, best, bestCpu,
+                PeakRssMiB(), PeakRssMiB() - rssPoints);
+    if (lib == 0 && threads != 1)
+        std::printf(
+            "#   in parallel passes %zu of %zu points, %zu rolled back and retried, %zu passes, "
+            "%zu left to one thread\n",
+            stats.parallelInserted, p.size(), stats.postponed, stats.passes, stats.sequentialTail);
     std::fflush(stdout);
 }
 
@@ -141,6 +152,7 @@ int main(int argc, char** argv) {
     bool cgal = true;
     int repeat = 3;
     std::string only;  // comma-separated case names; empty: all
+    std::vector<int> threadCounts = {1};
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--sizes" && i + 1 < argc) {
@@ -151,6 +163,10 @@ int main(int argc, char** argv) {
             data = argv[++i];
         } else if (a == "--cases" && i + 1 < argc) {
             only = "," + std::string(argv[++i]) + ",";
+        } else if (a == "--threads" && i + 1 < argc) {
+            threadCounts.clear();
+            for (char* s = std::strtok(argv[++i], ","); s; s = std::strtok(nullptr, ","))
+                threadCounts.push_back(std::atoi(s));
         } else if (a == "--no-cgal") {
             cgal = false;
         } else if (a == "--repeat" && i + 1 < argc) {
@@ -158,7 +174,7 @@ int main(int argc, char** argv) {
         } else {
             std::fprintf(stderr,
                          "usage: delaunay_bench [--sizes a,b,c] [--data DIR] [--no-cgal] "
-                         "[--repeat K] [--cases a,b]\n");
+                         "[--repeat K] [--cases a,b] [--threads T,...]\n");
             return 2;
         }
     }
@@ -180,18 +196,21 @@ int main(int argc, char** argv) {
         for (size_t n : sizes) cases.push_back({m, path, n});
     }
     std::printf(
-        "# single thread; wall_s, cpu_s = best of %d; peak = process peak RSS, delta = peak minus "
-        "after making the points\n",
+        "# wall_s, cpu_s (all threads) = best of %d; peak = process peak RSS, delta = peak minus "
+        "after making the points; CGAL single thread\n",
         repeat);
-    std::printf("%-8s %-14s %9s %10s %9s %9s %9s %9s\n", "library", "points", "n", "tets", "wall_s",
-                "cpu_s", "peakMiB", "deltaMiB");
+    std::printf("%-8s %-14s %9s %7s %10s %9s %9s %9s %9s\n", "library", "points", "n", "threads",
+                "tets", "wall_s", "cpu_s", "peakMiB", "deltaMiB");
     std::fflush(stdout);
     for (const Case& c : cases) {
         if (!only.empty() && only.find("," + c.name + ",") == std::string::npos) continue;
-        for (int lib = 0; lib < (cgal ? 2 : 1); ++lib) {
+        std::vector<std::pair<int, int>> runs;  // (library, threads)
+        for (int t : threadCounts) runs.push_back({0, t});
+        if (cgal) runs.push_back({1, 1});
+        for (const auto& [lib, threads] : runs) {
             const pid_t pid = fork();
             if (pid == 0) {
-                RunCase(c, lib, c.n >= 1000000 ? 1 : repeat);
+                RunCase(c, lib, c.n >= 1000000 ? 1 : repeat, threads);
                 std::_Exit(0);
             }
             int status = 0;

@@ -18,11 +18,17 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <new>
 #include <string>
+#include <thread>
 
+#include "delaunay/delaunay_internal.h"
+#include "delaunay/huge_pages.h"
 #include "delaunay/predicates.h"
 #include "delaunay/predicates_filter.h"
 #include "delaunay/spatial_sort.h"
@@ -59,6 +65,110 @@ constexpr auto kEdgeOf = [] {
 
 std::string PointName(size_t i) { return "point " + std::to_string(i); }
 
+template <typename T>
+void Release(std::vector<T>& v) {
+    std::vector<T>().swap(v);
+}
+
+// Canonical order (docs/delaunay.md, "Multi-threaded insertion"): the tetrahedralisation is
+// unique, so fixing where each tetrahedron and each vertex of it is stored makes the arrays
+// depend only on the input, not on the insertion order or the thread count.
+//
+// RotateCanonical: the vertices (with their opposite neighbours) rotated by an even permutation,
+// which keeps the orientation: the largest vertex first, the largest of the other three second.
+void RotateCanonical(Quad& v, Quad& nb) {
+    static constexpr int kToFront[4][4] = {{0, 1, 2, 3}, {1, 0, 3, 2}, {2, 3, 0, 1}, {3, 2, 1, 0}};
+    static constexpr int kNext[4] = {0, 2, 3, 1};
+    int m = 0;
+    for (int i = 1; i < 4; ++i)
+        if (v[i] > v[m]) m = i;
+    const int* f = kToFront[m];  // an even permutation taking position m to 0
+    int r = 1;
+    if (v[f[2]] > v[f[r]]) r = 2;
+    if (v[f[3]] > v[f[r]]) r = 3;
+    const int s1 = f[r], s2 = f[kNext[r]], s3 = f[kNext[kNext[r]]];  // a 3-cycle: even
+    v = {v[m], v[s1], v[s2], v[s3]};
+    nb = {nb[m], nb[s1], nb[s2], nb[s3]};
+}
+
+// SortCanonical: the (rotated) tetrahedra sorted by (v0, v1, v2), a counting sort by v0 and an
+// insertion sort of each bucket (about 7 tetrahedra); (v0, v1, v2) is unique, as the two
+// tetrahedra holding a triangle lie on opposite sides of it and only one of them sees it
+// positively oriented in that order. Neighbour ids are mapped through the permutation in place;
+// the arrays are then gathered into new ones (independent loads, which overlap their cache
+// misses: an in-place permutation by cycles was 5x slower), one at a time to bound the peak.
+void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertices) {
+    const size_t nt = tv.size();
+    std::vector<uint32_t> end = detail::HugeVector<uint32_t>(nVertices + 1, 0);
+    for (size_t t = 0; t < nt; ++t) ++end[tv[t][0] + 1];
+    for (size_t v = 1; v <= nVertices; ++v) end[v] += end[v - 1];
+    std::vector<uint32_t> order = detail::HugeVector<uint32_t>(nt);  // new position -> old
+    for (size_t t = 0; t < nt; ++t) order[end[tv[t][0]]++] = uint32_t(t);
+    auto less = [&](uint32_t a, uint32_t b) {
+        const Quad &x = tv[a], &y = tv[b];
+        return x[1] != y[1] ? x[1] < y[1] : x[2] != y[2] ? x[2] < y[2] : x[3] < y[3];
+    };
+    for (size_t v = 0, begin = 0; v < nVertices; ++v) {
+        const size_t stop = end[v];
+        for (size_t k = begin + 1; k < stop; ++k) {
+            const uint32_t x = order[k];
+            size_t j = k;
+            for (; j > begin && less(x, order[j - 1]); --j) order[j] = order[j - 1];
+            order[j] = x;
+        }
+        begin = stop;
+    }
+    Release(end);
+    {
+        std::vector<uint32_t> perm = detail::HugeVector<uint32_t>(nt);  // old position -> new
+        for (size_t k = 0; k < nt; ++k) perm[order[k]] = uint32_t(k);
+        for (Quad& nb : tn)
+            for (uint32_t& u : nb)
+                if (u != kNoTet) u = perm[u];
+    }
+    for (std::vector<Quad>* a : {&tv, &tn}) {
+        std::vector<Quad> sorted = detail::HugeVector<Quad>(nt);
+        for (size_t k = 0; k < nt; ++k) sorted[k] = (*a)[order[k]];
+        a->swap(sorted);
+    }
+}
+
+// How one insertion ended.
+enum class Outcome { kInserted, kDuplicate, kPostponed };
+
+// Per-insertion scratch and allocation state of one inserting thread (the sequential builder has
+// one; a parallel pass one per zone).
+struct Worker {
+    std::vector<uint32_t> free;  // freed tetrahedron slots, reused first
+    uint32_t last = 0;  // a tetrahedron made by the last insertion: where the next walk starts
+    uint32_t rng = 0x9e3779b9u;
+    uint32_t stamp = 0;
+    struct Boundary {
+        Quad v;          // the new tetrahedron: the cavity tet with vertex `face` replaced by q
+        uint32_t outer;  // neighbour code of the tetrahedron outside the cavity
+        int face;        // position of the new point in v
+    };
+    std::vector<uint32_t> cavity, outside, made;
+    std::vector<Boundary> boundary;
+    struct EdgeSlot {
+        uint64_t key = 0;   // the edge's two vertex ids, smaller first
+        uint32_t code = 0;  // the new tetrahedron and face that hold it and q
+        uint32_t stamp = 0;
+    };
+    std::vector<EdgeSlot> edges;
+    // Parallel passes only: unused slots [blockNext, blockEnd) taken from the shared array, the
+    // points to retry, counts.
+    uint32_t blockNext = 0, blockEnd = 0;
+    std::vector<uint32_t> postponed;
+    size_t nDuplicates = 0, nDone = 0;
+    uint32_t NextRandom() {
+        rng ^= rng << 13;
+        rng ^= rng >> 17;
+        rng ^= rng << 5;
+        return rng;
+    }
+};
+
 class Builder {
   public:
     // `points` in insertion order: vertex ids inside the builder are positions in that order, so
@@ -67,45 +177,54 @@ class Builder {
         const size_t expected = 7 * p_.size() + 64;  // about 6.5 tets per point, plus slack
         tv_.reserve(expected);
         tn_.reserve(expected);
-        AdviseHugePages(tv_.data(), tv_.capacity() * sizeof(Quad));
-        AdviseHugePages(tn_.data(), tn_.capacity() * sizeof(Quad));
+        // Huge pages: a million points fill ~200 MiB (see huge_pages.h).
+        detail::AdviseHugePages(tv_.data(), tv_.capacity() * sizeof(Quad));
+        detail::AdviseHugePages(tn_.data(), tn_.capacity() * sizeof(Quad));
     }
 
     // Builds the first tetrahedron from four non-coplanar points and its four infinite
     // neighbours. Returns false when no such four points exist (error text in `why`).
     bool Init(std::string& why, std::vector<uint8_t>& used);
-    void Insert(uint32_t pi);
-    void Finish(Tetrahedralization& out);
+    void Insert(uint32_t pi) {
+        if (InsertT<false>(pi, seq_, 0) == Outcome::kDuplicate) ++nDuplicates;
+    }
+    // Inserts the points of positions [lo, hi) not yet `used` (one BRIO round, ascending Hilbert
+    // keys `keys`) with `threads` threads; see InsertParallel below.
+    void InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& used,
+                        const std::vector<uint64_t>& keys, int threads,
+                        const detail::DelaunayTuning& tuning, detail::DelaunayStats& stats);
+    // Output arrays in canonical order; `group` (or null: the identity) maps each vertex to the
+    // first position of its duplicate group.
+    void Finish(Tetrahedralization& out, const std::vector<uint32_t>* group);
 
     std::vector<uint32_t> rep;  // rep[i]: the inserted vertex point i coincides with
     size_t nDuplicates = 0;
 
   private:
+    using Boundary = Worker::Boundary;
+    using EdgeSlot = Worker::EdgeSlot;
     bool IsInfinite(uint32_t t) const {
         const Quad& v = tv_[t];
         return v[0] == kInf || v[1] == kInf || v[2] == kInf || v[3] == kInf;
     }
     const Vec3d& P(uint32_t v) const { return p_[v]; }
-    // Transparent huge pages for the big arrays: a million points fill ~200 MiB, and 4 KiB page
-    // faults cost more than the predicates. Advice only; harmless where unsupported.
-    static void AdviseHugePages(void* data, size_t bytes) {
-#ifdef MADV_HUGEPAGE
-        constexpr uintptr_t kHuge = uintptr_t(2) << 20;
-        const uintptr_t lo = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-        const uintptr_t hi = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
-        if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-#endif
-    }
-    uint32_t NewTet(const Quad& v) {
-        if (!free_.empty()) {
-            const uint32_t t = free_.back();
-            free_.pop_back();
+    template <bool kPar>
+    uint32_t NewTet(Worker& w, const Quad& v) {
+        if (!w.free.empty()) {
+            const uint32_t t = w.free.back();
+            w.free.pop_back();
             tv_[t] = v;
             return t;
         }
-        tv_.push_back(v);
-        tn_.emplace_back();
-        return uint32_t(tv_.size() - 1);
+        if constexpr (kPar) {
+            const uint32_t t = w.blockNext++;  // Reserve made room
+            tv_[t] = v;
+            return t;
+        } else {
+            tv_.push_back(v);
+            tn_.emplace_back();
+            return uint32_t(tv_.size() - 1);
+        }
     }
     bool InCavity(uint32_t t) const { return tv_[t][0] & kFlag; }
     bool Outside(uint32_t t) const { return tv_[t][1] & kFlag; }
@@ -113,39 +232,39 @@ class Builder {
         tn_[t][i] = u << 2 | uint32_t(j);
         tn_[u][j] = t << 2 | uint32_t(i);
     }
-    uint32_t Locate(uint32_t start, const Vec3d& q);
+    // Parallel passes: a thread may change only tetrahedra whose four vertices all lie in its
+    // zone (flags masked). The infinite vertex counts as in every zone: still no tetrahedron has
+    // three vertices in each of two zones (that would take three finite vertices in each).
+    bool Owned(uint32_t t, uint8_t zone) const {
+        const Quad& v = tv_[t];
+        for (int i = 0; i < 4; ++i) {
+            const uint32_t x = v[i] & kIdMask;
+            if (x == kInf) continue;
+            if (x >= zone_.size() || zone_[x] != zone) return false;
+        }
+        return true;
+    }
+    template <bool kPar>
+    Outcome InsertT(uint32_t pi, Worker& w, uint8_t zone);
+    bool Reserve(Worker& w, size_t extra);
+    void RunZone(uint8_t zone, Worker& w, std::span<const uint32_t> points);
+    uint32_t Locate(uint32_t start, const Vec3d& q, Worker& w);
+    uint32_t LocateOwned(uint32_t start, const Vec3d& q, Worker& w, uint8_t zone);
     uint32_t LocateBruteForce(const Vec3d& q);
     bool ConflictFinite(uint32_t t, const Vec3d& q) const;
     bool Conflict(uint32_t t, const Vec3d& q) const;
-    uint32_t NextRandom() {
-        rng_ ^= rng_ << 13;
-        rng_ ^= rng_ >> 17;
-        rng_ ^= rng_ << 5;
-        return rng_;
-    }
 
     std::vector<Vec3d> p_;
     std::vector<Quad> tv_;  // vertices
     std::vector<Quad> tn_;  // neighbour codes
-    std::vector<uint32_t> free_;
-    uint32_t stamp_ = 0;
-    uint32_t last_ = 0;  // a tetrahedron made by the last insertion: where the next walk starts
-    uint32_t rng_ = 0x9e3779b9u;
-
-    // Per-insertion scratch, kept to avoid allocation.
-    struct Boundary {
-        Quad v;          // the new tetrahedron: the cavity tet with vertex `face` replaced by q
-        uint32_t outer;  // neighbour code of the tetrahedron outside the cavity
-        int face;        // position of the new point in v
-    };
-    std::vector<uint32_t> cavity_, outside_, made_;
-    std::vector<Boundary> boundary_;
-    struct EdgeSlot {
-        uint64_t key = 0;   // the edge's two vertex ids, smaller first
-        uint32_t code = 0;  // the new tetrahedron and face that hold it and q
-        uint32_t stamp = 0;
-    };
-    std::vector<EdgeSlot> edges_;
+    Worker seq_;            // the sequential insertion's state
+    // Parallel passes: zone of each vertex, the zones' workers, the shared array's next free
+    // slot and its end.
+    std::vector<uint8_t> zone_;
+    std::vector<Worker> par_;
+    std::atomic<size_t> top_{0};
+    size_t limit_ = 0;
+    size_t blockSize_ = 4096;
 };
 
 bool Builder::Init(std::string& why, std::vector<uint8_t>& used) {
@@ -209,7 +328,7 @@ bool Builder::Init(std::string& why, std::vector<uint8_t>& used) {
             }
         }
     }
-    last_ = 0;
+    seq_.last = 0;
     return true;
 }
 
@@ -245,7 +364,7 @@ bool Builder::Conflict(uint32_t t, const Vec3d& q) const {
 // even where a fixed face order could cycle) from `start`
 // to a finite tetrahedron whose closure holds q, or to an infinite tetrahedron whose hull face q
 // sees strictly (which is then in conflict with q).
-uint32_t Builder::Locate(uint32_t start, const Vec3d& q) {
+uint32_t Builder::Locate(uint32_t start, const Vec3d& q, Worker& w) {
     uint32_t t = start;
     if (IsInfinite(t)) {
         for (int i = 0; i < 4; ++i)
@@ -256,15 +375,15 @@ uint32_t Builder::Locate(uint32_t start, const Vec3d& q) {
     for (size_t step = 0; step < maxSteps; ++step) {
         if (IsInfinite(t)) return t;
         const Quad& v = tv_[t];
-        const uint32_t r = NextRandom();
+        const uint32_t r = w.NextRandom();
         bool moved = false;
         for (int k = 0; k < 4; ++k) {
             const int i = int((r + uint32_t(k)) & 3u);
             const uint32_t u = tn_[t][i] >> 2;
             if (u == prev) continue;
-            const Vec3d* w[4] = {&P(v[0]), &P(v[1]), &P(v[2]), &P(v[3])};
-            w[i] = &q;
-            if (detail::Orient3DFiltered(*w[0], *w[1], *w[2], *w[3]) < 0) {
+            const Vec3d* x[4] = {&P(v[0]), &P(v[1]), &P(v[2]), &P(v[3])};
+            x[i] = &q;
+            if (detail::Orient3DFiltered(*x[0], *x[1], *x[2], *x[3]) < 0) {
                 prev = t;
                 t = u;
                 moved = true;
@@ -280,10 +399,47 @@ uint32_t Builder::Locate(uint32_t start, const Vec3d& q) {
     return LocateBruteForce(q);
 }
 
+// The same walk inside a parallel pass, from a tetrahedron owned by `zone`: it steps only into
+// owned tetrahedra and gives up (kNoTet) where it would leave the zone. Every tetrahedron it reads
+// is owned or shares a face with an owned one, so no other thread writes it (see InsertParallel).
+uint32_t Builder::LocateOwned(uint32_t start, const Vec3d& q, Worker& w, uint8_t zone) {
+    uint32_t t = start;
+    if (IsInfinite(t)) {
+        for (int i = 0; i < 4; ++i)
+            if (tv_[t][i] == kInf) t = tn_[t][i] >> 2;
+        if (!Owned(t, zone)) return kNoTet;
+    }
+    uint32_t prev = kNoTet;
+    const size_t maxSteps = 4 * tv_.size() + 64;
+    for (size_t step = 0; step < maxSteps; ++step) {
+        if (IsInfinite(t)) return t;
+        const Quad& v = tv_[t];
+        const uint32_t r = w.NextRandom();
+        bool moved = false;
+        for (int k = 0; k < 4; ++k) {
+            const int i = int((r + uint32_t(k)) & 3u);
+            const uint32_t u = tn_[t][i] >> 2;
+            if (u == prev) continue;
+            const Vec3d* x[4] = {&P(v[0]), &P(v[1]), &P(v[2]), &P(v[3])};
+            x[i] = &q;
+            if (detail::Orient3DFiltered(*x[0], *x[1], *x[2], *x[3]) < 0) {
+                if (!Owned(u, zone)) return kNoTet;
+                prev = t;
+                t = u;
+                moved = true;
+                break;
+            }
+        }
+        if (!moved) return t;
+    }
+    return kNoTet;
+}
+
 // Finite tetrahedra first, so that a duplicate of a vertex is found as such.
 uint32_t Builder::LocateBruteForce(const Vec3d& q) {
     for (uint32_t t = 0; t < tv_.size(); ++t) {
-        if (tv_[t][0] == kDead || IsInfinite(t)) continue;
+        // (Slots past the end of a parallel round's taken range are zero: skipped as degenerate.)
+        if (tv_[t][0] == kDead || tv_[t][0] == tv_[t][1] || IsInfinite(t)) continue;
         bool inside = true;
         for (int i = 0; i < 4 && inside; ++i) {
             const Vec3d* w[4] = {&P(tv_[t][0]), &P(tv_[t][1]), &P(tv_[t][2]), &P(tv_[t][3])};
@@ -293,37 +449,69 @@ uint32_t Builder::LocateBruteForce(const Vec3d& q) {
         if (inside) return t;
     }
     for (uint32_t t = 0; t < tv_.size(); ++t)
-        if (tv_[t][0] != kDead && IsInfinite(t) && Conflict(t, q)) return t;
+        if (tv_[t][0] != kDead && tv_[t][0] != tv_[t][1] && IsInfinite(t) && Conflict(t, q))
+            return t;
     CHECK(false);
     return 0;
 }
 
-void Builder::Insert(uint32_t pi) {
+// Parallel passes: makes room for `extra` more new tetrahedra than the cavity frees, from the
+// zone's free list and block, else a new block of the shared array. False when it is full.
+bool Builder::Reserve(Worker& w, size_t extra) {
+    if (w.free.size() + (w.blockEnd - w.blockNext) >= extra) return true;
+    for (uint32_t s = w.blockNext; s < w.blockEnd; ++s) {
+        tv_[s][0] = kDead;
+        w.free.push_back(s);
+    }
+    w.blockNext = w.blockEnd = 0;
+    const size_t size = std::max(blockSize_, extra);
+    const size_t start = top_.fetch_add(size, std::memory_order_relaxed);
+    const size_t end = std::min(start + size, limit_);
+    if (start < end) {
+        w.blockNext = uint32_t(start);
+        w.blockEnd = uint32_t(end);
+    }
+    return w.free.size() + (w.blockEnd - w.blockNext) >= extra;
+}
+
+// One Bowyer-Watson insertion (paper section 3, [Fil96]): locate, cavity, star. With kPar (a
+// parallel pass, HXT scheme) every tetrahedron of the cavity must be owned by `zone`; otherwise the
+// insertion is rolled back (only flags were written) and postponed.
+template <bool kPar>
+Outcome Builder::InsertT(uint32_t pi, Worker& w, uint8_t zone) {
     const Vec3d& q = P(pi);
 
     // Locate.
-    const uint32_t t0 = Locate(last_, q);
+    uint32_t t0;
+    if constexpr (kPar) {
+        t0 = LocateOwned(w.last, q, w, zone);
+        if (t0 == kNoTet) return Outcome::kPostponed;
+    } else {
+        t0 = Locate(w.last, q, w);
+    }
     if (!IsInfinite(t0)) {
         for (uint32_t v : tv_[t0]) {
             if (P(v) == q) {
                 rep[pi] = v;
-                ++nDuplicates;
-                return;
+                return Outcome::kDuplicate;
             }
         }
     }
 
-    // Cavity: breadth-first over the tetrahedra in conflict (cavity_ is the queue). t0 is in
+    // Cavity: breadth-first over the tetrahedra in conflict (cavity is the queue). t0 is in
     // conflict: q lies in its closure but is no vertex, so strictly inside its circumsphere (or
     // beyond its hull face).
-    ++stamp_;
-    cavity_.clear();
-    outside_.clear();
-    boundary_.clear();
-    cavity_.push_back(t0);
+    ++w.stamp;
+    std::vector<uint32_t>& cavity = w.cavity;
+    std::vector<uint32_t>& outside = w.outside;
+    std::vector<Boundary>& boundary = w.boundary;
+    cavity.clear();
+    outside.clear();
+    boundary.clear();
+    cavity.push_back(t0);
     tv_[t0][0] |= kFlag;
-    for (size_t head = 0; head < cavity_.size(); ++head) {
-        const uint32_t t = cavity_[head];
+    for (size_t head = 0; head < cavity.size(); ++head) {
+        const uint32_t t = cavity[head];
         // Load: the four neighbours' vertex words at once, so their cache misses overlap.
         for (int i = 0; i < 4; ++i) __builtin_prefetch(&tv_[tn_[t][i] >> 2]);
         for (int i = 0; i < 4; ++i) {
@@ -333,42 +521,58 @@ void Builder::Insert(uint32_t pi) {
             if (!Outside(u)) {
                 // Test: flags are clear on u here, so the predicates see plain ids.
                 if (Conflict(u, q)) {
+                    if constexpr (kPar) {
+                        if (!Owned(u, zone)) {
+                            // Roll back: clear the flags, nothing else was written.
+                            for (uint32_t c : cavity) tv_[c][0] &= kIdMask;
+                            for (uint32_t o : outside) tv_[o][1] &= kIdMask;
+                            return Outcome::kPostponed;
+                        }
+                    }
                     tv_[u][0] |= kFlag;
-                    cavity_.push_back(u);
+                    cavity.push_back(u);
                     continue;
                 }
                 tv_[u][1] |= kFlag;
-                outside_.push_back(u);
+                outside.push_back(u);
             }
             Boundary b{tv_[t], code, i};
             b.v[0] &= kIdMask;
             b.v[i] = pi;
-            boundary_.push_back(b);
+            boundary.push_back(b);
         }
     }
-    for (uint32_t u : outside_) tv_[u][1] &= kIdMask;
+    for (uint32_t u : outside) tv_[u][1] &= kIdMask;
+    if constexpr (kPar) {
+        if (boundary.size() > cavity.size() && !Reserve(w, boundary.size() - cavity.size())) {
+            for (uint32_t c : cavity) tv_[c][0] &= kIdMask;
+            return Outcome::kPostponed;
+        }
+    }
 
     // Star: one new tetrahedron per boundary face, reusing the cavity's slots.
-    for (uint32_t t : cavity_) {
+    for (uint32_t t : cavity) {
         tv_[t][0] = kDead;
-        free_.push_back(t);
+        w.free.push_back(t);
     }
-    made_.clear();
-    for (const Boundary& b : boundary_) {
-        const uint32_t t = NewTet(b.v);
+    std::vector<uint32_t>& made = w.made;
+    made.clear();
+    for (const Boundary& b : boundary) {
+        const uint32_t t = NewTet<kPar>(w, b.v);
         Link(t, b.face, b.outer >> 2, int(b.outer & 3u));
-        made_.push_back(t);
+        made.push_back(t);
     }
 
     // Neighbour linking among the new tetrahedra: the face opposite vertex k (k != the new
     // point) holds q and a boundary edge; each boundary edge is in exactly two boundary faces.
-    const size_t nKeys = 3 * boundary_.size();
+    const size_t nKeys = 3 * boundary.size();
     const size_t cap = std::bit_ceil(std::max<size_t>(2 * nKeys, 64));
-    if (edges_.size() < cap) edges_.assign(cap, EdgeSlot{});
+    if (w.edges.size() < cap) w.edges.assign(cap, EdgeSlot{});
     const size_t mask = cap - 1;
-    for (size_t m = 0; m < made_.size(); ++m) {
-        const uint32_t t = made_[m];
-        const int f = boundary_[m].face;
+    const uint32_t stamp = w.stamp;
+    for (size_t m = 0; m < made.size(); ++m) {
+        const uint32_t t = made[m];
+        const int f = boundary[m].face;
         const Quad& v = tv_[t];
         for (int j = 0; j < 3; ++j) {
             const int k = kOtherThan[f][j];
@@ -378,9 +582,9 @@ void Builder::Insert(uint32_t pi) {
             const uint64_t key = uint64_t(lo) << 32 | hi;
             size_t h = size_t((key * 0x9e3779b97f4a7c15ull) >> 40) & mask;
             while (true) {
-                EdgeSlot& slot = edges_[h];
-                if (slot.stamp != stamp_) {
-                    slot = {key, t << 2 | uint32_t(k), stamp_};
+                EdgeSlot& slot = w.edges[h];
+                if (slot.stamp != stamp) {
+                    slot = {key, t << 2 | uint32_t(k), stamp};
                     break;
                 }
                 if (slot.key == key) {
@@ -391,28 +595,195 @@ void Builder::Insert(uint32_t pi) {
             }
         }
     }
-    last_ = made_.back();
+    w.last = made.back();
+    return Outcome::kInserted;
 }
 
-void Builder::Finish(Tetrahedralization& out) {
+// One zone's points in one parallel pass, in their (Hilbert) order.
+void Builder::RunZone(uint8_t zone, Worker& w, std::span<const uint32_t> points) {
+    w.postponed.clear();
+    w.nDuplicates = w.nDone = 0;
+    bool lastOk = w.last != kNoTet;
+    for (size_t k = 0; k < points.size(); ++k) {
+        const uint32_t pi = points[k];
+        if (!lastOk) {
+            w.postponed.push_back(pi);
+            continue;
+        }
+        const Outcome o = InsertT<true>(pi, w, zone);
+        if (o == Outcome::kPostponed) {
+            w.postponed.push_back(pi);
+        } else {
+            ++w.nDone;
+            if (o == Outcome::kDuplicate) ++w.nDuplicates;
+        }
+    }
+}
+
+// Parallel insertion of one BRIO round (after Marot, Pellerin, Remacle, "One machine, one minute,
+// three billion tetrahedra", 2019). Each pass splits the points left into zones: contiguous
+// ranges of Hilbert keys with about equal numbers of points; every vertex (of this round or an
+// earlier one) belongs to the zone its key falls in. A zone's thread changes only tetrahedra whose
+// four vertices are all in its zone, and reads only those and their face neighbours (which have
+// three vertices in its zone). Another thread writes a tetrahedron only when three of its vertices
+// are in that thread's zone (its cavity, the outside layer it flags and links to), so no
+// tetrahedron is read by one thread while another writes it: no locks, no atomics but the slot
+// counter. An insertion whose walk or cavity leaves the zone is rolled back and postponed. The
+// zone borders move by half a zone between passes, so points postponed at a border lie inside a
+// zone in the next one; what is left after the passes (and points beyond the hull: infinite
+// tetrahedra are in no zone) is inserted on one thread. The result is the unique Delaunay
+// tetrahedralisation under the symbolic perturbation, whatever the order; Finish sorts it.
+void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& used,
+                             const std::vector<uint64_t>& keys, int threads,
+                             const detail::DelaunayTuning& tuning, detail::DelaunayStats& stats) {
+    blockSize_ = std::max<size_t>(tuning.blockSize, 64);
+    std::vector<uint32_t> left;
+    left.reserve(hi - lo);
+    for (size_t k = lo; k < hi; ++k)
+        if (!used[k]) left.push_back(uint32_t(k));
+    const size_t minChunk = std::max<size_t>(tuning.minChunk, 1);
+    const size_t maxZones =
+        std::min<size_t>(250, size_t(threads) * size_t(std::max(tuning.zonesPerThread, 1)));
+    zone_.assign(hi, 0xff);
+    // Room for the round's new tetrahedra: the shared array grows once, within its capacity (no
+    // reallocation while threads run); slots past top_ are unused until the round ends. A zone
+    // that finds it full postpones its points.
+    const size_t size = tv_.size();
+    top_.store(size, std::memory_order_relaxed);
+    limit_ = std::max(
+        size, std::min(tv_.capacity(), size + 8 * left.size() + (maxZones + 1) * blockSize_));
+    tv_.resize(limit_);
+    tn_.resize(limit_);
+    std::vector<uint64_t> border;    // ascending keys: zone z is [border[z-1], border[z])
+    std::vector<size_t> chunkStart;  // zone z's points: left[chunkStart[z], [z + 1])
+    std::vector<uint32_t> next;
+    for (int pass = 0; pass < tuning.maxPasses; ++pass) {
+        const size_t m = left.size();
+        const size_t nz = std::min(maxZones, m / minChunk);
+        if (nz < 2) break;
+        // Borders at equal counts; odd passes shifted by half a zone (nz + 1 zones, the end
+        // ones half size).
+        border.clear();
+        for (size_t z = 1; z <= nz; ++z) {
+            const size_t at = pass % 2 == 0 ? z * m / nz : (2 * z - 1) * m / (2 * nz);
+            if (at >= m) break;
+            if (at > 0) border.push_back(keys[left[at]]);
+        }
+        const size_t zones = border.size() + 1;
+        for (size_t v = 0; v < hi; ++v)
+            zone_[v] =
+                uint8_t(std::upper_bound(border.begin(), border.end(), keys[v]) - border.begin());
+        chunkStart.assign(zones + 1, m);
+        chunkStart[0] = 0;
+        for (size_t z = 1; z < zones; ++z)
+            chunkStart[z] =
+                size_t(std::lower_bound(left.begin(), left.end(), border[z - 1],
+                                        [&](uint32_t pi, uint64_t key) { return keys[pi] < key; }) -
+                       left.begin());
+        if (par_.size() < zones) par_.resize(zones);
+        // Starting tetrahedra, found on this thread: where the zone's middle point lies, or an
+        // owned tetrahedron near it; none (the zone waits for the next pass) if there is none.
+        for (size_t z = 0; z < zones; ++z) {
+            Worker& w = par_[z];
+            w.last = kNoTet;
+            if (chunkStart[z] == chunkStart[z + 1]) continue;
+            const uint32_t mid = left[(chunkStart[z] + chunkStart[z + 1]) / 2];
+            const uint32_t t = Locate(seq_.last, P(mid), seq_);
+            std::vector<uint32_t> near = {t};
+            for (size_t k = 0; k < near.size() && k < 64; ++k) {
+                if (!IsInfinite(near[k]) && Owned(near[k], uint8_t(z))) {
+                    w.last = near[k];
+                    break;
+                }
+                for (int i = 0; i < 4; ++i) near.push_back(tn_[near[k]][i] >> 2);
+            }
+        }
+
+        const int nThreads = int(std::min<size_t>(size_t(threads), zones));
+        std::atomic<size_t> nextZone{0};
+        std::exception_ptr failure;
+        std::mutex failureMutex;
+        auto work = [&] {
+            try {
+                for (size_t z; (z = nextZone.fetch_add(1)) < zones;)
+                    RunZone(
+                        uint8_t(z), par_[z],
+                        std::span(left).subspan(chunkStart[z], chunkStart[z + 1] - chunkStart[z]));
+            } catch (...) {
+                std::lock_guard lock(failureMutex);
+                failure = std::current_exception();
+                nextZone.store(zones);
+            }
+        };
+        {
+            std::vector<std::thread> pool;
+            for (int i = 1; i < nThreads; ++i) pool.emplace_back(work);
+            work();
+            for (std::thread& t : pool) t.join();
+        }
+        if (failure) std::rethrow_exception(failure);
+
+        next.clear();
+        size_t done = 0;
+        for (size_t z = 0; z < zones; ++z) {
+            Worker& w = par_[z];
+            next.insert(next.end(), w.postponed.begin(), w.postponed.end());
+            nDuplicates += w.nDuplicates;
+            done += w.nDone;
+            if (w.nDone > 0) seq_.last = w.last;
+        }
+        stats.passes++;
+        stats.parallelInserted += done;
+        stats.postponed += next.size();
+        left.swap(next);
+        if (done == 0) break;
+    }
+    // Unused slots back to the free lists, the array shrinks to what was taken, and the free
+    // slots go to the sequential builder.
+    for (Worker& w : par_) {
+        for (uint32_t s = w.blockNext; s < w.blockEnd; ++s) {
+            tv_[s][0] = kDead;
+            w.free.push_back(s);
+        }
+        w.blockNext = w.blockEnd = 0;
+    }
+    const size_t top = std::min(top_.load(), limit_);
+    tv_.resize(top);
+    tn_.resize(top);
+    for (Worker& w : par_) {
+        seq_.free.insert(seq_.free.end(), w.free.begin(), w.free.end());
+        w.free.clear();
+    }
+    stats.sequentialTail += left.size();
+    for (uint32_t pi : left) Insert(pi);
+}
+
+void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group) {
     const size_t nt = tv_.size();
     // New ids for the finite tetrahedra, kNoTet for infinite and freed ones.
-    std::vector<uint32_t> id(nt, kNoTet);
+    std::vector<uint32_t> id = detail::HugeVector<uint32_t>(nt, kNoTet);
     uint32_t nFinite = 0;
     for (size_t t = 0; t < nt; ++t)
         if (tv_[t][0] != kDead && !IsInfinite(uint32_t(t))) id[t] = nFinite++;
-    free_ = {};
-    // Compact in place (id[t] <= t), turning neighbour codes into tetrahedron ids.
+    seq_.free = {};
+    par_ = {};
+    // Compact in place (id[t] <= t), turning neighbour codes into tetrahedron ids, duplicates into
+    // the first of their group, and rotating each tetrahedron to its canonical vertex order.
     for (size_t t = 0; t < nt; ++t) {
         const uint32_t nid = id[t];
         if (nid == kNoTet) continue;
-        Quad nb;
+        Quad v = tv_[t], nb;
         for (int i = 0; i < 4; ++i) nb[i] = id[tn_[t][i] >> 2];
-        tv_[nid] = tv_[t];
+        if (group)
+            for (uint32_t& x : v) x = (*group)[x];
+        RotateCanonical(v, nb);
+        tv_[nid] = v;
         tn_[nid] = nb;
     }
+    Release(id);
     tv_.resize(nFinite);
     tn_.resize(nFinite);
+    SortCanonical(tv_, tn_, p_.size());
     out.tets = std::move(tv_);
     out.neighbours = std::move(tn_);
 }
@@ -421,7 +792,9 @@ void Builder::Finish(Tetrahedralization& out) {
 
 namespace {
 
-Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOptions& options) {
+Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOptions& options,
+                                 const detail::DelaunayTuning& tuning,
+                                 detail::DelaunayStats& stats) {
     const size_t n = points.size();
     // Validate: the predicates are exact only inside their coordinate range (predicates.h).
     if (n > kMaxPoints) {
@@ -447,40 +820,72 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
                          "degenerate input: fewer than four points (" + std::to_string(n) + ")");
     }
 
+    int threads = options.threads;
+    if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min(threads, 64);
+    // Parallel rounds need the BRIO rounds and the Hilbert keys.
+    const bool parallel = threads > 1 && options.spatialSort;
     std::vector<uint32_t> order;
+    std::vector<uint64_t> keys;
     if (options.spatialSort) {
-        order = SpatialOrder(points, true, 0);
+        order = SpatialOrder(points, true, 0, parallel ? &keys : nullptr);
     } else {
-        order.resize(n);
+        detail::AssignHuge(order, n);
         for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
     }
 
-    std::vector<Vec3d> sorted(n);
+    std::vector<Vec3d> sorted = detail::HugeVector<Vec3d>(n);
     for (size_t k = 0; k < n; ++k) sorted[k] = points[order[k]];
     Builder builder(std::move(sorted));
-    builder.rep.resize(n);
+    detail::AssignHuge(builder.rep, n);
     for (size_t k = 0; k < n; ++k) builder.rep[k] = uint32_t(k);
-    std::vector<uint8_t> used(n, 0);
+    std::vector<uint8_t> used = detail::HugeVector<uint8_t>(n, 0);
     std::string why;
     if (!builder.Init(why, used)) return MakeError("Delaunay3D", why);
 
-    // Insert (section 3: Bowyer-Watson), in spatial order.
-    for (uint32_t k = 0; k < n; ++k)
-        if (!used[k]) builder.Insert(k);
+    // Insert (section 3: Bowyer-Watson), in spatial order: the first rounds on this thread, the
+    // later ones in parallel when asked.
+    if (parallel) {
+        const std::vector<size_t> rounds = BrioRoundStarts(n);
+        for (size_t r = 0; r + 1 < rounds.size(); ++r) {
+            const size_t lo = rounds[r], hi = rounds[r + 1];
+            if (lo >= tuning.parallelFrom && hi - lo >= 2 * tuning.minChunk) {
+                builder.InsertParallel(lo, hi, used, keys, threads, tuning, stats);
+            } else {
+                for (size_t k = lo; k < hi; ++k)
+                    if (!used[k]) builder.Insert(uint32_t(k));
+            }
+        }
+    } else {
+        for (uint32_t k = 0; k < n; ++k)
+            if (!used[k]) builder.Insert(k);
+    }
+    Release(keys);
+    Release(used);
 
+    // Duplicates: the kept copy of a point is the one inserted first, which in parallel rounds
+    // depends on timing; the tetrahedra take the first position of the group instead.
+    const std::vector<uint32_t>& rep = builder.rep;  // by insertion position
+    std::vector<uint32_t> group;                     // position -> first position of its group
+    if (builder.nDuplicates > 0) {
+        detail::AssignHuge(group, n);
+        for (size_t k = 0; k < n; ++k) group[k] = uint32_t(k);
+        for (size_t k = 0; k < n; ++k) group[rep[k]] = std::min(group[rep[k]], uint32_t(k));
+        for (size_t k = 0; k < n; ++k) group[k] = group[rep[k]];
+    }
     Tetrahedralization out;
-    builder.Finish(out);
+    builder.Finish(out, group.empty() ? nullptr : &group);
     out.nDuplicates = builder.nDuplicates;
 
-    // Back to input indices. The kept copy of a duplicated point is the one inserted first;
-    // report the smallest input index of each group instead, in the tetrahedra too.
-    const std::vector<uint32_t>& rep = builder.rep;  // by insertion position
-    std::vector<uint32_t> canon(n);                  // insertion position -> input index
+    // Back to input indices; duplicates to the smallest input index of their group.
+    std::vector<uint32_t> canon =
+        detail::HugeVector<uint32_t>(n);  // first position of a group -> input index
     for (size_t k = 0; k < n; ++k) canon[k] = order[k];
-    if (out.nDuplicates > 0)
-        for (size_t k = 0; k < n; ++k) canon[rep[k]] = std::min(canon[rep[k]], order[k]);
-    out.representative.resize(n);
-    for (size_t k = 0; k < n; ++k) out.representative[order[k]] = canon[rep[k]];
+    if (!group.empty())
+        for (size_t k = 0; k < n; ++k) canon[group[k]] = std::min(canon[group[k]], order[k]);
+    detail::AssignHuge(out.representative, n);
+    for (size_t k = 0; k < n; ++k)
+        out.representative[order[k]] = canon[group.empty() ? k : group[k]];
     for (auto& t : out.tets)
         for (uint32_t& v : t) v = canon[v];
     return out;
@@ -490,9 +895,17 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
 
 Result<Tetrahedralization> Delaunay3D(std::span<const Vec3d> points,
                                       const DelaunayOptions& options) {
+    return detail::Delaunay3DTuned(points, options, detail::DelaunayTuning{});
+}
+
+Result<Tetrahedralization> detail::Delaunay3DTuned(std::span<const Vec3d> points,
+                                                   const DelaunayOptions& options,
+                                                   const DelaunayTuning& tuning,
+                                                   DelaunayStats* stats) {
     // About 300 bytes per point at the peak; a failed allocation is an error, not a crash.
+    DelaunayStats ignored;
     try {
-        return Build(points, options);
+        return Build(points, options, tuning, stats ? *stats : ignored);
     } catch (const std::bad_alloc&) {
         return MakeError("Delaunay3D",
                          "out of memory for " + std::to_string(points.size()) + " points");

@@ -18,7 +18,8 @@ inline constexpr uint32_t kNoTet = 0xffffffffu;
 
 struct Tetrahedralization {
     // Finite tetrahedra, indices into the INPUT point array, positively oriented
-    // (orient3d(p0,p1,p2,p3) > 0 in the convention documented in predicates.h).
+    // (orient3d(p0,p1,p2,p3) > 0 in the convention documented in predicates.h). The order of the
+    // tetrahedra and of each one's vertices is canonical: it depends only on the input points.
     std::vector<std::array<uint32_t, 4>> tets;
     // neighbours[t][i] = the tetrahedron across the face opposite tets[t][i], or kNoTet when that
     // face lies on the convex hull.
@@ -30,6 +31,9 @@ struct Tetrahedralization {
 
 struct DelaunayOptions {
     bool spatialSort = true;  // BRIO/Hilbert order before insertion
+    // Threads for the later insertion rounds (0: all cores). The result is the same, bit for bit,
+    // for every value: the tetrahedra are sorted into a canonical order at the end.
+    int threads = 1;
 };
 
 // Preconditions: every coordinate finite (else an Error naming the first bad index). Fewer than

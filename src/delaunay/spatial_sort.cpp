@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "delaunay/huge_pages.h"
 #include "math/rng.h"
 
 namespace sphocc {
@@ -85,7 +86,23 @@ void SortRange(std::vector<uint64_t>& v, std::vector<uint64_t>& tmp, size_t lo, 
 
 }  // namespace
 
-std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uint64_t seed) {
+// The round rule below (the last 3/4 form the final round, recursively down to 64 points).
+constexpr size_t kMinRound = 64;
+
+std::vector<size_t> BrioRoundStarts(size_t n) {
+    std::vector<size_t> starts = {n};
+    size_t hi = n;
+    while (hi > kMinRound) {
+        hi = hi / 4;
+        starts.push_back(hi);
+    }
+    if (starts.back() != 0) starts.push_back(0);
+    std::reverse(starts.begin(), starts.end());
+    return starts;
+}
+
+std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uint64_t seed,
+                                   std::vector<uint64_t>* keys) {
     const size_t n = points.size();
     CHECK(n <= kIndexMask + 1);
     Bounds3d bounds;
@@ -96,7 +113,7 @@ std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uin
     const double scale = (cells - 1.0) / extent;
 
     // Keys in input order (sequential reads of the points), then the shuffle.
-    std::vector<uint64_t> key(n);
+    std::vector<uint64_t> key = detail::HugeVector<uint64_t>(n);
     for (size_t i = 0; i < n; ++i) {
         const Vec3d& p = points[i];
         auto cell = [&](double v, double lo) {
@@ -107,7 +124,7 @@ std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uin
                                cell(p.z, bounds.lower.z), kBits)
                  << kIndexBits;
     }
-    std::vector<uint32_t> order(n);
+    std::vector<uint32_t> order = detail::HugeVector<uint32_t>(n);
     std::iota(order.begin(), order.end(), 0u);
     if (brio && n > 1) {
         Rng rng(seed, 0x5ba7u);
@@ -116,11 +133,11 @@ std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uin
             std::swap(order[i], order[j]);
         }
     }
-    std::vector<uint64_t> keyed(n), tmp(n);
+    std::vector<uint64_t> keyed = detail::HugeVector<uint64_t>(n);
+    std::vector<uint64_t> tmp = detail::HugeVector<uint64_t>(n);
     for (size_t i = 0; i < n; ++i) keyed[i] = key[order[i]] | order[i];
     key = {};
     if (brio) {
-        constexpr size_t kMinRound = 64;
         size_t hi = n;
         while (hi > kMinRound) {
             const size_t lo = hi / 4;
@@ -132,6 +149,10 @@ std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uin
         SortRange(keyed, tmp, 0, n);
     }
     for (size_t i = 0; i < n; ++i) order[i] = uint32_t(keyed[i] & kIndexMask);
+    if (keys) {
+        detail::AssignHuge(*keys, n);
+        for (size_t i = 0; i < n; ++i) (*keys)[i] = keyed[i] >> kIndexBits;
+    }
     return order;
 }
 

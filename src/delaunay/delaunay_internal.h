@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Internal knobs of the parallel Delaunay insertion, for tests and benchmarks (not installed).
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include "delaunay/delaunay.h"
+
+namespace sphocc::detail {
+
+struct DelaunayTuning {
+    // Rounds of the insertion order that start before this many points run on one thread.
+    size_t parallelFrom = 10000;
+    // Fewest points per zone of a parallel pass; a round with fewer than two zones' worth of
+    // points left finishes on one thread.
+    size_t minChunk = 4096;
+    // Zones per thread in one pass (more zones: smaller ones, more conflicts at their borders).
+    int zonesPerThread = 1;
+    // Parallel passes per round before the rest is inserted on one thread.
+    int maxPasses = 6;
+    // Slots a zone takes from the shared tetrahedron array at a time.
+    size_t blockSize = 4096;
+};
+
+struct DelaunayStats {
+    size_t parallelInserted = 0;  // points inserted (or found duplicate) in parallel passes
+    size_t postponed = 0;         // insertions rolled back and retried later
+    size_t passes = 0;            // parallel passes
+    size_t sequentialTail = 0;    // points of parallel rounds left to one thread
+};
+
+Result<Tetrahedralization> Delaunay3DTuned(std::span<const Vec3d> points,
+                                           const DelaunayOptions& options,
+                                           const DelaunayTuning& tuning,
+                                           DelaunayStats* stats = nullptr);
+
+}  // namespace sphocc::detail
