@@ -122,9 +122,13 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
     TokenLines lines(text);
     if (!lines.Next()) return {};
     std::string_view magic = lines.tokens[0];
+    // assimp 5.2 takes the first line of a .off file as the header whatever it holds (a file
+    // without the keyword loses its counts line and can crash the reader: fuzz_mesh; regression
+    // case off_no_keyword.off), so the keyword is required.
     if (magic != "OFF" && magic != "COFF" && magic != "NOFF" && magic != "CNOFF" &&
         magic != "STOFF") {
-        return {};  // not a header this check understands
+        return MakeError(where, "OFF file starts with '" + std::string(magic.substr(0, 40)) +
+                                    "', not an OFF header keyword");
     }
     size_t first = 1;
     if (lines.tokens.size() > 1 && lines.tokens[1] == "BINARY") return {};
@@ -136,7 +140,7 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
     size_t nVertices = 0, nFaces = 0;
     if (tk.size() < first + 2 || !ParseCount(tk[first], &nVertices) ||
         !ParseCount(tk[first + 1], &nFaces)) {
-        return {};
+        return MakeError(where, "OFF header must give the vertex and face counts");
     }
     for (size_t i = 0; i < nVertices; ++i) {
         if (!lines.Next()) {

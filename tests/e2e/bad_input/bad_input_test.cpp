@@ -125,6 +125,7 @@ std::vector<Case> Cases() {
         MeshFail("ply_garbled_format.ply", {"format must be"}),
         MeshFail("binary_ply_empty_faces.ply", {"face 0 has no vertices"}),
         MeshFail("ply_garbled_magic.ply", {"start with a line"}),
+        MeshFail("off_no_keyword.off", {"not an OFF header keyword"}),
         MeshFail("ascii_stl_nul_byte.stl", {"NUL byte"}),
         {"mesh_missing_file",
          Spheres("{corpus}/mesh/no_such_mesh.off"),
