@@ -140,8 +140,13 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     search_ = ResolveSearch(options.search, set.Size());
     autoSearch_ = options.search == OccluderSearch::Auto;
     linearReady_ = false;
+    clustersReady_ = false;
     nTerms_ = 0;
-    if (search_ == OccluderSearch::Linear) {
+    sphereEpochReady_ = false;
+    if (options.tileOnly) {
+        // OccludedTile only: it derives the clusters' spheres on first use.
+        NewClusterEpoch();
+    } else if (search_ == OccluderSearch::Linear) {
         DeriveLinearTerms();
     } else {
         ResetClusters();
@@ -272,6 +277,25 @@ void OccluderQuery::LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t
 
 // Tree, per point (paper section 4.1's acceleration): the cluster cones of every cluster not
 // entirely behind the tangent plane, N clusters at a time, compacted.
+// The per-cluster sphere terms' buffers, and a new epoch: no cluster derived yet.
+void OccluderQuery::NewClusterEpoch() {
+    const size_t nClusters = set_->NumClusters();
+    const size_t lanes = nClusters * OccluderSet::kClusterSize;
+    if (clusterLanes_ != lanes || clusterSpheres_.size() != kTermArrays * lanes ||
+        derivedEpoch_.size() != nClusters) {
+        clusterLanes_ = lanes;
+        clusterSpheres_.assign(kTermArrays * lanes, 0.0f);
+        derivedEpoch_.assign(nClusters, 0);
+        clusterKeep_.assign(nClusters, 0);
+        epoch_ = 0;
+    }
+    if (++epoch_ == 0) {
+        std::fill(derivedEpoch_.begin(), derivedEpoch_.end(), 0u);
+        epoch_ = 1;
+    }
+    sphereEpochReady_ = true;
+}
+
 void OccluderQuery::ResetClusters() {
     const OccluderSet& set = *set_;
     size_t nClusters = set.NumClusters();
@@ -281,17 +305,7 @@ void OccluderQuery::ResetClusters() {
         clusterTerms_.assign(5 * stride, 0.0f);
         clusterIds_.assign(stride, 0);
     }
-    size_t lanes = nClusters * OccluderSet::kClusterSize;
-    if (clusterLanes_ != lanes || clusterSpheres_.size() != kTermArrays * lanes) {
-        clusterLanes_ = lanes;
-        clusterSpheres_.assign(kTermArrays * lanes, 0.0f);
-        derivedEpoch_.assign(nClusters, 0);
-        epoch_ = 0;
-    }
-    if (++epoch_ == 0) {
-        std::fill(derivedEpoch_.begin(), derivedEpoch_.end(), 0u);
-        epoch_ = 1;
-    }
+    NewClusterEpoch();
     float nScale = std::max(1.0f, Length(n_)) * (1.0f + 1e-6f);
     float* base = clusterTerms_.data();
     alignas(64) float lanesOut[5 * N];
@@ -313,6 +327,7 @@ void OccluderQuery::ResetClusters() {
         base[3 * stride + j] = -1.0f;
         base[4 * stride + j] = kInf;
     }
+    clustersReady_ = true;
 }
 
 // The terms of one cluster's spheres (its kClusterSize lanes), rejected lanes neutralised.
@@ -324,6 +339,7 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
     const uint32_t* index = set.ClusterSphereIndex();
     float* base = clusterSpheres_.data();
     size_t stride = clusterLanes_;
+    uint32_t kept = 0;
     for (size_t o = 0; o < kLanes; o += N) {
         size_t i = cluster * kLanes + o;
         uint32_t keep = DeriveSphereVector<N>(x_, n_, set.ClusterSphereCx(), set.ClusterSphereCy(),
@@ -340,7 +356,9 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
             size_t j = i + size_t(std::countr_zero(bits));
             PadTerms(base, stride, j, j + 1);
         }
+        kept |= keep << o;
     }
+    clusterKeep_[cluster] = kept;
     derivedEpoch_[cluster] = epoch_;
 }
 
@@ -592,6 +610,222 @@ void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
                     break;
                 default:
                     break;
+            }
+        }
+    }
+}
+
+// Tile culling (docs/occlusion.md, "Tile culling"): per cluster, the shaft test of its ball
+// against every light, then of its spheres against the lights that passed, N lights at a time.
+//
+// The shaft of light y is the convex hull of ball(b, rho) and y: the union over s in [0, 1] of the
+// balls (p(s) = b + s (y - b), rho (1 - s)). A ball (c, R) meets it iff g(s) = |c - p(s)| - R -
+// rho (1 - s) <= 0 for some s. With s* the closest point of the segment to c (clamped) and D* =
+// |c - p(s*)|, |c - p(s)|^2 >= D*^2 + ((s* - s) L)^2 for s <= s* (L = |y - b|), and g can only
+// be smaller towards b, so min g >= D* sqrt(1 - rho^2 / L^2) - R - rho (1 - s*): the ball is
+// kept when D*^2 (L^2 - rho^2) <= (R + rho (1 - s*) + margin)^2 L^2, or when L <= rho.
+void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const Vec3f> lights) {
+    using vf = vfloat<N>;
+    constexpr size_t kW = kWord;
+    set_ = &set;
+    nLights_ = lights.size();
+    nWords_ = (nLights_ + kW - 1) / kW;
+    const size_t padded = nWords_ * kW;
+    px_.assign(padded, 0.0f);
+    py_.assign(padded, 0.0f);
+    pz_.assign(padded, 0.0f);
+    // Per light: d = y - b, L^2, 1 / L^2 (0 for L = 0) and L^2 - rho^2; padding: far away.
+    dx_.assign(padded, 0.0f);
+    dy_.assign(padded, 0.0f);
+    dz_.assign(padded, 0.0f);
+    dd_.assign(padded, 0.0f);
+    inv_.assign(padded, 0.0f);
+    lw_.assign(padded, 1.0f);
+    float far = 0;  // the largest distance from b to a light
+    for (size_t i = 0; i < nLights_; ++i) {
+        const Vec3f y = lights[i];
+        px_[i] = y.x, py_[i] = y.y, pz_[i] = y.z;
+        const Vec3f d = y - b;
+        const float dd = Dot(d, d);
+        dx_[i] = d.x, dy_[i] = d.y, dz_[i] = d.z, dd_[i] = dd;
+        inv_[i] = dd > 0 ? 1.0f / dd : 0.0f;
+        lw_[i] = dd - rho * rho;
+        far = std::max(far, std::sqrt(dd));
+    }
+    const size_t nClusters = set.NumClusters();
+    first_.assign(nClusters + 1, 0);
+    entryWord_.clear();
+    entryBits_.clear();
+    entrySpheres_.clear();
+    nCandidates_ = 0;
+    if (!std::isfinite(far)) far = kInf;
+    // The margin covers the cone test's rounding (relative to the distances involved, about
+    // 1e-6; docs/occlusion.md) and this test's own: 1e-4 of the largest distance involved.
+    float extent = far + rho;
+    for (size_t c = 0; c < nClusters; ++c) {
+        Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
+        extent = std::max(extent, Length(cc - b) + set.ClusterRadius()[c] + rho);
+    }
+    const float margin = 1e-4f * extent;
+    const float* kcx = set.ClusterSphereCx();
+    const float* kcy = set.ClusterSphereCy();
+    const float* kcz = set.ClusterSphereCz();
+    const float* kr = set.ClusterSphereRadius();
+    const vf zero(0.0f), one(1.0f), rhoV(rho);
+    // The lanes of light vector o whose shaft may meet ball (c, R). A NaN light is dropped: its
+    // query terms are degenerate and never blocked.
+    auto shaft = [&](size_t o, Vec3f c, float r) {
+        const vf qx(c.x - b.x), qy(c.y - b.y), qz(c.z - b.z), base(r + rho + margin);
+        const vf dx = vf::Load(dx_.data() + o), dy = vf::Load(dy_.data() + o);
+        const vf dz = vf::Load(dz_.data() + o);
+        vf s = Fma(qz, dz, Fma(qy, dy, qx * dx)) * vf::Load(inv_.data() + o);
+        s = Select(s < zero, zero, Select(one < s, one, s));
+        const vf ex = qx - s * dx, ey = qy - s * dy, ez = qz - s * dz;
+        const vf d2 = Fma(ez, ez, Fma(ey, ey, ex * ex));
+        const vf allow = base - rhoV * s;  // R + rho (1 - s) + margin
+        const vf lw = vf::Load(lw_.data() + o);
+        return ((d2 * lw <= allow * allow * vf::Load(dd_.data() + o)) | (lw <= zero)).Bits() &
+               AllLanes<N>();
+    };
+    const uint32_t lastMask = nLights_ % kW ? (1u << (nLights_ % kW)) - 1 : 0xffffu;
+    for (size_t c = 0; c < nClusters; ++c) {
+        first_[c] = uint32_t(entryWord_.size());
+        const Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
+        const float cr = set.ClusterRadius()[c];
+        if (!(cr > 0)) continue;
+        // The cluster's real spheres.
+        uint32_t real = 0;
+        for (size_t k = 0; k < OccluderSet::kClusterSize; ++k) {
+            if (kr[c * OccluderSet::kClusterSize + k] > 0) real |= 1u << k;
+        }
+        for (size_t w = 0; w < nWords_; ++w) {
+            uint32_t bits = 0;
+            for (size_t sub = 0; sub < kW; sub += N) bits |= shaft(w * kW + sub, cc, cr) << sub;
+            if (w + 1 == nWords_) bits &= lastMask;
+            if (!bits) continue;
+            // The cluster's spheres, for the lights its ball left.
+            uint32_t any = 0, spheres = 0;
+            for (uint32_t kb = real; kb; kb &= kb - 1) {
+                const size_t k = size_t(std::countr_zero(kb));
+                const size_t lane = c * OccluderSet::kClusterSize + k;
+                const Vec3f sc(kcx[lane], kcy[lane], kcz[lane]);
+                uint32_t m = 0;
+                for (size_t sub = 0; sub < kW; sub += N) {
+                    if ((bits >> sub) & AllLanes<N>())
+                        m |= shaft(w * kW + sub, sc, kr[lane]) << sub;
+                }
+                m &= bits;
+                any |= m;
+                if (m) spheres |= 1u << k;
+            }
+            if (!any) continue;
+            entryWord_.push_back(uint32_t(w));
+            entryBits_.push_back(any);
+            entrySpheres_.push_back(spheres);
+            nCandidates_ += size_t(std::popcount(any));
+        }
+    }
+    first_[nClusters] = uint32_t(entryWord_.size());
+}
+
+bool TileCull::MayBlock(size_t cluster, size_t light) const {
+    for (uint32_t e = first_[cluster]; e < first_[cluster + 1]; ++e) {
+        if (entryWord_[e] == light / kWord) return (entryBits_[e] >> (light % kWord)) & 1u;
+    }
+    return false;
+}
+
+// Per point: for each live cluster (not entirely behind the tangent plane), each of the tile's
+// entries (a word of 16 lights and the cluster's spheres that may block some of them): the
+// word's lights still open and kept against those spheres, whole light vectors at a time, no
+// gathering. The light terms are derived per word on first use (the same float operations as
+// DeriveLights), the sphere terms per cluster (DeriveCluster: rejected spheres never block).
+void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t> kept,
+                                 std::span<uint32_t> blocked) {
+    using vf = vfloat<N>;
+    constexpr size_t kW = TileCull::kWord;
+    static_assert(kW % size_t(N) == 0);
+    const size_t nWords = tile.NumWords();
+    DCHECK(kept.size() >= nWords && blocked.size() >= nWords);
+    std::fill_n(blocked.begin(), nWords, 0u);
+    if (nWords == 0 || set_->Empty()) return;
+    // The clusters' spheres are derived on first use; the cluster cones are not needed (the
+    // tile's entries replace them) and the rejected spheres drop out per cluster.
+    if (!sphereEpochReady_) NewClusterEpoch();
+    const size_t padded = nWords * kW;
+    if (lightStride_ < padded) {
+        lightStride_ = RoundUp(padded);
+        lightTerms_.assign(4 * lightStride_, 0.0f);
+    }
+    if (wordEpoch_.size() < nWords) wordEpoch_.assign(nWords, 0);
+    if (wordOpen_.size() < nWords) wordOpen_.resize(nWords);
+    if (++wordStamp_ == 0) {
+        std::fill(wordEpoch_.begin(), wordEpoch_.end(), 0u);
+        wordStamp_ = 1;
+    }
+    std::copy_n(kept.begin(), nWords, wordOpen_.begin());
+    float* lb = lightTerms_.data();
+    const size_t ls = lightStride_;
+    float *lvx = lb, *lvy = lb + ls, *lvz = lb + 2 * ls, *lz = lb + 3 * ls;
+    const vf zero(0.0f), inf(kInf), minusOne(-1.0f);
+    const vf hx = vf::Broadcast(x_.x), hy = vf::Broadcast(x_.y), hz = vf::Broadcast(x_.z);
+    auto derive = [&](size_t w) {
+        for (size_t o = w * kW; o < (w + 1) * kW; o += N) {
+            vf wx = vf::Load(tile.px_.data() + o) - hx, wy = vf::Load(tile.py_.data() + o) - hy;
+            vf wz = vf::Load(tile.pz_.data() + o) - hz;
+            vf zz = Fma(wz, wz, Fma(wy, wy, wx * wx));
+            vf d = Sqrt(zz);
+            vbool<N> valid = (d > zero) & (zz < inf);
+            Select(valid, wx / d, zero).Store(lvx + o);
+            Select(valid, wy / d, zero).Store(lvy + o);
+            Select(valid, wz / d, zero).Store(lvz + o);
+            Select(valid, d, minusOne).Store(lz + o);
+        }
+        wordEpoch_[w] = wordStamp_;
+    };
+
+    const float* sb = clusterSpheres_.data();
+    const size_t ss = clusterLanes_;
+    uint32_t* open = wordOpen_.data();
+    const uint32_t nClusters = uint32_t(set_->NumClusters());
+    for (uint32_t cluster = 0; cluster < nClusters; ++cluster) {
+        const uint32_t e0 = tile.first_[cluster], e1 = tile.first_[cluster + 1];
+        if (e0 == e1) continue;
+        if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+        const uint32_t live = clusterKeep_[cluster];
+        if (!live) continue;
+        const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
+        const float *sux = sb + first, *suy = sb + ss + first, *suz = sb + 2 * ss + first;
+        const float *sk = sb + 3 * ss + first, *st = sb + 4 * ss + first;
+        for (uint32_t e = e0; e < e1; ++e) {
+            const size_t w = tile.entryWord_[e];
+            const uint32_t bits = tile.entryBits_[e] & open[w];
+            if (!bits) continue;
+            if (wordEpoch_[w] != wordStamp_) derive(w);
+            const uint32_t sphereBits = tile.entrySpheres_[e] & live;
+            if (!sphereBits) continue;
+            for (size_t sub = 0; sub < kW; sub += N) {
+                const uint32_t lanes = (bits >> sub) & AllLanes<N>();
+                if (!lanes) continue;
+                const size_t o = w * kW + sub;
+                const vf vx = vf::Load(lvx + o), vy = vf::Load(lvy + o), vz = vf::Load(lvz + o);
+                const vf z = vf::Load(lz + o);
+                vf acc(-1.0f);
+                // The word's lights against the cluster's candidate spheres (rejected lanes
+                // have k = -1, t = inf: never blocked), the test of cone_test.h.
+                for (uint32_t sbits = sphereBits; sbits; sbits &= sbits - 1) {
+                    const int k = std::countr_zero(sbits);
+                    const vf ex = vx - vf::Broadcast(sux[k]), ey = vy - vf::Broadcast(suy[k]);
+                    const vf ez = vz - vf::Broadcast(suz[k]);
+                    const vf f = Fnma(ez, ez, Fnma(ey, ey, Fnma(ex, ex, vf::Broadcast(sk[k]))));
+                    acc = AndOr(acc, f, z - vf::Broadcast(st[k]));
+                }
+                tests_ += uint64_t(N) * uint64_t(std::popcount(sphereBits));
+                const uint32_t hit = SignClear(acc).Bits() & lanes;
+                if (hit) {
+                    blocked[w] |= hit << sub;
+                    open[w] &= ~(hit << sub);
+                }
             }
         }
     }

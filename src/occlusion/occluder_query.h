@@ -38,11 +38,49 @@ struct QueryOptions {
     SelfShadow selfShadow = SelfShadow::None;
     uint32_t object = kNoObject;  // the shading point's object, for ExcludeObject
     OccluderSearch search = OccluderSearch::Auto;
+    // Reset prepares for OccludedTile only (no per-point search structures): Occluded() must not
+    // be called.
+    bool tileOnly = false;
     // Width of the soft edge for Transmittance(), as a fraction of the cone's chord, in (0, 1).
     float softness = 0.25f;
 };
 
 OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres);
+
+// Tile culling (docs/occlusion.md, "Tile culling"): for query origins inside the ball (b, rho)
+// (the shading points of an image tile) and lights taken from one fixed array (the VPLs), the
+// lights that a cluster's spheres may block from some origin of the ball. A sphere (c, r) that
+// blocks x -> y by the cone test makes the segment x-y meet the ball (c, r) (up to the test's
+// rounding, covered by a margin), and every segment from a point of ball(b, rho) to y lies in the
+// capsule of radius rho around the segment b-y; a sphere farther than r + rho (+ margin) from b-y
+// cannot block y from any origin of the tile. Per cluster, the lights (in words of 16) that some
+// sphere of the cluster does not rule out this way. Reset() reuses the buffers.
+class TileCull {
+  public:
+    static constexpr size_t kWord = 16;  // lights per mask word
+
+    void Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const Vec3f> lights);
+    const OccluderSet* Set() const { return set_; }
+    size_t NumLights() const { return nLights_; }
+    size_t NumWords() const { return nWords_; }
+    // Candidate (light, cluster) pairs after the cull, for stats and tests.
+    size_t Candidates() const { return nCandidates_; }
+    // Whether light i may be blocked by a sphere of cluster c (tests).
+    bool MayBlock(size_t cluster, size_t light) const;
+
+  private:
+    friend class OccluderQuery;
+    const OccluderSet* set_ = nullptr;
+    size_t nLights_ = 0, nWords_ = 0, nCandidates_ = 0;
+    // The lights, SoA, padded to nWords_ * kWord with zeros.
+    AlignedVector<float> px_, py_, pz_;
+    // Per light, for the shaft test: y - b, |y - b|^2, its inverse, |y - b|^2 - rho^2.
+    AlignedVector<float> dx_, dy_, dz_, dd_, inv_, lw_;
+    // Per cluster c: entries [first_[c], first_[c + 1]) of (word, lanes, spheres): the lanes
+    // != 0 of the word that some sphere of the cluster may block, and those spheres (bit k =
+    // cluster lane k).
+    std::vector<uint32_t> first_, entryWord_, entryBits_, entrySpheres_;
+};
 
 // Per shading point x with unit normal n (n = 0 disables the tangent-plane rejection): the
 // precomputed u, t and cone chord per sphere (cone_test.h), then any number of light queries.
@@ -62,6 +100,14 @@ class OccluderQuery {
     // tested N = kNativeWidth at a time; for the Tree search, consecutive lights should be close
     // to one another (each vector of N lights is culled as one ball).
     void Occluded(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+
+    // Tile culling: the answers of Occluded() for lights taken from tile's light array, light i
+    // when bit i % 16 of kept[i / 16] is set (kept: tile.NumWords() words of the low 16 bits):
+    // blocked[w] gets the blocked lanes of word w (a subset of kept[w]). The query origin must lie
+    // in the ball given to tile.Reset, whose set must be this query's; any search (the clusters
+    // are used whatever Reset's search was). blocked has tile.NumWords() words.
+    void OccludedTile(const TileCull& tile, std::span<const uint32_t> kept,
+                      std::span<uint32_t> blocked);
 
     // Soft occlusion: the product over spheres of (1 - coverage), coverage = 1 -
     // smoothstep(1 - w, 1 + w, |v - u| / sqrt(K)) for lights at least as far as the centre
@@ -85,6 +131,7 @@ class OccluderQuery {
     void DeriveLights(std::span<const Vec3f> lights) const;
     void DeriveLinearTerms() const;
     void ResetClusters();
+    void NewClusterEpoch();
     void DeriveCluster(uint32_t cluster) const;
 
     const OccluderSet* set_ = nullptr;
@@ -106,6 +153,7 @@ class OccluderQuery {
     size_t nLiveClusters_ = 0, clusterStride_ = 0;
     mutable AlignedVector<float> clusterSpheres_;
     mutable std::vector<uint32_t> derivedEpoch_;
+    mutable std::vector<uint32_t> clusterKeep_;  // per derived cluster: its spheres kept
     mutable size_t clusterLanes_ = 0;
     uint32_t epoch_ = 0;
     // Scratch: light terms (4 arrays of lightStride_), compacted sphere terms, candidate lists.
@@ -118,6 +166,12 @@ class OccluderQuery {
     mutable AlignedVector<float> bucketTerms_;
     mutable size_t bucketStride_ = 0;
     mutable std::vector<uint32_t> bucketIndex_, blockedBits_;
+    // Tile culling: per tile light word, the epoch its light terms were derived in, and the
+    // lanes still open.
+    mutable std::vector<uint32_t> wordEpoch_, wordOpen_;
+    mutable uint32_t wordStamp_ = 0;
+    bool clustersReady_ = false;
+    bool sphereEpochReady_ = false;  // the per-cluster sphere terms belong to this point
     mutable uint64_t tests_ = 0;
 };
 

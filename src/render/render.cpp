@@ -27,6 +27,17 @@ namespace {
 
 constexpr uint64_t kCameraStream = 0x63616d657261ull;  // "camera"
 
+// Side of the pixel blocks whose shading points share one tile-culling bound (docs/rendering.md,
+// "Tile culling"; 8 culled better than 16 on the demo: docs/occlusion.md).
+constexpr int kCullTile = 8;
+
+// A camera sample's primary hit, traced before the block is shaded.
+struct PrimaryHit {
+    SurfaceHit hit;
+    Vec3f dir;
+    bool ok = false;
+};
+
 // Per-thread scratch buffers and counters.
 struct ThreadState {
     LightArrays emitterSamples;
@@ -36,6 +47,12 @@ struct ThreadState {
     std::vector<float> cx, cy, cz;
     std::vector<uint8_t> blocked;
     size_t count = 0;  // connections in points and cx, cy, cz
+    // Tile culling: the back-end's context (null: none), the block's primary hits, and the
+    // VPLs kept by Gather as bits (bit i % 32 of word i / 32).
+    std::unique_ptr<VisibilityTile> tile;
+    bool tileTried = false;
+    std::vector<PrimaryHit> hits;
+    std::vector<uint32_t> selected;
     uint64_t directQueries = 0, indirectQueries = 0, blockedQueries = 0;
     double visibilityS = 0, shadeS = 0;
 };
@@ -172,16 +189,21 @@ uint32_t BlockedBits(const uint8_t* blocked) {
 // (connection i into lane i mod W, in order; a blocked connection adds +0, which leaves a sum
 // that starts at +0 as it is), then the W lane sums added in lane order: the same for any thread
 // count, but not across SIMD widths (docs/rendering.md).
-Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind kind,
-              ThreadState& ts) {
+Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind kind, ThreadState& ts,
+              VisibilityTile* tile = nullptr) {
     constexpr int W = kNativeWidth;
     using vf = vfloat<W>;
     const size_t n = ts.count;
     if (n == 0) return Vec3f(0.0f);
     std::fill_n(ts.blocked.begin(), n, uint8_t(0));
     Timer timer;
-    visibility.Occluded(sp, std::span<const Vec3f>(ts.points.data(), n), kind,
-                        std::span<uint8_t>(ts.blocked.data(), n));
+    if (tile) {
+        visibility.OccludedInTile(*tile, sp, std::span<const Vec3f>(ts.points.data(), n),
+                                  ts.selected, kind, std::span<uint8_t>(ts.blocked.data(), n));
+    } else {
+        visibility.Occluded(sp, std::span<const Vec3f>(ts.points.data(), n), kind,
+                            std::span<uint8_t>(ts.blocked.data(), n));
+    }
     ts.visibilityS += timer.Seconds();
     (kind == LightKind::Direct ? ts.directQueries : ts.indirectQueries) += n;
     const vf zero(0.0f);
@@ -212,8 +234,9 @@ Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind ki
 // cos_y = -n_y.d / |d| > 0, contribution weight * min(cos_x cos_y / |d|^2, clamp) * scale (VPLs:
 // power, the clamp, 1 / pi; emitter samples: radiance / pdf, no clamp (+inf), 1). The fused
 // multiply-adds are spelled out so the result is the same at every SIMD width and compiler.
-void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scale,
-            ThreadState& ts) {
+// With `select`, also ts.selected: bit i % 32 of word i / 32 set for each light i kept.
+void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scale, ThreadState& ts,
+            bool select = false) {
     constexpr int W = kNativeWidth;
     using vf = vfloat<W>;
     Reserve(ts, lights.n);
@@ -228,6 +251,11 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
     const float *lnx = lights.nx.data(), *lny = lights.ny.data(), *lnz = lights.nz.data();
     const float *lwx = lights.wx.data(), *lwy = lights.wy.data(), *lwz = lights.wz.data();
     const size_t nLights = lights.n;
+    uint32_t* selected = nullptr;
+    if (select) {
+        ts.selected.assign((nLights + 31) / 32, 0u);
+        selected = ts.selected.data();
+    }
     size_t m = 0;
     for (size_t i = 0; i < nLights; i += W) {
         const vf px = vf::LoadU(lpx + i), py = vf::LoadU(lpy + i), pz = vf::LoadU(lpz + i);
@@ -240,6 +268,7 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
         vf dotY = Fma(vf::LoadU(lnz + i), dz, Fma(vf::LoadU(lny + i), dy, vf::LoadU(lnx + i) * dx));
         vbool<W> keep = (d2 > zero) & ~(dotX <= zero) & ~(dotY >= zero);
         uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, nLights - i)));
+        if (selected) selected[i / 32] |= bits << (i % 32);
         if (!bits) continue;
         vf g = (dotX * inv2) * ((zero - dotY) * inv2);  // cos_x cos_y / |d|^2
         g = Select(clampV < g, clampV, g) * scaleV;
@@ -322,8 +351,11 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         OrderVplsSpatially(vpls);
         LightArrays vplArrays;
         vplArrays.Resize(vpls.size());
-        for (size_t i = 0; i < vpls.size(); ++i)
+        vplPoints.resize(vpls.size());
+        for (size_t i = 0; i < vpls.size(); ++i) {
             vplArrays.Set(i, vpls[i].p, vpls[i].n, vpls[i].power);
+            vplPoints[i] = vpls[i].p;
+        }
         timeVpl = vplTimer.Seconds();
 
         // Camera rays, direct light and VPL gathering, tile by tile.
@@ -334,43 +366,103 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         const int nLight = rs.HasEmitters() ? settings.lightSamples : 0;
         const EmitterPattern emitterPattern(rs, nLight);
         constexpr float kInf = std::numeric_limits<float>::infinity();
-        RenderTiles(image, options.progress, [&](int px, int py) {
+        // Per block of kCullTile x kCullTile pixels: every camera ray first, then, when the
+        // back-end culls per tile, the bound of the block's shading points for the VPLs, then
+        // the shading (docs/rendering.md, "Tile culling"). Each pixel's value depends only on
+        // its own samples: the culling drops only what cannot block.
+        RenderTileRegions(image, options.progress, [&](int x0, int y0, int x1, int y1) {
             ThreadState& ts = threadStates.local();
+            if (!ts.tileTried) {
+                ts.tileTried = true;
+                if (options.tileCulling && !vpls.empty()) ts.tile = visibility.NewTile();
+            }
             Timer shadeTimer;
-            Vec3d sum(0.0);
-            const uint64_t pixel = uint64_t(py) * width + px;
-            for (int s = 0; s < spp; ++s) {
-                Rng rng(HashCombine(settings.seed, pixel, uint64_t(s)), kCameraStream);
-                float jx = rng.Uniform(), jy = rng.Uniform();
-                Vec3f dir = rays.Direction(px + jx, py + jy);
-                SurfaceHit hit;
-                if (!rs.Trace(rays.Origin(), dir, &hit)) continue;
-                const RenderScene::Material& m = rs.MaterialOf(hit.object);
-                Vec3f L(0.0f);
-                // Emitters are seen from their front side only.
-                if (m.emitter && Dot(hit.ng, dir) < 0) L += m.emission;
-                // Two-sided Lambertian: shade the side facing the viewer.
-                const Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
-                const ShadingPoint sp{hit.p, n, hit.object};
-                const Vec3f brdf = m.albedo * (1.0f / kPi);
-                if (MaxComponent(m.albedo) > 0) {
-                    // Direct light: area estimator over stratified emitter samples.
-                    if (nLight > 0) {
-                        emitterPattern.Sample(rng, ts.emitterSamples);
-                        Gather(ts.emitterSamples, hit.p, n, kInf, 1.0f, ts);
-                        L +=
-                            brdf * Connect(visibility, sp, LightKind::Direct, ts) * (1.0f / nLight);
+            for (int by0 = y0; by0 < y1; by0 += kCullTile) {
+                for (int bx0 = x0; bx0 < x1; bx0 += kCullTile) {
+                    const int bx1 = std::min(bx0 + kCullTile, x1);
+                    const int by1 = std::min(by0 + kCullTile, y1);
+                    ts.hits.clear();
+                    Bounds3f box;
+                    bool anyShaded = false;
+                    for (int py = by0; py < by1; ++py) {
+                        for (int px = bx0; px < bx1; ++px) {
+                            const uint64_t pixel = uint64_t(py) * width + px;
+                            for (int s = 0; s < spp; ++s) {
+                                Rng rng(HashCombine(settings.seed, pixel, uint64_t(s)),
+                                        kCameraStream);
+                                float jx = rng.Uniform(), jy = rng.Uniform();
+                                PrimaryHit h;
+                                h.dir = rays.Direction(px + jx, py + jy);
+                                h.ok = rs.Trace(rays.Origin(), h.dir, &h.hit);
+                                if (h.ok && MaxComponent(rs.MaterialOf(h.hit.object).albedo) > 0) {
+                                    box.Extend(h.hit.p);
+                                    anyShaded = true;
+                                }
+                                ts.hits.push_back(h);
+                            }
+                        }
                     }
-                    // Indirect light: every VPL, geometry term clamped.
-                    if (!vpls.empty()) {
-                        Gather(vplArrays, hit.p, n, clamp, 1.0f / kPi, ts);
-                        L += brdf * Connect(visibility, sp, LightKind::Indirect, ts);
+                    VisibilityTile* tile = nullptr;
+                    if (ts.tile && anyShaded) {
+                        const Vec3f centre = (box.lower + box.upper) * 0.5f;
+                        float radius = 0;
+                        for (const PrimaryHit& h : ts.hits) {
+                            if (h.ok && MaxComponent(rs.MaterialOf(h.hit.object).albedo) > 0) {
+                                radius = std::max(radius, Length(h.hit.p - centre));
+                            }
+                        }
+                        radius = radius * (1.0f + 1e-5f) + 1e-30f;
+                        visibility.BeginTile(*ts.tile, Sphere{centre, radius}, vplPoints);
+                        tile = ts.tile.get();
+                    }
+                    size_t k = 0;
+                    for (int py = by0; py < by1; ++py) {
+                        for (int px = bx0; px < bx1; ++px) {
+                            const uint64_t pixel = uint64_t(py) * width + px;
+                            Vec3d sum(0.0);
+                            for (int s = 0; s < spp; ++s) {
+                                const PrimaryHit& h = ts.hits[k++];
+                                if (!h.ok) continue;
+                                // The camera stream past the jitter, as when the ray was traced.
+                                Rng rng(HashCombine(settings.seed, pixel, uint64_t(s)),
+                                        kCameraStream);
+                                rng.Uniform();
+                                rng.Uniform();
+                                const SurfaceHit& hit = h.hit;
+                                const Vec3f dir = h.dir;
+                                const RenderScene::Material& m = rs.MaterialOf(hit.object);
+                                Vec3f L(0.0f);
+                                // Emitters are seen from their front side only.
+                                if (m.emitter && Dot(hit.ng, dir) < 0) L += m.emission;
+                                // Two-sided Lambertian: shade the side facing the viewer.
+                                const Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
+                                const ShadingPoint sp{hit.p, n, hit.object};
+                                const Vec3f brdf = m.albedo * (1.0f / kPi);
+                                if (MaxComponent(m.albedo) > 0) {
+                                    // Direct light: area estimator over stratified emitter
+                                    // samples.
+                                    if (nLight > 0) {
+                                        emitterPattern.Sample(rng, ts.emitterSamples);
+                                        Gather(ts.emitterSamples, hit.p, n, kInf, 1.0f, ts);
+                                        L += brdf * Connect(visibility, sp, LightKind::Direct, ts) *
+                                             (1.0f / nLight);
+                                    }
+                                    // Indirect light: every VPL, geometry term clamped.
+                                    if (!vpls.empty()) {
+                                        Gather(vplArrays, hit.p, n, clamp, 1.0f / kPi, ts,
+                                               tile != nullptr);
+                                        L += brdf *
+                                             Connect(visibility, sp, LightKind::Indirect, ts, tile);
+                                    }
+                                }
+                                sum += Vec3d(L);
+                            }
+                            image.Set(px, py, Vec3f(sum / double(spp)));
+                        }
                     }
                 }
-                sum += Vec3d(L);
             }
             ts.shadeS += shadeTimer.Seconds();
-            return sum / double(spp);
         });
         timeRender = renderTimer.Seconds();
     });

@@ -20,6 +20,9 @@ class ExactScene;
 
 struct RenderOptions {
     int threads = 0;  // 0 = all hardware threads
+    // Tile culling (docs/rendering.md, "Tile culling"): let the back-end share work between the
+    // shading points of a block of pixels. Off or on, the image is the same bit for bit.
+    bool tileCulling = true;
     // Called from the rendering threads (serialised) with the fraction done in [0, 1].
     std::function<void(double)> progress;
 };

@@ -49,4 +49,28 @@ void RenderTiles(Image& image, const std::function<void(double)>& progress, Pixe
     });
 }
 
+// Calls tile(x0, y0, x1, y1) for every kTileSize x kTileSize tile (clipped to the image), in any
+// order, from any thread of the current arena; the callback writes the tile's pixels into
+// `image` itself. Tiles are fixed image regions, so work shared within a tile does not depend on
+// scheduling. `progress` as for RenderTiles.
+template <typename TileFn>
+void RenderTileRegions(Image& image, const std::function<void(double)>& progress, TileFn&& tile) {
+    const int tilesX = (image.width + kTileSize - 1) / kTileSize;
+    const int tilesY = (image.height + kTileSize - 1) / kTileSize;
+    const int nTiles = tilesX * tilesY;
+    int done = 0;  // guarded by progressMutex
+    std::mutex progressMutex;
+    tbb::parallel_for(tbb::blocked_range<int>(0, nTiles, 1), [&](const tbb::blocked_range<int>& r) {
+        for (int t = r.begin(); t != r.end(); ++t) {
+            const int x0 = (t % tilesX) * kTileSize, y0 = (t / tilesX) * kTileSize;
+            tile(x0, y0, std::min(x0 + kTileSize, image.width),
+                 std::min(y0 + kTileSize, image.height));
+            if (progress) {
+                std::lock_guard<std::mutex> lock(progressMutex);
+                progress(double(++done) / nTiles);
+            }
+        }
+    });
+}
+
 }  // namespace sphocc

@@ -5,8 +5,10 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 
+#include "math/sphere.h"
 #include "math/vec.h"
 
 namespace sphocc {
@@ -22,6 +24,12 @@ struct ShadingPoint {
 // What kind of connection a batch is (hybrid mode uses exact rays for Direct, spheres for VPLs).
 enum class LightKind { Direct, Indirect };
 
+// A back-end's per-thread scratch for tile culling (Visibility::NewTile).
+class VisibilityTile {
+  public:
+    virtual ~VisibilityTile() = default;
+};
+
 class Visibility {
   public:
     virtual ~Visibility() = default;
@@ -29,6 +37,26 @@ class Visibility {
     // on surfaces too; implementations offset both ends (documented in docs/rendering.md).
     virtual void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
                           std::span<uint8_t> blocked) const = 0;
+
+    // Tile culling (optional; docs/rendering.md, "Tile culling"): work shared by the shading
+    // points of an image tile whose lights all come from one array (the VPLs). NewTile returns a
+    // per-thread context, or null when the back-end has none (the renderer then calls Occluded).
+    virtual std::unique_ptr<VisibilityTile> NewTile() const { return nullptr; }
+    // Prepares `tile` for shading points within `bound` (their positions, before any offset)
+    // whose lights are taken from `lights`; the span must stay valid while the tile is used.
+    virtual void BeginTile(VisibilityTile& /*tile*/, const Sphere& /*bound*/,
+                           std::span<const Vec3f> /*lights*/) const {}
+    // Occluded(x, lights, kind, blocked) for a shading point within the tile's bound whose lights
+    // are the tile lights selected by `selected` (bit i % 32 of word i / 32 set for tile light i)
+    // in increasing order: lights[j] is the j-th selected tile light. The answers must be exactly
+    // Occluded's.
+    virtual void OccludedInTile(VisibilityTile& /*tile*/, const ShadingPoint& x,
+                                std::span<const Vec3f> lights,
+                                std::span<const uint32_t> /*selected*/, LightKind kind,
+                                std::span<uint8_t> blocked) const {
+        Occluded(x, lights, kind, blocked);
+    }
+
     // A short name for stats ("exact", "spheres", ...).
     virtual const char* Name() const { return "custom"; }
 };

@@ -5,6 +5,7 @@
 #include "visibility/sphere_visibility.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "occlusion/occluder_query.h"
@@ -127,6 +128,82 @@ void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> li
     slot.blocked.fetch_add(n, kRelaxed);
     if (sphereTests) slot.sphereQueries.fetch_add(sphereTests, kRelaxed);
     if (rays) slot.exactRays.fetch_add(rays, kRelaxed);
+}
+
+namespace {
+
+// The per-thread tile context: the cull of the current tile and a query object.
+struct SphereTile final : VisibilityTile {
+    TileCull cull;
+    OccluderQuery query;
+    bool ready = false;
+    std::vector<uint32_t> kept, blocked;  // per word of TileCull::kWord lights
+};
+
+}  // namespace
+
+std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
+    const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact;
+    if (set_.Empty() || exactObjects_ || ownExact || opt_.soft) return nullptr;
+    return std::make_unique<SphereTile>();
+}
+
+void SphereVisibility::BeginTile(VisibilityTile& tile, const Sphere& bound,
+                                 std::span<const Vec3f> lights) const {
+    SphereTile& st = static_cast<SphereTile&>(tile);
+    // The queries start at x + n eps (|n| = 1 up to rounding): the ball grows by eps.
+    const float eps = rs_->Offset();
+    st.ready = std::isfinite(bound.radius) && IsFinite(bound.centre);
+    if (st.ready) st.cull.Reset(set_, bound.centre, bound.radius + 1.01f * eps, lights);
+}
+
+void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& x,
+                                      std::span<const Vec3f> lights,
+                                      std::span<const uint32_t> selected, LightKind kind,
+                                      std::span<uint8_t> blocked) const {
+    SphereTile& st = static_cast<SphereTile&>(tile);
+    if (!st.ready || kind == LightKind::Direct) {
+        Occluded(x, lights, kind, blocked);
+        return;
+    }
+    const float eps = rs_->Offset();
+    const Vec3f org = x.p + x.n * eps;
+    const float minD2 = 4.0f * eps * eps;
+    const size_t nWords = st.cull.NumWords();
+    st.kept.resize(nWords);
+    st.blocked.resize(nWords);
+    for (size_t w = 0; w < nWords; ++w) {
+        const size_t i = w * TileCull::kWord;
+        st.kept[w] = i / 32 < selected.size() ? (selected[i / 32] >> (i % 32)) & 0xffffu : 0u;
+    }
+    QueryOptions qo;
+    qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
+    qo.object = x.object;
+    qo.search = opt_.search;
+    qo.tileOnly = true;
+    st.query.Reset(set_, org, x.n, qo);
+    st.query.OccludedTile(st.cull, st.kept, st.blocked);
+    // Back to the caller's compacted order (lights[j] = the j-th selected tile light); lights
+    // nearer than 2 eps stay unblocked, as in SphereQuery.
+    std::fill(blocked.begin(), blocked.begin() + lights.size(), uint8_t(0));
+    uint64_t n = 0;
+    size_t base = 0;
+    for (size_t w = 0; w < nWords; ++w) {
+        const uint32_t kb = st.kept[w];
+        for (uint32_t bits = st.blocked[w]; bits; bits &= bits - 1) {
+            const int lane = std::countr_zero(bits);
+            const size_t j = base + size_t(std::popcount(kb & ((1u << lane) - 1u)));
+            if (j < lights.size() && Distance2(lights[j], org) > minD2) {
+                blocked[j] = 1;
+                ++n;
+            }
+        }
+        base += size_t(std::popcount(kb));
+    }
+    CounterSlot& slot = Slot();
+    slot.indirect.fetch_add(lights.size(), kRelaxed);
+    slot.blocked.fetch_add(n, kRelaxed);
+    slot.sphereQueries.fetch_add(lights.size(), kRelaxed);
 }
 
 uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,

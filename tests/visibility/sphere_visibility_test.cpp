@@ -8,6 +8,7 @@
 
 #include <random>
 
+#include "math/rng.h"
 #include "render/cornell_scene.h"
 #include "render/render_scene.h"
 #include "visibility_test_util.h"
@@ -248,6 +249,73 @@ TEST(SphereVisibility, RenderIsDeterministicAcrossThreadCounts) {
             images.push_back(std::move(image).value());
         }
         EXPECT_EQ(images[0].rgb, images[1].rgb) << ToString(mode);
+    }
+}
+
+// Tile culling (docs/rendering.md, "Tile culling") drops only spheres that cannot block: the
+// render with it equals the render without it pixel for pixel, for every self-shadow policy and
+// search that takes the tile path, at 1 and 2 samples per pixel and 1 and 2 threads.
+TEST(SphereVisibility, TileCullingGivesTheSameImage) {
+    CornellSceneOptions co;
+    co.width = 36;
+    co.height = 28;  // partial tiles at the image edges
+    Scene scene = MakeCornellScene(co);
+    scene.render.photons = 150;
+    scene.render.lightSamples = 6;
+    std::vector<std::vector<Sphere>> spheres(scene.objects.size());
+    Rng rng(5);
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        SceneObject& o = scene.objects[i];
+        if (o.name == "short_block" || o.name == "tall_block") {
+            // Spheres of random sizes filling the block's box, some poking out of it.
+            o.occluder = OccluderMode::Spheres;
+            const Bounds3f b = o.mesh.Bounds();
+            const Vec3f d = b.Diagonal();
+            for (int k = 0; k < 70; ++k) {
+                const Vec3f c(b.lower.x + d.x * rng.Uniform(), b.lower.y + d.y * rng.Uniform(),
+                              b.lower.z + d.z * rng.Uniform());
+                spheres[i].push_back({c, (0.05f + 0.2f * rng.Uniform()) * d.x});
+            }
+        } else {
+            o.occluder = OccluderMode::None;  // as in the demo: only the blocks cast shadows
+        }
+    }
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    struct Case {
+        SelfShadowMode selfShadow;
+        OccluderSearch search;
+        int spp;
+    };
+    const Case cases[] = {{SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1},
+                          {SelfShadowMode::None, OccluderSearch::Linear, 2},
+                          {SelfShadowMode::Exclude, OccluderSearch::Tree, 1}};
+    for (const Case& c : cases) {
+        scene.render.spp = c.spp;
+        VisibilityOptions opt;
+        opt.mode = VisibilityMode::Spheres;
+        opt.selfShadow = c.selfShadow;
+        opt.search = c.search;
+        auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+        ASSERT_TRUE(vis.ok()) << vis.error().Message();
+        ASSERT_NE((*vis)->NewTile(), nullptr) << "this case must take the tile path";
+        std::vector<Image> images;
+        std::vector<uint64_t> blocked;
+        for (int k = 0; k < 3; ++k) {
+            RenderOptions ro;
+            ro.threads = k == 2 ? 2 : 1;
+            ro.tileCulling = k != 0;
+            RenderStats stats;
+            auto image = Render(scene, *rs, **vis, ro, &stats);
+            ASSERT_TRUE(image.ok()) << image.error().Message();
+            images.push_back(std::move(image).value());
+            blocked.push_back(stats.blockedQueries);
+        }
+        EXPECT_GT(blocked[0], 0u);
+        EXPECT_EQ(blocked[0], blocked[1]);
+        EXPECT_EQ(blocked[0], blocked[2]);
+        EXPECT_EQ(images[0].rgb, images[1].rgb) << "tile culling changed the image";
+        EXPECT_EQ(images[0].rgb, images[2].rgb) << "tile culling at 2 threads";
     }
 }
 

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Tile culling (docs/occlusion.md, "Tile culling"): OccludedTile must give the scalar reference's
+// answers for every point of the tile's ball, and the cull must drop most (light, cluster) pairs
+// on a tight tile.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "occlusion/occluder_query.h"
+#include "random_scene.h"
+
+namespace sphocc {
+namespace {
+
+// A point uniformly in the ball (b, rho).
+Vec3f InBall(Rng& rng, Vec3f b, float rho) {
+    for (;;) {
+        Vec3f d = testing::RandomIn(rng, Vec3f(-1), Vec3f(1));
+        if (LengthSquared(d) <= 1) return b + d * rho;
+    }
+}
+
+// Lights: anywhere around the cube, just inside and outside the cone edges of the spheres seen
+// from b, and straight behind sphere centres.
+std::vector<Vec3f> TileLights(Rng& rng, const std::vector<Sphere>& spheres, Vec3f b, size_t n) {
+    std::vector<Vec3f> lights;
+    for (size_t i = 0; i < n; ++i) {
+        const Sphere& s = spheres[rng.UniformInt(uint32_t(spheres.size()))];
+        const float t = Distance(s.centre, b);
+        switch (i % 3) {
+            case 0:
+                lights.push_back(testing::RandomIn(rng, Vec3f(-1), Vec3f(2)));
+                break;
+            case 1: {
+                if (!(t > s.radius)) {
+                    lights.push_back(testing::RandomIn(rng, Vec3f(-1), Vec3f(2)));
+                    break;
+                }
+                const Vec3f u = (s.centre - b) / t;
+                const float gamma = std::asin(s.radius / t);
+                const float angle = gamma * (1.0f + 4e-4f * (rng.Uniform() - 0.5f));
+                lights.push_back(b + testing::DirectionAtAngle(u, angle, rng) *
+                                         (t * (1.0f + 2.0f * rng.Uniform())));
+                break;
+            }
+            default:
+                lights.push_back(b + (s.centre - b) * (1.0f + 2.0f * rng.Uniform()));
+        }
+    }
+    return lights;
+}
+
+void CheckTiles(size_t nSpheres, uint64_t seed) {
+    Rng rng(seed, nSpheres);
+    const float rMax = 1.2f / std::sqrt(float(nSpheres));
+    std::vector<Sphere> spheres = testing::RandomSpheres(rng, nSpheres, 0.2f * rMax, rMax);
+    std::vector<uint32_t> ids(nSpheres);
+    for (size_t i = 0; i < nSpheres; ++i) ids[i] = uint32_t(i % 3);
+    auto set = OccluderSet::Create(spheres, ids);
+    ASSERT_TRUE(bool(set));
+    TileCull tile;
+    OccluderQuery query;
+    size_t blocked = 0, total = 0;
+    for (int k = 0; k < 12; ++k) {
+        const float rho = k % 3 == 0 ? 1e-3f : k % 3 == 1 ? 0.05f : 0.4f;
+        // Tile balls around the cube, one around a sphere's centre (points inside spheres).
+        Vec3f b = k % 4 == 3 ? spheres[rng.UniformInt(uint32_t(nSpheres))].centre
+                             : testing::RandomIn(rng, Vec3f(-0.3f), Vec3f(1.3f));
+        std::vector<Vec3f> lights = TileLights(rng, spheres, b, 200 + 37 * size_t(k));
+        tile.Reset(*set, b, rho, lights);
+        const size_t nWords = tile.NumWords();
+        std::vector<uint32_t> kept(nWords), out(nWords);
+        for (int p = 0; p < 24; ++p) {
+            const Vec3f x = p == 0 ? b : InBall(rng, b, rho);
+            const Vec3f n = p % 5 == 4 ? Vec3f(0.0f) : testing::RandomUnit(rng);
+            QueryOptions o;
+            o.selfShadow = SelfShadow(p % 3);
+            o.object = uint32_t(p % 4);
+            o.search = OccluderSearch(p % 3);  // Linear, Tree, Auto: OccludedTile serves any
+            o.tileOnly = p % 4 == 1;
+            for (size_t w = 0; w < nWords; ++w) {
+                kept[w] = 0;
+                for (size_t j = 0; j < TileCull::kWord; ++j) {
+                    const size_t i = w * TileCull::kWord + j;
+                    if (i < lights.size() && (p % 2 == 0 || rng.Uniform() < 0.7f)) {
+                        kept[w] |= 1u << j;
+                    }
+                }
+            }
+            query.Reset(*set, x, n, o);
+            query.OccludedTile(tile, kept, out);
+            for (size_t i = 0; i < lights.size(); ++i) {
+                const bool isKept = (kept[i / 16] >> (i % 16)) & 1u;
+                const bool got = (out[i / 16] >> (i % 16)) & 1u;
+                if (!isKept) {
+                    ASSERT_FALSE(got) << "light " << i << " was not asked for";
+                    continue;
+                }
+                const bool want = OccludedReference(*set, x, n, o, lights[i]);
+                ASSERT_EQ(got, want)
+                    << nSpheres << " spheres, tile " << k << ", point " << p << ", light " << i;
+                blocked += want;
+                ++total;
+            }
+        }
+    }
+    EXPECT_GT(blocked, total / 50) << "the workload must block some lights";
+    EXPECT_LT(blocked, total * 19 / 20) << "and leave some unblocked";
+}
+
+TEST(TileCull, MatchesReference10Spheres) { CheckTiles(10, 1); }
+TEST(TileCull, MatchesReference100Spheres) { CheckTiles(100, 2); }
+TEST(TileCull, MatchesReference1000Spheres) { CheckTiles(1000, 3); }
+
+TEST(TileCull, TightTileDropsMostPairs) {
+    // Not a timing: a small tile among small spheres must leave far fewer candidate
+    // (light, cluster) pairs than lights x clusters, and a light whose capsule misses every
+    // sphere must have no candidate.
+    Rng rng(7);
+    std::vector<Sphere> spheres = testing::RandomSpheres(rng, 500, 0.005f, 0.02f);
+    auto set = OccluderSet::Create(spheres);
+    ASSERT_TRUE(bool(set));
+    std::vector<Vec3f> lights;
+    for (int i = 0; i < 500; ++i) lights.push_back(testing::RandomIn(rng, Vec3f(0), Vec3f(1)));
+    lights.push_back(Vec3f(5, 5, 5));  // the segment (5,5,5)-(6,5,5) is far from every sphere
+    TileCull tile;
+    tile.Reset(*set, Vec3f(6, 5, 5), 0.01f, lights);
+    EXPECT_LT(tile.Candidates() * 4, lights.size() * set->NumClusters());
+    for (size_t c = 0; c < set->NumClusters(); ++c) EXPECT_FALSE(tile.MayBlock(c, 500));
+}
+
+TEST(TileCull, EmptySetAndNoLights) {
+    auto set = OccluderSet::Create(std::vector<Sphere>{});
+    ASSERT_TRUE(bool(set));
+    TileCull tile;
+    std::vector<Vec3f> lights = {{1, 2, 3}};
+    tile.Reset(*set, Vec3f(0.0f), 1.0f, lights);
+    OccluderQuery q(*set, Vec3f(0.0f), Vec3f(0, 0, 1));
+    std::vector<uint32_t> kept = {1u}, out = {7u};
+    q.OccludedTile(tile, kept, out);
+    EXPECT_EQ(out[0], 0u);
+    tile.Reset(*set, Vec3f(0.0f), 1.0f, {});
+    EXPECT_EQ(tile.NumWords(), 0u);
+}
+
+}  // namespace
+}  // namespace sphocc
