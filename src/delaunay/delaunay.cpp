@@ -70,6 +70,21 @@ void Release(std::vector<T>& v) {
     std::vector<T>().swap(v);
 }
 
+// f(begin, end) on `threads` contiguous parts of [0, n) at once (f must not throw); small n or one
+// thread: f(0, n) here.
+template <typename F>
+void ParallelFor(int threads, size_t n, const F& f) {
+    if (threads <= 1 || n < (size_t(1) << 16)) {
+        f(size_t(0), n);
+        return;
+    }
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i)
+        pool.emplace_back(f, n * size_t(i) / size_t(threads), n * size_t(i + 1) / size_t(threads));
+    f(size_t(0), n / size_t(threads));
+    for (std::thread& t : pool) t.join();
+}
+
 // Canonical order (docs/delaunay.md, "Multi-threaded insertion"): the tetrahedralisation is
 // unique, so fixing where each tetrahedron and each vertex of it is stored makes the arrays
 // depend only on the input, not on the insertion order or the thread count.
@@ -95,42 +110,55 @@ void RotateCanonical(Quad& v, Quad& nb) {
 // insertion sort of each bucket (about 7 tetrahedra); (v0, v1, v2) is unique, as the two
 // tetrahedra holding a triangle lie on opposite sides of it and only one of them sees it
 // positively oriented in that order. Neighbour ids are mapped through the permutation in place;
-// the arrays are then gathered into new ones (independent loads, which overlap their cache
-// misses: an in-place permutation by cycles was 5x slower), one at a time to bound the peak.
-void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertices) {
+// the arrays are then gathered (independent loads, which overlap their cache misses: an in-place
+// permutation by cycles took about 1 s CPU for 1M points, the two gathers 0.06 s plus the page
+// faults of one new array).
+void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertices, int threads) {
     const size_t nt = tv.size();
     std::vector<uint32_t> end = detail::HugeVector<uint32_t>(nVertices + 1, 0);
     for (size_t t = 0; t < nt; ++t) ++end[tv[t][0] + 1];
     for (size_t v = 1; v <= nVertices; ++v) end[v] += end[v - 1];
     std::vector<uint32_t> order = detail::HugeVector<uint32_t>(nt);  // new position -> old
     for (size_t t = 0; t < nt; ++t) order[end[tv[t][0]]++] = uint32_t(t);
+    // Now bucket v is [end[v - 1], end[v]).
     auto less = [&](uint32_t a, uint32_t b) {
         const Quad &x = tv[a], &y = tv[b];
         return x[1] != y[1] ? x[1] < y[1] : x[2] != y[2] ? x[2] < y[2] : x[3] < y[3];
     };
-    for (size_t v = 0, begin = 0; v < nVertices; ++v) {
-        const size_t stop = end[v];
-        for (size_t k = begin + 1; k < stop; ++k) {
-            const uint32_t x = order[k];
-            size_t j = k;
-            for (; j > begin && less(x, order[j - 1]); --j) order[j] = order[j - 1];
-            order[j] = x;
+    ParallelFor(threads, nVertices, [&](size_t v0, size_t v1) {
+        for (size_t v = v0, begin = v0 == 0 ? 0 : end[v0 - 1]; v < v1; ++v) {
+            const size_t stop = end[v];
+            for (size_t k = begin + 1; k < stop; ++k) {
+                const uint32_t x = order[k];
+                size_t j = k;
+                for (; j > begin && less(x, order[j - 1]); --j) order[j] = order[j - 1];
+                order[j] = x;
+            }
+            begin = stop;
         }
-        begin = stop;
-    }
+    });
     Release(end);
     {
         std::vector<uint32_t> perm = detail::HugeVector<uint32_t>(nt);  // old position -> new
-        for (size_t k = 0; k < nt; ++k) perm[order[k]] = uint32_t(k);
-        for (Quad& nb : tn)
-            for (uint32_t& u : nb)
-                if (u != kNoTet) u = perm[u];
+        ParallelFor(threads, nt, [&](size_t k0, size_t k1) {
+            for (size_t k = k0; k < k1; ++k) perm[order[k]] = uint32_t(k);
+        });
+        ParallelFor(threads, nt, [&](size_t t0, size_t t1) {
+            for (size_t t = t0; t < t1; ++t)
+                for (uint32_t& u : tn[t])
+                    if (u != kNoTet) u = perm[u];
+        });
     }
-    for (std::vector<Quad>* a : {&tv, &tn}) {
-        std::vector<Quad> sorted = detail::HugeVector<Quad>(nt);
-        for (size_t k = 0; k < nt; ++k) sorted[k] = (*a)[order[k]];
-        a->swap(sorted);
-    }
+    // The vertices into a new array, then the neighbours into the old vertex array.
+    std::vector<Quad> sorted = detail::HugeVector<Quad>(nt);
+    ParallelFor(threads, nt, [&](size_t k0, size_t k1) {
+        for (size_t k = k0; k < k1; ++k) sorted[k] = tv[order[k]];
+    });
+    tv.swap(sorted);
+    ParallelFor(threads, nt, [&](size_t k0, size_t k1) {
+        for (size_t k = k0; k < k1; ++k) sorted[k] = tn[order[k]];
+    });
+    tn.swap(sorted);
 }
 
 // How one insertion ended.
@@ -195,7 +223,7 @@ class Builder {
                         const detail::DelaunayTuning& tuning, detail::DelaunayStats& stats);
     // Output arrays in canonical order; `group` (or null: the identity) maps each vertex to the
     // first position of its duplicate group.
-    void Finish(Tetrahedralization& out, const std::vector<uint32_t>* group);
+    void Finish(Tetrahedralization& out, const std::vector<uint32_t>* group, int threads);
 
     std::vector<uint32_t> rep;  // rep[i]: the inserted vertex point i coincides with
     size_t nDuplicates = 0;
@@ -670,9 +698,11 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
             if (at > 0) border.push_back(keys[left[at]]);
         }
         const size_t zones = border.size() + 1;
-        for (size_t v = 0; v < hi; ++v)
-            zone_[v] =
-                uint8_t(std::upper_bound(border.begin(), border.end(), keys[v]) - border.begin());
+        ParallelFor(threads, hi, [&](size_t v0, size_t v1) {
+            for (size_t v = v0; v < v1; ++v)
+                zone_[v] = uint8_t(std::upper_bound(border.begin(), border.end(), keys[v]) -
+                                   border.begin());
+        });
         chunkStart.assign(zones + 1, m);
         chunkStart[0] = 0;
         for (size_t z = 1; z < zones; ++z)
@@ -758,7 +788,7 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
     for (uint32_t pi : left) Insert(pi);
 }
 
-void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group) {
+void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group, int threads) {
     const size_t nt = tv_.size();
     // New ids for the finite tetrahedra, kNoTet for infinite and freed ones.
     std::vector<uint32_t> id = detail::HugeVector<uint32_t>(nt, kNoTet);
@@ -783,7 +813,7 @@ void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group
     Release(id);
     tv_.resize(nFinite);
     tn_.resize(nFinite);
-    SortCanonical(tv_, tn_, p_.size());
+    SortCanonical(tv_, tn_, p_.size(), threads);
     out.tets = std::move(tv_);
     out.neighbours = std::move(tn_);
 }
@@ -874,7 +904,7 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
         for (size_t k = 0; k < n; ++k) group[k] = group[rep[k]];
     }
     Tetrahedralization out;
-    builder.Finish(out, group.empty() ? nullptr : &group);
+    builder.Finish(out, group.empty() ? nullptr : &group, parallel ? threads : 1);
     out.nDuplicates = builder.nDuplicates;
 
     // Back to input indices; duplicates to the smallest input index of their group.
@@ -886,8 +916,10 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
     detail::AssignHuge(out.representative, n);
     for (size_t k = 0; k < n; ++k)
         out.representative[order[k]] = canon[group.empty() ? k : group[k]];
-    for (auto& t : out.tets)
-        for (uint32_t& v : t) v = canon[v];
+    ParallelFor(parallel ? threads : 1, out.tets.size(), [&](size_t t0, size_t t1) {
+        for (size_t t = t0; t < t1; ++t)
+            for (uint32_t& v : out.tets[t]) v = canon[v];
+    });
     return out;
 }
 
