@@ -144,8 +144,8 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     nTerms_ = 0;
     sphereEpochReady_ = false;
     if (options.tileOnly) {
-        // OccludedTile only: it derives the clusters' spheres on first use.
-        NewClusterEpoch();
+        // OccludedTile only: the cluster cones (it derives the clusters' spheres on first use).
+        ResetClusters();
     } else if (search_ == OccluderSearch::Linear) {
         DeriveLinearTerms();
     } else {
@@ -728,6 +728,99 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
     first_[nClusters] = uint32_t(entryWord_.size());
 }
 
+// The hull of balls (b, rho) and (e, rE) is the union over s in [0, 1] of the balls (p(s) = b +
+// s (e - b), rho + s sigma), sigma = rE - rho. As for TileCull::Reset (whose shaft is the case
+// rE = 0): with s* the clamped closest point to c and D* = |c - p(s*)|, |c - p(s)|^2 >= D*^2 +
+// ((s - s*) L)^2 on the side where the radius grows, so min over s of |c - p(s)| - R - rho -
+// s sigma >= D* sqrt(1 - sigma^2 / L^2) - (R + rho + s* sigma); the ball (c, R) is kept when
+// D*^2 (L^2 - sigma^2) <= (R + rho + s* sigma + margin)^2 L^2, or when |sigma| >= L.
+bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b) {
+    if (set.Empty()) return false;
+    const Vec3f d = b.centre - a.centre;
+    const float L2 = Dot(d, d), sigma = b.radius - a.radius;
+    if (!(sigma * sigma < L2)) return true;  // one ball (nearly) inside the other; or NaN
+    float extent = std::sqrt(L2) + a.radius + b.radius;
+    const size_t nClusters = set.NumClusters();
+    for (size_t c = 0; c < nClusters; ++c) {
+        const Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
+        extent = std::max(extent, Length(cc - a.centre) + set.ClusterRadius()[c] + a.radius);
+    }
+    if (!std::isfinite(extent)) return true;
+    const float margin = 1e-4f * extent;
+    auto meets = [&](Vec3f c, float r) {
+        const Vec3f q = c - a.centre;
+        const float s = std::clamp(Dot(q, d) / L2, 0.0f, 1.0f);
+        const Vec3f e = q - d * s;
+        const float allow = r + a.radius + s * sigma + margin;
+        return !(Dot(e, e) * (L2 - sigma * sigma) > allow * allow * L2);
+    };
+    const float* kcx = set.ClusterSphereCx();
+    const float* kcy = set.ClusterSphereCy();
+    const float* kcz = set.ClusterSphereCz();
+    const float* kr = set.ClusterSphereRadius();
+    for (size_t c = 0; c < nClusters; ++c) {
+        const float cr = set.ClusterRadius()[c];
+        if (!(cr > 0)) continue;
+        if (!meets(Vec3f(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]), cr)) continue;
+        for (size_t k = 0; k < OccluderSet::kClusterSize; ++k) {
+            const size_t lane = c * OccluderSet::kClusterSize + k;
+            if (kr[lane] > 0 && meets(Vec3f(kcx[lane], kcy[lane], kcz[lane]), kr[lane]))
+                return true;
+        }
+    }
+    return false;
+}
+
+size_t TileCull::Scatter(std::span<const uint32_t> kept, std::span<const uint32_t> blocked,
+                         Vec3f org, float minD2, std::span<uint8_t> out) const {
+    using vf = vfloat<N>;
+    const size_t n = out.size();
+    const vf ox(org.x), oy(org.y), oz(org.z), limit(minD2);
+    size_t base = 0, count = 0;
+    for (size_t w = 0; w < nWords_ && base < n; ++w) {
+        const uint32_t kb = kept[w];
+        if (!kb) continue;
+        uint32_t bb = blocked[w] & kb;
+        if (bb) {
+            // Lights nearer than 2 eps to the origin stay unblocked (as SphereQuery's filter).
+            uint32_t far = 0;
+            for (size_t sub = 0; sub < kWord; sub += N) {
+                if (!((bb >> sub) & AllLanes<N>())) continue;
+                const size_t o = w * kWord + sub;
+                const vf dx = vf::Load(px_.data() + o) - ox, dy = vf::Load(py_.data() + o) - oy;
+                const vf dz = vf::Load(pz_.data() + o) - oz;
+                const vf d2 = Fma(dz, dz, Fma(dx, dx, dy * dy));
+                far |= (d2 > limit).Bits() << sub;
+            }
+            bb &= far;
+        }
+        // The blocked lanes in the order of the kept ones.
+        uint32_t comp = 0;
+#if defined(__BMI2__)
+        comp = _pext_u32(bb, kb);
+#else
+        for (uint32_t k = kb, j = 0; k; k &= k - 1, ++j) {
+            if (bb & (k & (0u - k))) comp |= 1u << j;
+        }
+#endif
+        count += size_t(std::popcount(bb));
+#if defined(__AVX512BW__) && defined(__AVX512VL__)
+        if (base + 16 <= n) {
+            // One 16-byte store; the bytes past this word's lights are rewritten by the next.
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(out.data() + base),
+                             _mm_maskz_set1_epi8(__mmask16(comp), 1));
+            base += size_t(std::popcount(kb));
+            continue;
+        }
+#endif
+        const size_t m = std::min<size_t>(size_t(std::popcount(kb)), n - base);
+        for (size_t j = 0; j < m; ++j) out[base + j] = uint8_t((comp >> j) & 1u);
+        base += m;
+    }
+    for (; base < n; ++base) out[base] = 0;
+    return count;
+}
+
 bool TileCull::MayBlock(size_t cluster, size_t light) const {
     for (uint32_t e = first_[cluster]; e < first_[cluster + 1]; ++e) {
         if (entryWord_[e] == light / kWord) return (entryBits_[e] >> (light % kWord)) & 1u;
@@ -751,7 +844,7 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
     if (nWords == 0 || set_->Empty()) return;
     // The clusters' spheres are derived on first use; the cluster cones are not needed (the
     // tile's entries replace them) and the rejected spheres drop out per cluster.
-    if (!sphereEpochReady_) NewClusterEpoch();
+    if (!clustersReady_) ResetClusters();
     const size_t padded = nWords * kW;
     if (lightStride_ < padded) {
         lightStride_ = RoundUp(padded);
@@ -787,13 +880,21 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
     const float* sb = clusterSpheres_.data();
     const size_t ss = clusterLanes_;
     uint32_t* open = wordOpen_.data();
-    const uint32_t nClusters = uint32_t(set_->NumClusters());
-    for (uint32_t cluster = 0; cluster < nClusters; ++cluster) {
+    const float* cb = clusterTerms_.data();
+    const size_t cs = clusterStride_;
+    const float *cux = cb, *cuy = cb + cs, *cuz = cb + 2 * cs, *csk = cb + 3 * cs;
+    const float* ctm = cb + 4 * cs;
+    const vf grow = vf::Broadcast(1.0f + kConeCullAllowance), tiny = vf::Broadcast(1e-30f);
+    for (size_t h = 0; h < nLiveClusters_; ++h) {
+        const uint32_t cluster = clusterIds_[h];
         const uint32_t e0 = tile.first_[cluster], e1 = tile.first_[cluster + 1];
         if (e0 == e1) continue;
-        if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
-        const uint32_t live = clusterKeep_[cluster];
-        if (!live) continue;
+        // The cluster's cone from this point (BucketTreeBatch's level 1), per light vector.
+        const vf bx = vf::Broadcast(cux[h]), by = vf::Broadcast(cuy[h]), bz = vf::Broadcast(cuz[h]);
+        const vf bt = vf::Broadcast(ctm[h]), skv = vf::Broadcast(csk[h]);
+        const vf keep2 = Fma(skv * skv, grow, tiny);
+        bool derived = false;
+        uint32_t live = 0;
         const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
         const float *sux = sb + first, *suy = sb + ss + first, *suz = sb + 2 * ss + first;
         const float *sk = sb + 3 * ss + first, *st = sb + 4 * ss + first;
@@ -802,14 +903,25 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
             const uint32_t bits = tile.entryBits_[e] & open[w];
             if (!bits) continue;
             if (wordEpoch_[w] != wordStamp_) derive(w);
-            const uint32_t sphereBits = tile.entrySpheres_[e] & live;
-            if (!sphereBits) continue;
             for (size_t sub = 0; sub < kW; sub += N) {
-                const uint32_t lanes = (bits >> sub) & AllLanes<N>();
+                uint32_t lanes = (bits >> sub) & AllLanes<N>();
                 if (!lanes) continue;
                 const size_t o = w * kW + sub;
                 const vf vx = vf::Load(lvx + o), vy = vf::Load(lvy + o), vz = vf::Load(lvz + o);
                 const vf z = vf::Load(lz + o);
+                {
+                    const vf dx = vx - bx, dy = vy - by, dz = vz - bz;
+                    const vf d2 = Fma(dz, dz, Fma(dy, dy, dx * dx));
+                    lanes &= ((d2 <= keep2) & (bt <= z)).Bits();
+                    if (!lanes) continue;
+                }
+                if (!derived) {
+                    if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+                    live = clusterKeep_[cluster];
+                    derived = true;
+                }
+                const uint32_t sphereBits = tile.entrySpheres_[e] & live;
+                if (!sphereBits) continue;
                 vf acc(-1.0f);
                 // The word's lights against the cluster's candidate spheres (rejected lanes
                 // have k = -1, t = inf: never blocked), the test of cone_test.h.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 
+#include "math/sphere.h"
 #include "math/vec.h"
 #include "occlusion/occluder_set.h"
 
@@ -47,6 +48,11 @@ struct QueryOptions {
 
 OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres);
 
+// Whether some sphere of the set may block a segment from a point of ball a to a point of ball
+// b (conservative: false only when no sphere meets the convex hull of the two balls, with a
+// margin for the cone test's rounding). For tile culling of the area-light samples.
+bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b);
+
 // Tile culling (docs/occlusion.md, "Tile culling"): for query origins inside the ball (b, rho)
 // (the shading points of an image tile) and lights taken from one fixed array (the VPLs), the
 // lights that a cluster's spheres may block from some origin of the ball. A sphere (c, r) that
@@ -63,6 +69,13 @@ class TileCull {
     const OccluderSet* Set() const { return set_; }
     size_t NumLights() const { return nLights_; }
     size_t NumWords() const { return nWords_; }
+    // The answers of OccludedTile in the caller's compacted order: out[j] = 1 when the j-th kept
+    // light (kept and blocked: TileCull::kWord lights per word) is blocked and farther than
+    // sqrt(minD2) from org (|y - org|^2 with the fused multiply-adds of fma(dz, dz, fma(dx, dx,
+    // dy * dy))), else 0, for j < out.size() (the number of kept lights). Returns the count of
+    // ones.
+    size_t Scatter(std::span<const uint32_t> kept, std::span<const uint32_t> blocked, Vec3f org,
+                   float minD2, std::span<uint8_t> out) const;
     // Candidate (light, cluster) pairs after the cull, for stats and tests.
     size_t Candidates() const { return nCandidates_; }
     // Whether light i may be blocked by a sphere of cluster c (tests).

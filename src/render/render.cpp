@@ -365,6 +365,26 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         const int spp = settings.spp;
         const int nLight = rs.HasEmitters() ? settings.lightSamples : 0;
         const EmitterPattern emitterPattern(rs, nLight);
+        // A ball around every emitter triangle (the Direct lights of every pixel), for the tile
+        // culling; radius -1 when there are none.
+        Sphere emitterBall{Vec3f(0.0f), -1.0f};
+        if (nLight > 0) {
+            Bounds3f eb;
+            for (const EmitterTriangle& t : rs.Emitters()) {
+                eb.Extend(t.p0);
+                eb.Extend(t.p0 + t.e1);
+                eb.Extend(t.p0 + t.e2);
+            }
+            emitterBall.centre = (eb.lower + eb.upper) * 0.5f;
+            float r = 0;
+            for (const EmitterTriangle& t : rs.Emitters()) {
+                for (Vec3f v : {t.p0, t.p0 + t.e1, t.p0 + t.e2}) {
+                    r = std::max(r, Length(v - emitterBall.centre));
+                }
+            }
+            // Samples are convex combinations of the vertices, up to rounding.
+            emitterBall.radius = r * (1.0f + 1e-4f) + 1e-4f * Length(emitterBall.centre);
+        }
         constexpr float kInf = std::numeric_limits<float>::infinity();
         // Per block of kCullTile x kCullTile pixels: every camera ray first, then, when the
         // back-end culls per tile, the bound of the block's shading points for the VPLs, then
@@ -374,7 +394,9 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
             ThreadState& ts = threadStates.local();
             if (!ts.tileTried) {
                 ts.tileTried = true;
-                if (options.tileCulling && !vpls.empty()) ts.tile = visibility.NewTile();
+                if (options.tileCulling && (!vpls.empty() || nLight > 0)) {
+                    ts.tile = visibility.NewTile();
+                }
             }
             Timer shadeTimer;
             for (int by0 = y0; by0 < y1; by0 += kCullTile) {
@@ -412,7 +434,8 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                             }
                         }
                         radius = radius * (1.0f + 1e-5f) + 1e-30f;
-                        visibility.BeginTile(*ts.tile, Sphere{centre, radius}, vplPoints);
+                        visibility.BeginTile(*ts.tile, Sphere{centre, radius}, vplPoints,
+                                             emitterBall);
                         tile = ts.tile.get();
                     }
                     size_t k = 0;
@@ -444,7 +467,8 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                                     if (nLight > 0) {
                                         emitterPattern.Sample(rng, ts.emitterSamples);
                                         Gather(ts.emitterSamples, hit.p, n, kInf, 1.0f, ts);
-                                        L += brdf * Connect(visibility, sp, LightKind::Direct, ts) *
+                                        L += brdf *
+                                             Connect(visibility, sp, LightKind::Direct, ts, tile) *
                                              (1.0f / nLight);
                                     }
                                     // Indirect light: every VPL, geometry term clamped.

@@ -43,13 +43,14 @@ class Visibility {
     // per-thread context, or null when the back-end has none (the renderer then calls Occluded).
     virtual std::unique_ptr<VisibilityTile> NewTile() const { return nullptr; }
     // Prepares `tile` for shading points within `bound` (their positions, before any offset)
-    // whose lights are taken from `lights`; the span must stay valid while the tile is used.
+    // whose Indirect lights are taken from `lights` (the span must stay valid while the tile is
+    // used) and whose Direct lights lie within `emitters` (radius < 0: unknown).
     virtual void BeginTile(VisibilityTile& /*tile*/, const Sphere& /*bound*/,
-                           std::span<const Vec3f> /*lights*/) const {}
-    // Occluded(x, lights, kind, blocked) for a shading point within the tile's bound whose lights
-    // are the tile lights selected by `selected` (bit i % 32 of word i / 32 set for tile light i)
-    // in increasing order: lights[j] is the j-th selected tile light. The answers must be exactly
-    // Occluded's.
+                           std::span<const Vec3f> /*lights*/, const Sphere& /*emitters*/) const {}
+    // Occluded(x, lights, kind, blocked) for a shading point within the tile's bound. Indirect:
+    // the lights are the tile lights selected by `selected` (bit i % 32 of word i / 32 set for
+    // tile light i) in increasing order, lights[j] the j-th selected one. Direct: lights within
+    // the emitters' ball, `selected` unused. The answers must be exactly Occluded's.
     virtual void OccludedInTile(VisibilityTile& /*tile*/, const ShadingPoint& x,
                                 std::span<const Vec3f> lights,
                                 std::span<const uint32_t> /*selected*/, LightKind kind,

@@ -137,6 +137,7 @@ struct SphereTile final : VisibilityTile {
     TileCull cull;
     OccluderQuery query;
     bool ready = false;
+    bool directFree = false;              // no sphere can block a Direct query of the tile
     std::vector<uint32_t> kept, blocked;  // per word of TileCull::kWord lights
 };
 
@@ -149,12 +150,17 @@ std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
 }
 
 void SphereVisibility::BeginTile(VisibilityTile& tile, const Sphere& bound,
-                                 std::span<const Vec3f> lights) const {
+                                 std::span<const Vec3f> lights, const Sphere& emitters) const {
     SphereTile& st = static_cast<SphereTile&>(tile);
     // The queries start at x + n eps (|n| = 1 up to rounding): the ball grows by eps.
     const float eps = rs_->Offset();
     st.ready = std::isfinite(bound.radius) && IsFinite(bound.centre);
-    if (st.ready) st.cull.Reset(set_, bound.centre, bound.radius + 1.01f * eps, lights);
+    const Sphere origins{bound.centre, bound.radius + 1.01f * eps};
+    if (st.ready) st.cull.Reset(set_, origins.centre, origins.radius, lights);
+    // Hybrid answers Direct queries with exact rays: no culling there.
+    st.directFree = st.ready && opt_.mode != VisibilityMode::Hybrid && emitters.radius >= 0 &&
+                    IsFinite(emitters.centre) && std::isfinite(emitters.radius) &&
+                    !AnySphereMayBlock(set_, origins, emitters);
 }
 
 void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& x,
@@ -162,6 +168,14 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
                                       std::span<const uint32_t> selected, LightKind kind,
                                       std::span<uint8_t> blocked) const {
     SphereTile& st = static_cast<SphereTile&>(tile);
+    if (kind == LightKind::Direct && st.directFree) {
+        // No sphere meets the hull of the tile's origins and the emitters.
+        std::fill(blocked.begin(), blocked.begin() + lights.size(), uint8_t(0));
+        CounterSlot& slot = Slot();
+        slot.direct.fetch_add(lights.size(), kRelaxed);
+        slot.sphereQueries.fetch_add(lights.size(), kRelaxed);
+        return;
+    }
     if (!st.ready || kind == LightKind::Direct) {
         Occluded(x, lights, kind, blocked);
         return;
@@ -185,21 +199,8 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     st.query.OccludedTile(st.cull, st.kept, st.blocked);
     // Back to the caller's compacted order (lights[j] = the j-th selected tile light); lights
     // nearer than 2 eps stay unblocked, as in SphereQuery.
-    std::fill(blocked.begin(), blocked.begin() + lights.size(), uint8_t(0));
-    uint64_t n = 0;
-    size_t base = 0;
-    for (size_t w = 0; w < nWords; ++w) {
-        const uint32_t kb = st.kept[w];
-        for (uint32_t bits = st.blocked[w]; bits; bits &= bits - 1) {
-            const int lane = std::countr_zero(bits);
-            const size_t j = base + size_t(std::popcount(kb & ((1u << lane) - 1u)));
-            if (j < lights.size() && Distance2(lights[j], org) > minD2) {
-                blocked[j] = 1;
-                ++n;
-            }
-        }
-        base += size_t(std::popcount(kb));
-    }
+    const uint64_t n =
+        st.cull.Scatter(st.kept, st.blocked, org, minD2, blocked.first(lights.size()));
     CounterSlot& slot = Slot();
     slot.indirect.fetch_add(lights.size(), kRelaxed);
     slot.blocked.fetch_add(n, kRelaxed);

@@ -40,8 +40,8 @@ class SphereVisibility final : public Visibility {
     // answered by the sphere test alone (no "exact" objects, no own-object rays, hard
     // occlusion, a non-empty set); else null.
     std::unique_ptr<VisibilityTile> NewTile() const override;
-    void BeginTile(VisibilityTile& tile, const Sphere& bound,
-                   std::span<const Vec3f> lights) const override;
+    void BeginTile(VisibilityTile& tile, const Sphere& bound, std::span<const Vec3f> lights,
+                   const Sphere& emitters) const override;
     void OccludedInTile(VisibilityTile& tile, const ShadingPoint& x, std::span<const Vec3f> lights,
                         std::span<const uint32_t> selected, LightKind kind,
                         std::span<uint8_t> blocked) const override;

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -130,6 +132,82 @@ TEST(TileCull, TightTileDropsMostPairs) {
     tile.Reset(*set, Vec3f(6, 5, 5), 0.01f, lights);
     EXPECT_LT(tile.Candidates() * 4, lights.size() * set->NumClusters());
     for (size_t c = 0; c < set->NumClusters(); ++c) EXPECT_FALSE(tile.MayBlock(c, 500));
+}
+
+TEST(TileCull, AnySphereMayBlockIsConservative) {
+    // Whenever it says no sphere can block between two balls, no pair of points from them is
+    // blocked (every self-shadow policy, random normals); and it does say so for some pairs.
+    for (size_t nSpheres : {10, 100, 1000}) {
+        Rng rng(11, nSpheres);
+        const float rMax = 1.2f / std::sqrt(float(nSpheres));
+        std::vector<Sphere> spheres = testing::RandomSpheres(rng, nSpheres, 0.2f * rMax, rMax);
+        auto set = OccluderSet::Create(spheres);
+        ASSERT_TRUE(bool(set));
+        int free = 0, mayBlock = 0;
+        for (int k = 0; k < 300; ++k) {
+            const Sphere a{testing::RandomIn(rng, Vec3f(-0.5f), Vec3f(1.5f)),
+                           0.2f * rng.Uniform() * rng.Uniform()};
+            const Sphere b{testing::RandomIn(rng, Vec3f(-0.5f), Vec3f(1.5f)),
+                           0.3f * rng.Uniform() * rng.Uniform()};
+            if (AnySphereMayBlock(*set, a, b)) {
+                ++mayBlock;
+                continue;
+            }
+            ++free;
+            for (int p = 0; p < 20; ++p) {
+                // Points on the balls' surfaces (the hardest case) and inside.
+                const Vec3f x = p % 2 ? a.centre + testing::RandomUnit(rng) * a.radius
+                                      : InBall(rng, a.centre, a.radius);
+                const Vec3f y = p % 3 ? b.centre + testing::RandomUnit(rng) * b.radius
+                                      : InBall(rng, b.centre, b.radius);
+                QueryOptions o;
+                o.selfShadow = SelfShadow(p % 3);
+                ASSERT_FALSE(OccludedReference(*set, x, testing::RandomUnit(rng), o, y))
+                    << nSpheres << " spheres, pair " << k;
+            }
+        }
+        EXPECT_GT(free, 10) << nSpheres;
+        EXPECT_GT(mayBlock, 10) << nSpheres;
+    }
+}
+
+TEST(TileCull, ScatterCompactsAndDropsNearLights) {
+    // Scatter's bytes, in the order of the kept lights, against a scalar loop; a tenth of the
+    // lights sit within the near distance of the origin and must come out unblocked.
+    Rng rng(3);
+    std::vector<Sphere> spheres = {{{0.5f, 0.5f, 0.5f}, 0.1f}};
+    auto set = OccluderSet::Create(spheres);
+    ASSERT_TRUE(bool(set));
+    const Vec3f org(0.2f, 0.3f, 0.4f);
+    const float minD2 = 1e-6f;
+    for (size_t nLights : {1, 15, 16, 17, 100, 333}) {
+        std::vector<Vec3f> lights(nLights);
+        for (Vec3f& y : lights) {
+            y = rng.Uniform() < 0.1f ? org + Vec3f(1e-4f, 0, 0)
+                                     : testing::RandomIn(rng, Vec3f(0), Vec3f(1));
+        }
+        TileCull tile;
+        tile.Reset(*set, Vec3f(0.5f), 1.0f, lights);
+        std::vector<uint32_t> kept(tile.NumWords(), 0), blocked(tile.NumWords(), 0);
+        std::vector<uint8_t> want;
+        for (size_t i = 0; i < nLights; ++i) {
+            if (rng.Uniform() < 0.3f) continue;
+            kept[i / 16] |= 1u << (i % 16);
+            const bool b = rng.Uniform() < 0.5f;
+            if (b) blocked[i / 16] |= 1u << (i % 16);
+            const Vec3f d = lights[i] - org;
+            const float d2 = std::fma(d.z, d.z, std::fma(d.x, d.x, d.y * d.y));
+            want.push_back(b && d2 > minD2);
+        }
+        std::vector<uint8_t> out(want.size() + 16, 7);
+        const size_t count =
+            tile.Scatter(kept, blocked, org, minD2, std::span(out).first(want.size()));
+        out.resize(want.size());
+        EXPECT_EQ(out, want) << nLights << " lights";
+        size_t ones = 0;
+        for (uint8_t b : want) ones += b;
+        EXPECT_EQ(count, ones);
+    }
 }
 
 TEST(TileCull, EmptySetAndNoLights) {
