@@ -125,9 +125,15 @@ void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertice
         const Quad &x = tv[a], &y = tv[b];
         return x[1] != y[1] ? x[1] < y[1] : x[2] != y[2] ? x[2] < y[2] : x[3] < y[3];
     };
+    // The loads of tv[order[k]] miss the cache: prefetched about 100 tetrahedra ahead.
+    constexpr size_t kAhead = 96;
     ParallelFor(threads, nVertices, [&](size_t v0, size_t v1) {
+        size_t ahead = v0 == 0 ? 0 : end[v0 - 1];
+        const size_t last = end[v1 - 1];
         for (size_t v = v0, begin = v0 == 0 ? 0 : end[v0 - 1]; v < v1; ++v) {
             const size_t stop = end[v];
+            for (; ahead < std::min(last, stop + kAhead); ++ahead)
+                __builtin_prefetch(&tv[order[ahead]]);
             for (size_t k = begin + 1; k < stop; ++k) {
                 const uint32_t x = order[k];
                 size_t j = k;
@@ -144,9 +150,13 @@ void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertice
             for (size_t k = k0; k < k1; ++k) perm[order[k]] = uint32_t(k);
         });
         ParallelFor(threads, nt, [&](size_t t0, size_t t1) {
-            for (size_t t = t0; t < t1; ++t)
+            for (size_t t = t0; t < t1; ++t) {
+                if (t + 16 < t1)
+                    for (uint32_t u : tn[t + 16])
+                        if (u != kNoTet) __builtin_prefetch(&perm[u]);
                 for (uint32_t& u : tn[t])
                     if (u != kNoTet) u = perm[u];
+            }
         });
     }
     // The vertices into a new array, then the neighbours into the old vertex array.
@@ -800,6 +810,8 @@ void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group
     // Compact in place (id[t] <= t), turning neighbour codes into tetrahedron ids, duplicates into
     // the first of their group, and rotating each tetrahedron to its canonical vertex order.
     for (size_t t = 0; t < nt; ++t) {
+        if (t + 16 < nt)
+            for (uint32_t c : tn_[t + 16]) __builtin_prefetch(&id[c >> 2]);
         const uint32_t nid = id[t];
         if (nid == kNoTet) continue;
         Quad v = tv_[t], nb;
