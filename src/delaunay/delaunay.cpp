@@ -688,8 +688,8 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
     // that finds it full postpones its points.
     const size_t size = tv_.size();
     top_.store(size, std::memory_order_relaxed);
-    limit_ = std::max(
-        size, std::min(tv_.capacity(), size + 8 * left.size() + (maxZones + 1) * blockSize_));
+    limit_ = std::max(size, std::min(tv_.capacity(), size + tuning.slotsPerPoint * left.size() +
+                                                         (maxZones + 1) * blockSize_));
     tv_.resize(limit_);
     tn_.resize(limit_);
     std::vector<uint64_t> border;    // ascending keys: zone z is [border[z-1], border[z])

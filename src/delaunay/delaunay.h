@@ -19,7 +19,8 @@ inline constexpr uint32_t kNoTet = 0xffffffffu;
 struct Tetrahedralization {
     // Finite tetrahedra, indices into the INPUT point array, positively oriented
     // (orient3d(p0,p1,p2,p3) > 0 in the convention documented in predicates.h). The order of the
-    // tetrahedra and of each one's vertices is canonical: it depends only on the input points.
+    // tetrahedra and of each one's vertices is canonical: it depends only on the input points and
+    // `spatialSort`, not on `threads`.
     std::vector<std::array<uint32_t, 4>> tets;
     // neighbours[t][i] = the tetrahedron across the face opposite tets[t][i], or kNoTet when that
     // face lies on the convex hull.

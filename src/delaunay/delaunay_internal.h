@@ -22,6 +22,10 @@ struct DelaunayTuning {
     int maxPasses = 6;
     // Slots a zone takes from the shared tetrahedron array at a time.
     size_t blockSize = 4096;
+    // Room made in the shared array for a parallel round: this many slots per point of the round
+    // plus one block per zone (within the reserved capacity). A zone that finds the array full
+    // postpones its points; 0 forces that often (a test of that path).
+    size_t slotsPerPoint = 8;
 };
 
 struct DelaunayStats {

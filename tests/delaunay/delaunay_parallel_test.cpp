@@ -161,6 +161,30 @@ TEST(Delaunay3DParallel, StressRollsBackOften) {
     CheckTetrahedralization(p, *d, /*bruteSphere=*/false);
 }
 
+TEST(Delaunay3DParallel, SharedArrayFull) {
+    // No room beyond one block per zone: zones run out of slots and postpone their points, which
+    // the calling thread then inserts.
+    const std::vector<Vec3d> p = RandomPoints(6000, 22);
+    auto ref = Delaunay3D(p);
+    ASSERT_TRUE(ref.ok());
+    DelaunayTuning tuning = Stress();
+    tuning.slotsPerPoint = 0;
+    DelaunayStats stats;
+    auto d = detail::Delaunay3DTuned(p, {.threads = 3}, tuning, &stats);
+    ASSERT_TRUE(d.ok());
+    ExpectIdentical(*ref, *d, "array full");
+    EXPECT_GT(stats.sequentialTail, p.size() / 4);
+    EXPECT_GT(stats.parallelInserted, 0u);
+    // Without the spatial sort there are no rounds to run in parallel: one thread, the same
+    // arrays as with threads = 1 (the canonical order follows the insertion order's vertex ids,
+    // so it differs from the spatially sorted run's; the tetrahedra are the same).
+    auto u = Delaunay3D(p, {.spatialSort = false, .threads = 4});
+    auto u1 = Delaunay3D(p, {.spatialSort = false});
+    ASSERT_TRUE(u.ok() && u1.ok());
+    ExpectIdentical(*u1, *u, "no spatial sort");
+    EXPECT_EQ(TetSet(*ref), TetSet(*u));
+}
+
 TEST(Delaunay3DParallel, CanonicalOrder) {
     // The order does not depend on the insertion order either: input order (no spatial sort)
     // gives the same arrays once the vertex ids are the same; with a sorted input both runs
