@@ -136,11 +136,18 @@ void RunCase(const Case& c, int lib, int repeat, int threads) {
     std::printf("%-8s %-14s %9zu %7d %10zu %9.3f %9.3f %9.0f %9.0f\n", lib == 0 ? "sphocc" : "CGAL",
                 c.name.c_str(), p.size(), lib == 0 ? threads : 1, nTets, best, bestCpu,
                 PeakRssMiB(), PeakRssMiB() - rssPoints);
-    if (lib == 0 && threads != 1)
+    if (lib == 0 && threads != 1) {
+        // The passes' critical path: the process CPU time with the passes' CPU replaced by the sum
+        // over the passes of the busiest thread's, i.e. the wall time on dedicated cores if the
+        // other work's CPU time stayed the same (an estimate: shared caches are not modelled).
         std::printf(
-            "#   in parallel passes %zu of %zu points, %zu rolled back and retried, %zu passes, "
-            "%zu left to one thread\n",
-            stats.parallelInserted, p.size(), stats.postponed, stats.passes, stats.sequentialTail);
+            "#   in parallel passes %zu of %zu points, %zu rolled back and retried, %zu "
+            "passes, %zu left to one thread; passes %.3f s CPU, critical path %.3f s: "
+            "estimated wall on dedicated cores %.3f s\n",
+            stats.parallelInserted, p.size(), stats.postponed, stats.passes, stats.sequentialTail,
+            stats.passCpuSeconds, stats.passCriticalSeconds,
+            bestCpu - stats.passCpuSeconds + stats.passCriticalSeconds);
+    }
     std::fflush(stdout);
 }
 

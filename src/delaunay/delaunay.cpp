@@ -16,6 +16,7 @@
 #include "delaunay/delaunay.h"
 
 #include <sys/mman.h>
+#include <time.h>
 
 #include <algorithm>
 #include <atomic>
@@ -70,6 +71,14 @@ void Release(std::vector<T>& v) {
     std::vector<T>().swap(v);
 }
 
+// CPU seconds of the calling thread (for DelaunayStats: on a shared machine wall time includes
+// waiting for a core).
+double ThreadCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 // f(begin, end) on `threads` contiguous parts of [0, n) at once (f must not throw); small n or one
 // thread: f(0, n) here.
 template <typename F>
@@ -115,10 +124,10 @@ void RotateCanonical(Quad& v, Quad& nb) {
 // faults of one new array).
 void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertices, int threads) {
     const size_t nt = tv.size();
-    std::vector<uint32_t> end = detail::HugeVector<uint32_t>(nVertices + 1, 0);
+    std::vector<uint32_t> end = detail::HugeVector<uint32_t>(nVertices + 1, 0, threads);
     for (size_t t = 0; t < nt; ++t) ++end[tv[t][0] + 1];
     for (size_t v = 1; v <= nVertices; ++v) end[v] += end[v - 1];
-    std::vector<uint32_t> order = detail::HugeVector<uint32_t>(nt);  // new position -> old
+    std::vector<uint32_t> order = detail::HugeVector<uint32_t>(nt, 0, threads);  // new -> old
     for (size_t t = 0; t < nt; ++t) order[end[tv[t][0]]++] = uint32_t(t);
     // Now bucket v is [end[v - 1], end[v]).
     auto less = [&](uint32_t a, uint32_t b) {
@@ -145,7 +154,7 @@ void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertice
     });
     Release(end);
     {
-        std::vector<uint32_t> perm = detail::HugeVector<uint32_t>(nt);  // old position -> new
+        std::vector<uint32_t> perm = detail::HugeVector<uint32_t>(nt, 0, threads);  // old -> new
         ParallelFor(threads, nt, [&](size_t k0, size_t k1) {
             for (size_t k = k0; k < k1; ++k) perm[order[k]] = uint32_t(k);
         });
@@ -160,7 +169,7 @@ void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertice
         });
     }
     // The vertices into a new array, then the neighbours into the old vertex array.
-    std::vector<Quad> sorted = detail::HugeVector<Quad>(nt);
+    std::vector<Quad> sorted = detail::HugeVector<Quad>(nt, Quad{}, threads);
     ParallelFor(threads, nt, [&](size_t k0, size_t k1) {
         for (size_t k = k0; k < k1; ++k) sorted[k] = tv[order[k]];
     });
@@ -211,13 +220,16 @@ class Builder {
   public:
     // `points` in insertion order: vertex ids inside the builder are positions in that order, so
     // that the spatial sort also makes the coordinate accesses local.
-    explicit Builder(std::vector<Vec3d> points) : p_(std::move(points)) {
+    // With threads > 1 the reserved arrays are faulted in on that many threads up front.
+    Builder(std::vector<Vec3d> points, int threads) : p_(std::move(points)) {
         const size_t expected = 7 * p_.size() + 64;  // about 6.5 tets per point, plus slack
         tv_.reserve(expected);
         tn_.reserve(expected);
         // Huge pages: a million points fill ~200 MiB (see huge_pages.h).
-        detail::AdviseHugePages(tv_.data(), tv_.capacity() * sizeof(Quad));
-        detail::AdviseHugePages(tn_.data(), tn_.capacity() * sizeof(Quad));
+        for (std::vector<Quad>* a : {&tv_, &tn_}) {
+            detail::AdviseHugePages(a->data(), a->capacity() * sizeof(Quad));
+            detail::PrefaultParallel(a->data(), a->capacity() * sizeof(Quad), threads);
+        }
     }
 
     // Builds the first tetrahedron from four non-coplanar points and its four infinite
@@ -743,7 +755,9 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
         std::atomic<size_t> nextZone{0};
         std::exception_ptr failure;
         std::mutex failureMutex;
-        auto work = [&] {
+        std::vector<double> threadCpu(size_t(nThreads), 0.0);
+        auto work = [&](int thread) {
+            const double cpu0 = ThreadCpuSeconds();
             try {
                 for (size_t z; (z = nextZone.fetch_add(1)) < zones;)
                     RunZone(
@@ -754,14 +768,17 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
                 failure = std::current_exception();
                 nextZone.store(zones);
             }
+            threadCpu[size_t(thread)] = ThreadCpuSeconds() - cpu0;
         };
         {
             std::vector<std::thread> pool;
-            for (int i = 1; i < nThreads; ++i) pool.emplace_back(work);
-            work();
+            for (int i = 1; i < nThreads; ++i) pool.emplace_back(work, i);
+            work(0);
             for (std::thread& t : pool) t.join();
         }
         if (failure) std::rethrow_exception(failure);
+        for (double c : threadCpu) stats.passCpuSeconds += c;
+        stats.passCriticalSeconds += *std::max_element(threadCpu.begin(), threadCpu.end());
 
         next.clear();
         size_t done = 0;
@@ -801,7 +818,7 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
 void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group, int threads) {
     const size_t nt = tv_.size();
     // New ids for the finite tetrahedra, kNoTet for infinite and freed ones.
-    std::vector<uint32_t> id = detail::HugeVector<uint32_t>(nt, kNoTet);
+    std::vector<uint32_t> id = detail::HugeVector<uint32_t>(nt, kNoTet, threads);
     uint32_t nFinite = 0;
     for (size_t t = 0; t < nt; ++t)
         if (tv_[t][0] != kDead && !IsInfinite(uint32_t(t))) id[t] = nFinite++;
@@ -878,7 +895,7 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
 
     std::vector<Vec3d> sorted = detail::HugeVector<Vec3d>(n);
     for (size_t k = 0; k < n; ++k) sorted[k] = points[order[k]];
-    Builder builder(std::move(sorted));
+    Builder builder(std::move(sorted), parallel ? threads : 1);
     detail::AssignHuge(builder.rep, n);
     for (size_t k = 0; k < n; ++k) builder.rep[k] = uint32_t(k);
     std::vector<uint8_t> used = detail::HugeVector<uint8_t>(n, 0);

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <thread>
 #include <vector>
 
 namespace sphocc::detail {
@@ -26,19 +27,43 @@ inline void AdviseHugePages(const void* data, size_t bytes) {
 #endif
 }
 
-// v becomes n copies of `value` in fresh memory advised for huge pages before its first touch.
+// Faults in [data, data + bytes) on `threads` threads at once (MADV_POPULATE_WRITE, Linux 5.14;
+// advice only): the first touches, the expensive part of a fresh array (above), then do not all
+// fall on the calling thread.
+inline void PrefaultParallel(const void* data, size_t bytes, int threads) {
+#ifdef MADV_POPULATE_WRITE
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+    if (threads <= 1 || bytes < 4 * kHuge) return;
+    const uintptr_t lo = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+    const uintptr_t hi = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
+    const uintptr_t pages = (hi - lo) / kHuge;
+    auto part = [&](uintptr_t i) {
+        const uintptr_t a = lo + pages * i / uintptr_t(threads) * kHuge;
+        const uintptr_t b = lo + pages * (i + 1) / uintptr_t(threads) * kHuge;
+        if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_POPULATE_WRITE);
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back(part, uintptr_t(i));
+    part(0);
+    for (std::thread& t : pool) t.join();
+#endif
+}
+
+// v becomes n copies of `value` in fresh memory advised for huge pages before its first touch
+// (and faulted in on `threads` threads).
 template <typename T>
-void AssignHuge(std::vector<T>& v, size_t n, const T& value = T()) {
+void AssignHuge(std::vector<T>& v, size_t n, const T& value = T(), int threads = 1) {
     std::vector<T>().swap(v);
     v.reserve(n);
     AdviseHugePages(v.data(), n * sizeof(T));
+    PrefaultParallel(v.data(), n * sizeof(T), threads);
     v.resize(n, value);
 }
 
 template <typename T>
-std::vector<T> HugeVector(size_t n, const T& value = T()) {
+std::vector<T> HugeVector(size_t n, const T& value = T(), int threads = 1) {
     std::vector<T> v;
-    AssignHuge(v, n, value);
+    AssignHuge(v, n, value, threads);
     return v;
 }
 
