@@ -434,8 +434,11 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                             }
                         }
                         radius = radius * (1.0f + 1e-5f) + 1e-30f;
+                        // The block's culling is visibility work: timed as such.
+                        Timer tileTimer;
                         visibility.BeginTile(*ts.tile, Sphere{centre, radius}, vplPoints,
                                              emitterBall);
+                        ts.visibilityS += tileTimer.Seconds();
                         tile = ts.tile.get();
                     }
                     size_t k = 0;

@@ -154,11 +154,14 @@ void SphereVisibility::BeginTile(VisibilityTile& tile, const Sphere& bound,
     SphereTile& st = static_cast<SphereTile&>(tile);
     // The queries start at x + n eps (|n| = 1 up to rounding): the ball grows by eps.
     const float eps = rs_->Offset();
-    st.ready = std::isfinite(bound.radius) && IsFinite(bound.centre);
+    const bool finite = std::isfinite(bound.radius) && IsFinite(bound.centre);
     const Sphere origins{bound.centre, bound.radius + 1.01f * eps};
+    // The VPL queries through the tile's cull up to kTileCullMaxSpheres spheres; beyond, the
+    // per-point bucketed Tree search is faster (docs/occlusion.md, "Tile culling").
+    st.ready = finite && set_.Size() <= kTileCullMaxSpheres;
     if (st.ready) st.cull.Reset(set_, origins.centre, origins.radius, lights);
     // Hybrid answers Direct queries with exact rays: no culling there.
-    st.directFree = st.ready && opt_.mode != VisibilityMode::Hybrid && emitters.radius >= 0 &&
+    st.directFree = finite && opt_.mode != VisibilityMode::Hybrid && emitters.radius >= 0 &&
                     IsFinite(emitters.centre) && std::isfinite(emitters.radius) &&
                     !AnySphereMayBlock(set_, origins, emitters);
 }
