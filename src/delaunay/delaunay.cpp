@@ -711,13 +711,20 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
         const size_t m = left.size();
         const size_t nz = std::min(maxZones, m / minChunk);
         if (nz < 2) break;
-        // Borders at equal counts; odd passes shifted by half a zone (nz + 1 zones, the end
-        // ones half size).
+        // Borders at equal counts of the whole round, shifted in pass p by the fraction f(p) of a
+        // zone, f = 0, 1/2, 1/4, 3/4, 1/8, ... (the van der Corput sequence): the points left
+        // over lie near the last borders, which the next ones avoid. (Equal counts of the points
+        // left over would put the borders back among them.)
+        double shift = 0.0;
+        for (unsigned b = unsigned(pass), scale = 2; b != 0; b >>= 1, scale *= 2)
+            if (b & 1u) shift += 1.0 / double(scale);
         border.clear();
-        for (size_t z = 1; z <= nz; ++z) {
-            const size_t at = pass % 2 == 0 ? z * m / nz : (2 * z - 1) * m / (2 * nz);
-            if (at >= m) break;
-            if (at > 0) border.push_back(keys[left[at]]);
+        const size_t roundSize = hi - lo;
+        for (size_t z = 0; z <= nz; ++z) {
+            const size_t at = size_t((double(z) + shift) * double(roundSize) / double(nz));
+            if (at == 0 || at >= roundSize) continue;
+            const uint64_t key = keys[lo + at];
+            if (border.empty() || key > border.back()) border.push_back(key);
         }
         const size_t zones = border.size() + 1;
         ParallelFor(threads, hi, [&](size_t v0, size_t v1) {
@@ -793,7 +800,9 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
         stats.parallelInserted += done;
         stats.postponed += next.size();
         left.swap(next);
-        if (done == 0) break;
+        // A pass that inserts under a tenth of its points (tuning.minPassShare): the points left
+        // are those whose cavity or walk leaves every zone; they go to one thread.
+        if (done == 0 || double(done) < tuning.minPassShare * double(m)) break;
     }
     // Unused slots back to the free lists, the array shrinks to what was taken, and the free
     // slots go to the sequential builder.

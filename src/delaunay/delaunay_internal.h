@@ -18,8 +18,10 @@ struct DelaunayTuning {
     size_t minChunk = 4096;
     // Zones per thread in one pass (more zones: smaller ones, more conflicts at their borders).
     int zonesPerThread = 1;
-    // Parallel passes per round before the rest is inserted on one thread.
+    // Parallel passes per round before the rest is inserted on one thread; a pass that inserts
+    // less than minPassShare of its points also ends the round's passes.
     int maxPasses = 6;
+    double minPassShare = 0.1;
     // Slots a zone takes from the shared tetrahedron array at a time.
     size_t blockSize = 4096;
     // Room made in the shared array for a parallel round: this many slots per point of the round

@@ -28,6 +28,7 @@ DelaunayTuning Stress() {
     t.minChunk = 4;
     t.zonesPerThread = 16;
     t.maxPasses = 8;
+    t.minPassShare = 0.0;
     t.blockSize = 64;
     return t;
 }
