@@ -127,6 +127,7 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o,
     v["self_shadow"] = ToString(vis.selfShadow);
     v["occluder_search"] = ToString(vis.search);
     v["soft"] = vis.soft;
+    v["tile_culling"] = vis.tileCulling;
     nlohmann::json per = nlohmann::json::object();
     for (const auto& [name, n] : o.visibility.spheresPerObject) per[name] = n;
     v["spheres_per_object"] = per;
@@ -152,6 +153,7 @@ struct RenderArgs {
     std::string visibility = "exact", selfShadow, search = "auto";
     std::optional<int> spheres;
     bool soft = false;
+    bool noTileCulling = false;
 };
 
 // "none" (no clamp) or a number > 0.
@@ -191,6 +193,7 @@ int RunRender(const RenderArgs& a) {
             }
         }
         vis.soft = a.soft;
+        vis.tileCulling = !a.noTileCulling;
     }
     std::optional<float> clamp;
     if (a.clamp) {
@@ -277,6 +280,9 @@ const CommandRegistrar kRegisterRender(
         sub.add_option("--occluder-search", a->search, "linear | tree | auto")
             ->capture_default_str();
         sub.add_flag("--soft", a->soft, "Soft occlusion at the cone's edge (docs/visibility.md)");
+        sub.add_flag("--no-tile-culling", a->noTileCulling,
+                     "Answer every sphere query per point, without the per-block culling (same "
+                     "image; for comparisons, docs/visibility.md)");
         return [a] { return RunRender(*a); };
     });
 

@@ -145,7 +145,9 @@ struct SphereTile final : VisibilityTile {
 
 std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
     const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact;
-    if (set_.Empty() || exactObjects_ || ownExact || opt_.soft) return nullptr;
+    if (!opt_.tileCulling || set_.Empty() || exactObjects_ || ownExact || opt_.soft) {
+        return nullptr;
+    }
     return std::make_unique<SphereTile>();
 }
 
