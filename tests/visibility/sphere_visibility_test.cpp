@@ -286,14 +286,17 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
         SelfShadowMode selfShadow;
         OccluderSearch search;
         int spp;
+        VisibilityMode mode = VisibilityMode::Spheres;
     };
-    const Case cases[] = {{SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1},
-                          {SelfShadowMode::None, OccluderSearch::Linear, 2},
-                          {SelfShadowMode::Exclude, OccluderSearch::Tree, 1}};
+    const Case cases[] = {
+        {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1},
+        {SelfShadowMode::None, OccluderSearch::Linear, 2},
+        {SelfShadowMode::Exclude, OccluderSearch::Tree, 1},
+        {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1, VisibilityMode::Hybrid}};
     for (const Case& c : cases) {
         scene.render.spp = c.spp;
         VisibilityOptions opt;
-        opt.mode = VisibilityMode::Spheres;
+        opt.mode = c.mode;
         opt.selfShadow = c.selfShadow;
         opt.search = c.search;
         auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
