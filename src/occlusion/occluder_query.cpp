@@ -735,17 +735,28 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
 // s sigma >= D* sqrt(1 - sigma^2 / L^2) - (R + rho + s* sigma); the ball (c, R) is kept when
 // D*^2 (L^2 - sigma^2) <= (R + rho + s* sigma + margin)^2 L^2, or when |sigma| >= L.
 bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b) {
-    if (set.Empty()) return false;
+    std::vector<uint32_t> spheres;
+    return SpheresMayBlock(set, a, b, spheres) > 0;
+}
+
+size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
+                       std::vector<uint32_t>& out) {
+    out.clear();
+    auto all = [&] {
+        for (size_t i = 0; i < set.Size(); ++i) out.push_back(uint32_t(i));
+        return out.size();
+    };
+    if (set.Empty()) return 0;
     const Vec3f d = b.centre - a.centre;
     const float L2 = Dot(d, d), sigma = b.radius - a.radius;
-    if (!(sigma * sigma < L2)) return true;  // one ball (nearly) inside the other; or NaN
+    if (!(sigma * sigma < L2)) return all();  // one ball (nearly) inside the other; or NaN
     float extent = std::sqrt(L2) + a.radius + b.radius;
     const size_t nClusters = set.NumClusters();
     for (size_t c = 0; c < nClusters; ++c) {
         const Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
         extent = std::max(extent, Length(cc - a.centre) + set.ClusterRadius()[c] + a.radius);
     }
-    if (!std::isfinite(extent)) return true;
+    if (!std::isfinite(extent)) return all();
     const float margin = 1e-4f * extent;
     auto meets = [&](Vec3f c, float r) {
         const Vec3f q = c - a.centre;
@@ -764,11 +775,41 @@ bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b)
         if (!meets(Vec3f(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]), cr)) continue;
         for (size_t k = 0; k < OccluderSet::kClusterSize; ++k) {
             const size_t lane = c * OccluderSet::kClusterSize + k;
-            if (kr[lane] > 0 && meets(Vec3f(kcx[lane], kcy[lane], kcz[lane]), kr[lane]))
-                return true;
+            if (kr[lane] > 0 && meets(Vec3f(kcx[lane], kcy[lane], kcz[lane]), kr[lane])) {
+                out.push_back(set.ClusterSphereIndex()[lane]);
+            }
         }
     }
-    return false;
+    return out.size();
+}
+
+void OccluderQuery::OccludedAmong(std::span<const uint32_t> spheres, std::span<const Vec3f> lights,
+                                  std::span<uint8_t> blocked) const {
+    DCHECK(blocked.size() >= lights.size());
+    if (lights.empty()) return;
+    const OccluderSet& set = *set_;
+    // The listed spheres' terms (cone_test.h's DeriveSphere: the reference's float operations)
+    // after the per-point rejections, padded with spheres that never block.
+    const size_t stride = RoundUp(spheres.size());
+    if (scratch_.size() < kTermArrays * stride) scratch_.assign(kTermArrays * stride, 0.0f);
+    scratchStride_ = scratch_.size() / kTermArrays;
+    float* dst = scratch_.data();
+    const size_t ss = scratchStride_;
+    size_t m = 0;
+    for (uint32_t i : spheres) {
+        if (!KeepSphere(set, i, x_, n_, options_)) continue;
+        const SphereTerms t =
+            DeriveSphere(x_, set.Cx()[i], set.Cy()[i], set.Cz()[i], set.Radius()[i]);
+        dst[m] = t.ux, dst[ss + m] = t.uy, dst[2 * ss + m] = t.uz;
+        dst[3 * ss + m] = t.k, dst[4 * ss + m] = t.t;
+        ++m;
+    }
+    PadTerms(dst, ss, m, RoundUp(m));
+    DeriveLights(lights);
+    const float* lb = lightTerms_.data();
+    LightTermsSoA lv{lb, lb + lightStride_, lb + 2 * lightStride_, lb + 3 * lightStride_};
+    tests_ += uint64_t((lights.size() + N - 1) / N * N) * m;
+    BatchKernel<N>(lv, lights.size(), TermsView(dst, ss), m, blocked.data());
 }
 
 size_t TileCull::Scatter(std::span<const uint32_t> kept, std::span<const uint32_t> blocked,

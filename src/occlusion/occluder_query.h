@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "math/sphere.h"
 #include "math/vec.h"
@@ -57,6 +58,10 @@ OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres);
 // b (conservative: false only when no sphere meets the convex hull of the two balls, with a
 // margin for the cone test's rounding). For tile culling of the area-light samples.
 bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b);
+// The same test, collecting the input indices of every sphere that may block into `out`
+// (cleared first); returns their count.
+size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
+                       std::vector<uint32_t>& out);
 
 // Tile culling (docs/occlusion.md, "Tile culling"): for query origins inside the ball (b, rho)
 // (the shading points of an image tile) and lights taken from one fixed array (the VPLs), the
@@ -126,6 +131,12 @@ class OccluderQuery {
     // are used whatever Reset's search was). blocked has tile.NumWords() words.
     void OccludedTile(const TileCull& tile, std::span<const uint32_t> kept,
                       std::span<uint32_t> blocked);
+
+    // Occluded(lights, blocked) when only the spheres with input indices `spheres` can block
+    // (e.g. SpheresMayBlock's for balls around the origin and the lights): the same answers then,
+    // from the linear kernel over those spheres alone (the per-point rejections applied).
+    void OccludedAmong(std::span<const uint32_t> spheres, std::span<const Vec3f> lights,
+                       std::span<uint8_t> blocked) const;
 
     // Soft occlusion: the product over spheres of (1 - coverage), coverage = 1 -
     // smoothstep(1 - w, 1 + w, |v - u| / sqrt(K)) for lights at least as far as the centre

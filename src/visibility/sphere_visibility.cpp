@@ -132,12 +132,20 @@ void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> li
 
 namespace {
 
+// Direct queries of a block go through OccludedAmong when at most this many spheres meet the
+// hull of the block and the emitters (docs/visibility.md, "Tile culling").
+constexpr size_t kDirectAmongMaxSpheres = 48;
+
 // The per-thread tile context: the cull of the current tile and a query object.
 struct SphereTile final : VisibilityTile {
     TileCull cull;
     OccluderQuery query;
     bool ready = false;
-    bool directFree = false;              // no sphere can block a Direct query of the tile
+    bool directFree = false;  // no sphere can block a Direct query of the tile
+    // Direct queries over these spheres alone (the ones meeting the hull of the tile's origins
+    // and the emitters), when they are few.
+    bool directAmong = false;
+    std::vector<uint32_t> directSpheres;
     std::vector<uint32_t> kept, blocked;  // per word of TileCull::kWord lights
 };
 
@@ -145,7 +153,9 @@ struct SphereTile final : VisibilityTile {
 
 std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
     const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact;
-    if (!opt_.tileCulling || set_.Empty() || exactObjects_ || ownExact || opt_.soft) {
+    // Beyond kTileCullMaxSpheres the per-point search is as fast (docs/occlusion.md).
+    if (!opt_.tileCulling || set_.Empty() || set_.Size() > kTileCullMaxSpheres || exactObjects_ ||
+        ownExact || opt_.soft) {
         return nullptr;
     }
     return std::make_unique<SphereTile>();
@@ -158,14 +168,16 @@ void SphereVisibility::BeginTile(VisibilityTile& tile, const Sphere& bound,
     const float eps = rs_->Offset();
     const bool finite = std::isfinite(bound.radius) && IsFinite(bound.centre);
     const Sphere origins{bound.centre, bound.radius + 1.01f * eps};
-    // The VPL queries through the tile's cull up to kTileCullMaxSpheres spheres; beyond, the
-    // per-point bucketed Tree search is faster (docs/occlusion.md, "Tile culling").
-    st.ready = finite && set_.Size() <= kTileCullMaxSpheres;
+    st.ready = finite;
     if (st.ready) st.cull.Reset(set_, origins.centre, origins.radius, lights);
     // Hybrid answers Direct queries with exact rays: no culling there.
-    st.directFree = finite && opt_.mode != VisibilityMode::Hybrid && emitters.radius >= 0 &&
-                    IsFinite(emitters.centre) && std::isfinite(emitters.radius) &&
-                    !AnySphereMayBlock(set_, origins, emitters);
+    const bool direct = finite && opt_.mode != VisibilityMode::Hybrid && emitters.radius >= 0 &&
+                        IsFinite(emitters.centre) && std::isfinite(emitters.radius);
+    const size_t nDirect =
+        direct ? SpheresMayBlock(set_, origins, emitters, st.directSpheres) : set_.Size();
+    st.directFree = direct && nDirect == 0;
+    // A short list: the linear kernel over it beats the Tree search over the whole set.
+    st.directAmong = direct && nDirect > 0 && nDirect <= kDirectAmongMaxSpheres;
 }
 
 void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& x,
@@ -181,13 +193,32 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
         slot.sphereQueries.fetch_add(lights.size(), kRelaxed);
         return;
     }
+    const float eps = rs_->Offset();
+    const Vec3f org = x.p + x.n * eps;
+    const float minD2 = 4.0f * eps * eps;
+    if (kind == LightKind::Direct && st.directAmong) {
+        QueryOptions qo;
+        qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
+        qo.object = x.object;
+        qo.tileOnly = true;  // only the cluster cones in Reset; OccludedAmong derives its spheres
+        st.query.Reset(set_, org, x.n, qo);
+        st.query.OccludedAmong(st.directSpheres, lights, blocked);
+        // Lights nearer than 2 eps stay unblocked, as in SphereQuery.
+        uint64_t n = 0;
+        for (size_t j = 0; j < lights.size(); ++j) {
+            if (blocked[j] && !(Distance2(lights[j], org) > minD2)) blocked[j] = 0;
+            n += blocked[j];
+        }
+        CounterSlot& slot = Slot();
+        slot.direct.fetch_add(lights.size(), kRelaxed);
+        slot.blocked.fetch_add(n, kRelaxed);
+        slot.sphereQueries.fetch_add(lights.size(), kRelaxed);
+        return;
+    }
     if (!st.ready || kind == LightKind::Direct) {
         Occluded(x, lights, kind, blocked);
         return;
     }
-    const float eps = rs_->Offset();
-    const Vec3f org = x.p + x.n * eps;
-    const float minD2 = 4.0f * eps * eps;
     const size_t nWords = st.cull.NumWords();
     st.kept.resize(nWords);
     st.blocked.resize(nWords);

@@ -171,6 +171,51 @@ TEST(TileCull, AnySphereMayBlockIsConservative) {
     }
 }
 
+TEST(TileCull, OccludedAmongTheHullsSpheresMatchesReference) {
+    // Points in ball a, lights in ball b: the query over SpheresMayBlock(a, b)'s spheres alone
+    // gives the reference's answers (every policy); over every sphere too.
+    for (size_t nSpheres : {10, 100, 1000}) {
+        Rng rng(13, nSpheres);
+        const float rMax = 1.2f / std::sqrt(float(nSpheres));
+        std::vector<Sphere> spheres = testing::RandomSpheres(rng, nSpheres, 0.2f * rMax, rMax);
+        std::vector<uint32_t> ids(nSpheres);
+        for (size_t i = 0; i < nSpheres; ++i) ids[i] = uint32_t(i % 3);
+        auto set = OccluderSet::Create(spheres, ids);
+        ASSERT_TRUE(bool(set));
+        std::vector<uint32_t> among, every(nSpheres);
+        for (size_t i = 0; i < nSpheres; ++i) every[i] = uint32_t(i);
+        OccluderQuery q;
+        size_t blocked = 0, total = 0;
+        for (int k = 0; k < 40; ++k) {
+            const Sphere a{testing::RandomIn(rng, Vec3f(-0.2f), Vec3f(1.2f)), 0.1f * rng.Uniform()};
+            const Sphere b{testing::RandomIn(rng, Vec3f(-0.2f), Vec3f(1.2f)), 0.3f * rng.Uniform()};
+            SpheresMayBlock(*set, a, b, among);
+            std::vector<Vec3f> lights(1 + k % 40);
+            for (Vec3f& y : lights) y = InBall(rng, b.centre, b.radius);
+            std::vector<uint8_t> got(lights.size()), all(lights.size());
+            for (int p = 0; p < 4; ++p) {
+                const Vec3f x = InBall(rng, a.centre, a.radius);
+                const Vec3f n = testing::RandomUnit(rng);
+                QueryOptions o;
+                o.selfShadow = SelfShadow(p % 3);
+                o.object = uint32_t(p % 3);
+                q.Reset(*set, x, n, o);
+                q.OccludedAmong(among, lights, got);
+                q.OccludedAmong(every, lights, all);
+                for (size_t i = 0; i < lights.size(); ++i) {
+                    const bool want = OccludedReference(*set, x, n, o, lights[i]);
+                    ASSERT_EQ(bool(got[i]), want) << nSpheres << " spheres, pair " << k;
+                    ASSERT_EQ(bool(all[i]), want) << nSpheres << " spheres, pair " << k;
+                    blocked += want;
+                    ++total;
+                }
+            }
+        }
+        EXPECT_GT(blocked, 0u) << nSpheres;
+        EXPECT_LT(blocked, total) << nSpheres;
+    }
+}
+
 TEST(TileCull, ScatterCompactsAndDropsNearLights) {
     // Scatter's bytes, in the order of the kept lights, against a scalar loop; a tenth of the
     // lights sit within the near distance of the origin and must come out unblocked.
