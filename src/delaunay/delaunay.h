@@ -32,8 +32,9 @@ struct Tetrahedralization {
 
 struct DelaunayOptions {
     bool spatialSort = true;  // BRIO/Hilbert order before insertion
-    // Threads for the later insertion rounds (0: all cores). The result is the same, bit for bit,
-    // for every value: the tetrahedra are sorted into a canonical order at the end.
+    // Threads for the later insertion rounds (0: all cores; only with spatialSort, and only for
+    // inputs of about 40 000 points or more). The result is the same, bit for bit, for every
+    // value: the tetrahedra are sorted into a canonical order at the end.
     int threads = 1;
 };
 
