@@ -300,6 +300,8 @@ class Builder {
     void RunZone(uint8_t zone, Worker& w, std::span<const uint32_t> points);
     uint32_t Locate(uint32_t start, const Vec3d& q, Worker& w);
     uint32_t LocateOwned(uint32_t start, const Vec3d& q, Worker& w, uint8_t zone);
+    template <bool kOwned>
+    uint32_t Walk(uint32_t start, const Vec3d& q, Worker& w, uint8_t zone);
     uint32_t LocateBruteForce(const Vec3d& q);
     bool ConflictFinite(uint32_t t, const Vec3d& q) const;
     bool Conflict(uint32_t t, const Vec3d& q) const;
@@ -414,11 +416,20 @@ bool Builder::Conflict(uint32_t t, const Vec3d& q) const {
 // even where a fixed face order could cycle) from `start`
 // to a finite tetrahedron whose closure holds q, or to an infinite tetrahedron whose hull face q
 // sees strictly (which is then in conflict with q).
-uint32_t Builder::Locate(uint32_t start, const Vec3d& q, Worker& w) {
+//
+// kOwned: the same walk inside a parallel pass, from a tetrahedron owned by `zone`: it steps only
+// into owned tetrahedra and gives up (kNoTet) where it would leave the zone. Every tetrahedron it
+// reads is owned or shares a face with an owned one, so no other thread writes it (see
+// InsertParallel).
+template <bool kOwned>
+uint32_t Builder::Walk(uint32_t start, const Vec3d& q, Worker& w, uint8_t zone) {
     uint32_t t = start;
     if (IsInfinite(t)) {
         for (int i = 0; i < 4; ++i)
             if (tv_[t][i] == kInf) t = tn_[t][i] >> 2;
+        if constexpr (kOwned) {
+            if (!Owned(t, zone)) return kNoTet;
+        }
     }
     uint32_t prev = kNoTet;
     const size_t maxSteps = 4 * tv_.size() + 64;
@@ -434,6 +445,9 @@ uint32_t Builder::Locate(uint32_t start, const Vec3d& q, Worker& w) {
             const Vec3d* x[4] = {&P(v[0]), &P(v[1]), &P(v[2]), &P(v[3])};
             x[i] = &q;
             if (detail::Orient3DFiltered(*x[0], *x[1], *x[2], *x[3]) < 0) {
+                if constexpr (kOwned) {
+                    if (!Owned(u, zone)) return kNoTet;
+                }
                 prev = t;
                 t = u;
                 moved = true;
@@ -445,44 +459,18 @@ uint32_t Builder::Locate(uint32_t start, const Vec3d& q, Worker& w) {
             return t;
         }
     }
-    // Not expected for a Delaunay tetrahedralisation; stay correct rather than loop.
+    // Not expected for a Delaunay tetrahedralisation; stay correct rather than loop (a parallel
+    // walk gives up and the point is retried).
+    if constexpr (kOwned) return kNoTet;
     return LocateBruteForce(q);
 }
 
-// The same walk inside a parallel pass, from a tetrahedron owned by `zone`: it steps only into
-// owned tetrahedra and gives up (kNoTet) where it would leave the zone. Every tetrahedron it reads
-// is owned or shares a face with an owned one, so no other thread writes it (see InsertParallel).
+uint32_t Builder::Locate(uint32_t start, const Vec3d& q, Worker& w) {
+    return Walk<false>(start, q, w, 0);
+}
+
 uint32_t Builder::LocateOwned(uint32_t start, const Vec3d& q, Worker& w, uint8_t zone) {
-    uint32_t t = start;
-    if (IsInfinite(t)) {
-        for (int i = 0; i < 4; ++i)
-            if (tv_[t][i] == kInf) t = tn_[t][i] >> 2;
-        if (!Owned(t, zone)) return kNoTet;
-    }
-    uint32_t prev = kNoTet;
-    const size_t maxSteps = 4 * tv_.size() + 64;
-    for (size_t step = 0; step < maxSteps; ++step) {
-        if (IsInfinite(t)) return t;
-        const Quad& v = tv_[t];
-        const uint32_t r = w.NextRandom();
-        bool moved = false;
-        for (int k = 0; k < 4; ++k) {
-            const int i = int((r + uint32_t(k)) & 3u);
-            const uint32_t u = tn_[t][i] >> 2;
-            if (u == prev) continue;
-            const Vec3d* x[4] = {&P(v[0]), &P(v[1]), &P(v[2]), &P(v[3])};
-            x[i] = &q;
-            if (detail::Orient3DFiltered(*x[0], *x[1], *x[2], *x[3]) < 0) {
-                if (!Owned(u, zone)) return kNoTet;
-                prev = t;
-                t = u;
-                moved = true;
-                break;
-            }
-        }
-        if (!moved) return t;
-    }
-    return kNoTet;
+    return Walk<true>(start, q, w, zone);
 }
 
 // Finite tetrahedra first, so that a duplicate of a vertex is found as such.
