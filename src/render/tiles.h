@@ -23,36 +23,10 @@ inline int ResolveThreads(int threads) {
     return threads > 0 ? threads : std::max(1, tbb::info::default_concurrency());
 }
 
-// Calls pixel(x, y) for every pixel (in any order, from any thread of the current arena) and
-// stores the returned radiance in `image`. Each pixel's value depends only on (x, y), so the image
-// does not depend on scheduling. `progress` (may be empty) is called serialised after each tile.
-template <typename PixelFn>
-void RenderTiles(Image& image, const std::function<void(double)>& progress, PixelFn&& pixel) {
-    const int tilesX = (image.width + kTileSize - 1) / kTileSize;
-    const int tilesY = (image.height + kTileSize - 1) / kTileSize;
-    const int nTiles = tilesX * tilesY;
-    int done = 0;  // guarded by progressMutex
-    std::mutex progressMutex;
-    tbb::parallel_for(tbb::blocked_range<int>(0, nTiles, 1), [&](const tbb::blocked_range<int>& r) {
-        for (int tile = r.begin(); tile != r.end(); ++tile) {
-            const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
-            const int x1 = std::min(x0 + kTileSize, image.width);
-            const int y1 = std::min(y0 + kTileSize, image.height);
-            for (int y = y0; y < y1; ++y) {
-                for (int x = x0; x < x1; ++x) image.Set(x, y, Vec3f(pixel(x, y)));
-            }
-            if (progress) {
-                std::lock_guard<std::mutex> lock(progressMutex);
-                progress(double(++done) / nTiles);
-            }
-        }
-    });
-}
-
 // Calls tile(x0, y0, x1, y1) for every kTileSize x kTileSize tile (clipped to the image), in any
 // order, from any thread of the current arena; the callback writes the tile's pixels into
 // `image` itself. Tiles are fixed image regions, so work shared within a tile does not depend on
-// scheduling. `progress` as for RenderTiles.
+// scheduling. `progress` (may be empty) is called serialised after each tile.
 template <typename TileFn>
 void RenderTileRegions(Image& image, const std::function<void(double)>& progress, TileFn&& tile) {
     const int tilesX = (image.width + kTileSize - 1) / kTileSize;
@@ -69,6 +43,18 @@ void RenderTileRegions(Image& image, const std::function<void(double)>& progress
                 std::lock_guard<std::mutex> lock(progressMutex);
                 progress(double(++done) / nTiles);
             }
+        }
+    });
+}
+
+// Calls pixel(x, y) for every pixel (in any order, from any thread of the current arena) and
+// stores the returned radiance in `image`. Each pixel's value depends only on (x, y), so the image
+// does not depend on scheduling.
+template <typename PixelFn>
+void RenderTiles(Image& image, const std::function<void(double)>& progress, PixelFn&& pixel) {
+    RenderTileRegions(image, progress, [&](int x0, int y0, int x1, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) image.Set(x, y, Vec3f(pixel(x, y)));
         }
     });
 }
