@@ -125,6 +125,22 @@ inline size_t Gather(const LightTermsSoA& lv, size_t o, uint32_t bits, float* gx
     return n;
 }
 
+// The light terms of cone_test.h's DeriveLight for one vector of N lights, from w = y - x:
+// v = w / |w| and z = |w| (v = 0 and z = -1 where |w| is 0 or not finite). DeriveLights and
+// OccludedTile share it, so both give the same floats.
+inline void StoreLightTerms(vfloat<N> wx, vfloat<N> wy, vfloat<N> wz, float* vx, float* vy,
+                            float* vz, float* z) {
+    using vf = vfloat<N>;
+    const vf zero(0.0f), inf(kInf);
+    vf zz = Fma(wz, wz, Fma(wy, wy, wx * wx));
+    vf d = Sqrt(zz);
+    vbool<N> valid = (d > zero) & (zz < inf);
+    Select(valid, wx / d, zero).Store(vx);
+    Select(valid, wy / d, zero).Store(vy);
+    Select(valid, wz / d, zero).Store(vz);
+    Select(valid, d, vf(-1.0f)).Store(z);
+}
+
 }  // namespace
 
 OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres) {
@@ -198,16 +214,9 @@ void OccluderQuery::DeriveLights(std::span<const Vec3f> lights) const {
         vx[i] = lights[i].x - x_.x, vy[i] = lights[i].y - x_.y, vz[i] = lights[i].z - x_.z;
     }
     for (size_t i = lights.size(); i < stride; ++i) vx[i] = vy[i] = vz[i] = 0;
-    const vf zero(0.0f), inf(kInf);
     for (size_t i = 0; i < stride; i += N) {
-        vf wx = vf::Load(vx + i), wy = vf::Load(vy + i), wz = vf::Load(vz + i);
-        vf zz = Fma(wz, wz, Fma(wy, wy, wx * wx));
-        vf d = Sqrt(zz);
-        vbool<N> valid = (d > zero) & (zz < inf);
-        Select(valid, wx / d, zero).Store(vx + i);
-        Select(valid, wy / d, zero).Store(vy + i);
-        Select(valid, wz / d, zero).Store(vz + i);
-        Select(valid, d, vf(-1.0f)).Store(z + i);
+        StoreLightTerms(vf::Load(vx + i), vf::Load(vy + i), vf::Load(vz + i), vx + i, vy + i,
+                        vz + i, z + i);
     }
 }
 
@@ -901,19 +910,11 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
     float* lb = lightTerms_.data();
     const size_t ls = lightStride_;
     float *lvx = lb, *lvy = lb + ls, *lvz = lb + 2 * ls, *lz = lb + 3 * ls;
-    const vf zero(0.0f), inf(kInf), minusOne(-1.0f);
     const vf hx = vf::Broadcast(x_.x), hy = vf::Broadcast(x_.y), hz = vf::Broadcast(x_.z);
     auto derive = [&](size_t w) {
         for (size_t o = w * kW; o < (w + 1) * kW; o += N) {
-            vf wx = vf::Load(tile.px_.data() + o) - hx, wy = vf::Load(tile.py_.data() + o) - hy;
-            vf wz = vf::Load(tile.pz_.data() + o) - hz;
-            vf zz = Fma(wz, wz, Fma(wy, wy, wx * wx));
-            vf d = Sqrt(zz);
-            vbool<N> valid = (d > zero) & (zz < inf);
-            Select(valid, wx / d, zero).Store(lvx + o);
-            Select(valid, wy / d, zero).Store(lvy + o);
-            Select(valid, wz / d, zero).Store(lvz + o);
-            Select(valid, d, minusOne).Store(lz + o);
+            StoreLightTerms(vf::Load(tile.px_.data() + o) - hx, vf::Load(tile.py_.data() + o) - hy,
+                            vf::Load(tile.pz_.data() + o) - hz, lvx + o, lvy + o, lvz + o, lz + o);
         }
         wordEpoch_[w] = wordStamp_;
     };
