@@ -55,13 +55,24 @@ std::vector<Vec3f> TileLights(Rng& rng, const std::vector<Sphere>& spheres, Vec3
     return lights;
 }
 
-void CheckTiles(size_t nSpheres, uint64_t seed) {
-    Rng rng(seed, nSpheres);
+// nSpheres random spheres sized so that they cover the unit cube about once, with object ids
+// 0, 1, 2 in turn (for the exclude policy).
+struct RandomSphereSet {
+    std::vector<Sphere> spheres;
+    Result<OccluderSet> set;
+};
+RandomSphereSet MakeRandomSet(Rng& rng, size_t nSpheres) {
     const float rMax = 1.2f / std::sqrt(float(nSpheres));
     std::vector<Sphere> spheres = testing::RandomSpheres(rng, nSpheres, 0.2f * rMax, rMax);
     std::vector<uint32_t> ids(nSpheres);
     for (size_t i = 0; i < nSpheres; ++i) ids[i] = uint32_t(i % 3);
     auto set = OccluderSet::Create(spheres, ids);
+    return {std::move(spheres), std::move(set)};
+}
+
+void CheckTiles(size_t nSpheres, uint64_t seed) {
+    Rng rng(seed, nSpheres);
+    auto [spheres, set] = MakeRandomSet(rng, nSpheres);
     ASSERT_TRUE(bool(set));
     TileCull tile;
     OccluderQuery query;
@@ -176,11 +187,7 @@ TEST(TileCull, OccludedAmongTheHullsSpheresMatchesReference) {
     // gives the reference's answers (every policy); over every sphere too.
     for (size_t nSpheres : {10, 100, 1000}) {
         Rng rng(13, nSpheres);
-        const float rMax = 1.2f / std::sqrt(float(nSpheres));
-        std::vector<Sphere> spheres = testing::RandomSpheres(rng, nSpheres, 0.2f * rMax, rMax);
-        std::vector<uint32_t> ids(nSpheres);
-        for (size_t i = 0; i < nSpheres; ++i) ids[i] = uint32_t(i % 3);
-        auto set = OccluderSet::Create(spheres, ids);
+        auto [spheres, set] = MakeRandomSet(rng, nSpheres);
         ASSERT_TRUE(bool(set));
         std::vector<uint32_t> among, every(nSpheres);
         for (size_t i = 0; i < nSpheres; ++i) every[i] = uint32_t(i);
