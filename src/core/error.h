@@ -3,6 +3,7 @@
 // Error values for expected failures (bad files, JSON, arguments) and CHECK for programming errors.
 #pragma once
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -54,8 +55,36 @@ class [[nodiscard]] Status {
     bool ok_ = true;
 };
 
+// Control characters from the input (a JSON key with a newline, a mesh token) are written as
+// \n, \r or \xHH, so that every message stays one line.
+inline std::string EscapeControl(std::string s) {
+    static const char* const kHex = "0123456789abcdef";
+    if (std::none_of(s.begin(), s.end(), [](char c) {
+            return (static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == '\x7f';
+        })) {
+        return s;
+    }
+    std::string out;
+    out.reserve(s.size() + 8);
+    for (char c : s) {
+        const auto u = static_cast<unsigned char>(c);
+        if (c == '\n') {
+            out += "\\n";
+        } else if (c == '\r') {
+            out += "\\r";
+        } else if ((u < 0x20 && c != '\t') || u == 0x7f) {
+            out += "\\x";
+            out += kHex[u >> 4];
+            out += kHex[u & 15];
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
 inline Error MakeError(std::string where, std::string what) {
-    return Error{std::move(where), std::move(what)};
+    return Error{EscapeControl(std::move(where)), EscapeControl(std::move(what))};
 }
 
 [[noreturn]] inline void CheckFailed(const char* expr, const char* file, int line) {

@@ -375,6 +375,9 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
          "render.max_bounces: 0 is below the minimum of 1"},
         {"too many objects", WithObjects(ManyLights(kMaxSceneObjects + 1)),
          "objects: 10001 objects exceed the limit of 10000"},
+        // A key with a newline and a control byte is echoed escaped, on one line (fuzz_scene).
+        {"key with a newline", WithObjects("[" + L + "]", R"(, "render": {"s\npp\u0001": 1})"),
+         "render.s\\npp\\x01: unknown key"},
     };
     for (const BadCase& c : cases) {
         SCOPED_TRACE(c.label);

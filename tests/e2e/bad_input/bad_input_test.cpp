@@ -166,6 +166,7 @@ std::vector<Case> Cases() {
         SceneFail("width_string.json", {"camera.width"}),
         SceneFail("width_zero.json", {"camera.width"}),
         SceneFail("unknown_key.json", {"camra"}),
+        SceneFail("key_with_newline.json", {"camera.\\neight: unknown key"}),
         SceneFail("deeply_nested.json", {"32"}),
         SceneFail("photons_1e9.json", {"render.photons"}),
         SceneFail("spp_negative.json", {"render.spp"}),
