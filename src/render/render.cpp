@@ -35,6 +35,7 @@ constexpr int kCullTile = 8;
 struct PrimaryHit {
     SurfaceHit hit;
     Vec3f dir;
+    Rng rng;  // the sample's camera stream past the jitter, for its shading
     bool ok = false;
 };
 
@@ -414,6 +415,7 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                                         kCameraStream);
                                 float jx = rng.Uniform(), jy = rng.Uniform();
                                 PrimaryHit h;
+                                h.rng = rng;
                                 h.dir = rays.Direction(px + jx, py + jy);
                                 h.ok = rs.Trace(rays.Origin(), h.dir, &h.hit);
                                 if (h.ok && MaxComponent(rs.MaterialOf(h.hit.object).albedo) > 0) {
@@ -444,16 +446,11 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                     size_t k = 0;
                     for (int py = by0; py < by1; ++py) {
                         for (int px = bx0; px < bx1; ++px) {
-                            const uint64_t pixel = uint64_t(py) * width + px;
                             Vec3d sum(0.0);
                             for (int s = 0; s < spp; ++s) {
                                 const PrimaryHit& h = ts.hits[k++];
                                 if (!h.ok) continue;
-                                // The camera stream past the jitter, as when the ray was traced.
-                                Rng rng(HashCombine(settings.seed, pixel, uint64_t(s)),
-                                        kCameraStream);
-                                rng.Uniform();
-                                rng.Uniform();
+                                Rng rng = h.rng;
                                 const SurfaceHit& hit = h.hit;
                                 const Vec3f dir = h.dir;
                                 const RenderScene::Material& m = rs.MaterialOf(hit.object);
