@@ -53,9 +53,11 @@ struct ThreadState {
     std::unique_ptr<VisibilityTile> tile;
     bool tileTried = false;
     std::vector<PrimaryHit> hits;
+    std::vector<Vec3f> shadedPoints;  // the block's hits that get shaded
     std::vector<uint32_t> selected;
     uint64_t directQueries = 0, indirectQueries = 0, blockedQueries = 0;
-    double visibilityS = 0, shadeS = 0;
+    uint64_t visibilityTicks = 0;  // Ticks() inside Visibility calls
+    double shadeS = 0;
 };
 
 // Makes room for n connections plus a vector of padding (never shrinks).
@@ -197,7 +199,7 @@ Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind ki
     const size_t n = ts.count;
     if (n == 0) return Vec3f(0.0f);
     std::fill_n(ts.blocked.begin(), n, uint8_t(0));
-    Timer timer;
+    const uint64_t t0 = Ticks();
     if (tile) {
         visibility.OccludedInTile(*tile, sp, std::span<const Vec3f>(ts.points.data(), n),
                                   ts.selected, kind, std::span<uint8_t>(ts.blocked.data(), n));
@@ -205,7 +207,7 @@ Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind ki
         visibility.Occluded(sp, std::span<const Vec3f>(ts.points.data(), n), kind,
                             std::span<uint8_t>(ts.blocked.data(), n));
     }
-    ts.visibilityS += timer.Seconds();
+    ts.visibilityTicks += TicksSince(t0);
     (kind == LightKind::Direct ? ts.directQueries : ts.indirectQueries) += n;
     const vf zero(0.0f);
     vf sx = zero, sy = zero, sz = zero;
@@ -286,6 +288,90 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
     ts.count = m;
 }
 
+// The ball centred on the bounding box of the points, of radius the largest distance from that
+// centre to a point (not the smallest enclosing ball, but close to it for compact sets, and
+// cheap); radius -1 when there are no points.
+Sphere BoxCentredBall(std::span<const Vec3f> points) {
+    if (points.empty()) return Sphere{Vec3f(0.0f), -1.0f};
+    Bounds3f box;
+    for (const Vec3f& p : points) box.Extend(p);
+    const Vec3f centre = (box.lower + box.upper) * 0.5f;
+    float radius = 0;
+    for (const Vec3f& p : points) radius = std::max(radius, Length(p - centre));
+    return Sphere{centre, radius};
+}
+
+// What shading a camera sample needs, shared by every block of a render: Trace() a block's
+// camera rays, then Shade() each of its samples.
+struct BlockShader {
+    const RenderScene& rs;
+    const Visibility& visibility;
+    const CameraRays& rays;
+    const EmitterPattern& emitterPattern;
+    const LightArrays& vpls;
+    uint64_t seed;
+    int width, spp, nLight;
+    float clamp;
+
+    bool Shaded(const SurfaceHit& hit) const {
+        return MaxComponent(rs.MaterialOf(hit.object).albedo) > 0;
+    }
+
+    // The camera samples of pixels [x0, x1) x [y0, y1) into ts.hits, pixel by pixel in rows,
+    // samples in order; returns the BoxCentredBall of the hits that get shaded (radius -1 when
+    // none).
+    Sphere Trace(int x0, int y0, int x1, int y1, ThreadState& ts) const {
+        ts.hits.clear();
+        ts.shadedPoints.clear();
+        for (int py = y0; py < y1; ++py) {
+            for (int px = x0; px < x1; ++px) {
+                const uint64_t pixel = uint64_t(py) * uint64_t(width) + uint64_t(px);
+                for (int s = 0; s < spp; ++s) {
+                    Rng rng(HashCombine(seed, pixel, uint64_t(s)), kCameraStream);
+                    const float jx = rng.Uniform(), jy = rng.Uniform();
+                    PrimaryHit h;
+                    h.rng = rng;
+                    h.dir = rays.Direction(px + jx, py + jy);
+                    h.ok = rs.Trace(rays.Origin(), h.dir, &h.hit);
+                    if (h.ok && Shaded(h.hit)) ts.shadedPoints.push_back(h.hit.p);
+                    ts.hits.push_back(h);
+                }
+            }
+        }
+        return BoxCentredBall(ts.shadedPoints);
+    }
+
+    // The radiance of camera sample h (a hit): emission seen from the front, direct light from
+    // the emitter samples, indirect light from every VPL (tile: the block's culling context, or
+    // null).
+    Vec3f Shade(const PrimaryHit& h, ThreadState& ts, VisibilityTile* tile) const {
+        constexpr float kInf = std::numeric_limits<float>::infinity();
+        Rng rng = h.rng;
+        const SurfaceHit& hit = h.hit;
+        const RenderScene::Material& m = rs.MaterialOf(hit.object);
+        Vec3f L(0.0f);
+        // Emitters are seen from their front side only.
+        if (m.emitter && Dot(hit.ng, h.dir) < 0) L += m.emission;
+        if (!(MaxComponent(m.albedo) > 0)) return L;
+        // Two-sided Lambertian: shade the side facing the viewer.
+        const Vec3f n = Dot(hit.ng, h.dir) > 0 ? -hit.ng : hit.ng;
+        const ShadingPoint sp{hit.p, n, hit.object};
+        const Vec3f brdf = m.albedo * (1.0f / kPi);
+        // Direct light: area estimator over stratified emitter samples.
+        if (nLight > 0) {
+            emitterPattern.Sample(rng, ts.emitterSamples);
+            Gather(ts.emitterSamples, hit.p, n, kInf, 1.0f, ts);
+            L += brdf * Connect(visibility, sp, LightKind::Direct, ts, tile) * (1.0f / nLight);
+        }
+        // Indirect light: every VPL, geometry term clamped.
+        if (vpls.n > 0) {
+            Gather(vpls, hit.p, n, clamp, 1.0f / kPi, ts, tile != nullptr);
+            L += brdf * Connect(visibility, sp, LightKind::Indirect, ts, tile);
+        }
+        return L;
+    }
+};
+
 }  // namespace
 
 Status CheckRenderable(const Scene& scene, const RenderScene* rs) {
@@ -331,6 +417,7 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                      const Visibility& visibility, const RenderOptions& options,
                      RenderStats* stats) {
     Timer total;
+    const TickRate tickRate;  // converts the visibility ticks summed per thread
     SPHOCC_TRY_STATUS(CheckRenderable(scene, rsPtr.get()));
     const RenderScene& rs = *rsPtr;
     const RenderSettings& settings = scene.render;
@@ -370,23 +457,18 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         // culling; radius -1 when there are none.
         Sphere emitterBall{Vec3f(0.0f), -1.0f};
         if (nLight > 0) {
-            Bounds3f eb;
+            std::vector<Vec3f> corners;
             for (const EmitterTriangle& t : rs.Emitters()) {
-                eb.Extend(t.p0);
-                eb.Extend(t.p0 + t.e1);
-                eb.Extend(t.p0 + t.e2);
+                corners.insert(corners.end(), {t.p0, t.p0 + t.e1, t.p0 + t.e2});
             }
-            emitterBall.centre = (eb.lower + eb.upper) * 0.5f;
-            float r = 0;
-            for (const EmitterTriangle& t : rs.Emitters()) {
-                for (Vec3f v : {t.p0, t.p0 + t.e1, t.p0 + t.e2}) {
-                    r = std::max(r, Length(v - emitterBall.centre));
-                }
-            }
+            emitterBall = BoxCentredBall(corners);
             // Samples are convex combinations of the vertices, up to rounding.
-            emitterBall.radius = r * (1.0f + 1e-4f) + 1e-4f * Length(emitterBall.centre);
+            emitterBall.radius =
+                emitterBall.radius * (1.0f + 1e-4f) + 1e-4f * Length(emitterBall.centre);
         }
-        constexpr float kInf = std::numeric_limits<float>::infinity();
+        const BlockShader shader{rs,        visibility,    rays,  emitterPattern,
+                                 vplArrays, settings.seed, width, spp,
+                                 nLight,    clamp};
         // Per block of kCullTile x kCullTile pixels: every camera ray first, then, when the
         // back-end culls per tile, the bound of the block's shading points for the VPLs, then
         // the shading (docs/rendering.md, "Tile culling"). Each pixel's value depends only on
@@ -404,43 +486,14 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                 for (int bx0 = x0; bx0 < x1; bx0 += kCullTile) {
                     const int bx1 = std::min(bx0 + kCullTile, x1);
                     const int by1 = std::min(by0 + kCullTile, y1);
-                    ts.hits.clear();
-                    Bounds3f box;
-                    bool anyShaded = false;
-                    for (int py = by0; py < by1; ++py) {
-                        for (int px = bx0; px < bx1; ++px) {
-                            const uint64_t pixel = uint64_t(py) * width + px;
-                            for (int s = 0; s < spp; ++s) {
-                                Rng rng(HashCombine(settings.seed, pixel, uint64_t(s)),
-                                        kCameraStream);
-                                float jx = rng.Uniform(), jy = rng.Uniform();
-                                PrimaryHit h;
-                                h.rng = rng;
-                                h.dir = rays.Direction(px + jx, py + jy);
-                                h.ok = rs.Trace(rays.Origin(), h.dir, &h.hit);
-                                if (h.ok && MaxComponent(rs.MaterialOf(h.hit.object).albedo) > 0) {
-                                    box.Extend(h.hit.p);
-                                    anyShaded = true;
-                                }
-                                ts.hits.push_back(h);
-                            }
-                        }
-                    }
+                    const Sphere shaded = shader.Trace(bx0, by0, bx1, by1, ts);
                     VisibilityTile* tile = nullptr;
-                    if (ts.tile && anyShaded) {
-                        const Vec3f centre = (box.lower + box.upper) * 0.5f;
-                        float radius = 0;
-                        for (const PrimaryHit& h : ts.hits) {
-                            if (h.ok && MaxComponent(rs.MaterialOf(h.hit.object).albedo) > 0) {
-                                radius = std::max(radius, Length(h.hit.p - centre));
-                            }
-                        }
-                        radius = radius * (1.0f + 1e-5f) + 1e-30f;
+                    if (ts.tile && shaded.radius >= 0) {
+                        const Sphere bound{shaded.centre, shaded.radius * (1.0f + 1e-5f) + 1e-30f};
                         // The block's culling is visibility work: timed as such.
-                        Timer tileTimer;
-                        visibility.BeginTile(*ts.tile, Sphere{centre, radius}, vplPoints,
-                                             emitterBall);
-                        ts.visibilityS += tileTimer.Seconds();
+                        const uint64_t t0 = Ticks();
+                        visibility.BeginTile(*ts.tile, bound, vplPoints, emitterBall);
+                        ts.visibilityTicks += TicksSince(t0);
                         tile = ts.tile.get();
                     }
                     size_t k = 0;
@@ -449,37 +502,7 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                             Vec3d sum(0.0);
                             for (int s = 0; s < spp; ++s) {
                                 const PrimaryHit& h = ts.hits[k++];
-                                if (!h.ok) continue;
-                                Rng rng = h.rng;
-                                const SurfaceHit& hit = h.hit;
-                                const Vec3f dir = h.dir;
-                                const RenderScene::Material& m = rs.MaterialOf(hit.object);
-                                Vec3f L(0.0f);
-                                // Emitters are seen from their front side only.
-                                if (m.emitter && Dot(hit.ng, dir) < 0) L += m.emission;
-                                // Two-sided Lambertian: shade the side facing the viewer.
-                                const Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
-                                const ShadingPoint sp{hit.p, n, hit.object};
-                                const Vec3f brdf = m.albedo * (1.0f / kPi);
-                                if (MaxComponent(m.albedo) > 0) {
-                                    // Direct light: area estimator over stratified emitter
-                                    // samples.
-                                    if (nLight > 0) {
-                                        emitterPattern.Sample(rng, ts.emitterSamples);
-                                        Gather(ts.emitterSamples, hit.p, n, kInf, 1.0f, ts);
-                                        L += brdf *
-                                             Connect(visibility, sp, LightKind::Direct, ts, tile) *
-                                             (1.0f / nLight);
-                                    }
-                                    // Indirect light: every VPL, geometry term clamped.
-                                    if (!vpls.empty()) {
-                                        Gather(vplArrays, hit.p, n, clamp, 1.0f / kPi, ts,
-                                               tile != nullptr);
-                                        L += brdf *
-                                             Connect(visibility, sp, LightKind::Indirect, ts, tile);
-                                    }
-                                }
-                                sum += Vec3d(L);
+                                if (h.ok) sum += Vec3d(shader.Shade(h, ts, tile));
                             }
                             image.Set(px, py, Vec3f(sum / double(spp)));
                         }
@@ -492,6 +515,7 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
     });
 
     if (stats) {
+        const double secondsPerTick = tickRate.SecondsPerTick();
         RenderStats st;
         st.width = scene.camera.width;
         st.height = scene.camera.height;
@@ -507,7 +531,7 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
             st.directQueries += ts.directQueries;
             st.indirectQueries += ts.indirectQueries;
             st.blockedQueries += ts.blockedQueries;
-            st.timeVisibilityS += ts.visibilityS;
+            st.timeVisibilityS += double(ts.visibilityTicks) * secondsPerTick;
             st.timeRenderThreadS += ts.shadeS;
         }
         st.visibilityQueries = st.directQueries + st.indirectQueries;
