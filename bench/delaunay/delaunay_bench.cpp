@@ -148,6 +148,14 @@ void RunCase(const Case& c, int lib, int repeat, int threads) {
             stats.passCpuSeconds, stats.passCriticalSeconds,
             bestCpu - stats.passCpuSeconds + stats.passCriticalSeconds);
     }
+    if (lib == 0) {
+        // Phases (wall / CPU of all threads, seconds; of the last repetition).
+        std::printf(
+            "#   phases wall/cpu s: order %.3f/%.3f, insert %.3f/%.3f (passes %.3f/%.3f), "
+            "finish %.3f/%.3f\n",
+            stats.order.wall, stats.order.cpu, stats.insert.wall, stats.insert.cpu,
+            stats.passPhase.wall, stats.passPhase.cpu, stats.finish.wall, stats.finish.cpu);
+    }
     std::fflush(stdout);
 }
 

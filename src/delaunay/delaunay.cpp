@@ -28,8 +28,10 @@
 #include <string>
 #include <thread>
 
+#include "core/timer.h"
 #include "delaunay/delaunay_internal.h"
 #include "delaunay/huge_pages.h"
+#include "delaunay/parallel.h"
 #include "delaunay/predicates.h"
 #include "delaunay/predicates_filter.h"
 #include "delaunay/spatial_sort.h"
@@ -37,6 +39,8 @@
 namespace sphocc {
 namespace {
 
+using detail::ParallelFor;
+using detail::RunParts;
 using Quad = std::array<uint32_t, 4>;
 
 constexpr uint32_t kInf = 0x7fffffffu;   // the infinite vertex
@@ -79,20 +83,21 @@ double ThreadCpuSeconds() {
     return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-// f(begin, end) on `threads` contiguous parts of [0, n) at once (f must not throw); small n or one
-// thread: f(0, n) here.
-template <typename F>
-void ParallelFor(int threads, size_t n, const F& f) {
-    if (threads <= 1 || n < (size_t(1) << 16)) {
-        f(size_t(0), n);
-        return;
+// Adds the wall and process CPU time from its construction to Stop() to a DelaunayStats phase.
+class PhaseTimer {
+  public:
+    explicit PhaseTimer(detail::DelaunayStats::Phase& phase)
+        : phase_(phase), cpu0_(ProcessCpuSeconds()) {}
+    void Stop() {
+        phase_.wall += wall_.Seconds();
+        phase_.cpu += ProcessCpuSeconds() - cpu0_;
     }
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i)
-        pool.emplace_back(f, n * size_t(i) / size_t(threads), n * size_t(i + 1) / size_t(threads));
-    f(size_t(0), n / size_t(threads));
-    for (std::thread& t : pool) t.join();
-}
+
+  private:
+    detail::DelaunayStats::Phase& phase_;
+    Timer wall_;
+    double cpu0_;
+};
 
 // Canonical order (docs/delaunay.md, "Multi-threaded insertion"): the tetrahedralisation is
 // unique, so fixing where each tetrahedron and each vertex of it is stored makes the arrays
@@ -113,71 +118,6 @@ void RotateCanonical(Quad& v, Quad& nb) {
     const int s1 = f[r], s2 = f[kNext[r]], s3 = f[kNext[kNext[r]]];  // a 3-cycle: even
     v = {v[m], v[s1], v[s2], v[s3]};
     nb = {nb[m], nb[s1], nb[s2], nb[s3]};
-}
-
-// SortCanonical: the (rotated) tetrahedra sorted by (v0, v1, v2), a counting sort by v0 and an
-// insertion sort of each bucket (about 7 tetrahedra); (v0, v1, v2) is unique, as the two
-// tetrahedra holding a triangle lie on opposite sides of it and only one of them sees it
-// positively oriented in that order. Neighbour ids are mapped through the permutation in place;
-// the arrays are then gathered (independent loads, which overlap their cache misses: an in-place
-// permutation by cycles took about 1 s CPU for 1M points, the two gathers 0.06 s plus the page
-// faults of one new array).
-void SortCanonical(std::vector<Quad>& tv, std::vector<Quad>& tn, size_t nVertices, int threads) {
-    const size_t nt = tv.size();
-    std::vector<uint32_t> end = detail::HugeVector<uint32_t>(nVertices + 1, 0, threads);
-    for (size_t t = 0; t < nt; ++t) ++end[tv[t][0] + 1];
-    for (size_t v = 1; v <= nVertices; ++v) end[v] += end[v - 1];
-    std::vector<uint32_t> order = detail::HugeVector<uint32_t>(nt, 0, threads);  // new -> old
-    for (size_t t = 0; t < nt; ++t) order[end[tv[t][0]]++] = uint32_t(t);
-    // Now bucket v is [end[v - 1], end[v]).
-    auto less = [&](uint32_t a, uint32_t b) {
-        const Quad &x = tv[a], &y = tv[b];
-        return x[1] != y[1] ? x[1] < y[1] : x[2] != y[2] ? x[2] < y[2] : x[3] < y[3];
-    };
-    // The loads of tv[order[k]] miss the cache: prefetched about 100 tetrahedra ahead.
-    constexpr size_t kAhead = 96;
-    ParallelFor(threads, nVertices, [&](size_t v0, size_t v1) {
-        size_t ahead = v0 == 0 ? 0 : end[v0 - 1];
-        const size_t last = end[v1 - 1];
-        for (size_t v = v0, begin = v0 == 0 ? 0 : end[v0 - 1]; v < v1; ++v) {
-            const size_t stop = end[v];
-            for (; ahead < std::min(last, stop + kAhead); ++ahead)
-                __builtin_prefetch(&tv[order[ahead]]);
-            for (size_t k = begin + 1; k < stop; ++k) {
-                const uint32_t x = order[k];
-                size_t j = k;
-                for (; j > begin && less(x, order[j - 1]); --j) order[j] = order[j - 1];
-                order[j] = x;
-            }
-            begin = stop;
-        }
-    });
-    Release(end);
-    {
-        std::vector<uint32_t> perm = detail::HugeVector<uint32_t>(nt, 0, threads);  // old -> new
-        ParallelFor(threads, nt, [&](size_t k0, size_t k1) {
-            for (size_t k = k0; k < k1; ++k) perm[order[k]] = uint32_t(k);
-        });
-        ParallelFor(threads, nt, [&](size_t t0, size_t t1) {
-            for (size_t t = t0; t < t1; ++t) {
-                if (t + 16 < t1)
-                    for (uint32_t u : tn[t + 16])
-                        if (u != kNoTet) __builtin_prefetch(&perm[u]);
-                for (uint32_t& u : tn[t])
-                    if (u != kNoTet) u = perm[u];
-            }
-        });
-    }
-    // The vertices into a new array, then the neighbours into the old vertex array.
-    std::vector<Quad> sorted = detail::HugeVector<Quad>(nt, Quad{}, threads);
-    ParallelFor(threads, nt, [&](size_t k0, size_t k1) {
-        for (size_t k = k0; k < k1; ++k) sorted[k] = tv[order[k]];
-    });
-    tv.swap(sorted);
-    ParallelFor(threads, nt, [&](size_t k0, size_t k1) {
-        for (size_t k = k0; k < k1; ++k) sorted[k] = tn[order[k]];
-    });
-    tn.swap(sorted);
 }
 
 // How one insertion ended.
@@ -244,8 +184,9 @@ class Builder {
                         const std::vector<uint64_t>& keys, int threads,
                         const detail::DelaunayTuning& tuning, detail::DelaunayStats& stats);
     // Output arrays in canonical order; `group` (or null: the identity) maps each vertex to the
-    // first position of its duplicate group.
-    void Finish(Tetrahedralization& out, const std::vector<uint32_t>* group, int threads);
+    // first position of its duplicate group, `canon` such a first position to an input index.
+    void Finish(Tetrahedralization& out, const std::vector<uint32_t>* group,
+                const std::vector<uint32_t>& canon, int threads);
 
     std::vector<uint32_t> rep;  // rep[i]: the inserted vertex point i coincides with
     size_t nDuplicates = 0;
@@ -747,6 +688,7 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
         }
 
         const int nThreads = int(std::min<size_t>(size_t(threads), zones));
+        PhaseTimer passTimer(stats.passPhase);
         std::atomic<size_t> nextZone{0};
         std::exception_ptr failure;
         std::mutex failureMutex;
@@ -771,6 +713,7 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
             work(0);
             for (std::thread& t : pool) t.join();
         }
+        passTimer.Stop();
         if (failure) std::rethrow_exception(failure);
         for (double c : threadCpu) stats.passCpuSeconds += c;
         stats.passCriticalSeconds += *std::max_element(threadCpu.begin(), threadCpu.end());
@@ -812,36 +755,120 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
     for (uint32_t pi : left) Insert(pi);
 }
 
-void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group, int threads) {
-    const size_t nt = tv_.size();
-    // New ids for the finite tetrahedra, kNoTet for infinite and freed ones.
-    std::vector<uint32_t> id = detail::HugeVector<uint32_t>(nt, kNoTet, threads);
-    uint32_t nFinite = 0;
-    for (size_t t = 0; t < nt; ++t)
-        if (tv_[t][0] != kDead && !IsInfinite(uint32_t(t))) id[t] = nFinite++;
+// Canonical order (see RotateCanonical): the tetrahedra sorted by (v0, v1, v2) of their rotated
+// vertices, a counting sort by v0 and an insertion sort of each bucket (about 7 tetrahedra).
+// (v0, v1, v2) is unique: the two tetrahedra holding a triangle lie on opposite sides of it, and
+// only one of them sees it positively oriented in that order. Every step but the prefix sum runs on
+// `threads` threads over fixed parts, and the order inside a bucket is fixed by the insertion sort,
+// so the result does not depend on the thread count:
+//  1. each slot in place: freed and infinite tetrahedra marked dead, vertices mapped to the first
+//  of
+//     their duplicate group and rotated with their neighbour codes; per-part counts of v0;
+//  2. the bucket starts of every part (one prefix sum over the vertices);
+//  3. each part scatters its slots into its ranges of the buckets (`order`: new -> old slot);
+//  4. each bucket sorted by (v1, v2, v3);
+//  5. `newId`: old slot -> new id (kNoTet for dead ones, i.e. hull faces become kNoTet);
+//  6. the vertices gathered into a new array, mapped to input indices through `canon`;
+//  7. the neighbour codes gathered into the old vertex array, mapped through `newId`.
+// Gathers, not an in-place permutation: their loads are independent and overlap their cache misses
+// (an in-place permutation by cycles took about 1 s CPU for 1M points). One new array of the
+// output's size is the only memory beyond the build's (a fresh page costs more than its copy here,
+// see huge_pages.h).
+void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group,
+                     const std::vector<uint32_t>& canon, int threads) {
+    const size_t nt = tv_.size(), nVertices = p_.size();
     seq_.free = {};
     par_ = {};
-    // Compact in place (id[t] <= t), turning neighbour codes into tetrahedron ids, duplicates into
-    // the first of their group, and rotating each tetrahedron to its canonical vertex order.
-    for (size_t t = 0; t < nt; ++t) {
-        if (t + 16 < nt)
-            for (uint32_t c : tn_[t + 16]) __builtin_prefetch(&id[c >> 2]);
-        const uint32_t nid = id[t];
-        if (nid == kNoTet) continue;
-        Quad v = tv_[t], nb;
-        for (int i = 0; i < 4; ++i) nb[i] = id[tn_[t][i] >> 2];
-        if (group)
-            for (uint32_t& x : v) x = (*group)[x];
-        RotateCanonical(v, nb);
-        tv_[nid] = v;
-        tn_[nid] = nb;
+    Release(p_);  // the coordinates are not needed any more: less memory at the peak below
+    const int parts = std::min(detail::PartsFor(threads, nt), 16);
+    auto partBegin = [&](int c) { return detail::PartBegin(nt, c, parts); };
+    // 1. Rotate, count.
+    std::vector<std::vector<uint32_t>> count(static_cast<size_t>(parts));
+    RunParts(parts, [&](int c) {
+        std::vector<uint32_t>& cnt = count[size_t(c)];
+        detail::AssignHuge(cnt, nVertices, 0u);
+        for (size_t t = partBegin(c), end = partBegin(c + 1); t < end; ++t) {
+            Quad& v = tv_[t];
+            if (v[0] == kDead) continue;
+            if (IsInfinite(uint32_t(t))) {
+                v[0] = kDead;
+                continue;
+            }
+            if (group)
+                for (uint32_t& x : v) x = (*group)[x];
+            RotateCanonical(v, tn_[t]);
+            ++cnt[v[0]];
+        }
+    });
+    // 2. Bucket starts per part; `bucketEnd[v]` ends bucket v (it starts at bucketEnd[v - 1]).
+    std::vector<uint32_t> bucketEnd = detail::HugeVector<uint32_t>(nVertices);
+    uint32_t nFinite = 0;
+    for (size_t v = 0; v < nVertices; ++v) {
+        for (int c = 0; c < parts; ++c) {
+            const uint32_t k = count[size_t(c)][v];
+            count[size_t(c)][v] = nFinite;
+            nFinite += k;
+        }
+        bucketEnd[v] = nFinite;
     }
-    Release(id);
+    // 3. Scatter.
+    std::vector<uint32_t> order = detail::HugeVector<uint32_t>(nFinite, 0u, threads);
+    RunParts(parts, [&](int c) {
+        std::vector<uint32_t>& next = count[size_t(c)];
+        for (size_t t = partBegin(c), end = partBegin(c + 1); t < end; ++t)
+            if (tv_[t][0] != kDead) order[next[tv_[t][0]]++] = uint32_t(t);
+    });
+    count = {};
+    // 4. Sort each bucket. The loads of tv_[order[k]] miss the cache: prefetched about 100
+    // tetrahedra ahead.
+    auto less = [&](uint32_t a, uint32_t b) {
+        const Quad &x = tv_[a], &y = tv_[b];
+        return x[1] != y[1] ? x[1] < y[1] : x[2] != y[2] ? x[2] < y[2] : x[3] < y[3];
+    };
+    constexpr size_t kAhead = 96;
+    ParallelFor(threads, nVertices, [&](size_t v0, size_t v1) {
+        size_t ahead = v0 == 0 ? 0 : bucketEnd[v0 - 1];
+        const size_t last = bucketEnd[v1 - 1];
+        for (size_t v = v0, begin = ahead; v < v1; ++v) {
+            const size_t stop = bucketEnd[v];
+            for (; ahead < std::min(last, stop + kAhead); ++ahead)
+                __builtin_prefetch(&tv_[order[ahead]]);
+            for (size_t k = begin + 1; k < stop; ++k) {
+                const uint32_t x = order[k];
+                size_t j = k;
+                for (; j > begin && less(x, order[j - 1]); --j) order[j] = order[j - 1];
+                order[j] = x;
+            }
+            begin = stop;
+        }
+    });
+    Release(bucketEnd);
+    // 5. New ids.
+    std::vector<uint32_t> newId = detail::HugeVector<uint32_t>(nt, kNoTet, threads);
+    ParallelFor(threads, nFinite, [&](size_t k0, size_t k1) {
+        for (size_t k = k0; k < k1; ++k) newId[order[k]] = uint32_t(k);
+    });
+    // 6. Vertices, as input indices.
+    std::vector<Quad> sorted = detail::HugeVector<Quad>(nFinite, Quad{}, threads);
+    ParallelFor(threads, nFinite, [&](size_t k0, size_t k1) {
+        for (size_t k = k0; k < k1; ++k) {
+            const Quad& v = tv_[order[k]];
+            sorted[k] = {canon[v[0]], canon[v[1]], canon[v[2]], canon[v[3]]};
+        }
+    });
+    // 7. Neighbours, into the vertex array (its old contents are not needed any more).
+    ParallelFor(threads, nFinite, [&](size_t k0, size_t k1) {
+        for (size_t k = k0; k < k1; ++k) {
+            if (k + 16 < k1)
+                for (uint32_t c : tn_[order[k + 16]]) __builtin_prefetch(&newId[c >> 2]);
+            const Quad& c = tn_[order[k]];
+            tv_[k] = {newId[c[0] >> 2], newId[c[1] >> 2], newId[c[2] >> 2], newId[c[3] >> 2]};
+        }
+    });
     tv_.resize(nFinite);
-    tn_.resize(nFinite);
-    SortCanonical(tv_, tn_, p_.size(), threads);
-    out.tets = std::move(tv_);
-    out.neighbours = std::move(tn_);
+    out.tets = std::move(sorted);
+    out.neighbours = std::move(tv_);
+    Release(tn_);
 }
 
 }  // namespace
@@ -852,22 +879,42 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
                                  const detail::DelaunayTuning& tuning,
                                  detail::DelaunayStats& stats) {
     const size_t n = points.size();
+    PhaseTimer orderTimer(stats.order);
     // Validate: the predicates are exact only inside their coordinate range (predicates.h).
     if (n > kMaxPoints) {
         return MakeError("Delaunay3D", std::to_string(n) + " points exceed the limit of " +
                                            std::to_string(kMaxPoints));
     }
-    for (size_t i = 0; i < n; ++i) {
-        const Vec3d& p = points[i];
-        for (int c = 0; c < 3; ++c) {
-            if (!PredicateCoordinateOk(p[c])) {
-                const char* axis = c == 0 ? "x" : (c == 1 ? "y" : "z");
-                const std::string what =
-                    std::isfinite(p[c])
-                        ? "coordinate " + std::string(axis) + " = " + std::to_string(p[c]) +
-                              " is outside the supported magnitude range (0 or 1e-40 .. 1e40)"
-                        : "coordinate " + std::string(axis) + " is not finite";
-                return MakeError(PointName(i), what);
+    int threads = options.threads;
+    if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min(threads, 64);
+    // Parallel rounds need the BRIO rounds and the Hilbert keys.
+    const bool parallel = threads > 1 && options.spatialSort;
+    // Threads for the work that is not insertion (with the parallel rounds only).
+    const int helpers = parallel ? threads : 1;
+    {
+        // The first bad point of each part, then of all (the error names the first).
+        const int parts = detail::PartsFor(helpers, n);
+        std::vector<size_t> firstBad(static_cast<size_t>(parts), n);
+        RunParts(parts, [&](int c) {
+            for (size_t i = detail::PartBegin(n, c, parts), e = detail::PartBegin(n, c + 1, parts);
+                 i < e && firstBad[size_t(c)] == n; ++i)
+                for (int k = 0; k < 3; ++k)
+                    if (!PredicateCoordinateOk(points[i][k])) firstBad[size_t(c)] = i;
+        });
+        const size_t i = *std::min_element(firstBad.begin(), firstBad.end());
+        if (i < n) {
+            const Vec3d& p = points[i];
+            for (int c = 0; c < 3; ++c) {
+                if (!PredicateCoordinateOk(p[c])) {
+                    const char* axis = c == 0 ? "x" : (c == 1 ? "y" : "z");
+                    const std::string what =
+                        std::isfinite(p[c])
+                            ? "coordinate " + std::string(axis) + " = " + std::to_string(p[c]) +
+                                  " is outside the supported magnitude range (0 or 1e-40 .. 1e40)"
+                            : "coordinate " + std::string(axis) + " is not finite";
+                    return MakeError(PointName(i), what);
+                }
             }
         }
     }
@@ -876,28 +923,29 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
                          "degenerate input: fewer than four points (" + std::to_string(n) + ")");
     }
 
-    int threads = options.threads;
-    if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::min(threads, 64);
-    // Parallel rounds need the BRIO rounds and the Hilbert keys.
-    const bool parallel = threads > 1 && options.spatialSort;
     std::vector<uint32_t> order;
     std::vector<uint64_t> keys;
     if (options.spatialSort) {
-        order = SpatialOrder(points, true, 0, parallel ? &keys : nullptr);
+        order = SpatialOrder(points, true, 0, parallel ? &keys : nullptr, helpers);
     } else {
         detail::AssignHuge(order, n);
         for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
     }
 
-    std::vector<Vec3d> sorted = detail::HugeVector<Vec3d>(n);
-    for (size_t k = 0; k < n; ++k) sorted[k] = points[order[k]];
-    Builder builder(std::move(sorted), parallel ? threads : 1);
-    detail::AssignHuge(builder.rep, n);
-    for (size_t k = 0; k < n; ++k) builder.rep[k] = uint32_t(k);
+    std::vector<Vec3d> sorted = detail::HugeVector<Vec3d>(n, Vec3d(0.0), helpers);
+    ParallelFor(helpers, n, [&](size_t k0, size_t k1) {
+        for (size_t k = k0; k < k1; ++k) sorted[k] = points[order[k]];
+    });
+    Builder builder(std::move(sorted), helpers);
+    detail::AssignHuge(builder.rep, n, 0u, helpers);
+    ParallelFor(helpers, n, [&](size_t k0, size_t k1) {
+        for (size_t k = k0; k < k1; ++k) builder.rep[k] = uint32_t(k);
+    });
     std::vector<uint8_t> used = detail::HugeVector<uint8_t>(n, 0);
     std::string why;
     if (!builder.Init(why, used)) return MakeError("Delaunay3D", why);
+    orderTimer.Stop();
+    PhaseTimer insertTimer(stats.insert);
 
     // Insert (section 3: Bowyer-Watson), in spatial order: the first rounds on this thread, the
     // later ones in parallel when asked.
@@ -918,6 +966,8 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
     }
     Release(keys);
     Release(used);
+    insertTimer.Stop();
+    PhaseTimer finishTimer(stats.finish);
 
     // Duplicates: the kept copy of a point is the one inserted first, which in parallel rounds
     // depends on timing; the tetrahedra take the first position of the group instead.
@@ -929,23 +979,24 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
         for (size_t k = 0; k < n; ++k) group[rep[k]] = std::min(group[rep[k]], uint32_t(k));
         for (size_t k = 0; k < n; ++k) group[k] = group[rep[k]];
     }
-    Tetrahedralization out;
-    builder.Finish(out, group.empty() ? nullptr : &group, parallel ? threads : 1);
-    out.nDuplicates = builder.nDuplicates;
-
     // Back to input indices; duplicates to the smallest input index of their group.
     std::vector<uint32_t> canon =
         detail::HugeVector<uint32_t>(n);  // first position of a group -> input index
-    for (size_t k = 0; k < n; ++k) canon[k] = order[k];
+    ParallelFor(helpers, n, [&](size_t k0, size_t k1) {
+        std::copy(order.begin() + ptrdiff_t(k0), order.begin() + ptrdiff_t(k1),
+                  canon.begin() + ptrdiff_t(k0));
+    });
     if (!group.empty())
         for (size_t k = 0; k < n; ++k) canon[group[k]] = std::min(canon[group[k]], order[k]);
+    Tetrahedralization out;
     detail::AssignHuge(out.representative, n);
-    for (size_t k = 0; k < n; ++k)
-        out.representative[order[k]] = canon[group.empty() ? k : group[k]];
-    ParallelFor(parallel ? threads : 1, out.tets.size(), [&](size_t t0, size_t t1) {
-        for (size_t t = t0; t < t1; ++t)
-            for (uint32_t& v : out.tets[t]) v = canon[v];
+    ParallelFor(helpers, n, [&](size_t k0, size_t k1) {
+        for (size_t k = k0; k < k1; ++k)
+            out.representative[order[k]] = canon[group.empty() ? k : group[k]];
     });
+    builder.Finish(out, group.empty() ? nullptr : &group, canon, helpers);
+    out.nDuplicates = builder.nDuplicates;
+    finishTimer.Stop();
     return out;
 }
 

@@ -39,6 +39,13 @@ struct DelaunayStats {
     // the busiest thread's (what the passes would take on dedicated cores, load aside).
     double passCpuSeconds = 0.0;
     double passCriticalSeconds = 0.0;
+    // Wall and process CPU seconds of the phases (the whole call is their sum): validation, spatial
+    // order and the builder's set-up; the insertion (of which `passPhase` in parallel passes); the
+    // output (canonical order, renumbering).
+    struct Phase {
+        double wall = 0.0, cpu = 0.0;
+    };
+    Phase order, insert, passPhase, finish;
 };
 
 Result<Tetrahedralization> Delaunay3DTuned(std::span<const Vec3d> points,

@@ -21,9 +21,11 @@ uint64_t HilbertIndex3(uint32_t x, uint32_t y, uint32_t z, int bits);
 // recursively down to 64 points. With brio = false, one Hilbert sort of all points. Deterministic.
 // The keys are cells of a 2^12 grid over the bounding box (a radix sort); at most 2^27 points.
 // With `keys`, (*keys)[k] is the Hilbert key of the k-th point of the order (ascending inside each
-// round; the parallel insertion partitions space by these keys).
+// round; the parallel insertion partitions space by these keys). `threads` > 1 computes the keys
+// and sorts on that many threads: the same result.
 std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio = true,
-                                   uint64_t seed = 0, std::vector<uint64_t>* keys = nullptr);
+                                   uint64_t seed = 0, std::vector<uint64_t>* keys = nullptr,
+                                   int threads = 1);
 
 // The BRIO rounds of SpatialOrder(points, true, ...) for n points, as ascending start positions
 // followed by n: round r is [starts[r], starts[r + 1]).

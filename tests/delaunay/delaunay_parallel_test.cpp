@@ -211,6 +211,17 @@ TEST(Delaunay3DParallel, ErrorsAreTheSame) {
     auto d = Delaunay3D(flat, {.threads = 4});
     ASSERT_FALSE(d.ok());
     EXPECT_EQ(d.error().Message(), "Delaunay3D: degenerate input: all points are coplanar");
+    // Coordinates are checked in parts with threads > 1: still the first bad point is named.
+    std::vector<Vec3d> bad = RandomPoints(70000, 9);
+    bad[60000].y = std::nan("");
+    auto late = Delaunay3D(bad, {.threads = 2});
+    ASSERT_FALSE(late.ok());
+    EXPECT_EQ(late.error().Message(), "point 60000: coordinate y is not finite");
+    bad[20000].z = 1e300;
+    auto first = Delaunay3D(bad, {.threads = 2});
+    ASSERT_FALSE(first.ok());
+    EXPECT_EQ(first.error().Message().rfind("point 20000: coordinate z = ", 0), 0u)
+        << first.error().Message();
 }
 
 }  // namespace

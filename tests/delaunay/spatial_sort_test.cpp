@@ -57,5 +57,29 @@ TEST(SpatialSort, PermutationAndDeterministic) {
     EXPECT_LT(sum / double(o.size() - 1), 0.06);
 }
 
+TEST(SpatialSort, SameOrderAndKeysForEveryThreadCount) {
+    // Above 2^16 points the keys, gathers and radix passes run in parts: the same stable order.
+    // Coarse coordinates give many equal keys, so the stability across parts is tested too.
+    Rng rng(2);
+    std::vector<Vec3d> p(150000);
+    for (auto& q : p)
+        q = Vec3d(rng.UniformInt(300), rng.UniformInt(300), rng.UniformInt(300)) / 300.0;
+    for (bool brio : {false, true}) {
+        std::vector<uint64_t> keys1;
+        const std::vector<uint32_t> o1 = SpatialOrder(p, brio, 3, &keys1, 1);
+        for (int threads : {2, 3}) {
+            std::vector<uint64_t> keys;
+            EXPECT_EQ(o1, SpatialOrder(p, brio, 3, &keys, threads)) << threads << " threads";
+            EXPECT_EQ(keys1, keys) << threads << " threads";
+        }
+        // Keys ascend inside each round (the whole order without BRIO).
+        const std::vector<size_t> rounds =
+            brio ? BrioRoundStarts(p.size()) : std::vector<size_t>{0, p.size()};
+        for (size_t r = 0; r + 1 < rounds.size(); ++r)
+            for (size_t k = rounds[r] + 1; k < rounds[r + 1]; ++k)
+                ASSERT_LE(keys1[k - 1], keys1[k]);
+    }
+}
+
 }  // namespace
 }  // namespace sphocc
