@@ -5,9 +5,10 @@
 //
 //   delaunay_bench [--sizes 10000,100000,1000000] [--data DIR] [--no-cgal] [--repeat K]
 //                  [--cases uniform,grid,cubefaces,fibsphere,bunny00,knot1] [--threads T,...]
+//                  [--parallel-from N] [--min-chunk N] [--max-passes P] [--min-pass-share F]
 //
 // --threads: Delaunay3D's thread counts to run (0 = all cores), each a row; wall_s and cpu_s (all
-// threads) are both reported.
+// threads) are both reported. The last four set detail::DelaunayTuning's fields of those names.
 //
 // Each case runs in a forked child so that its peak RSS (getrusage) is its own.
 #include <sys/resource.h>
@@ -101,6 +102,8 @@ double PeakRssMiB() {
 }
 
 // Runs in the child: one library (0 = sphocc, 1 = CGAL), prints one table row.
+detail::DelaunayTuning gTuning;  // --parallel-from, --min-chunk, --max-passes, --min-pass-share
+
 void RunCase(const Case& c, int lib, int repeat, int threads) {
     const std::vector<Vec3d> p = MakePoints(c);
     const double rssPoints = PeakRssMiB();
@@ -112,7 +115,7 @@ void RunCase(const Case& c, int lib, int repeat, int threads) {
         double cpu0 = CpuSeconds();
         if (lib == 0) {
             stats = {};
-            auto d = detail::Delaunay3DTuned(p, {.threads = threads}, {}, &stats);
+            auto d = detail::Delaunay3DTuned(p, {.threads = threads}, gTuning, &stats);
             if (!d) {
                 std::fprintf(stderr, "%s\n", d.error().Message().c_str());
                 std::exit(1);
@@ -137,16 +140,14 @@ void RunCase(const Case& c, int lib, int repeat, int threads) {
                 c.name.c_str(), p.size(), lib == 0 ? threads : 1, nTets, best, bestCpu,
                 PeakRssMiB(), PeakRssMiB() - rssPoints);
     if (lib == 0 && threads != 1) {
-        // The passes' critical path: the process CPU time with the passes' CPU replaced by the sum
-        // over the passes of the busiest thread's, i.e. the wall time on dedicated cores if the
-        // other work's CPU time stayed the same (an estimate: shared caches are not modelled).
+        // The passes' critical path: the sum over the passes of the busiest thread's CPU time,
+        // i.e. what the passes would take on dedicated cores (shared caches not modelled).
         std::printf(
             "#   in parallel passes %zu of %zu points, %zu rolled back and retried, %zu "
-            "passes, %zu left to one thread; passes %.3f s CPU, critical path %.3f s: "
-            "estimated wall on dedicated cores %.3f s\n",
+            "passes, %zu left to one thread; passes %.3f s CPU, critical path %.3f s; %zu "
+            "insertions linked by hash\n",
             stats.parallelInserted, p.size(), stats.postponed, stats.passes, stats.sequentialTail,
-            stats.passCpuSeconds, stats.passCriticalSeconds,
-            bestCpu - stats.passCpuSeconds + stats.passCriticalSeconds);
+            stats.passCpuSeconds, stats.passCriticalSeconds, stats.hashLinked);
     }
     if (lib == 0) {
         // Phases (wall / CPU of all threads, seconds; of the last repetition).
@@ -182,6 +183,14 @@ int main(int argc, char** argv) {
             threadCounts.clear();
             for (char* s = std::strtok(argv[++i], ","); s; s = std::strtok(nullptr, ","))
                 threadCounts.push_back(std::atoi(s));
+        } else if (a == "--parallel-from" && i + 1 < argc) {
+            gTuning.parallelFrom = size_t(std::strtoull(argv[++i], nullptr, 10));
+        } else if (a == "--min-chunk" && i + 1 < argc) {
+            gTuning.minChunk = size_t(std::strtoull(argv[++i], nullptr, 10));
+        } else if (a == "--max-passes" && i + 1 < argc) {
+            gTuning.maxPasses = std::atoi(argv[++i]);
+        } else if (a == "--min-pass-share" && i + 1 < argc) {
+            gTuning.minPassShare = std::atof(argv[++i]);
         } else if (a == "--no-cgal") {
             cgal = false;
         } else if (a == "--repeat" && i + 1 < argc) {
@@ -189,7 +198,8 @@ int main(int argc, char** argv) {
         } else {
             std::fprintf(stderr,
                          "usage: delaunay_bench [--sizes a,b,c] [--data DIR] [--no-cgal] "
-                         "[--repeat K] [--cases a,b] [--threads T,...]\n");
+                         "[--repeat K] [--cases a,b] [--threads T,...] [--parallel-from N] "
+                         "[--min-chunk N] [--max-passes P] [--min-pass-share F]\n");
             return 2;
         }
     }

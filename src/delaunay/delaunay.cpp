@@ -68,6 +68,30 @@ constexpr auto kEdgeOf = [] {
     return e;
 }();
 
+// kDirEdge[f][k]: the two positions other than f and k in the order (x, y) that makes (f, x, y, k)
+// an even permutation of (0, 1, 2, 3). For a positively oriented tetrahedron with the new point q
+// at f, the face opposite k is (q, v[x], v[y]) seen from v[k]; the tetrahedron across that face
+// sees the same edge the other way round, (v[y], v[x]) (a consistently oriented complex).
+constexpr auto kDirEdge = [] {
+    std::array<std::array<std::array<int, 2>, 4>, 4> e{};
+    for (int f = 0; f < 4; ++f)
+        for (int k = 0; k < 4; ++k) {
+            if (k == f) continue;
+            int x = -1, y = -1;
+            for (int i = 0; i < 4; ++i)
+                if (i != f && i != k) (x < 0 ? x : y) = i;
+            const int perm[4] = {f, x, y, k};
+            int inversions = 0;
+            for (int i = 0; i < 4; ++i)
+                for (int j = i + 1; j < 4; ++j) inversions += perm[i] > perm[j];
+            e[f][k] = inversions % 2 == 0 ? std::array<int, 2>{x, y} : std::array<int, 2>{y, x};
+        }
+    return e;
+}();
+
+// Local ids of the cavity boundary's vertices for the linking table (id 0: the infinite vertex).
+constexpr uint32_t kLocalIds = 64;
+
 std::string PointName(size_t i) { return "point " + std::to_string(i); }
 
 template <typename T>
@@ -143,11 +167,16 @@ struct Worker {
         uint32_t stamp = 0;
     };
     std::vector<EdgeSlot> edges;
+    // The linking table by local vertex ids: [s * kLocalIds + d] holds the new tetrahedron and face
+    // with the directed boundary edge (s, d); the local ids of each boundary face's vertices.
+    std::vector<uint32_t> edgeTable;
+    std::vector<std::array<uint8_t, 4>> localIds;
     // Parallel passes only: unused slots [blockNext, blockEnd) taken from the shared array, the
     // points to retry, counts.
     uint32_t blockNext = 0, blockEnd = 0;
     std::vector<uint32_t> postponed;
     size_t nDuplicates = 0, nDone = 0;
+    size_t nHashLinked = 0;  // insertions linked by LinkHash (DelaunayStats::hashLinked)
     uint32_t NextRandom() {
         rng ^= rng << 13;
         rng ^= rng >> 17;
@@ -162,6 +191,7 @@ class Builder {
     // that the spatial sort also makes the coordinate accesses local.
     // With threads > 1 the reserved arrays are faulted in on that many threads up front.
     Builder(std::vector<Vec3d> points, int threads) : p_(std::move(points)) {
+        detail::AssignHuge(vtag_, p_.size(), uint64_t(0), threads);
         const size_t expected = 7 * p_.size() + 64;  // about 6.5 tets per point, plus slack
         tv_.reserve(expected);
         tn_.reserve(expected);
@@ -190,6 +220,7 @@ class Builder {
 
     std::vector<uint32_t> rep;  // rep[i]: the inserted vertex point i coincides with
     size_t nDuplicates = 0;
+    size_t SequentialHashLinked() const { return seq_.nHashLinked; }
 
   private:
     using Boundary = Worker::Boundary;
@@ -247,7 +278,14 @@ class Builder {
     bool ConflictFinite(uint32_t t, const Vec3d& q) const;
     bool Conflict(uint32_t t, const Vec3d& q) const;
 
+    bool LinkLocal(Worker& w, uint32_t pi);
+    void LinkHash(Worker& w);
+
     std::vector<Vec3d> p_;
+    // Per vertex: (insertion tag << 8 | local id) of the last insertion whose cavity boundary held
+    // it (LinkLocal). Only the zone that owns a vertex writes it in a parallel pass: the boundary
+    // vertices of a cavity are vertices of its (owned) tetrahedra.
+    std::vector<uint64_t> vtag_;
     std::vector<Quad> tv_;  // vertices
     std::vector<Quad> tn_;  // neighbour codes
     Worker seq_;            // the sequential insertion's state
@@ -480,7 +518,6 @@ Outcome Builder::InsertT(uint32_t pi, Worker& w, uint8_t zone) {
     // Cavity: breadth-first over the tetrahedra in conflict (cavity is the queue). t0 is in
     // conflict: q lies in its closure but is no vertex, so strictly inside its circumsphere (or
     // beyond its hull face).
-    ++w.stamp;
     std::vector<uint32_t>& cavity = w.cavity;
     std::vector<uint32_t>& outside = w.outside;
     std::vector<Boundary>& boundary = w.boundary;
@@ -544,6 +581,74 @@ Outcome Builder::InsertT(uint32_t pi, Worker& w, uint8_t zone) {
 
     // Neighbour linking among the new tetrahedra: the face opposite vertex k (k != the new
     // point) holds q and a boundary edge; each boundary edge is in exactly two boundary faces.
+    if (!LinkLocal(w, pi)) {
+        LinkHash(w);
+        ++w.nHashLinked;
+    }
+    w.last = made.back();
+    return Outcome::kInserted;
+}
+
+// Links the new tetrahedra of one insertion (w.made, from w.boundary) among themselves through
+// their faces that hold q: the two faces with one boundary edge. With at most kLocalIds boundary
+// vertices (all but degenerate cavities), by a table of directed edges between local vertex ids:
+// every such face writes its own edge, then reads the reverse one, which the neighbour wrote (no
+// search, no clearing: every entry read was written by this insertion). Otherwise false.
+bool Builder::LinkLocal(Worker& w, uint32_t pi) {
+    const std::vector<Boundary>& boundary = w.boundary;
+    const std::vector<uint32_t>& made = w.made;
+    const uint64_t tag = uint64_t(pi + 1) << 8;
+    w.localIds.resize(made.size());
+    uint32_t next = 1;
+    for (size_t m = 0; m < made.size(); ++m) {
+        const Boundary& b = boundary[m];
+        std::array<uint8_t, 4>& ids = w.localIds[m];
+        for (int j = 0; j < 4; ++j) {
+            if (j == b.face) continue;
+            const uint32_t v = b.v[j];
+            if (v == kInf) {
+                ids[size_t(j)] = 0;
+                continue;
+            }
+            const uint64_t x = vtag_[v];
+            if ((x & ~uint64_t(0xff)) == tag) {
+                ids[size_t(j)] = uint8_t(x);
+                continue;
+            }
+            if (next == kLocalIds) return false;
+            vtag_[v] = tag | next;
+            ids[size_t(j)] = uint8_t(next++);
+        }
+    }
+    if (w.edgeTable.empty()) w.edgeTable.assign(kLocalIds * kLocalIds, 0);
+    uint32_t* table = w.edgeTable.data();
+    for (size_t m = 0; m < made.size(); ++m) {
+        const int f = boundary[m].face;
+        const std::array<uint8_t, 4>& ids = w.localIds[m];
+        for (int j = 0; j < 3; ++j) {
+            const int k = kOtherThan[f][j];
+            const uint32_t s = ids[size_t(kDirEdge[f][k][0])], d = ids[size_t(kDirEdge[f][k][1])];
+            table[s * kLocalIds + d] = made[m] << 2 | uint32_t(k);
+        }
+    }
+    for (size_t m = 0; m < made.size(); ++m) {
+        const int f = boundary[m].face;
+        const std::array<uint8_t, 4>& ids = w.localIds[m];
+        Quad& nb = tn_[made[m]];
+        for (int j = 0; j < 3; ++j) {
+            const int k = kOtherThan[f][j];
+            const uint32_t s = ids[size_t(kDirEdge[f][k][0])], d = ids[size_t(kDirEdge[f][k][1])];
+            nb[size_t(k)] = table[d * kLocalIds + s];
+        }
+    }
+    return true;
+}
+
+// The same linking by a hash table of undirected edges (any number of boundary vertices).
+void Builder::LinkHash(Worker& w) {
+    const std::vector<Boundary>& boundary = w.boundary;
+    const std::vector<uint32_t>& made = w.made;
+    ++w.stamp;
     const size_t nKeys = 3 * boundary.size();
     const size_t cap = std::bit_ceil(std::max<size_t>(2 * nKeys, 64));
     if (w.edges.size() < cap) w.edges.assign(cap, EdgeSlot{});
@@ -574,8 +679,6 @@ Outcome Builder::InsertT(uint32_t pi, Worker& w, uint8_t zone) {
             }
         }
     }
-    w.last = made.back();
-    return Outcome::kInserted;
 }
 
 // One zone's points in one parallel pass, in their (Hilbert) order.
@@ -725,6 +828,8 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
             next.insert(next.end(), w.postponed.begin(), w.postponed.end());
             nDuplicates += w.nDuplicates;
             done += w.nDone;
+            stats.hashLinked += w.nHashLinked;
+            w.nHashLinked = 0;
             if (w.nDone > 0) seq_.last = w.last;
         }
         stats.passes++;
@@ -966,6 +1071,7 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
     }
     Release(keys);
     Release(used);
+    stats.hashLinked += builder.SequentialHashLinked();
     insertTimer.Stop();
     PhaseTimer finishTimer(stats.finish);
 

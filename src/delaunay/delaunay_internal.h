@@ -35,6 +35,7 @@ struct DelaunayStats {
     size_t postponed = 0;         // insertions rolled back and retried later
     size_t passes = 0;            // parallel passes
     size_t sequentialTail = 0;    // points of parallel rounds left to one thread
+    size_t hashLinked = 0;        // insertions with over 63 cavity boundary vertices (LinkHash)
     // CPU seconds of the parallel passes: all threads together, and the sum over the passes of
     // the busiest thread's (what the passes would take on dedicated cores, load aside).
     double passCpuSeconds = 0.0;

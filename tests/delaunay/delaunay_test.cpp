@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 
+#include "delaunay/delaunay_internal.h"
 #include "delaunay/predicates.h"
 #include "delaunay_check.h"
 #include "math/rng.h"
@@ -114,6 +115,24 @@ TEST(Delaunay3D, CosphericalLatticePoints) {
     size_t withCentre = 0;
     for (const auto& t : c->tets) withCentre += std::count(t.begin(), t.end(), 102u);
     EXPECT_EQ(withCentre, c->tets.size());
+}
+
+TEST(Delaunay3D, CavityWithManyBoundaryVertices) {
+    // The centre inserted last (input order) into the 102 cospherical lattice points: its cavity
+    // is every tetrahedron, with all 102 points on its boundary, beyond the local-id table of the
+    // linking (63 vertices): the hash-table linking makes that star; every other insertion uses
+    // the table.
+    std::vector<Vec3d> p = LatticeSphere(81);
+    p.push_back(Vec3d(0, 0, 0));
+    detail::DelaunayStats stats;
+    auto d = detail::Delaunay3DTuned(p, {.spatialSort = false}, {}, &stats);
+    ASSERT_TRUE(d.ok()) << d.error().Message();
+    EXPECT_GE(stats.hashLinked, 1u);
+    EXPECT_LT(stats.hashLinked, 10u);
+    CheckTetrahedralization(p, *d);
+    auto sorted = Delaunay3D(p);
+    ASSERT_TRUE(sorted.ok());
+    EXPECT_EQ(TetSet(*d), TetSet(*sorted));
 }
 
 TEST(Delaunay3D, NearlyDegenerateInputs) {
