@@ -7,15 +7,17 @@
 // computes exactly these float operations in this order, so they agree bit for bit.
 //
 // Per shading point x and sphere (c, r), once (DeriveSphere):
-//   d = c - x;  tt = fma(dz, dz, fma(dy, dy, dx * dx));  t = sqrt(tt);  u = d / t
+//   d = c - x;  tt = fma(dz, dz, fma(dy, dy, dx * dx));  t = sqrt(tt);  u = d * (1 / t)
 //   rho2 = (r * r) / tt;  cosGamma = sqrt(1 - rho2);  K = (2 * rho2) / (1 + cosGamma)
 // K is the squared chord |u - v|^2 between unit vectors at angle gamma: 2 (1 - cos gamma), written
 // without the cancellation of 1 - cos(gamma) for small or distant spheres (NOTES.md section 2).
 // When x is inside the sphere (tt <= r * r) the sphere blocks every light at least as far as its
-// centre: K = 5 (> 4, the largest squared chord), and u = d / t (or 0 when t = 0).
+// centre: K = 5 (> 4, the largest squared chord), and u = d * (1 / t) (or 0 when t = 0).
 //
 // Per light y, once (DeriveLight):
-//   w = y - x;  zz = fma(wz, wz, fma(wy, wy, wx * wx));  z = sqrt(zz);  v = w / z
+//   w = y - x;  zz = fma(wz, wz, fma(wy, wy, wx * wx));  z = sqrt(zz);  v = w * (1 / z)
+// (One division and three products rather than three divisions, for u as for v: both are
+// within about 3 ulp of unit vectors either way, and every back-end computes the same floats.)
 // A light with z == 0 or non-finite terms is never blocked (z = -1, v = 0).
 //
 // The test, for each sphere that survives the rejections below:
@@ -52,6 +54,20 @@ struct LightTerms {
 
 inline constexpr float kInsideK = 5.0f;
 
+// The product a * b rounded to a float and kept as such: without this barrier, -ffp-contract=fast
+// (GCC's default) may fuse the product into a later subtraction (v - u) once the derivation is
+// inlined into the test, an FMA rounded once, which would differ from the vector paths, where the
+// products are stored before they are used.
+inline float RoundedProduct(float a, float b) {
+    float p = a * b;
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+    asm("" : "+x"(p));
+#elif defined(__GNUC__)
+    asm("" : "+m"(p));
+#endif
+    return p;
+}
+
 inline SphereTerms DeriveSphere(Vec3f x, float cx, float cy, float cz, float r) {
     float dx = cx - x.x, dy = cy - x.y, dz = cz - x.z;
     float tt = std::fma(dz, dz, std::fma(dy, dy, dx * dx));
@@ -62,7 +78,9 @@ inline SphereTerms DeriveSphere(Vec3f x, float cx, float cy, float cz, float r) 
     if (tt <= rr) {
         s.k = kInsideK;
         if (t > 0) {
-            s.ux = dx / t, s.uy = dy / t, s.uz = dz / t;
+            const float inv = 1.0f / t;
+            s.ux = RoundedProduct(dx, inv), s.uy = RoundedProduct(dy, inv);
+            s.uz = RoundedProduct(dz, inv);
         } else {
             s.ux = s.uy = s.uz = 0;
         }
@@ -71,7 +89,9 @@ inline SphereTerms DeriveSphere(Vec3f x, float cx, float cy, float cz, float r) 
     float rho2 = rr / tt;
     float cosGamma = std::sqrt(1.0f - rho2);
     s.k = (2.0f * rho2) / (1.0f + cosGamma);
-    s.ux = dx / t, s.uy = dy / t, s.uz = dz / t;
+    const float inv = 1.0f / t;
+    s.ux = RoundedProduct(dx, inv), s.uy = RoundedProduct(dy, inv);
+    s.uz = RoundedProduct(dz, inv);
     return s;
 }
 
@@ -80,7 +100,8 @@ inline LightTerms DeriveLight(Vec3f x, Vec3f y) {
     float zz = std::fma(wz, wz, std::fma(wy, wy, wx * wx));
     float z = std::sqrt(zz);
     if (!(z > 0) || !std::isfinite(zz)) return {0, 0, 0, -1.0f};
-    return {wx / z, wy / z, wz / z, z};
+    const float inv = 1.0f / z;
+    return {RoundedProduct(wx, inv), RoundedProduct(wy, inv), RoundedProduct(wz, inv), z};
 }
 
 // dot(n, c - x) < -r: the sphere lies entirely behind the tangent plane of x.

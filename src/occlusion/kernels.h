@@ -217,9 +217,10 @@ uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, 
     vf cosGamma = Sqrt(vf(1.0f) - rho2);
     vf k = Select(inside, vf(kInsideK), (vf(2.0f) * rho2) / (vf(1.0f) + cosGamma));
     vbool<N> positive = t > zero;
-    Select(positive, dx / t, zero).StoreU(out);
-    Select(positive, dy / t, zero).StoreU(out + outStride);
-    Select(positive, dz / t, zero).StoreU(out + 2 * outStride);
+    const vf inv = vf(1.0f) / t;  // u = d * (1 / t), as DeriveSphere
+    Select(positive, dx * inv, zero).StoreU(out);
+    Select(positive, dy * inv, zero).StoreU(out + outStride);
+    Select(positive, dz * inv, zero).StoreU(out + 2 * outStride);
     k.StoreU(out + 3 * outStride);
     t.StoreU(out + 4 * outStride);
     Sqrt(k).StoreU(out + 5 * outStride);
@@ -256,9 +257,10 @@ uint32_t DeriveClusterVector(Vec3f x, Vec3f n, float nScale, const float* cx, co
     vf cosGamma = Sqrt(vf(1.0f) - rho2);
     vf sk = Sqrt((vf(2.0f) * rho2) / (vf(1.0f) + cosGamma)) + vf(kClusterChordAllowance);
     vbool<N> positive = t > zero;
-    Select(positive, dx / t, zero).Store(out);
-    Select(positive, dy / t, zero).Store(out + N);
-    Select(positive, dz / t, zero).Store(out + 2 * N);
+    const vf inv = vf(1.0f) / t;
+    Select(positive, dx * inv, zero).Store(out);
+    Select(positive, dy * inv, zero).Store(out + N);
+    Select(positive, dz * inv, zero).Store(out + 2 * N);
     Select(inside, vf(3.0f), sk).Store(out + 3 * N);
     (t - rad - margin * (t + rad)).Store(out + 4 * N);
     vf nd = Fma(vf::Broadcast(n.z), dz, Fma(vf::Broadcast(n.y), dy, vf::Broadcast(n.x) * dx));

@@ -126,8 +126,8 @@ inline size_t Gather(const LightTermsSoA& lv, size_t o, uint32_t bits, float* gx
 }
 
 // The light terms of cone_test.h's DeriveLight for one vector of N lights, from w = y - x:
-// v = w / |w| and z = |w| (v = 0 and z = -1 where |w| is 0 or not finite). DeriveLights and
-// OccludedTile share it, so both give the same floats.
+// v = w * (1 / |w|) and z = |w| (v = 0 and z = -1 where |w| is 0 or not finite). DeriveLights
+// and OccludedTile share it, so both give the same floats.
 inline void StoreLightTerms(vfloat<N> wx, vfloat<N> wy, vfloat<N> wz, float* vx, float* vy,
                             float* vz, float* z) {
     using vf = vfloat<N>;
@@ -135,9 +135,10 @@ inline void StoreLightTerms(vfloat<N> wx, vfloat<N> wy, vfloat<N> wz, float* vx,
     vf zz = Fma(wz, wz, Fma(wy, wy, wx * wx));
     vf d = Sqrt(zz);
     vbool<N> valid = (d > zero) & (zz < inf);
-    Select(valid, wx / d, zero).Store(vx);
-    Select(valid, wy / d, zero).Store(vy);
-    Select(valid, wz / d, zero).Store(vz);
+    const vf inv = vf(1.0f) / d;
+    Select(valid, wx * inv, zero).Store(vx);
+    Select(valid, wy * inv, zero).Store(vy);
+    Select(valid, wz * inv, zero).Store(vz);
     Select(valid, d, vf(-1.0f)).Store(z);
 }
 
@@ -625,7 +626,8 @@ void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
 }
 
 // Tile culling (docs/occlusion.md, "Tile culling"): per cluster, the shaft test of its ball
-// against every light, then of its spheres against the lights that passed, N lights at a time.
+// against every light, then of its spheres against the lights that passed, N lights at a time;
+// both levels first against each word's ball of lights (hierarchical: one test per word).
 //
 // The shaft of light y is the convex hull of ball(b, rho) and y: the union over s in [0, 1] of the
 // balls (p(s) = b + s (y - b), rho (1 - s)). A ball (c, R) meets it iff g(s) = |c - p(s)| - R -
@@ -633,6 +635,11 @@ void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
 // |c - p(s*)|, |c - p(s)|^2 >= D*^2 + ((s* - s) L)^2 for s <= s* (L = |y - b|), and g can only
 // be smaller towards b, so min g >= D* sqrt(1 - rho^2 / L^2) - R - rho (1 - s*): the ball is
 // kept when D*^2 (L^2 - rho^2) <= (R + rho (1 - s*) + margin)^2 L^2, or when L <= rho.
+//
+// Every light y of a word lies in the word's ball (e, rE), so every shaft of the word lies in the
+// hull of ball(b, rho) and ball(e, rE) (the hull of the first ball and a point of the second is
+// part of it): a ball that misses that hull (the bound of SpheresMayBlock below, with its margin)
+// misses every shaft of the word, and the word's per-light tests are skipped.
 void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const Vec3f> lights) {
     using vf = vfloat<N>;
     constexpr size_t kW = kWord;
@@ -640,34 +647,83 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
     nLights_ = lights.size();
     nWords_ = (nLights_ + kW - 1) / kW;
     const size_t padded = nWords_ * kW;
-    px_.assign(padded, 0.0f);
-    py_.assign(padded, 0.0f);
-    pz_.assign(padded, 0.0f);
-    // Per light: d = y - b, L^2, 1 / L^2 (0 for L = 0) and L^2 - rho^2; padding: far away.
-    dx_.assign(padded, 0.0f);
-    dy_.assign(padded, 0.0f);
-    dz_.assign(padded, 0.0f);
-    dd_.assign(padded, 0.0f);
-    inv_.assign(padded, 0.0f);
-    lw_.assign(padded, 1.0f);
-    float far = 0;  // the largest distance from b to a light
-    for (size_t i = 0; i < nLights_; ++i) {
-        const Vec3f y = lights[i];
-        px_[i] = y.x, py_[i] = y.y, pz_[i] = y.z;
-        const Vec3f d = y - b;
-        const float dd = Dot(d, d);
-        dx_[i] = d.x, dy_[i] = d.y, dz_[i] = d.z, dd_[i] = dd;
-        inv_[i] = dd > 0 ? 1.0f / dd : 0.0f;
-        lw_[i] = dd - rho * rho;
-        far = std::max(far, std::sqrt(dd));
+    // The word balls depend on the lights only: derived again only when the lights change (the
+    // renderer passes the same VPLs for every tile).
+    const bool sameLights =
+        cachedLights_.size() == nLights_ &&
+        std::equal(lights.begin(), lights.end(), cachedLights_.begin(),
+                   [](Vec3f p, Vec3f q) { return p.x == q.x && p.y == q.y && p.z == q.z; });
+    const size_t wordStride = RoundUp(nWords_);
+    if (!sameLights) {
+        cachedLights_.assign(lights.begin(), lights.end());
+        px_.assign(padded, 0.0f);
+        py_.assign(padded, 0.0f);
+        pz_.assign(padded, 0.0f);
+        for (size_t i = 0; i < nLights_; ++i) {
+            px_[i] = lights[i].x, py_[i] = lights[i].y, pz_[i] = lights[i].z;
+        }
+        // Per word: the centre of the lights' bounding box and the largest distance to it,
+        // rounded up; rE = -1 for a word with a non-finite light (it is never skipped).
+        wordBall_.assign(4 * wordStride, 0.0f);
+        for (size_t w = 0; w < nWords_; ++w) {
+            const size_t i0 = w * kW, i1 = std::min(nLights_, i0 + kW);
+            Vec3f lo = lights[i0], hi = lights[i0];
+            bool finite = true;
+            for (size_t i = i0; i < i1; ++i) {
+                const Vec3f y = lights[i];
+                finite = finite && std::isfinite(y.x) && std::isfinite(y.y) && std::isfinite(y.z);
+                lo = Vec3f(std::min(lo.x, y.x), std::min(lo.y, y.y), std::min(lo.z, y.z));
+                hi = Vec3f(std::max(hi.x, y.x), std::max(hi.y, y.y), std::max(hi.z, y.z));
+            }
+            const Vec3f e = (lo + hi) * 0.5f;
+            float r2 = 0;
+            for (size_t i = i0; i < i1; ++i) r2 = std::max(r2, LengthSquared(lights[i] - e));
+            const float rE = std::sqrt(r2) * (1.0f + 1e-5f);
+            wordBall_[w] = e.x, wordBall_[wordStride + w] = e.y;
+            wordBall_[2 * wordStride + w] = e.z;
+            wordBall_[3 * wordStride + w] = finite && std::isfinite(rE) ? rE : -1.0f;
+        }
     }
+    // Per light: d = y - b, L^2, 1 / L^2 (0 for L = 0) and L^2 - rho^2; padding lanes are masked.
+    dx_.resize(padded);
+    dy_.resize(padded);
+    dz_.resize(padded);
+    dd_.resize(padded);
+    inv_.resize(padded);
+    lw_.resize(padded);
+    const vf zero(0.0f), one(1.0f), rhoV(rho), inf(kInf);
+    const vf bxv(b.x), byv(b.y), bzv(b.z), rho2(rho * rho);
+    vf farDD = zero;
+    uint32_t nonFinite = 0;
+    const size_t fullVectors = nLights_ / N * N;  // farDD over the real lights only
+    for (size_t o = 0; o < padded; o += N) {
+        const vf dx = vf::Load(px_.data() + o) - bxv, dy = vf::Load(py_.data() + o) - byv;
+        const vf dz = vf::Load(pz_.data() + o) - bzv;
+        const vf dd = Fma(dz, dz, Fma(dy, dy, dx * dx));
+        dx.Store(dx_.data() + o);
+        dy.Store(dy_.data() + o);
+        dz.Store(dz_.data() + o);
+        dd.Store(dd_.data() + o);
+        Select(dd > zero, one / dd, zero).Store(inv_.data() + o);
+        (dd - rho2).Store(lw_.data() + o);
+        if (o < fullVectors) {
+            nonFinite |= (~(dd < inf)).Bits() & AllLanes<N>();
+            farDD = Max(farDD, Select(dd < inf, dd, zero));
+        }
+    }
+    float farD2 = ReduceMax(farDD);
+    for (size_t i = fullVectors; i < nLights_; ++i) {
+        const float dd = dd_[i];
+        if (!(dd < kInf)) nonFinite = 1;
+        if (dd > farD2) farD2 = dd;
+    }
+    const float far = nonFinite ? kInf : std::sqrt(farD2);
     const size_t nClusters = set.NumClusters();
     first_.assign(nClusters + 1, 0);
     entryWord_.clear();
     entryBits_.clear();
     entrySpheres_.clear();
     nCandidates_ = 0;
-    if (!std::isfinite(far)) far = kInf;
     // The margin covers the cone test's rounding (relative to the distances involved, about
     // 1e-6; docs/occlusion.md) and this test's own: 1e-4 of the largest distance involved.
     float extent = far + rho;
@@ -675,12 +731,37 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
         Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
         extent = std::max(extent, Length(cc - b) + set.ClusterRadius()[c] + rho);
     }
+    if (!std::isfinite(extent)) extent = kInf;
     const float margin = 1e-4f * extent;
+    // Per word, relative to the block's ball: D = e - b, L^2 = |D|^2, 1 / L^2, L^2 - sigma^2 and
+    // sigma = rE - rho (SpheresMayBlock's bound); -1 in the L^2 - sigma^2 slot keeps the word
+    // whatever (a non-finite light, or one ball inside the other). The word test's margin also
+    // covers the word balls' distances.
+    wordTerms_.resize(7 * wordStride);
+    float* wt = wordTerms_.data();
+    float wordExtent = extent;
+    for (size_t w = 0; w < wordStride; ++w) {
+        if (w >= nWords_) {
+            for (int k = 0; k < 7; ++k) wt[k * wordStride + w] = 0.0f;
+            continue;
+        }
+        const Vec3f e(wordBall_[w], wordBall_[wordStride + w], wordBall_[2 * wordStride + w]);
+        const float rE = wordBall_[3 * wordStride + w];
+        const Vec3f d = e - b;
+        const float L2 = Dot(d, d), sigma = rE - rho;
+        const bool always = !(rE >= 0) || !(sigma * sigma < L2) || !std::isfinite(L2);
+        wt[w] = d.x, wt[wordStride + w] = d.y, wt[2 * wordStride + w] = d.z;
+        wt[3 * wordStride + w] = always ? 1.0f : L2;
+        wt[4 * wordStride + w] = always ? 0.0f : 1.0f / L2;
+        wt[5 * wordStride + w] = always ? -1.0f : L2 - sigma * sigma;
+        wt[6 * wordStride + w] = always ? 0.0f : sigma;
+        if (!always) wordExtent = std::max(wordExtent, std::sqrt(L2) + rE + rho);
+    }
+    const float wordMargin = 1e-4f * wordExtent;
     const float* kcx = set.ClusterSphereCx();
     const float* kcy = set.ClusterSphereCy();
     const float* kcz = set.ClusterSphereCz();
     const float* kr = set.ClusterSphereRadius();
-    const vf zero(0.0f), one(1.0f), rhoV(rho);
     // The lanes of light vector o whose shaft may meet ball (c, R). A NaN light is dropped: its
     // query terms are degenerate and never blocked.
     auto shaft = [&](size_t o, Vec3f c, float r) {
@@ -696,7 +777,22 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
         return ((d2 * lw <= allow * allow * vf::Load(dd_.data() + o)) | (lw <= zero)).Bits() &
                AllLanes<N>();
     };
+    // The hull of ball(b, rho) and word ball(e, rE) against ball(c, R): q = c - b, the word's
+    // terms (D, L^2, 1 / L^2, L^2 - sigma^2, sigma) as vectors (one lane per word or per ball).
+    auto hull = [&](vf qx, vf qy, vf qz, vf R, vf wx, vf wy, vf wz, vf L2, vf invL2, vf lw,
+                    vf sigma) {
+        vf s = Fma(qz, wz, Fma(qy, wy, qx * wx)) * invL2;
+        s = Select(s < zero, zero, Select(one < s, one, s));
+        const vf ex = qx - s * wx, ey = qy - s * wy, ez = qz - s * wz;
+        const vf d2 = Fma(ez, ez, Fma(ey, ey, ex * ex));
+        const vf allow = Fma(s, sigma, R + vf(rho + wordMargin));
+        return ((d2 * lw <= allow * allow * L2) | (lw <= zero)).Bits() & AllLanes<N>();
+    };
+    const float *wdx = wt, *wdy = wt + wordStride, *wdz = wt + 2 * wordStride;
+    const float *wL2 = wt + 3 * wordStride, *wInv = wt + 4 * wordStride;
+    const float *wLw = wt + 5 * wordStride, *wSig = wt + 6 * wordStride;
     const uint32_t lastMask = nLights_ % kW ? (1u << (nLights_ % kW)) - 1 : 0xffffu;
+    constexpr size_t kCS = OccluderSet::kClusterSize;
     for (size_t c = 0; c < nClusters; ++c) {
         first_[c] = uint32_t(entryWord_.size());
         const Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
@@ -704,34 +800,57 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
         if (!(cr > 0)) continue;
         // The cluster's real spheres.
         uint32_t real = 0;
-        for (size_t k = 0; k < OccluderSet::kClusterSize; ++k) {
-            if (kr[c * OccluderSet::kClusterSize + k] > 0) real |= 1u << k;
+        for (size_t k = 0; k < kCS; ++k) {
+            if (kr[c * kCS + k] > 0) real |= 1u << k;
         }
-        for (size_t w = 0; w < nWords_; ++w) {
-            uint32_t bits = 0;
-            for (size_t sub = 0; sub < kW; sub += N) bits |= shaft(w * kW + sub, cc, cr) << sub;
-            if (w + 1 == nWords_) bits &= lastMask;
-            if (!bits) continue;
-            // The cluster's spheres, for the lights its ball left.
-            uint32_t any = 0, spheres = 0;
-            for (uint32_t kb = real; kb; kb &= kb - 1) {
-                const size_t k = size_t(std::countr_zero(kb));
-                const size_t lane = c * OccluderSet::kClusterSize + k;
-                const Vec3f sc(kcx[lane], kcy[lane], kcz[lane]);
-                uint32_t m = 0;
+        const vf cqx(cc.x - b.x), cqy(cc.y - b.y), cqz(cc.z - b.z), crv(cr);
+        for (size_t w0 = 0; w0 < nWords_; w0 += N) {
+            // The words whose hull with the block's ball may meet the cluster's ball.
+            uint32_t words = hull(cqx, cqy, cqz, crv, vf::Load(wdx + w0), vf::Load(wdy + w0),
+                                  vf::Load(wdz + w0), vf::Load(wL2 + w0), vf::Load(wInv + w0),
+                                  vf::Load(wLw + w0), vf::Load(wSig + w0));
+            if (nWords_ - w0 < size_t(N)) words &= LowLanes<N>(int(nWords_ - w0));
+            for (; words; words &= words - 1) {
+                const size_t w = w0 + size_t(std::countr_zero(words));
+                uint32_t bits = 0;
                 for (size_t sub = 0; sub < kW; sub += N) {
-                    if ((bits >> sub) & AllLanes<N>())
-                        m |= shaft(w * kW + sub, sc, kr[lane]) << sub;
+                    bits |= shaft(w * kW + sub, cc, cr) << sub;
                 }
-                m &= bits;
-                any |= m;
-                if (m) spheres |= 1u << k;
+                if (w + 1 == nWords_) bits &= lastMask;
+                if (!bits) continue;
+                // The cluster's spheres whose hull with the word may meet them, then those
+                // spheres' shafts for the lights the cluster's ball left.
+                const vf wx(wdx[w]), wy(wdy[w]), wz(wdz[w]), l2(wL2[w]), il2(wInv[w]);
+                const vf lw(wLw[w]), sg(wSig[w]);
+                uint32_t near = 0;
+                for (size_t k0 = 0; k0 < kCS; k0 += N) {
+                    const size_t lane = c * kCS + k0;
+                    const vf sqx = vf::Load(kcx + lane) - bxv, sqy = vf::Load(kcy + lane) - byv;
+                    const vf sqz = vf::Load(kcz + lane) - bzv;
+                    near |= hull(sqx, sqy, sqz, vf::Load(kr + lane), wx, wy, wz, l2, il2, lw, sg)
+                            << k0;
+                }
+                near &= real;
+                uint32_t any = 0, spheres = 0;
+                for (uint32_t kb = near; kb; kb &= kb - 1) {
+                    const size_t k = size_t(std::countr_zero(kb));
+                    const size_t lane = c * kCS + k;
+                    const Vec3f sc(kcx[lane], kcy[lane], kcz[lane]);
+                    uint32_t m = 0;
+                    for (size_t sub = 0; sub < kW; sub += N) {
+                        if ((bits >> sub) & AllLanes<N>())
+                            m |= shaft(w * kW + sub, sc, kr[lane]) << sub;
+                    }
+                    m &= bits;
+                    any |= m;
+                    if (m) spheres |= 1u << k;
+                }
+                if (!any) continue;
+                entryWord_.push_back(uint32_t(w));
+                entryBits_.push_back(any);
+                entrySpheres_.push_back(spheres);
+                nCandidates_ += size_t(std::popcount(any));
             }
-            if (!any) continue;
-            entryWord_.push_back(uint32_t(w));
-            entryBits_.push_back(any);
-            entrySpheres_.push_back(spheres);
-            nCandidates_ += size_t(std::popcount(any));
         }
     }
     first_[nClusters] = uint32_t(entryWord_.size());

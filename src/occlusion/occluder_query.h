@@ -70,7 +70,9 @@ size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
 // rounding, covered by a margin), and every segment from a point of ball(b, rho) to y lies in the
 // capsule of radius rho around the segment b-y; a sphere farther than r + rho (+ margin) from b-y
 // cannot block y from any origin of the tile. Per cluster, the lights (in words of 16) that some
-// sphere of the cluster does not rule out this way. Reset() reuses the buffers.
+// sphere of the cluster does not rule out this way; a ball of each word's lights rules out whole
+// words first (per cluster, then per sphere). Reset() reuses the buffers and keeps the word balls
+// while the lights stay the same.
 class TileCull {
   public:
     static constexpr size_t kWord = 16;  // lights per mask word
@@ -95,8 +97,13 @@ class TileCull {
     friend class OccluderQuery;
     const OccluderSet* set_ = nullptr;
     size_t nLights_ = 0, nWords_ = 0, nCandidates_ = 0;
-    // The lights, SoA, padded to nWords_ * kWord with zeros.
-    AlignedVector<float> px_, py_, pz_;
+    // The lights, SoA, padded to nWords_ * kWord with zeros, as last given (cachedLights_), and
+    // per word of lights a ball containing them (SoA: centre x, y, z, radius; radius -1: keep).
+    AlignedVector<float> px_, py_, pz_, wordBall_;
+    std::vector<Vec3f> cachedLights_;
+    // Per word, relative to the block's ball: the hull test's terms (7 arrays: D, L^2, 1 / L^2,
+    // L^2 - sigma^2, sigma).
+    AlignedVector<float> wordTerms_;
     // Per light, for the shaft test: y - b, |y - b|^2, its inverse, |y - b|^2 - rho^2.
     AlignedVector<float> dx_, dy_, dz_, dd_, inv_, lw_;
     // Per cluster c: entries [first_[c], first_[c + 1]) of (word, lanes, spheres): the lanes
