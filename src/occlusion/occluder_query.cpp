@@ -723,6 +723,7 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
     entryWord_.clear();
     entryBits_.clear();
     entrySpheres_.clear();
+    wordAny_.assign(nWords_, 0u);
     nCandidates_ = 0;
     // The margin covers the cone test's rounding (relative to the distances involved, about
     // 1e-6; docs/occlusion.md) and this test's own: 1e-4 of the largest distance involved.
@@ -849,11 +850,16 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
                 entryWord_.push_back(uint32_t(w));
                 entryBits_.push_back(any);
                 entrySpheres_.push_back(spheres);
+                wordAny_[w] |= any;
                 nCandidates_ += size_t(std::popcount(any));
             }
         }
     }
     first_[nClusters] = uint32_t(entryWord_.size());
+    maxEntries_ = 0;
+    for (size_t c = 0; c < nClusters; ++c) {
+        maxEntries_ = std::max<size_t>(maxEntries_, first_[c + 1] - first_[c]);
+    }
 }
 
 // The hull of balls (b, rho) and (e, rE) is the union over s in [0, 1] of the balls (p(s) = b +
@@ -1000,12 +1006,17 @@ bool TileCull::MayBlock(size_t cluster, size_t light) const {
 // Per point: for each live cluster (not entirely behind the tangent plane), each of the tile's
 // entries (a word of 16 lights and the cluster's spheres that may block some of them): the
 // word's lights still open and kept against those spheres, whole light vectors at a time, no
-// gathering. The light terms are derived per word on first use (the same float operations as
-// DeriveLights), the sphere terms per cluster (DeriveCluster: rejected spheres never block).
+// gathering. The light terms are derived first for every word that some entry of the tile names
+// and that has kept lights (the same float operations as DeriveLights), the sphere terms per
+// cluster on first use (DeriveCluster: rejected spheres never block). Per cluster, the entries
+// with open lanes, then the light vectors with lanes inside the cluster's cone, are listed without
+// a branch per entry (the lists' lengths are the only data-dependent branches) before the sphere
+// tests.
 void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t> kept,
                                  std::span<uint32_t> blocked) {
     using vf = vfloat<N>;
     constexpr size_t kW = TileCull::kWord;
+    constexpr size_t kSub = kW / size_t(N);  // light vectors per word
     static_assert(kW % size_t(N) == 0);
     const size_t nWords = tile.NumWords();
     DCHECK(kept.size() >= nWords && blocked.size() >= nWords);
@@ -1019,24 +1030,28 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
         lightStride_ = RoundUp(padded);
         lightTerms_.assign(4 * lightStride_, 0.0f);
     }
-    if (wordEpoch_.size() < nWords) wordEpoch_.assign(nWords, 0);
     if (wordOpen_.size() < nWords) wordOpen_.resize(nWords);
-    if (++wordStamp_ == 0) {
-        std::fill(wordEpoch_.begin(), wordEpoch_.end(), 0u);
-        wordStamp_ = 1;
-    }
+    const size_t maxItems = tile.maxEntries_ * kSub;
+    if (itemList_.size() < std::max(nWords, maxItems)) itemList_.resize(std::max(nWords, maxItems));
+    if (itemBits_.size() < maxItems) itemBits_.resize(maxItems);
     std::copy_n(kept.begin(), nWords, wordOpen_.begin());
     float* lb = lightTerms_.data();
     const size_t ls = lightStride_;
     float *lvx = lb, *lvy = lb + ls, *lvz = lb + 2 * ls, *lz = lb + 3 * ls;
     const vf hx = vf::Broadcast(x_.x), hy = vf::Broadcast(x_.y), hz = vf::Broadcast(x_.z);
-    auto derive = [&](size_t w) {
-        for (size_t o = w * kW; o < (w + 1) * kW; o += N) {
+    // The words to derive: named by an entry and with kept lights, listed without branches.
+    uint32_t* list = itemList_.data();
+    size_t nDerive = 0;
+    for (size_t w = 0; w < nWords; ++w) {
+        list[nDerive] = uint32_t(w);
+        nDerive += (tile.wordAny_[w] & kept[w]) != 0;
+    }
+    for (size_t j = 0; j < nDerive; ++j) {
+        for (size_t o = size_t(list[j]) * kW, end = o + kW; o < end; o += N) {
             StoreLightTerms(vf::Load(tile.px_.data() + o) - hx, vf::Load(tile.py_.data() + o) - hy,
                             vf::Load(tile.pz_.data() + o) - hz, lvx + o, lvy + o, lvz + o, lz + o);
         }
-        wordEpoch_[w] = wordStamp_;
-    };
+    }
 
     const float* sb = clusterSpheres_.data();
     const size_t ss = clusterLanes_;
@@ -1046,60 +1061,65 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
     const float *cux = cb, *cuy = cb + cs, *cuz = cb + 2 * cs, *csk = cb + 3 * cs;
     const float* ctm = cb + 4 * cs;
     const vf grow = vf::Broadcast(1.0f + kConeCullAllowance), tiny = vf::Broadcast(1e-30f);
+    const uint32_t* entryWord = tile.entryWord_.data();
+    const uint32_t* entryBits = tile.entryBits_.data();
+    const uint32_t* entrySpheres = tile.entrySpheres_.data();
+    uint32_t* item = list;  // per cluster: entry * kSub + sub of the light vectors to test
+    uint32_t* itemBits = itemBits_.data();
     for (size_t h = 0; h < nLiveClusters_; ++h) {
         const uint32_t cluster = clusterIds_[h];
         const uint32_t e0 = tile.first_[cluster], e1 = tile.first_[cluster + 1];
         if (e0 == e1) continue;
-        // The cluster's cone from this point (BucketTreeBatch's level 1), per light vector.
+        // The cluster's cone from this point (BucketTreeBatch's level 1), per light vector of the
+        // entries' open lanes.
         const vf bx = vf::Broadcast(cux[h]), by = vf::Broadcast(cuy[h]), bz = vf::Broadcast(cuz[h]);
         const vf bt = vf::Broadcast(ctm[h]), skv = vf::Broadcast(csk[h]);
         const vf keep2 = Fma(skv * skv, grow, tiny);
-        bool derived = false;
-        uint32_t live = 0;
+        size_t nItems = 0;
+        for (uint32_t e = e0; e < e1; ++e) {
+            const size_t w = entryWord[e];
+            const uint32_t bits = entryBits[e] & open[w];
+            for (size_t sub = 0; sub < kSub; ++sub) {
+                const size_t o = w * kW + sub * N;
+                const vf dx = vf::Load(lvx + o) - bx, dy = vf::Load(lvy + o) - by;
+                const vf dz = vf::Load(lvz + o) - bz;
+                const vf d2 = Fma(dz, dz, Fma(dy, dy, dx * dx));
+                // Words without open lanes were perhaps not derived: their lanes are masked out.
+                const uint32_t lanes = ((d2 <= keep2) & (bt <= vf::Load(lz + o))).Bits() &
+                                       ((bits >> (sub * N)) & AllLanes<N>());
+                item[nItems] = uint32_t(e * kSub + sub);
+                itemBits[nItems] = lanes;
+                nItems += lanes != 0;
+            }
+        }
+        if (nItems == 0) continue;
+        if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+        const uint32_t live = clusterKeep_[cluster];
         const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
         const float *sux = sb + first, *suy = sb + ss + first, *suz = sb + 2 * ss + first;
         const float *sk = sb + 3 * ss + first, *st = sb + 4 * ss + first;
-        for (uint32_t e = e0; e < e1; ++e) {
-            const size_t w = tile.entryWord_[e];
-            const uint32_t bits = tile.entryBits_[e] & open[w];
-            if (!bits) continue;
-            if (wordEpoch_[w] != wordStamp_) derive(w);
-            for (size_t sub = 0; sub < kW; sub += N) {
-                uint32_t lanes = (bits >> sub) & AllLanes<N>();
-                if (!lanes) continue;
-                const size_t o = w * kW + sub;
-                const vf vx = vf::Load(lvx + o), vy = vf::Load(lvy + o), vz = vf::Load(lvz + o);
-                const vf z = vf::Load(lz + o);
-                {
-                    const vf dx = vx - bx, dy = vy - by, dz = vz - bz;
-                    const vf d2 = Fma(dz, dz, Fma(dy, dy, dx * dx));
-                    lanes &= ((d2 <= keep2) & (bt <= z)).Bits();
-                    if (!lanes) continue;
-                }
-                if (!derived) {
-                    if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
-                    live = clusterKeep_[cluster];
-                    derived = true;
-                }
-                const uint32_t sphereBits = tile.entrySpheres_[e] & live;
-                if (!sphereBits) continue;
-                vf acc(-1.0f);
-                // The word's lights against the cluster's candidate spheres (rejected lanes
-                // have k = -1, t = inf: never blocked), the test of cone_test.h.
-                for (uint32_t sbits = sphereBits; sbits; sbits &= sbits - 1) {
-                    const int k = std::countr_zero(sbits);
-                    const vf ex = vx - vf::Broadcast(sux[k]), ey = vy - vf::Broadcast(suy[k]);
-                    const vf ez = vz - vf::Broadcast(suz[k]);
-                    const vf f = Fnma(ez, ez, Fnma(ey, ey, Fnma(ex, ex, vf::Broadcast(sk[k]))));
-                    acc = AndOr(acc, f, z - vf::Broadcast(st[k]));
-                }
-                tests_ += uint64_t(N) * uint64_t(std::popcount(sphereBits));
-                const uint32_t hit = SignClear(acc).Bits() & lanes;
-                if (hit) {
-                    blocked[w] |= hit << sub;
-                    open[w] &= ~(hit << sub);
-                }
+        for (size_t j = 0; j < nItems; ++j) {
+            const uint32_t e = item[j] / kSub;
+            const size_t sub = item[j] % kSub;
+            const uint32_t sphereBits = entrySpheres[e] & live;
+            const size_t w = entryWord[e];
+            const size_t o = w * kW + sub * N;
+            const vf vx = vf::Load(lvx + o), vy = vf::Load(lvy + o), vz = vf::Load(lvz + o);
+            const vf z = vf::Load(lz + o);
+            vf acc(-1.0f);
+            // The word's lights against the cluster's candidate spheres (rejected lanes have
+            // k = -1, t = inf: never blocked), the test of cone_test.h.
+            for (uint32_t sbits = sphereBits; sbits; sbits &= sbits - 1) {
+                const int k = std::countr_zero(sbits);
+                const vf ex = vx - vf::Broadcast(sux[k]), ey = vy - vf::Broadcast(suy[k]);
+                const vf ez = vz - vf::Broadcast(suz[k]);
+                const vf f = Fnma(ez, ez, Fnma(ey, ey, Fnma(ex, ex, vf::Broadcast(sk[k]))));
+                acc = AndOr(acc, f, z - vf::Broadcast(st[k]));
             }
+            tests_ += uint64_t(N) * uint64_t(std::popcount(sphereBits));
+            const uint32_t hit = (SignClear(acc).Bits() & itemBits[j]) << (sub * N);
+            blocked[w] |= hit;
+            open[w] &= ~hit;
         }
     }
 }

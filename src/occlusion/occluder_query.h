@@ -110,6 +110,10 @@ class TileCull {
     // != 0 of the word that some sphere of the cluster may block, and those spheres (bit k =
     // cluster lane k).
     std::vector<uint32_t> first_, entryWord_, entryBits_, entrySpheres_;
+    // Per word: the lanes of all its entries (0: no cluster may block a light of the word); the
+    // most entries of one cluster.
+    std::vector<uint32_t> wordAny_;
+    size_t maxEntries_ = 0;
 };
 
 // Per shading point x with unit normal n (n = 0 disables the tangent-plane rejection): the
@@ -202,10 +206,10 @@ class OccluderQuery {
     mutable AlignedVector<float> bucketTerms_;
     mutable size_t bucketStride_ = 0;
     mutable std::vector<uint32_t> bucketIndex_, blockedBits_;
-    // Tile culling: per tile light word, the epoch its light terms were derived in, and the
-    // lanes still open.
-    mutable std::vector<uint32_t> wordEpoch_, wordOpen_;
-    mutable uint32_t wordStamp_ = 0;
+    // Tile culling: per tile light word, the lanes still open; per cluster, the light vectors to
+    // test (entry * vectors per word + vector) and their lanes (the list also serves for the
+    // words to derive).
+    mutable std::vector<uint32_t> wordOpen_, itemList_, itemBits_;
     bool clustersReady_ = false;
     bool sphereEpochReady_ = false;  // the per-cluster sphere terms belong to this point
     mutable uint64_t tests_ = 0;
