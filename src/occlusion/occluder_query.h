@@ -36,11 +36,6 @@ enum class OccluderSearch {
 // Linear faster, 50: even; area-light batches cross earlier; measured: docs/occlusion.md).
 inline constexpr size_t kAutoTreeMinSpheres = 40;
 
-// Sphere count up to which the renderer answers VPL queries through tile culling (TileCull,
-// OccludedTile) rather than per point: on the demo, 12% less render CPU at 100 and 300 spheres,
-// 10% at 600, 2% more at 1000 (docs/occlusion.md, "Tile culling").
-inline constexpr size_t kTileCullMaxSpheres = 800;
-
 struct QueryOptions {
     SelfShadow selfShadow = SelfShadow::None;
     uint32_t object = kNoObject;  // the shading point's object, for ExcludeObject

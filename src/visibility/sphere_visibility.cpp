@@ -153,9 +153,8 @@ struct SphereTile final : VisibilityTile {
 
 std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
     const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact;
-    // Beyond kTileCullMaxSpheres the per-point search is as fast (docs/occlusion.md).
-    if (!opt_.tileCulling || set_.Empty() || set_.Size() > kTileCullMaxSpheres || exactObjects_ ||
-        ownExact || opt_.soft) {
+    // At every sphere count (measured up to 5000 on the demo: docs/occlusion.md, "Tile culling").
+    if (!opt_.tileCulling || set_.Empty() || exactObjects_ || ownExact || opt_.soft) {
         return nullptr;
     }
     return std::make_unique<SphereTile>();
