@@ -884,7 +884,11 @@ void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group
     const size_t nt = tv_.size(), nVertices = p_.size();
     seq_.free = {};
     par_ = {};
-    Release(p_);  // the coordinates are not needed any more: less memory at the peak below
+    // The coordinates and per-vertex scratch are not needed any more: less memory at the peak
+    // below.
+    Release(p_);
+    Release(vtag_);
+    Release(zone_);
     const int parts = std::min(detail::PartsFor(threads, nt), 16);
     auto partBegin = [&](int c) { return detail::PartBegin(nt, c, parts); };
     // 1. Rotate, count.
@@ -1100,6 +1104,8 @@ Result<Tetrahedralization> Build(std::span<const Vec3d> points, const DelaunayOp
         for (size_t k = k0; k < k1; ++k)
             out.representative[order[k]] = canon[group.empty() ? k : group[k]];
     });
+    Release(builder.rep);
+    Release(order);
     builder.Finish(out, group.empty() ? nullptr : &group, canon, helpers);
     out.nDuplicates = builder.nDuplicates;
     finishTimer.Stop();
