@@ -12,6 +12,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "occlusion/cone_test.h"
 #include "simd/simd.h"
@@ -35,6 +36,8 @@ struct LightTermsSoA {
     const float* vz;
     const float* z;
 };
+
+inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 namespace detail {
 
@@ -200,11 +203,12 @@ size_t ConeCull(const SphereTermsSoA& s, const float* sk, size_t nSpheres, Vec3f
 // vectorised with the same float operations (so identical bit for bit). Returns the lanes that
 // survive the rejections: radius > 0, not behind the tangent plane (n = 0 disables it), and with
 // doubleRadius, not nearer than 2r (paper section 4.2). out: ux, uy, uz, k, t, sqrt(k), N each,
-// array a at out + a * outStride.
+// array a at out + a * outStride. With neutralise, the rejected lanes are written as spheres that
+// never block nor pass a cull (u = 0, k = -1, t = inf, sqrt(k) = -1).
 template <int N>
 uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, const float* cz,
                             const float* r, size_t i, bool doubleRadius, float* out,
-                            size_t outStride = N) {
+                            size_t outStride = N, bool neutralise = false) {
     using vf = vfloat<N>;
     vf zero(0.0f);
     vf dx = vf::Load(cx + i) - vf::Broadcast(x.x), dy = vf::Load(cy + i) - vf::Broadcast(x.y);
@@ -212,22 +216,30 @@ uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, 
     vf tt = Fma(dz, dz, Fma(dy, dy, dx * dx));
     vf t = Sqrt(tt);
     vf rr = rad * rad;
+    // Rejections.
+    vf nd = Fma(vf::Broadcast(n.z), dz, Fma(vf::Broadcast(n.y), dy, vf::Broadcast(n.x) * dx));
+    vbool<N> keep = (rad > zero) & ~(nd < zero - rad);
+    if (doubleRadius) keep = keep & ~(tt < vf(4.0f) * rr);
     vbool<N> inside = tt <= rr;
     vf rho2 = rr / tt;
     vf cosGamma = Sqrt(vf(1.0f) - rho2);
     vf k = Select(inside, vf(kInsideK), (vf(2.0f) * rho2) / (vf(1.0f) + cosGamma));
     vbool<N> positive = t > zero;
     const vf inv = vf(1.0f) / t;  // u = d * (1 / t), as DeriveSphere
-    Select(positive, dx * inv, zero).StoreU(out);
-    Select(positive, dy * inv, zero).StoreU(out + outStride);
-    Select(positive, dz * inv, zero).StoreU(out + 2 * outStride);
+    vf ux = Select(positive, dx * inv, zero), uy = Select(positive, dy * inv, zero);
+    vf uz = Select(positive, dz * inv, zero), sk = Sqrt(k);
+    if (neutralise) {
+        const vf minusOne(-1.0f);
+        ux = Select(keep, ux, zero), uy = Select(keep, uy, zero), uz = Select(keep, uz, zero);
+        k = Select(keep, k, minusOne), t = Select(keep, t, vf(kInfinity));
+        sk = Select(keep, sk, minusOne);
+    }
+    ux.StoreU(out);
+    uy.StoreU(out + outStride);
+    uz.StoreU(out + 2 * outStride);
     k.StoreU(out + 3 * outStride);
     t.StoreU(out + 4 * outStride);
-    Sqrt(k).StoreU(out + 5 * outStride);
-    // Rejections.
-    vf nd = Fma(vf::Broadcast(n.z), dz, Fma(vf::Broadcast(n.y), dy, vf::Broadcast(n.x) * dx));
-    vbool<N> keep = (rad > zero) & ~(nd < zero - rad);
-    if (doubleRadius) keep = keep & ~(tt < vf(4.0f) * rr);
+    sk.StoreU(out + 5 * outStride);
     return keep.Bits() & AllLanes<N>();
 }
 

@@ -354,17 +354,17 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
         size_t i = cluster * kLanes + o;
         uint32_t keep = DeriveSphereVector<N>(x_, n_, set.ClusterSphereCx(), set.ClusterSphereCy(),
                                               set.ClusterSphereCz(), set.ClusterSphereRadius(), i,
-                                              doubleRadius, base + i, stride);
+                                              doubleRadius, base + i, stride, true);
+        // Rejected lanes (and the cluster's padding) are written as never blocking; the own
+        // object's spheres under ExcludeObject are neutralised here.
         if (exclude) {
             for (uint32_t bits = keep; bits; bits &= bits - 1) {
                 int j = std::countr_zero(bits);
-                if (set.ObjectId(index[i + j]) == options_.object) keep &= ~(1u << j);
+                if (set.ObjectId(index[i + j]) == options_.object) {
+                    keep &= ~(1u << j);
+                    PadTerms(base, stride, i + size_t(j), i + size_t(j) + 1);
+                }
             }
-        }
-        // Rejected lanes (and the cluster's padding) never pass the cull nor the test.
-        for (uint32_t bits = ~keep & AllLanes<N>(); bits; bits &= bits - 1) {
-            size_t j = i + size_t(std::countr_zero(bits));
-            PadTerms(base, stride, j, j + 1);
         }
         kept |= keep << o;
     }
