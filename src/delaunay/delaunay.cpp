@@ -863,22 +863,22 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
 // Canonical order (see RotateCanonical): the tetrahedra sorted by (v0, v1, v2) of their rotated
 // vertices, a counting sort by v0 and an insertion sort of each bucket (about 7 tetrahedra).
 // (v0, v1, v2) is unique: the two tetrahedra holding a triangle lie on opposite sides of it, and
-// only one of them sees it positively oriented in that order. Every step but the prefix sum runs on
-// `threads` threads over fixed parts, and the order inside a bucket is fixed by the insertion sort,
-// so the result does not depend on the thread count:
+// only one of them sees it positively oriented in that order. Every step but the prefix sum runs
+// on `threads` threads over fixed parts, and the order inside a bucket is fixed by the insertion
+// sort, so the result does not depend on the thread count:
 //  1. each slot in place: freed and infinite tetrahedra marked dead, vertices mapped to the first
-//  of
-//     their duplicate group and rotated with their neighbour codes; per-part counts of v0;
+//     of their duplicate group and rotated with their neighbour codes; per-part counts of v0;
 //  2. the bucket starts of every part (one prefix sum over the vertices);
-//  3. each part scatters its slots into its ranges of the buckets (`order`: new -> old slot);
-//  4. each bucket sorted by (v1, v2, v3);
-//  5. `newId`: old slot -> new id (kNoTet for dead ones, i.e. hull faces become kNoTet);
-//  6. the vertices gathered into a new array, mapped to input indices through `canon`;
-//  7. the neighbour codes gathered into the old vertex array, mapped through `newId`.
-// Gathers, not an in-place permutation: their loads are independent and overlap their cache misses
-// (an in-place permutation by cycles took about 1 s CPU for 1M points). One new array of the
-// output's size is the only memory beyond the build's (a fresh page costs more than its copy here,
-// see huge_pages.h).
+//  3. each part scatters its tetrahedra into its ranges of the buckets of the new vertex array,
+//     as (old slot, v1, v2, v3): v0 is the bucket's;
+//  4. each bucket sorted by (v1, v2, v3) in place (contiguous: no loads elsewhere), and `newId`
+//     (old slot -> new id; kNoTet for dead slots, so hull faces become kNoTet) written;
+//  5. the neighbour codes gathered into the old vertex array, mapped through `newId`;
+//  6. each entry's vertices mapped to input indices through `canon`, v0 put back.
+// A scatter and a gather, not an in-place permutation: their memory accesses are independent and
+// overlap their cache misses (an in-place permutation by cycles took about 1 s CPU for 1M points).
+// One new array of the output's size is the only memory beyond the build's (a fresh page costs
+// more than its copy here, see huge_pages.h).
 void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group,
                      const std::vector<uint32_t>& canon, int threads) {
     const size_t nt = tv_.size(), nVertices = p_.size();
@@ -921,63 +921,59 @@ void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group
         bucketEnd[v] = nFinite;
     }
     // 3. Scatter.
-    std::vector<uint32_t> order = detail::HugeVector<uint32_t>(nFinite, 0u, threads);
+    std::vector<Quad> sorted = detail::HugeVector<Quad>(nFinite, Quad{}, threads);
     RunParts(parts, [&](int c) {
         std::vector<uint32_t>& next = count[size_t(c)];
-        for (size_t t = partBegin(c), end = partBegin(c + 1); t < end; ++t)
-            if (tv_[t][0] != kDead) order[next[tv_[t][0]]++] = uint32_t(t);
+        for (size_t t = partBegin(c), end = partBegin(c + 1); t < end; ++t) {
+            const Quad& v = tv_[t];
+            if (v[0] != kDead) sorted[next[v[0]]++] = {uint32_t(t), v[1], v[2], v[3]};
+        }
     });
     count = {};
-    // 4. Sort each bucket. The loads of tv_[order[k]] miss the cache: prefetched about 100
-    // tetrahedra ahead.
-    auto less = [&](uint32_t a, uint32_t b) {
-        const Quad &x = tv_[a], &y = tv_[b];
+    // 4. Sort each bucket; new ids.
+    std::vector<uint32_t> newId = detail::HugeVector<uint32_t>(nt, kNoTet, threads);
+    auto less = [](const Quad& x, const Quad& y) {
         return x[1] != y[1] ? x[1] < y[1] : x[2] != y[2] ? x[2] < y[2] : x[3] < y[3];
     };
-    constexpr size_t kAhead = 96;
     ParallelFor(threads, nVertices, [&](size_t v0, size_t v1) {
-        size_t ahead = v0 == 0 ? 0 : bucketEnd[v0 - 1];
-        const size_t last = bucketEnd[v1 - 1];
-        for (size_t v = v0, begin = ahead; v < v1; ++v) {
+        for (size_t v = v0, begin = v0 == 0 ? 0 : bucketEnd[v0 - 1]; v < v1; ++v) {
             const size_t stop = bucketEnd[v];
-            for (; ahead < std::min(last, stop + kAhead); ++ahead)
-                __builtin_prefetch(&tv_[order[ahead]]);
             for (size_t k = begin + 1; k < stop; ++k) {
-                const uint32_t x = order[k];
+                const Quad x = sorted[k];
                 size_t j = k;
-                for (; j > begin && less(x, order[j - 1]); --j) order[j] = order[j - 1];
-                order[j] = x;
+                for (; j > begin && less(x, sorted[j - 1]); --j) sorted[j] = sorted[j - 1];
+                sorted[j] = x;
             }
+            for (size_t k = begin; k < stop; ++k) newId[sorted[k][0]] = uint32_t(k);
             begin = stop;
         }
     });
-    Release(bucketEnd);
-    // 5. New ids.
-    std::vector<uint32_t> newId = detail::HugeVector<uint32_t>(nt, kNoTet, threads);
-    ParallelFor(threads, nFinite, [&](size_t k0, size_t k1) {
-        for (size_t k = k0; k < k1; ++k) newId[order[k]] = uint32_t(k);
-    });
-    // 6. Vertices, as input indices.
-    std::vector<Quad> sorted = detail::HugeVector<Quad>(nFinite, Quad{}, threads);
+    // 5. Neighbours, into the vertex array (its old contents are not needed any more). The loads
+    // of tn_ and of newId miss the cache: both prefetched ahead.
     ParallelFor(threads, nFinite, [&](size_t k0, size_t k1) {
         for (size_t k = k0; k < k1; ++k) {
-            const Quad& v = tv_[order[k]];
-            sorted[k] = {canon[v[0]], canon[v[1]], canon[v[2]], canon[v[3]]};
+            if (k + 32 < k1) __builtin_prefetch(&tn_[sorted[k + 32][0]]);
+            if (k + 16 < k1)
+                for (uint32_t c : tn_[sorted[k + 16][0]]) __builtin_prefetch(&newId[c >> 2]);
+            const Quad& c = tn_[sorted[k][0]];
+            tv_[k] = {newId[c[0] >> 2], newId[c[1] >> 2], newId[c[2] >> 2], newId[c[3] >> 2]};
         }
     });
-    // 7. Neighbours, into the vertex array (its old contents are not needed any more).
-    ParallelFor(threads, nFinite, [&](size_t k0, size_t k1) {
-        for (size_t k = k0; k < k1; ++k) {
-            if (k + 16 < k1)
-                for (uint32_t c : tn_[order[k + 16]]) __builtin_prefetch(&newId[c >> 2]);
-            const Quad& c = tn_[order[k]];
-            tv_[k] = {newId[c[0] >> 2], newId[c[1] >> 2], newId[c[2] >> 2], newId[c[3] >> 2]};
+    Release(newId);
+    Release(tn_);
+    // 6. Vertices, as input indices.
+    ParallelFor(threads, nVertices, [&](size_t v0, size_t v1) {
+        for (size_t v = v0, k = v0 == 0 ? 0 : bucketEnd[v0 - 1]; v < v1; ++v) {
+            const uint32_t first = canon[v];
+            for (const size_t stop = bucketEnd[v]; k < stop; ++k) {
+                Quad& x = sorted[k];
+                x = {first, canon[x[1]], canon[x[2]], canon[x[3]]};
+            }
         }
     });
     tv_.resize(nFinite);
     out.tets = std::move(sorted);
     out.neighbours = std::move(tv_);
-    Release(tn_);
 }
 
 }  // namespace
