@@ -794,6 +794,7 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
     const float *wLw = wt + 5 * wordStride, *wSig = wt + 6 * wordStride;
     const uint32_t lastMask = nLights_ % kW ? (1u << (nLights_ % kW)) - 1 : 0xffffu;
     constexpr size_t kCS = OccluderSet::kClusterSize;
+    constexpr int kSphereVectors = int(kCS / size_t(N));
     for (size_t c = 0; c < nClusters; ++c) {
         first_[c] = uint32_t(entryWord_.size());
         const Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
@@ -833,7 +834,37 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
                 }
                 near &= real;
                 uint32_t any = 0, spheres = 0;
-                for (uint32_t kb = near; kb; kb &= kb - 1) {
+                const bool byLight = std::popcount(bits) * kSphereVectors < std::popcount(near);
+                if (byLight) {
+                    // Fewer lights than spheres: each light's shaft against the spheres at once
+                    // (the same bound, the roles of broadcast and vector swapped).
+                    for (uint32_t lb = bits; lb; lb &= lb - 1) {
+                        const size_t l = size_t(std::countr_zero(lb));
+                        const size_t i = w * kW + l;
+                        const vf dx(dx_[i]), dy(dy_[i]), dz(dz_[i]), inv(inv_[i]);
+                        const vf lw(lw_[i]), dd(dd_[i]);
+                        uint32_t sm = 0;
+                        for (size_t k0 = 0; k0 < kCS; k0 += N) {
+                            const size_t lane = c * kCS + k0;
+                            const vf qx = vf::Load(kcx + lane) - bxv;
+                            const vf qy = vf::Load(kcy + lane) - byv;
+                            const vf qz = vf::Load(kcz + lane) - bzv;
+                            const vf base = vf::Load(kr + lane) + rhoV + vf(margin);
+                            vf t = Fma(qz, dz, Fma(qy, dy, qx * dx)) * inv;
+                            t = Select(t < zero, zero, Select(one < t, one, t));
+                            const vf ex = qx - t * dx, ey = qy - t * dy, ez = qz - t * dz;
+                            const vf d2 = Fma(ez, ez, Fma(ey, ey, ex * ex));
+                            const vf allow = base - rhoV * t;
+                            sm |= (((d2 * lw <= allow * allow * dd) | (lw <= zero)).Bits() &
+                                   AllLanes<N>())
+                                  << k0;
+                        }
+                        sm &= near;
+                        any |= uint32_t(sm != 0) << l;
+                        spheres |= sm;
+                    }
+                }
+                for (uint32_t kb = byLight ? 0u : near; kb; kb &= kb - 1) {
                     const size_t k = size_t(std::countr_zero(kb));
                     const size_t lane = c * kCS + k;
                     const Vec3f sc(kcx[lane], kcy[lane], kcz[lane]);
