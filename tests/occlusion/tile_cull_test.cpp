@@ -124,6 +124,56 @@ void CheckTiles(size_t nSpheres, uint64_t seed) {
     EXPECT_LT(blocked, total * 19 / 20) << "and leave some unblocked";
 }
 
+// OccludedTile against the reference for points of the ball (b, rho), every light kept.
+void CheckPoints(const TileCull& tile, const OccluderSet& set, Vec3f b, float rho,
+                 const std::vector<Vec3f>& lights, Rng& rng, const std::string& what,
+                 size_t* blocked) {
+    OccluderQuery query;
+    const size_t nWords = tile.NumWords();
+    std::vector<uint32_t> kept(nWords, 0), out(nWords);
+    for (size_t i = 0; i < lights.size(); ++i) kept[i / 16] |= 1u << (i % 16);
+    for (int p = 0; p < 8; ++p) {
+        const Vec3f x = p == 0 ? b : InBall(rng, b, rho);
+        QueryOptions o;
+        o.selfShadow = SelfShadow(p % 3);
+        o.object = uint32_t(p % 4);
+        query.Reset(set, x, Vec3f(0.0f), o);
+        query.OccludedTile(tile, kept, out);
+        for (size_t i = 0; i < lights.size(); ++i) {
+            const bool got = (out[i / 16] >> (i % 16)) & 1u;
+            const bool want = OccludedReference(set, x, Vec3f(0.0f), o, lights[i]);
+            ASSERT_EQ(got, want) << what << ", point " << p << ", light " << i;
+            *blocked += want;
+        }
+    }
+}
+
+TEST(TileCull, WordBallsOfOrderedReusedAndChangedLights) {
+    // Lights sorted along x, so that a word's 16 lights are close together and the word balls
+    // (TileCull::Reset's first test) drop whole words; the same array for several tiles (the
+    // word balls are kept), then the same number of lights moved (they must be derived again),
+    // and a word with a NaN light (never skipped: its other lights still get their answers).
+    Rng rng(12);
+    auto [spheres, set] = MakeRandomSet(rng, 100);
+    ASSERT_TRUE(bool(set));
+    const Vec3f b0 = testing::RandomIn(rng, Vec3f(-0.3f), Vec3f(1.3f));
+    std::vector<Vec3f> lights = TileLights(rng, spheres, b0, 320);
+    std::sort(lights.begin(), lights.end(), [](Vec3f p, Vec3f q) { return p.x < q.x; });
+    TileCull tile;
+    size_t blocked = 0;
+    for (int k = 0; k < 6; ++k) {
+        if (k == 3) {
+            for (Vec3f& y : lights) y = y * 0.8f + Vec3f(0.1f, 0.3f, -0.05f);
+        }
+        if (k == 5) lights[37] = Vec3f(std::nanf(""), 0.5f, 0.5f);
+        const float rho = k % 2 ? 0.02f : 0.15f;
+        const Vec3f b = k == 0 ? b0 : testing::RandomIn(rng, Vec3f(-0.3f), Vec3f(1.3f));
+        tile.Reset(*set, b, rho, lights);
+        CheckPoints(tile, *set, b, rho, lights, rng, "tile " + std::to_string(k), &blocked);
+    }
+    EXPECT_GT(blocked, 100u) << "the workload must block some lights";
+}
+
 TEST(TileCull, MatchesReference10Spheres) { CheckTiles(10, 1); }
 TEST(TileCull, MatchesReference100Spheres) { CheckTiles(100, 2); }
 TEST(TileCull, MatchesReference1000Spheres) { CheckTiles(1000, 3); }
