@@ -221,9 +221,16 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     const size_t nWords = st.cull.NumWords();
     st.kept.resize(nWords);
     st.blocked.resize(nWords);
-    for (size_t w = 0; w < nWords; ++w) {
-        const size_t i = w * TileCull::kWord;
-        st.kept[w] = i / 32 < selected.size() ? (selected[i / 32] >> (i % 32)) & 0xffffu : 0u;
+    // The 16-light words are the halves of the caller's 32-bit words (a loop that vectorises).
+    static_assert(TileCull::kWord == 16);
+    const size_t pairs = std::min(selected.size(), nWords / 2);
+    uint32_t* kept = st.kept.data();
+    for (size_t j = 0; j < pairs; ++j) {
+        kept[2 * j] = selected[j] & 0xffffu;
+        kept[2 * j + 1] = selected[j] >> 16;
+    }
+    for (size_t w = 2 * pairs; w < nWords; ++w) {
+        kept[w] = w / 2 < selected.size() ? (selected[w / 2] >> (16 * (w % 2))) & 0xffffu : 0u;
     }
     QueryOptions qo;
     qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
