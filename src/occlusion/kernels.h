@@ -201,13 +201,14 @@ size_t ConeCull(const SphereTermsSoA& s, const float* sk, size_t nSpheres, Vec3f
 
 // The per-sphere terms of cone_test.h's DeriveSphere for spheres [i, i + N) of a packed set,
 // vectorised with the same float operations (so identical bit for bit). Returns the lanes that
-// survive the rejections: radius > 0, not behind the tangent plane (n = 0 disables it), and with
-// doubleRadius, not nearer than 2r (paper section 4.2). out: ux, uy, uz, k, t, sqrt(k), N each,
-// array a at out + a * outStride. With neutralise, the rejected lanes are written as spheres that
-// never block nor pass a cull (u = 0, k = -1, t = inf, sqrt(k) = -1).
+// survive the rejections: radius > 0, not behind the tangent plane (n = 0 disables it), and in the
+// lanes of doubleRadiusLanes (bit j for sphere i + j), not nearer than 2r (paper section 4.2). out:
+// ux, uy, uz, k, t, sqrt(k), N each, array a at out + a * outStride. With neutralise, the rejected
+// lanes are written as spheres that never block nor pass a cull (u = 0, k = -1, t = inf, sqrt(k) =
+// -1).
 template <int N>
 uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, const float* cz,
-                            const float* r, size_t i, bool doubleRadius, float* out,
+                            const float* r, size_t i, uint32_t doubleRadiusLanes, float* out,
                             size_t outStride = N, bool neutralise = false) {
     using vf = vfloat<N>;
     vf zero(0.0f);
@@ -219,7 +220,8 @@ uint32_t DeriveSphereVector(Vec3f x, Vec3f n, const float* cx, const float* cy, 
     // Rejections.
     vf nd = Fma(vf::Broadcast(n.z), dz, Fma(vf::Broadcast(n.y), dy, vf::Broadcast(n.x) * dx));
     vbool<N> keep = (rad > zero) & ~(nd < zero - rad);
-    if (doubleRadius) keep = keep & ~(tt < vf(4.0f) * rr);
+    if (doubleRadiusLanes)
+        keep = keep & ~((tt < vf(4.0f) * rr) & vbool<N>::FromBits(doubleRadiusLanes));
     vbool<N> inside = tt <= rr;
     vf rho2 = rr / tt;
     vf cosGamma = Sqrt(vf(1.0f) - rho2);

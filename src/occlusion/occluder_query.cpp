@@ -49,13 +49,30 @@ SphereTermsSoA TermsView(const float* base, size_t stride) {
     return {base, base + stride, base + 2 * stride, base + 3 * stride, base + 4 * stride};
 }
 
+// Whether the double-radius rule applies to a sphere of object `id`: the query's own object's
+// spheres, or every sphere when the query names no object (paper section 4.2: it is a
+// self-shadowing policy; other objects' spheres are tested as under every other policy).
+bool DoubleRadiusApplies(uint32_t id, const QueryOptions& o) {
+    return o.selfShadow == SelfShadow::DoubleRadius && (o.object == kNoObject || id == o.object);
+}
+
+// The lanes j < N of ids[0 .. N) the double-radius rule applies to (bit j), for
+// DeriveSphereVector.
+uint32_t DoubleRadiusLanes(const uint32_t* ids, const QueryOptions& o) {
+    if (o.selfShadow != SelfShadow::DoubleRadius) return 0;
+    if (o.object == kNoObject) return AllLanes<N>();
+    uint32_t lanes = 0;
+    for (int j = 0; j < N; ++j) lanes |= uint32_t(ids[j] == o.object) << j;
+    return lanes;
+}
+
 // The per-point rejections of cone_test.h and the self-shadow policy, in one place.
 bool KeepSphere(const OccluderSet& set, size_t i, Vec3f x, Vec3f n, const QueryOptions& o) {
     float r = set.Radius()[i];
     if (!(r > 0)) return false;
     float cx = set.Cx()[i], cy = set.Cy()[i], cz = set.Cz()[i];
     if (o.selfShadow == SelfShadow::ExcludeObject && set.ObjectId(i) == o.object) return false;
-    if (o.selfShadow == SelfShadow::DoubleRadius) {
+    if (DoubleRadiusApplies(set.ObjectId(i), o)) {
         float dx = cx - x.x, dy = cy - x.y, dz = cz - x.z;
         float tt = std::fma(dz, dz, std::fma(dy, dy, dx * dx));
         if (tt < 4.0f * (r * r)) return false;
@@ -181,12 +198,12 @@ void OccluderQuery::DeriveLinearTerms() const {
     }
     float* base = terms_.data();
     const float *cx = set.Cx(), *cy = set.Cy(), *cz = set.Cz(), *r = set.Radius();
-    const bool doubleRadius = options_.selfShadow == SelfShadow::DoubleRadius;
     const bool exclude = options_.selfShadow == SelfShadow::ExcludeObject;
     alignas(64) float lanes[kTermArrays * N];
     nTerms_ = 0;
     for (size_t i = 0; i < set.Size(); i += N) {
-        uint32_t keep = DeriveSphereVector<N>(x_, n_, cx, cy, cz, r, i, doubleRadius, lanes);
+        uint32_t keep = DeriveSphereVector<N>(
+            x_, n_, cx, cy, cz, r, i, DoubleRadiusLanes(set.ObjectIds() + i, options_), lanes);
         while (keep) {
             int j = std::countr_zero(keep);
             keep &= keep - 1;
@@ -344,7 +361,6 @@ void OccluderQuery::ResetClusters() {
 void OccluderQuery::DeriveCluster(uint32_t cluster) const {
     const OccluderSet& set = *set_;
     constexpr size_t kLanes = OccluderSet::kClusterSize;
-    const bool doubleRadius = options_.selfShadow == SelfShadow::DoubleRadius;
     const bool exclude = options_.selfShadow == SelfShadow::ExcludeObject;
     const uint32_t* index = set.ClusterSphereIndex();
     float* base = clusterSpheres_.data();
@@ -352,9 +368,10 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
     uint32_t kept = 0;
     for (size_t o = 0; o < kLanes; o += N) {
         size_t i = cluster * kLanes + o;
-        uint32_t keep = DeriveSphereVector<N>(x_, n_, set.ClusterSphereCx(), set.ClusterSphereCy(),
-                                              set.ClusterSphereCz(), set.ClusterSphereRadius(), i,
-                                              doubleRadius, base + i, stride, true);
+        uint32_t keep = DeriveSphereVector<N>(
+            x_, n_, set.ClusterSphereCx(), set.ClusterSphereCy(), set.ClusterSphereCz(),
+            set.ClusterSphereRadius(), i,
+            DoubleRadiusLanes(set.ClusterSphereObject() + i, options_), base + i, stride, true);
         // Rejected lanes (and the cluster's padding) are written as never blocking; the own
         // object's spheres under ExcludeObject are neutralised here.
         if (exclude) {

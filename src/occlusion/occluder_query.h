@@ -19,7 +19,8 @@ namespace sphocc {
 enum class SelfShadow {
     None,           // test every sphere
     ExcludeObject,  // skip the spheres whose object id is QueryOptions::object
-    DoubleRadius,   // skip spheres whose centre is closer to x than twice their radius
+    DoubleRadius,   // skip the spheres of QueryOptions::object (of every object when it is
+                    // kNoObject) whose centre is closer to x than twice their radius
 };
 
 // How a query finds the spheres to test. Every search gives the same answers bit for bit.

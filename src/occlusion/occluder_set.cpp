@@ -65,7 +65,7 @@ void OccluderSet::BuildTree() {
     for (const SphereNode& node : nodes_) nClusters_ += node.count > 0;
     size_t lanes = nClusters_ * kClusterSize, padded = (nClusters_ + kPad - 1) / kPad * kPad;
     kcx_.assign(lanes, 0.0f), kcy_.assign(lanes, 0.0f), kcz_.assign(lanes, 0.0f);
-    kr_.assign(lanes, 0.0f), kIndex_.assign(lanes, kNoObject);
+    kr_.assign(lanes, 0.0f), kIndex_.assign(lanes, kNoObject), kObject_.assign(lanes, kNoObject);
     bx_.assign(padded, 0.0f), by_.assign(padded, 0.0f), bz_.assign(padded, 0.0f);
     br_.assign(padded, 0.0f);
     size_t c = 0;
@@ -77,6 +77,7 @@ void OccluderSet::BuildTree() {
             size_t lane = c * kClusterSize + k;
             kcx_[lane] = cx_[i], kcy_[lane] = cy_[i], kcz_[lane] = cz_[i], kr_[lane] = r_[i];
             kIndex_[lane] = i;
+            kObject_[lane] = object_[i];
         }
         ++c;
     }

@@ -71,6 +71,8 @@ class OccluderSet {
     bool Empty() const { return size_ == 0; }
     Sphere At(size_t i) const { return {{cx_[i], cy_[i], cz_[i]}, r_[i]}; }
     uint32_t ObjectId(size_t i) const { return object_[i]; }
+    // The object ids in input order, padded like the SoA arrays (with kNoObject).
+    const uint32_t* ObjectIds() const { return object_.data(); }
 
     const float* Cx() const { return cx_.data(); }
     const float* Cy() const { return cy_.data(); }
@@ -94,6 +96,8 @@ class OccluderSet {
     const float* ClusterSphereRadius() const { return kr_.data(); }
     // The input index of each cluster lane (kNoObject for padding).
     const uint32_t* ClusterSphereIndex() const { return kIndex_.data(); }
+    // The object id of each cluster lane (kNoObject for padding).
+    const uint32_t* ClusterSphereObject() const { return kObject_.data(); }
     const float* ClusterCx() const { return bx_.data(); }
     const float* ClusterCy() const { return by_.data(); }
     const float* ClusterCz() const { return bz_.data(); }
@@ -110,7 +114,7 @@ class OccluderSet {
     std::vector<uint32_t> order_;
     size_t nClusters_ = 0;
     AlignedVector<float> kcx_, kcy_, kcz_, kr_, bx_, by_, bz_, br_;
-    std::vector<uint32_t> kIndex_;
+    std::vector<uint32_t> kIndex_, kObject_;
 };
 
 }  // namespace sphocc

@@ -66,6 +66,8 @@ struct vbool<1> {
     friend vbool operator~(vbool a) { return vbool(!a.m); }
     // Bit i set when lane i is true.
     uint32_t Bits() const { return m ? 1u : 0u; }
+    // Lane i true when bit i is set (the inverse of Bits()).
+    static vbool FromBits(uint32_t bits) { return vbool((bits & 1u) != 0); }
 };
 
 template <>
@@ -130,6 +132,11 @@ struct vbool<8> {
         return vbool(_mm256_xor_ps(a.m, _mm256_castsi256_ps(_mm256_set1_epi32(-1))));
     }
     uint32_t Bits() const { return uint32_t(_mm256_movemask_ps(m)); }
+    static vbool FromBits(uint32_t bits) {
+        const __m256i lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        const __m256i b = _mm256_and_si256(_mm256_set1_epi32(int(bits)), lane);
+        return vbool(_mm256_castsi256_ps(_mm256_cmpeq_epi32(b, lane)));
+    }
 };
 
 template <>
@@ -213,6 +220,7 @@ struct vbool<16> {
     friend vbool operator|(vbool a, vbool b) { return vbool(__mmask16(a.m | b.m)); }
     friend vbool operator~(vbool a) { return vbool(__mmask16(~a.m)); }
     uint32_t Bits() const { return uint32_t(m); }
+    static vbool FromBits(uint32_t bits) { return vbool(__mmask16(bits)); }
 };
 
 template <>

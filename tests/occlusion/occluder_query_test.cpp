@@ -344,8 +344,16 @@ TEST(OccluderQuery, SelfShadowPolicies) {
     EXPECT_TRUE(Batched(set, x, n, far, with(SelfShadow::ExcludeObject, 9)));  // by A
     OccluderSet onlyC = MakeSet({{{1, 0, 1.5f}, 1.0f}}, {9});
     EXPECT_FALSE(Batched(onlyC, x, n, up, with(SelfShadow::ExcludeObject, 9)));
-    // DoubleRadius: A (t = r) and C (t = 1.5 r) are skipped whatever their object; B is kept.
-    EXPECT_FALSE(Batched(onlyA, x, n, side, with(SelfShadow::DoubleRadius, 9)));
+    // DoubleRadius: the query object's spheres nearer than 2 r are skipped (A at t = r, C at
+    // t = 1.5 r), other objects' spheres are tested as under None; with no object named, every
+    // near sphere is skipped. B (t > 2 r) is always kept.
+    EXPECT_FALSE(Batched(onlyA, x, n, side, with(SelfShadow::DoubleRadius, 7)));
+    EXPECT_TRUE(Batched(onlyA, x, n, side, with(SelfShadow::DoubleRadius, 9)));
+    EXPECT_FALSE(Batched(onlyA, x, n, side, with(SelfShadow::DoubleRadius, kNoObject)));
+    EXPECT_FALSE(Batched(onlyC, x, n, up, with(SelfShadow::DoubleRadius, 9)));
+    EXPECT_TRUE(Batched(onlyC, x, n, up, with(SelfShadow::DoubleRadius, 7)));
+    EXPECT_TRUE(Batched(set, x, n, up, with(SelfShadow::DoubleRadius, 7)));  // by C
+    EXPECT_TRUE(Batched(set, x, n, up, with(SelfShadow::DoubleRadius, 9)));  // by A
     EXPECT_FALSE(Batched(set, x, n, up, with(SelfShadow::DoubleRadius, kNoObject)));
     EXPECT_TRUE(Batched(set, x, n, far, with(SelfShadow::DoubleRadius, kNoObject)));
     // Exactly at t = 2 r the sphere is kept (the skip is t < 2 r).

@@ -139,6 +139,10 @@ class SelfShadowTest : public ::testing::Test {
         query({{-1, 1.5f, 0}, {1, 0, 0}, 1}, {5, 3.99f, 0});
         // B: from the floor up through "hover", whose centre is 1.5 < 2 r away.
         query({{0, 0, 4}, {0, 1, 0}, 0}, {0, 5, 4});
+        // D: from the top of the right ball's mesh straight up: the point lies inside that
+        // ball's own sphere (r 1.3, centre 1 away), which then blocks every light beyond its
+        // centre; the ball itself does not block.
+        query({{2, 2.5f, 0}, {0, 1, 0}, 1}, {2, 6, 0});
         return out;
     }
     Scene scene_;
@@ -147,19 +151,22 @@ class SelfShadowTest : public ::testing::Test {
 };
 
 TEST_F(SelfShadowTest, NoneTestsEverySphere) {
-    EXPECT_EQ(Run(SelfShadowMode::None), (std::vector<int>{1, 1, 1}));
+    EXPECT_EQ(Run(SelfShadowMode::None), (std::vector<int>{1, 1, 1, 1}));
 }
 
 TEST_F(SelfShadowTest, ExcludeSkipsTheOwnObject) {
-    EXPECT_EQ(Run(SelfShadowMode::Exclude), (std::vector<int>{0, 0, 1}));
+    EXPECT_EQ(Run(SelfShadowMode::Exclude), (std::vector<int>{0, 0, 1, 0}));
 }
 
 TEST_F(SelfShadowTest, ExactCastsARayAgainstTheOwnTriangles) {
-    EXPECT_EQ(Run(SelfShadowMode::Exact), (std::vector<int>{1, 0, 1}));
+    EXPECT_EQ(Run(SelfShadowMode::Exact), (std::vector<int>{1, 0, 1, 0}));
 }
 
-TEST_F(SelfShadowTest, DoubleRadiusSkipsNearSpheresOfAnyObject) {
-    EXPECT_EQ(Run(SelfShadowMode::DoubleRadius), (std::vector<int>{1, 1, 0}));
+// The own object's near spheres are skipped (D; in A and C the right ball's sphere, 3 > 2.6 away,
+// still blocks), another object's near sphere is tested (B: "hover" shadows the floor, as its
+// mesh does).
+TEST_F(SelfShadowTest, DoubleRadiusSkipsNearSpheresOfTheOwnObject) {
+    EXPECT_EQ(Run(SelfShadowMode::DoubleRadius), (std::vector<int>{1, 1, 1, 0}));
 }
 
 // Hybrid: the mesh and its sphere set are put in different places, so the answer shows which
