@@ -73,10 +73,8 @@ void Reserve(ThreadState& ts, size_t n) {
     ts.count = 0;
 }
 
-// Lane masks and compaction at each SIMD width. Compact(v, bits, out) writes the lanes set in
-// bits, in lane order, to out[0..popcount) and may write anything up to out[W - 1].
-template <int W>
-vbool<W> MaskFromBits(uint32_t bits);
+// Compaction at each SIMD width. Compact(v, bits, out) writes the lanes set in bits, in lane
+// order, to out[0..popcount) and may write anything up to out[W - 1].
 template <int W>
 void Compact(vfloat<W> v, uint32_t bits, float* out);
 // CompactPoints(x, y, z, bits, out): the points of the lanes set in bits to out[0..popcount), as
@@ -84,10 +82,6 @@ void Compact(vfloat<W> v, uint32_t bits, float* out);
 template <int W>
 void CompactPoints(vfloat<W> x, vfloat<W> y, vfloat<W> z, uint32_t bits, Vec3f* out);
 
-template <>
-[[maybe_unused]] vbool<1> MaskFromBits<1>(uint32_t bits) {
-    return vbool<1>((bits & 1u) != 0);
-}
 template <>
 [[maybe_unused]] void Compact<1>(vfloat<1> v, uint32_t, float* out) {
     out[0] = v.v;
@@ -98,12 +92,6 @@ template <>
     out[0] = Vec3f(x.v, y.v, z.v);
 }
 #if defined(SPHOCC_SIMD_HAS8)
-template <>
-[[maybe_unused]] vbool<8> MaskFromBits<8>(uint32_t bits) {
-    const __m256i lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    const __m256i b = _mm256_and_si256(_mm256_set1_epi32(int(bits)), lane);
-    return vbool<8>(_mm256_castsi256_ps(_mm256_cmpeq_epi32(b, lane)));
-}
 template <>
 [[maybe_unused]] void Compact<8>(vfloat<8> v, uint32_t bits, float* out) {
     alignas(32) float tmp[8];
@@ -124,10 +112,6 @@ template <>
 }
 #endif
 #if defined(SPHOCC_SIMD_HAS16)
-template <>
-[[maybe_unused]] vbool<16> MaskFromBits<16>(uint32_t bits) {
-    return vbool<16>(__mmask16(bits));
-}
 // Register compress and a full store (the memory form of vcompressps is slow on some cores).
 template <>
 [[maybe_unused]] void Compact<16>(vfloat<16> v, uint32_t bits, float* out) {
@@ -217,7 +201,7 @@ Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind ki
         const uint32_t bits =
             BlockedBits<W>(&ts.blocked[i]) & LowLanes<W>(int(std::min<size_t>(W, n - i)));
         nBlocked += uint64_t(std::popcount(bits));
-        const vbool<W> b = MaskFromBits<W>(bits);
+        const vbool<W> b = vbool<W>::FromBits(bits);
         sx = sx + Select(b, zero, vf::LoadU(&ts.cx[i]));
         sy = sy + Select(b, zero, vf::LoadU(&ts.cy[i]));
         sz = sz + Select(b, zero, vf::LoadU(&ts.cz[i]));
