@@ -60,9 +60,8 @@ bool DoubleRadiusApplies(uint32_t id, const QueryOptions& o) {
 // DeriveSphereVector.
 uint32_t DoubleRadiusLanes(const uint32_t* ids, const QueryOptions& o) {
     if (o.selfShadow != SelfShadow::DoubleRadius) return 0;
-    if (o.object == kNoObject) return AllLanes<N>();
     uint32_t lanes = 0;
-    for (int j = 0; j < N; ++j) lanes |= uint32_t(ids[j] == o.object) << j;
+    for (int j = 0; j < N; ++j) lanes |= uint32_t(DoubleRadiusApplies(ids[j], o)) << j;
     return lanes;
 }
 
