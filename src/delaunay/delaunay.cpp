@@ -810,12 +810,7 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
             }
             threadCpu[size_t(thread)] = ThreadCpuSeconds() - cpu0;
         };
-        {
-            std::vector<std::thread> pool;
-            for (int i = 1; i < nThreads; ++i) pool.emplace_back(work, i);
-            work(0);
-            for (std::thread& t : pool) t.join();
-        }
+        RunParts(nThreads, work);  // work catches what it throws
         passTimer.Stop();
         if (failure) std::rethrow_exception(failure);
         for (double c : threadCpu) stats.passCpuSeconds += c;

@@ -7,8 +7,9 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <thread>
 #include <vector>
+
+#include "delaunay/parallel.h"
 
 namespace sphocc::detail {
 
@@ -37,15 +38,12 @@ inline void PrefaultParallel(const void* data, size_t bytes, int threads) {
     const uintptr_t lo = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
     const uintptr_t hi = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
     const uintptr_t pages = (hi - lo) / kHuge;
-    auto part = [&](uintptr_t i) {
+    RunParts(threads, [&](int part) {
+        const uintptr_t i = uintptr_t(part);
         const uintptr_t a = lo + pages * i / uintptr_t(threads) * kHuge;
         const uintptr_t b = lo + pages * (i + 1) / uintptr_t(threads) * kHuge;
         if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_POPULATE_WRITE);
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back(part, uintptr_t(i));
-    part(0);
-    for (std::thread& t : pool) t.join();
+    });
 #endif
 }
 
