@@ -123,10 +123,15 @@ void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> li
     }
     uint64_t n = 0;
     for (size_t i = 0; i < lights.size(); ++i) n += blocked[i];
+    Count(kind, lights.size(), n, sphereTests, rays);
+}
+
+void SphereVisibility::Count(LightKind kind, uint64_t queries, uint64_t blocked,
+                             uint64_t sphereQueries, uint64_t rays) const {
     CounterSlot& slot = Slot();
-    (kind == LightKind::Direct ? slot.direct : slot.indirect).fetch_add(lights.size(), kRelaxed);
-    slot.blocked.fetch_add(n, kRelaxed);
-    if (sphereTests) slot.sphereQueries.fetch_add(sphereTests, kRelaxed);
+    (kind == LightKind::Direct ? slot.direct : slot.indirect).fetch_add(queries, kRelaxed);
+    if (blocked) slot.blocked.fetch_add(blocked, kRelaxed);
+    if (sphereQueries) slot.sphereQueries.fetch_add(sphereQueries, kRelaxed);
     if (rays) slot.exactRays.fetch_add(rays, kRelaxed);
 }
 
@@ -187,9 +192,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     if (kind == LightKind::Direct && st.directFree) {
         // No sphere meets the hull of the tile's origins and the emitters.
         std::fill(blocked.begin(), blocked.begin() + lights.size(), uint8_t(0));
-        CounterSlot& slot = Slot();
-        slot.direct.fetch_add(lights.size(), kRelaxed);
-        slot.sphereQueries.fetch_add(lights.size(), kRelaxed);
+        Count(LightKind::Direct, lights.size(), 0, lights.size());
         return;
     }
     const float eps = rs_->Offset();
@@ -208,10 +211,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
             if (blocked[j] && !(Distance2(lights[j], org) > minD2)) blocked[j] = 0;
             n += blocked[j];
         }
-        CounterSlot& slot = Slot();
-        slot.direct.fetch_add(lights.size(), kRelaxed);
-        slot.blocked.fetch_add(n, kRelaxed);
-        slot.sphereQueries.fetch_add(lights.size(), kRelaxed);
+        Count(LightKind::Direct, lights.size(), n, lights.size());
         return;
     }
     if (!st.ready || kind == LightKind::Direct) {
@@ -243,10 +243,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     // nearer than 2 eps stay unblocked, as in SphereQuery.
     const uint64_t n =
         st.cull.Scatter(st.kept, st.blocked, org, minD2, blocked.first(lights.size()));
-    CounterSlot& slot = Slot();
-    slot.indirect.fetch_add(lights.size(), kRelaxed);
-    slot.blocked.fetch_add(n, kRelaxed);
-    slot.sphereQueries.fetch_add(lights.size(), kRelaxed);
+    Count(LightKind::Indirect, lights.size(), n, lights.size());
 }
 
 uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,

@@ -69,6 +69,9 @@ class SphereVisibility final : public Visibility {
     };
     static constexpr size_t kSlots = 32;
     CounterSlot& Slot() const;
+    // Adds one call's counts to this thread's slot.
+    void Count(LightKind kind, uint64_t queries, uint64_t blocked, uint64_t sphereQueries,
+               uint64_t rays = 0) const;
     mutable std::array<CounterSlot, kSlots> counters_;
 };
 
