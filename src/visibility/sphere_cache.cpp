@@ -4,6 +4,7 @@
 #include "visibility/sphere_cache.h"
 
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -250,10 +251,11 @@ Result<MergeTree> ParseSphereCache(const std::string& bytes, const std::string& 
 }
 
 Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenParams& params,
-                                   const fs::path& dir, const SphereGenerator& generate,
-                                   bool* hit) {
+                                   const fs::path& dir, const SphereGenerator& generate, bool* hit,
+                                   std::string* keyOut) {
     if (hit) *hit = false;
     const std::string key = SphereCacheKey(mesh, params);
+    if (keyOut) *keyOut = key;
     fs::path file;
     if (!dir.empty()) {
         file = SphereCachePath(dir, key);
@@ -279,13 +281,128 @@ Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenPara
     return tree;
 }
 
+std::string CalibrationCacheKey(const std::string& treeKey, const SphereGenParams& params,
+                                std::span<const Sphere> cut) {
+    Hasher h;
+    h.String(kCalibrationCacheFormat);
+    h.Value(kCalibrationCacheVersion);
+    h.String(treeKey);  // the mesh and the seed (and the tree the cut came from)
+    h.Value(params.seed);
+    h.Value(uint64_t(params.calibrationLines));
+    h.Value(uint64_t(cut.size()));
+    for (const Sphere& s : cut) {
+        h.Value(s.centre.x), h.Value(s.centre.y), h.Value(s.centre.z), h.Value(s.radius);
+    }
+    return h.Hex();
+}
+
+fs::path CalibrationCachePath(const fs::path& dir, const std::string& treeKey,
+                              const std::string& factorKey) {
+    return dir / ("spheres-" + treeKey + "-" + factorKey + ".factor");
+}
+
+// Text layout, four lines of "name value" with '\n' after each (docs/visibility.md):
+//   sphocc-radius-factor <version>
+//   key <32 hex digits>
+//   bits <16 hex digits: the factor's IEEE 754 double bit for bit>
+//   factor <the same double as a C hex float (%a), for people; must equal bits>
+std::string FormatCalibrationCache(double factor, const std::string& key) {
+    char bits[17], hex[64];
+    std::snprintf(bits, sizeof bits, "%016llx",
+                  (unsigned long long)std::bit_cast<uint64_t>(factor));
+    std::snprintf(hex, sizeof hex, "%a", factor);
+    return std::string(kCalibrationCacheFormat) + " " + std::to_string(kCalibrationCacheVersion) +
+           "\nkey " + key + "\nbits " + bits + "\nfactor " + hex + "\n";
+}
+
+Result<double> ParseCalibrationCache(const std::string& text, const std::string& key,
+                                     const std::string& where) {
+    std::vector<std::string> lines;
+    for (size_t at = 0; at < text.size();) {
+        const size_t end = text.find('\n', at);
+        if (end == std::string::npos) return MakeError(where, "truncated (no final newline)");
+        lines.push_back(text.substr(at, end - at));
+        at = end + 1;
+    }
+    if (lines.empty()) return MakeError(where, "empty");
+    const std::string format = std::string(kCalibrationCacheFormat) + " ";
+    if (lines[0].compare(0, format.size(), format) != 0) {
+        return MakeError(where, "line 1: not a sphocc radius factor entry");
+    }
+    if (lines[0] != format + std::to_string(kCalibrationCacheVersion)) {
+        return MakeError(where, "line 1: version '" + lines[0].substr(format.size()) + "' is not " +
+                                    std::to_string(kCalibrationCacheVersion));
+    }
+    if (lines.size() < 4)
+        return MakeError(where, "truncated after line " + std::to_string(lines.size()));
+    if (lines.size() > 4) return MakeError(where, "line 5: unexpected content after the factor");
+    if (lines[1] != "key " + key) return MakeError(where, "line 2: key does not match");
+    // The bits: exactly 16 lowercase hex digits.
+    const std::string& b = lines[2];
+    if (b.size() != 5 + 16 || b.compare(0, 5, "bits ") != 0 ||
+        b.find_first_not_of("0123456789abcdef", 5) != std::string::npos) {
+        return MakeError(where, "line 3: expected 'bits' and 16 hex digits");
+    }
+    const double factor =
+        std::bit_cast<double>(uint64_t(std::strtoull(b.c_str() + 5, nullptr, 16)));
+    // The hex float, read back whole; it must be the same double.
+    const std::string& f = lines[3];
+    if (f.compare(0, 7, "factor ") != 0 || f.size() == 7) {
+        return MakeError(where, "line 4: expected 'factor' and a hex float");
+    }
+    char* end = nullptr;
+    const double shown = std::strtod(f.c_str() + 7, &end);
+    if (end != f.c_str() + f.size() ||
+        std::bit_cast<uint64_t>(shown) != std::bit_cast<uint64_t>(factor)) {
+        return MakeError(where, "line 4: the factor does not match its bits");
+    }
+    if (!std::isfinite(factor) || !(factor > 0)) {
+        return MakeError(where, "line 3: the factor is not finite and positive");
+    }
+    // Anything else off the canonical form (another spelling of the same numbers).
+    if (text != FormatCalibrationCache(factor, key)) {
+        return MakeError(where, "not in the form this version writes");
+    }
+    return factor;
+}
+
 Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
-                    std::vector<Sphere>& spheres) {
+                    std::vector<Sphere>& spheres, const fs::path& dir, const std::string& treeKey,
+                    CalibrationSource* source) {
+    if (source) *source = CalibrationSource::None;
     if (!params.calibrate || spheres.empty()) return {};
+    // The cache entry, keyed by the cut before scaling.
+    fs::path file;
+    std::string key;
+    if (!dir.empty()) {
+        const std::string tree = treeKey.empty() ? SphereCacheKey(mesh, params) : treeKey;
+        key = CalibrationCacheKey(tree, params, spheres);
+        file = CalibrationCachePath(dir, tree, key);
+        std::error_code ec;
+        if (fs::exists(file, ec)) {
+            Result<std::string> text = ReadFile(file, 4096);
+            Result<double> factor = text ? ParseCalibrationCache(*text, key, file.string())
+                                         : Result<double>(text.error());
+            if (factor) {
+                ScaleRadii(spheres, *factor);
+                if (source) *source = CalibrationSource::Cached;
+                LogVerbose("radius factor cache hit: %s", file.string().c_str());
+                return {};
+            }
+            LogWarning("ignoring a bad radius factor cache entry (%s); recomputing",
+                       factor.error().Message().c_str());
+        }
+    }
     // The same lines GenerateSpheres builds, so the factor is GeneratedSpheres::Spheres' one.
     SPHOCC_TRY(GssaMeter meter,
                GssaMeter::Build(mesh, params.calibrationLines, HashCombine(params.seed, 0xca1ull)));
-    ScaleRadii(spheres, RadiusFactor(meter.Lines(), spheres, meter.MeshProbability()));
+    const double factor = RadiusFactor(meter.Lines(), spheres, meter.MeshProbability());
+    ScaleRadii(spheres, factor);
+    if (source) *source = CalibrationSource::Computed;
+    if (!file.empty()) {
+        Status st = WriteFileAtomic(file, FormatCalibrationCache(factor, key));
+        if (!st) LogWarning("cannot cache the radius factor: %s", st.error().Message().c_str());
+    }
     return {};
 }
 

@@ -117,8 +117,9 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
                 params.seed = opt.seed;
                 params.nSamples = opt.nSamples;
                 bool hit = false;
+                std::string treeKey;
                 Result<MergeTree> tree =
-                    CachedSphereTree(o.mesh, params, *cacheDir, GenerateSphereTree, &hit);
+                    CachedSphereTree(o.mesh, params, *cacheDir, GenerateSphereTree, &hit, &treeKey);
                 if (!tree) return MakeError(ow, tree.error().Message());
                 (hit ? inf.cacheHits : inf.cacheMisses)++;
                 if (tree->InitialCount() < size_t(n)) {
@@ -126,8 +127,11 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
                                tree->InitialCount(), n);
                 }
                 spheres[i] = tree->Cut(size_t(n));
-                Status cal = CalibrateCut(o.mesh, params, spheres[i]);
+                CalibrationSource source = CalibrationSource::None;
+                Status cal = CalibrateCut(o.mesh, params, spheres[i], *cacheDir, treeKey, &source);
                 if (!cal) return MakeError(ow, cal.error().Message());
+                if (source == CalibrationSource::Cached) inf.calibrationHits++;
+                if (source == CalibrationSource::Computed) inf.calibrationMisses++;
             }
         }
         inf.spheresPerObject.emplace_back(o.name, spheres[i].size());

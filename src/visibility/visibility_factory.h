@@ -75,7 +75,10 @@ struct VisibilityInfo {
     // (0 when it casts no sphere shadows). Empty in Exact mode.
     std::vector<std::pair<std::string, size_t>> spheresPerObject;
     double tSpheresS = 0;  // wall time spent reading, generating and caching sphere sets
-    size_t cacheHits = 0, cacheMisses = 0;
+    size_t cacheHits = 0, cacheMisses = 0;  // merge trees read from / written to the cache
+    // Per-cut radius factors read from the cache / computed (GssaMeter lines; a miss, or no
+    // cache directory). Neither for uncalibrated and empty cuts.
+    size_t calibrationHits = 0, calibrationMisses = 0;
 };
 
 // Query counters of a back-end made by MakeVisibility, summed over threads (relaxed atomics).

@@ -6,9 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+
 #include "core/file.h"
 #include "core/log.h"
+#include "math/rng.h"
 #include "render/render_scene.h"
+#include "spheres/gssa.h"
+#include "spheres/sphere_set.h"
 #include "visibility/sphere_visibility.h"
 #include "visibility/visibility_factory.h"
 #include "visibility_test_util.h"
@@ -159,6 +165,216 @@ TEST(SphereCache, DirectoryNextToTheSceneFile) {
     EXPECT_EQ(ResolveSphereCacheDir(dir.Path() / "mine", scene), dir.Path() / "mine");
 }
 
+// The radius factor cache (CalibrateCut with a directory).
+
+// A calibrated-cut fixture: a UV sphere, a fake tree over its vertices, a cut of 5 spheres and
+// fewer calibration lines than the default (fast; still thousands of mesh hits).
+struct CalibrationCase {
+    TriangleMesh mesh = UvSphere(8, 16);
+    SphereGenParams params;
+    std::string treeKey;
+    std::vector<Sphere> cut;
+    CalibrationCase() {
+        params.calibrationLines = 20000;
+        treeKey = SphereCacheKey(mesh, params);
+        int calls = 0;
+        auto tree = FakeGenerator{&calls}(mesh, params);
+        EXPECT_TRUE(tree.ok());
+        if (tree.ok()) cut = tree->Cut(5);
+    }
+    fs::path File(const fs::path& dir) const {
+        return CalibrationCachePath(dir, treeKey, CalibrationCacheKey(treeKey, params, cut));
+    }
+};
+
+void ExpectSameBits(const std::vector<Sphere>& a, const std::vector<Sphere>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(std::bit_cast<uint32_t>(a[i].centre.x), std::bit_cast<uint32_t>(b[i].centre.x));
+        EXPECT_EQ(std::bit_cast<uint32_t>(a[i].centre.y), std::bit_cast<uint32_t>(b[i].centre.y));
+        EXPECT_EQ(std::bit_cast<uint32_t>(a[i].centre.z), std::bit_cast<uint32_t>(b[i].centre.z));
+        EXPECT_EQ(std::bit_cast<uint32_t>(a[i].radius), std::bit_cast<uint32_t>(b[i].radius)) << i;
+    }
+}
+
+TEST(RadiusFactorCache, MissComputesThenHitGivesTheSameSpheresBitForBit) {
+    TempDir dir("factor");
+    CalibrationCase c;
+    ASSERT_EQ(c.cut.size(), 5u);
+    // The factor by hand, as GenerateSpheres' calibration computes it.
+    auto meter =
+        GssaMeter::Build(c.mesh, c.params.calibrationLines, HashCombine(c.params.seed, 0xca1ull));
+    ASSERT_TRUE(meter.ok()) << meter.error().Message();
+    const double f = RadiusFactor(meter->Lines(), c.cut, meter->MeshProbability());
+    ASSERT_NE(f, 1.0);  // the test means something only if the radii change
+    std::vector<Sphere> expected = c.cut;
+    ScaleRadii(expected, f);
+
+    CalibrationSource source = CalibrationSource::None;
+    std::vector<Sphere> uncached = c.cut;
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, uncached, {}, {}, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::Computed);
+    ExpectSameBits(uncached, expected);
+
+    std::vector<Sphere> miss = c.cut, hit = c.cut;
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, miss, dir.Path(), c.treeKey, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::Computed);
+    ASSERT_TRUE(fs::exists(c.File(dir.Path())));
+    const int warnings = WarningCount();
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, hit, dir.Path(), c.treeKey, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::Cached);
+    EXPECT_EQ(WarningCount(), warnings);
+    ExpectSameBits(miss, expected);
+    ExpectSameBits(hit, expected);
+    // The file holds the double itself; an empty tree key is computed from the mesh.
+    auto text = ReadFile(c.File(dir.Path()));
+    ASSERT_TRUE(text.ok());
+    const std::string key = CalibrationCacheKey(c.treeKey, c.params, c.cut);
+    auto stored = ParseCalibrationCache(*text, key, "entry");
+    ASSERT_TRUE(stored.ok()) << stored.error().Message();
+    EXPECT_EQ(std::bit_cast<uint64_t>(*stored), std::bit_cast<uint64_t>(f));
+    std::vector<Sphere> again = c.cut;
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, again, dir.Path(), {}, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::Cached);
+    ExpectSameBits(again, expected);
+}
+
+TEST(RadiusFactorCache, AHitUsesTheStoredFactor) {
+    // A valid entry with another factor: the spheres follow the file, so the hit is real.
+    TempDir dir("factor-used");
+    CalibrationCase c;
+    const std::string key = CalibrationCacheKey(c.treeKey, c.params, c.cut);
+    ASSERT_TRUE(WriteFileAtomic(c.File(dir.Path()), FormatCalibrationCache(0.5, key)).ok());
+    std::vector<Sphere> got = c.cut, expected = c.cut;
+    ScaleRadii(expected, 0.5);
+    CalibrationSource source = CalibrationSource::None;
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, got, dir.Path(), c.treeKey, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::Cached);
+    ExpectSameBits(got, expected);
+}
+
+TEST(RadiusFactorCache, KeyDependsOnTheCutTheLinesAndTheTree) {
+    CalibrationCase c;
+    const std::string k = CalibrationCacheKey(c.treeKey, c.params, c.cut);
+    EXPECT_EQ(k.size(), 32u);
+    EXPECT_EQ(k, CalibrationCacheKey(c.treeKey, c.params, c.cut));
+    SphereGenParams q = c.params;
+    q.calibrationLines = 20001;
+    EXPECT_NE(k, CalibrationCacheKey(c.treeKey, q, c.cut));
+    q = c.params;
+    q.seed = 7;
+    EXPECT_NE(k, CalibrationCacheKey(c.treeKey, q, c.cut));
+    EXPECT_NE(k, CalibrationCacheKey(std::string(32, '0'), c.params, c.cut));
+    std::vector<Sphere> nudged = c.cut;
+    nudged[2].radius = std::nextafter(nudged[2].radius, 10.0f);
+    EXPECT_NE(k, CalibrationCacheKey(c.treeKey, c.params, nudged));
+    EXPECT_NE(k, CalibrationCacheKey(c.treeKey, c.params, std::span(c.cut).first(4)));
+    // One file per cut, beside the tree's entry.
+    const fs::path a = CalibrationCachePath("d", c.treeKey, k);
+    EXPECT_EQ(a.parent_path(), fs::path("d"));
+    EXPECT_EQ(a.filename().string().rfind("spheres-" + c.treeKey + "-", 0), 0u);
+}
+
+TEST(RadiusFactorCache, FormatRoundTripsEveryDoubleBitForBit) {
+    const std::string key(32, 'c');
+    for (double f :
+         {1.0, 0.8, 1.25, std::nextafter(1.0, 2.0), 0.8632934093475342, 1e-300, 5e-324, 3.5e300}) {
+        auto back = ParseCalibrationCache(FormatCalibrationCache(f, key), key, "e");
+        ASSERT_TRUE(back.ok()) << f << ": " << back.error().Message();
+        EXPECT_EQ(std::bit_cast<uint64_t>(*back), std::bit_cast<uint64_t>(f)) << f;
+    }
+}
+
+TEST(RadiusFactorCache, CorruptOrStaleEntriesAreRecomputed) {
+    TempDir dir("factor-stale");
+    CalibrationCase c;
+    std::vector<Sphere> expected = c.cut;
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, expected, dir.Path(), c.treeKey).ok());
+    const fs::path file = c.File(dir.Path());
+    auto good = ReadFile(file);
+    ASSERT_TRUE(good.ok());
+    const std::string key = CalibrationCacheKey(c.treeKey, c.params, c.cut);
+    auto replace = [](std::string s, const std::string& from, const std::string& to) {
+        size_t at = s.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        if (at != std::string::npos) s.replace(at, from.size(), to);
+        return s;
+    };
+    const size_t bitsAt = good->find("bits ") + 5;
+    std::string otherBits = *good;
+    otherBits[bitsAt + 15] = otherBits[bitsAt + 15] == '0' ? '1' : '0';
+    const std::vector<std::pair<std::string, std::string>> bad{
+        {"truncated", good->substr(0, good->size() / 2)},
+        {"no final newline", good->substr(0, good->size() - 1)},
+        {"empty", ""},
+        {"a byte too many", *good + "x"},
+        {"a line too many", *good + "more 1\n"},
+        {"another key", replace(*good, key, std::string(32, '0'))},
+        {"another version", replace(*good, "sphocc-radius-factor 1\n", "sphocc-radius-factor 0\n")},
+        {"another format", replace(*good, "sphocc-radius-factor", "sphocc-radius-factoR")},
+        {"edited bits", otherBits},
+        {"edited factor", replace(*good, "factor 0x", "factor -0x")},
+        {"short bits", replace(*good, "bits ", "bits 0")},
+        {"upper-case bits",
+         FormatCalibrationCache(std::bit_cast<double>(0x3FEB91D940000000ull), key)
+             .replace(bitsAt, 16, "3FEB91D940000000")},
+        {"another spelling of the factor", replace(*good, "factor 0x", "factor 0X")},
+        {"zero factor", FormatCalibrationCache(0.0, key)},
+        {"infinite factor", FormatCalibrationCache(HUGE_VAL, key)},
+        {"NaN factor", FormatCalibrationCache(std::nan(""), key)},
+        {"too large", std::string(5000, 'x')},
+    };
+    for (const auto& [what, bytes] : bad) {
+        ASSERT_TRUE(WriteFileAtomic(file, bytes).ok());
+        const int warnings = WarningCount();
+        CalibrationSource source = CalibrationSource::None;
+        std::vector<Sphere> got = c.cut;
+        ASSERT_TRUE(CalibrateCut(c.mesh, c.params, got, dir.Path(), c.treeKey, &source).ok());
+        EXPECT_EQ(source, CalibrationSource::Computed) << what;
+        EXPECT_GT(WarningCount(), warnings) << what;
+        ExpectSameBits(got, expected);
+        auto now = ReadFile(file);  // overwritten with a good entry
+        ASSERT_TRUE(now.ok());
+        EXPECT_EQ(*now, *good) << what;
+    }
+}
+
+TEST(RadiusFactorCache, ParseErrorsNameTheEntryAndTheLine) {
+    const std::string key(32, 'a');
+    auto e = ParseCalibrationCache("sphocc-radius-factor 1\nkey " + key + "\nbits 12\n", key,
+                                   "x.factor");
+    ASSERT_FALSE(e.ok());
+    EXPECT_NE(e.error().Message().find("x.factor"), std::string::npos);
+    EXPECT_NE(e.error().Message().find("truncated"), std::string::npos);
+    std::string text = FormatCalibrationCache(0.75, key);
+    text.replace(text.find("bits ") + 5, 1, "g");
+    e = ParseCalibrationCache(text, key, "x.factor");
+    ASSERT_FALSE(e.ok());
+    EXPECT_NE(e.error().Message().find("line 3"), std::string::npos) << e.error().Message();
+}
+
+TEST(RadiusFactorCache, NoDirectoryOrNoCalibration) {
+    TempDir dir("factor-off");
+    CalibrationCase c;
+    CalibrationSource source = CalibrationSource::Cached;
+    std::vector<Sphere> a = c.cut, b = c.cut;
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, a, {}, c.treeKey, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::Computed);
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, b, {}, c.treeKey, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::Computed);
+    ExpectSameBits(a, b);
+    // Calibration off, or an empty cut: the spheres as they are, no entry written.
+    SphereGenParams off = c.params;
+    off.calibrate = false;
+    std::vector<Sphere> same = c.cut, none;
+    ASSERT_TRUE(CalibrateCut(c.mesh, off, same, dir.Path(), c.treeKey, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::None);
+    ExpectSameBits(same, c.cut);
+    ASSERT_TRUE(CalibrateCut(c.mesh, c.params, none, dir.Path(), c.treeKey, &source).ok());
+    EXPECT_EQ(source, CalibrationSource::None);
+    EXPECT_TRUE(fs::is_empty(dir.Path()));
+}
+
 // End to end with the real generator (GenerateSpheres): a cache miss, then a hit with the same
 // spheres, and --spheres overriding the count from the same cached tree.
 TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
@@ -189,11 +405,15 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
     ASSERT_TRUE(v1.ok()) << v1.error().Message();
     EXPECT_EQ(i1.cacheMisses, 1u);
     EXPECT_EQ(i1.cacheHits, 0u);
+    EXPECT_EQ(i1.calibrationMisses, 1u);
+    EXPECT_EQ(i1.calibrationHits, 0u);
     EXPECT_TRUE(fs::is_directory(dir.Path() / ".sphocc-cache"));
     auto v2 = MakeVisibility(*rs, scene, opt, &i2);
     ASSERT_TRUE(v2.ok()) << v2.error().Message();
     EXPECT_EQ(i2.cacheHits, 1u);
     EXPECT_EQ(i2.cacheMisses, 0u);
+    EXPECT_EQ(i2.calibrationHits, 1u);
+    EXPECT_EQ(i2.calibrationMisses, 0u);
     ASSERT_EQ(i1.spheresPerObject.size(), 1u);
     EXPECT_EQ(i1.spheresPerObject, i2.spheresPerObject);
     EXPECT_LE(i1.spheresPerObject[0].second, 8u);
@@ -214,15 +434,23 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
     std::vector<Sphere> expected = direct->Spheres(8);
     const auto* sv = dynamic_cast<const SphereVisibility*>(v2->get());
     ASSERT_NE(sv, nullptr);
-    ASSERT_EQ(sv->Set().Size(), expected.size());
-    for (size_t i = 0; i < expected.size(); ++i) {
-        EXPECT_EQ(sv->Set().At(i).centre, expected[i].centre) << i;
-        EXPECT_EQ(sv->Set().At(i).radius, expected[i].radius) << i;
+    // The first render computed the factor, the second read it: the same sets bit for bit.
+    const auto* sv1 = dynamic_cast<const SphereVisibility*>(v1->get());
+    ASSERT_NE(sv1, nullptr);
+    for (const SphereVisibility* s : {sv, sv1}) {
+        ASSERT_EQ(s->Set().Size(), expected.size());
+        for (size_t i = 0; i < expected.size(); ++i) {
+            EXPECT_EQ(s->Set().At(i).centre, expected[i].centre) << i;
+            EXPECT_EQ(std::bit_cast<uint32_t>(s->Set().At(i).radius),
+                      std::bit_cast<uint32_t>(expected[i].radius))
+                << i;
+        }
     }
     opt.spheresOverride = 2;
     auto v3 = MakeVisibility(*rs, scene, opt, &i3);
     ASSERT_TRUE(v3.ok());
     EXPECT_EQ(i3.cacheHits, 1u);
+    EXPECT_EQ(i3.calibrationMisses, 1u);  // another cut, another factor
     EXPECT_EQ(i3.spheresPerObject[0].second, 2u);
 }
 
