@@ -6,6 +6,7 @@
 //   delaunay_bench [--sizes 10000,100000,1000000] [--data DIR] [--no-cgal] [--repeat K]
 //                  [--cases uniform,grid,cubefaces,fibsphere,bunny00,knot1] [--threads T,...]
 //                  [--parallel-from N] [--min-chunk N] [--max-passes P] [--min-pass-share F]
+//                  [--zones-per-thread Z]
 //
 // --threads: Delaunay3D's thread counts to run (0 = all cores), each a row; wall_s and cpu_s (all
 // threads) are both reported. The last four set detail::DelaunayTuning's fields of those names.
@@ -102,7 +103,7 @@ double PeakRssMiB() {
 }
 
 // Runs in the child: one library (0 = sphocc, 1 = CGAL), prints one table row.
-detail::DelaunayTuning gTuning;  // --parallel-from, --min-chunk, --max-passes, --min-pass-share
+detail::DelaunayTuning gTuning;  // --parallel-from ... --zones-per-thread
 
 void RunCase(const Case& c, int lib, int repeat, int threads) {
     const std::vector<Vec3d> p = MakePoints(c);
@@ -191,6 +192,8 @@ int main(int argc, char** argv) {
             gTuning.maxPasses = std::atoi(argv[++i]);
         } else if (a == "--min-pass-share" && i + 1 < argc) {
             gTuning.minPassShare = std::atof(argv[++i]);
+        } else if (a == "--zones-per-thread" && i + 1 < argc) {
+            gTuning.zonesPerThread = std::atoi(argv[++i]);
         } else if (a == "--no-cgal") {
             cgal = false;
         } else if (a == "--repeat" && i + 1 < argc) {
@@ -199,7 +202,8 @@ int main(int argc, char** argv) {
             std::fprintf(stderr,
                          "usage: delaunay_bench [--sizes a,b,c] [--data DIR] [--no-cgal] "
                          "[--repeat K] [--cases a,b] [--threads T,...] [--parallel-from N] "
-                         "[--min-chunk N] [--max-passes P] [--min-pass-share F]\n");
+                         "[--min-chunk N] [--max-passes P] [--min-pass-share F] "
+                         "[--zones-per-thread Z]\n");
             return 2;
         }
     }

@@ -526,15 +526,24 @@ Outcome Builder::InsertT(uint32_t pi, Worker& w, uint8_t zone) {
     boundary.clear();
     cavity.push_back(t0);
     tv_[t0][0] |= kFlag;
+    // Load: a tetrahedron's four neighbours' vertex words at once, so that their cache misses
+    // overlap: t0's here, a conflicting tetrahedron's when it joins the cavity (its neighbour
+    // codes were prefetched before its test), well before they are tested.
+    for (int i = 0; i < 4; ++i) __builtin_prefetch(&tv_[tn_[t0][i] >> 2]);
     for (size_t head = 0; head < cavity.size(); ++head) {
         const uint32_t t = cavity[head];
-        // Load: the four neighbours' vertex words at once, so their cache misses overlap.
-        for (int i = 0; i < 4; ++i) __builtin_prefetch(&tv_[tn_[t][i] >> 2]);
+        const Quad nt = tn_[t];
+        // The new tetrahedron on each face of t: t's vertices (flag cleared) with the one
+        // opposite the face replaced by q, built in registers (writing a lane of a stored Quad
+        // and reading it back whole stalls on store forwarding).
+        const uint32_t v0 = tv_[t][0] & kIdMask, v1 = tv_[t][1], v2 = tv_[t][2], v3 = tv_[t][3];
+#pragma GCC unroll 4
         for (int i = 0; i < 4; ++i) {
-            const uint32_t code = tn_[t][i];
+            const uint32_t code = nt[size_t(i)];
             const uint32_t u = code >> 2;
             if (InCavity(u)) continue;
             if (!Outside(u)) {
+                __builtin_prefetch(&tn_[u]);
                 // Test: flags are clear on u here, so the predicates see plain ids.
                 if (Conflict(u, q)) {
                     if constexpr (kPar) {
@@ -547,15 +556,16 @@ Outcome Builder::InsertT(uint32_t pi, Worker& w, uint8_t zone) {
                     }
                     tv_[u][0] |= kFlag;
                     cavity.push_back(u);
+                    for (int j = 0; j < 4; ++j) __builtin_prefetch(&tv_[tn_[u][j] >> 2]);
                     continue;
                 }
                 tv_[u][1] |= kFlag;
                 outside.push_back(u);
             }
-            Boundary b{tv_[t], code, i};
-            b.v[0] &= kIdMask;
-            b.v[i] = pi;
-            boundary.push_back(b);
+            boundary.push_back(
+                {{i == 0 ? pi : v0, i == 1 ? pi : v1, i == 2 ? pi : v2, i == 3 ? pi : v3},
+                 code,
+                 i});
         }
     }
     for (uint32_t u : outside) tv_[u][1] &= kIdMask;
@@ -599,26 +609,25 @@ bool Builder::LinkLocal(Worker& w, uint32_t pi) {
     const std::vector<uint32_t>& made = w.made;
     const uint64_t tag = uint64_t(pi + 1) << 8;
     w.localIds.resize(made.size());
+    // Without branches (whether a vertex was seen before is not predictable): the infinite
+    // vertex reads and writes a local word that always holds id 0 of this insertion.
+    uint64_t infTag = tag;
     uint32_t next = 1;
     for (size_t m = 0; m < made.size(); ++m) {
         const Boundary& b = boundary[m];
         std::array<uint8_t, 4>& ids = w.localIds[m];
-        for (int j = 0; j < 4; ++j) {
-            if (j == b.face) continue;
-            const uint32_t v = b.v[j];
-            if (v == kInf) {
-                ids[size_t(j)] = 0;
-                continue;
-            }
-            const uint64_t x = vtag_[v];
-            if ((x & ~uint64_t(0xff)) == tag) {
-                ids[size_t(j)] = uint8_t(x);
-                continue;
-            }
-            if (next == kLocalIds) return false;
-            vtag_[v] = tag | next;
-            ids[size_t(j)] = uint8_t(next++);
+        for (int j : kOtherThan[b.face]) {
+            const uint32_t v = b.v[size_t(j)];
+            uint64_t* slot = v == kInf ? &infTag : &vtag_[v];
+            const uint64_t x = *slot;
+            const bool seen = (x & ~uint64_t(0xff)) == tag;
+            const uint64_t id = seen ? x : (tag | next);
+            *slot = id;
+            ids[size_t(j)] = uint8_t(id);
+            next += seen ? 0u : 1u;
         }
+        // Ids 0 .. kLocalIds - 1 fit the table (at most three new ones per face: none past 66).
+        if (next > kLocalIds) return false;
     }
     if (w.edgeTable.empty()) w.edgeTable.assign(kLocalIds * kLocalIds, 0);
     uint32_t* table = w.edgeTable.data();
