@@ -1004,7 +1004,8 @@ size_t TileCull::Scatter(std::span<const uint32_t> kept, std::span<const uint32_
         if (!kb) continue;
         uint32_t bb = blocked[w] & kb;
         if (bb) {
-            // Lights nearer than 2 eps to the origin stay unblocked (as SphereQuery's filter).
+            // The near-light rule (IsNearLight, occluder_query.h: its one definition), lane-wise:
+            // the same operations, so the same answer as the scalar form for every light.
             uint32_t far = 0;
             for (size_t sub = 0; sub < kWord; sub += N) {
                 if (!((bb >> sub) & AllLanes<N>())) continue;

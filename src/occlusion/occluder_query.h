@@ -3,6 +3,7 @@
 // OccluderQuery: the sphere-occluder visibility test for one shading point (paper sections 2, 4).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -59,6 +60,19 @@ bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b)
 size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
                        std::vector<uint32_t>& out);
 
+// The near-light rule, written once here: a light y within 2 eps of the query origin org
+// (|y - org| <= 2 eps, eps the renderer's ray offset) stays unblocked, as the exact back-end
+// leaves a segment shorter than twice its offset unblocked. |y - org|^2 is formed with the fused
+// multiply-adds of fma(dz, dz, fma(dx, dx, dy * dy)), so every use and every vectorisation of a
+// loop over lights gives the same answer; a NaN distance counts as near. The scalar uses
+// (src/visibility/sphere_visibility.cpp) call IsNearLight; TileCull::Scatter repeats the same
+// arithmetic lane-wise over its SoA lights (the one vector form).
+inline float NearLightLimit2(float eps) { return 4.0f * eps * eps; }
+inline bool IsNearLight(Vec3f y, Vec3f org, float limit2) {
+    const float dx = y.x - org.x, dy = y.y - org.y, dz = y.z - org.z;
+    return !(std::fma(dz, dz, std::fma(dx, dx, dy * dy)) > limit2);
+}
+
 // Tile culling (docs/occlusion.md, "Tile culling"): for query origins inside the ball (b, rho)
 // (the shading points of an image tile) and lights taken from one fixed array (the VPLs), the
 // lights that a cluster's spheres may block from some origin of the ball. A sphere (c, r) that
@@ -78,10 +92,9 @@ class TileCull {
     size_t NumLights() const { return nLights_; }
     size_t NumWords() const { return nWords_; }
     // The answers of OccludedTile in the caller's compacted order: out[j] = 1 when the j-th kept
-    // light (kept and blocked: TileCull::kWord lights per word) is blocked and farther than
-    // sqrt(minD2) from org (|y - org|^2 with the fused multiply-adds of fma(dz, dz, fma(dx, dx,
-    // dy * dy))), else 0, for j < out.size() (the number of kept lights). Returns the count of
-    // ones.
+    // light (kept and blocked: TileCull::kWord lights per word) is blocked and not
+    // IsNearLight(light, org, minD2), else 0, for j < out.size() (the number of kept lights).
+    // Returns the count of ones.
     size_t Scatter(std::span<const uint32_t> kept, std::span<const uint32_t> blocked, Vec3f org,
                    float minD2, std::span<uint8_t> out) const;
     // Candidate (light, cluster) pairs after the cull, for stats and tests.

@@ -29,13 +29,6 @@ SelfShadow QuerySelfShadow(SelfShadowMode mode) {
 
 constexpr auto kRelaxed = std::memory_order_relaxed;
 
-// |y - o|^2 with the fused multiply-adds spelled out, so every use (and every vectorisation of
-// the loops below) gives the same answer.
-inline float Distance2(Vec3f y, Vec3f o) {
-    float dx = y.x - o.x, dy = y.y - o.y, dz = y.z - o.z;
-    return std::fma(dz, dz, std::fma(dx, dx, dy * dy));
-}
-
 }  // namespace
 
 std::vector<Sphere> TransformSpheres(std::span<const Sphere> spheres, const Transform& t) {
@@ -197,7 +190,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     }
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
-    const float minD2 = 4.0f * eps * eps;
+    const float minD2 = NearLightLimit2(eps);
     if (kind == LightKind::Direct && st.directAmong) {
         QueryOptions qo;
         qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
@@ -205,10 +198,10 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
         qo.tileOnly = true;  // only the cluster cones in Reset; OccludedAmong derives its spheres
         st.query.Reset(set_, org, x.n, qo);
         st.query.OccludedAmong(st.directSpheres, lights, blocked);
-        // Lights nearer than 2 eps stay unblocked, as in SphereQuery.
+        // The near-light rule (IsNearLight), as in SphereQuery.
         uint64_t n = 0;
         for (size_t j = 0; j < lights.size(); ++j) {
-            if (blocked[j] && !(Distance2(lights[j], org) > minD2)) blocked[j] = 0;
+            if (blocked[j] && IsNearLight(lights[j], org, minD2)) blocked[j] = 0;
             n += blocked[j];
         }
         Count(LightKind::Direct, lights.size(), n, lights.size());
@@ -239,8 +232,8 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     qo.tileOnly = true;
     st.query.Reset(set_, org, x.n, qo);
     st.query.OccludedTile(st.cull, st.kept, st.blocked);
-    // Back to the caller's compacted order (lights[j] = the j-th selected tile light); lights
-    // nearer than 2 eps stay unblocked, as in SphereQuery.
+    // Back to the caller's compacted order (lights[j] = the j-th selected tile light), with the
+    // near-light rule (IsNearLight), as in SphereQuery.
     const uint64_t n =
         st.cull.Scatter(st.kept, st.blocked, org, minD2, blocked.first(lights.size()));
     Count(LightKind::Indirect, lights.size(), n, lights.size());
@@ -257,11 +250,12 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
 
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
-    const float minD2 = 4.0f * eps * eps;
-    // Usually every light is farther than 2 eps: then query the caller's arrays in place. (No
-    // early exit: the count vectorises, and the check is cheaper than a branch per light.)
+    const float minD2 = NearLightLimit2(eps);
+    // The near-light rule (IsNearLight, occluder_query.h). Usually every light is farther than
+    // 2 eps: then query the caller's arrays in place. (No early exit: the count vectorises, and
+    // the check is cheaper than a branch per light.)
     uint32_t nNear = 0;
-    for (const Vec3f& y : lights) nNear += !(Distance2(y, org) > minD2);
+    for (const Vec3f& y : lights) nNear += IsNearLight(y, org, minD2);
     const bool allFar = nNear == 0;
     std::span<const Vec3f> pts = lights;
     std::span<uint8_t> res = blocked.first(lights.size());
@@ -270,7 +264,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
         index.clear();
         for (size_t i = 0; i < lights.size(); ++i) {
             blocked[i] = 0;
-            if (!(Distance2(lights[i], org) > minD2)) continue;
+            if (IsNearLight(lights[i], org, minD2)) continue;
             points.push_back(lights[i]);
             index.push_back(uint32_t(i));
         }

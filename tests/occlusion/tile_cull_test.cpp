@@ -274,19 +274,38 @@ TEST(TileCull, OccludedAmongTheHullsSpheresMatchesReference) {
 }
 
 TEST(TileCull, ScatterCompactsAndDropsNearLights) {
-    // Scatter's bytes, in the order of the kept lights, against a scalar loop; a tenth of the
-    // lights sit within the near distance of the origin and must come out unblocked.
+    // Scatter's bytes, in the order of the kept lights, against a scalar loop over IsNearLight
+    // (the near-light rule's one definition); a tenth of the lights sit within the near distance
+    // of the origin and must come out unblocked, and a tenth within a few ulps of it, where the
+    // vector form must round exactly as the scalar one.
     Rng rng(3);
     std::vector<Sphere> spheres = {{{0.5f, 0.5f, 0.5f}, 0.1f}};
     auto set = OccluderSet::Create(spheres);
     ASSERT_TRUE(bool(set));
     const Vec3f org(0.2f, 0.3f, 0.4f);
-    const float minD2 = 1e-6f;
+    const float eps = 5e-4f, minD2 = NearLightLimit2(eps);
+    EXPECT_EQ(minD2, 4.0f * eps * eps);
+    size_t nNear = 0, nFar = 0;
     for (size_t nLights : {1, 15, 16, 17, 100, 333}) {
         std::vector<Vec3f> lights(nLights);
         for (Vec3f& y : lights) {
-            y = rng.Uniform() < 0.1f ? org + Vec3f(1e-4f, 0, 0)
-                                     : testing::RandomIn(rng, Vec3f(0), Vec3f(1));
+            const float u = rng.Uniform();
+            if (u < 0.1f) {
+                y = org + Vec3f(1e-4f, 0, 0);
+            } else if (u < 0.2f) {
+                // |y - org| = 2 eps, give or take an ulp or two of each coordinate.
+                const Vec3f d = Normalize(testing::RandomIn(rng, Vec3f(-1), Vec3f(1))) * (2 * eps);
+                y = org + d;
+                for (int k = 0; k < 3; ++k) {
+                    for (int step = int(rng.Uniform() * 5) - 2; step != 0;
+                         step += step > 0 ? -1 : 1) {
+                        y[k] = std::nextafter(y[k], step > 0 ? 1e9f : -1e9f);
+                    }
+                }
+                (IsNearLight(y, org, minD2) ? nNear : nFar)++;
+            } else {
+                y = testing::RandomIn(rng, Vec3f(0), Vec3f(1));
+            }
         }
         TileCull tile;
         tile.Reset(*set, Vec3f(0.5f), 1.0f, lights);
@@ -299,7 +318,8 @@ TEST(TileCull, ScatterCompactsAndDropsNearLights) {
             if (b) blocked[i / 16] |= 1u << (i % 16);
             const Vec3f d = lights[i] - org;
             const float d2 = std::fma(d.z, d.z, std::fma(d.x, d.x, d.y * d.y));
-            want.push_back(b && d2 > minD2);
+            EXPECT_EQ(IsNearLight(lights[i], org, minD2), !(d2 > minD2));
+            want.push_back(b && !IsNearLight(lights[i], org, minD2));
         }
         std::vector<uint8_t> out(want.size() + 16, 7);
         const size_t count =
@@ -310,6 +330,9 @@ TEST(TileCull, ScatterCompactsAndDropsNearLights) {
         for (uint8_t b : want) ones += b;
         EXPECT_EQ(count, ones);
     }
+    // The boundary lights fell on both sides of it.
+    EXPECT_GT(nNear, 0u);
+    EXPECT_GT(nFar, 0u);
 }
 
 TEST(TileCull, EmptySetAndNoLights) {
