@@ -27,6 +27,17 @@ SelfShadow QuerySelfShadow(SelfShadowMode mode) {
     return SelfShadow::None;
 }
 
+// The query options of a shading point x (paper section 4.2's policy for x's object). tileOnly:
+// for OccludedTile / OccludedAmong, which use neither the search nor per-point search structures.
+QueryOptions PointQueryOptions(const VisibilityOptions& opt, const ShadingPoint& x, bool tileOnly) {
+    QueryOptions qo;
+    qo.selfShadow = QuerySelfShadow(opt.selfShadow);
+    qo.object = x.object;
+    qo.search = opt.search;
+    qo.tileOnly = tileOnly;
+    return qo;
+}
+
 constexpr auto kRelaxed = std::memory_order_relaxed;
 
 }  // namespace
@@ -192,11 +203,8 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     const Vec3f org = x.p + x.n * eps;
     const float minD2 = NearLightLimit2(eps);
     if (kind == LightKind::Direct && st.directAmong) {
-        QueryOptions qo;
-        qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
-        qo.object = x.object;
-        qo.tileOnly = true;  // only the cluster cones in Reset; OccludedAmong derives its spheres
-        st.query.Reset(set_, org, x.n, qo);
+        // tileOnly: only the cluster cones in Reset; OccludedAmong derives its spheres.
+        st.query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, true));
         st.query.OccludedAmong(st.directSpheres, lights, blocked);
         // The near-light rule (IsNearLight), as in SphereQuery.
         uint64_t n = 0;
@@ -225,12 +233,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     for (size_t w = 2 * pairs; w < nWords; ++w) {
         kept[w] = w / 2 < selected.size() ? (selected[w / 2] >> (16 * (w % 2))) & 0xffffu : 0u;
     }
-    QueryOptions qo;
-    qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
-    qo.object = x.object;
-    qo.search = opt_.search;
-    qo.tileOnly = true;
-    st.query.Reset(set_, org, x.n, qo);
+    st.query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, true));
     st.query.OccludedTile(st.cull, st.kept, st.blocked);
     // Back to the caller's compacted order (lights[j] = the j-th selected tile light), with the
     // near-light rule (IsNearLight), as in SphereQuery.
@@ -278,11 +281,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
 
     // Sphere test (section 2), with the section 4.2 self-shadowing policy.
     if (!set_.Empty()) {
-        QueryOptions qo;
-        qo.selfShadow = QuerySelfShadow(opt_.selfShadow);
-        qo.object = x.object;
-        qo.search = opt_.search;
-        query.Reset(set_, org, x.n, qo);
+        query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, false));
         if (opt_.soft) {
             trans.assign(pts.size(), 1.0f);
             query.Transmittance(pts, trans);
