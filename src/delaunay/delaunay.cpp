@@ -713,7 +713,8 @@ void Builder::RunZone(uint8_t zone, Worker& w, std::span<const uint32_t> points)
 
 // Parallel insertion of one BRIO round (after Marot, Pellerin, Remacle, "One machine, one minute,
 // three billion tetrahedra", 2019). Each pass splits the points left into zones: contiguous
-// ranges of Hilbert keys with about equal numbers of points; every vertex (of this round or an
+// ranges of Hilbert keys with about equal numbers of points (with shifted borders the two end
+// ranges form one zone); every vertex (of this round or an
 // earlier one) belongs to the zone its key falls in. A zone's thread changes only tetrahedra whose
 // four vertices are all in its zone, and reads only those and their face neighbours (which have
 // three vertices in its zone). Another thread writes a tetrahedron only when three of its vertices
@@ -746,7 +747,9 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
     tv_.resize(limit_);
     tn_.resize(limit_);
     std::vector<uint64_t> border;    // ascending keys: zone z is [border[z-1], border[z])
-    std::vector<size_t> chunkStart;  // zone z's points: left[chunkStart[z], [z + 1])
+    std::vector<size_t> chunkStart;  // range z of the points: left[chunkStart[z], [z + 1])
+    std::vector<std::span<const uint32_t>> zonePoints;  // each zone's points, in key order
+    std::vector<uint32_t> wrapped;  // zone 0's points when it wraps around (two ranges)
     std::vector<uint32_t> next;
     for (int pass = 0; pass < tuning.maxPasses; ++pass) {
         const size_t m = left.size();
@@ -767,27 +770,46 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
             const uint64_t key = keys[lo + at];
             if (border.empty() || key > border.back()) border.push_back(key);
         }
-        const size_t zones = border.size() + 1;
+        // Shifted borders: the keys past the last border and those before the first form one
+        // zone. The curve's first and last octants share a face, so that zone is compact, and a
+        // pass removes the border between the ends of the curve, which contiguous ranges alone
+        // never would (its points were postponed in every pass).
+        const bool wrap = shift > 0.0 && border.size() >= 2;
+        const size_t ranges = border.size() + 1;
+        const size_t zones = wrap ? border.size() : ranges;
         ParallelFor(threads, hi, [&](size_t v0, size_t v1) {
-            for (size_t v = v0; v < v1; ++v)
-                zone_[v] = uint8_t(std::upper_bound(border.begin(), border.end(), keys[v]) -
-                                   border.begin());
+            for (size_t v = v0; v < v1; ++v) {
+                const size_t z = size_t(std::upper_bound(border.begin(), border.end(), keys[v]) -
+                                        border.begin());
+                zone_[v] = uint8_t(wrap && z == border.size() ? 0 : z);
+            }
         });
-        chunkStart.assign(zones + 1, m);
+        chunkStart.assign(ranges + 1, m);
         chunkStart[0] = 0;
-        for (size_t z = 1; z < zones; ++z)
+        for (size_t z = 1; z < ranges; ++z)
             chunkStart[z] =
                 size_t(std::lower_bound(left.begin(), left.end(), border[z - 1],
                                         [&](uint32_t pi, uint64_t key) { return keys[pi] < key; }) -
                        left.begin());
+        zonePoints.resize(zones);
+        for (size_t z = 0; z < zones; ++z)
+            zonePoints[z] =
+                std::span(left).subspan(chunkStart[z], chunkStart[z + 1] - chunkStart[z]);
+        if (wrap) {
+            // Zone 0: the last range, then the first (the curve goes on from its end to its
+            // start).
+            wrapped.assign(left.begin() + ptrdiff_t(chunkStart[ranges - 1]), left.end());
+            wrapped.insert(wrapped.end(), left.begin(), left.begin() + ptrdiff_t(chunkStart[1]));
+            zonePoints[0] = wrapped;
+        }
         if (par_.size() < zones) par_.resize(zones);
         // Starting tetrahedra, found on this thread: where the zone's middle point lies, or an
         // owned tetrahedron near it; none (the zone waits for the next pass) if there is none.
         for (size_t z = 0; z < zones; ++z) {
             Worker& w = par_[z];
             w.last = kNoTet;
-            if (chunkStart[z] == chunkStart[z + 1]) continue;
-            const uint32_t mid = left[(chunkStart[z] + chunkStart[z + 1]) / 2];
+            if (zonePoints[z].empty()) continue;
+            const uint32_t mid = zonePoints[z][zonePoints[z].size() / 2];
             const uint32_t t = Locate(seq_.last, P(mid), seq_);
             std::vector<uint32_t> near = {t};
             for (size_t k = 0; k < near.size() && k < 64; ++k) {
@@ -809,9 +831,7 @@ void Builder::InsertParallel(size_t lo, size_t hi, const std::vector<uint8_t>& u
             const double cpu0 = ThreadCpuSeconds();
             try {
                 for (size_t z; (z = nextZone.fetch_add(1)) < zones;)
-                    RunZone(
-                        uint8_t(z), par_[z],
-                        std::span(left).subspan(chunkStart[z], chunkStart[z + 1] - chunkStart[z]));
+                    RunZone(uint8_t(z), par_[z], zonePoints[z]);
             } catch (...) {
                 std::lock_guard lock(failureMutex);
                 failure = std::current_exception();

@@ -15,7 +15,7 @@ struct DelaunayTuning {
     size_t parallelFrom = 10000;
     // Fewest points per zone of a parallel pass; a round with fewer than two zones' worth of
     // points left finishes on one thread.
-    size_t minChunk = 4096;
+    size_t minChunk = 1024;
     // Zones per thread in one pass (more zones: smaller ones, more conflicts at their borders).
     int zonesPerThread = 1;
     // Parallel passes per round before the rest is inserted on one thread; a pass that inserts

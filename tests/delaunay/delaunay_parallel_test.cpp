@@ -133,6 +133,19 @@ TEST(Delaunay3DParallel, DefaultTuningAndAllCores) {
     }
 }
 
+// The points postponed at the borders of the first pass are inserted by the later passes, with
+// their shifted (and wrapping) zones, not left to one thread: before the zones wrapped around the
+// curve's ends, the border between them kept 5% of these points postponed in every pass.
+TEST(Delaunay3DParallel, PostponedPointsGoToLaterPasses) {
+    const std::vector<Vec3d> p = RandomPoints(200000, 9);
+    DelaunayStats stats;
+    auto d = detail::Delaunay3DTuned(p, {.threads = 2}, DelaunayTuning{}, &stats);
+    ASSERT_TRUE(d.ok());
+    EXPECT_GT(stats.postponed, p.size() / 50);  // the borders did postpone points
+    EXPECT_LT(stats.sequentialTail, p.size() / 50) << "left to one thread " << stats.sequentialTail;
+    EXPECT_GE(stats.passes, 4u);
+}
+
 TEST(Delaunay3DParallel, ExactChecksOnParallelResult) {
     for (const Input& in : Inputs(true)) {
         for (int threads : {2, 4}) {
