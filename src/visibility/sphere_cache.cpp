@@ -333,8 +333,9 @@ Result<double> ParseCalibrationCache(const std::string& text, const std::string&
         return MakeError(where, "line 1: version '" + lines[0].substr(format.size()) + "' is not " +
                                     std::to_string(kCalibrationCacheVersion));
     }
-    if (lines.size() < 4)
+    if (lines.size() < 4) {
         return MakeError(where, "truncated after line " + std::to_string(lines.size()));
+    }
     if (lines.size() > 4) return MakeError(where, "line 5: unexpected content after the factor");
     if (lines[1] != "key " + key) return MakeError(where, "line 2: key does not match");
     // The bits: exactly 16 lowercase hex digits.
