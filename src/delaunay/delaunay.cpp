@@ -148,8 +148,11 @@ void RotateCanonical(Quad& v, Quad& nb) {
 enum class Outcome { kInserted, kDuplicate, kPostponed };
 
 // Per-insertion scratch and allocation state of one inserting thread (the sequential builder has
-// one; a parallel pass one per zone).
-struct Worker {
+// one; a parallel pass one per zone). Aligned to its own cache lines: the zones' workers lie side
+// by side in one vector, and fields written at every insertion (the walk's random state, the free
+// list, the counts) must not share a line with another thread's (that made one thread of a pass
+// 25% slower than the other).
+struct alignas(64) Worker {
     std::vector<uint32_t> free;  // freed tetrahedron slots, reused first
     uint32_t last = 0;  // a tetrahedron made by the last insertion: where the next walk starts
     uint32_t rng = 0x9e3779b9u;
@@ -293,7 +296,7 @@ class Builder {
     // slot and its end.
     std::vector<uint8_t> zone_;
     std::vector<Worker> par_;
-    std::atomic<size_t> top_{0};
+    alignas(64) std::atomic<size_t> top_{0};
     size_t limit_ = 0;
     size_t blockSize_ = 4096;
 };
