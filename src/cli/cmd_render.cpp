@@ -135,6 +135,8 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o,
     v["time_spheres_s"] = o.visibility.tSpheresS;
     v["sphere_cache_hits"] = o.visibility.cacheHits;
     v["sphere_cache_misses"] = o.visibility.cacheMisses;
+    v["radius_factor_cache_hits"] = o.visibility.calibrationHits;
+    v["radius_factor_cache_misses"] = o.visibility.calibrationMisses;
     v["sphere_queries"] = o.counters.sphereQueries;
     v["exact_rays"] = o.counters.exactRays;
     j["visibility"] = v;
