@@ -959,8 +959,9 @@ void Builder::Finish(Tetrahedralization& out, const std::vector<uint32_t>* group
     count = {};
     // 4. Sort each bucket; new ids.
     std::vector<uint32_t> newId = detail::HugeVector<uint32_t>(nt, kNoTet, threads);
+    // (v1, v2) as one 64-bit key: unique within a bucket (see above), so v3 never decides.
     auto less = [](const Quad& x, const Quad& y) {
-        return x[1] != y[1] ? x[1] < y[1] : x[2] != y[2] ? x[2] < y[2] : x[3] < y[3];
+        return (uint64_t(x[1]) << 32 | x[2]) < (uint64_t(y[1]) << 32 | y[2]);
     };
     ParallelFor(threads, nVertices, [&](size_t v0, size_t v1) {
         for (size_t v = v0, begin = v0 == 0 ? 0 : bucketEnd[v0 - 1]; v < v1; ++v) {
