@@ -35,6 +35,34 @@ TEST(SpatialSort, HilbertCurveVisitsNeighbouringCells) {
     }
 }
 
+// The parallel Delaunay passes join the curve's two end ranges into one zone (delaunay.cpp,
+// InsertParallel): that is a compact region because the first and the last octant share a face.
+TEST(SpatialSort, FirstAndLastOctantsShareAFace) {
+    for (int bits : {2, 5, 12}) {
+        const uint32_t side = 1u << bits, half = side / 2;
+        uint32_t first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
+        bool seenFirst = false, seenLast = false;
+        // The cells with key 0 and with the largest key, found among the 8 corner cells.
+        for (uint32_t c = 0; c < 8; ++c) {
+            const uint32_t x = c & 1 ? side - 1 : 0, y = c & 2 ? side - 1 : 0,
+                           z = c & 4 ? side - 1 : 0;
+            const uint64_t k = HilbertIndex3(x, y, z, bits);
+            if (k == 0) {
+                first[0] = x, first[1] = y, first[2] = z;
+                seenFirst = true;
+            }
+            if (k == (uint64_t(1) << (3 * bits)) - 1) {
+                last[0] = x, last[1] = y, last[2] = z;
+                seenLast = true;
+            }
+        }
+        ASSERT_TRUE(seenFirst && seenLast) << bits;
+        int differ = 0;
+        for (int i = 0; i < 3; ++i) differ += (first[i] >= half) != (last[i] >= half);
+        EXPECT_EQ(differ, 1) << "bits " << bits;
+    }
+}
+
 TEST(SpatialSort, PermutationAndDeterministic) {
     Rng rng(1);
     std::vector<Vec3d> p(5000);
