@@ -89,8 +89,10 @@ constexpr auto kDirEdge = [] {
     return e;
 }();
 
-// Local ids of the cavity boundary's vertices for the linking table (id 0: the infinite vertex).
+// Local ids of the cavity boundary's vertices for the linking table (id 0: the infinite vertex);
+// the table has room for the ids a face past the limit can get (LinkLocal).
 constexpr uint32_t kLocalIds = 64;
+constexpr uint32_t kEdgeTableSize = (kLocalIds + 4) * kLocalIds;  // ids up to kLocalIds + 2
 
 std::string PointName(size_t i) { return "point " + std::to_string(i); }
 
@@ -171,9 +173,10 @@ struct alignas(64) Worker {
     };
     std::vector<EdgeSlot> edges;
     // The linking table by local vertex ids: [s * kLocalIds + d] holds the new tetrahedron and face
-    // with the directed boundary edge (s, d); the local ids of each boundary face's vertices.
+    // with the directed boundary edge (s, d); per boundary face, the entries of its three edges
+    // reversed (where its neighbours wrote theirs).
     std::vector<uint32_t> edgeTable;
-    std::vector<std::array<uint8_t, 4>> localIds;
+    std::vector<std::array<uint16_t, 3>> reverseEdges;
     // Parallel passes only: unused slots [blockNext, blockEnd) taken from the shared array, the
     // points to retry, counts.
     uint32_t blockNext = 0, blockEnd = 0;
@@ -611,47 +614,43 @@ bool Builder::LinkLocal(Worker& w, uint32_t pi) {
     const std::vector<Boundary>& boundary = w.boundary;
     const std::vector<uint32_t>& made = w.made;
     const uint64_t tag = uint64_t(pi + 1) << 8;
-    w.localIds.resize(made.size());
+    w.reverseEdges.resize(made.size());
+    if (w.edgeTable.empty()) w.edgeTable.assign(kEdgeTableSize, 0);
+    uint32_t* table = w.edgeTable.data();
     // Without branches (whether a vertex was seen before is not predictable): the infinite
     // vertex reads and writes a local word that always holds id 0 of this insertion.
     uint64_t infTag = tag;
     uint32_t next = 1;
     for (size_t m = 0; m < made.size(); ++m) {
         const Boundary& b = boundary[m];
-        std::array<uint8_t, 4>& ids = w.localIds[m];
-        for (int j : kOtherThan[b.face]) {
+        const int f = b.face;
+        std::array<uint32_t, 4> ids{};
+        for (int j : kOtherThan[f]) {
             const uint32_t v = b.v[size_t(j)];
             uint64_t* slot = v == kInf ? &infTag : &vtag_[v];
             const uint64_t x = *slot;
             const bool seen = (x & ~uint64_t(0xff)) == tag;
             const uint64_t id = seen ? x : (tag | next);
             *slot = id;
-            ids[size_t(j)] = uint8_t(id);
+            ids[size_t(j)] = uint32_t(id & 0xff);
             next += seen ? 0u : 1u;
         }
-        // Ids 0 .. kLocalIds - 1 fit the table (at most three new ones per face: none past 66).
-        if (next > kLocalIds) return false;
-    }
-    if (w.edgeTable.empty()) w.edgeTable.assign(kLocalIds * kLocalIds, 0);
-    uint32_t* table = w.edgeTable.data();
-    for (size_t m = 0; m < made.size(); ++m) {
-        const int f = boundary[m].face;
-        const std::array<uint8_t, 4>& ids = w.localIds[m];
+        // The face's three directed edges: its own written now, the reverse ones (which the
+        // neighbours write) read below. Ids up to kLocalIds + 2 stay inside the table; an
+        // insertion with more than kLocalIds boundary vertices is linked by LinkHash instead.
         for (int j = 0; j < 3; ++j) {
             const int k = kOtherThan[f][j];
             const uint32_t s = ids[size_t(kDirEdge[f][k][0])], d = ids[size_t(kDirEdge[f][k][1])];
             table[s * kLocalIds + d] = made[m] << 2 | uint32_t(k);
+            w.reverseEdges[m][size_t(j)] = uint16_t(d * kLocalIds + s);
         }
+        if (next > kLocalIds) return false;
     }
     for (size_t m = 0; m < made.size(); ++m) {
         const int f = boundary[m].face;
-        const std::array<uint8_t, 4>& ids = w.localIds[m];
+        const std::array<uint16_t, 3>& rev = w.reverseEdges[m];
         Quad& nb = tn_[made[m]];
-        for (int j = 0; j < 3; ++j) {
-            const int k = kOtherThan[f][j];
-            const uint32_t s = ids[size_t(kDirEdge[f][k][0])], d = ids[size_t(kDirEdge[f][k][1])];
-            nb[size_t(k)] = table[d * kLocalIds + s];
-        }
+        for (int j = 0; j < 3; ++j) nb[size_t(kOtherThan[f][j])] = table[rev[size_t(j)]];
     }
     return true;
 }
