@@ -81,10 +81,25 @@ Result<std::string> ReadFile(const fs::path& file, size_t maxBytes) {
                                             " bytes, more than the " + std::to_string(maxBytes) +
                                             "-byte limit");
     }
+    std::string text;
+    if (!ec) {
+        // One read into a string of the file's size (a stream copy reallocates and copies).
+        text.resize(size_t(size));
+        in.read(text.data(), std::streamsize(size));
+        if (in.bad()) return MakeError(file.string(), "read error");
+        text.resize(size_t(in.gcount()));  // shorter if the file shrank meanwhile
+        if (!in.good()) return text;
+    }
+    // Unknown size (not a regular file) or more bytes than it had: the rest by the stream.
     std::ostringstream ss;
     ss << in.rdbuf();
     if (in.bad()) return MakeError(file.string(), "read error");
-    return ss.str();
+    text += ss.str();
+    if (text.size() > maxBytes) {
+        return MakeError(file.string(),
+                         "file is more than the " + std::to_string(maxBytes) + "-byte limit");
+    }
+    return text;
 }
 
 Status CheckWritable(const fs::path& file) {
