@@ -3,6 +3,7 @@
 // The exact Visibility back-end: Embree occlusion rays with self-intersection offsets.
 #include <vector>
 
+#include "render/cache_line.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 
@@ -33,10 +34,11 @@ class ExactVisibility final : public Visibility {
 
 uint64_t OccludedExact(const ExactScene& scene, float offset, const ShadingPoint& x,
                        std::span<const Vec3f> lights, std::span<uint8_t> blocked) {
-    thread_local std::vector<Vec3f> dirs;
-    thread_local std::vector<float> tfar;
-    thread_local std::vector<uint32_t> index;
-    thread_local std::vector<uint8_t> result;
+    // Per-thread scratch on cache lines of its own (cache_line.h).
+    thread_local CacheLineVector<Vec3f> dirs;
+    thread_local CacheLineVector<float> tfar;
+    thread_local CacheLineVector<uint32_t> index;
+    thread_local CacheLineVector<uint8_t> result;
     const float eps = offset;
     const Vec3f org = x.p + x.n * eps;
     dirs.clear();

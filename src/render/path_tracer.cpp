@@ -22,12 +22,13 @@ namespace {
 
 constexpr uint64_t kPathStream = 0x7061746873ull;  // "paths"
 
+// Per-thread scratch, its buffers on cache lines of their own (cache_line.h).
 struct PtThreadState {
-    std::vector<EmitterSample> samples;
-    std::vector<uint32_t> perm;
-    std::vector<Vec3f> points;
-    std::vector<Vec3f> contrib;
-    std::vector<uint8_t> blocked;
+    CacheLineVector<EmitterSample> samples;
+    CacheLineVector<uint32_t> perm;
+    CacheLineVector<Vec3f> points;
+    CacheLineVector<Vec3f> contrib;
+    CacheLineVector<uint8_t> blocked;
     uint64_t queries = 0, blockedQueries = 0;
     double visibilityS = 0, shadeS = 0;
 };

@@ -16,6 +16,7 @@
 
 #include "core/timer.h"
 #include "math/rng.h"
+#include "render/cache_line.h"
 #include "render/photons.h"
 #include "render/render_scene.h"
 #include "render/tiles.h"
@@ -44,17 +45,17 @@ struct ThreadState {
     LightArrays emitterSamples;
     // The kept connections: light points (for Visibility) and the contributions in
     // structure-of-arrays form, zero-padded to a multiple of kNativeWidth.
-    std::vector<Vec3f> points;
-    std::vector<float> cx, cy, cz;
-    std::vector<uint8_t> blocked;
+    CacheLineVector<Vec3f> points;
+    CacheLineVector<float> cx, cy, cz;
+    CacheLineVector<uint8_t> blocked;
     size_t count = 0;  // connections in points and cx, cy, cz
     // Tile culling: the back-end's context (null: none), the block's primary hits, and the
     // VPLs kept by Gather as bits (bit i % 32 of word i / 32).
     std::unique_ptr<VisibilityTile> tile;
     bool tileTried = false;
-    std::vector<PrimaryHit> hits;
-    std::vector<Vec3f> shadedPoints;  // the block's hits that get shaded
-    std::vector<uint32_t> selected;
+    CacheLineVector<PrimaryHit> hits;
+    CacheLineVector<Vec3f> shadedPoints;  // the block's hits that get shaded
+    CacheLineVector<uint32_t> selected;
     uint64_t directQueries = 0, indirectQueries = 0, blockedQueries = 0;
     uint64_t visibilityTicks = 0;  // Ticks() inside Visibility calls
     double shadeS = 0;

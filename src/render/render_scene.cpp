@@ -176,7 +176,8 @@ Vec3f CameraRays::Direction(float x, float y) const {
 }
 
 void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
-                              std::vector<EmitterSample>& out, std::vector<uint32_t>& perm) {
+                              CacheLineVector<EmitterSample>& out,
+                              CacheLineVector<uint32_t>& perm) {
     out.clear();
     if (n <= 0 || !rs.HasEmitters()) return;
     perm.resize(size_t(n));

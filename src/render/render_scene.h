@@ -15,6 +15,7 @@
 #include "math/sampling.h"
 #include "math/vec.h"
 #include "mesh/triangle_mesh.h"
+#include "render/cache_line.h"
 #include "render/render.h"
 #include "scene/scene.h"
 
@@ -132,7 +133,8 @@ class CameraRays {
 // Fills `out` with n stratified emitter samples: the CDF coordinate is stratified in n strata and
 // the in-triangle coordinate takes the strata in a random permutation (Latin hypercube).
 void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
-                              std::vector<EmitterSample>& out, std::vector<uint32_t>& permScratch);
+                              CacheLineVector<EmitterSample>& out,
+                              CacheLineVector<uint32_t>& permScratch);
 
 // Light points in structure-of-arrays form, padded with zeros to a multiple of the SIMD width
 // (plus one vector of slack): position, unit normal of the surface they lie on, and the weight
@@ -140,9 +142,9 @@ void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
 // number of real points; remapped and triangle are EmitterPattern's scratch.
 struct LightArrays {
     size_t n = 0;
-    std::vector<float> px, py, pz, nx, ny, nz, wx, wy, wz;
-    std::vector<float> remapped;
-    std::vector<uint32_t> triangle;
+    CacheLineVector<float> px, py, pz, nx, ny, nz, wx, wy, wz;
+    CacheLineVector<float> remapped;
+    CacheLineVector<uint32_t> triangle;
     // Sizes every array for count points and zeroes the padding lanes.
     void Resize(size_t count);
     // Zeroes the padding lanes (after vector stores that ran past n).

@@ -86,8 +86,8 @@ TEST(Photons, EmitterSamplingFollowsAreaTimesRadiance) {
     ASSERT_TRUE(rs.ok());
     EXPECT_NEAR((*rs)->EmitterWeightTotal(), 4.0, 1e-5);
     Rng rng(1);
-    std::vector<EmitterSample> samples;
-    std::vector<uint32_t> perm;
+    CacheLineVector<EmitterSample> samples;
+    CacheLineVector<uint32_t> perm;
     SampleEmittersStratified(**rs, 1000, rng, samples, perm);
     int bright = 0;
     for (const EmitterSample& s : samples) {
