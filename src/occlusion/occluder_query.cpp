@@ -916,12 +916,12 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
 // s sigma >= D* sqrt(1 - sigma^2 / L^2) - (R + rho + s* sigma); the ball (c, R) is kept when
 // D*^2 (L^2 - sigma^2) <= (R + rho + s* sigma + margin)^2 L^2, or when |sigma| >= L.
 bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b) {
-    std::vector<uint32_t> spheres;
+    AlignedVector<uint32_t> spheres;
     return SpheresMayBlock(set, a, b, spheres) > 0;
 }
 
 size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
-                       std::vector<uint32_t>& out) {
+                       AlignedVector<uint32_t>& out) {
     out.clear();
     auto all = [&] {
         for (size_t i = 0; i < set.Size(); ++i) out.push_back(uint32_t(i));

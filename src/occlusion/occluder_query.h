@@ -58,7 +58,7 @@ bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b)
 // The same test, collecting the input indices of every sphere that may block into `out`
 // (cleared first); returns their count.
 size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
-                       std::vector<uint32_t>& out);
+                       AlignedVector<uint32_t>& out);
 
 // The near-light rule, written once here: a light y within 2 eps of the query origin org
 // (|y - org| <= 2 eps, eps the renderer's ray offset) stays unblocked, as the exact back-end
@@ -109,7 +109,7 @@ class TileCull {
     // The lights, SoA, padded to nWords_ * kWord with zeros, as last given (cachedLights_), and
     // per word of lights a ball containing them (SoA: centre x, y, z, radius; radius -1: keep).
     AlignedVector<float> px_, py_, pz_, wordBall_;
-    std::vector<Vec3f> cachedLights_;
+    AlignedVector<Vec3f> cachedLights_;
     // Per word, relative to the block's ball: the hull test's terms (7 arrays: D, L^2, 1 / L^2,
     // L^2 - sigma^2, sigma).
     AlignedVector<float> wordTerms_;
@@ -118,10 +118,10 @@ class TileCull {
     // Per cluster c: entries [first_[c], first_[c + 1]) of (word, lanes, spheres): the lanes
     // != 0 of the word that some sphere of the cluster may block, and those spheres (bit k =
     // cluster lane k).
-    std::vector<uint32_t> first_, entryWord_, entryBits_, entrySpheres_;
+    AlignedVector<uint32_t> first_, entryWord_, entryBits_, entrySpheres_;
     // Per word: the lanes of all its entries (0: no cluster may block a light of the word); the
     // most entries of one cluster.
-    std::vector<uint32_t> wordAny_;
+    AlignedVector<uint32_t> wordAny_;
     size_t maxEntries_ = 0;
 };
 
@@ -198,27 +198,27 @@ class OccluderQuery {
     // ux, uy, uz, sk, tMin) and their cluster ids; per cluster, its spheres' terms (6 arrays of
     // clusterLanes_), derived on first use in this point's queries (epoch_).
     AlignedVector<float> clusterTerms_;
-    std::vector<uint32_t> clusterIds_;
+    AlignedVector<uint32_t> clusterIds_;
     size_t nLiveClusters_ = 0, clusterStride_ = 0;
     mutable AlignedVector<float> clusterSpheres_;
-    mutable std::vector<uint32_t> derivedEpoch_;
-    mutable std::vector<uint32_t> clusterKeep_;  // per derived cluster: its spheres kept
+    mutable AlignedVector<uint32_t> derivedEpoch_;
+    mutable AlignedVector<uint32_t> clusterKeep_;  // per derived cluster: its spheres kept
     mutable size_t clusterLanes_ = 0;
     uint32_t epoch_ = 0;
     // Scratch: light terms (4 arrays of lightStride_), compacted sphere terms, candidate lists.
     mutable AlignedVector<float> lightTerms_, scratch_;
     mutable size_t lightStride_ = 0, scratchStride_ = 0;
-    mutable std::vector<uint32_t> candidates_, clusterHits_;
+    mutable AlignedVector<uint32_t> candidates_, clusterHits_;
     // Bucketed Tree (batches of many lights): the lights gathered for one cluster (4 arrays of
     // bucketStride_: vx, vy, vz, z), their indices, and per light vector the lanes
     // already blocked.
     mutable AlignedVector<float> bucketTerms_;
     mutable size_t bucketStride_ = 0;
-    mutable std::vector<uint32_t> bucketIndex_, blockedBits_;
+    mutable AlignedVector<uint32_t> bucketIndex_, blockedBits_;
     // Tile culling: per tile light word, the lanes still open; per cluster, the light vectors to
     // test (entry * vectors per word + vector) and their lanes (the list also serves for the
     // words to derive).
-    mutable std::vector<uint32_t> wordOpen_, itemList_, itemBits_;
+    mutable AlignedVector<uint32_t> wordOpen_, itemList_, itemBits_;
     bool clustersReady_ = false;
     bool sphereEpochReady_ = false;  // the per-cluster sphere terms belong to this point
     mutable uint64_t tests_ = 0;

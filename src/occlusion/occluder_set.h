@@ -18,11 +18,16 @@
 
 namespace sphocc {
 
-// std::allocator with 64-byte alignment, so SoA arrays can be loaded with aligned vector loads.
+// std::allocator whose blocks start on a 128-byte boundary and span whole 128-byte granules: SoA
+// arrays can be loaded with aligned vector loads, and a buffer owns its cache lines (two 64-byte
+// lines, as the adjacent-line prefetchers fetch them in aligned pairs). Per-thread query scratch
+// needs the latter: malloc packs small blocks side by side, and glibc's per-thread cache hands a
+// thread chunks of another thread's arena, so a thread's scratch could otherwise share a line with
+// another thread's (docs/occlusion.md, "Per-thread scratch").
 template <typename T>
 struct AlignedAllocator {
     using value_type = T;
-    static constexpr std::size_t kAlign = 64;
+    static constexpr std::size_t kAlign = 128;
     AlignedAllocator() = default;
     template <typename U>
     AlignedAllocator(const AlignedAllocator<U>&) {}

@@ -145,8 +145,10 @@ namespace {
 // hull of the block and the emitters (docs/visibility.md, "Tile culling").
 constexpr size_t kDirectAmongMaxSpheres = 48;
 
-// The per-thread tile context: the cull of the current tile and a query object.
-struct SphereTile final : VisibilityTile {
+// The per-thread tile context: the cull of the current tile and a query object. Written on every
+// query by its thread: on cache lines of its own (alignas, and AlignedVector buffers), whatever
+// the heap puts beside it (docs/visibility.md, "Per-thread scratch").
+struct alignas(AlignedAllocator<uint32_t>::kAlign) SphereTile final : VisibilityTile {
     TileCull cull;
     OccluderQuery query;
     bool ready = false;
@@ -154,8 +156,8 @@ struct SphereTile final : VisibilityTile {
     // Direct queries over these spheres alone (the ones meeting the hull of the tile's origins
     // and the emitters), when they are few.
     bool directAmong = false;
-    std::vector<uint32_t> directSpheres;
-    std::vector<uint32_t> kept, blocked;  // per word of TileCull::kWord lights
+    AlignedVector<uint32_t> directSpheres;
+    AlignedVector<uint32_t> kept, blocked;  // per word of TileCull::kWord lights
 };
 
 }  // namespace
@@ -244,12 +246,13 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
 
 uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
                                        std::span<uint8_t> blocked, uint64_t* sphereTests) const {
-    // One query object per thread: Reset() reuses its buffers for every shading point.
+    // One query object per thread: Reset() reuses its buffers for every shading point. The
+    // buffers own their cache lines (AlignedVector), as the tile context's.
     thread_local OccluderQuery query;
-    thread_local std::vector<Vec3f> points, dirs;
-    thread_local std::vector<float> tfar, trans;
-    thread_local std::vector<uint32_t> index, rayIndex;
-    thread_local std::vector<uint8_t> result;
+    thread_local AlignedVector<Vec3f> points, dirs;
+    thread_local AlignedVector<float> tfar, trans;
+    thread_local AlignedVector<uint32_t> index, rayIndex;
+    thread_local AlignedVector<uint8_t> result;
 
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
@@ -317,7 +320,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     }
     if (dirs.empty()) return 0;
     uint64_t nRays = 0;
-    thread_local std::vector<uint8_t> rays;
+    thread_local AlignedVector<uint8_t> rays;
     rays.assign(dirs.size(), 0);
     if (exactObjects_) {
         exactObjects_->OccludedBatch(org, dirs, tfar, 0.0f, rays);
@@ -325,10 +328,10 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     }
     if (ownExact) {
         // The own object's triangles alone, 16 rays at a time: only the rays still open.
-        thread_local std::vector<Vec3f> ownDirs;
-        thread_local std::vector<float> ownTfar;
-        thread_local std::vector<uint32_t> ownIndex;
-        thread_local std::vector<uint8_t> ownRays;
+        thread_local AlignedVector<Vec3f> ownDirs;
+        thread_local AlignedVector<float> ownTfar;
+        thread_local AlignedVector<uint32_t> ownIndex;
+        thread_local AlignedVector<uint8_t> ownRays;
         ownDirs.clear();
         ownTfar.clear();
         ownIndex.clear();

@@ -62,9 +62,10 @@ class SphereVisibility final : public Visibility {
     std::vector<uint8_t> hasSpheres_;         // per object: casts shadows through spheres
     // Per sphere object, its triangles alone (SelfShadowMode::Exact only; else null).
     std::vector<std::unique_ptr<ExactScene>> ownScenes_;
-    // Query counters, striped over cache-line-sized slots (one per thread, modulo kSlots) so
+    // Query counters, striped over slots of a 128-byte granule each (one per thread, modulo
+    // kSlots; two 64-byte lines, as the adjacent-line prefetchers fetch them in pairs) so
     // concurrent threads do not contend for one line on every call; Counters() sums them.
-    struct alignas(64) CounterSlot {
+    struct alignas(AlignedAllocator<uint32_t>::kAlign) CounterSlot {
         std::atomic<uint64_t> direct{0}, indirect{0}, blocked{0}, sphereQueries{0}, exactRays{0};
     };
     static constexpr size_t kSlots = 32;

@@ -239,7 +239,8 @@ TEST(TileCull, OccludedAmongTheHullsSpheresMatchesReference) {
         Rng rng(13, nSpheres);
         auto [spheres, set] = MakeRandomSet(rng, nSpheres);
         ASSERT_TRUE(bool(set));
-        std::vector<uint32_t> among, every(nSpheres);
+        AlignedVector<uint32_t> among;
+        std::vector<uint32_t> every(nSpheres);
         for (size_t i = 0; i < nSpheres; ++i) every[i] = uint32_t(i);
         OccluderQuery q;
         size_t blocked = 0, total = 0;
