@@ -12,39 +12,20 @@
 #include <string>
 #include <vector>
 
+#include "core/cache_line.h"
 #include "core/error.h"
 #include "math/sphere.h"
 #include "math/vec.h"
 
 namespace sphocc {
 
-// std::allocator whose blocks start on a 128-byte boundary and span whole 128-byte granules: SoA
-// arrays can be loaded with aligned vector loads, and a buffer owns its cache lines (two 64-byte
-// lines, as the adjacent-line prefetchers fetch them in aligned pairs). Per-thread query scratch
-// needs the latter: malloc packs small blocks side by side, and glibc's per-thread cache hands a
-// thread chunks of another thread's arena, so a thread's scratch could otherwise share a line with
-// another thread's (docs/occlusion.md, "Per-thread scratch").
+// SoA arrays and per-thread query scratch: blocks that start on a 128-byte boundary and span
+// whole 128-byte granules (core/cache_line.h), so that arrays can be loaded with aligned vector
+// loads and a buffer owns its cache lines (docs/occlusion.md, "Per-thread scratch").
 template <typename T>
-struct AlignedAllocator {
-    using value_type = T;
-    static constexpr std::size_t kAlign = 128;
-    AlignedAllocator() = default;
-    template <typename U>
-    AlignedAllocator(const AlignedAllocator<U>&) {}
-    T* allocate(std::size_t n) {
-        std::size_t bytes = (n * sizeof(T) + kAlign - 1) / kAlign * kAlign;
-        void* p = std::aligned_alloc(kAlign, bytes == 0 ? kAlign : bytes);
-        if (!p) throw std::bad_alloc();
-        return static_cast<T*>(p);
-    }
-    void deallocate(T* p, std::size_t) { std::free(p); }
-    template <typename U>
-    bool operator==(const AlignedAllocator<U>&) const {
-        return true;
-    }
-};
+using AlignedAllocator = CacheLineAllocator<T>;
 template <typename T>
-using AlignedVector = std::vector<T, AlignedAllocator<T>>;
+using AlignedVector = CacheLineVector<T>;
 
 // A node of the sphere hierarchy: a ball that contains every sphere below it. Children of an
 // inner node are at index + 1 and at `right`; a leaf holds `count` entries of the order array

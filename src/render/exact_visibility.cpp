@@ -3,7 +3,7 @@
 // The exact Visibility back-end: Embree occlusion rays with self-intersection offsets.
 #include <vector>
 
-#include "render/cache_line.h"
+#include "core/cache_line.h"
 #include "render/render.h"
 #include "render/render_scene.h"
 

@@ -16,7 +16,7 @@
 
 #include "core/timer.h"
 #include "math/rng.h"
-#include "render/cache_line.h"
+#include "core/cache_line.h"
 #include "render/photons.h"
 #include "render/render_scene.h"
 #include "render/tiles.h"

@@ -15,7 +15,7 @@
 #include "math/sampling.h"
 #include "math/vec.h"
 #include "mesh/triangle_mesh.h"
-#include "render/cache_line.h"
+#include "core/cache_line.h"
 #include "render/render.h"
 #include "scene/scene.h"
 

@@ -148,7 +148,7 @@ constexpr size_t kDirectAmongMaxSpheres = 48;
 // The per-thread tile context: the cull of the current tile and a query object. Written on every
 // query by its thread: on cache lines of its own (alignas, and AlignedVector buffers), whatever
 // the heap puts beside it (docs/visibility.md, "Per-thread scratch").
-struct alignas(AlignedAllocator<uint32_t>::kAlign) SphereTile final : VisibilityTile {
+struct alignas(kCacheLinePair) SphereTile final : VisibilityTile {
     TileCull cull;
     OccluderQuery query;
     bool ready = false;

@@ -65,7 +65,7 @@ class SphereVisibility final : public Visibility {
     // Query counters, striped over slots of a 128-byte granule each (one per thread, modulo
     // kSlots; two 64-byte lines, as the adjacent-line prefetchers fetch them in pairs) so
     // concurrent threads do not contend for one line on every call; Counters() sums them.
-    struct alignas(AlignedAllocator<uint32_t>::kAlign) CounterSlot {
+    struct alignas(kCacheLinePair) CounterSlot {
         std::atomic<uint64_t> direct{0}, indirect{0}, blocked{0}, sphereQueries{0}, exactRays{0};
     };
     static constexpr size_t kSlots = 32;

@@ -99,38 +99,5 @@ TEST(OccluderSet, EmptySetIsValid) {
     EXPECT_TRUE(set->Nodes().empty());
 }
 
-TEST(AlignedAllocator, BuffersOwnWholeGranules) {
-    // Per-thread query scratch must not share a cache line (pair) with any other heap block:
-    // small buffers of odd sizes interleaved with plain heap blocks each start on a kAlign
-    // boundary, and no plain block and no other buffer has a byte in the kAlign granules a
-    // buffer's capacity spans.
-    constexpr size_t kAlign = AlignedAllocator<uint32_t>::kAlign;
-    static_assert(kAlign >= 128 && kAlign % 64 == 0);
-    std::vector<AlignedVector<uint32_t>> buffers;
-    std::vector<std::unique_ptr<uint8_t[]>> plain;
-    std::vector<size_t> plainSize;
-    for (size_t i = 1; i <= 48; ++i) {
-        buffers.emplace_back(3 * i);
-        plainSize.push_back(5 * i);
-        plain.emplace_back(new uint8_t[plainSize.back()]);
-    }
-    auto address = [](const void* p) { return reinterpret_cast<uintptr_t>(p); };
-    for (size_t i = 0; i < buffers.size(); ++i) {
-        const uintptr_t lo = address(buffers[i].data());
-        const size_t bytes = buffers[i].capacity() * sizeof(uint32_t);
-        const uintptr_t hi = lo + (bytes + kAlign - 1) / kAlign * kAlign;
-        EXPECT_EQ(lo % kAlign, 0u) << i;
-        for (size_t j = 0; j < plain.size(); ++j) {
-            const uintptr_t p = address(plain[j].get());
-            EXPECT_TRUE(p + plainSize[j] <= lo || p >= hi) << i << " " << j;
-        }
-        for (size_t j = 0; j < buffers.size(); ++j) {
-            if (j == i) continue;
-            const uintptr_t q = address(buffers[j].data());
-            EXPECT_TRUE(q + buffers[j].size() * sizeof(uint32_t) <= lo || q >= hi) << i << " " << j;
-        }
-    }
-}
-
 }  // namespace
 }  // namespace sphocc

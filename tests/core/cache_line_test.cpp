@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // CacheLineVector: per-thread scratch buffers own whole cache-line pairs.
-#include "render/cache_line.h"
+#include "core/cache_line.h"
 
 #include <gtest/gtest.h>
 

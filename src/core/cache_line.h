@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Heap buffers that own their cache lines, for per-thread scratch written while other threads
-// render (docs/rendering.md, "Two threads in one fresh process").
+// render or query (docs/rendering.md, "Two threads in one fresh process"): the renderer's
+// buffers and the occlusion module's AlignedVector.
 #pragma once
 
 #include <cstddef>
