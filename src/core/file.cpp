@@ -75,12 +75,13 @@ Result<std::string> ReadFile(const fs::path& file, size_t maxBytes) {
     if (fs::is_directory(file, ec)) return MakeError(file.string(), "is a directory, not a file");
     std::ifstream in(file, std::ios::binary);
     if (!in) return MakeError(file.string(), std::string("cannot open: ") + std::strerror(errno));
-    auto size = fs::file_size(file, ec);
-    if (!ec && size > maxBytes) {
-        return MakeError(file.string(), "file is " + std::to_string(size) +
+    auto tooLarge = [&](uintmax_t bytes) {
+        return MakeError(file.string(), "file is " + std::to_string(bytes) +
                                             " bytes, more than the " + std::to_string(maxBytes) +
                                             "-byte limit");
-    }
+    };
+    auto size = fs::file_size(file, ec);
+    if (!ec && size > maxBytes) return tooLarge(size);
     std::string text;
     if (!ec) {
         // One read into a string of the file's size (a stream copy reallocates and copies).
@@ -88,17 +89,14 @@ Result<std::string> ReadFile(const fs::path& file, size_t maxBytes) {
         in.read(text.data(), std::streamsize(size));
         if (in.bad()) return MakeError(file.string(), "read error");
         text.resize(size_t(in.gcount()));  // shorter if the file shrank meanwhile
-        if (!in.good()) return text;
+        if (in.peek() == std::ifstream::traits_type::eof()) return text;
     }
     // Unknown size (not a regular file) or more bytes than it had: the rest by the stream.
     std::ostringstream ss;
     ss << in.rdbuf();
     if (in.bad()) return MakeError(file.string(), "read error");
     text += ss.str();
-    if (text.size() > maxBytes) {
-        return MakeError(file.string(),
-                         "file is more than the " + std::to_string(maxBytes) + "-byte limit");
-    }
+    if (text.size() > maxBytes) return tooLarge(text.size());
     return text;
 }
 
