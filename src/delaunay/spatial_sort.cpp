@@ -4,7 +4,6 @@
 #include "delaunay/spatial_sort.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <numeric>
 #include <utility>
@@ -24,12 +23,13 @@ uint64_t HilbertIndex3(uint32_t x, uint32_t y, uint32_t z, int bits) {
     // Skilling's transposed-index algorithm, without branches (the bit tests are not
     // predictable): per level, invert the low bits of X[0] where X[i] has the level's bit, else
     // exchange the low bits of X[0] and X[i].
+    auto maskIf = [](uint32_t v, uint32_t bit) { return 0u - uint32_t((v & bit) != 0); };
     uint32_t X[3] = {x, y, z};
     const uint32_t m = 1u << (bits - 1);
     for (uint32_t q = m; q > 1; q >>= 1) {
         const uint32_t p = q - 1;
         for (int i = 0; i < 3; ++i) {
-            const uint32_t set = 0u - ((X[i] & q) >> std::countr_zero(q));  // all ones or 0
+            const uint32_t set = maskIf(X[i], q);  // all ones where X[i] has the bit, else 0
             const uint32_t t = (X[0] ^ X[i]) & p & ~set;
             X[0] ^= (p & set) | t;
             X[i] ^= t;
@@ -39,11 +39,10 @@ uint64_t HilbertIndex3(uint32_t x, uint32_t y, uint32_t z, int bits) {
     X[1] ^= X[0];
     X[2] ^= X[1];
     uint32_t t = 0;
-    for (uint32_t q = m; q > 1; q >>= 1) t ^= (q - 1) & (0u - ((X[2] & q) >> std::countr_zero(q)));
+    for (uint32_t q = m; q > 1; q >>= 1) t ^= (q - 1) & maskIf(X[2], q);
     for (uint32_t& c : X) c ^= t;
-    // The transposed index holds the key's bits interleaved, most significant first: bit b of
-    // X[i] goes to bit 3 b + 2 - i of the key.
-    uint64_t key = 0;
+        // The transposed index holds the key's bits interleaved, most significant first: bit b of
+        // X[i] goes to bit 3 b + 2 - i of the key.
 #ifdef __BMI2__
     if (bits <= 21) {
         constexpr uint64_t kEvery3 = 0x1249249249249249ull;  // bits 0, 3, 6, ...
@@ -51,6 +50,7 @@ uint64_t HilbertIndex3(uint32_t x, uint32_t y, uint32_t z, int bits) {
                _pdep_u64(X[2], kEvery3);
     }
 #endif
+    uint64_t key = 0;
     for (int b = bits - 1; b >= 0; --b)
         for (int i = 0; i < 3; ++i) key = (key << 1) | ((X[i] >> b) & 1u);
     return key;
