@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Minimal use of the installed library: a built-in mesh and an exact visibility query.
+#include <cstdio>
+
 #include <sphocc/exact/exact_scene.h>
 #include <sphocc/mesh/triangle_mesh.h>
-
-#include <cstdio>
 
 int main() {
     using namespace sphocc;

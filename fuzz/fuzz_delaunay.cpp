@@ -13,8 +13,8 @@
 #include <cstring>
 #include <vector>
 
-#include "delaunay/delaunay.h"
-#include "delaunay/predicates.h"
+#include <sphocc/delaunay/delaunay.h>
+#include <sphocc/delaunay/predicates.h>
 
 namespace {
 constexpr size_t kMaxPoints = 4096;

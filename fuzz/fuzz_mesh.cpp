@@ -3,8 +3,6 @@
 // libFuzzer target: mesh import exactly as sphocc uses it (LoadMesh: assimp + ValidateMesh).
 // The first byte picks the file extension, the rest is the file; the input is written to a
 // temporary file because assimp's format detection uses the name.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -12,9 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
-#include "core/log.h"
-#include "mesh/triangle_mesh.h"
+#include <sphocc/core/log.h>
+#include <sphocc/mesh/triangle_mesh.h>
 
 namespace {
 const char* const kExtensions[] = {".off", ".obj", ".ply", ".stl", ".gltf", ".glb", ".dae", ".3ds"};

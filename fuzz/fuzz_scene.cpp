@@ -2,17 +2,16 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // libFuzzer target: the scene JSON parser (ParseScene + ValidateSceneSettings). Relative mesh and
 // sphere paths resolve in an empty temporary folder, so only built-in shapes load.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <unistd.h>
 
-#include "core/log.h"
-#include "scene/scene_json.h"
+#include <sphocc/core/log.h>
+#include <sphocc/scene/scene_json.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const std::filesystem::path file = [] {

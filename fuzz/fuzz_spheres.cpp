@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "spheres/sphere_file.h"
+#include <sphocc/spheres/sphere_file.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::string text(reinterpret_cast<const char*>(data), size);

@@ -22,8 +22,8 @@ packages=(
     build-essential g++ cmake ninja-build pkg-config git ca-certificates
     clang libclang-rt-14-dev clang-format
     libembree-dev libtbb-dev libassimp-dev libopenexr-dev python3-imath libpng-dev zlib1g-dev
-    nlohmann-json3-dev libcli11-dev libnanoflann-dev
-    libgtest-dev libgmock-dev googletest libbenchmark-dev
+    nlohmann-json3-dev libcli11-dev
+    libgtest-dev libgmock-dev googletest
     python3
     # python3-imath: Debian 12's ImathTargets.cmake (pulled in by OpenEXR's package) names the
     # Python module's library, and find_package(OpenEXR) fails in consumers without it.

@@ -1,9 +1,7 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
-# One folder per pipeline stage, each its own library target (see docs/architecture.md).
-# Order matters: a module comes after the modules it depends on.
+# One folder per pipeline stage under src/sphocc/, each its own library target (see
+# docs/architecture.md). Order matters: a module comes after the modules it depends on.
 foreach(module core math simd mesh exact delaunay spheres occlusion image scene render visibility cli)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-        add_subdirectory(${module})
-    endif()
+    add_subdirectory(sphocc/${module})
 endforeach()

@@ -1,8 +1,6 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
-# Tests mirror src/: tests/<module>/<file>_test.cpp; tests/e2e runs the CLI.
-foreach(dir core math simd mesh exact delaunay spheres occlusion image scene render visibility cli e2e examples)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-        add_subdirectory(${dir})
-    endif()
+# Tests mirror src/sphocc/: tests/<module>/<file>_test.cpp; tests/e2e runs the CLI.
+foreach(dir core simd mesh exact delaunay spheres occlusion image scene render visibility e2e examples)
+    add_subdirectory(${dir})
 endforeach()

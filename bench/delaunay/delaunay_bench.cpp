@@ -12,24 +12,23 @@
 // threads) are both reported. The last four set detail::DelaunayTuning's fields of those names.
 //
 // Each case runs in a forked child so that its peak RSS (getrusage) is its own.
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
 
-#include "core/timer.h"
-#include "delaunay/delaunay.h"
-#include "delaunay/delaunay_internal.h"
-#include "math/rng.h"
-#include "mesh/surface_sampling.h"
-#include "mesh/triangle_mesh.h"
+#include <sphocc/core/timer.h>
+#include <sphocc/delaunay/delaunay.h>
+#include <sphocc/delaunay/delaunay_internal.h>
+#include <sphocc/math/rng.h>
+#include <sphocc/mesh/surface_sampling.h>
+#include <sphocc/mesh/triangle_mesh.h>
 
 #ifdef SPHOCC_HAVE_CGAL
 #include <CGAL/Delaunay_triangulation_3.h>

@@ -6,9 +6,6 @@
 // measurements with sum, union, hull, min, the paper's fit (NOTES.md reading), the own fit and
 // the exact quadrature.
 //   gssa_fit_bench [--csv FILE] [--md FILE] [--lines N] [--seed K]
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,12 +13,14 @@
 #include <cstdlib>
 #include <functional>
 #include <string>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <vector>
 
-#include "core/file.h"
-#include "math/rng.h"
-#include "math/sampling.h"
-#include "spheres/estimators.h"
+#include <sphocc/core/file.h>
+#include <sphocc/math/rng.h>
+#include <sphocc/math/sampling.h>
+#include <sphocc/spheres/estimators.h>
 
 using namespace sphocc;
 

@@ -15,28 +15,27 @@
 // Times are thread CPU seconds (the machine is shared); queries/s are per core, from the fastest
 // pass over the shading points (passes repeat for --seconds), which filters out the passes that
 // other processes slowed down.
-#include <pthread.h>
-#include <time.h>
-
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <pthread.h>
 #include <string>
 #include <thread>
+#include <time.h>
 #include <vector>
 
-#include "core/file.h"
-#include "exact/exact_scene.h"
-#include "math/rng.h"
-#include "math/sphere.h"
-#include "mesh/surface_sampling.h"
-#include "mesh/triangle_mesh.h"
-#include "occlusion/kernels.h"
-#include "occlusion/occluder_query.h"
-#include "occlusion/occluder_set.h"
-#include "simd/simd.h"
+#include <sphocc/core/file.h>
+#include <sphocc/exact/exact_scene.h>
+#include <sphocc/math/rng.h>
+#include <sphocc/math/sphere.h>
+#include <sphocc/mesh/surface_sampling.h>
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/occlusion/kernels.h>
+#include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/occlusion/occluder_set.h>
+#include <sphocc/simd/simd.h>
 
 namespace sphocc {
 namespace {

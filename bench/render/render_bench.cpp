@@ -5,19 +5,19 @@
 // visibility queries per second and how the time splits. Prints a table and one JSON line.
 //   render_bench [--width W] [--height H] [--photons N] [--light-samples M] [--threads T]
 //                [--repeat R]
-#include <time.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <time.h>
+
+#include <sphocc/core/timer.h>
+#include <sphocc/render/render.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/scene/scene_json.h>
 
 #include "bench_flags.h"
-#include "core/timer.h"
-#include "render/render.h"
-#include "render/render_scene.h"
-#include "scene/scene_json.h"
 
 using namespace sphocc;
 

@@ -8,22 +8,22 @@
 // --repeat), speed-ups over exact and parallel efficiency, then one JSON line.
 //   render_scaling [--width W] [--height H] [--photons N] [--light-samples M] [--spheres S]
 //                  [--threads-max T] [--repeat R] [--mode exact|spheres|none]
-#include <time.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <time.h>
 #include <vector>
 
+#include <sphocc/core/timer.h>
+#include <sphocc/render/render.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/scene/scene_json.h>
+#include <sphocc/visibility/visibility_factory.h>
+
 #include "bench_flags.h"
-#include "core/timer.h"
-#include "render/render.h"
-#include "render/render_scene.h"
-#include "scene/scene_json.h"
-#include "visibility/visibility_factory.h"
 
 using namespace sphocc;
 

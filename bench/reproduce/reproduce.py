@@ -272,7 +272,7 @@ def mesh_vertices(path):
 
 
 def rotate(p, deg):
-    """Transform::Apply's rotation (src/mesh/triangle_mesh.cpp): about x, then y, then z."""
+    """Transform::Apply's rotation (src/sphocc/mesh/triangle_mesh.cpp): about x, then y, then z."""
     ax, ay, az = (math.radians(d) for d in deg)
     x, y, z = p
     y, z = math.cos(ax) * y - math.sin(ax) * z, math.sin(ax) * y + math.cos(ax) * z
@@ -368,7 +368,7 @@ def models(args, sphocc, work):
 
 
 def write_torus_knot_off(path, p=2, q=3, major=1.0, minor=0.5, tube=0.18, ns=144, nt=10):
-    """The built-in torus knot (TorusKnot() in src/mesh/builtin_shapes.cpp, same construction and
+    """The built-in torus knot (TorusKnot() in src/sphocc/mesh/builtin_shapes.cpp, same construction and
     defaults: 144 x 10 segments = 2880 triangles) as an OFF file, because the mesh commands
     (`sphocc spheres`, `gssa`, `view`) read mesh files only."""
     def curve(s):
@@ -1365,7 +1365,7 @@ def self_test():
 # Main ------------------------------------------------------------------------------------------
 
 def find_sphocc(build):
-    for c in ("src/cli/sphocc", "sphocc", "bin/sphocc"):
+    for c in ("sphocc", "bin/sphocc"):
         p = os.path.join(build, c)
         if os.path.isfile(p) and os.access(p, os.X_OK):
             return p

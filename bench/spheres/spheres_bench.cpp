@@ -5,8 +5,6 @@
 // line Jaccard of the sets cut at 1000, 250, 100, 25 and 10 spheres.
 //   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
 //                 [--lines L] [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]
-#include <tbb/global_control.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -15,13 +13,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tbb/global_control.h>
 #include <vector>
 
-#include "core/log.h"
-#include "core/timer.h"
-#include "mesh/triangle_mesh.h"
-#include "spheres/gssa.h"
-#include "spheres/sphere_set.h"
+#include <sphocc/core/log.h>
+#include <sphocc/core/timer.h>
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/gssa.h>
+#include <sphocc/spheres/sphere_set.h>
 
 using namespace sphocc;
 

@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "core/log.h"
-#include "core/timer.h"
-#include "image/metrics.h"
-#include "mesh/triangle_mesh.h"
-#include "render/render.h"
-#include "render/render_scene.h"
-#include "visibility/visibility_factory.h"
+#include <sphocc/core/log.h>
+#include <sphocc/core/timer.h>
+#include <sphocc/image/metrics.h>
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/render/render.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/visibility/visibility_factory.h>
 
 using namespace sphocc;
 

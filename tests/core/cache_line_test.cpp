@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // CacheLineVector: per-thread scratch buffers own whole cache-line pairs.
-#include "core/cache_line.h"
-
-#include <gtest/gtest.h>
-
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <memory>
 #include <vector>
+
+#include <sphocc/core/cache_line.h>
 
 namespace sphocc {
 namespace {

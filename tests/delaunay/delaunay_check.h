@@ -3,17 +3,16 @@
 // Exact checks of a Delaunay tetrahedralisation and test point sets, shared by the Delaunay tests.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+#include <gtest/gtest.h>
 #include <map>
 #include <set>
 #include <vector>
 
-#include "delaunay/delaunay.h"
-#include "delaunay/predicates.h"
-#include "math/rng.h"
+#include <sphocc/delaunay/delaunay.h>
+#include <sphocc/delaunay/predicates.h>
+#include <sphocc/math/rng.h>
 
 namespace sphocc::dtest {
 

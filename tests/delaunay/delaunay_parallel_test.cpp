@@ -3,15 +3,15 @@
 // Parallel Delaunay insertion: identical output (tetrahedra, their order, vertex order and
 // neighbours) for every thread count, the exact checks on the multi-threaded result, and a stress
 // mode with tiny zones that forces many rollbacks.
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <vector>
 
-#include "delaunay/delaunay.h"
-#include "delaunay/delaunay_internal.h"
+#include <sphocc/delaunay/delaunay.h>
+#include <sphocc/delaunay/delaunay_internal.h>
+#include <sphocc/math/rng.h>
+
 #include "delaunay_check.h"
-#include "math/rng.h"
 
 namespace sphocc {
 namespace {

@@ -2,19 +2,18 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Delaunay3D: empty circumspheres by brute force, combinatorial consistency, hull and volume,
 // Euler characteristic, duplicates, degenerate inputs and errors.
-#include "delaunay/delaunay.h"
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+#include <gtest/gtest.h>
 #include <map>
 #include <set>
 
-#include "delaunay/delaunay_internal.h"
-#include "delaunay/predicates.h"
+#include <sphocc/delaunay/delaunay.h>
+#include <sphocc/delaunay/delaunay_internal.h>
+#include <sphocc/delaunay/predicates.h>
+#include <sphocc/math/rng.h>
+
 #include "delaunay_check.h"
-#include "math/rng.h"
 
 namespace sphocc {
 namespace {

@@ -2,14 +2,12 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Exact predicates: signs against exact integer arithmetic, exact zeros where plain doubles fail,
 // the symbolic perturbation's consistency.
-#include "delaunay/predicates.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <vector>
 
-#include "math/rng.h"
+#include <sphocc/delaunay/predicates.h>
+#include <sphocc/math/rng.h>
 
 namespace sphocc {
 namespace {

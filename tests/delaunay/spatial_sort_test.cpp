@@ -1,15 +1,13 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Spatial order: a permutation, deterministic, Hilbert keys a bijection with unit steps.
-#include "delaunay/spatial_sort.h"
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdlib>
+#include <gtest/gtest.h>
 #include <vector>
 
-#include "math/rng.h"
+#include <sphocc/delaunay/spatial_sort.h>
+#include <sphocc/math/rng.h>
 
 namespace sphocc {
 namespace {

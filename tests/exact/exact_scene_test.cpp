@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // ExactScene agrees with a brute-force ray-triangle test on random segments.
-#include "exact/exact_scene.h"
-
 #include <gtest/gtest.h>
 
-#include "math/rng.h"
+#include <sphocc/exact/exact_scene.h>
+#include <sphocc/math/rng.h>
 
 namespace sphocc {
 namespace {

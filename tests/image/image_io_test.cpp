@@ -1,18 +1,16 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests for image_io.h: EXR and PNG round trips, tone mapping, bad files, atomic writes.
-#include "image/image_io.h"
-
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <string>
+#include <unistd.h>
 
-#include "core/file.h"
-#include "math/rng.h"
+#include <sphocc/core/file.h>
+#include <sphocc/image/image_io.h>
+#include <sphocc/math/rng.h>
 
 namespace sphocc {
 namespace {

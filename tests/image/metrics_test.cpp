@@ -1,14 +1,12 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests for metrics.h on cases with known answers.
-#include "image/metrics.h"
-
+#include <cmath>
 #include <gtest/gtest.h>
 
-#include <cmath>
-
-#include "image/image_io.h"
-#include "math/rng.h"
+#include <sphocc/image/image_io.h>
+#include <sphocc/image/metrics.h>
+#include <sphocc/math/rng.h>
 
 namespace sphocc {
 namespace {

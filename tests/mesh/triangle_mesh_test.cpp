@@ -1,16 +1,14 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests of the mesh module: built-in shapes are closed and outward, import round-trips, bad files.
-#include "mesh/triangle_mesh.h"
-
-#include <gtest/gtest.h>
-
 #include <bit>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <map>
 
-#include "mesh/surface_sampling.h"
+#include <sphocc/mesh/surface_sampling.h>
+#include <sphocc/mesh/triangle_mesh.h>
 
 namespace sphocc {
 namespace {

@@ -2,16 +2,15 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Analytic cases of the occluder cone test (paper section 2) and its agreement with exact
 // segment-sphere intersection.
-#include "occlusion/cone_test.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <vector>
 
-#include "math/rng.h"
-#include "occlusion/occluder_query.h"
-#include "occlusion/occluder_set.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/occlusion/cone_test.h>
+#include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/occlusion/occluder_set.h>
+
 #include "random_scene.h"
 
 namespace sphocc {

@@ -1,18 +1,17 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The SIMD occluder kernels at every available width against the scalar cone test, bit for bit.
-#include "occlusion/kernels.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <limits>
 #include <vector>
 
-#include "math/rng.h"
-#include "occlusion/cone_test.h"
-#include "occlusion/occluder_set.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/occlusion/cone_test.h>
+#include <sphocc/occlusion/kernels.h>
+#include <sphocc/occlusion/occluder_set.h>
+
 #include "random_scene.h"
 
 namespace sphocc {

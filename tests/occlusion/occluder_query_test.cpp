@@ -3,17 +3,16 @@
 // OccluderQuery: analytic cases through every search and batch path, Linear == Tree ==
 // OccludedReference on random scenes, the self-shadow policies (paper section 4.2) and soft
 // transmittance.
-#include "occlusion/occluder_query.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <string>
 #include <vector>
 
-#include "math/rng.h"
-#include "occlusion/occluder_set.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/occlusion/occluder_set.h>
+
 #include "random_scene.h"
 
 namespace sphocc {

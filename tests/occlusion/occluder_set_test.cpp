@@ -1,17 +1,16 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests for OccluderSet: validation of bad spheres, SoA packing, and the hierarchy's invariants.
-#include "occlusion/occluder_set.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <limits>
 #include <memory>
 #include <vector>
 
-#include "math/rng.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/occlusion/occluder_set.h>
+
 #include "random_scene.h"
 
 namespace sphocc {

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <vector>
 
-#include "math/rng.h"
-#include "math/sampling.h"
-#include "math/sphere.h"
-#include "math/vec.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/math/sampling.h>
+#include <sphocc/math/sphere.h>
+#include <sphocc/math/vec.h>
 
 namespace sphocc::testing {
 

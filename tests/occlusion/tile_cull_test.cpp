@@ -3,15 +3,15 @@
 // Tile culling (docs/occlusion.md, "Tile culling"): OccludedTile must give the scalar reference's
 // answers for every point of the tile's ball, and the cull must drop most (light, cluster) pairs
 // on a tight tile.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+#include <gtest/gtest.h>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "occlusion/occluder_query.h"
+#include <sphocc/occlusion/occluder_query.h>
+
 #include "random_scene.h"
 
 namespace sphocc {

@@ -1,18 +1,17 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Photon tracing: VPL fluxes against the emitted power and the albedo.
-#include "render/photons.h"
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <gtest/gtest.h>
 #include <numeric>
 #include <tuple>
 #include <vector>
 
-#include "render/render_scene.h"
+#include <sphocc/render/photons.h>
+#include <sphocc/render/render_scene.h>
+
 #include "test_scenes.h"
 
 namespace sphocc {

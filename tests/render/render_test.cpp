@@ -1,17 +1,16 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Renderer tests against closed-form radiance, and determinism across thread counts.
-#include "render/render.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
+#include <gtest/gtest.h>
 #include <limits>
 
-#include "render/cornell_scene.h"
-#include "render/path_tracer.h"
-#include "render/render_scene.h"
+#include <sphocc/render/cornell_scene.h>
+#include <sphocc/render/path_tracer.h>
+#include <sphocc/render/render.h>
+#include <sphocc/render/render_scene.h>
+
 #include "test_scenes.h"
 
 namespace sphocc {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <utility>
 
-#include "mesh/triangle_mesh.h"
-#include "scene/scene.h"
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/scene/scene.h>
 
 namespace sphocc::test {
 

@@ -3,10 +3,10 @@
 // The exact Visibility back-end against a brute-force double-precision ray-triangle test.
 #include <gtest/gtest.h>
 
-#include "math/rng.h"
-#include "render/cornell_scene.h"
-#include "render/render.h"
-#include "render/render_scene.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/render/cornell_scene.h>
+#include <sphocc/render/render.h>
+#include <sphocc/render/render_scene.h>
 
 namespace sphocc {
 namespace {

@@ -1,17 +1,15 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests for scene_json.h: the example scenes, defaults, transforms, and a table of bad scenes.
-#include "scene/scene_json.h"
-
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <string>
+#include <unistd.h>
 
-#include "core/file.h"
+#include <sphocc/core/file.h>
+#include <sphocc/scene/scene_json.h>
 
 namespace sphocc {
 namespace {

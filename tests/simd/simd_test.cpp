@@ -1,17 +1,15 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests for the width-generic SIMD layer: every width rounds like the scalar width, lane by lane.
-#include "simd/simd.h"
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <vector>
 
-#include "math/rng.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/simd/simd.h>
 
 namespace sphocc {
 namespace {

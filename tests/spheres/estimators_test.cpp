@@ -1,16 +1,14 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // GSSA estimators against Monte-Carlo line counts (Cauchy-Crofton) and the merge rule.
-#include "spheres/estimators.h"
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+#include <gtest/gtest.h>
 #include <vector>
 
-#include "math/rng.h"
-#include "math/sampling.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/math/sampling.h>
+#include <sphocc/spheres/estimators.h>
 
 namespace sphocc {
 namespace {

@@ -1,13 +1,11 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Random-line measurement: isotropy of the lines, sphere hits, and GSSA of a tessellated sphere.
-#include "spheres/gssa.h"
-
+#include <cmath>
 #include <gtest/gtest.h>
 
-#include <cmath>
-
-#include "math/rng.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/spheres/gssa.h>
 
 namespace sphocc {
 namespace {

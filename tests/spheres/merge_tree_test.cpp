@@ -1,15 +1,13 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Greedy merging: exact greedy order (checked by brute force), counts, cuts, determinism.
-#include "spheres/merge_tree.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <limits>
 #include <vector>
 
-#include "math/rng.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/spheres/merge_tree.h>
 
 namespace sphocc {
 namespace {

@@ -1,15 +1,13 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Mesh preparation: orientation repair, hole capping, BVH distance and winding number.
-#include "spheres/mesh_prep.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <limits>
 
-#include "math/rng.h"
-#include "mesh/triangle_mesh.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/mesh_prep.h>
 
 namespace sphocc {
 namespace {

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Sphere-set files: exact round trip and clear errors for bad files.
-#include "spheres/sphere_file.h"
-
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
+
+#include <sphocc/spheres/sphere_file.h>
 
 namespace sphocc {
 namespace {

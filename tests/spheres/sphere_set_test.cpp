@@ -1,15 +1,13 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The whole sphere-generation pipeline (paper section 3): quality, determinism, degenerate meshes.
-#include "spheres/sphere_set.h"
-
+#include <cmath>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include <cmath>
-
-#include "core/log.h"
-#include "spheres/gssa.h"
+#include <sphocc/core/log.h>
+#include <sphocc/spheres/gssa.h>
+#include <sphocc/spheres/sphere_set.h>
 
 namespace sphocc {
 namespace {

@@ -2,21 +2,20 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The sphere-set cache: hits, misses, stale and corrupt entries, keys; and MakeVisibility's use
 // of it with the real generator.
-#include "visibility/sphere_cache.h"
-
-#include <gtest/gtest.h>
-
 #include <bit>
 #include <cmath>
+#include <gtest/gtest.h>
 
-#include "core/file.h"
-#include "core/log.h"
-#include "math/rng.h"
-#include "render/render_scene.h"
-#include "spheres/gssa.h"
-#include "spheres/sphere_set.h"
-#include "visibility/sphere_visibility.h"
-#include "visibility/visibility_factory.h"
+#include <sphocc/core/file.h>
+#include <sphocc/core/log.h>
+#include <sphocc/math/rng.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/spheres/gssa.h>
+#include <sphocc/spheres/sphere_set.h>
+#include <sphocc/visibility/sphere_cache.h>
+#include <sphocc/visibility/sphere_visibility.h>
+#include <sphocc/visibility/visibility_factory.h>
+
 #include "visibility_test_util.h"
 
 namespace sphocc {

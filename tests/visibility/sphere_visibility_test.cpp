@@ -2,15 +2,14 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The sphere back-end against exact rays, the self-shadowing policies (paper section 4.2), the
 // hybrid split and determinism across thread counts.
-#include "visibility/sphere_visibility.h"
-
 #include <gtest/gtest.h>
-
 #include <random>
 
-#include "math/rng.h"
-#include "render/cornell_scene.h"
-#include "render/render_scene.h"
+#include <sphocc/math/rng.h>
+#include <sphocc/render/cornell_scene.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/visibility/sphere_visibility.h>
+
 #include "visibility_test_util.h"
 
 namespace sphocc {

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // MakeVisibility: parse helpers, modes, sphere files, --spheres 0, bad input.
-#include "visibility/visibility_factory.h"
-
 #include <gtest/gtest.h>
 
-#include "core/file.h"
-#include "core/log.h"
-#include "render/render_scene.h"
+#include <sphocc/core/file.h>
+#include <sphocc/core/log.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/visibility/visibility_factory.h>
+
 #include "visibility_test_util.h"
 
 namespace sphocc {

@@ -3,17 +3,16 @@
 // Scenes and helpers shared by the visibility tests.
 #pragma once
 
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <filesystem>
+#include <gtest/gtest.h>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
-#include "mesh/triangle_mesh.h"
-#include "scene/scene.h"
-#include "spheres/sphere_file.h"
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/scene/scene.h>
+#include <sphocc/spheres/sphere_file.h>
 
 namespace sphocc::test {
 

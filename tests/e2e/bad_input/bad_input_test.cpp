@@ -4,20 +4,20 @@
 // exits 1 and bad usage 2 with a single stderr line naming the file, flag or field; nothing is
 // left in the output folder; no signal; at most kTimeoutS seconds. A few degenerate-but-valid
 // inputs must succeed instead. A case whose subcommand is not in this build is skipped.
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
+#include <sphocc/image/image_io.h>
+
 #include "../cli_runner.h"
-#include "image/image_io.h"
 
 namespace sphocc::test {
 namespace {

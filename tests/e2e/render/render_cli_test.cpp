@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // End-to-end tests of `sphocc render`, `sphocc compare` and `sphocc demo` at tiny sizes.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include <sphocc/image/image_io.h>
+
 #include "../cli_runner.h"
-#include "image/image_io.h"
 
 namespace sphocc {
 namespace {

@@ -5,21 +5,21 @@
 // runs and thread counts; a corrupt sphere-cache entry is rebuilt, not trusted; degenerate
 // meshes (flat faces, a quad, one triangle, holes and flipped triangles, far-apart components)
 // go through `sphocc spheres` and `sphocc render --visibility spheres` without a crash or hang.
-#include <gtest/gtest.h>
-#include <signal.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <signal.h>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <sphocc/image/image_io.h>
+#include <sphocc/mesh/triangle_mesh.h>
+
 #include "../cli_runner.h"
-#include "image/image_io.h"
-#include "mesh/triangle_mesh.h"
 
 namespace sphocc::test {
 namespace {

@@ -1,21 +1,21 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The sphere-set commands through the real executable: outputs, exit codes, messages.
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <unistd.h>
+
+#include <sphocc/core/file.h>
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/sphere_file.h>
 
 #include "../cli_runner.h"
-#include "core/file.h"
-#include "mesh/triangle_mesh.h"
-#include "spheres/sphere_file.h"
 
 namespace sphocc {
 namespace {

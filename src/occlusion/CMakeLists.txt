@@ -1,7 +1,0 @@
-# SPDX-License-Identifier: MIT
-# SPDX-FileCopyrightText: 2026 The sphocc authors
-# The sphere-occluder visibility test (paper sections 2 and 4): math, simd (and core's errors).
-sphocc_module(occlusion
-    SOURCES occluder_set.cpp occluder_query.cpp
-    HEADERS cone_test.h kernels.h occluder_query.h occluder_set.h
-    DEPS sphocc_core sphocc_math sphocc_simd)

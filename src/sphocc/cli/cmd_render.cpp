@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// `sphocc render SCENE -o OUT.exr|OUT.png`: renders a scene file (paper sections 1 and 4) with
+// exact, sphere or hybrid visibility, and writes the image and optionally the stats JSON.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+#include <thread>
+#include <unistd.h>
+
+#include <sphocc/cli/command.h>
+#include <sphocc/cli/progress.h>
+#include <sphocc/core/file.h>
+#include <sphocc/core/log.h>
+#include <sphocc/core/timer.h>
+#include <sphocc/image/image_io.h>
+#include <sphocc/render/render.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/scene/scene_json.h>
+
+namespace sphocc::cli {
+
+namespace {
+
+double GiB(double bytes) { return bytes / double(1ull << 30); }
+
+double PhysicalMemoryBytes() {
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || size <= 0) return 16.0 * double(1ull << 30);
+    return double(pages) * double(size);
+}
+
+std::string SceneName(const Scene& scene) {
+    return scene.file.empty() ? std::string("built-in scene") : scene.file.string();
+}
+
+}  // namespace
+
+Status CheckRenderMemory(const Scene& scene, int threads) {
+    const Camera& c = scene.camera;
+    const RenderSettings& r = scene.render;
+    const double pixels = double(c.width) * double(c.height);
+    // Float RGB image + 8-bit PNG copy.
+    const double image = pixels * (12.0 + 3.0);
+    // Every photon path may leave up to maxBounces VPLs (44 bytes each) in a per-path vector.
+    const double vplCount = double(r.photons) * double(std::max(1, r.maxBounces));
+    const double vpls = double(r.photons) * 24.0 + vplCount * 2.0 * 44.0;
+    // Per-thread scratch: points, contributions and flags for every light sample and VPL.
+    const double scratch =
+        double(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())) *
+        (double(r.lightSamples) + vplCount) * 25.0;
+    const double total = image + vpls + scratch;
+    const double limit = 0.75 * PhysicalMemoryBytes();
+    if (total > limit) {
+        char buf[256];
+        std::snprintf(buf, sizeof(buf),
+                      "the render would need about %.1f GiB (image %dx%d, %d photons x up to %d "
+                      "bounces), more than the %.1f GiB allowed (3/4 of this machine's memory)",
+                      GiB(total), c.width, c.height, r.photons, r.maxBounces, GiB(limit));
+        return MakeError(SceneName(scene), buf);
+    }
+    return {};
+}
+
+Result<RenderOutcome> RunRenderJob(const Scene& scene, const VisibilityOptions& vis, int threads,
+                                   const std::string& label) {
+    SPHOCC_TRY_STATUS(CheckRenderMemory(scene, threads));
+    RenderOutcome out;
+    Timer prepare;
+    SPHOCC_TRY(std::shared_ptr<const RenderScene> rs, PrepareScene(scene));
+    out.timePrepareS = prepare.Seconds();
+    Timer spheres;
+    SPHOCC_TRY(std::unique_ptr<Visibility> visibility,
+               MakeVisibility(rs, scene, vis, &out.visibility));
+    out.timeSpheresS = spheres.Seconds();
+
+    ProgressBar bar(label, !Globals().quiet);
+    RenderOptions options;
+    options.threads = threads;
+    options.progress = [&bar](double f) { bar.Update(f); };
+    SPHOCC_TRY(out.image, Render(scene, rs, *visibility, options, &out.stats));
+    bar.Finish();
+    out.counters = GetVisibilityCounters(*visibility);
+    return out;
+}
+
+nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o,
+                               const VisibilityOptions& vis, double timeWallS) {
+    const RenderStats& s = o.stats;
+    nlohmann::json j;
+    j["format"] = "sphocc-render-stats";
+    j["version"] = kRenderStatsVersion;
+    j["scene"] = scene.file.empty() ? std::string("builtin:demo") : scene.file.string();
+    j["width"] = s.width;
+    j["height"] = s.height;
+    j["photons"] = s.photons;
+    j["vpls"] = s.vpls;
+    j["light_samples"] = s.lightSamples;
+    j["spp"] = s.spp;
+    j["threads"] = s.threads;
+    j["seed"] = s.seed;
+    j["max_bounces"] = scene.render.maxBounces;
+    j["clamp"] = std::isfinite(s.clamp) ? nlohmann::json(s.clamp) : nlohmann::json("none");
+    j["time_total_s"] = s.timeTotalS;
+    j["time_vpl_s"] = s.timeVplS;
+    j["time_render_s"] = s.timeRenderS;
+    j["time_prepare_s"] = o.timePrepareS;
+    j["time_spheres_s"] = o.timeSpheresS;
+    j["time_wall_s"] = timeWallS;
+    j["visibility_queries"] = s.visibilityQueries;
+    j["direct_queries"] = s.directQueries;
+    j["indirect_queries"] = s.indirectQueries;
+    j["blocked_queries"] = s.blockedQueries;
+    j["blocked_fraction"] =
+        s.visibilityQueries ? double(s.blockedQueries) / double(s.visibilityQueries) : 0.0;
+    // Both sums over the rendering threads: their ratio is visibility's share of the shading work.
+    j["time_visibility_s"] = s.timeVisibilityS;
+    j["time_shading_thread_s"] = s.timeRenderThreadS;
+    j["visibility_share"] = s.timeRenderThreadS > 0 ? s.timeVisibilityS / s.timeRenderThreadS : 0.0;
+    j["visibility_queries_per_s"] =
+        s.timeVisibilityS > 0 ? double(s.visibilityQueries) / s.timeVisibilityS : 0.0;
+    nlohmann::json v;
+    v["mode"] = o.visibility.mode.empty() ? std::string(ToString(vis.mode)) : o.visibility.mode;
+    v["self_shadow"] = ToString(vis.selfShadow);
+    v["occluder_search"] = ToString(vis.search);
+    v["soft"] = vis.soft;
+    v["tile_culling"] = vis.tileCulling;
+    nlohmann::json per = nlohmann::json::object();
+    for (const auto& [name, n] : o.visibility.spheresPerObject) per[name] = n;
+    v["spheres_per_object"] = per;
+    v["spheres_override"] = vis.spheresOverride;
+    v["time_spheres_s"] = o.visibility.tSpheresS;
+    v["sphere_cache_hits"] = o.visibility.cacheHits;
+    v["sphere_cache_misses"] = o.visibility.cacheMisses;
+    v["radius_factor_cache_hits"] = o.visibility.calibrationHits;
+    v["radius_factor_cache_misses"] = o.visibility.calibrationMisses;
+    v["sphere_queries"] = o.counters.sphereQueries;
+    v["exact_rays"] = o.counters.exactRays;
+    j["visibility"] = v;
+    return j;
+}
+
+namespace {
+
+struct RenderArgs {
+    std::string scene, output, stats;
+    std::optional<int> width, height, photons, lightSamples, spp, maxBounces;
+    std::optional<uint64_t> seed;
+    std::optional<std::string> clamp;
+    int threads = 0;
+    float exposure = 0;
+    std::string visibility = "exact", selfShadow, search = "auto";
+    std::optional<int> spheres;
+    bool soft = false;
+    bool noTileCulling = false;
+};
+
+// "none" (no clamp) or a number > 0.
+Result<float> ParseClamp(const std::string& text) {
+    if (text == "none") return std::numeric_limits<float>::infinity();
+    try {
+        size_t used = 0;
+        float v = std::stof(text, &used);
+        if (used == text.size() && std::isfinite(v) && v > 0) return v;
+    } catch (...) {
+    }
+    return MakeError("--clamp", "expected a number > 0 or \"none\", got '" + text + "'");
+}
+
+int RunRender(const RenderArgs& a) {
+    Timer wall;
+    // Usage first: output formats and flag values.
+    auto format = FormatFromExtension(a.output);
+    if (!format) return UsageError("-o " + a.output + ": " + format.error().what);
+    VisibilityOptions vis;
+    {
+        auto mode = ParseVisibilityMode(a.visibility);
+        if (!mode) return UsageError(mode.error().Message());
+        vis.mode = *mode;
+        if (!a.selfShadow.empty()) {
+            auto ss = ParseSelfShadow(a.selfShadow);
+            if (!ss) return UsageError(ss.error().Message());
+            vis.selfShadow = *ss;
+        }
+        auto search = ParseOccluderSearch(a.search);
+        if (!search) return UsageError(search.error().Message());
+        vis.search = *search;
+        if (a.spheres) {
+            vis.spheresOverride = *a.spheres;
+            if (*a.spheres == 0) {
+                LogWarning("--spheres 0: objects with occluder \"spheres\" cast no sphere shadows");
+            }
+        }
+        vis.soft = a.soft;
+        vis.tileCulling = !a.noTileCulling;
+    }
+    std::optional<float> clamp;
+    if (a.clamp) {
+        auto c = ParseClamp(*a.clamp);
+        if (!c) return UsageError(c.error().Message());
+        clamp = *c;
+    }
+
+    // Outputs must be writable before the (long) render starts.
+    if (Status st = CheckWritable(a.output); !st) return Fail(st.error());
+    if (!a.stats.empty()) {
+        if (Status st = CheckWritable(a.stats); !st) return Fail(st.error());
+    }
+
+    auto loaded = LoadScene(a.scene);
+    if (!loaded) return Fail(loaded.error());
+    Scene scene = std::move(loaded).value();
+    if (a.width) scene.camera.width = *a.width;
+    if (a.height) scene.camera.height = *a.height;
+    if (a.photons) scene.render.photons = *a.photons;
+    if (a.lightSamples) scene.render.lightSamples = *a.lightSamples;
+    if (a.spp) scene.render.spp = *a.spp;
+    if (a.seed) scene.render.seed = *a.seed;
+    if (a.maxBounces) scene.render.maxBounces = *a.maxBounces;
+    if (clamp) scene.render.clamp = *clamp;
+    if (Status st = ValidateSceneSettings(scene, a.scene); !st) return Fail(st.error());
+    vis.seed = scene.render.seed;
+
+    auto outcome = RunRenderJob(scene, vis, a.threads, "render");
+    if (!outcome) return Fail(outcome.error());
+
+    if (Status st = WriteImage(a.output, outcome->image, a.exposure); !st) return Fail(st.error());
+    if (!a.stats.empty()) {
+        nlohmann::json j = RenderStatsJson(scene, *outcome, vis, wall.Seconds());
+        j["output"] = a.output;
+        if (Status st = WriteFileAtomic(a.stats, j.dump(2) + "\n"); !st) return Fail(st.error());
+    }
+    const RenderStats& s = outcome->stats;
+    LogInfo("sphocc: wrote %s (%dx%d, %zu VPLs, %.2f s, %.3g visibility queries, %s visibility)",
+            a.output.c_str(), s.width, s.height, s.vpls, s.timeTotalS, double(s.visibilityQueries),
+            s.visibilityMode.c_str());
+    return kExitOk;
+}
+
+const CommandRegistrar kRegisterRender(
+    10, "render", "Render a scene file to an EXR (linear) or PNG (sRGB) image",
+    [](CLI::App& sub) -> std::function<int()> {
+        auto a = std::make_shared<RenderArgs>();
+        sub.add_option("scene", a->scene, "Scene file (JSON, docs/scene-format.md)")->required();
+        sub.add_option("-o,--output", a->output, "Output image: .exr (linear float) or .png (sRGB)")
+            ->required();
+        sub.add_option("--width", a->width, "Image width in pixels (overrides the scene)")
+            ->check(CLI::Range(1, 16384));
+        sub.add_option("--height", a->height, "Image height in pixels (overrides the scene)")
+            ->check(CLI::Range(1, 16384));
+        sub.add_option("--photons", a->photons, "Photon paths (VPL sources); 0 = direct light only")
+            ->check(CLI::Range(0, int(kMaxPhotons)));
+        sub.add_option("--light-samples", a->lightSamples,
+                       "Emitter point samples per camera sample")
+            ->check(CLI::Range(0, int(kMaxLightSamples)));
+        sub.add_option("--spp", a->spp, "Jittered camera rays per pixel")
+            ->check(CLI::Range(1, int(kMaxSpp)));
+        sub.add_option("--max-bounces", a->maxBounces, "Photon path length cap")
+            ->check(CLI::Range(1, int(kMaxBouncesLimit)));
+        sub.add_option("--seed", a->seed, "Random seed (the image is identical for any --threads)");
+        sub.add_option("--clamp", a->clamp,
+                       "VPL geometry-term clamp in 1/unit^2, or 'none' (default: from the scene "
+                       "size, docs/rendering.md)");
+        sub.add_option("--threads", a->threads, "Worker threads (0 = all cores)")
+            ->check(CLI::Range(0, 1024));
+        sub.add_option("--exposure", a->exposure, "PNG exposure in stops (pixels x 2^E)")
+            ->check(CLI::Range(-64.0f, 64.0f));
+        sub.add_option("--stats", a->stats, "Write render statistics JSON to this file");
+        sub.add_option("--visibility", a->visibility,
+                       "exact (Embree rays) | spheres (sphere occluders) | hybrid (exact direct, "
+                       "spheres indirect)")
+            ->capture_default_str();
+        sub.add_option("--spheres", a->spheres,
+                       "Sphere count of every object with occluder \"spheres\" (0 = no sphere "
+                       "shadows)")
+            ->check(CLI::Range(0, int(kMaxSpheresPerObject)));
+        sub.add_option("--self-shadow", a->selfShadow,
+                       "none | exclude | exact | double-radius (paper 4.2; default exact)");
+        sub.add_option("--occluder-search", a->search, "linear | tree | auto")
+            ->capture_default_str();
+        sub.add_flag("--soft", a->soft, "Soft occlusion at the cone's edge (docs/visibility.md)");
+        sub.add_flag("--no-tile-culling", a->noTileCulling,
+                     "Answer every sphere query per point, without the per-block culling (same "
+                     "image; for comparisons, docs/visibility.md)");
+        return [a] { return RunRender(*a); };
+    });
+
+}  // namespace
+
+}  // namespace sphocc::cli

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The logger behind log.h.
+#include <atomic>
+#include <cstdio>
+#include <mutex>
+
+#include <sphocc/core/log.h>
+
+namespace sphocc {
+namespace {
+std::atomic<int> gLevel{static_cast<int>(LogLevel::Warning)};
+std::atomic<int> gWarnings{0};
+std::mutex gMutex;
+
+void Emit(const char* prefix, const char* fmt, va_list args) {
+    char buf[2048];
+    std::vsnprintf(buf, sizeof(buf), fmt, args);
+    std::lock_guard<std::mutex> lock(gMutex);
+    std::fprintf(stderr, "%s%s\n", prefix, buf);
+}
+}  // namespace
+
+void SetLogLevel(LogLevel level) { gLevel = static_cast<int>(level); }
+LogLevel GetLogLevel() { return static_cast<LogLevel>(gLevel.load()); }
+int WarningCount() { return gWarnings.load(); }
+
+void LogWarning(const char* fmt, ...) {
+    ++gWarnings;
+    if (gLevel < static_cast<int>(LogLevel::Warning)) return;
+    va_list args;
+    va_start(args, fmt);
+    Emit("sphocc: warning: ", fmt, args);
+    va_end(args);
+}
+
+void LogInfo(const char* fmt, ...) {
+    if (gLevel < static_cast<int>(LogLevel::Info)) return;
+    va_list args;
+    va_start(args, fmt);
+    Emit("", fmt, args);
+    va_end(args);
+}
+
+void LogVerbose(const char* fmt, ...) {
+    if (gLevel < static_cast<int>(LogLevel::Verbose)) return;
+    va_list args;
+    va_start(args, fmt);
+    Emit("", fmt, args);
+    va_end(args);
+}
+
+}  // namespace sphocc

@@ -1,0 +1,233 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// ExactScene on Embree 3: device and scene lifetime, error conversion, ray queries.
+#include <algorithm>
+#include <cstring>
+#include <embree3/rtcore.h>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <sphocc/exact/exact_scene.h>
+
+namespace sphocc {
+namespace {
+
+const char* EmbreeErrorName(RTCError code) {
+    switch (code) {
+        case RTC_ERROR_NONE:
+            return "no error";
+        case RTC_ERROR_INVALID_ARGUMENT:
+            return "invalid argument";
+        case RTC_ERROR_INVALID_OPERATION:
+            return "invalid operation";
+        case RTC_ERROR_OUT_OF_MEMORY:
+            return "out of memory";
+        case RTC_ERROR_UNSUPPORTED_CPU:
+            return "unsupported CPU";
+        case RTC_ERROR_CANCELLED:
+            return "cancelled";
+        default:
+            return "unknown error";
+    }
+}
+
+// Embree reports errors through a callback; keep the first message for the Error we return.
+struct ErrorSink {
+    std::mutex mutex;
+    std::string message;
+};
+
+void OnEmbreeError(void* user, RTCError code, const char* str) {
+    auto* sink = static_cast<ErrorSink*>(user);
+    std::lock_guard<std::mutex> lock(sink->mutex);
+    if (sink->message.empty()) {
+        sink->message = std::string(EmbreeErrorName(code)) + (str ? std::string(": ") + str : "");
+    }
+}
+
+}  // namespace
+
+struct ExactScene::Impl {
+    ErrorSink errors;
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    std::vector<RTCScene> single;  // one scene per geometry, for OccludedGeometry
+    size_t nGeometries = 0;
+
+    ~Impl() {
+        for (RTCScene s : single) rtcReleaseScene(s);
+        if (scene) rtcReleaseScene(scene);
+        if (device) rtcReleaseDevice(device);
+    }
+};
+
+ExactScene::ExactScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ExactScene::ExactScene(ExactScene&&) noexcept = default;
+ExactScene& ExactScene::operator=(ExactScene&&) noexcept = default;
+ExactScene::~ExactScene() = default;
+size_t ExactScene::NumGeometries() const { return impl_->nGeometries; }
+
+Result<ExactScene> ExactScene::Build(std::span<const TriangleMesh* const> meshes,
+                                     BuildQuality quality) {
+    auto impl = std::make_unique<Impl>();
+    impl->device = rtcNewDevice("verbose=0");
+    if (!impl->device) {
+        return MakeError("embree", std::string("cannot create device: ") +
+                                       EmbreeErrorName(rtcGetDeviceError(nullptr)));
+    }
+    rtcSetDeviceErrorFunction(impl->device, OnEmbreeError, &impl->errors);
+    auto fail = [&](const std::string& what) -> Error {
+        std::string detail =
+            impl->errors.message.empty() ? what : what + ": " + impl->errors.message;
+        return MakeError("embree", detail);
+    };
+    RTCBuildQuality q = quality == BuildQuality::High     ? RTC_BUILD_QUALITY_HIGH
+                        : quality == BuildQuality::Medium ? RTC_BUILD_QUALITY_MEDIUM
+                                                          : RTC_BUILD_QUALITY_LOW;
+
+    auto makeGeometry = [&](const TriangleMesh& mesh) -> RTCGeometry {
+        RTCGeometry geom = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        if (!geom) return nullptr;
+        rtcSetGeometryBuildQuality(geom, q);
+        // Embree may read 16 bytes from the last vertex: allocate one float of padding.
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                              RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                              mesh.positions.size() + 1));
+        auto* idx = static_cast<uint32_t*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(uint32_t), mesh.triangles.size()));
+        if (!v || !idx) {
+            rtcReleaseGeometry(geom);
+            return nullptr;
+        }
+        std::memcpy(v, mesh.positions.data(), mesh.positions.size() * sizeof(Vec3f));
+        v[3 * mesh.positions.size()] = v[3 * mesh.positions.size() + 1] =
+            v[3 * mesh.positions.size() + 2] = 0.0f;
+        std::memcpy(idx, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(uint32_t));
+        rtcCommitGeometry(geom);
+        return geom;
+    };
+
+    impl->scene = rtcNewScene(impl->device);
+    if (!impl->scene) return fail("cannot create scene");
+    rtcSetSceneBuildQuality(impl->scene, q);
+    rtcSetSceneFlags(impl->scene, RTC_SCENE_FLAG_ROBUST);
+    for (size_t i = 0; i < meshes.size(); ++i) {
+        RTCGeometry geom = makeGeometry(*meshes[i]);
+        if (!geom) return fail("cannot create geometry " + std::to_string(i));
+        rtcAttachGeometryByID(impl->scene, geom, static_cast<unsigned>(i));
+        rtcReleaseGeometry(geom);
+
+        RTCScene s = rtcNewScene(impl->device);
+        if (!s) return fail("cannot create scene");
+        rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+        RTCGeometry g2 = makeGeometry(*meshes[i]);
+        if (!g2) return fail("cannot create geometry " + std::to_string(i));
+        rtcAttachGeometryByID(s, g2, 0);
+        rtcReleaseGeometry(g2);
+        impl->single.push_back(s);
+    }
+    impl->nGeometries = meshes.size();
+    rtcCommitScene(impl->scene);
+    for (RTCScene s : impl->single) rtcCommitScene(s);
+    if (rtcGetDeviceError(impl->device) != RTC_ERROR_NONE || !impl->errors.message.empty()) {
+        return fail("scene build failed");
+    }
+    return ExactScene(std::move(impl));
+}
+
+namespace {
+
+void FillRay(RTCRay& ray, const Vec3f& org, const Vec3f& dir, float tnear, float tfar) {
+    ray.org_x = org.x;
+    ray.org_y = org.y;
+    ray.org_z = org.z;
+    ray.dir_x = dir.x;
+    ray.dir_y = dir.y;
+    ray.dir_z = dir.z;
+    ray.tnear = tnear;
+    ray.tfar = tfar;
+    ray.time = 0.0f;
+    ray.mask = 0xffffffffu;
+    ray.id = 0;
+    ray.flags = 0;
+}
+
+bool OccludedIn(RTCScene scene, const Vec3f& org, const Vec3f& dir, float tnear, float tfar) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay ray;
+    FillRay(ray, org, dir, tnear, tfar);
+    rtcOccluded1(scene, &context, &ray);
+    return ray.tfar < 0.0f;  // Embree sets tfar = -inf on a hit
+}
+
+}  // namespace
+
+RayHit ExactScene::Intersect(const Vec3f& org, const Vec3f& dir, float tnear, float tfar) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh;
+    FillRay(rh.ray, org, dir, tnear, tfar);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(impl_->scene, &context, &rh);
+    RayHit hit;
+    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+        hit.t = rh.ray.tfar;
+        hit.geomId = rh.hit.geomID;
+        hit.primId = rh.hit.primID;
+        hit.u = rh.hit.u;
+        hit.v = rh.hit.v;
+        hit.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+    }
+    return hit;
+}
+
+bool ExactScene::Occluded(const Vec3f& org, const Vec3f& dir, float tnear, float tfar) const {
+    return OccludedIn(impl_->scene, org, dir, tnear, tfar);
+}
+
+bool ExactScene::OccludedGeometry(uint32_t geomId, const Vec3f& org, const Vec3f& dir, float tnear,
+                                  float tfar) const {
+    if (geomId >= impl_->single.size()) return false;
+    return OccludedIn(impl_->single[geomId], org, dir, tnear, tfar);
+}
+
+void ExactScene::OccludedBatch(const Vec3f& org, std::span<const Vec3f> dirs,
+                               std::span<const float> tfar, float tnear,
+                               std::span<uint8_t> blocked) const {
+    // Packets of 16 with a validity mask; Embree falls back to single rays inside as it sees fit.
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    const size_t n = dirs.size();
+    for (size_t base = 0; base < n; base += 16) {
+        alignas(64) RTCRay16 rays;
+        alignas(64) int valid[16];
+        size_t m = std::min<size_t>(16, n - base);
+        for (size_t k = 0; k < 16; ++k) {
+            size_t i = base + std::min(k, m - 1);
+            valid[k] = k < m ? -1 : 0;
+            rays.org_x[k] = org.x;
+            rays.org_y[k] = org.y;
+            rays.org_z[k] = org.z;
+            rays.dir_x[k] = dirs[i].x;
+            rays.dir_y[k] = dirs[i].y;
+            rays.dir_z[k] = dirs[i].z;
+            rays.tnear[k] = tnear;
+            rays.tfar[k] = tfar[i];
+            rays.time[k] = 0.0f;
+            rays.mask[k] = 0xffffffffu;
+            rays.id[k] = static_cast<unsigned>(k);
+            rays.flags[k] = 0;
+        }
+        rtcOccluded16(valid, impl_->scene, &context, &rays);
+        for (size_t k = 0; k < m; ++k) blocked[base + k] = rays.tfar[k] < 0.0f ? 1 : 0;
+    }
+}
+
+}  // namespace sphocc

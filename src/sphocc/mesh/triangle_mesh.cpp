@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// TriangleMesh geometry helpers, validation and transforms.
+#include <cmath>
+#include <string>
+
+#include <sphocc/mesh/triangle_mesh.h>
+
+namespace sphocc {
+
+Bounds3f TriangleMesh::Bounds() const {
+    Bounds3f b;
+    for (const auto& p : positions) b.Extend(p);
+    return b;
+}
+
+Vec3f TriangleMesh::GeometricNormal(size_t i) const {
+    const auto& t = triangles[i];
+    const Vec3f& a = positions[t[0]];
+    return Cross(positions[t[1]] - a, positions[t[2]] - a);
+}
+
+double TriangleMesh::TriangleArea(size_t i) const {
+    const auto& t = triangles[i];
+    Vec3d a(positions[t[0]]), b(positions[t[1]]), c(positions[t[2]]);
+    return 0.5 * Length(Cross(b - a, c - a));
+}
+
+double TriangleMesh::Area() const {
+    double sum = 0;
+    for (size_t i = 0; i < triangles.size(); ++i) sum += TriangleArea(i);
+    return sum;
+}
+
+void TriangleMesh::Append(const TriangleMesh& other) {
+    uint32_t base = static_cast<uint32_t>(positions.size());
+    positions.insert(positions.end(), other.positions.begin(), other.positions.end());
+    for (const auto& t : other.triangles)
+        triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped) {
+    // Coordinates: reject non-finite and absurd magnitudes (squares must stay finite in float).
+    constexpr float kMaxCoord = 1e18f;
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Vec3f& p = mesh.positions[i];
+        if (!IsFinite(p)) {
+            return MakeError(where, "vertex " + std::to_string(i) + " has a non-finite coordinate");
+        }
+        if (std::fabs(p.x) > kMaxCoord || std::fabs(p.y) > kMaxCoord ||
+            std::fabs(p.z) > kMaxCoord) {
+            return MakeError(where, "vertex " + std::to_string(i) +
+                                        " has a coordinate beyond +-1e18, the supported range");
+        }
+    }
+    if (mesh.triangles.size() > kMaxMeshTriangles) {
+        return MakeError(where, std::to_string(mesh.triangles.size()) +
+                                    " triangles exceed the limit of " +
+                                    std::to_string(kMaxMeshTriangles));
+    }
+    size_t n = mesh.positions.size();
+    size_t kept = 0;
+    for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+        const auto& t = mesh.triangles[i];
+        if (t[0] >= n || t[1] >= n || t[2] >= n) {
+            return MakeError(where, "triangle " + std::to_string(i) +
+                                        " has a vertex index out of range (" + std::to_string(n) +
+                                        " vertices)");
+        }
+        bool degenerate = t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
+                          LengthSquared(mesh.GeometricNormal(i)) == 0.0f;
+        if (!degenerate) mesh.triangles[kept++] = t;
+    }
+    size_t dropped = mesh.triangles.size() - kept;
+    mesh.triangles.resize(kept);
+    if (nDropped) *nDropped = dropped;
+    if (mesh.triangles.empty()) {
+        return MakeError(
+            where, dropped ? "mesh has no triangles with non-zero area" : "mesh has no triangles");
+    }
+    return {};
+}
+
+Vec3f Transform::Apply(const Vec3f& p) const {
+    Vec3d q(p * scale);
+    const double d2r = kPiD / 180.0;
+    double ax = rotateDeg.x * d2r, ay = rotateDeg.y * d2r, az = rotateDeg.z * d2r;
+    // Rotate about x, then y, then z (right-handed, counter-clockwise looking down the axis).
+    q = {q.x, std::cos(ax) * q.y - std::sin(ax) * q.z, std::sin(ax) * q.y + std::cos(ax) * q.z};
+    q = {std::cos(ay) * q.x + std::sin(ay) * q.z, q.y, -std::sin(ay) * q.x + std::cos(ay) * q.z};
+    q = {std::cos(az) * q.x - std::sin(az) * q.y, std::sin(az) * q.x + std::cos(az) * q.y, q.z};
+    return Vec3f(q) + translate;
+}
+
+double SignedVolume(const TriangleMesh& mesh) {
+    double v = 0;
+    for (const auto& t : mesh.triangles) {
+        const Vec3d a(mesh.positions[t[0]]), b(mesh.positions[t[1]]), c(mesh.positions[t[2]]);
+        v += Dot(a, Cross(b, c)) / 6.0;
+    }
+    return v;
+}
+
+void ApplyTransform(TriangleMesh& mesh, const Transform& t) {
+    for (auto& p : mesh.positions) p = t.Apply(p);
+    // A mirroring scale flips every triangle; keep the front side where it was.
+    if (t.scale.x * t.scale.y * t.scale.z < 0) {
+        for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
+    }
+}
+
+}  // namespace sphocc

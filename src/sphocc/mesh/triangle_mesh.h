@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// TriangleMesh: what every stage downstream sees of geometry; import, built-in shapes, transforms.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <sphocc/core/error.h>
+#include <sphocc/math/vec.h>
+
+namespace sphocc {
+
+// An indexed triangle mesh. Invariants (checked by Validate): every index < positions.size(),
+// every coordinate finite. Winding defines the geometric normal (v1-v0)x(v2-v0), the "front".
+struct TriangleMesh {
+    std::vector<Vec3f> positions;
+    std::vector<std::array<uint32_t, 3>> triangles;
+    std::string name;
+
+    size_t NumTriangles() const { return triangles.size(); }
+    Bounds3f Bounds() const;
+    double Area() const;  // total surface area
+    double TriangleArea(size_t i) const;
+    Vec3f GeometricNormal(size_t i) const;  // unnormalised (v1-v0)x(v2-v0)
+    // Appends `other` (indices shifted).
+    void Append(const TriangleMesh& other);
+};
+
+// Limits enforced by the importers (documented in docs/robustness.md).
+inline constexpr size_t kMaxMeshTriangles = 50'000'000;
+
+// Checks indices and coordinates; `where` names the file for the error. Drops zero-area
+// triangles (with a count in *nDropped when given). An empty result is an error.
+Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped = nullptr);
+
+// OBJ, PLY, OFF, STL, glTF/GLB and what else assimp reads; all meshes in the file merged, with
+// node transforms applied. Errors name the file.
+Result<TriangleMesh> LoadMesh(const std::filesystem::path& file);
+
+// Writes an ASCII OFF (used by tests and benchmarks).
+Status SaveOff(const TriangleMesh& mesh, const std::filesystem::path& file);
+
+// Similarity transform: scale (per axis), then rotate about x, y, z (degrees, in that order),
+// then translate.
+struct Transform {
+    Vec3f scale{1.0f};
+    Vec3f rotateDeg{0.0f};
+    Vec3f translate{0.0f};
+    Vec3f Apply(const Vec3f& p) const;
+};
+void ApplyTransform(TriangleMesh& mesh, const Transform& t);
+
+// The volume enclosed by a closed mesh, positive when its triangles face outwards (counter-
+// clockwise seen from outside); for an open mesh, the signed volume of the cone it spans with the
+// origin. Summed in double precision.
+double SignedVolume(const TriangleMesh& mesh);
+
+// Built-in shapes. -------------------------------------------------------------------------------
+
+// A (p, q) torus knot tube. Default: 144 x 10 segments = 2880 triangles, like the paper's knot;
+// the knot curve has radius ~ (R + r) = 1.5, so it fits in about [-1.5, 1.5]^2 x [-0.5, 0.5]
+// before the tube is added.
+struct TorusKnotParams {
+    int p = 2, q = 3;
+    float majorRadius = 1.0f;  // R of the torus the curve winds around
+    float minorRadius = 0.5f;  // r of that torus
+    float tubeRadius = 0.18f;  // thickness of the tube
+    int segments = 144;        // along the curve
+    int sides = 10;            // around the tube
+};
+TriangleMesh TorusKnot(const TorusKnotParams& params = {});
+
+// The published Cornell box (walls, floor, ceiling, short and tall block) in its own millimetre
+// units, x in [0, 556], y up in [0, 548.8], z in [0, 559.2], open towards -z where the camera
+// stands. The ceiling light is returned separately (its front faces down).
+struct CornellBox {
+    TriangleMesh floor, ceiling, backWall, leftWall /*red, x = 556*/, rightWall /*green, x = 0*/;
+    TriangleMesh shortBlock, tallBlock;
+    TriangleMesh light;
+};
+CornellBox CornellBoxGeometry();
+// Every part of the Cornell box but the light, as one mesh.
+TriangleMesh CornellBoxShell();
+
+// Unit quad in the xz plane, [-0.5, 0.5]^2 at y = 0, front facing +y.
+TriangleMesh Quad();
+// Unit cube [-0.5, 0.5]^3, fronts facing out; `subdivisions` per edge (>= 1).
+TriangleMesh Cube(int subdivisions = 1);
+// UV sphere of radius 1, fronts facing out.
+TriangleMesh UvSphere(int stacks = 32, int slices = 64);
+
+}  // namespace sphocc

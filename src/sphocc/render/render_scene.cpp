@@ -1,0 +1,368 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// RenderScene construction (Embree scene, materials, emitter distribution), camera rays and
+// emitter sampling.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include <sphocc/core/log.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/simd/simd.h>
+
+namespace sphocc {
+
+namespace {
+// Emitter triangles up to which EmitterPattern::Sample finds the samples' bins eight at a time.
+[[maybe_unused]] constexpr size_t kVectorBins = 8;
+}  // namespace
+
+namespace {
+
+std::string ObjectWhere(const Scene& scene, size_t i) {
+    std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
+    where += ": objects[" + std::to_string(i) + "]";
+    if (!scene.objects[i].name.empty()) where += " (\"" + scene.objects[i].name + "\")";
+    return where;
+}
+
+bool InUnitRange(const Vec3f& v) {
+    return IsFinite(v) && v.x >= 0 && v.y >= 0 && v.z >= 0 && v.x <= 1 && v.y <= 1 && v.z <= 1;
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
+    // Validate what the renderer relies on.
+    if (scene.objects.empty()) {
+        return MakeError(scene.file.empty() ? "scene" : scene.file.string(),
+                         "the scene has no objects");
+    }
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& o = scene.objects[i];
+        if (o.mesh.triangles.empty())
+            return MakeError(ObjectWhere(scene, i), "mesh has no triangles");
+        if (!InUnitRange(o.albedo)) {
+            return MakeError(ObjectWhere(scene, i), "albedo must be three numbers in [0, 1]");
+        }
+        if (!IsFinite(o.emission) || o.emission.x < 0 || o.emission.y < 0 || o.emission.z < 0) {
+            return MakeError(ObjectWhere(scene, i), "emission must be three finite numbers >= 0");
+        }
+        for (const Vec3f& p : o.mesh.positions) {
+            if (!IsFinite(p))
+                return MakeError(ObjectWhere(scene, i), "mesh has a non-finite vertex");
+        }
+    }
+
+    // Embree scene, geomId = object index.
+    std::vector<const TriangleMesh*> meshPtrs;
+    meshPtrs.reserve(scene.objects.size());
+    for (const SceneObject& o : scene.objects) meshPtrs.push_back(&o.mesh);
+    SPHOCC_TRY(ExactScene exact, ExactScene::Build(meshPtrs, BuildQuality::High));
+
+    std::shared_ptr<RenderScene> rs(new RenderScene(std::move(exact)));
+    rs->meshes_.reserve(scene.objects.size());
+    for (const SceneObject& o : scene.objects) {
+        rs->meshes_.push_back(o.mesh);
+        rs->materials_.push_back({o.albedo, o.emission, o.IsEmitter()});
+        rs->bounds_.Extend(o.mesh.Bounds());
+    }
+    rs->scale_ = std::max(Length(rs->bounds_.Diagonal()), 1e-20f);
+    rs->offset_ = RenderScene::kOffsetRelative * rs->scale_;
+
+    // Emitter triangles, weighted by area x radiance (mean of RGB).
+    std::vector<double> weights;
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& o = scene.objects[i];
+        if (!o.IsEmitter()) continue;
+        for (size_t t = 0; t < o.mesh.triangles.size(); ++t) {
+            const auto& tri = o.mesh.triangles[t];
+            Vec3f p0 = o.mesh.positions[tri[0]];
+            Vec3f e1 = o.mesh.positions[tri[1]] - p0;
+            Vec3f e2 = o.mesh.positions[tri[2]] - p0;
+            Vec3f ng = Cross(e1, e2);
+            float len = Length(ng);
+            if (!(len > 0)) continue;
+            EmitterTriangle et{uint32_t(i), uint32_t(t), p0,         e1,
+                               e2,          ng / len,    0.5f * len, o.emission};
+            rs->emitters_.push_back(et);
+            weights.push_back(double(et.area) * EmitterWeight(o.emission));
+            rs->emittedPower_ += Vec3d(o.emission) * (double(et.area) * kPiD);
+        }
+    }
+    rs->emitterDist_ = Distribution1D(weights);
+    rs->weightTotal_ = rs->emitterDist_.Total();
+    if (rs->emitters_.empty())
+        LogWarning("%s: the scene has no emitters; the image will be black",
+                   scene.file.empty() ? "scene" : scene.file.c_str());
+    return std::shared_ptr<const RenderScene>(std::move(rs));
+}
+
+const ExactScene& GetExactScene(const RenderScene& rs) { return rs.Exact(); }
+
+EmitterSample RenderScene::SampleEmitter(double u, float u2) const {
+    double remapped = 0;
+    size_t i = emitterDist_.Sample(u, &remapped);
+    const EmitterTriangle& et = emitters_[i];
+    Vec2f b = SampleUniformTriangle(float(remapped), u2);
+    // p = b0 p0 + b1 p1 + b2 p2 with p1 = p0 + e1, p2 = p0 + e2.
+    float b2 = 1.0f - b.x - b.y;
+    EmitterSample s;
+    s.p = et.p0 + et.e1 * b.y + et.e2 * b2;
+    s.n = et.normal;
+    // pdf(area) = weight(radiance) / weightTotal: the triangle's area cancels.
+    s.radianceOverPdf = et.radiance * float(weightTotal_ / EmitterWeight(et.radiance));
+    return s;
+}
+
+bool RenderScene::Trace(const Vec3f& org, const Vec3f& dir, SurfaceHit* hit) const {
+    RayHit h = exact_.Intersect(org, dir, 0.0f, std::numeric_limits<float>::infinity());
+    if (!h.Hit()) return false;
+    const TriangleMesh& mesh = meshes_[h.geomId];
+    const auto& tri = mesh.triangles[h.primId];
+    // Rebuild the point from barycentrics: more accurate than org + t dir far from the origin.
+    const Vec3f& p0 = mesh.positions[tri[0]];
+    const Vec3f& p1 = mesh.positions[tri[1]];
+    const Vec3f& p2 = mesh.positions[tri[2]];
+    hit->p = p0 * (1.0f - h.u - h.v) + p1 * h.u + p2 * h.v;
+    Vec3f ng = Cross(p1 - p0, p2 - p0);
+    float len = Length(ng);
+    hit->ng = len > 0 ? ng / len : Normalize(-dir);
+    hit->object = h.geomId;
+    return true;
+}
+
+std::vector<uint32_t> RenderScene::PixelObjects(const Camera& camera, bool interiorOnly) const {
+    CameraRays rays(camera);
+    std::vector<uint32_t> ids(size_t(camera.width) * camera.height, kNoObject);
+    for (int y = 0; y < camera.height; ++y) {
+        for (int x = 0; x < camera.width; ++x) {
+            SurfaceHit centre;
+            if (!Trace(rays.Origin(), rays.Direction(x + 0.5f, y + 0.5f), &centre)) continue;
+            uint32_t id = centre.object;
+            if (interiorOnly) {
+                for (int c = 0; c < 4 && id != kNoObject; ++c) {
+                    SurfaceHit corner;
+                    const bool same =
+                        Trace(rays.Origin(),
+                              rays.Direction(float(x + (c & 1)), float(y + (c >> 1))), &corner) &&
+                        corner.object == id && std::abs(Dot(corner.ng, centre.ng)) >= kInteriorCos;
+                    if (!same) id = kNoObject;
+                }
+            }
+            ids[size_t(y) * camera.width + x] = id;
+        }
+    }
+    return ids;
+}
+
+CameraRays::CameraRays(const Camera& camera)
+    : origin_(camera.position), width_(camera.width), height_(camera.height) {
+    forward_ = Normalize(camera.lookAt - camera.position);
+    right_ = Normalize(Cross(forward_, camera.up));
+    up_ = Cross(right_, forward_);
+    tanHalfY_ = std::tan(0.5f * camera.fovYDeg * kPi / 180.0f);
+    aspect_ = float(camera.width) / float(camera.height);
+}
+
+Vec3f CameraRays::Direction(float x, float y) const {
+    float sx = (2.0f * x / float(width_) - 1.0f) * tanHalfY_ * aspect_;
+    float sy = (1.0f - 2.0f * y / float(height_)) * tanHalfY_;
+    return forward_ + right_ * sx + up_ * sy;
+}
+
+void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
+                              CacheLineVector<EmitterSample>& out,
+                              CacheLineVector<uint32_t>& perm) {
+    out.clear();
+    if (n <= 0 || !rs.HasEmitters()) return;
+    perm.resize(size_t(n));
+    for (int i = 0; i < n; ++i) perm[i] = uint32_t(i);
+    for (int i = n - 1; i > 0; --i) std::swap(perm[i], perm[rng.UniformInt(uint32_t(i + 1))]);
+    double invN = 1.0 / n;
+    for (int i = 0; i < n; ++i) {
+        double u = (i + rng.UniformD()) * invN;
+        float u2 = float((perm[i] + rng.UniformD()) * invN);
+        out.push_back(
+            rs.SampleEmitter(std::min(u, 0x1.fffffffffffffp-1), std::min(u2, 0x1.fffffep-1f)));
+    }
+}
+
+void LightArrays::Resize(size_t count) {
+    n = count;
+    const size_t room = (count + kNativeWidth - 1) / kNativeWidth * kNativeWidth + kNativeWidth;
+    for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &wx, &wy, &wz, &remapped}) {
+        if (a->size() != room) a->resize(room);
+    }
+    if (triangle.size() != room) triangle.resize(room);
+    ClearPadding();
+}
+
+void LightArrays::ClearPadding() {
+    for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &wx, &wy, &wz})
+        std::fill(a->begin() + ptrdiff_t(n), a->end(), 0.0f);
+}
+
+int LatticeGenerator(int n) {
+    if (n <= 2) return 1;
+    const int centre = int(std::lround(n / 1.6180339887498949));
+    int best = 1;
+    int64_t bestD2 = -1;
+    for (int g = std::max(1, centre - 16); g <= std::min(n - 1, centre + 16); ++g) {
+        if (std::gcd(g, n) != 1) continue;
+        // Squared minimum distance, in units of 1/n, over the lattice points i = 1..n-1.
+        int64_t d2 = std::numeric_limits<int64_t>::max();
+        for (int64_t i = 1; i < n; ++i) {
+            const int64_t a = std::min<int64_t>(i, n - i);
+            const int64_t bRaw = (i * g) % n, b = std::min<int64_t>(bRaw, n - bRaw);
+            d2 = std::min(d2, a * a + b * b);
+        }
+        if (d2 > bestD2) bestD2 = d2, best = g;
+    }
+    return best;
+}
+
+EmitterPattern::EmitterPattern(const RenderScene& rs, int n) : rs_(&rs), n_(std::max(0, n)) {
+    if (n_ == 0 || !rs.HasEmitters()) {
+        n_ = 0;
+        return;
+    }
+    g_ = LatticeGenerator(n_);
+    vBase_.resize(size_t(n_) + kNativeWidth);  // slack: vector loads past the end
+    const float invNf = 1.0f / float(n_);
+    for (int i = 0; i < n_; ++i) vBase_[size_t(i)] = (float((int64_t(i) * g_) % n_) + 0.5f) * invNf;
+    // The CDF of Distribution1D over the same weights (PrepareScene), with the remapping factor.
+    const auto emitters = rs.Emitters();
+    cdf_.assign(emitters.size() + 1, 0.0);
+    for (size_t t = 0; t < emitters.size(); ++t) {
+        const EmitterTriangle& et = emitters[t];
+        cdf_[t + 1] = cdf_[t] + std::max(0.0, double(et.area) * EmitterWeight(et.radiance));
+        weight_.push_back(et.radiance *
+                          float(rs.EmitterWeightTotal() / EmitterWeight(et.radiance)));
+    }
+    for (size_t t = 0; t < emitters.size(); ++t) {
+        const double w = cdf_[t + 1] - cdf_[t];
+        invWidth_.push_back(w > 0 ? 1.0 / w : 0.0);
+    }
+}
+
+void EmitterPattern::Points(double s, float t, std::vector<std::pair<double, float>>& uv) const {
+    uv.resize(size_t(n_));
+    const double invN = 1.0 / n_;
+    const float* vBase = vBase_.data();
+    for (int i = 0; i < n_; ++i) {
+        double u = (i + 0.5) * invN + s;
+        if (u >= 1.0) u -= 1.0;
+        float v = vBase[i] + t;
+        if (v >= 1.0f) v -= 1.0f;
+        uv[size_t(i)] = {std::min(u, 0x1.fffffffffffffp-1), std::min(v, 0x1.fffffep-1f)};
+    }
+}
+
+void EmitterPattern::Sample(Rng& rng, LightArrays& out) const {
+    constexpr int W = kNativeWidth;
+    using vf = vfloat<W>;
+    out.Resize(size_t(n_));
+    if (n_ == 0) return;
+    const double s = rng.UniformD();
+    const float t = rng.Uniform();
+    const double invN = 1.0 / n_;
+    const float* vBase = vBase_.data();
+    const auto emitters = rs_->Emitters();
+    const double total = cdf_.back();
+    const size_t last = emitters.size() - 1;
+
+    // Pass 1 (scalar, double): the triangle whose CDF bin holds u_i x total (zero-weight bins
+    // skipped), walking on from the previous sample's and back to the start after the one wrap of
+    // the shifted u_i, and u_i remapped into that bin.
+    float* remapped = out.remapped.data();
+    uint32_t* triangle = out.triangle.data();
+    int i0 = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    // Few emitter triangles (an area light): eight samples at a time, the same double arithmetic.
+    // Walking on from the previous sample's bin ends where counting from 0 would (the targets
+    // increase within a run and the CDF does not decrease), so the bin is the number of
+    // boundaries cdf[t + 1] <= target, t < last, and its start and 1 / width are those of the
+    // last boundary passed. Stores run up to 7 lanes past n_ (the arrays have a vector of slack).
+    if (last <= kVectorBins) {
+        const __m512d invNv = _mm512_set1_pd(invN), sv = _mm512_set1_pd(s);
+        const __m512d half = _mm512_set1_pd(0.5), oneD = _mm512_set1_pd(1.0);
+        const __m512d uMax = _mm512_set1_pd(0x1.fffffffffffffp-1), totalV = _mm512_set1_pd(total);
+        const __m256 rMax = _mm256_set1_ps(0x1.fffffep-1f);
+        const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+                      one32 = _mm256_set1_epi32(1);
+        for (; i0 < n_; i0 += 8) {
+            const __m256i iv = _mm256_add_epi32(_mm256_set1_epi32(i0), lane);
+            __m512d u = _mm512_add_pd(
+                _mm512_mul_pd(_mm512_add_pd(_mm512_cvtepi32_pd(iv), half), invNv), sv);
+            u = _mm512_mask_sub_pd(u, _mm512_cmp_pd_mask(u, oneD, _CMP_GE_OQ), u, oneD);
+            u = _mm512_min_pd(uMax, u);  // std::min(u, uMax)
+            const __m512d target = _mm512_mul_pd(u, totalV);
+            __m512d lo = _mm512_set1_pd(cdf_[0]), iw = _mm512_set1_pd(invWidth_[0]);
+            __m256i tv = _mm256_setzero_si256();
+            for (size_t b = 0; b < last; ++b) {
+                const __m512d c = _mm512_set1_pd(cdf_[b + 1]);
+                const __mmask8 pass = _mm512_cmp_pd_mask(c, target, _CMP_LE_OQ);
+                lo = _mm512_mask_mov_pd(lo, pass, c);
+                iw = _mm512_mask_mov_pd(iw, pass, _mm512_set1_pd(invWidth_[b + 1]));
+                tv = _mm256_mask_add_epi32(tv, pass, tv, one32);
+            }
+            const __m256 r = _mm512_cvtpd_ps(_mm512_mul_pd(_mm512_sub_pd(target, lo), iw));
+            _mm256_storeu_ps(remapped + i0, _mm256_min_ps(rMax, r));  // std::min(r, rMax)
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(triangle + i0), tv);
+        }
+    }
+#endif
+    size_t tri = 0;
+    double prevU = -1.0;
+    for (int i = i0; i < n_; ++i) {
+        double u = (i + 0.5) * invN + s;
+        if (u >= 1.0) u -= 1.0;
+        u = std::min(u, 0x1.fffffffffffffp-1);
+        const double target = u * total;
+        if (u < prevU) tri = 0;
+        prevU = u;
+        while (tri < last && cdf_[tri + 1] <= target) ++tri;
+        remapped[i] = std::min(float((target - cdf_[tri]) * invWidth_[tri]), 0x1.fffffep-1f);
+        triangle[i] = uint32_t(tri);
+    }
+
+    // Pass 2 (SIMD), run by run of samples on one triangle: the point in it as SampleEmitter
+    // (barycentrics (1 - sqrt(r), v sqrt(r)) of SampleUniformTriangle, p = p0 + e1 b1 + e2 b2).
+    // Vector stores run up to W - 1 lanes past a run's end; the next run (or ClearPadding)
+    // overwrites them.
+    const vf one(1.0f), vMax(0x1.fffffep-1f), tV(t);
+    for (int a = 0; a < n_;) {
+        int b = a + 1;
+        while (b < n_ && triangle[b] == triangle[a]) ++b;
+        const EmitterTriangle& et = emitters[triangle[a]];
+        const Vec3f& w = weight_[triangle[a]];
+        const vf p0x(et.p0.x), p0y(et.p0.y), p0z(et.p0.z);
+        const vf e1x(et.e1.x), e1y(et.e1.y), e1z(et.e1.z);
+        const vf e2x(et.e2.x), e2y(et.e2.y), e2z(et.e2.z);
+        const vf nx(et.normal.x), ny(et.normal.y), nz(et.normal.z), wx(w.x), wy(w.y), wz(w.z);
+        for (int i = a; i < b; i += W) {
+            vf v = vf::LoadU(&vBase[i]) + tV;  // lanes past n_ are unused
+            v = Min(Select(v >= one, v - one, v), vMax);
+            const vf su = Sqrt(vf::LoadU(&remapped[i]));
+            const vf b1 = v * su;
+            const vf b2 = (one - (one - su)) - b1;  // 1 - b0 - b1
+            Fma(e2x, b2, Fma(e1x, b1, p0x)).StoreU(&out.px[i]);
+            Fma(e2y, b2, Fma(e1y, b1, p0y)).StoreU(&out.py[i]);
+            Fma(e2z, b2, Fma(e1z, b1, p0z)).StoreU(&out.pz[i]);
+            nx.StoreU(&out.nx[i]);
+            ny.StoreU(&out.ny[i]);
+            nz.StoreU(&out.nz[i]);
+            wx.StoreU(&out.wx[i]);
+            wy.StoreU(&out.wy[i]);
+            wz.StoreU(&out.wz[i]);
+        }
+        a = b;
+    }
+    out.ClearPadding();
+}
+
+}  // namespace sphocc

@@ -1,0 +1,672 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The scene parser behind scene_json.h: strict JSON reading with field paths in every error.
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <sphocc/core/file.h>
+#include <sphocc/image/image_io.h>
+#include <sphocc/scene/scene_json.h>
+
+namespace sphocc {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Thrown inside the parser only, caught by ParseScene: `path` is the JSON field path.
+struct FieldError {
+    std::string path;
+    std::string what;
+};
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+    throw FieldError{path, what};
+}
+
+std::string Join(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+}
+std::string Index(const std::string& parent, size_t i) {
+    return parent + "[" + std::to_string(i) + "]";
+}
+
+std::string TypeName(const json& v) {
+    switch (v.type()) {
+        case json::value_t::null:
+            return "null";
+        case json::value_t::object:
+            return "an object";
+        case json::value_t::array:
+            return "an array";
+        case json::value_t::string:
+            return "a string";
+        case json::value_t::boolean:
+            return "a boolean";
+        case json::value_t::number_integer:
+        case json::value_t::number_unsigned:
+            return "an integer";
+        case json::value_t::number_float:
+            return "a number";
+        default:
+            return "an unsupported value";
+    }
+}
+
+std::string Num(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.9g", v);
+    return buf;
+}
+
+// Duplicate keys and nesting depth, checked while nlohmann parses (it keeps the last duplicate
+// silently and would build arbitrarily deep documents).
+class ParseWatcher {
+  public:
+    bool operator()(int depth, json::parse_event_t event, json& parsed) {
+        switch (event) {
+            case json::parse_event_t::object_start:
+            case json::parse_event_t::array_start:
+                CountElement();
+                frames_.push_back({event == json::parse_event_t::array_start, 0, {}, {}});
+                if (int(frames_.size()) > kMaxSceneJsonDepth) {
+                    Fail(Path(), "JSON nested deeper than the limit of " +
+                                     std::to_string(kMaxSceneJsonDepth) + " levels");
+                }
+                break;
+            case json::parse_event_t::object_end:
+            case json::parse_event_t::array_end:
+                if (!frames_.empty()) frames_.pop_back();
+                break;
+            case json::parse_event_t::key: {
+                Frame& top = frames_.back();
+                std::string key = parsed.get<std::string>();
+                if (!top.keys.insert(key).second) Fail(Join(Path(), key), "duplicate key");
+                top.key = key;
+                break;
+            }
+            case json::parse_event_t::value:
+                CountElement();
+                break;
+        }
+        return true;
+    }
+
+  private:
+    struct Frame {
+        bool array;
+        size_t next;
+        std::string key;
+        std::set<std::string> keys;
+    };
+    void CountElement() {
+        if (!frames_.empty() && frames_.back().array) ++frames_.back().next;
+    }
+    // The path of the value being parsed in the innermost open container.
+    std::string Path() const {
+        std::string path;
+        for (size_t i = 0; i + 1 < frames_.size(); ++i) {
+            const Frame& f = frames_[i];
+            path = f.array ? Index(path, f.next - 1) : Join(path, f.key);
+        }
+        return path;
+    }
+    std::vector<Frame> frames_;
+};
+
+// Field readers: each checks the type and range and names the field path when it fails.
+void CheckKeys(const json& obj, const std::string& path,
+               std::initializer_list<const char*> allowed) {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+        bool known = std::any_of(allowed.begin(), allowed.end(),
+                                 [&](const char* k) { return it.key() == k; });
+        if (!known) {
+            std::string list;
+            for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
+            Fail(Join(path, it.key()), "unknown key (expected one of: " + list + ")");
+        }
+    }
+}
+
+const json& Object(const json& v, const std::string& path) {
+    if (!v.is_object()) Fail(path, "expected an object, got " + TypeName(v));
+    return v;
+}
+
+const json* Find(const json& obj, const char* key) {
+    auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+}
+
+double Number(const json& v, const std::string& path, double lo, double hi) {
+    if (!v.is_number()) Fail(path, "expected a number, got " + TypeName(v));
+    double x = v.get<double>();
+    if (!std::isfinite(x)) Fail(path, "expected a finite number");
+    if (x < lo || x > hi)
+        Fail(path, Num(x) + " is outside the allowed range [" + Num(lo) + ", " + Num(hi) + "]");
+    return x;
+}
+
+long long Integer(const json& v, const std::string& path, long long lo, long long hi) {
+    if (!v.is_number()) Fail(path, "expected an integer, got " + TypeName(v));
+    long long x;
+    if (v.is_number_unsigned()) {
+        uint64_t u = v.get<uint64_t>();
+        if (u > uint64_t(hi)) {
+            Fail(path, std::to_string(u) + " exceeds the limit of " + std::to_string(hi));
+        }
+        x = (long long)u;
+    } else if (v.is_number_integer()) {
+        x = v.get<long long>();
+    } else {
+        double d = v.get<double>();
+        if (!std::isfinite(d) || d != std::floor(d))
+            Fail(path, "expected an integer, got " + Num(d));
+        if (d > double(hi)) Fail(path, Num(d) + " exceeds the limit of " + std::to_string(hi));
+        if (d < double(lo)) Fail(path, Num(d) + " is below the minimum of " + std::to_string(lo));
+        x = (long long)d;
+    }
+    if (x > hi) Fail(path, std::to_string(x) + " exceeds the limit of " + std::to_string(hi));
+    if (x < lo) Fail(path, std::to_string(x) + " is below the minimum of " + std::to_string(lo));
+    return x;
+}
+
+uint64_t Seed(const json& v, const std::string& path) {
+    if (v.is_number_unsigned()) return v.get<uint64_t>();
+    if (v.is_number_integer() && v.get<long long>() >= 0) return uint64_t(v.get<long long>());
+    if (v.is_number_integer()) Fail(path, "expected a non-negative integer");
+    if (v.is_number_float()) {
+        double d = v.get<double>();
+        if (std::isfinite(d) && d >= 0 && d == std::floor(d) && d < 0x1p53) return uint64_t(d);
+    }
+    Fail(path, "expected a non-negative integer, got " + TypeName(v));
+}
+
+bool Bool(const json& v, const std::string& path) {
+    if (!v.is_boolean()) Fail(path, "expected true or false, got " + TypeName(v));
+    return v.get<bool>();
+}
+
+std::string String(const json& v, const std::string& path) {
+    if (!v.is_string()) Fail(path, "expected a string, got " + TypeName(v));
+    std::string s = v.get<std::string>();
+    if (s.empty()) Fail(path, "must not be empty");
+    if (s.find('\0') != std::string::npos) Fail(path, "must not contain NUL characters");
+    return s;
+}
+
+Vec3f Vec3(const json& v, const std::string& path, double lo, double hi) {
+    if (!v.is_array() || v.size() != 3) {
+        Fail(path, "expected an array of 3 numbers, got " +
+                       (v.is_array() ? "an array of " + std::to_string(v.size()) : TypeName(v)));
+    }
+    Vec3f out;
+    for (int i = 0; i < 3; ++i) out[i] = float(Number(v[i], Index(path, i), lo, hi));
+    return out;
+}
+
+// A number s (meaning [s, s, s]) or an array of 3 numbers.
+Vec3f Vec3OrScalar(const json& v, const std::string& path, double lo, double hi) {
+    if (v.is_number()) return Vec3f(float(Number(v, path, lo, hi)));
+    if (!v.is_array() || v.size() != 3) {
+        Fail(path, "expected a number or an array of 3 numbers, got " +
+                       (v.is_array() ? "an array of " + std::to_string(v.size()) : TypeName(v)));
+    }
+    return Vec3(v, path, lo, hi);
+}
+
+// Coordinates: finite and within +-1e9 (so that products in the renderer stay finite in float).
+constexpr double kMaxCoordinate = 1e9;
+
+fs::path ResolvePath(const std::string& name, const fs::path& base) {
+    fs::path p(name);
+    if (p.is_relative()) p = base / p;
+    return p.lexically_normal();
+}
+
+// Reading the document ----------------------------------------------------------------------------
+
+class SceneReader {
+  public:
+    SceneReader(const fs::path& file) : file_(file) {
+        base_ = file.parent_path();
+        if (base_.empty()) base_ = ".";
+    }
+
+    Scene Read(const json& root) {
+        Object(root, "(top level)");
+        CheckKeys(root, "", {"format", "version", "description", "camera", "objects", "render"});
+        if (const json* f = Find(root, "format")) {
+            std::string format = String(*f, "format");
+            if (format != kSceneFormatName) {
+                Fail("format",
+                     "expected \"" + std::string(kSceneFormatName) + "\", got \"" + format + "\"");
+            }
+        }
+        if (const json* v = Find(root, "version")) {
+            long long version = Integer(*v, "version", 1, std::numeric_limits<int>::max());
+            if (version > kSceneFormatVersion) {
+                Fail("version", "version " + std::to_string(version) +
+                                    " is newer than this sphocc reads (up to " +
+                                    std::to_string(kSceneFormatVersion) + ")");
+            }
+        }
+        if (const json* d = Find(root, "description")) {
+            if (!d->is_string()) Fail("description", "expected a string, got " + TypeName(*d));
+        }
+        Scene scene;
+        scene.file = file_;
+        const json* camera = Find(root, "camera");
+        if (!camera) Fail("camera", "missing (every scene needs a camera)");
+        scene.camera = ReadCamera(*camera, "camera");
+        const json* objects = Find(root, "objects");
+        if (!objects) Fail("objects", "missing (every scene needs objects)");
+        ReadObjects(*objects, "objects", scene);
+        if (const json* render = Find(root, "render")) {
+            scene.render = ReadRender(*render, "render");
+        }
+        return scene;
+    }
+
+  private:
+    Camera ReadCamera(const json& v, const std::string& path) {
+        Object(v, path);
+        CheckKeys(v, path, {"position", "look_at", "up", "fov_y_deg", "width", "height"});
+        Camera c;
+        const json* position = Find(v, "position");
+        const json* lookAt = Find(v, "look_at");
+        if (!position) Fail(Join(path, "position"), "missing");
+        if (!lookAt) Fail(Join(path, "look_at"), "missing");
+        c.position = Vec3(*position, Join(path, "position"), -kMaxCoordinate, kMaxCoordinate);
+        c.lookAt = Vec3(*lookAt, Join(path, "look_at"), -kMaxCoordinate, kMaxCoordinate);
+        if (const json* up = Find(v, "up")) {
+            c.up = Vec3(*up, Join(path, "up"), -kMaxCoordinate, kMaxCoordinate);
+        }
+        if (const json* fov = Find(v, "fov_y_deg")) {
+            c.fovYDeg = float(Number(*fov, Join(path, "fov_y_deg"), 0.001, 179.0));
+        }
+        if (const json* w = Find(v, "width")) {
+            c.width = int(Integer(*w, Join(path, "width"), 1, kMaxImageSide));
+        }
+        if (const json* h = Find(v, "height")) {
+            c.height = int(Integer(*h, Join(path, "height"), 1, kMaxImageSide));
+        }
+        Vec3d forward = Vec3d(c.lookAt) - Vec3d(c.position);
+        if (Length(forward) == 0.0) Fail(Join(path, "look_at"), "is the same point as position");
+        Vec3d up(c.up);
+        if (Length(up) == 0.0) Fail(Join(path, "up"), "must not be the zero vector");
+        if (Length(Cross(Normalize(forward), Normalize(up))) < 1e-6) {
+            Fail(Join(path, "up"), "is parallel to the viewing direction (look_at - position)");
+        }
+        Status size = CheckImageSize(c.width, c.height, "");
+        if (!size) Fail(path, size.error().what);
+        return c;
+    }
+
+    RenderSettings ReadRender(const json& v, const std::string& path) {
+        Object(v, path);
+        CheckKeys(v, path, {"photons", "light_samples", "spp", "seed", "clamp", "max_bounces"});
+        RenderSettings r;
+        if (const json* x = Find(v, "photons")) {
+            r.photons = int(Integer(*x, Join(path, "photons"), 0, kMaxPhotons));
+        }
+        if (const json* x = Find(v, "light_samples")) {
+            r.lightSamples = int(Integer(*x, Join(path, "light_samples"), 0, kMaxLightSamples));
+        }
+        if (const json* x = Find(v, "spp")) r.spp = int(Integer(*x, Join(path, "spp"), 1, kMaxSpp));
+        if (const json* x = Find(v, "seed")) r.seed = Seed(*x, Join(path, "seed"));
+        if (const json* x = Find(v, "clamp")) {
+            // A number > 0, 0 for the scene-derived default, or "none" to disable clamping.
+            if (x->is_string() && x->get<std::string>() == "none") {
+                r.clamp = std::numeric_limits<float>::infinity();
+            } else if (x->is_string()) {
+                Fail(Join(path, "clamp"), "expected a number or \"none\"");
+            } else {
+                r.clamp = float(Number(*x, Join(path, "clamp"), 0.0, 1e30));
+            }
+        }
+        if (const json* x = Find(v, "max_bounces")) {
+            r.maxBounces = int(Integer(*x, Join(path, "max_bounces"), 1, kMaxBouncesLimit));
+        }
+        return r;
+    }
+
+    Transform ReadTransform(const json& v, const std::string& path) {
+        Object(v, path);
+        CheckKeys(v, path, {"scale", "rotate_deg", "translate"});
+        Transform t;
+        if (const json* s = Find(v, "scale")) {
+            const std::string p = Join(path, "scale");
+            // Positive only: a mirroring scale would flip which side of a light emits.
+            t.scale = Vec3OrScalar(*s, p, -1e30, 1e30);
+            for (int i = 0; i < 3; ++i) {
+                if (!(t.scale[i] >= 1e-6f && t.scale[i] <= 1e6f)) {
+                    Fail(p, "each scale factor must lie in [1e-06, 1e+06] (got " + Num(t.scale[i]) +
+                                ")");
+                }
+            }
+        }
+        if (const json* r = Find(v, "rotate_deg")) {
+            t.rotateDeg = Vec3(*r, Join(path, "rotate_deg"), -36000.0, 36000.0);
+        }
+        if (const json* tr = Find(v, "translate")) {
+            t.translate = Vec3(*tr, Join(path, "translate"), -kMaxCoordinate, kMaxCoordinate);
+        }
+        return t;
+    }
+
+    // One named mesh of a (possibly multi-part) object, in object coordinates.
+    struct Part {
+        std::string suffix;  // "" or "/floor", ...
+        TriangleMesh mesh;
+        Vec3f albedo;
+        bool emitter;
+    };
+
+    std::vector<Part> ReadBuiltin(const std::string& kind, const json* params,
+                                  const std::string& path, const std::string& paramsPath) {
+        static const json kEmpty = json::object();
+        const json& p = params ? Object(*params, paramsPath) : kEmpty;
+        auto get = [&](const char* key) { return Find(p, key); };
+        auto at = [&](const char* key) { return Join(paramsPath, key); };
+        std::vector<Part> parts;
+        if (kind == "torus_knot") {
+            CheckKeys(
+                p, paramsPath,
+                {"p", "q", "major_radius", "minor_radius", "tube_radius", "segments", "sides"});
+            TorusKnotParams k;
+            if (auto x = get("p")) k.p = int(Integer(*x, at("p"), 1, 100));
+            if (auto x = get("q")) k.q = int(Integer(*x, at("q"), 1, 100));
+            if (auto x = get("major_radius")) {
+                k.majorRadius = float(Number(*x, at("major_radius"), 1e-6, 1e6));
+            }
+            if (auto x = get("minor_radius")) {
+                k.minorRadius = float(Number(*x, at("minor_radius"), 0.0, 1e6));
+            }
+            if (auto x = get("tube_radius")) {
+                k.tubeRadius = float(Number(*x, at("tube_radius"), 1e-6, 1e6));
+            }
+            if (auto x = get("segments")) k.segments = int(Integer(*x, at("segments"), 3, 1000000));
+            if (auto x = get("sides")) k.sides = int(Integer(*x, at("sides"), 3, 10000));
+            if (2ll * k.segments * k.sides > kMaxBuiltinTriangles) {
+                Fail(paramsPath,
+                     "segments x sides x 2 = " + std::to_string(2ll * k.segments * k.sides) +
+                         " triangles exceeds the limit of " + std::to_string(kMaxBuiltinTriangles));
+            }
+            parts.push_back({"", TorusKnot(k), Vec3f(0.8f), false});
+        } else if (kind == "sphere") {
+            CheckKeys(p, paramsPath, {"stacks", "slices"});
+            int stacks = 32, slices = 64;
+            if (auto x = get("stacks")) stacks = int(Integer(*x, at("stacks"), 2, 100000));
+            if (auto x = get("slices")) slices = int(Integer(*x, at("slices"), 3, 100000));
+            if (2ll * stacks * slices > kMaxBuiltinTriangles) {
+                Fail(paramsPath, "stacks x slices x 2 = " + std::to_string(2ll * stacks * slices) +
+                                     " triangles exceeds the limit of " +
+                                     std::to_string(kMaxBuiltinTriangles));
+            }
+            parts.push_back({"", UvSphere(stacks, slices), Vec3f(0.8f), false});
+        } else if (kind == "cube") {
+            CheckKeys(p, paramsPath, {"subdivisions"});
+            int n = 1;
+            if (auto x = get("subdivisions")) n = int(Integer(*x, at("subdivisions"), 1, 1000));
+            parts.push_back({"", Cube(n), Vec3f(0.8f), false});
+        } else if (kind == "quad") {
+            CheckKeys(p, paramsPath, {});
+            parts.push_back({"", Quad(), Vec3f(0.8f), false});
+        } else if (kind == "cornell_box") {
+            CheckKeys(p, paramsPath, {"blocks", "light"});
+            bool blocks = true, light = true;
+            if (auto x = get("blocks")) blocks = Bool(*x, at("blocks"));
+            if (auto x = get("light")) light = Bool(*x, at("light"));
+            // RGB reflectances commonly derived from the published spectral data.
+            const Vec3f white(0.725f, 0.71f, 0.68f), red(0.63f, 0.065f, 0.05f),
+                green(0.14f, 0.45f, 0.091f);
+            CornellBox b = CornellBoxGeometry();
+            parts.push_back({"/floor", b.floor, white, false});
+            parts.push_back({"/ceiling", b.ceiling, white, false});
+            parts.push_back({"/back_wall", b.backWall, white, false});
+            parts.push_back({"/left_wall", b.leftWall, red, false});
+            parts.push_back({"/right_wall", b.rightWall, green, false});
+            if (blocks) {
+                parts.push_back({"/short_block", b.shortBlock, white, false});
+                parts.push_back({"/tall_block", b.tallBlock, white, false});
+            }
+            if (light) parts.push_back({"/light", b.light, Vec3f(0.78f), true});
+        } else {
+            Fail(path, "unknown built-in shape \"" + kind +
+                           "\" (expected one of: torus_knot, cornell_box, quad, cube, sphere)");
+        }
+        return parts;
+    }
+
+    void ReadObjects(const json& v, const std::string& path, Scene& scene) {
+        if (!v.is_array()) Fail(path, "expected an array of objects, got " + TypeName(v));
+        if (v.empty()) Fail(path, "must contain at least one object");
+        if (v.size() > size_t(kMaxSceneObjects)) {
+            Fail(path, std::to_string(v.size()) + " objects exceed the limit of " +
+                           std::to_string(kMaxSceneObjects));
+        }
+        std::map<std::string, std::string> names;  // name -> field path of its object
+        for (size_t i = 0; i < v.size(); ++i) {
+            const std::string op = Index(path, i);
+            const json& o = Object(v[i], op);
+            CheckKeys(o, op,
+                      {"name", "mesh", "builtin", "params", "transform", "albedo", "emission",
+                       "occluder", "spheres", "spheres_file"});
+            const json* mesh = Find(o, "mesh");
+            const json* builtin = Find(o, "builtin");
+            const json* params = Find(o, "params");
+            if (mesh && builtin) Fail(op, "give either \"mesh\" or \"builtin\", not both");
+            if (!mesh && !builtin) Fail(op, "needs a \"mesh\" file or a \"builtin\" shape");
+            if (mesh && params) {
+                Fail(Join(op, "params"), "is only for built-in shapes, not for \"mesh\" files");
+            }
+
+            // Geometry, in object coordinates.
+            std::vector<Part> parts;
+            std::string source, defaultName;
+            if (mesh) {
+                std::string name = String(*mesh, Join(op, "mesh"));
+                fs::path file = ResolvePath(name, base_);
+                Result<TriangleMesh> loaded = LoadMesh(file);
+                if (!loaded) Fail(Join(op, "mesh"), loaded.error().Message());
+                parts.push_back({"", std::move(loaded.value()), Vec3f(0.8f), false});
+                source = file.string();
+                defaultName = fs::path(name).stem().string();
+            } else {
+                std::string kind = String(*builtin, Join(op, "builtin"));
+                parts = ReadBuiltin(kind, params, Join(op, "builtin"), Join(op, "params"));
+                source = "builtin:" + kind + (params ? params->dump() : "");
+                defaultName = kind;
+            }
+            const bool multi = parts.size() > 1 || !parts[0].suffix.empty();
+
+            // Name: unique across the scene.
+            std::string name = defaultName + "#" + std::to_string(i);
+            if (const json* n = Find(o, "name")) name = String(*n, Join(op, "name"));
+
+            // Material.
+            std::optional<Vec3f> albedo, emission;
+            if (const json* a = Find(o, "albedo")) {
+                if (multi) {
+                    Fail(Join(op, "albedo"),
+                         "not allowed for cornell_box, whose parts have the published colours");
+                }
+                albedo = Vec3OrScalar(*a, Join(op, "albedo"), 0.0, 1.0);
+            }
+            if (const json* e = Find(o, "emission")) {
+                emission = Vec3OrScalar(*e, Join(op, "emission"), 0.0, 1e9);
+            }
+
+            // Occluder (paper section 4: exact, spheres or none).
+            OccluderMode occluder = OccluderMode::Exact;
+            if (const json* oc = Find(o, "occluder")) {
+                std::string mode = String(*oc, Join(op, "occluder"));
+                if (mode == "exact") {
+                    occluder = OccluderMode::Exact;
+                } else if (mode == "spheres") {
+                    occluder = OccluderMode::Spheres;
+                } else if (mode == "none") {
+                    occluder = OccluderMode::None;
+                } else {
+                    Fail(Join(op, "occluder"),
+                         "\"" + mode + "\" is not one of: exact, spheres, none");
+                }
+            }
+            std::optional<int> nSpheres;
+            if (const json* s = Find(o, "spheres")) {
+                nSpheres = int(Integer(*s, Join(op, "spheres"), 1, kMaxSpheresPerObject));
+            }
+            fs::path spheresFile;
+            if (const json* sf = Find(o, "spheres_file")) {
+                spheresFile = ResolvePath(String(*sf, Join(op, "spheres_file")), base_);
+                std::error_code ec;
+                if (!fs::exists(spheresFile, ec)) {
+                    Fail(Join(op, "spheres_file"), spheresFile.string() + ": no such file");
+                }
+                if (!fs::is_regular_file(spheresFile, ec)) {
+                    Fail(Join(op, "spheres_file"), spheresFile.string() + ": not a regular file");
+                }
+            }
+
+            Transform transform;
+            if (const json* t = Find(o, "transform")) {
+                transform = ReadTransform(*t, Join(op, "transform"));
+            }
+
+            for (Part& part : parts) {
+                SceneObject obj;
+                obj.name = name + part.suffix;
+                auto [it, fresh] = names.emplace(obj.name, op);
+                if (!fresh) {
+                    Fail(Join(op, "name"), "\"" + obj.name + "\" is already used by " + it->second);
+                }
+                obj.mesh = std::move(part.mesh);
+                ApplyTransform(obj.mesh, transform);
+                Status valid = ValidateMesh(obj.mesh, name + part.suffix);
+                if (!valid) {
+                    Fail(mesh ? Join(op, "mesh") : op,
+                         "after the transform: " + valid.error().Message());
+                }
+                obj.transform = transform;
+                obj.source = multi ? source + part.suffix : source;
+                obj.albedo = albedo.value_or(part.albedo);
+                if (multi) {
+                    // cornell_box: "emission" sets the ceiling light's radiance.
+                    obj.emission =
+                        part.emitter ? emission.value_or(Vec3f(17.0f, 12.0f, 4.0f)) : Vec3f(0.0f);
+                } else {
+                    obj.emission = emission.value_or(Vec3f(0.0f));
+                }
+                obj.occluder = occluder;
+                obj.nSpheres = nSpheres;
+                obj.spheresFile = spheresFile;
+                scene.objects.push_back(std::move(obj));
+            }
+        }
+        bool anyLight = std::any_of(scene.objects.begin(), scene.objects.end(),
+                                    [](const SceneObject& o) { return o.IsEmitter(); });
+        if (!anyLight) Fail(path, "no object emits light (give one an \"emission\")");
+    }
+
+    fs::path file_, base_;
+};
+
+// "[json.exception.parse_error.101] parse error at line 3, column 14: syntax error ..." ->
+// "syntax error ..." (the line and column go into `where`).
+std::string ParseErrorText(const std::string& what) {
+    std::string s = what;
+    size_t col = s.find("column ");
+    if (col != std::string::npos) {
+        size_t colon = s.find(": ", col);
+        if (colon != std::string::npos) s = s.substr(colon + 2);
+    } else if (s.rfind("[json.exception.", 0) == 0) {
+        size_t close = s.find("] ");
+        if (close != std::string::npos) s = s.substr(close + 2);
+    }
+    std::replace(s.begin(), s.end(), '\n', ' ');
+    return s;
+}
+
+}  // namespace
+
+Result<Scene> ParseScene(std::string_view text, const fs::path& file) {
+    const std::string where = file.empty() ? std::string("(scene)") : file.string();
+    if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+        return MakeError(where, "file is empty, expected a JSON scene description");
+    }
+    json root;
+    try {
+        ParseWatcher watcher;
+        root = json::parse(text.begin(), text.end(), std::ref(watcher));
+    } catch (const FieldError& e) {
+        return MakeError(where, e.path.empty() ? e.what : e.path + ": " + e.what);
+    } catch (const json::parse_error& e) {
+        // Line and column of the byte where parsing stopped.
+        size_t line = 1, column = 1;
+        size_t end = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+        for (size_t i = 0; i < end; ++i) {
+            if (text[i] == '\n') {
+                ++line;
+                column = 1;
+            } else {
+                ++column;
+            }
+        }
+        return MakeError(where + ":" + std::to_string(line) + ":" + std::to_string(column),
+                         "malformed JSON: " + ParseErrorText(e.what()));
+    } catch (const json::exception& e) {
+        return MakeError(where, "malformed JSON: " + ParseErrorText(e.what()));
+    }
+    try {
+        SceneReader reader(file);
+        Scene scene = reader.Read(root);
+        SPHOCC_TRY_STATUS(ValidateSceneSettings(scene, where));
+        return scene;
+    } catch (const FieldError& e) {
+        return MakeError(where, e.path.empty() ? e.what : e.path + ": " + e.what);
+    } catch (const json::exception& e) {
+        return MakeError(where, ParseErrorText(e.what()));
+    }
+}
+
+Result<Scene> LoadScene(const fs::path& file) {
+    SPHOCC_TRY(std::string text, ReadFile(file, kMaxSceneFileBytes));
+    return ParseScene(text, file);
+}
+
+Status ValidateSceneSettings(const Scene& scene, const std::string& where) {
+    const Camera& c = scene.camera;
+    Status size = CheckImageSize(c.width, c.height, "");
+    if (!size) return MakeError(where, "camera: " + size.error().what);
+    const RenderSettings& r = scene.render;
+    auto range = [&](const char* field, long long v, long long lo, long long hi) -> Status {
+        if (v < lo || v > hi) {
+            return MakeError(where, std::string("render.") + field + ": " + std::to_string(v) +
+                                        " is outside the allowed range [" + std::to_string(lo) +
+                                        ", " + std::to_string(hi) + "]");
+        }
+        return {};
+    };
+    SPHOCC_TRY_STATUS(range("photons", r.photons, 0, kMaxPhotons));
+    SPHOCC_TRY_STATUS(range("light_samples", r.lightSamples, 0, kMaxLightSamples));
+    SPHOCC_TRY_STATUS(range("spp", r.spp, 1, kMaxSpp));
+    SPHOCC_TRY_STATUS(range("max_bounces", r.maxBounces, 1, kMaxBouncesLimit));
+    if (std::isnan(r.clamp) || r.clamp < 0) {
+        return MakeError(where, "render.clamp: expected a number >= 0 or \"none\"");
+    }
+    if (r.photons == 0 && r.lightSamples == 0) {
+        return MakeError(where,
+                         "render: photons and light_samples are both 0, nothing would be lit");
+    }
+    return {};
+}
+
+}  // namespace sphocc

@@ -1,0 +1,235 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Sphere-set generation pipeline (paper section 3, steps 1-5).
+#include <cmath>
+#include <ctime>
+#include <string>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <sphocc/core/log.h>
+#include <sphocc/core/timer.h>
+#include <sphocc/delaunay/delaunay.h>
+#include <sphocc/math/rng.h>
+#include <sphocc/mesh/surface_sampling.h>
+#include <sphocc/spheres/sphere_set.h>
+
+namespace sphocc {
+
+SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d) {
+    Vec3d u = b - a, v = c - a, w = d - a;
+    double det = Dot(u, Cross(v, w));
+    Vec3d num = Cross(v, w) * LengthSquared(u) + Cross(w, u) * LengthSquared(v) +
+                Cross(u, v) * LengthSquared(w);
+    Vec3d offset = num / (2.0 * det);
+    return {a + offset, Length(offset)};
+}
+
+size_t DefaultSphereSamples(const TriangleMesh& mesh) {
+    return std::min<size_t>(kDefaultSphereSamples, DefaultSampleCount(mesh));
+}
+
+void ScaleRadii(std::vector<Sphere>& spheres, double factor) {
+    for (Sphere& s : spheres) s.radius = float(s.radius * factor);
+}
+
+std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const Vec3f> normals,
+                                  std::span<const std::array<uint32_t, 4>> tets,
+                                  const TriangleMesh& filterMesh, const SphereGenParams& params,
+                                  SphereGenStats* stats) {
+    enum Verdict : uint8_t { kRejected, kKept, kNonFinite, kOutsideBox, kProtruding, kOutside };
+    Bounds3f fb = filterMesh.Bounds();
+    Bounds3d box{Vec3d(fb.lower), Vec3d(fb.upper)};
+    TriangleBvh bvh(filterMesh);
+    std::vector<SphereD> spheres(tets.size());
+    std::vector<uint8_t> verdict(tets.size(), kRejected);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, tets.size(), 512), [&](const auto& range) {
+        for (size_t t = range.begin(); t < range.end(); ++t) {
+            const auto& tet = tets[t];
+            SphereD s =
+                Circumsphere(points[tet[0]], points[tet[1]], points[tet[2]], points[tet[3]]);
+            // Section 3.1: inner when the sphere's outward normal (p - c) and the surface
+            // normal n make an angle of at most pi/2 at all four nodes. A non-finite centre
+            // fails this comparison and is counted below.
+            bool inner = true;
+            for (int k = 0; k < 4 && inner; ++k) {
+                Vec3d n(normals[tet[k]]);
+                inner = Dot(n, points[tet[k]] - s.centre) >= 0;
+            }
+            if (!IsFinite(s.centre) || !std::isfinite(s.radius)) {
+                verdict[t] = kNonFinite;
+                continue;
+            }
+            if (!inner) continue;
+            spheres[t] = s;
+            // Filters, cheapest first (NOTES.md section 6).
+            const Vec3d& c = s.centre;
+            if (c.x < box.lower.x || c.y < box.lower.y || c.z < box.lower.z || c.x > box.upper.x ||
+                c.y > box.upper.y || c.z > box.upper.z) {
+                verdict[t] = kOutsideBox;
+                continue;
+            }
+            if (params.protrusion >= 0) {
+                double reach = (1.0 - params.protrusion) * s.radius;
+                if (bvh.AnyCloserThan(c, reach * reach)) {
+                    verdict[t] = kProtruding;
+                    continue;
+                }
+            }
+            if (params.insideTest && bvh.WindingNumber(c) < 0.5) {
+                verdict[t] = kOutside;
+                continue;
+            }
+            verdict[t] = kKept;
+        }
+    });
+    std::vector<SphereD> out;
+    SphereGenStats local;
+    for (size_t t = 0; t < tets.size(); ++t) {
+        switch (verdict[t]) {
+            case kKept:
+                out.push_back(spheres[t]);
+                break;
+            case kNonFinite:
+                local.nNonFinite++;
+                break;
+            case kOutsideBox:
+                local.nOutsideBox++;
+                break;
+            case kProtruding:
+                local.nProtruding++;
+                break;
+            case kOutside:
+                local.nOutside++;
+                break;
+            default:
+                break;
+        }
+        if (verdict[t] != kRejected && verdict[t] != kNonFinite) local.nNormalTest++;
+    }
+    if (stats) {
+        stats->nNormalTest = local.nNormalTest;
+        stats->nNonFinite = local.nNonFinite;
+        stats->nOutsideBox = local.nOutsideBox;
+        stats->nProtruding = local.nProtruding;
+        stats->nOutside = local.nOutside;
+        stats->nInitial = out.size();
+    }
+    return out;
+}
+
+Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereGenParams& params) {
+    Timer total;
+    const double cpuStart = ProcessCpuSeconds();
+    double cpu = cpuStart;
+    auto lap = [&cpu]() {
+        double now = ProcessCpuSeconds(), d = now - cpu;
+        cpu = now;
+        return d;
+    };
+    GeneratedSpheres result;
+    SphereGenStats& st = result.stats;
+    std::string where = mesh.name.empty() ? std::string("mesh") : mesh.name;
+    if (mesh.triangles.empty()) return MakeError(where, "the mesh has no triangles");
+    st.nTriangles = mesh.NumTriangles();
+
+    // Prepare: consistent outward winding; caps over the holes for the filters.
+    Timer timer;
+    TriangleMesh oriented = OrientOutward(mesh, &st.orientation);
+    const OrientationReport& o = st.orientation;
+    TriangleMesh filterMesh =
+        params.capHoles ? CapHoles(oriented, &st.orientation.nHoles) : oriented;
+    if (o.nBoundaryEdges > 0 || o.nNonManifoldEdges > 0) {
+        LogWarning(
+            "%s is not closed (%zu boundary, %zu non-manifold edges, %zu holes%s); inner "
+            "spheres are filtered against the mesh with its holes capped",
+            where.c_str(), o.nBoundaryEdges, o.nNonManifoldEdges, o.nHoles,
+            params.capHoles ? " capped" : ", not capped");
+    }
+    if (o.nConflicts > 0) {
+        LogWarning("%s: %zu edges join triangles that cannot be oriented consistently",
+                   where.c_str(), o.nConflicts);
+    }
+    st.tPrepare = timer.Seconds();
+    st.cpuPrepare = lap();
+
+    // 1. Surface samples with (now outward) normals.
+    timer.Reset();
+    size_t nSamples = params.nSamples > 0 ? params.nSamples : DefaultSphereSamples(oriented);
+    std::vector<SurfaceSample> samples = SampleSurface(oriented, nSamples, params.seed);
+    st.nSamples = samples.size();
+    std::vector<Vec3d> points(samples.size());
+    std::vector<Vec3f> normals(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i) {
+        points[i] = Vec3d(samples[i].position);
+        normals[i] = samples[i].normal;
+    }
+    st.tSample = timer.Seconds();
+    st.cpuSample = lap();
+
+    // 2. Delaunay tetrahedralisation.
+    timer.Reset();
+    auto del = Delaunay3D(points);
+    if (!del) return MakeError(where, "Delaunay of the surface samples: " + del.error().Message());
+    st.nDuplicates = del->nDuplicates;
+    st.nTets = del->tets.size();
+    for (const auto& nb : del->neighbours) {
+        if (nb[0] == kNoTet || nb[1] == kNoTet || nb[2] == kNoTet || nb[3] == kNoTet) {
+            st.nHullTets++;
+        }
+    }
+    st.tDelaunay = timer.Seconds();
+    st.cpuDelaunay = lap();
+
+    // 3-4. Inner tetrahedra and their circumspheres, filtered.
+    timer.Reset();
+    std::vector<SphereD> initial =
+        InnerSpheres(points, normals, del->tets, filterMesh, params, &st);
+    st.tFilter = timer.Seconds();
+    st.cpuFilter = lap();
+    if (initial.empty()) {
+        return MakeError(where, "no interior sphere survived the filters (" +
+                                    std::to_string(st.nNormalTest) +
+                                    " tetrahedra passed the normal test); is the mesh a solid?");
+    }
+
+    // 5. Greedy merging, recorded as a merge tree.
+    timer.Reset();
+    result.tree = GreedyMerge(initial, params.distance, params.area);
+    st.tMerge = timer.Seconds();
+    st.cpuMerge = lap();
+
+    // Lines for the per-cut radius factor (against the mesh as given, holes and all: the factor
+    // matches what a line test of the original mesh measures).
+    if (params.calibrate) {
+        timer.Reset();
+        SPHOCC_TRY(GssaMeter meter, GssaMeter::Build(mesh, params.calibrationLines,
+                                                     HashCombine(params.seed, 0xca1ull)));
+        const double hits = meter.MeshProbability() * double(meter.Lines().Size());
+        if (hits < double(kMinCalibrationHits)) {
+            LogWarning(
+                "%.0f of %zu calibration lines meet the mesh (fewer than %zu): radii are "
+                "not calibrated (the parts are small against their enclosing sphere)",
+                hits, meter.Lines().Size(), kMinCalibrationHits);
+        }
+        result.calibration = std::make_shared<const GssaMeter>(std::move(meter));
+        st.tCalibrate = timer.Seconds();
+        st.cpuCalibrate = lap();
+    }
+    st.tTotal = total.Seconds();
+    st.cpuTotal = ProcessCpuSeconds() - cpuStart;
+    return result;
+}
+
+std::vector<Sphere> GeneratedSpheres::Spheres(size_t n, double* factor) const {
+    std::vector<Sphere> spheres = tree.Cut(n);
+    double f = 1.0;
+    if (calibration && !spheres.empty()) {
+        f = RadiusFactor(calibration->Lines(), spheres, calibration->MeshProbability());
+        ScaleRadii(spheres, f);
+    }
+    if (factor) *factor = f;
+    return spheres;
+}
+
+}  // namespace sphocc

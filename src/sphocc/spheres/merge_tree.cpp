@@ -1,0 +1,329 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Greedy merging with lazy best-partner updates over a dynamic k-d tree (paper section 3.2).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+
+#include <sphocc/core/error.h>
+#include <sphocc/spheres/merge_tree.h>
+
+namespace sphocc {
+
+MergeTree::MergeTree(std::vector<SphereD> initial, std::vector<Merge> merges,
+                     MergeDistance distance, AreaEstimator area)
+    : initial_(std::move(initial)), merges_(std::move(merges)), distance_(distance), area_(area) {}
+
+std::vector<SphereD> MergeTree::CutD(size_t n) const {
+    size_t n0 = initial_.size();
+    n = std::clamp(n, MinCount(), n0);
+    size_t nMerges = n0 - n;
+    std::vector<uint8_t> dead(n0 + nMerges, 0);
+    for (size_t k = 0; k < nMerges; ++k) {
+        dead[merges_[k].a] = 1;
+        dead[merges_[k].b] = 1;
+    }
+    std::vector<SphereD> out;
+    out.reserve(n);
+    for (size_t id = 0; id < n0 + nMerges; ++id) {
+        if (dead[id]) continue;
+        out.push_back(id < n0 ? initial_[id] : merges_[id - n0].result);
+    }
+    return out;
+}
+
+std::vector<Sphere> MergeTree::Cut(size_t n) const { return ToFloat(CutD(n)); }
+
+std::vector<Sphere> ToFloat(std::span<const SphereD> spheres) {
+    std::vector<Sphere> out(spheres.size());
+    for (size_t i = 0; i < spheres.size(); ++i) {
+        out[i].centre = Vec3f(spheres[i].centre);
+        out[i].radius = float(spheres[i].radius);
+    }
+    return out;
+}
+
+namespace {
+
+// A k-d tree whose topology is built once over the initial centres; leaves hold the live sphere
+// ids that fall in them. A merged sphere joins the leaf of its larger parent and the bounds
+// (centre box, radius range) grow along the path to the root; they never shrink, so they stay
+// valid lower bounds for the search. Live counts let the search skip emptied subtrees.
+class SphereKdTree {
+  public:
+    SphereKdTree(const std::vector<SphereD>& spheres, size_t capacity, MergeDistance kind)
+        : spheres_(spheres), kind_(kind), leafOf_(capacity, kNone) {
+        std::vector<uint32_t> ids(spheres.size());
+        std::iota(ids.begin(), ids.end(), 0u);
+        Rebuild(std::move(ids));
+    }
+
+    // A fresh topology over the given live ids: the grown bounds of a long run of merges
+    // would otherwise make every search slower (measured: superlinear total time).
+    void Rebuild(std::vector<uint32_t> ids) {
+        nodes_.clear();
+        leaves_.clear();
+        nodes_.reserve(2 * ids.size() / kLeafSize + 2);
+        leaves_.reserve(2 * ids.size() / kLeafSize + 2);
+        if (!ids.empty()) Build(ids, 0, ids.size(), kNone);
+    }
+
+    // A leaf never holds more than it was built with: a merged sphere goes into the leaf its
+    // larger parent was just removed from.
+    void Insert(uint32_t id, uint32_t leaf) {
+        leafOf_[id] = leaf;
+        const SphereD& s = spheres_[id];
+        Leaf& l = leaves_[nodes_[leaf].leaf];
+        CHECK(l.count < kLeafSize);
+        const uint32_t k = l.count++;
+        l.x[k] = s.centre.x;
+        l.y[k] = s.centre.y;
+        l.z[k] = s.centre.z;
+        l.r[k] = s.radius;
+        l.id[k] = id;
+        for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) {
+            Node& node = nodes_[n];
+            node.box.Extend(s.centre);
+            node.rMin = std::min(node.rMin, s.radius);
+            node.rMax = std::max(node.rMax, s.radius);
+            node.live++;
+        }
+    }
+
+    void Remove(uint32_t id) {
+        uint32_t leaf = leafOf_[id];
+        Leaf& l = leaves_[nodes_[leaf].leaf];
+        uint32_t k = 0;
+        while (k < l.count && l.id[k] != id) ++k;
+        DCHECK(k < l.count);
+        const uint32_t last = --l.count;
+        l.x[k] = l.x[last];
+        l.y[k] = l.y[last];
+        l.z[k] = l.z[last];
+        l.r[k] = l.r[last];
+        l.id[k] = l.id[last];
+        l.Clear(last);
+        for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) nodes_[n].live--;
+    }
+
+    uint32_t LeafOf(uint32_t id) const { return leafOf_[id]; }
+
+    // Best partner of `id` among live spheres: smallest distance, ties to the smallest id.
+    std::pair<uint32_t, double> Nearest(uint32_t id) {
+        const SphereD& q = spheres_[id];
+        uint32_t best = kNone;
+        double bestD = std::numeric_limits<double>::infinity();
+        stack_.clear();
+        stack_.push_back({0, -std::numeric_limits<double>::infinity()});
+        while (!stack_.empty()) {
+            auto [n, bound] = stack_.back();
+            stack_.pop_back();
+            if (bound > bestD) continue;
+            const Node& node = nodes_[n];
+            if (node.live == 0) continue;
+            if (node.leaf != kNone) {
+                // All kLeafSize slots at once (empty ones are infinitely far), then the
+                // smallest in slot order with ties to the smallest id. The same arithmetic as
+                // SphereDistance, on the copy held in the leaf.
+                const Leaf& l = leaves_[node.leaf];
+                alignas(64) double d[kLeafSize];
+                const double d2 = kind_ == MergeDistance::D2 ? 1.0 : 0.0;
+                for (size_t k = 0; k < kLeafSize; ++k) {
+                    const double dx = q.centre.x - l.x[k], dy = q.centre.y - l.y[k];
+                    const double dz = q.centre.z - l.z[k];
+                    d[k] =
+                        std::sqrt(dx * dx + dy * dy + dz * dz) - d2 * std::fabs(q.radius - l.r[k]);
+                }
+                for (uint32_t k = 0; k < l.count; ++k) {
+                    const uint32_t j = l.id[k];
+                    if (j == id) continue;
+                    if (d[k] < bestD || (d[k] == bestD && j < best)) {
+                        bestD = d[k];
+                        best = j;
+                    }
+                }
+                continue;
+            }
+            double b0 = Bound(q, nodes_[node.left]), b1 = Bound(q, nodes_[node.right]);
+            // Push the farther child first so the nearer one is searched first.
+            if (b0 <= b1) {
+                stack_.push_back({node.right, b1});
+                stack_.push_back({node.left, b0});
+            } else {
+                stack_.push_back({node.left, b0});
+                stack_.push_back({node.right, b1});
+            }
+        }
+        return {best, bestD};
+    }
+
+  private:
+    static constexpr uint32_t kNone = 0xffffffffu;
+    static constexpr size_t kLeafSize = 8;
+    struct Node {
+        Bounds3d box;
+        double rMin = std::numeric_limits<double>::infinity();
+        double rMax = -std::numeric_limits<double>::infinity();
+        uint32_t live = 0;
+        uint32_t left = kNone, right = kNone, parent = kNone;
+        uint32_t leaf = kNone;  // index into leafItems_ for leaves
+    };
+
+    double Bound(const SphereD& q, const Node& node) const {
+        if (node.live == 0) return std::numeric_limits<double>::infinity();
+        Vec3d lo = node.box.lower - q.centre, hi = q.centre - node.box.upper;
+        Vec3d gap = Max(Max(lo, hi), Vec3d(0.0));
+        double dist = Length(gap);
+        if (kind_ == MergeDistance::D1) return dist;
+        return dist - std::max(std::fabs(q.radius - node.rMin), std::fabs(q.radius - node.rMax));
+    }
+
+    uint32_t Build(std::vector<uint32_t>& ids, size_t begin, size_t end, uint32_t parent) {
+        uint32_t n = uint32_t(nodes_.size());
+        nodes_.push_back({});
+        nodes_[n].parent = parent;
+        if (end - begin <= kLeafSize) {
+            nodes_[n].leaf = uint32_t(leaves_.size());
+            leaves_.emplace_back();
+            for (size_t i = begin; i < end; ++i) Insert(ids[i], n);
+            return n;
+        }
+        // Split in (x, y, z, r): D2 counts a radius difference like a centre distance, so
+        // nodes with a narrow radius range give tight bounds (a node holding one large sphere
+        // among small ones would otherwise be opened by every query within that radius).
+        Bounds3d box;
+        double rLo = std::numeric_limits<double>::infinity(), rHi = -rLo;
+        for (size_t i = begin; i < end; ++i) {
+            box.Extend(spheres_[ids[i]].centre);
+            rLo = std::min(rLo, spheres_[ids[i]].radius);
+            rHi = std::max(rHi, spheres_[ids[i]].radius);
+        }
+        Vec3d ext = box.Diagonal();
+        int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+        if (kind_ == MergeDistance::D2 && rHi - rLo > ext[axis]) axis = 3;
+        auto key = [&](uint32_t i) {
+            return axis == 3 ? spheres_[i].radius : spheres_[i].centre[axis];
+        };
+        size_t mid = (begin + end) / 2;
+        std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
+                         [&](uint32_t a, uint32_t b) {
+                             double ca = key(a), cb = key(b);
+                             return ca < cb || (ca == cb && a < b);
+                         });
+        uint32_t left = Build(ids, begin, mid, n);
+        uint32_t right = Build(ids, mid, end, n);
+        nodes_[n].left = left;
+        nodes_[n].right = right;
+        return n;
+    }
+
+    const std::vector<SphereD>& spheres_;
+    MergeDistance kind_;
+    std::vector<Node> nodes_;
+    // Live spheres per leaf, copied in as structure of arrays so that a leaf scan is a few
+    // vector operations on one contiguous block. Free slots hold a far-away centre.
+    struct alignas(64) Leaf {
+        double x[kLeafSize], y[kLeafSize], z[kLeafSize], r[kLeafSize];
+        uint32_t id[kLeafSize];
+        uint32_t count = 0;
+        Leaf() {
+            for (uint32_t k = 0; k < kLeafSize; ++k) Clear(k);
+        }
+        void Clear(uint32_t k) {
+            x[k] = y[k] = z[k] = kFar;
+            r[k] = 0;
+            id[k] = kNone;
+        }
+    };
+    static constexpr double kFar = 1e300;  // its squared distance overflows to +inf
+    std::vector<Leaf> leaves_;
+    std::vector<uint32_t> leafOf_;
+    std::vector<std::pair<uint32_t, double>> stack_;
+};
+
+struct Candidate {
+    double distance;
+    uint32_t a, b;
+    // Min-heap order: smallest distance first, then smallest ids.
+    bool operator<(const Candidate& o) const {
+        if (distance != o.distance) return distance > o.distance;
+        if (a != o.a) return a > o.a;
+        return b > o.b;
+    }
+};
+
+}  // namespace
+
+MergeTree GreedyMerge(std::span<const SphereD> initial, MergeDistance distance,
+                      AreaEstimator area) {
+    size_t n0 = initial.size();
+    std::vector<SphereD> spheres(initial.begin(), initial.end());
+    if (n0 < 2) return MergeTree(std::move(spheres), {}, distance, area);
+    size_t capacity = 2 * n0 - 1;
+    spheres.reserve(capacity);  // the tree holds a reference: never reallocate
+    SphereKdTree tree(spheres, capacity, distance);
+    std::vector<uint8_t> alive(capacity, 0);
+    std::fill(alive.begin(), alive.begin() + n0, 1);
+    std::vector<uint32_t> partner(capacity, 0);
+
+    // Initial best partners.
+    std::vector<Candidate> heap;
+    heap.reserve(2 * n0);
+    for (uint32_t i = 0; i < n0; ++i) {
+        auto [j, d] = tree.Nearest(i);
+        partner[i] = j;
+        heap.push_back({d, i, j});
+    }
+    std::make_heap(heap.begin(), heap.end());
+
+    std::vector<MergeTree::Merge> merges;
+    merges.reserve(n0 - 1);
+    size_t nAlive = n0, nBuilt = n0;
+    while (nAlive > 1 && !heap.empty()) {
+        std::pop_heap(heap.begin(), heap.end());
+        Candidate c = heap.back();
+        heap.pop_back();
+        if (!alive[c.a]) continue;
+        if (!alive[c.b] || partner[c.a] != c.b) {
+            // Lazy update: the partner disappeared since this sphere was searched.
+            auto [j, d] = tree.Nearest(c.a);
+            partner[c.a] = j;
+            heap.push_back({d, c.a, j});
+            std::push_heap(heap.begin(), heap.end());
+            continue;
+        }
+        // Merge: the new sphere takes the place of its larger parent in the tree.
+        uint32_t k = uint32_t(spheres.size());
+        uint32_t bigger = spheres[c.a].radius >= spheres[c.b].radius ? c.a : c.b;
+        uint32_t leaf = tree.LeafOf(bigger);
+        spheres.push_back(MergePair(spheres[c.a], spheres[c.b], area));
+        merges.push_back({c.a, c.b, spheres.back(), c.distance});
+        tree.Remove(c.a);
+        tree.Remove(c.b);
+        alive[c.a] = alive[c.b] = 0;
+        tree.Insert(k, leaf);
+        alive[k] = 1;
+        --nAlive;
+        if (nAlive > 1 && nAlive * 2 <= nBuilt && nAlive > 64) {
+            std::vector<uint32_t> live;
+            live.reserve(nAlive);
+            for (uint32_t id = 0; id < spheres.size(); ++id) {
+                if (alive[id]) live.push_back(id);
+            }
+            tree.Rebuild(std::move(live));
+            nBuilt = nAlive;
+        }
+        if (nAlive > 1) {
+            auto [j, d] = tree.Nearest(k);
+            partner[k] = j;
+            heap.push_back({d, k, j});
+            std::push_heap(heap.begin(), heap.end());
+        }
+    }
+    spheres.resize(n0);
+    return MergeTree(std::move(spheres), std::move(merges), distance, area);
+}
+
+}  // namespace sphocc

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The paper's section 3 end to end: mesh -> samples -> Delaunay -> inner spheres -> merge tree.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include <sphocc/core/error.h>
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/gssa.h>
+#include <sphocc/spheres/merge_tree.h>
+#include <sphocc/spheres/mesh_prep.h>
+
+namespace sphocc {
+
+// Default surface samples: the mesh module's count (it scales with the triangles), capped at
+// 5000. More samples make more, tighter initial spheres but barely improve the merged sets
+// (NOTES.md section 6; docs/sphere-generation.md), while merging time grows faster than linearly.
+inline constexpr size_t kDefaultSphereSamples = 5000;
+size_t DefaultSphereSamples(const TriangleMesh& mesh);
+
+struct SphereGenParams {
+    size_t nSamples = 0;                         // 0: DefaultSphereSamples(mesh)
+    MergeDistance distance = MergeDistance::D2;  // D2 beat D1 in every measurement
+    AreaEstimator area = AreaEstimator::Min;     // the paper's; see docs/sphere-generation.md
+    uint64_t seed = 1;
+    // Filters on the inner tetrahedra's circumspheres (docs/sphere-generation.md). A sphere is
+    // dropped when its centre is outside the mesh (winding number < 0.5, holes capped) or when
+    // it reaches more than `protrusion` x r beyond the triangles (distance from the centre to
+    // the nearest triangle < (1 - protrusion) r). protrusion < 0 turns that test off.
+    double protrusion = 0.15;
+    bool insideTest = true;
+    bool capHoles = true;
+    // NOTES.md section 6: one global radius factor per cut, chosen so that the set's hit
+    // probability on `calibrationLines` isotropic random lines (independent of any evaluation
+    // lines) equals the mesh's. Applied by GeneratedSpheres::Spheres, not stored in the tree.
+    bool calibrate = true;
+    size_t calibrationLines = 100000;
+};
+
+// What each stage kept and how long it took (seconds, wall clock).
+struct SphereGenStats {
+    size_t nTriangles = 0;
+    OrientationReport orientation;
+    size_t nSamples = 0, nDuplicates = 0;
+    size_t nTets = 0;
+    size_t nHullTets = 0;    // finite tetrahedra with a face on the convex hull
+    size_t nNormalTest = 0;  // passed the normal test at all four nodes (section 3.1)
+    size_t nNonFinite = 0;   // of those: circumcentre not finite
+    size_t nOutsideBox = 0;  // ... centre outside the mesh's bounding box ("far off")
+    size_t nProtruding = 0;  // ... reaching beyond the triangles by more than the bound
+    size_t nOutside = 0;     // ... centre outside the mesh (winding number)
+    size_t nInitial = 0;     // initial spheres = survivors
+    double tPrepare = 0, tSample = 0, tDelaunay = 0, tFilter = 0, tMerge = 0, tCalibrate = 0;
+    double tTotal = 0;
+    // The same stages in process CPU seconds (all threads; on one thread, the work itself even
+    // on a shared, loaded machine).
+    double cpuPrepare = 0, cpuSample = 0, cpuDelaunay = 0, cpuFilter = 0, cpuMerge = 0,
+           cpuCalibrate = 0, cpuTotal = 0;
+};
+
+struct GeneratedSpheres {
+    MergeTree tree;
+    SphereGenStats stats;
+    // Lines and mesh hits for the radius calibration; null when params.calibrate is false.
+    std::shared_ptr<const GssaMeter> calibration;
+
+    // The set of n spheres cut from the tree (clamped to [tree.MinCount(), InitialCount()]),
+    // radii scaled by the calibration factor when there is one (*factor receives it, else 1).
+    std::vector<Sphere> Spheres(size_t n, double* factor = nullptr) const;
+};
+
+// Errors: an empty mesh, too few distinct or all-coplanar samples (the Delaunay's message), or
+// no sphere surviving the filters. Open meshes give a warning (LogWarning) and are capped.
+// Deterministic for a seed, whatever the thread count.
+Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereGenParams& params);
+
+// The inner-sphere stage alone (steps 3-4 and the filters), for tests and benchmarks: the
+// circumspheres of the tetrahedra of `points` (with unit outward `normals`) that pass the
+// normal test and the filters against `filterMesh` (oriented, holes capped).
+std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const Vec3f> normals,
+                                  std::span<const std::array<uint32_t, 4>> tets,
+                                  const TriangleMesh& filterMesh, const SphereGenParams& params,
+                                  SphereGenStats* stats);
+
+// Circumsphere of a tetrahedron, in double; a non-finite centre for a flat one.
+SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d);
+
+void ScaleRadii(std::vector<Sphere>& spheres, double factor);
+
+}  // namespace sphocc

@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: 2026 The sphocc authors
+# The sphere-occluder Visibility back-end and the factory that picks exact / spheres / hybrid
+# (paper sections 2 and 4).
+sphocc_module(visibility
+    SOURCES visibility_factory.cpp sphere_visibility.cpp sphere_cache.cpp
+    HEADERS visibility_factory.h sphere_visibility.h sphere_cache.h
+    DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_render sphocc_occlusion sphocc_spheres
+         sphocc_scene
+    PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,0 +1,416 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The sphere-set cache: keys, file layout, validation and the load-or-generate policy.
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include <sphocc/core/file.h>
+#include <sphocc/core/log.h>
+#include <sphocc/math/rng.h>
+#include <sphocc/spheres/gssa.h>
+#include <sphocc/spheres/sphere_file.h>
+#include <sphocc/visibility/sphere_cache.h>
+
+namespace sphocc {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Two independent 64-bit streams (FNV-1a and a multiply-rotate one), finalised by the splitmix64
+// mixer: 128 bits, so an accidental collision between cache entries is out of the question.
+class Hasher {
+  public:
+    void Bytes(const void* data, size_t n) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (size_t i = 0; i < n; ++i) {
+            a_ = (a_ ^ p[i]) * 0x100000001b3ull;
+            b_ = std::rotl(b_ ^ p[i], 23) * 0x9e3779b97f4a7c15ull;
+        }
+    }
+    template <typename T>
+    void Value(const T& v) {
+        Bytes(&v, sizeof(T));
+    }
+    void String(const std::string& s) {
+        Value(uint64_t(s.size()));
+        Bytes(s.data(), s.size());
+    }
+    std::string Hex() const {
+        char buf[33];
+        std::snprintf(buf, sizeof buf, "%016llx%016llx", (unsigned long long)Mix(a_),
+                      (unsigned long long)Mix(b_ + a_));
+        return buf;
+    }
+
+  private:
+    static uint64_t Mix(uint64_t z) {
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    }
+    uint64_t a_ = 0xcbf29ce484222325ull, b_ = 0x243f6a8885a308d3ull;
+};
+
+std::string TreeChecksum(const MergeTree& tree) {
+    Hasher h;
+    h.Value(uint64_t(tree.InitialCount()));
+    for (const SphereD& s : tree.Initial()) {
+        h.Value(s.centre.x), h.Value(s.centre.y), h.Value(s.centre.z), h.Value(s.radius);
+    }
+    h.Value(uint64_t(tree.NumMerges()));
+    for (const MergeTree::Merge& m : tree.Merges()) {
+        h.Value(m.a), h.Value(m.b), h.Value(m.distance);
+        h.Value(m.result.centre.x), h.Value(m.result.centre.y), h.Value(m.result.centre.z);
+        h.Value(m.result.radius);
+    }
+    h.Value(int(tree.Distance())), h.Value(int(tree.Area()));
+    return h.Hex();
+}
+
+bool Writable(const fs::path& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir, ec)) return false;
+    return bool(CheckWritable(dir / "probe"));
+}
+
+}  // namespace
+
+std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params) {
+    Hasher h;
+    h.String(kSphereCacheFormat);
+    h.Value(kSphereCacheVersion);
+    h.Value(kSphereFormatVersion);
+    h.Value(uint64_t(mesh.positions.size()));
+    if (!mesh.positions.empty()) h.Bytes(mesh.positions.data(), mesh.positions.size() * 12);
+    h.Value(uint64_t(mesh.triangles.size()));
+    if (!mesh.triangles.empty()) h.Bytes(mesh.triangles.data(), mesh.triangles.size() * 12);
+    h.Value(uint64_t(params.nSamples));
+    h.Value(int(params.distance));
+    h.Value(int(params.area));
+    h.Value(params.seed);
+    h.Value(params.protrusion);
+    h.Value(uint8_t(params.insideTest));
+    h.Value(uint8_t(params.capHoles));
+    // calibrate / calibrationLines: applied to each cut (CalibrateCut), not part of the tree.
+    return h.Hex();
+}
+
+fs::path ResolveSphereCacheDir(const fs::path& requested, const fs::path& sceneFile) {
+    if (!requested.empty()) return Writable(requested) ? requested : fs::path();
+    if (!sceneFile.empty()) {
+        fs::path dir = sceneFile.parent_path();
+        if (dir.empty()) dir = ".";
+        dir /= ".sphocc-cache";
+        if (Writable(dir)) return dir;
+    }
+    if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) {
+        fs::path dir = fs::path(xdg) / "sphocc";
+        if (Writable(dir)) return dir;
+    }
+    if (const char* home = std::getenv("HOME"); home && *home) {
+        fs::path dir = fs::path(home) / ".cache" / "sphocc";
+        if (Writable(dir)) return dir;
+    }
+    return {};
+}
+
+fs::path SphereCachePath(const fs::path& dir, const std::string& key) {
+    return dir / ("spheres-" + key + ".bin");
+}
+
+// Binary layout (native byte order: the cache is local to the machine), docs/visibility.md:
+//   "SPHOCCSC" | u32 version | u32 0 | key (32 ASCII hex) | u8 distance | u8 area | 6 x u8 0 |
+//   u64 nInitial | u64 nMerges | nInitial x (4 f64: centre, radius) |
+//   nMerges x (u32 a | u32 b | 5 f64: centre, radius, distance) | checksum (32 ASCII hex)
+namespace {
+
+constexpr char kMagic[8] = {'S', 'P', 'H', 'O', 'C', 'C', 'S', 'C'};
+constexpr size_t kHeaderBytes = 8 + 4 + 4 + 32 + 8 + 8 + 8;
+constexpr size_t kInitialBytes = 4 * 8, kMergeBytes = 4 + 4 + 5 * 8, kChecksumBytes = 32;
+
+template <typename T>
+void Put(std::string& out, const T& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+class Reader {
+  public:
+    explicit Reader(const std::string& bytes) : s_(bytes) {}
+    template <typename T>
+    T Get() {
+        T v;
+        std::memcpy(&v, s_.data() + at_, sizeof(T));
+        at_ += sizeof(T);
+        return v;
+    }
+    std::string Bytes(size_t n) {
+        std::string v = s_.substr(at_, n);
+        at_ += n;
+        return v;
+    }
+
+  private:
+    const std::string& s_;
+    size_t at_ = 0;
+};
+
+}  // namespace
+
+std::string FormatSphereCache(const MergeTree& tree, const std::string& key,
+                              const std::string& /*meshName*/) {
+    std::string out;
+    out.reserve(kHeaderBytes + tree.InitialCount() * kInitialBytes +
+                tree.NumMerges() * kMergeBytes + kChecksumBytes);
+    out.append(kMagic, 8);
+    Put(out, uint32_t(kSphereCacheVersion));
+    Put(out, uint32_t(0));
+    std::string k = key;
+    k.resize(32, '0');
+    out += k;
+    Put(out, uint8_t(tree.Distance()));
+    Put(out, uint8_t(tree.Area()));
+    out.append(6, '\0');
+    Put(out, uint64_t(tree.InitialCount()));
+    Put(out, uint64_t(tree.NumMerges()));
+    for (const SphereD& sp : tree.Initial()) {
+        Put(out, sp.centre.x), Put(out, sp.centre.y), Put(out, sp.centre.z), Put(out, sp.radius);
+    }
+    for (const MergeTree::Merge& m : tree.Merges()) {
+        Put(out, m.a), Put(out, m.b);
+        Put(out, m.result.centre.x), Put(out, m.result.centre.y), Put(out, m.result.centre.z);
+        Put(out, m.result.radius), Put(out, m.distance);
+    }
+    out += TreeChecksum(tree);
+    return out;
+}
+
+Result<MergeTree> ParseSphereCache(const std::string& bytes, const std::string& key,
+                                   const std::string& where) {
+    if (bytes.size() < kHeaderBytes + kChecksumBytes) return MakeError(where, "truncated");
+    if (std::memcmp(bytes.data(), kMagic, 8) != 0) {
+        return MakeError(where, "not a sphocc sphere cache entry");
+    }
+    Reader r(bytes);
+    r.Bytes(8);
+    uint32_t version = r.Get<uint32_t>();
+    r.Get<uint32_t>();
+    if (version != uint32_t(kSphereCacheVersion)) {
+        return MakeError(where, "version " + std::to_string(version) + " is not " +
+                                    std::to_string(kSphereCacheVersion));
+    }
+    if (r.Bytes(32) != key) return MakeError(where, "key does not match");
+    uint8_t distance = r.Get<uint8_t>(), area = r.Get<uint8_t>();
+    r.Bytes(6);
+    if (distance > uint8_t(MergeDistance::D2) || area > uint8_t(AreaEstimator::Exact)) {
+        return MakeError(where, "unknown merge distance or area estimator");
+    }
+    uint64_t nInitial = r.Get<uint64_t>(), nMerges = r.Get<uint64_t>();
+    // Sizes first, in a form that cannot overflow, then the numbers.
+    const uint64_t room = bytes.size() - kHeaderBytes - kChecksumBytes;
+    if (nInitial > room / kInitialBytes || nMerges > room / kMergeBytes ||
+        nInitial * kInitialBytes + nMerges * kMergeBytes != room) {
+        return MakeError(where, "size does not match its sphere and merge counts");
+    }
+    if (nInitial > 0 && nMerges >= nInitial) return MakeError(where, "more merges than spheres");
+    std::vector<SphereD> initial(nInitial);
+    for (SphereD& sp : initial) {
+        sp.centre.x = r.Get<double>(), sp.centre.y = r.Get<double>();
+        sp.centre.z = r.Get<double>(), sp.radius = r.Get<double>();
+        if (!IsFinite(sp.centre) || !(sp.radius >= 0)) {
+            return MakeError(where, "non-finite sphere or negative radius");
+        }
+    }
+    std::vector<MergeTree::Merge> merges(nMerges);
+    for (uint64_t k = 0; k < nMerges; ++k) {
+        MergeTree::Merge& m = merges[k];
+        m.a = r.Get<uint32_t>(), m.b = r.Get<uint32_t>();
+        m.result.centre.x = r.Get<double>(), m.result.centre.y = r.Get<double>();
+        m.result.centre.z = r.Get<double>(), m.result.radius = r.Get<double>();
+        m.distance = r.Get<double>();
+        if (m.a >= nInitial + k || m.b >= nInitial + k || m.a == m.b) {
+            return MakeError(where, "merges[" + std::to_string(k) + "]: sphere id out of range");
+        }
+        if (!IsFinite(m.result.centre) || !(m.result.radius >= 0)) {
+            return MakeError(where, "merges[" + std::to_string(k) + "]: non-finite sphere");
+        }
+    }
+    MergeTree tree(std::move(initial), std::move(merges), MergeDistance(distance),
+                   AreaEstimator(area));
+    if (r.Bytes(kChecksumBytes) != TreeChecksum(tree)) {
+        return MakeError(where, "checksum mismatch");
+    }
+    return tree;
+}
+
+Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenParams& params,
+                                   const fs::path& dir, const SphereGenerator& generate, bool* hit,
+                                   std::string* keyOut) {
+    if (hit) *hit = false;
+    const std::string key = SphereCacheKey(mesh, params);
+    if (keyOut) *keyOut = key;
+    fs::path file;
+    if (!dir.empty()) {
+        file = SphereCachePath(dir, key);
+        std::error_code ec;
+        if (fs::exists(file, ec)) {
+            Result<std::string> text = ReadFile(file);
+            Result<MergeTree> tree = text ? ParseSphereCache(*text, key, file.string())
+                                          : Result<MergeTree>(text.error());
+            if (tree) {
+                if (hit) *hit = true;
+                LogVerbose("sphere cache hit: %s", file.string().c_str());
+                return tree;
+            }
+            LogWarning("ignoring a bad sphere cache entry (%s); regenerating",
+                       tree.error().Message().c_str());
+        }
+    }
+    SPHOCC_TRY(MergeTree tree, generate(mesh, params));
+    if (!file.empty()) {
+        Status st = WriteFileAtomic(file, FormatSphereCache(tree, key, mesh.name));
+        if (!st) LogWarning("cannot cache spheres: %s", st.error().Message().c_str());
+    }
+    return tree;
+}
+
+std::string CalibrationCacheKey(const std::string& treeKey, const SphereGenParams& params,
+                                std::span<const Sphere> cut) {
+    Hasher h;
+    h.String(kCalibrationCacheFormat);
+    h.Value(kCalibrationCacheVersion);
+    h.String(treeKey);  // the mesh and the seed (and the tree the cut came from)
+    h.Value(params.seed);
+    h.Value(uint64_t(params.calibrationLines));
+    h.Value(uint64_t(cut.size()));
+    for (const Sphere& s : cut) {
+        h.Value(s.centre.x), h.Value(s.centre.y), h.Value(s.centre.z), h.Value(s.radius);
+    }
+    return h.Hex();
+}
+
+fs::path CalibrationCachePath(const fs::path& dir, const std::string& treeKey,
+                              const std::string& factorKey) {
+    return dir / ("spheres-" + treeKey + "-" + factorKey + ".factor");
+}
+
+// Text layout, four lines of "name value" with '\n' after each (docs/visibility.md):
+//   sphocc-radius-factor <version>
+//   key <32 hex digits>
+//   bits <16 hex digits: the factor's IEEE 754 double bit for bit>
+//   factor <the same double as a C hex float (%a), for people; must equal bits>
+std::string FormatCalibrationCache(double factor, const std::string& key) {
+    char bits[17], hex[64];
+    std::snprintf(bits, sizeof bits, "%016llx",
+                  (unsigned long long)std::bit_cast<uint64_t>(factor));
+    std::snprintf(hex, sizeof hex, "%a", factor);
+    return std::string(kCalibrationCacheFormat) + " " + std::to_string(kCalibrationCacheVersion) +
+           "\nkey " + key + "\nbits " + bits + "\nfactor " + hex + "\n";
+}
+
+Result<double> ParseCalibrationCache(const std::string& text, const std::string& key,
+                                     const std::string& where) {
+    std::vector<std::string> lines;
+    for (size_t at = 0; at < text.size();) {
+        const size_t end = text.find('\n', at);
+        if (end == std::string::npos) return MakeError(where, "truncated (no final newline)");
+        lines.push_back(text.substr(at, end - at));
+        at = end + 1;
+    }
+    if (lines.empty()) return MakeError(where, "empty");
+    const std::string format = std::string(kCalibrationCacheFormat) + " ";
+    if (lines[0].compare(0, format.size(), format) != 0) {
+        return MakeError(where, "line 1: not a sphocc radius factor entry");
+    }
+    if (lines[0] != format + std::to_string(kCalibrationCacheVersion)) {
+        return MakeError(where, "line 1: version '" + lines[0].substr(format.size()) + "' is not " +
+                                    std::to_string(kCalibrationCacheVersion));
+    }
+    if (lines.size() < 4) {
+        return MakeError(where, "truncated after line " + std::to_string(lines.size()));
+    }
+    if (lines.size() > 4) return MakeError(where, "line 5: unexpected content after the factor");
+    if (lines[1] != "key " + key) return MakeError(where, "line 2: key does not match");
+    // The bits: exactly 16 lowercase hex digits.
+    const std::string& b = lines[2];
+    if (b.size() != 5 + 16 || b.compare(0, 5, "bits ") != 0 ||
+        b.find_first_not_of("0123456789abcdef", 5) != std::string::npos) {
+        return MakeError(where, "line 3: expected 'bits' and 16 hex digits");
+    }
+    const double factor =
+        std::bit_cast<double>(uint64_t(std::strtoull(b.c_str() + 5, nullptr, 16)));
+    // The hex float, read back whole; it must be the same double.
+    const std::string& f = lines[3];
+    if (f.compare(0, 7, "factor ") != 0 || f.size() == 7) {
+        return MakeError(where, "line 4: expected 'factor' and a hex float");
+    }
+    char* end = nullptr;
+    const double shown = std::strtod(f.c_str() + 7, &end);
+    if (end != f.c_str() + f.size() ||
+        std::bit_cast<uint64_t>(shown) != std::bit_cast<uint64_t>(factor)) {
+        return MakeError(where, "line 4: the factor does not match its bits");
+    }
+    if (!std::isfinite(factor) || !(factor > 0)) {
+        return MakeError(where, "line 3: the factor is not finite and positive");
+    }
+    // Anything else off the canonical form (another spelling of the same numbers).
+    if (text != FormatCalibrationCache(factor, key)) {
+        return MakeError(where, "not in the form this version writes");
+    }
+    return factor;
+}
+
+Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
+                    std::vector<Sphere>& spheres, const fs::path& dir, const std::string& treeKey,
+                    CalibrationSource* source) {
+    if (source) *source = CalibrationSource::None;
+    if (!params.calibrate || spheres.empty()) return {};
+    // The cache entry, keyed by the cut before scaling.
+    fs::path file;
+    std::string key;
+    if (!dir.empty()) {
+        const std::string tree = treeKey.empty() ? SphereCacheKey(mesh, params) : treeKey;
+        key = CalibrationCacheKey(tree, params, spheres);
+        file = CalibrationCachePath(dir, tree, key);
+        std::error_code ec;
+        if (fs::exists(file, ec)) {
+            Result<std::string> text = ReadFile(file, 4096);
+            Result<double> factor = text ? ParseCalibrationCache(*text, key, file.string())
+                                         : Result<double>(text.error());
+            if (factor) {
+                ScaleRadii(spheres, *factor);
+                if (source) *source = CalibrationSource::Cached;
+                LogVerbose("radius factor cache hit: %s", file.string().c_str());
+                return {};
+            }
+            LogWarning("ignoring a bad radius factor cache entry (%s); recomputing",
+                       factor.error().Message().c_str());
+        }
+    }
+    // The same lines GenerateSpheres builds, so the factor is GeneratedSpheres::Spheres' one.
+    SPHOCC_TRY(GssaMeter meter,
+               GssaMeter::Build(mesh, params.calibrationLines, HashCombine(params.seed, 0xca1ull)));
+    const double factor = RadiusFactor(meter.Lines(), spheres, meter.MeshProbability());
+    ScaleRadii(spheres, factor);
+    if (source) *source = CalibrationSource::Computed;
+    if (!file.empty()) {
+        Status st = WriteFileAtomic(file, FormatCalibrationCache(factor, key));
+        if (!st) LogWarning("cannot cache the radius factor: %s", st.error().Message().c_str());
+    }
+    return {};
+}
+
+Result<MergeTree> GenerateSphereTree(const TriangleMesh& mesh, const SphereGenParams& params) {
+    SphereGenParams treeOnly = params;
+    treeOnly.calibrate = false;  // the calibration is per cut (CalibrateCut), not in the tree
+    SPHOCC_TRY(GeneratedSpheres gen, GenerateSpheres(mesh, treeOnly));
+    return std::move(gen.tree);
+}
+
+}  // namespace sphocc

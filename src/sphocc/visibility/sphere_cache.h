@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The on-disk cache of generated sphere sets: merge trees keyed by mesh content and
+// generation parameters, so a second render cuts its count from the cached tree instead of
+// running the paper's section 3 pipeline again, and the radius factor of each cut (NOTES.md
+// section 6), so it skips the calibration's line meter too. docs/visibility.md describes the
+// files.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <sphocc/core/error.h>
+#include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/merge_tree.h>
+#include <sphocc/spheres/sphere_set.h>
+
+namespace sphocc {
+
+// Bumped whenever the cache file layout or the generator's output for the same parameters
+// changes, so old entries miss instead of being trusted.
+inline constexpr int kSphereCacheVersion = 2;
+inline constexpr const char* kSphereCacheFormat = "sphocc-sphere-cache";
+
+// 128-bit key (32 hex digits) of a mesh (positions and triangles, bit for bit) and every field
+// of params that shapes the tree (all but calibrate and calibrationLines), plus
+// kSphereCacheVersion and kSphereFormatVersion.
+std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params);
+
+// The cache directory to use: `requested` when not empty; else <dir of sceneFile>/.sphocc-cache
+// when sceneFile is not empty and that folder can be created and written; else
+// $XDG_CACHE_HOME/sphocc, else $HOME/.cache/sphocc. Empty when none is writable.
+std::filesystem::path ResolveSphereCacheDir(const std::filesystem::path& requested,
+                                            const std::filesystem::path& sceneFile);
+
+// The cache entry's file name for a key: <dir>/spheres-<key>.bin.
+std::filesystem::path SphereCachePath(const std::filesystem::path& dir, const std::string& key);
+
+// The tree as the cache stores it (binary, native byte order: the key, every double bit for bit
+// and a checksum of the numbers; layout in sphere_cache.cpp) and back. ParseSphereCache fails on
+// a truncated or resized entry, another magic/version, a key other than `key`, non-finite
+// numbers, merge ids out of range or a checksum mismatch; the error names `where`.
+std::string FormatSphereCache(const MergeTree& tree, const std::string& key,
+                              const std::string& meshName);
+Result<MergeTree> ParseSphereCache(const std::string& text, const std::string& key,
+                                   const std::string& where);
+
+using SphereGenerator =
+    std::function<Result<MergeTree>(const TriangleMesh& mesh, const SphereGenParams& params)>;
+
+// The merge tree for (mesh, params): read from `dir` when a valid entry exists (*hit = true),
+// else made by `generate` and written there atomically (*hit = false). A stale or corrupt entry
+// logs a warning and is regenerated and overwritten. An empty `dir` disables the cache; a failed
+// write logs a warning and still returns the tree. Errors are the generator's.
+// *key receives SphereCacheKey(mesh, params) when not null.
+Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenParams& params,
+                                   const std::filesystem::path& dir,
+                                   const SphereGenerator& generate, bool* hit = nullptr,
+                                   std::string* key = nullptr);
+
+// Bumped whenever the factor file's layout or the factor for the same inputs changes
+// (LineSet::Random, GssaMeter, RadiusFactor, kMinCalibrationHits), so old entries miss.
+inline constexpr int kCalibrationCacheVersion = 1;
+inline constexpr const char* kCalibrationCacheFormat = "sphocc-radius-factor";
+
+// 128-bit key (32 hex digits) of a cut's radius factor: everything RadiusFactor's inputs depend
+// on. treeKey = SphereCacheKey(mesh, params) stands for the mesh (the lines' ball and the mesh
+// hits) and the seed (the lines'); then params.calibrationLines, the cut itself (its size and
+// every number, bit for bit) and kCalibrationCacheVersion.
+std::string CalibrationCacheKey(const std::string& treeKey, const SphereGenParams& params,
+                                std::span<const Sphere> cut);
+
+// The factor's file name, beside its tree's entry: <dir>/spheres-<treeKey>-<factorKey>.factor.
+std::filesystem::path CalibrationCachePath(const std::filesystem::path& dir,
+                                           const std::string& treeKey,
+                                           const std::string& factorKey);
+
+// The factor as the cache stores it (text, layout in sphere_cache.cpp: the factor as the u64
+// bits of the double and as a hex float, which must agree) and back. ParseCalibrationCache fails
+// on a truncated or extended entry, another format or version, a key other than `key`, bits and
+// hex float that disagree or a factor that is not finite and > 0; the error names `where`.
+std::string FormatCalibrationCache(double factor, const std::string& key);
+Result<double> ParseCalibrationCache(const std::string& text, const std::string& key,
+                                     const std::string& where);
+
+// Where a cut's radius factor came from.
+enum class CalibrationSource {
+    None,      // not calibrated (params.calibrate off, or an empty cut)
+    Computed,  // GssaMeter lines and RadiusFactor (a cache miss, or no cache directory)
+    Cached,    // read from the cache directory
+};
+
+// The per-cut radius calibration of GeneratedSpheres::Spheres (NOTES.md section 6): when
+// params.calibrate, scales `spheres` (a cut of the tree of mesh) by the factor that matches the
+// mesh's hit probability on the same random lines GenerateSpheres uses. With a cache directory
+// `dir`, the factor is read from CalibrationCachePath when a valid entry exists, else computed
+// and written there atomically; a stale or corrupt entry logs a warning and is recomputed and
+// overwritten; a failed write logs a warning. A cached factor is the computed double bit for bit,
+// so the spheres are the same either way. treeKey: SphereCacheKey(mesh, params), computed here
+// when empty. Errors: the line meter's.
+Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
+                    std::vector<Sphere>& spheres, const std::filesystem::path& dir = {},
+                    const std::string& treeKey = {}, CalibrationSource* source = nullptr);
+
+// GenerateSpheres(mesh, params).tree (calibration off: it is per cut), or an error when this build
+// has no sphere generation (the delaunay module absent).
+Result<MergeTree> GenerateSphereTree(const TriangleMesh& mesh, const SphereGenParams& params);
+
+}  // namespace sphocc

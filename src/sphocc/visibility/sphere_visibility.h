@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// SphereVisibility: the sphere-occluder Visibility back-end (paper sections 2 and 4), with exact
+// Embree rays for the objects that stay exact and for the hybrid mode's direct light.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <sphocc/exact/exact_scene.h>
+#include <sphocc/math/sphere.h>
+#include <sphocc/occlusion/occluder_set.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/visibility/visibility_factory.h>
+
+namespace sphocc {
+
+class SphereVisibility final : public Visibility {
+  public:
+    // spheres[i]: the world-space sphere set of scene object i (ignored unless its occluder is
+    // "spheres"; empty: it casts no sphere shadows). opt.mode must be Spheres or Hybrid.
+    // rs must be PrepareScene(scene). Errors: non-finite spheres, Embree failures.
+    static Result<std::unique_ptr<SphereVisibility>> Create(
+        std::shared_ptr<const RenderScene> rs, const Scene& scene,
+        const std::vector<std::vector<Sphere>>& spheres, const VisibilityOptions& opt);
+
+    // Spheres mode, or Hybrid's Indirect queries: the sphere test (offset origin x.p + n eps, the
+    // segment shorter than 2 eps unblocked, as the exact back-end), then for the lights it left
+    // unblocked an exact ray against the "exact" objects and, with SelfShadowMode::Exact on a
+    // sphere object, against that object's own triangles. Hybrid's Direct queries: exact rays
+    // against every object, as MakeExactVisibility.
+    void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
+                  std::span<uint8_t> blocked) const override;
+    const char* Name() const override;
+
+    // Tile culling (docs/visibility.md, "Tile culling"): a context when the indirect queries are
+    // answered by the sphere test alone (no "exact" objects, no own-object rays, hard
+    // occlusion, a non-empty set); else null.
+    std::unique_ptr<VisibilityTile> NewTile() const override;
+    void BeginTile(VisibilityTile& tile, const Sphere& bound, std::span<const Vec3f> lights,
+                   const Sphere& emitters) const override;
+    void OccludedInTile(VisibilityTile& tile, const ShadingPoint& x, std::span<const Vec3f> lights,
+                        std::span<const uint32_t> selected, LightKind kind,
+                        std::span<uint8_t> blocked) const override;
+
+    VisibilityCounters Counters() const;
+    const OccluderSet& Set() const { return set_; }
+
+  private:
+    SphereVisibility() = default;
+    // Returns the exact rays it shot and adds its sphere tests to *sphereTests.
+    uint64_t SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
+                         std::span<uint8_t> blocked, uint64_t* sphereTests) const;
+
+    std::shared_ptr<const RenderScene> rs_;
+    VisibilityOptions opt_;
+    OccluderSet set_;
+    std::optional<ExactScene> exactObjects_;  // the "exact" objects only; absent when none
+    std::vector<uint8_t> hasSpheres_;         // per object: casts shadows through spheres
+    // Per sphere object, its triangles alone (SelfShadowMode::Exact only; else null).
+    std::vector<std::unique_ptr<ExactScene>> ownScenes_;
+    // Query counters, striped over slots of a 128-byte granule each (one per thread, modulo
+    // kSlots; two 64-byte lines, as the adjacent-line prefetchers fetch them in pairs) so
+    // concurrent threads do not contend for one line on every call; Counters() sums them.
+    struct alignas(kCacheLinePair) CounterSlot {
+        std::atomic<uint64_t> direct{0}, indirect{0}, blocked{0}, sphereQueries{0}, exactRays{0};
+    };
+    static constexpr size_t kSlots = 32;
+    CounterSlot& Slot() const;
+    // Adds one call's counts to this thread's slot.
+    void Count(LightKind kind, uint64_t queries, uint64_t blocked, uint64_t sphereQueries,
+               uint64_t rays = 0) const;
+    mutable std::array<CounterSlot, kSlots> counters_;
+};
+
+// World-space spheres of a sphere file given in mesh coordinates: centres through t, radii times
+// the largest |scale| factor (exact for uniform scales, conservative otherwise).
+std::vector<Sphere> TransformSpheres(std::span<const Sphere> spheres, const Transform& t);
+
+}  // namespace sphocc

@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// MakeVisibility: builds the Visibility back-end a render uses (exact rays, sphere occluders or
+// the hybrid of the two, paper sections 2 and 4) from the scene's per-object occluder settings.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <sphocc/core/error.h>
+#include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/render/render.h>
+#include <sphocc/render/visibility.h>
+#include <sphocc/scene/scene.h>
+
+namespace sphocc {
+
+// Which back-end answers which queries (paper figure 10).
+enum class VisibilityMode {
+    Exact,    // Embree rays against every object, for every query (MakeExactVisibility)
+    Spheres,  // per object: "spheres" objects through their sphere set, "exact" objects through
+              // Embree rays, "none" objects cast no shadow; for direct and indirect light alike
+    Hybrid,   // LightKind::Direct as Exact, LightKind::Indirect as Spheres
+};
+
+// Self-shadowing of sphere objects (paper section 4.2): what a shading point on a "spheres"
+// object does with its own object's spheres. Points on other objects always test every sphere.
+enum class SelfShadowMode {
+    None,          // test every sphere, the own object's included
+    Exclude,       // skip the own object's spheres: the object never shadows itself
+    Exact,         // skip the own object's spheres and cast an exact ray against the own
+                   // object's triangles only (Embree, that one geometry)
+    DoubleRadius,  // skip any sphere whose centre is closer to the point than twice its radius
+};
+
+// Sphere count of a "spheres" object that gives neither "spheres" nor "spheres_file".
+inline constexpr int kDefaultSpheresPerObject = 100;
+
+struct VisibilityOptions {
+    VisibilityMode mode = VisibilityMode::Exact;
+    // >= 0: the sphere count of every "spheres" object, overriding "spheres" and "spheres_file"
+    // (sets are then generated). 0: those objects cast no sphere shadows (a warning is logged).
+    // -1: as the scene says.
+    int spheresOverride = -1;
+    // The default is the mode measured best against exact renders (docs/visibility.md).
+    SelfShadowMode selfShadow = SelfShadowMode::Exact;
+    OccluderSearch search = OccluderSearch::Auto;
+    // Soft occlusion (OccluderQuery::Transmittance thresholded at 0.5 per query; see
+    // docs/visibility.md). Off: the paper's binary cone test.
+    bool soft = false;
+    // Tile culling of the sphere queries (docs/visibility.md): off, the sphere back-end offers
+    // the renderer no tile context and every query is answered per point. Same images either way.
+    bool tileCulling = true;
+    // Where generated sphere sets are cached. Empty: <scene dir>/.sphocc-cache/ when that can be
+    // written, else $XDG_CACHE_HOME/sphocc or ~/.cache/sphocc; built-in scenes (no scene file)
+    // use the user cache directly. When no cache directory is writable, sets are regenerated
+    // every time (a warning is logged).
+    std::filesystem::path cacheDir;
+    // Sphere-generation seed and surface sample count (0: the generator's default), both part of
+    // the cache key.
+    uint64_t seed = 1;
+    size_t nSamples = 0;
+};
+
+// What MakeVisibility did, for the render stats (JSON).
+struct VisibilityInfo {
+    std::string mode;  // "exact", "spheres" or "hybrid"
+    // (object name, spheres used) for every object with occluder "spheres", in scene order
+    // (0 when it casts no sphere shadows). Empty in Exact mode.
+    std::vector<std::pair<std::string, size_t>> spheresPerObject;
+    double tSpheresS = 0;  // wall time spent reading, generating and caching sphere sets
+    size_t cacheHits = 0, cacheMisses = 0;  // merge trees read from / written to the cache
+    // Per-cut radius factors read from the cache / computed (GssaMeter lines; a miss, or no
+    // cache directory). Neither for uncalibrated and empty cuts.
+    size_t calibrationHits = 0, calibrationMisses = 0;
+};
+
+// Query counters of a back-end made by MakeVisibility, summed over threads (relaxed atomics).
+// The renderer's RenderStats counts queries itself; these add the split of sphere vs exact work.
+struct VisibilityCounters {
+    uint64_t directQueries = 0, indirectQueries = 0;  // light points queried, by kind
+    uint64_t blocked = 0;                             // of those, reported blocked
+    uint64_t sphereQueries = 0;                       // answered by the sphere test
+    uint64_t exactRays = 0;                           // Embree rays cast (own-object ones too)
+};
+
+// Builds the back-end. rs must be PrepareScene(scene). Exact mode needs no sphere sets and returns
+// MakeExactVisibility(rs). Spheres and Hybrid: every "spheres" object gets its set from
+// "spheres_file" (read relative to the scene file, in mesh coordinates, transformed by the
+// object's transform; non-uniform scales use the largest factor for the radius) or, when it
+// gives "spheres": N (or opt.spheresOverride >= 0, or neither: kDefaultSpheresPerObject), cut
+// from the merge tree of GenerateSpheres on its world-space mesh, cached on disk
+// (docs/visibility.md). Errors name the scene file and object, or the sphere file.
+// The returned object is thread-safe and deterministic (the answer depends only on the query).
+// info may be null.
+Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,
+                                                   const Scene& scene, const VisibilityOptions& opt,
+                                                   VisibilityInfo* info = nullptr);
+
+// The counters of a back-end returned by MakeVisibility (all zero for Exact mode and for any
+// other Visibility).
+VisibilityCounters GetVisibilityCounters(const Visibility& visibility);
+
+// CLI parsing: "exact" | "spheres" | "hybrid"; "none" | "exclude" | "exact" | "double-radius";
+// "linear" | "tree" | "auto". The error names the value and lists the accepted ones.
+Result<VisibilityMode> ParseVisibilityMode(std::string_view text);
+Result<SelfShadowMode> ParseSelfShadow(std::string_view text);
+Result<OccluderSearch> ParseOccluderSearch(std::string_view text);
+const char* ToString(VisibilityMode mode);
+const char* ToString(SelfShadowMode mode);
+const char* ToString(OccluderSearch search);
+
+}  // namespace sphocc
