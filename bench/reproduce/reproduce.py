@@ -3,10 +3,12 @@
 # SPDX-FileCopyrightText: 2026 The sphocc authors
 """Reproduces the paper's results (Szecsi & Szirmay-Kalos, WSCG 2004) on this machine.
 
-One command runs the sphocc CLI and the benchmark programs and writes a report (results.md) with
-its images and plots (results/) under --out:
+One command runs the sphocc CLI (spheres, gssa, view, render, compare, demo) and the benchmark
+programs gssa_fit_bench, occlusion_bench and delaunay_bench, and writes a report (results.md) with
+its images and plots (results/) under --out, and the README's results table (between its
+results-table markers) when it writes to docs/:
 
-    bench/reproduce/reproduce.py [--quick] [--build DIR] [--out DIR]
+    bench/reproduce/reproduce.py [--quick] [--build DIR] [--out DIR] [--data DIR]
 
 Every number in the report comes from the run that wrote it. A part whose tool is missing or fails
 says so in the report (and the command exits 1 at the end) instead of showing made-up numbers.
@@ -68,11 +70,21 @@ def settings_for(args):
         s = dict(size=96, photons=50, light_samples=8, view_size=120, fig9_size=48,
                  fig9_photons=30, fig9_counts=[10, 100, 1000, 5000], gssa_lines=20000,
                  gssa_fit_lines=10000,
-                 panel_px=150, meshes_table=1)
+                 panel_px=150, meshes_table=1, demo_runs=1,
+                 demo_flags=["--width", "64", "--height", "64", "--photons", "50",
+                             "--light-samples", "8"],
+                 demo_desc="64x64, 50 photons, 8 light samples", delaunay_points=20000,
+                 delaunay_runs=1)
     else:
         s = dict(size=600, photons=500, light_samples=100, view_size=200, fig9_size=150,
                  fig9_photons=500, fig9_counts=[10, 25, 50, 100, 250, 500, 1000, 2000, 5000],
-                 gssa_lines=200000, gssa_fit_lines=100000, panel_px=240, meshes_table=5)
+                 gssa_lines=200000, gssa_fit_lines=100000, panel_px=240, meshes_table=5,
+                 demo_runs=3, demo_flags=[], demo_desc="256x256, 500 photons, 100 light samples",
+                 delaunay_points=1000000, delaunay_runs=3)
+    for key in ("demo_runs", "delaunay_runs"):
+        value = getattr(args, key)
+        if value is not None:
+            s[key] = max(1, value)
     for key in ("size", "photons", "light_samples"):
         value = getattr(args, key)
         if value is not None:
@@ -1205,6 +1217,7 @@ def section_fig10(rep, sphocc, work, s, model):
                         model, variants, 10, [52.25])
     rep.data["fig10"] = res
     rep.data["fig10_model"] = "%s (%s triangles), Embree" % (model.name, fmt(model.triangles))
+    rep.data["fig10_name"] = model.name
 
 
 def section_fig11(rep, sphocc, work, s, model):
@@ -1308,6 +1321,180 @@ def section_paper_table(rep, sphocc, work, s, knot):
     rep.section(title, body)
 
 
+# The README's results table: the demo, sphere generation, the Delaunay against CGAL ---------
+
+README_BEGIN = "<!-- results-table:begin (written by bench/reproduce/reproduce.py) -->"
+README_END = "<!-- results-table:end -->"
+
+
+def fmt_range(values, unit="", digits=3):
+    """'a' for one value, 'lo-hi' for several (the spread of repeated runs)."""
+    vals = sorted(v for v in values if v is not None)
+    if not vals:
+        return "n/a"
+    if len(vals) == 1 or fmt(vals[0], digits) == fmt(vals[-1], digits):
+        return fmt(vals[0], digits) + unit
+    return "%s-%s%s" % (fmt(vals[0], digits), fmt(vals[-1], digits), unit)
+
+
+def demo_runs(sphocc, work, s, tag, extra):
+    """`sphocc demo` s["demo_runs"] times with extra flags; the summary.json of each run."""
+    out = []
+    for i in range(s["demo_runs"]):
+        d = os.path.join(work, "demo_%s_%d" % (tag, i))
+        argv = ["--quiet", "demo", "--out", d] + list(extra) + list(s["demo_flags"])
+        sphocc(*argv, timeout=1800)
+        out.append(read_json(os.path.join(d, "summary.json")))
+    return out
+
+
+def demo_row(label, runs):
+    ex = [getk(getk(r, "exact", default={}), "time_render_s") for r in runs]
+    sp = [getk(r, "spheres", default={}) for r in runs]
+    return [label, fmt_range(ex, " s"), fmt_range([getk(x, "time_render_s") for x in sp], " s"),
+            "%s render, %s visibility" % (
+                fmt_range([getk(x, "speedup_render") for x in sp], "x"),
+                fmt_range([getk(x, "speedup_visibility") for x in sp], "x")),
+            "relMSE %s, SSIM %s" % (fmt_range([getk(x, "relmse") for x in sp], "", 2),
+                                    fmt_range([getk(x, "ssim") for x in sp], "", 4))]
+
+
+def parse_delaunay_bench(text):
+    """Rows of delaunay_bench's table: [{library, case, n, threads, tets, wall_s, cpu_s, peak_mib,
+    delta_mib}]."""
+    rows = []
+    for line in text.splitlines():
+        f = line.split()
+        if len(f) == 9 and f[0] in ("sphocc", "CGAL") and f[2].isdigit():
+            try:
+                rows.append({"library": f[0], "case": f[1], "n": int(f[2]), "threads": int(f[3]),
+                             "tets": int(f[4]), "wall_s": float(f[5]), "cpu_s": float(f[6]),
+                             "peak_mib": float(f[7]), "delta_mib": float(f[8])})
+            except ValueError:
+                continue
+    return rows
+
+
+def section_readme_table(rep, sphocc, runner, build, work, s, mods):
+    """The README's table (between README_BEGIN and README_END), every cell from this run."""
+    title = "The README's results table"
+    rows = []
+    notes = []
+    sd = s["demo_desc"]
+    # The demo at one and two threads, and with 1000 spheres.
+    for label, tag, extra in (
+            ("`sphocc demo --threads 1` (%s, 100 spheres)" % sd, "t1", ["--threads", "1"]),
+            ("`sphocc demo --threads 2` (the same)", "t2", ["--threads", "2"]),
+            ("`sphocc demo --threads 1 --spheres 1000`", "t1_1000",
+             ["--threads", "1", "--spheres", "1000"])):
+        try:
+            rows.append(demo_row(label, demo_runs(sphocc, work, s, tag, extra)))
+        except (ToolError, OSError, ValueError) as e:
+            rep.problems.append("demo %s: %s" % (tag, e))
+            rows.append([label, "failed: %s" % e, "", "", ""])
+    # Figure 10's double-radius 150-sphere render (from its section).
+    res10 = rep.data.get("fig10")
+    if res10:
+        exact_t = res10[0][4]["render_s"]
+        for tag, caption, n, paper_s, st in res10:
+            if tag == "dr150":
+                m = st.get("metrics") or {}
+                rows.append(["figure 10, %s in the Cornell box, %dx%d, 150 spheres, double radius "
+                             "(%s threads)" % (rep.data.get("fig10_name", "?"), s["size"],
+                                               s["size"], s["threads"]),
+                             fmt_s(exact_t) + " s", fmt_s(st["render_s"]) + " s",
+                             "%sx render" % fmt(exact_t / st["render_s"], 3),
+                             "relMSE %s, SSIM %s" % (fmt(m.get("relmse"), 2),
+                                                     fmt(m.get("ssim"), 4))])
+    # Sphere generation: one mesh to 100 spheres (the spheres module runs on one thread).
+    gen = mods.get("bunny00") or mods.get("rock")
+    if gen:
+        try:
+            stats_path = os.path.join(work, "gen100.stats.json")
+            out = os.path.join(work, "gen100.json")
+            sphocc("spheres", gen.path, "-n", "100", "-o", out, "--stats", stats_path, "--seed",
+                   "1")
+            st = read_json(stats_path)
+            e = count_entries(st).get(100, {})
+            cpu = getk(getk(st, "cpu_s", default={}), "total")
+            wall = getk(getk(st, "time_s", default={}), "total")
+            rows.append(["%s (%s triangles) to 100 spheres, one thread" %
+                         (gen.name, fmt(getk(st, "triangles") or gen.triangles)), "",
+                         "%s s generation (%s s CPU)" % (fmt_s(wall), fmt_s(cpu)), "",
+                         "GSSA ratio %s, line Jaccard %s" % (fmt(getk(e, "gssa_ratio"), 3),
+                                                            fmt(getk(e, "jaccard"), 3))])
+        except (ToolError, OSError, ValueError) as ex:
+            rep.problems.append("sphere generation timing: %s" % ex)
+    # The Delaunay of uniform random points against CGAL.
+    bench = next((b for b in bench_programs(build, "delaunay")
+                  if os.path.basename(b) == "delaunay_bench"), None)
+    n = s["delaunay_points"]
+    if bench:
+        drows = []
+        try:
+            for _ in range(s["delaunay_runs"]):
+                p = runner.run([bench, "--sizes", str(n), "--cases", "uniform", "--threads", "1,2",
+                                "--repeat", "1"], timeout=1800)
+                drows += parse_delaunay_bench(p.stdout)
+        except ToolError as e:
+            rep.problems.append("delaunay_bench: %s" % e)
+        ours = {t: [r for r in drows if r["library"] == "sphocc" and r["threads"] == t]
+                for t in (1, 2)}
+        cgal = [r for r in drows if r["library"] == "CGAL"]
+        if ours[1]:
+            tets = {r["tets"] for r in ours[1] + ours[2]}
+            same = ("same tetrahedron count at 1 and 2 threads" if len(tets) == 1 else
+                    "tetrahedron counts differ: %s" % sorted(tets))
+            peak = fmt_range([r["peak_mib"] for r in ours[1] + ours[2]], "", 3)
+            rows.append(["3D Delaunay of %s uniform random points (`delaunay_bench`)" %
+                         ("{:,}".format(n)),
+                         ("CGAL %s one thread" % fmt_range([r["wall_s"] for r in cgal], " s"))
+                         if cgal else "CGAL not built in",
+                         "%s one thread, %s wall two threads" % (
+                             fmt_range([r["wall_s"] for r in ours[1]], " s"),
+                             fmt_range([r["wall_s"] for r in ours[2]], " s")), "",
+                         "%s; peak %s MiB%s" % (same, peak, (" (CGAL %s)" % fmt_range(
+                             [r["peak_mib"] for r in cgal], "", 3)) if cgal else "")])
+            if not cgal:
+                notes.append("delaunay_bench was built without CGAL (`scripts/install-deps.sh "
+                             "--bench`), so there is no comparison.")
+    else:
+        rep.problems.append("no delaunay_bench in this build")
+    header = ["", "exact (Embree)", "spheres", "speed-up", "error"]
+    table = md_table(header, rows)
+    rep.data["readme_table"] = table
+    body = ("The table the README shows under \"Results\", written there by this run (between "
+            "its `results-table` markers) when it regenerates docs/results.md. Demo rows: %d run%s "
+            "each (a range is the spread over the runs), times are the renders' own "
+            "(`summary.json` of `sphocc demo`); the Delaunay row: %d run%s of `delaunay_bench "
+            "--sizes %d --cases uniform --threads 1,2`, wall seconds, peak RSS of the "
+            "process.\n\n" % (s["demo_runs"], "" if s["demo_runs"] == 1 else "s",
+                               s["delaunay_runs"], "" if s["delaunay_runs"] == 1 else "s", n))
+    body += table
+    if notes:
+        body += "\n" + "\n".join(notes) + "\n"
+    rep.section(title, body)
+
+
+def update_readme(path, table, commit):
+    """Replaces the text between README_BEGIN and README_END in path with table."""
+    with open(path) as f:
+        text = f.read()
+    i, j = text.find(README_BEGIN), text.find(README_END)
+    if i < 0 or j < i:
+        raise ToolError("%s has no results-table markers" % path)
+    block = README_BEGIN + "\n" + table + "\n" + "(Generated from commit `%s`.)\n" % commit[:12]
+    write_atomic(path, text[:i] + block + text[j:])
+
+
+def scrub(text, paths):
+    """Machine paths out of the report: (absolute path, shown as) pairs, longest first."""
+    for p, shown in sorted(paths, key=lambda ps: -len(ps[0])):
+        if p and p != "/":
+            text = text.replace(p + "/", shown + "/" if shown else "").replace(p, shown or ".")
+    return text
+
+
 # Self-test (ctest: tests/e2e/reproduce) -------------------------------------------------------
 
 def self_test():
@@ -1355,6 +1542,29 @@ def self_test():
     check(generation_time({"time_s": {"total": 0.5}}, 9.0) == 0.5, "generation time")
     check(getk({"Rel_MSE": 2}, "relmse") == 2, "key matching")
     check(md_table(["a", "b"], [[1, None]]) == "| a | b |\n|---|---|\n| 1 |  |\n", "table")
+    rows = parse_delaunay_bench(
+        "# comment\nlibrary  points n threads tets wall_s cpu_s peakMiB deltaMiB\n"
+        "sphocc   uniform 20000 2 133517 0.511 0.109 11 9\n"
+        "CGAL     uniform 20000 1 133517 0.546 0.132 14 12\n")
+    check(len(rows) == 2 and rows[0]["threads"] == 2 and rows[1]["library"] == "CGAL" and
+          rows[1]["wall_s"] == 0.546, "delaunay_bench rows: %r" % rows)
+    check(fmt_range([2.5, 2.33, 2.62], " s") == "2.33-2.62 s" and fmt_range([1.0]) == "1",
+          "ranges: %r" % fmt_range([2.5, 2.33, 2.62], " s"))
+    check(scrub("a /x/repo/build/s b /x/repo c /t/w/f", [("/x/repo", ""), ("/t/w", "$WORK")]) ==
+          "a build/s b . c $WORK/f", "scrub: %r" % scrub("a /x/repo/build/s", [("/x/repo", "")]))
+    d = tempfile.mkdtemp(prefix="sphocc-reproduce-selftest-")
+    try:
+        readme = os.path.join(d, "README.md")
+        with open(readme, "w") as f:
+            f.write("intro\n%s\nold\n%s\ntail\n" % (README_BEGIN, README_END))
+        update_readme(readme, "| a |\n|---|\n| 1 |\n", "0123456789abcdef")
+        with open(readme) as f:
+            text = f.read()
+        check(text == "intro\n%s\n| a |\n|---|\n| 1 |\n\n(Generated from commit "
+              "`0123456789ab`.)\n%s\ntail\n" % (README_BEGIN, README_END),
+              "README markers: %r" % text)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
     for f in fails:
         sys.stderr.write("reproduce.py --self-test: FAILED: %s\n" % f)
     if not fails:
@@ -1397,6 +1607,13 @@ def main(argv=None):
     ap.add_argument("--size", type=int, help="image width and height of figures 10 and 11")
     ap.add_argument("--photons", type=int)
     ap.add_argument("--light-samples", type=int, dest="light_samples")
+    ap.add_argument("--demo-runs", type=int, dest="demo_runs",
+                    help="runs of each `sphocc demo` row of the README table (default 3, --quick 1)")
+    ap.add_argument("--delaunay-runs", type=int, dest="delaunay_runs",
+                    help="runs of delaunay_bench for the README table (default 3, --quick 1)")
+    ap.add_argument("--readme", default=None,
+                    help="the README whose results table to rewrite (default: README.md when "
+                         "writing to docs/ without --quick; 'none' to leave it)")
     ap.add_argument("--keep-work", action="store_true", help="keep the intermediate files")
     ap.add_argument("--note", action="append", default=[],
                     help="a line to print at the top of the report (e.g. about the machine's load)")
@@ -1466,15 +1683,17 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
     step("Figure 10", section_fig10, rep, sphocc, work, s, real10)
     step("Figure 11", section_fig11, rep, sphocc, work, s, real11)
     step("Paper table", section_paper_table, rep, sphocc, work, s, knot)
+    step("README table", section_readme_table, rep, sphocc, runner, build, work, s, mods)
 
     total = time.perf_counter() - t_start
     cmd = "bench/reproduce/reproduce.py" + "".join(" " + shlex.quote(a) for a in
                                                   (argv if argv is not None else sys.argv[1:]))
     head = ["# Results: the paper's figures reproduced on this machine", "",
-            "Generated by `%s` in %.0f s on %s. **Every number and image below comes from the run "
-            "that produced this report**; nothing is typed in except the paper's own figures, "
-            "which are labelled as such. Regenerate with the same command (\"How this report is "
-            "made\" at the end explains the settings)." % (cmd, total, info["date"]), ""]
+            "Generated by `%s` in %.0f s on %s from commit `%s`. **Every number and image below "
+            "comes from the run that produced this report**; nothing is typed in except the "
+            "paper's own figures, which are labelled as such. Regenerate with the same command "
+            "(\"How this report is made\" at the end explains the settings)." %
+            (cmd, total, info["date"], info["commit"]), ""]
     for note in args.note:
         head += ["**Note:** " + note, ""]
     if args.quick:
@@ -1524,6 +1743,15 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
            "(VPL tracing + shading, without scene loading, sphere generation or image "
            "writing; the time to get the sphere sets is listed beside it). Image errors: "
            "`sphocc compare --json` on the PNGs.",
+           "- The README's results table: `sphocc demo` at 1 and 2 threads and with 1000 spheres "
+           "(`--demo-runs` runs each, default 3), the figure 10 render above, `sphocc spheres -n "
+           "100 --stats` on one mesh, and `delaunay_bench` on uniform random points against CGAL "
+           "(`--delaunay-runs`, default 3; CGAL only when the bench was built with it). Written "
+           "into README.md between its `results-table` markers when the report goes to `docs/` "
+           "without `--quick` (`--readme FILE` or `--readme none` choose otherwise).",
+           "- Paths of the machine are not written: the repository's are relative to its root, "
+           "the others are shown as $WORK (temporary files), $OUT, $BUILD and $DATA (the "
+           "`--out`, `--build` and `--data` folders).",
            "- A part whose tool is missing or fails is marked **not reproduced** with the reason; "
            "the harness then exits 1.", ""]
     tail = how + ["## Commands run", "", "Every command of this run with its wall time ($WORK is a "
@@ -1531,6 +1759,15 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
         ["%7.2f s  %s%s" % (dt, c, "" if st == "exit 0" else "   [%s]" % st)
          for c, dt, st in runner.log if "--help" not in c] + ["```", ""]
     text = "\n".join(head) + "\n" + "\n".join(rep.sections) + "\n" + "\n".join(tail)
+    # No path of this machine in the report: the repository's own paths relative to its root,
+    # the others by name ($WORK, $OUT, $BUILD, $DATA).
+    shown = [(work, "$WORK"), (REPO, ""), (os.path.join(os.path.dirname(REPO), "shared"),
+                                           "../shared"), (os.path.expanduser("~"), "~")]
+    for path, name in ((out, "$OUT"), (build, "$BUILD"), (os.path.abspath(args.data), "$DATA")):
+        if not (path + "/").startswith(REPO + "/") and not (path + "/").startswith(
+                os.path.join(os.path.dirname(REPO), "shared") + "/"):
+            shown.append((path, name))
+    text = scrub(text, shown)
 
     results = os.path.join(out, "results")
     old = results + ".old%d" % os.getpid()
@@ -1540,6 +1777,21 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
     if os.path.exists(old):
         shutil.rmtree(old)
     write_atomic(os.path.join(out, "results.md"), text)
+    readme = args.readme
+    if readme is None and not args.quick and out == os.path.join(REPO, "docs"):
+        readme = os.path.join(REPO, "README.md")
+    if readme and readme != "none":
+        table = rep.data.get("readme_table")
+        if table and "failed" not in table:
+            try:
+                update_readme(readme, scrub(table, shown), info["commit"])
+                sys.stderr.write("reproduce: wrote the results table of %s\n" % readme)
+            except (ToolError, OSError) as e:
+                rep.problems.append("README table: %s" % e)
+                sys.stderr.write("reproduce: error: README table: %s\n" % e)
+        else:
+            rep.problems.append("README table: not written (a row failed)")
+            sys.stderr.write("reproduce: README table not written: a row failed\n")
     sys.stderr.write("reproduce: wrote %s (%d problems) in %.0f s\n" %
                      (os.path.join(out, "results.md"), len(rep.problems), total))
     return 1 if rep.problems else 0
