@@ -1432,9 +1432,11 @@ def section_readme_table(rep, sphocc, runner, build, work, s, mods):
     if bench:
         drows = []
         try:
-            for _ in range(s["delaunay_runs"]):
-                p = runner.run([bench, "--sizes", str(n), "--cases", "uniform", "--threads", "1,2",
-                                "--repeat", "1"], timeout=1800)
+            # Both orders in turn: a run right after another finds the memory it freed, which
+            # is faster to touch (docs/delaunay.md, "Speed and memory").
+            for i in range(s["delaunay_runs"]):
+                p = runner.run([bench, "--sizes", str(n), "--cases", "uniform", "--threads",
+                                "2,1" if i % 2 else "1,2", "--repeat", "1"], timeout=1800)
                 drows += parse_delaunay_bench(p.stdout)
         except ToolError as e:
             rep.problems.append("delaunay_bench: %s" % e)
@@ -1467,8 +1469,8 @@ def section_readme_table(rep, sphocc, runner, build, work, s, mods):
             "its `results-table` markers) when it regenerates docs/results.md. Demo rows: %d run%s "
             "each (a range is the spread over the runs), times are the renders' own "
             "(`summary.json` of `sphocc demo`); the Delaunay row: %d run%s of `delaunay_bench "
-            "--sizes %d --cases uniform --threads 1,2`, wall seconds, peak RSS of the "
-            "process.\n\n" % (s["demo_runs"], "" if s["demo_runs"] == 1 else "s",
+            "--sizes %d --cases uniform --threads 1,2` (every other run `2,1`), wall seconds, peak "
+            "RSS of the process.\n\n" % (s["demo_runs"], "" if s["demo_runs"] == 1 else "s",
                                s["delaunay_runs"], "" if s["delaunay_runs"] == 1 else "s", n))
     body += table
     if notes:
@@ -1483,7 +1485,9 @@ def update_readme(path, table, commit):
     i, j = text.find(README_BEGIN), text.find(README_END)
     if i < 0 or j < i:
         raise ToolError("%s has no results-table markers" % path)
-    block = README_BEGIN + "\n" + table + "\n" + "(Generated from commit `%s`.)\n" % commit[:12]
+    head, _, rest = commit.partition(" ")
+    block = README_BEGIN + "\n" + table + "\n" + "(Generated from commit `%s`%s.)\n" % (
+        head[:12], " " + rest if rest else "")
     write_atomic(path, text[:i] + block + text[j:])
 
 
@@ -1750,8 +1754,8 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
            "into README.md between its `results-table` markers when the report goes to `docs/` "
            "without `--quick` (`--readme FILE` or `--readme none` choose otherwise).",
            "- Paths of the machine are not written: the repository's are relative to its root, "
-           "the others are shown as $WORK (temporary files), $OUT, $BUILD and $DATA (the "
-           "`--out`, `--build` and `--data` folders).",
+           "the others are shown as $WORK (temporary files), $OUT, $BUILD, $DATA and $README "
+           "(the `--out`, `--build`, `--data` and `--readme` paths).",
            "- A part whose tool is missing or fails is marked **not reproduced** with the reason; "
            "the harness then exits 1.", ""]
     tail = how + ["## Commands run", "", "Every command of this run with its wall time ($WORK is a "
@@ -1763,7 +1767,10 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
     # the others by name ($WORK, $OUT, $BUILD, $DATA).
     shown = [(work, "$WORK"), (REPO, ""), (os.path.join(os.path.dirname(REPO), "shared"),
                                            "../shared"), (os.path.expanduser("~"), "~")]
-    for path, name in ((out, "$OUT"), (build, "$BUILD"), (os.path.abspath(args.data), "$DATA")):
+    named = [(out, "$OUT"), (build, "$BUILD"), (os.path.abspath(args.data), "$DATA")]
+    if args.readme and args.readme != "none":
+        named.append((os.path.abspath(args.readme), "$README"))
+    for path, name in named:
         if not (path + "/").startswith(REPO + "/") and not (path + "/").startswith(
                 os.path.join(os.path.dirname(REPO), "shared") + "/"):
             shown.append((path, name))
