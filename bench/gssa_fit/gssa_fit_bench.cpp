@@ -3,8 +3,8 @@
 // Paper section 3.3.5: measures the GSSA of two spheres, A(1, r/R, d/R) / (4 pi), by Monte Carlo
 // (isotropic lines through two uniform points on the sphere enclosing both, 100000 per pair) on
 // a grid, fits sphocc's own closed form, and writes a CSV and a markdown table comparing the
-// measurements with sum, union, hull, min, the paper's fit (NOTES.md reading), the own fit and
-// the exact quadrature.
+// measurements with sum, union, hull, min, the paper's fit (as read in
+// docs/paper_map.md#monte-carlo-gssa-and-the-papers-fit), the own fit and the exact quadrature.
 //   gssa_fit_bench [--csv FILE] [--md FILE] [--lines N] [--seed K]
 #include <algorithm>
 #include <array>

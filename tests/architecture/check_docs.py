@@ -37,7 +37,8 @@ References:
     extension may name the program built from PATH.cpp (bench/occlusion/occlusion_bench).
     `NAME.md#anchor` in the text is checked like a link's anchor.
  3. Not repository paths, so ignored: URLs (anything with `://`, and `www.` names), tokens
-    containing a `<placeholder>`, `$VAR`, `~` or `...`, absolute paths, paths under build/ or
+    containing a `<placeholder>`, `$VAR`, `~` or `...`, the text of a markdown link (its
+    target is checked by rule 1), absolute paths, paths under build/ or
     build-*/ (build outputs), #include lines (check_layering.py checks those), and tokens whose
     first part names nothing in the repository (`out/x.png`, `r/R`, `u/v`), and rates ending
     in `/s` (`tests/s`, `queries/s`).
@@ -263,8 +264,9 @@ class Checker:
             for m in LINK_RE.finditer(text):
                 n = text.count("\n", 0, m.start()) + 1
                 self.check_link(f"{rel}:{n}", src_dir, m.group(1))
-        # Link targets are checked above and URLs are not paths: blank both, then scan the rest.
-        spans = [(m.start(1), m.end(1)) for m in LINK_RE.finditer(text)] if is_md else []
+        # Links are checked above (their text is the reader's label, not a path) and URLs are
+        # not paths: blank both, then scan the rest.
+        spans = [(m.start(), m.end()) for m in LINK_RE.finditer(text)] if is_md else []
         spans += [(m.start(), m.end()) for m in URL_RE.finditer(text)]
         text = blank_spans(text, spans)
         for n, line in enumerate(text.split("\n"), 1):

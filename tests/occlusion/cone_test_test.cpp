@@ -94,8 +94,9 @@ bool SegmentHitsSphere(Vec3d x, Vec3d y, Vec3d c, double r) {
 }
 
 TEST(ConeTest, NeverBlocksWhatTheExactSphereWouldNot) {
-    // The cone test with the disk condition only blocks segments that cross the sphere (NOTES.md
-    // section 2); float rounding may add lights within ~1e-6 t of the silhouette, allowed here.
+    // The cone test with the disk condition only blocks segments that cross the sphere
+    // (docs/paper_map.md#cone-test); float rounding may add lights within ~1e-6 t of the
+    // silhouette, allowed here.
     Rng rng(11);
     size_t coneBlocked = 0, exactBlocked = 0, both = 0, violations = 0, edge = 0;
     for (int trial = 0; trial < 200000; ++trial) {

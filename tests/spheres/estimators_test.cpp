@@ -155,7 +155,8 @@ TEST(GssaEstimators, FitIsClampedBetweenLargerSphereAndMinOfThree) {
             EXPECT_LE(fit, std::max(kFourPi, GssaMin(1.0, rho, delta)) + 1e-12);
         }
     }
-    // NOTES.md's check: r/R = 1, d/R = 2: measured 1.846, min of three 2.0, reading 1.763.
+    // The check of the paper's fit in docs/paper_map.md#monte-carlo-gssa-and-the-papers-fit:
+    // r/R = 1, d/R = 2: measured 1.846, min of three 2.0, reading 1.763.
     EXPECT_NEAR(GssaMin(1, 1, 2) / kFourPi, 2.0, 1e-12);
     EXPECT_NEAR(GssaPaperFitRaw(1, 1, 2) / kFourPi, 1.763, 0.002);
     EXPECT_NEAR(GssaExactQuadrature(1, 1, 2) / kFourPi, 1.846, 0.01);

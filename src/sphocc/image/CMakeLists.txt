@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
-# Images: EXR/PNG I/O, tone mapping and comparison metrics (docs/image-metrics.md).
+# Images: EXR/PNG I/O, tone mapping and comparison metrics (docs/rendering.md, "Image comparison").
 sphocc_module(image
     SOURCES image_io.cpp metrics.cpp
     HEADERS image.h image_io.h metrics.h

@@ -10,8 +10,8 @@
 
 namespace sphocc {
 
-// Limits enforced by every reader and writer (docs/image-metrics.md): at most kMaxImageSide pixels
-// on a side and kMaxImagePixels in all, checked before any pixel memory is allocated.
+// Limits enforced by every reader and writer (docs/robustness.md#limits): at most kMaxImageSide
+// pixels on a side and kMaxImagePixels in all, checked before any pixel memory is allocated.
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr long long kMaxImagePixels = 1ll << 26;  // 64 Mpixel, 768 MiB of float RGB
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Image comparison: RMSE, relMSE, SSIM and the inverted difference image (docs/image-metrics.md).
+// Image comparison: RMSE, relMSE, SSIM and the inverted difference image
+// (docs/rendering.md#image-comparison-rmse-relmse-ssim).
 #pragma once
 
 #include <sphocc/core/error.h>

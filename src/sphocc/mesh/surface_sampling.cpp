@@ -10,8 +10,8 @@
 namespace sphocc {
 
 size_t DefaultSampleCount(const TriangleMesh& mesh) {
-    // About two samples per triangle, clamped: NOTES.md section 6 found 10k-30k enough after
-    // merging.
+    // About two samples per triangle, clamped: 10k-30k are enough after merging
+    // (docs/paper_map.md#sample-count).
     return std::clamp<size_t>(2 * mesh.NumTriangles(), 10000, 30000);
 }
 

@@ -10,7 +10,8 @@
 //   d = c - x;  tt = fma(dz, dz, fma(dy, dy, dx * dx));  t = sqrt(tt);  u = d * (1 / t)
 //   rho2 = (r * r) / tt;  cosGamma = sqrt(1 - rho2);  K = (2 * rho2) / (1 + cosGamma)
 // K is the squared chord |u - v|^2 between unit vectors at angle gamma: 2 (1 - cos gamma), written
-// without the cancellation of 1 - cos(gamma) for small or distant spheres (NOTES.md section 2).
+// without the cancellation of 1 - cos(gamma) for small or distant spheres
+// (docs/paper_map.md#cone-test).
 // When x is inside the sphere (tt <= r * r) the sphere blocks every light at least as far as its
 // centre: K = 5 (> 4, the largest squared chord), and u = d * (1 / t) (or 0 when t = 0).
 //

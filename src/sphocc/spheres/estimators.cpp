@@ -187,8 +187,8 @@ double GssaMin(double R, double r, double d) {
     return std::min({GssaSum(R, r, d), GssaUnion(R, r, d), GssaHull(R, r, d)});
 }
 
-// Section 3.3.5 as read in NOTES.md: A(1, rho, delta) / (4 pi) = 1.1824 0.42615^(1/delta)
-// rho^1.972 + 0.991.
+// Section 3.3.5 as read in docs/paper_map.md#monte-carlo-gssa-and-the-papers-fit:
+// A(1, rho, delta) / (4 pi) = 1.1824 0.42615^(1/delta) rho^1.972 + 0.991.
 double GssaPaperFitRaw(double R, double r, double d) {
     Order(R, r);
     if (R <= 0) return 0.0;

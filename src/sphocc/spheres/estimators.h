@@ -23,7 +23,8 @@ enum class MergeDistance { D1, D2 };
 //   Min: the smallest of the three (the paper's choice).
 //   Fit: a Monte-Carlo-fitted closed form (3.3.5), clamped to [4 pi R^2, min(sum, union,
 //        hull)] (raw, a fit can shrink the larger sphere): sphocc's own fit, which beat the
-//        paper's (NOTES.md reading) on the bench/gssa_fit table; GssaPaperFit keeps the latter.
+//        paper's (as read in docs/paper_map.md) on the bench/gssa_fit table; GssaPaperFit keeps
+//        the latter.
 //   Exact: sphocc's own estimator: the exact measure of lines hitting the union of the two balls
 //        (Cauchy-Crofton: mean projected area over directions), tabulated once and interpolated;
 //        docs/sphere-generation.md compares it with the Monte-Carlo measurements.

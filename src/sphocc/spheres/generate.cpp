@@ -62,7 +62,7 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
             }
             if (!inner) continue;
             spheres[t] = s;
-            // Filters, cheapest first (NOTES.md section 6).
+            // Filters, cheapest first (docs/paper_map.md#sphere-filters).
             const Vec3d& c = s.centre;
             if (c.x < box.lower.x || c.y < box.lower.y || c.z < box.lower.z || c.x > box.upper.x ||
                 c.y > box.upper.y || c.z > box.upper.z) {

@@ -63,11 +63,12 @@ class GssaMeter {
 inline constexpr size_t kMinCalibrationHits = 400;
 
 // The factor s such that scaling every radius by s makes the set's hit probability on `lines`
-// equal to `targetProbability` (NOTES.md section 6: one global radius factor per set). Exact for
-// the line set: line i is hit at scale s iff s >= min_j dist(line i, c_j) / r_j. Returns 1 (no
-// scaling) when targetProbability x lines stands for fewer than kMinCalibrationHits lines: a mesh
-// that few lines of its enclosing sphere meet, such as two small parts far apart, cannot be
-// calibrated this way, and a target of 0 hits would scale every radius to 0.
+// equal to `targetProbability` (docs/paper_map.md#radius-calibration: one global radius factor
+// per set). Exact for the line set: line i is hit at scale s iff s >= min_j dist(line i, c_j) /
+// r_j. Returns 1 (no scaling) when targetProbability x lines stands for fewer than
+// kMinCalibrationHits lines: a mesh that few lines of its enclosing sphere meet, such as two
+// small parts far apart, cannot be calibrated this way, and a target of 0 hits would scale every
+// radius to 0.
 double RadiusFactor(const LineSet& lines, std::span<const Sphere> spheres,
                     double targetProbability);
 

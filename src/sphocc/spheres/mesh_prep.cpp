@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Orientation, hole capping and the triangle BVH used by the sphere filters (paper 3.1 + NOTES 6).
+// Orientation, hole capping and the triangle BVH used by the sphere filters (paper 3.1 and
+// docs/paper_map.md#sphere-filters).
 #include <algorithm>
 #include <array>
 #include <cmath>

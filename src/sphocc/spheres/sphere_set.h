@@ -17,7 +17,8 @@ namespace sphocc {
 
 // Default surface samples: the mesh module's count (it scales with the triangles), capped at
 // 5000. More samples make more, tighter initial spheres but barely improve the merged sets
-// (NOTES.md section 6; docs/sphere-generation.md), while merging time grows faster than linearly.
+// (docs/paper_map.md#sample-count; docs/sphere-generation.md), while merging time grows faster
+// than linearly.
 inline constexpr size_t kDefaultSphereSamples = 5000;
 size_t DefaultSphereSamples(const TriangleMesh& mesh);
 
@@ -33,9 +34,10 @@ struct SphereGenParams {
     double protrusion = 0.15;
     bool insideTest = true;
     bool capHoles = true;
-    // NOTES.md section 6: one global radius factor per cut, chosen so that the set's hit
-    // probability on `calibrationLines` isotropic random lines (independent of any evaluation
-    // lines) equals the mesh's. Applied by GeneratedSpheres::Spheres, not stored in the tree.
+    // docs/paper_map.md#radius-calibration: one global radius factor per cut, chosen so that the
+    // set's hit probability on `calibrationLines` isotropic random lines (independent of any
+    // evaluation lines) equals the mesh's. Applied by GeneratedSpheres::Spheres, not stored in the
+    // tree.
     bool calibrate = true;
     size_t calibrationLines = 100000;
 };

@@ -2,9 +2,9 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The on-disk cache of generated sphere sets: merge trees keyed by mesh content and
 // generation parameters, so a second render cuts its count from the cached tree instead of
-// running the paper's section 3 pipeline again, and the radius factor of each cut (NOTES.md
-// section 6), so it skips the calibration's line meter too. docs/visibility.md describes the
-// files.
+// running the paper's section 3 pipeline again, and the radius factor of each cut
+// (docs/paper_map.md#radius-calibration), so it skips the calibration's line meter too.
+// docs/visibility.md describes the files.
 #pragma once
 
 #include <cstdint>
@@ -94,12 +94,13 @@ enum class CalibrationSource {
     Cached,    // read from the cache directory
 };
 
-// The per-cut radius calibration of GeneratedSpheres::Spheres (NOTES.md section 6): when
-// params.calibrate, scales `spheres` (a cut of the tree of mesh) by the factor that matches the
-// mesh's hit probability on the same random lines GenerateSpheres uses. With a cache directory
-// `dir`, the factor is read from CalibrationCachePath when a valid entry exists, else computed
-// and written there atomically; a stale or corrupt entry logs a warning and is recomputed and
-// overwritten; a failed write logs a warning. A cached factor is the computed double bit for bit,
+// The per-cut radius calibration of GeneratedSpheres::Spheres
+// (docs/paper_map.md#radius-calibration): when params.calibrate, scales `spheres` (a cut of the
+// tree of mesh) by the factor that matches the mesh's hit probability on the same random lines
+// GenerateSpheres uses. With a cache directory `dir`, the factor is read from
+// CalibrationCachePath when a valid entry exists, else computed and written there atomically; a
+// stale or corrupt entry logs a warning and is recomputed and overwritten; a failed write logs a
+// warning. A cached factor is the computed double bit for bit,
 // so the spheres are the same either way. treeKey: SphereCacheKey(mesh, params), computed here
 // when empty. Errors: the line meter's.
 Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
