@@ -48,13 +48,13 @@ copy passes, then plants one bad reference of each kind in it, one at a time, an
 each is reported.
 """
 
-import argparse
 import glob
 import os
 import re
 import shutil
 import sys
-import tempfile
+
+from check_common import append, main, read
 
 MARKDOWN_DIRS = ("docs", "bench", "examples")
 CODE_DIRS = ("src", "tests", "bench", "examples")
@@ -71,11 +71,6 @@ LINK_RE = re.compile(r"!?\[(?:[^\]\[]|\[[^\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[
 URL_RE = re.compile(r"\b[a-zA-Z][\w+.-]*://\S+|\bwww\.\S+|\bmailto:\S+")
 HEADING_RE = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
 ANCHOR_TAG_RE = re.compile(r"<a\s+(?:id|name)=\"([^\"]+)\"")
-
-
-def read(path):
-    with open(path, encoding="utf-8") as f:
-        return f.read()
 
 
 def blank_spans(text, spans):
@@ -288,84 +283,47 @@ class Checker:
 
 
 # --- self-test --------------------------------------------------------------------------------
-def self_test(root):
-    faults = [
-        ("missing file in prose", "docs/architecture.md", "\nSee docs/no-such-page.md.\n",
-         "docs/no-such-page.md does not exist"),
-        ("missing link target", "README.md", "\n[x](docs/missing.md)\n",
-         "link docs/missing.md: docs/missing.md does not exist"),
-        ("missing anchor", "README.md", "\n[x](docs/paper_map.md#no-such-section)\n",
-         "no heading #no-such-section in docs/paper_map.md"),
-        ("missing anchor in the same file", "docs/cli.md", "\n[x](#nowhere)\n",
-         "no heading #nowhere in docs/cli.md"),
-        ("file outside the repository", "docs/rendering.md", "\nSee ../../outside/NOTES.md.\n",
-         "is outside the repository"),
-        ("bare markdown name", "src/sphocc/core/log.h", "\n// As in FORMULAS.md section 2.\n",
-         "FORMULAS.md does not exist"),
-        ("module-relative header", "src/sphocc/math/vec.h", "\n// See core/no_such.h.\n",
-         "core/no_such.h does not exist"),
-        ("comment in a CMake file", "src/sphocc/image/CMakeLists.txt", "\n# docs/gone.md\n",
-         "docs/gone.md does not exist"),
-        ("anchor named in a comment", "src/sphocc/core/log.cpp",
-         "\n// docs/paper_map.md#no-such-formula\n", "no heading #no-such-formula"),
-        ("markdown file outside the repository", "docs/delaunay.md", "\nAs in shared/X.md.\n",
-         "shared/X.md does not exist"),
-        ("brace alternatives", "docs/architecture.md", "\n`src/sphocc/core/log.{h,hpp}`\n",
-         "src/sphocc/core/log.{h,hpp} does not exist"),
-    ]
-    failures = 0
-    with tempfile.TemporaryDirectory() as tmp:
-        def copy(dest):
-            os.makedirs(dest)
-            for e in os.listdir(root):
-                if e.startswith("build") or e == ".git":
-                    continue
-                s = os.path.join(root, e)
-                if os.path.isdir(s):
-                    shutil.copytree(s, os.path.join(dest, e),
-                                    ignore=shutil.ignore_patterns("build*", "__pycache__"))
-                else:
-                    shutil.copy(s, dest)
-
-        d = os.path.join(tmp, "copy")
-        copy(d)
-        errors = Checker(d).run()
-        if errors:
-            print("self-test: the unmodified copy fails:\n  " + "\n  ".join(errors))
-            return 1
-        for what, rel, added, expect in faults:
-            path = os.path.join(d, rel)
-            original = read(path)
-            with open(path, "a", encoding="utf-8") as f:
-                f.write(added)
-            errors = Checker(d).run()
-            with open(path, "w", encoding="utf-8") as f:
-                f.write(original)
-            if any(expect in e for e in errors):
-                print(f"self-test: {what}: reported")
-            else:
-                failures += 1
-                print(f"self-test: {what}: NOT reported (wanted {expect!r}); got:\n  " +
-                      "\n  ".join(errors or ["nothing"]))
-    print("self-test: " + ("all faults reported" if not failures else f"{failures} not reported"))
-    return 1 if failures else 0
+def copy_repo(root, dest):
+    os.makedirs(dest)
+    for e in os.listdir(root):
+        if e.startswith("build") or e == ".git":
+            continue
+        if os.path.isdir(os.path.join(root, e)):
+            shutil.copytree(os.path.join(root, e), os.path.join(dest, e),
+                            ignore=shutil.ignore_patterns("build*", "__pycache__"))
+        else:
+            shutil.copy(os.path.join(root, e), dest)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--root", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                                   "..", ".."))
-    ap.add_argument("--self-test", action="store_true")
-    args = ap.parse_args()
-    root = os.path.abspath(args.root)
-    if args.self_test:
-        return self_test(root)
-    errors = Checker(root).run()
-    for e in errors:
-        print(e)
-    print(f"check_docs: {len(errors)} problem(s)" if errors else "check_docs: ok")
-    return 1 if errors else 0
+# Each fault: (what, planter, text that one reported error must contain).
+FAULTS = [
+    ("missing file in prose", append("docs/architecture.md", "\nSee docs/no-such-page.md.\n"),
+     "docs/no-such-page.md does not exist"),
+    ("missing link target", append("README.md", "\n[x](docs/missing.md)\n"),
+     "link docs/missing.md: docs/missing.md does not exist"),
+    ("missing anchor", append("README.md", "\n[x](docs/paper_map.md#no-such-section)\n"),
+     "no heading #no-such-section in docs/paper_map.md"),
+    ("missing anchor in the same file", append("docs/cli.md", "\n[x](#nowhere)\n"),
+     "no heading #nowhere in docs/cli.md"),
+    ("file outside the repository",
+     append("docs/rendering.md", "\nSee ../../outside/NOTES.md.\n"),
+     "is outside the repository"),
+    ("bare markdown name", append("src/sphocc/core/log.h", "\n// As in FORMULAS.md section 2.\n"),
+     "FORMULAS.md does not exist"),
+    ("module-relative header", append("src/sphocc/math/vec.h", "\n// See core/no_such.h.\n"),
+     "core/no_such.h does not exist"),
+    ("comment in a CMake file", append("src/sphocc/image/CMakeLists.txt", "\n# docs/gone.md\n"),
+     "docs/gone.md does not exist"),
+    ("anchor named in a comment",
+     append("src/sphocc/core/log.cpp", "\n// docs/paper_map.md#no-such-formula\n"),
+     "no heading #no-such-formula"),
+    ("markdown file outside the repository", append("docs/delaunay.md", "\nAs in shared/X.md.\n"),
+     "shared/X.md does not exist"),
+    ("brace alternatives",
+     append("docs/architecture.md", "\n`src/sphocc/core/log.{h,hpp}`\n"),
+     "src/sphocc/core/log.{h,hpp} does not exist"),
+]
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main("check_docs", __doc__, lambda root: Checker(root).run(), copy_repo, FAULTS))

@@ -45,12 +45,12 @@ then plants one fault of each kind in it, one at a time (undone after each), and
 is reported.
 """
 
-import argparse
 import os
 import re
 import shutil
 import sys
-import tempfile
+
+from check_common import append, main, read, replace
 
 SOURCE_EXT = (".cpp", ".cc", ".c")
 HEADER_EXT = (".h", ".hpp", ".inl")
@@ -73,11 +73,6 @@ class Module:
                 if d.startswith("sphocc_") and d[len("sphocc_"):] not in out:
                     out.append(d[len("sphocc_"):])
         return out
-
-
-def read(path):
-    with open(path, encoding="utf-8") as f:
-        return f.read()
 
 
 def strip_cmake_comments(text):
@@ -410,128 +405,45 @@ def copy_tree(root, dest):
     for top in SCAN_FOR_EMBREE:
         if os.path.isdir(os.path.join(root, top)):
             shutil.copytree(os.path.join(root, top), os.path.join(dest, top),
-                            ignore=shutil.ignore_patterns("build*", "__pycache__"))
+                            ignore=shutil.ignore_patterns("build*", "__pycache__", "corpus"))
     os.makedirs(os.path.join(dest, "docs"))
     shutil.copy(os.path.join(root, "docs", "architecture.md"), os.path.join(dest, "docs"))
     shutil.copy(os.path.join(root, "README.md"), dest)
 
 
-def snapshot(d):
-    """Every file's text under d, to undo a planted fault."""
-    out = {}
-    for dirpath, _, files in os.walk(d):
-        for f in files:
-            p = os.path.join(dirpath, f)
-            with open(p, "rb") as fh:
-                out[p] = fh.read()
-    return out
-
-
-def restore(d, saved):
-    for dirpath, _, files in os.walk(d):
-        for f in files:
-            p = os.path.join(dirpath, f)
-            if p not in saved:
-                os.remove(p)
-    for p, data in saved.items():
-        with open(p, "wb") as fh:
-            fh.write(data)
-
-
-def edit(path, old, new):
-    text = read(path)
-    if old not in text:
-        raise SystemExit(f"self-test: {old!r} not found in {path}")
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(text.replace(old, new, 1))
-
-
-def append(path, text):
-    with open(path, "a", encoding="utf-8") as f:
-        f.write(text)
-
-
-def self_test(root):
-    s = lambda *p: os.path.join("src", "sphocc", *p)
-    # Each fault: (what, function planting it in a copy, text the report must contain).
-    faults = [
-        ("include of an undeclared module",
-         lambda d: append(os.path.join(d, s("core", "log.cpp")), "#include <sphocc/render/render.h>\n"),
-         "src/sphocc/core/log.cpp:"),
-        ("include of a file that does not exist",
-         lambda d: append(os.path.join(d, s("mesh", "triangle_mesh.cpp")),
-                          "#include <sphocc/core/no_such_header.h>\n"),
-         "no_such_header.h> does not exist"),
-        ("public header including an internal header",
-         lambda d: append(os.path.join(d, s("delaunay", "delaunay.h")),
-                          "#include <sphocc/delaunay/parallel.h>\n"),
-         "public header includes internal header <sphocc/delaunay/parallel.h>"),
-        ("another module including an internal header",
-         lambda d: append(os.path.join(d, s("spheres", "generate.cpp")),
-                          "#include <sphocc/delaunay/parallel.h>\n"),
-         "is internal to module delaunay"),
-        ("unlisted header",
-         lambda d: append(os.path.join(d, s("math", "stray.h")), "#pragma once\n"),
-         "src/sphocc/math/stray.h: header listed in neither"),
-        ("unlisted source",
-         lambda d: append(os.path.join(d, s("image", "stray.cpp")), "int x;\n"),
-         "src/sphocc/image/stray.cpp: source not listed"),
-        ("quoted include",
-         lambda d: append(os.path.join(d, s("core", "file.cpp")), '#include "log.h"\n'),
-         'quoted include "log.h"'),
-        ("Embree outside exact",
-         lambda d: append(os.path.join(d, s("render", "render.cpp")), "#include <embree3/rtcore.h>\n"),
-         "only src/sphocc/exact/ may include Embree headers"),
-        ("upward edge and cycle",
-         lambda d: edit(os.path.join(d, s("core", "CMakeLists.txt")), "DEPS", "DEPS sphocc_mesh"),
-         "dependency cycle"),
-        ("edge drawn that CMake does not declare",
-         lambda d: edit(os.path.join(d, "docs", "architecture.md"), "```mermaid\n",
-                        "```mermaid\n    core --> render\n"),
-         "draws core --> render, which is not a declared dependency"),
-        ("declared edge the graph lacks",
-         lambda d: edit(os.path.join(d, s("occlusion", "CMakeLists.txt")), "DEPS",
-                        "DEPS sphocc_mesh"),
-         "the graph lacks occlusion --> mesh"),
-    ]
-    failures = 0
-    with tempfile.TemporaryDirectory() as tmp:
-        d = os.path.join(tmp, "copy")
-        copy_tree(root, d)
-        errors = Checker(d).run()
-        if errors:
-            print("self-test: the unmodified copy fails:\n  " + "\n  ".join(errors))
-            return 1
-        for what, plant, expect in faults:
-            saved = snapshot(d)
-            plant(d)
-            errors = Checker(d).run()
-            restore(d, saved)
-            if any(expect in e for e in errors):
-                print(f"self-test: {what}: reported")
-            else:
-                failures += 1
-                print(f"self-test: {what}: NOT reported (wanted {expect!r}); got:\n  " +
-                      "\n  ".join(errors or ["nothing"]))
-    print("self-test: " + ("all faults reported" if not failures else f"{failures} not reported"))
-    return 1 if failures else 0
-
-
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--root", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                                   "..", ".."))
-    ap.add_argument("--self-test", action="store_true")
-    args = ap.parse_args()
-    root = os.path.abspath(args.root)
-    if args.self_test:
-        return self_test(root)
-    errors = Checker(root).run()
-    for e in errors:
-        print(e)
-    print(f"check_layering: {len(errors)} problem(s)" if errors else "check_layering: ok")
-    return 1 if errors else 0
+M = "src/sphocc/"
+# Each fault: (what, planter, text that one reported error must contain).
+FAULTS = [
+    ("include of an undeclared module",
+     append(M + "core/log.cpp", "#include <sphocc/render/render.h>\n"),
+     "src/sphocc/core/log.cpp:"),
+    ("include of a file that does not exist",
+     append(M + "mesh/triangle_mesh.cpp", "#include <sphocc/core/no_such_header.h>\n"),
+     "no_such_header.h> does not exist"),
+    ("public header including an internal header",
+     append(M + "delaunay/delaunay.h", "#include <sphocc/delaunay/parallel.h>\n"),
+     "public header includes internal header <sphocc/delaunay/parallel.h>"),
+    ("another module including an internal header",
+     append(M + "spheres/generate.cpp", "#include <sphocc/delaunay/parallel.h>\n"),
+     "is internal to module delaunay"),
+    ("unlisted header", append(M + "math/stray.h", "#pragma once\n"),
+     "src/sphocc/math/stray.h: header listed in neither"),
+    ("unlisted source", append(M + "image/stray.cpp", "int x;\n"),
+     "src/sphocc/image/stray.cpp: source not listed"),
+    ("quoted include", append(M + "core/file.cpp", '#include "log.h"\n'),
+     'quoted include "log.h"'),
+    ("Embree outside exact", append(M + "render/render.cpp", "#include <embree3/rtcore.h>\n"),
+     "only src/sphocc/exact/ may include Embree headers"),
+    ("upward edge and cycle", replace(M + "core/CMakeLists.txt", "DEPS", "DEPS sphocc_mesh"),
+     "dependency cycle"),
+    ("edge drawn that CMake does not declare",
+     replace("docs/architecture.md", "```mermaid\n", "```mermaid\n    core --> render\n"),
+     "draws core --> render, which is not a declared dependency"),
+    ("declared edge the graph lacks",
+     replace(M + "occlusion/CMakeLists.txt", "DEPS", "DEPS sphocc_mesh"),
+     "the graph lacks occlusion --> mesh"),
+]
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main("check_layering", __doc__, lambda root: Checker(root).run(), copy_tree, FAULTS))
