@@ -13,9 +13,10 @@
 #include <time.h>
 
 #include <sphocc/core/timer.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
-#include <sphocc/scene/scene_json.h>
+#include <sphocc/scene/builtin_scenes.h>
 
 #include "bench_flags.h"
 

@@ -20,7 +20,7 @@
 #include <sphocc/core/timer.h>
 #include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
-#include <sphocc/scene/scene_json.h>
+#include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/visibility/visibility_factory.h>
 
 #include "bench_flags.h"

@@ -20,6 +20,7 @@
 #include <sphocc/core/timer.h>
 #include <sphocc/image/metrics.h>
 #include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/visibility/visibility_factory.h>

@@ -202,7 +202,7 @@ put("image", "huge_header.png", png(1, 1, ihdr_override=struct.pack(">IIBBBBB", 
 put("image", "bad_crc.png", png(8, 8)[:-20] + b"\x00\x00\x00\x00" + png(8, 8)[-16:])
 put("image", "garbage.exr", b"\x76\x2f\x31\x01" + bytes(rng.getrandbits(8) for _ in range(300)))
 
-# The render's memory estimate (cmd_render.cpp CheckRenderMemory): 10^7 photons x 64 bounces.
+# The render's memory estimate (cli/render_job.cpp CheckRenderMemory): 10^7 photons x 64 bounces.
 put("scene", "memory_estimate_over_limit.json",
     scene(render=RENDER.replace('"photons": 20', '"photons": 10000000').replace(
         '"seed": 3', '"seed": 3, "max_bounces": 64')))

@@ -4,11 +4,12 @@
 // the Cornell box, region by region (direct light within 2%, full global illumination within 5%).
 #include <gtest/gtest.h>
 
-#include <sphocc/render/cornell_scene.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/path_tracer.h>
 #include <sphocc/render/region_compare.h>
 #include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
+#include <sphocc/scene/builtin_scenes.h>
 
 namespace sphocc {
 namespace {

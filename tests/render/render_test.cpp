@@ -6,10 +6,11 @@
 #include <gtest/gtest.h>
 #include <limits>
 
-#include <sphocc/render/cornell_scene.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/path_tracer.h>
 #include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
+#include <sphocc/scene/builtin_scenes.h>
 
 #include "test_scenes.h"
 

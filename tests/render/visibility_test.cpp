@@ -4,9 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <sphocc/math/rng.h>
-#include <sphocc/render/cornell_scene.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
+#include <sphocc/scene/builtin_scenes.h>
 
 namespace sphocc {
 namespace {

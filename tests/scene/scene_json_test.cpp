@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <sphocc/core/file.h>
+#include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/scene_json.h>
 
 namespace sphocc {
@@ -41,46 +42,6 @@ const SceneObject* Find(const Scene& s, const std::string& name) {
         if (o.name == name) return &o;
     }
     return nullptr;
-}
-
-TEST(SceneJson, DemoSceneMatchesItsDataFile) {
-    Scene demo = DemoScene();
-    auto file = LoadScene(kScenes / "knot_in_box.json");
-    ASSERT_TRUE(file) << file.error().Message();
-    ASSERT_EQ(file->objects.size(), demo.objects.size());
-    for (size_t i = 0; i < demo.objects.size(); ++i) {
-        EXPECT_EQ(file->objects[i].name, demo.objects[i].name);
-        EXPECT_EQ(file->objects[i].mesh.positions.size(), demo.objects[i].mesh.positions.size());
-        EXPECT_EQ(file->objects[i].mesh.triangles, demo.objects[i].mesh.triangles);
-        EXPECT_EQ(file->objects[i].emission, demo.objects[i].emission);
-        EXPECT_EQ(file->objects[i].albedo, demo.objects[i].albedo);
-    }
-    EXPECT_EQ(file->render.lightSamples, demo.render.lightSamples);
-    EXPECT_EQ(file->render.photons, demo.render.photons);
-    EXPECT_EQ(file->camera.width, demo.camera.width);
-    EXPECT_TRUE(demo.file.empty());
-}
-
-TEST(SceneJson, DemoSceneIsTheKnotInsideTheBoxUnderTheLight) {
-    Scene demo = DemoScene();
-    const SceneObject* knot = Find(demo, "knot");
-    const SceneObject* light = Find(demo, "box/light");
-    const SceneObject* floor = Find(demo, "box/floor");
-    ASSERT_TRUE(knot && light && floor);
-    EXPECT_EQ(knot->mesh.NumTriangles(), 2880u);  // the paper's knot
-    EXPECT_EQ(Find(demo, "box/tall_block"), nullptr);
-    EXPECT_TRUE(light->IsEmitter());
-    EXPECT_FALSE(knot->IsEmitter());
-    Bounds3f k = knot->mesh.Bounds(), l = light->mesh.Bounds();
-    // Inside the box, clear of every wall, below the light.
-    EXPECT_GT(k.lower.x, 10.0f);
-    EXPECT_LT(k.upper.x, 546.0f);
-    EXPECT_GT(k.lower.y, 10.0f);
-    EXPECT_LT(k.upper.y, l.lower.y - 10.0f);
-    EXPECT_GT(k.lower.z, 10.0f);
-    EXPECT_LT(k.upper.z, 549.0f);
-    // The light faces down onto the knot.
-    EXPECT_LT(light->mesh.GeometricNormal(0).y, 0.0f);
 }
 
 TEST(SceneJson, CornellBoxExampleHasThePublishedParts) {

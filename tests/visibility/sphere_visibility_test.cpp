@@ -6,8 +6,9 @@
 #include <random>
 
 #include <sphocc/math/rng.h>
-#include <sphocc/render/cornell_scene.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/render_scene.h>
+#include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/visibility/sphere_visibility.h>
 
 #include "visibility_test_util.h"

@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
-# The sphocc executable: main.cpp plus one cmd_<name>.cpp per subcommand. Nothing links it, and
-# none of its headers is installed. CLI_DEPS is what its sources include (checked by
+# The sphocc executable: main.cpp, one cmd_<name>.cpp per subcommand, and the render job `render`
+# and `demo` share (render_job.cpp). Nothing links it, and none of its headers is installed. CLI_DEPS is what its sources include (checked by
 # tests/architecture/check_layering.py).
 set(CLI_SOURCES main.cpp cmd_compare.cpp cmd_demo.cpp cmd_gssa.cpp cmd_render.cpp cmd_spheres.cpp
-                cmd_view.cpp)
+                cmd_view.cpp render_job.cpp)
 set(CLI_DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_spheres sphocc_image
              sphocc_scene sphocc_render sphocc_visibility)
 add_executable(sphocc ${CLI_SOURCES})

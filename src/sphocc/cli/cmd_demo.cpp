@@ -11,12 +11,14 @@
 #include <system_error>
 
 #include <sphocc/cli/command.h>
-#include <sphocc/cli/progress.h>
+#include <sphocc/cli/render_job.h>
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
 #include <sphocc/image/image_io.h>
 #include <sphocc/image/metrics.h>
+#include <sphocc/scene/builtin_scenes.h>
+#include <sphocc/scene/limits.h>
 #include <sphocc/scene/scene_json.h>
 
 namespace sphocc::cli {
@@ -44,16 +46,19 @@ struct DemoArgs {
 };
 
 Status WriteRender(const fs::path& dir, const std::string& name, const Scene& scene,
-                   const RenderOutcome& o, const VisibilityOptions& vis, double wallS) {
+                   const RenderOutcome& o, const RenderJob& job, double wallS) {
     SPHOCC_TRY_STATUS(WriteExr(dir / (name + ".exr"), o.image));
     SPHOCC_TRY_STATUS(WritePng(dir / (name + ".png"), o.image));
-    nlohmann::json j = RenderStatsJson(scene, o, vis, wallS);
+    nlohmann::json j = RenderStatsJson(scene, o, job, wallS);
     j["output"] = (dir / (name + ".exr")).string();
     return WriteFileAtomic(dir / (name + "-stats.json"), j.dump(2) + "\n");
 }
 
 int RunDemo(const DemoArgs& a) {
-    VisibilityOptions sphereVis;
+    RenderJob sphereJob;
+    sphereJob.label = "spheres";
+    sphereJob.render.threads = a.threads;
+    VisibilityOptions& sphereVis = sphereJob.visibility;
     sphereVis.mode = VisibilityMode::Spheres;
     sphereVis.spheresOverride = a.spheres;
     sphereVis.selfShadow = kDemoSelfShadow;
@@ -78,14 +83,15 @@ int RunDemo(const DemoArgs& a) {
     if (a.photons) scene.render.photons = *a.photons;
     if (a.lightSamples) scene.render.lightSamples = *a.lightSamples;
     if (Status st = ValidateSceneSettings(scene, "demo"); !st) return Fail(st.error());
-    sphereVis.seed = scene.render.seed;
 
     // Exact visibility: Embree rays for every connection.
-    VisibilityOptions exactVis;
+    RenderJob exactJob;
+    exactJob.label = "exact  ";
+    exactJob.render.threads = a.threads;
     Timer exactWall;
-    auto exact = RunRenderJob(scene, exactVis, a.threads, "exact  ");
+    auto exact = RunRenderJob(scene, exactJob);
     if (!exact) return Fail(exact.error());
-    if (Status st = WriteRender(dir, "exact", scene, *exact, exactVis, exactWall.Seconds()); !st) {
+    if (Status st = WriteRender(dir, "exact", scene, *exact, exactJob, exactWall.Seconds()); !st) {
         return Fail(st.error());
     }
 
@@ -100,13 +106,13 @@ int RunDemo(const DemoArgs& a) {
     std::optional<ImageMetrics> metrics;
     if (!a.exactOnly) {
         Timer sphereWall;
-        auto s = RunRenderJob(sphereScene, sphereVis, a.threads, "spheres");
+        auto s = RunRenderJob(sphereScene, sphereJob);
         if (!s) {
             LogWarning("sphere visibility failed, only the exact render was made: %s",
                        s.error().Message().c_str());
         } else {
             if (Status st =
-                    WriteRender(dir, "spheres", sphereScene, *s, sphereVis, sphereWall.Seconds());
+                    WriteRender(dir, "spheres", sphereScene, *s, sphereJob, sphereWall.Seconds());
                 !st) {
                 return Fail(st.error());
             }
@@ -185,10 +191,10 @@ const CommandRegistrar kRegisterDemo(
         auto a = std::make_shared<DemoArgs>();
         sub.add_option("--out", a->out, "Folder for the images and stats")->capture_default_str();
         sub.add_option("--width", a->width, "Image width")
-            ->check(CLI::Range(1, 16384))
+            ->check(CLI::Range(1, kMaxImageSide))
             ->capture_default_str();
         sub.add_option("--height", a->height, "Image height")
-            ->check(CLI::Range(1, 16384))
+            ->check(CLI::Range(1, kMaxImageSide))
             ->capture_default_str();
         sub.add_option("--photons", a->photons, "Photon paths (default 500, as in the paper)")
             ->check(CLI::Range(0, int(kMaxPhotons)));

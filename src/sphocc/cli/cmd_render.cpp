@@ -3,144 +3,20 @@
 // `sphocc render SCENE -o OUT.exr|OUT.png`: renders a scene file (paper sections 1 and 4) with
 // exact, sphere or hybrid visibility, and writes the image and optionally the stats JSON.
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <optional>
 #include <string>
-#include <thread>
-#include <unistd.h>
 
 #include <sphocc/cli/command.h>
-#include <sphocc/cli/progress.h>
+#include <sphocc/cli/render_job.h>
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
 #include <sphocc/image/image_io.h>
-#include <sphocc/render/render.h>
-#include <sphocc/render/render_scene.h>
+#include <sphocc/scene/limits.h>
 #include <sphocc/scene/scene_json.h>
 
 namespace sphocc::cli {
-
-namespace {
-
-double GiB(double bytes) { return bytes / double(1ull << 30); }
-
-double PhysicalMemoryBytes() {
-    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
-    if (pages <= 0 || size <= 0) return 16.0 * double(1ull << 30);
-    return double(pages) * double(size);
-}
-
-std::string SceneName(const Scene& scene) {
-    return scene.file.empty() ? std::string("built-in scene") : scene.file.string();
-}
-
-}  // namespace
-
-Status CheckRenderMemory(const Scene& scene, int threads) {
-    const Camera& c = scene.camera;
-    const RenderSettings& r = scene.render;
-    const double pixels = double(c.width) * double(c.height);
-    // Float RGB image + 8-bit PNG copy.
-    const double image = pixels * (12.0 + 3.0);
-    // Every photon path may leave up to maxBounces VPLs (44 bytes each) in a per-path vector.
-    const double vplCount = double(r.photons) * double(std::max(1, r.maxBounces));
-    const double vpls = double(r.photons) * 24.0 + vplCount * 2.0 * 44.0;
-    // Per-thread scratch: points, contributions and flags for every light sample and VPL.
-    const double scratch =
-        double(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())) *
-        (double(r.lightSamples) + vplCount) * 25.0;
-    const double total = image + vpls + scratch;
-    const double limit = 0.75 * PhysicalMemoryBytes();
-    if (total > limit) {
-        char buf[256];
-        std::snprintf(buf, sizeof(buf),
-                      "the render would need about %.1f GiB (image %dx%d, %d photons x up to %d "
-                      "bounces), more than the %.1f GiB allowed (3/4 of this machine's memory)",
-                      GiB(total), c.width, c.height, r.photons, r.maxBounces, GiB(limit));
-        return MakeError(SceneName(scene), buf);
-    }
-    return {};
-}
-
-Result<RenderOutcome> RunRenderJob(const Scene& scene, const VisibilityOptions& vis, int threads,
-                                   const std::string& label) {
-    SPHOCC_TRY_STATUS(CheckRenderMemory(scene, threads));
-    RenderOutcome out;
-    Timer prepare;
-    SPHOCC_TRY(std::shared_ptr<const RenderScene> rs, PrepareScene(scene));
-    out.timePrepareS = prepare.Seconds();
-    Timer spheres;
-    SPHOCC_TRY(std::unique_ptr<Visibility> visibility,
-               MakeVisibility(rs, scene, vis, &out.visibility));
-    out.timeSpheresS = spheres.Seconds();
-
-    ProgressBar bar(label, !Globals().quiet);
-    RenderOptions options;
-    options.threads = threads;
-    options.progress = [&bar](double f) { bar.Update(f); };
-    SPHOCC_TRY(out.image, Render(scene, rs, *visibility, options, &out.stats));
-    bar.Finish();
-    out.counters = GetVisibilityCounters(*visibility);
-    return out;
-}
-
-nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o,
-                               const VisibilityOptions& vis, double timeWallS) {
-    const RenderStats& s = o.stats;
-    nlohmann::json j;
-    j["format"] = "sphocc-render-stats";
-    j["version"] = kRenderStatsVersion;
-    j["scene"] = scene.file.empty() ? std::string("builtin:demo") : scene.file.string();
-    j["width"] = s.width;
-    j["height"] = s.height;
-    j["photons"] = s.photons;
-    j["vpls"] = s.vpls;
-    j["light_samples"] = s.lightSamples;
-    j["spp"] = s.spp;
-    j["threads"] = s.threads;
-    j["seed"] = s.seed;
-    j["max_bounces"] = scene.render.maxBounces;
-    j["clamp"] = std::isfinite(s.clamp) ? nlohmann::json(s.clamp) : nlohmann::json("none");
-    j["time_total_s"] = s.timeTotalS;
-    j["time_vpl_s"] = s.timeVplS;
-    j["time_render_s"] = s.timeRenderS;
-    j["time_prepare_s"] = o.timePrepareS;
-    j["time_spheres_s"] = o.timeSpheresS;
-    j["time_wall_s"] = timeWallS;
-    j["visibility_queries"] = s.visibilityQueries;
-    j["direct_queries"] = s.directQueries;
-    j["indirect_queries"] = s.indirectQueries;
-    j["blocked_queries"] = s.blockedQueries;
-    j["blocked_fraction"] =
-        s.visibilityQueries ? double(s.blockedQueries) / double(s.visibilityQueries) : 0.0;
-    // Both sums over the rendering threads: their ratio is visibility's share of the shading work.
-    j["time_visibility_s"] = s.timeVisibilityS;
-    j["time_shading_thread_s"] = s.timeRenderThreadS;
-    j["visibility_share"] = s.timeRenderThreadS > 0 ? s.timeVisibilityS / s.timeRenderThreadS : 0.0;
-    j["visibility_queries_per_s"] =
-        s.timeVisibilityS > 0 ? double(s.visibilityQueries) / s.timeVisibilityS : 0.0;
-    nlohmann::json v;
-    v["mode"] = o.visibility.mode.empty() ? std::string(ToString(vis.mode)) : o.visibility.mode;
-    v["self_shadow"] = ToString(vis.selfShadow);
-    v["occluder_search"] = ToString(vis.search);
-    v["soft"] = vis.soft;
-    v["tile_culling"] = vis.tileCulling;
-    nlohmann::json per = nlohmann::json::object();
-    for (const auto& [name, n] : o.visibility.spheresPerObject) per[name] = n;
-    v["spheres_per_object"] = per;
-    v["spheres_override"] = vis.spheresOverride;
-    v["time_spheres_s"] = o.visibility.tSpheresS;
-    v["sphere_cache_hits"] = o.visibility.cacheHits;
-    v["sphere_cache_misses"] = o.visibility.cacheMisses;
-    v["radius_factor_cache_hits"] = o.visibility.calibrationHits;
-    v["radius_factor_cache_misses"] = o.visibility.calibrationMisses;
-    v["sphere_queries"] = o.counters.sphereQueries;
-    v["exact_rays"] = o.counters.exactRays;
-    j["visibility"] = v;
-    return j;
-}
 
 namespace {
 
@@ -174,7 +50,8 @@ int RunRender(const RenderArgs& a) {
     // Usage first: output formats and flag values.
     auto format = FormatFromExtension(a.output);
     if (!format) return UsageError("-o " + a.output + ": " + format.error().what);
-    VisibilityOptions vis;
+    RenderJob job;
+    VisibilityOptions& vis = job.visibility;
     {
         auto mode = ParseVisibilityMode(a.visibility);
         if (!mode) return UsageError(mode.error().Message());
@@ -194,8 +71,9 @@ int RunRender(const RenderArgs& a) {
             }
         }
         vis.soft = a.soft;
-        vis.tileCulling = !a.noTileCulling;
     }
+    job.render.threads = a.threads;
+    job.render.tileCulling = !a.noTileCulling;
     std::optional<float> clamp;
     if (a.clamp) {
         auto c = ParseClamp(*a.clamp);
@@ -221,14 +99,13 @@ int RunRender(const RenderArgs& a) {
     if (a.maxBounces) scene.render.maxBounces = *a.maxBounces;
     if (clamp) scene.render.clamp = *clamp;
     if (Status st = ValidateSceneSettings(scene, a.scene); !st) return Fail(st.error());
-    vis.seed = scene.render.seed;
 
-    auto outcome = RunRenderJob(scene, vis, a.threads, "render");
+    auto outcome = RunRenderJob(scene, job);
     if (!outcome) return Fail(outcome.error());
 
     if (Status st = WriteImage(a.output, outcome->image, a.exposure); !st) return Fail(st.error());
     if (!a.stats.empty()) {
-        nlohmann::json j = RenderStatsJson(scene, *outcome, vis, wall.Seconds());
+        nlohmann::json j = RenderStatsJson(scene, *outcome, job, wall.Seconds());
         j["output"] = a.output;
         if (Status st = WriteFileAtomic(a.stats, j.dump(2) + "\n"); !st) return Fail(st.error());
     }
@@ -247,9 +124,9 @@ const CommandRegistrar kRegisterRender(
         sub.add_option("-o,--output", a->output, "Output image: .exr (linear float) or .png (sRGB)")
             ->required();
         sub.add_option("--width", a->width, "Image width in pixels (overrides the scene)")
-            ->check(CLI::Range(1, 16384));
+            ->check(CLI::Range(1, kMaxImageSide));
         sub.add_option("--height", a->height, "Image height in pixels (overrides the scene)")
-            ->check(CLI::Range(1, 16384));
+            ->check(CLI::Range(1, kMaxImageSide));
         sub.add_option("--photons", a->photons, "Photon paths (VPL sources); 0 = direct light only")
             ->check(CLI::Range(0, int(kMaxPhotons)));
         sub.add_option("--light-samples", a->lightSamples,

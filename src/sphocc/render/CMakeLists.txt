@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
-# The renderer: VPL integrator, reference path tracer, exact Visibility back-end.
+# The renderer: VPL integrator, reference path tracer, exact Visibility back-end, and the preview
+# of a mesh and its sphere set.
 sphocc_module(render
     SOURCES render_scene.cpp exact_visibility.cpp photons.cpp render.cpp path_tracer.cpp
-            cornell_scene.cpp region_compare.cpp
-    HEADERS render.h visibility.h render_scene.h photons.h path_tracer.h tiles.h cornell_scene.h
-            region_compare.h
+            region_compare.cpp preview.cpp
+    HEADERS render.h visibility.h render_scene.h exact_visibility.h photons.h path_tracer.h tiles.h
+            region_compare.h preview.h
     DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_image sphocc_scene sphocc_simd
          TBB::tbb)

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include <sphocc/core/cache_line.h>
-#include <sphocc/render/render.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/render_scene.h>
 
 namespace sphocc {

@@ -10,6 +10,7 @@
 #include <sphocc/core/timer.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/math/sampling.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/path_tracer.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/render/tiles.h>

@@ -13,6 +13,7 @@
 
 #include <sphocc/core/cache_line.h>
 #include <sphocc/core/timer.h>
+#include <sphocc/image/image_io.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/render/photons.h>
 #include <sphocc/render/render.h>
@@ -365,9 +366,7 @@ Status CheckRenderable(const Scene& scene, const RenderScene* rs) {
     if (rs->NumObjects() != scene.objects.size()) {
         return MakeError(where, "the prepared scene does not match the scene's objects");
     }
-    if (c.width <= 0 || c.height <= 0 || c.width > 65536 || c.height > 65536) {
-        return MakeError(where + ": camera", "width and height must be in [1, 65536]");
-    }
+    SPHOCC_TRY_STATUS(CheckImageSize(c.width, c.height, where + ": camera"));
     if (!(c.fovYDeg > 0 && c.fovYDeg < 180)) {
         return MakeError(where + ": camera.fov_y_deg", "must be in (0, 180) degrees");
     }

@@ -16,12 +16,13 @@
 
 namespace sphocc {
 
-class ExactScene;
+class RenderScene;  // render_scene.h
 
 struct RenderOptions {
     int threads = 0;  // 0 = all hardware threads
-    // Tile culling (docs/rendering.md, "Tile culling"): let the back-end share work between the
-    // shading points of a block of pixels. Off or on, the image is the same bit for bit.
+    // Tile culling (docs/rendering.md, "Tile culling"; off with `sphocc render --no-tile-culling`):
+    // let the back-end share work between the shading points of a block of pixels. Off or on, the
+    // image is the same bit for bit.
     bool tileCulling = true;
     // Called from the rendering threads (serialised) with the fraction done in [0, 1].
     std::function<void(double)> progress;
@@ -47,25 +48,14 @@ struct RenderStats {
     double timeRenderThreadS = 0;
 };
 
-// Scene geometry prepared for rendering: an Embree scene of every object (geomId = object index)
-// used for camera rays and photon tracing whatever the visibility mode, plus light sampling data.
-class RenderScene;
-Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene);
-const ExactScene& GetExactScene(const RenderScene& rs);
-
 // The clamp of the VPL geometry term cos x cos / d^2 that Render uses: settings.clamp when > 0
 // (+inf disables clamping), else 1 / (kDefaultClampDistance x rs.Scale())^2 (docs/rendering.md).
 inline constexpr float kDefaultClampDistance = 0.05f;
 float VplClamp(const RenderSettings& settings, const RenderScene& rs);
 
-// Embree occlusion of the connections from x to each light against `scene`, with the renderer's
-// self-intersection offsets (docs/rendering.md): blocked[i] = 1 where blocked; segments shorter
-// than 2 x offset are unblocked. Returns the number of rays cast. Thread-safe.
-uint64_t OccludedExact(const ExactScene& scene, float offset, const ShadingPoint& x,
-                       std::span<const Vec3f> lights, std::span<uint8_t> blocked);
-
-// The exact back-end: Embree occlusion rays against every object.
-std::unique_ptr<Visibility> MakeExactVisibility(std::shared_ptr<const RenderScene> rs);
+// Checks the camera and render settings (the image size against CheckImageSize's limits) and
+// that rs was prepared from this scene; errors name the scene file and field.
+Status CheckRenderable(const Scene& scene, const RenderScene* rs);
 
 // Renders scene.camera's image. Deterministic for scene.render.seed whatever options.threads.
 Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rs,

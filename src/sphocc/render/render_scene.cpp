@@ -101,8 +101,6 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
     return std::shared_ptr<const RenderScene>(std::move(rs));
 }
 
-const ExactScene& GetExactScene(const RenderScene& rs) { return rs.Exact(); }
-
 EmitterSample RenderScene::SampleEmitter(double u, float u2) const {
     double remapped = 0;
     size_t i = emitterDist_.Sample(u, &remapped);

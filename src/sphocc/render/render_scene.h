@@ -11,12 +11,12 @@
 #include <vector>
 
 #include <sphocc/core/cache_line.h>
+#include <sphocc/core/error.h>
 #include <sphocc/exact/exact_scene.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/math/sampling.h>
 #include <sphocc/math/vec.h>
 #include <sphocc/mesh/triangle_mesh.h>
-#include <sphocc/render/render.h>
 #include <sphocc/scene/scene.h>
 
 namespace sphocc {
@@ -52,6 +52,12 @@ struct SurfaceHit {
 inline float EmitterWeight(const Vec3f& radiance) {
     return (radiance.x + radiance.y + radiance.z) / 3.0f;
 }
+
+class RenderScene;
+
+// Scene geometry prepared for rendering: an Embree scene of every object (geomId = object index)
+// used for camera rays and photon tracing whatever the visibility mode, plus light sampling data.
+Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene);
 
 class RenderScene {
   public:
@@ -109,10 +115,6 @@ class RenderScene {
     Bounds3f bounds_;
     float scale_ = 1, offset_ = 1e-4f;
 };
-
-// Checks the camera and render settings and that rs was prepared from this scene; errors name
-// the scene file and field.
-Status CheckRenderable(const Scene& scene, const RenderScene* rs);
 
 // A pinhole camera ray generator (image x along forward x up, image y along -up, pixel (0,0)
 // top-left, fovYDeg the full vertical field of view).

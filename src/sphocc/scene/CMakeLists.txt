@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
-# The JSON scene description (docs/scene-format.md) -> Scene, and the built-in demo scene.
+# The JSON scene description (docs/scene-format.md) -> Scene, its limits, and the built-in scenes.
 sphocc_module(scene
-    SOURCES scene_json.cpp demo_scene.cpp
-    HEADERS scene.h scene_json.h
+    SOURCES scene_json.cpp builtin_scenes.cpp
+    HEADERS scene.h scene_json.h limits.h builtin_scenes.h
     DEPS sphocc_core sphocc_math sphocc_mesh sphocc_image
     PRIVATE_DEPS nlohmann_json::nlohmann_json)

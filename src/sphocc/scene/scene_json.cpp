@@ -13,6 +13,7 @@
 
 #include <sphocc/core/file.h>
 #include <sphocc/image/image_io.h>
+#include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/scene_json.h>
 
 namespace sphocc {
@@ -425,20 +426,10 @@ class SceneReader {
             bool blocks = true, light = true;
             if (auto x = get("blocks")) blocks = Bool(*x, at("blocks"));
             if (auto x = get("light")) light = Bool(*x, at("light"));
-            // RGB reflectances commonly derived from the published spectral data.
-            const Vec3f white(0.725f, 0.71f, 0.68f), red(0.63f, 0.065f, 0.05f),
-                green(0.14f, 0.45f, 0.091f);
-            CornellBox b = CornellBoxGeometry();
-            parts.push_back({"/floor", b.floor, white, false});
-            parts.push_back({"/ceiling", b.ceiling, white, false});
-            parts.push_back({"/back_wall", b.backWall, white, false});
-            parts.push_back({"/left_wall", b.leftWall, red, false});
-            parts.push_back({"/right_wall", b.rightWall, green, false});
-            if (blocks) {
-                parts.push_back({"/short_block", b.shortBlock, white, false});
-                parts.push_back({"/tall_block", b.tallBlock, white, false});
+            for (CornellPart& c : CornellBoxParts(blocks, light)) {
+                parts.push_back({"/" + std::string(c.name), std::move(c.mesh), c.albedo,
+                                 c.emission != Vec3f(0.0f)});
             }
-            if (light) parts.push_back({"/light", b.light, Vec3f(0.78f), true});
         } else {
             Fail(path, "unknown built-in shape \"" + kind +
                            "\" (expected one of: torus_knot, cornell_box, quad, cube, sphere)");
@@ -561,7 +552,7 @@ class SceneReader {
                 if (multi) {
                     // cornell_box: "emission" sets the ceiling light's radiance.
                     obj.emission =
-                        part.emitter ? emission.value_or(Vec3f(17.0f, 12.0f, 4.0f)) : Vec3f(0.0f);
+                        part.emitter ? emission.value_or(kCornellLightRadiance) : Vec3f(0.0f);
                 } else {
                     obj.emission = emission.value_or(Vec3f(0.0f));
                 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// The JSON scene description (docs/scene-format.md) -> Scene, its limits, and the demo scene.
+// The JSON scene description (docs/scene-format.md) -> Scene.
 #pragma once
 
 #include <filesystem>
@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include <sphocc/core/error.h>
+#include <sphocc/scene/limits.h>
 #include <sphocc/scene/scene.h>
 
 namespace sphocc {
@@ -16,21 +17,9 @@ namespace sphocc {
 inline constexpr const char* kSceneFormatName = "sphocc-scene";
 inline constexpr int kSceneFormatVersion = 1;
 
-// Limits (docs/scene-format.md); a value beyond one is an error naming the field and the limit.
-// The image size limits are kMaxImageSide and kMaxImagePixels from image/image_io.h.
-inline constexpr size_t kMaxSceneFileBytes = size_t(16) << 20;
-inline constexpr int kMaxSceneJsonDepth = 32;
-inline constexpr int kMaxSceneObjects = 10000;
-inline constexpr int kMaxPhotons = 10'000'000;
-inline constexpr int kMaxLightSamples = 65536;
-inline constexpr int kMaxSpp = 65536;
-inline constexpr int kMaxBouncesLimit = 64;
-inline constexpr int kMaxSpheresPerObject = 1'000'000;
-// Built-in shapes may produce at most this many triangles each.
-inline constexpr long long kMaxBuiltinTriangles = 10'000'000;
-
 // Reads and parses a scene file; mesh and sphere files are resolved relative to its folder and
-// loaded. Errors name the scene file and the JSON field path, e.g.
+// loaded. Errors name the scene file and the JSON field path (a value beyond one of limits.h's
+// limits names the limit), e.g.
 // "scene.json: objects[2].transform.scale: expected a number or an array of 3 numbers".
 Result<Scene> LoadScene(const std::filesystem::path& file);
 
@@ -38,14 +27,8 @@ Result<Scene> LoadScene(const std::filesystem::path& file);
 // folder when `file` is empty).
 Result<Scene> ParseScene(std::string_view text, const std::filesystem::path& file);
 
-// Checks camera and render settings against the limits above (the CLI calls it after applying
+// Checks camera and render settings against limits.h (the CLI calls it after applying
 // command-line overrides); `where` names the scene for the error.
 Status ValidateSceneSettings(const Scene& scene, const std::string& where);
-
-// The built-in demo: the paper's torus knot inside the Cornell box (without its blocks) under the
-// ceiling light; the same scene as data/scenes/knot_in_box.json. Needs no files.
-Scene DemoScene();
-// The JSON text DemoScene() is parsed from.
-std::string_view DemoSceneJson();
 
 }  // namespace sphocc

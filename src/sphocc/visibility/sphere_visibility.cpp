@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/visibility/sphere_visibility.h>
 
 namespace sphocc {
@@ -164,7 +165,7 @@ struct alignas(kCacheLinePair) SphereTile final : VisibilityTile {
 std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
     const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact;
     // At every sphere count (measured up to 5000 on the demo: docs/occlusion.md, "Tile culling").
-    if (!opt_.tileCulling || set_.Empty() || exactObjects_ || ownExact || opt_.soft) {
+    if (set_.Empty() || exactObjects_ || ownExact || opt_.soft) {
         return nullptr;
     }
     return std::make_unique<SphereTile>();

@@ -7,6 +7,7 @@
 
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/spheres/sphere_file.h>
 #include <sphocc/visibility/sphere_cache.h>
 #include <sphocc/visibility/sphere_visibility.h>

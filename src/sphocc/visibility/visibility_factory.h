@@ -54,9 +54,6 @@ struct VisibilityOptions {
     // Soft occlusion (OccluderQuery::Transmittance thresholded at 0.5 per query; see
     // docs/visibility.md). Off: the paper's binary cone test.
     bool soft = false;
-    // Tile culling of the sphere queries (docs/visibility.md): off, the sphere back-end offers
-    // the renderer no tile context and every query is answered per point. Same images either way.
-    bool tileCulling = true;
     // Where generated sphere sets are cached. Empty: <scene dir>/.sphocc-cache/ when that can be
     // written, else $XDG_CACHE_HOME/sphocc or ~/.cache/sphocc; built-in scenes (no scene file)
     // use the user cache directly. When no cache directory is writable, sets are regenerated

@@ -1,22 +1,15 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// The stderr progress bar of long renders, and the render job shared by `sphocc render` and
-// `sphocc demo` (defined in cmd_render.cpp). Header-only apart from that: src/sphocc/cli/CMakeLists.txt
-// compiles main.cpp and the cmd_*.cpp files only.
+// The stderr progress bar of long renders (header-only).
 #pragma once
 
 #include <algorithm>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <unistd.h>
+#include <utility>
 
-#include <sphocc/core/error.h>
 #include <sphocc/core/timer.h>
-#include <sphocc/image/image.h>
-#include <sphocc/render/render.h>
-#include <sphocc/scene/scene.h>
-#include <sphocc/visibility/visibility_factory.h>
 
 namespace sphocc::cli {
 
@@ -69,29 +62,5 @@ class ProgressBar {
     double lastDraw_ = 0;
     Timer timer_;
 };
-
-// One render with the visibility back-end `vis` describes, as `sphocc render` and `sphocc demo`
-// run it (cmd_render.cpp).
-struct RenderOutcome {
-    Image image;
-    RenderStats stats;
-    VisibilityInfo visibility;
-    VisibilityCounters counters;
-    double timePrepareS = 0;  // PrepareScene (Embree build, emitters)
-    double timeSpheresS = 0;  // MakeVisibility (sphere sets: read, generate or cache)
-};
-
-// Refuses work whose memory estimate (docs/cli.md, "Limits") exceeds what the machine has,
-// before anything large is allocated.
-Status CheckRenderMemory(const Scene& scene, int threads);
-
-// Prepares the scene, builds the visibility back-end, renders (progress bar labelled `label`).
-Result<RenderOutcome> RunRenderJob(const Scene& scene, const VisibilityOptions& vis, int threads,
-                                   const std::string& label);
-
-// The stats JSON of docs/cli.md ("sphocc-render-stats", version kRenderStatsVersion).
-inline constexpr int kRenderStatsVersion = 1;
-nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& outcome,
-                               const VisibilityOptions& vis, double timeWallS);
 
 }  // namespace sphocc::cli
