@@ -5,7 +5,7 @@
 # tests/architecture/check_layering.py).
 set(CLI_SOURCES main.cpp cmd_compare.cpp cmd_demo.cpp cmd_gssa.cpp cmd_render.cpp cmd_spheres.cpp
                 cmd_view.cpp render_job.cpp)
-set(CLI_DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_spheres sphocc_image
+set(CLI_DEPS sphocc_core sphocc_math sphocc_mesh sphocc_spheres sphocc_image
              sphocc_scene sphocc_render sphocc_visibility)
 add_executable(sphocc ${CLI_SOURCES})
 target_link_libraries(sphocc PRIVATE ${CLI_DEPS} CLI11::CLI11 nlohmann_json::nlohmann_json)
