@@ -177,6 +177,11 @@ put("spheres", "wrong_version.json",
     spheres(["[0, 0, 0, 0.5]"], header='"format": "sphocc-spheres", "version": 7'))
 put("spheres", "wrong_format.json", spheres(["[0, 0, 0, 0.5]"], header='"format": "spheres"'))
 put("spheres", "no_spheres.json", spheres([]))
+# Duplicate keys are refused, as in scenes (nlohmann alone keeps the last one).
+put("spheres", "duplicate_key.json",
+    spheres(["[0, 0, 0, 0.5]"])[:-2] + ', "spheres": [[0, 0, 0, 0.25]]}\n')
+put("spheres", "duplicate_nested_key.json",
+    spheres(["[0, 0, 0, 0.5]"], header=HDR + ', "parameters": {"seed": 1, "seed": 2}'))
 put("spheres", "garbage.json", bytes(rng.getrandbits(8) for _ in range(1024)))
 
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <sphocc/cli/command.h>
+#include <sphocc/core/file.h>
 #include <sphocc/image/image_io.h>
 #include <sphocc/image/metrics.h>
 
@@ -26,6 +27,11 @@ int RunCompare(const CompareArgs& args) {
         if (!format || *format != ImageFormat::Png) {
             return UsageError("--diff " + args.diff + ": the difference image must be a .png");
         }
+    }
+    if (Status st =
+            CheckDistinctPaths({{"image A", args.a}, {"image B", args.b}}, {{"--diff", args.diff}});
+        !st) {
+        return Fail(st.error());
     }
     auto a = ReadImage(args.a);
     if (!a) return Fail(a.error());

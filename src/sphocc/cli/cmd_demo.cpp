@@ -75,7 +75,11 @@ int RunDemo(const DemoArgs& a) {
         return Fail(MakeError(a.out, "cannot create the output folder" +
                                          (ec ? " (" + ec.message() + ")" : std::string())));
     }
-    if (Status st = CheckWritable(dir / "exact.exr"); !st) return Fail(st.error());
+    for (const char* name :
+         {"exact.exr", "exact.png", "exact-stats.json", "spheres.exr", "spheres.png",
+          "spheres-stats.json", "difference.png", "summary.json"}) {
+        if (Status st = CheckWritable(dir / name); !st) return Fail(st.error());
+    }
 
     Scene scene = DemoScene();
     scene.camera.width = a.width;

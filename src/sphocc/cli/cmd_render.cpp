@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <sphocc/cli/command.h>
 #include <sphocc/cli/render_job.h>
@@ -86,10 +87,19 @@ int RunRender(const RenderArgs& a) {
     if (!a.stats.empty()) {
         if (Status st = CheckWritable(a.stats); !st) return Fail(st.error());
     }
+    // No output may overwrite an input or the other output: the scene file now, its meshes and
+    // sphere files once it is read.
+    const std::vector<RolePath> outputs = {{"-o", a.output}, {"--stats", a.stats}};
+    if (Status st = CheckDistinctPaths({{"the scene", a.scene}}, outputs); !st) {
+        return Fail(st.error());
+    }
 
     auto loaded = LoadScene(a.scene);
     if (!loaded) return Fail(loaded.error());
     Scene scene = std::move(loaded).value();
+    if (Status st = CheckDistinctPaths(SceneInputFiles(scene), outputs); !st) {
+        return Fail(st.error());
+    }
     if (a.width) scene.camera.width = *a.width;
     if (a.height) scene.camera.height = *a.height;
     if (a.photons) scene.render.photons = *a.photons;

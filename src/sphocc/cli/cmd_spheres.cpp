@@ -139,6 +139,15 @@ int Run(const SpheresOptions& o) {
     if (!o.stats.empty()) {
         if (Status st = CheckWritable(o.stats); !st) return Fail(st.error());
     }
+    std::vector<RolePath> outputs;  // every file -o names (one per count), and --stats
+    for (size_t n : counts) {
+        outputs.push_back({several ? "-o (count " + std::to_string(n) + ")" : std::string("-o"),
+                           OutputFor(out, n, several)});
+    }
+    outputs.push_back({"--stats", o.stats});
+    if (Status st = CheckDistinctPaths({{"the mesh", o.mesh}}, outputs); !st) {
+        return Fail(st.error());
+    }
 
     Timer timer;
     auto mesh = LoadMesh(o.mesh);

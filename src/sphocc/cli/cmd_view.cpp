@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <sphocc/cli/command.h>
+#include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
 #include <sphocc/image/image_io.h>
 #include <sphocc/mesh/triangle_mesh.h>
@@ -34,6 +35,11 @@ int Run(const ViewArgs& a) {
     }
     auto fmt = FormatFromExtension(a.out);
     if (!fmt) return UsageError(fmt.error().Message());
+    if (Status st = CheckDistinctPaths({{"the mesh", a.mesh}, {"the sphere file", a.spheres}},
+                                       {{"-o", a.out}});
+        !st) {
+        return Fail(st.error());
+    }
     auto mesh = LoadMesh(a.mesh);
     if (!mesh) return Fail(mesh.error());
     std::vector<Sphere> spheres;

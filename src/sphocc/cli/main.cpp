@@ -2,9 +2,12 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The `sphocc` tool: parses the command line, runs one subcommand, maps errors to exit codes.
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <sphocc/cli/command.h>
@@ -26,6 +29,46 @@ std::vector<Registered>& Registry() {
 }
 
 GlobalOptions gGlobals;
+
+// CLI11 reads integers with strtoll/strtoull in base 0: it takes "0x10" and "010" (octal 8), and
+// for an unsigned option "-1" becomes 2^64 - 1 and a number beyond 64 bits its maximum. Integer
+// options take decimal digits only (and a leading '-' where signed, for the range checks to
+// refuse); the value goes on without leading zeros, so that CLI11 reads the same number.
+std::string CheckDecimal(std::string& value, bool isSigned) {
+    std::string_view digits = value;
+    const bool negative = isSigned && !digits.empty() && digits[0] == '-';
+    if (negative) digits.remove_prefix(1);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string_view::npos) {
+        return std::string("expected a ") + (isSigned ? "" : "non-negative ") +
+               "decimal integer, got '" + Excerpt(value) + "'";
+    }
+    while (digits.size() > 1 && digits[0] == '0') digits.remove_prefix(1);
+    std::string canonical = (negative && digits != "0" ? "-" : "") + std::string(digits);
+    bool fits = false;
+    if (isSigned) {
+        long long v = 0;
+        auto [end, ec] = std::from_chars(canonical.data(), canonical.data() + canonical.size(), v);
+        fits = ec == std::errc();
+    } else {
+        unsigned long long v = 0;
+        auto [end, ec] = std::from_chars(canonical.data(), canonical.data() + canonical.size(), v);
+        fits = ec == std::errc();
+    }
+    if (!fits) return "value " + Excerpt(value) + " is out of range (beyond 64 bits)";
+    value = canonical;
+    return {};
+}
+
+// Adds CheckDecimal, first, to every integer option of `app` (CLI11 names their types INT, UINT).
+void RequireDecimalIntegers(CLI::App& app) {
+    for (CLI::Option* opt : app.get_options()) {
+        const std::string type = opt->get_type_name();
+        const bool isSigned = type == "INT" || type.rfind("INT:", 0) == 0;
+        if (!isSigned && type != "UINT" && type.rfind("UINT:", 0) != 0) continue;
+        opt->transform(CLI::Validator(
+            [isSigned](std::string& value) { return CheckDecimal(value, isSigned); }, ""));
+    }
+}
 
 }  // namespace
 
@@ -74,6 +117,7 @@ int main(int argc, char** argv) {
         CLI::App* sub = app.add_subcommand(r.name, r.description);
         sub->fallthrough();
         commands.emplace_back(sub, r.setup(*sub));
+        RequireDecimalIntegers(*sub);
     }
 
     // CLI11 reports an unknown command as "A subcommand is required"; name it instead.

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
@@ -80,6 +81,30 @@ inline std::string EscapeControl(std::string s) {
             out += c;
         }
     }
+    return out;
+}
+
+// A short printable quote of bytes read from an input (a mesh token, a JSON key): at most `max`
+// bytes of it, each outside printable ASCII written as \n, \r or \xHH, and "..." where it was cut.
+// Messages quote input only through it, so they never echo a long or binary part of a file.
+inline std::string Excerpt(std::string_view s, size_t max = 32) {
+    static const char* const kHex = "0123456789abcdef";
+    std::string out;
+    for (size_t i = 0; i < s.size() && i < max; ++i) {
+        const auto u = static_cast<unsigned char>(s[i]);
+        if (u >= 0x20 && u < 0x7f) {
+            out += s[i];
+        } else if (u == '\n') {
+            out += "\\n";
+        } else if (u == '\r') {
+            out += "\\r";
+        } else {
+            out += "\\x";
+            out += kHex[u >> 4];
+            out += kHex[u & 15];
+        }
+    }
+    if (s.size() > max) out += "...";
     return out;
 }
 

@@ -5,12 +5,10 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
-#include <fstream>
 #include <mutex>
-#include <random>
-#include <set>
 #include <signal.h>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <sphocc/core/file.h>
@@ -58,7 +56,140 @@ std::string TempName(const fs::path& file) {
     return s.str();
 }
 
+// "a FIFO", "a character device", ...: what a path names that is neither a file nor a folder.
+std::string KindOf(mode_t mode) {
+    if (S_ISFIFO(mode)) return "a FIFO";
+    if (S_ISCHR(mode)) return "a character device";
+    if (S_ISBLK(mode)) return "a block device";
+    if (S_ISSOCK(mode)) return "a socket";
+    if (S_ISLNK(mode)) return "a symbolic link";
+    return "a special file";
+}
+
+Status CheckInputKind(const struct stat& st, const std::string& where, const char* kind) {
+    if (S_ISDIR(st.st_mode)) return MakeError(where, std::string("is a directory, not a ") + kind);
+    if (!S_ISREG(st.st_mode))
+        return MakeError(where, "is " + KindOf(st.st_mode) + ", not a regular file");
+    return {};
+}
+
+Error OpenError(const std::string& where, int err) {
+    if (err == ENOENT || err == ENOTDIR) return MakeError(where, "no such file");
+    return MakeError(where, std::string("cannot open: ") + std::strerror(err));
+}
+
+// What an output may replace: nothing, or a regular file.
+Status CheckReplaceable(const fs::path& target, const std::string& where) {
+    struct stat st;
+    if (lstat(target.c_str(), &st) != 0) return {};  // nothing there yet
+    if (S_ISDIR(st.st_mode)) return MakeError(where, "cannot write: is a directory");
+    if (!S_ISREG(st.st_mode)) {
+        return MakeError(where, "cannot write: is " + KindOf(st.st_mode) +
+                                    ", not a regular file (outputs replace only regular files)");
+    }
+    return {};
+}
+
+// write(2) all of `bytes`, retrying after signals and short writes.
+bool WriteAll(int fd, std::string_view bytes) {
+    while (!bytes.empty()) {
+        ssize_t n = ::write(fd, bytes.data(), bytes.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        bytes.remove_prefix(size_t(n));
+    }
+    return true;
+}
+
+// The temporary beside `target` (created empty and exclusively, so nothing already at that name is
+// followed or overwritten), then `write`, the old file's permission bits, and the rename.
+Status WriteAtomic(const fs::path& file,
+                   const std::function<Status(int fd, const fs::path& tmp)>& write) {
+    SPHOCC_TRY_STATUS(CheckWritable(file));
+    SPHOCC_TRY(fs::path target, ResolveOutputPath(file));
+    const std::string where = file.string();
+    struct stat old;
+    const bool replacing = stat(target.c_str(), &old) == 0;
+    std::string tmp;
+    int slot = -1;
+    FileDescriptor fd;
+    for (int attempt = 0; attempt < 100 && fd.Get() < 0; ++attempt) {
+        tmp = TempName(target);
+        slot = RegisterTemp(tmp);
+        fd = FileDescriptor(open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666));
+        if (fd.Get() < 0) {
+            const int err = errno;
+            UnregisterTemp(slot);
+            slot = -1;
+            if (err != EEXIST)
+                return MakeError(where, std::string("cannot write: ") + std::strerror(err));
+        }
+    }
+    if (fd.Get() < 0) return MakeError(where, "cannot write: no free temporary name");
+    Status st = write(fd.Get(), tmp);
+    if (close(fd.Release()) != 0 && st) st = MakeError(where, "write failed (disk full?)");
+    if (st && replacing) {
+        if (chmod(tmp.c_str(), old.st_mode & 07777) != 0) {
+            st = MakeError(where, std::string("cannot write: ") + std::strerror(errno));
+        } else if (old.st_uid != geteuid() || old.st_gid != getegid()) {
+            // Keep the owner where allowed (root, or a group the user is in); else the user's.
+            if (chown(tmp.c_str(), old.st_uid, old.st_gid) != 0)
+                (void)!chown(tmp.c_str(), -1, old.st_gid);
+        }
+    }
+    // The target may have changed since the first check: the rename still replaces only a file.
+    if (st) st = CheckReplaceable(target, where);
+    if (st && rename(tmp.c_str(), target.c_str()) != 0) {
+        st = MakeError(where, std::string("cannot write: ") + std::strerror(errno));
+    }
+    if (!st) unlink(tmp.c_str());
+    UnregisterTemp(slot);
+    return st;
+}
+
+struct Identity {
+    bool exists = false;
+    dev_t dev = 0;
+    ino_t ino = 0;
+    fs::path resolved;
+};
+
+Identity Identify(const fs::path& path, bool output) {
+    Identity id;
+    fs::path target = path;
+    if (output) {
+        if (Result<fs::path> r = ResolveOutputPath(path)) target = *r;
+    }
+    struct stat st;
+    if (stat(target.c_str(), &st) == 0) {
+        id.exists = true;
+        id.dev = st.st_dev;
+        id.ino = st.st_ino;
+    }
+    std::error_code ec;
+    id.resolved = fs::weakly_canonical(fs::absolute(target, ec), ec);
+    if (ec) id.resolved = fs::absolute(target, ec).lexically_normal();
+    return id;
+}
+
+bool SameFile(const Identity& a, const Identity& b) {
+    if (a.exists && b.exists) return a.dev == b.dev && a.ino == b.ino;
+    return a.resolved == b.resolved;
+}
+
 }  // namespace
+
+FileDescriptor& FileDescriptor::operator=(FileDescriptor&& o) noexcept {
+    if (this != &o) {
+        if (fd_ >= 0) close(fd_);
+        fd_ = o.Release();
+    }
+    return *this;
+}
+
+FileDescriptor::~FileDescriptor() {
+    if (fd_ >= 0) close(fd_);
+}
 
 void InstallInterruptCleanup() {
     struct sigaction sa {};
@@ -68,47 +199,90 @@ void InstallInterruptCleanup() {
     sigaction(SIGTERM, &sa, nullptr);
 }
 
-Result<std::string> ReadFile(const fs::path& file, size_t maxBytes) {
-    std::error_code ec;
-    if (!fs::exists(file, ec)) return MakeError(file.string(), "no such file");
-    if (fs::is_directory(file, ec)) return MakeError(file.string(), "is a directory, not a file");
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return MakeError(file.string(), std::string("cannot open: ") + std::strerror(errno));
-    auto tooLarge = [&](uintmax_t bytes) {
-        return MakeError(file.string(), "file is " + std::to_string(bytes) +
-                                            " bytes, more than the " + std::to_string(maxBytes) +
-                                            "-byte limit");
-    };
-    auto size = fs::file_size(file, ec);
-    if (!ec && size > maxBytes) return tooLarge(size);
-    std::string text;
-    if (!ec) {
-        // One read into a string of the file's size (a stream copy reallocates and copies).
-        text.resize(size_t(size));
-        in.read(text.data(), std::streamsize(size));
-        if (in.bad()) return MakeError(file.string(), "read error");
-        text.resize(size_t(in.gcount()));  // shorter if the file shrank meanwhile
-        if (in.peek() == std::ifstream::traits_type::eof()) return text;
+Result<FileDescriptor> OpenRegularFile(const fs::path& file, const char* kind, uint64_t* size) {
+    const std::string where = file.string();
+    struct stat st;
+    // A device is refused before it is opened (opening some has effects of its own) ...
+    if (stat(file.c_str(), &st) != 0) return OpenError(where, errno);
+    SPHOCC_TRY_STATUS(CheckInputKind(st, where, kind));
+    // ... and what was opened is checked again: O_NONBLOCK keeps a FIFO swapped in meanwhile from
+    // blocking the open, fstat sees the file actually opened.
+    FileDescriptor fd(open(file.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC));
+    if (fd.Get() < 0) return OpenError(where, errno);
+    if (fstat(fd.Get(), &st) != 0) {
+        return MakeError(where, std::string("cannot open: ") + std::strerror(errno));
     }
-    // Unknown size (not a regular file) or more bytes than it had: the rest by the stream.
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) return MakeError(file.string(), "read error");
-    text += ss.str();
-    if (text.size() > maxBytes) return tooLarge(text.size());
-    return text;
+    SPHOCC_TRY_STATUS(CheckInputKind(st, where, kind));
+    const int flags = fcntl(fd.Get(), F_GETFL);
+    if (flags >= 0) fcntl(fd.Get(), F_SETFL, flags & ~O_NONBLOCK);
+    if (size) *size = uint64_t(st.st_size);
+    return fd;
+}
+
+Result<std::string> ReadFile(const fs::path& file, size_t maxBytes) {
+    const std::string where = file.string();
+    auto tooLarge = [&](uintmax_t bytes) {
+        return MakeError(where, "file is " + std::to_string(bytes) + " bytes, more than the " +
+                                    std::to_string(maxBytes) + "-byte limit");
+    };
+    uint64_t size = 0;
+    SPHOCC_TRY(FileDescriptor fd, OpenRegularFile(file, "file", &size));
+    if (size > maxBytes) return tooLarge(size);
+    // One read into a string of the file's size; then, if bytes remain (a file that grew, or
+    // one that reports no size), reads in chunks, never past the limit.
+    std::string text(size_t(size), '\0');
+    size_t got = 0;
+    while (got < text.size()) {
+        ssize_t n = read(fd.Get(), text.data() + got, text.size() - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) return MakeError(where, "read error");
+        if (n == 0) break;  // shorter if the file shrank meanwhile
+        got += size_t(n);
+    }
+    text.resize(got);
+    char chunk[65536];
+    for (;;) {
+        ssize_t n = read(fd.Get(), chunk, sizeof chunk);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) return MakeError(where, "read error");
+        if (n == 0) return text;
+        if (text.size() + size_t(n) > maxBytes) return tooLarge(text.size() + size_t(n));
+        text.append(chunk, size_t(n));
+    }
+}
+
+Result<fs::path> ResolveOutputPath(const fs::path& file) {
+    const std::string where = file.string();
+    fs::path p = file;
+    for (int hops = 0;; ++hops) {
+        struct stat st;
+        if (lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) break;
+        if (hops == 40) return MakeError(where, "cannot write: too many levels of symbolic links");
+        std::error_code ec;
+        fs::path target = fs::read_symlink(p, ec);
+        if (ec) return MakeError(where, "cannot write: " + ec.message());
+        p = target.is_absolute() ? target : p.parent_path() / target;
+    }
+    SPHOCC_TRY_STATUS(CheckReplaceable(p, where));
+    return p;
 }
 
 Status CheckWritable(const fs::path& file) {
     std::error_code ec;
+    if (file.filename().empty()) return MakeError(file.string(), "output path names no file");
     fs::path dir = file.parent_path();
     if (dir.empty()) dir = ".";
-    if (file.filename().empty()) return MakeError(file.string(), "output path names no file");
     if (!fs::is_directory(dir, ec)) {
         return MakeError(file.string(),
                          "cannot write: directory '" + dir.string() + "' does not exist");
     }
-    if (fs::is_directory(file, ec)) return MakeError(file.string(), "cannot write: is a directory");
+    SPHOCC_TRY(fs::path target, ResolveOutputPath(file));
+    dir = target.parent_path();
+    if (dir.empty()) dir = ".";
+    if (!fs::is_directory(dir, ec)) {
+        return MakeError(file.string(),
+                         "cannot write: directory '" + dir.string() + "' does not exist");
+    }
     if (access(dir.c_str(), W_OK) != 0) {
         return MakeError(file.string(),
                          "cannot write: directory '" + dir.string() + "' is not writable");
@@ -118,30 +292,40 @@ Status CheckWritable(const fs::path& file) {
 
 Status WriteFileAtomicWith(const fs::path& file,
                            const std::function<Status(const fs::path& tmp)>& write) {
-    SPHOCC_TRY_STATUS(CheckWritable(file));
-    std::string tmp = TempName(file);
-    int slot = RegisterTemp(tmp);
-    Status st = write(tmp);
-    std::error_code ec;
-    if (st) {
-        fs::rename(tmp, file, ec);
-        if (ec) st = MakeError(file.string(), "cannot write: " + ec.message());
-    }
-    if (!st) fs::remove(tmp, ec);
-    UnregisterTemp(slot);
-    return st;
+    return WriteAtomic(file, [&](int, const fs::path& tmp) { return write(tmp); });
 }
 
 Status WriteFileAtomic(const fs::path& file, std::string_view bytes) {
-    return WriteFileAtomicWith(file, [&](const fs::path& tmp) -> Status {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            return MakeError(file.string(), std::string("cannot write: ") + std::strerror(errno));
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        out.flush();
-        if (!out) return MakeError(file.string(), "write failed (disk full?)");
+    return WriteAtomic(file, [&](int fd, const fs::path&) -> Status {
+        if (!WriteAll(fd, bytes)) return MakeError(file.string(), "write failed (disk full?)");
         return {};
     });
+}
+
+Status CheckDistinctPaths(const std::vector<RolePath>& inputs,
+                          const std::vector<RolePath>& outputs) {
+    std::vector<Identity> in, out;
+    for (const RolePath& p : inputs)
+        in.push_back(p.path.empty() ? Identity{} : Identify(p.path, false));
+    for (const RolePath& p : outputs)
+        out.push_back(p.path.empty() ? Identity{} : Identify(p.path, true));
+    for (size_t o = 0; o < outputs.size(); ++o) {
+        if (outputs[o].path.empty()) continue;
+        for (size_t i = 0; i < inputs.size(); ++i) {
+            if (inputs[i].path.empty() || !SameFile(out[o], in[i])) continue;
+            return MakeError(outputs[o].path.string(),
+                             outputs[o].role + " is the same file as " + inputs[i].role + " '" +
+                                 inputs[i].path.string() +
+                                 "' (an output may not overwrite an input)");
+        }
+        for (size_t k = 0; k < o; ++k) {
+            if (outputs[k].path.empty() || !SameFile(out[o], out[k])) continue;
+            return MakeError(outputs[o].path.string(),
+                             outputs[o].role + " is the same file as " + outputs[k].role + " '" +
+                                 outputs[k].path.string() + "' (two outputs may not be one file)");
+        }
+    }
+    return {};
 }
 
 }  // namespace sphocc

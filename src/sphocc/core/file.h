@@ -1,30 +1,85 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// File I/O that never leaves half a file: outputs go to a temporary name and are renamed.
+// File I/O that never leaves half a file (outputs go to a temporary name and are renamed), reads
+// only regular files, and never lets an output overwrite an input.
 #pragma once
 
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <sphocc/core/error.h>
 
 namespace sphocc {
 
-// Whole file as bytes; the error names the file (missing, unreadable, a directory, too large).
+// An open file descriptor that closes itself.
+class FileDescriptor {
+  public:
+    FileDescriptor() = default;
+    explicit FileDescriptor(int fd) : fd_(fd) {}
+    FileDescriptor(FileDescriptor&& o) noexcept : fd_(o.Release()) {}
+    FileDescriptor& operator=(FileDescriptor&& o) noexcept;
+    FileDescriptor(const FileDescriptor&) = delete;
+    FileDescriptor& operator=(const FileDescriptor&) = delete;
+    ~FileDescriptor();
+    int Get() const { return fd_; }
+    int Release() {
+        int fd = fd_;
+        fd_ = -1;
+        return fd;
+    }
+
+  private:
+    int fd_ = -1;
+};
+
+// Opens `file` for reading if it is a regular file. A FIFO, device or socket is refused without
+// reading from it (it is opened with O_NONBLOCK, so a FIFO cannot block the check, and the kind is
+// checked with fstat on the opened descriptor, so nothing can swap the file between check and
+// open). Errors name the file: "no such file", "is a directory, not a <kind>", "is a FIFO, not a
+// regular file", "cannot open: <reason>". `size` (optional) receives the file's size.
+Result<FileDescriptor> OpenRegularFile(const std::filesystem::path& file, const char* kind = "file",
+                                       uint64_t* size = nullptr);
+
+// Whole file as bytes, through OpenRegularFile; also "file is N bytes, more than the L-byte limit".
+// Never reads more than maxBytes + 1 bytes.
 Result<std::string> ReadFile(const std::filesystem::path& file, size_t maxBytes = size_t(1) << 31);
 
-// Writes `bytes` to `file` atomically: a temporary file beside it, then rename.
+// Writes `bytes` to `file` atomically: a temporary file beside it, then rename. Only a regular file
+// (or nothing) is replaced, with its permission bits kept; a symlink is followed to its target,
+// which is replaced (the temporary goes beside the target, the link stays); a directory, FIFO,
+// device or socket is refused (see ResolveOutputPath).
 Status WriteFileAtomic(const std::filesystem::path& file, std::string_view bytes);
 
 // For writers that need a path (OpenEXR, libpng): `write` writes to the temporary path it is
-// given; on success that file is renamed to `file`, on failure it is removed.
+// given (an empty file created for it); on success that file is renamed to `file`, on failure it
+// is removed.
 Status WriteFileAtomicWith(const std::filesystem::path& file,
                            const std::function<Status(const std::filesystem::path& tmp)>& write);
 
-// Checks that `file` could be created (its directory exists and is writable) before long work.
+// The file an output named `file` replaces: `file` itself, or for a symlink (or a chain of them)
+// its final target, which may not exist yet. Errors (naming `file`): a directory, or anything that
+// exists and is not a regular file (a FIFO, character or block device, socket).
+Result<std::filesystem::path> ResolveOutputPath(const std::filesystem::path& file);
+
+// Checks before long work that `file` could be written: ResolveOutputPath's checks, and the
+// target's directory exists and is writable.
 Status CheckWritable(const std::filesystem::path& file);
+
+// A path a command reads or writes, with the name its messages give it ("-o", "the scene").
+struct RolePath {
+    std::string role;
+    std::filesystem::path path;
+};
+
+// Refuses, before any work, an output that is the same file as an input or as another output:
+// the same device and inode where the file exists (hard links, symlinks, "./a" and "a"), or else
+// the same path once symlinks, "." and ".." are resolved. Empty paths are skipped. The error names
+// both paths: "<output>: <role> is the same file as <role> '<path>'".
+Status CheckDistinctPaths(const std::vector<RolePath>& inputs,
+                          const std::vector<RolePath>& outputs);
 
 // Temporary files in flight are removed by the SIGINT/SIGTERM handler InstallInterruptCleanup()
 // installs; the CLI calls it once at start-up.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Mesh import through assimp (OBJ, PLY, OFF, STL, glTF, ...) and a plain OFF writer.
+#include <assimp/DefaultIOStream.h>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -10,10 +12,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <string_view>
+#include <sys/stat.h>
 #include <system_error>
+#include <unistd.h>
 #include <vector>
 
 #include <sphocc/core/file.h>
@@ -126,8 +129,8 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
     // case off_no_keyword.off), so the keyword is required.
     if (magic != "OFF" && magic != "COFF" && magic != "NOFF" && magic != "CNOFF" &&
         magic != "STOFF") {
-        return MakeError(where, "OFF file starts with '" + std::string(magic.substr(0, 40)) +
-                                    "', not an OFF header keyword");
+        return MakeError(
+            where, "OFF file starts with '" + Excerpt(magic) + "', not an OFF header keyword");
     }
     size_t first = 1;
     if (lines.tokens.size() > 1 && lines.tokens[1] == "BINARY") return {};
@@ -153,7 +156,7 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
         for (int k = 0; k < 3; ++k) {
             if (!IsFiniteNumber(tk[k])) {
                 return MakeError(where, "OFF vertex " + std::to_string(i) + " coordinate '" +
-                                            std::string(tk[k]) + "' is not a finite number");
+                                            Excerpt(tk[k]) + "' is not a finite number");
             }
         }
     }
@@ -179,7 +182,7 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
             size_t index = 0;
             if (!ParseCount(tk[j], &index) || index >= nVertices) {
                 return MakeError(where, "OFF face " + std::to_string(f) + " has vertex index '" +
-                                            std::string(tk[j]) + "', not in [0, " +
+                                            Excerpt(tk[j]) + "', not in [0, " +
                                             std::to_string(nVertices) + ")");
             }
         }
@@ -248,9 +251,9 @@ Status CheckPlyBinaryBody(std::string_view body, const std::vector<PlyElement>& 
     }
     size_t at = 0;
     auto tooShort = [&](const PlyElement& e, size_t i) {
-        return MakeError(where, "PLY header declares " + std::to_string(e.count) + " " + e.name +
-                                    " elements but the binary body ends in element " +
-                                    std::to_string(i));
+        return MakeError(where,
+                         "PLY header declares " + std::to_string(e.count) + " " + Excerpt(e.name) +
+                             " elements but the binary body ends in element " + std::to_string(i));
     };
     for (const PlyElement& e : elements) {
         // Elements of scalars only: one size check for all of them.
@@ -278,7 +281,7 @@ Status CheckPlyBinaryBody(std::string_view body, const std::vector<PlyElement>& 
                 uint64_t n = 0;
                 if (body.size() - at < size_t(prop.count.size)) return tooShort(e, i);
                 if (!ReadPlyCount(body, at, prop.count, bigEndian, &n)) {
-                    return MakeError(where, "PLY " + e.name + " " + std::to_string(i) +
+                    return MakeError(where, "PLY " + Excerpt(e.name) + " " + std::to_string(i) +
                                                 " has a negative or non-integer list count");
                 }
                 at += size_t(prop.count.size);
@@ -338,7 +341,7 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
             continue;
         } else if (tk[0] != "element" && tk[0] != "property" && tk[0] != "end_header") {
             return MakeError(where, "PLY header line " + std::to_string(headerLine) +
-                                        ": unknown keyword '" + std::string(tk[0]) + "'");
+                                        ": unknown keyword '" + Excerpt(tk[0]) + "'");
         } else if (tk[0] == "element" && tk.size() != 3) {
             return MakeError(where, "PLY header line " + std::to_string(headerLine) +
                                         ": an element needs a name and a count");
@@ -351,8 +354,8 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
             // assimp reads a malformed count by its leading digits and then crashes
             // (fuzz_mesh; regression case ply_malformed_vertex_count.ply).
             if (!ParseCount(tk[2], &e.count)) {
-                return MakeError(where, "PLY element '" + e.name + "' has a malformed count '" +
-                                            std::string(tk[2]) + "'");
+                return MakeError(where, "PLY element '" + Excerpt(e.name) +
+                                            "' has a malformed count '" + Excerpt(tk[2]) + "'");
             }
             elements.push_back(e);
         } else if (tk[0] == "property") {
@@ -396,7 +399,8 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
     if (!ascii) {
         // Assimp 5.2 reads a binary body as the header describes it, past the end of a short
         // file (fuzz_mesh; regression case binary_ply_garbled_property.ply).
-        if (badType) return MakeError(where, "PLY property type '" + typeName + "' is unknown");
+        if (badType)
+            return MakeError(where, "PLY property type '" + Excerpt(typeName) + "' is unknown");
         size_t body = text.find("end_header");
         body = body == std::string::npos ? text.size() : text.find('\n', body);
         body = body == std::string::npos ? text.size() : body + 1;
@@ -410,14 +414,14 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
         for (size_t i = 0; i < e.count; ++i) {
             if (!lines.Next()) {
                 return MakeError(where, "PLY header declares " + std::to_string(e.count) + " " +
-                                            e.name + " elements but the file ends after " +
+                                            Excerpt(e.name) + " elements but the file ends after " +
                                             std::to_string(i));
             }
             // Walk the properties: scalars take one token, lists a count and that many.
             size_t t = 0;
             for (size_t p = 0; p < e.properties.size(); ++p) {
                 if (t >= tk.size()) {
-                    return MakeError(where, "PLY " + e.name + " " + std::to_string(i) +
+                    return MakeError(where, "PLY " + Excerpt(e.name) + " " + std::to_string(i) +
                                                 " has fewer values than its properties");
                 }
                 if (!e.properties[p].list) {
@@ -426,7 +430,7 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
                 }
                 size_t n = 0;
                 if (!ParseCount(tk[t], &n) || t + 1 + n > tk.size()) {
-                    return MakeError(where, "PLY " + e.name + " " + std::to_string(i) +
+                    return MakeError(where, "PLY " + Excerpt(e.name) + " " + std::to_string(i) +
                                                 " has a list shorter than its count");
                 }
                 if (int(p) == e.indexList && e.name == "face" && n == 0) {
@@ -437,7 +441,7 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
                         size_t index = 0;
                         if (!ParseCount(tk[j], &index) || index >= nVertices) {
                             return MakeError(where, "PLY face " + std::to_string(i) +
-                                                        " has vertex index '" + std::string(tk[j]) +
+                                                        " has vertex index '" + Excerpt(tk[j]) +
                                                         "', not in [0, " +
                                                         std::to_string(nVertices) + ")");
                         }
@@ -483,6 +487,32 @@ std::string LowerExtension(const fs::path& file) {
     return ext;
 }
 
+// Assimp opens the mesh, and the files it names (an OBJ's .mtl, a glTF's buffers), by path through
+// this: only regular files are opened (OpenRegularFile), so a FIFO or a device named there is
+// refused like the mesh itself, never read without end.
+class RegularFileStream : public Assimp::DefaultIOStream {
+  public:
+    RegularFileStream(FILE* file, const std::string& name) : DefaultIOStream(file, name) {}
+};
+
+class RegularFilesOnly : public Assimp::DefaultIOSystem {
+  public:
+    // (Assimp's own Exists opens the file with fopen, which blocks on a FIFO.)
+    bool Exists(const char* file) const override {
+        struct stat st;
+        return stat(file, &st) == 0 && S_ISREG(st.st_mode);
+    }
+    Assimp::IOStream* Open(const char* file, const char* mode) override {
+        if (std::strpbrk(mode, "wa+") != nullptr) return nullptr;  // an importer never writes
+        Result<FileDescriptor> fd = OpenRegularFile(file);
+        if (!fd) return nullptr;
+        FILE* f = fdopen(fd->Get(), "rb");
+        if (!f) return nullptr;
+        fd->Release();
+        return new RegularFileStream(f, file);
+    }
+};
+
 bool StartsWithWord(const std::string& head, const char* word) {
     size_t i = head.find_first_not_of(" \t\r\n");
     return i != std::string::npos && head.compare(i, std::strlen(word), word) == 0;
@@ -491,20 +521,14 @@ bool StartsWithWord(const std::string& head, const char* word) {
 }  // namespace
 
 Result<TriangleMesh> LoadMesh(const fs::path& file) {
-    std::error_code ec;
     const std::string where = file.string();
-    if (!fs::exists(file, ec)) return MakeError(where, "no such file");
-    if (fs::is_directory(file, ec)) return MakeError(where, "is a directory, not a mesh file");
     {
-        std::ifstream probe(file, std::ios::binary);
-        if (!probe) return MakeError(where, "cannot open for reading");
-    }
-    if (fs::file_size(file, ec) == 0) return MakeError(where, "empty file");
-    {
-        std::ifstream probe(file, std::ios::binary);
+        uint64_t size = 0;
+        SPHOCC_TRY(FileDescriptor fd, OpenRegularFile(file, "mesh file", &size));
+        if (size == 0) return MakeError(where, "empty file");
         std::string head(64, '\0');
-        probe.read(head.data(), std::streamsize(head.size()));
-        head.resize(size_t(probe.gcount()));
+        ssize_t n = pread(fd.Get(), head.data(), head.size(), 0);
+        head.resize(n > 0 ? size_t(n) : 0);
         const std::string ext = LowerExtension(file);
         if (ext == ".off" || StartsWithWord(head, "OFF")) {
             SPHOCC_TRY(std::string text, ReadFile(file));
@@ -523,6 +547,7 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
     }
 
     Assimp::Importer importer;
+    importer.SetIOHandler(new RegularFilesOnly);  // the importer owns it
     // Triangulate polygons, merge identical vertices, and drop points and lines.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                                 aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -534,8 +559,9 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         for (char& c : msg) {
             if (c == '\n' || c == '\r') c = ' ';
         }
-        return MakeError(
-            where, "cannot read mesh: " + (msg.empty() ? std::string("unknown format") : msg));
+        // Assimp's reasons may quote the file; at most a short excerpt of them is passed on.
+        return MakeError(where, "cannot read mesh: " + (msg.empty() ? std::string("unknown format")
+                                                                    : Excerpt(msg, 200)));
     }
     TriangleMesh mesh;
     mesh.name = file.stem().string();

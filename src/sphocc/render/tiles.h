@@ -7,6 +7,7 @@
 #include <functional>
 #include <mutex>
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
@@ -17,9 +18,13 @@ namespace sphocc {
 
 inline constexpr int kTileSize = 16;
 
-// The thread count a RenderOptions::threads value means (0 = all hardware threads).
+// The thread count a RenderOptions::threads value means (0 = all hardware threads). A count above
+// oneTBB's limit (by default the hardware threads) is capped to it: an arena asking for more would
+// run with the limit anyway, and oneTBB would print a warning of its own on stderr.
 inline int ResolveThreads(int threads) {
-    return threads > 0 ? threads : std::max(1, tbb::info::default_concurrency());
+    const int limit = std::max(
+        1, int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+    return threads > 0 ? std::min(threads, limit) : std::max(1, tbb::info::default_concurrency());
 }
 
 // Calls tile(x0, y0, x1, y1) for every kTileSize x kTileSize tile (clipped to the image), in any

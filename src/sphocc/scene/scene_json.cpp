@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <sphocc/core/file.h>
+#include <sphocc/core/json_strict.h>
 #include <sphocc/image/image_io.h>
 #include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/scene_json.h>
@@ -23,21 +24,16 @@ using nlohmann::json;
 namespace {
 
 // Thrown inside the parser only, caught by ParseScene: `path` is the JSON field path.
-struct FieldError {
-    std::string path;
-    std::string what;
-};
+using FieldError = JsonFieldError;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
     throw FieldError{path, what};
 }
 
 std::string Join(const std::string& parent, const std::string& key) {
-    return parent.empty() ? key : parent + "." + key;
+    return JsonPathJoin(parent, key);
 }
-std::string Index(const std::string& parent, size_t i) {
-    return parent + "[" + std::to_string(i) + "]";
-}
+std::string Index(const std::string& parent, size_t i) { return JsonPathIndex(parent, i); }
 
 std::string TypeName(const json& v) {
     switch (v.type()) {
@@ -66,61 +62,6 @@ std::string Num(double v) {
     std::snprintf(buf, sizeof(buf), "%.9g", v);
     return buf;
 }
-
-// Duplicate keys and nesting depth, checked while nlohmann parses (it keeps the last duplicate
-// silently and would build arbitrarily deep documents).
-class ParseWatcher {
-  public:
-    bool operator()(int depth, json::parse_event_t event, json& parsed) {
-        switch (event) {
-            case json::parse_event_t::object_start:
-            case json::parse_event_t::array_start:
-                CountElement();
-                frames_.push_back({event == json::parse_event_t::array_start, 0, {}, {}});
-                if (int(frames_.size()) > kMaxSceneJsonDepth) {
-                    Fail(Path(), "JSON nested deeper than the limit of " +
-                                     std::to_string(kMaxSceneJsonDepth) + " levels");
-                }
-                break;
-            case json::parse_event_t::object_end:
-            case json::parse_event_t::array_end:
-                if (!frames_.empty()) frames_.pop_back();
-                break;
-            case json::parse_event_t::key: {
-                Frame& top = frames_.back();
-                std::string key = parsed.get<std::string>();
-                if (!top.keys.insert(key).second) Fail(Join(Path(), key), "duplicate key");
-                top.key = key;
-                break;
-            }
-            case json::parse_event_t::value:
-                CountElement();
-                break;
-        }
-        return true;
-    }
-
-  private:
-    struct Frame {
-        bool array;
-        size_t next;
-        std::string key;
-        std::set<std::string> keys;
-    };
-    void CountElement() {
-        if (!frames_.empty() && frames_.back().array) ++frames_.back().next;
-    }
-    // The path of the value being parsed in the innermost open container.
-    std::string Path() const {
-        std::string path;
-        for (size_t i = 0; i + 1 < frames_.size(); ++i) {
-            const Frame& f = frames_[i];
-            path = f.array ? Index(path, f.next - 1) : Join(path, f.key);
-        }
-        return path;
-    }
-    std::vector<Frame> frames_;
-};
 
 // Field readers: each checks the type and range and names the field path when it fails.
 void CheckKeys(const json& obj, const std::string& path,
@@ -583,7 +524,7 @@ std::string ParseErrorText(const std::string& what) {
         if (close != std::string::npos) s = s.substr(close + 2);
     }
     std::replace(s.begin(), s.end(), '\n', ' ');
-    return s;
+    return ShortenJsonError(s);
 }
 
 }  // namespace
@@ -595,7 +536,7 @@ Result<Scene> ParseScene(std::string_view text, const fs::path& file) {
     }
     json root;
     try {
-        ParseWatcher watcher;
+        JsonParseWatcher watcher(kMaxSceneJsonDepth);
         root = json::parse(text.begin(), text.end(), std::ref(watcher));
     } catch (const FieldError& e) {
         return MakeError(where, e.path.empty() ? e.what : e.path + ": " + e.what);
@@ -631,6 +572,20 @@ Result<Scene> ParseScene(std::string_view text, const fs::path& file) {
 Result<Scene> LoadScene(const fs::path& file) {
     SPHOCC_TRY(std::string text, ReadFile(file, kMaxSceneFileBytes));
     return ParseScene(text, file);
+}
+
+std::vector<RolePath> SceneInputFiles(const Scene& scene) {
+    std::vector<RolePath> files;
+    if (!scene.file.empty()) files.push_back({"the scene", scene.file});
+    for (const SceneObject& o : scene.objects) {
+        if (!o.source.empty() && o.source.rfind("builtin:", 0) != 0) {
+            files.push_back({"the mesh of object '" + o.name + "'", o.source});
+        }
+        if (!o.spheresFile.empty()) {
+            files.push_back({"the sphere file of object '" + o.name + "'", o.spheresFile});
+        }
+    }
+    return files;
 }
 
 Status ValidateSceneSettings(const Scene& scene, const std::string& where) {

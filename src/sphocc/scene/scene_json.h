@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <sphocc/core/error.h>
+#include <sphocc/core/file.h>
 #include <sphocc/scene/limits.h>
 #include <sphocc/scene/scene.h>
 
@@ -22,6 +24,10 @@ inline constexpr int kSceneFormatVersion = 1;
 // limits names the limit), e.g.
 // "scene.json: objects[2].transform.scale: expected a number or an array of 3 numbers".
 Result<Scene> LoadScene(const std::filesystem::path& file);
+
+// The files a loaded scene was read from: the scene file and each object's mesh and sphere file,
+// for CheckDistinctPaths (an output must not overwrite any of them).
+std::vector<RolePath> SceneInputFiles(const Scene& scene);
 
 // Parses scene text; `file` names it in errors and its folder anchors relative paths (the current
 // folder when `file` is empty).

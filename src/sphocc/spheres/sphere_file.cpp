@@ -4,8 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
+#include <limits>
 
 #include <sphocc/core/file.h>
+#include <sphocc/core/json_strict.h>
 #include <sphocc/spheres/sphere_file.h>
 
 namespace sphocc {
@@ -29,10 +32,14 @@ bool ValidSphere(const Sphere& s) {
 Result<SphereFile> ParseSphereFile(const std::string& text, const std::string& where) {
     nlohmann::json doc;
     try {
-        doc = nlohmann::json::parse(text);
+        // Duplicate keys are refused, as in scenes (nlohmann would keep the last one silently).
+        JsonParseWatcher watcher(std::numeric_limits<int>::max());
+        doc = nlohmann::json::parse(text, std::ref(watcher));
+    } catch (const JsonFieldError& e) {
+        return MakeError(where + ": field \"" + e.path + "\"", e.what);
     } catch (const nlohmann::json::exception& e) {
         // parse_error, and out_of_range for a number beyond double (found by fuzz_spheres).
-        return MakeError(where, std::string("not valid JSON: ") + e.what());
+        return MakeError(where, "not valid JSON: " + ShortenJsonError(e.what()));
     }
     if (!doc.is_object()) return MakeError(where, "expected a JSON object at the top level");
     auto format = doc.find("format");

@@ -238,6 +238,8 @@ std::vector<Case> Cases() {
         SpheresFail("wrong_version.json", {"version"}),
         SpheresFail("wrong_format.json", {"format"}),
         SpheresFail("no_spheres.json", {"spheres"}),
+        SpheresFail("duplicate_key.json", {"field \"spheres\": duplicate key"}),
+        SpheresFail("duplicate_nested_key.json", {"field \"parameters.seed\": duplicate key"}),
         SpheresFail("garbage.json"),
         // Regression case found by fuzz/fuzz_spheres.
         SpheresFail("number_overflow.json", {"number overflow"}),
