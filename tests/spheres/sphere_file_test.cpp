@@ -62,6 +62,16 @@ TEST(SphereFile, BadFilesGiveErrorsNamingTheField) {
     ExpectError(head + R"("spheres": [[0,NaN,0,1]]})", "not valid JSON");
 }
 
+TEST(SphereFile, DuplicateKeysAreRefused) {
+    const std::string head = R"({"format": "sphocc-spheres", "version": 1, )";
+    ExpectError(head + R"("spheres": [[0,0,0,1]], "spheres": [[0,0,0,2]]})",
+                "f.json: field \"spheres\": duplicate key");
+    ExpectError(R"({"format": "sphocc-spheres", "format": "sphocc-spheres", "version": 1})",
+                "field \"format\": duplicate key");
+    ExpectError(head + R"("stats": {"a": {"b": 1, "b": 2}}, "spheres": [[0,0,0,1]]})",
+                "field \"stats.a.b\": duplicate key");
+}
+
 TEST(SphereFile, MissingFileAndBadWrites) {
     auto r = ReadSphereFile(TempPath("does_not_exist.json"));
     ASSERT_FALSE(r.ok());
