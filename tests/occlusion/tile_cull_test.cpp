@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/occlusion/tile_cull.h>
 
 #include "random_scene.h"
 

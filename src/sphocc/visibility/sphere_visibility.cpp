@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/occlusion/tile_cull.h>
 #include <sphocc/render/exact_visibility.h>
 #include <sphocc/visibility/sphere_visibility.h>
 
