@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 
+#include <sphocc/occlusion/hull_bound.h>
 #include <sphocc/occlusion/kernels.h>
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/occlusion/query_terms.h>
@@ -25,70 +26,102 @@ constexpr int N = kNativeWidth;
 // against every light, then of its spheres against the lights that passed, N lights at a time;
 // both levels first against each word's ball of lights (hierarchical: one test per word).
 //
-// The shaft of light y is the convex hull of ball(b, rho) and y: the union over s in [0, 1] of the
-// balls (p(s) = b + s (y - b), rho (1 - s)). A ball (c, R) meets it iff g(s) = |c - p(s)| - R -
-// rho (1 - s) <= 0 for some s. With s* the closest point of the segment to c (clamped) and D* =
-// |c - p(s*)|, |c - p(s)|^2 >= D*^2 + ((s* - s) L)^2 for s <= s* (L = |y - b|), and g can only
-// be smaller towards b, so min g >= D* sqrt(1 - rho^2 / L^2) - R - rho (1 - s*): the ball is
-// kept when D*^2 (L^2 - rho^2) <= (R + rho (1 - s*) + margin)^2 L^2, or when L <= rho.
-//
-// Every light y of a word lies in the word's ball (e, rE), so every shaft of the word lies in the
-// hull of ball(b, rho) and ball(e, rE) (the hull of the first ball and a point of the second is
-// part of it): a ball that misses that hull (the bound of SpheresMayBlock below, with its margin)
+// The shaft of light y is the convex hull of ball(b, rho) and y (hull_bound.h with rE = 0): a
+// ball (c, R) that meets it has D*^2 (L^2 - rho^2) <= (R + rho (1 - s*) + margin)^2 L^2 (L = |y -
+// b|), or L <= rho. Every light y of a word lies in the word's ball (e, rE), so every shaft of the
+// word lies in the hull of ball(b, rho) and ball(e, rE) (the hull of the first ball and a point
+// of the second is part of it): a ball that misses that hull (the same bound, with its margin)
 // misses every shaft of the word, and the word's per-light tests are skipped.
 void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const Vec3f> lights) {
-    using vf = vfloat<N>;
-    constexpr size_t kW = kWord;
     set_ = &set;
+    b_ = b;
+    rho_ = rho;
+    SetLights(lights);
+    const float far = DeriveShafts();
+    const size_t nClusters = set.NumClusters();
+    first_.assign(nClusters + 1, 0);
+    entryWord_.clear();
+    entryBits_.clear();
+    entrySpheres_.clear();
+    wordAny_.assign(nWords_, 0u);
+    nCandidates_ = 0;
+    // The margin covers the cone test's rounding (relative to the distances involved, about
+    // 1e-6; docs/occlusion.md) and this test's own: 1e-4 of the largest distance involved.
+    float extent = far + rho;
+    for (size_t c = 0; c < nClusters; ++c) {
+        Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
+        extent = std::max(extent, Length(cc - b) + set.ClusterRadius()[c] + rho);
+    }
+    if (!std::isfinite(extent)) extent = kInfinity;
+    margin_ = 1e-4f * extent;
+    DeriveWordTerms(extent);
+    for (size_t c = 0; c < nClusters; ++c) {
+        first_[c] = uint32_t(entryWord_.size());
+        CullCluster(c);
+    }
+    first_[nClusters] = uint32_t(entryWord_.size());
+    maxEntries_ = 0;
+    for (size_t c = 0; c < nClusters; ++c) {
+        maxEntries_ = std::max<size_t>(maxEntries_, first_[c + 1] - first_[c]);
+    }
+}
+
+// The lights, SoA and padded, and per word a ball containing them. They depend on the lights
+// only: derived again only when the lights change (the renderer passes the same VPLs for every
+// tile).
+void TileCull::SetLights(std::span<const Vec3f> lights) {
+    constexpr size_t kW = kWord;
     nLights_ = lights.size();
     nWords_ = (nLights_ + kW - 1) / kW;
-    const size_t padded = nWords_ * kW;
-    // The word balls depend on the lights only: derived again only when the lights change (the
-    // renderer passes the same VPLs for every tile).
     const bool sameLights =
         cachedLights_.size() == nLights_ &&
         std::equal(lights.begin(), lights.end(), cachedLights_.begin(),
                    [](Vec3f p, Vec3f q) { return p.x == q.x && p.y == q.y && p.z == q.z; });
-    const size_t wordStride = RoundUp(nWords_);
-    if (!sameLights) {
-        cachedLights_.assign(lights.begin(), lights.end());
-        px_.assign(padded, 0.0f);
-        py_.assign(padded, 0.0f);
-        pz_.assign(padded, 0.0f);
-        for (size_t i = 0; i < nLights_; ++i) {
-            px_[i] = lights[i].x, py_[i] = lights[i].y, pz_[i] = lights[i].z;
-        }
-        // Per word: the centre of the lights' bounding box and the largest distance to it,
-        // rounded up; rE = -1 for a word with a non-finite light (it is never skipped).
-        wordBall_.assign(4 * wordStride, 0.0f);
-        for (size_t w = 0; w < nWords_; ++w) {
-            const size_t i0 = w * kW, i1 = std::min(nLights_, i0 + kW);
-            Vec3f lo = lights[i0], hi = lights[i0];
-            bool finite = true;
-            for (size_t i = i0; i < i1; ++i) {
-                const Vec3f y = lights[i];
-                finite = finite && std::isfinite(y.x) && std::isfinite(y.y) && std::isfinite(y.z);
-                lo = Vec3f(std::min(lo.x, y.x), std::min(lo.y, y.y), std::min(lo.z, y.z));
-                hi = Vec3f(std::max(hi.x, y.x), std::max(hi.y, y.y), std::max(hi.z, y.z));
-            }
-            const Vec3f e = (lo + hi) * 0.5f;
-            float r2 = 0;
-            for (size_t i = i0; i < i1; ++i) r2 = std::max(r2, LengthSquared(lights[i] - e));
-            const float rE = std::sqrt(r2) * (1.0f + 1e-5f);
-            wordBall_[w] = e.x, wordBall_[wordStride + w] = e.y;
-            wordBall_[2 * wordStride + w] = e.z;
-            wordBall_[3 * wordStride + w] = finite && std::isfinite(rE) ? rE : -1.0f;
-        }
+    if (sameLights) return;
+    const size_t padded = nWords_ * kW, wordStride = RoundUp(nWords_);
+    cachedLights_.assign(lights.begin(), lights.end());
+    px_.assign(padded, 0.0f);
+    py_.assign(padded, 0.0f);
+    pz_.assign(padded, 0.0f);
+    for (size_t i = 0; i < nLights_; ++i) {
+        px_[i] = lights[i].x, py_[i] = lights[i].y, pz_[i] = lights[i].z;
     }
-    // Per light: d = y - b, L^2, 1 / L^2 (0 for L = 0) and L^2 - rho^2; padding lanes are masked.
+    // Per word: the centre of the lights' bounding box and the largest distance to it, rounded
+    // up; rE = -1 for a word with a non-finite light (it is never skipped).
+    wordBall_.assign(4 * wordStride, 0.0f);
+    for (size_t w = 0; w < nWords_; ++w) {
+        const size_t i0 = w * kW, i1 = std::min(nLights_, i0 + kW);
+        Vec3f lo = lights[i0], hi = lights[i0];
+        bool finite = true;
+        for (size_t i = i0; i < i1; ++i) {
+            const Vec3f y = lights[i];
+            finite = finite && std::isfinite(y.x) && std::isfinite(y.y) && std::isfinite(y.z);
+            lo = Vec3f(std::min(lo.x, y.x), std::min(lo.y, y.y), std::min(lo.z, y.z));
+            hi = Vec3f(std::max(hi.x, y.x), std::max(hi.y, y.y), std::max(hi.z, y.z));
+        }
+        const Vec3f e = (lo + hi) * 0.5f;
+        float r2 = 0;
+        for (size_t i = i0; i < i1; ++i) r2 = std::max(r2, LengthSquared(lights[i] - e));
+        const float rE = std::sqrt(r2) * (1.0f + 1e-5f);
+        wordBall_[w] = e.x, wordBall_[wordStride + w] = e.y;
+        wordBall_[2 * wordStride + w] = e.z;
+        wordBall_[3 * wordStride + w] = finite && std::isfinite(rE) ? rE : -1.0f;
+    }
+}
+
+// Per light, the shaft's terms: d = y - b, L^2, 1 / L^2 (0 for L = 0) and L^2 - rho^2; padding
+// lanes are masked. Returns the largest L over the real lights (inf if one is not finite).
+float TileCull::DeriveShafts() {
+    using vf = vfloat<N>;
+    const size_t padded = nWords_ * kWord;
     dx_.resize(padded);
     dy_.resize(padded);
     dz_.resize(padded);
     dd_.resize(padded);
     inv_.resize(padded);
     lw_.resize(padded);
-    const vf zero(0.0f), one(1.0f), rhoV(rho), inf(kInfinity);
-    const vf bxv(b.x), byv(b.y), bzv(b.z), rho2(rho * rho);
+    const vf zero(0.0f), one(1.0f), inf(kInfinity);
+    const vf bxv(b_.x), byv(b_.y), bzv(b_.z), rho2(rho_ * rho_);
     vf farDD = zero;
     uint32_t nonFinite = 0;
     const size_t fullVectors = nLights_ / N * N;  // farDD over the real lights only
@@ -113,27 +146,15 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
         if (!(dd < kInfinity)) nonFinite = 1;
         if (dd > farD2) farD2 = dd;
     }
-    const float far = nonFinite ? kInfinity : std::sqrt(farD2);
-    const size_t nClusters = set.NumClusters();
-    first_.assign(nClusters + 1, 0);
-    entryWord_.clear();
-    entryBits_.clear();
-    entrySpheres_.clear();
-    wordAny_.assign(nWords_, 0u);
-    nCandidates_ = 0;
-    // The margin covers the cone test's rounding (relative to the distances involved, about
-    // 1e-6; docs/occlusion.md) and this test's own: 1e-4 of the largest distance involved.
-    float extent = far + rho;
-    for (size_t c = 0; c < nClusters; ++c) {
-        Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
-        extent = std::max(extent, Length(cc - b) + set.ClusterRadius()[c] + rho);
-    }
-    if (!std::isfinite(extent)) extent = kInfinity;
-    const float margin = 1e-4f * extent;
-    // Per word, relative to the block's ball: D = e - b, L^2 = |D|^2, 1 / L^2, L^2 - sigma^2 and
-    // sigma = rE - rho (SpheresMayBlock's bound); -1 in the L^2 - sigma^2 slot keeps the word
-    // whatever (a non-finite light, or one ball inside the other). The word test's margin also
-    // covers the word balls' distances.
+    return nonFinite ? kInfinity : std::sqrt(farD2);
+}
+
+// Per word, relative to the block's ball: D = e - b, L^2 = |D|^2, 1 / L^2, L^2 - sigma^2 and
+// sigma = rE - rho (hull_bound.h); -1 in the L^2 - sigma^2 slot keeps the word whatever (a
+// non-finite light, or one ball inside the other). The word test's margin also covers the word
+// balls' distances.
+void TileCull::DeriveWordTerms(float extent) {
+    const size_t wordStride = RoundUp(nWords_);
     wordTerms_.resize(7 * wordStride);
     float* wt = wordTerms_.data();
     float wordExtent = extent;
@@ -144,157 +165,149 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
         }
         const Vec3f e(wordBall_[w], wordBall_[wordStride + w], wordBall_[2 * wordStride + w]);
         const float rE = wordBall_[3 * wordStride + w];
-        const Vec3f d = e - b;
-        const float L2 = Dot(d, d), sigma = rE - rho;
+        const Vec3f d = e - b_;
+        const float L2 = Dot(d, d), sigma = rE - rho_;
         const bool always = !(rE >= 0) || !(sigma * sigma < L2) || !std::isfinite(L2);
         wt[w] = d.x, wt[wordStride + w] = d.y, wt[2 * wordStride + w] = d.z;
         wt[3 * wordStride + w] = always ? 1.0f : L2;
         wt[4 * wordStride + w] = always ? 0.0f : 1.0f / L2;
         wt[5 * wordStride + w] = always ? -1.0f : L2 - sigma * sigma;
         wt[6 * wordStride + w] = always ? 0.0f : sigma;
-        if (!always) wordExtent = std::max(wordExtent, std::sqrt(L2) + rE + rho);
+        if (!always) wordExtent = std::max(wordExtent, std::sqrt(L2) + rE + rho_);
     }
-    const float wordMargin = 1e-4f * wordExtent;
-    const float* kcx = set.ClusterSphereCx();
-    const float* kcy = set.ClusterSphereCy();
-    const float* kcz = set.ClusterSphereCz();
-    const float* kr = set.ClusterSphereRadius();
-    // The lanes of light vector o whose shaft may meet ball (c, R). A NaN light is dropped: its
-    // query terms are degenerate and never blocked.
-    auto shaft = [&](size_t o, Vec3f c, float r) {
-        const vf qx(c.x - b.x), qy(c.y - b.y), qz(c.z - b.z), base(r + rho + margin);
-        const vf dx = vf::Load(dx_.data() + o), dy = vf::Load(dy_.data() + o);
-        const vf dz = vf::Load(dz_.data() + o);
-        vf s = Fma(qz, dz, Fma(qy, dy, qx * dx)) * vf::Load(inv_.data() + o);
-        s = Select(s < zero, zero, Select(one < s, one, s));
-        const vf ex = qx - s * dx, ey = qy - s * dy, ez = qz - s * dz;
-        const vf d2 = Fma(ez, ez, Fma(ey, ey, ex * ex));
-        const vf allow = base - rhoV * s;  // R + rho (1 - s) + margin
-        const vf lw = vf::Load(lw_.data() + o);
-        return ((d2 * lw <= allow * allow * vf::Load(dd_.data() + o)) | (lw <= zero)).Bits() &
-               AllLanes<N>();
-    };
-    // The hull of ball(b, rho) and word ball(e, rE) against ball(c, R): q = c - b, the word's
-    // terms (D, L^2, 1 / L^2, L^2 - sigma^2, sigma) as vectors (one lane per word or per ball).
-    auto hull = [&](vf qx, vf qy, vf qz, vf R, vf wx, vf wy, vf wz, vf L2, vf invL2, vf lw,
-                    vf sigma) {
-        vf s = Fma(qz, wz, Fma(qy, wy, qx * wx)) * invL2;
-        s = Select(s < zero, zero, Select(one < s, one, s));
-        const vf ex = qx - s * wx, ey = qy - s * wy, ez = qz - s * wz;
-        const vf d2 = Fma(ez, ez, Fma(ey, ey, ex * ex));
-        const vf allow = Fma(s, sigma, R + vf(rho + wordMargin));
-        return ((d2 * lw <= allow * allow * L2) | (lw <= zero)).Bits() & AllLanes<N>();
-    };
-    const float *wdx = wt, *wdy = wt + wordStride, *wdz = wt + 2 * wordStride;
-    const float *wL2 = wt + 3 * wordStride, *wInv = wt + 4 * wordStride;
-    const float *wLw = wt + 5 * wordStride, *wSig = wt + 6 * wordStride;
-    const uint32_t lastMask = nLights_ % kW ? (1u << (nLights_ % kW)) - 1 : 0xffffu;
+    wordMargin_ = 1e-4f * wordExtent;
+}
+
+// The lanes `lanes` of word w's lights whose shafts may meet ball (c, r), N lights at a time. A
+// NaN light is dropped: its query terms are degenerate and never blocked.
+uint32_t TileCull::ShaftLanes(size_t w, Vec3f c, float r, uint32_t lanes) const {
+    using vf = vfloat<N>;
+    const vf qx(c.x - b_.x), qy(c.y - b_.y), qz(c.z - b_.z), allow0(r + rho_ + margin_);
+    const vf sigma(-rho_);
+    uint32_t bits = 0;
+    for (size_t sub = 0; sub < kWord; sub += N) {
+        if (!((lanes >> sub) & AllLanes<N>())) continue;
+        const size_t o = w * kWord + sub;
+        bits |=
+            HullMayMeetBall<N>(qx, qy, qz, vf::Load(dx_.data() + o), vf::Load(dy_.data() + o),
+                               vf::Load(dz_.data() + o), vf::Load(inv_.data() + o),
+                               vf::Load(dd_.data() + o), vf::Load(lw_.data() + o), sigma, allow0)
+            << sub;
+    }
+    return bits & lanes;
+}
+
+// The entries of cluster c: per word whose hull with the block's ball may meet the cluster's
+// ball, the lights whose shafts meet the cluster's ball, then those of its spheres (AddEntry).
+void TileCull::CullCluster(size_t c) {
+    using vf = vfloat<N>;
     constexpr size_t kCS = OccluderSet::kClusterSize;
-    constexpr int kSphereVectors = int(kCS / size_t(N));
-    for (size_t c = 0; c < nClusters; ++c) {
-        first_[c] = uint32_t(entryWord_.size());
-        const Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
-        const float cr = set.ClusterRadius()[c];
-        if (!(cr > 0)) continue;
-        // The cluster's real spheres.
-        uint32_t real = 0;
-        for (size_t k = 0; k < kCS; ++k) {
-            if (kr[c * kCS + k] > 0) real |= 1u << k;
-        }
-        const vf cqx(cc.x - b.x), cqy(cc.y - b.y), cqz(cc.z - b.z), crv(cr);
-        for (size_t w0 = 0; w0 < nWords_; w0 += N) {
-            // The words whose hull with the block's ball may meet the cluster's ball.
-            uint32_t words = hull(cqx, cqy, cqz, crv, vf::Load(wdx + w0), vf::Load(wdy + w0),
-                                  vf::Load(wdz + w0), vf::Load(wL2 + w0), vf::Load(wInv + w0),
-                                  vf::Load(wLw + w0), vf::Load(wSig + w0));
-            if (nWords_ - w0 < size_t(N)) words &= LowLanes<N>(int(nWords_ - w0));
-            for (; words; words &= words - 1) {
-                const size_t w = w0 + size_t(std::countr_zero(words));
-                uint32_t bits = 0;
-                for (size_t sub = 0; sub < kW; sub += N) {
-                    bits |= shaft(w * kW + sub, cc, cr) << sub;
-                }
-                if (w + 1 == nWords_) bits &= lastMask;
-                if (!bits) continue;
-                // The cluster's spheres whose hull with the word may meet them, then those
-                // spheres' shafts for the lights the cluster's ball left.
-                const vf wx(wdx[w]), wy(wdy[w]), wz(wdz[w]), l2(wL2[w]), il2(wInv[w]);
-                const vf lw(wLw[w]), sg(wSig[w]);
-                uint32_t near = 0;
-                for (size_t k0 = 0; k0 < kCS; k0 += N) {
-                    const size_t lane = c * kCS + k0;
-                    const vf sqx = vf::Load(kcx + lane) - bxv, sqy = vf::Load(kcy + lane) - byv;
-                    const vf sqz = vf::Load(kcz + lane) - bzv;
-                    near |= hull(sqx, sqy, sqz, vf::Load(kr + lane), wx, wy, wz, l2, il2, lw, sg)
-                            << k0;
-                }
-                near &= real;
-                uint32_t any = 0, spheres = 0;
-                const bool byLight = std::popcount(bits) * kSphereVectors < std::popcount(near);
-                if (byLight) {
-                    // Fewer lights than spheres: each light's shaft against the spheres at once
-                    // (the same bound, the roles of broadcast and vector swapped).
-                    for (uint32_t lb = bits; lb; lb &= lb - 1) {
-                        const size_t l = size_t(std::countr_zero(lb));
-                        const size_t i = w * kW + l;
-                        const vf dx(dx_[i]), dy(dy_[i]), dz(dz_[i]), inv(inv_[i]);
-                        const vf lw(lw_[i]), dd(dd_[i]);
-                        uint32_t sm = 0;
-                        for (size_t k0 = 0; k0 < kCS; k0 += N) {
-                            const size_t lane = c * kCS + k0;
-                            const vf qx = vf::Load(kcx + lane) - bxv;
-                            const vf qy = vf::Load(kcy + lane) - byv;
-                            const vf qz = vf::Load(kcz + lane) - bzv;
-                            const vf base = vf::Load(kr + lane) + rhoV + vf(margin);
-                            vf t = Fma(qz, dz, Fma(qy, dy, qx * dx)) * inv;
-                            t = Select(t < zero, zero, Select(one < t, one, t));
-                            const vf ex = qx - t * dx, ey = qy - t * dy, ez = qz - t * dz;
-                            const vf d2 = Fma(ez, ez, Fma(ey, ey, ex * ex));
-                            const vf allow = base - rhoV * t;
-                            sm |= (((d2 * lw <= allow * allow * dd) | (lw <= zero)).Bits() &
-                                   AllLanes<N>())
-                                  << k0;
-                        }
-                        sm &= near;
-                        any |= uint32_t(sm != 0) << l;
-                        spheres |= sm;
-                    }
-                }
-                for (uint32_t kb = byLight ? 0u : near; kb; kb &= kb - 1) {
-                    const size_t k = size_t(std::countr_zero(kb));
-                    const size_t lane = c * kCS + k;
-                    const Vec3f sc(kcx[lane], kcy[lane], kcz[lane]);
-                    uint32_t m = 0;
-                    for (size_t sub = 0; sub < kW; sub += N) {
-                        if ((bits >> sub) & AllLanes<N>())
-                            m |= shaft(w * kW + sub, sc, kr[lane]) << sub;
-                    }
-                    m &= bits;
-                    any |= m;
-                    if (m) spheres |= 1u << k;
-                }
-                if (!any) continue;
-                entryWord_.push_back(uint32_t(w));
-                entryBits_.push_back(any);
-                entrySpheres_.push_back(spheres);
-                wordAny_[w] |= any;
-                nCandidates_ += size_t(std::popcount(any));
-            }
-        }
+    const OccluderSet& set = *set_;
+    const Vec3f cc(set.ClusterCx()[c], set.ClusterCy()[c], set.ClusterCz()[c]);
+    const float cr = set.ClusterRadius()[c];
+    if (!(cr > 0)) return;
+    // The cluster's real spheres.
+    uint32_t real = 0;
+    for (size_t k = 0; k < kCS; ++k) {
+        if (set.ClusterSphereRadius()[c * kCS + k] > 0) real |= 1u << k;
     }
-    first_[nClusters] = uint32_t(entryWord_.size());
-    maxEntries_ = 0;
-    for (size_t c = 0; c < nClusters; ++c) {
-        maxEntries_ = std::max<size_t>(maxEntries_, first_[c + 1] - first_[c]);
+    const size_t ws = RoundUp(nWords_);
+    const float* wt = wordTerms_.data();
+    const vf cqx(cc.x - b_.x), cqy(cc.y - b_.y), cqz(cc.z - b_.z);
+    const vf allow0 = vf(cr) + vf(rho_ + wordMargin_);
+    const uint32_t lastMask = nLights_ % kWord ? (1u << (nLights_ % kWord)) - 1 : 0xffffu;
+    for (size_t w0 = 0; w0 < nWords_; w0 += N) {
+        // The words whose hull with the block's ball may meet the cluster's ball.
+        const float* t = wt + w0;
+        uint32_t words =
+            HullMayMeetBall<N>(cqx, cqy, cqz, vf::Load(t), vf::Load(t + ws), vf::Load(t + 2 * ws),
+                               vf::Load(t + 4 * ws), vf::Load(t + 3 * ws), vf::Load(t + 5 * ws),
+                               vf::Load(t + 6 * ws), allow0);
+        if (nWords_ - w0 < size_t(N)) words &= LowLanes<N>(int(nWords_ - w0));
+        for (; words; words &= words - 1) {
+            const size_t w = w0 + size_t(std::countr_zero(words));
+            uint32_t bits = ShaftLanes(w, cc, cr, 0xffffu);
+            if (w + 1 == nWords_) bits &= lastMask;
+            if (bits) AddEntry(c, w, bits, SpheresNearWord(c, w) & real);
+        }
     }
 }
 
-// The hull of balls (b, rho) and (e, rE) is the union over s in [0, 1] of the balls (p(s) = b +
-// s (e - b), rho + s sigma), sigma = rE - rho. As for TileCull::Reset (whose shaft is the case
-// rE = 0): with s* the clamped closest point to c and D* = |c - p(s*)|, |c - p(s)|^2 >= D*^2 +
-// ((s - s*) L)^2 on the side where the radius grows, so min over s of |c - p(s)| - R - rho -
-// s sigma >= D* sqrt(1 - sigma^2 / L^2) - (R + rho + s* sigma); the ball (c, R) is kept when
-// D*^2 (L^2 - sigma^2) <= (R + rho + s* sigma + margin)^2 L^2, or when |sigma| >= L.
+// The spheres of cluster c (bit k: cluster lane k) that may meet the hull of the block's ball and
+// word w's ball.
+uint32_t TileCull::SpheresNearWord(size_t c, size_t w) const {
+    using vf = vfloat<N>;
+    constexpr size_t kCS = OccluderSet::kClusterSize;
+    const OccluderSet& set = *set_;
+    const size_t ws = RoundUp(nWords_);
+    const float* t = wordTerms_.data() + w;
+    const vf wx(t[0]), wy(t[ws]), wz(t[2 * ws]), l2(t[3 * ws]), il2(t[4 * ws]);
+    const vf lw(t[5 * ws]), sg(t[6 * ws]), grow(rho_ + wordMargin_);
+    const vf bx(b_.x), by(b_.y), bz(b_.z);
+    uint32_t near = 0;
+    for (size_t k0 = 0; k0 < kCS; k0 += N) {
+        const size_t lane = c * kCS + k0;
+        const vf qx = vf::Load(set.ClusterSphereCx() + lane) - bx;
+        const vf qy = vf::Load(set.ClusterSphereCy() + lane) - by;
+        const vf qz = vf::Load(set.ClusterSphereCz() + lane) - bz;
+        const vf allow0 = vf::Load(set.ClusterSphereRadius() + lane) + grow;
+        near |= HullMayMeetBall<N>(qx, qy, qz, wx, wy, wz, il2, l2, lw, sg, allow0) << k0;
+    }
+    return near;
+}
+
+// Entry (word w, cluster c): of the word's lights `bits` (their shafts meet the cluster's ball),
+// those whose shafts meet a sphere of `near` (the cluster's spheres near the word), and those
+// spheres; nothing when there are none.
+void TileCull::AddEntry(size_t c, size_t w, uint32_t bits, uint32_t near) {
+    using vf = vfloat<N>;
+    constexpr size_t kCS = OccluderSet::kClusterSize;
+    constexpr int kSphereVectors = int(kCS / size_t(N));
+    const OccluderSet& set = *set_;
+    const float *kcx = set.ClusterSphereCx(), *kcy = set.ClusterSphereCy();
+    const float *kcz = set.ClusterSphereCz(), *kr = set.ClusterSphereRadius();
+    uint32_t any = 0, spheres = 0;
+    if (std::popcount(bits) * kSphereVectors < std::popcount(near)) {
+        // Fewer lights than spheres: each light's shaft against the spheres at once (the same
+        // bound, the roles of broadcast and vector swapped).
+        const vf bx(b_.x), by(b_.y), bz(b_.z), rhoV(rho_), sigma(-rho_);
+        for (uint32_t lb = bits; lb; lb &= lb - 1) {
+            const size_t l = size_t(std::countr_zero(lb));
+            const size_t i = w * kWord + l;
+            const vf dx(dx_[i]), dy(dy_[i]), dz(dz_[i]), inv(inv_[i]), lw(lw_[i]), dd(dd_[i]);
+            uint32_t sm = 0;
+            for (size_t k0 = 0; k0 < kCS; k0 += N) {
+                const size_t lane = c * kCS + k0;
+                const vf allow0 = vf::Load(kr + lane) + rhoV + vf(margin_);
+                sm |= HullMayMeetBall<N>(vf::Load(kcx + lane) - bx, vf::Load(kcy + lane) - by,
+                                         vf::Load(kcz + lane) - bz, dx, dy, dz, inv, dd, lw, sigma,
+                                         allow0)
+                      << k0;
+            }
+            sm &= near;
+            any |= uint32_t(sm != 0) << l;
+            spheres |= sm;
+        }
+    } else {
+        for (uint32_t kb = near; kb; kb &= kb - 1) {
+            const size_t k = size_t(std::countr_zero(kb));
+            const size_t lane = c * kCS + k;
+            const uint32_t m =
+                ShaftLanes(w, Vec3f(kcx[lane], kcy[lane], kcz[lane]), kr[lane], bits);
+            any |= m;
+            if (m) spheres |= 1u << k;
+        }
+    }
+    if (!any) return;
+    entryWord_.push_back(uint32_t(w));
+    entryBits_.push_back(any);
+    entrySpheres_.push_back(spheres);
+    wordAny_[w] |= any;
+    nCandidates_ += size_t(std::popcount(any));
+}
+
+// The spheres that may block a segment between ball a and ball b: those that may meet the hull of
+// the two balls (hull_bound.h), clusters first.
 bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b) {
     AlignedVector<uint32_t> spheres;
     return SpheresMayBlock(set, a, b, spheres) > 0;
@@ -319,12 +332,13 @@ size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
     }
     if (!std::isfinite(extent)) return all();
     const float margin = 1e-4f * extent;
+    using v1 = vfloat<1>;
+    const v1 dx(d.x), dy(d.y), dz(d.z), invL2(1.0f / L2), l2(L2), lw(L2 - sigma * sigma);
+    const v1 sg(sigma);
     auto meets = [&](Vec3f c, float r) {
         const Vec3f q = c - a.centre;
-        const float s = std::clamp(Dot(q, d) / L2, 0.0f, 1.0f);
-        const Vec3f e = q - d * s;
-        const float allow = r + a.radius + s * sigma + margin;
-        return !(Dot(e, e) * (L2 - sigma * sigma) > allow * allow * L2);
+        return HullMayMeetBall<1>(v1(q.x), v1(q.y), v1(q.z), dx, dy, dz, invL2, l2, lw, sg,
+                                  v1(r + a.radius + margin)) != 0;
     };
     const float* kcx = set.ClusterSphereCx();
     const float* kcy = set.ClusterSphereCy();

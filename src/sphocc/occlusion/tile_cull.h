@@ -54,7 +54,19 @@ class TileCull {
 
   private:
     friend class OccluderQuery;
+    // Reset's steps (tile_cull.cpp).
+    void SetLights(std::span<const Vec3f> lights);
+    float DeriveShafts();
+    void DeriveWordTerms(float extent);
+    void CullCluster(size_t cluster);
+    uint32_t ShaftLanes(size_t word, Vec3f c, float r, uint32_t lanes) const;
+    uint32_t SpheresNearWord(size_t cluster, size_t word) const;
+    void AddEntry(size_t cluster, size_t word, uint32_t lights, uint32_t near);
+
     const OccluderSet* set_ = nullptr;
+    // The block's ball (b_, rho_) and the margins of the shaft and word tests, as last given.
+    Vec3f b_;
+    float rho_ = 0, margin_ = 0, wordMargin_ = 0;
     size_t nLights_ = 0, nWords_ = 0, nCandidates_ = 0;
     // The lights, SoA, padded to nWords_ * kWord with zeros, as last given (cachedLights_), and
     // per word of lights a ball containing them (SoA: centre x, y, z, radius; radius -1: keep).
