@@ -8,7 +8,7 @@
 #include <vector>
 
 #include <sphocc/math/rng.h>
-#include <sphocc/occlusion/cone_test.h>
+#include <sphocc/occlusion/blocking_rule.h>
 #include <sphocc/occlusion/kernels.h>
 #include <sphocc/occlusion/occluder_set.h>
 

@@ -7,14 +7,14 @@
 //  - BatchKernel: N lights per vector against one sphere at a time (the sphere's terms are
 //    broadcast), up to four light vectors per pass so each broadcast is reused.
 //  - AnyKernel: one light against N spheres per vector, returning at the first blocker.
-// Both compute exactly the formula of cone_test.h; see there for what "blocked" means.
+// Both compute exactly the formula of blocking_rule.h; see there for what "blocked" means.
 
 #include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 
-#include <sphocc/occlusion/cone_test.h>
+#include <sphocc/occlusion/blocking_rule.h>
 #include <sphocc/simd/simd.h>
 
 namespace sphocc {
@@ -199,7 +199,7 @@ size_t ConeCull(const SphereTermsSoA& s, const float* sk, size_t nSpheres, Vec3f
     return n;
 }
 
-// The per-sphere terms of cone_test.h's DeriveSphere for spheres [i, i + N) of a packed set,
+// The per-sphere terms of blocking_rule.h's DeriveSphere for spheres [i, i + N) of a packed set,
 // vectorised with the same float operations (so identical bit for bit). Returns the lanes that
 // survive the rejections: radius > 0, not behind the tangent plane (n = 0 disables it), and in the
 // lanes of doubleRadiusLanes (bit j for sphere i + j), not nearer than 2r (paper section 4.2). out:

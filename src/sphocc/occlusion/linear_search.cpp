@@ -55,7 +55,7 @@ void OccluderQuery::OccludedAmong(std::span<const uint32_t> spheres, std::span<c
     DCHECK(blocked.size() >= lights.size());
     if (lights.empty()) return;
     const OccluderSet& set = *set_;
-    // The listed spheres' terms (cone_test.h's DeriveSphere: the reference's float operations)
+    // The listed spheres' terms (blocking_rule.h's DeriveSphere: the reference's float operations)
     // after the per-point rejections, padded with spheres that never block.
     const size_t stride = RoundUp(spheres.size());
     if (scratch_.size() < kTermArrays * stride) scratch_.assign(kTermArrays * stride, 0.0f);

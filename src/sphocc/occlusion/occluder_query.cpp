@@ -7,7 +7,7 @@
 #include <bit>
 #include <cmath>
 
-#include <sphocc/occlusion/cone_test.h>
+#include <sphocc/occlusion/blocking_rule.h>
 #include <sphocc/occlusion/kernels.h>
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/occlusion/query_terms.h>
@@ -81,7 +81,7 @@ void OccluderQuery::DeriveLinearTerms() const {
     linearReady_ = true;
 }
 
-// The light terms of cone_test.h's DeriveLight, N lights at a time (bit-identical: the same
+// The light terms of blocking_rule.h's DeriveLight, N lights at a time (bit-identical: the same
 // float operations; padding lanes have w = 0 and come out degenerate).
 void OccluderQuery::DeriveLights(std::span<const Vec3f> lights) const {
     using vf = vfloat<N>;

@@ -66,7 +66,7 @@ inline bool IsNearLight(Vec3f y, Vec3f org, float limit2) {
 class TileCull;  // tile_cull.h
 
 // Per shading point x with unit normal n (n = 0 disables the tangent-plane rejection): the
-// precomputed u, t and cone chord per sphere (cone_test.h), then any number of light queries.
+// precomputed u, t and cone chord per sphere (blocking_rule.h), then any number of light queries.
 // Reset() reuses the buffers, so one query per thread serves every shading point without
 // allocating. Not thread-safe (scratch buffers); the OccluderSet must outlive it.
 class OccluderQuery {
@@ -77,7 +77,7 @@ class OccluderQuery {
     }
     void Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options = {});
 
-    // Whether the segment from x to light y is blocked (the test of cone_test.h).
+    // Whether the segment from x to light y is blocked (the test of blocking_rule.h).
     bool Occluded(Vec3f y) const;
     // blocked[i] = 1 if lights[i] is blocked, else 0; blocked.size() >= lights.size(). Lights are
     // tested N = kNativeWidth at a time; for the Tree search, consecutive lights should be close

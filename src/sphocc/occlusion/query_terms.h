@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include <sphocc/occlusion/cone_test.h>
+#include <sphocc/occlusion/blocking_rule.h>
 #include <sphocc/occlusion/kernels.h>
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/simd/simd.h>
@@ -61,7 +61,7 @@ inline uint32_t DoubleRadiusLanes(const uint32_t* ids, const QueryOptions& o) {
     return lanes;
 }
 
-// The per-point rejections of cone_test.h and the self-shadow policy, in one place.
+// The per-point rejections of blocking_rule.h and the self-shadow policy, in one place.
 inline bool KeepSphere(const OccluderSet& set, size_t i, Vec3f x, Vec3f n, const QueryOptions& o) {
     float r = set.Radius()[i];
     if (!(r > 0)) return false;
@@ -75,7 +75,7 @@ inline bool KeepSphere(const OccluderSet& set, size_t i, Vec3f x, Vec3f n, const
     return !BehindTangentPlane(x, n, cx, cy, cz, r);
 }
 
-// The light terms of cone_test.h's DeriveLight for one vector of lights, from w = y - x:
+// The light terms of blocking_rule.h's DeriveLight for one vector of lights, from w = y - x:
 // v = w * (1 / |w|) and z = |w| (v = 0 and z = -1 where |w| is 0 or not finite). DeriveLights
 // and OccludedTile share it, so both give the same floats.
 inline void StoreLightTerms(vfloat<kNativeWidth> wx, vfloat<kNativeWidth> wy,

@@ -521,7 +521,7 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
             const vf z = vf::Load(lz + o);
             vf acc(-1.0f);
             // The word's lights against the cluster's candidate spheres (rejected lanes have
-            // k = -1, t = inf: never blocked), the test of cone_test.h.
+            // k = -1, t = inf: never blocked), the test of blocking_rule.h.
             for (uint32_t sbits = sphereBits; sbits; sbits &= sbits - 1) {
                 const int k = std::countr_zero(sbits);
                 const vf ex = vx - vf::Broadcast(sux[k]), ey = vy - vf::Broadcast(suy[k]);

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include <sphocc/math/rng.h>
-#include <sphocc/occlusion/cone_test.h>
+#include <sphocc/occlusion/blocking_rule.h>
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/occlusion/occluder_set.h>
 
@@ -26,14 +26,14 @@ Vec3f AtAngle(float angle, float distance) {
     return {distance * std::sin(angle), 0.0f, distance * std::cos(angle)};
 }
 
-TEST(ConeTest, LightStraightBehindSphereIsBlocked) {
+TEST(BlockingRule, LightStraightBehindSphereIsBlocked) {
     OccluderSet set = OneSphere();
     OccluderQuery q(set, {0, 0, 0}, {0, 0, 1});
     EXPECT_TRUE(q.Occluded({0, 0, 10}));
     EXPECT_TRUE(q.Occluded({0, 0, 6.5f}));
 }
 
-TEST(ConeTest, LightJustOutsideTheConeIsNotBlocked) {
+TEST(BlockingRule, LightJustOutsideTheConeIsNotBlocked) {
     OccluderSet set = OneSphere();
     OccluderQuery q(set, {0, 0, 0}, {0, 0, 1});
     float gamma = std::asin(1.0f / 5.0f);
@@ -42,7 +42,7 @@ TEST(ConeTest, LightJustOutsideTheConeIsNotBlocked) {
     EXPECT_FALSE(q.Occluded(AtAngle(-gamma - 1e-3f, 10)));
 }
 
-TEST(ConeTest, TinyDistantSphereKeepsItsConeWidth) {
+TEST(BlockingRule, TinyDistantSphereKeepsItsConeWidth) {
     // r/t = 1e-4: cos(gamma) = 1 - 5e-9 is 1 in float; the chord form still resolves the cone.
     OccluderSet set = OneSphere({0, 0, 1000}, 0.1f);
     OccluderQuery q(set, {0, 0, 0}, {0, 0, 1});
@@ -51,7 +51,7 @@ TEST(ConeTest, TinyDistantSphereKeepsItsConeWidth) {
     EXPECT_FALSE(q.Occluded(AtAngle(gamma * 1.02f, 2000)));
 }
 
-TEST(ConeTest, LightInFrontOfTheCentreIsNotBlocked) {
+TEST(BlockingRule, LightInFrontOfTheCentreIsNotBlocked) {
     OccluderSet set = OneSphere();
     OccluderQuery q(set, {0, 0, 0}, {0, 0, 1});
     EXPECT_FALSE(q.Occluded({0, 0, 4.5f}));  // inside the sphere, nearer than the centre
@@ -59,7 +59,7 @@ TEST(ConeTest, LightInFrontOfTheCentreIsNotBlocked) {
     EXPECT_TRUE(q.Occluded({0, 0, 5.0f}));   // exactly at the centre: z >= t
 }
 
-TEST(ConeTest, SphereBehindTheTangentPlaneIsRejected) {
+TEST(BlockingRule, SphereBehindTheTangentPlaneIsRejected) {
     OccluderSet set = OneSphere({0, 0, -5});
     // The light lies behind the plane too; the paper's rejection still drops the sphere.
     EXPECT_FALSE(OccluderQuery(set, {0, 0, 0}, {0, 0, 1}).Occluded({0, 0, -10}));
@@ -69,14 +69,14 @@ TEST(ConeTest, SphereBehindTheTangentPlaneIsRejected) {
     EXPECT_TRUE(OccluderQuery(straddle, {0, 0, 0}, {0, 0, 1}).Occluded({6, 0, -1}));
 }
 
-TEST(ConeTest, PointInsideSphereBlocksLightsBeyondTheCentre) {
+TEST(BlockingRule, PointInsideSphereBlocksLightsBeyondTheCentre) {
     OccluderSet set = OneSphere();
     OccluderQuery q(set, {0, 0, 4.5f}, {0, 0, 0});
     EXPECT_TRUE(q.Occluded({0, 10, 4.5f}));
     EXPECT_FALSE(q.Occluded({0, 0, 4.7f}));  // nearer than the centre
 }
 
-TEST(ConeTest, DegenerateInputsNeverBlock) {
+TEST(BlockingRule, DegenerateInputsNeverBlock) {
     OccluderSet zero = OneSphere({0, 0, 5}, 0.0f);
     EXPECT_FALSE(OccluderQuery(zero, {0, 0, 0}, {0, 0, 1}).Occluded({0, 0, 10}));
     OccluderSet set = OneSphere();
@@ -93,7 +93,7 @@ bool SegmentHitsSphere(Vec3d x, Vec3d y, Vec3d c, double r) {
     return LengthSquared(x + d * s - c) <= r * r;
 }
 
-TEST(ConeTest, NeverBlocksWhatTheExactSphereWouldNot) {
+TEST(BlockingRule, NeverBlocksWhatTheExactSphereWouldNot) {
     // The cone test with the disk condition only blocks segments that cross the sphere
     // (docs/paper_map.md#cone-test); float rounding may add lights within ~1e-6 t of the
     // silhouette, allowed here.
@@ -138,7 +138,7 @@ TEST(ConeTest, NeverBlocksWhatTheExactSphereWouldNot) {
     RecordProperty("float_edge_cases", int(edge));
 }
 
-TEST(ConeTest, ConeAndExactAgreeForLightsFarBeyondTheSphere) {
+TEST(BlockingRule, ConeAndExactAgreeForLightsFarBeyondTheSphere) {
     // When the light is far beyond the sphere, the cone is the sphere's exact shadow.
     Rng rng(12);
     size_t disagree = 0, n = 100000;
