@@ -101,5 +101,117 @@ TEST(Vfloat, Width8MatchesScalarBitForBit) { CheckWidthAgainstScalar<8>(); }
 TEST(Vfloat, Width16MatchesScalarBitForBit) { CheckWidthAgainstScalar<16>(); }
 #endif
 
+// The compressions and byte masks at width N against their definitions, for random lane masks.
+template <int N>
+void CheckCompressionAndBytes() {
+    Rng rng(11);
+    alignas(64) float x[N], y[N], z[N];
+    for (int round = 0; round < 500; ++round) {
+        for (int j = 0; j < N; ++j) {
+            x[j] = rng.Uniform(), y[j] = rng.Uniform() - 2.0f, z[j] = rng.Uniform() + 2.0f;
+        }
+        const uint32_t bits = round == 0   ? 0u
+                              : round == 1 ? AllLanes<N>()
+                                           : rng.UniformInt(1u << N);
+        using vf = vfloat<N>;
+        float out[N], out3[3 * N];
+        uint32_t idx[N];
+        CompressStore(out, vf::Load(x), bits);
+        CompressStore3(out3, vf::Load(x), vf::Load(y), vf::Load(z), bits);
+        CompressStoreIota<N>(idx, 100u + uint32_t(round), bits);
+        int m = 0;
+        for (int j = 0; j < N; ++j) {
+            if (!((bits >> j) & 1u)) continue;
+            EXPECT_EQ(out[m], x[j]) << "width " << N << " lane " << j;
+            EXPECT_EQ(out3[3 * m], x[j]);
+            EXPECT_EQ(out3[3 * m + 1], y[j]);
+            EXPECT_EQ(out3[3 * m + 2], z[j]);
+            EXPECT_EQ(idx[m], 100u + uint32_t(round) + uint32_t(j));
+            ++m;
+        }
+        uint8_t bytes[N];
+        StoreLaneBytes<N>(bytes, bits);
+        for (int j = 0; j < N; ++j) EXPECT_EQ(bytes[j], (bits >> j) & 1u);
+        for (int j = 0; j < N; ++j) bytes[j] = uint8_t(bytes[j] * (1 + rng.UniformInt(200)));
+        EXPECT_EQ(NonZeroBytes<N>(bytes), bits);
+    }
+}
+
+TEST(Simd, Width1CompressionAndBytes) { CheckCompressionAndBytes<1>(); }
+#if defined(SPHOCC_SIMD_HAS8)
+TEST(Simd, Width8CompressionAndBytes) { CheckCompressionAndBytes<8>(); }
+#endif
+#if defined(SPHOCC_SIMD_HAS16)
+TEST(Simd, Width16CompressionAndBytes) { CheckCompressionAndBytes<16>(); }
+#endif
+
+TEST(Simd, ExtractBitsPacksTheMaskedBits) {
+    Rng rng(5);
+    for (int round = 0; round < 2000; ++round) {
+        const uint32_t bits = rng.UniformInt(1u << 16), mask = rng.UniformInt(1u << 16);
+        uint32_t want = 0;
+        for (int j = 0, k = 0; j < 16; ++j) {
+            if ((mask >> j) & 1u) want |= ((bits >> j) & 1u) << k++;
+        }
+        EXPECT_EQ(ExtractBits(bits, mask), want);
+    }
+}
+
+#if defined(SPHOCC_SIMD_HAS_DOUBLE8)
+TEST(Vdouble, Width8MatchesScalarBitForBit) {
+    Rng rng(3);
+    alignas(64) double a[8], b[8], c[8];
+    for (int round = 0; round < 2000; ++round) {
+        for (int j = 0; j < 8; ++j) {
+            a[j] = rng.UniformD() * 4.0 - 2.0, b[j] = rng.UniformD() * 4.0 - 2.0;
+            c[j] = std::floor(rng.UniformD() * 1000.0);
+        }
+        if (round % 7 == 0) b[0] = a[0];
+        using vd = vdouble<8>;
+        using v1 = vdouble<1>;
+        const vd va(_mm512_load_pd(a)), vb(_mm512_load_pd(b)), vc(_mm512_load_pd(c));
+        auto lanes = [](vd v) {
+            std::vector<double> r(8);
+            _mm512_storeu_pd(r.data(), v.v);
+            return r;
+        };
+        auto same = [&](vd r, auto scalarOp, const char* what) {
+            const std::vector<double> got = lanes(r);
+            for (int j = 0; j < 8; ++j) {
+                const double want = scalarOp(v1(a[j]), v1(b[j]), v1(c[j]), j).v;
+                ASSERT_EQ(std::bit_cast<uint64_t>(got[j]), std::bit_cast<uint64_t>(want))
+                    << what << " lane " << j;
+            }
+        };
+        same(
+            va + vb, [](v1 x, v1 y, v1, int) { return x + y; }, "add");
+        same(
+            va - vb, [](v1 x, v1 y, v1, int) { return x - y; }, "sub");
+        same(
+            va * vb, [](v1 x, v1 y, v1, int) { return x * y; }, "mul");
+        same(
+            Min(va, vb), [](v1 x, v1 y, v1, int) { return Min(x, y); }, "min");
+        same(
+            Select(va <= vb, vc, va), [](v1 x, v1 y, v1 z, int) { return Select(x <= y, z, x); },
+            "select <=");
+        same(
+            Select(va >= vb, vc, va), [](v1 x, v1 y, v1 z, int) { return Select(x >= y, z, x); },
+            "select >=");
+        same(
+            vd::Iota() + va, [](v1 x, v1, v1, int j) { return v1(double(j)) + x; }, "iota");
+        alignas(32) float f[8];
+        ToFloat(va).Store(f);
+        uint32_t u[8];
+        StoreU32(u, vc);
+        for (int j = 0; j < 8; ++j) {
+            EXPECT_EQ(std::bit_cast<uint32_t>(f[j]), std::bit_cast<uint32_t>(ToFloat(v1(a[j])).v));
+            uint32_t w;
+            StoreU32(&w, v1(c[j]));
+            EXPECT_EQ(u[j], w);
+        }
+    }
+}
+#endif
+
 }  // namespace
 }  // namespace sphocc

@@ -95,15 +95,10 @@ inline vfloat<N> InitialAcc(size_t firstLight, size_t nLights) {
 template <int N>
 inline void StoreBlocked(vfloat<N> acc, size_t firstLight, size_t nLights, uint8_t* blocked) {
     uint32_t bits = SignClear(acc).Bits();
-#if defined(__AVX512BW__) && defined(__AVX512VL__)
-    if constexpr (N == 16) {
-        if (nLights - firstLight >= 16) {
-            _mm_storeu_si128(reinterpret_cast<__m128i*>(blocked + firstLight),
-                             _mm_maskz_set1_epi8(__mmask16(bits), 1));
-            return;
-        }
+    if (nLights - firstLight >= size_t(N)) {
+        StoreLaneBytes<N>(blocked + firstLight, bits);
+        return;
     }
-#endif
     for (int j = 0; j < N && firstLight + j < nLights; ++j) {
         blocked[firstLight + j] = uint8_t((bits >> j) & 1u);
     }

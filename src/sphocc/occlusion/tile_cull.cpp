@@ -383,24 +383,14 @@ size_t TileCull::Scatter(std::span<const uint32_t> kept, std::span<const uint32_
             bb &= far;
         }
         // The blocked lanes in the order of the kept ones.
-        uint32_t comp = 0;
-#if defined(__BMI2__)
-        comp = _pext_u32(bb, kb);
-#else
-        for (uint32_t k = kb, j = 0; k; k &= k - 1, ++j) {
-            if (bb & (k & (0u - k))) comp |= 1u << j;
-        }
-#endif
+        const uint32_t comp = ExtractBits(bb, kb);
         count += size_t(std::popcount(bb));
-#if defined(__AVX512BW__) && defined(__AVX512VL__)
-        if (base + 16 <= n) {
+        if (base + kWord <= n) {
             // One 16-byte store; the bytes past this word's lights are rewritten by the next.
-            _mm_storeu_si128(reinterpret_cast<__m128i*>(out.data() + base),
-                             _mm_maskz_set1_epi8(__mmask16(comp), 1));
+            StoreLaneBytes<kWord>(out.data() + base, comp);
             base += size_t(std::popcount(kb));
             continue;
         }
-#endif
         const size_t m = std::min<size_t>(size_t(std::popcount(kb)), n - base);
         for (size_t j = 0; j < m; ++j) out[base + j] = uint8_t((comp >> j) & 1u);
         base += m;

@@ -56,25 +56,20 @@ VectorBounds VectorBoundsOf(const LightTermsSoA& lv, size_t v) {
 }
 
 // Appends the lanes `bits` of light vector [o, o + N) (terms and indices) to the gathered
-// arrays; returns how many. The AVX-512 version compresses in registers and stores whole
-// vectors (the arrays have N lanes of slack), without a branch per light.
+// arrays; returns how many. Where the compression is a register operation (AVX-512), whole
+// vectors are stored (the arrays have N lanes of slack), without a branch per light.
 template <int W>
 inline size_t Gather(const LightTermsSoA& lv, size_t o, uint32_t bits, float* gx, float* gy,
                      float* gz, float* gd, uint32_t* gi) {
-#if defined(SPHOCC_SIMD_HAS16)
-    if constexpr (W == 16) {
-        const __mmask16 m = __mmask16(bits);
-        _mm512_storeu_ps(gx, _mm512_maskz_compress_ps(m, _mm512_load_ps(lv.vx + o)));
-        _mm512_storeu_ps(gy, _mm512_maskz_compress_ps(m, _mm512_load_ps(lv.vy + o)));
-        _mm512_storeu_ps(gz, _mm512_maskz_compress_ps(m, _mm512_load_ps(lv.vz + o)));
-        _mm512_storeu_ps(gd, _mm512_maskz_compress_ps(m, _mm512_load_ps(lv.z + o)));
-        const __m512i iota =
-            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-        const __m512i idx = _mm512_add_epi32(_mm512_set1_epi32(int(o)), iota);
-        _mm512_storeu_si512(gi, _mm512_maskz_compress_epi32(m, idx));
+    if constexpr (kRegisterCompress<W>) {
+        using vf = vfloat<W>;
+        CompressStore(gx, vf::Load(lv.vx + o), bits);
+        CompressStore(gy, vf::Load(lv.vy + o), bits);
+        CompressStore(gz, vf::Load(lv.vz + o), bits);
+        CompressStore(gd, vf::Load(lv.z + o), bits);
+        CompressStoreIota<W>(gi, uint32_t(o), bits);
         return size_t(std::popcount(bits));
     }
-#endif
     size_t n = 0;
     for (; bits; bits &= bits - 1) {
         const size_t i = o + size_t(std::countr_zero(bits));

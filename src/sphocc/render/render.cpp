@@ -73,104 +73,6 @@ void Reserve(ThreadState& ts, size_t n) {
     ts.count = 0;
 }
 
-// Compaction at each SIMD width. Compact(v, bits, out) writes the lanes set in bits, in lane
-// order, to out[0..popcount) and may write anything up to out[W - 1].
-template <int W>
-void Compact(vfloat<W> v, uint32_t bits, float* out);
-// CompactPoints(x, y, z, bits, out): the points of the lanes set in bits to out[0..popcount), as
-// Vec3f, and may write anything up to out[W - 1].
-template <int W>
-void CompactPoints(vfloat<W> x, vfloat<W> y, vfloat<W> z, uint32_t bits, Vec3f* out);
-
-template <>
-[[maybe_unused]] void Compact<1>(vfloat<1> v, uint32_t, float* out) {
-    out[0] = v.v;
-}
-template <>
-[[maybe_unused]] void CompactPoints<1>(vfloat<1> x, vfloat<1> y, vfloat<1> z, uint32_t,
-                                       Vec3f* out) {
-    out[0] = Vec3f(x.v, y.v, z.v);
-}
-#if defined(SPHOCC_SIMD_HAS8)
-template <>
-[[maybe_unused]] void Compact<8>(vfloat<8> v, uint32_t bits, float* out) {
-    alignas(32) float tmp[8];
-    v.Store(tmp);
-    for (int m = 0; bits; bits &= bits - 1) out[m++] = tmp[std::countr_zero(bits)];
-}
-template <>
-[[maybe_unused]] void CompactPoints<8>(vfloat<8> x, vfloat<8> y, vfloat<8> z, uint32_t bits,
-                                       Vec3f* out) {
-    alignas(32) float tx[8], ty[8], tz[8];
-    x.Store(tx);
-    y.Store(ty);
-    z.Store(tz);
-    for (int m = 0; bits; bits &= bits - 1) {
-        const int j = std::countr_zero(bits);
-        out[m++] = Vec3f(tx[j], ty[j], tz[j]);
-    }
-}
-#endif
-#if defined(SPHOCC_SIMD_HAS16)
-// Register compress and a full store (the memory form of vcompressps is slow on some cores).
-template <>
-[[maybe_unused]] void Compact<16>(vfloat<16> v, uint32_t bits, float* out) {
-    _mm512_storeu_ps(out, _mm512_maskz_compress_ps(__mmask16(bits), v.v));
-}
-// Compress each coordinate, then interleave the three vectors into 16 Vec3f (48 floats, three
-// stores) with two two-source permutes per output vector.
-template <>
-[[maybe_unused]] void CompactPoints<16>(vfloat<16> x, vfloat<16> y, vfloat<16> z, uint32_t bits,
-                                        Vec3f* out) {
-    const __mmask16 k = __mmask16(bits);
-    const __m512 cx = _mm512_maskz_compress_ps(k, x.v);
-    const __m512 cy = _mm512_maskz_compress_ps(k, y.v);
-    const __m512 cz = _mm512_maskz_compress_ps(k, z.v);
-    // Output float g = 16 j + e is coordinate g % 3 of point g / 3. First permute: x (index p) or
-    // y (16 + p), z's slots as 0; second: z (16 + p) into the z slots, the rest kept (e).
-    // (constexpr: no initialisation guard to check per call.)
-    struct Tables {
-        alignas(64) int32_t xy[3][16];
-        alignas(64) int32_t z[3][16];
-    };
-    static constexpr Tables tables = [] {
-        Tables t{};
-        for (int j = 0; j < 3; ++j) {
-            for (int e = 0; e < 16; ++e) {
-                const int g = 16 * j + e, point = g / 3, c = g % 3;
-                t.xy[j][e] = c == 0 ? point : c == 1 ? 16 + point : 0;
-                t.z[j][e] = c == 2 ? 16 + point : e;
-            }
-        }
-        return t;
-    }();
-    float* f = reinterpret_cast<float*>(out);
-    for (int j = 0; j < 3; ++j) {
-        const __m512 xy = _mm512_permutex2var_ps(
-            cx, _mm512_load_si512(reinterpret_cast<const void*>(tables.xy[j])), cy);
-        const __m512 v = _mm512_permutex2var_ps(
-            xy, _mm512_load_si512(reinterpret_cast<const void*>(tables.z[j])), cz);
-        _mm512_storeu_ps(f + 16 * j, v);
-    }
-}
-#endif
-
-// Bit j set when blocked[j] != 0, for the W bytes at blocked.
-template <int W>
-uint32_t BlockedBits(const uint8_t* blocked) {
-#if defined(__SSE2__)
-    if constexpr (W == 16 || W == 8) {
-        const __m128i b = W == 16 ? _mm_loadu_si128(reinterpret_cast<const __m128i*>(blocked))
-                                  : _mm_loadl_epi64(reinterpret_cast<const __m128i*>(blocked));
-        const uint32_t zero = uint32_t(_mm_movemask_epi8(_mm_cmpeq_epi8(b, _mm_setzero_si128())));
-        return ~zero & LowLanes<W>(W);
-    }
-#endif
-    uint32_t bits = 0;
-    for (int j = 0; j < W; ++j) bits |= uint32_t(blocked[j] != 0) << j;
-    return bits;
-}
-
 // Sums the contributions of the unblocked connections (the first ts.count of ts.points and
 // ts.cx, cy, cz) and counts the queries. The sum runs in kNativeWidth lane-wise partial sums
 // (connection i into lane i mod W, in order; a blocked connection adds +0, which leaves a sum
@@ -199,7 +101,7 @@ Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind ki
     for (size_t i = 0; i < n; i += W) {
         // Lanes past n hold zero contributions (Gather pads them); their blocked bytes are stale.
         const uint32_t bits =
-            BlockedBits<W>(&ts.blocked[i]) & LowLanes<W>(int(std::min<size_t>(W, n - i)));
+            NonZeroBytes<W>(&ts.blocked[i]) & LowLanes<W>(int(std::min<size_t>(W, n - i)));
         nBlocked += uint64_t(std::popcount(bits));
         const vbool<W> b = vbool<W>::FromBits(bits);
         sx = sx + Select(b, zero, vf::LoadU(&ts.cx[i]));
@@ -259,10 +161,10 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
         if (!bits) continue;
         vf g = (dotX * inv2) * ((zero - dotY) * inv2);  // cos_x cos_y / |d|^2
         g = Select(clampV < g, clampV, g) * scaleV;
-        Compact<W>(vf::LoadU(lwx + i) * g, bits, cx + m);
-        Compact<W>(vf::LoadU(lwy + i) * g, bits, cy + m);
-        Compact<W>(vf::LoadU(lwz + i) * g, bits, cz + m);
-        CompactPoints<W>(px, py, pz, bits, points + m);
+        CompressStore(cx + m, vf::LoadU(lwx + i) * g, bits);
+        CompressStore(cy + m, vf::LoadU(lwy + i) * g, bits);
+        CompressStore(cz + m, vf::LoadU(lwz + i) * g, bits);
+        CompressStore3(reinterpret_cast<float*>(points + m), px, py, pz, bits);
         m += size_t(std::popcount(bits));
     }
     // Zero contributions in the padding lanes of the last vector Connect reads.

@@ -279,38 +279,32 @@ void EmitterPattern::Sample(Rng& rng, LightArrays& out) const {
     float* remapped = out.remapped.data();
     uint32_t* triangle = out.triangle.data();
     int i0 = 0;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if defined(SPHOCC_SIMD_HAS_DOUBLE8)
     // Few emitter triangles (an area light): eight samples at a time, the same double arithmetic.
     // Walking on from the previous sample's bin ends where counting from 0 would (the targets
     // increase within a run and the CDF does not decrease), so the bin is the number of
     // boundaries cdf[t + 1] <= target, t < last, and its start and 1 / width are those of the
     // last boundary passed. Stores run up to 7 lanes past n_ (the arrays have a vector of slack).
     if (last <= kVectorBins) {
-        const __m512d invNv = _mm512_set1_pd(invN), sv = _mm512_set1_pd(s);
-        const __m512d half = _mm512_set1_pd(0.5), oneD = _mm512_set1_pd(1.0);
-        const __m512d uMax = _mm512_set1_pd(0x1.fffffffffffffp-1), totalV = _mm512_set1_pd(total);
-        const __m256 rMax = _mm256_set1_ps(0x1.fffffep-1f);
-        const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-                      one32 = _mm256_set1_epi32(1);
+        using vd = vdouble<8>;
+        const vd invNv(invN), sv(s), half(0.5), oneD(1.0);
+        const vd uMax(0x1.fffffffffffffp-1), totalV(total);
+        const vfloat<8> rMax(0x1.fffffep-1f);
         for (; i0 < n_; i0 += 8) {
-            const __m256i iv = _mm256_add_epi32(_mm256_set1_epi32(i0), lane);
-            __m512d u = _mm512_add_pd(
-                _mm512_mul_pd(_mm512_add_pd(_mm512_cvtepi32_pd(iv), half), invNv), sv);
-            u = _mm512_mask_sub_pd(u, _mm512_cmp_pd_mask(u, oneD, _CMP_GE_OQ), u, oneD);
-            u = _mm512_min_pd(uMax, u);  // std::min(u, uMax)
-            const __m512d target = _mm512_mul_pd(u, totalV);
-            __m512d lo = _mm512_set1_pd(cdf_[0]), iw = _mm512_set1_pd(invWidth_[0]);
-            __m256i tv = _mm256_setzero_si256();
+            vd u = (vd(double(i0)) + vd::Iota() + half) * invNv + sv;
+            u = Select(u >= oneD, u - oneD, u);
+            u = Min(u, uMax);
+            const vd target = u * totalV;
+            vd lo(cdf_[0]), iw(invWidth_[0]), tv(0.0);
             for (size_t b = 0; b < last; ++b) {
-                const __m512d c = _mm512_set1_pd(cdf_[b + 1]);
-                const __mmask8 pass = _mm512_cmp_pd_mask(c, target, _CMP_LE_OQ);
-                lo = _mm512_mask_mov_pd(lo, pass, c);
-                iw = _mm512_mask_mov_pd(iw, pass, _mm512_set1_pd(invWidth_[b + 1]));
-                tv = _mm256_mask_add_epi32(tv, pass, tv, one32);
+                const vd c(cdf_[b + 1]);
+                const vdbool<8> pass = c <= target;
+                lo = Select(pass, c, lo);
+                iw = Select(pass, vd(invWidth_[b + 1]), iw);
+                tv = Select(pass, tv + oneD, tv);
             }
-            const __m256 r = _mm512_cvtpd_ps(_mm512_mul_pd(_mm512_sub_pd(target, lo), iw));
-            _mm256_storeu_ps(remapped + i0, _mm256_min_ps(rMax, r));  // std::min(r, rMax)
-            _mm256_storeu_si256(reinterpret_cast<__m256i*>(triangle + i0), tv);
+            Min(ToFloat((target - lo) * iw), rMax).StoreU(remapped + i0);
+            StoreU32(triangle + i0, tv);
         }
     }
 #endif

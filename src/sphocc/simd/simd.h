@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // A thin width-generic SIMD layer: vfloat<N>/vbool<N> for N = 1 (scalar), 8 (AVX2) and 16
-// (AVX-512).
+// (AVX-512), vdouble<N>/vdbool<N> for N = 1 and 8 (AVX-512), and the lane compressions and byte
+// masks the kernels and the renderer need.
 #pragma once
 
 // Which widths exist follows the target flags (-march=native by default). kNativeWidth is the
@@ -14,6 +15,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 // GCC 12 warns "may be used uninitialized" about the _mm*_undefined_*() placeholders inside
@@ -23,7 +25,7 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-#if defined(__AVX512F__) || (defined(__AVX2__) && defined(__FMA__))
+#if defined(__SSE2__) || defined(__AVX512F__) || (defined(__AVX2__) && defined(__FMA__))
 #include <immintrin.h>
 #endif
 #if defined(__GNUC__) && !defined(__clang__)
@@ -37,6 +39,10 @@ namespace sphocc {
 #endif
 #if defined(__AVX2__) && defined(__FMA__)
 #define SPHOCC_SIMD_HAS8 1
+#endif
+// vdouble<8> (8 doubles, one AVX-512 register; it converts to vfloat<8>).
+#if defined(SPHOCC_SIMD_HAS16) && defined(SPHOCC_SIMD_HAS8)
+#define SPHOCC_SIMD_HAS_DOUBLE8 1
 #endif
 
 #if defined(SPHOCC_SIMD_SCALAR)
@@ -313,5 +319,215 @@ template <int N>
 constexpr uint32_t AllLanes() {
     return LowLanes<N>(N);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Compression: the lanes set in `bits`, in lane order, packed to the front.
+
+// Whether CompressStore and CompressStoreIota are register compressions at width N (else loops
+// over the set lanes, and a caller with several arrays may prefer one loop of its own).
+template <int N>
+inline constexpr bool kRegisterCompress = N == 16;
+
+// The lanes of v set in bits to out[0 .. popcount(bits)); may write anything up to out[N - 1].
+inline void CompressStore(float* out, vfloat<1> v, uint32_t) { out[0] = v.v; }
+// Interleaved: the lanes set in bits as (x, y, z) triples to out[0 .. 3 popcount(bits)); may write
+// anything up to out[3 N - 1].
+inline void CompressStore3(float* out, vfloat<1> x, vfloat<1> y, vfloat<1> z, uint32_t) {
+    out[0] = x.v, out[1] = y.v, out[2] = z.v;
+}
+#if defined(SPHOCC_SIMD_HAS8)
+inline void CompressStore(float* out, vfloat<8> v, uint32_t bits) {
+    alignas(32) float tmp[8];
+    v.Store(tmp);
+    for (int m = 0; bits; bits &= bits - 1) out[m++] = tmp[std::countr_zero(bits)];
+}
+inline void CompressStore3(float* out, vfloat<8> x, vfloat<8> y, vfloat<8> z, uint32_t bits) {
+    alignas(32) float tx[8], ty[8], tz[8];
+    x.Store(tx);
+    y.Store(ty);
+    z.Store(tz);
+    for (int m = 0; bits; bits &= bits - 1, m += 3) {
+        const int j = std::countr_zero(bits);
+        out[m] = tx[j], out[m + 1] = ty[j], out[m + 2] = tz[j];
+    }
+}
+#endif
+#if defined(SPHOCC_SIMD_HAS16)
+// Register compress and a full store (the memory form of vcompressps is slow on some cores).
+inline void CompressStore(float* out, vfloat<16> v, uint32_t bits) {
+    _mm512_storeu_ps(out, _mm512_maskz_compress_ps(__mmask16(bits), v.v));
+}
+// Compress each coordinate, then interleave the three vectors into 16 triples (48 floats, three
+// stores) with two two-source permutes per output vector.
+inline void CompressStore3(float* out, vfloat<16> x, vfloat<16> y, vfloat<16> z, uint32_t bits) {
+    const __mmask16 k = __mmask16(bits);
+    const __m512 cx = _mm512_maskz_compress_ps(k, x.v);
+    const __m512 cy = _mm512_maskz_compress_ps(k, y.v);
+    const __m512 cz = _mm512_maskz_compress_ps(k, z.v);
+    // Output float g = 16 j + e is coordinate g % 3 of point g / 3. First permute: x (index p) or
+    // y (16 + p), z's slots as 0; second: z (16 + p) into the z slots, the rest kept (e).
+    // (constexpr: no initialisation guard to check per call.)
+    struct Tables {
+        alignas(64) int32_t xy[3][16];
+        alignas(64) int32_t z[3][16];
+    };
+    static constexpr Tables tables = [] {
+        Tables t{};
+        for (int j = 0; j < 3; ++j) {
+            for (int e = 0; e < 16; ++e) {
+                const int g = 16 * j + e, point = g / 3, c = g % 3;
+                t.xy[j][e] = c == 0 ? point : c == 1 ? 16 + point : 0;
+                t.z[j][e] = c == 2 ? 16 + point : e;
+            }
+        }
+        return t;
+    }();
+    for (int j = 0; j < 3; ++j) {
+        const __m512 xy = _mm512_permutex2var_ps(
+            cx, _mm512_load_si512(reinterpret_cast<const void*>(tables.xy[j])), cy);
+        const __m512 v = _mm512_permutex2var_ps(
+            xy, _mm512_load_si512(reinterpret_cast<const void*>(tables.z[j])), cz);
+        _mm512_storeu_ps(out + 16 * j, v);
+    }
+}
+#endif
+
+// The indices first + j of the lanes j < N set in bits to out[0 .. popcount(bits)); may write
+// anything up to out[N - 1].
+template <int N>
+inline void CompressStoreIota(uint32_t* out, uint32_t first, uint32_t bits) {
+#if defined(SPHOCC_SIMD_HAS16)
+    if constexpr (N == 16) {
+        const __m512i iota =
+            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        const __m512i idx = _mm512_add_epi32(_mm512_set1_epi32(int(first)), iota);
+        _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(__mmask16(bits), idx));
+        return;
+    }
+#endif
+    for (int m = 0; bits; bits &= bits - 1) out[m++] = first + uint32_t(std::countr_zero(bits));
+}
+
+// The bits of `bits` at the set positions of `mask`, packed to the low end (BMI2's pext).
+inline uint32_t ExtractBits(uint32_t bits, uint32_t mask) {
+#if defined(__BMI2__)
+    return _pext_u32(bits, mask);
+#else
+    uint32_t out = 0;
+    for (uint32_t k = mask, j = 0; k; k &= k - 1, ++j) {
+        if (bits & (k & (0u - k))) out |= 1u << j;
+    }
+    return out;
+#endif
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lane masks as bytes, N <= 16 lanes.
+
+// out[j] = bit j of bits (0 or 1) for j < N.
+template <int N>
+inline void StoreLaneBytes(uint8_t* out, uint32_t bits) {
+#if defined(__AVX512BW__) && defined(__AVX512VL__)
+    if constexpr (N == 16) {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_maskz_set1_epi8(__mmask16(bits), 1));
+        return;
+    }
+#endif
+    for (int j = 0; j < N; ++j) out[j] = uint8_t((bits >> j) & 1u);
+}
+
+// Bit j set when p[j] != 0, for the N bytes at p.
+template <int N>
+inline uint32_t NonZeroBytes(const uint8_t* p) {
+#if defined(__SSE2__)
+    if constexpr (N == 16 || N == 8) {
+        const __m128i b = N == 16 ? _mm_loadu_si128(reinterpret_cast<const __m128i*>(p))
+                                  : _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+        const uint32_t zero = uint32_t(_mm_movemask_epi8(_mm_cmpeq_epi8(b, _mm_setzero_si128())));
+        return ~zero & LowLanes<N>(N);
+    }
+#endif
+    uint32_t bits = 0;
+    for (int j = 0; j < N; ++j) bits |= uint32_t(p[j] != 0) << j;
+    return bits;
+}
+
+// ---------------------------------------------------------------------------------------------
+// vdouble<N>: doubles, N = 1 (scalar) and 8 (AVX-512F), for the few double-precision loops. The
+// same rule as vfloat: every operation rounds like its scalar counterpart.
+template <int N>
+struct vdouble;
+template <int N>
+struct vdbool;
+
+template <>
+struct vdbool<1> {
+    bool m = false;
+    vdbool() = default;
+    explicit vdbool(bool b) : m(b) {}
+    uint32_t Bits() const { return m ? 1u : 0u; }
+};
+
+template <>
+struct vdouble<1> {
+    static constexpr int kWidth = 1;
+    double v = 0;
+    vdouble() = default;
+    explicit vdouble(double s) : v(s) {}
+    // Lane j holds j.
+    static vdouble Iota() { return vdouble(0.0); }
+    friend vdouble operator+(vdouble a, vdouble b) { return vdouble(a.v + b.v); }
+    friend vdouble operator-(vdouble a, vdouble b) { return vdouble(a.v - b.v); }
+    friend vdouble operator*(vdouble a, vdouble b) { return vdouble(a.v * b.v); }
+    friend vdbool<1> operator<=(vdouble a, vdouble b) { return vdbool<1>(a.v <= b.v); }
+    friend vdbool<1> operator>=(vdouble a, vdouble b) { return vdbool<1>(a.v >= b.v); }
+};
+
+inline vdouble<1> Select(vdbool<1> m, vdouble<1> a, vdouble<1> b) { return m.m ? a : b; }
+inline vdouble<1> Min(vdouble<1> a, vdouble<1> b) { return vdouble<1>(b.v < a.v ? b.v : a.v); }
+// Each lane rounded to a float.
+inline vfloat<1> ToFloat(vdouble<1> a) { return vfloat<1>(float(a.v)); }
+// Lanes holding integers in [0, 2^31), stored as uint32_t.
+inline void StoreU32(uint32_t* p, vdouble<1> a) { *p = uint32_t(a.v); }
+
+#if defined(SPHOCC_SIMD_HAS_DOUBLE8)
+template <>
+struct vdbool<8> {
+    __mmask8 m = 0;
+    vdbool() = default;
+    explicit vdbool(__mmask8 x) : m(x) {}
+    uint32_t Bits() const { return uint32_t(m); }
+};
+
+template <>
+struct vdouble<8> {
+    static constexpr int kWidth = 8;
+    __m512d v = _mm512_setzero_pd();
+    vdouble() = default;
+    explicit vdouble(__m512d x) : v(x) {}
+    explicit vdouble(double s) : v(_mm512_set1_pd(s)) {}
+    static vdouble Iota() { return vdouble(_mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7)); }
+    friend vdouble operator+(vdouble a, vdouble b) { return vdouble(_mm512_add_pd(a.v, b.v)); }
+    friend vdouble operator-(vdouble a, vdouble b) { return vdouble(_mm512_sub_pd(a.v, b.v)); }
+    friend vdouble operator*(vdouble a, vdouble b) { return vdouble(_mm512_mul_pd(a.v, b.v)); }
+    friend vdbool<8> operator<=(vdouble a, vdouble b) {
+        return vdbool<8>(_mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ));
+    }
+    friend vdbool<8> operator>=(vdouble a, vdouble b) {
+        return vdbool<8>(_mm512_cmp_pd_mask(a.v, b.v, _CMP_GE_OQ));
+    }
+};
+
+inline vdouble<8> Select(vdbool<8> m, vdouble<8> a, vdouble<8> b) {
+    return vdouble<8>(_mm512_mask_blend_pd(m.m, b.v, a.v));
+}
+inline vdouble<8> Min(vdouble<8> a, vdouble<8> b) {
+    return vdouble<8>(_mm512_maskz_min_pd(0xff, b.v, a.v));
+}
+inline vfloat<8> ToFloat(vdouble<8> a) { return vfloat<8>(_mm512_maskz_cvtpd_ps(0xff, a.v)); }
+inline void StoreU32(uint32_t* p, vdouble<8> a) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm512_maskz_cvtpd_epi32(0xff, a.v));
+}
+#endif
 
 }  // namespace sphocc
