@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Spatial order: a permutation, deterministic, Hilbert keys a bijection with unit steps.
+// Spatial order: a permutation, deterministic, the same for every thread count.
 #include <algorithm>
-#include <cstdlib>
 #include <gtest/gtest.h>
 #include <vector>
 
@@ -11,55 +10,6 @@
 
 namespace sphocc {
 namespace {
-
-TEST(SpatialSort, HilbertCurveVisitsNeighbouringCells) {
-    // On a 8^3 grid the keys are a bijection onto [0, 512) and consecutive keys are face
-    // neighbours: the defining property of a Hilbert curve.
-    constexpr int bits = 3, side = 1 << bits;
-    std::vector<int> cellOfKey(side * side * side, -1);
-    for (int x = 0; x < side; ++x)
-        for (int y = 0; y < side; ++y)
-            for (int z = 0; z < side; ++z) {
-                const uint64_t k = HilbertIndex3(uint32_t(x), uint32_t(y), uint32_t(z), bits);
-                ASSERT_LT(k, cellOfKey.size());
-                ASSERT_EQ(cellOfKey[k], -1);
-                cellOfKey[k] = (x * side + y) * side + z;
-            }
-    for (size_t k = 1; k < cellOfKey.size(); ++k) {
-        const int a = cellOfKey[k - 1], b = cellOfKey[k];
-        const int d =
-            std::abs(a / 64 - b / 64) + std::abs(a / 8 % 8 - b / 8 % 8) + std::abs(a % 8 - b % 8);
-        EXPECT_EQ(d, 1) << "key " << k;
-    }
-}
-
-// The parallel Delaunay passes join the curve's two end ranges into one zone (delaunay.cpp,
-// InsertParallel): that is a compact region because the first and the last octant share a face.
-TEST(SpatialSort, FirstAndLastOctantsShareAFace) {
-    for (int bits : {2, 5, 12}) {
-        const uint32_t side = 1u << bits, half = side / 2;
-        uint32_t first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
-        bool seenFirst = false, seenLast = false;
-        // The cells with key 0 and with the largest key, found among the 8 corner cells.
-        for (uint32_t c = 0; c < 8; ++c) {
-            const uint32_t x = c & 1 ? side - 1 : 0, y = c & 2 ? side - 1 : 0,
-                           z = c & 4 ? side - 1 : 0;
-            const uint64_t k = HilbertIndex3(x, y, z, bits);
-            if (k == 0) {
-                first[0] = x, first[1] = y, first[2] = z;
-                seenFirst = true;
-            }
-            if (k == (uint64_t(1) << (3 * bits)) - 1) {
-                last[0] = x, last[1] = y, last[2] = z;
-                seenLast = true;
-            }
-        }
-        ASSERT_TRUE(seenFirst && seenLast) << bits;
-        int differ = 0;
-        for (int i = 0; i < 3; ++i) differ += (first[i] >= half) != (last[i] >= half);
-        EXPECT_EQ(differ, 1) << "bits " << bits;
-    }
-}
 
 TEST(SpatialSort, PermutationAndDeterministic) {
     Rng rng(1);

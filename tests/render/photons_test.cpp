@@ -2,7 +2,6 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Photon tracing: VPL fluxes against the emitted power and the albedo.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <numeric>
@@ -96,26 +95,6 @@ TEST(Photons, EmitterSamplingFollowsAreaTimesRadiance) {
         EXPECT_NEAR(s.n.y, 1.0f, 1e-6f);
     }
     EXPECT_EQ(bright, 750);  // stratified: exact up to one stratum
-}
-
-// The Hilbert key is a bijection of the 2^3-per-axis grid onto [0, 512) whose consecutive keys are
-// face neighbours (the curve property the VPL order relies on).
-TEST(Photons, HilbertKeyVisitsNeighbouringCells) {
-    constexpr int kBits = 3, kSide = 1 << kBits;
-    std::vector<std::array<int, 3>> byKey(kSide * kSide * kSide, {-1, -1, -1});
-    for (int x = 0; x < kSide; ++x)
-        for (int y = 0; y < kSide; ++y)
-            for (int z = 0; z < kSide; ++z) {
-                uint64_t k = HilbertKey3(uint32_t(x), uint32_t(y), uint32_t(z), kBits);
-                ASSERT_LT(k, byKey.size());
-                ASSERT_EQ(byKey[k][0], -1) << "key " << k << " taken twice";
-                byKey[k] = {x, y, z};
-            }
-    for (size_t k = 1; k < byKey.size(); ++k) {
-        int d = std::abs(byKey[k][0] - byKey[k - 1][0]) + std::abs(byKey[k][1] - byKey[k - 1][1]) +
-                std::abs(byKey[k][2] - byKey[k - 1][2]);
-        EXPECT_EQ(d, 1) << "keys " << k - 1 << " and " << k;
-    }
 }
 
 // The spatial order is a permutation of the VPLs (same fluxes, deterministic) and makes

@@ -6,55 +6,14 @@
 #include <numeric>
 #include <utility>
 
-#include <sphocc/delaunay/spatial_sort.h>
-
-#ifdef __BMI2__
-#include <immintrin.h>
-#endif
-
 #include <sphocc/core/error.h>
 #include <sphocc/delaunay/huge_pages.h>
 #include <sphocc/delaunay/parallel.h>
+#include <sphocc/delaunay/spatial_sort.h>
+#include <sphocc/math/hilbert.h>
 #include <sphocc/math/rng.h>
 
 namespace sphocc {
-
-uint64_t HilbertIndex3(uint32_t x, uint32_t y, uint32_t z, int bits) {
-    // Skilling's transposed-index algorithm, without branches (the bit tests are not
-    // predictable): per level, invert the low bits of X[0] where X[i] has the level's bit, else
-    // exchange the low bits of X[0] and X[i].
-    auto maskIf = [](uint32_t v, uint32_t bit) { return 0u - uint32_t((v & bit) != 0); };
-    uint32_t X[3] = {x, y, z};
-    const uint32_t m = 1u << (bits - 1);
-    for (uint32_t q = m; q > 1; q >>= 1) {
-        const uint32_t p = q - 1;
-        for (int i = 0; i < 3; ++i) {
-            const uint32_t set = maskIf(X[i], q);  // all ones where X[i] has the bit, else 0
-            const uint32_t t = (X[0] ^ X[i]) & p & ~set;
-            X[0] ^= (p & set) | t;
-            X[i] ^= t;
-        }
-    }
-    // Gray encode.
-    X[1] ^= X[0];
-    X[2] ^= X[1];
-    uint32_t t = 0;
-    for (uint32_t q = m; q > 1; q >>= 1) t ^= (q - 1) & maskIf(X[2], q);
-    for (uint32_t& c : X) c ^= t;
-        // The transposed index holds the key's bits interleaved, most significant first: bit b of
-        // X[i] goes to bit 3 b + 2 - i of the key.
-#ifdef __BMI2__
-    if (bits <= 21) {
-        constexpr uint64_t kEvery3 = 0x1249249249249249ull;  // bits 0, 3, 6, ...
-        return _pdep_u64(X[0], kEvery3 << 2) | _pdep_u64(X[1], kEvery3 << 1) |
-               _pdep_u64(X[2], kEvery3);
-    }
-#endif
-    uint64_t key = 0;
-    for (int b = bits - 1; b >= 0; --b)
-        for (int i = 0; i < 3; ++i) key = (key << 1) | ((X[i] >> b) & 1u);
-    return key;
-}
 
 namespace {
 
@@ -160,8 +119,8 @@ std::vector<uint32_t> SpatialOrder(std::span<const Vec3d> points, bool brio, uin
                 const double c = std::floor((v - lo) * scale);
                 return uint32_t(std::clamp(c, 0.0, cells - 1.0));
             };
-            key[i] = HilbertIndex3(cell(p.x, bounds.lower.x), cell(p.y, bounds.lower.y),
-                                   cell(p.z, bounds.lower.z), kBits)
+            key[i] = HilbertKey3(cell(p.x, bounds.lower.x), cell(p.y, bounds.lower.y),
+                                 cell(p.z, bounds.lower.z), kBits)
                      << kIndexBits;
         }
     });

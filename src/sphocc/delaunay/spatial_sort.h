@@ -11,10 +11,6 @@
 
 namespace sphocc {
 
-// Index of the cell (x, y, z) along a 3D Hilbert curve over a 2^bits cube (bits <= 21), computed
-// with Skilling's transpose algorithm ("Programming the Hilbert curve", AIP Conf. Proc. 707, 2004).
-uint64_t HilbertIndex3(uint32_t x, uint32_t y, uint32_t z, int bits);
-
 // A permutation of [0, points.size()) for insertion: a Biased Randomized Insertion Order (Amenta,
 // Choi, Rote 2003) whose rounds are each sorted along a Hilbert curve. The points are shuffled with
 // a PCG32 stream of `seed`; the last 3/4 form the final round, the first 1/4 is split the same way

@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 #include <utility>
 
+#include <sphocc/math/hilbert.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/math/sampling.h>
 #include <sphocc/render/photons.h>
@@ -100,37 +101,6 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
     vpls.reserve(total);
     for (const auto& v : perPath) vpls.insert(vpls.end(), v.begin(), v.end());
     return vpls;
-}
-
-uint64_t HilbertKey3(uint32_t x, uint32_t y, uint32_t z, int bits) {
-    // J. Skilling, "Programming the Hilbert curve" (AIP Conf. Proc. 707, 2004): axes to the
-    // "transposed" Hilbert index, whose bits interleaved (x's first) are the key.
-    uint32_t X[3] = {x, y, z};
-    const uint32_t M = 1u << (bits - 1);
-    for (uint32_t Q = M; Q > 1; Q >>= 1) {  // inverse undo excess work
-        const uint32_t P = Q - 1;
-        for (uint32_t& xi : X) {
-            if (xi & Q) {
-                X[0] ^= P;
-            } else {
-                const uint32_t t = (X[0] ^ xi) & P;
-                X[0] ^= t;
-                xi ^= t;
-            }
-        }
-    }
-    X[1] ^= X[0];  // Gray encode
-    X[2] ^= X[1];
-    uint32_t t = 0;
-    for (uint32_t Q = M; Q > 1; Q >>= 1) {
-        if (X[2] & Q) t ^= Q - 1;
-    }
-    for (uint32_t& xi : X) xi ^= t;
-    uint64_t key = 0;
-    for (int b = bits - 1; b >= 0; --b) {
-        for (uint32_t xi : X) key = (key << 1) | ((xi >> b) & 1u);
-    }
-    return key;
 }
 
 void OrderVplsSpatially(std::vector<Vpl>& vpls) {

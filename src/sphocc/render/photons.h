@@ -32,11 +32,6 @@ struct Vpl {
 // stream and the VPLs are listed in path order). Call inside the task arena that should run it.
 std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounces, uint64_t seed);
 
-// The position of cell (x, y, z) of a 2^bits-per-axis grid along a 3-D Hilbert curve (Skilling's
-// transpose algorithm), in [0, 2^(3 bits)); bits in [1, 21]. Cells at consecutive keys share a
-// face.
-uint64_t HilbertKey3(uint32_t x, uint32_t y, uint32_t z, int bits);
-
 // Reorders the VPLs along a Hilbert curve through their bounding box (21 bits per axis), ties in
 // their given order, so that consecutive VPLs lie close together: the sphere back-end's occluder
 // search culls a whole vector of lights with one bounding ball (docs/rendering.md). Keyed on the
