@@ -10,7 +10,7 @@
 #include <sphocc/mesh/triangle_mesh.h>
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/occlusion/occluder_set.h>
-#include <sphocc/spheres/sphere_set.h>
+#include <sphocc/spheres/generate.h>
 
 int main() {
     using namespace sphocc;

@@ -19,8 +19,8 @@
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
 #include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/generate.h>
 #include <sphocc/spheres/gssa.h>
-#include <sphocc/spheres/sphere_set.h>
 
 using namespace sphocc;
 

@@ -10,8 +10,8 @@
 #include <sphocc/core/log.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/render/render_scene.h>
+#include <sphocc/spheres/generate.h>
 #include <sphocc/spheres/gssa.h>
-#include <sphocc/spheres/sphere_set.h>
 #include <sphocc/visibility/sphere_cache.h>
 #include <sphocc/visibility/sphere_visibility.h>
 #include <sphocc/visibility/visibility_factory.h>

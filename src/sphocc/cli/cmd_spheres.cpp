@@ -15,9 +15,9 @@
 #include <sphocc/core/timer.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/generate.h>
 #include <sphocc/spheres/gssa.h>
 #include <sphocc/spheres/sphere_file.h>
-#include <sphocc/spheres/sphere_set.h>
 
 namespace sphocc::cli {
 namespace {

@@ -12,7 +12,7 @@
 #include <sphocc/delaunay/delaunay.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/mesh/surface_sampling.h>
-#include <sphocc/spheres/sphere_set.h>
+#include <sphocc/spheres/generate.h>
 
 namespace sphocc {
 

@@ -16,8 +16,8 @@
 
 #include <sphocc/core/error.h>
 #include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/generate.h>
 #include <sphocc/spheres/merge_tree.h>
-#include <sphocc/spheres/sphere_set.h>
 
 namespace sphocc {
 

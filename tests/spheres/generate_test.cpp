@@ -6,8 +6,8 @@
 #include <tbb/global_control.h>
 
 #include <sphocc/core/log.h>
+#include <sphocc/spheres/generate.h>
 #include <sphocc/spheres/gssa.h>
-#include <sphocc/spheres/sphere_set.h>
 
 namespace sphocc {
 namespace {
