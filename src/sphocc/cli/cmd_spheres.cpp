@@ -34,6 +34,7 @@ struct SpheresOptions {
     long long lines = 200000;
     bool noCalibrate = false;
     double protrusion = -2;
+    int threads = 1;
 };
 
 // "1000,250,10" -> {1000, 250, 10}; false on anything but positive integers.
@@ -130,6 +131,7 @@ int Run(const SpheresOptions& o) {
     params.nSamples = size_t(o.samples);
     params.seed = o.seed;
     params.calibrate = !o.noCalibrate;
+    params.threads = o.threads;
     if (o.protrusion > -2) params.protrusion = o.protrusion;
     const bool several = counts.size() > 1;
     std::filesystem::path out = o.out;
@@ -245,6 +247,11 @@ const CommandRegistrar registrar(
         sub.add_option("--protrusion", o->protrusion,
                        "Drop initial spheres reaching more than this fraction of r beyond the "
                        "surface (default 0.15; negative: off)");
+        sub.add_option("--threads", o->threads,
+                       "Delaunay threads (0 = all cores; parallel from about 40000 samples; the "
+                       "files are identical for any value)")
+            ->capture_default_str()
+            ->check(CLI::Range(0, 1024));
         return [o]() { return Run(*o); };
     });
 

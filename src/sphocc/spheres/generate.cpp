@@ -169,7 +169,9 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
 
     // 2. Delaunay tetrahedralisation.
     timer.Reset();
-    auto del = Delaunay3D(points);
+    DelaunayOptions delaunayOptions;
+    delaunayOptions.threads = params.threads;
+    auto del = Delaunay3D(points, delaunayOptions);
     if (!del) return MakeError(where, "Delaunay of the surface samples: " + del.error().Message());
     st.nDuplicates = del->nDuplicates;
     st.nTets = del->tets.size();

@@ -40,6 +40,10 @@ struct SphereGenParams {
     // tree.
     bool calibrate = true;
     size_t calibrationLines = 100000;
+    // Threads of the Delaunay tetrahedralisation (DelaunayOptions::threads: 0 all cores; it runs
+    // in parallel from about 40 000 samples on). Its output, hence the tree, is the same for
+    // every value (no part of the sphere cache key). The other stages use TBB's threads.
+    int threads = 1;
 };
 
 // What each stage kept and how long it took (seconds, wall clock).

@@ -130,7 +130,8 @@ TEST_F(SpheresCli, BadUsageExitsTwoBadInputExitsOne) {
          {"spheres " + knot_ + " -n 0" + out, "spheres " + knot_ + " -n 10,,5" + out,
           "spheres " + knot_ + " -n ten" + out, "spheres " + knot_ + " -n 10 --distance d3" + out,
           "spheres " + knot_ + " -n 10 --area best" + out, "spheres " + knot_ + " -n 10",
-          "spheres " + knot_ + " -n 10 --samples -5" + out, "gssa " + knot_ + " --lines 0",
+          "spheres " + knot_ + " -n 10 --samples -5" + out,
+          "spheres " + knot_ + " -n 10 --threads -1" + out, "gssa " + knot_ + " --lines 0",
           "view " + knot_ + " -o " + P("v.png") + " --side-by-side",
           "view " + knot_ + " -o " + P("v.png") + " --width 0"}) {
         Outcome r = Sphocc(args);
