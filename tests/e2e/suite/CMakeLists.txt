@@ -1,0 +1,37 @@
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: 2026 The sphocc authors
+# The scene suite (bench/suite/suite.py, bench/suite/README.md).
+#
+# e2e_suite_headline tests the headline claim on one suite scene: the built-in torus knot on a
+# floor under a 2 x 2 area light (64 x 64, 100 photons, 16 light samples, one thread, about a
+# second of CPU), rendered with the defaults under --visibility exact and --visibility spheres;
+# the sphere image must stay within relMSE 0.01 and SSIM 0.98 of the exact one (it gives about
+# 0.0005 and 0.998). The bounds separate the policies: the same command with
+# `--policies none` (each point tests its own spheres and self-occludes) fails them with relMSE
+# 0.037 and SSIM 0.83, and `--policies exclude` (no self-shadowing) with 0.018 and 0.975.
+# e2e_suite_headline_can_fail runs it with `--policies none` and expects that failure.
+#
+# e2e_suite_quick runs `suite.py --quick` (two scenes, tiny images, one thread; a few seconds of
+# CPU): every scene writer, render, comparison and the table.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+    add_test(NAME e2e_suite_headline
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
+                     --sphocc $<TARGET_FILE:sphocc> --scenes floor-knot --size 64 --photons 100
+                     --light-samples 16 --threads 1 --repeat 1 --out none
+                     --max-relmse 0.01 --min-ssim 0.98)
+    add_test(NAME e2e_suite_headline_can_fail
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
+                     --sphocc $<TARGET_FILE:sphocc> --scenes floor-knot --size 64 --photons 100
+                     --light-samples 16 --threads 1 --repeat 1 --out none
+                     --max-relmse 0.01 --min-ssim 0.98 --policies none)
+    set_tests_properties(e2e_suite_headline_can_fail PROPERTIES
+                         PASS_REGULAR_EXPRESSION "FAILED: floor-knot \\(none\\): relMSE")
+    add_test(NAME e2e_suite_quick
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
+                     --sphocc $<TARGET_FILE:sphocc> --quick)
+    set_tests_properties(e2e_suite_headline e2e_suite_headline_can_fail e2e_suite_quick PROPERTIES
+                         TIMEOUT 300 LABELS "e2e;suite;smoke")
+else()
+    message(WARNING "tests/e2e/suite: no Python 3 interpreter; scene suite tests skipped")
+endif()
