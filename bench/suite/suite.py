@@ -605,6 +605,12 @@ def run_suite(args, argv, s, exe, work, t_start):
                  "noisier than on an idle machine; the speed-ups compare runs that alternated "
                  "under the same load, the image errors do not depend on it." %
                  (f3(info["load_start"]), f3(load_end), cores), ""]
+    if args.data:
+        extra = [m.name for m in meshes if m.path and not os.path.exists(
+            os.path.join(REPO, "data", "meshes", os.path.basename(m.path)))]
+        head += ["`$DATA` is the `--data` folder, here with the meshes %s (not in the "
+                 "repository); the other meshes are the built-in shapes and data/meshes." %
+                 ", ".join(extra), ""]
     for note in args.note:
         head += ["**Note:** " + note, ""]
     if args.quick:
