@@ -39,6 +39,10 @@ Rules, each failure named by file:line:
     dash when it has none).
 11. README.md's "## Modules" table lists the same modules, in the same order, with the same
     contract text as docs/architecture.md's table.
+12. No file of src/sphocc/ outside src/sphocc/simd/ includes an x86 intrinsics header
+    (immintrin.h, x86intrin.h, ...) or calls an intrinsic (`_mm*_`, `_pdep`, `_pext`,
+    `__builtin_ia32`), except src/sphocc/core/timer.h, which reads the time-stamp counter (a
+    clock, not a vector operation; core may depend on no other module).
 
 --self-test copies the files the check reads to a temporary folder, checks that the copy passes,
 then plants one fault of each kind in it, one at a time (undone after each), and checks that each
@@ -57,6 +61,9 @@ HEADER_EXT = (".h", ".hpp", ".inl")
 KEYWORDS = ("SOURCES", "HEADERS", "INTERNAL_HEADERS", "DEPS", "PRIVATE_DEPS")
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 EMBREE_RE = re.compile(r"^embree[34]/")
+INTRINSIC_HEADER_RE = re.compile(r"^[a-z0-9]*intrin\.h$")
+INTRINSIC_CALL_RE = re.compile(r"\b(_mm(256|512)?_[a-z0-9_]+|_(pdep|pext)_u(32|64)|__builtin_ia32_\w+)\s*\(")
+INTRINSICS_ALLOWED = ("src/sphocc/simd/", "src/sphocc/core/timer.h")
 SCAN_FOR_EMBREE = ("src", "tests", "bench", "fuzz", "examples")
 
 
@@ -247,6 +254,27 @@ class Checker:
                             self.fail(f"{self.rel(path)}:{n}", f"includes <{m.group(2)}>: only "
                                       "src/sphocc/exact/ may include Embree headers")
 
+    def check_intrinsics(self):
+        top = os.path.join(self.root, "src", "sphocc")
+        for dirpath, dirs, files in os.walk(top):
+            dirs.sort()
+            for f in sorted(files):
+                if not f.endswith(SOURCE_EXT + HEADER_EXT):
+                    continue
+                path = os.path.join(dirpath, f)
+                rel = self.rel(path)
+                if rel.startswith(INTRINSICS_ALLOWED):
+                    continue
+                for n, line in enumerate(read(path).split("\n"), 1):
+                    m = INCLUDE_RE.match(line)
+                    code = line.split("//", 1)[0]
+                    if m and INTRINSIC_HEADER_RE.match(m.group(2)):
+                        self.fail(f"{rel}:{n}", f"includes <{m.group(2)}>: intrinsics belong in "
+                                  "src/sphocc/simd/")
+                    elif INTRINSIC_CALL_RE.search(code):
+                        self.fail(f"{rel}:{n}", "calls an intrinsic: intrinsics belong in "
+                                  "src/sphocc/simd/")
+
     # --- graph ----------------------------------------------------------------------------
     def edges(self):
         return {(m.name, d) for m in self.modules.values() for d in m.deps()}
@@ -397,6 +425,7 @@ class Checker:
             self.check_graph()
             self.check_docs()
         self.check_embree()
+        self.check_intrinsics()
         return self.errors
 
 
@@ -434,6 +463,9 @@ FAULTS = [
      'quoted include "log.h"'),
     ("Embree outside exact", append(M + "render/render.cpp", "#include <embree3/rtcore.h>\n"),
      "only src/sphocc/exact/ may include Embree headers"),
+    ("intrinsic outside simd",
+     append(M + "occlusion/occluder_set.cpp", "static int f() { return _mm_popcnt_u32(3); }\n"),
+     "calls an intrinsic: intrinsics belong in src/sphocc/simd/"),
     ("upward edge and cycle", replace(M + "core/CMakeLists.txt", "DEPS", "DEPS sphocc_mesh"),
      "dependency cycle"),
     ("edge drawn that CMake does not declare",
