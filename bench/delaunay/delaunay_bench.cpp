@@ -164,7 +164,8 @@ void RunCase(const Case& c, int lib, int repeat, int threads) {
 
 int main(int argc, char** argv) {
     std::vector<size_t> sizes = {10000, 100000, 1000000};
-    std::string data = std::string(SPHOCC_SOURCE_DIR) + "/../shared/data";
+    const char* env = std::getenv("SPHOCC_DATA");  // the development meshes, when given
+    std::string data = env ? env : "";
     bool cgal = true;
     int repeat = 3;
     std::string only;  // comma-separated case names; empty: all
@@ -216,6 +217,7 @@ int main(int argc, char** argv) {
     cases.push_back({"fibsphere", "", 20000});
     cases.push_back({"fibsphere", "", 100000});
     for (const char* m : {"bunny00", "knot1"}) {
+        if (data.empty()) break;  // no --data and no $SPHOCC_DATA: the generated cases only
         const std::string path = data + "/" + m + ".off";
         if (!std::filesystem::exists(path)) {
             std::printf("# %s not found, skipped\n", path.c_str());

@@ -35,6 +35,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
+DATA_DIR = ""  # --data, absolute; shown as $DATA in the report
 DEBIAN_PYTHON = "/usr/bin/python3"
 
 
@@ -104,7 +105,8 @@ class Runner:
     def show(self, argv):
         text = " ".join(shlex.quote(a) for a in argv)
         text = text.replace(self.work + "/", "$WORK/").replace(REPO + "/", "")
-        text = text.replace(os.path.join(os.path.dirname(REPO), "shared") + "/", "../shared/")
+        if DATA_DIR:
+            text = text.replace(DATA_DIR + "/", "$DATA/")
         return text
 
     def run(self, argv, timeout=900, check=True):
@@ -364,7 +366,7 @@ def off_triangles(path):
 
 
 def models(args, sphocc, work):
-    """The models of the figures: the shared meshes when ../shared/data exists, and the
+    """The models of the figures: the development meshes of --data when it is given, and the
     repository's rock."""
     data = args.data
     found = {}
@@ -1605,8 +1607,9 @@ def main(argv=None):
     ap.add_argument("--out", default=None,
                     help="where results.md and results/ go (default: docs/, with --quick a "
                          "temporary directory)")
-    ap.add_argument("--data", default=os.path.join(os.path.dirname(REPO), "shared", "data"),
-                    help="real meshes (OFF); default ../shared/data, skipped when absent")
+    ap.add_argument("--data", default=os.environ.get("SPHOCC_DATA", ""),
+                    help="real meshes (OFF), e.g. the development meshes; default "
+                         "$SPHOCC_DATA, none when unset")
     ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--size", type=int, help="image width and height of figures 10 and 11")
     ap.add_argument("--photons", type=int)
@@ -1625,6 +1628,8 @@ def main(argv=None):
     ap.add_argument("--self-test", action="store_true",
                     help="check the harness's own logic (no sphocc needed) and exit")
     args = ap.parse_args(argv)
+    global DATA_DIR
+    DATA_DIR = os.path.abspath(args.data) if args.data else ""
     if args.self_test:
         return self_test()
     _import_plotting()
@@ -1737,8 +1742,8 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
            "8 light samples, fewer sphere counts in figure 9; it writes to a temporary directory "
            "unless `--out` is given. `--size`, `--photons` and `--light-samples` override the "
            "render settings of figures 10 and 11; `--threads` the thread count (default: all).",
-           "- Meshes: the real meshes come from `--data` (default `../shared/data`, the "
-           "project's development meshes) when it exists, else the repository's "
+           "- Meshes: the real meshes come from `--data` (default `$SPHOCC_DATA`, the "
+           "project's development meshes) when it is given, else the repository's "
            "`data/meshes/rock.obj` stands in. The torus knot is the built-in one "
            "(`builtin: torus_knot`), written out as an OFF file for the mesh commands.",
            "- Renders are of the Cornell box (without its blocks, lit by its ceiling light) with "
@@ -1765,14 +1770,14 @@ def run_all(args, argv, t_start, build, exe, out, work, staging):
     text = "\n".join(head) + "\n" + "\n".join(rep.sections) + "\n" + "\n".join(tail)
     # No path of this machine in the report: the repository's own paths relative to its root,
     # the others by name ($WORK, $OUT, $BUILD, $DATA).
-    shown = [(work, "$WORK"), (REPO, ""), (os.path.join(os.path.dirname(REPO), "shared"),
-                                           "../shared"), (os.path.expanduser("~"), "~")]
-    named = [(out, "$OUT"), (build, "$BUILD"), (os.path.abspath(args.data), "$DATA")]
+    shown = [(work, "$WORK"), (REPO, ""), (os.path.expanduser("~"), "~")]
+    named = [(out, "$OUT"), (build, "$BUILD")]
+    if args.data:
+        named.append((os.path.abspath(args.data), "$DATA"))
     if args.readme and args.readme != "none":
         named.append((os.path.abspath(args.readme), "$README"))
     for path, name in named:
-        if not (path + "/").startswith(REPO + "/") and not (path + "/").startswith(
-                os.path.join(os.path.dirname(REPO), "shared") + "/"):
+        if not (path + "/").startswith(REPO + "/"):
             shown.append((path, name))
     text = scrub(text, shown)
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Validating speed run of sphere-set generation (paper section 3) on the meshes in
-// ../shared/data (skipped when absent): per-stage times on one thread, and the GSSA ratio and
+// Validating speed run of sphere-set generation (paper section 3) on the meshes of --data DIR
+// (default $SPHOCC_DATA; none when unset): per-stage times on one thread, and the GSSA ratio and
 // line Jaccard of the sets cut at 1000, 250, 100, 25 and 10 spheres.
 //   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
 //                 [--lines L] [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]
@@ -25,7 +25,8 @@
 using namespace sphocc;
 
 int main(int argc, char** argv) {
-    std::filesystem::path data = SPHOCC_SOURCE_DIR "/../shared/data";
+    const char* env = std::getenv("SPHOCC_DATA");  // the development meshes, when given
+    std::filesystem::path data = env ? env : "";
     std::vector<std::string> meshes;
     SphereGenParams params;
     int threads = 1;
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
                 "       [--distance d1|d2] [--samples S] [--threads T] [--lines L]\n"
                 "       [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]\n"
                 "Generates sphere sets (1000, 250, 100, 25, 10) from each mesh (default: the\n"
-                "meshes in ../shared/data) and prints per-stage CPU times, GSSA ratio and line\n"
+                "OFF meshes in --data, default $SPHOCC_DATA) and prints per-stage CPU times, GSSA "
+                "ratio and line\n"
                 "Jaccard on L random lines.\n");
             return 0;
         }

@@ -28,9 +28,9 @@ References:
     - its first part is a module (src/sphocc/<module>/) and it ends in a source or header
       extension (`core/cache_line.h` means src/sphocc/core/cache_line.h), or
     - it ends in `.md` (a markdown file is always taken for a repository path), or
-    - it starts with `../` (it then names something outside the repository: an error, except
-      ../shared/data, the optional folder of development meshes that the benchmarks read when
-      it exists, which is not part of the repository and says so where it is named).
+    - it starts with `../` (it then names something outside the repository: always an error;
+      the benchmarks take the development meshes from --data or $SPHOCC_DATA, never from a
+      path outside the repository).
     A repository path must exist relative to the file's folder, the repository root, or
     src/sphocc/ (also tests/ for files under tests/, docs/ for a bare NAME.md); `{a,b}` must
     exist for every alternative, a `*` must match at least one file, and a path without an
@@ -62,7 +62,7 @@ SKIP_DIRS = ("tests/corpus",)
 C_EXT = (".cpp", ".cc", ".c", ".h", ".hpp", ".inl")
 HASH_EXT = (".py", ".cmake", ".sh")
 CODE_EXT = (".cpp", ".cc", ".c", ".h", ".hpp", ".inl")
-EXTERNAL_OK = ("../shared/data",)
+EXTERNAL_OK = ()
 
 SEG = r"(?:[\w.\-+*]|\{[\w.,\-]+\}|<[\w\-]+>)+"
 TOKEN_RE = re.compile(r"(?<![\w./$~\-<>{}])(?:\.\./|\./)*" + SEG + r"(?:/" + SEG + r")*/?"
