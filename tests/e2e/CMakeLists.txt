@@ -1,10 +1,8 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
 # End-to-end tests of the sphocc executable, one sub-folder per area (each with its own
-# CMakeLists.txt). They find the binary as $<TARGET_FILE:sphocc>.
-file(GLOB e2e_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(d ${e2e_dirs})
-    if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
-        add_subdirectory(${d})
-    endif()
+# CMakeLists.txt), listed by name so that a deleted folder is a configure error, never a silently
+# smaller suite. They find the binary as $<TARGET_FILE:sphocc>.
+foreach(d bad_input hardening paths readme_tour render reproduce robustness spheres suite)
+    add_subdirectory(${d})
 endforeach()

@@ -25,11 +25,7 @@ struct ViewArgs {
 
 int Run(const ViewArgs& a) {
     const PreviewOptions& o = a.preview;
-    if (o.width < kMinPreviewSide || o.height < kMinPreviewSide || o.width > kMaxPreviewSide ||
-        o.height > kMaxPreviewSide) {
-        return UsageError("--width and --height must be in [" + std::to_string(kMinPreviewSide) +
-                          ", " + std::to_string(kMaxPreviewSide) + "]");
-    }
+    if (Status st = CheckPreviewOptions(o); !st) return UsageError(st.error().Message());
     if (o.sideBySide && a.spheres.empty()) {
         return UsageError("--side-by-side needs a SPHERES file");
     }
@@ -40,6 +36,7 @@ int Run(const ViewArgs& a) {
         !st) {
         return Fail(st.error());
     }
+    if (Status st = CheckWritable(a.out); !st) return Fail(st.error());
     auto mesh = LoadMesh(a.mesh);
     if (!mesh) return Fail(mesh.error());
     std::vector<Sphere> spheres;

@@ -99,23 +99,73 @@ void RenderPanel(const ExactScene& scene, const ViewCamera& cam, uint32_t trisPe
     });
 }
 
+// The mesh and the spheres moved and scaled into the unit ball around their common box, in
+// double precision: what Embree and the camera see stays well inside float range whatever the
+// input's magnitude (a centre at 1e19, a radius at 1e38).
+struct Normalized {
+    TriangleMesh mesh;
+    std::vector<Sphere> spheres;
+};
+
+Result<Normalized> Normalize(const TriangleMesh& mesh, std::span<const Sphere> spheres) {
+    Bounds3<double> box;
+    auto extend = [&](const Vec3f& p, double r) {
+        Vec3<double> c(p.x, p.y, p.z);
+        box.Extend(c - Vec3<double>(r));
+        box.Extend(c + Vec3<double>(r));
+    };
+    for (const Vec3f& p : mesh.positions) extend(p, 0.0);
+    for (const Sphere& s : spheres) extend(s.centre, s.radius);
+    if (box.Empty()) return MakeError("preview", "nothing to draw: no vertices and no spheres");
+    const Vec3<double> d = box.Diagonal();
+    if (!(std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z))) {
+        return MakeError("preview", "the mesh or the sphere set has a non-finite coordinate");
+    }
+    const Vec3<double> centre = box.Centre();
+    const double radius = 0.5 * std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    const double scale = radius > 0 ? 1.0 / radius : 1.0;
+    auto move = [&](const Vec3f& p) {
+        return Vec3f(float((p.x - centre.x) * scale), float((p.y - centre.y) * scale),
+                     float((p.z - centre.z) * scale));
+    };
+    Normalized n;
+    n.mesh.triangles = mesh.triangles;
+    n.mesh.positions.reserve(mesh.positions.size());
+    for (const Vec3f& p : mesh.positions) n.mesh.positions.push_back(move(p));
+    n.spheres.reserve(spheres.size());
+    for (const Sphere& s : spheres) n.spheres.push_back({move(s.centre), float(s.radius * scale)});
+    return n;
+}
+
 }  // namespace
+
+Status CheckPreviewOptions(const PreviewOptions& o) {
+    for (auto [side, flag] : {std::pair{o.width, "--width"}, std::pair{o.height, "--height"}}) {
+        if (side < kMinPreviewSide || side > kMaxPreviewSide) {
+            return MakeError(flag, "expected " + std::to_string(kMinPreviewSide) + " to " +
+                                       std::to_string(kMaxPreviewSide) + ", got " +
+                                       std::to_string(side));
+        }
+    }
+    if (!(std::isfinite(o.azimuthDeg) && std::abs(o.azimuthDeg) <= 1e6f)) {
+        return MakeError("--azimuth", "expected a finite number of degrees, at most 1e6 in size");
+    }
+    if (!(std::isfinite(o.elevationDeg) && std::abs(o.elevationDeg) < 90.0f)) {
+        return MakeError("--elevation", "expected degrees strictly between -90 and 90");
+    }
+    return {};
+}
 
 Result<Image> RenderPreview(const TriangleMesh& mesh, std::span<const Sphere> spheres,
                             const PreviewOptions& o) {
-    for (int side : {o.width, o.height}) {
-        if (side < kMinPreviewSide || side > kMaxPreviewSide) {
-            return MakeError("preview", "panel width and height must be in [" +
-                                            std::to_string(kMinPreviewSide) + ", " +
-                                            std::to_string(kMaxPreviewSide) + "]");
-        }
-    }
+    SPHOCC_TRY_STATUS(CheckPreviewOptions(o));
     if (o.sideBySide && spheres.empty()) {
         return MakeError("preview", "side by side needs spheres");
     }
+    SPHOCC_TRY(Normalized unit, Normalize(mesh, spheres));
     // One camera for both panels, framing the mesh and the spheres together.
-    Bounds3f box = mesh.Bounds();
-    for (const Sphere& s : spheres) {
+    Bounds3f box = unit.mesh.Bounds();
+    for (const Sphere& s : unit.spheres) {
         box.Extend(s.centre - Vec3f(s.radius));
         box.Extend(s.centre + Vec3f(s.radius));
     }
@@ -124,13 +174,13 @@ Result<Image> RenderPreview(const TriangleMesh& mesh, std::span<const Sphere> sp
     Image img(o.width * panels, o.height);
     int x0 = 0;
     if (spheres.empty() || o.sideBySide) {
-        const TriangleMesh* meshes[] = {&mesh};
+        const TriangleMesh* meshes[] = {&unit.mesh};
         SPHOCC_TRY(ExactScene scene, ExactScene::Build(meshes, BuildQuality::Medium));
         RenderPanel(scene, cam, 0, img, x0, o.width, o.height);
         x0 += o.width;
     }
     if (!spheres.empty()) {
-        TriangleMesh geometry = Tessellate(spheres);
+        TriangleMesh geometry = Tessellate(unit.spheres);
         const TriangleMesh* meshes[] = {&geometry};
         SPHOCC_TRY(ExactScene scene, ExactScene::Build(meshes, BuildQuality::Medium));
         uint32_t per = uint32_t(UvSphere(kStacks, kSlices).triangles.size());

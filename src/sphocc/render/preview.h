@@ -25,9 +25,16 @@ struct PreviewOptions {
     float azimuthDeg = 30.0f, elevationDeg = 25.0f;
 };
 
+// Whether the options can be rendered: panel sides in range, finite angles, |azimuth| <= 1e6
+// degrees, elevation strictly between -90 and 90 (at the poles the view has no "up"). The error
+// names the option's flag (`--width`, `--azimuth`, ...).
+Status CheckPreviewOptions(const PreviewOptions& options);
+
 // The mesh when `spheres` is empty, else the spheres (each a UV sphere, 2x2 supersampled on a
-// white background); with sideBySide both panels, twice as wide. Errors: a panel side out of
-// range, sideBySide without spheres, Embree failures.
+// white background); with sideBySide both panels, twice as wide. Any finite coordinates and radii
+// work: the geometry is moved and scaled (in double precision) into the unit ball around the box
+// of the mesh and the spheres before Embree sees it. Errors: CheckPreviewOptions, sideBySide
+// without spheres, non-finite geometry, Embree failures.
 Result<Image> RenderPreview(const TriangleMesh& mesh, std::span<const Sphere> spheres,
                             const PreviewOptions& options);
 

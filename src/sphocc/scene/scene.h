@@ -39,7 +39,7 @@ struct SceneObject {
     Vec3f emission{0.0f};  // radiance emitted from the front side; 0 = not a light
     OccluderMode occluder = OccluderMode::Exact;
     std::optional<int> nSpheres;        // "spheres": N
-    std::filesystem::path spheresFile;  // "spheres_file": sphere set in mesh coordinates
+    std::filesystem::path spheresFile;  // "spheres_file", resolved against the scene's folder
     bool IsEmitter() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
 };
 

@@ -167,10 +167,14 @@ Vec3f Vec3OrScalar(const json& v, const std::string& path, double lo, double hi)
 // Coordinates: finite and within +-1e9 (so that products in the renderer stay finite in float).
 constexpr double kMaxCoordinate = 1e9;
 
+// A path the scene names, resolved once, relative to the scene file's folder. `..` is left to
+// the operating system, which follows a symlinked folder to its target before going up: a
+// lexical normalisation would drop "link/.." and look beside the link instead (docs/robustness.md,
+// "Paths in a scene").
 fs::path ResolvePath(const std::string& name, const fs::path& base) {
     fs::path p(name);
-    if (p.is_relative()) p = base / p;
-    return p.lexically_normal();
+    if (p.is_relative() && base != ".") p = base / p;
+    return p;
 }
 
 // Reading the document ----------------------------------------------------------------------------

@@ -93,9 +93,8 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
         if (o.occluder != OccluderMode::Spheres) continue;
         const std::string ow = where + ": object \"" + o.name + "\"";
         if (opt.spheresOverride < 0 && !o.spheresFile.empty()) {
-            fs::path file = o.spheresFile;
-            if (file.is_relative() && !scene.file.empty()) file = scene.file.parent_path() / file;
-            Result<SphereFile> sf = ReadSphereFile(file);
+            // Resolved once, by the scene reader, relative to the scene file's folder.
+            Result<SphereFile> sf = ReadSphereFile(o.spheresFile);
             if (!sf) return MakeError(ow, sf.error().Message());
             spheres[i] = TransformSpheres(sf->spheres, o.transform);
         } else {

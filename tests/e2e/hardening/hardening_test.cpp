@@ -322,6 +322,67 @@ std::vector<Case> Cases() {
          1,
          {"v.png", "the mesh"}},
 
+        // 2. The view refuses angles it cannot frame and draws any finite geometry (Embree
+        // asserts on ray components past about 1.8e18: the view normalises the geometry first).
+        {"view_azimuth_nan",
+         Mesh,
+         {"view", "{w}/m.obj", "-o", "{w}/v.png", "--azimuth", "nan"},
+         2,
+         {"--azimuth"}},
+        {"view_azimuth_inf",
+         Mesh,
+         {"view", "{w}/m.obj", "-o", "{w}/v.png", "--azimuth", "inf"},
+         2,
+         {"--azimuth"}},
+        {"view_azimuth_1e39",
+         Mesh,
+         {"view", "{w}/m.obj", "-o", "{w}/v.png", "--azimuth", "1e39"},
+         2,
+         {"--azimuth"}},
+        {"view_elevation_nan",
+         Mesh,
+         {"view", "{w}/m.obj", "-o", "{w}/v.png", "--elevation", "nan"},
+         2,
+         {"--elevation"}},
+        {"view_elevation_pole",
+         Mesh,
+         {"view", "{w}/m.obj", "-o", "{w}/v.png", "--elevation", "90"},
+         2,
+         {"--elevation"}},
+        {"view_sphere_centre_1e19",
+         [](const fs::path& w) {
+             Mesh(w);
+             Write(w / "far.json", R"({"format": "sphocc-spheres", "version": 1,
+  "spheres": [[1e19, 0, 0, 1], [0, 0, 0, 0.5]]})");
+         },
+         {"view", "{w}/m.obj", "{w}/far.json", "-o", "{w}/v.png", "--side-by-side", "--width", "16",
+          "--height", "16"},
+         0,
+         {},
+         {"v.png"}},
+        {"view_sphere_radius_1e18",
+         [](const fs::path& w) {
+             Mesh(w);
+             Write(w / "big.json", R"({"format": "sphocc-spheres", "version": 1,
+  "spheres": [[0, 0, 0, 1e18], [0, 0, 0, 0.5]]})");
+         },
+         {"view", "{w}/m.obj", "{w}/big.json", "-o", "{w}/v.png", "--side-by-side", "--width", "16",
+          "--height", "16"},
+         0,
+         {},
+         {"v.png"}},
+        {"view_sphere_at_float_max",
+         [](const fs::path& w) {
+             Mesh(w);
+             Write(w / "huge.json", R"({"format": "sphocc-spheres", "version": 1,
+  "spheres": [[3e38, -3e38, 0, 3e38]]})");
+         },
+         {"view", "{w}/m.obj", "{w}/huge.json", "-o", "{w}/v.png", "--width", "16", "--height",
+          "16"},
+         0,
+         {},
+         {"v.png"}},
+
         // 4. Integer flags are plain decimal numbers in range.
         // -------------------------------------
         {"seed_negative", Mesh, {"gssa", "{w}/m.obj", "--seed", "-1"}, 2, {"--seed", "-1"}},
