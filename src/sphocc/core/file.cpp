@@ -127,7 +127,9 @@ Status WriteAtomic(const fs::path& file,
     }
     if (fd.Get() < 0) return MakeError(where, "cannot write: no free temporary name");
     Status st = write(fd.Get(), tmp);
-    if (close(fd.Release()) != 0 && st) st = MakeError(where, "write failed (disk full?)");
+    if (close(fd.Release()) != 0 && st) {
+        st = MakeError(where, std::string("cannot write: ") + std::strerror(errno));
+    }
     if (st && replacing) {
         if (chmod(tmp.c_str(), old.st_mode & 07777) != 0) {
             st = MakeError(where, std::string("cannot write: ") + std::strerror(errno));
@@ -192,11 +194,23 @@ FileDescriptor::~FileDescriptor() {
 }
 
 void InstallInterruptCleanup() {
+    // Every signal whose default action ends the process and that a process may catch; the
+    // program-error signals (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT) are left to their default.
+    static constexpr int kTerminating[] = {SIGHUP,  SIGINT,  SIGQUIT, SIGTERM,   SIGALRM, SIGUSR1,
+                                           SIGUSR2, SIGPIPE, SIGXCPU, SIGVTALRM, SIGPROF};
     struct sigaction sa {};
     sa.sa_handler = OnInterrupt;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    for (int sig : kTerminating) sigaddset(&sa.sa_mask, sig);  // one cleanup at a time
+    for (int sig : kTerminating) {
+        struct sigaction old {};
+        sigaction(sig, nullptr, &old);
+        if (old.sa_handler == SIG_IGN) continue;  // ignored by whoever started us (nohup, ...)
+        sigaction(sig, &sa, nullptr);
+    }
+    // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, an ordinary write error,
+    // instead of killing the process in the middle of a write.
+    signal(SIGXFSZ, SIG_IGN);
 }
 
 Result<FileDescriptor> OpenRegularFile(const fs::path& file, const char* kind, uint64_t* size) {
@@ -297,7 +311,12 @@ Status WriteFileAtomicWith(const fs::path& file,
 
 Status WriteFileAtomic(const fs::path& file, std::string_view bytes) {
     return WriteAtomic(file, [&](int fd, const fs::path&) -> Status {
-        if (!WriteAll(fd, bytes)) return MakeError(file.string(), "write failed (disk full?)");
+        errno = 0;
+        if (!WriteAll(fd, bytes)) {
+            const int err = errno;
+            return MakeError(file.string(), std::string("cannot write: ") +
+                                                (err ? std::strerror(err) : "short write"));
+        }
         return {};
     });
 }

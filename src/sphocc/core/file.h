@@ -81,8 +81,11 @@ struct RolePath {
 Status CheckDistinctPaths(const std::vector<RolePath>& inputs,
                           const std::vector<RolePath>& outputs);
 
-// Temporary files in flight are removed by the SIGINT/SIGTERM handler InstallInterruptCleanup()
-// installs; the CLI calls it once at start-up.
+// Installs the handler that removes the temporary files in flight and then dies by the signal,
+// for every terminating signal a process may catch (SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGALRM,
+// SIGUSR1, SIGUSR2, SIGPIPE, SIGXCPU, SIGVTALRM, SIGPROF; one already ignored at start-up stays
+// ignored), and ignores SIGXFSZ so that a file-size limit is a write error (EFBIG). The CLI calls
+// it once at start-up.
 void InstallInterruptCleanup();
 
 }  // namespace sphocc
