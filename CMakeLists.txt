@@ -19,6 +19,7 @@ option(SPHOCC_BUILD_BENCH "Build the benchmarks" ON)
 option(SPHOCC_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(SPHOCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPHOCC_WERROR "Treat warnings as errors" OFF)
+option(SPHOCC_ALLOW_TEST_SKIPS "Let tests that cannot run here skip (ctest counts a skip as a pass) instead of failing" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -15,6 +15,6 @@ cmake --build --preset asan -- -j"$jobs"
 built=$(date +%s)
 # The test preset sets ASAN_OPTIONS, LSAN_OPTIONS (scripts/lsan-suppressions.txt) and UBSAN_OPTIONS;
 # ctest passes them to every test and to the sphocc processes the e2e tests start.
-ctest --preset asan -j"$jobs" "$@"
+ctest --preset asan --no-tests=error -j"$jobs" "$@"
 end=$(date +%s)
 echo "ci-sanitize: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s"

@@ -11,6 +11,8 @@
 
 #include <sphocc/core/file.h>
 
+#include "../skip_or_fail.h"
+
 namespace sphocc {
 namespace {
 
@@ -198,7 +200,7 @@ TEST(WriteFileAtomic, RefusesToReplaceSpecialFiles) {
 }
 
 TEST(WriteFileAtomic, RefusesAPrivateCharacterDevice) {
-    if (geteuid() != 0) GTEST_SKIP() << "mknod of a character device needs root";
+    if (geteuid() != 0) SPHOCC_SKIP_OR_FAIL() << "mknod of a character device needs root";
     const fs::path dir = TempDir();
     const fs::path null = dir / "null";
     ASSERT_EQ(mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)), 0);

@@ -69,10 +69,28 @@ inline std::vector<std::string> SplitCommandLine(const std::string& line) {
     return words;
 }
 
+// The factor every wall-clock limit of RunCli is multiplied by: the limits are written for an
+// optimised build, and a sanitizer build runs several times slower (SPHOCC_TEST_TIMEOUT_SCALE,
+// 4 when configured with SPHOCC_SANITIZE: tests/e2e/CMakeLists.txt). The environment variable
+// SPHOCC_TEST_TIMEOUT_SCALE (a positive number) multiplies it again, for a slow or busy machine.
+inline double TimeoutScale() {
+#ifdef SPHOCC_TEST_TIMEOUT_SCALE
+    double scale = SPHOCC_TEST_TIMEOUT_SCALE;
+#else
+    double scale = 1;
+#endif
+    if (const char* e = std::getenv("SPHOCC_TEST_TIMEOUT_SCALE"); e && *e) {
+        char* end = nullptr;
+        const double f = std::strtod(e, &end);
+        if (*end == '\0' && f > 0 && f < 1000) scale *= f;
+    }
+    return scale;
+}
+
 // Starts `exe args...` with stdout and stderr redirected to files in `logDir`. If `onStarted` is
 // given it is called with the child's pid (for tests that send signals). The child is killed
-// (SIGKILL) after `timeoutS` seconds and the run counts as timed out. `env` holds "NAME=value"
-// entries set in the child on top of the inherited environment.
+// (SIGKILL) after `timeoutS` x TimeoutScale() seconds and the run counts as timed out. `env` holds
+// "NAME=value" entries set in the child on top of the inherited environment.
 template <typename OnStarted>
 CliRun RunCli(const std::string& exe, const std::vector<std::string>& args,
               const std::filesystem::path& logDir, double timeoutS, OnStarted onStarted,
@@ -87,6 +105,7 @@ CliRun RunCli(const std::string& exe, const std::vector<std::string>& args,
     for (auto& a : argvStore) argv.push_back(a.data());
     argv.push_back(nullptr);
 
+    timeoutS *= TimeoutScale();
     auto start = std::chrono::steady_clock::now();
     pid_t pid = fork();
     if (pid == 0) {

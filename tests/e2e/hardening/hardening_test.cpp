@@ -19,6 +19,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "../../skip_or_fail.h"
 #include "../cli_runner.h"
 
 namespace sphocc::test {
@@ -478,7 +479,9 @@ class Hardening : public testing::TestWithParam<Case> {};
 
 TEST_P(Hardening, ExitsCleanlyAndTouchesOnlyItsOutputs) {
     const Case& c = GetParam();
-    if (c.rootOnly && geteuid() != 0) GTEST_SKIP() << "needs root (mknod of a character device)";
+    if (c.rootOnly && geteuid() != 0) {
+        SPHOCC_SKIP_OR_FAIL() << "needs root (mknod of a character device)";
+    }
     const fs::path w = kWork / c.name;
     fs::remove_all(w);
     fs::create_directories(w / "sub");

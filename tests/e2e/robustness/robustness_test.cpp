@@ -19,6 +19,7 @@
 #include <sphocc/image/image_io.h>
 #include <sphocc/mesh/triangle_mesh.h>
 
+#include "../../skip_or_fail.h"
 #include "../cli_runner.h"
 
 namespace sphocc::test {
@@ -29,11 +30,11 @@ const fs::path kData = fs::path(SPHOCC_SOURCE_DIR) / "data";
 const fs::path kWork = fs::path(SPHOCC_BINARY_DIR) / "test-work" / "robustness";
 const std::string kExe = SPHOCC_EXE;
 
-#define REQUIRE_COMMAND(cmd)                                             \
-    do {                                                                 \
-        if (!HasCommand(kExe, cmd, kWork)) {                             \
-            GTEST_SKIP() << "sphocc " << cmd << " is not in this build"; \
-        }                                                                \
+#define REQUIRE_COMMAND(cmd)                                                      \
+    do {                                                                          \
+        if (!HasCommand(kExe, cmd, kWork)) {                                      \
+            SPHOCC_SKIP_OR_FAIL() << "sphocc " << cmd << " is not in this build"; \
+        }                                                                         \
     } while (0)
 
 // A fresh, empty folder for one test.
@@ -147,7 +148,7 @@ TEST(NothingLost, SignalDuringWriteRemovesTemporary) {
             ASSERT_EQ(files, std::vector<std::string>{"img.exr"});
         }
     }
-    if (!caught) GTEST_SKIP() << "the write was too fast to interrupt on this machine";
+    if (!caught) SPHOCC_SKIP_OR_FAIL() << "the write was too fast to interrupt on this machine";
 }
 
 // A corrupt cache entry (a truncated write by an older, killed run) is detected and rebuilt:
@@ -163,7 +164,8 @@ TEST(NothingLost, CorruptSphereCacheEntryIsRebuilt) {
                       dir / ("logs_" + name), 120);
     };
     CliRun first = render("a.exr");
-    if (first.exitCode == 2) GTEST_SKIP() << "render has no --visibility yet: " << first.err;
+    if (first.exitCode == 2)
+        SPHOCC_SKIP_OR_FAIL() << "render has no --visibility yet: " << first.err;
     ASSERT_EQ(first.exitCode, 0) << Describe(first);
     fs::path cache = dir / ".sphocc-cache";
     std::vector<fs::path> entries;
@@ -246,7 +248,7 @@ void RenderDeterminism(const std::string& visibility) {
         }
         CliRun r = RunCli(kExe, args, dir / "logs", 120);
         if (r.exitCode == 2 && visibility != "exact") {
-            GTEST_SKIP() << "render has no --visibility " << visibility << " yet";
+            SPHOCC_SKIP_OR_FAIL() << "render has no --visibility " << visibility << " yet";
         }
         ASSERT_EQ(r.exitCode, 0) << Describe(r);
         images.push_back(SlurpFile(out));
@@ -384,7 +386,7 @@ TEST_P(DegenerateGeometry, RenderWithSphereVisibility) {
                        "--visibility", "spheres", "--threads", "2"},
                       dir / "logs", 120);
     SCOPED_TRACE(Describe(r));
-    if (r.exitCode == 2) GTEST_SKIP() << "render has no --visibility yet";
+    if (r.exitCode == 2) SPHOCC_SKIP_OR_FAIL() << "render has no --visibility yet";
     ExpectCleanOutcome(r);
     if (r.exitCode != 0) {
         EXPECT_TRUE(FilesUnder(out).empty());
