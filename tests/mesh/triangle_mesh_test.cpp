@@ -2,10 +2,12 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests of the mesh module: built-in shapes are closed and outward, import round-trips, bad files.
 #include <bit>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <map>
+#include <sstream>
 
 #include <sphocc/mesh/surface_sampling.h>
 #include <sphocc/mesh/triangle_mesh.h>
@@ -117,6 +119,52 @@ TEST(LoadMesh, ObjWithQuadsIsTriangulated) {
     ASSERT_TRUE(loaded.ok()) << loaded.error().Message();
     EXPECT_EQ(loaded->NumTriangles(), 2u);
     EXPECT_NEAR(loaded->Area(), 1.0, 1e-6);
+    std::filesystem::remove(path);
+}
+
+// The work bounds of mesh import (mesh_io.cpp): a polygon of up to 1024 vertices is triangulated,
+// one more is refused naming the line; 10000 o, g and usemtl statements are read, one more is
+// refused. (The bad-input corpus has the 100,000-vertex face and the 200,000 objects that stalled
+// assimp.)
+TEST(LoadMesh, PolygonsAndObjPartsAreBounded) {
+    auto polygon = [](size_t n) {
+        std::ostringstream text;
+        for (size_t i = 0; i < n; ++i) {
+            const double a = 2 * 3.141592653589793 * double(i) / double(n);
+            text << "v " << std::cos(a) << " " << std::sin(a) << " 0\n";
+        }
+        text << "f";
+        for (size_t i = 0; i < n; ++i) text << " " << i + 1;
+        text << "\n";
+        return text.str();
+    };
+    auto path = TempPath("polygon.obj");
+    auto load = [&](const std::string& text) {
+        std::ofstream(path) << text;
+        return LoadMesh(path);
+    };
+    auto expectRefused = [&](const std::string& text, const std::string& words) {
+        auto r = load(text);
+        ASSERT_FALSE(r.ok()) << words;
+        EXPECT_NE(r.error().Message().find(words), std::string::npos) << r.error().Message();
+    };
+    auto ok = load(polygon(1024));
+    ASSERT_TRUE(ok.ok()) << ok.error().Message();
+    EXPECT_EQ(ok->NumTriangles(), 1022u);
+    expectRefused(polygon(1025), "line 1026: face has 1025 vertices, more than 1024");
+    auto parts = [](size_t n) {
+        std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+        for (size_t i = 0; i < n; ++i) {
+            text += std::string(i % 3 == 0   ? "o"
+                                : i % 3 == 1 ? "g"
+                                             : "usemtl") +
+                    " p" + std::to_string(i) + "\nf 1 2 3\n";
+        }
+        return text;
+    };
+    auto many = load(parts(10000));
+    ASSERT_TRUE(many.ok()) << many.error().Message();
+    expectRefused(parts(10001), "line 20004: more than 10000 o, g and usemtl");
     std::filesystem::remove(path);
 }
 

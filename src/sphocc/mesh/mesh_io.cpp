@@ -75,6 +75,7 @@ class TokenLines {
             if (end == std::string::npos) end = text_.size();
             std::string_view line(text_.data() + pos_, end - pos_);
             pos_ = end + 1;
+            ++line_;
             if (size_t hash = line.find('#'); hash != std::string_view::npos) {
                 line = line.substr(0, hash);
             }
@@ -92,10 +93,11 @@ class TokenLines {
         return false;
     }
     std::vector<std::string_view> tokens;
+    size_t Line() const { return line_; }  // 1-based line number of `tokens`
 
   private:
     const std::string& text_;
-    size_t pos_ = 0;
+    size_t pos_ = 0, line_ = 0;
 };
 
 bool ParseCount(std::string_view t, size_t* n) {
@@ -110,6 +112,44 @@ bool IsFiniteNumber(std::string_view t) {
     auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
     return ec == std::errc() && p == t.data() + t.size() && std::isfinite(x);
 }
+
+// Bounds on the polygons a file may hand to assimp's triangulation (aiProcess_Triangulate), whose
+// ear clipping takes time quadratic in a polygon's vertex count: one OBJ face of 100,000
+// vertices kept it busy for minutes (regression case obj_huge_polygon.obj, made at test time).
+// A face may have at most kMaxPolygonVertices vertices, and the faces of more than
+// kLargePolygonVertices hold at most kMaxLargePolygonVertices vertices in all, so the
+// triangulation's work stays within a small multiple of the file's size (the faces of up to
+// kLargePolygonVertices vertices cost at most that many times their vertex count) plus about
+// kMaxLargePolygonVertices x kMaxPolygonVertices steps (a second or two).
+constexpr size_t kMaxPolygonVertices = 1024;
+constexpr size_t kLargePolygonVertices = 32;
+constexpr size_t kMaxLargePolygonVertices = 65536;
+
+class PolygonBudget {
+  public:
+    // A face of n vertices; `face` names it in the message ("OFF face 3", "line 12: face").
+    Status Add(size_t n, const std::string& where, const std::string& face) {
+        if (n > kMaxPolygonVertices) {
+            return MakeError(where, face + " has " + std::to_string(n) + " vertices, more than " +
+                                        std::to_string(kMaxPolygonVertices) +
+                                        ", the limit for one polygon");
+        }
+        if (n > kLargePolygonVertices) {
+            large_ += n;
+            if (large_ > kMaxLargePolygonVertices) {
+                return MakeError(where, face + ": the faces of more than " +
+                                            std::to_string(kLargePolygonVertices) +
+                                            " vertices hold more than " +
+                                            std::to_string(kMaxLargePolygonVertices) +
+                                            " vertices in all, the limit");
+            }
+        }
+        return {};
+    }
+
+  private:
+    size_t large_ = 0;
+};
 
 // A text format must not hold NUL bytes in its first `n` bytes: assimp 5.2's text readers stop
 // at a NUL and then trip their own assertions on the half-read mesh (fuzz_mesh; regression case
@@ -160,6 +200,7 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
             }
         }
     }
+    PolygonBudget polygons;
     for (size_t f = 0; f < nFaces; ++f) {
         if (!lines.Next()) {
             return MakeError(where, "OFF header declares " + std::to_string(nFaces) +
@@ -173,6 +214,7 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
         // assimp 5.2 skips a face of no vertices but still counts it, and then reads past its
         // face array when more lines follow (fuzz_mesh; regression case off_face_no_vertices.off).
         if (k == 0) return MakeError(where, "OFF face " + std::to_string(f) + " has no vertices");
+        SPHOCC_TRY_STATUS(polygons.Add(k, where, "OFF face " + std::to_string(f)));
         if (tk.size() < k + 1) {
             return MakeError(where, "OFF face " + std::to_string(f) + " declares " +
                                         std::to_string(k) + " vertices but lists " +
@@ -250,6 +292,7 @@ Status CheckPlyBinaryBody(std::string_view body, const std::vector<PlyElement>& 
         if (e.name == "vertex") nVertices = e.count;
     }
     size_t at = 0;
+    PolygonBudget polygons;
     auto tooShort = [&](const PlyElement& e, size_t i) {
         return MakeError(where,
                          "PLY header declares " + std::to_string(e.count) + " " + Excerpt(e.name) +
@@ -290,6 +333,8 @@ Status CheckPlyBinaryBody(std::string_view body, const std::vector<PlyElement>& 
                     return MakeError(where, "PLY face " + std::to_string(i) + " has no vertices");
                 }
                 if (int(p) == e.indexList && e.name == "face") {
+                    SPHOCC_TRY_STATUS(
+                        polygons.Add(size_t(n), where, "PLY face " + std::to_string(i)));
                     for (uint64_t j = 0; j < n; ++j) {
                         uint64_t index = 0;
                         if (!ReadPlyCount(body, at + j * size_t(prop.item.size), prop.item,
@@ -410,6 +455,7 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
     for (const PlyElement& e : elements) {
         if (e.name == "vertex") nVertices = e.count;
     }
+    PolygonBudget polygons;
     for (const PlyElement& e : elements) {
         for (size_t i = 0; i < e.count; ++i) {
             if (!lines.Next()) {
@@ -437,6 +483,7 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
                     return MakeError(where, "PLY face " + std::to_string(i) + " has no vertices");
                 }
                 if (int(p) == e.indexList && e.name == "face") {
+                    SPHOCC_TRY_STATUS(polygons.Add(n, where, "PLY face " + std::to_string(i)));
                     for (size_t j = t + 1; j <= t + n; ++j) {
                         size_t index = 0;
                         if (!ParseCount(tk[j], &index) || index >= nVertices) {
@@ -448,6 +495,30 @@ Status CheckPlyStructure(const std::string& text, const std::string& where) {
                     }
                 }
                 t += 1 + n;
+            }
+        }
+    }
+    return {};
+}
+
+// OBJ: the polygons (PolygonBudget), and the number of o, g and usemtl statements together: each
+// starts another mesh in assimp 5.2's reader, which looks objects up one by one, so 200,000 `o`
+// lines took it minutes (regression case obj_many_objects.obj, made at test time).
+constexpr size_t kMaxObjParts = 10000;
+
+Status CheckObjStructure(const std::string& text, const std::string& where) {
+    TokenLines lines(text);
+    const auto& tk = lines.tokens;
+    PolygonBudget polygons;
+    size_t parts = 0;
+    while (lines.Next()) {
+        const std::string line = "line " + std::to_string(lines.Line());
+        if (tk[0] == "f") {
+            SPHOCC_TRY_STATUS(polygons.Add(tk.size() - 1, where, line + ": face"));
+        } else if (tk[0] == "o" || tk[0] == "g" || tk[0] == "usemtl") {
+            if (++parts > kMaxObjParts) {
+                return MakeError(where, line + ": more than " + std::to_string(kMaxObjParts) +
+                                            " o, g and usemtl statements, the limit");
             }
         }
     }
@@ -543,6 +614,7 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         } else if (ext == ".obj") {
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckText(text, text.size(), where));
+            SPHOCC_TRY_STATUS(CheckObjStructure(text, where));
         }
     }
 

@@ -3,7 +3,8 @@
 // The bad-input corpus (tests/corpus/) run through the sphocc CLI, one test per case: bad input
 // exits 1 and bad usage 2 with a single stderr line naming the file, flag or field; nothing is
 // left in the output folder; no signal; at most kTimeoutS seconds. A few degenerate-but-valid
-// inputs must succeed instead. A case whose subcommand is not in this build is skipped.
+// inputs must succeed instead. A case whose subcommand is not in this build fails (is skipped
+// with -DSPHOCC_ALLOW_TEST_SKIPS=ON: tests/skip_or_fail.h).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -17,6 +18,7 @@
 
 #include <sphocc/image/image_io.h>
 
+#include "../../skip_or_fail.h"
 #include "../cli_runner.h"
 
 namespace sphocc::test {
@@ -27,7 +29,7 @@ constexpr double kTimeoutS = 20;
 const fs::path kCorpus = fs::path(SPHOCC_SOURCE_DIR) / "tests" / "corpus";
 const fs::path kData = fs::path(SPHOCC_SOURCE_DIR) / "data";
 const fs::path kWork = fs::path(SPHOCC_BINARY_DIR) / "test-work" / "bad_input";
-const fs::path kInputs = kWork / "inputs";  // inputs generated at test time
+const fs::path kInputs = kWork / "inputs-2";  // inputs generated at test time (-2: the set grew)
 
 enum class Expect {
     Fail,     // exit 1, one line naming the input
@@ -137,6 +139,33 @@ std::vector<Case> Cases() {
          Spheres("{in}/million_copies.off"),
          Expect::Fail,
          {"million_copies.off"},
+         {}},
+        // Work bounds (too big to commit; made at test time): one OBJ face of 100,000 vertices
+        // kept assimp's triangulation busy for minutes, 200,000 `o` lines its OBJ reader.
+        {"mesh_obj_huge_polygon",
+         Spheres("{in}/obj_huge_polygon.obj"),
+         Expect::Fail,
+         {"obj_huge_polygon.obj", "line 100002: face has 100000 vertices", "limit"},
+         {}},
+        {"mesh_off_huge_polygon",
+         Spheres("{in}/off_huge_polygon.off"),
+         Expect::Fail,
+         {"off_huge_polygon.off", "OFF face 0 has 100000 vertices", "limit"},
+         {}},
+        {"mesh_ply_many_large_polygons",
+         Spheres("{in}/ply_many_large_polygons.ply"),
+         Expect::Fail,
+         {"ply_many_large_polygons.ply", "PLY face 65", "vertices in all"},
+         {}},
+        {"mesh_obj_many_objects",
+         Spheres("{in}/obj_many_objects.obj"),
+         Expect::Fail,
+         {"obj_many_objects.obj", "line 20005: more than 10000 o, g and usemtl statements"},
+         {}},
+        {"mesh_obj_many_groups",
+         Spheres("{in}/obj_many_groups.obj"),
+         Expect::Fail,
+         {"obj_many_groups.obj", "more than 10000 o, g and usemtl statements"},
          {}},
         {"mesh_polygon_100_vertices",
          Spheres("{corpus}/mesh/polygon_100_vertices.off"),
@@ -395,6 +424,47 @@ void MakeGeneratedInputs() {
         for (int i = 0; i + 2 < n; i += 3) f << "3 " << i << " " << i + 1 << " " << i + 2 << "\n";
     }
     {
+        // One polygon of 100,000 vertices on a circle (and a triangle that makes it a cone),
+        // as OBJ and as OFF.
+        const int n = 100'000;
+        std::ofstream obj(tmp / "obj_huge_polygon.obj"), off(tmp / "off_huge_polygon.off");
+        off << "OFF\n" << n + 1 << " 2 0\n";
+        for (int i = 0; i < n; ++i) {
+            const double a = 2 * 3.141592653589793 * i / n;
+            obj << "v " << std::cos(a) << " " << std::sin(a) << " 0\n";
+            off << std::cos(a) << " " << std::sin(a) << " 0\n";
+        }
+        obj << "v 0 0 1\nf";
+        off << "0 0 1\n" << n;
+        for (int i = 0; i < n; ++i) obj << " " << i + 1, off << " " << i;
+        obj << "\nf 1 2 " << n + 1 << "\n";
+        off << "\n3 0 1 " << n << "\n";
+    }
+    {
+        // 70 faces of 1000 vertices each (under the one-polygon limit, over the total).
+        const int faces = 70, k = 1000;
+        std::ofstream f(tmp / "ply_many_large_polygons.ply");
+        f << "ply\nformat ascii 1.0\nelement vertex " << k << "\nproperty float x\nproperty "
+          << "float y\nproperty float z\nelement face " << faces
+          << "\nproperty list uint int vertex_indices\nend_header\n";
+        for (int i = 0; i < k; ++i) {
+            const double a = 2 * 3.141592653589793 * i / k;
+            f << std::cos(a) << " " << std::sin(a) << " 0\n";
+        }
+        for (int j = 0; j < faces; ++j) {
+            f << k;
+            for (int i = 0; i < k; ++i) f << " " << i;
+            f << "\n";
+        }
+    }
+    for (const char* statement : {"o", "g"}) {
+        // 200,000 objects (groups) of one triangle each.
+        std::ofstream f(
+            tmp / (std::string("obj_many_") + (*statement == 'o' ? "objects" : "groups") + ".obj"));
+        f << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+        for (int i = 0; i < 200'000; ++i) f << statement << " part" << i << "\nf 1 2 3\n";
+    }
+    {
         // Over the 16 MiB scene-file limit (valid JSON otherwise).
         std::ofstream f(tmp / "huge_scene.json");
         f << R"({"description": ")" << std::string(17 << 20, 'x') << R"("})";
@@ -478,7 +548,7 @@ TEST_P(BadInput, ExitsCleanly) {
     const Case& c = GetParam();
     const std::string exe = SPHOCC_EXE;
     if (!c.args.empty() && c.args[0] != "frobnicate" && !HasCommand(exe, c.args[0], kWork)) {
-        GTEST_SKIP() << "sphocc " << c.args[0] << " is not in this build";
+        SPHOCC_SKIP_OR_FAIL() << "sphocc " << c.args[0] << " is not in this build";
     }
     MakeGeneratedInputs();
     const fs::path out = kWork / "out" / c.name;
@@ -488,7 +558,7 @@ TEST_P(BadInput, ExitsCleanly) {
     for (const auto& a : c.args) args.push_back(Substitute(a, out));
     CliRun r = RunCli(exe, args, kWork / "logs" / c.name, kTimeoutS);
     SCOPED_TRACE(Describe(r));
-    ASSERT_FALSE(r.timedOut) << "ran past " << kTimeoutS << " s";
+    ASSERT_FALSE(r.timedOut) << "ran past " << kTimeoutS * TimeoutScale() << " s";
     ASSERT_FALSE(r.signaled) << "crashed";
 
     Expect expect = c.expect;
