@@ -2,8 +2,11 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The sphere-set cache: hits, misses, stale and corrupt entries, keys; and MakeVisibility's use
 // of it with the real generator.
+#include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <gtest/gtest.h>
 
 #include <sphocc/core/file.h>
@@ -16,6 +19,7 @@
 #include <sphocc/visibility/sphere_visibility.h>
 #include <sphocc/visibility/visibility_factory.h>
 
+#include "../skip_or_fail.h"
 #include "visibility_test_util.h"
 
 namespace sphocc {
@@ -35,6 +39,15 @@ struct FakeGenerator {
         return GreedyMerge(initial, params.distance, params.area);
     }
 };
+
+// A box of the given sides (a scaled cube), for meshes far from round.
+TriangleMesh Box(Vec3f sides) {
+    TriangleMesh m = Cube(1);
+    Transform t;
+    t.scale = sides;
+    ApplyTransform(m, t);
+    return m;
+}
 
 TEST(SphereCache, SecondCallHitsAndGivesTheSameTree) {
     TempDir dir("hit");
@@ -89,13 +102,37 @@ std::string Flip(std::string bytes, long offset, char mask = 0x10) {
     return bytes;
 }
 
-TEST(SphereCache, CorruptOrStaleEntriesAreRebuilt) {
-    TempDir dir("stale");
+// A cache folder holding the UV sphere's tree entry, made by FakeGenerator.
+struct TreeEntry {
+    TempDir dir;
     TriangleMesh mesh = UvSphere(8, 16);
-    const fs::path file = SphereCachePath(dir.Path(), SphereCacheKey(mesh, {}));
+    std::string key = SphereCacheKey(mesh, {});
+    fs::path file = SphereCachePath(dir.Path(), key);
     int calls = 0;
-    ASSERT_TRUE(CachedSphereTree(mesh, {}, dir.Path(), FakeGenerator{&calls}, nullptr).ok());
-    auto good = ReadFile(file);
+    Result<MergeTree> tree;
+    explicit TreeEntry(const std::string& name)
+        : dir(name), tree(CachedSphereTree(mesh, {}, dir.Path(), FakeGenerator{&calls}, nullptr)) {}
+    // With `bytes` as the entry, the next lookup regenerates (a miss, one more generator call, a
+    // warning) and overwrites it with `good`.
+    void ExpectRebuilt(const std::string& bytes, const std::string& good, const std::string& what) {
+        ASSERT_TRUE(WriteFileAtomic(file, bytes).ok());
+        int before = calls, warnings = WarningCount();
+        bool hit = true;
+        auto again = CachedSphereTree(mesh, {}, dir.Path(), FakeGenerator{&calls}, &hit);
+        ASSERT_TRUE(again.ok()) << what;
+        EXPECT_FALSE(hit) << what;
+        EXPECT_EQ(calls, before + 1) << what;
+        EXPECT_GT(WarningCount(), warnings) << what;
+        auto now = ReadFile(file);
+        ASSERT_TRUE(now.ok());
+        EXPECT_EQ(*now, good) << what;
+    }
+};
+
+TEST(SphereCache, CorruptOrStaleEntriesAreRebuilt) {
+    TreeEntry e("stale");
+    ASSERT_TRUE(e.tree.ok());
+    auto good = ReadFile(e.file);
     ASSERT_TRUE(good.ok());
 
     auto replace = [](std::string s, const std::string& from, const std::string& to) {
@@ -104,7 +141,7 @@ TEST(SphereCache, CorruptOrStaleEntriesAreRebuilt) {
         if (at != std::string::npos) s.replace(at, from.size(), to);
         return s;
     };
-    const std::string key = SphereCacheKey(mesh, {});
+    const std::string& key = e.key;
     // Header: magic 0-7, version 8-11, key 16-47; first initial sphere at 72-103; checksum last.
     const std::vector<std::string> bad{
         good->substr(0, good->size() / 2),          // truncated
@@ -116,18 +153,186 @@ TEST(SphereCache, CorruptOrStaleEntriesAreRebuilt) {
         Flip(*good, 93),                            // an edited number
         Flip(*good, -1),                            // bad checksum
     };
-    for (size_t i = 0; i < bad.size(); ++i) {
-        ASSERT_TRUE(WriteFileAtomic(file, bad[i]).ok());
-        int before = calls, warnings = WarningCount();
-        bool hit = true;
-        auto tree = CachedSphereTree(mesh, {}, dir.Path(), FakeGenerator{&calls}, &hit);
-        ASSERT_TRUE(tree.ok()) << i;
-        EXPECT_FALSE(hit) << i;
-        EXPECT_EQ(calls, before + 1) << i;
-        EXPECT_GT(WarningCount(), warnings) << i;
-        auto now = ReadFile(file);  // overwritten with a good entry
-        ASSERT_TRUE(now.ok());
-        EXPECT_EQ(*now, *good) << i;
+    for (size_t i = 0; i < bad.size(); ++i) e.ExpectRebuilt(bad[i], *good, std::to_string(i));
+}
+
+// A well-formed entry (right key, size and checksum) whose spheres the generator cannot have made
+// for this mesh is not trusted either: regenerated and overwritten.
+TEST(SphereCache, ImplausibleTreesAreRebuilt) {
+    TreeEntry e("implausible");
+    ASSERT_TRUE(e.tree.ok());
+    EXPECT_TRUE(CheckSphereTreePlausible(*e.tree, e.mesh, "e").ok());
+    auto good = ReadFile(e.file);
+    ASSERT_TRUE(good.ok());
+    auto edited = [&](auto edit) {
+        std::vector<SphereD> initial = e.tree->Initial();
+        std::vector<MergeTree::Merge> merges = e.tree->Merges();
+        edit(initial, merges);
+        return MergeTree(initial, merges, e.tree->Distance(), e.tree->Area());
+    };
+    using Initial = std::vector<SphereD>;
+    using Merges = std::vector<MergeTree::Merge>;
+    const std::vector<std::pair<std::string, MergeTree>> bad{
+        {"a sphere far away", edited([](Initial& i, Merges&) { i[0].centre.x = 1e300; })},
+        {"a huge radius", edited([](Initial& i, Merges&) { i[1].radius = 1e300; })},
+        {"a merge larger than its parts allow",
+         edited([](Initial&, Merges& m) { m[0].result.radius *= 1e6; })},
+        {"a merge smaller than its larger part",
+         edited([](Initial&, Merges& m) { m[0].result.radius = 0; })},
+        {"a merge far away", edited([](Initial&, Merges& m) { m[2].result.centre.y = -1e200; })},
+        {"an infinite merge distance",
+         edited([](Initial&, Merges& m) { m[1].distance = HUGE_VAL; })},
+    };
+    for (const auto& [what, t] : bad) {
+        auto check = CheckSphereTreePlausible(t, e.mesh, "entry.bin");
+        ASSERT_FALSE(check.ok()) << what;
+        EXPECT_NE(check.error().Message().find("entry.bin"), std::string::npos) << what;
+        const std::string bytes = FormatSphereCache(t, e.key, "m");
+        ASSERT_TRUE(ParseSphereCache(bytes, e.key, "e").ok()) << what;  // well formed
+        e.ExpectRebuilt(bytes, *good, what);
+    }
+}
+
+// Trees the real generator makes pass the plausibility bounds (with and without the protrusion
+// filter, which lets larger initial spheres through, and with every area estimator).
+TEST(SphereCache, GeneratedTreesArePlausible) {
+    const std::vector<std::pair<std::string, TriangleMesh>> meshes{
+        {"cube", Cube(1)}, {"uv sphere", UvSphere(10, 20)}, {"long box", Box({8, 1, 0.5f})}};
+    for (const auto& [name, mesh] : meshes) {
+        for (AreaEstimator area : {AreaEstimator::Min, AreaEstimator::Sum, AreaEstimator::Union,
+                                   AreaEstimator::Hull, AreaEstimator::Fit, AreaEstimator::Exact}) {
+            for (double protrusion : {0.15, -1.0}) {
+                SphereGenParams p;
+                p.nSamples = 400;
+                p.area = area;
+                p.protrusion = protrusion;
+                auto tree = GenerateSphereTree(mesh, p);
+                if (!tree.ok()) SPHOCC_SKIP_OR_FAIL() << tree.error().Message();
+                ASSERT_GT(tree->InitialCount(), 1u) << name;
+                auto check = CheckSphereTreePlausible(*tree, mesh, name);
+                EXPECT_TRUE(check.ok())
+                    << check.error().Message() << " (" << int(area) << ", " << protrusion << ")";
+            }
+        }
+    }
+}
+
+// The cache folder keeps to its size bound by removing the least recently used entries (oldest
+// modification time; a hit touches its entry), never the one just written nor other files.
+TEST(SphereCache, SizeBoundRemovesTheLeastRecentlyUsedEntries) {
+    TempDir dir("lru");
+    const auto now = fs::file_time_type::clock::now();
+    auto entry = [&](const std::string& name, int ageS) {
+        ASSERT_TRUE(WriteFileAtomic(dir.Path() / name, std::string(1000, 'x')).ok());
+        fs::last_write_time(dir.Path() / name, now - std::chrono::seconds(ageS));
+    };
+    entry("spheres-a.bin", 50);
+    entry("spheres-a-f.factor", 40);
+    entry("spheres-b.bin", 30);
+    entry("spheres-c.bin", 20);
+    entry("spheres-d.bin", 60);  // the oldest, but just written: kept
+    entry("notes.txt", 100);     // not an entry: neither counted nor removed
+    TrimSphereCache(dir.Path(), 3500, dir.Path() / "spheres-d.bin");
+    std::vector<std::string> left;
+    for (const auto& e : fs::directory_iterator(dir.Path())) {
+        left.push_back(e.path().filename().string());
+    }
+    std::sort(left.begin(), left.end());
+    EXPECT_EQ(left, (std::vector<std::string>{"notes.txt", "spheres-b.bin", "spheres-c.bin",
+                                              "spheres-d.bin"}));
+    TrimSphereCache(dir.Path(), 3000);  // within the bound: nothing removed
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir.Path()), fs::directory_iterator()), 4);
+    TrimSphereCache(dir.Path(), 0);
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir.Path()), fs::directory_iterator()), 1);
+}
+
+TEST(SphereCache, AHitMakesTheEntryMostRecentlyUsed) {
+    TreeEntry e("touch");
+    ASSERT_TRUE(e.tree.ok());
+    const auto old = fs::file_time_type::clock::now() - std::chrono::hours(24);
+    fs::last_write_time(e.file, old);
+    bool hit = false;
+    ASSERT_TRUE(CachedSphereTree(e.mesh, {}, e.dir.Path(), FakeGenerator{&e.calls}, &hit).ok());
+    EXPECT_TRUE(hit);
+    EXPECT_GT(fs::last_write_time(e.file), old + std::chrono::hours(23));
+}
+
+// The bound from $SPHOCC_CACHE_MAX: bytes or K/M/G; 0 keeps nothing; garbage falls back.
+TEST(SphereCache, SizeBoundFromTheEnvironment) {
+    unsetenv("SPHOCC_CACHE_MAX");
+    EXPECT_EQ(SphereCacheMaxBytes(), kDefaultSphereCacheMaxBytes);
+    const std::vector<std::pair<const char*, uint64_t>> values{
+        {"12345", 12345},
+        {"0", 0},
+        {"4K", 4096},
+        {"3M", 3u << 20},
+        {"2G", 2ull << 30},
+        {"", kDefaultSphereCacheMaxBytes},
+        {"1.5G", kDefaultSphereCacheMaxBytes},
+        {"-1", kDefaultSphereCacheMaxBytes},
+        {"12T", kDefaultSphereCacheMaxBytes},
+        {"99999999999999G", kDefaultSphereCacheMaxBytes},
+    };
+    for (const auto& [text, bytes] : values) {
+        setenv("SPHOCC_CACHE_MAX", text, 1);
+        EXPECT_EQ(SphereCacheMaxBytes(), bytes) << text;
+    }
+    // A bound smaller than an entry: the tree is still returned, nothing is written.
+    TempDir dir("bound0");
+    setenv("SPHOCC_CACHE_MAX", "0", 1);
+    TriangleMesh mesh = UvSphere(8, 16);
+    int calls = 0;
+    ASSERT_TRUE(CachedSphereTree(mesh, {}, dir.Path(), FakeGenerator{&calls}, nullptr).ok());
+    EXPECT_TRUE(fs::is_empty(dir.Path()));
+    // Room for exactly one tree: a second mesh's entry replaces the first.
+    unsetenv("SPHOCC_CACHE_MAX");
+    ASSERT_TRUE(CachedSphereTree(mesh, {}, dir.Path(), FakeGenerator{&calls}, nullptr).ok());
+    const uint64_t one = fs::file_size(SphereCachePath(dir.Path(), SphereCacheKey(mesh, {})));
+    setenv("SPHOCC_CACHE_MAX", std::to_string(one + one / 2).c_str(), 1);
+    TriangleMesh other = UvSphere(8, 17);
+    ASSERT_TRUE(CachedSphereTree(other, {}, dir.Path(), FakeGenerator{&calls}, nullptr).ok());
+    EXPECT_FALSE(fs::exists(SphereCachePath(dir.Path(), SphereCacheKey(mesh, {}))));
+    EXPECT_TRUE(fs::exists(SphereCachePath(dir.Path(), SphereCacheKey(other, {}))));
+    unsetenv("SPHOCC_CACHE_MAX");
+}
+
+// Only the cache folder itself is ever created: not a requested folder's parents, not a missing
+// $XDG_CACHE_HOME or $HOME. $SPHOCC_CACHE_DIR comes after an explicit folder, before the rest.
+TEST(SphereCache, NeverCreatesFoldersAboveTheCache) {
+    TempDir dir("parents");
+    EXPECT_EQ(ResolveSphereCacheDir(dir.Path() / "a" / "b", {}), fs::path());
+    EXPECT_FALSE(fs::exists(dir.Path() / "a"));
+
+    // The user's cache folders, pointed into the test's folder (and restored at the end).
+    const std::string home = std::getenv("HOME") ? std::getenv("HOME") : "";
+    const char* xdgWas = std::getenv("XDG_CACHE_HOME");
+    const std::string xdg = xdgWas ? xdgWas : "";
+    unsetenv("SPHOCC_CACHE_DIR");
+    setenv("XDG_CACHE_HOME", (dir.Path() / "xdg").c_str(), 1);
+    setenv("HOME", (dir.Path() / "home").c_str(), 1);
+    EXPECT_EQ(ResolveSphereCacheDir({}, dir.Path() / "missing" / "scene.json"), fs::path());
+    EXPECT_FALSE(fs::exists(dir.Path() / "missing"));
+    EXPECT_EQ(ResolveSphereCacheDir({}, {}), fs::path());
+    EXPECT_FALSE(fs::exists(dir.Path() / "xdg"));
+    EXPECT_FALSE(fs::exists(dir.Path() / "home"));
+    // An existing $HOME gets ~/.cache/sphocc; an existing $XDG_CACHE_HOME its sphocc folder.
+    fs::create_directories(dir.Path() / "home");
+    EXPECT_EQ(ResolveSphereCacheDir({}, {}), dir.Path() / "home" / ".cache" / "sphocc");
+    fs::create_directories(dir.Path() / "xdg");
+    EXPECT_EQ(ResolveSphereCacheDir({}, {}), dir.Path() / "xdg" / "sphocc");
+    // $SPHOCC_CACHE_DIR: before the scene's folder and the user cache; its parent must exist.
+    setenv("SPHOCC_CACHE_DIR", (dir.Path() / "env").c_str(), 1);
+    EXPECT_EQ(ResolveSphereCacheDir({}, dir.Path() / "scene.json"), dir.Path() / "env");
+    EXPECT_EQ(ResolveSphereCacheDir(dir.Path() / "mine", {}), dir.Path() / "mine");
+    setenv("SPHOCC_CACHE_DIR", (dir.Path() / "no" / "env").c_str(), 1);
+    EXPECT_EQ(ResolveSphereCacheDir({}, {}), fs::path());
+    EXPECT_FALSE(fs::exists(dir.Path() / "no"));
+    unsetenv("SPHOCC_CACHE_DIR");
+    setenv("HOME", home.c_str(), 1);
+    if (xdgWas) {
+        setenv("XDG_CACHE_HOME", xdg.c_str(), 1);
+    } else {
+        unsetenv("XDG_CACHE_HOME");
     }
 }
 
@@ -321,6 +526,12 @@ TEST(RadiusFactorCache, CorruptOrStaleEntriesAreRecomputed) {
         {"zero factor", FormatCalibrationCache(0.0, key)},
         {"infinite factor", FormatCalibrationCache(HUGE_VAL, key)},
         {"NaN factor", FormatCalibrationCache(std::nan(""), key)},
+        // Well formed, but no factor the calibration can give (1e300 would break every later
+        // render of the scene): CheckRadiusFactorPlausible.
+        {"factor 1e300", FormatCalibrationCache(1e300, key)},
+        {"factor 1e6", FormatCalibrationCache(1e6, key)},
+        {"factor 1e-6", FormatCalibrationCache(1e-6, key)},
+        {"factor 5e-324", FormatCalibrationCache(5e-324, key)},
         {"too large", std::string(5000, 'x')},
     };
     for (const auto& [what, bytes] : bad) {
@@ -335,6 +546,45 @@ TEST(RadiusFactorCache, CorruptOrStaleEntriesAreRecomputed) {
         auto now = ReadFile(file);  // overwritten with a good entry
         ASSERT_TRUE(now.ok());
         EXPECT_EQ(*now, *good) << what;
+    }
+}
+
+// A factor the calibration cannot give for the cut is refused naming the entry (and such
+// entries are recomputed: CorruptOrStaleEntriesAreRecomputed); exactly 1 always passes.
+TEST(RadiusFactorCache, ImplausibleFactorsAreRefused) {
+    CalibrationCase c;
+    for (double f : {1e300, 1e6, 1e-6, 1e-300, 5e-324}) {
+        auto check = CheckRadiusFactorPlausible(f, c.mesh, c.params, c.cut, "x.factor");
+        ASSERT_FALSE(check.ok()) << f;
+        EXPECT_NE(check.error().Message().find("x.factor"), std::string::npos);
+        EXPECT_NE(check.error().Message().find("outside"), std::string::npos);
+    }
+    EXPECT_TRUE(CheckRadiusFactorPlausible(1.0, c.mesh, c.params, c.cut, "e").ok());
+}
+
+// The factors RadiusFactor gives are within the bounds: meshes of several shapes, cuts of one to
+// many spheres (few spheres need the largest factors), spheres placed well and badly.
+TEST(RadiusFactorCache, ComputedFactorsArePlausible) {
+    const std::vector<TriangleMesh> meshes{UvSphere(8, 16), Cube(1), Box({10, 0.5f, 0.5f})};
+    int calls = 0;
+    for (size_t m = 0; m < meshes.size(); ++m) {
+        SphereGenParams params;
+        params.calibrationLines = 20000;
+        auto tree = FakeGenerator{&calls}(meshes[m], params);
+        ASSERT_TRUE(tree.ok());
+        auto meter = GssaMeter::Build(meshes[m], params.calibrationLines,
+                                      HashCombine(params.seed, 0xca1ull));
+        ASSERT_TRUE(meter.ok()) << meter.error().Message();
+        for (size_t n : {size_t(1), size_t(2), size_t(5), tree->InitialCount()}) {
+            for (float shrink : {1.0f, 0.01f, 20.0f}) {
+                std::vector<Sphere> cut = tree->Cut(n);
+                for (Sphere& s : cut) s.radius *= shrink;
+                const double f = RadiusFactor(meter->Lines(), cut, meter->MeshProbability());
+                auto check = CheckRadiusFactorPlausible(f, meshes[m], params, cut, "e");
+                EXPECT_TRUE(check.ok()) << "mesh " << m << ", " << n << " spheres x " << shrink
+                                        << ": " << check.error().Message();
+            }
+        }
     }
 }
 
@@ -382,7 +632,7 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
     few.nSamples = 200;
     auto gen = GenerateSphereTree(probe, few);
     if (!gen.ok() && gen.error().Message().find("cannot generate") != std::string::npos) {
-        GTEST_SKIP() << gen.error().Message();
+        SPHOCC_SKIP_OR_FAIL() << gen.error().Message();
     }
     TempDir dir("e2e");
     Scene scene;

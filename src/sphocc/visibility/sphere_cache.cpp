@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The sphere-set cache: keys, file layout, validation and the load-or-generate policy.
+#include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <system_error>
 
@@ -73,11 +76,51 @@ std::string TreeChecksum(const MergeTree& tree) {
     return h.Hex();
 }
 
-bool Writable(const fs::path& dir) {
+// Whether `dir` is (or can be made) a writable folder, creating at most its last `levels`
+// components: the cache never creates a folder above its own (no $HOME or $XDG_CACHE_HOME that
+// does not exist, no parents of a requested folder).
+bool Writable(const fs::path& dir, int levels = 1) {
     std::error_code ec;
+    fs::path existing = dir;
+    for (int missing = 0; !fs::is_directory(existing, ec); ++missing) {
+        if (missing == levels || existing.parent_path() == existing || existing.empty()) {
+            return false;
+        }
+        existing = existing.parent_path();
+    }
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir, ec)) return false;
     return bool(CheckWritable(dir / "probe"));
+}
+
+// A cache entry's file (the trees' .bin and the factors' .factor files), for the size bound.
+bool IsCacheEntry(const fs::path& file) {
+    const std::string name = file.filename().string(), ext = file.extension().string();
+    return name.rfind("spheres-", 0) == 0 && (ext == ".bin" || ext == ".factor");
+}
+
+// Writes an entry and keeps the folder within SphereCacheMaxBytes(): an entry larger than the
+// bound is not written at all.
+void StoreEntry(const fs::path& file, const std::string& bytes, const char* what) {
+    const uint64_t maxBytes = SphereCacheMaxBytes();
+    if (bytes.size() > maxBytes) {
+        LogVerbose("not caching %s: %zu bytes, more than the cache's %llu-byte bound", what,
+                   bytes.size(), (unsigned long long)maxBytes);
+        return;
+    }
+    Status st = WriteFileAtomic(file, bytes);
+    if (!st) {
+        LogWarning("cannot cache %s: %s", what, st.error().Message().c_str());
+        return;
+    }
+    TrimSphereCache(file.parent_path(), maxBytes, file);
+}
+
+// A hit makes its entry the most recently used one (the modification time, which TrimSphereCache
+// orders by; access times are not kept on many file systems).
+void Touch(const fs::path& file) {
+    std::error_code ec;
+    fs::last_write_time(file, fs::file_time_type::clock::now(), ec);
 }
 
 }  // namespace
@@ -104,6 +147,9 @@ std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& para
 
 fs::path ResolveSphereCacheDir(const fs::path& requested, const fs::path& sceneFile) {
     if (!requested.empty()) return Writable(requested) ? requested : fs::path();
+    if (const char* env = std::getenv("SPHOCC_CACHE_DIR"); env && *env) {
+        return Writable(env) ? fs::path(env) : fs::path();
+    }
     if (!sceneFile.empty()) {
         fs::path dir = sceneFile.parent_path();
         if (dir.empty()) dir = ".";
@@ -116,9 +162,74 @@ fs::path ResolveSphereCacheDir(const fs::path& requested, const fs::path& sceneF
     }
     if (const char* home = std::getenv("HOME"); home && *home) {
         fs::path dir = fs::path(home) / ".cache" / "sphocc";
-        if (Writable(dir)) return dir;
+        if (Writable(dir, 2)) return dir;
     }
     return {};
+}
+
+uint64_t SphereCacheMaxBytes() {
+    const char* env = std::getenv("SPHOCC_CACHE_MAX");
+    if (!env || !*env) return kDefaultSphereCacheMaxBytes;
+    const std::string_view text(env);
+    uint64_t n = 0;
+    auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+    int shift = 0;
+    if (ec == std::errc() && p + 1 == text.data() + text.size()) {
+        shift = *p == 'K' ? 10 : *p == 'M' ? 20 : *p == 'G' ? 30 : -1;
+    } else if (ec != std::errc() || p != text.data() + text.size()) {
+        shift = -1;
+    }
+    if (shift < 0 || n > (UINT64_MAX >> shift)) {
+        static bool warned = false;
+        if (!warned) {
+            LogWarning(
+                "SPHOCC_CACHE_MAX: expected bytes, or a number with K, M or G, got '%s'; "
+                "using %llu bytes",
+                EscapeControl(std::string(text.substr(0, 40))).c_str(),
+                (unsigned long long)kDefaultSphereCacheMaxBytes);
+            warned = true;
+        }
+        return kDefaultSphereCacheMaxBytes;
+    }
+    return n << shift;
+}
+
+void TrimSphereCache(const fs::path& dir, uint64_t maxBytes, const fs::path& keep) {
+    struct Entry {
+        fs::file_time_type used;
+        std::string name;
+        uint64_t bytes;
+    };
+    std::vector<Entry> entries;
+    uint64_t total = 0;
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        std::error_code fec;
+        if (!IsCacheEntry(it->path()) || !it->is_regular_file(fec)) continue;
+        const uint64_t bytes = it->file_size(fec);
+        if (fec) continue;
+        const fs::file_time_type used = it->last_write_time(fec);
+        if (fec) continue;
+        entries.push_back({used, it->path().filename().string(), bytes});
+        total += bytes;
+    }
+    if (total <= maxBytes) return;
+    // Least recently used first; ties by name, so the order does not depend on the folder's.
+    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+        return a.used != b.used ? a.used < b.used : a.name < b.name;
+    });
+    size_t removed = 0;
+    for (const Entry& e : entries) {
+        if (total <= maxBytes) break;
+        if (!keep.empty() && e.name == keep.filename().string()) continue;
+        std::error_code rec;
+        if (fs::remove(dir / e.name, rec) || !fs::exists(dir / e.name, rec)) {
+            total -= e.bytes;  // removed here, or by another process meanwhile
+            ++removed;
+        }
+    }
+    LogVerbose("sphere cache %s: removed %zu least recently used entries (bound %llu bytes)",
+               dir.string().c_str(), removed, (unsigned long long)maxBytes);
 }
 
 fs::path SphereCachePath(const fs::path& dir, const std::string& key) {
@@ -249,6 +360,85 @@ Result<MergeTree> ParseSphereCache(const std::string& bytes, const std::string& 
     return tree;
 }
 
+// The bounds follow from how GenerateSpheres builds the tree (src/sphocc/spheres/generate.cpp,
+// estimators.cpp): an initial sphere passes through four surface samples and its centre lies in
+// the mesh's bounding box (the "outside box" filter), so its radius is at most the box's
+// diagonal; a merge's centre is a weighted mean of its two children's (inside the box too), and
+// its radius lies between the larger child's radius and the two radii plus their centres'
+// distance (every area estimator is at most that of the spheres' enclosing sphere). A relative
+// slack of 1% of the diagonal covers rounding.
+Status CheckSphereTreePlausible(const MergeTree& tree, const TriangleMesh& mesh,
+                                const std::string& where) {
+    const Bounds3f b = mesh.Bounds();
+    const Vec3d lower(b.lower), upper(b.upper);
+    const double diagonal = Length(upper - lower), slack = 0.01 * diagonal + 1e-30;
+    auto inBox = [&](const Vec3d& c) {
+        return c.x >= lower.x - slack && c.y >= lower.y - slack && c.z >= lower.z - slack &&
+               c.x <= upper.x + slack && c.y <= upper.y + slack && c.z <= upper.z + slack;
+    };
+    const auto initial = tree.Initial();
+    for (size_t i = 0; i < initial.size(); ++i) {
+        if (!inBox(initial[i].centre) || !(initial[i].radius <= diagonal + slack)) {
+            return MakeError(where, "initial sphere " + std::to_string(i) +
+                                        " lies beyond what the mesh's bounds allow");
+        }
+    }
+    const auto merges = tree.Merges();
+    auto sphere = [&](uint32_t id) -> const SphereD& {
+        return id < initial.size() ? initial[id] : merges[id - initial.size()].result;
+    };
+    for (size_t k = 0; k < merges.size(); ++k) {
+        const MergeTree::Merge& m = merges[k];
+        const SphereD &a = sphere(m.a), &c = sphere(m.b), &r = m.result;
+        const double big = std::max(a.radius, c.radius);
+        const double most = a.radius + c.radius + Length(a.centre - c.centre);
+        if (!inBox(r.centre) || !(r.radius >= big * (1 - 1e-9)) ||
+            !(r.radius <= most * (1 + 1e-9) + slack) || !std::isfinite(m.distance)) {
+            return MakeError(
+                where, "merges[" + std::to_string(k) + "]: a sphere its two parts cannot give");
+        }
+    }
+    return {};
+}
+
+// RadiusFactor's range (src/sphocc/spheres/gssa.cpp): 1 (too few mesh hits to calibrate), or the
+// k-th smallest per-line scale min_j dist(line, c_j) / r_j over lines whose ends lie on the
+// sphere of EnclosingBall(mesh) (centre O, radius R), with k >= kMinCalibrationHits.
+// Above: every point of such a line is within |c_j - O| + R of c_j, so no scale exceeds
+// min_j (|c_j - O| + R) / r_j. Below: the lines are isotropic chords of the ball, and a chord
+// meets a sphere of radius rho with probability at most rho^2 / R^2 (the ratio of their surface
+// areas), so at scale s the expected number of hits is at most n s^2 sum_j r_j^2 / R^2; at half
+// the scale where that equals kMinCalibrationHits it is a quarter of it, and kMinCalibrationHits
+// hits there are beyond any real chance. Float rounding of the lines is covered by 0.1%.
+Status CheckRadiusFactorPlausible(double factor, const TriangleMesh& mesh,
+                                  const SphereGenParams& params, std::span<const Sphere> cut,
+                                  const std::string& where) {
+    if (factor == 1.0) return {};
+    Vec3d centre;
+    double radius = 0;
+    EnclosingBall(mesh, &centre, &radius);
+    double highest = std::numeric_limits<double>::infinity(), sumR2 = 0;
+    for (const Sphere& s : cut) {
+        if (!(s.radius > 0)) continue;
+        const double r = s.radius;
+        highest = std::min(highest, (Length(Vec3d(s.centre) - centre) + radius) / r);
+        sumR2 += r * r;
+    }
+    highest *= 1.001;
+    const double lowest =
+        0.5 * radius *
+        std::sqrt(double(kMinCalibrationHits) / (double(params.calibrationLines) * sumR2));
+    if (!(factor >= lowest && factor <= highest)) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+                      "radius factor %.17g is outside [%.6g, %.6g], the range the calibration "
+                      "can give for this cut",
+                      factor, lowest, highest);
+        return MakeError(where, buf);
+    }
+    return {};
+}
+
 Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenParams& params,
                                    const fs::path& dir, const SphereGenerator& generate, bool* hit,
                                    std::string* keyOut) {
@@ -264,6 +454,13 @@ Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenPara
             Result<MergeTree> tree = text ? ParseSphereCache(*text, key, file.string())
                                           : Result<MergeTree>(text.error());
             if (tree) {
+                if (Status plausible = CheckSphereTreePlausible(*tree, mesh, file.string());
+                    !plausible) {
+                    tree = plausible.error();
+                }
+            }
+            if (tree) {
+                Touch(file);
                 if (hit) *hit = true;
                 LogVerbose("sphere cache hit: %s", file.string().c_str());
                 return tree;
@@ -273,10 +470,7 @@ Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenPara
         }
     }
     SPHOCC_TRY(MergeTree tree, generate(mesh, params));
-    if (!file.empty()) {
-        Status st = WriteFileAtomic(file, FormatSphereCache(tree, key, mesh.name));
-        if (!st) LogWarning("cannot cache spheres: %s", st.error().Message().c_str());
-    }
+    if (!file.empty()) StoreEntry(file, FormatSphereCache(tree, key, mesh.name), "spheres");
     return tree;
 }
 
@@ -384,6 +578,14 @@ Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
             Result<double> factor = text ? ParseCalibrationCache(*text, key, file.string())
                                          : Result<double>(text.error());
             if (factor) {
+                if (Status plausible =
+                        CheckRadiusFactorPlausible(*factor, mesh, params, spheres, file.string());
+                    !plausible) {
+                    factor = plausible.error();
+                }
+            }
+            if (factor) {
+                Touch(file);
                 ScaleRadii(spheres, *factor);
                 if (source) *source = CalibrationSource::Cached;
                 LogVerbose("radius factor cache hit: %s", file.string().c_str());
@@ -399,10 +601,7 @@ Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
     const double factor = RadiusFactor(meter.Lines(), spheres, meter.MeshProbability());
     ScaleRadii(spheres, factor);
     if (source) *source = CalibrationSource::Computed;
-    if (!file.empty()) {
-        Status st = WriteFileAtomic(file, FormatCalibrationCache(factor, key));
-        if (!st) LogWarning("cannot cache the radius factor: %s", st.error().Message().c_str());
-    }
+    if (!file.empty()) StoreEntry(file, FormatCalibrationCache(factor, key), "the radius factor");
     return {};
 }
 

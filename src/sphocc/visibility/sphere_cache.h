@@ -31,11 +31,26 @@ inline constexpr const char* kSphereCacheFormat = "sphocc-sphere-cache";
 // kSphereCacheVersion and kSphereFormatVersion.
 std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params);
 
-// The cache directory to use: `requested` when not empty; else <dir of sceneFile>/.sphocc-cache
-// when sceneFile is not empty and that folder can be created and written; else
-// $XDG_CACHE_HOME/sphocc, else $HOME/.cache/sphocc. Empty when none is writable.
+// The cache directory to use: `requested` when not empty; else $SPHOCC_CACHE_DIR when set; else
+// <dir of sceneFile>/.sphocc-cache when sceneFile is not empty and that folder can be created and
+// written; else $XDG_CACHE_HOME/sphocc, else $HOME/.cache/sphocc. Empty when none is writable.
+// Only the cache folder itself is created (and ~/.cache under an existing $HOME): never a
+// requested folder's parents, $XDG_CACHE_HOME or $HOME.
 std::filesystem::path ResolveSphereCacheDir(const std::filesystem::path& requested,
                                             const std::filesystem::path& sceneFile);
+
+// The bound on a cache folder's entries (trees and radius factors together), 1 GiB unless
+// $SPHOCC_CACHE_MAX gives another: bytes, or a number with a K, M or G suffix (binary units);
+// 0 keeps nothing. A malformed value logs a warning (once) and the default holds.
+inline constexpr uint64_t kDefaultSphereCacheMaxBytes = uint64_t(1) << 30;
+uint64_t SphereCacheMaxBytes();
+
+// Removes the least recently used entries of `dir` (spheres-*.bin and spheres-*.factor, oldest
+// modification time first: a hit touches its entry) until they hold at most maxBytes; `keep` (the
+// entry just written) is never removed. Every write of an entry calls it with
+// SphereCacheMaxBytes(); an entry larger than the bound is not written.
+void TrimSphereCache(const std::filesystem::path& dir, uint64_t maxBytes,
+                     const std::filesystem::path& keep = {});
 
 // The cache entry's file name for a key: <dir>/spheres-<key>.bin.
 std::filesystem::path SphereCachePath(const std::filesystem::path& dir, const std::string& key);
@@ -49,13 +64,22 @@ std::string FormatSphereCache(const MergeTree& tree, const std::string& key,
 Result<MergeTree> ParseSphereCache(const std::string& text, const std::string& key,
                                    const std::string& where);
 
+// Whether a well-formed tree entry is one the generator can have made for `mesh` (bounds derived
+// in sphere_cache.cpp: initial centres in the mesh's bounding box, radii up to its diagonal,
+// merges between the larger part's radius and the parts' radii plus their distance). A tree that
+// fails is treated as a bad entry: regenerated and overwritten.
+Status CheckSphereTreePlausible(const MergeTree& tree, const TriangleMesh& mesh,
+                                const std::string& where);
+
 using SphereGenerator =
     std::function<Result<MergeTree>(const TriangleMesh& mesh, const SphereGenParams& params)>;
 
 // The merge tree for (mesh, params): read from `dir` when a valid entry exists (*hit = true),
 // else made by `generate` and written there atomically (*hit = false). A stale or corrupt entry
-// logs a warning and is regenerated and overwritten. An empty `dir` disables the cache; a failed
-// write logs a warning and still returns the tree. Errors are the generator's.
+// logs a warning and is regenerated and overwritten, as is one that fails
+// CheckSphereTreePlausible. A hit touches the entry; a write trims the folder to
+// SphereCacheMaxBytes() (TrimSphereCache). An empty `dir` disables the cache; a failed write
+// logs a warning and still returns the tree. Errors are the generator's.
 // *key receives SphereCacheKey(mesh, params) when not null.
 Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenParams& params,
                                    const std::filesystem::path& dir,
@@ -87,6 +111,14 @@ std::string FormatCalibrationCache(double factor, const std::string& key);
 Result<double> ParseCalibrationCache(const std::string& text, const std::string& key,
                                      const std::string& where);
 
+// Whether `factor` is one RadiusFactor can give for `cut` (not yet scaled) of mesh's tree with
+// params.calibrationLines lines: exactly 1, or within bounds derived in sphere_cache.cpp from the
+// lines' ball and the cut's spheres. A cached factor outside them (say 1e300, which would break
+// every later render) is treated as a bad entry: recomputed and overwritten.
+Status CheckRadiusFactorPlausible(double factor, const TriangleMesh& mesh,
+                                  const SphereGenParams& params, std::span<const Sphere> cut,
+                                  const std::string& where);
+
 // Where a cut's radius factor came from.
 enum class CalibrationSource {
     None,      // not calibrated (params.calibrate off, or an empty cut)
@@ -99,8 +131,9 @@ enum class CalibrationSource {
 // tree of mesh) by the factor that matches the mesh's hit probability on the same random lines
 // GenerateSpheres uses. With a cache directory `dir`, the factor is read from
 // CalibrationCachePath when a valid entry exists, else computed and written there atomically; a
-// stale or corrupt entry logs a warning and is recomputed and overwritten; a failed write logs a
-// warning. A cached factor is the computed double bit for bit,
+// stale or corrupt entry, or a factor that fails CheckRadiusFactorPlausible, logs a warning and
+// is recomputed and overwritten; a failed write logs a warning. A cached factor is the computed
+// double bit for bit,
 // so the spheres are the same either way. treeKey: SphereCacheKey(mesh, params), computed here
 // when empty. Errors: the line meter's.
 Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
