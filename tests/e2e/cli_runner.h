@@ -181,6 +181,25 @@ inline std::vector<std::string> FilesUnder(const std::filesystem::path& dir) {
     return files;
 }
 
+// While process `pid` runs, watches `dir` and sends `sig` the moment a file whose name contains
+// ".tmp" (an output's temporary) appears there. Returns whether the signal was sent; false when
+// the process ended first (it is left unreaped for RunCli).
+inline bool SignalWhenTemporaryAppears(pid_t pid, const std::filesystem::path& dir, int sig) {
+    for (;;) {
+        for (const auto& f : FilesUnder(dir)) {
+            if (f.find(".tmp") != std::string::npos) {
+                kill(pid, sig);
+                return true;
+            }
+        }
+        siginfo_t info{};
+        if (waitid(P_PID, pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid) {
+            return false;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+}
+
 // A clean failure message: the last line is "sphocc: error: ...", and no other line is an error
 // (warnings and informational lines about work done before the failure may precede it).
 inline bool IsOneErrorLine(const std::string& err) {

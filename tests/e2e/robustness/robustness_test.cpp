@@ -116,21 +116,7 @@ TEST(NothingLost, SignalDuringWriteRemovesTemporary) {
                           {"render", (dir / "scene.json").string(), "-o",
                            (out / "img.exr").string(), "--threads", "2"},
                           dir / "logs", 120, [&](pid_t pid) {
-                              for (;;) {
-                                  for (const auto& f : FilesUnder(out)) {
-                                      if (f.find(".tmp") != std::string::npos) {
-                                          kill(pid, SIGTERM);
-                                          caught = true;
-                                          return;
-                                      }
-                                  }
-                                  siginfo_t info{};
-                                  if (waitid(P_PID, pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
-                                      info.si_pid == pid) {
-                                      return;  // finished before a temporary was seen
-                                  }
-                                  std::this_thread::sleep_for(std::chrono::microseconds(200));
-                              }
+                              caught = SignalWhenTemporaryAppears(pid, out, SIGTERM);
                           });
         SCOPED_TRACE(Describe(r));
         ASSERT_FALSE(r.timedOut);

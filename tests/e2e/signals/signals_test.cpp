@@ -9,7 +9,6 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <string>
-#include <sys/wait.h>
 #include <thread>
 
 #include "../cli_runner.h"
@@ -53,21 +52,7 @@ TEST_P(Signals, DuringWriteRemoveTheTemporary) {
                           {"render", (dir / "big.json").string(), "-o",
                            (dir / "out/img.exr").string(), "--threads", "2"},
                           dir / "logs", 120, [&](pid_t pid) {
-                              for (;;) {
-                                  for (const auto& f : FilesUnder(dir / "out")) {
-                                      if (f.find(".tmp") != std::string::npos) {
-                                          kill(pid, sig);
-                                          caught = true;
-                                          return;
-                                      }
-                                  }
-                                  siginfo_t info{};
-                                  if (waitid(P_PID, pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
-                                      info.si_pid == pid) {
-                                      return;  // finished before a temporary was seen: try again
-                                  }
-                                  std::this_thread::sleep_for(std::chrono::microseconds(200));
-                              }
+                              caught = SignalWhenTemporaryAppears(pid, dir / "out", sig);
                           });
         SCOPED_TRACE(Describe(r));
         ASSERT_FALSE(r.timedOut) << "did not stop after SIG" << sigabbrev_np(sig);
