@@ -4,7 +4,9 @@
 # the CMake declarations and docs/architecture.md, and every path and link the docs and comments
 # name, and the flags docs/cli.md documents. Each also has a self-test that plants faults in a
 # temporary copy (or a flagless docs/cli.md) and expects them found.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+    return()  # only with SPHOCC_ALLOW_TEST_SKIPS (tests/CMakeLists.txt)
+endif()
 foreach(check layering docs)
     add_test(NAME architecture_${check}
         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_${check}.py

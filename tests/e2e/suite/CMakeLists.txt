@@ -13,25 +13,23 @@
 #
 # e2e_suite_quick runs `suite.py --quick` (two scenes, tiny images, one thread; a few seconds of
 # CPU): every scene writer, render, comparison and the table.
-find_package(Python3 COMPONENTS Interpreter QUIET)
-if(Python3_Interpreter_FOUND)
-    add_test(NAME e2e_suite_headline
-             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
-                     --sphocc $<TARGET_FILE:sphocc> --scenes floor-knot --size 64 --photons 100
-                     --light-samples 16 --threads 1 --repeat 1 --out none
-                     --max-relmse 0.01 --min-ssim 0.98)
-    add_test(NAME e2e_suite_headline_can_fail
-             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
-                     --sphocc $<TARGET_FILE:sphocc> --scenes floor-knot --size 64 --photons 100
-                     --light-samples 16 --threads 1 --repeat 1 --out none
-                     --max-relmse 0.01 --min-ssim 0.98 --policies none)
-    set_tests_properties(e2e_suite_headline_can_fail PROPERTIES
-                         PASS_REGULAR_EXPRESSION "FAILED: floor-knot \\(none\\): relMSE")
-    add_test(NAME e2e_suite_quick
-             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
-                     --sphocc $<TARGET_FILE:sphocc> --quick)
-    set_tests_properties(e2e_suite_headline e2e_suite_headline_can_fail e2e_suite_quick PROPERTIES
-                         TIMEOUT 300 LABELS "e2e;suite;smoke")
-else()
-    message(WARNING "tests/e2e/suite: no Python 3 interpreter; scene suite tests skipped")
+if(NOT Python3_Interpreter_FOUND)
+    return()  # only with SPHOCC_ALLOW_TEST_SKIPS (tests/CMakeLists.txt)
 endif()
+add_test(NAME e2e_suite_headline
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
+                 --sphocc $<TARGET_FILE:sphocc> --scenes floor-knot --size 64 --photons 100
+                 --light-samples 16 --threads 1 --repeat 1 --out none
+                 --max-relmse 0.01 --min-ssim 0.98)
+add_test(NAME e2e_suite_headline_can_fail
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
+                 --sphocc $<TARGET_FILE:sphocc> --scenes floor-knot --size 64 --photons 100
+                 --light-samples 16 --threads 1 --repeat 1 --out none
+                 --max-relmse 0.01 --min-ssim 0.98 --policies none)
+set_tests_properties(e2e_suite_headline_can_fail PROPERTIES
+                     PASS_REGULAR_EXPRESSION "FAILED: floor-knot \\(none\\): relMSE")
+add_test(NAME e2e_suite_quick
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
+                 --sphocc $<TARGET_FILE:sphocc> --quick)
+set_tests_properties(e2e_suite_headline e2e_suite_headline_can_fail e2e_suite_quick PROPERTIES
+                     TIMEOUT 300 LABELS "e2e;suite;smoke")
