@@ -163,8 +163,9 @@ const CommandRegistrar kRegisterRender(
                        "Sphere count of every object with occluder \"spheres\" (0 = no sphere "
                        "shadows)")
             ->check(CLI::Range(0, int(kMaxSpheresPerObject)));
-        sub.add_option("--self-shadow", a->selfShadow,
-                       "none | exclude | exact | double-radius (paper 4.2; default exact)");
+        sub.add_option(
+            "--self-shadow", a->selfShadow,
+            "none | exclude | exact | double-radius | map (paper 4.2 and beyond; default map)");
         sub.add_option("--occluder-search", a->search, "linear | tree | auto")
             ->capture_default_str();
         sub.add_flag("--soft", a->soft, "Soft occlusion at the cone's edge (docs/visibility.md)");

@@ -127,12 +127,14 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     v["spheres_per_object"] = per;
     v["spheres_override"] = vis.spheresOverride;
     v["time_spheres_s"] = o.visibility.tSpheresS;
+    v["time_backend_s"] = o.visibility.tBackendS;
     v["sphere_cache_hits"] = o.visibility.cacheHits;
     v["sphere_cache_misses"] = o.visibility.cacheMisses;
     v["radius_factor_cache_hits"] = o.visibility.calibrationHits;
     v["radius_factor_cache_misses"] = o.visibility.calibrationMisses;
     v["sphere_queries"] = o.counters.sphereQueries;
     v["exact_rays"] = o.counters.exactRays;
+    v["self_map_lookups"] = o.counters.mapLookups;
     j["visibility"] = v;
     return j;
 }

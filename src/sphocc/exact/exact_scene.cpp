@@ -230,4 +230,42 @@ void ExactScene::OccludedBatch(const Vec3f& org, std::span<const Vec3f> dirs,
     }
 }
 
+void ExactScene::IntersectBatch(const Vec3f& org, std::span<const Vec3f> dirs, float tnear,
+                                float tfar, std::span<float> t) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    const size_t n = dirs.size();
+    for (size_t base = 0; base < n; base += 16) {
+        alignas(64) RTCRayHit16 rh;
+        alignas(64) int valid[16];
+        const size_t m = std::min<size_t>(16, n - base);
+        for (size_t k = 0; k < 16; ++k) {
+            const size_t i = base + std::min(k, m - 1);
+            valid[k] = k < m ? -1 : 0;
+            rh.ray.org_x[k] = org.x;
+            rh.ray.org_y[k] = org.y;
+            rh.ray.org_z[k] = org.z;
+            rh.ray.dir_x[k] = dirs[i].x;
+            rh.ray.dir_y[k] = dirs[i].y;
+            rh.ray.dir_z[k] = dirs[i].z;
+            rh.ray.tnear[k] = tnear;
+            rh.ray.tfar[k] = tfar;
+            rh.ray.time[k] = 0.0f;
+            rh.ray.mask[k] = 0xffffffffu;
+            rh.ray.id[k] = static_cast<unsigned>(k);
+            rh.ray.flags[k] = 0;
+            rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, impl_->scene, &context, &rh);
+        for (size_t k = 0; k < m; ++k) {
+            t[base + k] = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID
+                              ? rh.ray.tfar[k]
+                              : std::numeric_limits<float>::infinity();
+        }
+    }
+}
+
 }  // namespace sphocc

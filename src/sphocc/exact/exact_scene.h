@@ -48,6 +48,10 @@ class ExactScene {
     // blocked[i] = 1 when the segment org -> org + dir[i] * tfar[i] is blocked in (tnear, tfar[i]).
     void OccludedBatch(const Vec3f& org, std::span<const Vec3f> dirs, std::span<const float> tfar,
                        float tnear, std::span<uint8_t> blocked) const;
+    // Batch of closest-hit distances from one origin (coherent 16-ray packets): t[i] = the hit
+    // distance of org + t dir[i] in (tnear, tfar), or +inf when nothing is hit.
+    void IntersectBatch(const Vec3f& org, std::span<const Vec3f> dirs, float tnear, float tfar,
+                        std::span<float> t) const;
     // Same, but only against one geometry (self-shadowing "exact" mode, paper section 4.2).
     bool OccludedGeometry(uint32_t geomId, const Vec3f& org, const Vec3f& dir, float tnear,
                           float tfar) const;

@@ -241,7 +241,7 @@ struct BlockShader {
         if (!(MaxComponent(m.albedo) > 0)) return L;
         // Two-sided Lambertian: shade the side facing the viewer.
         const Vec3f n = Dot(hit.ng, h.dir) > 0 ? -hit.ng : hit.ng;
-        const ShadingPoint sp{hit.p, n, hit.object};
+        const ShadingPoint sp{hit.p, n, hit.object, hit.prim, hit.u, hit.v};
         const Vec3f brdf = m.albedo * (1.0f / kPi);
         // Direct light: area estimator over stratified emitter samples.
         if (nLight > 0) {

@@ -130,6 +130,9 @@ bool RenderScene::Trace(const Vec3f& org, const Vec3f& dir, SurfaceHit* hit) con
     float len = Length(ng);
     hit->ng = len > 0 ? ng / len : Normalize(-dir);
     hit->object = h.geomId;
+    hit->prim = h.primId;
+    hit->u = h.u;
+    hit->v = h.v;
     return true;
 }
 

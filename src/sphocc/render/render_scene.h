@@ -46,6 +46,8 @@ struct SurfaceHit {
     Vec3f p;
     Vec3f ng;
     uint32_t object = 0;
+    uint32_t prim = 0;   // the triangle of the object's mesh, with the barycentrics of its
+    float u = 0, v = 0;  // vertices 1 and 2
 };
 
 // The emitter weight of a radiance: the mean of its RGB components (docs/rendering.md).

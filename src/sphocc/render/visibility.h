@@ -13,12 +13,16 @@
 
 namespace sphocc {
 
-// A shading point: position, unit geometric normal facing the side being shaded, and the
-// object it lies on (index into Scene::objects), for self-shadowing policies.
+// A shading point: position, unit geometric normal facing the side being shaded, the object it
+// lies on (index into Scene::objects), and where on that object's mesh: the triangle and the
+// barycentrics of its vertices 1 and 2 (prim = kNoPrim: unknown), for self-shadowing policies.
 struct ShadingPoint {
+    static constexpr uint32_t kNoPrim = 0xffffffffu;
     Vec3f p;
     Vec3f n;
     uint32_t object = 0;
+    uint32_t prim = kNoPrim;
+    float u = 0, v = 0;
 };
 
 // What kind of connection a batch is (hybrid mode uses exact rays for Direct, spheres for VPLs).

@@ -3,8 +3,8 @@
 # The sphere-occluder Visibility back-end and the factory that picks exact / spheres / hybrid
 # (paper sections 2 and 4).
 sphocc_module(visibility
-    SOURCES visibility_factory.cpp sphere_visibility.cpp sphere_cache.cpp
-    HEADERS visibility_factory.h sphere_visibility.h sphere_cache.h
+    SOURCES visibility_factory.cpp sphere_visibility.cpp sphere_cache.cpp self_visibility.cpp
+    HEADERS visibility_factory.h sphere_visibility.h sphere_cache.h self_visibility.h
     DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_render sphocc_occlusion sphocc_spheres
          sphocc_scene
-    PRIVATE_DEPS nlohmann_json::nlohmann_json)
+    PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb)

@@ -21,6 +21,7 @@ SelfShadow QuerySelfShadow(SelfShadowMode mode) {
             return SelfShadow::None;
         case SelfShadowMode::Exclude:
         case SelfShadowMode::Exact:
+        case SelfShadowMode::Map:
             return SelfShadow::ExcludeObject;
         case SelfShadowMode::DoubleRadius:
             return SelfShadow::DoubleRadius;
@@ -40,6 +41,69 @@ QueryOptions PointQueryOptions(const VisibilityOptions& opt, const ShadingPoint&
 }
 
 constexpr auto kRelaxed = std::memory_order_relaxed;
+
+// The self-visibility maps' probes (docs/visibility.md, "Self-visibility maps"), shared among
+// the sphere objects by how much of the image each covers: only points the camera sees are
+// shaded, so an object out of view needs no map and a small one few probes (at most one per
+// pixel it covers). Coverage is counted on a preview of at most kCoverageSide pixels a side. A
+// map has at least kMapMinProbes probes (or one per vertex): fewer stand too far from the points
+// they answer for. An object gets a map when the rays it saves cost more than the rays that
+// build it: the own-object queries its pixels ask are about kOwnQueryShare of spp x (light
+// samples + photons) per pixel (the rest face away or are blocked before), and a ray from a
+// surface point to a light costs about kRayCostRatio coherent map rays (both measured on the
+// scene suite, docs/journal/visibility.md). Else its points cast rays, as under "exact".
+constexpr size_t kMapProbesPerScene = 12'000;
+constexpr size_t kMapMinProbes = 1'000;
+constexpr double kOwnQueryShare = 0.5;
+constexpr double kRayCostRatio = 1.7;
+constexpr int kCoverageSide = 128;
+
+// Per object: its map's options, or maxProbes = 0 for no map. A mesh with fewer vertices than
+// its share of probes gets finer directions instead (up to kMapMaxResolution) for about the
+// same rays.
+constexpr int kMapMaxResolution = 32;
+
+std::vector<SelfVisibilityOptions> MapBudget(const RenderScene& rs, const Scene& scene,
+                                             const std::vector<uint8_t>& hasSpheres) {
+    Camera cam = scene.camera;
+    const float f = float(kCoverageSide) / float(std::max({cam.width, cam.height, 1}));
+    if (f < 1.0f) {
+        cam.width = std::max(1, int(std::ceil(float(cam.width) * f)));
+        cam.height = std::max(1, int(std::ceil(float(cam.height) * f)));
+    }
+    // Preview pixels per object, and what one preview pixel stands for in the full image.
+    const double pixelScale = double(scene.camera.width) * double(scene.camera.height) /
+                              (double(cam.width) * double(cam.height));
+    std::vector<size_t> pixels(scene.objects.size(), 0);
+    size_t total = 0;
+    for (uint32_t id : rs.PixelObjects(cam, false)) {
+        if (id < pixels.size() && hasSpheres[id]) {
+            ++pixels[id];
+            ++total;
+        }
+    }
+    const RenderSettings& r = scene.render;
+    const double queriesPerPixel =
+        double(std::max(r.spp, 1)) *
+        (double(std::max(r.lightSamples, 0)) + double(std::max(r.photons, 0)));
+    std::vector<SelfVisibilityOptions> maps(scene.objects.size());
+    for (size_t i = 0; i < maps.size(); ++i) {
+        maps[i].maxProbes = 0;
+        if (pixels[i] == 0) continue;
+        const size_t vertices = scene.objects[i].mesh.positions.size();
+        const double fullPixels = double(pixels[i]) * pixelScale;
+        const size_t share =
+            size_t(double(kMapProbesPerScene) * double(pixels[i]) / double(total) + 0.5);
+        const size_t target = std::max(kMapMinProbes, std::min(share, size_t(fullPixels + 0.5)));
+        SelfVisibilityOptions so;
+        so.maxProbes = std::min(vertices, target);
+        const double finer = std::sqrt(double(target) / double(std::max<size_t>(so.maxProbes, 1)));
+        so.resolution = std::min(kMapMaxResolution, 2 * int(0.5 * so.resolution * finer + 0.5));
+        const double saved = fullPixels * queriesPerPixel * kOwnQueryShare * kRayCostRatio;
+        if (saved >= double(so.maxProbes) * SelfVisibilityMap::CastDirections(so)) maps[i] = so;
+    }
+    return maps;
+}
 
 }  // namespace
 
@@ -78,14 +142,24 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
         ids.insert(ids.end(), spheres[i].size(), uint32_t(i));
     }
     SPHOCC_TRY(v->set_, OccluderSet::Create(all, ids, where));
-    // The "exact" self-shadow policy's rays: one Embree scene per sphere object.
+    // The "exact" self-shadow policy's rays: one Embree scene per sphere object; the "map"
+    // policy's maps, built with these scenes (and their rays for the points a map cannot answer).
     v->ownScenes_.resize(scene.objects.size());
-    if (opt.selfShadow == SelfShadowMode::Exact) {
+    v->ownMaps_.resize(scene.objects.size());
+    const bool mapPolicy = opt.selfShadow == SelfShadowMode::Map;
+    const std::vector<SelfVisibilityOptions> maps =
+        mapPolicy ? MapBudget(*rs, scene, v->hasSpheres_) : std::vector<SelfVisibilityOptions>();
+    if (opt.selfShadow == SelfShadowMode::Exact || mapPolicy) {
         for (size_t i = 0; i < scene.objects.size(); ++i) {
             if (!v->hasSpheres_[i]) continue;
             const TriangleMesh* mesh = &scene.objects[i].mesh;
             SPHOCC_TRY(ExactScene own, ExactScene::Build(std::span(&mesh, 1)));
             v->ownScenes_[i] = std::make_unique<ExactScene>(std::move(own));
+            if (mapPolicy && maps[i].maxProbes > 0) {
+                SPHOCC_TRY(SelfVisibilityMap map, SelfVisibilityMap::Build(*mesh, *v->ownScenes_[i],
+                                                                           rs->Offset(), maps[i]));
+                v->ownMaps_[i] = std::make_unique<SelfVisibilityMap>(std::move(map));
+            }
         }
     }
     if (!exactMeshes.empty()) {
@@ -114,30 +188,32 @@ VisibilityCounters SphereVisibility::Counters() const {
         c.blocked += s.blocked.load(kRelaxed);
         c.sphereQueries += s.sphereQueries.load(kRelaxed);
         c.exactRays += s.exactRays.load(kRelaxed);
+        c.mapLookups += s.mapLookups.load(kRelaxed);
     }
     return c;
 }
 
 void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> lights,
                                 LightKind kind, std::span<uint8_t> blocked) const {
-    uint64_t sphereTests = 0, rays = 0;
+    uint64_t sphereTests = 0, rays = 0, lookups = 0;
     if (opt_.mode == VisibilityMode::Hybrid && kind == LightKind::Direct) {
         rays = OccludedExact(rs_->Exact(), rs_->Offset(), x, lights, blocked);
     } else {
-        rays = SphereQuery(x, lights, blocked, &sphereTests);
+        rays = SphereQuery(x, lights, blocked, &sphereTests, &lookups);
     }
     uint64_t n = 0;
     for (size_t i = 0; i < lights.size(); ++i) n += blocked[i];
-    Count(kind, lights.size(), n, sphereTests, rays);
+    Count(kind, lights.size(), n, sphereTests, rays, lookups);
 }
 
 void SphereVisibility::Count(LightKind kind, uint64_t queries, uint64_t blocked,
-                             uint64_t sphereQueries, uint64_t rays) const {
+                             uint64_t sphereQueries, uint64_t rays, uint64_t lookups) const {
     CounterSlot& slot = Slot();
     (kind == LightKind::Direct ? slot.direct : slot.indirect).fetch_add(queries, kRelaxed);
     if (blocked) slot.blocked.fetch_add(blocked, kRelaxed);
     if (sphereQueries) slot.sphereQueries.fetch_add(sphereQueries, kRelaxed);
     if (rays) slot.exactRays.fetch_add(rays, kRelaxed);
+    if (lookups) slot.mapLookups.fetch_add(lookups, kRelaxed);
 }
 
 namespace {
@@ -164,9 +240,10 @@ struct alignas(kCacheLinePair) SphereTile final : VisibilityTile {
 }  // namespace
 
 std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
-    const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact;
-    // At every sphere count (measured up to 5000 on the demo: docs/occlusion.md, "Tile culling").
-    if (set_.Empty() || exactObjects_ || ownExact || opt_.soft) {
+    // The "map" policy's own-object lookups run after the tile paths; "exact" casts rays per
+    // point. At every sphere count (measured up to 5000 on the demo: docs/occlusion.md, "Tile
+    // culling").
+    if (set_.Empty() || exactObjects_ || opt_.selfShadow == SelfShadowMode::Exact || opt_.soft) {
         return nullptr;
     }
     return std::make_unique<SphereTile>();
@@ -196,15 +273,26 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
                                       std::span<const uint32_t> selected, LightKind kind,
                                       std::span<uint8_t> blocked) const {
     SphereTile& st = static_cast<SphereTile&>(tile);
-    if (kind == LightKind::Direct && st.directFree) {
-        // No sphere meets the hull of the tile's origins and the emitters.
-        std::fill(blocked.begin(), blocked.begin() + lights.size(), uint8_t(0));
-        Count(LightKind::Direct, lights.size(), 0, lights.size());
-        return;
-    }
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
     const float minD2 = NearLightLimit2(eps);
+    // The own object under the "map" policy, after the sphere answers (OwnObject).
+    auto own = [&](uint64_t n, uint64_t sphereQueries) {
+        uint64_t lookups = 0;
+        std::span<uint8_t> b = blocked.first(lights.size());
+        const uint64_t rays = OwnObject(x, org, lights, b, &lookups);
+        if (rays || lookups) {
+            n = 0;
+            for (uint8_t v : b) n += v;
+        }
+        Count(kind, lights.size(), n, sphereQueries, rays, lookups);
+    };
+    if (kind == LightKind::Direct && st.directFree) {
+        // No sphere meets the hull of the tile's origins and the emitters.
+        std::fill(blocked.begin(), blocked.begin() + lights.size(), uint8_t(0));
+        own(0, lights.size());
+        return;
+    }
     if (kind == LightKind::Direct && st.directAmong) {
         // tileOnly: only the cluster cones in Reset; OccludedAmong derives its spheres.
         st.query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, true));
@@ -215,7 +303,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
             if (blocked[j] && IsNearLight(lights[j], org, minD2)) blocked[j] = 0;
             n += blocked[j];
         }
-        Count(LightKind::Direct, lights.size(), n, lights.size());
+        own(n, lights.size());
         return;
     }
     if (!st.ready || kind == LightKind::Direct) {
@@ -242,11 +330,12 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     // near-light rule (IsNearLight), as in SphereQuery.
     const uint64_t n =
         st.cull.Scatter(st.kept, st.blocked, org, minD2, blocked.first(lights.size()));
-    Count(LightKind::Indirect, lights.size(), n, lights.size());
+    own(n, lights.size());
 }
 
 uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
-                                       std::span<uint8_t> blocked, uint64_t* sphereTests) const {
+                                       std::span<uint8_t> blocked, uint64_t* sphereTests,
+                                       uint64_t* lookups) const {
     // One query object per thread: Reset() reuses its buffers for every shading point. The
     // buffers own their cache lines (AlignedVector), as the tile context's.
     thread_local OccluderQuery query;
@@ -296,61 +385,66 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
         *sphereTests += pts.size();
     }
 
-    // Exact rays for what the spheres left open: the "exact" objects, and under the "exact"
-    // self-shadow policy the shading point's own sphere object.
-    const bool ownExact = opt_.selfShadow == SelfShadowMode::Exact &&
-                          x.object < hasSpheres_.size() && hasSpheres_[x.object];
-    if (!exactObjects_ && !ownExact) {
-        if (!allFar) {
-            for (size_t j = 0; j < pts.size(); ++j) out(j) = res[j];
+    // Exact rays for what the spheres left open: the "exact" objects; then the shading point's
+    // own sphere object under the "exact" and "map" self-shadow policies (OwnObject).
+    if (!allFar) {
+        for (size_t j = 0; j < pts.size(); ++j) out(j) = res[j];
+    }
+    uint64_t nRays = 0;
+    if (exactObjects_) {
+        dirs.clear();
+        tfar.clear();
+        rayIndex.clear();
+        for (size_t j = 0; j < pts.size(); ++j) {
+            if (res[j]) continue;
+            Vec3f d = pts[j] - org;
+            dirs.push_back(d);
+            tfar.push_back(1.0f - eps / Length(d));
+            rayIndex.push_back(allFar ? uint32_t(j) : index[j]);
         }
+        if (!dirs.empty()) {
+            thread_local AlignedVector<uint8_t> rays;
+            rays.assign(dirs.size(), 0);
+            exactObjects_->OccludedBatch(org, dirs, tfar, 0.0f, rays);
+            nRays += dirs.size();
+            for (size_t k = 0; k < dirs.size(); ++k) blocked[rayIndex[k]] = rays[k];
+        }
+    }
+    nRays += OwnObject(x, org, lights, blocked, lookups);
+    return nRays;
+}
+
+uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& org,
+                                     std::span<const Vec3f> lights, std::span<uint8_t> blocked,
+                                     uint64_t* lookups) const {
+    if (x.object >= ownScenes_.size() || !ownScenes_[x.object]) return 0;
+    const float eps = rs_->Offset();
+    const float minD2 = NearLightLimit2(eps);
+    const SelfVisibilityMap* map = ownMaps_[x.object].get();
+    if (map && x.prim != ShadingPoint::kNoPrim &&
+        map->Occluded(x.prim, x.u, x.v, x.n, org, lights, blocked, minD2, lookups)) {
         return 0;
     }
-    dirs.clear();
-    tfar.clear();
-    rayIndex.clear();
-    for (size_t j = 0; j < pts.size(); ++j) {
-        if (res[j]) {
-            out(j) = 1;
-            continue;
-        }
-        Vec3f d = pts[j] - org;
-        dirs.push_back(d);
-        tfar.push_back(1.0f - eps / Length(d));
-        rayIndex.push_back(allFar ? uint32_t(j) : index[j]);
+    // The own object's triangles alone, 16 rays at a time: only the lights still open.
+    thread_local AlignedVector<Vec3f> ownDirs;
+    thread_local AlignedVector<float> ownTfar;
+    thread_local AlignedVector<uint32_t> ownIndex;
+    thread_local AlignedVector<uint8_t> ownRays;
+    ownDirs.clear();
+    ownTfar.clear();
+    ownIndex.clear();
+    for (size_t j = 0; j < lights.size(); ++j) {
+        if (blocked[j] || IsNearLight(lights[j], org, minD2)) continue;
+        const Vec3f d = lights[j] - org;
+        ownDirs.push_back(d);
+        ownTfar.push_back(1.0f - eps / Length(d));
+        ownIndex.push_back(uint32_t(j));
     }
-    if (dirs.empty()) return 0;
-    uint64_t nRays = 0;
-    thread_local AlignedVector<uint8_t> rays;
-    rays.assign(dirs.size(), 0);
-    if (exactObjects_) {
-        exactObjects_->OccludedBatch(org, dirs, tfar, 0.0f, rays);
-        nRays += dirs.size();
-    }
-    if (ownExact) {
-        // The own object's triangles alone, 16 rays at a time: only the rays still open.
-        thread_local AlignedVector<Vec3f> ownDirs;
-        thread_local AlignedVector<float> ownTfar;
-        thread_local AlignedVector<uint32_t> ownIndex;
-        thread_local AlignedVector<uint8_t> ownRays;
-        ownDirs.clear();
-        ownTfar.clear();
-        ownIndex.clear();
-        for (size_t k = 0; k < dirs.size(); ++k) {
-            if (rays[k]) continue;
-            ownDirs.push_back(dirs[k]);
-            ownTfar.push_back(tfar[k]);
-            ownIndex.push_back(uint32_t(k));
-        }
-        if (!ownDirs.empty()) {
-            ownRays.assign(ownDirs.size(), 0);
-            ownScenes_[x.object]->OccludedBatch(org, ownDirs, ownTfar, 0.0f, ownRays);
-            for (size_t m = 0; m < ownIndex.size(); ++m) rays[ownIndex[m]] = ownRays[m];
-            nRays += ownDirs.size();
-        }
-    }
-    for (size_t k = 0; k < dirs.size(); ++k) blocked[rayIndex[k]] = rays[k];
-    return nRays;
+    if (ownDirs.empty()) return 0;
+    ownRays.assign(ownDirs.size(), 0);
+    ownScenes_[x.object]->OccludedBatch(org, ownDirs, ownTfar, 0.0f, ownRays);
+    for (size_t m = 0; m < ownIndex.size(); ++m) blocked[ownIndex[m]] = ownRays[m];
+    return ownDirs.size();
 }
 
 }  // namespace sphocc

@@ -14,6 +14,7 @@
 #include <sphocc/math/sphere.h>
 #include <sphocc/occlusion/occluder_set.h>
 #include <sphocc/render/render_scene.h>
+#include <sphocc/visibility/self_visibility.h>
 #include <sphocc/visibility/visibility_factory.h>
 
 namespace sphocc {
@@ -53,26 +54,34 @@ class SphereVisibility final : public Visibility {
     SphereVisibility() = default;
     // Returns the exact rays it shot and adds its sphere tests to *sphereTests.
     uint64_t SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
-                         std::span<uint8_t> blocked, uint64_t* sphereTests) const;
+                         std::span<uint8_t> blocked, uint64_t* sphereTests,
+                         uint64_t* lookups) const;
 
     std::shared_ptr<const RenderScene> rs_;
     VisibilityOptions opt_;
     OccluderSet set_;
     std::optional<ExactScene> exactObjects_;  // the "exact" objects only; absent when none
     std::vector<uint8_t> hasSpheres_;         // per object: casts shadows through spheres
-    // Per sphere object, its triangles alone (SelfShadowMode::Exact only; else null).
+    // Per sphere object, its triangles alone (SelfShadowMode::Exact and Map; else null), and
+    // its self-visibility map (Map only; else null).
     std::vector<std::unique_ptr<ExactScene>> ownScenes_;
+    std::vector<std::unique_ptr<SelfVisibilityMap>> ownMaps_;
+    // The own object's answer for the lights still 0 in `blocked`: the map when it answers for
+    // x, else exact rays against the own triangles. Returns the rays cast; counts map lookups.
+    uint64_t OwnObject(const ShadingPoint& x, const Vec3f& org, std::span<const Vec3f> lights,
+                       std::span<uint8_t> blocked, uint64_t* lookups) const;
     // Query counters, striped over slots of a 128-byte granule each (one per thread, modulo
     // kSlots; two 64-byte lines, as the adjacent-line prefetchers fetch them in pairs) so
     // concurrent threads do not contend for one line on every call; Counters() sums them.
     struct alignas(kCacheLinePair) CounterSlot {
-        std::atomic<uint64_t> direct{0}, indirect{0}, blocked{0}, sphereQueries{0}, exactRays{0};
+        std::atomic<uint64_t> direct{0}, indirect{0}, blocked{0}, sphereQueries{0}, exactRays{0},
+            mapLookups{0};
     };
     static constexpr size_t kSlots = 32;
     CounterSlot& Slot() const;
     // Adds one call's counts to this thread's slot.
     void Count(LightKind kind, uint64_t queries, uint64_t blocked, uint64_t sphereQueries,
-               uint64_t rays = 0) const;
+               uint64_t rays = 0, uint64_t lookups = 0) const;
     mutable std::array<CounterSlot, kSlots> counters_;
 };
 

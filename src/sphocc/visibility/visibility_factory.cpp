@@ -37,11 +37,12 @@ constexpr std::array<std::pair<const char*, VisibilityMode>, 3> kModes{{
     {"spheres", VisibilityMode::Spheres},
     {"hybrid", VisibilityMode::Hybrid},
 }};
-constexpr std::array<std::pair<const char*, SelfShadowMode>, 4> kSelfShadows{{
+constexpr std::array<std::pair<const char*, SelfShadowMode>, 5> kSelfShadows{{
     {"none", SelfShadowMode::None},
     {"exclude", SelfShadowMode::Exclude},
     {"exact", SelfShadowMode::Exact},
     {"double-radius", SelfShadowMode::DoubleRadius},
+    {"map", SelfShadowMode::Map},
 }};
 constexpr std::array<std::pair<const char*, OccluderSearch>, 3> kSearches{{
     {"linear", OccluderSearch::Linear},
@@ -136,7 +137,9 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
         inf.spheresPerObject.emplace_back(o.name, spheres[i].size());
     }
     inf.tSpheresS = timer.Seconds();
+    Timer backend;
     SPHOCC_TRY(auto v, SphereVisibility::Create(std::move(rs), scene, spheres, opt));
+    inf.tBackendS = backend.Seconds();
     return std::unique_ptr<Visibility>(std::move(v));
 }
 

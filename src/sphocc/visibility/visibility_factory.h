@@ -37,6 +37,8 @@ enum class SelfShadowMode {
     Exact,         // skip the own object's spheres and cast an exact ray against the own
                    // object's triangles only (Embree, that one geometry)
     DoubleRadius,  // skip any sphere whose centre is closer to the point than twice its radius
+    Map,           // skip the own object's spheres and look the own object up in its
+                   // precomputed self-visibility map (self_visibility.h; beyond the paper)
 };
 
 // Sphere count of a "spheres" object that gives neither "spheres" nor "spheres_file".
@@ -49,7 +51,7 @@ struct VisibilityOptions {
     // -1: as the scene says.
     int spheresOverride = -1;
     // The default is the mode measured best against exact renders (docs/visibility.md).
-    SelfShadowMode selfShadow = SelfShadowMode::Exact;
+    SelfShadowMode selfShadow = SelfShadowMode::Map;
     OccluderSearch search = OccluderSearch::Auto;
     // Soft occlusion (OccluderQuery::Transmittance thresholded at 0.5 per query; see
     // docs/visibility.md). Off: the paper's binary cone test.
@@ -72,6 +74,9 @@ struct VisibilityInfo {
     // (0 when it casts no sphere shadows). Empty in Exact mode.
     std::vector<std::pair<std::string, size_t>> spheresPerObject;
     double tSpheresS = 0;  // wall time spent reading, generating and caching sphere sets
+    // Wall time spent building the back-end from the sets: the own-object Embree scenes of the
+    // "exact" and "map" self-shadow policies and the self-visibility maps.
+    double tBackendS = 0;
     size_t cacheHits = 0, cacheMisses = 0;  // merge trees read from / written to the cache
     // Per-cut radius factors read from the cache / computed (GssaMeter lines; a miss, or no
     // cache directory). Neither for uncalibrated and empty cuts.
@@ -85,6 +90,7 @@ struct VisibilityCounters {
     uint64_t blocked = 0;                             // of those, reported blocked
     uint64_t sphereQueries = 0;                       // answered by the sphere test
     uint64_t exactRays = 0;                           // Embree rays cast (own-object ones too)
+    uint64_t mapLookups = 0;  // light points answered by a self-visibility map (policy `map`)
 };
 
 // Builds the back-end. rs must be PrepareScene(scene). Exact mode needs no sphere sets and returns

@@ -1,0 +1,270 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The precomputed self-visibility map (docs/visibility.md, "Self-visibility maps").
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <unordered_map>
+
+#include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/visibility/self_visibility.h>
+
+namespace sphocc {
+
+namespace {
+
+float SignNotZero(float x) { return x < 0 ? -1.0f : 1.0f; }
+
+// A light counts as blocked by the object when the surface along its direction is nearer than
+// this fraction of the light's distance: the light points lie on surfaces themselves (a VPL on
+// the object's own surface is seen at about its own distance, up to the direction's texel).
+constexpr float kNearFraction = 0.9f;
+
+// Directions this far below a probe's normal are not cast (stored as blocked): a shading point
+// near the probe sees them below its own tangent plane.
+constexpr float kBelowCos = -0.3f;
+
+struct Cluster {
+    Vec3f normal{0.0f};
+    double sx = 0, sy = 0, sz = 0;
+    uint32_t count = 0;
+    uint32_t rep = 0xffffffffu;
+    float repD2 = 0;
+};
+
+// Vertex normals: area-weighted sums of the face normals.
+std::vector<Vec3f> VertexNormals(const TriangleMesh& mesh) {
+    std::vector<Vec3f> n(mesh.positions.size(), Vec3f(0.0f));
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const Vec3f g = mesh.GeometricNormal(t);
+        for (uint32_t v : mesh.triangles[t]) n[v] += g;
+    }
+    for (Vec3f& v : n) {
+        const float len = Length(v);
+        v = len > 0 ? v / len : Vec3f(0.0f);
+    }
+    return n;
+}
+
+// Groups vertices into at most maxProbes clusters: grid cells (doubling the cell until few
+// enough) split by the octant of the normal, so both sides of a thin part stay apart.
+std::vector<uint32_t> ClusterVertices(const TriangleMesh& mesh, const std::vector<Vec3f>& normals,
+                                      size_t maxProbes, size_t* nClusters) {
+    const size_t nv = mesh.positions.size();
+    std::vector<uint32_t> of(nv);
+    if (nv <= maxProbes) {
+        for (size_t i = 0; i < nv; ++i) of[i] = uint32_t(i);
+        *nClusters = nv;
+        return of;
+    }
+    const Bounds3f b = mesh.Bounds();
+    const float diag = Length(b.upper - b.lower);
+    float cell = diag / 4096.0f;
+    for (;;) {
+        std::unordered_map<uint64_t, uint32_t> ids;
+        ids.reserve(maxProbes * 2);
+        bool fits = true;
+        for (size_t i = 0; i < nv && fits; ++i) {
+            const Vec3f q = (mesh.positions[i] - b.lower) / cell;
+            const uint64_t key = (uint64_t(q.x) & 0x1fffff) | ((uint64_t(q.y) & 0x1fffff) << 21) |
+                                 ((uint64_t(q.z) & 0x1fffff) << 42);
+            const Vec3f& n = normals[i];
+            const uint64_t oct = (n.x < 0) | ((n.y < 0) << 1) | ((n.z < 0) << 2);
+            const uint64_t full = key ^ (oct << 61);
+            auto [it, inserted] = ids.try_emplace(full, uint32_t(ids.size()));
+            of[i] = it->second;
+            fits = ids.size() <= maxProbes;
+        }
+        if (fits) {
+            *nClusters = ids.size();
+            return of;
+        }
+        cell *= 1.5f;
+    }
+}
+
+}  // namespace
+
+Vec2f SelfVisibilityMap::Encode(const Vec3f& d) {
+    const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
+    float px = d.x / s, py = d.y / s;
+    if (d.z < 0) {
+        const float ox = (1.0f - std::abs(py)) * SignNotZero(px);
+        const float oy = (1.0f - std::abs(px)) * SignNotZero(py);
+        px = ox;
+        py = oy;
+    }
+    return {px * 0.5f + 0.5f, py * 0.5f + 0.5f};
+}
+
+Vec3f SelfVisibilityMap::Decode(float u, float v) {
+    float px = 2.0f * u - 1.0f, py = 2.0f * v - 1.0f;
+    const float z = 1.0f - std::abs(px) - std::abs(py);
+    if (z < 0) {
+        const float ox = (1.0f - std::abs(py)) * SignNotZero(px);
+        const float oy = (1.0f - std::abs(px)) * SignNotZero(py);
+        px = ox;
+        py = oy;
+    }
+    return Normalize(Vec3f(px, py, z));
+}
+
+double SelfVisibilityMap::CastDirections(const SelfVisibilityOptions& opt) {
+    // A direction is cast when its cosine with the normal is at least kBelowCos: the fraction of
+    // the sphere's directions (uniform in cosine) is (1 - kBelowCos) / 2.
+    return 0.5 * (1.0 - double(kBelowCos)) * double(opt.resolution) * double(opt.resolution);
+}
+
+Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, const ExactScene& own,
+                                                   float offset, const SelfVisibilityOptions& opt) {
+    const std::string where = mesh.name.empty() ? std::string("mesh") : mesh.name;
+    if (opt.resolution < 2 || opt.resolution > 64) {
+        return MakeError(where, "self-visibility map resolution must be in [2, 64]");
+    }
+    SelfVisibilityMap m;
+    m.res_ = opt.resolution;
+    m.tris_ = mesh.triangles;
+    const std::vector<Vec3f> vn = VertexNormals(mesh);
+    size_t nProbes = 0;
+    m.probeOf_ = ClusterVertices(mesh, vn, std::max<size_t>(1, opt.maxProbes), &nProbes);
+
+    // Per cluster: the mean position and normal, and the vertex nearest the mean stands for it.
+    std::vector<Cluster> cl(nProbes);
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        Cluster& c = cl[m.probeOf_[i]];
+        const Vec3f& p = mesh.positions[i];
+        c.sx += p.x;
+        c.sy += p.y;
+        c.sz += p.z;
+        c.normal += vn[i];
+        ++c.count;
+    }
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        Cluster& c = cl[m.probeOf_[i]];
+        const Vec3f mean(float(c.sx / c.count), float(c.sy / c.count), float(c.sz / c.count));
+        const float d2 = LengthSquared(mesh.positions[i] - mean);
+        if (c.rep == 0xffffffffu || d2 < c.repD2) {
+            c.rep = uint32_t(i);
+            c.repD2 = d2;
+        }
+    }
+    m.probeNormal_.resize(nProbes);
+    for (size_t k = 0; k < nProbes; ++k) {
+        const float len = Length(cl[k].normal);
+        m.probeNormal_[k] = len > 0 ? cl[k].normal / len : Vec3f(0.0f);
+    }
+
+    const Bounds3f b = mesh.Bounds();
+    const float diag = Length(b.upper - b.lower) + 4.0f * offset;
+    m.scale_ = std::max(diag, 1e-30f) / float(kFar - 1);
+    const size_t texels = size_t(m.res_) * size_t(m.res_);
+    m.dist_.assign(nProbes * texels, 0);
+    std::vector<Vec3f> dirs(texels);
+    for (int j = 0; j < m.res_; ++j) {
+        for (int i = 0; i < m.res_; ++i) {
+            dirs[size_t(j) * m.res_ + i] =
+                Decode((float(i) + 0.5f) / float(m.res_), (float(j) + 0.5f) / float(m.res_));
+        }
+    }
+    const float inf = std::numeric_limits<float>::infinity();
+    auto probe = [&](size_t k) {
+        const Vec3f n = m.probeNormal_[k];
+        uint16_t* out = &m.dist_[k * texels];
+        if (!(LengthSquared(n) > 0)) return;  // no normal: every direction blocked (unused)
+        const Vec3f org = mesh.positions[cl[k].rep] + n * offset;
+        // The directions above kBelowCos, cast in one batch.
+        thread_local std::vector<Vec3f> cast;
+        thread_local std::vector<uint32_t> which;
+        thread_local std::vector<float> hit;
+        cast.clear();
+        which.clear();
+        for (size_t t = 0; t < texels; ++t) {
+            if (Dot(dirs[t], n) < kBelowCos) continue;
+            cast.push_back(dirs[t]);
+            which.push_back(uint32_t(t));
+        }
+        hit.resize(cast.size());
+        own.IntersectBatch(org, cast, 0.0f, inf, hit);
+        for (size_t c = 0; c < cast.size(); ++c) {
+            out[which[c]] =
+                !(hit[c] < inf)
+                    ? kFar
+                    : uint16_t(std::min<float>(float(kFar - 1), std::floor(hit[c] / m.scale_)));
+        }
+    };
+    auto run = [&] {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, nProbes, 16),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t k = r.begin(); k < r.end(); ++k) probe(k);
+                          });
+    };
+    if (opt.threads > 0) {
+        tbb::task_arena arena(opt.threads);
+        arena.execute(run);
+    } else {
+        run();
+    }
+    return m;
+}
+
+bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n, const Vec3f& org,
+                                 std::span<const Vec3f> lights, std::span<uint8_t> blocked,
+                                 float nearLimit2, uint64_t* looked) const {
+    if (prim >= tris_.size()) return false;
+    const std::array<uint32_t, 3>& tri = tris_[prim];
+    const float bary[3] = {1.0f - u - v, u, v};
+    const uint16_t* maps[3];
+    float w[3];
+    float wsum = 0;
+    int nm = 0;
+    const size_t texels = size_t(res_) * size_t(res_);
+    for (int i = 0; i < 3; ++i) {
+        const uint32_t p = probeOf_[tri[i]];
+        if (!(Dot(probeNormal_[p], n) > 0)) continue;
+        maps[nm] = &dist_[p * texels];
+        w[nm] = std::max(bary[i], 0.0f) + 1e-6f;
+        wsum += w[nm];
+        ++nm;
+    }
+    if (nm == 0) return false;
+    const float half = 0.5f * wsum;
+    // Blocked by probe i when its quantised distance q < kNearFraction |d| / scale_, compared
+    // squared; the texel comes from the unnormalised d (the octahedral map is scale-free).
+    const float k2 = kNearFraction * kNearFraction / (scale_ * scale_);
+    uint64_t count = 0;
+    for (size_t j = 0; j < lights.size(); ++j) {
+        if (blocked[j] || IsNearLight(lights[j], org, nearLimit2)) continue;
+        ++count;
+        const Vec3f d = lights[j] - org;
+        const float limit2 = LengthSquared(d) * k2;
+        float acc = 0;
+        // Bilinear over the 4 texels around d (clamped at the map's border).
+        const Vec2f e = Encode(d);
+        const float fx = std::clamp(e.x * float(res_) - 0.5f, 0.0f, float(res_ - 1));
+        const float fy = std::clamp(e.y * float(res_) - 0.5f, 0.0f, float(res_ - 1));
+        const int x0 = std::min(int(fx), res_ - 2), y0 = std::min(int(fy), res_ - 2);
+        const float ax = fx - float(x0), ay = fy - float(y0);
+        const uint32_t k0 = uint32_t(y0 * res_ + x0);
+        const uint32_t ks[4] = {k0, k0 + 1, k0 + uint32_t(res_), k0 + uint32_t(res_) + 1};
+        const float ws[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+        for (int i = 0; i < nm; ++i) {
+            float b = 0;
+            for (int q = 0; q < 4; ++q) {
+                const uint16_t t = maps[i][ks[q]];
+                const float tf = float(t);
+                b += t != kFar && tf * tf < limit2 ? ws[q] : 0.0f;
+            }
+            acc += b * w[i];
+        }
+        blocked[j] = acc > half;
+    }
+    *looked += count;
+    return true;
+}
+
+}  // namespace sphocc

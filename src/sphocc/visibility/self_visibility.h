@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// SelfVisibilityMap: a precomputed answer to "does an object block a segment that starts on its
+// own surface?" (the `map` self-shadow policy, beyond paper section 4.2; docs/visibility.md,
+// "Self-visibility maps"). Per probe (a vertex, or one vertex standing for a cluster of nearby
+// vertices with like normals), the distance to the object's surface along N x N directions of an
+// octahedral map. A query on triangle t interpolates the three vertices' answers.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <sphocc/core/error.h>
+#include <sphocc/exact/exact_scene.h>
+#include <sphocc/math/vec.h>
+#include <sphocc/mesh/triangle_mesh.h>
+
+namespace sphocc {
+
+struct SelfVisibilityOptions {
+    int resolution = 16;        // N: N x N directions per probe
+    size_t maxProbes = 12'000;  // vertices are clustered above this many
+    int threads = 0;            // 0 = all hardware threads (the map does not depend on it)
+};
+
+class SelfVisibilityMap {
+  public:
+    // own: an ExactScene of `mesh` alone (geometry 0). offset: the renderer's self-intersection
+    // offset (probe origins move that far along their normal). Deterministic for a mesh.
+    static Result<SelfVisibilityMap> Build(const TriangleMesh& mesh, const ExactScene& own,
+                                           float offset, const SelfVisibilityOptions& opt = {});
+
+    // For a shading point on triangle `prim` at barycentrics (u, v) (of vertices 1 and 2), facing
+    // n, with query origin org: sets blocked[j] = 1 for each light j still 0, and farther from org
+    // than the near-light limit (IsNearLight(lights[j], org, nearLimit2) false), that the object
+    // blocks; *looked counts those lights. Returns false (and changes nothing) when the map cannot
+    // answer for this point (prim out of range, or no vertex of the triangle has a probe on the
+    // side n faces): the caller then casts rays.
+    bool Occluded(uint32_t prim, float u, float v, const Vec3f& n, const Vec3f& org,
+                  std::span<const Vec3f> lights, std::span<uint8_t> blocked, float nearLimit2,
+                  uint64_t* looked) const;
+
+    // The rays Build casts per probe (the directions above its tangent plane's margin), on
+    // average over probe normals: about 0.65 N^2.
+    static double CastDirections(const SelfVisibilityOptions& opt);
+
+    size_t NumProbes() const { return probeNormal_.size(); }
+    int Resolution() const { return res_; }
+    size_t Bytes() const { return dist_.size() * sizeof(uint16_t) + probeOf_.size() * 4; }
+
+    // Octahedral map of the unit sphere onto [0, 1]^2 and back (exposed for tests).
+    static Vec2f Encode(const Vec3f& d);
+    static Vec3f Decode(float u, float v);
+
+  private:
+    int res_ = 0;
+    float scale_ = 0;                 // distance per quantisation step
+    std::vector<uint32_t> probeOf_;   // per vertex
+    std::vector<Vec3f> probeNormal_;  // per probe, unit
+    std::vector<uint16_t> dist_;      // per probe, res x res quantised hit distances
+    std::vector<std::array<uint32_t, 3>> tris_;
+    static constexpr uint16_t kFar = 0xffff;
+};
+
+}  // namespace sphocc

@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The self-visibility map (the "map" self-shadow policy): its octahedral directions, agreement
+// with exact rays against the mesh on a self-shadowing shape, no false shadows on a convex one,
+// independence of the thread count, and the policy on constructed cases.
+#include <gtest/gtest.h>
+#include <random>
+
+#include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/visibility/self_visibility.h>
+#include <sphocc/visibility/sphere_visibility.h>
+
+#include "visibility_test_util.h"
+
+namespace sphocc {
+namespace {
+
+using namespace test;
+
+TEST(SelfVisibilityMap, OctahedralDirectionsRoundTrip) {
+    std::mt19937 gen(3);
+    std::normal_distribution<float> g;
+    for (int k = 0; k < 10000; ++k) {
+        const Vec3f d = Normalize(Vec3f(g(gen), g(gen), g(gen)));
+        const Vec2f e = SelfVisibilityMap::Encode(d);
+        ASSERT_GE(e.x, 0.0f);
+        ASSERT_LE(e.x, 1.0f);
+        ASSERT_GE(e.y, 0.0f);
+        ASSERT_LE(e.y, 1.0f);
+        const Vec3f back = SelfVisibilityMap::Decode(e.x, e.y);
+        ASSERT_LT(Length(back - d), 1e-5f) << k;
+        // The map is scale-free: an unnormalised direction lands on the same point.
+        const Vec2f e3 = SelfVisibilityMap::Encode(d * 3.7f);
+        ASSERT_NEAR(e3.x, e.x, 1e-6f);
+        ASSERT_NEAR(e3.y, e.y, 1e-6f);
+    }
+}
+
+// Random points on a mesh (triangle, barycentrics, the outward normal) and lights around it;
+// the map's answers against exact rays from the same offset origin.
+struct Agreement {
+    size_t queries = 0, agree = 0, blocked = 0, found = 0, falseBlocks = 0;
+};
+
+Agreement Compare(const TriangleMesh& mesh, const SelfVisibilityMap& map, const ExactScene& own,
+                  float offset, float minCos, uint32_t seed) {
+    std::mt19937 gen(seed);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const Bounds3f b = mesh.Bounds();
+    const Vec3f c = (b.lower + b.upper) * 0.5f;
+    const float r = Length(b.upper - b.lower);
+    Agreement a;
+    std::vector<Vec3f> lights;
+    std::vector<uint8_t> got;
+    for (int k = 0; k < 4000; ++k) {
+        const uint32_t t = uint32_t(u(gen) * float(mesh.NumTriangles())) % mesh.NumTriangles();
+        float bu = u(gen), bv = u(gen);
+        if (bu + bv > 1) {
+            bu = 1 - bu;
+            bv = 1 - bv;
+        }
+        const auto& tri = mesh.triangles[t];
+        const Vec3f p = mesh.positions[tri[0]] * (1 - bu - bv) + mesh.positions[tri[1]] * bu +
+                        mesh.positions[tri[2]] * bv;
+        const Vec3f n = Normalize(mesh.GeometricNormal(t));
+        const Vec3f org = p + n * offset;
+        lights.clear();
+        while (lights.size() < 8) {
+            const Vec3f y = c + Vec3f(u(gen) - 0.5f, u(gen) - 0.5f, u(gen) - 0.5f) * (3 * r);
+            if (Dot(Normalize(y - org), n) > minCos) lights.push_back(y);
+        }
+        got.assign(lights.size(), 0);
+        uint64_t looked = 0;
+        if (!map.Occluded(t, bu, bv, n, org, lights, got, NearLightLimit2(offset), &looked)) {
+            ADD_FAILURE() << "no answer on triangle " << t;
+            continue;
+        }
+        for (size_t j = 0; j < lights.size(); ++j) {
+            const Vec3f d = lights[j] - org;
+            const bool exact = own.Occluded(org, d, 0.0f, 1.0f - offset / Length(d));
+            ++a.queries;
+            a.agree += exact == bool(got[j]);
+            a.blocked += exact;
+            a.found += exact && got[j];
+            a.falseBlocks += !exact && got[j];
+        }
+    }
+    return a;
+}
+
+TEST(SelfVisibilityMap, AgreesWithExactRaysOnASelfShadowingMesh) {
+    const TriangleMesh knot = TorusKnot();
+    const TriangleMesh* m = &knot;
+    auto own = ExactScene::Build(std::span(&m, 1));
+    ASSERT_TRUE(own.ok());
+    const float offset = 1e-4f;
+    SelfVisibilityOptions opt;
+    opt.resolution = 24;
+    auto map = SelfVisibilityMap::Build(knot, *own, offset, opt);
+    ASSERT_TRUE(map.ok()) << map.error().Message();
+    const Agreement a = Compare(knot, *map, *own, offset, 0.0f, 11);
+    ASSERT_GT(a.blocked, a.queries / 10) << "the case must self-shadow";
+    EXPECT_GT(double(a.agree) / double(a.queries), 0.95) << a.agree << " of " << a.queries;
+    EXPECT_GT(double(a.found) / double(a.blocked), 0.9) << a.found << " of " << a.blocked;
+}
+
+TEST(SelfVisibilityMap, CastsNoShadowsOnAConvexMesh) {
+    const TriangleMesh ball = UvSphere(24, 48);
+    const TriangleMesh* m = &ball;
+    auto own = ExactScene::Build(std::span(&m, 1));
+    ASSERT_TRUE(own.ok());
+    auto map = SelfVisibilityMap::Build(ball, *own, 1e-4f);
+    ASSERT_TRUE(map.ok());
+    // Lights clearly above the tangent plane: a convex mesh blocks none of them.
+    const Agreement a = Compare(ball, *map, *own, 1e-4f, 0.2f, 5);
+    EXPECT_EQ(a.blocked, 0u);
+    EXPECT_LE(a.falseBlocks, a.queries / 1000) << a.falseBlocks << " of " << a.queries;
+}
+
+TEST(SelfVisibilityMap, ClusteredProbesStillAgree) {
+    const TriangleMesh knot = TorusKnot();
+    const TriangleMesh* m = &knot;
+    auto own = ExactScene::Build(std::span(&m, 1));
+    ASSERT_TRUE(own.ok());
+    SelfVisibilityOptions opt;
+    opt.maxProbes = knot.positions.size() / 3;
+    auto map = SelfVisibilityMap::Build(knot, *own, 1e-4f, opt);
+    ASSERT_TRUE(map.ok());
+    EXPECT_LE(map->NumProbes(), opt.maxProbes);
+    EXPECT_GT(map->NumProbes(), opt.maxProbes / 8);
+    const Agreement a = Compare(knot, *map, *own, 1e-4f, 0.0f, 12);
+    EXPECT_GT(double(a.agree) / double(a.queries), 0.93) << a.agree << " of " << a.queries;
+}
+
+TEST(SelfVisibilityMap, SameMapWhateverTheThreadCount) {
+    const TriangleMesh knot = TorusKnot();
+    const TriangleMesh* m = &knot;
+    auto own = ExactScene::Build(std::span(&m, 1));
+    ASSERT_TRUE(own.ok());
+    SelfVisibilityOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    auto a = SelfVisibilityMap::Build(knot, *own, 1e-4f, one);
+    auto b = SelfVisibilityMap::Build(knot, *own, 1e-4f, two);
+    ASSERT_TRUE(a.ok() && b.ok());
+    const Agreement x = Compare(knot, *a, *own, 1e-4f, 0.0f, 21);
+    const Agreement y = Compare(knot, *b, *own, 1e-4f, 0.0f, 21);
+    EXPECT_EQ(x.agree, y.agree);
+    EXPECT_EQ(x.found, y.found);
+    EXPECT_EQ(x.falseBlocks, y.falseBlocks);
+}
+
+TEST(SelfVisibilityMap, RefusesPointsItCannotAnswer) {
+    const TriangleMesh ball = UvSphere(8, 16);
+    const TriangleMesh* m = &ball;
+    auto own = ExactScene::Build(std::span(&m, 1));
+    ASSERT_TRUE(own.ok());
+    auto map = SelfVisibilityMap::Build(ball, *own, 1e-4f);
+    ASSERT_TRUE(map.ok());
+    const Vec3f light(0, 0, 5);
+    uint8_t blocked = 0;
+    uint64_t looked = 0;
+    const Vec3f n = Normalize(ball.GeometricNormal(0));
+    // A triangle out of range, and the inside (back) of the surface.
+    EXPECT_FALSE(map->Occluded(uint32_t(ball.NumTriangles()), 0.3f, 0.3f, n, Vec3f(0.0f),
+                               std::span(&light, 1), std::span(&blocked, 1), 0.0f, &looked));
+    EXPECT_FALSE(map->Occluded(0, 0.3f, 0.3f, -n, Vec3f(0.0f), std::span(&light, 1),
+                               std::span(&blocked, 1), 0.0f, &looked));
+    EXPECT_EQ(blocked, 0);
+    EXPECT_EQ(looked, 0u);
+    SelfVisibilityOptions bad;
+    bad.resolution = 1;
+    EXPECT_FALSE(SelfVisibilityMap::Build(ball, *own, 1e-4f, bad).ok());
+}
+
+// The policy in a render back-end: two balls in one object (the right one's sphere larger than
+// its mesh), a lone ball over the floor, and a camera that sees them all, so both objects get
+// maps. Shading points come from camera-like rays (so they carry their triangle).
+TEST(SelfVisibilityMap, MapPolicyOnConstructedCases) {
+    TriangleMesh pair = UvSphere(32, 64), right = UvSphere(32, 64);
+    Transform tl, tr, th;
+    tl.translate = Vec3f(-2, 1.5f, 0);
+    tr.translate = Vec3f(2, 1.5f, 0);
+    th.translate = Vec3f(0, 1.5f, 4);
+    ApplyTransform(pair, tl);
+    ApplyTransform(right, tr);
+    pair.Append(right);
+    Scene scene;
+    scene.objects.push_back(Floor(8));
+    scene.objects.push_back(Object("pair", pair, OccluderMode::Spheres));
+    scene.objects.push_back(Object("hover", UvSphere(32, 64), OccluderMode::Spheres, th));
+    scene.objects.push_back(Lamp(9));
+    scene.camera.position = Vec3f(0, 6, 14);
+    scene.camera.lookAt = Vec3f(0, 1, 1);
+    scene.camera.fovYDeg = 50;
+    std::vector<std::vector<Sphere>> spheres(scene.objects.size());
+    spheres[1] = {{{-2, 1.5f, 0}, 1.0f}, {{2, 1.5f, 0}, 1.3f}};
+    spheres[2] = {{{0, 1.5f, 4}, 1.0f}};
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok()) << rs.error().Message();
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    ASSERT_EQ(opt.selfShadow, SelfShadowMode::Map) << "the default policy";
+    auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+
+    // The surface point where the ray from `from` towards `to` first meets the scene.
+    auto at = [&](Vec3f from, Vec3f to) {
+        SurfaceHit h;
+        EXPECT_TRUE((*rs)->Trace(from, Normalize(to - from), &h));
+        const Vec3f n = Dot(h.ng, to - from) > 0 ? -h.ng : h.ng;
+        return ShadingPoint{h.p, n, h.object, h.prim, h.u, h.v};
+    };
+    auto query = [&](ShadingPoint x, Vec3f y) {
+        uint8_t b = 9;
+        (*vis)->Occluded(x, std::span<const Vec3f>(&y, 1), LightKind::Indirect, {&b, 1});
+        return int(b);
+    };
+    // A: from the left ball's right side towards the right ball, through its centre: the own
+    // object's mesh blocks (the own spheres are skipped; the map answers).
+    const ShadingPoint a = at({0, 1.5f, 0}, {-2, 1.5f, 0});
+    ASSERT_EQ(a.object, 1u);
+    EXPECT_EQ(query(a, {5, 1.5f, 0}), 1);
+    // C: from the same point past the right ball (closest approach 1.66 from its centre, 14
+    // degrees outside its silhouette): the map does not blur the ball over it.
+    EXPECT_EQ(query(a, {5, 5.5f, 0}), 0);
+    // D: the top of the right ball, straight up: inside its own sphere, blocked by nothing.
+    const ShadingPoint d = at({2, 5, 0}, {2, 1.5f, 0});
+    ASSERT_EQ(d.object, 1u);
+    EXPECT_EQ(query(d, {2, 6, 0}), 0);
+    // B: a contact shadow from another object: the floor under "hover" through its sphere.
+    EXPECT_EQ(query({{0, 0, 4}, {0, 1, 0}, 0}, {0, 5, 4}), 1);
+    // E: the lone ball's own top, up: its own map, nothing above.
+    const ShadingPoint e = at({0, 5, 4}, {0, 1.5f, 4});
+    ASSERT_EQ(e.object, 2u);
+    EXPECT_EQ(query(e, {0, 8, 4}), 0);
+    // F: the lone ball's side facing the pair, towards the right ball: another object's sphere.
+    const ShadingPoint f = at({1, 1.5f, 2}, {0, 1.5f, 4});
+    ASSERT_EQ(f.object, 2u);
+    EXPECT_EQ(query(f, {2.6f, 1.5f, -1.2f}), 1);
+    const VisibilityCounters c = (*vis)->Counters();
+    EXPECT_EQ(c.exactRays, 0u) << "every own-object query answered by a map";
+    EXPECT_GE(c.mapLookups, 3u);
+}
+
+}  // namespace
+}  // namespace sphocc
