@@ -2,7 +2,8 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Validating speed run of sphere-set generation (paper section 3) on the meshes of --data DIR
 // (default $SPHOCC_DATA; none when unset): per-stage times on one thread, and the GSSA ratio and
-// line Jaccard of the sets cut at 1000, 250, 100, 25 and 10 spheres.
+// line Jaccard and miss rate
+// (mesh hits that miss every sphere) of the sets cut at 1000, 450, 250, 100, 64, 25 and 10 spheres.
 //   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
 //                 [--lines L] [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]
 #include <cstdio>
@@ -23,6 +24,11 @@
 #include <sphocc/spheres/gssa.h>
 
 using namespace sphocc;
+
+// Coverage gaps: the fraction of the lines that hit the mesh and miss every sphere.
+static double MissRate(const GssaResult& r) {
+    return r.nMesh > 0 ? double(r.nMesh - r.nBoth) / double(r.nMesh) : 0.0;
+}
 
 int main(int argc, char** argv) {
     const char* env = std::getenv("SPHOCC_DATA");  // the development meshes, when given
@@ -46,10 +52,11 @@ int main(int argc, char** argv) {
                 "usage: spheres_bench [--data DIR] [--area min|sum|union|hull|fit|exact]\n"
                 "       [--distance d1|d2] [--samples S] [--threads T] [--lines L]\n"
                 "       [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]\n"
-                "Generates sphere sets (1000, 250, 100, 25, 10) from each mesh (default: the\n"
+                "Generates sphere sets (1000, 450, 250, 100, 64, 25, 10) from each mesh (default: "
+                "the\n"
                 "OFF meshes in --data, default $SPHOCC_DATA) and prints per-stage CPU times, GSSA "
-                "ratio and line\n"
-                "Jaccard on L random lines.\n");
+                "ratio, line\n"
+                "Jaccard and miss rate (mesh hits missing every sphere) on L random lines.\n");
             return 0;
         }
         if (a == "--data")
@@ -91,7 +98,7 @@ int main(int argc, char** argv) {
     std::printf("# spheres_bench: compiler %s, %d thread(s), area %s, distance %s, lines %zu\n",
                 __VERSION__, threads, ToString(params.area), ToString(params.distance), nLines);
     nlohmann::json all = nlohmann::json::array();
-    const size_t counts[] = {1000, 250, 100, 25, 10};
+    const size_t counts[] = {1000, 450, 250, 100, 64, 25, 10};
     for (const std::string& path : meshes) {
         Timer load;
         auto mesh = LoadMesh(path);
@@ -145,15 +152,21 @@ int main(int argc, char** argv) {
                               {"cpu_merge", st.cpuMerge}};
         GssaResult r0 = meter->Measure(gen->tree.Cut(gen->tree.InitialCount()));
         std::printf(
-            "| count | GSSA ratio | Jaccard |\n|---|---|---|\n| %zu (initial) | %.3f | "
-            "%.3f |\n",
-            st.nInitial, r0.ratio, r0.jaccard);
+            "| count | GSSA ratio | Jaccard | miss rate | cut + calibrate (s) |\n"
+            "|---|---|---|---|---|\n| %zu (initial) | %.3f | %.3f | %.4f | - |\n",
+            st.nInitial, r0.ratio, r0.jaccard, MissRate(r0));
         for (size_t n : counts) {
             if (n > gen->tree.InitialCount()) continue;
-            GssaResult r = meter->Measure(gen->Spheres(n));
-            std::printf("| %zu | %.3f | %.3f |\n", n, r.ratio, r.jaccard);
+            double cpuCut = ProcessCpuSeconds();
+            std::vector<Sphere> set = gen->Spheres(n);
+            cpuCut = ProcessCpuSeconds() - cpuCut;
+            GssaResult r = meter->Measure(set);
+            std::printf("| %zu | %.3f | %.3f | %.4f | %.3f |\n", n, r.ratio, r.jaccard, MissRate(r),
+                        cpuCut);
             rec["ratio"][std::to_string(n)] = r.ratio;
             rec["jaccard"][std::to_string(n)] = r.jaccard;
+            rec["miss_rate"][std::to_string(n)] = MissRate(r);
+            rec["cpu_cut"][std::to_string(n)] = cpuCut;
         }
         all.push_back(rec);
         std::fflush(stdout);
