@@ -86,6 +86,8 @@ class SphereKdTree {
         for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) {
             Node& node = nodes_[n];
             node.box.Extend(s.centre);
+            node.ballBox.Extend(s.centre - Vec3d(s.radius));
+            node.ballBox.Extend(s.centre + Vec3d(s.radius));
             node.rMin = std::min(node.rMin, s.radius);
             node.rMax = std::max(node.rMax, s.radius);
             node.live++;
@@ -163,7 +165,8 @@ class SphereKdTree {
     static constexpr uint32_t kNone = 0xffffffffu;
     static constexpr size_t kLeafSize = 8;
     struct Node {
-        Bounds3d box;
+        Bounds3d box;      // of the centres
+        Bounds3d ballBox;  // of the balls
         double rMin = std::numeric_limits<double>::infinity();
         double rMax = -std::numeric_limits<double>::infinity();
         uint32_t live = 0;
@@ -173,11 +176,23 @@ class SphereKdTree {
 
     double Bound(const SphereD& q, const Node& node) const {
         if (node.live == 0) return std::numeric_limits<double>::infinity();
-        Vec3d lo = node.box.lower - q.centre, hi = q.centre - node.box.upper;
-        Vec3d gap = Max(Max(lo, hi), Vec3d(0.0));
-        double dist = Length(gap);
+        const double dist = BoxDistance(q.centre, node.box);
         if (kind_ == MergeDistance::D1) return dist;
-        return dist - std::max(std::fabs(q.radius - node.rMin), std::fabs(q.radius - node.rMax));
+        // D2 = d - |r - r_p|. Partners larger than q: d - r_p + r, where d - r_p is at least
+        // dist - rMax and, when q's centre lies outside the box of the balls, at least the
+        // distance to that box (q's centre is then outside every ball). Smaller partners:
+        // d + r_p - r >= dist + rMin - r. The smaller of the two cases that can occur.
+        double bound = std::numeric_limits<double>::infinity();
+        if (node.rMax >= q.radius) {
+            bound = std::max(dist - node.rMax, BoxDistance(q.centre, node.ballBox)) + q.radius;
+        }
+        if (node.rMin < q.radius) bound = std::min(bound, dist + node.rMin - q.radius);
+        return bound;
+    }
+
+    static double BoxDistance(const Vec3d& p, const Bounds3d& box) {
+        Vec3d lo = box.lower - p, hi = p - box.upper;
+        return Length(Max(Max(lo, hi), Vec3d(0.0)));
     }
 
     uint32_t Build(std::vector<uint32_t>& ids, size_t begin, size_t end, uint32_t parent) {
