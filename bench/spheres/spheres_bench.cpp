@@ -5,7 +5,8 @@
 // line Jaccard and miss rate
 // (mesh hits that miss every sphere) of the sets cut at 1000, 450, 250, 100, 64, 25 and 10 spheres.
 //   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
-//                 [--lines L] [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]
+//                 [--lines L] [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE]
+//                 [MESH...]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
             std::printf(
                 "usage: spheres_bench [--data DIR] [--area min|sum|union|hull|fit|exact]\n"
                 "       [--distance d1|d2] [--samples S] [--threads T] [--lines L]\n"
-                "       [--protrusion P] [--calibrate 0|1] [--json FILE] [MESH...]\n"
+                "       [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE] [MESH...]\n"
                 "Generates sphere sets (1000, 450, 250, 100, 64, 25, 10) from each mesh (default: "
                 "the\n"
                 "OFF meshes in --data, default $SPHOCC_DATA) and prints per-stage CPU times, GSSA "
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
             params.protrusion = std::atof(next());
         else if (a == "--calibrate")
             params.calibrate = std::atoi(next()) != 0;
+        else if (a == "--refine")
+            params.refine = std::atoi(next()) != 0;
         else if (a == "--json")
             jsonOut = next();
         else if (a.size() > 1 && a[0] == '-') {
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     std::printf("# spheres_bench: compiler %s, %d thread(s), area %s, distance %s, lines %zu\n",
                 __VERSION__, threads, ToString(params.area), ToString(params.distance), nLines);
+    if (params.refine) std::printf("# refined (RefineSpheres) and calibrated again\n");
     nlohmann::json all = nlohmann::json::array();
     const size_t counts[] = {1000, 450, 250, 100, 64, 25, 10};
     for (const std::string& path : meshes) {

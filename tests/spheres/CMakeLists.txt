@@ -7,4 +7,5 @@ sphocc_test(spheres_mesh_prep_test SOURCES mesh_prep_test.cpp DEPS sphocc_sphere
 sphocc_test(spheres_gssa_test SOURCES gssa_test.cpp DEPS sphocc_spheres)
 if(TARGET sphocc_delaunay)
     sphocc_test(spheres_generate_test SOURCES generate_test.cpp DEPS sphocc_spheres)
+    sphocc_test(spheres_refine_test SOURCES refine_test.cpp DEPS sphocc_spheres)
 endif()

@@ -148,5 +148,78 @@ TEST(TriangleBvh, WindingNumberInsideAndOutside) {
     EXPECT_NEAR(TriangleBvh(inv).WindingNumber({0.1, 0.2, 0.1}), -1.0, 0.02);
 }
 
+// Brute-force inside test: the majority of the parities of rays in `nRays` random directions
+// (Moeller-Trumbore against every triangle).
+bool RayParityVote(const TriangleMesh& m, const Vec3d& p, Rng& rng, int nRays = 7) {
+    int inside = 0;
+    for (int r = 0; r < nRays; ++r) {
+        Vec3d dir = Normalize(
+            Vec3d(rng.UniformD() * 2 - 1, rng.UniformD() * 2 - 1, rng.UniformD() * 2 - 1));
+        int crossings = 0;
+        for (const auto& t : m.triangles) {
+            Vec3d a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
+            Vec3d e1 = b - a, e2 = c - a, pv = Cross(dir, e2);
+            double det = Dot(e1, pv);
+            if (std::fabs(det) < 1e-14) continue;
+            Vec3d tv = p - a;
+            double u = Dot(tv, pv) / det;
+            if (u < 0 || u > 1) continue;
+            Vec3d qv = Cross(tv, e1);
+            double v = Dot(dir, qv) / det;
+            if (v < 0 || u + v > 1) continue;
+            if (Dot(e2, qv) / det > 0) crossings++;
+        }
+        inside += crossings & 1;
+    }
+    return 2 * inside > nRays;
+}
+
+// The inside test of the sphere filters (winding number >= 0.5 of the oriented mesh with its
+// holes capped) on a sphere with holes, flipped triangles and duplicate faces agrees with a
+// ray-parity vote on the intact sphere it stands for.
+TEST(TriangleBvh, WindingNumberOfARepairedMeshAgreesWithRayParity) {
+    const TriangleMesh intact = UvSphere(16, 32);
+    TriangleMesh broken = intact;
+    broken.triangles.clear();
+    Rng pick(3);
+    size_t nHoles = 0, nFlipped = 0, nDuplicated = 0;
+    for (size_t i = 0; i < intact.triangles.size(); ++i) {
+        auto t = intact.triangles[i];
+        const double u = pick.UniformD();
+        if (i % 97 == 5) {
+            nHoles++;  // a missing triangle: a small hole
+            continue;
+        }
+        if (u < 0.15) {
+            std::swap(t[1], t[2]);
+            nFlipped++;
+        }
+        broken.triangles.push_back(t);
+        if (u > 0.95) {
+            broken.triangles.push_back(t);  // a duplicate face
+            nDuplicated++;
+        }
+    }
+    ASSERT_GT(nHoles, 2u);
+    ASSERT_GT(nFlipped, 20u);
+    ASSERT_GT(nDuplicated, 5u);
+    OrientationReport report;
+    TriangleMesh oriented = OrientOutward(broken, &report);
+    EXPECT_FALSE(report.Closed());
+    size_t holes = 0;
+    TriangleBvh bvh(CapHoles(oriented, &holes));
+    Rng rng(11);
+    int checked = 0, agree = 0;
+    for (int i = 0; i < 400; ++i) {
+        Vec3d p(rng.UniformD() * 3 - 1.5, rng.UniformD() * 3 - 1.5, rng.UniformD() * 3 - 1.5);
+        if (std::fabs(Length(p) - 1.0) < 0.05) continue;  // the facets are within 0.02 of r = 1
+        const bool vote = RayParityVote(intact, p, rng);
+        checked++;
+        agree += (bvh.WindingNumber(p) >= 0.5) == vote;
+    }
+    EXPECT_GT(checked, 300);
+    EXPECT_EQ(agree, checked);
+}
+
 }  // namespace
 }  // namespace sphocc

@@ -2,7 +2,7 @@
 # SPDX-FileCopyrightText: 2026 The sphocc authors
 # Sphere-set generation (paper section 3): estimators, merging, filters, files, line measurement.
 sphocc_module(spheres
-    SOURCES estimators.cpp merge_tree.cpp mesh_prep.cpp sphere_file.cpp gssa.cpp generate.cpp
-    HEADERS estimators.h merge_tree.h mesh_prep.h sphere_file.h gssa.h generate.h
+    SOURCES estimators.cpp merge_tree.cpp mesh_prep.cpp sphere_file.cpp gssa.cpp generate.cpp refine.cpp
+    HEADERS estimators.h merge_tree.h mesh_prep.h sphere_file.h gssa.h generate.h refine.h
     DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_delaunay
          nlohmann_json::nlohmann_json)

@@ -215,6 +215,7 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
                 hits, meter.Lines().Size(), kMinCalibrationHits);
         }
         result.calibration = std::make_shared<const GssaMeter>(std::move(meter));
+        result.refine = params.refine;
         st.tCalibrate = timer.Seconds();
         st.cpuCalibrate = lap();
     }
@@ -229,6 +230,10 @@ std::vector<Sphere> GeneratedSpheres::Spheres(size_t n, double* factor) const {
     if (calibration && !spheres.empty()) {
         f = RadiusFactor(calibration->Lines(), spheres, calibration->MeshProbability());
         ScaleRadii(spheres, f);
+        if (refine) {
+            spheres = RefineSpheres(calibration->Lines(), calibration->MeshHits(), spheres,
+                                    calibration->MeshProbability());
+        }
     }
     if (factor) *factor = f;
     return spheres;

@@ -12,6 +12,7 @@
 #include <sphocc/spheres/gssa.h>
 #include <sphocc/spheres/merge_tree.h>
 #include <sphocc/spheres/mesh_prep.h>
+#include <sphocc/spheres/refine.h>
 
 namespace sphocc {
 
@@ -40,6 +41,11 @@ struct SphereGenParams {
     // tree.
     bool calibrate = true;
     size_t calibrationLines = 100000;
+    // Beyond the paper (docs/sphere-generation.md, "Refinement"): each cut's centres and radii
+    // refined for line Jaccard on the calibration lines (RefineSpheres), then calibrated again.
+    // Needs `calibrate`. Off by default: the renderer's sphere cache keeps trees and radius
+    // factors, not refined sets.
+    bool refine = false;
     // Threads of the Delaunay tetrahedralisation (DelaunayOptions::threads: 0 all cores; it runs
     // in parallel from about 40 000 samples on). Its output, hence the tree, is the same for
     // every value (no part of the sphere cache key). The other stages use TBB's threads.
@@ -72,9 +78,11 @@ struct GeneratedSpheres {
     SphereGenStats stats;
     // Lines and mesh hits for the radius calibration; null when params.calibrate is false.
     std::shared_ptr<const GssaMeter> calibration;
+    bool refine = false;  // SphereGenParams::refine
 
     // The set of n spheres cut from the tree (clamped to [tree.MinCount(), InitialCount()]),
-    // radii scaled by the calibration factor when there is one (*factor receives it, else 1).
+    // radii scaled by the calibration factor when there is one (*factor receives it, else 1),
+    // then refined when `refine` is set (*factor is then the factor before refining).
     std::vector<Sphere> Spheres(size_t n, double* factor = nullptr) const;
 };
 
