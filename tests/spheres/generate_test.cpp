@@ -80,24 +80,27 @@ TEST(GenerateSpheres, UvSphereInitialSetMatchesTheSphere) {
 
 TEST(GenerateSpheres, DeterministicForASeedWhateverTheThreadCount) {
     TriangleMesh knot = TorusKnot();
-    SphereGenParams p = Small(2000);
-    std::vector<Sphere> a, b;
-    {
-        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-        auto g = GenerateSpheres(knot, p);
-        ASSERT_TRUE(g.ok());
-        a = g->Spheres(50);
-    }
-    {
-        tbb::global_control two(tbb::global_control::max_allowed_parallelism, 4);
-        auto g = GenerateSpheres(knot, p);
-        ASSERT_TRUE(g.ok());
-        b = g->Spheres(50);
-    }
-    ASSERT_EQ(a.size(), b.size());
-    for (size_t i = 0; i < a.size(); ++i) {
-        EXPECT_EQ(a[i].centre, b[i].centre);
-        EXPECT_EQ(a[i].radius, b[i].radius);
+    for (bool refine : {false, true}) {  // RefineSpheres too
+        SphereGenParams p = Small(2000);
+        p.refine = refine;
+        std::vector<Sphere> a, b;
+        {
+            tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+            auto g = GenerateSpheres(knot, p);
+            ASSERT_TRUE(g.ok());
+            a = g->Spheres(50);
+        }
+        {
+            tbb::global_control two(tbb::global_control::max_allowed_parallelism, 4);
+            auto g = GenerateSpheres(knot, p);
+            ASSERT_TRUE(g.ok());
+            b = g->Spheres(50);
+        }
+        ASSERT_EQ(a.size(), b.size());
+        for (size_t i = 0; i < a.size(); ++i) {
+            EXPECT_EQ(a[i].centre, b[i].centre) << refine;
+            EXPECT_EQ(a[i].radius, b[i].radius) << refine;
+        }
     }
 }
 

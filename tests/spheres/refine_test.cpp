@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// RefineSpheres: held-back Jaccard never lower, radii positive and finite, thread-independent.
+// RefineSpheres: held-back Jaccard never lower, radii positive and finite (thread-independence:
+// generate_test.cpp, DeterministicForASeedWhateverTheThreadCount).
 #include <cmath>
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <sphocc/core/log.h>
 #include <sphocc/spheres/generate.h>
@@ -84,32 +84,6 @@ TEST(RefineSpheres, LargeHoleStillGivesAGoodSetAt64) {
     GssaResult r = meter->Measure(gen->Spheres(64));
     std::printf("open sphere, 64 refined spheres: ratio %.4f, Jaccard %.4f\n", r.ratio, r.jaccard);
     EXPECT_GE(r.jaccard, 0.85);
-}
-
-TEST(RefineSpheres, SameResultWhateverTheThreadCount) {
-    TriangleMesh knot = TorusKnot();
-    SphereGenParams p = Small();
-    p.refine = true;
-    std::vector<Sphere> one, two;
-    {
-        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-        auto gen = GenerateSpheres(knot, p);
-        ASSERT_TRUE(gen.ok());
-        one = gen->Spheres(50);
-    }
-    {
-        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-        auto gen = GenerateSpheres(knot, p);
-        ASSERT_TRUE(gen.ok());
-        two = gen->Spheres(50);
-    }
-    ASSERT_EQ(one.size(), two.size());
-    for (size_t i = 0; i < one.size(); ++i) {
-        EXPECT_EQ(one[i].centre.x, two[i].centre.x);
-        EXPECT_EQ(one[i].centre.y, two[i].centre.y);
-        EXPECT_EQ(one[i].centre.z, two[i].centre.z);
-        EXPECT_EQ(one[i].radius, two[i].radius);
-    }
 }
 
 TEST(RefineSpheres, EmptyAndTinyInputs) {
