@@ -16,6 +16,7 @@ endif()
 option(SPHOCC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(SPHOCC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPHOCC_BUILD_BENCH "Build the benchmarks" ON)
+option(SPHOCC_BUILD_PYTHON "Build the Python module (pybind11) into build/python/" ON)
 option(SPHOCC_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(SPHOCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPHOCC_WERROR "Treat warnings as errors" OFF)
@@ -46,6 +47,14 @@ if(SPHOCC_SANITIZE)
 endif()
 
 add_subdirectory(src)
+if(SPHOCC_BUILD_PYTHON)
+    # The system Python (its numpy and pytest are Debian packages) unless -DPython3_EXECUTABLE
+    # names another; the Python-driven tests use the same interpreter.
+    if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+        set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 interpreter")
+    endif()
+    add_subdirectory(python)
+endif()
 
 if(SPHOCC_BUILD_TESTS)
     enable_testing()

@@ -24,12 +24,12 @@ packages=(
     libembree-dev libtbb-dev libassimp-dev libopenexr-dev python3-imath libpng-dev zlib1g-dev
     nlohmann-json3-dev libcli11-dev
     libgtest-dev libgmock-dev googletest
-    python3
+    python3 python3-numpy python3-pytest pybind11-dev
     # python3-imath: Debian 12's ImathTargets.cmake (pulled in by OpenEXR's package) names the
     # Python module's library, and find_package(OpenEXR) fails in consumers without it.
 )
 if [ "$want_report" = 1 ]; then
-    packages+=(python3-matplotlib python3-numpy)
+    packages+=(python3-matplotlib)
 fi
 if [ "$want_bench" = 1 ]; then
     # CGAL's Delaunay_triangulation_3 is GPL: the library never links it; only the bench does.

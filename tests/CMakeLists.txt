@@ -7,8 +7,8 @@
 if(SPHOCC_ALLOW_TEST_SKIPS)
     add_compile_definitions(SPHOCC_ALLOW_TEST_SKIPS)
 endif()
-# The Python-driven tests (tests/architecture, e2e paths, readme_tour, reproduce, suite) need
-# python3: without it configuring fails, or with skips allowed those folders are left out.
+# The Python-driven tests (tests/architecture, tests/python, e2e paths, readme_tour, reproduce,
+# suite) need python3: without it configuring fails, or with skips allowed those folders are left out.
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(NOT Python3_Interpreter_FOUND)
     if(SPHOCC_ALLOW_TEST_SKIPS)
@@ -20,6 +20,6 @@ if(NOT Python3_Interpreter_FOUND)
     endif()
 endif()
 foreach(dir core math simd mesh exact delaunay spheres occlusion image scene render visibility e2e
-            examples architecture sanitizer)
+            examples python architecture sanitizer)
     add_subdirectory(${dir})
 endforeach()

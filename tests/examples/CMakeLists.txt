@@ -1,4 +1,5 @@
-# Installs sphocc into a scratch prefix, builds examples/ against it with find_package, runs it.
+# Installs sphocc into a scratch prefix, builds examples/ against it with find_package, runs its
+# programs (mesh_to_occlusion built with -march=x86-64-v2 and a math/vec.h of its own).
 # Not in sanitizer builds: the installed libraries are then instrumented, and a consumer that is
 # not built with the same -fsanitize flags cannot link them (that is not what this test checks).
 if(NOT SPHOCC_SANITIZE)

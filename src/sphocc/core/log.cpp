@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cstdio>
 #include <mutex>
+#include <string>
+#include <utility>
 
 #include <sphocc/core/log.h>
 
@@ -12,17 +14,26 @@ namespace {
 std::atomic<int> gLevel{static_cast<int>(LogLevel::Warning)};
 std::atomic<int> gWarnings{0};
 std::mutex gMutex;
+LogSink gSink;  // guarded by gMutex
 
-void Emit(const char* prefix, const char* fmt, va_list args) {
+void Emit(LogLevel level, const char* prefix, const char* fmt, va_list args) {
     char buf[2048];
     std::vsnprintf(buf, sizeof(buf), fmt, args);
     std::lock_guard<std::mutex> lock(gMutex);
+    if (gSink) {
+        gSink(level, (std::string(prefix) + buf).c_str());
+        return;
+    }
     std::fprintf(stderr, "%s%s\n", prefix, buf);
 }
 }  // namespace
 
 void SetLogLevel(LogLevel level) { gLevel = static_cast<int>(level); }
 LogLevel GetLogLevel() { return static_cast<LogLevel>(gLevel.load()); }
+void SetLogSink(LogSink sink) {
+    std::lock_guard<std::mutex> lock(gMutex);
+    gSink = std::move(sink);
+}
 int WarningCount() { return gWarnings.load(); }
 
 void LogWarning(const char* fmt, ...) {
@@ -30,7 +41,7 @@ void LogWarning(const char* fmt, ...) {
     if (gLevel < static_cast<int>(LogLevel::Warning)) return;
     va_list args;
     va_start(args, fmt);
-    Emit("sphocc: warning: ", fmt, args);
+    Emit(LogLevel::Warning, "sphocc: warning: ", fmt, args);
     va_end(args);
 }
 
@@ -38,7 +49,7 @@ void LogInfo(const char* fmt, ...) {
     if (gLevel < static_cast<int>(LogLevel::Info)) return;
     va_list args;
     va_start(args, fmt);
-    Emit("", fmt, args);
+    Emit(LogLevel::Info, "", fmt, args);
     va_end(args);
 }
 
@@ -46,7 +57,7 @@ void LogVerbose(const char* fmt, ...) {
     if (gLevel < static_cast<int>(LogLevel::Verbose)) return;
     va_list args;
     va_start(args, fmt);
-    Emit("", fmt, args);
+    Emit(LogLevel::Verbose, "", fmt, args);
     va_end(args);
 }
 
