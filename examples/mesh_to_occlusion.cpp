@@ -23,22 +23,27 @@ struct Vertex {
 };
 
 void MakeBall(std::vector<Vertex>* vertices, std::vector<uint32_t>* indices) {
-    const int stacks = 16, slices = 32;
+    const uint32_t stacks = 16, slices = 32;
     const float pi = 3.14159265f;
-    for (int i = 0; i <= stacks; ++i) {
-        for (int j = 0; j < slices; ++j) {
-            float theta = pi * float(i) / stacks, phi = 2 * pi * float(j) / slices;
-            vertices->push_back({{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-                                  std::cos(theta)},
-                                 {1, 1, 1}});
-        }
+    auto add = [&](float theta, float phi) {
+        vertices->push_back(
+            {{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)},
+             {1, 1, 1}});
+    };
+    add(0, 0);  // vertex 0: the north pole; then rings 1 .. stacks - 1; last: the south pole
+    for (uint32_t i = 1; i < stacks; ++i) {
+        for (uint32_t j = 0; j < slices; ++j)
+            add(pi * float(i) / stacks, 2 * pi * float(j) / slices);
     }
-    for (int i = 0; i < stacks; ++i) {
-        for (int j = 0; j < slices; ++j) {
-            uint32_t a = i * slices + j, b = i * slices + (j + 1) % slices;
-            uint32_t c = a + slices, d = b + slices;
-            if (i > 0) indices->insert(indices->end(), {a, c, b});
-            if (i < stacks - 1) indices->insert(indices->end(), {b, c, d});
+    add(pi, 0);
+    const uint32_t south = uint32_t(vertices->size() - 1);
+    auto ring = [&](uint32_t i, uint32_t j) { return 1 + (i - 1) * slices + j % slices; };
+    for (uint32_t j = 0; j < slices; ++j) {
+        indices->insert(indices->end(), {0, ring(1, j), ring(1, j + 1)});
+        indices->insert(indices->end(), {south, ring(stacks - 1, j + 1), ring(stacks - 1, j)});
+        for (uint32_t i = 1; i + 1 < stacks; ++i) {
+            uint32_t a = ring(i, j), b = ring(i, j + 1), c = ring(i + 1, j), d = ring(i + 1, j + 1);
+            indices->insert(indices->end(), {a, c, b, b, c, d});
         }
     }
 }
@@ -52,7 +57,7 @@ int Fail(const sphocc::Error& e) {
 
 int main() {
     namespace api = sphocc::api;
-    // Library warnings into the program's own log.
+    // Library warnings (an open mesh, fewer spheres than asked for) into the program's own log.
     int warnings = 0;
     sphocc::SetLogSink([&](sphocc::LogLevel, const char* message) {
         ++warnings;
@@ -108,5 +113,5 @@ int main() {
     points[0] = std::nanf("");
     st = occluders->Occluded({points.data(), nPoints, 0}, {}, {lights.data(), nLights, 0}, blocked);
     std::printf("a NaN point: %s\n", st ? "accepted" : st.error().Message().c_str());
-    return (opposite == int(nPoints) && above == 0 && !st) ? 0 : 1;
+    return (opposite == int(nPoints) && above == 0 && !st && warnings == 0) ? 0 : 1;
 }
