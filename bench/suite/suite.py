@@ -176,8 +176,7 @@ def row(meshes, s):
 
 def demo(s):
     d = read_json(os.path.join(REPO, "data", "scenes", "knot_in_box.json"))
-    d["description"] = ("data/scenes/knot_in_box.json, the scene of `sphocc demo` (which "
-                        "renders it with --self-shadow double-radius). Written by "
+    d["description"] = ("data/scenes/knot_in_box.json, the scene of `sphocc demo`. Written by "
                         "bench/suite/suite.py.")
     d["camera"].update({"width": s["size"], "height": s["size"]})
     d["render"].update({"photons": s["photons"], "light_samples": s["light_samples"]})
@@ -503,7 +502,7 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, help="runs of each render (default 3); the table "
                     "shows medians")
     ap.add_argument("--policies", help="self-shadow policies to run besides the default, "
-                    "comma-separated (none, exclude, exact, double-radius)")
+                    "comma-separated (none, exclude, exact, double-radius, map)")
     ap.add_argument("--scenes", help="only these scenes, comma-separated (see --list)")
     ap.add_argument("--list", action="store_true", help="list the scenes and exit")
     ap.add_argument("--work", help="work folder for scenes, images and stats (default: a "

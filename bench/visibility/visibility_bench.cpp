@@ -8,7 +8,7 @@
 //                    [--threads 2] [--spheres 10,25,50,100,250,1000] [--modes all|default]
 //                    [--samples N] [--cache DIR] [--repeat 3]
 //                    [--search linear|tree|auto]
-//                    [--self-shadow none|exclude|exact|double-radius]
+//                    [--self-shadow none|exclude|exact|double-radius|map]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -229,6 +229,7 @@ int main(int argc, char** argv) {
         add("spheres/exclude", VisibilityMode::Spheres, SelfShadowMode::Exclude);
         add("spheres/exact", VisibilityMode::Spheres, SelfShadowMode::Exact);
         add("spheres/double-radius", VisibilityMode::Spheres, SelfShadowMode::DoubleRadius);
+        add("spheres/map", VisibilityMode::Spheres, SelfShadowMode::Map);
         add("hybrid/exact", VisibilityMode::Hybrid, SelfShadowMode::Exact);
         add("hybrid/double-radius", VisibilityMode::Hybrid, SelfShadowMode::DoubleRadius);
     } else {

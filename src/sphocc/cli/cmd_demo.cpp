@@ -30,10 +30,8 @@ namespace fs = std::filesystem;
 // Defaults chosen so the two renders take well under a minute on 2 cores (docs/cli.md).
 constexpr int kDemoSide = 256;
 constexpr int kDemoSpheres = 100;
-// The demo's self-shadow policy unless --self-shadow says otherwise: on this scene double-radius
-// matches "exact" (own-object Embree rays) within noise (relMSE vs the exact render 0.00004 for
-// both, SSIM 0.9993 vs 0.9994) at about a fifth less CPU time (docs/cli.md).
-constexpr SelfShadowMode kDemoSelfShadow = SelfShadowMode::DoubleRadius;
+// The demo's self-shadow policy unless --self-shadow says otherwise: render's default.
+const SelfShadowMode kDemoSelfShadow = VisibilityOptions{}.selfShadow;
 
 struct DemoArgs {
     std::string out = "sphocc-demo";
@@ -209,7 +207,7 @@ const CommandRegistrar kRegisterDemo(
             ->check(CLI::Range(0, int(kMaxSpheresPerObject)))
             ->capture_default_str();
         sub.add_option("--self-shadow", a->selfShadow,
-                       "none | exclude | exact | double-radius (default double-radius)");
+                       "none | exclude | exact | double-radius | map (default map, as render)");
         sub.add_option("--threads", a->threads, "Worker threads (0 = all cores)")
             ->check(CLI::Range(0, 1024));
         sub.add_flag("--exact-only", a->exactOnly, "Only the exact render");
