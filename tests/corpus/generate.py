@@ -184,6 +184,27 @@ put("spheres", "duplicate_nested_key.json",
     spheres(["[0, 0, 0, 0.5]"], header=HDR + ', "parameters": {"seed": 1, "seed": 2}'))
 put("spheres", "garbage.json", bytes(rng.getrandbits(8) for _ in range(1024)))
 
+# spheretree .sph trees (docs/sphere-format.md): a good tree as spheretree writes one (3 levels of
+# degree 2, one unused node), a flat set, and bad ones.
+SPH_TREE = ["0.000000 0.000000 0.000000 2.000000 1.000000",
+            "-1.000000 0.000000 0.000000 1.100000 1.000000",
+            "1.000000 0.000000 0.000000 1.100000 1.000000",
+            "-1.500000 0.000000 0.000000 0.600000 1.000000",
+            "-0.500000 0.000000 0.000000 0.600000 1.000000",
+            "1.000000 0.000000 0.000000 1.000000 1.000000",
+            "0.000000 0.000000 0.000000 -1.000000 1.000000"]
+put("spheres", "good.sph", "3 2\n" + "\n".join(SPH_TREE) + "\n")
+put("spheres", "flat.sph", "2 2\n0 0 0 1\n0 0.1 0 0.3\n0.2 0 0 0.25\n")
+put("spheres", "empty.sph", "")
+put("spheres", "bad_header.sph", "3\n" + "\n".join(SPH_TREE) + "\n")
+put("spheres", "truncated.sph", "3 2\n" + "\n".join(SPH_TREE[:5]) + "\n")
+put("spheres", "extra_line.sph", "3 2\n" + "\n".join(SPH_TREE + ["0 0 0 1 1"]) + "\n")
+put("spheres", "nan_radius.sph", "2 1\n0 0 0 1\n0 0 0 nan\n")
+put("spheres", "three_numbers.sph", "2 1\n0 0 0 1\n0 0 1\n")
+put("spheres", "too_many_nodes.sph", "30 9\n0 0 0 1\n")
+put("spheres", "all_unused.sph", "2 2\n0 0 0 -1\n0 0 0 -1\n0 0 0 0\n")
+put("spheres", "garbage.sph", bytes(random.Random(17).getrandbits(8) for _ in range(1024)))
+
 
 # Images (PNG written here; EXR cases are made at test time with the image module) ----------------
 def png(w, h, rgb=(128, 64, 32), ihdr_override=None):

@@ -115,6 +115,41 @@ TEST(SceneJson, TransformScalesRotatesThenTranslates) {
     EXPECT_EQ(s->objects[0].emission, Vec3f(1, 2, 3));
 }
 
+TEST(SceneJson, MatrixIsRowMajorAndMatchesTheSameTransform) {
+    // scale (2, 4, 6), a quarter turn about y, translate (10, 20, 30), as TRS and as the matrix
+    // T R S written row by row: x' = 6 z + 10, y' = 4 y + 20, z' = -2 x + 30.
+    auto trs = Parse(WithObjects(
+        R"([{"builtin": "torus_knot", "emission": 1, "transform": {"scale": [2, 4, 6],
+            "rotate_deg": [0, 90, 0], "translate": [10, 20, 30]}}])"));
+    auto mat = Parse(WithObjects(
+        R"([{"builtin": "torus_knot", "emission": 1, "matrix": [[0, 0, 6, 10], [0, 4, 0, 20],
+            [-2, 0, 0, 30], [0, 0, 0, 1]]}])",
+        R"(, "format": "sphocc-scene", "version": 2)"));
+    ASSERT_TRUE(trs) << trs.error().Message();
+    ASSERT_TRUE(mat) << mat.error().Message();
+    const TriangleMesh &a = trs->objects[0].mesh, &b = mat->objects[0].mesh;
+    ASSERT_EQ(a.positions.size(), b.positions.size());
+    EXPECT_EQ(a.triangles, b.triangles);
+    for (size_t i = 0; i < a.positions.size(); ++i) {
+        EXPECT_NEAR(a.positions[i].x, b.positions[i].x, 1e-5) << i;
+        EXPECT_NEAR(a.positions[i].y, b.positions[i].y, 1e-5) << i;
+        EXPECT_NEAR(a.positions[i].z, b.positions[i].z, 1e-5) << i;
+    }
+    ASSERT_TRUE(mat->objects[0].matrix);
+    EXPECT_EQ(mat->objects[0].matrix->m[2], 6.0);
+    EXPECT_EQ(mat->objects[0].matrix->m[11], 30.0);
+    EXPECT_FALSE(trs->objects[0].matrix);
+    // Neither scales uniformly; a rotation with one factor does.
+    EXPECT_FALSE(trs->objects[0].UniformScale());
+    EXPECT_FALSE(mat->objects[0].UniformScale());
+    auto rot = Parse(WithObjects(
+        R"([{"builtin": "cube", "emission": 1, "matrix": [[0, 0, 3, 1], [0, 3, 0, 2],
+            [-3, 0, 0, 3], [0, 0, 0, 1]]}])"));
+    ASSERT_TRUE(rot) << rot.error().Message();
+    ASSERT_TRUE(rot->objects[0].UniformScale());
+    EXPECT_DOUBLE_EQ(*rot->objects[0].UniformScale(), 3.0);
+}
+
 TEST(SceneJson, BuiltinParamsAreApplied) {
     auto s = Parse(WithObjects(
         R"([{"builtin": "torus_knot", "params": {"segments": 20, "sides": 5, "p": 3, "q": 2}},
@@ -195,8 +230,8 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
          "nested deeper than the limit of 32"},
         {"wrong format", WithObjects("[" + L + "]", R"(, "format": "mitsuba")"),
          "format: expected \"sphocc-scene\""},
-        {"future version", WithObjects("[" + L + "]", R"(, "version": 2)"),
-         "version: version 2 is newer"},
+        {"future version", WithObjects("[" + L + "]", R"(, "version": 3)"),
+         "version: version 3 is newer than this sphocc reads (up to 2)"},
         {"version zero", WithObjects("[" + L + "]", R"(, "version": 0)"), "version: 0 is below"},
         {"no camera", R"({"objects": [{"builtin": "quad", "emission": 1}]})", "camera: missing"},
         {"no objects", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0]}})",
@@ -308,6 +343,37 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
         {"missing spheres file",
          WithObjects(R"([{"builtin": "cube", "emission": 1, "spheres_file": "k.spheres"}])"),
          "objects[0].spheres_file: dir/k.spheres: no such file"},
+        {"matrix and transform",
+         WithObjects(R"([{"builtin": "cube", "emission": 1, "transform": {"scale": 2},
+             "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])"),
+         "objects[0].matrix: give either \"transform\" or \"matrix\", not both"},
+        {"matrix flat 16", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}])"),
+         "objects[0].matrix: expected 4 rows of 4 numbers (row-major), got an array of 16"},
+        {"matrix flat 4",
+         WithObjects(R"([{"builtin": "cube", "emission": 1, "matrix": [1,0,0,0]}])"),
+         "objects[0].matrix[0]: expected a row of 4 numbers, got an integer"},
+        {"matrix short row", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [[1,0,0,0],[0,1,0],[0,0,1,0],[0,0,0,1]]}])"),
+         "objects[0].matrix[1]: expected a row of 4 numbers, got an array of 3"},
+        {"matrix string", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,"x"],[0,0,0,1]]}])"),
+         "objects[0].matrix[2][3]: expected a number, got a string"},
+        {"matrix huge", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [[1e300,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])"),
+         "objects[0].matrix[0][0]: 1e+300 is outside the allowed range"},
+        {"matrix projective", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0.5,1]]}])"),
+         "objects[0].matrix[3]: must be [0, 0, 0, 1] (only affine transforms are allowed)"},
+        {"matrix singular", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [[1,1,0,0],[1,1,0,0],[0,0,1,0],[0,0,0,1]]}])"),
+         "objects[0].matrix: is singular or nearly so"},
+        {"matrix zero column", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [[1,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,1]]}])"),
+         "objects[0].matrix: column 1 of the linear part scales by 0, outside the allowed range"},
+        {"matrix mirror", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [[-1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])"),
+         "objects[0].matrix: mirrors (negative determinant)"},
         {"render not object", WithObjects("[" + L + "]", R"(, "render": 5)"),
          "render: expected an object, got an integer"},
         {"photons negative", WithObjects("[" + L + "]", R"(, "render": {"photons": -5})"),

@@ -91,6 +91,109 @@ TEST(MakeVisibility, SpheresFileIsTransformedToWorldSpace) {
     EXPECT_EQ(c.sphereQueries, 4u);
 }
 
+TEST(MakeVisibility, SpheresFileUnderNonUniformScaleIsRefusedNamingSceneAndObject) {
+    TempDir dir("nonuniform-file");
+    Scene scene = OneBallScene(dir.Path());
+    scene.file = dir.Path() / "stretched.json";
+    scene.objects[1].transform.scale = Vec3f(1, 2, 1);
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Hybrid;
+    auto vis = MakeVisibility(*rs, scene, opt, nullptr);
+    ASSERT_FALSE(vis.ok());
+    const std::string m = vis.error().Message();
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_NE(m.find("stretched.json: object \"ball\""), std::string::npos) << m;
+    EXPECT_NE(m.find("ball.json"), std::string::npos) << m;
+    EXPECT_NE(m.find("scale (1, 2, 1) is not uniform"), std::string::npos) << m;
+    // A uniform scale, and --spheres N (which generates instead of reading the file), are fine.
+    opt.spheresOverride = 5;
+    opt.cacheDir = dir.Path() / "cache";
+    EXPECT_TRUE(MakeVisibility(*rs, scene, opt, nullptr).ok());
+    scene.objects[1].transform.scale = Vec3f(1.5f);
+    opt.spheresOverride = -1;
+    EXPECT_TRUE(MakeVisibility(*rs, scene, opt, nullptr).ok());
+    // A matrix that shears or stretches is refused the same way; a rotation with one scale is not.
+    scene.objects[1].transform = Transform{};
+    AffineMatrix shear;
+    shear.m[1] = 0.5;
+    scene.objects[1].matrix = shear;
+    vis = MakeVisibility(*rs, scene, opt, nullptr);
+    ASSERT_FALSE(vis.ok());
+    EXPECT_NE(vis.error().Message().find("matrix scales the mesh's axes by (1, 1.11803399, 1)"),
+              std::string::npos)
+        << vis.error().Message();
+    scene.objects[1].matrix = AffineMatrix{{0, -2, 0, 0, 2, 0, 0, 1.5, 0, 0, 2, 0}};
+    EXPECT_TRUE(MakeVisibility(*rs, scene, opt, nullptr).ok());
+}
+
+TEST(MakeVisibility, MatrixMovesAndScalesASpheresFile) {
+    TempDir dir("matrix-file");
+    Scene scene = OneBallScene(dir.Path());
+    // The unit sphere of the ball's file, rotated 90 degrees about z, scaled by 1 and moved to
+    // (0, 1.5, 0): the same world sphere as the ball's transform gives.
+    scene.objects[1].transform = Transform{};
+    scene.objects[1].matrix = AffineMatrix{{0, -1, 0, 0, 1, 0, 0, 1.5, 0, 0, 1, 0}};
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    auto vis = MakeVisibility(*rs, scene, opt, nullptr);
+    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+    ShadingPoint x{{0, 0, 0}, {0, 1, 0}, 0};
+    std::vector<Vec3f> lights{{0, 5, 0}, {0, 1.5f, 1.8f}};
+    std::vector<uint8_t> blocked(lights.size(), 9);
+    (*vis)->Occluded(x, lights, LightKind::Indirect, blocked);
+    EXPECT_EQ(blocked[0], 1);
+    EXPECT_EQ(blocked[1], 0);
+}
+
+TEST(MakeVisibility, GeneratedSetUnderNonUniformScaleFollowsTheScaledMeshAndIsCachedByIt) {
+    TempDir dir("nonuniform-gen");
+    auto stretched = [&](Vec3f scale) {
+        Scene scene;
+        scene.objects.push_back(Floor(4));
+        Transform t;
+        t.scale = scale;
+        t.translate = Vec3f(0, 1.5f, 0);
+        scene.objects.push_back(Object("egg", UvSphere(12, 24), OccluderMode::Spheres, t));
+        scene.objects.back().nSpheres = 40;
+        scene.objects.push_back(Lamp(6));
+        return scene;
+    };
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.cacheDir = dir.Path() / "cache";
+    // An ellipsoid 0.5 wide in x and y and 2 long in z.
+    Scene scene = stretched(Vec3f(0.5f, 0.5f, 2.0f));
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    VisibilityInfo info;
+    auto vis = MakeVisibility(*rs, scene, opt, &info);
+    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+    EXPECT_EQ(info.cacheMisses, 1u);
+    // Straight up at z = 1.2 (inside the long axis): blocked. At x = 0.8 (beyond the short
+    // axis, inside a sphere inflated to the largest factor): open.
+    std::vector<uint8_t> blocked(1, 9);
+    ShadingPoint along{{0, 0, 1.2f}, {0, 1, 0}, 0};
+    (*vis)->Occluded(along, std::vector<Vec3f>{{0, 5, 1.2f}}, LightKind::Indirect, blocked);
+    EXPECT_EQ(blocked[0], 1);
+    ShadingPoint beside{{0.8f, 0, 0}, {0, 1, 0}, 0};
+    (*vis)->Occluded(beside, std::vector<Vec3f>{{0.8f, 5, 0}}, LightKind::Indirect, blocked);
+    EXPECT_EQ(blocked[0], 0);
+    // Another scale is another cache entry; the first scale again is a hit.
+    Scene other = stretched(Vec3f(2.0f, 0.5f, 0.5f));
+    auto rs2 = PrepareScene(other);
+    ASSERT_TRUE(rs2.ok());
+    ASSERT_TRUE(MakeVisibility(*rs2, other, opt, &info).ok());
+    EXPECT_EQ(info.cacheMisses, 1u);
+    EXPECT_EQ(info.cacheHits, 0u);
+    ASSERT_TRUE(MakeVisibility(*rs, scene, opt, &info).ok());
+    EXPECT_EQ(info.cacheHits, 1u);
+    EXPECT_EQ(info.cacheMisses, 0u);
+}
+
 TEST(MakeVisibility, ZeroSpheresCastNothingWithAWarning) {
     TempDir dir("zero");
     Scene scene = OneBallScene(dir.Path());

@@ -204,7 +204,7 @@ int Run(const SpheresOptions& o) {
                       {"initial_spheres", tree.InitialCount()}};
         file.spheres = std::move(spheres);
         std::filesystem::path path = OutputFor(out, n, several);
-        if (Status st = WriteSphereFile(path, file); !st) return Fail(st.error());
+        if (Status st = WriteSphereSet(path, file); !st) return Fail(st.error());
         LogInfo("%s: %zu spheres, GSSA ratio %.3f, line Jaccard %.3f", path.string().c_str(),
                 file.spheres.size(), q.ratio, q.jaccard);
     }
@@ -228,8 +228,10 @@ const CommandRegistrar registrar(
                        "all cut from one merge tree")
             ->required();
         sub.add_option("-o,--output", o->out,
-                       "Output sphere file (.json); with several counts each goes to OUT with the "
-                       "count before the extension, e.g. out.100.json")
+                       "Output sphere file: .json (sphocc's, with parameters and quality), .sph "
+                       "(spheretree's), or .obj, .ply or .glb (the spheres as icosphere meshes, "
+                       "for viewing); with several counts each goes to OUT with the count before "
+                       "the extension, e.g. out.100.json")
             ->required();
         sub.add_option("--samples", o->samples,
                        "Surface samples (default: scales with the mesh, at most 5000)");

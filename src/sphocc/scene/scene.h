@@ -4,6 +4,9 @@
 // src/sphocc/scene/scene_json.h fills it from the JSON scene description (docs/scene-format.md).
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -30,17 +33,62 @@ struct Camera {
 // How an object blocks light in the sphere and hybrid visibility modes (docs/visibility.md).
 enum class OccluderMode { Exact, Spheres, None };
 
+// An object's "matrix" transform (docs/scene-format.md): world = M [x, y, z, 1]^T with the rows
+// of M's upper 3 x 4 part in row order (the last row is 0 0 0 1). The reader accepts only affine,
+// finite matrices with a positive determinant (no mirroring).
+struct AffineMatrix {
+    std::array<double, 12> m{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    Vec3f Apply(const Vec3f& p) const {
+        const double x = p.x, y = p.y, z = p.z;
+        return Vec3f(float(m[0] * x + m[1] * y + m[2] * z + m[3]),
+                     float(m[4] * x + m[5] * y + m[6] * z + m[7]),
+                     float(m[8] * x + m[9] * y + m[10] * z + m[11]));
+    }
+    // The length of the linear part's column c (how much it stretches mesh axis c).
+    double ColumnLength(int c) const {
+        return std::sqrt(m[c] * m[c] + m[4 + c] * m[4 + c] + m[8 + c] * m[8 + c]);
+    }
+};
+
+// Relative tolerance of UniformScale: factors within it of each other count as one.
+inline constexpr double kUniformScaleTolerance = 1e-5;
+
 struct SceneObject {
     std::string name;
-    TriangleMesh mesh;     // world space (transform applied)
-    Transform transform;   // as given, for sphere files in mesh coordinates
-    std::string source;    // "builtin:torus_knot" or the mesh path, for cache keys
-    Vec3f albedo{0.8f};    // two-sided Lambertian reflectance, each in [0, 1]
-    Vec3f emission{0.0f};  // radiance emitted from the front side; 0 = not a light
+    TriangleMesh mesh;                   // world space (transform applied)
+    Transform transform;                 // as given, for sphere files in mesh coordinates
+    std::optional<AffineMatrix> matrix;  // "matrix" (then `transform` is the identity)
+    std::string source;                  // "builtin:torus_knot" or the mesh path, for cache keys
+    Vec3f albedo{0.8f};                  // two-sided Lambertian reflectance, each in [0, 1]
+    Vec3f emission{0.0f};                // radiance emitted from the front side; 0 = not a light
     OccluderMode occluder = OccluderMode::Exact;
     std::optional<int> nSpheres;        // "spheres": N
     std::filesystem::path spheresFile;  // "spheres_file", resolved against the scene's folder
     bool IsEmitter() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
+    // The factor by which the object's transform scales every length when it scales all
+    // directions alike (rotations, translations and one scale factor, within
+    // kUniformScaleTolerance: the largest factor is returned); nothing for a non-uniform scale or
+    // a shear. A sphere in mesh coordinates stays a sphere in world space only in the first case.
+    std::optional<double> UniformScale() const {
+        if (matrix) {
+            const AffineMatrix& a = *matrix;
+            const double l[3] = {a.ColumnLength(0), a.ColumnLength(1), a.ColumnLength(2)};
+            const double hi = std::max({l[0], l[1], l[2]}), lo = std::min({l[0], l[1], l[2]});
+            if (!(lo > 0) || hi - lo > kUniformScaleTolerance * hi) return std::nullopt;
+            for (int c = 0; c < 3; ++c) {  // the columns must also be orthogonal
+                const int d = (c + 1) % 3;
+                const double dot =
+                    a.m[c] * a.m[d] + a.m[4 + c] * a.m[4 + d] + a.m[8 + c] * a.m[8 + d];
+                if (std::abs(dot) > kUniformScaleTolerance * hi * hi) return std::nullopt;
+            }
+            return hi;
+        }
+        const double s[3] = {std::abs(transform.scale.x), std::abs(transform.scale.y),
+                             std::abs(transform.scale.z)};
+        const double hi = std::max({s[0], s[1], s[2]}), lo = std::min({s[0], s[1], s[2]});
+        if (!(lo > 0) || hi - lo > kUniformScaleTolerance * hi) return std::nullopt;
+        return hi;
+    }
 };
 
 struct RenderSettings {

@@ -308,6 +308,52 @@ class SceneReader {
         return t;
     }
 
+    // "matrix": 4 rows of 4 numbers (row-major: world = M [x, y, z, 1]), affine, with every
+    // column of the linear part scaling by a factor in the range of "scale" and a positive
+    // determinant well away from 0 (no mirroring, no collapse onto a plane).
+    AffineMatrix ReadMatrix(const json& v, const std::string& path) {
+        auto shape = [&](const json& x) {
+            return x.is_array() ? "an array of " + std::to_string(x.size()) : TypeName(x);
+        };
+        if (!v.is_array() || v.size() != 4) {
+            Fail(path, "expected 4 rows of 4 numbers (row-major), got " + shape(v));
+        }
+        double m[4][4];
+        for (size_t r = 0; r < 4; ++r) {
+            const std::string rp = Index(path, r);
+            if (!v[r].is_array() || v[r].size() != 4) {
+                Fail(rp, "expected a row of 4 numbers, got " + shape(v[r]));
+            }
+            for (size_t c = 0; c < 4; ++c) {
+                m[r][c] = Number(v[r][c], Index(rp, c), -kMaxCoordinate, kMaxCoordinate);
+            }
+        }
+        if (m[3][0] != 0 || m[3][1] != 0 || m[3][2] != 0 || m[3][3] != 1) {
+            Fail(Index(path, 3), "must be [0, 0, 0, 1] (only affine transforms are allowed)");
+        }
+        AffineMatrix a;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) a.m[r * 4 + c] = m[r][c];
+        for (int c = 0; c < 3; ++c) {
+            const double l = a.ColumnLength(c);
+            if (l < 1e-6 || l > 1e6) {
+                Fail(path, "column " + std::to_string(c) + " of the linear part scales by " +
+                               Num(l) + ", outside the allowed range [1e-06, 1e+06]");
+            }
+        }
+        const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        // det / (product of the column lengths) is the volume of the unit cell's image relative
+        // to a box of the same edge lengths: 1 for orthogonal columns, 0 for a singular matrix.
+        const double shape3 = det / (a.ColumnLength(0) * a.ColumnLength(1) * a.ColumnLength(2));
+        if (shape3 < 0) {
+            Fail(path, "mirrors (negative determinant): it would flip which side of a light emits");
+        }
+        if (shape3 < 1e-6) Fail(path, "is singular or nearly so (determinant " + Num(det) + ")");
+        return a;
+    }
+
     // One named mesh of a (possibly multi-part) object, in object coordinates.
     struct Part {
         std::string suffix;  // "" or "/floor", ...
@@ -394,8 +440,8 @@ class SceneReader {
             const std::string op = Index(path, i);
             const json& o = Object(v[i], op);
             CheckKeys(o, op,
-                      {"name", "mesh", "builtin", "params", "transform", "albedo", "emission",
-                       "occluder", "spheres", "spheres_file"});
+                      {"name", "mesh", "builtin", "params", "transform", "matrix", "albedo",
+                       "emission", "occluder", "spheres", "spheres_file"});
             const json* mesh = Find(o, "mesh");
             const json* builtin = Find(o, "builtin");
             const json* params = Find(o, "params");
@@ -476,6 +522,13 @@ class SceneReader {
             if (const json* t = Find(o, "transform")) {
                 transform = ReadTransform(*t, Join(op, "transform"));
             }
+            std::optional<AffineMatrix> matrix;
+            if (const json* m = Find(o, "matrix")) {
+                if (Find(o, "transform")) {
+                    Fail(Join(op, "matrix"), "give either \"transform\" or \"matrix\", not both");
+                }
+                matrix = ReadMatrix(*m, Join(op, "matrix"));
+            }
 
             for (Part& part : parts) {
                 SceneObject obj;
@@ -485,13 +538,18 @@ class SceneReader {
                     Fail(Join(op, "name"), "\"" + obj.name + "\" is already used by " + it->second);
                 }
                 obj.mesh = std::move(part.mesh);
-                ApplyTransform(obj.mesh, transform);
+                if (matrix) {
+                    for (Vec3f& p : obj.mesh.positions) p = matrix->Apply(p);
+                } else {
+                    ApplyTransform(obj.mesh, transform);
+                }
                 Status valid = ValidateMesh(obj.mesh, name + part.suffix);
                 if (!valid) {
                     Fail(mesh ? Join(op, "mesh") : op,
                          "after the transform: " + valid.error().Message());
                 }
                 obj.transform = transform;
+                obj.matrix = matrix;
                 obj.source = multi ? source + part.suffix : source;
                 obj.albedo = albedo.value_or(part.albedo);
                 if (multi) {

@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // MakeVisibility and the CLI parse helpers.
 #include <array>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -57,6 +58,21 @@ const char* NameOf(E value, const std::array<std::pair<const char*, E>, N>& tabl
     return "?";
 }
 
+// "scale (1, 2, 1) is not uniform" / "matrix scales the mesh's axes by (1, 2, 1) or shears it".
+std::string NonUniformText(const SceneObject& o) {
+    char buf[160];
+    if (o.matrix) {
+        std::snprintf(
+            buf, sizeof buf, "matrix scales the mesh's axes by (%.9g, %.9g, %.9g) or shears them",
+            o.matrix->ColumnLength(0), o.matrix->ColumnLength(1), o.matrix->ColumnLength(2));
+    } else {
+        std::snprintf(buf, sizeof buf, "scale (%.9g, %.9g, %.9g) is not uniform",
+                      double(o.transform.scale.x), double(o.transform.scale.y),
+                      double(o.transform.scale.z));
+    }
+    return buf;
+}
+
 }  // namespace
 
 Result<VisibilityMode> ParseVisibilityMode(std::string_view text) {
@@ -95,9 +111,26 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
         const std::string ow = where + ": object \"" + o.name + "\"";
         if (opt.spheresOverride < 0 && !o.spheresFile.empty()) {
             // Resolved once, by the scene reader, relative to the scene file's folder.
+            // Spheres in mesh coordinates stay spheres only under a uniform scale: a non-uniform
+            // one is refused rather than covered by inflating every radius.
+            const std::optional<double> scale = o.UniformScale();
+            if (!scale) {
+                return MakeError(ow, "spheres_file " + o.spheresFile.string() + ": the object's " +
+                                         NonUniformText(o) +
+                                         ", which a sphere set in mesh coordinates cannot follow "
+                                         "(leave out spheres_file to generate the set in the "
+                                         "scaled space)");
+            }
             Result<SphereFile> sf = ReadSphereFile(o.spheresFile);
             if (!sf) return MakeError(ow, sf.error().Message());
-            spheres[i] = TransformSpheres(sf->spheres, o.transform);
+            if (o.matrix) {
+                spheres[i].reserve(sf->spheres.size());
+                for (const Sphere& s : sf->spheres) {
+                    spheres[i].push_back({o.matrix->Apply(s.centre), float(s.radius * *scale)});
+                }
+            } else {
+                spheres[i] = TransformSpheres(sf->spheres, o.transform);
+            }
         } else {
             const int n = opt.spheresOverride >= 0 ? opt.spheresOverride
                                                    : o.nSpheres.value_or(kDefaultSpheresPerObject);

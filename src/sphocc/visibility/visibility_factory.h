@@ -96,7 +96,7 @@ struct VisibilityCounters {
 // Builds the back-end. rs must be PrepareScene(scene). Exact mode needs no sphere sets and returns
 // MakeExactVisibility(rs). Spheres and Hybrid: every "spheres" object gets its set from
 // "spheres_file" (read relative to the scene file, in mesh coordinates, transformed by the
-// object's transform; non-uniform scales use the largest factor for the radius) or, when it
+// object's transform; refused with an error when that scales non-uniformly) or, when it
 // gives "spheres": N (or opt.spheresOverride >= 0, or neither: kDefaultSpheresPerObject), cut
 // from the merge tree of GenerateSpheres on its world-space mesh, cached on disk
 // (docs/visibility.md). Errors name the scene file and object, or the sphere file.

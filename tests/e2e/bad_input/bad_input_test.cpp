@@ -273,6 +273,18 @@ std::vector<Case> Cases() {
         // Regression case found by fuzz/fuzz_spheres.
         SpheresFail("number_overflow.json", {"number overflow"}),
         {"spheres_good", Gssa("{corpus}/spheres/good.json"), Expect::Succeed, {}, {}},
+        // spheretree .sph trees, through the same reader.
+        SpheresFail("empty.sph", {"empty file"}),
+        SpheresFail("bad_header.sph", {"bad_header.sph:1:", "levels degree"}),
+        SpheresFail("truncated.sph", {"ends after 5 of the 7 nodes"}),
+        SpheresFail("extra_line.sph", {"extra_line.sph:9:", "after the last"}),
+        SpheresFail("nan_radius.sph", {"nan_radius.sph:3:", "field 4 (r)"}),
+        SpheresFail("three_numbers.sph", {"three_numbers.sph:3:", "got 3 fields"}),
+        SpheresFail("too_many_nodes.sph", {"the limit"}),
+        SpheresFail("all_unused.sph", {"no sphere with r > 0"}),
+        SpheresFail("garbage.sph"),
+        {"spheres_good_sph", Gssa("{corpus}/spheres/good.sph"), Expect::Succeed, {}, {}},
+        {"spheres_flat_sph", Gssa("{corpus}/spheres/flat.sph"), Expect::Succeed, {}, {}},
         {"spheres_missing_file",
          Gssa("{corpus}/spheres/no_such.json"),
          Expect::Fail,
