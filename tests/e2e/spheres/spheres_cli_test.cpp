@@ -160,5 +160,95 @@ TEST_F(SpheresCli, BadUsageExitsTwoBadInputExitsOne) {
     EXPECT_FALSE(fs::exists(P("v.png")));
 }
 
+TEST_F(SpheresCli, OutputFormatsByExtensionAndViewWithoutAMesh) {
+    // Several counts in every format: .sph reads back as the same set as .json, bit for bit;
+    // the meshes load as icospheres (320 triangles a sphere).
+    for (const char* ext : {"json", "sph", "obj", "ply", "glb"}) {
+        SCOPED_TRACE(ext);
+        Outcome r = Sphocc("spheres " + knot_ + " -n 20,5 --samples 1000 --lines 2000 -o " +
+                           P(std::string("set.") + ext));
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_TRUE(fs::exists(P(std::string("set.20.") + ext)));
+        EXPECT_TRUE(fs::exists(P(std::string("set.5.") + ext)));
+    }
+    auto json = ReadSphereFile(P("set.20.json"));
+    auto sph = ReadSphereFile(P("set.20.sph"));
+    ASSERT_TRUE(json.ok()) << json.error().Message();
+    ASSERT_TRUE(sph.ok()) << sph.error().Message();
+    ASSERT_EQ(sph->spheres.size(), json->spheres.size());
+    for (size_t i = 0; i < json->spheres.size(); ++i) {
+        EXPECT_EQ(sph->spheres[i].centre, json->spheres[i].centre);
+        EXPECT_EQ(sph->spheres[i].radius, json->spheres[i].radius);
+    }
+    for (const char* ext : {"obj", "ply", "glb"}) {
+        auto m = LoadMesh(P(std::string("set.5.") + ext));
+        ASSERT_TRUE(m.ok()) << m.error().Message();
+        EXPECT_EQ(m->triangles.size(), 5u * kIcosphereTriangles) << ext;
+    }
+    // The viewer draws a set alone (JSON or .sph), framed on the spheres.
+    for (const char* in : {"set.5.json", "set.5.sph"}) {
+        Outcome v = Sphocc(std::string("view ") + P(in) + " -o " + P("alone.png") +
+                           " --width 40 --height 30");
+        ASSERT_EQ(v.code, 0) << v.err;
+        auto img = ReadFile(P("alone.png"));
+        ASSERT_TRUE(img.ok());
+        EXPECT_GT(img->size(), 24u);
+        fs::remove(P("alone.png"));
+    }
+    // A set alone cannot go side by side; no positional at all is a usage error.
+    EXPECT_EQ(Sphocc("view " + P("set.5.sph") + " -o " + P("x.png") + " --side-by-side").code, 2);
+    EXPECT_EQ(Sphocc("view -o " + P("x.png")).code, 2);
+    // A bad .sph names the file and the line, exit 1, nothing written.
+    ASSERT_TRUE(WriteFileAtomic(P("bad.sph"), "2 2\n0 0 0 1\n0 0 0 1\n0 0 1\n").ok());
+    Outcome bad = Sphocc("view " + P("bad.sph") + " -o " + P("x.png"));
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.err.find("bad.sph:4: expected 4, 5, 9 or 10 numbers"), std::string::npos)
+        << bad.err;
+    EXPECT_FALSE(fs::exists(P("x.png")));
+}
+
+TEST_F(SpheresCli, RenderRefusesASpheresFileUnderNonUniformScale) {
+    ASSERT_TRUE(WriteFileAtomic(P("ball.json"),
+                                R"({"format": "sphocc-spheres", "version": 1,
+                                    "spheres": [[0, 0, 0, 1]]})")
+                    .ok());
+    const std::string scene = R"({"format": "sphocc-scene", "version": 2,
+      "camera": {"position": [0, 2, 6], "look_at": [0, 1, 0], "width": 16, "height": 16},
+      "objects": [
+        {"name": "floor", "builtin": "quad", "transform": {"scale": 8}},
+        {"name": "ball", "builtin": "sphere", "params": {"stacks": 8, "slices": 16},
+         "occluder": "spheres", "spheres_file": "ball.json", TRANSFORM},
+        {"name": "lamp", "builtin": "quad", "emission": 5,
+         "transform": {"rotate_deg": [180, 0, 0], "translate": [0, 4, 0]}}],
+      "render": {"photons": 20, "light_samples": 4}})";
+    auto write = [&](const std::string& name, const std::string& transform) {
+        std::string text = scene;
+        text.replace(text.find("TRANSFORM"), 9, transform);
+        ASSERT_TRUE(WriteFileAtomic(P(name), text).ok());
+    };
+    write("stretched.json", R"("transform": {"scale": [1, 2, 1], "translate": [0, 1, 0]})");
+    write("sheared.json",
+          R"("matrix": [[1, 0.5, 0, 0], [0, 1, 0, 1], [0, 0, 1, 0], [0, 0, 0, 1]])");
+    write("turned.json", R"("matrix": [[0, -1, 0, 0], [1, 0, 0, 1], [0, 0, 1, 0], [0, 0, 0, 1]])");
+    for (const char* name : {"stretched.json", "sheared.json"}) {
+        Outcome r = Sphocc(std::string("render ") + P(name) + " -o " + P("img.png") +
+                           " --visibility hybrid --threads 1");
+        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_NE(r.err.find(std::string(name) + ": object \"ball\": spheres_file "),
+                  std::string::npos)
+            << r.err;
+        EXPECT_NE(r.err.find("cannot follow"), std::string::npos) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(P("img.png")));
+    }
+    // The exact mode does not use the set; a rotation keeps the spheres spheres.
+    Outcome exact =
+        Sphocc("render " + P("stretched.json") + " -o " + P("img.png") + " --threads 1");
+    EXPECT_EQ(exact.code, 0) << exact.err;
+    Outcome turned = Sphocc("render " + P("turned.json") + " -o " + P("img2.png") +
+                            " --visibility hybrid --threads 1");
+    EXPECT_EQ(turned.code, 0) << turned.err;
+}
+
 }  // namespace
 }  // namespace sphocc
