@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <sphocc/core/file.h>
+#include <sphocc/core/log.h>
 #include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/scene_json.h>
 
@@ -414,6 +415,84 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
         EXPECT_EQ(m.find('\n'), std::string::npos) << m;
     }
     EXPECT_GE(cases.size(), 60u);
+}
+
+// The minimal glTF file of the glTF tutorials (one triangle, its buffer as a data URI), with a
+// material whose baseColorFactor is given.
+const char* kGltfTriangle = R"({
+  "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0, "material": 0}]}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": BASE}}],
+  "buffers": [{"uri": "data:application/octet-stream;base64,AAABAAIAAAAAAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAAAAAACAPwAAAAA=",
+               "byteLength": 44}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 6, "target": 34963},
+                  {"buffer": 0, "byteOffset": 8, "byteLength": 36, "target": 34962}],
+  "accessors": [{"bufferView": 0, "byteOffset": 0, "componentType": 5123, "count": 3,
+                 "type": "SCALAR", "max": [2], "min": [0]},
+                {"bufferView": 1, "byteOffset": 0, "componentType": 5126, "count": 3,
+                 "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]}],
+  "asset": {"version": "2.0"}})";
+
+TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
+    fs::path dir = fs::temp_directory_path() / ("sphocc-scene-mtl-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir / "m");
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    auto gltf = [&](const std::string& base) {
+        std::string t = kGltfTriangle;
+        t.replace(t.find("BASE"), 4, base);
+        return t;
+    };
+    {
+        std::ofstream(dir / "m" / "red.mtl") << "# from an exporter\nnewmtl other\nKd 0 0 1\n\n"
+                                                "newmtl Red\nNs 10\nKd 0.8 0.1 0.05\nKs 0 0 0\n";
+        std::ofstream(dir / "m" / "grey.mtl") << "newmtl g\nKd 0.25\n";
+        std::ofstream(dir / "m" / "bad.mtl") << "newmtl Red\nKd 1.5 0 0\n";
+        std::ofstream(dir / "m" / "red.obj") << "mtllib red.mtl\n" + tri + "usemtl Red\nf 1 2 3\n";
+        std::ofstream(dir / "m" / "grey.obj") << "mtllib grey.mtl\n" + tri + "usemtl g\nf 1 2 3\n";
+        std::ofstream(dir / "m" / "two.obj")
+            << "mtllib red.mtl\n" + tri + "v 0 0 1\nusemtl Red\nf 1 2 3\nusemtl other\nf 1 2 4\n";
+        std::ofstream(dir / "m" / "lost.obj") << "mtllib none.mtl\n" + tri + "usemtl x\nf 1 2 3\n";
+        std::ofstream(dir / "m" / "bad.obj") << "mtllib bad.mtl\n" + tri + "usemtl Red\nf 1 2 3\n";
+        std::ofstream(dir / "m" / "red.gltf") << gltf("[0.9, 0.2, 0.1, 1]");
+        std::ofstream(dir / "m" / "badbase.gltf") << gltf("[0.9, 2, 0.1, 1]");
+    }
+    auto load = [&](const std::string& mesh, const std::string& extra = "") {
+        std::ofstream(dir / "s.json") << WithObjects(
+            "[" + kLight + R"(, {"name": "it", "mesh": "m/)" + mesh + "\"" + extra + "}]");
+        return LoadScene(dir / "s.json");
+    };
+    auto albedo = [&](const std::string& mesh, const std::string& extra = "") {
+        auto s = load(mesh, extra);
+        EXPECT_TRUE(s) << mesh << ": " << s.error().Message();
+        return s ? s->objects[1].albedo : Vec3f(-1.0f);
+    };
+    EXPECT_EQ(albedo("red.obj"), Vec3f(0.8f, 0.1f, 0.05f));
+    EXPECT_EQ(albedo("grey.obj"), Vec3f(0.25f));
+    EXPECT_EQ(albedo("red.gltf"), Vec3f(0.9f, 0.2f, 0.1f));
+    // "albedo" wins, and the file's material is then not read at all.
+    EXPECT_EQ(albedo("red.obj", R"(, "albedo": 0.5)"), Vec3f(0.5f));
+    EXPECT_EQ(albedo("bad.obj", R"(, "albedo": 0.5)"), Vec3f(0.5f));
+    // Several materials, or one that is not found: the default, with a warning.
+    for (const char* mesh : {"two.obj", "lost.obj"}) {
+        const int before = WarningCount();
+        EXPECT_EQ(albedo(mesh), Vec3f(0.8f)) << mesh;
+        EXPECT_EQ(WarningCount(), before + 1) << mesh;
+    }
+    // Out of range: an error naming the scene, the field, the material file and line.
+    auto bad = load("bad.obj");
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().Message().find("objects[1].mesh: "), std::string::npos);
+    EXPECT_NE(bad.error().Message().find("bad.mtl:2: Kd 1.5 is outside [0, 1]"), std::string::npos)
+        << bad.error().Message();
+    auto badBase = load("badbase.gltf");
+    ASSERT_FALSE(badBase);
+    EXPECT_NE(badBase.error().Message().find(
+                  "objects[1].mesh: badbase.gltf: materials[0].pbrMetallicRoughness."
+                  "baseColorFactor[1]: 2 is outside the allowed range [0, 1]"),
+              std::string::npos)
+        << badBase.error().Message();
+    fs::remove_all(dir);
 }
 
 TEST(SceneJson, MeshesWithNoTrianglesAreRejectedNamingBothFiles) {

@@ -2,7 +2,9 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The scene parser behind scene_json.h: strict JSON reading with field paths in every error.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <initializer_list>
 #include <limits>
 #include <map>
@@ -13,6 +15,7 @@
 
 #include <sphocc/core/file.h>
 #include <sphocc/core/json_strict.h>
+#include <sphocc/core/log.h>
 #include <sphocc/image/image_io.h>
 #include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/scene_json.h>
@@ -175,6 +178,169 @@ fs::path ResolvePath(const std::string& name, const fs::path& base) {
     fs::path p(name);
     if (p.is_relative() && base != ".") p = base / p;
     return p;
+}
+
+// Materials of mesh files
+// ---------------------------------------------------------------------------
+
+// Whitespace-separated words of one line.
+std::vector<std::string> Words(const std::string& line) {
+    std::vector<std::string> out;
+    size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && std::isspace((unsigned char)line[i])) ++i;
+        size_t j = i;
+        while (j < line.size() && !std::isspace((unsigned char)line[j])) ++j;
+        if (j > i) out.push_back(line.substr(i, j - i));
+        i = j;
+    }
+    return out;
+}
+
+// Calls f(line number, words) for every non-empty line of text.
+template <typename F>
+void ForEachLine(const std::string& text, F&& f) {
+    size_t pos = 0, n = 0;
+    while (pos <= text.size()) {
+        size_t end = text.find('\n', pos);
+        if (end == std::string::npos) end = text.size();
+        ++n;
+        std::vector<std::string> w = Words(text.substr(pos, end - pos));
+        if (!w.empty() && w[0][0] != '#') f(n, w);
+        pos = end + 1;
+    }
+}
+
+// The Kd of material `name` in the MTL file: "Kd r [g b]" (g and b default to r), each in
+// [0, 1]; nothing when the material or its Kd is absent. A malformed Kd names the file and line.
+std::optional<Vec3f> MtlKd(const fs::path& mtl, const std::string& name, const std::string& field) {
+    Result<std::string> text = ReadFile(mtl, size_t(64) << 20);
+    if (!text) return std::nullopt;
+    std::optional<Vec3f> kd;
+    bool in = false, found = false;
+    ForEachLine(*text, [&](size_t line, const std::vector<std::string>& w) {
+        if (w[0] == "newmtl") {
+            in = w.size() == 2 && w[1] == name;
+            found = found || in;
+        } else if (in && w[0] == "Kd") {
+            const std::string where = mtl.string() + ":" + std::to_string(line) + ": ";
+            if (w.size() != 2 && w.size() != 4) Fail(field, where + "Kd: expected 1 or 3 numbers");
+            Vec3f c;
+            for (int k = 0; k < 3; ++k) {
+                const std::string& t = w[w.size() == 2 ? 1 : 1 + k];
+                char* end = nullptr;
+                double x = std::strtod(t.c_str(), &end);
+                if (end == t.c_str() || *end != '\0' || !std::isfinite(x)) {
+                    Fail(field, where + "Kd: expected 1 or 3 numbers");
+                }
+                if (x < 0 || x > 1) Fail(field, where + "Kd " + Num(x) + " is outside [0, 1]");
+                c[k] = float(x);
+            }
+            kd = c;
+        }
+    });
+    if (!found) return std::nullopt;
+    return kd;
+}
+
+// The albedo a mesh file's material gives (docs/scene-format.md, "Materials of mesh files"):
+// the Kd of an OBJ's one material (usemtl, from its mtllib files) or the baseColorFactor of a
+// glTF's one material. Nothing when the file names no such material, or several (one object has
+// one albedo; a warning names the object). `field` names the mesh in errors.
+std::optional<Vec3f> MeshFileAlbedo(const fs::path& file, const std::string& object,
+                                    const std::string& field) {
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    Result<std::string> text = ReadFile(file);
+    if (!text) return std::nullopt;  // LoadMesh read it a moment ago; nothing more to add
+    auto several = [&](size_t n, const char* what) {
+        LogWarning(
+            "%s: object \"%s\": the mesh uses %zu %s; per-face materials are not "
+            "supported, so it takes the default albedo 0.8 (give \"albedo\" to set one)",
+            file.string().c_str(), object.c_str(), n, what);
+    };
+    if (ext == ".obj") {
+        std::vector<std::string> libs;
+        std::set<std::string> used;
+        ForEachLine(*text, [&](size_t, const std::vector<std::string>& w) {
+            if (w[0] == "mtllib") libs.insert(libs.end(), w.begin() + 1, w.end());
+            if (w[0] == "usemtl" && w.size() == 2) used.insert(w[1]);
+        });
+        if (used.empty()) return std::nullopt;
+        if (used.size() > 1) {
+            several(used.size(), "materials");
+            return std::nullopt;
+        }
+        for (const std::string& lib : libs) {
+            if (auto kd = MtlKd(ResolvePath(lib, file.parent_path().empty() ? fs::path(".")
+                                                                            : file.parent_path()),
+                                *used.begin(), field)) {
+                return kd;
+            }
+        }
+        LogWarning(
+            "%s: object \"%s\": no Kd found for material \"%s\" in its mtllib files; "
+            "it takes the default albedo 0.8",
+            file.string().c_str(), object.c_str(), used.begin()->c_str());
+        return std::nullopt;
+    }
+    if (ext != ".gltf" && ext != ".glb") return std::nullopt;
+    std::string doc = *text;
+    if (ext == ".glb") {  // the JSON chunk: 12-byte header, then length and type "JSON"
+        auto u32 = [&](size_t at) {
+            uint32_t v = 0;
+            for (int i = 3; i >= 0; --i) v = (v << 8) | uint8_t(doc[at + i]);
+            return v;
+        };
+        if (doc.size() < 20 || doc.compare(0, 4, "glTF") != 0 || u32(16) != 0x4E4F534Au ||
+            u32(12) > doc.size() - 20) {
+            return std::nullopt;  // assimp's reader took it; nothing here to read
+        }
+        doc = doc.substr(20, u32(12));
+    }
+    json g = json::parse(doc, nullptr, false);
+    if (g.is_discarded() || !g.is_object()) return std::nullopt;
+    std::set<long long> used;  // material indices of the primitives; -1 = none
+    if (auto m = g.find("meshes"); m != g.end() && m->is_array()) {
+        for (const json& mesh : *m) {
+            if (!mesh.is_object() || !mesh.contains("primitives")) continue;
+            const json& prims = mesh["primitives"];
+            if (!prims.is_array()) continue;
+            for (const json& p : prims) {
+                auto mat = p.is_object() ? p.find("material") : p.end();
+                used.insert(p.is_object() && mat != p.end() && mat->is_number_integer()
+                                ? mat->get<long long>()
+                                : -1);
+            }
+        }
+    }
+    if (used.size() > 1) {
+        several(used.size(), "materials (counting primitives without one)");
+        return std::nullopt;
+    }
+    if (used.empty() || *used.begin() < 0) return std::nullopt;
+    const long long index = *used.begin();
+    auto mats = g.find("materials");
+    if (mats == g.end() || !mats->is_array() || size_t(index) >= mats->size()) return std::nullopt;
+    const json& mat = (*mats)[size_t(index)];
+    const std::string path = field + ": " + file.filename().string() + ": materials[" +
+                             std::to_string(index) + "].pbrMetallicRoughness.baseColorFactor";
+    if (!mat.is_object() || !mat.contains("pbrMetallicRoughness")) return std::nullopt;
+    const json& pbr = mat["pbrMetallicRoughness"];
+    if (!pbr.is_object()) return std::nullopt;
+    if (pbr.contains("baseColorTexture")) {
+        LogWarning(
+            "%s: object \"%s\": base colour textures are not supported; only the factor "
+            "is used",
+            file.string().c_str(), object.c_str());
+    }
+    auto f = pbr.find("baseColorFactor");
+    if (f == pbr.end()) return std::nullopt;
+    if (!f->is_array() || f->size() != 4) Fail(path, "expected an array of 4 numbers");
+    Vec3f c;
+    for (int k = 0; k < 3; ++k)
+        c[k] = float(Number((*f)[k], path + "[" + std::to_string(k) + "]", 0.0, 1.0));
+    return c;
 }
 
 // Reading the document ----------------------------------------------------------------------------
@@ -459,7 +625,17 @@ class SceneReader {
                 fs::path file = ResolvePath(name, base_);
                 Result<TriangleMesh> loaded = LoadMesh(file);
                 if (!loaded) Fail(Join(op, "mesh"), loaded.error().Message());
-                parts.push_back({"", std::move(loaded.value()), Vec3f(0.8f), false});
+                // The file's material gives the albedo unless the object sets one.
+                std::optional<Vec3f> material;
+                if (!Find(o, "albedo")) {
+                    std::string shown = fs::path(name).stem().string();
+                    if (const json* n = Find(o, "name"); n && n->is_string()) {
+                        shown = n->get<std::string>();
+                    }
+                    material = MeshFileAlbedo(file, shown, Join(op, "mesh"));
+                }
+                parts.push_back(
+                    {"", std::move(loaded.value()), material.value_or(Vec3f(0.8f)), false});
                 source = file.string();
                 defaultName = fs::path(name).stem().string();
             } else {
