@@ -215,6 +215,10 @@ struct BadCase {
 
 TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
     const std::string L = kLight;
+    // A lit cube with the given "matrix".
+    auto Matrix = [](const std::string& rows) {
+        return WithObjects(R"([{"builtin": "cube", "emission": 1, "matrix": )" + rows + "}]");
+    };
     const std::vector<BadCase> cases = {
         {"empty", "", "file is empty"},
         {"whitespace", "  \n ", "file is empty"},
@@ -354,26 +358,19 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
         {"matrix flat 4",
          WithObjects(R"([{"builtin": "cube", "emission": 1, "matrix": [1,0,0,0]}])"),
          "objects[0].matrix[0]: expected a row of 4 numbers, got an integer"},
-        {"matrix short row", WithObjects(R"([{"builtin": "cube", "emission": 1,
-             "matrix": [[1,0,0,0],[0,1,0],[0,0,1,0],[0,0,0,1]]}])"),
+        {"matrix short row", Matrix("[[1,0,0,0],[0,1,0],[0,0,1,0],[0,0,0,1]]"),
          "objects[0].matrix[1]: expected a row of 4 numbers, got an array of 3"},
-        {"matrix string", WithObjects(R"([{"builtin": "cube", "emission": 1,
-             "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,"x"],[0,0,0,1]]}])"),
+        {"matrix string", Matrix(R"([[1,0,0,0],[0,1,0,0],[0,0,1,"x"],[0,0,0,1]])"),
          "objects[0].matrix[2][3]: expected a number, got a string"},
-        {"matrix huge", WithObjects(R"([{"builtin": "cube", "emission": 1,
-             "matrix": [[1e300,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])"),
+        {"matrix huge", Matrix("[[1e300,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]"),
          "objects[0].matrix[0][0]: 1e+300 is outside the allowed range"},
-        {"matrix projective", WithObjects(R"([{"builtin": "cube", "emission": 1,
-             "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0.5,1]]}])"),
+        {"matrix projective", Matrix("[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0.5,1]]"),
          "objects[0].matrix[3]: must be [0, 0, 0, 1] (only affine transforms are allowed)"},
-        {"matrix singular", WithObjects(R"([{"builtin": "cube", "emission": 1,
-             "matrix": [[1,1,0,0],[1,1,0,0],[0,0,1,0],[0,0,0,1]]}])"),
+        {"matrix singular", Matrix("[[1,1,0,0],[1,1,0,0],[0,0,1,0],[0,0,0,1]]"),
          "objects[0].matrix: is singular or nearly so"},
-        {"matrix zero column", WithObjects(R"([{"builtin": "cube", "emission": 1,
-             "matrix": [[1,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,1]]}])"),
+        {"matrix zero column", Matrix("[[1,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,1]]"),
          "objects[0].matrix: column 1 of the linear part scales by 0, outside the allowed range"},
-        {"matrix mirror", WithObjects(R"([{"builtin": "cube", "emission": 1,
-             "matrix": [[-1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])"),
+        {"matrix mirror", Matrix("[[-1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]"),
          "objects[0].matrix: mirrors (negative determinant)"},
         {"render not object", WithObjects("[" + L + "]", R"(, "render": 5)"),
          "render: expected an object, got an integer"},

@@ -49,6 +49,18 @@ Scene OneBallScene(const fs::path& dir) {
     return scene;
 }
 
+// MakeVisibility in spheres mode with default options on the prepared scene; null on a failure.
+std::unique_ptr<Visibility> SphereModeVisibility(const Scene& scene) {
+    auto rs = PrepareScene(scene);
+    EXPECT_TRUE(rs.ok());
+    if (!rs.ok()) return nullptr;
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    auto vis = MakeVisibility(*rs, scene, opt, nullptr);
+    EXPECT_TRUE(vis.ok()) << vis.error().Message();
+    return vis.ok() ? std::move(*vis) : nullptr;
+}
+
 TEST(MakeVisibility, ExactModeIsTheExactBackEnd) {
     TempDir dir("exact");
     Scene scene = OneBallScene(dir.Path());
@@ -135,16 +147,12 @@ TEST(MakeVisibility, MatrixMovesAndScalesASpheresFile) {
     // (0, 1.5, 0): the same world sphere as the ball's transform gives.
     scene.objects[1].transform = Transform{};
     scene.objects[1].matrix = AffineMatrix{{0, -1, 0, 0, 1, 0, 0, 1.5, 0, 0, 1, 0}};
-    auto rs = PrepareScene(scene);
-    ASSERT_TRUE(rs.ok());
-    VisibilityOptions opt;
-    opt.mode = VisibilityMode::Spheres;
-    auto vis = MakeVisibility(*rs, scene, opt, nullptr);
-    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+    std::unique_ptr<Visibility> vis = SphereModeVisibility(scene);
+    ASSERT_TRUE(vis);
     ShadingPoint x{{0, 0, 0}, {0, 1, 0}, 0};
     std::vector<Vec3f> lights{{0, 5, 0}, {0, 1.5f, 1.8f}};
     std::vector<uint8_t> blocked(lights.size(), 9);
-    (*vis)->Occluded(x, lights, LightKind::Indirect, blocked);
+    vis->Occluded(x, lights, LightKind::Indirect, blocked);
     EXPECT_EQ(blocked[0], 1);
     EXPECT_EQ(blocked[1], 0);
 }
@@ -251,16 +259,12 @@ TEST(MakeVisibility, ObjectsMarkedNoneCastNothingAndExactObjectsCastExactly) {
     t.translate = Vec3f(2.2f, 3, 0);
     scene.objects.push_back(Object("slab", Quad(), OccluderMode::Exact, t));
     scene.objects[1].occluder = OccluderMode::None;
-    auto rs = PrepareScene(scene);
-    ASSERT_TRUE(rs.ok());
-    VisibilityOptions opt;
-    opt.mode = VisibilityMode::Spheres;
-    auto vis = MakeVisibility(*rs, scene, opt, nullptr);
-    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+    std::unique_ptr<Visibility> vis = SphereModeVisibility(scene);
+    ASSERT_TRUE(vis);
     ShadingPoint x{{0, 0, 0}, {0, 1, 0}, 0};
     std::vector<Vec3f> lights{{0, 5, 0}, {4, 5, 0}, {-4, 5, 0}};
     std::vector<uint8_t> blocked(3, 9);
-    (*vis)->Occluded(x, lights, LightKind::Indirect, blocked);
+    vis->Occluded(x, lights, LightKind::Indirect, blocked);
     EXPECT_EQ(blocked[0], 0);  // through the ball, which is "none"
     EXPECT_EQ(blocked[1], 1);  // through the exact slab
     EXPECT_EQ(blocked[2], 0);
