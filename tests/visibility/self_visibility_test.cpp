@@ -40,7 +40,7 @@ TEST(SelfVisibilityMap, OctahedralDirectionsRoundTrip) {
 // Random points on a mesh (triangle, barycentrics, the outward normal) and lights around it;
 // the map's answers against exact rays from the same offset origin.
 struct Agreement {
-    size_t queries = 0, agree = 0, blocked = 0, found = 0, falseBlocks = 0;
+    size_t queries = 0, agree = 0, blocked = 0, found = 0, falseBlocks = 0, asked = 0;
 };
 
 Agreement Compare(const TriangleMesh& mesh, const SelfVisibilityMap& map, const ExactScene& own,
@@ -80,6 +80,11 @@ Agreement Compare(const TriangleMesh& mesh, const SelfVisibilityMap& map, const 
             const Vec3f d = lights[j] - org;
             const bool exact = own.Occluded(org, d, 0.0f, 1.0f - offset / Length(d));
             ++a.queries;
+            EXPECT_LE(got[j], SelfVisibilityMap::kAsk);
+            if (got[j] == SelfVisibilityMap::kAsk) {  // left to a ray: the caller's is exact
+                ++a.asked;
+                got[j] = exact;
+            }
             a.agree += exact == bool(got[j]);
             a.blocked += exact;
             a.found += exact && got[j];
@@ -103,6 +108,9 @@ TEST(SelfVisibilityMap, AgreesWithExactRaysOnASelfShadowingMesh) {
     ASSERT_GT(a.blocked, a.queries / 10) << "the case must self-shadow";
     EXPECT_GT(double(a.agree) / double(a.queries), 0.95) << a.agree << " of " << a.queries;
     EXPECT_GT(double(a.found) / double(a.blocked), 0.9) << a.found << " of " << a.blocked;
+    // Rays only near self-shadow edges.
+    EXPECT_GT(a.asked, 0u);
+    EXPECT_LT(double(a.asked) / double(a.queries), 0.15) << a.asked << " of " << a.queries;
 }
 
 TEST(SelfVisibilityMap, CastsNoShadowsOnAConvexMesh) {
@@ -240,8 +248,9 @@ TEST(SelfVisibilityMap, MapPolicyOnConstructedCases) {
     ASSERT_EQ(f.object, 2u);
     EXPECT_EQ(query(f, {2.6f, 1.5f, -1.2f}), 1);
     const VisibilityCounters c = (*vis)->Counters();
-    EXPECT_EQ(c.exactRays, 0u) << "every own-object query answered by a map";
-    EXPECT_GE(c.mapLookups, 3u);
+    // A, C, D and E went through a map (a split vote may still ask a ray).
+    EXPECT_GE(c.mapLookups, 4u);
+    EXPECT_LE(c.exactRays, c.mapLookups);
 }
 
 }  // namespace

@@ -25,6 +25,12 @@ float SignNotZero(float x) { return x < 0 ? -1.0f : 1.0f; }
 // the object's own surface is seen at about its own distance, up to the direction's texel).
 constexpr float kNearFraction = 0.9f;
 
+// A light whose blocking votes (weighted, as a fraction of all) lie within this far of one half
+// is marked kAsk: the probes disagree, as they do near the edge of a self-shadow, and a ray
+// decides. 0.25 asks for about 7% of the queries on the suite's floor scenes and takes the map's
+// added error from relMSE 0.0008 to 0.0003 on bunny00 (docs/journal/visibility.md).
+constexpr float kAskBand = 0.25f;
+
 // Directions this far below a probe's normal are not cast (stored as blocked): a shading point
 // near the probe sees them below its own tangent plane.
 constexpr float kBelowCos = -0.3f;
@@ -232,7 +238,7 @@ bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n
         ++nm;
     }
     if (nm == 0) return false;
-    const float half = 0.5f * wsum;
+    const float lo = (0.5f - kAskBand) * wsum, hi = (0.5f + kAskBand) * wsum;
     // Blocked by probe i when its quantised distance q < kNearFraction |d| / scale_, compared
     // squared; the texel comes from the unnormalised d (the octahedral map is scale-free).
     const float k2 = kNearFraction * kNearFraction / (scale_ * scale_);
@@ -261,7 +267,8 @@ bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n
             }
             acc += b * w[i];
         }
-        blocked[j] = acc > half;
+        // Clear votes answer; a split vote (near a self-shadow's edge) is left to a ray.
+        blocked[j] = acc >= hi ? 1 : acc <= lo ? 0 : kAsk;
     }
     *looked += count;
     return true;

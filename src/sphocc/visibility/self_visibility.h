@@ -33,9 +33,10 @@ class SelfVisibilityMap {
                                            float offset, const SelfVisibilityOptions& opt = {});
 
     // For a shading point on triangle `prim` at barycentrics (u, v) (of vertices 1 and 2), facing
-    // n, with query origin org: sets blocked[j] = 1 for each light j still 0, and farther from org
-    // than the near-light limit (IsNearLight(lights[j], org, nearLimit2) false), that the object
-    // blocks; *looked counts those lights. Returns false (and changes nothing) when the map cannot
+    // n, with query origin org: for each light j still 0, and farther from org than the near-light
+    // limit (IsNearLight(lights[j], org, nearLimit2) false), sets blocked[j] = 1 when the object
+    // blocks it, kAsk when the probes' votes are split (the caller casts a ray), else leaves 0;
+    // *looked counts those lights. Returns false (and changes nothing) when the map cannot
     // answer for this point (prim out of range, or no vertex of the triangle has a probe on the
     // side n faces): the caller then casts rays.
     bool Occluded(uint32_t prim, float u, float v, const Vec3f& n, const Vec3f& org,
@@ -45,6 +46,9 @@ class SelfVisibilityMap {
     // The rays Build casts per probe (the directions above its tangent plane's margin), on
     // average over probe normals: about 0.65 N^2.
     static double CastDirections(const SelfVisibilityOptions& opt);
+
+    // Occluded's mark for a light it leaves to the caller (an exact ray).
+    static constexpr uint8_t kAsk = 2;
 
     size_t NumProbes() const { return probeNormal_.size(); }
     int Resolution() const { return res_; }

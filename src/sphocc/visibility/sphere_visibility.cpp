@@ -51,9 +51,12 @@ constexpr auto kRelaxed = std::memory_order_relaxed;
 // build it: the own-object queries its pixels ask are about kOwnQueryShare of spp x (light
 // samples + photons) per pixel (the rest face away or are blocked before), and a ray from a
 // surface point to a light costs about kRayCostRatio coherent map rays (both measured on the
-// scene suite, docs/journal/visibility.md). Else its points cast rays, as under "exact".
+// scene suite, docs/journal/visibility.md). Else its points cast rays, as under "exact". A mesh
+// of fewer than kMapMinTriangles triangles casts rays too: its rays are about as cheap as lookups,
+// and its vertices (the probes) stand too far apart on its large faces (a cube's corners).
 constexpr size_t kMapProbesPerScene = 12'000;
 constexpr size_t kMapMinProbes = 1'000;
+constexpr size_t kMapMinTriangles = 1'000;
 constexpr double kOwnQueryShare = 0.5;
 constexpr double kRayCostRatio = 1.7;
 constexpr int kCoverageSide = 128;
@@ -89,7 +92,7 @@ std::vector<SelfVisibilityOptions> MapBudget(const RenderScene& rs, const Scene&
     std::vector<SelfVisibilityOptions> maps(scene.objects.size());
     for (size_t i = 0; i < maps.size(); ++i) {
         maps[i].maxProbes = 0;
-        if (pixels[i] == 0) continue;
+        if (pixels[i] == 0 || scene.objects[i].mesh.NumTriangles() < kMapMinTriangles) continue;
         const size_t vertices = scene.objects[i].mesh.positions.size();
         const double fullPixels = double(pixels[i]) * pixelScale;
         const size_t share =
@@ -421,11 +424,10 @@ uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& org,
     const float eps = rs_->Offset();
     const float minD2 = NearLightLimit2(eps);
     const SelfVisibilityMap* map = ownMaps_[x.object].get();
-    if (map && x.prim != ShadingPoint::kNoPrim &&
-        map->Occluded(x.prim, x.u, x.v, x.n, org, lights, blocked, minD2, lookups)) {
-        return 0;
-    }
-    // The own object's triangles alone, 16 rays at a time: only the lights still open.
+    // With a map, rays only for the lights it marks kAsk; without one, for every open light.
+    const bool mapped = map && x.prim != ShadingPoint::kNoPrim &&
+                        map->Occluded(x.prim, x.u, x.v, x.n, org, lights, blocked, minD2, lookups);
+    // The own object's triangles alone, 16 rays at a time.
     thread_local AlignedVector<Vec3f> ownDirs;
     thread_local AlignedVector<float> ownTfar;
     thread_local AlignedVector<uint32_t> ownIndex;
@@ -434,7 +436,10 @@ uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& org,
     ownTfar.clear();
     ownIndex.clear();
     for (size_t j = 0; j < lights.size(); ++j) {
-        if (blocked[j] || IsNearLight(lights[j], org, minD2)) continue;
+        if (mapped ? blocked[j] != SelfVisibilityMap::kAsk
+                   : blocked[j] || IsNearLight(lights[j], org, minD2)) {
+            continue;
+        }
         const Vec3f d = lights[j] - org;
         ownDirs.push_back(d);
         ownTfar.push_back(1.0f - eps / Length(d));
