@@ -32,6 +32,7 @@ struct RenderArgs {
     std::optional<int> spheres;
     bool soft = false;
     bool noTileCulling = false;
+    std::string integrator = "vpl";
 };
 
 // "none" (no clamp) or a number > 0.
@@ -72,6 +73,15 @@ int RunRender(const RenderArgs& a) {
             }
         }
         vis.soft = a.soft;
+    }
+    if (a.integrator != "vpl" && a.integrator != "path") {
+        return UsageError("--integrator: expected vpl or path, got '" + a.integrator + "'");
+    }
+    job.pathTrace = a.integrator == "path";
+    if (job.pathTrace && vis.mode != VisibilityMode::Exact) {
+        return UsageError(
+            "--integrator path: the path tracer uses exact visibility only (leave "
+            "out --visibility or give exact)");
     }
     job.render.threads = a.threads;
     job.render.tileCulling = !a.noTileCulling;
@@ -169,6 +179,10 @@ const CommandRegistrar kRegisterRender(
         sub.add_option("--occluder-search", a->search, "linear | tree | auto")
             ->capture_default_str();
         sub.add_flag("--soft", a->soft, "Soft occlusion at the cone's edge (docs/visibility.md)");
+        sub.add_option("--integrator", a->integrator,
+                       "vpl (photon-mapped VPLs, the default) | path (path tracer with exact "
+                       "visibility, for references: --spp paths per pixel)")
+            ->capture_default_str();
         sub.add_flag("--no-tile-culling", a->noTileCulling,
                      "Answer every sphere query per point, without the per-block culling (same "
                      "image; for comparisons, docs/visibility.md)");

@@ -12,6 +12,7 @@
 #include <sphocc/cli/progress_bar.h>
 #include <sphocc/cli/render_job.h>
 #include <sphocc/core/timer.h>
+#include <sphocc/render/path_tracer.h>
 #include <sphocc/render/render_scene.h>
 
 namespace sphocc::cli {
@@ -74,7 +75,13 @@ Result<RenderOutcome> RunRenderJob(const Scene& scene, const RenderJob& job) {
     ProgressBar bar(job.label, !Globals().quiet);
     RenderOptions options = job.render;
     options.progress = [&bar](double f) { bar.Update(f); };
-    SPHOCC_TRY(out.image, Render(scene, rs, *visibility, options, &out.stats));
+    if (job.pathTrace) {
+        PathTracerOptions pt;
+        pt.spp = scene.render.spp;
+        SPHOCC_TRY(out.image, RenderPathTraced(scene, rs, pt, options, &out.stats));
+    } else {
+        SPHOCC_TRY(out.image, Render(scene, rs, *visibility, options, &out.stats));
+    }
     bar.Finish();
     out.counters = GetVisibilityCounters(*visibility);
     return out;
@@ -94,6 +101,7 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     j["vpls"] = s.vpls;
     j["light_samples"] = s.lightSamples;
     j["spp"] = s.spp;
+    j["integrator"] = job.pathTrace ? "path" : "vpl";
     j["threads"] = s.threads;
     j["seed"] = s.seed;
     j["max_bounces"] = scene.render.maxBounces;

@@ -24,6 +24,10 @@ struct RenderJob {
     // The renderer: threads and tile culling. RunRenderJob sets progress (the bar).
     RenderOptions render;
     std::string label = "render";  // the progress bar's label
+    // The integrator: false, the VPL renderer (Render); true, the path tracer with next-event
+    // estimation and exact visibility (RenderPathTraced, for references): scene.render.spp paths
+    // per pixel, one emitter sample per vertex; photons and light samples unused.
+    bool pathTrace = false;
 };
 
 // One render's image, stats and timings.

@@ -123,6 +123,37 @@ TEST_F(RenderCli, RenderWritesImageAndStats) {
     EXPECT_EQ(r.out.find("RMSE    0\n"), std::string::npos);
 }
 
+// The path tracer (references for the VPL renderer): the same light transport without the VPL
+// clamp, so the mean radiance agrees within the noise of a small image; it is exact-only.
+TEST_F(RenderCli, PathIntegratorRendersAReference) {
+    const std::string scene = ScenePath("cornell_box.json");
+    CliResult r =
+        Sphocc("render " + scene + " -o " + P("pt.exr") +
+               " --width 32 --height 32 --spp 64 --integrator path --stats " + P("pt.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Sphocc("render " + scene + " -o " + P("vpl.exr") +
+               " --width 32 --height 32 --photons 2000 --light-samples 64");
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto pt = ReadImage(dir_ / "pt.exr");
+    auto vpl = ReadImage(dir_ / "vpl.exr");
+    ASSERT_TRUE(pt.ok() && vpl.ok());
+    double a = 0, b = 0;
+    for (float v : pt->rgb) a += v;
+    for (float v : vpl->rgb) b += v;
+    ASSERT_GT(b, 0.0);
+    EXPECT_NEAR(a / b, 1.0, 0.15);
+    auto stats = nlohmann::json::parse(test::SlurpFile(dir_ / "pt.json"));
+    EXPECT_EQ(stats["integrator"], "path");
+    EXPECT_EQ(stats["spp"], 64);
+    // Exact visibility only, and only the two integrators.
+    r = Sphocc("render " + scene + " -o " + P("x.exr") + " --integrator path --visibility spheres");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--integrator path"), std::string::npos) << r.err;
+    r = Sphocc("render " + scene + " -o " + P("x.exr") + " --integrator bidir");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "x.exr"));
+}
+
 TEST_F(RenderCli, FlagsOverrideTheScene) {
     CliResult r = Sphocc(
         std::string("render ") + ScenePath("knot_in_box.json") + " -o " + P("k.exr") +
