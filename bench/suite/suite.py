@@ -403,7 +403,7 @@ def table_rows(results, threads_list, policies):
             for p in policies:
                 sp = res[(threads, "spheres", p)]
                 err = errors[p]
-                rows.append([name, threads, "exact (default)" if p == "default" else p,
+                rows.append([name, threads, "map (default)" if p == "default" else p,
                              pair(e["total"], sp["total"]), pair(e["vis"], sp["vis"]),
                              pair(e["other"], sp["other"]), ratio(e["total"], sp["total"]),
                              ratio(e["vis"], sp["vis"]), "%.4f" % err["relmse"],
@@ -626,7 +626,7 @@ def run_suite(args, argv, s, exe, work, t_start):
          "object, threads %s, %d run(s) of each render (medians)" % (
              s["size"], s["size"], s["photons"], s["light_samples"], s["spheres"],
              ",".join(str(t) for t in s["threads"]), s["repeat"])],
-        ["self-shadow", "default (`exact`, no --self-shadow flag)" +
+        ["self-shadow", "default (`map`, no --self-shadow flag)" +
          "".join(", `%s`" % p for p in s["policies"][1:])],
     ]))
     body = ["## Summary", "", summary(results, s["threads"], s["policies"]),

@@ -7,6 +7,7 @@
 #include <random>
 
 #include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/visibility/self_visibility.h>
 #include <sphocc/visibility/sphere_visibility.h>
@@ -251,6 +252,51 @@ TEST(SelfVisibilityMap, MapPolicyOnConstructedCases) {
     // A, C, D and E went through a map (a split vote may still ask a ray).
     EXPECT_GE(c.mapLookups, 4u);
     EXPECT_LE(c.exactRays, c.mapLookups);
+}
+
+// A render under the map policy (a torus knot over a floor, with a map): the same image bit for
+// bit with and without tile culling and at 1 and 2 threads, and the map answered.
+TEST(SelfVisibilityMap, RenderIsDeterministicWithAndWithoutTileCulling) {
+    Scene scene;
+    Transform t;
+    t.scale = Vec3f(0.5f);
+    t.translate = Vec3f(0, 1.2f, 0);
+    scene.objects.push_back(Floor(6));
+    scene.objects.back().occluder = OccluderMode::None;  // no exact objects: the tile path
+    scene.objects.push_back(Object("knot", TorusKnot(), OccluderMode::Spheres, t));
+    scene.objects.push_back(Lamp(6));
+    scene.camera.position = Vec3f(0, 1.8f, 2.2f);
+    scene.camera.lookAt = Vec3f(0, 1.1f, 0);
+    scene.camera.fovYDeg = 45;
+    // Large enough that the map pays for itself (MapBudget), small enough to be quick.
+    scene.camera.width = 64;
+    scene.camera.height = 48;
+    scene.render.photons = 800;
+    scene.render.lightSamples = 32;
+    std::vector<std::vector<Sphere>> spheres(scene.objects.size());
+    spheres[1] = {{{0, 1.2f, 0}, 0.3f}, {{0.5f, 1.2f, 0}, 0.2f}, {{-0.5f, 1.2f, 0}, 0.2f}};
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok()) << rs.error().Message();
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.selfShadow = SelfShadowMode::Map;
+    auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+    ASSERT_NE((*vis)->NewTile(), nullptr) << "the map policy takes the tile path";
+    std::vector<Image> images;
+    for (int k = 0; k < 3; ++k) {
+        RenderOptions ro;
+        ro.threads = k == 2 ? 2 : 1;
+        ro.tileCulling = k != 0;
+        auto image = Render(scene, *rs, **vis, ro);
+        ASSERT_TRUE(image.ok()) << image.error().Message();
+        images.push_back(std::move(image).value());
+    }
+    EXPECT_EQ(images[0].rgb, images[1].rgb) << "tile culling changed the image";
+    EXPECT_EQ(images[0].rgb, images[2].rgb) << "2 threads changed the image";
+    const VisibilityCounters c = (*vis)->Counters();
+    EXPECT_GT(c.mapLookups, 0u);
+    EXPECT_LT(c.exactRays, c.mapLookups / 4) << "rays only for split votes";
 }
 
 }  // namespace
