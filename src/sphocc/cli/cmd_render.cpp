@@ -10,6 +10,7 @@
 
 #include <sphocc/cli/command.h>
 #include <sphocc/cli/render_job.h>
+#include <sphocc/cli/render_tiles.h>
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
@@ -32,6 +33,7 @@ struct RenderArgs {
     std::optional<int> spheres;
     bool soft = false;
     bool noTileCulling = false;
+    std::optional<std::string> pixelBounds, tile;  // at most one (CLI11 excludes the other)
 };
 
 // "none" (no clamp) or a number > 0.
@@ -51,6 +53,12 @@ int RunRender(const RenderArgs& a) {
     // Usage first: output formats and flag values.
     auto format = FormatFromExtension(a.output);
     if (!format) return UsageError("-o " + a.output + ": " + format.error().what);
+    const bool tiled = a.pixelBounds || a.tile;
+    if (tiled && *format != ImageFormat::Exr) {
+        return UsageError("-o " + a.output +
+                          ": a tile (--pixel-bounds, --tile) is written as "
+                          ".exr only; 'sphocc assemble' writes the whole image as PNG");
+    }
     RenderJob job;
     VisibilityOptions& vis = job.visibility;
     {
@@ -109,14 +117,36 @@ int RunRender(const RenderArgs& a) {
     if (a.maxBounces) scene.render.maxBounces = *a.maxBounces;
     if (clamp) scene.render.clamp = *clamp;
     if (Status st = ValidateSceneSettings(scene, a.scene); !st) return Fail(st.error());
+    // A tile: its pixel range in the whole image, and what identifies the render in its header.
+    ExrLayout layout;
+    if (tiled) {
+        const int w = scene.camera.width, h = scene.camera.height;
+        auto bounds =
+            a.pixelBounds ? ParsePixelBounds(*a.pixelBounds, w, h) : ParseTileSpec(*a.tile, w, h);
+        if (!bounds) return UsageError(bounds.error().Message());
+        auto hash = SceneHash(scene);
+        if (!hash) return Fail(hash.error());
+        layout.display = PixelBounds::Full(w, h);
+        layout.data = *bounds;
+        layout.attributes = RenderIdentity(scene, job, *hash, 0);
+        job.render.pixelBounds = *bounds;
+    }
 
     auto outcome = RunRenderJob(scene, job);
     if (!outcome) return Fail(outcome.error());
 
-    if (Status st = WriteImage(a.output, outcome->image, a.exposure); !st) return Fail(st.error());
+    if (Status st = tiled ? WriteExr(a.output, outcome->image, layout)
+                          : WriteImage(a.output, outcome->image, a.exposure);
+        !st) {
+        return Fail(st.error());
+    }
     if (!a.stats.empty()) {
         nlohmann::json j = RenderStatsJson(scene, *outcome, job, wall.Seconds());
         j["output"] = a.output;
+        if (tiled) {
+            const PixelBounds& b = layout.data;
+            j["pixel_bounds"] = {b.x0, b.x1, b.y0, b.y1};
+        }
         if (Status st = WriteFileAtomic(a.stats, j.dump(2) + "\n"); !st) return Fail(st.error());
     }
     const RenderStats& s = outcome->stats;
@@ -171,6 +201,13 @@ const CommandRegistrar kRegisterRender(
         sub.add_flag("--no-tile-culling", a->noTileCulling,
                      "Answer every sphere query per point, without the per-block culling (same "
                      "image; for comparisons, docs/visibility.md)");
+        auto* bounds = sub.add_option("--pixel-bounds", a->pixelBounds,
+                                      "Render only pixels [X0,X1) x [Y0,Y1) of the image, as an "
+                                      "EXR tile: X0,X1,Y0,Y1 (docs/distributed.md)");
+        sub.add_option("--tile", a->tile,
+                       "Render tile K of N (bands of rows; 0 <= K < N) as an EXR tile: K/N "
+                       "(docs/distributed.md)")
+            ->excludes(bounds);
         return [a] { return RunRender(*a); };
     });
 

@@ -8,6 +8,7 @@
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -61,7 +62,13 @@ std::string OneLine(std::string s) {
     return s;
 }
 
-Result<Image> ReadExr(const std::string& bytes, const std::string& name) {
+PixelBounds FromBox(const Imath::Box2i& b) { return {b.min.x, b.max.x + 1, b.min.y, b.max.y + 1}; }
+Imath::Box2i ToBox(const PixelBounds& b) {
+    return Imath::Box2i(Imath::V2i(b.x0, b.y0), Imath::V2i(b.x1 - 1, b.y1 - 1));
+}
+
+Result<Image> ReadExr(const std::string& bytes, const std::string& name,
+                      ExrLayout* layout = nullptr) {
     // Reject malformed files with OpenEXR's own consistency checker before the real read: the
     // reader trusts offsets and sizes that the checker validates.
     if (Imf::checkOpenEXRFile(bytes.data(), bytes.size(), /*reduceMemory=*/true,
@@ -98,6 +105,16 @@ Result<Image> ReadExr(const std::string& bytes, const std::string& name) {
         }
         in.setFrameBuffer(fb);
         in.readPixels(dw.min.y, dw.max.y);
+        if (layout) {
+            layout->display = FromBox(in.header().displayWindow());
+            layout->data = FromBox(dw);
+            layout->attributes.clear();
+            for (auto it = in.header().begin(); it != in.header().end(); ++it) {
+                if (const auto* a = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) {
+                    layout->attributes[it.name()] = a->value();
+                }
+            }
+        }
         if (grey) {
             for (size_t i = 0; i < image.rgb.size(); i += 3) {
                 image.rgb[i + 1] = image.rgb[i + 2] = image.rgb[i];
@@ -150,6 +167,30 @@ Status CheckWritableImage(const fs::path& file, const Image& image) {
     return CheckImageSize(image.width, image.height, file.string());
 }
 
+// Writes `image` as the data window of `header`, adding the R, G, B channels and ZIP compression.
+Status WriteExrWithHeader(const fs::path& file, const Image& image, Imf::Header header) {
+    SPHOCC_TRY_STATUS(CheckWritableImage(file, image));
+    return WriteFileAtomicWith(file, [&](const fs::path& tmp) -> Status {
+        try {
+            header.compression() = Imf::ZIP_COMPRESSION;
+            const Imath::Box2i dw = header.dataWindow();
+            const char* names[3] = {"R", "G", "B"};
+            Imf::FrameBuffer fb;
+            const size_t xs = 3 * sizeof(float), ys = xs * size_t(image.width);
+            for (int c = 0; c < 3; ++c) {
+                header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+                fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, image.rgb.data() + c, dw, xs, ys));
+            }
+            Imf::OutputFile out(tmp.c_str(), header);
+            out.setFrameBuffer(fb);
+            out.writePixels(image.height);
+        } catch (const std::exception& e) {
+            return MakeError(file.string(), "cannot write EXR: " + OneLine(e.what()));
+        }
+        return {};
+    });
+}
+
 }  // namespace
 
 Status CheckImageSize(long long width, long long height, const std::string& where) {
@@ -187,30 +228,31 @@ float SrgbToLinear(float e) {
 }
 
 Status WriteExr(const fs::path& file, const Image& image) {
-    SPHOCC_TRY_STATUS(CheckWritableImage(file, image));
-    return WriteFileAtomicWith(file, [&](const fs::path& tmp) -> Status {
-        try {
-            Imf::Header header(image.width, image.height);
-            header.compression() = Imf::ZIP_COMPRESSION;
-            const char* names[3] = {"R", "G", "B"};
-            Imf::FrameBuffer fb;
-            const size_t xs = 3 * sizeof(float), ys = xs * size_t(image.width);
-            for (int c = 0; c < 3; ++c) {
-                header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
-                fb.insert(
-                    names[c],
-                    Imf::Slice(Imf::FLOAT,
-                               reinterpret_cast<char*>(const_cast<float*>(image.rgb.data() + c)),
-                               xs, ys));
-            }
-            Imf::OutputFile out(tmp.c_str(), header);
-            out.setFrameBuffer(fb);
-            out.writePixels(image.height);
-        } catch (const std::exception& e) {
-            return MakeError(file.string(), "cannot write EXR: " + OneLine(e.what()));
-        }
-        return {};
-    });
+    return WriteExrWithHeader(file, image, Imf::Header(image.width, image.height));
+}
+
+Status WriteExr(const fs::path& file, const Image& image, const ExrLayout& layout) {
+    const PixelBounds& d = layout.data;
+    if (d.Empty() || layout.display.Empty() || !layout.display.Contains(d) ||
+        d.Width() != image.width || d.Height() != image.height) {
+        return MakeError(file.string(),
+                         "the EXR data window must be the image's size and lie "
+                         "inside the display window");
+    }
+    Imf::Header header(ToBox(layout.display), ToBox(d));
+    for (const auto& [name, value] : layout.attributes) {
+        header.insert(name, Imf::StringAttribute(value));
+    }
+    return WriteExrWithHeader(file, image, std::move(header));
+}
+
+Result<Image> ReadExr(const fs::path& file, ExrLayout* layout) {
+    SPHOCC_TRY(std::string bytes, ReadFile(file, kMaxImageFileBytes));
+    static const unsigned char kExrMagic[4] = {0x76, 0x2f, 0x31, 0x01};
+    if (bytes.size() < 4 || std::memcmp(bytes.data(), kExrMagic, 4) != 0) {
+        return MakeError(file.string(), "not an OpenEXR file");
+    }
+    return ReadExr(bytes, file.string(), layout);
 }
 
 Status WritePng(const fs::path& file, const Image& image, const PngWriteOptions& options) {

@@ -4,9 +4,12 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
+#include <string>
 
 #include <sphocc/core/error.h>
 #include <sphocc/image/image.h>
+#include <sphocc/image/pixel_bounds.h>
 
 namespace sphocc {
 
@@ -36,6 +39,20 @@ struct PngWriteOptions {
 
 // 32-bit float R, G, B channels, ZIP compression; values written exactly. Atomic.
 Status WriteExr(const std::filesystem::path& file, const Image& image);
+
+// What an EXR holds besides its pixels: the display window (the whole image) and the data window
+// (the pixels stored), as half-open PixelBounds (the file stores them inclusive), and its string
+// attributes by name.
+struct ExrLayout {
+    PixelBounds display, data;
+    std::map<std::string, std::string> attributes;
+};
+// WriteExr of a part of an image: `image` holds the pixels of layout.data (its size), which must
+// lie inside layout.display; layout.attributes are written as string attributes. Atomic.
+Status WriteExr(const std::filesystem::path& file, const Image& image, const ExrLayout& layout);
+// ReadImage of an EXR, with its layout: the image holds the data window's pixels. Errors name
+// the file (also when it is not an EXR).
+Result<Image> ReadExr(const std::filesystem::path& file, ExrLayout* layout);
 // 8-bit RGB; non-finite or negative values become 0, values above 1 clip. Atomic.
 Status WritePng(const std::filesystem::path& file, const Image& image,
                 const PngWriteOptions& options = {});

@@ -308,7 +308,13 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
     const int nThreads = ResolveThreads(options.threads);
     const float clamp = VplClamp(settings, rs);
 
-    Image image(scene.camera.width, scene.camera.height);
+    const PixelBounds full = PixelBounds::Full(scene.camera.width, scene.camera.height);
+    const PixelBounds bounds = options.pixelBounds.Empty() ? full : options.pixelBounds;
+    if (!full.Contains(bounds)) {
+        return MakeError("pixel bounds", "must lie inside the " + std::to_string(full.x1) + " x " +
+                                             std::to_string(full.y1) + " image");
+    }
+    Image image(bounds.Width(), bounds.Height());
     std::vector<Vpl> vpls;
     std::vector<Vec3f> vplPoints;
     tbb::enumerable_thread_specific<ThreadState> threadStates;
@@ -357,7 +363,8 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
         // back-end culls per tile, the bound of the block's shading points for the VPLs, then
         // the shading (docs/rendering.md, "Tile culling"). Each pixel's value depends only on
         // its own samples: the culling drops only what cannot block.
-        RenderTileRegions(image, options.progress, [&](int x0, int y0, int x1, int y1) {
+        // Blocks outside `bounds` are traced (for their culling bound) but not shaded.
+        RenderTileRegions(full, bounds, options.progress, [&](int x0, int y0, int x1, int y1) {
             ThreadState& ts = threadStates.local();
             if (!ts.tileTried) {
                 ts.tileTried = true;
@@ -370,6 +377,7 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                 for (int bx0 = x0; bx0 < x1; bx0 += kCullTile) {
                     const int bx1 = std::min(bx0 + kCullTile, x1);
                     const int by1 = std::min(by0 + kCullTile, y1);
+                    if (!bounds.Overlaps({bx0, bx1, by0, by1})) continue;
                     const Sphere shaded = shader.Trace(bx0, by0, bx1, by1, ts);
                     VisibilityTile* tile = nullptr;
                     if (ts.tile && shaded.radius >= 0) {
@@ -383,12 +391,16 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
                     size_t k = 0;
                     for (int py = by0; py < by1; ++py) {
                         for (int px = bx0; px < bx1; ++px) {
+                            if (!bounds.Contains(px, py)) {
+                                k += size_t(spp);
+                                continue;
+                            }
                             Vec3d sum(0.0);
                             for (int s = 0; s < spp; ++s) {
                                 const PrimaryHit& h = ts.hits[k++];
                                 if (h.ok) sum += Vec3d(shader.Shade(h, ts, tile));
                             }
-                            image.Set(px, py, Vec3f(sum / double(spp)));
+                            image.Set(px - bounds.x0, py - bounds.y0, Vec3f(sum / double(spp)));
                         }
                     }
                 }

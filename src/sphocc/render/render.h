@@ -11,6 +11,7 @@
 
 #include <sphocc/core/error.h>
 #include <sphocc/image/image.h>
+#include <sphocc/image/pixel_bounds.h>
 #include <sphocc/render/visibility.h>
 #include <sphocc/scene/scene.h>
 
@@ -24,6 +25,11 @@ struct RenderOptions {
     // let the back-end share work between the shading points of a block of pixels. Off or on, the
     // image is the same bit for bit.
     bool tileCulling = true;
+    // The pixels to render (`sphocc render --pixel-bounds`, docs/distributed.md): empty = the whole
+    // image, else a non-empty rectangle inside it. Each pixel gets the value it has in the whole
+    // image, bit for bit: the VPLs come from the seed alone, the camera samples from the seed and
+    // the pixel, and the tile-culling blocks stay those of the whole image.
+    PixelBounds pixelBounds;
     // Called from the rendering threads (serialised) with the fraction done in [0, 1].
     std::function<void(double)> progress;
 };
@@ -57,7 +63,8 @@ float VplClamp(const RenderSettings& settings, const RenderScene& rs);
 // that rs was prepared from this scene; errors name the scene file and field.
 Status CheckRenderable(const Scene& scene, const RenderScene* rs);
 
-// Renders scene.camera's image. Deterministic for scene.render.seed whatever options.threads.
+// Renders scene.camera's image, or the part options.pixelBounds names (an image of that size).
+// Deterministic for scene.render.seed whatever options.threads and options.pixelBounds.
 Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rs,
                      const Visibility& visibility, const RenderOptions& options,
                      RenderStats* stats = nullptr);
