@@ -4,7 +4,8 @@
 # and `demo` share (render_job.cpp). Nothing links it, and none of its headers is installed. CLI_DEPS is what its sources include (checked by
 # tests/architecture/check_layering.py).
 set(CLI_SOURCES main.cpp cmd_compare.cpp cmd_demo.cpp cmd_gssa.cpp cmd_render.cpp cmd_spheres.cpp
-                cmd_view.cpp render_job.cpp render_tiles.cpp cmd_assemble.cpp)
+                cmd_view.cpp render_job.cpp render_tiles.cpp cmd_assemble.cpp
+                frames.cpp)
 set(CLI_DEPS sphocc_core sphocc_math sphocc_mesh sphocc_spheres sphocc_image
              sphocc_scene sphocc_render sphocc_visibility)
 add_executable(sphocc ${CLI_SOURCES})

@@ -9,12 +9,14 @@
 #include <vector>
 
 #include <sphocc/cli/command.h>
+#include <sphocc/cli/frames.h>
 #include <sphocc/cli/render_job.h>
 #include <sphocc/cli/render_tiles.h>
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
 #include <sphocc/image/image_io.h>
+#include <sphocc/scene/animation.h>
 #include <sphocc/scene/limits.h>
 #include <sphocc/scene/scene_json.h>
 
@@ -34,6 +36,8 @@ struct RenderArgs {
     bool soft = false;
     bool noTileCulling = false;
     std::optional<std::string> pixelBounds, tile;  // at most one (CLI11 excludes the other)
+    std::optional<int> frame;                      // at most one of frame and frames
+    std::optional<std::string> frames;
 };
 
 // "none" (no clamp) or a number > 0.
@@ -90,14 +94,40 @@ int RunRender(const RenderArgs& a) {
         clamp = *c;
     }
 
-    // Outputs must be writable before the (long) render starts.
-    if (Status st = CheckWritable(a.output); !st) return Fail(st.error());
-    if (!a.stats.empty()) {
-        if (Status st = CheckWritable(a.stats); !st) return Fail(st.error());
+    // The frames: --frame N, --frames LIST (an output name with #### for the number), or the
+    // scene's first frame.
+    std::vector<int> frames;
+    if (a.frames) {
+        auto list = ParseFrameList(*a.frames);
+        if (!list) return UsageError(list.error().Message());
+        frames = *list;
+        if (!HasFramePattern(a.output)) {
+            return UsageError("-o " + a.output +
+                              ": --frames needs a file name with #### for the "
+                              "frame number (out_####.exr)");
+        }
+        if (!a.stats.empty() && !HasFramePattern(a.stats)) {
+            return UsageError("--stats " + a.stats +
+                              ": --frames needs a file name with #### "
+                              "for the frame number");
+        }
+    } else if (a.frame) {
+        frames = {*a.frame};
     }
-    // No output may overwrite an input or the other output: the scene file now, its meshes and
-    // sphere files once it is read.
-    const std::vector<RolePath> outputs = {{"-o", a.output}, {"--stats", a.stats}};
+    const bool framed = !frames.empty();
+    auto output = [&](int f) { return framed ? FramePath(a.output, f) : a.output; };
+    auto statsOut = [&](int f) { return framed ? FramePath(a.stats, f) : a.stats; };
+
+    // Outputs must be writable before the (long) render starts, and no output may overwrite an
+    // input or another output: the scene file now, its meshes and sphere files once it is read.
+    std::vector<RolePath> outputs;
+    for (int f : framed ? frames : std::vector<int>{0}) {
+        for (const RolePath& out : {RolePath{"-o", output(f)}, RolePath{"--stats", statsOut(f)}}) {
+            if (out.path.empty()) continue;
+            if (Status st = CheckWritable(out.path); !st) return Fail(st.error());
+            outputs.push_back(out);
+        }
+    }
     if (Status st = CheckDistinctPaths({{"the scene", a.scene}}, outputs); !st) {
         return Fail(st.error());
     }
@@ -117,6 +147,17 @@ int RunRender(const RenderArgs& a) {
     if (a.maxBounces) scene.render.maxBounces = *a.maxBounces;
     if (clamp) scene.render.clamp = *clamp;
     if (Status st = ValidateSceneSettings(scene, a.scene); !st) return Fail(st.error());
+    if (!framed) frames = {scene.frames ? scene.frames->start : 0};
+    if (scene.frames) {
+        for (int f : frames) {
+            if (f < scene.frames->start || f > scene.frames->end) {
+                return UsageError(
+                    (a.frames ? "--frames " + *a.frames : "--frame " + std::to_string(f)) +
+                    ": frame " + std::to_string(f) + " is outside the scene's frames " +
+                    std::to_string(scene.frames->start) + "-" + std::to_string(scene.frames->end));
+            }
+        }
+    }
     // A tile: its pixel range in the whole image, and what identifies the render in its header.
     ExrLayout layout;
     if (tiled) {
@@ -128,31 +169,56 @@ int RunRender(const RenderArgs& a) {
         if (!hash) return Fail(hash.error());
         layout.display = PixelBounds::Full(w, h);
         layout.data = *bounds;
-        layout.attributes = RenderIdentity(scene, job, *hash, 0);
         job.render.pixelBounds = *bounds;
+        layout.attributes = RenderIdentity(scene, job, *hash, 0);
     }
 
-    auto outcome = RunRenderJob(scene, job);
-    if (!outcome) return Fail(outcome.error());
-
-    if (Status st = tiled ? WriteExr(a.output, outcome->image, layout)
-                          : WriteImage(a.output, outcome->image, a.exposure);
-        !st) {
-        return Fail(st.error());
-    }
-    if (!a.stats.empty()) {
-        nlohmann::json j = RenderStatsJson(scene, *outcome, job, wall.Seconds());
-        j["output"] = a.output;
-        if (tiled) {
-            const PixelBounds& b = layout.data;
-            j["pixel_bounds"] = {b.x0, b.x1, b.y0, b.y1};
+    // Frame by frame: the scene at the frame (VPLs shot again, the Embree scene and sphere sets
+    // made again for moved objects), then its image and stats.
+    for (int f : frames) {
+        Timer frameWall;
+        Scene at;
+        double timeMoveS = 0;
+        if (IsAnimated(scene)) {
+            Timer move;
+            auto moved = SceneAtFrame(scene, f);
+            if (!moved) return Fail(moved.error());
+            at = std::move(moved).value();
+            timeMoveS = move.Seconds();
         }
-        if (Status st = WriteFileAtomic(a.stats, j.dump(2) + "\n"); !st) return Fail(st.error());
-    }
-    const RenderStats& s = outcome->stats;
-    LogInfo("sphocc: wrote %s (%dx%d, %zu VPLs, %.2f s, %.3g visibility queries, %s visibility)",
-            a.output.c_str(), s.width, s.height, s.vpls, s.timeTotalS, double(s.visibilityQueries),
+        const Scene& sceneF = IsAnimated(scene) ? at : scene;
+        if (tiled) layout.attributes[kAttrFrame] = std::to_string(f);
+        if (framed) job.label = "frame " + std::to_string(f);
+        auto outcome = RunRenderJob(sceneF, job);
+        if (!outcome) return Fail(outcome.error());
+
+        const std::string out = output(f), stats = statsOut(f);
+        if (Status st = tiled ? WriteExr(out, outcome->image, layout)
+                              : WriteImage(out, outcome->image, a.exposure);
+            !st) {
+            return Fail(st.error());
+        }
+        if (!stats.empty()) {
+            nlohmann::json j = RenderStatsJson(sceneF, *outcome, job,
+                                               framed ? frameWall.Seconds() : wall.Seconds());
+            j["output"] = out;
+            if (tiled) {
+                const PixelBounds& b = layout.data;
+                j["pixel_bounds"] = {b.x0, b.x1, b.y0, b.y1};
+            }
+            if (framed) {
+                j["frame"] = f;
+                j["time_move_s"] = timeMoveS;
+            }
+            if (Status st = WriteFileAtomic(stats, j.dump(2) + "\n"); !st) return Fail(st.error());
+        }
+        const RenderStats& s = outcome->stats;
+        LogInfo(
+            "sphocc: wrote %s (%dx%d, %zu VPLs, %.2f s, %.3g visibility queries, %s "
+            "visibility)",
+            out.c_str(), s.width, s.height, s.vpls, s.timeTotalS, double(s.visibilityQueries),
             s.visibilityMode.c_str());
+    }
     return kExitOk;
 }
 
@@ -208,6 +274,14 @@ const CommandRegistrar kRegisterRender(
                        "Render tile K of N (bands of rows; 0 <= K < N) as an EXR tile: K/N "
                        "(docs/distributed.md)")
             ->excludes(bounds);
+        auto* frame =
+            sub.add_option("--frame", a->frame,
+                           "Render frame N of the scene's animation (docs/scene-format.md)")
+                ->check(CLI::Range(0, kMaxFrame));
+        sub.add_option("--frames", a->frames,
+                       "Render frames A-B[,C,...], each to -o with #### replaced by the frame "
+                       "number (out_####.exr)")
+            ->excludes(frame);
         return [a] { return RunRender(*a); };
     });
 

@@ -20,6 +20,8 @@ inline constexpr int kMaxLightSamples = 65536;
 inline constexpr int kMaxSpp = 65536;
 inline constexpr int kMaxBouncesLimit = 64;
 inline constexpr int kMaxSpheresPerObject = 1'000'000;
+// Frame numbers of an animation ("frames", keys, --frame): 0 .. kMaxFrame.
+inline constexpr int kMaxFrame = 999999;
 // Built-in shapes may produce at most this many triangles each.
 inline constexpr long long kMaxBuiltinTriangles = 10'000'000;
 

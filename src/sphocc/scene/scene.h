@@ -30,10 +30,21 @@ struct Camera {
 // How an object blocks light in the sphere and hybrid visibility modes (docs/visibility.md).
 enum class OccluderMode { Exact, Spheres, None };
 
+// A key of a rigid animation (docs/scene-format.md, "Animation"): the object's transform at a
+// frame.
+struct Keyframe {
+    int frame = 0;
+    Transform transform;
+};
+
 struct SceneObject {
     std::string name;
-    TriangleMesh mesh;     // world space (transform applied)
-    Transform transform;   // as given, for sphere files in mesh coordinates
+    TriangleMesh mesh;    // world space (transform applied)
+    Transform transform;  // as given, for sphere files in mesh coordinates
+    // Keys in increasing frame order (empty: not animated). An animated object keeps its mesh
+    // in object coordinates too; SceneAtFrame (animation.h) moves `mesh` and sets `transform`.
+    std::vector<Keyframe> animation;
+    TriangleMesh objectMesh;
     std::string source;    // "builtin:torus_knot" or the mesh path, for cache keys
     Vec3f albedo{0.8f};    // two-sided Lambertian reflectance, each in [0, 1]
     Vec3f emission{0.0f};  // radiance emitted from the front side; 0 = not a light
@@ -54,8 +65,14 @@ struct RenderSettings {
     int maxBounces = 8;  // photon path length cap (Russian roulette decides before)
 };
 
+// The frames of an animation, start..end inclusive ("frames" in the scene file).
+struct FrameRange {
+    int start = 0, end = 0;
+};
+
 struct Scene {
     Camera camera;
+    std::optional<FrameRange> frames;
     std::vector<SceneObject> objects;
     RenderSettings render;
     std::filesystem::path file;  // the scene file, when loaded from one (empty for built-ins)

@@ -188,7 +188,8 @@ class SceneReader {
 
     Scene Read(const json& root) {
         Object(root, "(top level)");
-        CheckKeys(root, "", {"format", "version", "description", "camera", "objects", "render"});
+        CheckKeys(root, "",
+                  {"format", "version", "description", "camera", "objects", "render", "frames"});
         if (const json* f = Find(root, "format")) {
             std::string format = String(*f, "format");
             if (format != kSceneFormatName) {
@@ -198,6 +199,7 @@ class SceneReader {
         }
         if (const json* v = Find(root, "version")) {
             long long version = Integer(*v, "version", 1, std::numeric_limits<int>::max());
+            version_ = int(version);
             if (version > kSceneFormatVersion) {
                 Fail("version", "version " + std::to_string(version) +
                                     " is newer than this sphocc reads (up to " +
@@ -217,6 +219,22 @@ class SceneReader {
         ReadObjects(*objects, "objects", scene);
         if (const json* render = Find(root, "render")) {
             scene.render = ReadRender(*render, "render");
+        }
+        if (const json* frames = Find(root, "frames")) {
+            RequireVersion2("frames");
+            Object(*frames, "frames");
+            CheckKeys(*frames, "frames", {"start", "end"});
+            FrameRange r;
+            for (auto [key, value] : {std::pair{"start", &r.start}, std::pair{"end", &r.end}}) {
+                const json* x = Find(*frames, key);
+                if (!x) Fail("frames", std::string("needs \"") + key + "\"");
+                *value = int(Integer(*x, Join("frames", key), 0, kMaxFrame));
+            }
+            if (r.end < r.start) {
+                Fail("frames.end",
+                     "must not be before frames.start (" + std::to_string(r.start) + ")");
+            }
+            scene.frames = r;
         }
         return scene;
     }
@@ -308,6 +326,48 @@ class SceneReader {
         return t;
     }
 
+    void RequireVersion2(const std::string& path) {
+        if (version_ < 2) Fail(path, "needs \"version\": 2 (animation is a version 2 feature)");
+    }
+
+    // "animation": keys in strictly increasing frame order; a key's missing translate, rotate_deg
+    // or scale is the object's `transform` value.
+    std::vector<Keyframe> ReadAnimation(const json& v, const std::string& path,
+                                        const Transform& base) {
+        RequireVersion2(path);
+        if (!v.is_array() || v.empty()) {
+            Fail(path, "expected a non-empty array of keys, got " + TypeName(v));
+        }
+        std::vector<Keyframe> keys;
+        for (size_t i = 0; i < v.size(); ++i) {
+            const std::string kp = Index(path, i);
+            const json& k = Object(v[i], kp);
+            CheckKeys(k, kp, {"frame", "translate", "rotate_deg", "scale"});
+            const json* f = Find(k, "frame");
+            if (!f) Fail(kp, "needs a \"frame\"");
+            Keyframe key;
+            key.frame = int(Integer(*f, Join(kp, "frame"), 0, kMaxFrame));
+            if (!keys.empty() && key.frame <= keys.back().frame) {
+                Fail(Join(kp, "frame"),
+                     key.frame == keys.back().frame
+                         ? "frame " + std::to_string(key.frame) + " is given twice"
+                         : "frame " + std::to_string(key.frame) + " comes after frame " +
+                               std::to_string(keys.back().frame) +
+                               ": keys must be in increasing frame order");
+            }
+            json t = json::object();
+            for (const char* field : {"translate", "rotate_deg", "scale"}) {
+                if (const json* x = Find(k, field)) t[field] = *x;
+            }
+            key.transform = ReadTransform(t, kp);
+            if (!Find(k, "translate")) key.transform.translate = base.translate;
+            if (!Find(k, "rotate_deg")) key.transform.rotateDeg = base.rotateDeg;
+            if (!Find(k, "scale")) key.transform.scale = base.scale;
+            keys.push_back(key);
+        }
+        return keys;
+    }
+
     // One named mesh of a (possibly multi-part) object, in object coordinates.
     struct Part {
         std::string suffix;  // "" or "/floor", ...
@@ -395,7 +455,7 @@ class SceneReader {
             const json& o = Object(v[i], op);
             CheckKeys(o, op,
                       {"name", "mesh", "builtin", "params", "transform", "albedo", "emission",
-                       "occluder", "spheres", "spheres_file"});
+                       "occluder", "spheres", "spheres_file", "animation"});
             const json* mesh = Find(o, "mesh");
             const json* builtin = Find(o, "builtin");
             const json* params = Find(o, "params");
@@ -476,6 +536,10 @@ class SceneReader {
             if (const json* t = Find(o, "transform")) {
                 transform = ReadTransform(*t, Join(op, "transform"));
             }
+            std::vector<Keyframe> animation;
+            if (const json* a = Find(o, "animation")) {
+                animation = ReadAnimation(*a, Join(op, "animation"), transform);
+            }
 
             for (Part& part : parts) {
                 SceneObject obj;
@@ -485,6 +549,8 @@ class SceneReader {
                     Fail(Join(op, "name"), "\"" + obj.name + "\" is already used by " + it->second);
                 }
                 obj.mesh = std::move(part.mesh);
+                if (!animation.empty()) obj.objectMesh = obj.mesh;
+                obj.animation = animation;
                 ApplyTransform(obj.mesh, transform);
                 Status valid = ValidateMesh(obj.mesh, name + part.suffix);
                 if (!valid) {
@@ -513,6 +579,7 @@ class SceneReader {
     }
 
     fs::path file_, base_;
+    int version_ = 1;
 };
 
 // "[json.exception.parse_error.101] parse error at line 3, column 14: syntax error ..." ->

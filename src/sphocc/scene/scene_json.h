@@ -17,7 +17,8 @@ namespace sphocc {
 
 // The "format" value and the newest "version" this build reads. A file without "version" is 1.
 inline constexpr const char* kSceneFormatName = "sphocc-scene";
-inline constexpr int kSceneFormatVersion = 1;
+// Version 2 adds rigid animation ("animation" keys on objects, a top-level "frames" range).
+inline constexpr int kSceneFormatVersion = 2;
 
 // Reads and parses a scene file; mesh and sphere files are resolved relative to its folder and
 // loaded. Errors name the scene file and the JSON field path (a value beyond one of limits.h's

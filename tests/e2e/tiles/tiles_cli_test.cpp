@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// End-to-end tests of tiled renders: `sphocc render --pixel-bounds/--tile` and `sphocc assemble`.
+// End-to-end tests of renders spread over processes: tiles (`sphocc render --pixel-bounds/--tile`
+// and `sphocc assemble`) and animation frames (`sphocc render --frame/--frames`).
 #include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -270,6 +272,107 @@ TEST_F(TilesCli, AssembleMergesStatsBySumming) {
     EXPECT_NE(r.err.find("s.json: seed: 9 differs from 3"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "out2.exr"));
     EXPECT_FALSE(fs::exists(dir_ / "out2.json"));
+}
+
+// Frames: the knot of knot_in_box.json moving between two keys.
+using FramesCli = TilesCli;
+
+const char* kAnimated = R"({"format": "sphocc-scene", "version": 2,
+  "camera": {"position": [278, 273, -800], "look_at": [278, 273, 0], "up": [0, 1, 0],
+             "fov_y_deg": 39.3, "width": 40, "height": 30},
+  "frames": {"start": 0, "end": 9},
+  "objects": [
+    {"name": "box", "builtin": "cornell_box", "params": {"blocks": false}, "occluder": "none"},
+    {"name": "knot", "builtin": "torus_knot", "albedo": 0.75, "occluder": "spheres", "spheres": 60,
+     "transform": {"scale": 95},
+     "animation": [{"frame": 0, "translate": [278, 230, 280], "rotate_deg": [-30, 20, 0]},
+                   {"frame": 4, "translate": [318, 230, 280], "rotate_deg": [-30, 60, 0]}]}],
+  "render": {"photons": 40, "light_samples": 8, "seed": 2}})";
+
+// The same scene without animation, the knot at `transform`.
+std::string Still(const std::string& transform) {
+    std::string s = kAnimated;
+    const size_t a = s.find("\"transform\""), b = s.find("]}]}]", a) + 4;
+    s.replace(a, b - a, "\"transform\": " + transform);
+    s.replace(s.find("  \"frames\": {\"start\": 0, \"end\": 9},\n"), 35, "");
+    return s;
+}
+
+void Write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+TEST_F(FramesCli, FrameIsBitIdenticalToTheStaticSceneAtItsTransform) {
+    Write(dir_ / "anim.json", kAnimated);
+    // Frame 1 is a quarter of the way: translate x 288, rotate y 30. Frame 7 holds the last key.
+    Write(dir_ / "still1.json",
+          Still(R"({"scale": 95, "translate": [288, 230, 280], "rotate_deg": [-30, 30, 0]}})"));
+    Write(dir_ / "still7.json",
+          Still(R"({"scale": 95, "translate": [318, 230, 280], "rotate_deg": [-30, 60, 0]}})"));
+    for (const char* visibility : {"exact", "spheres"}) {
+        const std::string v = std::string(" --threads 2 --visibility ") + visibility;
+        ASSERT_EQ(Sphocc("render " + P("anim.json") + " --frame 1 -o " + P("f1.exr") + v).code, 0);
+        CliResult r = Sphocc("render " + P("still1.json") + " -o " + P("s1.exr") + v);
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(test::SlurpFile(dir_ / "f1.exr"), test::SlurpFile(dir_ / "s1.exr")) << visibility;
+        ASSERT_EQ(Sphocc("render " + P("anim.json") + " --frame 7 -o " + P("f7.exr") + v).code, 0);
+        ASSERT_EQ(Sphocc("render " + P("still7.json") + " -o " + P("s7.exr") + v).code, 0);
+        EXPECT_EQ(test::SlurpFile(dir_ / "f7.exr"), test::SlurpFile(dir_ / "s7.exr")) << visibility;
+        EXPECT_NE(test::SlurpFile(dir_ / "f1.exr"), test::SlurpFile(dir_ / "f7.exr"));
+    }
+}
+
+TEST_F(FramesCli, FrameListRendersOneFilePerFrame) {
+    Write(dir_ / "anim.json", kAnimated);
+    CliResult r = Sphocc("render " + P("anim.json") + " --frames 0-1,3 -o " + P("out_####.exr") +
+                         " --stats " + P("st_##.json") + " --threads 2");
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* name : {"out_0000.exr", "out_0001.exr", "out_0003.exr", "st_00.json",
+                             "st_01.json", "st_03.json"}) {
+        EXPECT_TRUE(fs::exists(dir_ / name)) << name;
+    }
+    EXPECT_FALSE(fs::exists(dir_ / "out_0002.exr"));
+    auto stats = nlohmann::json::parse(test::SlurpFile(dir_ / "st_03.json"));
+    EXPECT_EQ(stats["frame"], 3);
+    EXPECT_TRUE(stats.contains("time_move_s"));
+    EXPECT_TRUE(stats.contains("time_prepare_s"));  // the Embree scene, built again per frame
+    ASSERT_EQ(
+        Sphocc("render " + P("anim.json") + " --frame 3 -o " + P("f3.exr") + " --threads 1").code,
+        0);
+    EXPECT_EQ(test::SlurpFile(dir_ / "f3.exr"), test::SlurpFile(dir_ / "out_0003.exr"));
+    // A tile of a frame says which frame it is; tiles of different frames do not assemble.
+    r = Sphocc("render " + P("anim.json") + " --tile 0/2 --frame 3 -o " + P("t0.exr"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = Sphocc("render " + P("anim.json") + " --tile 1/2 --frame 2 -o " + P("t1.exr"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    ExrLayout layout;
+    ASSERT_TRUE(ReadExr(dir_ / "t1.exr", &layout).ok());
+    EXPECT_EQ(layout.attributes.at("sphocc.frame"), "2");
+    r = Sphocc("assemble " + P("t0.exr") + " " + P("t1.exr") + " -o " + P("t.exr"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("sphocc.frame is '2' here, '3' there"), std::string::npos) << r.err;
+}
+
+TEST_F(FramesCli, BadFrameSpecsAreUsageErrorsWithoutOutput) {
+    Write(dir_ / "anim.json", kAnimated);
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"--frame 10 -o x.exr", "--frame 10: frame 10 is outside the scene's frames 0-9"},
+        {"--frames 2-12 -o x_#.exr", "--frames 2-12: frame 10 is outside the scene's frames 0-9"},
+        {"--frames 3-1 -o x_#.exr", "--frames 3-1: the range 3-1 runs backwards"},
+        {"--frames 1,2,1 -o x_#.exr", "--frames 1,2,1: frame 1 is listed twice"},
+        {"--frames 1,,2 -o x_#.exr", "--frames 1,,2: expected frames A-B or C"},
+        {"--frames a -o x_#.exr", "--frames a: expected frames A-B or C"},
+        {"--frames 1-2 -o x.exr", "-o x.exr: --frames needs a file name with ####"},
+        {"--frames 1-2 -o x_#.exr --stats s.json", "--stats s.json: --frames needs a file name"},
+        {"--frame 1 --frames 1 -o x_#.exr", "--frame excludes --frames"},
+    };
+    for (const auto& [args, message] : cases) {
+        CliResult r = Sphocc("render " + P("anim.json") + " " + args);
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+        EXPECT_NE(entry.path().extension(), ".exr") << entry.path();
+    }
 }
 
 }  // namespace
