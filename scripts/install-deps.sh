@@ -25,6 +25,8 @@ packages=(
     nlohmann-json3-dev libcli11-dev
     libgtest-dev libgmock-dev googletest
     python3
+    # The Slurm test (tests/e2e/slurm) starts a single-node Slurm authenticated by munge.
+    slurm-wlm munge
     # python3-imath: Debian 12's ImathTargets.cmake (pulled in by OpenEXR's package) names the
     # Python module's library, and find_package(OpenEXR) fails in consumers without it.
 )
