@@ -27,6 +27,8 @@ packages=(
     python3
     # The Slurm test (tests/e2e/slurm) starts a single-node Slurm authenticated by munge.
     slurm-wlm munge
+    # tests/e2e/kubernetes reads the example manifests.
+    python3-yaml
     # python3-imath: Debian 12's ImathTargets.cmake (pulled in by OpenEXR's package) names the
     # Python module's library, and find_package(OpenEXR) fails in consumers without it.
 )
