@@ -229,4 +229,24 @@ inline std::string Describe(const CliRun& r) {
     return s.str();
 }
 
+// What a test checks of a finished run: the exit code (-1 after a time-out, 128 + N after signal
+// N) and what it printed (after a time-out, err describes it).
+struct CliResult {
+    int code = -1;
+    std::string out, err;
+};
+
+// Runs `exe` with the words of `args` (quoted as SplitCommandLine reads them) in `dir`, which
+// also holds the sphere cache of built-in scenes (XDG_CACHE_HOME=dir/cache), with a time limit.
+inline CliResult RunInFolder(const std::string& exe, const std::string& args,
+                             const std::filesystem::path& dir, double timeoutS) {
+    const CliRun run = RunCli(exe, SplitCommandLine(args), dir, timeoutS, [](pid_t) {},
+                              {"XDG_CACHE_HOME=" + (dir / "cache").string()});
+    CliResult r;
+    r.code = run.timedOut ? -1 : (run.signaled ? 128 + run.signal : run.exitCode);
+    r.out = run.out;
+    r.err = run.timedOut ? Describe(run) : run.err;
+    return r;
+}
+
 }  // namespace sphocc::test

@@ -17,10 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-    int code = -1;
-    std::string out, err;
-};
+using test::CliResult;
 
 // A generous limit against hangs (sanitizer builds run several times slower).
 constexpr double kTimeLimitS = 300;
@@ -40,17 +37,10 @@ class RenderCli : public ::testing::Test {
         fs::create_directories(dir_);
     }
 
-    // Runs sphocc with the words of `args` (single quotes as in Quote), with a time limit.
+    // Runs sphocc with the words of `args` (single quotes as in Quote), with a time limit; sphere
+    // sets of built-in scenes are cached in the test folder.
     CliResult Sphocc(const std::string& args) {
-        // Sphere sets of built-in scenes are cached in the user cache: keep it in the test folder.
-        const test::CliRun run =
-            test::RunCli(SPHOCC_EXE, test::SplitCommandLine(args), dir_, kTimeLimitS, [](pid_t) {},
-                         {"XDG_CACHE_HOME=" + (dir_ / "cache").string()});
-        CliResult r;
-        r.code = run.timedOut ? -1 : (run.signaled ? 128 + run.signal : run.exitCode);
-        r.out = run.out;
-        r.err = run.timedOut ? test::Describe(run) : run.err;
-        return r;
+        return test::RunInFolder(SPHOCC_EXE, args, dir_, kTimeLimitS);
     }
 
     std::string ScenePath(const char* name) {

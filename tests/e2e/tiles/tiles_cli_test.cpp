@@ -20,10 +20,7 @@ namespace fs = std::filesystem;
 
 constexpr double kTimeLimitS = 300;
 
-struct CliResult {
-    int code = -1;
-    std::string out, err;
-};
+using test::CliResult;
 
 // A small render of a scene with sphere occluders, so the sphere back-end's per-block culling
 // runs: 37 x 29 pixels, which no tile size divides. `extra` may replace any of these flags.
@@ -46,14 +43,7 @@ class TilesCli : public ::testing::Test {
     }
 
     CliResult Sphocc(const std::string& args) {
-        const test::CliRun run =
-            test::RunCli(SPHOCC_EXE, test::SplitCommandLine(args), dir_, kTimeLimitS, [](pid_t) {},
-                         {"XDG_CACHE_HOME=" + (dir_ / "cache").string()});
-        CliResult r;
-        r.code = run.timedOut ? -1 : (run.signaled ? 128 + run.signal : run.exitCode);
-        r.out = run.out;
-        r.err = run.timedOut ? test::Describe(run) : run.err;
-        return r;
+        return test::RunInFolder(SPHOCC_EXE, args, dir_, kTimeLimitS);
     }
 
     std::string Scene(const char* name = "knot_in_box.json") const {
