@@ -3,6 +3,6 @@
 # Images: EXR/PNG I/O, tone mapping and comparison metrics (docs/rendering.md, "Image comparison").
 sphocc_module(image
     SOURCES image_io.cpp metrics.cpp
-    HEADERS image.h image_io.h metrics.h
+    HEADERS image.h image_io.h metrics.h pixel_bounds.h
     DEPS sphocc_core sphocc_math
     PRIVATE_DEPS OpenEXR::OpenEXR OpenEXR::OpenEXRUtil PNG::PNG)

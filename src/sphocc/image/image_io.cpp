@@ -228,6 +228,7 @@ float SrgbToLinear(float e) {
 }
 
 Status WriteExr(const fs::path& file, const Image& image) {
+    SPHOCC_TRY_STATUS(CheckWritableImage(file, image));  // before the header, which would throw
     return WriteExrWithHeader(file, image, Imf::Header(image.width, image.height));
 }
 
