@@ -24,7 +24,7 @@ packages=(
     libembree-dev libtbb-dev libassimp-dev libopenexr-dev python3-imath libpng-dev zlib1g-dev
     nlohmann-json3-dev libcli11-dev
     libgtest-dev libgmock-dev googletest
-    python3
+    python3 python3-numpy python3-pytest pybind11-dev
     # The Slurm test (tests/e2e/slurm) starts a single-node Slurm authenticated by munge.
     slurm-wlm munge
     # tests/e2e/kubernetes reads the example manifests.
@@ -33,7 +33,7 @@ packages=(
     # Python module's library, and find_package(OpenEXR) fails in consumers without it.
 )
 if [ "$want_report" = 1 ]; then
-    packages+=(python3-matplotlib python3-numpy)
+    packages+=(python3-matplotlib)
 fi
 if [ "$want_bench" = 1 ]; then
     # CGAL's Delaunay_triangulation_3 is GPL: the library never links it; only the bench does.

@@ -40,7 +40,7 @@ TEST(Animation, InterpolatesLinearlyAndHoldsTheNearestKeyOutside) {
 
 const char* kCamera = R"("camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]})";
 
-std::string Animated(const std::string& animation, const std::string& extra = "", int version = 2) {
+std::string Animated(const std::string& animation, const std::string& extra = "", int version = 3) {
     return "{\"version\": " + std::to_string(version) + ", " + kCamera +
            R"(, "objects": [{"builtin": "quad", "emission": 1}, {"name": "q", "builtin": "quad",
            "transform": {"translate": [0, 0, -1], "scale": 2}, "animation": )" +
@@ -89,7 +89,7 @@ TEST(Animation, BadKeysAreRefusedNamingTheField) {
         {Animated(R"([{"frame": -1}])"), "objects[1].animation[0].frame"},
         {Animated(R"([{"frame": 0, "spin": 1}])"), "objects[1].animation[0].spin: unknown key"},
         {Animated("[]"), "objects[1].animation: expected a non-empty array"},
-        {Animated(R"([{"frame": 0}])", "", 1), "objects[1].animation: needs \"version\": 2"},
+        {Animated(R"([{"frame": 0}])", "", 2), "objects[1].animation: needs \"version\": 3"},
         {Animated(R"([{"frame": 0}])", R"(, "frames": {"start": 5, "end": 2})"),
          "frames.end: must not be before frames.start"},
         {Animated(R"([{"frame": 0}])", R"(, "frames": {"start": 5})"), "frames: needs \"end\""},
@@ -100,6 +100,16 @@ TEST(Animation, BadKeysAreRefusedNamingTheField) {
         EXPECT_NE(scene.error().Message().find(message), std::string::npos)
             << scene.error().Message();
     }
+    // A matrix and keys together.
+    auto both = ParseScene(std::string("{\"version\": 3, ") + kCamera +
+                               R"(, "objects": [{"builtin": "quad", "emission": 1},
+        {"builtin": "quad", "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+         "animation": [{"frame": 0}]}]})",
+                           "bad.json");
+    ASSERT_FALSE(both.ok());
+    EXPECT_NE(both.error().Message().find("objects[1].animation: give either \"matrix\" or"),
+              std::string::npos)
+        << both.error().Message();
     // NaN is not JSON: the parser refuses it.
     EXPECT_FALSE(ParseScene(Animated(R"([{"frame": 0, "scale": NaN}])"), "bad.json").ok());
 }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <sphocc/core/file.h>
+#include <sphocc/core/log.h>
 #include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/scene_json.h>
 
@@ -115,6 +116,41 @@ TEST(SceneJson, TransformScalesRotatesThenTranslates) {
     EXPECT_EQ(s->objects[0].emission, Vec3f(1, 2, 3));
 }
 
+TEST(SceneJson, MatrixIsRowMajorAndMatchesTheSameTransform) {
+    // scale (2, 4, 6), a quarter turn about y, translate (10, 20, 30), as TRS and as the matrix
+    // T R S written row by row: x' = 6 z + 10, y' = 4 y + 20, z' = -2 x + 30.
+    auto trs = Parse(WithObjects(
+        R"([{"builtin": "torus_knot", "emission": 1, "transform": {"scale": [2, 4, 6],
+            "rotate_deg": [0, 90, 0], "translate": [10, 20, 30]}}])"));
+    auto mat = Parse(WithObjects(
+        R"([{"builtin": "torus_knot", "emission": 1, "matrix": [[0, 0, 6, 10], [0, 4, 0, 20],
+            [-2, 0, 0, 30], [0, 0, 0, 1]]}])",
+        R"(, "format": "sphocc-scene", "version": 2)"));
+    ASSERT_TRUE(trs) << trs.error().Message();
+    ASSERT_TRUE(mat) << mat.error().Message();
+    const TriangleMesh &a = trs->objects[0].mesh, &b = mat->objects[0].mesh;
+    ASSERT_EQ(a.positions.size(), b.positions.size());
+    EXPECT_EQ(a.triangles, b.triangles);
+    for (size_t i = 0; i < a.positions.size(); ++i) {
+        EXPECT_NEAR(a.positions[i].x, b.positions[i].x, 1e-5) << i;
+        EXPECT_NEAR(a.positions[i].y, b.positions[i].y, 1e-5) << i;
+        EXPECT_NEAR(a.positions[i].z, b.positions[i].z, 1e-5) << i;
+    }
+    ASSERT_TRUE(mat->objects[0].matrix);
+    EXPECT_EQ(mat->objects[0].matrix->m[2], 6.0);
+    EXPECT_EQ(mat->objects[0].matrix->m[11], 30.0);
+    EXPECT_FALSE(trs->objects[0].matrix);
+    // Neither scales uniformly; a rotation with one factor does.
+    EXPECT_FALSE(trs->objects[0].UniformScale());
+    EXPECT_FALSE(mat->objects[0].UniformScale());
+    auto rot = Parse(WithObjects(
+        R"([{"builtin": "cube", "emission": 1, "matrix": [[0, 0, 3, 1], [0, 3, 0, 2],
+            [-3, 0, 0, 3], [0, 0, 0, 1]]}])"));
+    ASSERT_TRUE(rot) << rot.error().Message();
+    ASSERT_TRUE(rot->objects[0].UniformScale());
+    EXPECT_DOUBLE_EQ(*rot->objects[0].UniformScale(), 3.0);
+}
+
 TEST(SceneJson, BuiltinParamsAreApplied) {
     auto s = Parse(WithObjects(
         R"([{"builtin": "torus_knot", "params": {"segments": 20, "sides": 5, "p": 3, "q": 2}},
@@ -179,6 +215,10 @@ struct BadCase {
 
 TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
     const std::string L = kLight;
+    // A lit cube with the given "matrix".
+    auto Matrix = [](const std::string& rows) {
+        return WithObjects(R"([{"builtin": "cube", "emission": 1, "matrix": )" + rows + "}]");
+    };
     const std::vector<BadCase> cases = {
         {"empty", "", "file is empty"},
         {"whitespace", "  \n ", "file is empty"},
@@ -195,8 +235,8 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
          "nested deeper than the limit of 32"},
         {"wrong format", WithObjects("[" + L + "]", R"(, "format": "mitsuba")"),
          "format: expected \"sphocc-scene\""},
-        {"future version", WithObjects("[" + L + "]", R"(, "version": 3)"),
-         "version: version 3 is newer"},
+        {"future version", WithObjects("[" + L + "]", R"(, "version": 4)"),
+         "version: version 4 is newer than this sphocc reads (up to 3)"},
         {"version zero", WithObjects("[" + L + "]", R"(, "version": 0)"), "version: 0 is below"},
         {"no camera", R"({"objects": [{"builtin": "quad", "emission": 1}]})", "camera: missing"},
         {"no objects", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0]}})",
@@ -308,6 +348,30 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
         {"missing spheres file",
          WithObjects(R"([{"builtin": "cube", "emission": 1, "spheres_file": "k.spheres"}])"),
          "objects[0].spheres_file: dir/k.spheres: no such file"},
+        {"matrix and transform",
+         WithObjects(R"([{"builtin": "cube", "emission": 1, "transform": {"scale": 2},
+             "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])"),
+         "objects[0].matrix: give either \"transform\" or \"matrix\", not both"},
+        {"matrix flat 16", WithObjects(R"([{"builtin": "cube", "emission": 1,
+             "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}])"),
+         "objects[0].matrix: expected 4 rows of 4 numbers (row-major), got an array of 16"},
+        {"matrix flat 4",
+         WithObjects(R"([{"builtin": "cube", "emission": 1, "matrix": [1,0,0,0]}])"),
+         "objects[0].matrix[0]: expected a row of 4 numbers, got an integer"},
+        {"matrix short row", Matrix("[[1,0,0,0],[0,1,0],[0,0,1,0],[0,0,0,1]]"),
+         "objects[0].matrix[1]: expected a row of 4 numbers, got an array of 3"},
+        {"matrix string", Matrix(R"([[1,0,0,0],[0,1,0,0],[0,0,1,"x"],[0,0,0,1]])"),
+         "objects[0].matrix[2][3]: expected a number, got a string"},
+        {"matrix huge", Matrix("[[1e300,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]"),
+         "objects[0].matrix[0][0]: 1e+300 is outside the allowed range"},
+        {"matrix projective", Matrix("[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0.5,1]]"),
+         "objects[0].matrix[3]: must be [0, 0, 0, 1] (only affine transforms are allowed)"},
+        {"matrix singular", Matrix("[[1,1,0,0],[1,1,0,0],[0,0,1,0],[0,0,0,1]]"),
+         "objects[0].matrix: is singular or nearly so"},
+        {"matrix zero column", Matrix("[[1,0,0,0],[0,0,0,0],[0,0,0,0],[0,0,0,1]]"),
+         "objects[0].matrix: column 1 of the linear part scales by 0, outside the allowed range"},
+        {"matrix mirror", Matrix("[[-1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]"),
+         "objects[0].matrix: mirrors (negative determinant)"},
         {"render not object", WithObjects("[" + L + "]", R"(, "render": 5)"),
          "render: expected an object, got an integer"},
         {"photons negative", WithObjects("[" + L + "]", R"(, "render": {"photons": -5})"),
@@ -348,6 +412,84 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
         EXPECT_EQ(m.find('\n'), std::string::npos) << m;
     }
     EXPECT_GE(cases.size(), 60u);
+}
+
+// The minimal glTF file of the glTF tutorials (one triangle, its buffer as a data URI), with a
+// material whose baseColorFactor is given.
+const char* kGltfTriangle = R"({
+  "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0, "material": 0}]}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": BASE}}],
+  "buffers": [{"uri": "data:application/octet-stream;base64,AAABAAIAAAAAAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAAAAAACAPwAAAAA=",
+               "byteLength": 44}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 6, "target": 34963},
+                  {"buffer": 0, "byteOffset": 8, "byteLength": 36, "target": 34962}],
+  "accessors": [{"bufferView": 0, "byteOffset": 0, "componentType": 5123, "count": 3,
+                 "type": "SCALAR", "max": [2], "min": [0]},
+                {"bufferView": 1, "byteOffset": 0, "componentType": 5126, "count": 3,
+                 "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]}],
+  "asset": {"version": "2.0"}})";
+
+TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
+    fs::path dir = fs::temp_directory_path() / ("sphocc-scene-mtl-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir / "m");
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    auto gltf = [&](const std::string& base) {
+        std::string t = kGltfTriangle;
+        t.replace(t.find("BASE"), 4, base);
+        return t;
+    };
+    {
+        std::ofstream(dir / "m" / "red.mtl") << "# from an exporter\nnewmtl other\nKd 0 0 1\n\n"
+                                                "newmtl Red\nNs 10\nKd 0.8 0.1 0.05\nKs 0 0 0\n";
+        std::ofstream(dir / "m" / "grey.mtl") << "newmtl g\nKd 0.25\n";
+        std::ofstream(dir / "m" / "bad.mtl") << "newmtl Red\nKd 1.5 0 0\n";
+        std::ofstream(dir / "m" / "red.obj") << "mtllib red.mtl\n" + tri + "usemtl Red\nf 1 2 3\n";
+        std::ofstream(dir / "m" / "grey.obj") << "mtllib grey.mtl\n" + tri + "usemtl g\nf 1 2 3\n";
+        std::ofstream(dir / "m" / "two.obj")
+            << "mtllib red.mtl\n" + tri + "v 0 0 1\nusemtl Red\nf 1 2 3\nusemtl other\nf 1 2 4\n";
+        std::ofstream(dir / "m" / "lost.obj") << "mtllib none.mtl\n" + tri + "usemtl x\nf 1 2 3\n";
+        std::ofstream(dir / "m" / "bad.obj") << "mtllib bad.mtl\n" + tri + "usemtl Red\nf 1 2 3\n";
+        std::ofstream(dir / "m" / "red.gltf") << gltf("[0.9, 0.2, 0.1, 1]");
+        std::ofstream(dir / "m" / "badbase.gltf") << gltf("[0.9, 2, 0.1, 1]");
+    }
+    auto load = [&](const std::string& mesh, const std::string& extra = "") {
+        std::ofstream(dir / "s.json") << WithObjects(
+            "[" + kLight + R"(, {"name": "it", "mesh": "m/)" + mesh + "\"" + extra + "}]");
+        return LoadScene(dir / "s.json");
+    };
+    auto albedo = [&](const std::string& mesh, const std::string& extra = "") {
+        auto s = load(mesh, extra);
+        EXPECT_TRUE(s) << mesh << ": " << s.error().Message();
+        return s ? s->objects[1].albedo : Vec3f(-1.0f);
+    };
+    EXPECT_EQ(albedo("red.obj"), Vec3f(0.8f, 0.1f, 0.05f));
+    EXPECT_EQ(albedo("grey.obj"), Vec3f(0.25f));
+    EXPECT_EQ(albedo("red.gltf"), Vec3f(0.9f, 0.2f, 0.1f));
+    // "albedo" wins, and the file's material is then not read at all.
+    EXPECT_EQ(albedo("red.obj", R"(, "albedo": 0.5)"), Vec3f(0.5f));
+    EXPECT_EQ(albedo("bad.obj", R"(, "albedo": 0.5)"), Vec3f(0.5f));
+    // Several materials, or one that is not found: the default, with a warning.
+    for (const char* mesh : {"two.obj", "lost.obj"}) {
+        const int before = WarningCount();
+        EXPECT_EQ(albedo(mesh), Vec3f(0.8f)) << mesh;
+        EXPECT_EQ(WarningCount(), before + 1) << mesh;
+    }
+    // Out of range: an error naming the scene, the field, the material file and line.
+    auto bad = load("bad.obj");
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().Message().find("objects[1].mesh: "), std::string::npos);
+    EXPECT_NE(bad.error().Message().find("bad.mtl:2: Kd 1.5 is outside [0, 1]"), std::string::npos)
+        << bad.error().Message();
+    auto badBase = load("badbase.gltf");
+    ASSERT_FALSE(badBase);
+    EXPECT_NE(badBase.error().Message().find(
+                  "objects[1].mesh: badbase.gltf: materials[0].pbrMetallicRoughness."
+                  "baseColorFactor[1]: 2 is outside the allowed range [0, 1]"),
+              std::string::npos)
+        << badBase.error().Message();
+    fs::remove_all(dir);
 }
 
 TEST(SceneJson, MeshesWithNoTrianglesAreRejectedNamingBothFiles) {

@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // MakeVisibility and the CLI parse helpers.
 #include <array>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -37,11 +38,12 @@ constexpr std::array<std::pair<const char*, VisibilityMode>, 3> kModes{{
     {"spheres", VisibilityMode::Spheres},
     {"hybrid", VisibilityMode::Hybrid},
 }};
-constexpr std::array<std::pair<const char*, SelfShadowMode>, 4> kSelfShadows{{
+constexpr std::array<std::pair<const char*, SelfShadowMode>, 5> kSelfShadows{{
     {"none", SelfShadowMode::None},
     {"exclude", SelfShadowMode::Exclude},
     {"exact", SelfShadowMode::Exact},
     {"double-radius", SelfShadowMode::DoubleRadius},
+    {"map", SelfShadowMode::Map},
 }};
 constexpr std::array<std::pair<const char*, OccluderSearch>, 3> kSearches{{
     {"linear", OccluderSearch::Linear},
@@ -54,6 +56,21 @@ const char* NameOf(E value, const std::array<std::pair<const char*, E>, N>& tabl
     for (const auto& [name, v] : table)
         if (v == value) return name;
     return "?";
+}
+
+// "scale (1, 2, 1) is not uniform" / "matrix scales the mesh's axes by (1, 2, 1) or shears it".
+std::string NonUniformText(const SceneObject& o) {
+    char buf[160];
+    if (o.matrix) {
+        std::snprintf(
+            buf, sizeof buf, "matrix scales the mesh's axes by (%.9g, %.9g, %.9g) or shears them",
+            o.matrix->ColumnLength(0), o.matrix->ColumnLength(1), o.matrix->ColumnLength(2));
+    } else {
+        std::snprintf(buf, sizeof buf, "scale (%.9g, %.9g, %.9g) is not uniform",
+                      double(o.transform.scale.x), double(o.transform.scale.y),
+                      double(o.transform.scale.z));
+    }
+    return buf;
 }
 
 }  // namespace
@@ -94,9 +111,26 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
         const std::string ow = where + ": object \"" + o.name + "\"";
         if (opt.spheresOverride < 0 && !o.spheresFile.empty()) {
             // Resolved once, by the scene reader, relative to the scene file's folder.
+            // Spheres in mesh coordinates stay spheres only under a uniform scale: a non-uniform
+            // one is refused rather than covered by inflating every radius.
+            const std::optional<double> scale = o.UniformScale();
+            if (!scale) {
+                return MakeError(ow, "spheres_file " + o.spheresFile.string() + ": the object's " +
+                                         NonUniformText(o) +
+                                         ", which a sphere set in mesh coordinates cannot follow "
+                                         "(leave out spheres_file to generate the set in the "
+                                         "scaled space)");
+            }
             Result<SphereFile> sf = ReadSphereFile(o.spheresFile);
             if (!sf) return MakeError(ow, sf.error().Message());
-            spheres[i] = TransformSpheres(sf->spheres, o.transform);
+            if (o.matrix) {
+                spheres[i].reserve(sf->spheres.size());
+                for (const Sphere& s : sf->spheres) {
+                    spheres[i].push_back({o.matrix->Apply(s.centre), float(s.radius * *scale)});
+                }
+            } else {
+                spheres[i] = TransformSpheres(sf->spheres, o.transform);
+            }
         } else {
             const int n = opt.spheresOverride >= 0 ? opt.spheresOverride
                                                    : o.nSpheres.value_or(kDefaultSpheresPerObject);
@@ -136,7 +170,9 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
         inf.spheresPerObject.emplace_back(o.name, spheres[i].size());
     }
     inf.tSpheresS = timer.Seconds();
+    Timer backend;
     SPHOCC_TRY(auto v, SphereVisibility::Create(std::move(rs), scene, spheres, opt));
+    inf.tBackendS = backend.Seconds();
     return std::unique_ptr<Visibility>(std::move(v));
 }
 

@@ -267,7 +267,7 @@ TEST_F(TilesCli, AssembleMergesStatsBySumming) {
 // Frames: the knot of knot_in_box.json moving between two keys.
 using FramesCli = TilesCli;
 
-const char* kAnimated = R"({"format": "sphocc-scene", "version": 2,
+const char* kAnimated = R"({"format": "sphocc-scene", "version": 3,
   "camera": {"position": [278, 273, -800], "look_at": [278, 273, 0], "up": [0, 1, 0],
              "fov_y_deg": 39.3, "width": 40, "height": 30},
   "frames": {"start": 0, "end": 9},
