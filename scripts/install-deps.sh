@@ -25,6 +25,10 @@ packages=(
     nlohmann-json3-dev libcli11-dev
     libgtest-dev libgmock-dev googletest
     python3 python3-numpy python3-pytest pybind11-dev
+    # The Slurm test (tests/e2e/slurm) starts a single-node Slurm authenticated by munge.
+    slurm-wlm munge
+    # tests/e2e/kubernetes reads the example manifests.
+    python3-yaml
     # python3-imath: Debian 12's ImathTargets.cmake (pulled in by OpenEXR's package) names the
     # Python module's library, and find_package(OpenEXR) fails in consumers without it.
 )

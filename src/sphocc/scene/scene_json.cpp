@@ -354,7 +354,8 @@ class SceneReader {
 
     Scene Read(const json& root) {
         Object(root, "(top level)");
-        CheckKeys(root, "", {"format", "version", "description", "camera", "objects", "render"});
+        CheckKeys(root, "",
+                  {"format", "version", "description", "camera", "objects", "render", "frames"});
         if (const json* f = Find(root, "format")) {
             std::string format = String(*f, "format");
             if (format != kSceneFormatName) {
@@ -364,6 +365,7 @@ class SceneReader {
         }
         if (const json* v = Find(root, "version")) {
             long long version = Integer(*v, "version", 1, std::numeric_limits<int>::max());
+            version_ = int(version);
             if (version > kSceneFormatVersion) {
                 Fail("version", "version " + std::to_string(version) +
                                     " is newer than this sphocc reads (up to " +
@@ -383,6 +385,22 @@ class SceneReader {
         ReadObjects(*objects, "objects", scene);
         if (const json* render = Find(root, "render")) {
             scene.render = ReadRender(*render, "render");
+        }
+        if (const json* frames = Find(root, "frames")) {
+            RequireVersion3("frames");
+            Object(*frames, "frames");
+            CheckKeys(*frames, "frames", {"start", "end"});
+            FrameRange r;
+            for (auto [key, value] : {std::pair{"start", &r.start}, std::pair{"end", &r.end}}) {
+                const json* x = Find(*frames, key);
+                if (!x) Fail("frames", std::string("needs \"") + key + "\"");
+                *value = int(Integer(*x, Join("frames", key), 0, kMaxFrame));
+            }
+            if (r.end < r.start) {
+                Fail("frames.end",
+                     "must not be before frames.start (" + std::to_string(r.start) + ")");
+            }
+            scene.frames = r;
         }
         return scene;
     }
@@ -472,6 +490,48 @@ class SceneReader {
             t.translate = Vec3(*tr, Join(path, "translate"), -kMaxCoordinate, kMaxCoordinate);
         }
         return t;
+    }
+
+    void RequireVersion3(const std::string& path) {
+        if (version_ < 3) Fail(path, "needs \"version\": 3 (animation is a version 3 feature)");
+    }
+
+    // "animation": keys in strictly increasing frame order; a key's missing translate, rotate_deg
+    // or scale is the object's `transform` value.
+    std::vector<Keyframe> ReadAnimation(const json& v, const std::string& path,
+                                        const Transform& base) {
+        RequireVersion3(path);
+        if (!v.is_array() || v.empty()) {
+            Fail(path, "expected a non-empty array of keys, got " + TypeName(v));
+        }
+        std::vector<Keyframe> keys;
+        for (size_t i = 0; i < v.size(); ++i) {
+            const std::string kp = Index(path, i);
+            const json& k = Object(v[i], kp);
+            CheckKeys(k, kp, {"frame", "translate", "rotate_deg", "scale"});
+            const json* f = Find(k, "frame");
+            if (!f) Fail(kp, "needs a \"frame\"");
+            Keyframe key;
+            key.frame = int(Integer(*f, Join(kp, "frame"), 0, kMaxFrame));
+            if (!keys.empty() && key.frame <= keys.back().frame) {
+                Fail(Join(kp, "frame"),
+                     key.frame == keys.back().frame
+                         ? "frame " + std::to_string(key.frame) + " is given twice"
+                         : "frame " + std::to_string(key.frame) + " comes after frame " +
+                               std::to_string(keys.back().frame) +
+                               ": keys must be in increasing frame order");
+            }
+            json t = json::object();
+            for (const char* field : {"translate", "rotate_deg", "scale"}) {
+                if (const json* x = Find(k, field)) t[field] = *x;
+            }
+            key.transform = ReadTransform(t, kp);
+            if (!Find(k, "translate")) key.transform.translate = base.translate;
+            if (!Find(k, "rotate_deg")) key.transform.rotateDeg = base.rotateDeg;
+            if (!Find(k, "scale")) key.transform.scale = base.scale;
+            keys.push_back(key);
+        }
+        return keys;
     }
 
     // "matrix": 4 rows of 4 numbers (row-major: world = M [x, y, z, 1]), affine, with every
@@ -607,7 +667,7 @@ class SceneReader {
             const json& o = Object(v[i], op);
             CheckKeys(o, op,
                       {"name", "mesh", "builtin", "params", "transform", "matrix", "albedo",
-                       "emission", "occluder", "spheres", "spheres_file"});
+                       "emission", "occluder", "spheres", "spheres_file", "animation"});
             const json* mesh = Find(o, "mesh");
             const json* builtin = Find(o, "builtin");
             const json* params = Find(o, "params");
@@ -705,6 +765,14 @@ class SceneReader {
                 }
                 matrix = ReadMatrix(*m, Join(op, "matrix"));
             }
+            std::vector<Keyframe> animation;
+            if (const json* a = Find(o, "animation")) {
+                if (matrix) {
+                    Fail(Join(op, "animation"),
+                         "give either \"matrix\" or \"animation\", not both");
+                }
+                animation = ReadAnimation(*a, Join(op, "animation"), transform);
+            }
 
             for (Part& part : parts) {
                 SceneObject obj;
@@ -714,6 +782,8 @@ class SceneReader {
                     Fail(Join(op, "name"), "\"" + obj.name + "\" is already used by " + it->second);
                 }
                 obj.mesh = std::move(part.mesh);
+                if (!animation.empty()) obj.objectMesh = obj.mesh;
+                obj.animation = animation;
                 if (matrix) {
                     for (Vec3f& p : obj.mesh.positions) p = matrix->Apply(p);
                 } else {
@@ -747,6 +817,7 @@ class SceneReader {
     }
 
     fs::path file_, base_;
+    int version_ = 1;
 };
 
 // "[json.exception.parse_error.101] parse error at line 3, column 14: syntax error ..." ->
