@@ -30,16 +30,17 @@ class SphereVisibility final : public Visibility {
 
     // Spheres mode, or Hybrid's Indirect queries: the sphere test (offset origin x.p + n eps, the
     // segment shorter than 2 eps unblocked, as the exact back-end), then for the lights it left
-    // unblocked an exact ray against the "exact" objects and, with SelfShadowMode::Exact on a
-    // sphere object, against that object's own triangles. Hybrid's Direct queries: exact rays
-    // against every object, as MakeExactVisibility.
+    // unblocked an exact ray against the "exact" objects and, on a sphere object, the own object:
+    // under SelfShadowMode::Exact rays against its own triangles, under Map its self-visibility
+    // map (rays for split votes and for points it cannot answer). Hybrid's Direct queries: exact
+    // rays against every object, as MakeExactVisibility.
     void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
                   std::span<uint8_t> blocked) const override;
     const char* Name() const override;
 
     // Tile culling (docs/visibility.md, "Tile culling"): a context when the indirect queries are
-    // answered by the sphere test alone (no "exact" objects, no own-object rays, hard
-    // occlusion, a non-empty set); else null.
+    // answered by the sphere test (no "exact" objects, not SelfShadowMode::Exact, hard
+    // occlusion, a non-empty set; under Map the own object's map answers after it); else null.
     std::unique_ptr<VisibilityTile> NewTile() const override;
     void BeginTile(VisibilityTile& tile, const Sphere& bound, std::span<const Vec3f> lights,
                    const Sphere& emitters) const override;
