@@ -4,6 +4,7 @@
 // with exact rays against the mesh on a self-shadowing shape, no false shadows on a convex one,
 // independence of the thread count, and the policy on constructed cases.
 #include <gtest/gtest.h>
+#include <optional>
 #include <random>
 
 #include <sphocc/occlusion/occluder_query.h>
@@ -95,17 +96,28 @@ Agreement Compare(const TriangleMesh& mesh, const SelfVisibilityMap& map, const 
     return a;
 }
 
-TEST(SelfVisibilityMap, AgreesWithExactRaysOnASelfShadowingMesh) {
-    const TriangleMesh knot = TorusKnot();
-    const TriangleMesh* m = &knot;
+// A mesh with its own Embree scene, and a map of it.
+struct Mapped {
+    TriangleMesh mesh;
+    ExactScene own;
+    SelfVisibilityMap map;
+};
+std::optional<Mapped> MapOf(TriangleMesh mesh, float offset,
+                            const SelfVisibilityOptions& opt = {}) {
+    const TriangleMesh* m = &mesh;
     auto own = ExactScene::Build(std::span(&m, 1));
-    ASSERT_TRUE(own.ok());
-    const float offset = 1e-4f;
+    if (!own.ok()) return std::nullopt;
+    auto map = SelfVisibilityMap::Build(mesh, *own, offset, opt);
+    if (!map.ok()) return std::nullopt;
+    return Mapped{std::move(mesh), std::move(own).value(), std::move(map).value()};
+}
+
+TEST(SelfVisibilityMap, AgreesWithExactRaysOnASelfShadowingMesh) {
     SelfVisibilityOptions opt;
     opt.resolution = 24;
-    auto map = SelfVisibilityMap::Build(knot, *own, offset, opt);
-    ASSERT_TRUE(map.ok()) << map.error().Message();
-    const Agreement a = Compare(knot, *map, *own, offset, 0.0f, 11);
+    const auto k = MapOf(TorusKnot(), 1e-4f, opt);
+    ASSERT_TRUE(k);
+    const Agreement a = Compare(k->mesh, k->map, k->own, 1e-4f, 0.0f, 11);
     ASSERT_GT(a.blocked, a.queries / 10) << "the case must self-shadow";
     EXPECT_GT(double(a.agree) / double(a.queries), 0.95) << a.agree << " of " << a.queries;
     EXPECT_GT(double(a.found) / double(a.blocked), 0.9) << a.found << " of " << a.blocked;
@@ -115,58 +127,45 @@ TEST(SelfVisibilityMap, AgreesWithExactRaysOnASelfShadowingMesh) {
 }
 
 TEST(SelfVisibilityMap, CastsNoShadowsOnAConvexMesh) {
-    const TriangleMesh ball = UvSphere(24, 48);
-    const TriangleMesh* m = &ball;
-    auto own = ExactScene::Build(std::span(&m, 1));
-    ASSERT_TRUE(own.ok());
-    auto map = SelfVisibilityMap::Build(ball, *own, 1e-4f);
-    ASSERT_TRUE(map.ok());
+    const auto b = MapOf(UvSphere(24, 48), 1e-4f);
+    ASSERT_TRUE(b);
     // Lights clearly above the tangent plane: a convex mesh blocks none of them.
-    const Agreement a = Compare(ball, *map, *own, 1e-4f, 0.2f, 5);
+    const Agreement a = Compare(b->mesh, b->map, b->own, 1e-4f, 0.2f, 5);
     EXPECT_EQ(a.blocked, 0u);
     EXPECT_LE(a.falseBlocks, a.queries / 1000) << a.falseBlocks << " of " << a.queries;
 }
 
 TEST(SelfVisibilityMap, ClusteredProbesStillAgree) {
-    const TriangleMesh knot = TorusKnot();
-    const TriangleMesh* m = &knot;
-    auto own = ExactScene::Build(std::span(&m, 1));
-    ASSERT_TRUE(own.ok());
     SelfVisibilityOptions opt;
-    opt.maxProbes = knot.positions.size() / 3;
-    auto map = SelfVisibilityMap::Build(knot, *own, 1e-4f, opt);
-    ASSERT_TRUE(map.ok());
-    EXPECT_LE(map->NumProbes(), opt.maxProbes);
-    EXPECT_GT(map->NumProbes(), opt.maxProbes / 8);
-    const Agreement a = Compare(knot, *map, *own, 1e-4f, 0.0f, 12);
+    opt.maxProbes = TorusKnot().positions.size() / 3;
+    const auto k = MapOf(TorusKnot(), 1e-4f, opt);
+    ASSERT_TRUE(k);
+    EXPECT_LE(k->map.NumProbes(), opt.maxProbes);
+    EXPECT_GT(k->map.NumProbes(), opt.maxProbes / 8);
+    const Agreement a = Compare(k->mesh, k->map, k->own, 1e-4f, 0.0f, 12);
     EXPECT_GT(double(a.agree) / double(a.queries), 0.93) << a.agree << " of " << a.queries;
 }
 
 TEST(SelfVisibilityMap, SameMapWhateverTheThreadCount) {
-    const TriangleMesh knot = TorusKnot();
-    const TriangleMesh* m = &knot;
-    auto own = ExactScene::Build(std::span(&m, 1));
-    ASSERT_TRUE(own.ok());
     SelfVisibilityOptions one, two;
     one.threads = 1;
     two.threads = 2;
-    auto a = SelfVisibilityMap::Build(knot, *own, 1e-4f, one);
-    auto b = SelfVisibilityMap::Build(knot, *own, 1e-4f, two);
-    ASSERT_TRUE(a.ok() && b.ok());
-    const Agreement x = Compare(knot, *a, *own, 1e-4f, 0.0f, 21);
-    const Agreement y = Compare(knot, *b, *own, 1e-4f, 0.0f, 21);
+    const auto a = MapOf(TorusKnot(), 1e-4f, one);
+    const auto b = MapOf(TorusKnot(), 1e-4f, two);
+    ASSERT_TRUE(a && b);
+    const Agreement x = Compare(a->mesh, a->map, a->own, 1e-4f, 0.0f, 21);
+    const Agreement y = Compare(b->mesh, b->map, a->own, 1e-4f, 0.0f, 21);
     EXPECT_EQ(x.agree, y.agree);
     EXPECT_EQ(x.found, y.found);
     EXPECT_EQ(x.falseBlocks, y.falseBlocks);
+    EXPECT_EQ(x.asked, y.asked);
 }
 
 TEST(SelfVisibilityMap, RefusesPointsItCannotAnswer) {
-    const TriangleMesh ball = UvSphere(8, 16);
-    const TriangleMesh* m = &ball;
-    auto own = ExactScene::Build(std::span(&m, 1));
-    ASSERT_TRUE(own.ok());
-    auto map = SelfVisibilityMap::Build(ball, *own, 1e-4f);
-    ASSERT_TRUE(map.ok());
+    const auto b = MapOf(UvSphere(8, 16), 1e-4f);
+    ASSERT_TRUE(b);
+    const TriangleMesh& ball = b->mesh;
+    const SelfVisibilityMap* map = &b->map;
     const Vec3f light(0, 0, 5);
     uint8_t blocked = 0;
     uint64_t looked = 0;
@@ -180,7 +179,7 @@ TEST(SelfVisibilityMap, RefusesPointsItCannotAnswer) {
     EXPECT_EQ(looked, 0u);
     SelfVisibilityOptions bad;
     bad.resolution = 1;
-    EXPECT_FALSE(SelfVisibilityMap::Build(ball, *own, 1e-4f, bad).ok());
+    EXPECT_FALSE(SelfVisibilityMap::Build(ball, b->own, 1e-4f, bad).ok());
 }
 
 // The policy in a render back-end: two balls in one object (the right one's sphere larger than

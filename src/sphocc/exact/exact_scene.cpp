@@ -197,6 +197,27 @@ bool ExactScene::OccludedGeometry(uint32_t geomId, const Vec3f& org, const Vec3f
     return OccludedIn(impl_->single[geomId], org, dir, tnear, tfar);
 }
 
+namespace {
+
+// Lane k of a 16-ray packet: origin, direction, [tnear, tfar], the rest neutral.
+void FillLane(RTCRay16& rays, size_t k, const Vec3f& org, const Vec3f& dir, float tnear,
+              float tfar) {
+    rays.org_x[k] = org.x;
+    rays.org_y[k] = org.y;
+    rays.org_z[k] = org.z;
+    rays.dir_x[k] = dir.x;
+    rays.dir_y[k] = dir.y;
+    rays.dir_z[k] = dir.z;
+    rays.tnear[k] = tnear;
+    rays.tfar[k] = tfar;
+    rays.time[k] = 0.0f;
+    rays.mask[k] = 0xffffffffu;
+    rays.id[k] = static_cast<unsigned>(k);
+    rays.flags[k] = 0;
+}
+
+}  // namespace
+
 void ExactScene::OccludedBatch(const Vec3f& org, std::span<const Vec3f> dirs,
                                std::span<const float> tfar, float tnear,
                                std::span<uint8_t> blocked) const {
@@ -212,18 +233,7 @@ void ExactScene::OccludedBatch(const Vec3f& org, std::span<const Vec3f> dirs,
         for (size_t k = 0; k < 16; ++k) {
             size_t i = base + std::min(k, m - 1);
             valid[k] = k < m ? -1 : 0;
-            rays.org_x[k] = org.x;
-            rays.org_y[k] = org.y;
-            rays.org_z[k] = org.z;
-            rays.dir_x[k] = dirs[i].x;
-            rays.dir_y[k] = dirs[i].y;
-            rays.dir_z[k] = dirs[i].z;
-            rays.tnear[k] = tnear;
-            rays.tfar[k] = tfar[i];
-            rays.time[k] = 0.0f;
-            rays.mask[k] = 0xffffffffu;
-            rays.id[k] = static_cast<unsigned>(k);
-            rays.flags[k] = 0;
+            FillLane(rays, k, org, dirs[i], tnear, tfar[i]);
         }
         rtcOccluded16(valid, impl_->scene, &context, &rays);
         for (size_t k = 0; k < m; ++k) blocked[base + k] = rays.tfar[k] < 0.0f ? 1 : 0;
@@ -243,18 +253,7 @@ void ExactScene::IntersectBatch(const Vec3f& org, std::span<const Vec3f> dirs, f
         for (size_t k = 0; k < 16; ++k) {
             const size_t i = base + std::min(k, m - 1);
             valid[k] = k < m ? -1 : 0;
-            rh.ray.org_x[k] = org.x;
-            rh.ray.org_y[k] = org.y;
-            rh.ray.org_z[k] = org.z;
-            rh.ray.dir_x[k] = dirs[i].x;
-            rh.ray.dir_y[k] = dirs[i].y;
-            rh.ray.dir_z[k] = dirs[i].z;
-            rh.ray.tnear[k] = tnear;
-            rh.ray.tfar[k] = tfar;
-            rh.ray.time[k] = 0.0f;
-            rh.ray.mask[k] = 0xffffffffu;
-            rh.ray.id[k] = static_cast<unsigned>(k);
-            rh.ray.flags[k] = 0;
+            FillLane(rh.ray, k, org, dirs[i], tnear, tfar);
             rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
             rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
             rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
