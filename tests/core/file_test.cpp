@@ -244,5 +244,54 @@ TEST(CheckDistinctPaths, RefusesAnOutputThatIsAnInputOrAnotherOutput) {
     fs::remove_all(dir);
 }
 
+TEST(StagedOutputs, RenamesEveryOutputOnlyAtCommit) {
+    const fs::path dir = TempDir();
+    ASSERT_TRUE(WriteFileAtomic(dir / "a.txt", "old a"));
+    StagedOutputs staged;
+    ASSERT_TRUE(staged.Add(dir / "a.txt", "new a"));
+    ASSERT_TRUE(staged.Add([&] { return WriteFileAtomic(dir / "b.txt", "new b"); }));
+    // Written, not yet in place.
+    EXPECT_EQ(*ReadFile(dir / "a.txt"), "old a");
+    EXPECT_FALSE(fs::exists(dir / "b.txt"));
+    EXPECT_EQ(Temporaries(dir).size(), 2u);
+    ASSERT_TRUE(staged.Commit());
+    EXPECT_EQ(*ReadFile(dir / "a.txt"), "new a");
+    EXPECT_EQ(*ReadFile(dir / "b.txt"), "new b");
+    EXPECT_TRUE(Temporaries(dir).empty());
+    // A write outside Add is not staged.
+    ASSERT_TRUE(WriteFileAtomic(dir / "c.txt", "c"));
+    EXPECT_EQ(*ReadFile(dir / "c.txt"), "c");
+    fs::remove_all(dir);
+}
+
+TEST(StagedOutputs, AFailureLeavesEveryOutputAsItWas) {
+    const fs::path dir = TempDir();
+    ASSERT_TRUE(WriteFileAtomic(dir / "a.txt", "old a"));
+    {
+        StagedOutputs staged;
+        ASSERT_TRUE(staged.Add(dir / "a.txt", "new a"));
+        ASSERT_TRUE(staged.Add(dir / "b.txt", "new b"));
+        // A write that fails (its target's name is too long) ...
+        Status st = staged.Add(dir / std::string(300, 'n'), "x");
+        EXPECT_FALSE(st);
+        // ... and the stage is dropped without a commit: nothing changes, nothing is left.
+    }
+    EXPECT_EQ(*ReadFile(dir / "a.txt"), "old a");
+    EXPECT_FALSE(fs::exists(dir / "b.txt"));
+    EXPECT_TRUE(Temporaries(dir).empty());
+    // A target that became a directory after staging fails the commit, which renames nothing.
+    StagedOutputs staged;
+    ASSERT_TRUE(staged.Add(dir / "a.txt", "new a"));
+    ASSERT_TRUE(staged.Add(dir / "d", "new d"));
+    fs::create_directory(dir / "d");
+    Status st = staged.Commit();
+    ASSERT_FALSE(st);
+    EXPECT_NE(st.error().Message().find("is a directory"), std::string::npos)
+        << st.error().Message();
+    EXPECT_EQ(*ReadFile(dir / "a.txt"), "old a");
+    EXPECT_TRUE(Temporaries(dir).empty());
+    fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace sphocc

@@ -217,12 +217,15 @@ int RunAssemble(const AssembleArgs& a) {
             for (int x = b.x0; x < b.x1; ++x) image.Set(x, y, t.image.At(x - b.x0, y - b.y0));
         }
     }
-    if (Status st = WriteImage(a.output, image, a.exposure); !st) return Fail(st.error());
-    if (!a.stats.empty()) {
-        if (Status st = WriteFileAtomic(a.stats, stats.dump(2) + "\n"); !st) {
-            return Fail(st.error());
-        }
+    // The image and the stats are renamed into place together, once both are written.
+    StagedOutputs staged;
+    if (Status st = staged.Add([&] { return WriteImage(a.output, image, a.exposure); }); !st) {
+        return Fail(st.error());
     }
+    if (!a.stats.empty()) {
+        if (Status st = staged.Add(a.stats, stats.dump(2) + "\n"); !st) return Fail(st.error());
+    }
+    if (Status st = staged.Commit(); !st) return Fail(st.error());
     LogInfo("sphocc: wrote %s (%dx%d from %zu tiles)", a.output.c_str(), image.width, image.height,
             tiles.size());
     return kExitOk;

@@ -43,13 +43,14 @@ struct DemoArgs {
     bool exactOnly = false;
 };
 
-Status WriteRender(const fs::path& dir, const std::string& name, const Scene& scene,
-                   const RenderOutcome& o, const RenderJob& job, double wallS) {
-    SPHOCC_TRY_STATUS(WriteExr(dir / (name + ".exr"), o.image));
-    SPHOCC_TRY_STATUS(WritePng(dir / (name + ".png"), o.image));
+// Stages one render's EXR, PNG and stats in `staged`.
+Status WriteRender(StagedOutputs& staged, const fs::path& dir, const std::string& name,
+                   const Scene& scene, const RenderOutcome& o, const RenderJob& job, double wallS) {
+    SPHOCC_TRY_STATUS(staged.Add([&] { return WriteExr(dir / (name + ".exr"), o.image); }));
+    SPHOCC_TRY_STATUS(staged.Add([&] { return WritePng(dir / (name + ".png"), o.image); }));
     nlohmann::json j = RenderStatsJson(scene, o, job, wallS);
     j["output"] = (dir / (name + ".exr")).string();
-    return WriteFileAtomic(dir / (name + "-stats.json"), j.dump(2) + "\n");
+    return staged.Add(dir / (name + "-stats.json"), j.dump(2) + "\n");
 }
 
 int RunDemo(const DemoArgs& a) {
@@ -93,7 +94,10 @@ int RunDemo(const DemoArgs& a) {
     Timer exactWall;
     auto exact = RunRenderJob(scene, exactJob);
     if (!exact) return Fail(exact.error());
-    if (Status st = WriteRender(dir, "exact", scene, *exact, exactJob, exactWall.Seconds()); !st) {
+    // Every file of the folder is staged and renamed into place at the end, together.
+    StagedOutputs staged;
+    if (Status st = WriteRender(staged, dir, "exact", scene, *exact, exactJob, exactWall.Seconds());
+        !st) {
         return Fail(st.error());
     }
 
@@ -113,8 +117,8 @@ int RunDemo(const DemoArgs& a) {
             LogWarning("sphere visibility failed, only the exact render was made: %s",
                        s.error().Message().c_str());
         } else {
-            if (Status st =
-                    WriteRender(dir, "spheres", sphereScene, *s, sphereJob, sphereWall.Seconds());
+            if (Status st = WriteRender(staged, dir, "spheres", sphereScene, *s, sphereJob,
+                                        sphereWall.Seconds());
                 !st) {
                 return Fail(st.error());
             }
@@ -123,8 +127,10 @@ int RunDemo(const DemoArgs& a) {
             metrics = *m;
             PngWriteOptions png;
             png.encodeSrgb = false;
-            if (Status st =
-                    WritePng(dir / "difference.png", DifferenceImage(s->image, exact->image), png);
+            if (Status st = staged.Add([&] {
+                    return WritePng(dir / "difference.png", DifferenceImage(s->image, exact->image),
+                                    png);
+                });
                 !st) {
                 return Fail(st.error());
             }
@@ -176,9 +182,10 @@ int RunDemo(const DemoArgs& a) {
                               {"rmse", metrics->rmse}};
     }
     std::printf("\n\n");
-    if (Status st = WriteFileAtomic(dir / "summary.json", summary.dump(2) + "\n"); !st) {
+    if (Status st = staged.Add(dir / "summary.json", summary.dump(2) + "\n"); !st) {
         return Fail(st.error());
     }
+    if (Status st = staged.Commit(); !st) return Fail(st.error());
     std::printf("wrote %s/: exact.png exact.exr exact-stats.json", dir.string().c_str());
     if (spheres) std::printf(" spheres.png spheres.exr spheres-stats.json difference.png");
     std::printf(" summary.json\n");

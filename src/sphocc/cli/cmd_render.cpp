@@ -188,7 +188,9 @@ int RunRender(const RenderArgs& a) {
     }
 
     // Frame by frame: the scene at the frame (VPLs shot again, the Embree scene and sphere sets
-    // made again for moved objects), then its image and stats.
+    // made again for moved objects), then its image and stats, staged: every output is renamed
+    // into place only once all are written (none is, if any fails or the render is interrupted).
+    StagedOutputs staged;
     for (int f : frames) {
         Timer frameWall;
         Scene at;
@@ -207,8 +209,10 @@ int RunRender(const RenderArgs& a) {
         if (!outcome) return Fail(outcome.error());
 
         const std::string out = output(f), stats = statsOut(f);
-        if (Status st = tiled ? WriteExr(out, outcome->image, layout)
-                              : WriteImage(out, outcome->image, a.exposure);
+        if (Status st = staged.Add([&] {
+                return tiled ? WriteExr(out, outcome->image, layout)
+                             : WriteImage(out, outcome->image, a.exposure);
+            });
             !st) {
             return Fail(st.error());
         }
@@ -224,7 +228,7 @@ int RunRender(const RenderArgs& a) {
                 j["frame"] = f;
                 j["time_move_s"] = timeMoveS;
             }
-            if (Status st = WriteFileAtomic(stats, j.dump(2) + "\n"); !st) return Fail(st.error());
+            if (Status st = staged.Add(stats, j.dump(2) + "\n"); !st) return Fail(st.error());
         }
         const RenderStats& s = outcome->stats;
         LogInfo(
@@ -233,6 +237,7 @@ int RunRender(const RenderArgs& a) {
             out.c_str(), s.width, s.height, s.vpls, s.timeTotalS, double(s.visibilityQueries),
             s.visibilityMode.c_str());
     }
+    if (Status st = staged.Commit(); !st) return Fail(st.error());
     return kExitOk;
 }
 

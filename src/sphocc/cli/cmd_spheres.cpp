@@ -178,6 +178,9 @@ int Run(const SpheresOptions& o) {
         {"samples", gen->stats.nSamples},  {"distance", ToString(params.distance)},
         {"area", ToString(params.area)},   {"seed", params.seed},
         {"protrusion", params.protrusion}, {"calibrated", params.calibrate}};
+    // Every sphere file and the stats are staged and renamed into place together at the end:
+    // a failed write or an interruption leaves all of them as they were.
+    StagedOutputs staged;
     for (size_t n : counts) {
         size_t nGot = std::min(n, tree.InitialCount());
         if (n > tree.InitialCount()) {
@@ -204,16 +207,17 @@ int Run(const SpheresOptions& o) {
                       {"initial_spheres", tree.InitialCount()}};
         file.spheres = std::move(spheres);
         std::filesystem::path path = OutputFor(out, n, several);
-        if (Status st = WriteSphereSet(path, file); !st) return Fail(st.error());
+        if (Status st = staged.Add([&] { return WriteSphereSet(path, file); }); !st)
+            return Fail(st.error());
         LogInfo("%s: %zu spheres, GSSA ratio %.3f, line Jaccard %.3f", path.string().c_str(),
                 file.spheres.size(), q.ratio, q.jaccard);
     }
     stats["counts"] = perCount;
     stats["time_s"]["measure"] = tMeasure.Seconds();
     if (!o.stats.empty()) {
-        if (Status st = WriteFileAtomic(o.stats, stats.dump(2) + "\n"); !st)
-            return Fail(st.error());
+        if (Status st = staged.Add(o.stats, stats.dump(2) + "\n"); !st) return Fail(st.error());
     }
+    if (Status st = staged.Commit(); !st) return Fail(st.error());
     return kExitOk;
 }
 

@@ -3,6 +3,7 @@
 // Atomic output files and checked input files.
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <mutex>
@@ -15,22 +16,28 @@
 
 namespace sphocc {
 namespace fs = std::filesystem;
+
+// WriteAtomic's way into a StagedOutputs.
+struct StageAccess {
+    static void Hold(StagedOutputs& stage, StagedOutputs::Staged staged) {
+        stage.staged_.push_back(std::move(staged));
+    }
+};
+
 namespace {
 
-// Paths of temporary files in flight, kept in a fixed array so the signal handler can read them
-// without allocating.
-constexpr int kMaxTemps = 64;
-char gTemps[kMaxTemps][4096];
-std::atomic<bool> gTempUsed[kMaxTemps];
+// Paths of temporary files in flight (each written by WriteAtomic, or staged until a
+// StagedOutputs commits it, and the backups a commit keeps), in a fixed table of pointers so the
+// signal handler can read them without allocating or locking.
+constexpr int kMaxTemps = 4096;
+std::atomic<char*> gTemps[kMaxTemps];
 std::mutex gTempMutex;
 
 int RegisterTemp(const std::string& path) {
     std::lock_guard<std::mutex> lock(gTempMutex);
     for (int i = 0; i < kMaxTemps; ++i) {
-        if (!gTempUsed[i].load()) {
-            std::strncpy(gTemps[i], path.c_str(), sizeof(gTemps[i]) - 1);
-            gTemps[i][sizeof(gTemps[i]) - 1] = 0;
-            gTempUsed[i].store(true);
+        if (gTemps[i].load() == nullptr) {
+            gTemps[i].store(strdup(path.c_str()));
             return i;
         }
     }
@@ -38,12 +45,18 @@ int RegisterTemp(const std::string& path) {
 }
 
 void UnregisterTemp(int slot) {
-    if (slot >= 0) gTempUsed[slot].store(false);
+    if (slot < 0) return;
+    std::lock_guard<std::mutex> lock(gTempMutex);
+    std::free(gTemps[slot].exchange(nullptr));
 }
+
+// The StagedOutputs whose Add is running on this thread: WriteAtomic hands it the written
+// temporary instead of renaming it.
+thread_local StagedOutputs* tStage = nullptr;
 
 extern "C" void OnInterrupt(int sig) {
     for (int i = 0; i < kMaxTemps; ++i) {
-        if (gTempUsed[i].load()) unlink(gTemps[i]);
+        if (const char* tmp = gTemps[i].load()) unlink(tmp);
     }
     signal(sig, SIG_DFL);
     raise(sig);
@@ -137,6 +150,17 @@ Status WriteAtomic(const fs::path& file,
             // Keep the owner where allowed (root, or a group the user is in); else the user's.
             if (chown(tmp.c_str(), old.st_uid, old.st_gid) != 0)
                 (void)!chown(tmp.c_str(), -1, old.st_gid);
+        }
+    }
+    if (st && tStage) {
+        // Staged: the temporary stays (registered, so a signal still removes it) until the
+        // stage commits or discards it.
+        if (slot < 0) {
+            st = MakeError(where, "cannot write: more than " + std::to_string(kMaxTemps) +
+                                      " temporary files at once");
+        } else {
+            StageAccess::Hold(*tStage, {tmp, target, where, slot});
+            return {};
         }
     }
     // The target may have changed since the first check: the rename still replaces only a file.
@@ -344,6 +368,96 @@ Status CheckDistinctPaths(const std::vector<RolePath>& inputs,
                                  outputs[k].path.string() + "' (two outputs may not be one file)");
         }
     }
+    return {};
+}
+
+StagedOutputs::~StagedOutputs() { Discard(); }
+
+Status StagedOutputs::Add(const std::function<Status()>& write) {
+    StagedOutputs* outer = tStage;
+    tStage = this;
+    Status st = write();
+    tStage = outer;
+    return st;
+}
+
+Status StagedOutputs::Add(const fs::path& file, std::string_view bytes) {
+    return Add([&] { return WriteFileAtomic(file, bytes); });
+}
+
+void StagedOutputs::Discard() {
+    for (const Staged& s : staged_) {
+        unlink(s.tmp.c_str());
+        UnregisterTemp(s.slot);
+    }
+    staged_.clear();
+}
+
+Status StagedOutputs::Commit() {
+    // Every target is checked again before anything is renamed: each may still be only a
+    // regular file or nothing.
+    for (const Staged& s : staged_) {
+        if (Status st = CheckReplaceable(s.target, s.where); !st) {
+            Discard();
+            return st;
+        }
+    }
+    // A hard link to each file about to be replaced, so that a failed rename can put the old
+    // files back (a file system without hard links gets no backup: a failure there leaves the
+    // earlier outputs new).
+    struct Backup {
+        std::string path;
+        int slot = -1;
+        bool existed = false;  // the target existed (with or without a backup)
+    };
+    std::vector<Backup> backups(staged_.size());
+    auto dropBackups = [&] {
+        for (Backup& b : backups) {
+            if (b.path.empty()) continue;
+            unlink(b.path.c_str());
+            UnregisterTemp(b.slot);
+        }
+    };
+    for (size_t i = 0; i < staged_.size(); ++i) {
+        struct stat st;
+        if (lstat(staged_[i].target.c_str(), &st) != 0) continue;
+        backups[i].existed = true;
+        for (int attempt = 0; attempt < 100; ++attempt) {
+            std::string name = TempName(staged_[i].target);
+            int slot = RegisterTemp(name);
+            if (link(staged_[i].target.c_str(), name.c_str()) == 0) {
+                backups[i] = {name, slot, true};
+                break;
+            }
+            const int err = errno;
+            UnregisterTemp(slot);
+            if (err != EEXIST) break;
+        }
+    }
+    for (size_t i = 0; i < staged_.size(); ++i) {
+        if (rename(staged_[i].tmp.c_str(), staged_[i].target.c_str()) == 0) continue;
+        Status st =
+            MakeError(staged_[i].where, std::string("cannot write: ") + std::strerror(errno));
+        // Undo the renames done: the old file back where there was one, else no file.
+        for (size_t k = 0; k < i; ++k) {
+            if (!backups[k].path.empty()) {
+                if (rename(backups[k].path.c_str(), staged_[k].target.c_str()) == 0) {
+                    UnregisterTemp(backups[k].slot);
+                    backups[k] = {};
+                }
+            } else if (!backups[k].existed) {
+                unlink(staged_[k].target.c_str());
+            }
+        }
+        for (size_t k = 0; k < i; ++k) UnregisterTemp(staged_[k].slot);
+        staged_.erase(staged_.begin(), staged_.begin() + std::ptrdiff_t(i));
+        Discard();
+        dropBackups();
+        return st;
+    }
+    for (const Staged& s : staged_) UnregisterTemp(s.slot);
+    staged_.clear();
+    dropBackups();
     return {};
 }
 

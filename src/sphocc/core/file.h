@@ -81,6 +81,42 @@ struct RolePath {
 Status CheckDistinctPaths(const std::vector<RolePath>& inputs,
                           const std::vector<RolePath>& outputs);
 
+// All-or-nothing outputs of one command. Each Add writes one or more outputs to their temporaries
+// (beside each target, as WriteFileAtomic does, with the same checks) and keeps them there;
+// Commit renames them all into place at the end, after checking every target again. Until then
+// no output is touched: a failed Add, a destroyed or discarded stage, a failed Commit and a
+// terminating signal (the temporaries stay registered with InstallInterruptCleanup's handler)
+// remove every temporary and leave every output as it was. A rename that fails inside Commit
+// undoes the renames before it (old files come back from hard links made just before).
+// Not thread-safe: one stage, used from one thread.
+class StagedOutputs {
+  public:
+    StagedOutputs() = default;
+    StagedOutputs(const StagedOutputs&) = delete;
+    StagedOutputs& operator=(const StagedOutputs&) = delete;
+    ~StagedOutputs();  // Discard()
+
+    // Runs `write`; every WriteFileAtomic / WriteFileAtomicWith it calls on this thread (through
+    // any writer, such as WriteImage or WriteSphereSet) is staged instead of renamed.
+    Status Add(const std::function<Status()>& write);
+    // Stages `bytes` for `file`.
+    Status Add(const std::filesystem::path& file, std::string_view bytes);
+    // Renames every staged temporary over its target; on failure nothing is replaced.
+    Status Commit();
+    // Removes every staged temporary.
+    void Discard();
+
+  private:
+    friend struct StageAccess;
+    struct Staged {
+        std::string tmp;
+        std::filesystem::path target;
+        std::string where;  // the output as named, for messages
+        int slot = -1;      // its entry in the signal handler's table
+    };
+    std::vector<Staged> staged_;
+};
+
 // Installs the handler that removes the temporary files in flight and then dies by the signal,
 // for every terminating signal a process may catch (SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGALRM,
 // SIGUSR1, SIGUSR2, SIGPIPE, SIGXCPU, SIGVTALRM, SIGPROF; one already ignored at start-up stays

@@ -4,7 +4,8 @@
 // replace only regular files (a symlink is written through, a replaced file keeps its mode), inputs
 // must be regular files (a FIFO or a device is refused without blocking or reading it), no output
 // may be an input or another output, integer flags are plain decimal, sphere files refuse duplicate
-// keys, and messages quote a file's bytes only as a short printable excerpt. Every case checks the
+// keys, messages quote a file's bytes only as a short printable excerpt, and a command that fails
+// while writing leaves none of its outputs (all or nothing). Every case checks the
 // exit status, a single error line naming the file or flag, no signal, and the work folder
 // byte for byte and mode for mode afterwards: a refusal changes nothing and leaves nothing; a
 // success changes only its outputs and leaves no temporary.
@@ -472,6 +473,47 @@ std::vector<Case> Cases() {
          {"spheres", "{w}/k.ply", "-n", "8", "-o", "{w}/s.json"},
          1,
          {"k.ply", "unknown keyword"}},
+        // 9. A command's outputs are all or nothing. ---------------------------------------------
+        // The failing output is a symlink to a name longer than a file name may be: it passes
+        // the check before the work (the folder exists and is writable, nothing is there yet),
+        // and its write fails. Every output written before it must go too, and an output that
+        // existed keeps its old bytes (the refusal's snapshot check).
+        {"render_failed_stats_leaves_no_image",
+         [](const fs::path& w) {
+             SceneWithMesh(w);
+             Write(w / "x.png", "old image");
+             fs::create_symlink(std::string(300, 'n'), w / "st.json");
+         },
+         Render({"-o", "{w}/x.png", "--stats", "{w}/st.json"}),
+         1,
+         {"st.json", "File name too long"}},
+        {"spheres_failed_second_count_leaves_none",
+         [](const fs::path& w) {
+             Mesh(w);
+             Write(w / "out.4.json", "old spheres");
+             fs::create_symlink(std::string(300, 'n'), w / "out.8.json");
+         },
+         {"spheres", "{w}/m.obj", "-n", "4,8,2", "--samples", "2000", "--lines", "2000", "-o",
+          "{w}/out.json", "--stats", "{w}/st.json"},
+         1,
+         {"out.8.json", "File name too long"}},
+        {"spheres_failed_stats_leaves_no_sphere_files",
+         [](const fs::path& w) {
+             Mesh(w);
+             fs::create_symlink(std::string(300, 'n'), w / "st.json");
+         },
+         {"spheres", "{w}/m.obj", "-n", "4,8", "--samples", "2000", "--lines", "2000", "-o",
+          "{w}/out.json", "--stats", "{w}/st.json"},
+         1,
+         {"st.json", "File name too long"}},
+        {"demo_failed_summary_leaves_no_images",
+         [](const fs::path& w) {
+             fs::create_directories(w / "demo");
+             fs::create_symlink(std::string(300, 'n'), w / "demo" / "summary.json");
+         },
+         {"demo", "--out", "{w}/demo", "--width", "8", "--height", "8", "--photons", "10"},
+         1,
+         {"summary.json", "File name too long"}},
     };
 }
 
