@@ -182,12 +182,13 @@ inline std::vector<std::string> FilesUnder(const std::filesystem::path& dir) {
 }
 
 // While process `pid` runs, watches `dir` and sends `sig` the moment a file whose name contains
-// ".tmp" (an output's temporary) appears there. Returns whether the signal was sent; false when
-// the process ended first (it is left unreaped for RunCli).
-inline bool SignalWhenTemporaryAppears(pid_t pid, const std::filesystem::path& dir, int sig) {
+// ".tmp" (an output's temporary) and starts with `prefix` appears there. Returns whether the
+// signal was sent; false when the process ended first (it is left unreaped for RunCli).
+inline bool SignalWhenTemporaryAppears(pid_t pid, const std::filesystem::path& dir, int sig,
+                                       const std::string& prefix = "") {
     for (;;) {
         for (const auto& f : FilesUnder(dir)) {
-            if (f.find(".tmp") != std::string::npos) {
+            if (f.find(".tmp") != std::string::npos && f.rfind(prefix, 0) == 0) {
                 kill(pid, sig);
                 return true;
             }

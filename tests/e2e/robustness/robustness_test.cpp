@@ -5,6 +5,7 @@
 // runs and thread counts; a corrupt sphere-cache entry is rebuilt, not trusted; degenerate
 // meshes (flat faces, a quad, one triangle, holes and flipped triangles, far-apart components)
 // go through `sphocc spheres` and `sphocc render --visibility spheres` without a crash or hang.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -135,6 +136,44 @@ TEST(NothingLost, SignalDuringWriteRemovesTemporary) {
         }
     }
     if (!caught) SPHOCC_SKIP_OR_FAIL() << "the write was too fast to interrupt on this machine";
+}
+
+// A multi-count `spheres` run interrupted after its first count's file was written (the moment
+// the second count's temporary appears) leaves every old file with its old bytes and no temporary:
+// the outputs are renamed together only at the end. The earlier build had renamed the first file
+// already, leaving a mix of old and new files. If the run finished first, every file is new.
+TEST(NothingLost, InterruptedMultiCountSpheresKeepsEveryOldFile) {
+    REQUIRE_COMMAND("spheres");
+    bool caught = false;
+    for (int attempt = 0; attempt < 4 && !caught; ++attempt) {
+        fs::path dir = Fresh("interrupt_spheres_" + std::to_string(attempt));
+        fs::path out = dir / "out";
+        const std::vector<std::string> names = {"s.4.json", "s.8.json", "s.16.json", "st.json"};
+        for (const std::string& n : names) WriteText(out / n, "old " + n);
+        CliRun r = RunCli(kExe,
+                          {"spheres", (kData / "meshes" / "rock.obj").string(), "-n", "4,8,16",
+                           "--samples", "2000", "--lines", "200000", "-o",
+                           (out / "s.json").string(), "--stats", (out / "st.json").string()},
+                          dir / "logs", 120, [&](pid_t pid) {
+                              caught = SignalWhenTemporaryAppears(pid, out, SIGTERM, "s.8.json");
+                          });
+        SCOPED_TRACE(Describe(r));
+        ASSERT_FALSE(r.timedOut);
+        std::vector<std::string> sorted = names;
+        std::sort(sorted.begin(), sorted.end());
+        std::vector<std::string> files = FilesUnder(out);
+        std::sort(files.begin(), files.end());
+        ASSERT_EQ(files, sorted) << "a temporary left behind, or a file missing";
+        int old = 0;
+        for (const std::string& n : names) old += SlurpFile(out / n) == "old " + n;
+        if (r.signaled) {
+            EXPECT_EQ(old, 4) << "an interrupted run replaced some of its outputs";
+        } else {
+            ASSERT_EQ(r.exitCode, 0);
+            EXPECT_EQ(old, 0) << "a finished run left some outputs old";
+        }
+    }
+    if (!caught) SPHOCC_SKIP_OR_FAIL() << "the run was too fast to interrupt on this machine";
 }
 
 // A corrupt cache entry (a truncated write by an older, killed run) is detected and rebuilt:
