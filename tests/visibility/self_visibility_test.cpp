@@ -143,7 +143,12 @@ TEST(SelfVisibilityMap, ClusteredProbesStillAgree) {
     EXPECT_LE(k->map.NumProbes(), opt.maxProbes);
     EXPECT_GT(k->map.NumProbes(), opt.maxProbes / 8);
     const Agreement a = Compare(k->mesh, k->map, k->own, 1e-4f, 0.0f, 12);
-    EXPECT_GT(double(a.agree) / double(a.queries), 0.93) << a.agree << " of " << a.queries;
+    // Coarser than one probe per vertex (a third of them here), it still answers: it makes less
+    // than half the errors of a map that never blocks, and finds most blocked lights.
+    const double never = double(a.queries - a.blocked) / double(a.queries);
+    EXPECT_GT(double(a.agree) / double(a.queries), never + 0.5 * (1 - never))
+        << a.agree << " of " << a.queries << ", blocked " << a.blocked;
+    EXPECT_GT(double(a.found) / double(a.blocked), 0.8) << a.found << " of " << a.blocked;
 }
 
 TEST(SelfVisibilityMap, SameMapWhateverTheThreadCount) {

@@ -27,9 +27,10 @@ constexpr float kNearFraction = 0.9f;
 
 // A light whose blocking votes (weighted, as a fraction of all) lie within this far of one half
 // is marked kAsk: the probes disagree, as they do near the edge of a self-shadow, and a ray
-// decides. 0.25 asks for about 7% of the queries on the suite's floor scenes and takes the map's
-// added error from relMSE 0.0008 to 0.0003 on bunny00 (docs/journal/visibility.md).
-constexpr float kAskBand = 0.25f;
+// decides. 0.1 asks for 2-6% of the own-object queries on the scene suite and takes the map's
+// added error on bunny00 from relMSE 0.0008 to 0.0005; 0.25 halves that again at twice the rays,
+// which on the demo scene cost more than the map saves (docs/journal/visibility.md).
+constexpr float kAskBand = 0.1f;
 
 // Directions this far below a probe's normal are not cast (stored as blocked): a shading point
 // near the probe sees them below its own tangent plane.
