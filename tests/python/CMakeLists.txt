@@ -17,8 +17,21 @@ if(missing)
                         "python3-pytest; scripts/install-deps.sh) for tests/python; "
                         "-DSPHOCC_ALLOW_TEST_SKIPS=ON leaves them out")
 endif()
+set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "SPHOCC_BIN=$<TARGET_FILE:sphocc>"
+               "SPHOCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+if(SPHOCC_SANITIZE)
+    # The interpreter is not instrumented: the sanitizer runtimes must be loaded before the module,
+    # and what CPython itself still holds at exit is not the module's leak (the module's own
+    # code runs under ASan and UBSan all the same).
+    foreach(runtime asan ubsan)
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${runtime}.so
+                        OUTPUT_VARIABLE ${runtime}_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
+    endforeach()
+    list(APPEND python_env "LD_PRELOAD=${asan_lib}:${ubsan_lib}"
+         "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:check_initialization_order=1")
+endif()
 add_test(NAME python_module
     COMMAND Python3::Interpreter -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
             --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp)
 set_tests_properties(python_module PROPERTIES LABELS "smoke" TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPHOCC_BIN=$<TARGET_FILE:sphocc>;SPHOCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "${python_env}")
