@@ -135,15 +135,20 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
     }
     SelfVisibilityMap m;
     m.res_ = opt.resolution;
-    m.tris_ = mesh.triangles;
     const std::vector<Vec3f> vn = VertexNormals(mesh);
     size_t nProbes = 0;
-    m.probeOf_ = ClusterVertices(mesh, vn, std::max<size_t>(1, opt.maxProbes), &nProbes);
+    const std::vector<uint32_t> probeOf =
+        ClusterVertices(mesh, vn, std::max<size_t>(1, opt.maxProbes), &nProbes);
+    // Per triangle corner, its vertex's probe: what a query needs, one lookup away.
+    m.cornerProbes_.reserve(mesh.triangles.size());
+    for (const auto& t : mesh.triangles) {
+        m.cornerProbes_.push_back({probeOf[t[0]], probeOf[t[1]], probeOf[t[2]]});
+    }
 
     // Per cluster: the mean position and normal, and the vertex nearest the mean stands for it.
     std::vector<Cluster> cl(nProbes);
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
-        Cluster& c = cl[m.probeOf_[i]];
+        Cluster& c = cl[probeOf[i]];
         const Vec3f& p = mesh.positions[i];
         c.sx += p.x;
         c.sy += p.y;
@@ -152,7 +157,7 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
         ++c.count;
     }
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
-        Cluster& c = cl[m.probeOf_[i]];
+        Cluster& c = cl[probeOf[i]];
         const Vec3f mean(float(c.sx / c.count), float(c.sy / c.count), float(c.sz / c.count));
         const float d2 = LengthSquared(mesh.positions[i] - mean);
         if (c.rep == 0xffffffffu || d2 < c.repD2) {
@@ -222,8 +227,8 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
 bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n, const Vec3f& org,
                                  std::span<const Vec3f> lights, std::span<uint8_t> blocked,
                                  float nearLimit2, uint64_t* looked) const {
-    if (prim >= tris_.size()) return false;
-    const std::array<uint32_t, 3>& tri = tris_[prim];
+    if (prim >= cornerProbes_.size()) return false;
+    const std::array<uint32_t, 3>& probes = cornerProbes_[prim];
     const float bary[3] = {1.0f - u - v, u, v};
     const uint16_t* maps[3];
     float w[3];
@@ -231,7 +236,7 @@ bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n
     int nm = 0;
     const size_t texels = size_t(res_) * size_t(res_);
     for (int i = 0; i < 3; ++i) {
-        const uint32_t p = probeOf_[tri[i]];
+        const uint32_t p = probes[i];
         if (!(Dot(probeNormal_[p], n) > 0)) continue;
         maps[nm] = &dist_[p * texels];
         w[nm] = std::max(bary[i], 0.0f) + 1e-6f;

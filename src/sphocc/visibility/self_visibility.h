@@ -52,7 +52,6 @@ class SelfVisibilityMap {
 
     size_t NumProbes() const { return probeNormal_.size(); }
     int Resolution() const { return res_; }
-    size_t Bytes() const { return dist_.size() * sizeof(uint16_t) + probeOf_.size() * 4; }
 
     // Octahedral map of the unit sphere onto [0, 1]^2 and back (exposed for tests).
     static Vec2f Encode(const Vec3f& d);
@@ -61,10 +60,9 @@ class SelfVisibilityMap {
   private:
     int res_ = 0;
     float scale_ = 0;                 // distance per quantisation step
-    std::vector<uint32_t> probeOf_;   // per vertex
     std::vector<Vec3f> probeNormal_;  // per probe, unit
     std::vector<uint16_t> dist_;      // per probe, res x res quantised hit distances
-    std::vector<std::array<uint32_t, 3>> tris_;
+    std::vector<std::array<uint32_t, 3>> cornerProbes_;  // per triangle, its corners' probes
     static constexpr uint16_t kFar = 0xffff;
 };
 
