@@ -7,6 +7,7 @@ if(NOT SPHOCC_SANITIZE)
         COMMAND ${CMAKE_COMMAND}
             -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example
+            -DSCAN_ISA=${SPHOCC_DISPATCH} -DOBJDUMP=${CMAKE_OBJDUMP} -DPYTHON=${Python3_EXECUTABLE}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/build_example.cmake)
     set_tests_properties(example_find_package PROPERTIES LABELS "smoke" TIMEOUT 600)
 endif()

@@ -17,9 +17,32 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIAB
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "building examples/ failed (${rc})")
 endif()
+# Each program at the CPU's best instruction set and with the kernels forced lower (SPHOCC_ISA,
+# src/sphocc/simd/isa.h): the same output at every level.
 foreach(program minimal mesh_to_occlusion)
-    execute_process(COMMAND ${WORK_DIR}/build/${program} RESULT_VARIABLE rc)
-    if(NOT rc EQUAL 0)
-        message(FATAL_ERROR "the example program ${program} failed (${rc})")
-    endif()
+    unset(first)
+    foreach(isa "" avx2 scalar)
+        execute_process(COMMAND ${CMAKE_COMMAND} -E env SPHOCC_ISA=${isa}
+                                ${WORK_DIR}/build/${program}
+                        RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+        if(NOT rc EQUAL 0)
+            message(FATAL_ERROR "the example program ${program} failed (${rc}, SPHOCC_ISA=${isa})")
+        endif()
+        if(NOT DEFINED first)
+            set(first "${out}")
+        elseif(NOT out STREQUAL first)
+            message(FATAL_ERROR "${program} printed differently with SPHOCC_ISA=${isa}:\n${out}\n"
+                                "and at the best level:\n${first}")
+        endif()
+    endforeach()
 endforeach()
+# The installed static libraries run on any x86-64-v2 CPU: AVX instructions only in the
+# per-instruction-set kernel objects.
+if(SCAN_ISA)
+    file(GLOB libs ${WORK_DIR}/prefix/lib*/libsphocc_*.a)
+    execute_process(COMMAND ${PYTHON} ${CMAKE_CURRENT_LIST_DIR}/isa_scan.py ${OBJDUMP} ${libs}
+                    RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+        message(FATAL_ERROR "AVX instructions in the baseline objects of the installed libraries")
+    endif()
+endif()

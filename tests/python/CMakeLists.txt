@@ -35,3 +35,12 @@ add_test(NAME python_module
             --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp)
 set_tests_properties(python_module PROPERTIES LABELS "smoke" TIMEOUT 600
     ENVIRONMENT "${python_env}")
+# Again with the AVX-512 kernels disabled (SPHOCC_ISA, src/sphocc/simd/isa.h): the dispatch to
+# the AVX2 kernels behind the module's calls.
+if(SPHOCC_DISPATCH)
+    add_test(NAME python_module_isa_avx2
+        COMMAND Python3::Interpreter -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+                --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp-avx2)
+    set_tests_properties(python_module_isa_avx2 PROPERTIES LABELS "smoke" TIMEOUT 600
+        ENVIRONMENT "${python_env};SPHOCC_ISA=avx2")
+endif()

@@ -6,7 +6,7 @@
 set(CLI_SOURCES main.cpp cmd_compare.cpp cmd_demo.cpp cmd_gssa.cpp cmd_render.cpp cmd_spheres.cpp
                 cmd_view.cpp render_job.cpp render_tiles.cpp cmd_assemble.cpp
                 frames.cpp)
-set(CLI_DEPS sphocc_core sphocc_math sphocc_mesh sphocc_spheres sphocc_image
+set(CLI_DEPS sphocc_core sphocc_simd sphocc_math sphocc_mesh sphocc_spheres sphocc_image
              sphocc_scene sphocc_render sphocc_visibility)
 add_executable(sphocc ${CLI_SOURCES})
 target_link_libraries(sphocc PRIVATE ${CLI_DEPS} CLI11::CLI11 nlohmann_json::nlohmann_json)

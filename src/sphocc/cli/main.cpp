@@ -13,6 +13,7 @@
 #include <sphocc/cli/command.h>
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
+#include <sphocc/simd/isa.h>
 
 namespace sphocc::cli {
 namespace {
@@ -95,6 +96,9 @@ int main(int argc, char** argv) {
     using namespace sphocc;
     using namespace sphocc::cli;
     InstallInterruptCleanup();
+    if (const std::string isaError = IsaSettingError(); !isaError.empty()) {
+        return UsageError(isaError);
+    }
 
     CLI::App app{
         "sphocc: diffuse global illumination with spherical occluders "
@@ -103,7 +107,9 @@ int main(int argc, char** argv) {
         "sets from meshes, and measures their quality.",
         "sphocc"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "sphocc 0.1.0");
+    // The version line names the SIMD kernels this process runs (SPHOCC_ISA, docs/api.md).
+    app.set_version_flag("--version",
+                         std::string("sphocc 0.1.0 (kernels: ") + IsaName(ActiveIsa()) + ")");
     app.add_flag("-q,--quiet", gGlobals.quiet, "No progress bar, warnings or informational output");
     app.add_flag("-v,--verbose", gGlobals.verbose, "More informational output");
     app.footer(

@@ -37,6 +37,7 @@
 #include <cstdint>
 
 #include <sphocc/math/vec.h>
+#include <sphocc/simd/isa.h>
 
 namespace sphocc {
 
@@ -52,6 +53,9 @@ struct LightTerms {
     float vx, vy, vz;  // unit direction from x to the light
     float z;           // distance from x to the light; -1 for a degenerate light
 };
+
+// The functions are compiled into every instruction set's kernels: in its namespace (isa.h).
+inline namespace SPHOCC_ISA_NAMESPACE {
 
 inline constexpr float kInsideK = 5.0f;
 
@@ -119,4 +123,5 @@ inline bool ConeBlocks(const SphereTerms& s, const LightTerms& l) {
     return f >= 0 && l.z >= s.t;
 }
 
+}  // namespace SPHOCC_ISA_NAMESPACE
 }  // namespace sphocc

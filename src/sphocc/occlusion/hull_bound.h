@@ -17,6 +17,7 @@
 #include <sphocc/simd/simd.h>
 
 namespace sphocc {
+inline namespace SPHOCC_ISA_NAMESPACE {
 
 // The lanes where ball (c, R) may meet the hull of balls (b, rho) and (e, rE), from the terms
 // relative to b: q = c - b, d = e - b, invL2 = 1 / |d|^2 (0 for d = 0), L2 = |d|^2, lw = L2 -
@@ -37,4 +38,5 @@ inline uint32_t HullMayMeetBall(vfloat<W> qx, vfloat<W> qy, vfloat<W> qz, vfloat
     return ((d2 * lw <= allow * allow * L2) | (lw <= zero)).Bits() & AllLanes<W>();
 }
 
+}  // namespace SPHOCC_ISA_NAMESPACE
 }  // namespace sphocc

@@ -18,6 +18,7 @@
 #include <sphocc/simd/simd.h>
 
 namespace sphocc {
+inline namespace SPHOCC_ISA_NAMESPACE {
 
 // Derived sphere terms of one query, SoA. For AnyKernel the arrays hold a multiple of N entries,
 // padded with k = -1, t = +inf (never blocks).
@@ -293,4 +294,5 @@ bool AnyKernel(const LightTerms& light, const SphereTermsSoA& s, size_t nSpheres
     return false;
 }
 
+}  // namespace SPHOCC_ISA_NAMESPACE
 }  // namespace sphocc

@@ -17,6 +17,7 @@ constexpr int N = kNativeWidth;
 
 }  // namespace
 
+template <int N>
 void OccluderQuery::LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
     if (lights.size() == 1) {
         LightTerms l = DeriveLight(x_, lights[0]);
@@ -50,6 +51,7 @@ void OccluderQuery::LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t
     BatchKernel<N>(lv, lights.size(), spheres, nSpheres, blocked.data());
 }
 
+template <int N>
 void OccluderQuery::OccludedAmong(std::span<const uint32_t> spheres, std::span<const Vec3f> lights,
                                   std::span<uint8_t> blocked) const {
     DCHECK(blocked.size() >= lights.size());
@@ -72,10 +74,18 @@ void OccluderQuery::OccludedAmong(std::span<const uint32_t> spheres, std::span<c
         ++m;
     }
     PadTerms(dst, ss, m, RoundUp(m));
-    DeriveLights(lights);
+    DeriveLights<N>(lights);
     const LightTermsSoA lv = LightsView(lightTerms_.data(), lightStride_);
     tests_ += uint64_t((lights.size() + N - 1) / N * N) * m;
     BatchKernel<N>(lv, lights.size(), TermsView(dst, ss), m, blocked.data());
 }
+
+// The kernels at this compilation's width: each instruction set's compilation of this file
+// instantiates its own (isa.h; the public members dispatch in dispatch.cpp).
+template void OccluderQuery::LinearBatch<kNativeWidth>(std::span<const Vec3f>,
+                                                       std::span<uint8_t>) const;
+template void OccluderQuery::OccludedAmong<kNativeWidth>(std::span<const uint32_t>,
+                                                         std::span<const Vec3f>,
+                                                         std::span<uint8_t>) const;
 
 }  // namespace sphocc

@@ -26,11 +26,14 @@ float SmoothStep(float a, float b, float v) {
 
 }  // namespace
 
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres) {
     if (search != OccluderSearch::Auto) return search;
     return nSpheres >= kAutoTreeMinSpheres ? OccluderSearch::Tree : OccluderSearch::Linear;
 }
+#endif
 
+template <int N>
 void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options) {
     set_ = &set;
     x_ = x;
@@ -44,16 +47,17 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     sphereEpochReady_ = false;
     if (options.tileOnly) {
         // OccludedTile only: the cluster cones (it derives the clusters' spheres on first use).
-        ResetClusters();
+        ResetClusters<N>();
     } else if (search_ == OccluderSearch::Linear) {
-        DeriveLinearTerms();
+        DeriveLinearTerms<N>();
     } else {
-        ResetClusters();
+        ResetClusters<N>();
     }
 }
 
 // Precompute u, t and the cone chord of every surviving sphere (paper section 2), N spheres at
 // a time; the survivors of the rejections are compacted to the front.
+template <int N>
 void OccluderQuery::DeriveLinearTerms() const {
     const OccluderSet& set = *set_;
     size_t stride = RoundUp(set.Size());
@@ -83,6 +87,7 @@ void OccluderQuery::DeriveLinearTerms() const {
 
 // The light terms of blocking_rule.h's DeriveLight, N lights at a time (bit-identical: the same
 // float operations; padding lanes have w = 0 and come out degenerate).
+template <int N>
 void OccluderQuery::DeriveLights(std::span<const Vec3f> lights) const {
     using vf = vfloat<N>;
     size_t stride = RoundUp(lights.size());
@@ -103,24 +108,28 @@ void OccluderQuery::DeriveLights(std::span<const Vec3f> lights) const {
     }
 }
 
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 bool OccluderQuery::Occluded(Vec3f y) const {
     uint8_t blocked = 0;
     Occluded(std::span<const Vec3f>(&y, 1), std::span<uint8_t>(&blocked, 1));
     return blocked != 0;
 }
+#endif
 
+template <int N>
 void OccluderQuery::Occluded(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
     DCHECK(blocked.size() >= lights.size());
     if (lights.empty()) return;
     if (search_ == OccluderSearch::Linear) {
-        if (lights.size() > 1) DeriveLights(lights);
-        LinearBatch(lights, blocked);
+        if (lights.size() > 1) DeriveLights<N>(lights);
+        LinearBatch<N>(lights, blocked);
         return;
     }
-    DeriveLights(lights);
-    TreeBatch(lights, blocked);
+    DeriveLights<N>(lights);
+    TreeBatch<N>(lights, blocked);
 }
 
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 // The per-cluster sphere terms' buffers, and a new epoch: no cluster derived yet.
 void OccluderQuery::NewClusterEpoch() {
     const size_t nClusters = set_->NumClusters();
@@ -139,9 +148,11 @@ void OccluderQuery::NewClusterEpoch() {
     }
     sphereEpochReady_ = true;
 }
+#endif
 
 // Tree, per point (paper section 4.1's acceleration): the cluster cones of every cluster not
 // entirely behind the tangent plane, N clusters at a time, compacted.
+template <int N>
 void OccluderQuery::ResetClusters() {
     const OccluderSet& set = *set_;
     size_t nClusters = set.NumClusters();
@@ -177,6 +188,7 @@ void OccluderQuery::ResetClusters() {
 }
 
 // The terms of one cluster's spheres (its kClusterSize lanes), rejected lanes neutralised.
+template <int N>
 void OccluderQuery::DeriveCluster(uint32_t cluster) const {
     const OccluderSet& set = *set_;
     constexpr size_t kLanes = OccluderSet::kClusterSize;
@@ -208,10 +220,11 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
     derivedEpoch_[cluster] = epoch_;
 }
 
+template <int N>
 float OccluderQuery::Transmittance(Vec3f y) const {
     // Over the linear terms (every search derives them on demand): the spheres that pass the
     // rejections, in input order.
-    if (!linearReady_) DeriveLinearTerms();
+    if (!linearReady_) DeriveLinearTerms<N>();
     LightTerms l = DeriveLight(x_, y);
     float w = std::clamp(options_.softness, 1e-3f, 0.999f);
     const float* base = terms_.data();
@@ -232,12 +245,15 @@ float OccluderQuery::Transmittance(Vec3f y) const {
     return transmittance;
 }
 
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 void OccluderQuery::Transmittance(std::span<const Vec3f> lights,
                                   std::span<float> transmittance) const {
     DCHECK(transmittance.size() >= lights.size());
     for (size_t i = 0; i < lights.size(); ++i) transmittance[i] = Transmittance(lights[i]);
 }
+#endif
 
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 bool OccludedReference(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options,
                        Vec3f y) {
     LightTerms l = DeriveLight(x, y);
@@ -248,5 +264,18 @@ bool OccludedReference(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOpti
     }
     return false;
 }
+#endif
+
+// The kernels at this compilation's width: each instruction set's compilation of this file
+// instantiates its own (isa.h; the public members dispatch in dispatch.cpp).
+template void OccluderQuery::Reset<kNativeWidth>(const OccluderSet&, Vec3f, Vec3f,
+                                                 const QueryOptions&);
+template void OccluderQuery::Occluded<kNativeWidth>(std::span<const Vec3f>,
+                                                    std::span<uint8_t>) const;
+template float OccluderQuery::Transmittance<kNativeWidth>(Vec3f) const;
+template void OccluderQuery::DeriveLinearTerms<kNativeWidth>() const;
+template void OccluderQuery::DeriveLights<kNativeWidth>(std::span<const Vec3f>) const;
+template void OccluderQuery::ResetClusters<kNativeWidth>();
+template void OccluderQuery::DeriveCluster<kNativeWidth>(uint32_t) const;
 
 }  // namespace sphocc

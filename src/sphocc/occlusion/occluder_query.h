@@ -11,6 +11,7 @@
 
 #include <sphocc/math/vec.h>
 #include <sphocc/occlusion/occluder_set.h>
+#include <sphocc/simd/isa.h>
 
 namespace sphocc {
 
@@ -57,11 +58,14 @@ OccluderSearch ResolveSearch(OccluderSearch search, size_t nSpheres);
 // loop over lights gives the same answer; a NaN distance counts as near. The scalar uses
 // (src/sphocc/visibility/sphere_visibility.cpp) call IsNearLight; TileCull::Scatter repeats the
 // same arithmetic lane-wise over its SoA lights (the one vector form).
+// (In the instruction set's namespace: the kernels inline them, isa.h.)
+inline namespace SPHOCC_ISA_NAMESPACE {
 inline float NearLightLimit2(float eps) { return 4.0f * eps * eps; }
 inline bool IsNearLight(Vec3f y, Vec3f org, float limit2) {
     const float dx = y.x - org.x, dy = y.y - org.y, dz = y.z - org.z;
     return !(std::fma(dz, dz, std::fma(dx, dx, dy * dy)) > limit2);
 }
+}  // namespace SPHOCC_ISA_NAMESPACE
 
 class TileCull;  // tile_cull.h
 
@@ -80,8 +84,9 @@ class OccluderQuery {
     // Whether the segment from x to light y is blocked (the test of blocking_rule.h).
     bool Occluded(Vec3f y) const;
     // blocked[i] = 1 if lights[i] is blocked, else 0; blocked.size() >= lights.size(). Lights are
-    // tested N = kNativeWidth at a time; for the Tree search, consecutive lights should be close
-    // to one another (each vector of N lights is culled as one ball).
+    // tested N at a time (the active instruction set's width, isa.h); for the Tree search,
+    // consecutive lights should be close to one another (each vector of N lights is culled as one
+    // ball).
     void Occluded(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
 
     // Tile culling: the answers of Occluded() for lights taken from tile's light array, light i
@@ -114,14 +119,36 @@ class OccluderQuery {
     uint64_t Tests() const { return tests_; }
 
   private:
+    // The kernels at SIMD width N, one explicit instantiation per instruction set (N = 16, 8, 1:
+    // AVX-512, AVX2, baseline); the public members above call the one of ActiveIsa() (isa.h).
+    template <int N>
+    void Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options);
+    template <int N>
+    void Occluded(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+    template <int N>
+    void OccludedTile(const TileCull& tile, std::span<const uint32_t> kept,
+                      std::span<uint32_t> blocked);
+    template <int N>
+    void OccludedAmong(std::span<const uint32_t> spheres, std::span<const Vec3f> lights,
+                       std::span<uint8_t> blocked) const;
+    template <int N>
+    float Transmittance(Vec3f y) const;
+    template <int N>
     void LinearBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+    template <int N>
     void TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+    template <int N>
     void VectorTreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+    template <int N>
     void BucketTreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
+    template <int N>
     void DeriveLights(std::span<const Vec3f> lights) const;
+    template <int N>
     void DeriveLinearTerms() const;
+    template <int N>
     void ResetClusters();
     void NewClusterEpoch();
+    template <int N>
     void DeriveCluster(uint32_t cluster) const;
 
     const OccluderSet* set_ = nullptr;

@@ -15,6 +15,7 @@
 #include <sphocc/simd/simd.h>
 
 namespace sphocc {
+inline namespace SPHOCC_ISA_NAMESPACE {
 
 // Arrays of terms are padded to a multiple of kTermPad (at least kTermPad) entries.
 inline constexpr size_t kTermPad = 16;
@@ -92,4 +93,5 @@ inline void StoreLightTerms(vfloat<kNativeWidth> wx, vfloat<kNativeWidth> wy,
     Select(valid, d, vf(-1.0f)).Store(z);
 }
 
+}  // namespace SPHOCC_ISA_NAMESPACE
 }  // namespace sphocc

@@ -32,12 +32,13 @@ constexpr int N = kNativeWidth;
 // word lies in the hull of ball(b, rho) and ball(e, rE) (the hull of the first ball and a point
 // of the second is part of it): a ball that misses that hull (the same bound, with its margin)
 // misses every shaft of the word, and the word's per-light tests are skipped.
+template <int N>
 void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const Vec3f> lights) {
     set_ = &set;
     b_ = b;
     rho_ = rho;
-    SetLights(lights);
-    const float far = DeriveShafts();
+    SetLights<N>(lights);
+    const float far = DeriveShafts<N>();
     const size_t nClusters = set.NumClusters();
     first_.assign(nClusters + 1, 0);
     entryWord_.clear();
@@ -54,10 +55,10 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
     }
     if (!std::isfinite(extent)) extent = kInfinity;
     margin_ = 1e-4f * extent;
-    DeriveWordTerms(extent);
+    DeriveWordTerms<N>(extent);
     for (size_t c = 0; c < nClusters; ++c) {
         first_[c] = uint32_t(entryWord_.size());
-        CullCluster(c);
+        CullCluster<N>(c);
     }
     first_[nClusters] = uint32_t(entryWord_.size());
     maxEntries_ = 0;
@@ -69,6 +70,7 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
 // The lights, SoA and padded, and per word a ball containing them. They depend on the lights
 // only: derived again only when the lights change (the renderer passes the same VPLs for every
 // tile).
+template <int N>
 void TileCull::SetLights(std::span<const Vec3f> lights) {
     constexpr size_t kW = kWord;
     nLights_ = lights.size();
@@ -111,6 +113,7 @@ void TileCull::SetLights(std::span<const Vec3f> lights) {
 
 // Per light, the shaft's terms: d = y - b, L^2, 1 / L^2 (0 for L = 0) and L^2 - rho^2; padding
 // lanes are masked. Returns the largest L over the real lights (inf if one is not finite).
+template <int N>
 float TileCull::DeriveShafts() {
     using vf = vfloat<N>;
     const size_t padded = nWords_ * kWord;
@@ -153,6 +156,7 @@ float TileCull::DeriveShafts() {
 // sigma = rE - rho (hull_bound.h); -1 in the L^2 - sigma^2 slot keeps the word whatever (a
 // non-finite light, or one ball inside the other). The word test's margin also covers the word
 // balls' distances.
+template <int N>
 void TileCull::DeriveWordTerms(float extent) {
     const size_t wordStride = RoundUp(nWords_);
     wordTerms_.resize(7 * wordStride);
@@ -180,6 +184,7 @@ void TileCull::DeriveWordTerms(float extent) {
 
 // The lanes `lanes` of word w's lights whose shafts may meet ball (c, r), N lights at a time. A
 // NaN light is dropped: its query terms are degenerate and never blocked.
+template <int N>
 uint32_t TileCull::ShaftLanes(size_t w, Vec3f c, float r, uint32_t lanes) const {
     using vf = vfloat<N>;
     const vf qx(c.x - b_.x), qy(c.y - b_.y), qz(c.z - b_.z), allow0(r + rho_ + margin_);
@@ -199,6 +204,7 @@ uint32_t TileCull::ShaftLanes(size_t w, Vec3f c, float r, uint32_t lanes) const 
 
 // The entries of cluster c: per word whose hull with the block's ball may meet the cluster's
 // ball, the lights whose shafts meet the cluster's ball, then those of its spheres (AddEntry).
+template <int N>
 void TileCull::CullCluster(size_t c) {
     using vf = vfloat<N>;
     constexpr size_t kCS = OccluderSet::kClusterSize;
@@ -226,15 +232,16 @@ void TileCull::CullCluster(size_t c) {
         if (nWords_ - w0 < size_t(N)) words &= LowLanes<N>(int(nWords_ - w0));
         for (; words; words &= words - 1) {
             const size_t w = w0 + size_t(std::countr_zero(words));
-            uint32_t bits = ShaftLanes(w, cc, cr, 0xffffu);
+            uint32_t bits = ShaftLanes<N>(w, cc, cr, 0xffffu);
             if (w + 1 == nWords_) bits &= lastMask;
-            if (bits) AddEntry(c, w, bits, SpheresNearWord(c, w) & real);
+            if (bits) AddEntry<N>(c, w, bits, SpheresNearWord<N>(c, w) & real);
         }
     }
 }
 
 // The spheres of cluster c (bit k: cluster lane k) that may meet the hull of the block's ball and
 // word w's ball.
+template <int N>
 uint32_t TileCull::SpheresNearWord(size_t c, size_t w) const {
     using vf = vfloat<N>;
     constexpr size_t kCS = OccluderSet::kClusterSize;
@@ -259,6 +266,7 @@ uint32_t TileCull::SpheresNearWord(size_t c, size_t w) const {
 // Entry (word w, cluster c): of the word's lights `bits` (their shafts meet the cluster's ball),
 // those whose shafts meet a sphere of `near` (the cluster's spheres near the word), and those
 // spheres; nothing when there are none.
+template <int N>
 void TileCull::AddEntry(size_t c, size_t w, uint32_t bits, uint32_t near) {
     using vf = vfloat<N>;
     constexpr size_t kCS = OccluderSet::kClusterSize;
@@ -293,7 +301,7 @@ void TileCull::AddEntry(size_t c, size_t w, uint32_t bits, uint32_t near) {
             const size_t k = size_t(std::countr_zero(kb));
             const size_t lane = c * kCS + k;
             const uint32_t m =
-                ShaftLanes(w, Vec3f(kcx[lane], kcy[lane], kcz[lane]), kr[lane], bits);
+                ShaftLanes<N>(w, Vec3f(kcx[lane], kcy[lane], kcz[lane]), kr[lane], bits);
             any |= m;
             if (m) spheres |= 1u << k;
         }
@@ -306,13 +314,16 @@ void TileCull::AddEntry(size_t c, size_t w, uint32_t bits, uint32_t near) {
     nCandidates_ += size_t(std::popcount(any));
 }
 
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 // The spheres that may block a segment between ball a and ball b: those that may meet the hull of
 // the two balls (hull_bound.h), clusters first.
 bool AnySphereMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b) {
     AlignedVector<uint32_t> spheres;
     return SpheresMayBlock(set, a, b, spheres) > 0;
 }
+#endif
 
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
                        AlignedVector<uint32_t>& out) {
     out.clear();
@@ -357,7 +368,9 @@ size_t SpheresMayBlock(const OccluderSet& set, const Sphere& a, const Sphere& b,
     }
     return out.size();
 }
+#endif
 
+template <int N>
 size_t TileCull::Scatter(std::span<const uint32_t> kept, std::span<const uint32_t> blocked,
                          Vec3f org, float minD2, std::span<uint8_t> out) const {
     using vf = vfloat<N>;
@@ -399,12 +412,14 @@ size_t TileCull::Scatter(std::span<const uint32_t> kept, std::span<const uint32_
     return count;
 }
 
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 bool TileCull::MayBlock(size_t cluster, size_t light) const {
     for (uint32_t e = first_[cluster]; e < first_[cluster + 1]; ++e) {
         if (entryWord_[e] == light / kWord) return (entryBits_[e] >> (light % kWord)) & 1u;
     }
     return false;
 }
+#endif
 
 // Per point: for each live cluster (not entirely behind the tangent plane), each of the tile's
 // entries (a word of 16 lights and the cluster's spheres that may block some of them): the
@@ -415,6 +430,7 @@ bool TileCull::MayBlock(size_t cluster, size_t light) const {
 // with open lanes, then the light vectors with lanes inside the cluster's cone, are listed without
 // a branch per entry (the lists' lengths are the only data-dependent branches) before the sphere
 // tests.
+template <int N>
 void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t> kept,
                                  std::span<uint32_t> blocked) {
     using vf = vfloat<N>;
@@ -427,7 +443,7 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
     if (nWords == 0 || set_->Empty()) return;
     // The clusters' spheres are derived on first use; the cluster cones are not needed (the
     // tile's entries replace them) and the rejected spheres drop out per cluster.
-    if (!clustersReady_) ResetClusters();
+    if (!clustersReady_) ResetClusters<N>();
     const size_t padded = nWords * kW;
     if (lightStride_ < padded) {
         lightStride_ = RoundUp(padded);
@@ -496,7 +512,7 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
             }
         }
         if (nItems == 0) continue;
-        if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+        if (derivedEpoch_[cluster] != epoch_) DeriveCluster<N>(cluster);
         const uint32_t live = clusterKeep_[cluster];
         const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
         const float *sux = sb + first, *suy = sb + ss + first, *suz = sb + 2 * ss + first;
@@ -526,5 +542,15 @@ void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t>
         }
     }
 }
+
+// The kernels at this compilation's width: each instruction set's compilation of this file
+// instantiates its own (isa.h; the public members dispatch in dispatch.cpp).
+template void TileCull::Reset<kNativeWidth>(const OccluderSet&, Vec3f, float,
+                                            std::span<const Vec3f>);
+template size_t TileCull::Scatter<kNativeWidth>(std::span<const uint32_t>,
+                                                std::span<const uint32_t>, Vec3f, float,
+                                                std::span<uint8_t>) const;
+template void OccluderQuery::OccludedTile<kNativeWidth>(const TileCull&, std::span<const uint32_t>,
+                                                        std::span<uint32_t>);
 
 }  // namespace sphocc

@@ -54,13 +54,26 @@ class TileCull {
 
   private:
     friend class OccluderQuery;
-    // Reset's steps (tile_cull.cpp).
+    // Reset and Scatter at SIMD width N (one instantiation per instruction set; the public
+    // members call the one of ActiveIsa(), isa.h), and Reset's steps (tile_cull.cpp).
+    template <int N>
+    void Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const Vec3f> lights);
+    template <int N>
+    size_t Scatter(std::span<const uint32_t> kept, std::span<const uint32_t> blocked, Vec3f org,
+                   float minD2, std::span<uint8_t> out) const;
+    template <int N>
     void SetLights(std::span<const Vec3f> lights);
+    template <int N>
     float DeriveShafts();
+    template <int N>
     void DeriveWordTerms(float extent);
+    template <int N>
     void CullCluster(size_t cluster);
+    template <int N>
     uint32_t ShaftLanes(size_t word, Vec3f c, float r, uint32_t lanes) const;
+    template <int N>
     uint32_t SpheresNearWord(size_t cluster, size_t word) const;
+    template <int N>
     void AddEntry(size_t cluster, size_t word, uint32_t lights, uint32_t near);
 
     const OccluderSet* set_ = nullptr;

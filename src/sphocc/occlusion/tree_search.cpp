@@ -81,6 +81,7 @@ inline size_t Gather(const LightTermsSoA& lv, size_t o, uint32_t bits, float* gx
 
 }  // namespace
 
+template <int N>
 void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const {
     // Auto: small batches of wide light vectors (a few dozen VPLs, say) are answered fastest by
     // the linear scan; large ones by the bucketed Tree (docs/occlusion.md).
@@ -88,22 +89,23 @@ void OccluderQuery::TreeBatch(std::span<const Vec3f> lights, std::span<uint8_t> 
         const LightTermsSoA lv = LightsView(lightTerms_.data(), lightStride_);
         if (VectorBoundsOf<N>(lv, 0).cMax > kWideVector ||
             VectorBoundsOf<N>(lv, 1).cMax > kWideVector) {
-            if (!linearReady_) DeriveLinearTerms();
-            LinearBatch(lights, blocked);
+            if (!linearReady_) DeriveLinearTerms<N>();
+            LinearBatch<N>(lights, blocked);
             return;
         }
     }
     // Small batches on large sets cull per light vector: there the clusters are many and one cone
     // cull per vector serves 16 lights; otherwise bucket (measured: docs/occlusion.md).
     if ((lights.size() + N - 1) / N >= kBucketMinVectors || nLiveClusters_ <= kBucketMaxClusters) {
-        BucketTreeBatch(lights, blocked);
+        BucketTreeBatch<N>(lights, blocked);
         return;
     }
-    VectorTreeBatch(lights, blocked);
+    VectorTreeBatch<N>(lights, blocked);
 }
 
 // The Tree search per light vector: each vector of N lights is culled as one cone (its mean
 // direction and chord radius), through the clusters' cones, then (tight vectors) the spheres'.
+template <int N>
 void OccluderQuery::VectorTreeBatch(std::span<const Vec3f> lights,
                                     std::span<uint8_t> blocked) const {
     const LightTermsSoA lv = LightsView(lightTerms_.data(), lightStride_);
@@ -128,7 +130,7 @@ void OccluderQuery::VectorTreeBatch(std::span<const Vec3f> lights,
         size_t nc = 0;
         for (size_t h = 0; h < nHits; ++h) {
             uint32_t cluster = clusterIds_[clusterHits_[h]];
-            if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+            if (derivedEpoch_[cluster] != epoch_) DeriveCluster<N>(cluster);
             size_t first = size_t(cluster) * OccluderSet::kClusterSize;
             if (!sphereLevel) {
                 // Rejected and padding lanes are neutralised: they cost a test, never a block.
@@ -207,6 +209,7 @@ void OccluderQuery::VectorTreeBatch(std::span<const Vec3f> lights,
 //  - level 2: that bucket against the cluster's spheres with the batch kernel's loop; the blocked
 //    lights are written back and skipped from then on.
 // A light outside every group cone costs one cull operation per group and no sphere test.
+template <int N>
 void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
                                     std::span<uint8_t> blocked) const {
     using vf = vfloat<N>;
@@ -299,7 +302,7 @@ void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
             // Level 2: the gathered lights against the cluster's spheres (rejected lanes never
             // block), keeping the answers as lane bits: only the blocked lights are written back.
             const uint32_t cluster = clusterIds_[h];
-            if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+            if (derivedEpoch_[cluster] != epoch_) DeriveCluster<N>(cluster);
             const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
             SphereTermsSoA spheres{sb + first, sb + ss + first, sb + 2 * ss + first,
                                    sb + 3 * ss + first, sb + 4 * ss + first};
@@ -349,5 +352,10 @@ void OccluderQuery::BucketTreeBatch(std::span<const Vec3f> lights,
         }
     }
 }
+
+// The kernels at this compilation's width: each instruction set's compilation of this file
+// instantiates its own (isa.h; the public members dispatch in dispatch.cpp).
+template void OccluderQuery::TreeBatch<kNativeWidth>(std::span<const Vec3f>,
+                                                     std::span<uint8_t>) const;
 
 }  // namespace sphocc

@@ -74,10 +74,10 @@ void Reserve(ThreadState& ts, size_t n) {
 }
 
 // Sums the contributions of the unblocked connections (the first ts.count of ts.points and
-// ts.cx, cy, cz) and counts the queries. The sum runs in kNativeWidth lane-wise partial sums
-// (connection i into lane i mod W, in order; a blocked connection adds +0, which leaves a sum
-// that starts at +0 as it is), then the W lane sums added in lane order: the same for any thread
-// count, but not across SIMD widths (docs/rendering.md).
+// ts.cx, cy, cz) and counts the queries. The sum runs in 16 partial sums whatever the SIMD width
+// (connection i into partial sum i mod 16, in order: 16 / W vectors of W lanes; a blocked
+// connection adds +0, which leaves a sum that starts at +0 as it is), then the 16 partial sums
+// added in order: the same for any thread count and every SIMD width (docs/rendering.md).
 Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind kind, ThreadState& ts,
               VisibilityTile* tile = nullptr) {
     constexpr int W = kNativeWidth;
@@ -95,26 +95,31 @@ Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind ki
     }
     ts.visibilityTicks += TicksSince(t0);
     (kind == LightKind::Direct ? ts.directQueries : ts.indirectQueries) += n;
+    constexpr int kSums = 16, K = kSums / W;
+    static_assert(kSums % W == 0);
     const vf zero(0.0f);
-    vf sx = zero, sy = zero, sz = zero;
+    vf sx[K], sy[K], sz[K];
+    for (int k = 0; k < K; ++k) sx[k] = sy[k] = sz[k] = zero;
     uint64_t nBlocked = 0;
-    for (size_t i = 0; i < n; i += W) {
+    for (size_t i = 0, k = 0; i < n; i += W, k = k + 1 == size_t(K) ? 0 : k + 1) {
         // Lanes past n hold zero contributions (Gather pads them); their blocked bytes are stale.
         const uint32_t bits =
             NonZeroBytes<W>(&ts.blocked[i]) & LowLanes<W>(int(std::min<size_t>(W, n - i)));
         nBlocked += uint64_t(std::popcount(bits));
         const vbool<W> b = vbool<W>::FromBits(bits);
-        sx = sx + Select(b, zero, vf::LoadU(&ts.cx[i]));
-        sy = sy + Select(b, zero, vf::LoadU(&ts.cy[i]));
-        sz = sz + Select(b, zero, vf::LoadU(&ts.cz[i]));
+        sx[k] = sx[k] + Select(b, zero, vf::LoadU(&ts.cx[i]));
+        sy[k] = sy[k] + Select(b, zero, vf::LoadU(&ts.cy[i]));
+        sz[k] = sz[k] + Select(b, zero, vf::LoadU(&ts.cz[i]));
     }
     ts.blockedQueries += nBlocked;
-    alignas(64) float lx[W], ly[W], lz[W];
-    sx.Store(lx);
-    sy.Store(ly);
-    sz.Store(lz);
+    alignas(64) float lx[kSums], ly[kSums], lz[kSums];
+    for (int k = 0; k < K; ++k) {
+        sx[k].Store(lx + k * W);
+        sy[k].Store(ly + k * W);
+        sz[k].Store(lz + k * W);
+    }
     Vec3f sum(0.0f);
-    for (int j = 0; j < W; ++j) sum += Vec3f(lx[j], ly[j], lz[j]);
+    for (int j = 0; j < kSums; ++j) sum += Vec3f(lx[j], ly[j], lz[j]);
     return sum;
 }
 

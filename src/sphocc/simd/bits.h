@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Bit deposit (scatter of a value's low bits to the set bits of a mask): BMI2's pdep where the
-// target has it (-march=native on x86-64 since Haswell), else a portable loop with the same result.
+// target has it (x86-64-v3 and up: the AVX2 and AVX-512 kernels), else a portable loop with the
+// same result.
 #pragma once
 
 #include <cstdint>
@@ -10,7 +11,10 @@
 #include <immintrin.h>
 #endif
 
+#include <sphocc/simd/isa.h>
+
 namespace sphocc {
+inline namespace SPHOCC_ISA_NAMESPACE {
 
 // Whether DepositBits is one instruction on this target (BMI2).
 #ifdef __BMI2__
@@ -38,4 +42,5 @@ inline uint64_t DepositBits(uint64_t src, uint64_t mask) {
 #endif
 }
 
+}  // namespace SPHOCC_ISA_NAMESPACE
 }  // namespace sphocc

@@ -5,9 +5,10 @@
 // masks the kernels and the renderer need.
 #pragma once
 
-// Which widths exist follows the target flags (-march=native by default). kNativeWidth is the
-// widest of them, or 1 when SPHOCC_SIMD_SCALAR is defined (CMake option SPHOCC_SIMD_SCALAR), so a
-// scalar build of every kernel can be forced and compared with the wide one.
+// Which widths exist follows the target flags of the including file: the library is compiled for
+// x86-64-v2 (width 1) and its kernels once more for AVX2 (8) and AVX-512 (16), each in its own
+// inline namespace (isa.h). kNativeWidth is the widest of them, or 1 when SPHOCC_SIMD_SCALAR is
+// defined (CMake option SPHOCC_SIMD_SCALAR).
 //
 // Every operation is lane-wise and rounds exactly like its scalar counterpart (Fma is a fused
 // multiply-add at every width, including N = 1 through std::fma), so a kernel written once over
@@ -32,7 +33,10 @@
 #pragma GCC diagnostic pop
 #endif
 
+#include <sphocc/simd/isa.h>
+
 namespace sphocc {
+inline namespace SPHOCC_ISA_NAMESPACE {
 
 #if defined(__AVX512F__)
 #define SPHOCC_SIMD_HAS16 1
@@ -530,4 +534,5 @@ inline void StoreU32(uint32_t* p, vdouble<8> a) {
 }
 #endif
 
+}  // namespace SPHOCC_ISA_NAMESPACE
 }  // namespace sphocc
