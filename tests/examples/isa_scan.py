@@ -1,11 +1,17 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
-"""Counts the AVX instructions (VEX or EVEX encoded: every mnemonic starting with v, and any
-use of a ymm or zmm register) in each object of the static libraries given, and fails when an
-object other than the per-instruction-set kernel objects (NAME.avx2.cpp.o, NAME.avx512.cpp.o:
-cmake/SphoccIsa.cmake) has any: the installed libraries must run on any x86-64-v2 CPU.
-Usage: isa_scan.py OBJDUMP LIB.a ..."""
+"""Checks that what is built runs on any x86-64-v2 CPU (docs/api.md, "Instruction sets").
+
+isa_scan.py OBJDUMP LIB.a ...: counts the AVX instructions (VEX or EVEX encoded: every mnemonic
+starting with v, and any use of a ymm or zmm register) in each object of the static libraries,
+and fails when an object other than the per-instruction-set kernel objects (NAME.avx2.cpp.o,
+NAME.avx512.cpp.o: cmake/SphoccIsa.cmake) has any.
+
+isa_scan.py --linked OBJDUMP PROGRAM: in a linked program, fails when a function without AVX
+instructions calls one with AVX instructions other than the kernels' entry points (the width-8
+and width-16 member templates of OccluderQuery and TileCull, called by the dispatch): such a call
+would be the baseline code running an AVX copy of an inline function."""
 import re
 import subprocess
 import sys
@@ -30,7 +36,41 @@ def scan(objdump, lib):
     return counts
 
 
+ENTRY = re.compile(r"^_ZNK?6sphocc(13OccluderQuery|8TileCull)[0-9]+[A-Za-z]+ILi(8|16)EE")
+
+
+def scan_linked(objdump, program):
+    out = subprocess.run([objdump, "-d", "--no-show-raw-insn", program], check=True,
+                         capture_output=True, text=True).stdout
+    avx, calls, func = {}, {}, None
+    for line in out.splitlines():
+        m = re.match(r"^[0-9a-f]+ <(.+)>:$", line)
+        if m:
+            func = m.group(1)
+            avx.setdefault(func, 0)
+            calls.setdefault(func, set())
+            continue
+        if func is None:
+            continue
+        if AVX.search(line):
+            avx[func] += 1
+        m = re.search(r"\s(call|jmp)\s+[0-9a-f]+ <([^>+]+)(\+0x[0-9a-f]+)?>", line)
+        if m and m.group(2) != func:
+            calls[func].add(m.group(2))
+    bad = sorted((f, g) for f in avx if not avx[f] for g in calls[f]
+                 if avx.get(g) and not ENTRY.match(g))
+    entries = sum(1 for f in avx if not avx[f] for g in calls[f] if avx.get(g) and ENTRY.match(g))
+    print("%s: %d functions with AVX instructions (%d instructions), %d calls into them from "
+          "the dispatch, %d from elsewhere" % (program, sum(1 for n in avx.values() if n),
+                                              sum(avx.values()), entries, len(bad)))
+    for f, g in bad:
+        print("  %s calls %s" % (f, g))
+    return 1 if bad else 0
+
+
 def main():
+    if sys.argv[1] == "--linked":
+        return scan_linked(sys.argv[2], sys.argv[3])
     objdump, libs = sys.argv[1], sys.argv[2:]
     bad, kernels, baseline = [], 0, 0
     for lib in libs:

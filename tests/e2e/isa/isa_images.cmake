@@ -27,11 +27,13 @@ endif()
 
 set(scene ${SOURCE_DIR}/data/scenes/knot_in_box.json)
 set(common --width 48 --height 36 --photons 3000 --threads 2 -q)
-set(cases "exact:--visibility;exact" "spheres:--visibility;spheres;--spheres;64"
-          "spheres-nocull:--visibility;spheres;--spheres;64;--no-tile-culling"
-          "spheres-linear:--visibility;spheres;--spheres;64;--occluder-search;linear")
+# name:arguments, the arguments separated by commas.
+set(cases "exact:--visibility,exact" "spheres:--visibility,spheres,--spheres,64"
+          "spheres-nocull:--visibility,spheres,--spheres,64,--no-tile-culling"
+          "spheres-linear:--visibility,spheres,--spheres,64,--occluder-search,linear")
 foreach(case ${cases})
     string(REPLACE ":" ";" parts "${case}")
+    string(REPLACE "," ";" parts "${parts}")
     list(POP_FRONT parts name)
     foreach(isa avx512 avx2 scalar)
         run_sphocc(${isa} rc render ${scene} -o ${name}-${isa}.exr ${common} ${parts})
