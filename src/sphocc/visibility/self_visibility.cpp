@@ -248,33 +248,64 @@ bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n
     // Blocked by probe i when its quantised distance q < kNearFraction |d| / scale_, compared
     // squared; the texel comes from the unnormalised d (the octahedral map is scale-free).
     const float k2 = kNearFraction * kNearFraction / (scale_ * scale_);
+    const float res = float(res_), resMax = float(res_ - 1);
+    const int cellMax = res_ - 2;
+    // The open lights in chunks: their texel coordinates in one branch-free pass (it
+    // vectorises; Encode's operations, lane by lane), then the votes probe by probe.
+    constexpr size_t kChunk = 64;
+    alignas(64) float dx[kChunk], dy[kChunk], dz[kChunk], limit2[kChunk], ax[kChunk], ay[kChunk],
+        acc[kChunk];
+    alignas(64) int32_t cell[kChunk];
+    alignas(64) uint32_t index[kChunk];
     uint64_t count = 0;
-    for (size_t j = 0; j < lights.size(); ++j) {
-        if (blocked[j] || IsNearLight(lights[j], org, nearLimit2)) continue;
-        ++count;
-        const Vec3f d = lights[j] - org;
-        const float limit2 = LengthSquared(d) * k2;
-        float acc = 0;
-        // Bilinear over the 4 texels around d (clamped at the map's border).
-        const Vec2f e = Encode(d);
-        const float fx = std::clamp(e.x * float(res_) - 0.5f, 0.0f, float(res_ - 1));
-        const float fy = std::clamp(e.y * float(res_) - 0.5f, 0.0f, float(res_ - 1));
-        const int x0 = std::min(int(fx), res_ - 2), y0 = std::min(int(fy), res_ - 2);
-        const float ax = fx - float(x0), ay = fy - float(y0);
-        const uint32_t k0 = uint32_t(y0 * res_ + x0);
-        const uint32_t ks[4] = {k0, k0 + 1, k0 + uint32_t(res_), k0 + uint32_t(res_) + 1};
-        const float ws[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-        for (int i = 0; i < nm; ++i) {
-            float b = 0;
-            for (int q = 0; q < 4; ++q) {
-                const uint16_t t = maps[i][ks[q]];
-                const float tf = float(t);
-                b += t != kFar && tf * tf < limit2 ? ws[q] : 0.0f;
+    for (size_t j = 0; j < lights.size();) {
+        size_t m = 0;
+        for (; j < lights.size() && m < kChunk; ++j) {
+            if (blocked[j] || IsNearLight(lights[j], org, nearLimit2)) continue;
+            index[m] = uint32_t(j);
+            dx[m] = lights[j].x - org.x, dy[m] = lights[j].y - org.y, dz[m] = lights[j].z - org.z;
+            ++m;
+        }
+        count += m;
+        for (size_t i = 0; i < m; ++i) {
+            const Vec3f d(dx[i], dy[i], dz[i]);
+            limit2[i] = LengthSquared(d) * k2;
+            // Encode(d), without branches.
+            const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
+            const float px = d.x / s, py = d.y / s;
+            const float ox = (1.0f - std::abs(py)) * (px < 0 ? -1.0f : 1.0f);
+            const float oy = (1.0f - std::abs(px)) * (py < 0 ? -1.0f : 1.0f);
+            const float ex = (d.z < 0 ? ox : px) * 0.5f + 0.5f;
+            const float ey = (d.z < 0 ? oy : py) * 0.5f + 0.5f;
+            // Bilinear over the 4 texels around d (clamped at the map's border).
+            const float fx = std::clamp(ex * res - 0.5f, 0.0f, resMax);
+            const float fy = std::clamp(ey * res - 0.5f, 0.0f, resMax);
+            const int x0 = std::min(int(fx), cellMax), y0 = std::min(int(fy), cellMax);
+            ax[i] = fx - float(x0);
+            ay[i] = fy - float(y0);
+            cell[i] = y0 * res_ + x0;
+            acc[i] = 0;
+        }
+        for (int p = 0; p < nm; ++p) {
+            const uint16_t* map = maps[p];
+            const float wp = w[p];
+            for (size_t i = 0; i < m; ++i) {
+                const float a = ax[i], b = ay[i], lim = limit2[i];
+                const float ws[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
+                const uint16_t* t = map + cell[i];
+                const uint16_t ts[4] = {t[0], t[1], t[res_], t[res_ + 1]};
+                float vote = 0;
+                for (int q = 0; q < 4; ++q) {
+                    const float tf = float(ts[q]);
+                    vote += ts[q] != kFar && tf * tf < lim ? ws[q] : 0.0f;
+                }
+                acc[i] += vote * wp;
             }
-            acc += b * w[i];
         }
         // Clear votes answer; a split vote (near a self-shadow's edge) is left to a ray.
-        blocked[j] = acc >= hi ? 1 : acc <= lo ? 0 : kAsk;
+        for (size_t i = 0; i < m; ++i) {
+            blocked[index[i]] = acc[i] >= hi ? 1 : acc[i] <= lo ? 0 : kAsk;
+        }
     }
     *looked += count;
     return true;
