@@ -33,7 +33,7 @@ struct RenderArgs {
     float exposure = 0;
     std::string visibility = "exact", selfShadow, search = "auto";
     std::optional<int> spheres;
-    bool soft = false;
+    bool soft = false;  // the removed --soft, refused with a pointer to why
     bool noTileCulling = false;
     std::string integrator = "vpl";
     std::optional<std::string> pixelBounds, tile;  // at most one (CLI11 excludes the other)
@@ -64,6 +64,11 @@ int RunRender(const RenderArgs& a) {
                           ": a tile (--pixel-bounds, --tile) is written as "
                           ".exr only; 'sphocc assemble' writes the whole image as PNG");
     }
+    if (a.soft) {
+        return UsageError(
+            "--soft: soft occlusion was removed: it was slower than exact rays and further from "
+            "them than the binary cone test (docs/visibility.md, \"Soft occlusion\")");
+    }
     RenderJob job;
     VisibilityOptions& vis = job.visibility;
     {
@@ -84,7 +89,6 @@ int RunRender(const RenderArgs& a) {
                 LogWarning("--spheres 0: objects with occluder \"spheres\" cast no sphere shadows");
             }
         }
-        vis.soft = a.soft;
     }
     if (a.integrator != "vpl" && a.integrator != "path") {
         return UsageError("--integrator: expected vpl or path, got '" + a.integrator + "'");
@@ -283,7 +287,8 @@ const CommandRegistrar kRegisterRender(
             "none | exclude | exact | double-radius | map (paper 4.2 and beyond; default map)");
         sub.add_option("--occluder-search", a->search, "linear | tree | auto")
             ->capture_default_str();
-        sub.add_flag("--soft", a->soft, "Soft occlusion at the cone's edge (docs/visibility.md)");
+        // Removed (docs/visibility.md, "Soft occlusion"); hidden, and refused by name.
+        sub.add_flag("--soft", a->soft)->group("");
         sub.add_option("--integrator", a->integrator,
                        "vpl (photon-mapped VPLs, the default) | path (path tracer with exact "
                        "visibility, for references: --spp paths per pixel)")

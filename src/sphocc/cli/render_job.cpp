@@ -128,7 +128,6 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     v["mode"] = o.visibility.mode.empty() ? std::string(ToString(vis.mode)) : o.visibility.mode;
     v["self_shadow"] = ToString(vis.selfShadow);
     v["occluder_search"] = ToString(vis.search);
-    v["soft"] = vis.soft;
     v["tile_culling"] = job.render.tileCulling;
     nlohmann::json per = nlohmann::json::object();
     for (const auto& [name, n] : o.visibility.spheresPerObject) per[name] = n;

@@ -48,7 +48,7 @@ Status CheckRenderMemory(const Scene& scene, int threads);
 Result<RenderOutcome> RunRenderJob(const Scene& scene, const RenderJob& job);
 
 // The stats JSON of docs/cli.md ("sphocc-render-stats", version kRenderStatsVersion).
-inline constexpr int kRenderStatsVersion = 1;
+inline constexpr int kRenderStatsVersion = 2;
 nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& outcome,
                                const RenderJob& job, double timeWallS);
 

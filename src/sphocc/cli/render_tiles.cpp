@@ -109,8 +109,7 @@ std::map<std::string, std::string> RenderIdentity(const Scene& scene, const Rend
     s << "width=" << scene.camera.width << " height=" << scene.camera.height << " spp=" << r.spp
       << " photons=" << r.photons << " light_samples=" << r.lightSamples
       << " max_bounces=" << r.maxBounces << " clamp=" << clamp << " visibility=" << ToString(v.mode)
-      << " self_shadow=" << ToString(v.selfShadow) << " soft=" << (v.soft ? 1 : 0)
-      << " spheres=" << v.spheresOverride;
+      << " self_shadow=" << ToString(v.selfShadow) << " spheres=" << v.spheresOverride;
     return {{kAttrSceneHash, sceneHash},
             {kAttrFrame, std::to_string(frame)},
             {kAttrSeed, std::to_string(r.seed)},

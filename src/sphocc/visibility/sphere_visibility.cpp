@@ -246,7 +246,7 @@ std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
     // The "map" policy's own-object lookups run after the tile paths; "exact" casts rays per
     // point. At every sphere count (measured up to 5000 on the demo: docs/occlusion.md, "Tile
     // culling").
-    if (set_.Empty() || exactObjects_ || opt_.selfShadow == SelfShadowMode::Exact || opt_.soft) {
+    if (set_.Empty() || exactObjects_ || opt_.selfShadow == SelfShadowMode::Exact) {
         return nullptr;
     }
     return std::make_unique<SphereTile>();
@@ -343,7 +343,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     // buffers own their cache lines (AlignedVector), as the tile context's.
     thread_local OccluderQuery query;
     thread_local AlignedVector<Vec3f> points, dirs;
-    thread_local AlignedVector<float> tfar, trans;
+    thread_local AlignedVector<float> tfar;
     thread_local AlignedVector<uint32_t> index, rayIndex;
     thread_local AlignedVector<uint8_t> result;
 
@@ -378,13 +378,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     // Sphere test (section 2), with the section 4.2 self-shadowing policy.
     if (!set_.Empty()) {
         query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, false));
-        if (opt_.soft) {
-            trans.assign(pts.size(), 1.0f);
-            query.Transmittance(pts, trans);
-            for (size_t j = 0; j < pts.size(); ++j) res[j] = trans[j] < 0.5f;
-        } else {
-            query.Occluded(pts, res);
-        }
+        query.Occluded(pts, res);
         *sphereTests += pts.size();
     }
 

@@ -53,9 +53,6 @@ struct VisibilityOptions {
     // The default is the mode measured best against exact renders (docs/visibility.md).
     SelfShadowMode selfShadow = SelfShadowMode::Map;
     OccluderSearch search = OccluderSearch::Auto;
-    // Soft occlusion (OccluderQuery::Transmittance thresholded at 0.5 per query; see
-    // docs/visibility.md). Off: the paper's binary cone test.
-    bool soft = false;
     // Where generated sphere sets are cached. Empty: <scene dir>/.sphocc-cache/ when that can be
     // written, else $XDG_CACHE_HOME/sphocc or ~/.cache/sphocc; built-in scenes (no scene file)
     // use the user cache directly. When no cache directory is writable, sets are regenerated

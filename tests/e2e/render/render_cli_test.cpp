@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // End-to-end tests of `sphocc render`, `sphocc compare` and `sphocc demo` at tiny sizes.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -142,6 +143,20 @@ TEST_F(RenderCli, PathIntegratorRendersAReference) {
     r = Sphocc("render " + scene + " -o " + P("x.exr") + " --integrator bidir");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "x.exr"));
+}
+
+// --soft was removed (docs/visibility.md, "Soft occlusion"): refused by name, with the reason, a
+// usage exit code and no image; --help no longer lists it.
+TEST_F(RenderCli, RemovedSoftFlagIsRefusedByName) {
+    const std::string scene = ScenePath("cornell_box.json");
+    CliResult r = Sphocc("render " + scene + " -o " + P("s.exr") + " --visibility spheres --soft");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--soft: soft occlusion was removed"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "s.exr"));
+    r = Sphocc("render --help");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out.find("--soft"), std::string::npos) << r.out;
 }
 
 TEST_F(RenderCli, FlagsOverrideTheScene) {
