@@ -195,6 +195,7 @@ int RunRender(const RenderArgs& a) {
     // made again for moved objects), then its image and stats, staged: every output is renamed
     // into place only once all are written (none is, if any fails or the render is interrupted).
     StagedOutputs staged;
+    std::vector<std::string> wrote;  // the "wrote" lines, printed once every output is in place
     for (int f : frames) {
         Timer frameWall;
         Scene at;
@@ -235,13 +236,17 @@ int RunRender(const RenderArgs& a) {
             if (Status st = staged.Add(stats, j.dump(2) + "\n"); !st) return Fail(st.error());
         }
         const RenderStats& s = outcome->stats;
-        LogInfo(
-            "sphocc: wrote %s (%dx%d, %zu VPLs, %.2f s, %.3g visibility queries, %s "
-            "visibility)",
-            out.c_str(), s.width, s.height, s.vpls, s.timeTotalS, double(s.visibilityQueries),
-            s.visibilityMode.c_str());
+        char line[512];
+        std::snprintf(line, sizeof line,
+                      "sphocc: wrote %s (%dx%d, %zu VPLs, %.2f s, %.3g visibility queries, %s "
+                      "visibility)",
+                      out.c_str(), s.width, s.height, s.vpls, s.timeTotalS,
+                      double(s.visibilityQueries), s.visibilityMode.c_str());
+        wrote.push_back(line);
     }
     if (Status st = staged.Commit(); !st) return Fail(st.error());
+    // Only now are the files in place (every output is renamed at the end, all or nothing).
+    for (const std::string& line : wrote) LogInfo("%s", line.c_str());
     return kExitOk;
 }
 
