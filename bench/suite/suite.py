@@ -460,6 +460,81 @@ def scene_rows(scenes, results, prep):
     return out
 
 
+# Equal time ------------------------------------------------------------------------------------
+
+# The sphere renders of the equal-time comparison: (photons, light samples) multipliers.
+EQUAL_TIME_STEPS = [(1, 1), (2, 2), (4, 2), (8, 4)]
+
+
+def cost_s(st):
+    """What a render costs beyond loading its files: the Embree scene, the visibility back-end
+    (sphere sets, self-visibility maps) and the render itself."""
+    return st["time_total_s"] + (st.get("time_prepare_s") or 0) + (st.get("time_spheres_s") or 0)
+
+
+def equal_time_scene(runner, name, s, ref_spp, threads, log):
+    """The equal-time figures of one scene: the path-traced reference, an exact render at the
+    suite's settings, and the sphere renders of EQUAL_TIME_STEPS, each against the reference."""
+    ref = "%s.reference.spp%d.exr" % (name, ref_spp)
+    if not os.path.exists(os.path.join(runner.work, ref)):
+        t0 = time.perf_counter()
+        runner.run(["-q", "render", name + ".json", "-o", ref, "--integrator", "path", "--spp",
+                    ref_spp, "--threads", threads])
+        log("%s reference (%d spp) in %.0f s" % (name, ref_spp, time.perf_counter() - t0))
+
+    def one(mode, a, b, rep):
+        base = "%s.equal.%s.p%d.l%d.r%d" % (name, mode, a, b, rep)
+        argv = ["-q", "render", name + ".json", "-o", base + ".exr", "--visibility", mode,
+                "--threads", threads, "--photons", s["photons"] * a, "--light-samples",
+                s["light_samples"] * b, "--stats", base + ".stats.json"]
+        runner.run(argv)
+        st = read_json(os.path.join(runner.work, base + ".stats.json"))
+        return cost_s(st), base + ".exr"
+
+    runs = [("exact", 1, 1)] + [("spheres", a, b) for a, b in EQUAL_TIME_STEPS]
+    times = {r: [] for r in runs}
+    images = {}
+    for rep in range(s["repeat"]):
+        for r in (runs if rep % 2 == 0 else runs[::-1]):
+            t, img = one(r[0], r[1], r[2], rep)
+            times[r].append(t)
+            images.setdefault(r, img)
+    out = {}
+    for r in runs:
+        out[r] = {"time": median(times[r]),
+                  "relmse": compare(runner, images[r], ref)["relmse"]}
+    return out
+
+
+EQUAL_TIME_HEADER = (["scene", "exact: s / relMSE"] +
+                     ["spheres %dx photons, %dx light samples: s / relMSE" % ab
+                      for ab in EQUAL_TIME_STEPS] + ["at equal time", "closer than exact?"])
+
+
+def equal_time_rows(eq):
+    rows, wins = [], 0
+    for name, r in eq:
+        e = r[("exact", 1, 1)]
+        cells = [name, "%s / %.5f" % (f3(e["time"]), e["relmse"])]
+        best = None
+        for a, b in EQUAL_TIME_STEPS:
+            sp = r[("spheres", a, b)]
+            cells.append("%s / %.5f" % (f3(sp["time"]), sp["relmse"]))
+            if sp["time"] <= e["time"]:
+                best = (a, b)
+        if best is None:
+            cells += ["none (1x takes longer)", "no"]
+            rows.append(cells)
+            continue
+        sp = r[("spheres",) + best]
+        closer = sp["relmse"] < e["relmse"]
+        wins += closer
+        cells += ["%dx / %dx: relMSE %.5f vs %.5f" % (best[0], best[1], sp["relmse"],
+                                                       e["relmse"]), "yes" if closer else "no"]
+        rows.append(cells)
+    return rows, wins
+
+
 # Main ------------------------------------------------------------------------------------------
 
 def settings(args):
@@ -517,6 +592,13 @@ def main(argv=None):
                     help="exit 1 when a sphere render's relMSE against exact exceeds this")
     ap.add_argument("--min-ssim", type=float, dest="min_ssim",
                     help="exit 1 when a sphere render's SSIM against exact is below this")
+    ap.add_argument("--equal-time", action="store_true", dest="equal_time",
+                    help="also compare at equal time against a path-traced reference (see "
+                    "--reference-spp): per scene, sphere renders with 1, 2, 4 and 8 times the "
+                    "photons (1, 2, 2, 4 times the light samples); the most expensive one that "
+                    "takes no longer than the exact render is compared with it")
+    ap.add_argument("--reference-spp", type=int, default=1024, dest="reference_spp",
+                    help="paths per pixel of the equal-time references (default 1024)")
     ap.add_argument("--verbose", action="store_true", help="print each command")
     args = ap.parse_args(argv)
     s = settings(args)
@@ -586,6 +668,14 @@ def run_suite(args, argv, s, exe, work, t_start):
         results.append((name, res, errors))
         notes += n
         log("%s done in %.0f s" % (name, time.perf_counter() - t0))
+    eq = []
+    if args.equal_time:
+        eq_threads = max(s["threads"])
+        for name, _, _ in scenes:
+            t0 = time.perf_counter()
+            eq.append((name, equal_time_scene(runner, name, s, args.reference_spp, eq_threads,
+                                              log)))
+            log("%s equal time done in %.0f s" % (name, time.perf_counter() - t0))
     total = time.perf_counter() - t_start
     load_end = load_average()
 
@@ -644,6 +734,22 @@ def run_suite(args, argv, s, exe, work, t_start):
             "(meshes copied beside them), then in DIR, e.g. `sphocc render %s.json -o s.exr "
             "--visibility spheres --threads 1 --stats s.json` and the same with `--visibility "
             "exact`." % scenes[0][0], ""]
+    if eq:
+        eq_rows, wins = equal_time_rows(eq)
+        body += ["## Equal time against a path-traced reference", "",
+                 "Each scene rendered by the path tracer (`--integrator path --spp %d`, exact "
+                 "visibility) as the reference. The exact render uses the suite's settings (%d "
+                 "photons, %d light samples); the sphere renders (default policy) use 1, 2, 4 and "
+                 "8 times the photons and 1, 2, 2 and 4 times the light samples. Time: the "
+                 "render plus its preparation (Embree scene, sphere sets, self-visibility maps; "
+                 "not the loading of files), %d thread(s), median of %d run(s); relMSE: `sphocc "
+                 "compare` against the reference. At equal time: the most expensive sphere "
+                 "render that takes no longer than the exact one." % (
+                     args.reference_spp, s["photons"], s["light_samples"], max(s["threads"]),
+                     s["repeat"]), "",
+                 "**At equal time the sphere render is closer to the reference than the exact "
+                 "render on %d of %d scenes.**" % (wins, len(eq)), "",
+                 md_table(EQUAL_TIME_HEADER, eq_rows)]
     failed = []
     if args.max_relmse is not None or args.min_ssim is not None:
         for name, _, errors in results:

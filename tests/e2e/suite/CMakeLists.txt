@@ -12,7 +12,9 @@
 # e2e_suite_headline_can_fail runs it with `--policies none` and expects that failure.
 #
 # e2e_suite_quick runs `suite.py --quick` (two scenes, tiny images, one thread; a few seconds of
-# CPU): every scene writer, render, comparison and the table.
+# CPU): every scene writer, render, comparison and the table. e2e_suite_equal_time adds the
+# equal-time pass (a 16-paths-per-pixel reference: it checks that the pass runs and writes its
+# section, not its verdict).
 if(NOT Python3_Interpreter_FOUND)
     return()  # only with SPHOCC_ALLOW_TEST_SKIPS (tests/CMakeLists.txt)
 endif()
@@ -31,5 +33,12 @@ set_tests_properties(e2e_suite_headline_can_fail PROPERTIES
 add_test(NAME e2e_suite_quick
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
                  --sphocc $<TARGET_FILE:sphocc> --quick)
-set_tests_properties(e2e_suite_headline e2e_suite_headline_can_fail e2e_suite_quick PROPERTIES
+add_test(NAME e2e_suite_equal_time
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
+                 --sphocc $<TARGET_FILE:sphocc> --quick --scenes floor-knot --equal-time
+                 --reference-spp 16)
+set_tests_properties(e2e_suite_equal_time PROPERTIES
+                     PASS_REGULAR_EXPRESSION "closer to the reference than the exact render on [01] of 1 scenes")
+set_tests_properties(e2e_suite_headline e2e_suite_headline_can_fail e2e_suite_quick
+                     e2e_suite_equal_time PROPERTIES
                      TIMEOUT 300 LABELS "e2e;suite;smoke")
