@@ -3,10 +3,12 @@
 // The self-visibility map (the "map" self-shadow policy): its octahedral directions, agreement
 // with exact rays against the mesh on a self-shadowing shape, no false shadows on a convex one,
 // independence of the thread count, and the policy on constructed cases.
+#include <fstream>
 #include <gtest/gtest.h>
 #include <optional>
 #include <random>
 
+#include <sphocc/core/log.h>
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
@@ -301,6 +303,96 @@ TEST(SelfVisibilityMap, RenderIsDeterministicWithAndWithoutTileCulling) {
     const VisibilityCounters c = (*vis)->Counters();
     EXPECT_GT(c.mapLookups, 0u);
     EXPECT_LT(c.exactRays, c.mapLookups / 4) << "rays only for split votes";
+}
+
+// The cache entry: a deserialised map is the serialised one bit for bit (so it answers the same),
+// and every kind of damage or mismatch is refused, naming the entry.
+TEST(SelfVisibilityMap, CacheEntryRoundTripsAndRefusesDamage) {
+    const auto k = MapOf(TorusKnot(), 1e-4f);
+    ASSERT_TRUE(k);
+    const std::string key = SelfVisibilityMap::CacheKey(k->mesh, 1e-4f, {});
+    ASSERT_EQ(key.size(), 32u);
+    const std::string bytes = k->map.Serialize(key);
+    auto back = SelfVisibilityMap::Deserialize(bytes, key, k->mesh, 1e-4f, "entry");
+    ASSERT_TRUE(back.ok()) << back.error().Message();
+    EXPECT_EQ(back->Serialize(key), bytes);
+    const Agreement x = Compare(k->mesh, k->map, k->own, 1e-4f, 0.0f, 31);
+    const Agreement y = Compare(k->mesh, *back, k->own, 1e-4f, 0.0f, 31);
+    EXPECT_EQ(x.agree, y.agree);
+    EXPECT_EQ(x.asked, y.asked);
+    EXPECT_EQ(x.falseBlocks, y.falseBlocks);
+
+    auto refused = [&](const std::string& b, const std::string& k2, const TriangleMesh& mesh,
+                       float offset) {
+        auto r = SelfVisibilityMap::Deserialize(b, k2, mesh, offset, "entry");
+        if (r.ok()) return std::string();
+        EXPECT_NE(r.error().Message().find("entry: self-visibility map cache entry"),
+                  std::string::npos)
+            << r.error().Message();
+        return r.error().Message();
+    };
+    EXPECT_NE(refused(bytes.substr(0, bytes.size() - 1), key, k->mesh, 1e-4f), "");
+    EXPECT_NE(refused(bytes + "x", key, k->mesh, 1e-4f), "");
+    EXPECT_NE(refused(bytes.substr(0, 20), key, k->mesh, 1e-4f), "");
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] ^= 0x10;  // a distance: only the checksum sees it
+    EXPECT_NE(refused(flipped, key, k->mesh, 1e-4f).find("checksum"), std::string::npos);
+    std::string magic = bytes;
+    magic[0] = 'X';
+    EXPECT_NE(refused(magic, key, k->mesh, 1e-4f), "");
+    std::string otherKey = key;
+    otherKey[0] = otherKey[0] == '0' ? '1' : '0';
+    EXPECT_NE(refused(bytes, otherKey, k->mesh, 1e-4f).find("another key"), std::string::npos);
+    EXPECT_NE(refused(bytes, key, UvSphere(8, 16), 1e-4f), "");  // another mesh
+    EXPECT_NE(refused(bytes, key, k->mesh, 2e-4f).find("scale"), std::string::npos);
+    // The key follows every input of the build.
+    SelfVisibilityOptions finer;
+    finer.resolution = 24;
+    SelfVisibilityOptions fewer;
+    fewer.maxProbes = 100;
+    SelfVisibilityOptions threads;
+    threads.threads = 1;
+    EXPECT_NE(SelfVisibilityMap::CacheKey(k->mesh, 1e-4f, finer), key);
+    EXPECT_NE(SelfVisibilityMap::CacheKey(k->mesh, 1e-4f, fewer), key);
+    EXPECT_NE(SelfVisibilityMap::CacheKey(k->mesh, 2e-4f, {}), key);
+    EXPECT_NE(SelfVisibilityMap::CacheKey(UvSphere(8, 16), 1e-4f, {}), key);
+    EXPECT_EQ(SelfVisibilityMap::CacheKey(k->mesh, 1e-4f, threads), key);  // not an input
+}
+
+// Through a cache folder: built and written, then read (the same map bit for bit); a damaged
+// entry is rebuilt with a warning and overwritten; no folder: built every time.
+TEST(SelfVisibilityMap, CachedBuildHitsAndRebuildsDamagedEntries) {
+    const auto k = MapOf(TorusKnot(), 1e-4f);
+    ASSERT_TRUE(k);
+    TempDir dir("map-cache");
+    const std::string key = SelfVisibilityMap::CacheKey(k->mesh, 1e-4f, {});
+    const fs::path entry = dir.Path() / ("spheres-map-" + key + ".bin");
+    bool hit = true;
+    auto first = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, dir.Path(), &hit);
+    ASSERT_TRUE(first.ok());
+    EXPECT_FALSE(hit);
+    ASSERT_TRUE(fs::exists(entry));
+    EXPECT_EQ(first->Serialize(key), k->map.Serialize(key));
+    auto second = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, dir.Path(), &hit);
+    ASSERT_TRUE(second.ok());
+    EXPECT_TRUE(hit);
+    EXPECT_EQ(second->Serialize(key), k->map.Serialize(key));
+    {
+        std::ofstream f(entry, std::ios::binary | std::ios::trunc);
+        f << "not a map";
+    }
+    const int warnings = WarningCount();
+    auto third = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, dir.Path(), &hit);
+    ASSERT_TRUE(third.ok());
+    EXPECT_FALSE(hit);
+    EXPECT_EQ(WarningCount(), warnings + 1);
+    EXPECT_EQ(third->Serialize(key), k->map.Serialize(key));
+    auto fourth = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, dir.Path(), &hit);
+    ASSERT_TRUE(fourth.ok());
+    EXPECT_TRUE(hit);  // the damaged entry was overwritten
+    auto none = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, fs::path(), &hit);
+    ASSERT_TRUE(none.ok());
+    EXPECT_FALSE(hit);
 }
 
 }  // namespace

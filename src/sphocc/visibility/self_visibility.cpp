@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <tbb/blocked_range.h>
@@ -11,8 +12,12 @@
 #include <tbb/task_arena.h>
 #include <unordered_map>
 
+#include <sphocc/core/file.h>
+#include <sphocc/core/hash.h>
+#include <sphocc/core/log.h>
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/visibility/self_visibility.h>
+#include <sphocc/visibility/sphere_cache.h>
 
 namespace sphocc {
 
@@ -309,6 +314,178 @@ bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n
     }
     *looked += count;
     return true;
+}
+
+// The cache entry (CachedSelfVisibilityMap). Layout, native byte order:
+//   8 bytes   magic "SPHOCCSV"
+//   u32       kSelfVisibilityCacheVersion
+//   32 bytes  the key (hex digits)
+//   i32 res, f32 scale, u64 probes P, u64 triangles T
+//   P x 3 f32 probe normals, P x res^2 u16 distances, T x 3 u32 corner probes
+//   u64       checksum: ContentHasher::Low64 of every byte before it
+namespace {
+
+constexpr char kMapMagic[8] = {'S', 'P', 'H', 'O', 'C', 'C', 'S', 'V'};
+constexpr size_t kMapHeaderBytes = 8 + 4 + 32 + 4 + 4 + 8 + 8;
+
+// Build's quantisation step for a mesh and offset (Deserialize checks an entry's against it).
+float MapScale(const TriangleMesh& mesh, float offset, uint16_t far) {
+    const Bounds3f b = mesh.Bounds();
+    const float diag = Length(b.upper - b.lower) + 4.0f * offset;
+    return std::max(diag, 1e-30f) / float(far - 1);
+}
+
+template <typename T>
+void Put(std::string& out, const T& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+}  // namespace
+
+std::string SelfVisibilityMap::CacheKey(const TriangleMesh& mesh, float offset,
+                                        const SelfVisibilityOptions& opt) {
+    ContentHasher h;
+    h.String("sphocc-self-visibility-cache");
+    h.Value(kSelfVisibilityCacheVersion);
+    h.Value(uint64_t(mesh.positions.size()));
+    if (!mesh.positions.empty()) h.Bytes(mesh.positions.data(), mesh.positions.size() * 12);
+    h.Value(uint64_t(mesh.triangles.size()));
+    if (!mesh.triangles.empty()) h.Bytes(mesh.triangles.data(), mesh.triangles.size() * 12);
+    h.Value(offset);
+    h.Value(opt.resolution);
+    h.Value(uint64_t(opt.maxProbes));
+    h.Value(kBelowCos);
+    h.Value(kFar);
+    return h.Hex();
+}
+
+std::string SelfVisibilityMap::Serialize(const std::string& key) const {
+    std::string out;
+    const uint64_t nProbes = probeNormal_.size(), nTriangles = cornerProbes_.size();
+    out.reserve(kMapHeaderBytes + nProbes * 12 + dist_.size() * 2 + nTriangles * 12 + 8);
+    out.append(kMapMagic, 8);
+    Put(out, uint32_t(kSelfVisibilityCacheVersion));
+    out.append(key.data(), std::min<size_t>(key.size(), 32));
+    out.append(32 - std::min<size_t>(key.size(), 32), '\0');
+    Put(out, int32_t(res_));
+    Put(out, scale_);
+    Put(out, nProbes);
+    Put(out, nTriangles);
+    out.append(reinterpret_cast<const char*>(probeNormal_.data()), nProbes * 12);
+    out.append(reinterpret_cast<const char*>(dist_.data()), dist_.size() * 2);
+    out.append(reinterpret_cast<const char*>(cornerProbes_.data()), nTriangles * 12);
+    ContentHasher h;
+    h.Bytes(out.data(), out.size());
+    Put(out, h.Low64());
+    return out;
+}
+
+Result<SelfVisibilityMap> SelfVisibilityMap::Deserialize(std::string_view bytes,
+                                                         const std::string& key,
+                                                         const TriangleMesh& mesh, float offset,
+                                                         const std::string& where) {
+    auto bad = [&](const std::string& what) {
+        return MakeError(where, "self-visibility map cache entry: " + what);
+    };
+    if (bytes.size() < kMapHeaderBytes + 8) return bad("truncated");
+    size_t at = 0;
+    auto get = [&](auto& v) {
+        std::memcpy(&v, bytes.data() + at, sizeof(v));
+        at += sizeof(v);
+    };
+    if (std::memcmp(bytes.data(), kMapMagic, 8) != 0) return bad("not a map entry");
+    at = 8;
+    uint32_t version = 0;
+    get(version);
+    if (version != uint32_t(kSelfVisibilityCacheVersion)) {
+        return bad("version " + std::to_string(version) + ", expected " +
+                   std::to_string(kSelfVisibilityCacheVersion));
+    }
+    if (key.size() != 32 || bytes.substr(at, 32) != key) return bad("another key");
+    at += 32;
+    int32_t res = 0;
+    float scale = 0;
+    uint64_t nProbes = 0, nTriangles = 0;
+    get(res), get(scale), get(nProbes), get(nTriangles);
+    if (res < 2 || res > 64) return bad("resolution " + std::to_string(res));
+    if (nTriangles != mesh.triangles.size()) return bad("triangle count does not fit the mesh");
+    if (nProbes > mesh.positions.size() || (nProbes == 0 && nTriangles > 0)) {
+        return bad("probe count does not fit the mesh");
+    }
+    const uint64_t texels = uint64_t(res) * uint64_t(res);
+    const uint64_t want =
+        kMapHeaderBytes + nProbes * 12 + nProbes * texels * 2 + nTriangles * 12 + 8;
+    if (bytes.size() != want)
+        return bad("size " + std::to_string(bytes.size()) + " bytes, expected " +
+                   std::to_string(want));
+    uint64_t checksum = 0;
+    std::memcpy(&checksum, bytes.data() + want - 8, 8);
+    ContentHasher h;
+    h.Bytes(bytes.data(), want - 8);
+    if (h.Low64() != checksum) return bad("checksum mismatch");
+    if (!(scale == MapScale(mesh, offset, kFar))) return bad("scale does not fit the mesh");
+    SelfVisibilityMap m;
+    m.res_ = res;
+    m.scale_ = scale;
+    m.probeNormal_.resize(nProbes);
+    std::memcpy(m.probeNormal_.data(), bytes.data() + at, nProbes * 12);
+    at += nProbes * 12;
+    for (const Vec3f& n : m.probeNormal_) {
+        const float l2 = LengthSquared(n);
+        if (!IsFinite(n) || !(l2 == 0 || std::abs(l2 - 1.0f) < 1e-3f)) {
+            return bad("a probe normal is not a unit vector");
+        }
+    }
+    m.dist_.resize(nProbes * texels);
+    std::memcpy(m.dist_.data(), bytes.data() + at, nProbes * texels * 2);
+    at += nProbes * texels * 2;
+    m.cornerProbes_.resize(nTriangles);
+    std::memcpy(m.cornerProbes_.data(), bytes.data() + at, nTriangles * 12);
+    for (const auto& c : m.cornerProbes_) {
+        if (c[0] >= nProbes || c[1] >= nProbes || c[2] >= nProbes) {
+            return bad("a probe index is out of range");
+        }
+    }
+    return m;
+}
+
+Result<SelfVisibilityMap> CachedSelfVisibilityMap(const TriangleMesh& mesh, const ExactScene& own,
+                                                  float offset, const SelfVisibilityOptions& opt,
+                                                  const std::filesystem::path& dir, bool* hit) {
+    namespace fs = std::filesystem;
+    if (hit) *hit = false;
+    if (dir.empty()) return SelfVisibilityMap::Build(mesh, own, offset, opt);
+    const std::string key = SelfVisibilityMap::CacheKey(mesh, offset, opt);
+    const fs::path file = dir / ("spheres-map-" + key + ".bin");
+    std::error_code ec;
+    if (fs::is_regular_file(file, ec)) {
+        Result<std::string> bytes = ReadFile(file);
+        if (bytes) {
+            Result<SelfVisibilityMap> m =
+                SelfVisibilityMap::Deserialize(*bytes, key, mesh, offset, file.string());
+            if (m) {
+                fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // used
+                if (hit) *hit = true;
+                return m;
+            }
+            LogWarning("%s; rebuilding it", m.error().Message().c_str());
+        } else {
+            LogWarning("%s; rebuilding the self-visibility map", bytes.error().Message().c_str());
+        }
+    }
+    SPHOCC_TRY(SelfVisibilityMap map, SelfVisibilityMap::Build(mesh, own, offset, opt));
+    const std::string bytes = map.Serialize(key);
+    if (bytes.size() > SphereCacheMaxBytes()) {
+        LogVerbose("not caching the self-visibility map: %zu bytes, more than the cache's bound",
+                   bytes.size());
+        return map;
+    }
+    if (Status st = WriteFileAtomic(file, bytes); !st) {
+        LogWarning("%s (the self-visibility map is not cached)", st.error().Message().c_str());
+        return map;
+    }
+    TrimSphereCache(dir, SphereCacheMaxBytes(), file);
+    return map;
 }
 
 }  // namespace sphocc

@@ -9,7 +9,10 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <sphocc/core/error.h>
@@ -50,6 +53,21 @@ class SelfVisibilityMap {
     // Occluded's mark for a light it leaves to the caller (an exact ray).
     static constexpr uint8_t kAsk = 2;
 
+    // The map as the cache stores it (binary, native byte order: magic, version, key, the
+    // arrays bit for bit and a checksum; layout in self_visibility.cpp) and back. Deserialize
+    // fails on a truncated or extended entry, another magic or version, a key other than `key`,
+    // sizes that do not fit `mesh`, non-finite or non-unit normals, probe indices out of range,
+    // a scale other than Build's for `mesh` and `offset`, or a checksum mismatch; the error
+    // names `where`. A deserialised map answers bit for bit as the one serialised.
+    std::string Serialize(const std::string& key) const;
+    static Result<SelfVisibilityMap> Deserialize(std::string_view bytes, const std::string& key,
+                                                 const TriangleMesh& mesh, float offset,
+                                                 const std::string& where);
+    // 128-bit key (32 hex digits) of Build(mesh, own, offset, opt): the mesh bit for bit, offset,
+    // resolution and maxProbes, the build's constants and kSelfVisibilityCacheVersion.
+    static std::string CacheKey(const TriangleMesh& mesh, float offset,
+                                const SelfVisibilityOptions& opt);
+
     size_t NumProbes() const { return probeNormal_.size(); }
     int Resolution() const { return res_; }
 
@@ -65,5 +83,20 @@ class SelfVisibilityMap {
     std::vector<std::array<uint32_t, 3>> cornerProbes_;  // per triangle, its corners' probes
     static constexpr uint16_t kFar = 0xffff;
 };
+
+// Bumped whenever the map's cache layout or Build's output for the same inputs changes, so old
+// entries miss instead of being trusted.
+inline constexpr int kSelfVisibilityCacheVersion = 1;
+
+// Build through the cache folder `dir` (docs/visibility.md, "Cache"): the entry
+// <dir>/spheres-map-<CacheKey>.bin when it is valid (*hit = true; the entry is touched), else
+// Build and write the entry atomically (*hit = false), keeping the folder within
+// SphereCacheMaxBytes() like the sphere sets. A corrupt or stale entry logs a warning and is
+// rebuilt and overwritten; a failed write logs a warning and still returns the map. An empty
+// `dir` disables the cache. Errors: Build's.
+Result<SelfVisibilityMap> CachedSelfVisibilityMap(const TriangleMesh& mesh, const ExactScene& own,
+                                                  float offset, const SelfVisibilityOptions& opt,
+                                                  const std::filesystem::path& dir,
+                                                  bool* hit = nullptr);
 
 }  // namespace sphocc

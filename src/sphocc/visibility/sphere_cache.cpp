@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include <sphocc/core/file.h>
+#include <sphocc/core/hash.h>
 #include <sphocc/core/log.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/spheres/gssa.h>
@@ -25,40 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Two independent 64-bit streams (FNV-1a and a multiply-rotate one), finalised by the splitmix64
-// mixer: 128 bits, so an accidental collision between cache entries is out of the question.
-class Hasher {
-  public:
-    void Bytes(const void* data, size_t n) {
-        const auto* p = static_cast<const unsigned char*>(data);
-        for (size_t i = 0; i < n; ++i) {
-            a_ = (a_ ^ p[i]) * 0x100000001b3ull;
-            b_ = std::rotl(b_ ^ p[i], 23) * 0x9e3779b97f4a7c15ull;
-        }
-    }
-    template <typename T>
-    void Value(const T& v) {
-        Bytes(&v, sizeof(T));
-    }
-    void String(const std::string& s) {
-        Value(uint64_t(s.size()));
-        Bytes(s.data(), s.size());
-    }
-    std::string Hex() const {
-        char buf[33];
-        std::snprintf(buf, sizeof buf, "%016llx%016llx", (unsigned long long)Mix(a_),
-                      (unsigned long long)Mix(b_ + a_));
-        return buf;
-    }
-
-  private:
-    static uint64_t Mix(uint64_t z) {
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    uint64_t a_ = 0xcbf29ce484222325ull, b_ = 0x243f6a8885a308d3ull;
-};
+using Hasher = ContentHasher;  // core/hash.h
 
 std::string TreeChecksum(const MergeTree& tree) {
     Hasher h;

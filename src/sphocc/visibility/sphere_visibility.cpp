@@ -9,6 +9,7 @@
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/occlusion/tile_cull.h>
 #include <sphocc/render/exact_visibility.h>
+#include <sphocc/visibility/sphere_cache.h>
 #include <sphocc/visibility/sphere_visibility.h>
 
 namespace sphocc {
@@ -152,6 +153,12 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     const bool mapPolicy = opt.selfShadow == SelfShadowMode::Map;
     const std::vector<SelfVisibilityOptions> maps =
         mapPolicy ? MapBudget(*rs, scene, v->hasSpheres_) : std::vector<SelfVisibilityOptions>();
+    // The maps go through the sphere sets' cache folder (docs/visibility.md, "Cache").
+    std::filesystem::path mapCache;
+    if (mapPolicy && std::any_of(maps.begin(), maps.end(),
+                                 [](const SelfVisibilityOptions& m) { return m.maxProbes > 0; })) {
+        mapCache = ResolveSphereCacheDir(opt.cacheDir, scene.file);
+    }
     if (opt.selfShadow == SelfShadowMode::Exact || mapPolicy) {
         for (size_t i = 0; i < scene.objects.size(); ++i) {
             if (!v->hasSpheres_[i]) continue;
@@ -159,8 +166,11 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
             SPHOCC_TRY(ExactScene own, ExactScene::Build(std::span(&mesh, 1)));
             v->ownScenes_[i] = std::make_unique<ExactScene>(std::move(own));
             if (mapPolicy && maps[i].maxProbes > 0) {
-                SPHOCC_TRY(SelfVisibilityMap map, SelfVisibilityMap::Build(*mesh, *v->ownScenes_[i],
-                                                                           rs->Offset(), maps[i]));
+                bool hit = false;
+                SPHOCC_TRY(SelfVisibilityMap map,
+                           CachedSelfVisibilityMap(*mesh, *v->ownScenes_[i], rs->Offset(), maps[i],
+                                                   mapCache, &hit));
+                (hit ? v->mapCacheHits_ : v->mapCacheMisses_)++;
                 v->ownMaps_[i] = std::make_unique<SelfVisibilityMap>(std::move(map));
             }
         }

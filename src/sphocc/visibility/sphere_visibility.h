@@ -50,6 +50,9 @@ class SphereVisibility final : public Visibility {
 
     VisibilityCounters Counters() const;
     const OccluderSet& Set() const { return set_; }
+    // Self-visibility maps read from the cache folder / built (and written there) by Create.
+    size_t MapCacheHits() const { return mapCacheHits_; }
+    size_t MapCacheMisses() const { return mapCacheMisses_; }
 
   private:
     SphereVisibility() = default;
@@ -67,6 +70,7 @@ class SphereVisibility final : public Visibility {
     // its self-visibility map (Map only; else null).
     std::vector<std::unique_ptr<ExactScene>> ownScenes_;
     std::vector<std::unique_ptr<SelfVisibilityMap>> ownMaps_;
+    size_t mapCacheHits_ = 0, mapCacheMisses_ = 0;
     // The own object's answer for the lights still 0 in `blocked`: the map when it answers for
     // x, else exact rays against the own triangles. Returns the rays cast; counts map lookups.
     uint64_t OwnObject(const ShadingPoint& x, const Vec3f& org, std::span<const Vec3f> lights,
