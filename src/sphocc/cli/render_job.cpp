@@ -69,7 +69,7 @@ Result<RenderOutcome> RunRenderJob(const Scene& scene, const RenderJob& job) {
     out.timePrepareS = prepare.Seconds();
     Timer spheres;
     SPHOCC_TRY(std::unique_ptr<Visibility> visibility,
-               MakeVisibility(rs, scene, vis, &out.visibility));
+               MakeVisibility(rs, scene, vis, &out.visibility, job.sphereSets.get()));
     out.timeSpheresS = spheres.Seconds();
 
     ProgressBar bar(job.label, !Globals().quiet);
@@ -138,6 +138,8 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     v["time_backend_s"] = o.visibility.tBackendS;
     v["sphere_cache_hits"] = o.visibility.cacheHits;
     v["sphere_cache_misses"] = o.visibility.cacheMisses;
+    v["sphere_set_memory_hits"] = o.visibility.setsReused;
+    v["time_move_spheres_s"] = o.visibility.tMoveSpheresS;
     v["radius_factor_cache_hits"] = o.visibility.calibrationHits;
     v["radius_factor_cache_misses"] = o.visibility.calibrationMisses;
     v["sphere_queries"] = o.counters.sphereQueries;

@@ -4,6 +4,7 @@
 // back-end, the render with its progress bar, and the stats JSON of docs/cli.md.
 #pragma once
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -24,6 +25,9 @@ struct RenderJob {
     // The renderer: threads and tile culling. RunRenderJob sets progress (the bar).
     RenderOptions render;
     std::string label = "render";  // the progress bar's label
+    // Generated sphere sets cut so far, reused by every render of this job (the frames of an
+    // animation cut each object's set once and move it; MakeVisibility).
+    std::shared_ptr<SphereSetMemo> sphereSets = std::make_shared<SphereSetMemo>();
     // The integrator: false, the VPL renderer (Render); true, the path tracer with next-event
     // estimation and exact visibility (RenderPathTraced, for references): scene.render.spp paths
     // per pixel, one emitter sample per vertex; photons and light samples unused.

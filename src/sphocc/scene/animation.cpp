@@ -43,7 +43,7 @@ Result<Scene> SceneAtFrame(const Scene& scene, int frame) {
     for (SceneObject& o : out.objects) {
         if (o.animation.empty()) continue;
         o.transform = TransformAtFrame(o.animation, frame);
-        o.mesh = o.objectMesh;
+        if (o.objectMesh) o.mesh = *o.objectMesh;  // else `mesh` is in object coordinates
         ApplyTransform(o.mesh, o.transform);
         if (Status valid = ValidateMesh(o.mesh, o.name); !valid) {
             return MakeError(

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The built-in scenes behind builtin_scenes.h.
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -44,7 +45,8 @@ Scene MakeCornellScene(const CornellSceneOptions& options) {
     auto addPart = [&](CornellPart& p) { add(p.name, std::move(p.mesh), p.albedo, p.emission); };
     for (size_t i = 0; i + 1 < parts.size(); ++i) addPart(parts[i]);
     if (options.torusKnot) {
-        TriangleMesh knot = TorusKnot();
+        auto objectKnot = std::make_shared<const TriangleMesh>(TorusKnot());
+        TriangleMesh knot = *objectKnot;
         Transform t;
         t.scale = Vec3f(90.0f);
         t.rotateDeg = Vec3f(20.0f, 0.0f, 0.0f);
@@ -52,6 +54,7 @@ Scene MakeCornellScene(const CornellSceneOptions& options) {
         ApplyTransform(knot, t);
         add("torus_knot", std::move(knot), kCornellWhite, Vec3f(0.0f));
         scene.objects.back().transform = t;
+        scene.objects.back().objectMesh = std::move(objectKnot);
         scene.objects.back().source = "builtin:torus_knot";
     }
     addPart(parts.back());  // the light

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,13 +64,18 @@ struct Keyframe {
 struct SceneObject {
     std::string name;
     TriangleMesh mesh;                   // world space (transform applied)
-    Transform transform;                 // as given, for sphere files in mesh coordinates
+    Transform transform;                 // as given: it moves sphere sets in mesh coordinates
     std::optional<AffineMatrix> matrix;  // "matrix" (then `transform` is the identity)
-    // Keys in increasing frame order (empty: not animated; never with `matrix`). An animated
-    // object keeps its mesh in object coordinates too; SceneAtFrame (animation.h) moves `mesh`
-    // and sets `transform`.
+    // Keys in increasing frame order (empty: not animated; never with `matrix`). SceneAtFrame
+    // (animation.h) moves `mesh` from objectMesh and sets `transform`.
     std::vector<Keyframe> animation;
-    TriangleMesh objectMesh;
+    // The mesh in its own coordinates (the file's or shape's vertices before `transform` or
+    // `matrix`), from which sphere sets are generated and then moved (docs/visibility.md). The
+    // scene reader sets it for every object with a transform, a matrix or an animation, shared
+    // by the objects of one source with the same vertices (instances) and by the scenes
+    // SceneAtFrame makes; null when `mesh` is all there is (no transform, or a scene built by
+    // hand): then sets are generated from `mesh` as it stands.
+    std::shared_ptr<const TriangleMesh> objectMesh;
     std::string source;    // "builtin:torus_knot" or the mesh path, for cache keys
     Vec3f albedo{0.8f};    // two-sided Lambertian reflectance, each in [0, 1]
     Vec3f emission{0.0f};  // radiance emitted from the front side; 0 = not a light

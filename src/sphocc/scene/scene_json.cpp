@@ -5,9 +5,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <initializer_list>
 #include <limits>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -782,7 +784,10 @@ class SceneReader {
                     Fail(Join(op, "name"), "\"" + obj.name + "\" is already used by " + it->second);
                 }
                 obj.mesh = std::move(part.mesh);
-                if (!animation.empty()) obj.objectMesh = obj.mesh;
+                obj.source = multi ? source + part.suffix : source;
+                if (!animation.empty() || matrix || Find(o, "transform")) {
+                    obj.objectMesh = SharedObjectMesh(obj.source, obj.mesh);
+                }
                 obj.animation = animation;
                 if (matrix) {
                     for (Vec3f& p : obj.mesh.positions) p = matrix->Apply(p);
@@ -796,7 +801,6 @@ class SceneReader {
                 }
                 obj.transform = transform;
                 obj.matrix = matrix;
-                obj.source = multi ? source + part.suffix : source;
                 obj.albedo = albedo.value_or(part.albedo);
                 if (multi) {
                     // cornell_box: "emission" sets the ceiling light's radiance.
@@ -816,8 +820,23 @@ class SceneReader {
         if (!anyLight) Fail(path, "no object emits light (give one an \"emission\")");
     }
 
+    // The object-coordinate mesh of a source: the one an earlier object of the same source kept
+    // when its positions and triangles are the same bit for bit (instances share it, and so their
+    // sphere sets' cache entry), else a new one.
+    std::shared_ptr<const TriangleMesh> SharedObjectMesh(const std::string& source,
+                                                         const TriangleMesh& mesh) {
+        std::shared_ptr<const TriangleMesh>& kept = objectMeshes_[source];
+        const bool same = kept && kept->triangles == mesh.triangles &&
+                          kept->positions.size() == mesh.positions.size() &&
+                          std::memcmp(kept->positions.data(), mesh.positions.data(),
+                                      mesh.positions.size() * sizeof(Vec3f)) == 0;
+        if (!same) kept = std::make_shared<const TriangleMesh>(mesh);
+        return kept;
+    }
+
     fs::path file_, base_;
     int version_ = 1;
+    std::map<std::string, std::shared_ptr<const TriangleMesh>> objectMeshes_;
 };
 
 // "[json.exception.parse_error.101] parse error at line 3, column 14: syntax error ..." ->

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <optional>
+#include <span>
 #include <string>
 
 #include <sphocc/core/log.h>
@@ -73,7 +74,41 @@ std::string NonUniformText(const SceneObject& o) {
     return buf;
 }
 
+// A set in mesh coordinates moved to world space by the object's transform or matrix, whose
+// UniformScale is `scale`: centres through it, radii times the scale.
+std::vector<Sphere> MoveToWorld(std::span<const Sphere> spheres, const SceneObject& o,
+                                double scale) {
+    if (!o.matrix) return TransformSpheres(spheres, o.transform);
+    std::vector<Sphere> out;
+    out.reserve(spheres.size());
+    for (const Sphere& s : spheres) {
+        out.push_back({o.matrix->Apply(s.centre), float(s.radius * scale)});
+    }
+    return out;
+}
+
+// The key of a cut set in the SphereSetMemo: its tree, the count and the calibration.
+std::string SetKey(const std::string& treeKey, int n, const SphereGenParams& params) {
+    return treeKey + "/" + std::to_string(n) + "/" + (params.calibrate ? "c" : "u") +
+           std::to_string(params.calibrationLines);
+}
+
 }  // namespace
+
+const std::string& SphereSetMemo::TreeKey(const std::shared_ptr<const TriangleMesh>& mesh,
+                                          const SphereGenParams& params) {
+    // The parameters' part of the key: SphereCacheKey of an empty mesh.
+    auto [it, fresh] = treeKeys_.try_emplace({mesh.get(), SphereCacheKey(TriangleMesh{}, params)});
+    if (fresh) it->second = {mesh, SphereCacheKey(*mesh, params)};
+    return it->second.second;
+}
+
+const SphereSetMemo::Set* SphereSetMemo::Find(const std::string& key) const {
+    const auto it = sets_.find(key);
+    return it == sets_.end() ? nullptr : &it->second;
+}
+
+void SphereSetMemo::Add(const std::string& key, Set set) { sets_[key] = std::move(set); }
 
 Result<VisibilityMode> ParseVisibilityMode(std::string_view text) {
     return ParseEnum(text, kModes, "--visibility");
@@ -88,20 +123,12 @@ const char* ToString(VisibilityMode mode) { return NameOf(mode, kModes); }
 const char* ToString(SelfShadowMode mode) { return NameOf(mode, kSelfShadows); }
 const char* ToString(OccluderSearch search) { return NameOf(search, kSearches); }
 
-Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,
-                                                   const Scene& scene, const VisibilityOptions& opt,
-                                                   VisibilityInfo* info) {
+Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
+                                                        const VisibilityOptions& opt,
+                                                        VisibilityInfo& inf, SphereSetMemo* memo) {
     const std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
-    if (!rs) return MakeError(where, "no prepared scene");
-    VisibilityInfo local;
-    VisibilityInfo& inf = info ? *info : local;
-    inf = VisibilityInfo{};
-    inf.mode = ToString(opt.mode);
-    if (opt.mode == VisibilityMode::Exact) {
-        return std::unique_ptr<Visibility>(MakeExactVisibility(std::move(rs)));
-    }
-
-    // One sphere set per "spheres" object, in world space.
+    SphereSetMemo callMemo;
+    SphereSetMemo& sets = memo ? *memo : callMemo;
     Timer timer;
     std::vector<std::vector<Sphere>> spheres(scene.objects.size());
     std::optional<fs::path> cacheDir;  // resolved on the first generated set
@@ -109,11 +136,11 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
         const SceneObject& o = scene.objects[i];
         if (o.occluder != OccluderMode::Spheres) continue;
         const std::string ow = where + ": object \"" + o.name + "\"";
+        // Spheres in mesh coordinates stay spheres only under a similarity (one scale factor).
+        const std::optional<double> scale = o.UniformScale();
         if (opt.spheresOverride < 0 && !o.spheresFile.empty()) {
-            // Resolved once, by the scene reader, relative to the scene file's folder.
-            // Spheres in mesh coordinates stay spheres only under a uniform scale: a non-uniform
-            // one is refused rather than covered by inflating every radius.
-            const std::optional<double> scale = o.UniformScale();
+            // Resolved once, by the scene reader, relative to the scene file's folder. A
+            // non-uniform scale is refused rather than covered by inflating every radius.
             if (!scale) {
                 return MakeError(ow, "spheres_file " + o.spheresFile.string() + ": the object's " +
                                          NonUniformText(o) +
@@ -123,53 +150,87 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
             }
             Result<SphereFile> sf = ReadSphereFile(o.spheresFile);
             if (!sf) return MakeError(ow, sf.error().Message());
-            if (o.matrix) {
-                spheres[i].reserve(sf->spheres.size());
-                for (const Sphere& s : sf->spheres) {
-                    spheres[i].push_back({o.matrix->Apply(s.centre), float(s.radius * *scale)});
-                }
-            } else {
-                spheres[i] = TransformSpheres(sf->spheres, o.transform);
-            }
+            spheres[i] = MoveToWorld(sf->spheres, o, *scale);
         } else {
             const int n = opt.spheresOverride >= 0 ? opt.spheresOverride
                                                    : o.nSpheres.value_or(kDefaultSpheresPerObject);
             if (n == 0) {
                 LogWarning("%s: 0 spheres: it casts no sphere shadows", ow.c_str());
             } else {
-                if (!cacheDir) {
-                    cacheDir = ResolveSphereCacheDir(opt.cacheDir, scene.file);
-                    if (cacheDir->empty()) {
-                        LogWarning(
-                            "no writable sphere cache directory%s; sphere sets are not cached",
-                            opt.cacheDir.empty() ? ""
-                                                 : (" (" + opt.cacheDir.string() + ")").c_str());
-                    }
-                }
+                // Under a similarity, the set of the mesh in its own coordinates (shared by
+                // instances and frames), then moved; else the world-space mesh's.
+                const bool meshSpace = o.objectMesh && scale;
+                const TriangleMesh& mesh = meshSpace ? *o.objectMesh : o.mesh;
                 SphereGenParams params;
                 params.seed = opt.seed;
                 params.nSamples = opt.nSamples;
-                bool hit = false;
-                std::string treeKey;
-                Result<MergeTree> tree =
-                    CachedSphereTree(o.mesh, params, *cacheDir, GenerateSphereTree, &hit, &treeKey);
-                if (!tree) return MakeError(ow, tree.error().Message());
-                (hit ? inf.cacheHits : inf.cacheMisses)++;
-                if (tree->InitialCount() < size_t(n)) {
-                    LogWarning("%s: only %zu spheres available (asked for %d)", ow.c_str(),
-                               tree->InitialCount(), n);
+                const std::string treeKey =
+                    meshSpace ? sets.TreeKey(o.objectMesh, params) : SphereCacheKey(mesh, params);
+                const std::string setKey = SetKey(treeKey, n, params);
+                const SphereSetMemo::Set* set = sets.Find(setKey);
+                if (set) {
+                    inf.setsReused++;
+                } else {
+                    if (!cacheDir) {
+                        cacheDir = ResolveSphereCacheDir(opt.cacheDir, scene.file);
+                        if (cacheDir->empty()) {
+                            LogWarning(
+                                "no writable sphere cache directory%s; sphere sets are not cached",
+                                opt.cacheDir.empty()
+                                    ? ""
+                                    : (" (" + opt.cacheDir.string() + ")").c_str());
+                        }
+                    }
+                    bool hit = false;
+                    Result<MergeTree> tree =
+                        CachedSphereTree(mesh, params, *cacheDir, GenerateSphereTree, &hit);
+                    if (!tree) return MakeError(ow, tree.error().Message());
+                    (hit ? inf.cacheHits : inf.cacheMisses)++;
+                    SphereSetMemo::Set cut{tree->Cut(size_t(n)), tree->InitialCount()};
+                    CalibrationSource source = CalibrationSource::None;
+                    Status cal =
+                        CalibrateCut(mesh, params, cut.spheres, *cacheDir, treeKey, &source);
+                    if (!cal) return MakeError(ow, cal.error().Message());
+                    if (source == CalibrationSource::Cached) inf.calibrationHits++;
+                    if (source == CalibrationSource::Computed) inf.calibrationMisses++;
+                    sets.Add(setKey, std::move(cut));
+                    set = sets.Find(setKey);
                 }
-                spheres[i] = tree->Cut(size_t(n));
-                CalibrationSource source = CalibrationSource::None;
-                Status cal = CalibrateCut(o.mesh, params, spheres[i], *cacheDir, treeKey, &source);
-                if (!cal) return MakeError(ow, cal.error().Message());
-                if (source == CalibrationSource::Cached) inf.calibrationHits++;
-                if (source == CalibrationSource::Computed) inf.calibrationMisses++;
+                if (set->available < size_t(n)) {
+                    LogWarning("%s: only %zu spheres available (asked for %d)", ow.c_str(),
+                               set->available, n);
+                }
+                if (meshSpace) {
+                    Timer move;
+                    spheres[i] = MoveToWorld(set->spheres, o, *scale);
+                    inf.tMoveSpheresS += move.Seconds();
+                } else {
+                    spheres[i] = set->spheres;
+                }
             }
         }
         inf.spheresPerObject.emplace_back(o.name, spheres[i].size());
     }
     inf.tSpheresS = timer.Seconds();
+    return spheres;
+}
+
+Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,
+                                                   const Scene& scene, const VisibilityOptions& opt,
+                                                   VisibilityInfo* info, SphereSetMemo* memo) {
+    if (!rs) {
+        return MakeError(scene.file.empty() ? std::string("scene") : scene.file.string(),
+                         "no prepared scene");
+    }
+    VisibilityInfo local;
+    VisibilityInfo& inf = info ? *info : local;
+    inf = VisibilityInfo{};
+    inf.mode = ToString(opt.mode);
+    if (opt.mode == VisibilityMode::Exact) {
+        return std::unique_ptr<Visibility>(MakeExactVisibility(std::move(rs)));
+    }
+    // One sphere set per "spheres" object, in world space.
+    SPHOCC_TRY(std::vector<std::vector<Sphere>> spheres, MakeSphereSets(scene, opt, inf, memo));
     Timer backend;
     SPHOCC_TRY(auto v, SphereVisibility::Create(std::move(rs), scene, spheres, opt));
     inf.tBackendS = backend.Seconds();

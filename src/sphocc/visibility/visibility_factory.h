@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -18,6 +19,7 @@
 #include <sphocc/render/render.h>
 #include <sphocc/render/visibility.h>
 #include <sphocc/scene/scene.h>
+#include <sphocc/spheres/generate.h>
 
 namespace sphocc {
 
@@ -78,6 +80,11 @@ struct VisibilityInfo {
     // "exact" and "map" self-shadow policies and the self-visibility maps.
     double tBackendS = 0;
     size_t cacheHits = 0, cacheMisses = 0;  // merge trees read from / written to the cache
+    // Generated sets taken, already cut and calibrated, from the SphereSetMemo (an instance of a
+    // mesh met before in the scene, or an object of an earlier frame): no tree read, no cut.
+    size_t setsReused = 0;
+    // Of tSpheresS, the wall time spent moving sets from mesh coordinates to world space.
+    double tMoveSpheresS = 0;
     // Per-cut radius factors read from the cache / computed (GssaMeter lines; a miss, or no
     // cache directory). Neither for uncalibrated and empty cuts.
     size_t calibrationHits = 0, calibrationMisses = 0;
@@ -93,18 +100,56 @@ struct VisibilityCounters {
     uint64_t mapLookups = 0;  // light points answered by a self-visibility map (policy `map`)
 };
 
+// Generated sphere sets in the coordinates they were generated in, cut from their merge trees
+// and calibrated, kept across MakeVisibility calls so that the frames of an animation cut each
+// object's set once and then only move it (docs/scene-format.md, "Animation"). A set is keyed by
+// its tree's cache key (SphereCacheKey: the mesh and the generation parameters), the count and
+// the calibration settings, so a hit is the set a cut would give, bit for bit. Not thread-safe.
+class SphereSetMemo {
+  public:
+    struct Set {
+        std::vector<Sphere> spheres;
+        size_t available = 0;  // the tree's initial count (fewer than asked: a warning)
+    };
+    // SphereCacheKey(*mesh, params), hashed once per (mesh, parameters): a shared object mesh
+    // is immutable and held here, so its address stands for its content.
+    const std::string& TreeKey(const std::shared_ptr<const TriangleMesh>& mesh,
+                               const SphereGenParams& params);
+    const Set* Find(const std::string& key) const;
+    void Add(const std::string& key, Set set);
+    size_t Size() const { return sets_.size(); }
+
+  private:
+    std::map<std::pair<const TriangleMesh*, std::string>,
+             std::pair<std::shared_ptr<const TriangleMesh>, std::string>>
+        treeKeys_;
+    std::map<std::string, Set> sets_;
+};
+
+// The world-space sphere set of every object (empty for objects whose occluder is not
+// "spheres"), as MakeVisibility gives them to SphereVisibility::Create; fills inf's sphere
+// fields (spheresPerObject, tSpheresS, tMoveSpheresS and the counts) and leaves the others.
+Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
+                                                        const VisibilityOptions& opt,
+                                                        VisibilityInfo& inf,
+                                                        SphereSetMemo* memo = nullptr);
+
 // Builds the back-end. rs must be PrepareScene(scene). Exact mode needs no sphere sets and returns
-// MakeExactVisibility(rs). Spheres and Hybrid: every "spheres" object gets its set from
-// "spheres_file" (read relative to the scene file, in mesh coordinates, transformed by the
+// MakeExactVisibility(rs). Spheres and Hybrid (MakeSphereSets): every "spheres" object gets its set
+// from "spheres_file" (read relative to the scene file, in mesh coordinates, transformed by the
 // object's transform; refused with an error when that scales non-uniformly) or, when it
 // gives "spheres": N (or opt.spheresOverride >= 0, or neither: kDefaultSpheresPerObject), cut
-// from the merge tree of GenerateSpheres on its world-space mesh, cached on disk
-// (docs/visibility.md). Errors name the scene file and object, or the sphere file.
-// The returned object is thread-safe and deterministic (the answer depends only on the query).
-// info may be null.
+// from the merge tree of GenerateSpheres, cached on disk (docs/visibility.md): on the object's
+// mesh in its own coordinates (objectMesh) when its transform is a similarity (UniformScale),
+// the cut then moved like a sphere file's; else on its world-space mesh. Sets already in `memo`
+// are reused without a cut, and new ones added to it; a null memo stands for an empty one kept
+// for this call only (instances in one scene still share). Errors name the scene file and
+// object, or the sphere file. The returned object is thread-safe and deterministic (the answer
+// depends only on the query). info may be null.
 Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,
                                                    const Scene& scene, const VisibilityOptions& opt,
-                                                   VisibilityInfo* info = nullptr);
+                                                   VisibilityInfo* info = nullptr,
+                                                   SphereSetMemo* memo = nullptr);
 
 // The counters of a back-end returned by MakeVisibility (all zero for Exact mode and for any
 // other Visibility).
