@@ -116,6 +116,29 @@ TEST(SceneJson, TransformScalesRotatesThenTranslates) {
     EXPECT_EQ(s->objects[0].emission, Vec3f(1, 2, 3));
 }
 
+TEST(SceneJson, TransformedObjectsKeepTheirMeshInObjectCoordinatesSharedByInstances) {
+    auto s = Parse(WithObjects(
+        R"([{"name": "a", "builtin": "cube", "transform": {"scale": 2, "translate": [1, 0, 0]}},
+            {"name": "b", "builtin": "cube", "matrix": [[0, -1, 0, 0], [1, 0, 0, 0],
+                                                        [0, 0, 1, 3], [0, 0, 0, 1]]},
+            {"name": "c", "builtin": "cube", "params": {"subdivisions": 2},
+             "transform": {"scale": 2}},
+            {"name": "still", "builtin": "cube"},
+            {"builtin": "quad", "emission": 1}])",
+        R"(, "format": "sphocc-scene", "version": 2)"));
+    ASSERT_TRUE(s) << s.error().Message();
+    const SceneObject &a = *Find(*s, "a"), &b = *Find(*s, "b"), &c = *Find(*s, "c");
+    ASSERT_TRUE(a.objectMesh && b.objectMesh && c.objectMesh);
+    // The cube's own vertices, before the transform, one copy for both instances.
+    EXPECT_EQ(a.objectMesh.get(), b.objectMesh.get());
+    EXPECT_EQ(a.objectMesh->positions, Cube().positions);
+    EXPECT_EQ(a.objectMesh->triangles, Cube().triangles);
+    EXPECT_NE(a.objectMesh->positions, a.mesh.positions);
+    // Another shape (other params) has its own; an object without a transform keeps none.
+    EXPECT_EQ(c.objectMesh->positions, Cube(2).positions);
+    EXPECT_EQ(Find(*s, "still")->objectMesh, nullptr);
+}
+
 TEST(SceneJson, MatrixIsRowMajorAndMatchesTheSameTransform) {
     // scale (2, 4, 6), a quarter turn about y, translate (10, 20, 30), as TRS and as the matrix
     // T R S written row by row: x' = 6 z + 10, y' = 4 y + 20, z' = -2 x + 30.

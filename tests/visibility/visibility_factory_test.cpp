@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// MakeVisibility: parse helpers, modes, sphere files, --spheres 0, bad input.
+// MakeVisibility: parse helpers, modes, sphere files, generated sets moved from mesh coordinates
+// (instances, frames, non-uniform scales), --spheres 0, bad input.
 #include <gtest/gtest.h>
 
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
 #include <sphocc/render/render_scene.h>
+#include <sphocc/scene/animation.h>
+#include <sphocc/visibility/sphere_cache.h>
 #include <sphocc/visibility/visibility_factory.h>
 
 #include "visibility_test_util.h"
@@ -200,6 +203,158 @@ TEST(MakeVisibility, GeneratedSetUnderNonUniformScaleFollowsTheScaledMeshAndIsCa
     ASSERT_TRUE(MakeVisibility(*rs, scene, opt, &info).ok());
     EXPECT_EQ(info.cacheHits, 1u);
     EXPECT_EQ(info.cacheMisses, 0u);
+}
+
+// An object of a shared mesh in its own coordinates, at `t`, with a generated set of 30 spheres.
+SceneObject Instance(const std::string& name, const std::shared_ptr<const TriangleMesh>& mesh,
+                     const Transform& t = {}) {
+    SceneObject o = Object(name, *mesh, OccluderMode::Spheres, t);
+    o.objectMesh = mesh;
+    o.nSpheres = 30;
+    return o;
+}
+
+// The set MakeSphereSets should cut from `mesh` in its own coordinates: the tree's 30-sphere cut,
+// calibrated (no cache), with the options' seed.
+std::vector<Sphere> MeshSpaceCut(const TriangleMesh& mesh, const VisibilityOptions& opt) {
+    SphereGenParams params;
+    params.seed = opt.seed;
+    params.nSamples = opt.nSamples;
+    auto tree = GenerateSphereTree(mesh, params);
+    EXPECT_TRUE(tree.ok());
+    if (!tree.ok()) return {};
+    std::vector<Sphere> cut = tree->Cut(30);
+    EXPECT_TRUE(CalibrateCut(mesh, params, cut).ok());
+    return cut;
+}
+
+void ExpectSameSpheres(const std::vector<Sphere>& got, const std::vector<Sphere>& want,
+                       const std::string& what) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    for (size_t k = 0; k < got.size(); ++k) {
+        EXPECT_EQ(got[k].centre, want[k].centre) << what << " sphere " << k;
+        EXPECT_EQ(got[k].radius, want[k].radius) << what << " sphere " << k;
+    }
+}
+
+TEST(MakeVisibility, InstancesOfOneMeshShareOneSetMovedByEachSimilarity) {
+    TempDir dir("instances");
+    auto egg = std::make_shared<const TriangleMesh>(UvSphere(12, 24));
+    Transform a;
+    a.scale = Vec3f(0.5f);
+    a.rotateDeg = Vec3f(10, 20, 30);
+    a.translate = Vec3f(1, 1, 0);
+    // A rotation by 90 degrees about z, scaled by 2, moved to (-2, 1.5, 0).
+    const AffineMatrix m{{0, -2, 0, -2, 2, 0, 0, 1.5, 0, 0, 2, 0}};
+    Scene scene;
+    scene.objects.push_back(Floor(4));
+    scene.objects.push_back(Instance("a", egg, a));
+    scene.objects.push_back(Instance("b", egg));
+    for (Vec3f& p : scene.objects.back().mesh.positions) p = m.Apply(p);
+    scene.objects.back().matrix = m;
+    scene.objects.push_back(Lamp(6));
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.cacheDir = dir.Path() / "cache";
+
+    // By hand: the mesh-space cut, centres through each transform, radii times its scale.
+    const std::vector<Sphere> cut = MeshSpaceCut(*egg, opt);
+    std::vector<Sphere> wantA, wantB;
+    for (const Sphere& s : cut) {
+        wantA.push_back({a.Apply(s.centre), s.radius * 0.5f});
+        wantB.push_back({m.Apply(s.centre), float(double(s.radius) * 2.0)});
+    }
+    for (int pass = 0; pass < 2; ++pass) {
+        VisibilityInfo info;
+        auto sets = MakeSphereSets(scene, opt, info);
+        ASSERT_TRUE(sets.ok()) << sets.error().Message();
+        ASSERT_EQ(sets->size(), 4u);
+        EXPECT_TRUE((*sets)[0].empty());
+        ExpectSameSpheres((*sets)[1], wantA, "transform");
+        ExpectSameSpheres((*sets)[2], wantB, "matrix");
+        // One tree and one cut for both instances: the first pass generates it, the second reads
+        // it from the cache; the second instance takes the first one's cut either way.
+        EXPECT_EQ(info.cacheMisses, pass == 0 ? 1u : 0u);
+        EXPECT_EQ(info.cacheHits, pass == 0 ? 0u : 1u);
+        EXPECT_EQ(info.calibrationMisses, pass == 0 ? 1u : 0u);
+        EXPECT_EQ(info.calibrationHits, pass == 0 ? 0u : 1u);
+        EXPECT_EQ(info.setsReused, 1u);
+    }
+    // The cache entry is the mesh's in its own coordinates, whatever the transforms.
+    SphereGenParams params;
+    params.seed = opt.seed;
+    EXPECT_TRUE(fs::exists(SphereCachePath(opt.cacheDir, SphereCacheKey(*egg, params))));
+}
+
+TEST(MakeVisibility, AnimatedObjectIsCutOnceAndMovedToEachFrame) {
+    TempDir dir("frames");
+    auto egg = std::make_shared<const TriangleMesh>(UvSphere(12, 24));
+    Scene scene;
+    scene.objects.push_back(Floor(4));
+    scene.objects.push_back(Instance("egg", egg));
+    Keyframe k0, k1;
+    k0.transform.scale = Vec3f(0.8f);
+    k0.transform.translate = Vec3f(0, 1.5f, 0);
+    k1.frame = 4;
+    k1.transform.scale = Vec3f(1.2f);
+    k1.transform.rotateDeg = Vec3f(0, 90, 45);
+    k1.transform.translate = Vec3f(1, 2, 0.5f);
+    scene.objects.back().animation = {k0, k1};
+    scene.objects.push_back(Lamp(6));
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.cacheDir = dir.Path() / "cache";
+    SphereSetMemo memo;
+    std::vector<Sphere> previous;
+    for (int f = 0; f <= 5; ++f) {
+        auto at = SceneAtFrame(scene, f);
+        ASSERT_TRUE(at.ok()) << at.error().Message();
+        VisibilityInfo info;
+        auto sets = MakeSphereSets(*at, opt, info, &memo);
+        ASSERT_TRUE(sets.ok()) << sets.error().Message();
+        // Frame 0 cuts the set (generating its tree); every later frame only moves it.
+        EXPECT_EQ(info.cacheMisses, f == 0 ? 1u : 0u) << f;
+        EXPECT_EQ(info.cacheHits, 0u) << f;
+        EXPECT_EQ(info.calibrationHits + info.calibrationMisses, f == 0 ? 1u : 0u) << f;
+        EXPECT_EQ(info.setsReused, f == 0 ? 0u : 1u) << f;
+        EXPECT_EQ(memo.Size(), 1u);
+        // The same set as a render of that frame alone gives (from the cache, no memo).
+        VisibilityInfo alone;
+        auto still = MakeSphereSets(*at, opt, alone);
+        ASSERT_TRUE(still.ok());
+        EXPECT_EQ(alone.cacheHits, 1u);
+        ExpectSameSpheres((*sets)[1], (*still)[1], "frame " + std::to_string(f));
+        if (f > 0 && f < 5) EXPECT_NE((*sets)[1][0].centre, previous[0].centre) << f;
+        previous = (*sets)[1];
+    }
+}
+
+TEST(MakeVisibility, GeneratedSetUnderNonUniformScaleComesFromTheWorldSpaceMesh) {
+    TempDir dir("nonuniform-object");
+    auto egg = std::make_shared<const TriangleMesh>(UvSphere(12, 24));
+    Transform t;
+    t.scale = Vec3f(0.5f, 0.5f, 2.0f);
+    t.rotateDeg = Vec3f(0, 30, 0);
+    t.translate = Vec3f(0, 1.5f, 0);
+    Scene scene;
+    scene.objects.push_back(Floor(4));
+    scene.objects.push_back(Instance("egg", egg, t));
+    scene.objects.push_back(Lamp(6));
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.cacheDir = dir.Path() / "cache";
+    VisibilityInfo info;
+    auto sets = MakeSphereSets(scene, opt, info);
+    ASSERT_TRUE(sets.ok()) << sets.error().Message();
+    EXPECT_EQ(info.cacheMisses, 1u);
+    EXPECT_EQ(info.tMoveSpheresS, 0.0);
+    // The set of the world-space mesh, cut and calibrated there, and cached by it.
+    ExpectSameSpheres((*sets)[1], MeshSpaceCut(scene.objects[1].mesh, opt), "non-uniform");
+    SphereGenParams params;
+    params.seed = opt.seed;
+    EXPECT_TRUE(
+        fs::exists(SphereCachePath(opt.cacheDir, SphereCacheKey(scene.objects[1].mesh, params))));
+    EXPECT_FALSE(fs::exists(SphereCachePath(opt.cacheDir, SphereCacheKey(*egg, params))));
 }
 
 TEST(MakeVisibility, ZeroSpheresCastNothingWithAWarning) {

@@ -341,6 +341,38 @@ TEST_F(FramesCli, FrameListRendersOneFilePerFrame) {
     EXPECT_NE(r.err.find("sphocc.frame is '2' here, '3' there"), std::string::npos) << r.err;
 }
 
+TEST_F(FramesCli, FramesCutEachSphereSetOnceAndMoveIt) {
+    Write(dir_ / "anim.json", kAnimated);
+    const std::string v = " --threads 2 --visibility spheres";
+    CliResult r = Sphocc("render " + P("anim.json") + " --frames 0-2 -o " + P("out_####.exr") +
+                         " --stats " + P("st_#.json") + v);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (int f = 0; f <= 2; ++f) {
+        auto stats = nlohmann::json::parse(
+            test::SlurpFile(dir_ / ("st_" + std::to_string(f) + ".json")))["visibility"];
+        // Frame 0 cuts the knot's set from its tree (in mesh coordinates); later frames only move
+        // it: no tree read, no cut, no radius factor.
+        EXPECT_EQ(stats["sphere_cache_hits"].get<int>() + stats["sphere_cache_misses"].get<int>(),
+                  f == 0 ? 1 : 0)
+            << f;
+        EXPECT_EQ(stats["radius_factor_cache_hits"].get<int>() +
+                      stats["radius_factor_cache_misses"].get<int>(),
+                  f == 0 ? 1 : 0)
+            << f;
+        EXPECT_EQ(stats["sphere_set_memory_hits"], f == 0 ? 0 : 1) << f;
+        EXPECT_GE(stats["time_move_spheres_s"].get<double>(), 0.0);
+        EXPECT_EQ(stats["spheres_per_object"]["knot"], 60);
+    }
+    // The last frame of the list is the frame rendered alone (its set cut afresh, from the cache).
+    r = Sphocc("render " + P("anim.json") + " --frame 2 -o " + P("f2.exr") + " --stats " +
+               P("f2.json") + v);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(test::SlurpFile(dir_ / "f2.exr"), test::SlurpFile(dir_ / "out_0002.exr"));
+    auto alone = nlohmann::json::parse(test::SlurpFile(dir_ / "f2.json"))["visibility"];
+    EXPECT_EQ(alone["sphere_cache_hits"], 1);
+    EXPECT_EQ(alone["sphere_set_memory_hits"], 0);
+}
+
 TEST_F(FramesCli, BadFrameSpecsAreUsageErrorsWithoutOutput) {
     Write(dir_ / "anim.json", kAnimated);
     const std::vector<std::pair<std::string, std::string>> cases = {
