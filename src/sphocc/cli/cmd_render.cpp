@@ -187,9 +187,10 @@ int RunRender(const RenderArgs& a) {
         layout.attributes = RenderIdentity(scene, job, *hash, 0);
     }
 
-    // Frame by frame: the scene at the frame (VPLs shot again, the Embree scene and sphere sets
-    // made again for moved objects), then its image and stats, staged: every output is renamed
-    // into place only once all are written (none is, if any fails or the render is interrupted).
+    // Frame by frame: the scene at the frame (VPLs shot again, the Embree scene made again, sphere
+    // sets cut in the first frame and moved in the others: job.sphereSets), then its image and
+    // stats, staged: every output is renamed into place only once all are written (none is, if
+    // any fails or the render is interrupted).
     StagedOutputs staged;
     for (int f : frames) {
         Timer frameWall;
