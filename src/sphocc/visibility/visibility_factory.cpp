@@ -129,6 +129,10 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
     const std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
     SphereSetMemo callMemo;
     SphereSetMemo& sets = memo ? *memo : callMemo;
+    inf.spheresPerObject.clear();
+    inf.cacheHits = inf.cacheMisses = inf.setsReused = 0;
+    inf.calibrationHits = inf.calibrationMisses = 0;
+    inf.tMoveSpheresS = 0;
     Timer timer;
     std::vector<std::vector<Sphere>> spheres(scene.objects.size());
     std::optional<fs::path> cacheDir;  // resolved on the first generated set

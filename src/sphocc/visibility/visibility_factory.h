@@ -127,7 +127,7 @@ class SphereSetMemo {
 };
 
 // The world-space sphere set of every object (empty for objects whose occluder is not
-// "spheres"), as MakeVisibility gives them to SphereVisibility::Create; fills inf's sphere
+// "spheres"), as MakeVisibility gives them to SphereVisibility::Create; sets inf's sphere
 // fields (spheresPerObject, tSpheresS, tMoveSpheresS and the counts) and leaves the others.
 Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                                                         const VisibilityOptions& opt,
