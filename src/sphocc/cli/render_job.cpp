@@ -141,6 +141,8 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     v["time_move_spheres_s"] = o.visibility.tMoveSpheresS;
     v["radius_factor_cache_hits"] = o.visibility.calibrationHits;
     v["radius_factor_cache_misses"] = o.visibility.calibrationMisses;
+    v["self_map_cache_hits"] = o.visibility.mapCacheHits;
+    v["self_map_cache_misses"] = o.visibility.mapCacheMisses;
     v["sphere_queries"] = o.counters.sphereQueries;
     v["exact_rays"] = o.counters.exactRays;
     v["self_map_lookups"] = o.counters.mapLookups;

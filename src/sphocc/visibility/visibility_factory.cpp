@@ -238,6 +238,8 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
     Timer backend;
     SPHOCC_TRY(auto v, SphereVisibility::Create(std::move(rs), scene, spheres, opt));
     inf.tBackendS = backend.Seconds();
+    inf.mapCacheHits = v->MapCacheHits();
+    inf.mapCacheMisses = v->MapCacheMisses();
     return std::unique_ptr<Visibility>(std::move(v));
 }
 

@@ -85,6 +85,8 @@ struct VisibilityInfo {
     // Per-cut radius factors read from the cache / computed (GssaMeter lines; a miss, or no
     // cache directory). Neither for uncalibrated and empty cuts.
     size_t calibrationHits = 0, calibrationMisses = 0;
+    // Self-visibility maps ("map" policy) read from the cache / built and written there.
+    size_t mapCacheHits = 0, mapCacheMisses = 0;
 };
 
 // Query counters of a back-end made by MakeVisibility, summed over threads (relaxed atomics).
