@@ -287,6 +287,16 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
             o.occluder = OccluderMode::None;  // as in the demo: only the blocks cast shadows
         }
     }
+    // The same blocks in a set of 1140 spheres, the other 1000 far below the floor (they meet
+    // no block's hull): blocks whose direct lists exceed 48 spheres but stay under a quarter of
+    // the set take OccludedAmong too (kDirectAmongMaxSpheres).
+    std::vector<std::vector<Sphere>> padded = spheres;
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        if (scene.objects[i].name != "short_block") continue;
+        for (int k = 0; k < 1000; ++k) {
+            padded[i].push_back({Vec3f(100.0f * rng.Uniform(), -500.0f - float(k), 0.0f), 0.5f});
+        }
+    }
     auto rs = PrepareScene(scene);
     ASSERT_TRUE(rs.ok());
     struct Case {
@@ -294,19 +304,21 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
         OccluderSearch search;
         int spp;
         VisibilityMode mode = VisibilityMode::Spheres;
+        bool padded = false;  // the 1140-sphere set
     };
     const Case cases[] = {
         {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1},
         {SelfShadowMode::None, OccluderSearch::Linear, 2},
         {SelfShadowMode::Exclude, OccluderSearch::Tree, 1},
-        {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1, VisibilityMode::Hybrid}};
+        {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1, VisibilityMode::Hybrid},
+        {SelfShadowMode::Exclude, OccluderSearch::Auto, 1, VisibilityMode::Spheres, true}};
     for (const Case& c : cases) {
         scene.render.spp = c.spp;
         VisibilityOptions opt;
         opt.mode = c.mode;
         opt.selfShadow = c.selfShadow;
         opt.search = c.search;
-        auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+        auto vis = SphereVisibility::Create(*rs, scene, c.padded ? padded : spheres, opt);
         ASSERT_TRUE(vis.ok()) << vis.error().Message();
         ASSERT_NE((*vis)->NewTile(), nullptr) << "this case must take the tile path";
         std::vector<Image> images;

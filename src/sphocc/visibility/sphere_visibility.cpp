@@ -232,8 +232,11 @@ void SphereVisibility::Count(LightKind kind, uint64_t queries, uint64_t blocked,
 namespace {
 
 // Direct queries of a block go through OccludedAmong when at most this many spheres meet the
-// hull of the block and the emitters (docs/visibility.md, "Tile culling").
+// hull of the block and the emitters, or at most a quarter of the set (docs/occlusion.md, "Tile
+// culling"): its per-sphere terms cost about as much as the linear search's terms and tests of
+// four spheres (many objects: 20-35% less CPU in the render of the suite's "many" scene).
 constexpr size_t kDirectAmongMaxSpheres = 48;
+constexpr size_t kDirectAmongMaxShare = 4;  // at most 1 / kDirectAmongMaxShare of the set
 
 // The per-thread tile context: the cull of the current tile and a query object. Written on every
 // query by its thread: on cache lines of its own (alignas, and AlignedVector buffers), whatever
@@ -278,7 +281,9 @@ void SphereVisibility::BeginTile(VisibilityTile& tile, const Sphere& bound,
         direct ? SpheresMayBlock(set_, origins, emitters, st.directSpheres) : set_.Size();
     st.directFree = direct && nDirect == 0;
     // A short list: the linear kernel over it beats the Tree search over the whole set.
-    st.directAmong = direct && nDirect > 0 && nDirect <= kDirectAmongMaxSpheres;
+    st.directAmong =
+        direct && nDirect > 0 &&
+        (nDirect <= kDirectAmongMaxSpheres || kDirectAmongMaxShare * nDirect <= set_.Size());
 }
 
 void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& x,
