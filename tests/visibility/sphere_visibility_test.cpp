@@ -341,5 +341,59 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
     }
 }
 
+// Large batches on large sets are queried in spatial order (SphereQuery's SpatialOrder): every
+// light's answer equals its answer queried alone (one light: no reordering, the linear kernel),
+// for area-light-like batches on a long emitter, with duplicates, lights inside spheres and a
+// NaN light among them.
+TEST(SphereVisibility, SpatialOrderGivesEveryLightItsOwnAnswer) {
+    Scene scene;
+    scene.objects.push_back(Floor(20));
+    scene.objects.push_back(Lamp(6));
+    std::vector<std::vector<Sphere>> spheres(scene.objects.size());
+    // 8 x 100 spheres in a row of clumps, as 8 objects' sets (the first object's only).
+    Rng rng(9);
+    for (int o = 0; o < 8; ++o) {
+        for (int k = 0; k < 100; ++k) {
+            const Vec3f c(float(o) - 3.5f + 0.6f * (rng.Uniform() - 0.5f),
+                          0.1f + 0.8f * rng.Uniform(), 0.6f * (rng.Uniform() - 0.5f));
+            spheres[0].push_back({c, 0.03f + 0.12f * rng.Uniform()});
+        }
+    }
+    scene.objects[0].occluder = OccluderMode::Spheres;
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok()) << rs.error().Message();
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.selfShadow = SelfShadowMode::None;
+    auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+    std::vector<Vec3f> lights;
+    std::vector<uint8_t> batch;
+    size_t blocked = 0, total = 0;
+    for (int p = 0; p < 200; ++p) {
+        // Points on the floor (not on a sphere object: object id 99 has no spheres).
+        const ShadingPoint x{
+            {8.0f * (rng.Uniform() - 0.5f), 0.0f, 3.0f * (rng.Uniform() - 0.5f)}, {0, 1, 0}, 99};
+        lights.clear();
+        for (int j = 0; j < 100; ++j) {  // samples of an 8 x 1.5 light at height 2.5
+            lights.push_back({8.0f * (rng.Uniform() - 0.5f), 2.5f, 1.5f * (rng.Uniform() - 0.5f)});
+        }
+        lights[7] = lights[3];                    // a duplicate
+        lights[11] = spheres[0][p % 800].centre;  // inside a sphere
+        if (p % 10 == 0) lights[20] = Vec3f(std::nanf(""), 1.0f, 0.0f);
+        batch.assign(lights.size(), 7);
+        (*vis)->Occluded(x, lights, LightKind::Direct, batch);
+        for (size_t j = 0; j < lights.size(); ++j) {
+            uint8_t alone = 7;
+            (*vis)->Occluded(x, std::span(&lights[j], 1), LightKind::Direct, std::span(&alone, 1));
+            ASSERT_EQ(batch[j], alone) << "point " << p << " light " << j;
+            blocked += alone;
+            ++total;
+        }
+    }
+    EXPECT_GT(blocked, total / 20) << "the row must block some samples";
+    EXPECT_LT(blocked, total - total / 20);
+}
+
 }  // namespace
 }  // namespace sphocc

@@ -43,6 +43,50 @@ QueryOptions PointQueryOptions(const VisibilityOptions& opt, const ShadingPoint&
 
 constexpr auto kRelaxed = std::memory_order_relaxed;
 
+// Spatial order for the Tree search (SphereQuery): batches of at least kSpatialOrderMinLights
+// lights whose linear scan would cost at least kSpatialOrderMinWork sphere-vector tests (spheres
+// x vectors of 16 lights); below that, sorting costs more than it saves (measured on the scene
+// suite: docs/visibility.md, "Spatial order").
+constexpr size_t kSpatialOrderMinLights = 32;
+constexpr size_t kSpatialOrderMinWork = 4096;
+
+// Bits 0..9 of v spread to every third bit (the Morton code's interleave).
+uint64_t SpreadBits3(uint64_t v) {
+    v &= 0x3ff;
+    v = (v | (v << 16)) & 0x030000ffull;
+    v = (v | (v << 8)) & 0x0300f00full;
+    v = (v | (v << 4)) & 0x030c30c3ull;
+    v = (v | (v << 2)) & 0x09249249ull;
+    return v;
+}
+
+// The lights in Morton order of a 1024^3 grid over their bounding cube (its side the largest
+// extent): keys[k] = (code << 32) | index, sorted; sorted[k] = lights[uint32_t(keys[k])]. Ties
+// keep the input order, so the order is a function of the lights alone.
+void SpatialOrder(std::span<const Vec3f> lights, std::vector<uint64_t>& keys,
+                  AlignedVector<Vec3f>& sorted) {
+    Vec3f lo = lights[0], hi = lights[0];
+    for (const Vec3f& p : lights) {
+        lo = Vec3f(std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z));
+        hi = Vec3f(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
+    }
+    const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    const float scale = extent > 0 && std::isfinite(extent) ? 1023.0f / extent : 0.0f;
+    auto cell = [&](float v, float l) {
+        return uint64_t(std::clamp((v - l) * scale, 0.0f, 1023.0f));  // NaN: clamp keeps 0
+    };
+    keys.resize(lights.size());
+    for (size_t i = 0; i < lights.size(); ++i) {
+        const Vec3f& p = lights[i];
+        const uint64_t code = SpreadBits3(cell(p.x, lo.x)) | (SpreadBits3(cell(p.y, lo.y)) << 1) |
+                              (SpreadBits3(cell(p.z, lo.z)) << 2);
+        keys[i] = (code << 32) | uint64_t(i);
+    }
+    std::sort(keys.begin(), keys.end());
+    sorted.resize(lights.size());
+    for (size_t k = 0; k < lights.size(); ++k) sorted[k] = lights[uint32_t(keys[k])];
+}
+
 // The self-visibility maps' probes (docs/visibility.md, "Self-visibility maps"), shared among
 // the sphere objects by how much of the image each covers: only points the camera sees are
 // shaded, so an object out of view needs no map and a small one few probes (at most one per
@@ -360,7 +404,9 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     thread_local AlignedVector<Vec3f> points, dirs;
     thread_local AlignedVector<float> tfar;
     thread_local AlignedVector<uint32_t> index, rayIndex;
-    thread_local AlignedVector<uint8_t> result;
+    thread_local AlignedVector<uint8_t> result, sortedRes;
+    thread_local AlignedVector<Vec3f> sorted;
+    thread_local std::vector<uint64_t> keys;
 
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
@@ -393,7 +439,18 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     // Sphere test (section 2), with the section 4.2 self-shadowing policy.
     if (!set_.Empty()) {
         query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, false));
-        query.Occluded(pts, res);
+        if (query.Search() == OccluderSearch::Tree && pts.size() >= kSpatialOrderMinLights &&
+            set_.Size() * ((pts.size() + 15) / 16) >= kSpatialOrderMinWork) {
+            // Area-light samples in lattice order spread every light vector over the whole
+            // emitter; in Morton order a vector covers a patch of it, which the Tree search's
+            // per-vector cone cull can use (SpatialOrder). Each light's answer is the same.
+            SpatialOrder(pts, keys, sorted);
+            sortedRes.assign(pts.size(), 0);
+            query.Occluded(sorted, sortedRes);
+            for (size_t k = 0; k < pts.size(); ++k) res[uint32_t(keys[k])] = sortedRes[k];
+        } else {
+            query.Occluded(pts, res);
+        }
         *sphereTests += pts.size();
     }
 
