@@ -33,7 +33,7 @@ struct RenderArgs {
     float exposure = 0;
     std::string visibility = "exact", selfShadow, search = "auto";
     std::optional<int> spheres;
-    bool soft = false;
+    bool soft = false;  // the removed --soft, refused with a pointer to why
     bool noTileCulling = false;
     std::string integrator = "vpl";
     std::optional<std::string> pixelBounds, tile;  // at most one (CLI11 excludes the other)
@@ -64,6 +64,11 @@ int RunRender(const RenderArgs& a) {
                           ": a tile (--pixel-bounds, --tile) is written as "
                           ".exr only; 'sphocc assemble' writes the whole image as PNG");
     }
+    if (a.soft) {
+        return UsageError(
+            "--soft: soft occlusion was removed: it was slower than exact rays and further from "
+            "them than the binary cone test (docs/visibility.md, \"Soft occlusion\")");
+    }
     RenderJob job;
     VisibilityOptions& vis = job.visibility;
     {
@@ -84,7 +89,6 @@ int RunRender(const RenderArgs& a) {
                 LogWarning("--spheres 0: objects with occluder \"spheres\" cast no sphere shadows");
             }
         }
-        vis.soft = a.soft;
     }
     if (a.integrator != "vpl" && a.integrator != "path") {
         return UsageError("--integrator: expected vpl or path, got '" + a.integrator + "'");
@@ -187,10 +191,12 @@ int RunRender(const RenderArgs& a) {
         layout.attributes = RenderIdentity(scene, job, *hash, 0);
     }
 
-    // Frame by frame: the scene at the frame (VPLs shot again, the Embree scene and sphere sets
-    // made again for moved objects), then its image and stats, staged: every output is renamed
-    // into place only once all are written (none is, if any fails or the render is interrupted).
+    // Frame by frame: the scene at the frame (VPLs shot again, the Embree scene made again, sphere
+    // sets cut in the first frame and moved in the others: job.sphereSets), then its image and
+    // stats, staged: every output is renamed into place only once all are written (none is, if
+    // any fails or the render is interrupted).
     StagedOutputs staged;
+    std::vector<std::string> wrote;  // the "wrote" lines, printed once every output is in place
     for (int f : frames) {
         Timer frameWall;
         Scene at;
@@ -231,13 +237,17 @@ int RunRender(const RenderArgs& a) {
             if (Status st = staged.Add(stats, j.dump(2) + "\n"); !st) return Fail(st.error());
         }
         const RenderStats& s = outcome->stats;
-        LogInfo(
-            "sphocc: wrote %s (%dx%d, %zu VPLs, %.2f s, %.3g visibility queries, %s "
-            "visibility)",
-            out.c_str(), s.width, s.height, s.vpls, s.timeTotalS, double(s.visibilityQueries),
-            s.visibilityMode.c_str());
+        char line[512];
+        std::snprintf(line, sizeof line,
+                      "sphocc: wrote %s (%dx%d, %zu VPLs, %.2f s, %.3g visibility queries, %s "
+                      "visibility)",
+                      out.c_str(), s.width, s.height, s.vpls, s.timeTotalS,
+                      double(s.visibilityQueries), s.visibilityMode.c_str());
+        wrote.push_back(line);
     }
     if (Status st = staged.Commit(); !st) return Fail(st.error());
+    // Only now are the files in place (every output is renamed at the end, all or nothing).
+    for (const std::string& line : wrote) LogInfo("%s", line.c_str());
     return kExitOk;
 }
 
@@ -283,7 +293,8 @@ const CommandRegistrar kRegisterRender(
             "none | exclude | exact | double-radius | map (paper 4.2 and beyond; default map)");
         sub.add_option("--occluder-search", a->search, "linear | tree | auto")
             ->capture_default_str();
-        sub.add_flag("--soft", a->soft, "Soft occlusion at the cone's edge (docs/visibility.md)");
+        // Removed (docs/visibility.md, "Soft occlusion"); hidden, and refused by name.
+        sub.add_flag("--soft", a->soft)->group("");
         sub.add_option("--integrator", a->integrator,
                        "vpl (photon-mapped VPLs, the default) | path (path tracer with exact "
                        "visibility, for references: --spp paths per pixel)")

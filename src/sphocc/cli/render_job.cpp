@@ -69,7 +69,7 @@ Result<RenderOutcome> RunRenderJob(const Scene& scene, const RenderJob& job) {
     out.timePrepareS = prepare.Seconds();
     Timer spheres;
     SPHOCC_TRY(std::unique_ptr<Visibility> visibility,
-               MakeVisibility(rs, scene, vis, &out.visibility));
+               MakeVisibility(rs, scene, vis, &out.visibility, job.sphereSets.get()));
     out.timeSpheresS = spheres.Seconds();
 
     ProgressBar bar(job.label, !Globals().quiet);
@@ -128,7 +128,6 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     v["mode"] = o.visibility.mode.empty() ? std::string(ToString(vis.mode)) : o.visibility.mode;
     v["self_shadow"] = ToString(vis.selfShadow);
     v["occluder_search"] = ToString(vis.search);
-    v["soft"] = vis.soft;
     v["tile_culling"] = job.render.tileCulling;
     nlohmann::json per = nlohmann::json::object();
     for (const auto& [name, n] : o.visibility.spheresPerObject) per[name] = n;
@@ -138,8 +137,12 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     v["time_backend_s"] = o.visibility.tBackendS;
     v["sphere_cache_hits"] = o.visibility.cacheHits;
     v["sphere_cache_misses"] = o.visibility.cacheMisses;
+    v["sphere_set_memory_hits"] = o.visibility.setsReused;
+    v["time_move_spheres_s"] = o.visibility.tMoveSpheresS;
     v["radius_factor_cache_hits"] = o.visibility.calibrationHits;
     v["radius_factor_cache_misses"] = o.visibility.calibrationMisses;
+    v["self_map_cache_hits"] = o.visibility.mapCacheHits;
+    v["self_map_cache_misses"] = o.visibility.mapCacheMisses;
     v["sphere_queries"] = o.counters.sphereQueries;
     v["exact_rays"] = o.counters.exactRays;
     v["self_map_lookups"] = o.counters.mapLookups;

@@ -9,6 +9,7 @@
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/occlusion/tile_cull.h>
 #include <sphocc/render/exact_visibility.h>
+#include <sphocc/visibility/sphere_cache.h>
 #include <sphocc/visibility/sphere_visibility.h>
 
 namespace sphocc {
@@ -41,6 +42,50 @@ QueryOptions PointQueryOptions(const VisibilityOptions& opt, const ShadingPoint&
 }
 
 constexpr auto kRelaxed = std::memory_order_relaxed;
+
+// Spatial order for the Tree search (SphereQuery): batches of at least kSpatialOrderMinLights
+// lights whose linear scan would cost at least kSpatialOrderMinWork sphere-vector tests (spheres
+// x vectors of 16 lights); below that, sorting costs more than it saves (measured on the scene
+// suite: docs/visibility.md, "Spatial order").
+constexpr size_t kSpatialOrderMinLights = 32;
+constexpr size_t kSpatialOrderMinWork = 4096;
+
+// Bits 0..9 of v spread to every third bit (the Morton code's interleave).
+uint64_t SpreadBits3(uint64_t v) {
+    v &= 0x3ff;
+    v = (v | (v << 16)) & 0x030000ffull;
+    v = (v | (v << 8)) & 0x0300f00full;
+    v = (v | (v << 4)) & 0x030c30c3ull;
+    v = (v | (v << 2)) & 0x09249249ull;
+    return v;
+}
+
+// The lights in Morton order of a 1024^3 grid over their bounding cube (its side the largest
+// extent): keys[k] = (code << 32) | index, sorted; sorted[k] = lights[uint32_t(keys[k])]. Ties
+// keep the input order, so the order is a function of the lights alone.
+void SpatialOrder(std::span<const Vec3f> lights, std::vector<uint64_t>& keys,
+                  AlignedVector<Vec3f>& sorted) {
+    Vec3f lo = lights[0], hi = lights[0];
+    for (const Vec3f& p : lights) {
+        lo = Vec3f(std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z));
+        hi = Vec3f(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
+    }
+    const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    const float scale = extent > 0 && std::isfinite(extent) ? 1023.0f / extent : 0.0f;
+    auto cell = [&](float v, float l) {
+        return uint64_t(std::clamp((v - l) * scale, 0.0f, 1023.0f));  // NaN: clamp keeps 0
+    };
+    keys.resize(lights.size());
+    for (size_t i = 0; i < lights.size(); ++i) {
+        const Vec3f& p = lights[i];
+        const uint64_t code = SpreadBits3(cell(p.x, lo.x)) | (SpreadBits3(cell(p.y, lo.y)) << 1) |
+                              (SpreadBits3(cell(p.z, lo.z)) << 2);
+        keys[i] = (code << 32) | uint64_t(i);
+    }
+    std::sort(keys.begin(), keys.end());
+    sorted.resize(lights.size());
+    for (size_t k = 0; k < lights.size(); ++k) sorted[k] = lights[uint32_t(keys[k])];
+}
 
 // The self-visibility maps' probes (docs/visibility.md, "Self-visibility maps"), shared among
 // the sphere objects by how much of the image each covers: only points the camera sees are
@@ -152,6 +197,12 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     const bool mapPolicy = opt.selfShadow == SelfShadowMode::Map;
     const std::vector<SelfVisibilityOptions> maps =
         mapPolicy ? MapBudget(*rs, scene, v->hasSpheres_) : std::vector<SelfVisibilityOptions>();
+    // The maps go through the sphere sets' cache folder (docs/visibility.md, "Cache").
+    std::filesystem::path mapCache;
+    if (mapPolicy && std::any_of(maps.begin(), maps.end(),
+                                 [](const SelfVisibilityOptions& m) { return m.maxProbes > 0; })) {
+        mapCache = ResolveSphereCacheDir(opt.cacheDir, scene.file);
+    }
     if (opt.selfShadow == SelfShadowMode::Exact || mapPolicy) {
         for (size_t i = 0; i < scene.objects.size(); ++i) {
             if (!v->hasSpheres_[i]) continue;
@@ -159,8 +210,11 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
             SPHOCC_TRY(ExactScene own, ExactScene::Build(std::span(&mesh, 1)));
             v->ownScenes_[i] = std::make_unique<ExactScene>(std::move(own));
             if (mapPolicy && maps[i].maxProbes > 0) {
-                SPHOCC_TRY(SelfVisibilityMap map, SelfVisibilityMap::Build(*mesh, *v->ownScenes_[i],
-                                                                           rs->Offset(), maps[i]));
+                bool hit = false;
+                SPHOCC_TRY(SelfVisibilityMap map,
+                           CachedSelfVisibilityMap(*mesh, *v->ownScenes_[i], rs->Offset(), maps[i],
+                                                   mapCache, &hit));
+                (hit ? v->mapCacheHits_ : v->mapCacheMisses_)++;
                 v->ownMaps_[i] = std::make_unique<SelfVisibilityMap>(std::move(map));
             }
         }
@@ -222,8 +276,11 @@ void SphereVisibility::Count(LightKind kind, uint64_t queries, uint64_t blocked,
 namespace {
 
 // Direct queries of a block go through OccludedAmong when at most this many spheres meet the
-// hull of the block and the emitters (docs/visibility.md, "Tile culling").
+// hull of the block and the emitters, or at most a quarter of the set (docs/occlusion.md, "Tile
+// culling"): its per-sphere terms cost about as much as the linear search's terms and tests of
+// four spheres (many objects: 20-35% less CPU in the render of the suite's "many" scene).
 constexpr size_t kDirectAmongMaxSpheres = 48;
+constexpr size_t kDirectAmongMaxShare = 4;  // at most 1 / kDirectAmongMaxShare of the set
 
 // The per-thread tile context: the cull of the current tile and a query object. Written on every
 // query by its thread: on cache lines of its own (alignas, and AlignedVector buffers), whatever
@@ -246,7 +303,7 @@ std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
     // The "map" policy's own-object lookups run after the tile paths; "exact" casts rays per
     // point. At every sphere count (measured up to 5000 on the demo: docs/occlusion.md, "Tile
     // culling").
-    if (set_.Empty() || exactObjects_ || opt_.selfShadow == SelfShadowMode::Exact || opt_.soft) {
+    if (set_.Empty() || exactObjects_ || opt_.selfShadow == SelfShadowMode::Exact) {
         return nullptr;
     }
     return std::make_unique<SphereTile>();
@@ -268,7 +325,9 @@ void SphereVisibility::BeginTile(VisibilityTile& tile, const Sphere& bound,
         direct ? SpheresMayBlock(set_, origins, emitters, st.directSpheres) : set_.Size();
     st.directFree = direct && nDirect == 0;
     // A short list: the linear kernel over it beats the Tree search over the whole set.
-    st.directAmong = direct && nDirect > 0 && nDirect <= kDirectAmongMaxSpheres;
+    st.directAmong =
+        direct && nDirect > 0 &&
+        (nDirect <= kDirectAmongMaxSpheres || kDirectAmongMaxShare * nDirect <= set_.Size());
 }
 
 void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& x,
@@ -343,9 +402,11 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     // buffers own their cache lines (AlignedVector), as the tile context's.
     thread_local OccluderQuery query;
     thread_local AlignedVector<Vec3f> points, dirs;
-    thread_local AlignedVector<float> tfar, trans;
+    thread_local AlignedVector<float> tfar;
     thread_local AlignedVector<uint32_t> index, rayIndex;
-    thread_local AlignedVector<uint8_t> result;
+    thread_local AlignedVector<uint8_t> result, sortedRes;
+    thread_local AlignedVector<Vec3f> sorted;
+    thread_local std::vector<uint64_t> keys;
 
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
@@ -378,10 +439,15 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     // Sphere test (section 2), with the section 4.2 self-shadowing policy.
     if (!set_.Empty()) {
         query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, false));
-        if (opt_.soft) {
-            trans.assign(pts.size(), 1.0f);
-            query.Transmittance(pts, trans);
-            for (size_t j = 0; j < pts.size(); ++j) res[j] = trans[j] < 0.5f;
+        if (query.Search() == OccluderSearch::Tree && pts.size() >= kSpatialOrderMinLights &&
+            set_.Size() * ((pts.size() + 15) / 16) >= kSpatialOrderMinWork) {
+            // Area-light samples in lattice order spread every light vector over the whole
+            // emitter; in Morton order a vector covers a patch of it, which the Tree search's
+            // per-vector cone cull can use (SpatialOrder). Each light's answer is the same.
+            SpatialOrder(pts, keys, sorted);
+            sortedRes.assign(pts.size(), 0);
+            query.Occluded(sorted, sortedRes);
+            for (size_t k = 0; k < pts.size(); ++k) res[uint32_t(keys[k])] = sortedRes[k];
         } else {
             query.Occluded(pts, res);
         }
