@@ -5,40 +5,11 @@
 // templates of occluder_query.cpp, linear_search.cpp, tree_search.cpp and tile_cull.cpp at
 // width N, compiled once per instruction set (N = 16: AVX-512, 8: AVX2, 1: the baseline); this
 // file sees only their declarations.
-#include <type_traits>
-
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/occlusion/tile_cull.h>
-#include <sphocc/simd/isa.h>
-#include <sphocc/simd/simd.h>
+#include <sphocc/simd/dispatch.h>
 
 namespace sphocc {
-
-namespace {
-
-// f(std::integral_constant<int, N>()) for the active instruction set's width N. A build without
-// dispatch (SPHOCC_NATIVE, SPHOCC_SIMD_SCALAR) holds one width, kNativeWidth of its flags.
-template <class F>
-decltype(auto) AtActiveWidth(F&& f) {
-#if defined(SPHOCC_DISPATCH_AVX512) || defined(SPHOCC_DISPATCH_AVX2)
-    switch (ActiveIsa()) {
-#if defined(SPHOCC_DISPATCH_AVX512)
-        case Isa::Avx512:
-            return f(std::integral_constant<int, 16>());
-#endif
-#if defined(SPHOCC_DISPATCH_AVX2)
-        case Isa::Avx2:
-            return f(std::integral_constant<int, 8>());
-#endif
-        default:
-            break;
-    }
-    static_assert(kNativeWidth == 1, "the baseline compilation holds the width-1 kernels");
-#endif
-    return f(std::integral_constant<int, kNativeWidth>());
-}
-
-}  // namespace
 
 void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options) {
     AtActiveWidth([&](auto w) { Reset<decltype(w)::value>(set, x, n, options); });

@@ -17,9 +17,10 @@
 #include <sphocc/math/rng.h>
 #include <sphocc/render/photons.h>
 #include <sphocc/render/render.h>
+#include <sphocc/render/render_kernels.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/render/tiles.h>
-#include <sphocc/simd/simd.h>
+#include <sphocc/simd/dispatch.h>
 
 namespace sphocc {
 
@@ -31,152 +32,19 @@ constexpr uint64_t kCameraStream = 0x63616d657261ull;  // "camera"
 // "Tile culling"; 8 culled better than 16 on the demo: docs/occlusion.md).
 constexpr int kCullTile = 8;
 
-// A camera sample's primary hit, traced before the block is shaded.
-struct PrimaryHit {
-    SurfaceHit hit;
-    Vec3f dir;
-    Rng rng;  // the sample's camera stream past the jitter, for its shading
-    bool ok = false;
-};
-
-// Per-thread scratch buffers and counters.
-struct ThreadState {
-    LightArrays emitterSamples;
-    // The kept connections: light points (for Visibility) and the contributions in
-    // structure-of-arrays form, zero-padded to a multiple of kNativeWidth.
-    CacheLineVector<Vec3f> points;
-    CacheLineVector<float> cx, cy, cz;
-    CacheLineVector<uint8_t> blocked;
-    size_t count = 0;  // connections in points and cx, cy, cz
-    // Tile culling: the back-end's context (null: none), the block's primary hits, and the
-    // VPLs kept by Gather as bits (bit i % 32 of word i / 32).
-    std::unique_ptr<VisibilityTile> tile;
-    bool tileTried = false;
-    CacheLineVector<PrimaryHit> hits;
-    CacheLineVector<Vec3f> shadedPoints;  // the block's hits that get shaded
-    CacheLineVector<uint32_t> selected;
-    uint64_t directQueries = 0, indirectQueries = 0, blockedQueries = 0;
-    uint64_t visibilityTicks = 0;  // Ticks() inside Visibility calls
-    double shadeS = 0;
-};
-
-// Makes room for n connections plus a vector of padding (never shrinks).
-void Reserve(ThreadState& ts, size_t n) {
-    const size_t room = n + 2 * kNativeWidth;
-    if (ts.cx.size() < room) {
-        ts.points.resize(room);
-        ts.cx.resize(room);
-        ts.cy.resize(room);
-        ts.cz.resize(room);
-        ts.blocked.resize(room);
-    }
-    ts.count = 0;
-}
-
-// Sums the contributions of the unblocked connections (the first ts.count of ts.points and
-// ts.cx, cy, cz) and counts the queries. The sum runs in 16 partial sums whatever the SIMD width
-// (connection i into partial sum i mod 16, in order: 16 / W vectors of W lanes; a blocked
-// connection adds +0, which leaves a sum that starts at +0 as it is), then the 16 partial sums
-// added in order: the same for any thread count and every SIMD width (docs/rendering.md).
+// The render's SIMD loops (render_kernels.h) at the active instruction set's width.
 Vec3f Connect(const Visibility& visibility, const ShadingPoint& sp, LightKind kind, ThreadState& ts,
               VisibilityTile* tile = nullptr) {
-    constexpr int W = kNativeWidth;
-    using vf = vfloat<W>;
-    const size_t n = ts.count;
-    if (n == 0) return Vec3f(0.0f);
-    std::fill_n(ts.blocked.begin(), n, uint8_t(0));
-    const uint64_t t0 = Ticks();
-    if (tile) {
-        visibility.OccludedInTile(*tile, sp, std::span<const Vec3f>(ts.points.data(), n),
-                                  ts.selected, kind, std::span<uint8_t>(ts.blocked.data(), n));
-    } else {
-        visibility.Occluded(sp, std::span<const Vec3f>(ts.points.data(), n), kind,
-                            std::span<uint8_t>(ts.blocked.data(), n));
-    }
-    ts.visibilityTicks += TicksSince(t0);
-    (kind == LightKind::Direct ? ts.directQueries : ts.indirectQueries) += n;
-    constexpr int kSums = 16, K = kSums / W;
-    static_assert(kSums % W == 0);
-    const vf zero(0.0f);
-    vf sx[K], sy[K], sz[K];
-    for (int k = 0; k < K; ++k) sx[k] = sy[k] = sz[k] = zero;
-    uint64_t nBlocked = 0;
-    for (size_t i = 0, k = 0; i < n; i += W, k = k + 1 == size_t(K) ? 0 : k + 1) {
-        // Lanes past n hold zero contributions (Gather pads them); their blocked bytes are stale.
-        const uint32_t bits =
-            NonZeroBytes<W>(&ts.blocked[i]) & LowLanes<W>(int(std::min<size_t>(W, n - i)));
-        nBlocked += uint64_t(std::popcount(bits));
-        const vbool<W> b = vbool<W>::FromBits(bits);
-        sx[k] = sx[k] + Select(b, zero, vf::LoadU(&ts.cx[i]));
-        sy[k] = sy[k] + Select(b, zero, vf::LoadU(&ts.cy[i]));
-        sz[k] = sz[k] + Select(b, zero, vf::LoadU(&ts.cz[i]));
-    }
-    ts.blockedQueries += nBlocked;
-    alignas(64) float lx[kSums], ly[kSums], lz[kSums];
-    for (int k = 0; k < K; ++k) {
-        sx[k].Store(lx + k * W);
-        sy[k].Store(ly + k * W);
-        sz[k].Store(lz + k * W);
-    }
-    Vec3f sum(0.0f);
-    for (int j = 0; j < kSums; ++j) sum += Vec3f(lx[j], ly[j], lz[j]);
-    return sum;
+    return AtActiveWidth([&](auto w) {
+        return RenderKernels::Connect<decltype(w)::value>(visibility, sp, kind, ts, tile);
+    });
 }
 
-// The connections of shading point x (normal n) to the lights into ts (points, cx, cy, cz),
-// kNativeWidth lights at a time: d = y - x, kept when |d|^2 > 0, cos_x = n.d / |d| > 0 and
-// cos_y = -n_y.d / |d| > 0, contribution weight * min(cos_x cos_y / |d|^2, clamp) * scale (VPLs:
-// power, the clamp, 1 / pi; emitter samples: radiance / pdf, no clamp (+inf), 1). The fused
-// multiply-adds are spelled out so the result is the same at every SIMD width and compiler.
-// With `select`, also ts.selected: bit i % 32 of word i / 32 set for each light i kept.
 void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scale, ThreadState& ts,
             bool select = false) {
-    constexpr int W = kNativeWidth;
-    using vf = vfloat<W>;
-    Reserve(ts, lights.n);
-    float* cx = ts.cx.data();
-    float* cy = ts.cy.data();
-    float* cz = ts.cz.data();
-    Vec3f* points = ts.points.data();
-    const vf hx(x.x), hy(x.y), hz(x.z), sx(n.x), sy(n.y), sz(n.z);
-    const vf zero(0.0f), one(1.0f), clampV(clamp), scaleV(scale);
-    // The light arrays as local pointers: loaded once, not after every store.
-    const float *lpx = lights.px.data(), *lpy = lights.py.data(), *lpz = lights.pz.data();
-    const float *lnx = lights.nx.data(), *lny = lights.ny.data(), *lnz = lights.nz.data();
-    const float *lwx = lights.wx.data(), *lwy = lights.wy.data(), *lwz = lights.wz.data();
-    const size_t nLights = lights.n;
-    uint32_t* selected = nullptr;
-    if (select) {
-        ts.selected.assign((nLights + 31) / 32, 0u);
-        selected = ts.selected.data();
-    }
-    size_t m = 0;
-    for (size_t i = 0; i < nLights; i += W) {
-        const vf px = vf::LoadU(lpx + i), py = vf::LoadU(lpy + i), pz = vf::LoadU(lpz + i);
-        vf dx = px - hx, dy = py - hy, dz = pz - hz;
-        vf d2 = Fma(dz, dz, Fma(dx, dx, dy * dy));
-        // cos_x / |d| = n.d / |d|^2 and cos_y / |d| = -n_y.d / |d|^2: one division, no square
-        // root, and each factor stays in range whatever the scene's scale.
-        vf inv2 = one / d2;
-        vf dotX = Fma(sz, dz, Fma(sx, dx, sy * dy));
-        vf dotY = Fma(vf::LoadU(lnz + i), dz, Fma(vf::LoadU(lny + i), dy, vf::LoadU(lnx + i) * dx));
-        vbool<W> keep = (d2 > zero) & ~(dotX <= zero) & ~(dotY >= zero);
-        uint32_t bits = keep.Bits() & LowLanes<W>(int(std::min<size_t>(W, nLights - i)));
-        if (selected) selected[i / 32] |= bits << (i % 32);
-        if (!bits) continue;
-        vf g = (dotX * inv2) * ((zero - dotY) * inv2);  // cos_x cos_y / |d|^2
-        g = Select(clampV < g, clampV, g) * scaleV;
-        CompressStore(cx + m, vf::LoadU(lwx + i) * g, bits);
-        CompressStore(cy + m, vf::LoadU(lwy + i) * g, bits);
-        CompressStore(cz + m, vf::LoadU(lwz + i) * g, bits);
-        CompressStore3(reinterpret_cast<float*>(points + m), px, py, pz, bits);
-        m += size_t(std::popcount(bits));
-    }
-    // Zero contributions in the padding lanes of the last vector Connect reads.
-    zero.StoreU(cx + m);
-    zero.StoreU(cy + m);
-    zero.StoreU(cz + m);
-    ts.count = m;
+    AtActiveWidth([&](auto w) {
+        RenderKernels::Gather<decltype(w)::value>(lights, x, n, clamp, scale, ts, select);
+    });
 }
 
 // The ball centred on the bounding box of the points, of radius the largest distance from that

@@ -11,14 +11,9 @@
 
 #include <sphocc/core/log.h>
 #include <sphocc/render/render_scene.h>
-#include <sphocc/simd/simd.h>
+#include <sphocc/simd/dispatch.h>
 
 namespace sphocc {
-
-namespace {
-// Emitter triangles up to which EmitterPattern::Sample finds the samples' bins eight at a time.
-[[maybe_unused]] constexpr size_t kVectorBins = 8;
-}  // namespace
 
 namespace {
 
@@ -194,7 +189,7 @@ void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
 
 void LightArrays::Resize(size_t count) {
     n = count;
-    const size_t room = (count + kNativeWidth - 1) / kNativeWidth * kNativeWidth + kNativeWidth;
+    const size_t room = (count + kMaxWidth - 1) / kMaxWidth * kMaxWidth + kMaxWidth;
     for (auto* a : {&px, &py, &pz, &nx, &ny, &nz, &wx, &wy, &wz, &remapped}) {
         if (a->size() != room) a->resize(room);
     }
@@ -232,7 +227,7 @@ EmitterPattern::EmitterPattern(const RenderScene& rs, int n) : rs_(&rs), n_(std:
         return;
     }
     g_ = LatticeGenerator(n_);
-    vBase_.resize(size_t(n_) + kNativeWidth);  // slack: vector loads past the end
+    vBase_.resize(size_t(n_) + kMaxWidth);  // slack: vector loads past the end, any width
     const float invNf = 1.0f / float(n_);
     for (int i = 0; i < n_; ++i) vBase_[size_t(i)] = (float((int64_t(i) * g_) % n_) + 0.5f) * invNf;
     // The CDF of Distribution1D over the same weights (PrepareScene), with the remapping factor.
@@ -264,100 +259,8 @@ void EmitterPattern::Points(double s, float t, std::vector<std::pair<double, flo
 }
 
 void EmitterPattern::Sample(Rng& rng, LightArrays& out) const {
-    constexpr int W = kNativeWidth;
-    using vf = vfloat<W>;
-    out.Resize(size_t(n_));
-    if (n_ == 0) return;
-    const double s = rng.UniformD();
-    const float t = rng.Uniform();
-    const double invN = 1.0 / n_;
-    const float* vBase = vBase_.data();
-    const auto emitters = rs_->Emitters();
-    const double total = cdf_.back();
-    const size_t last = emitters.size() - 1;
-
-    // Pass 1 (scalar, double): the triangle whose CDF bin holds u_i x total (zero-weight bins
-    // skipped), walking on from the previous sample's and back to the start after the one wrap of
-    // the shifted u_i, and u_i remapped into that bin.
-    float* remapped = out.remapped.data();
-    uint32_t* triangle = out.triangle.data();
-    int i0 = 0;
-#if defined(SPHOCC_SIMD_HAS_DOUBLE8)
-    // Few emitter triangles (an area light): eight samples at a time, the same double arithmetic.
-    // Walking on from the previous sample's bin ends where counting from 0 would (the targets
-    // increase within a run and the CDF does not decrease), so the bin is the number of
-    // boundaries cdf[t + 1] <= target, t < last, and its start and 1 / width are those of the
-    // last boundary passed. Stores run up to 7 lanes past n_ (the arrays have a vector of slack).
-    if (last <= kVectorBins) {
-        using vd = vdouble<8>;
-        const vd invNv(invN), sv(s), half(0.5), oneD(1.0);
-        const vd uMax(0x1.fffffffffffffp-1), totalV(total);
-        const vfloat<8> rMax(0x1.fffffep-1f);
-        for (; i0 < n_; i0 += 8) {
-            vd u = (vd(double(i0)) + vd::Iota() + half) * invNv + sv;
-            u = Select(u >= oneD, u - oneD, u);
-            u = Min(u, uMax);
-            const vd target = u * totalV;
-            vd lo(cdf_[0]), iw(invWidth_[0]), tv(0.0);
-            for (size_t b = 0; b < last; ++b) {
-                const vd c(cdf_[b + 1]);
-                const vdbool<8> pass = c <= target;
-                lo = Select(pass, c, lo);
-                iw = Select(pass, vd(invWidth_[b + 1]), iw);
-                tv = Select(pass, tv + oneD, tv);
-            }
-            Min(ToFloat((target - lo) * iw), rMax).StoreU(remapped + i0);
-            StoreU32(triangle + i0, tv);
-        }
-    }
-#endif
-    size_t tri = 0;
-    double prevU = -1.0;
-    for (int i = i0; i < n_; ++i) {
-        double u = (i + 0.5) * invN + s;
-        if (u >= 1.0) u -= 1.0;
-        u = std::min(u, 0x1.fffffffffffffp-1);
-        const double target = u * total;
-        if (u < prevU) tri = 0;
-        prevU = u;
-        while (tri < last && cdf_[tri + 1] <= target) ++tri;
-        remapped[i] = std::min(float((target - cdf_[tri]) * invWidth_[tri]), 0x1.fffffep-1f);
-        triangle[i] = uint32_t(tri);
-    }
-
-    // Pass 2 (SIMD), run by run of samples on one triangle: the point in it as SampleEmitter
-    // (barycentrics (1 - sqrt(r), v sqrt(r)) of SampleUniformTriangle, p = p0 + e1 b1 + e2 b2).
-    // Vector stores run up to W - 1 lanes past a run's end; the next run (or ClearPadding)
-    // overwrites them.
-    const vf one(1.0f), vMax(0x1.fffffep-1f), tV(t);
-    for (int a = 0; a < n_;) {
-        int b = a + 1;
-        while (b < n_ && triangle[b] == triangle[a]) ++b;
-        const EmitterTriangle& et = emitters[triangle[a]];
-        const Vec3f& w = weight_[triangle[a]];
-        const vf p0x(et.p0.x), p0y(et.p0.y), p0z(et.p0.z);
-        const vf e1x(et.e1.x), e1y(et.e1.y), e1z(et.e1.z);
-        const vf e2x(et.e2.x), e2y(et.e2.y), e2z(et.e2.z);
-        const vf nx(et.normal.x), ny(et.normal.y), nz(et.normal.z), wx(w.x), wy(w.y), wz(w.z);
-        for (int i = a; i < b; i += W) {
-            vf v = vf::LoadU(&vBase[i]) + tV;  // lanes past n_ are unused
-            v = Min(Select(v >= one, v - one, v), vMax);
-            const vf su = Sqrt(vf::LoadU(&remapped[i]));
-            const vf b1 = v * su;
-            const vf b2 = (one - (one - su)) - b1;  // 1 - b0 - b1
-            Fma(e2x, b2, Fma(e1x, b1, p0x)).StoreU(&out.px[i]);
-            Fma(e2y, b2, Fma(e1y, b1, p0y)).StoreU(&out.py[i]);
-            Fma(e2z, b2, Fma(e1z, b1, p0z)).StoreU(&out.pz[i]);
-            nx.StoreU(&out.nx[i]);
-            ny.StoreU(&out.ny[i]);
-            nz.StoreU(&out.nz[i]);
-            wx.StoreU(&out.wx[i]);
-            wy.StoreU(&out.wy[i]);
-            wz.StoreU(&out.wz[i]);
-        }
-        a = b;
-    }
-    out.ClearPadding();
+    // The loops are render_kernels.cpp's, at the active instruction set's width.
+    AtActiveWidth([&](auto w) { SampleAt<decltype(w)::value>(rng, out); });
 }
 
 }  // namespace sphocc

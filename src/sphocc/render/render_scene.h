@@ -140,9 +140,9 @@ void SampleEmittersStratified(const RenderScene& rs, int n, Rng& rng,
                               CacheLineVector<EmitterSample>& out,
                               CacheLineVector<uint32_t>& permScratch);
 
-// Light points in structure-of-arrays form, padded with zeros to a multiple of the SIMD width
-// (plus one vector of slack): position, unit normal of the surface they lie on, and the weight
-// each connection is scaled by (a VPL's power, an emitter sample's radiance / pdf). n is the
+// Light points in structure-of-arrays form, padded with zeros to a multiple of the widest SIMD
+// width (plus one vector of slack): position, unit normal of the surface they lie on, and the
+// weight each connection is scaled by (a VPL's power, an emitter sample's radiance / pdf). n is the
 // number of real points; remapped and triangle are EmitterPattern's scratch.
 struct LightArrays {
     size_t n = 0;
@@ -183,6 +183,10 @@ class EmitterPattern {
     int Generator() const { return g_; }
 
   private:
+    // Sample() at SIMD width W (render_kernels.cpp, compiled once per instruction set).
+    template <int W>
+    void SampleAt(Rng& rng, LightArrays& out) const;
+
     const RenderScene* rs_;
     int n_ = 0, g_ = 1;
     std::vector<float> vBase_;      // (g i mod n + 1/2) / n

@@ -58,6 +58,9 @@ inline constexpr int kNativeWidth = 8;
 #else
 inline constexpr int kNativeWidth = 1;
 #endif
+// The widest vfloat of any level (AVX-512): buffers that code of every level reads (the renderer's
+// light arrays and connections) are padded for it.
+inline constexpr int kMaxWidth = 16;
 
 template <int N>
 struct vfloat;
