@@ -10,9 +10,9 @@ NAME.avx512.cpp.o: cmake/SphoccIsa.cmake) has any.
 
 isa_scan.py --linked OBJDUMP PROGRAM: in a linked program, fails when a function without AVX
 instructions calls one with AVX instructions other than the kernels' entry points (the width-8
-and width-16 member templates of OccluderQuery, TileCull, RenderKernels and EmitterPattern,
-called by the dispatch): such a call would be the baseline code running an AVX copy of an inline
-function."""
+and width-16 member templates of OccluderQuery, TileCull, RenderKernels, EmitterPattern and
+SelfVisibilityMap, called by the dispatch): such a call would be the baseline code running an AVX
+copy of an inline function."""
 import re
 import subprocess
 import sys
@@ -37,8 +37,8 @@ def scan(objdump, lib):
     return counts
 
 
-ENTRY = re.compile(r"^_ZNK?6sphocc(13OccluderQuery|8TileCull|13RenderKernels|14EmitterPattern)"
-                   r"[0-9]+[A-Za-z]+ILi(8|16)EE")
+ENTRY = re.compile(r"^_ZNK?6sphocc(13OccluderQuery|8TileCull|13RenderKernels|14EmitterPattern|"
+                   r"17SelfVisibilityMap)[0-9]+[A-Za-z]+ILi(8|16)EE")
 
 
 def scan_linked(objdump, program):

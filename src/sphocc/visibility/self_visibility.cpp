@@ -16,6 +16,7 @@
 #include <sphocc/core/hash.h>
 #include <sphocc/core/log.h>
 #include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/simd/dispatch.h>
 #include <sphocc/visibility/self_visibility.h>
 #include <sphocc/visibility/sphere_cache.h>
 
@@ -24,18 +25,6 @@ namespace sphocc {
 namespace {
 
 float SignNotZero(float x) { return x < 0 ? -1.0f : 1.0f; }
-
-// A light counts as blocked by the object when the surface along its direction is nearer than
-// this fraction of the light's distance: the light points lie on surfaces themselves (a VPL on
-// the object's own surface is seen at about its own distance, up to the direction's texel).
-constexpr float kNearFraction = 0.9f;
-
-// A light whose blocking votes (weighted, as a fraction of all) lie within this far of one half
-// is marked kAsk: the probes disagree, as they do near the edge of a self-shadow, and a ray
-// decides. 0.1 asks for 2-6% of the own-object queries on the scene suite and takes the map's
-// added error on bunny00 from relMSE 0.0008 to 0.0005; 0.25 halves that again at twice the rays,
-// which on the demo scene cost more than the map saves (docs/journal/visibility.md).
-constexpr float kAskBand = 0.1f;
 
 // Directions this far below a probe's normal are not cast (stored as blocked): a shading point
 // near the probe sees them below its own tangent plane.
@@ -232,88 +221,11 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
 bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n, const Vec3f& org,
                                  std::span<const Vec3f> lights, std::span<uint8_t> blocked,
                                  float nearLimit2, uint64_t* looked) const {
-    if (prim >= cornerProbes_.size()) return false;
-    const std::array<uint32_t, 3>& probes = cornerProbes_[prim];
-    const float bary[3] = {1.0f - u - v, u, v};
-    const uint16_t* maps[3];
-    float w[3];
-    float wsum = 0;
-    int nm = 0;
-    const size_t texels = size_t(res_) * size_t(res_);
-    for (int i = 0; i < 3; ++i) {
-        const uint32_t p = probes[i];
-        if (!(Dot(probeNormal_[p], n) > 0)) continue;
-        maps[nm] = &dist_[p * texels];
-        w[nm] = std::max(bary[i], 0.0f) + 1e-6f;
-        wsum += w[nm];
-        ++nm;
-    }
-    if (nm == 0) return false;
-    const float lo = (0.5f - kAskBand) * wsum, hi = (0.5f + kAskBand) * wsum;
-    // Blocked by probe i when its quantised distance q < kNearFraction |d| / scale_, compared
-    // squared; the texel comes from the unnormalised d (the octahedral map is scale-free).
-    const float k2 = kNearFraction * kNearFraction / (scale_ * scale_);
-    const float res = float(res_), resMax = float(res_ - 1);
-    const int cellMax = res_ - 2;
-    // The open lights in chunks: their texel coordinates in one branch-free pass (it
-    // vectorises; Encode's operations, lane by lane), then the votes probe by probe.
-    constexpr size_t kChunk = 64;
-    alignas(64) float dx[kChunk], dy[kChunk], dz[kChunk], limit2[kChunk], ax[kChunk], ay[kChunk],
-        acc[kChunk];
-    alignas(64) int32_t cell[kChunk];
-    alignas(64) uint32_t index[kChunk];
-    uint64_t count = 0;
-    for (size_t j = 0; j < lights.size();) {
-        size_t m = 0;
-        for (; j < lights.size() && m < kChunk; ++j) {
-            if (blocked[j] || IsNearLight(lights[j], org, nearLimit2)) continue;
-            index[m] = uint32_t(j);
-            dx[m] = lights[j].x - org.x, dy[m] = lights[j].y - org.y, dz[m] = lights[j].z - org.z;
-            ++m;
-        }
-        count += m;
-        for (size_t i = 0; i < m; ++i) {
-            const Vec3f d(dx[i], dy[i], dz[i]);
-            limit2[i] = LengthSquared(d) * k2;
-            // Encode(d), without branches.
-            const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
-            const float px = d.x / s, py = d.y / s;
-            const float ox = (1.0f - std::abs(py)) * (px < 0 ? -1.0f : 1.0f);
-            const float oy = (1.0f - std::abs(px)) * (py < 0 ? -1.0f : 1.0f);
-            const float ex = (d.z < 0 ? ox : px) * 0.5f + 0.5f;
-            const float ey = (d.z < 0 ? oy : py) * 0.5f + 0.5f;
-            // Bilinear over the 4 texels around d (clamped at the map's border).
-            const float fx = std::clamp(ex * res - 0.5f, 0.0f, resMax);
-            const float fy = std::clamp(ey * res - 0.5f, 0.0f, resMax);
-            const int x0 = std::min(int(fx), cellMax), y0 = std::min(int(fy), cellMax);
-            ax[i] = fx - float(x0);
-            ay[i] = fy - float(y0);
-            cell[i] = y0 * res_ + x0;
-            acc[i] = 0;
-        }
-        for (int p = 0; p < nm; ++p) {
-            const uint16_t* map = maps[p];
-            const float wp = w[p];
-            for (size_t i = 0; i < m; ++i) {
-                const float a = ax[i], b = ay[i], lim = limit2[i];
-                const float ws[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
-                const uint16_t* t = map + cell[i];
-                const uint16_t ts[4] = {t[0], t[1], t[res_], t[res_ + 1]};
-                float vote = 0;
-                for (int q = 0; q < 4; ++q) {
-                    const float tf = float(ts[q]);
-                    vote += ts[q] != kFar && tf * tf < lim ? ws[q] : 0.0f;
-                }
-                acc[i] += vote * wp;
-            }
-        }
-        // Clear votes answer; a split vote (near a self-shadow's edge) is left to a ray.
-        for (size_t i = 0; i < m; ++i) {
-            blocked[index[i]] = acc[i] >= hi ? 1 : acc[i] <= lo ? 0 : kAsk;
-        }
-    }
-    *looked += count;
-    return true;
+    // The loops are self_visibility_kernels.cpp's, compiled for the active instruction set.
+    return AtActiveWidth([&](auto w) {
+        return OccludedAt<decltype(w)::value>(prim, u, v, n, org, lights, blocked, nearLimit2,
+                                              looked);
+    });
 }
 
 // The cache entry (CachedSelfVisibilityMap). Layout, native byte order:

@@ -76,6 +76,25 @@ class SelfVisibilityMap {
     static Vec3f Decode(float u, float v);
 
   private:
+    // A light counts as blocked by the object when the surface along its direction is nearer
+    // than this fraction of the light's distance: the light points lie on surfaces themselves (a
+    // VPL on the object's own surface is seen at about its own distance, up to the direction's
+    // texel).
+    static constexpr float kNearFraction = 0.9f;
+    // A light whose blocking votes (weighted, as a fraction of all) lie within this far of one
+    // half is marked kAsk: the probes disagree, as they do near the edge of a self-shadow, and a
+    // ray decides. 0.1 asks for 2-6% of the own-object queries on the scene suite and takes the
+    // map's added error on bunny00 from relMSE 0.0008 to 0.0005; 0.25 halves that again at twice
+    // the rays, which on the demo scene cost more than the map saves
+    // (docs/journal/visibility.md).
+    static constexpr float kAskBand = 0.1f;
+
+    // Occluded at SIMD width W (self_visibility_kernels.cpp, compiled once per instruction set).
+    template <int W>
+    bool OccludedAt(uint32_t prim, float u, float v, const Vec3f& n, const Vec3f& org,
+                    std::span<const Vec3f> lights, std::span<uint8_t> blocked, float nearLimit2,
+                    uint64_t* looked) const;
+
     int res_ = 0;
     float scale_ = 0;                 // distance per quantisation step
     std::vector<Vec3f> probeNormal_;  // per probe, unit

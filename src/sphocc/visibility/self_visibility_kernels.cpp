@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// SelfVisibilityMap::Occluded's loops (self_visibility.h), compiled for the baseline and once more
+// for each higher instruction set (cmake/SphoccIsa.cmake); W names the compilation's width (the
+// loops are left to the compiler's vectorisation). Lane-wise float operations only and no fused
+// multiply-add the source does not spell (-ffp-contract=off), so every level answers the same.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <span>
+
+#include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/simd/simd.h>
+#include <sphocc/visibility/self_visibility.h>
+
+namespace sphocc {
+
+template <int W>
+bool SelfVisibilityMap::OccludedAt(uint32_t prim, float u, float v, const Vec3f& n,
+                                   const Vec3f& org, std::span<const Vec3f> lights,
+                                   std::span<uint8_t> blocked, float nearLimit2,
+                                   uint64_t* looked) const {
+    if (prim >= cornerProbes_.size()) return false;
+    const std::array<uint32_t, 3>& probes = cornerProbes_[prim];
+    const float bary[3] = {1.0f - u - v, u, v};
+    const uint16_t* maps[3];
+    float w[3];
+    float wsum = 0;
+    int nm = 0;
+    const size_t texels = size_t(res_) * size_t(res_);
+    for (int i = 0; i < 3; ++i) {
+        const uint32_t p = probes[i];
+        if (!(Dot(probeNormal_[p], n) > 0)) continue;
+        maps[nm] = &dist_[p * texels];
+        w[nm] = std::max(bary[i], 0.0f) + 1e-6f;
+        wsum += w[nm];
+        ++nm;
+    }
+    if (nm == 0) return false;
+    const float lo = (0.5f - kAskBand) * wsum, hi = (0.5f + kAskBand) * wsum;
+    // Blocked by probe i when its quantised distance q < kNearFraction |d| / scale_, compared
+    // squared; the texel comes from the unnormalised d (the octahedral map is scale-free).
+    const float k2 = kNearFraction * kNearFraction / (scale_ * scale_);
+    const float res = float(res_), resMax = float(res_ - 1);
+    const int cellMax = res_ - 2;
+    // The open lights in chunks: their texel coordinates in one branch-free pass (it
+    // vectorises; Encode's operations, lane by lane), then the votes probe by probe.
+    constexpr size_t kChunk = 64;
+    alignas(64) float dx[kChunk], dy[kChunk], dz[kChunk], limit2[kChunk], ax[kChunk], ay[kChunk],
+        acc[kChunk];
+    alignas(64) int32_t cell[kChunk];
+    alignas(64) uint32_t index[kChunk];
+    uint64_t count = 0;
+    for (size_t j = 0; j < lights.size();) {
+        size_t m = 0;
+        for (; j < lights.size() && m < kChunk; ++j) {
+            if (blocked[j] || IsNearLight(lights[j], org, nearLimit2)) continue;
+            index[m] = uint32_t(j);
+            dx[m] = lights[j].x - org.x, dy[m] = lights[j].y - org.y, dz[m] = lights[j].z - org.z;
+            ++m;
+        }
+        count += m;
+        for (size_t i = 0; i < m; ++i) {
+            const Vec3f d(dx[i], dy[i], dz[i]);
+            limit2[i] = LengthSquared(d) * k2;
+            // Encode(d), without branches.
+            const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
+            const float px = d.x / s, py = d.y / s;
+            const float ox = (1.0f - std::abs(py)) * (px < 0 ? -1.0f : 1.0f);
+            const float oy = (1.0f - std::abs(px)) * (py < 0 ? -1.0f : 1.0f);
+            const float ex = (d.z < 0 ? ox : px) * 0.5f + 0.5f;
+            const float ey = (d.z < 0 ? oy : py) * 0.5f + 0.5f;
+            // Bilinear over the 4 texels around d (clamped at the map's border).
+            const float fx = std::clamp(ex * res - 0.5f, 0.0f, resMax);
+            const float fy = std::clamp(ey * res - 0.5f, 0.0f, resMax);
+            const int x0 = std::min(int(fx), cellMax), y0 = std::min(int(fy), cellMax);
+            ax[i] = fx - float(x0);
+            ay[i] = fy - float(y0);
+            cell[i] = y0 * res_ + x0;
+            acc[i] = 0;
+        }
+        for (int p = 0; p < nm; ++p) {
+            const uint16_t* map = maps[p];
+            const float wp = w[p];
+            for (size_t i = 0; i < m; ++i) {
+                const float a = ax[i], b = ay[i], lim = limit2[i];
+                const float ws[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
+                const uint16_t* t = map + cell[i];
+                const uint16_t ts[4] = {t[0], t[1], t[res_], t[res_ + 1]};
+                float vote = 0;
+                for (int q = 0; q < 4; ++q) {
+                    const float tf = float(ts[q]);
+                    vote += ts[q] != kFar && tf * tf < lim ? ws[q] : 0.0f;
+                }
+                acc[i] += vote * wp;
+            }
+        }
+        // Clear votes answer; a split vote (near a self-shadow's edge) is left to a ray.
+        for (size_t i = 0; i < m; ++i) {
+            blocked[index[i]] = acc[i] >= hi ? 1 : acc[i] <= lo ? 0 : kAsk;
+        }
+    }
+    *looked += count;
+    return true;
+}
+
+// The loops at this compilation's width: each instruction set's compilation of this file
+// instantiates its own (self_visibility.cpp calls the active one).
+template bool SelfVisibilityMap::OccludedAt<kNativeWidth>(uint32_t, float, float, const Vec3f&,
+                                                          const Vec3f&, std::span<const Vec3f>,
+                                                          std::span<uint8_t>, float,
+                                                          uint64_t*) const;
+
+}  // namespace sphocc
