@@ -22,9 +22,13 @@ endif()
 # floats.
 set(SPHOCC_ISA_FLAGS_avx512 -march=x86-64-v4 -ffp-contract=off)
 set(SPHOCC_ISA_FLAGS_avx2 -march=x86-64-v3 -ffp-contract=off)
-# The kernel objects' own: -fno-gnu-unique makes the static variables of inline functions weak
-# symbols, which cmake/isa_localize.sh can make local (unique ones stay global).
-set(SPHOCC_ISA_KERNEL_FLAGS -fno-gnu-unique)
+# The kernel objects' own: GCC's -fno-gnu-unique makes the static variables of inline functions
+# weak symbols, which cmake/isa_localize.sh can make local (unique ones stay global). Clang emits
+# no unique symbols (and knows no such flag).
+set(SPHOCC_ISA_KERNEL_FLAGS "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set(SPHOCC_ISA_KERNEL_FLAGS -fno-gnu-unique)
+endif()
 # Defined for the code that dispatches (isa.cpp, the kernels' public entry points).
 set(SPHOCC_ISA_DEFINITIONS "")
 if(SPHOCC_DISPATCH)
