@@ -140,6 +140,12 @@ put("scene", "objects_not_array.json", "{" + CAM + ', "objects": {"a": 1}}\n')
 put("scene", "unknown_builtin.json", scene([FLOOR, LIGHT, '{"builtin": "teapot"}']))
 put("scene", "builtin_over_limit.json",
     scene([FLOOR, LIGHT, '{"builtin": "torus_knot", "params": {"segments": 100000, "sides": 1000}}']))
+put("scene", "cube_subdivisions_over_limit.json",
+    scene([FLOOR, LIGHT, '{"builtin": "cube", "params": {"subdivisions": 1000}}']))
+CUBE900 = '{"builtin": "cube", "params": {"subdivisions": 900}}'
+put("scene", "triangles_over_scene_limit.json", scene([FLOOR, LIGHT] + [CUBE900] * 6))
+put("scene", "mesh_over_triangles_left.json",
+    scene([mesh_obj("../mesh/header_claims_60M_faces.off"), FLOOR, LIGHT, CUBE900]))
 put("scene", "duplicate_name.json", scene([FLOOR, LIGHT, FLOOR]))
 put("scene", "garbage.json", bytes(rng.getrandbits(8) for _ in range(2048)))
 put("scene", "spheres_file_missing.json",

@@ -112,6 +112,54 @@ TEST(LoadMesh, OffRoundTripThroughAssimp) {
     std::filesystem::remove(path);
 }
 
+// LoadMesh's triangle limit counts every instance of a mesh that several nodes name (a glTF of
+// one triangle used by 8 nodes gives 8), and an OFF file by its header, before the triangles are
+// copied out; the message gives both figures with their thousands grouped.
+TEST(LoadMesh, TriangleLimitCountsInstancesAndOffHeaders) {
+    EXPECT_EQ(GroupedCount(0), "0");
+    EXPECT_EQ(GroupedCount(999), "999");
+    EXPECT_EQ(GroupedCount(12000000), "12,000,000");
+    EXPECT_EQ(GroupedCount(1234567), "1,234,567");
+    std::string nodes, list;
+    for (int i = 0; i < 8; ++i) {
+        nodes += std::string(i ? ", " : "") + R"({"mesh": 0, "translation": [)" +
+                 std::to_string(2 * i) + ", 0, 0]}";
+        list += std::string(i ? ", " : "") + std::to_string(i);
+    }
+    auto gltf = TempPath("instances.gltf");
+    std::ofstream(gltf) << R"({"scene": 0, "scenes": [{"nodes": [)" + list + R"(]}], "nodes": [)" +
+                               nodes + R"(],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0}]}],
+  "buffers": [{"uri": "data:application/octet-stream;base64,AAABAAIAAAAAAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAAAAAACAPwAAAAA=",
+               "byteLength": 44}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 6, "target": 34963},
+                  {"buffer": 0, "byteOffset": 8, "byteLength": 36, "target": 34962}],
+  "accessors": [{"bufferView": 0, "byteOffset": 0, "componentType": 5123, "count": 3,
+                 "type": "SCALAR", "max": [2], "min": [0]},
+                {"bufferView": 1, "byteOffset": 0, "componentType": 5126, "count": 3,
+                 "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]}],
+  "asset": {"version": "2.0"}})";
+    auto all = LoadMesh(gltf, 8);
+    ASSERT_TRUE(all.ok()) << all.error().Message();
+    EXPECT_EQ(all->NumTriangles(), 8u);
+    auto over = LoadMesh(gltf, 7);
+    ASSERT_FALSE(over.ok());
+    EXPECT_NE(over.error().Message().find("instances.gltf: 8 triangles, over the limit of 7"),
+              std::string::npos)
+        << over.error().Message();
+
+    auto off = TempPath("claims.off");
+    std::ofstream(off) << "OFF\n3 2000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    auto claims = LoadMesh(off, 1000);
+    ASSERT_FALSE(claims.ok());
+    EXPECT_NE(claims.error().Message().find(
+                  "OFF header declares at least 2,000 triangles, over the limit of 1,000"),
+              std::string::npos)
+        << claims.error().Message();
+    std::filesystem::remove(gltf);
+    std::filesystem::remove(off);
+}
+
 TEST(LoadMesh, ObjWithQuadsIsTriangulated) {
     auto path = TempPath("quad.obj");
     std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";

@@ -302,6 +302,25 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
         {"param absurd", WithObjects(R"([{"builtin": "torus_knot",
              "params": {"segments": 100000, "sides": 1000}}])"),
          "objects[0].params: segments x sides x 2 = 200000000 triangles exceeds the limit"},
+        // Geometry is counted before any is built (limits.h): one built-in shape, then the
+        // scene's total, over its objects in order.
+        {"cube subdivisions over the triangle limit",
+         WithObjects("[" + L + R"(, {"builtin": "cube", "params": {"subdivisions": 1000}}])"),
+         "objects[1].params.subdivisions: 1000 gives 12,000,000 triangles, over the limit of "
+         "10,000,000"},
+        {"scene over its triangle limit",
+         WithObjects("[" +
+                     [] {
+                         std::string o;
+                         for (int i = 0; i < 6; ++i) {
+                             o += std::string(i ? ", " : "") +
+                                  R"({"builtin": "cube", "params": {"subdivisions": 900}})";
+                         }
+                         return o;
+                     }() +
+                     "]"),
+         "objects[5].params.subdivisions: 9,720,000 triangles would bring the scene to "
+         "58,320,000, over its limit of 50,000,000"},
         {"cube subdivisions zero",
          WithObjects(R"([{"builtin": "cube", "params": {"subdivisions": 0}}])"),
          "objects[0].params.subdivisions: 0 is below the minimum of 1"},

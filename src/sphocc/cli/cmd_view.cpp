@@ -61,6 +61,9 @@ int Run(ViewArgs a) {
     if (!a.spheres.empty()) {
         auto f = ReadSphereFile(a.spheres);
         if (!f) return Fail(f.error());
+        if (Status st = CheckPreviewSpheres(f->spheres.size(), a.spheres); !st) {
+            return Fail(st.error());
+        }
         spheres = std::move(f->spheres);
     }
     auto img = RenderPreview(mesh, spheres, o);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Mesh import through assimp (OBJ, PLY, OFF, STL, glTF, ...) and a plain OFF writer.
+#include <algorithm>
 #include <assimp/DefaultIOStream.h>
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/DefaultLogger.hpp>
@@ -52,6 +53,30 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
     for (unsigned c = 0; c < node->mNumChildren; ++c) {
         Collect(scene, node->mChildren[c], m, out, nNonTriangles, depth + 1);
     }
+}
+
+// The triangles Collect() would copy out of the node tree below `node`: every node's meshes
+// count once per node that uses them (instancing: a small file can name one mesh from many
+// nodes). Saturates at `cap` + 1, so that no sum overflows.
+uint64_t CountTriangles(const aiScene* scene, const aiNode* node, uint64_t cap, int depth) {
+    if (depth > 256) return 0;
+    uint64_t n = 0;
+    for (unsigned k = 0; k < node->mNumMeshes && n <= cap; ++k) {
+        if (node->mMeshes[k] >= scene->mNumMeshes) continue;
+        const aiMesh* mesh = scene->mMeshes[node->mMeshes[k]];
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f) n += mesh->mFaces[f].mNumIndices == 3;
+    }
+    for (unsigned c = 0; c < node->mNumChildren && n <= cap; ++c) {
+        n += CountTriangles(scene, node->mChildren[c], cap, depth + 1);
+    }
+    return std::min(n, cap + 1);
+}
+
+Status TriangleLimit(uint64_t n, size_t maxTriangles, const std::string& where,
+                     const std::string& what) {
+    if (n <= maxTriangles) return {};
+    return MakeError(where, what + GroupedCount(n) + " triangles, over the limit of " +
+                                GroupedCount(maxTriangles));
 }
 
 // Structure checks of ASCII OFF and PLY files before assimp sees them. Assimp 5.2's readers trust
@@ -160,7 +185,7 @@ Status CheckText(std::string_view text, size_t n, const std::string& where) {
     return MakeError(where, "NUL byte at offset " + std::to_string(nul) + " in a text mesh file");
 }
 
-Status CheckOffStructure(const std::string& text, const std::string& where) {
+Status CheckOffStructure(const std::string& text, const std::string& where, size_t maxTriangles) {
     TokenLines lines(text);
     if (!lines.Next()) return {};
     std::string_view magic = lines.tokens[0];
@@ -184,6 +209,9 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
         !ParseCount(tk[first + 1], &nFaces)) {
         return MakeError(where, "OFF header must give the vertex and face counts");
     }
+    // Each face gives at least one triangle: a header past the limit is refused before the
+    // faces are read or assimp allocates them.
+    SPHOCC_TRY_STATUS(TriangleLimit(nFaces, maxTriangles, where, "OFF header declares at least "));
     for (size_t i = 0; i < nVertices; ++i) {
         if (!lines.Next()) {
             return MakeError(where, "OFF header declares " + std::to_string(nVertices) +
@@ -591,7 +619,16 @@ bool StartsWithWord(const std::string& head, const char* word) {
 
 }  // namespace
 
-Result<TriangleMesh> LoadMesh(const fs::path& file) {
+std::string GroupedCount(unsigned long long n) {
+    std::string digits = std::to_string(n), out;
+    for (size_t i = 0; i < digits.size(); ++i) {
+        if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+        out += digits[i];
+    }
+    return out;
+}
+
+Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles) {
     const std::string where = file.string();
     {
         uint64_t size = 0;
@@ -604,7 +641,7 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         if (ext == ".off" || StartsWithWord(head, "OFF")) {
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckText(text, text.size(), where));
-            SPHOCC_TRY_STATUS(CheckOffStructure(text, where));
+            SPHOCC_TRY_STATUS(CheckOffStructure(text, where, maxTriangles));
         } else if (ext == ".ply" || StartsWithWord(head, "ply")) {
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckPlyStructure(text, where));
@@ -635,6 +672,8 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         return MakeError(where, "cannot read mesh: " + (msg.empty() ? std::string("unknown format")
                                                                     : Excerpt(msg, 200)));
     }
+    SPHOCC_TRY_STATUS(TriangleLimit(CountTriangles(scene, scene->mRootNode, maxTriangles, 0),
+                                    maxTriangles, where, ""));
     TriangleMesh mesh;
     mesh.name = file.stem().string();
     size_t nNonTriangles = 0;

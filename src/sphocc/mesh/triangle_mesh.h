@@ -38,8 +38,15 @@ inline constexpr size_t kMaxMeshTriangles = 50'000'000;
 Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped = nullptr);
 
 // OBJ, PLY, OFF, STL, glTF/GLB and what else assimp reads; all meshes in the file merged, with
-// node transforms applied. Errors name the file.
-Result<TriangleMesh> LoadMesh(const std::filesystem::path& file);
+// node transforms applied. Errors name the file. A file that would give more than maxTriangles
+// triangles (counting every instance of a mesh that several nodes use, and an OFF file by its
+// header's face count) is refused before its triangles are copied out:
+// "m.off: 60,000,000 triangles, over the limit of 50,000,000".
+Result<TriangleMesh> LoadMesh(const std::filesystem::path& file,
+                              size_t maxTriangles = kMaxMeshTriangles);
+
+// "12,000,000": a count with its thousands grouped, as the limit messages write them.
+std::string GroupedCount(unsigned long long n);
 
 // Writes an ASCII OFF (used by tests and benchmarks).
 Status SaveOff(const TriangleMesh& mesh, const std::filesystem::path& file);

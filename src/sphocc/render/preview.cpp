@@ -18,6 +18,7 @@ namespace {
 // Spheres as geometry: one UV sphere per entry, kTris triangles each, so that primId / kTris
 // names the sphere.
 constexpr int kStacks = 16, kSlices = 32;
+static_assert(kPreviewTrianglesPerSphere == 2 * kSlices * (kStacks - 1), "UvSphere's count");
 
 TriangleMesh Tessellate(std::span<const Sphere> spheres) {
     TriangleMesh unit = UvSphere(kStacks, kSlices);
@@ -156,9 +157,20 @@ Status CheckPreviewOptions(const PreviewOptions& o) {
     return {};
 }
 
+Status CheckPreviewSpheres(size_t nSpheres, const std::string& where) {
+    const unsigned long long triangles = nSpheres * (unsigned long long)kPreviewTrianglesPerSphere;
+    if (triangles <= kMaxPreviewSphereTriangles) return {};
+    return MakeError(
+        where, GroupedCount(nSpheres) + " spheres would be drawn as " + GroupedCount(triangles) +
+                   " triangles, over the limit of " + GroupedCount(kMaxPreviewSphereTriangles) +
+                   " (" + GroupedCount(kMaxPreviewSphereTriangles / kPreviewTrianglesPerSphere) +
+                   " spheres)");
+}
+
 Result<Image> RenderPreview(const TriangleMesh& mesh, std::span<const Sphere> spheres,
                             const PreviewOptions& o) {
     SPHOCC_TRY_STATUS(CheckPreviewOptions(o));
+    SPHOCC_TRY_STATUS(CheckPreviewSpheres(spheres.size(), "preview"));
     if (o.sideBySide && spheres.empty()) {
         return MakeError("preview", "side by side needs spheres");
     }
@@ -183,8 +195,7 @@ Result<Image> RenderPreview(const TriangleMesh& mesh, std::span<const Sphere> sp
         TriangleMesh geometry = Tessellate(unit.spheres);
         const TriangleMesh* meshes[] = {&geometry};
         SPHOCC_TRY(ExactScene scene, ExactScene::Build(meshes, BuildQuality::Medium));
-        uint32_t per = uint32_t(UvSphere(kStacks, kSlices).triangles.size());
-        RenderPanel(scene, cam, per, img, x0, o.width, o.height);
+        RenderPanel(scene, cam, uint32_t(kPreviewTrianglesPerSphere), img, x0, o.width, o.height);
     }
     return img;
 }

@@ -22,7 +22,12 @@ inline constexpr int kMaxBouncesLimit = 64;
 inline constexpr int kMaxSpheresPerObject = 1'000'000;
 // Frame numbers of an animation ("frames", keys, --frame): 0 .. kMaxFrame.
 inline constexpr int kMaxFrame = 999999;
-// Built-in shapes may produce at most this many triangles each.
+// Built-in shapes may produce at most this many triangles each (counted from their params
+// before they are built).
 inline constexpr long long kMaxBuiltinTriangles = 10'000'000;
+// All the objects of a scene together: built-in shapes by their count, mesh files by theirs
+// (LoadMesh's limit, which counts instances), each refused before its triangles are built. One
+// mesh file may give at most kMaxMeshTriangles (mesh/triangle_mesh.h), the same figure.
+inline constexpr long long kMaxSceneTriangles = 50'000'000;
 
 }  // namespace sphocc

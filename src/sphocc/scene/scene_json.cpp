@@ -588,8 +588,11 @@ class SceneReader {
         bool emitter;
     };
 
+    // With countOnly, checks the params and adds the shape's triangles to the scene's (Counted)
+    // without building it; ReadObjects does that for every object before it builds any.
     std::vector<Part> ReadBuiltin(const std::string& kind, const json* params,
-                                  const std::string& path, const std::string& paramsPath) {
+                                  const std::string& path, const std::string& paramsPath,
+                                  bool countOnly) {
         static const json kEmpty = json::object();
         const json& p = params ? Object(*params, paramsPath) : kEmpty;
         auto get = [&](const char* key) { return Find(p, key); };
@@ -618,6 +621,7 @@ class SceneReader {
                      "segments x sides x 2 = " + std::to_string(2ll * k.segments * k.sides) +
                          " triangles exceeds the limit of " + std::to_string(kMaxBuiltinTriangles));
             }
+            if (Counted(2ll * k.segments * k.sides, paramsPath, countOnly)) return parts;
             parts.push_back({"", TorusKnot(k), Vec3f(0.8f), false});
         } else if (kind == "sphere") {
             CheckKeys(p, paramsPath, {"stacks", "slices"});
@@ -629,21 +633,35 @@ class SceneReader {
                                      " triangles exceeds the limit of " +
                                      std::to_string(kMaxBuiltinTriangles));
             }
+            if (Counted(2ll * stacks * slices, paramsPath, countOnly)) return parts;
             parts.push_back({"", UvSphere(stacks, slices), Vec3f(0.8f), false});
         } else if (kind == "cube") {
             CheckKeys(p, paramsPath, {"subdivisions"});
             int n = 1;
             if (auto x = get("subdivisions")) n = int(Integer(*x, at("subdivisions"), 1, 1000));
+            // 6 faces of n x n squares of 2 triangles, counted before any is built.
+            const long long triangles = 12ll * n * n;
+            if (triangles > kMaxBuiltinTriangles) {
+                Fail(at("subdivisions"), std::to_string(n) + " gives " + GroupedCount(triangles) +
+                                             " triangles, over the limit of " +
+                                             GroupedCount(kMaxBuiltinTriangles));
+            }
+            if (Counted(triangles, at("subdivisions"), countOnly)) return parts;
             parts.push_back({"", Cube(n), Vec3f(0.8f), false});
         } else if (kind == "quad") {
             CheckKeys(p, paramsPath, {});
+            if (Counted(2, path, countOnly)) return parts;
             parts.push_back({"", Quad(), Vec3f(0.8f), false});
         } else if (kind == "cornell_box") {
             CheckKeys(p, paramsPath, {"blocks", "light"});
             bool blocks = true, light = true;
             if (auto x = get("blocks")) blocks = Bool(*x, at("blocks"));
             if (auto x = get("light")) light = Bool(*x, at("light"));
-            for (CornellPart& c : CornellBoxParts(blocks, light)) {
+            std::vector<CornellPart> box = CornellBoxParts(blocks, light);
+            long long triangles = 0;
+            for (const CornellPart& c : box) triangles += (long long)c.mesh.triangles.size();
+            if (Counted(triangles, path, countOnly)) return parts;
+            for (CornellPart& c : box) {
                 parts.push_back({"/" + std::string(c.name), std::move(c.mesh), c.albedo,
                                  c.emission != Vec3f(0.0f)});
             }
@@ -660,6 +678,16 @@ class SceneReader {
         if (v.size() > size_t(kMaxSceneObjects)) {
             Fail(path, std::to_string(v.size()) + " objects exceed the limit of " +
                            std::to_string(kMaxSceneObjects));
+        }
+        // Every built-in shape's triangles, counted from its params before any geometry is
+        // built (malformed objects are left to the loop below, which names what is wrong).
+        for (size_t i = 0; i < v.size(); ++i) {
+            const std::string op = Index(path, i);
+            if (!v[i].is_object() || Find(v[i], "mesh")) continue;
+            const json* builtin = Find(v[i], "builtin");
+            if (!builtin || !builtin->is_string()) continue;
+            ReadBuiltin(builtin->get<std::string>(), Find(v[i], "params"), Join(op, "builtin"),
+                        Join(op, "params"), true);
         }
         std::map<std::string, std::string> names;  // name -> field path of its object
         for (size_t i = 0; i < v.size(); ++i) {
@@ -683,8 +711,21 @@ class SceneReader {
             if (mesh) {
                 std::string name = String(*mesh, Join(op, "mesh"));
                 fs::path file = ResolvePath(name, base_);
-                Result<TriangleMesh> loaded = LoadMesh(file);
-                if (!loaded) Fail(Join(op, "mesh"), loaded.error().Message());
+                // The file may give at most what is left of the scene's triangles (and of one
+                // mesh's), refused by its count before its triangles are copied out.
+                const long long left = kMaxSceneTriangles - sceneTriangles_;
+                Result<TriangleMesh> loaded =
+                    LoadMesh(file, size_t(std::min<long long>(left, kMaxMeshTriangles)));
+                if (!loaded) {
+                    std::string why = loaded.error().Message();
+                    if (left < (long long)kMaxMeshTriangles) {
+                        why += " (what is left of the scene's " + GroupedCount(kMaxSceneTriangles) +
+                               " after the " + GroupedCount(sceneTriangles_) +
+                               " of its built-in shapes and the mesh files before it)";
+                    }
+                    Fail(Join(op, "mesh"), why);
+                }
+                sceneTriangles_ += (long long)loaded->triangles.size();
                 // The file's material gives the albedo unless the object sets one.
                 std::optional<Vec3f> material;
                 if (!Find(o, "albedo")) {
@@ -700,7 +741,7 @@ class SceneReader {
                 defaultName = fs::path(name).stem().string();
             } else {
                 std::string kind = String(*builtin, Join(op, "builtin"));
-                parts = ReadBuiltin(kind, params, Join(op, "builtin"), Join(op, "params"));
+                parts = ReadBuiltin(kind, params, Join(op, "builtin"), Join(op, "params"), false);
                 source = "builtin:" + kind + (params ? params->dump() : "");
                 defaultName = kind;
             }
@@ -816,7 +857,23 @@ class SceneReader {
         if (!anyLight) Fail(path, "no object emits light (give one an \"emission\")");
     }
 
+    // In the counting pass, adds a built-in shape's triangles to the scene's, refusing them past
+    // kMaxSceneTriangles, and returns true (the caller returns before building the shape).
+    bool Counted(long long triangles, const std::string& path, bool countOnly) {
+        if (!countOnly) return false;
+        if (sceneTriangles_ + triangles > kMaxSceneTriangles) {
+            Fail(path, GroupedCount(triangles) + " triangles would bring the scene to " +
+                           GroupedCount(sceneTriangles_ + triangles) + ", over its limit of " +
+                           GroupedCount(kMaxSceneTriangles));
+        }
+        sceneTriangles_ += triangles;
+        return true;
+    }
+
     fs::path file_, base_;
+    // The built-in shapes' triangles (all counted before any object is built), then the mesh
+    // files' as they are read.
+    long long sceneTriangles_ = 0;
     int version_ = 1;
 };
 

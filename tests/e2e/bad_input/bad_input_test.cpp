@@ -29,7 +29,7 @@ constexpr double kTimeoutS = 20;
 const fs::path kCorpus = fs::path(SPHOCC_SOURCE_DIR) / "tests" / "corpus";
 const fs::path kData = fs::path(SPHOCC_SOURCE_DIR) / "data";
 const fs::path kWork = fs::path(SPHOCC_BINARY_DIR) / "test-work" / "bad_input";
-const fs::path kInputs = kWork / "inputs-2";  // inputs generated at test time (-2: the set grew)
+const fs::path kInputs = kWork / "inputs-3";  // inputs generated at test time (-3: the set grew)
 
 enum class Expect {
     Fail,     // exit 1, one line naming the input
@@ -214,6 +214,19 @@ std::vector<Case> Cases() {
         SceneFail("objects_not_array.json", {"objects"}),
         SceneFail("unknown_builtin.json", {"teapot"}),
         SceneFail("builtin_over_limit.json", {"limit"}),
+        // Geometry counted before it is built (scene/limits.h): one shape, the scene's total (six
+        // cubes of 9.7 M, refused at the sixth before the first is built), and a mesh file by its
+        // header against what the built-in shapes leave.
+        SceneFail("cube_subdivisions_over_limit.json",
+                  {"objects[2].params.subdivisions: 1000 gives 12,000,000 triangles, over the "
+                   "limit of 10,000,000"}),
+        SceneFail("triangles_over_scene_limit.json",
+                  {"objects[7].params.subdivisions",
+                   "would bring the scene to 58,320,004, over its limit of 50,000,000"}),
+        SceneFail(
+            "mesh_over_triangles_left.json",
+            {"objects[0].mesh", "header_claims_60M_faces.off",
+             "at least 60,000,000 triangles, over the limit of 40,279,996", "after the 9,720,004"}),
         SceneFail("duplicate_name.json", {"floor"}),
         SceneFail("garbage.json"),
         SceneFail("spheres_file_missing.json", {"no_such_spheres.json"}),
@@ -285,6 +298,13 @@ std::vector<Case> Cases() {
         SpheresFail("garbage.sph"),
         {"spheres_good_sph", Gssa("{corpus}/spheres/good.sph"), Expect::Succeed, {}, {}},
         {"spheres_flat_sph", Gssa("{corpus}/spheres/flat.sph"), Expect::Succeed, {}, {}},
+        // `view` draws at most 10,416 spheres (960 triangles each, render/preview.h).
+        {"view_too_many_spheres",
+         {"view", "{in}/spheres_10417.json", "-o", "{out}/v.png"},
+         Expect::Fail,
+         {"spheres_10417.json: 10,417 spheres would be drawn as 10,000,320 triangles, over the "
+          "limit of 10,000,000"},
+         {}},
         {"spheres_missing_file",
          Gssa("{corpus}/spheres/no_such.json"),
          Expect::Fail,
@@ -487,6 +507,15 @@ void MakeGeneratedInputs() {
         f << R"({"camera": {"position": [0, 1, 4], "look_at": [0, 0, 0]}, "objects": [)";
         for (int i = 0; i < 10001; ++i) {
             f << (i ? ", " : "") << R"({"builtin": "quad", "emission": 1})";
+        }
+        f << "]}";
+    }
+    {
+        // One sphere more than `view` draws.
+        std::ofstream f(tmp / "spheres_10417.json");
+        f << R"({"format": "sphocc-spheres", "version": 1, "mesh": "m", "spheres": [)";
+        for (int i = 0; i < 10417; ++i) {
+            f << (i ? ", " : "") << "[" << i % 100 << ", " << i / 100 << ", 0, 0.4]";
         }
         f << "]}";
     }
