@@ -79,6 +79,43 @@ Status TriangleLimit(uint64_t n, size_t maxTriangles, const std::string& where,
                                 GroupedCount(maxTriangles));
 }
 
+// Vertices at the same position (exactly: +0 and -0 alike) become one, the first of them; the
+// positions keep their order of first use. Assimp's JoinIdenticalVertices is not used: it joins
+// vertices closer than an absolute 1e-5, which collapsed the triangles of a mesh smaller than
+// about 1e-5 into "zero-area" ones (docs/robustness.md, Coordinates), and it keeps vertices
+// apart that differ only in their normals or texture coordinates. Positions must be finite.
+void WeldIdenticalPositions(TriangleMesh& mesh) {
+    const std::vector<Vec3f>& p = mesh.positions;
+    std::vector<uint32_t> order(p.size());
+    for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto less = [&](uint32_t a, uint32_t b) {
+        if (p[a].x != p[b].x) return p[a].x < p[b].x;
+        if (p[a].y != p[b].y) return p[a].y < p[b].y;
+        if (p[a].z != p[b].z) return p[a].z < p[b].z;
+        return a < b;
+    };
+    std::sort(order.begin(), order.end(), less);
+    std::vector<uint32_t> first(p.size());  // the first vertex at each one's position
+    for (size_t k = 0; k < order.size(); ++k) {
+        const bool same = k > 0 && p[order[k]] == p[order[k - 1]];
+        first[order[k]] = same ? first[order[k - 1]] : order[k];
+    }
+    constexpr uint32_t kUnused = 0xffffffffu;
+    std::vector<uint32_t> index(p.size(), kUnused);
+    std::vector<Vec3f> kept;
+    for (auto& t : mesh.triangles) {
+        for (uint32_t& v : t) {
+            uint32_t& slot = index[first[v]];
+            if (slot == kUnused) {
+                slot = uint32_t(kept.size());
+                kept.push_back(p[first[v]]);
+            }
+            v = slot;
+        }
+    }
+    mesh.positions = std::move(kept);
+}
+
 // Structure checks of ASCII OFF and PLY files before assimp sees them. Assimp 5.2's readers trust
 // the header counts and the face indices (all found by fuzz/fuzz_mesh and the bad-input corpus,
 // tests/corpus/mesh): an OFF header declaring more faces than the file holds aborts the process
@@ -657,11 +694,11 @@ Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles) {
 
     Assimp::Importer importer;
     importer.SetIOHandler(new RegularFilesOnly);  // the importer owns it
-    // Triangulate polygons, merge identical vertices, and drop points and lines.
+    // Triangulate polygons and drop points and lines (identical positions are merged below).
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                                 aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                           aiProcess_SortByPType | aiProcess_FindDegenerates;
+    const unsigned flags =
+        aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindDegenerates;
     const aiScene* scene = importer.ReadFile(file.string(), flags);
     if (!scene || !scene->mRootNode) {
         std::string msg = importer.GetErrorString();
@@ -684,6 +721,7 @@ Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles) {
     size_t nDropped = 0;
     SPHOCC_TRY_STATUS(ValidateMesh(mesh, where, &nDropped));
     if (nDropped > 0) LogWarning("%s: dropped %zu zero-area triangles", where.c_str(), nDropped);
+    WeldIdenticalPositions(mesh);
     return mesh;
 }
 

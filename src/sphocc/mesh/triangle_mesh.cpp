@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // TriangleMesh geometry helpers, validation and transforms.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <sphocc/mesh/triangle_mesh.h>
@@ -41,7 +42,7 @@ void TriangleMesh::Append(const TriangleMesh& other) {
 
 Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped) {
     // Coordinates: reject non-finite and absurd magnitudes (squares must stay finite in float).
-    constexpr float kMaxCoord = 1e18f;
+    constexpr float kMaxCoord = float(kMaxMeshCoordinate);
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
         const Vec3f& p = mesh.positions[i];
         if (!IsFinite(p)) {
@@ -50,7 +51,7 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
         if (std::fabs(p.x) > kMaxCoord || std::fabs(p.y) > kMaxCoord ||
             std::fabs(p.z) > kMaxCoord) {
             return MakeError(where, "vertex " + std::to_string(i) +
-                                        " has a coordinate beyond +-1e18, the supported range");
+                                        " has a coordinate beyond +-1e12, the supported range");
         }
     }
     if (mesh.triangles.size() > kMaxMeshTriangles) {
@@ -67,8 +68,13 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
                                         " has a vertex index out of range (" + std::to_string(n) +
                                         " vertices)");
         }
+        // Zero area exactly, whatever the mesh's size: the edge vectors' cross product in double
+        // (products of floats are exact there; in float its square underflowed for triangles
+        // smaller than about 1e-10).
+        const Vec3d a(mesh.positions[t[0]]);
+        const Vec3d cross = Cross(Vec3d(mesh.positions[t[1]]) - a, Vec3d(mesh.positions[t[2]]) - a);
         bool degenerate = t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
-                          LengthSquared(mesh.GeometricNormal(i)) == 0.0f;
+                          (cross.x == 0.0 && cross.y == 0.0 && cross.z == 0.0);
         if (!degenerate) mesh.triangles[kept++] = t;
     }
     size_t dropped = mesh.triangles.size() - kept;
@@ -77,6 +83,18 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
     if (mesh.triangles.empty()) {
         return MakeError(
             where, dropped ? "mesh has no triangles with non-zero area" : "mesh has no triangles");
+    }
+    Bounds3<double> box;
+    for (const auto& t : mesh.triangles) {
+        for (uint32_t v : t) box.Extend(Vec3d(mesh.positions[v]));
+    }
+    if (const double size = Length(box.Diagonal()); size < kMinMeshSize) {
+        char buf[160];
+        std::snprintf(buf, sizeof(buf),
+                      "mesh is %.3g across (its bounding box's diagonal), below %.0e, the smallest "
+                      "supported size",
+                      size, kMinMeshSize);
+        return MakeError(where, buf);
     }
     return {};
 }

@@ -32,6 +32,13 @@ struct TriangleMesh {
 
 // Limits enforced by the importers (documented in docs/robustness.md).
 inline constexpr size_t kMaxMeshTriangles = 50'000'000;
+// The supported coordinates (docs/robustness.md, Coordinates): every vertex within +-1e12, and a
+// mesh at least 1e-10 across (its bounding box's diagonal, over the triangles of non-zero area).
+// Measured on a subdivided cube: sphere generation and the random-line hit probabilities are
+// right from a side of 1e-12 to 1e13 and fail beyond (no line meets the mesh in Embree); the
+// limits keep a factor of 10 to 100 from those ends.
+inline constexpr double kMaxMeshCoordinate = 1e12;
+inline constexpr double kMinMeshSize = 1e-10;
 
 // Checks indices and coordinates; `where` names the file for the error. Drops zero-area
 // triangles (with a count in *nDropped when given). An empty result is an error.

@@ -101,7 +101,7 @@ std::vector<Case> Cases() {
         MeshFail("negative_index.obj"),
         MeshFail("nan_coord.off"),
         MeshFail("inf_coord.obj"),
-        MeshFail("coord_1e38.off", {"1e18"}),
+        MeshFail("coord_1e38.off", {"1e12"}),
         MeshFail("polygon_1_vertex.off"),
         MeshFail("polygon_2_vertices.off"),
         MeshFail("zero_area.off", {"non-zero area"}),

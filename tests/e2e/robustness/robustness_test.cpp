@@ -433,5 +433,112 @@ INSTANTIATE_TEST_SUITE_P(Meshes, DegenerateGeometry,
                          testing::Values("cube", "quad", "one_triangle", "holes_and_flips",
                                          "far_apart"));
 
+// Coordinates (docs/robustness.md, Coordinates) ---------------------------------------------
+
+// A cube of 4 x 4 squares a face, of side `side` centred at (0, centreY, 0), as an OFF file.
+fs::path CubeFile(const fs::path& dir, const std::string& name, double side, double centreY = 0) {
+    TriangleMesh cube = Cube(4);
+    for (Vec3f& p : cube.positions) {
+        p = Vec3f(Vec3d(p) * side + Vec3d(0, centreY, 0));
+    }
+    const fs::path file = dir / name;
+    EXPECT_TRUE(SaveOff(cube, file));
+    return file;
+}
+
+// The P(line hits mesh) figure of `sphocc gssa`, or -1.
+double HitProbability(const std::string& out) {
+    const std::string key = "P(line hits mesh)";
+    const size_t at = out.find(key);
+    return at == std::string::npos ? -1 : std::atof(out.c_str() + at + key.size());
+}
+
+// Both ends of the supported range give the unit cube's sphere set quality: a side of 1e-10
+// (a bounding-box diagonal of 1.7e-10, over the smallest supported 1e-10) and one of 1.9e12
+// (coordinates up to 9.5e11, within +-1e12). Before, a cube of side 1e15 met no random line (hit
+// probability 0) and one of side 1e-5 lost triangles to the importer's absolute vertex welding
+// ("dropped 11 zero-area triangles"). One beyond each end is refused naming the problem.
+TEST(CoordinateRange, SpheresAndHitProbabilitiesAtBothEnds) {
+    REQUIRE_COMMAND("spheres");
+    REQUIRE_COMMAND("gssa");
+    const fs::path dir = Fresh("coordinate_range");
+    double unit = -1;
+    for (double side : {1.0, 1e-10, 1.9e12}) {
+        SCOPED_TRACE("side " + std::to_string(side));
+        const fs::path mesh = CubeFile(dir, "cube.off", side);
+        const fs::path spheres = dir / "s.json";
+        CliResult s =
+            RunInFolder(kExe, "spheres " + mesh.string() + " -n 8 -o " + spheres.string(), dir, 60);
+        ASSERT_EQ(s.code, 0) << s.err;
+        EXPECT_EQ(s.err.find("warning"), std::string::npos) << s.err;
+        CliResult g = RunInFolder(
+            kExe, "gssa " + mesh.string() + " " + spheres.string() + " --lines 20000", dir, 60);
+        ASSERT_EQ(g.code, 0) << g.err;
+        const double p = HitProbability(g.out);
+        if (side == 1.0) unit = p;
+        EXPECT_GT(p, 0.55) << g.out;
+        EXPECT_NEAR(p, unit, 0.02) << g.out;
+    }
+    for (auto [side, why] : {std::pair<double, const char*>{2.2e12, "beyond +-1e12"},
+                             {5e-11, "below 1e-10, the smallest supported size"}}) {
+        const fs::path mesh = CubeFile(dir, "beyond.off", side);
+        CliResult s = RunInFolder(
+            kExe, "spheres " + mesh.string() + " -n 8 -o " + (dir / "b.json").string(), dir, 60);
+        EXPECT_EQ(s.code, 1) << s.err;
+        EXPECT_TRUE(IsOneErrorLine(s.err)) << s.err;
+        EXPECT_NE(s.err.find("beyond.off"), std::string::npos) << s.err;
+        EXPECT_NE(s.err.find(why), std::string::npos) << s.err;
+        EXPECT_FALSE(fs::exists(dir / "b.json"));
+    }
+}
+
+// A render is the same at every scale of the scene within the supported range: a grey cube lit
+// by an emitting cube above it, seen from the same direction, with sides 1e-9, 1 and 2e8 (the
+// camera at up to 8e8, within the scene's +-1e9). Radiance does not depend on the scale.
+TEST(CoordinateRange, RenderIsTheSameAtEveryScale) {
+    REQUIRE_COMMAND("render");
+    const fs::path dir = Fresh("coordinate_range_render");
+    std::vector<Image> images;
+    for (double s : {1.0, 1e-9, 2e8}) {
+        SCOPED_TRACE("side " + std::to_string(s));
+        CubeFile(dir, "lit.off", s);
+        CubeFile(dir, "lamp.off", 0.5 * s, 1.5 * s);
+        auto num = [&](double v) {
+            char b[32];
+            std::snprintf(b, sizeof(b), "%.9g", v * s);
+            return std::string(b);
+        };
+        WriteText(dir / "scene.json", R"({"camera": {"position": [)" + num(1.2) + ", " + num(1.5) +
+                                          ", " + num(4) +
+                                          R"(], "look_at": [0, 0, 0], "width": 48, "height": 36},
+ "objects": [{"name": "lit", "mesh": "lit.off", "albedo": 0.6},
+             {"name": "lamp", "mesh": "lamp.off", "albedo": 0, "emission": 4}],
+ "render": {"photons": 400, "light_samples": 16, "spp": 2, "seed": 9}})");
+        const fs::path out = dir / "img.exr";
+        CliResult r = RunInFolder(
+            kExe, "render " + (dir / "scene.json").string() + " -o " + out.string(), dir, 120);
+        ASSERT_EQ(r.code, 0) << r.err;
+        auto img = ReadImage(out);
+        ASSERT_TRUE(img) << img.error().Message();
+        double sum = 0;
+        for (float v : img->rgb) {
+            ASSERT_TRUE(std::isfinite(v) && v >= 0);
+            sum += v;
+        }
+        EXPECT_GT(sum, 0);
+        images.push_back(std::move(*img));
+    }
+    // relMSE against the unit scene: sum (a - b)^2 / (b^2 + 0.01), over the pixel values.
+    for (size_t k = 1; k < images.size(); ++k) {
+        double e = 0;
+        for (size_t i = 0; i < images[0].rgb.size(); ++i) {
+            const double a = images[k].rgb[i], b = images[0].rgb[i];
+            e += (a - b) * (a - b) / (b * b + 0.01);
+        }
+        e /= double(images[0].rgb.size());
+        EXPECT_LT(e, 1e-3) << "scale " << k;
+    }
+}
+
 }  // namespace
 }  // namespace sphocc::test
