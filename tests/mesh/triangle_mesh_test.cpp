@@ -12,8 +12,11 @@
 #include <sphocc/mesh/surface_sampling.h>
 #include <sphocc/mesh/triangle_mesh.h>
 
+#include "../gltf_triangle.h"
+
 namespace sphocc {
 namespace {
+using test::GltfTriangle;
 
 // Every directed edge appears once and its reverse once: closed and consistently oriented.
 bool ClosedAndConsistent(const TriangleMesh& m) {
@@ -127,18 +130,9 @@ TEST(LoadMesh, TriangleLimitCountsInstancesAndOffHeaders) {
         list += std::string(i ? ", " : "") + std::to_string(i);
     }
     auto gltf = TempPath("instances.gltf");
-    std::ofstream(gltf) << R"({"scene": 0, "scenes": [{"nodes": [)" + list + R"(]}], "nodes": [)" +
-                               nodes + R"(],
-  "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0}]}],
-  "buffers": [{"uri": "data:application/octet-stream;base64,AAABAAIAAAAAAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAAAAAACAPwAAAAA=",
-               "byteLength": 44}],
-  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 6, "target": 34963},
-                  {"buffer": 0, "byteOffset": 8, "byteLength": 36, "target": 34962}],
-  "accessors": [{"bufferView": 0, "byteOffset": 0, "componentType": 5123, "count": 3,
-                 "type": "SCALAR", "max": [2], "min": [0]},
-                {"bufferView": 1, "byteOffset": 0, "componentType": 5126, "count": 3,
-                 "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]}],
-  "asset": {"version": "2.0"}})";
+    std::ofstream(gltf) << GltfTriangle(R"("scene": 0, "scenes": [{"nodes": [)" + list +
+                                        R"(]}], "nodes": [)" + nodes + R"(],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0}]}],)");
     auto all = LoadMesh(gltf, 8);
     ASSERT_TRUE(all.ok()) << all.error().Message();
     EXPECT_EQ(all->NumTriangles(), 8u);

@@ -13,8 +13,11 @@
 #include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/scene_json.h>
 
+#include "../gltf_triangle.h"
+
 namespace sphocc {
 namespace {
+using test::GltfTriangle;
 namespace fs = std::filesystem;
 
 const fs::path kScenes = fs::path(SPHOCC_SOURCE_DIR) / "data" / "scenes";
@@ -433,21 +436,11 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
     EXPECT_GE(cases.size(), 60u);
 }
 
-// The minimal glTF file of the glTF tutorials (one triangle, its buffer as a data URI), with a
-// material whose baseColorFactor is given.
-const char* kGltfTriangle = R"({
+// One triangle (tests/gltf_triangle.h) with a material whose baseColorFactor is given.
+const std::string kGltfTriangle = GltfTriangle(R"(
   "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0, "material": 0}]}],
-  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": BASE}}],
-  "buffers": [{"uri": "data:application/octet-stream;base64,AAABAAIAAAAAAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAAAAAACAPwAAAAA=",
-               "byteLength": 44}],
-  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 6, "target": 34963},
-                  {"buffer": 0, "byteOffset": 8, "byteLength": 36, "target": 34962}],
-  "accessors": [{"bufferView": 0, "byteOffset": 0, "componentType": 5123, "count": 3,
-                 "type": "SCALAR", "max": [2], "min": [0]},
-                {"bufferView": 1, "byteOffset": 0, "componentType": 5126, "count": 3,
-                 "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]}],
-  "asset": {"version": "2.0"}})";
+  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": BASE}}],)");
 
 TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
     fs::path dir = fs::temp_directory_path() / ("sphocc-scene-mtl-" + std::to_string(getpid()));

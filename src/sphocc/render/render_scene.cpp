@@ -35,6 +35,37 @@ bool InUnitRange(const Vec3f& v) {
 
 }  // namespace
 
+namespace {
+
+// The box of what the image depends on (docs/rendering.md, "Offsets and the clamp"): the
+// objects the camera sees, through the centres of a grid of at most kViewGrid x kViewGrid cells
+// over the image, and the emitters; the whole scene's box when that is empty. An object far
+// outside the view no longer widens it, and with it the self-intersection offset and the VPL
+// clamp distance (one object 1e7 units away made both 1e7 times larger: the offset lifted shadow
+// rays off every surface and the clamp removed all indirect light).
+Bounds3f ViewBounds(const RenderScene& rs, const Scene& scene) {
+    constexpr int kViewGrid = 128;
+    const Camera& c = scene.camera;
+    const int nx = std::min(c.width, kViewGrid), ny = std::min(c.height, kViewGrid);
+    std::vector<bool> seen(scene.objects.size(), false);
+    CameraRays rays(c);
+    for (int j = 0; j < ny; ++j) {
+        for (int i = 0; i < nx; ++i) {
+            SurfaceHit hit;
+            const float x = (float(i) + 0.5f) * float(c.width) / float(nx);
+            const float y = (float(j) + 0.5f) * float(c.height) / float(ny);
+            if (rs.Trace(rays.Origin(), rays.Direction(x, y), &hit)) seen[hit.object] = true;
+        }
+    }
+    Bounds3f box;
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        if (seen[i] || scene.objects[i].IsEmitter()) box.Extend(scene.objects[i].mesh.Bounds());
+    }
+    return box.Empty() ? rs.Bounds() : box;
+}
+
+}  // namespace
+
 Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
     // Validate what the renderer relies on.
     if (scene.objects.empty()) {
@@ -70,7 +101,7 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
         rs->materials_.push_back({o.albedo, o.emission, o.IsEmitter()});
         rs->bounds_.Extend(o.mesh.Bounds());
     }
-    rs->scale_ = std::max(Length(rs->bounds_.Diagonal()), 1e-20f);
+    rs->scale_ = std::max(Length(ViewBounds(*rs, scene).Diagonal()), 1e-20f);
     rs->offset_ = RenderScene::kOffsetRelative * rs->scale_;
 
     // Emitter triangles, weighted by area x radiance (mean of RGB).

@@ -79,7 +79,8 @@ class RenderScene {
     // Total power emitted, sum of area x pi x radiance (Lambertian emitters, one side).
     Vec3d EmittedPower() const { return emittedPower_; }
     Bounds3f Bounds() const { return bounds_; }
-    // Length of the scene's bounding-box diagonal.
+    // Length of the diagonal of the box around the objects the camera sees and the emitters
+    // (the whole scene's when that is empty; docs/rendering.md).
     float Scale() const { return scale_; }
     // Self-intersection offset, in scene units: kOffsetRelative x Scale() (docs/rendering.md).
     float Offset() const { return offset_; }

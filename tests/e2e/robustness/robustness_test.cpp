@@ -12,6 +12,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <signal.h>
 #include <string>
 #include <thread>
@@ -435,6 +436,30 @@ INSTANTIATE_TEST_SUITE_P(Meshes, DegenerateGeometry,
 
 // Coordinates (docs/robustness.md, Coordinates) ---------------------------------------------
 
+// relMSE of `a` against `b`: the mean over the pixel values of (a - b)^2 / (b^2 + 0.01).
+double RelMse(const Image& a, const Image& b) {
+    double e = 0;
+    for (size_t i = 0; i < b.rgb.size(); ++i) {
+        const double d = double(a.rgb[i]) - double(b.rgb[i]);
+        e += d * d / (double(b.rgb[i]) * b.rgb[i] + 0.01);
+    }
+    return e / double(b.rgb.size());
+}
+
+// `sphocc render dir/scene.json -o dir/img.exr`, read back; nullopt (and a test failure) when the
+// render or the read fails.
+std::optional<Image> RenderToImage(const fs::path& dir) {
+    const fs::path out = dir / "img.exr";
+    CliResult r = RunInFolder(
+        kExe, "render " + (dir / "scene.json").string() + " -o " + out.string(), dir, 120);
+    EXPECT_EQ(r.code, 0) << r.err;
+    if (r.code != 0) return std::nullopt;
+    auto img = ReadImage(out);
+    EXPECT_TRUE(img) << img.error().Message();
+    if (!img) return std::nullopt;
+    return std::move(*img);
+}
+
 // A cube of 4 x 4 squares a face, of side `side` centred at (0, centreY, 0), as an OFF file.
 fs::path CubeFile(const fs::path& dir, const std::string& name, double side, double centreY = 0) {
     TriangleMesh cube = Cube(4);
@@ -514,12 +539,8 @@ TEST(CoordinateRange, RenderIsTheSameAtEveryScale) {
  "objects": [{"name": "lit", "mesh": "lit.off", "albedo": 0.6},
              {"name": "lamp", "mesh": "lamp.off", "albedo": 0, "emission": 4}],
  "render": {"photons": 400, "light_samples": 16, "spp": 2, "seed": 9}})");
-        const fs::path out = dir / "img.exr";
-        CliResult r = RunInFolder(
-            kExe, "render " + (dir / "scene.json").string() + " -o " + out.string(), dir, 120);
-        ASSERT_EQ(r.code, 0) << r.err;
-        auto img = ReadImage(out);
-        ASSERT_TRUE(img) << img.error().Message();
+        std::optional<Image> img = RenderToImage(dir);
+        ASSERT_TRUE(img);
         double sum = 0;
         for (float v : img->rgb) {
             ASSERT_TRUE(std::isfinite(v) && v >= 0);
@@ -528,16 +549,29 @@ TEST(CoordinateRange, RenderIsTheSameAtEveryScale) {
         EXPECT_GT(sum, 0);
         images.push_back(std::move(*img));
     }
-    // relMSE against the unit scene: sum (a - b)^2 / (b^2 + 0.01), over the pixel values.
     for (size_t k = 1; k < images.size(); ++k) {
-        double e = 0;
-        for (size_t i = 0; i < images[0].rgb.size(); ++i) {
-            const double a = images[k].rgb[i], b = images[0].rgb[i];
-            e += (a - b) * (a - b) / (b * b + 0.01);
-        }
-        e /= double(images[0].rgb.size());
-        EXPECT_LT(e, 1e-3) << "scale " << k;
+        EXPECT_LT(RelMse(images[k], images[0]), 1e-3) << "scale " << k;
     }
+}
+
+// One object far outside the view does not change the image (docs/rendering.md, "Offsets and
+// the clamp"): the offsets and the VPL clamp follow the objects the camera sees and the emitters,
+// not the whole scene's box. Before, a cube 1e7 units away made both 1e7 times larger and the
+// image lost its indirect light and contact shadows (relMSE 0.076 against the scene without it).
+TEST(CoordinateRange, FarObjectDoesNotChangeTheImage) {
+    REQUIRE_COMMAND("render");
+    const fs::path dir = Fresh("far_object");
+    std::vector<Image> images;
+    for (const std::string& far : {std::string(), std::string(R"({"name": "far", "builtin": "cube",
+   "transform": {"translate": [10000000, 0, 0]}})")}) {
+        std::string scene = SceneWith(KnotObject("exact"), 48, 36, 1000, 32);
+        if (!far.empty()) scene.replace(scene.rfind("]"), 1, ", " + far + "]");
+        WriteText(dir / "scene.json", scene);
+        std::optional<Image> img = RenderToImage(dir);
+        ASSERT_TRUE(img);
+        images.push_back(std::move(*img));
+    }
+    EXPECT_LT(RelMse(images[1], images[0]), 1e-4);
 }
 
 }  // namespace
