@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Mesh import through assimp (OBJ, PLY, OFF, STL, glTF, ...) and a plain OFF writer.
+#include <algorithm>
 #include <assimp/DefaultIOStream.h>
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/DefaultLogger.hpp>
@@ -52,6 +53,67 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
     for (unsigned c = 0; c < node->mNumChildren; ++c) {
         Collect(scene, node->mChildren[c], m, out, nNonTriangles, depth + 1);
     }
+}
+
+// The triangles Collect() would copy out of the node tree below `node`: every node's meshes
+// count once per node that uses them (instancing: a small file can name one mesh from many
+// nodes). Saturates at `cap` + 1, so that no sum overflows.
+uint64_t CountTriangles(const aiScene* scene, const aiNode* node, uint64_t cap, int depth) {
+    if (depth > 256) return 0;
+    uint64_t n = 0;
+    for (unsigned k = 0; k < node->mNumMeshes && n <= cap; ++k) {
+        if (node->mMeshes[k] >= scene->mNumMeshes) continue;
+        const aiMesh* mesh = scene->mMeshes[node->mMeshes[k]];
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f) n += mesh->mFaces[f].mNumIndices == 3;
+    }
+    for (unsigned c = 0; c < node->mNumChildren && n <= cap; ++c) {
+        n += CountTriangles(scene, node->mChildren[c], cap, depth + 1);
+    }
+    return std::min(n, cap + 1);
+}
+
+Status TriangleLimit(uint64_t n, size_t maxTriangles, const std::string& where,
+                     const std::string& what) {
+    if (n <= maxTriangles) return {};
+    return MakeError(where, what + GroupedCount(n) + " triangles, over the limit of " +
+                                GroupedCount(maxTriangles));
+}
+
+// Vertices at the same position (exactly: +0 and -0 alike) become one, the first of them; the
+// positions keep their order of first use. Assimp's JoinIdenticalVertices is not used: it joins
+// vertices closer than an absolute 1e-5, which collapsed the triangles of a mesh smaller than
+// about 1e-5 into "zero-area" ones (docs/robustness.md, Coordinates), and it keeps vertices
+// apart that differ only in their normals or texture coordinates. Positions must be finite.
+void WeldIdenticalPositions(TriangleMesh& mesh) {
+    const std::vector<Vec3f>& p = mesh.positions;
+    std::vector<uint32_t> order(p.size());
+    for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto less = [&](uint32_t a, uint32_t b) {
+        if (p[a].x != p[b].x) return p[a].x < p[b].x;
+        if (p[a].y != p[b].y) return p[a].y < p[b].y;
+        if (p[a].z != p[b].z) return p[a].z < p[b].z;
+        return a < b;
+    };
+    std::sort(order.begin(), order.end(), less);
+    std::vector<uint32_t> first(p.size());  // the first vertex at each one's position
+    for (size_t k = 0; k < order.size(); ++k) {
+        const bool same = k > 0 && p[order[k]] == p[order[k - 1]];
+        first[order[k]] = same ? first[order[k - 1]] : order[k];
+    }
+    constexpr uint32_t kUnused = 0xffffffffu;
+    std::vector<uint32_t> index(p.size(), kUnused);
+    std::vector<Vec3f> kept;
+    for (auto& t : mesh.triangles) {
+        for (uint32_t& v : t) {
+            uint32_t& slot = index[first[v]];
+            if (slot == kUnused) {
+                slot = uint32_t(kept.size());
+                kept.push_back(p[first[v]]);
+            }
+            v = slot;
+        }
+    }
+    mesh.positions = std::move(kept);
 }
 
 // Structure checks of ASCII OFF and PLY files before assimp sees them. Assimp 5.2's readers trust
@@ -160,7 +222,7 @@ Status CheckText(std::string_view text, size_t n, const std::string& where) {
     return MakeError(where, "NUL byte at offset " + std::to_string(nul) + " in a text mesh file");
 }
 
-Status CheckOffStructure(const std::string& text, const std::string& where) {
+Status CheckOffStructure(const std::string& text, const std::string& where, size_t maxTriangles) {
     TokenLines lines(text);
     if (!lines.Next()) return {};
     std::string_view magic = lines.tokens[0];
@@ -184,6 +246,9 @@ Status CheckOffStructure(const std::string& text, const std::string& where) {
         !ParseCount(tk[first + 1], &nFaces)) {
         return MakeError(where, "OFF header must give the vertex and face counts");
     }
+    // Each face gives at least one triangle: a header past the limit is refused before the
+    // faces are read or assimp allocates them.
+    SPHOCC_TRY_STATUS(TriangleLimit(nFaces, maxTriangles, where, "OFF header declares at least "));
     for (size_t i = 0; i < nVertices; ++i) {
         if (!lines.Next()) {
             return MakeError(where, "OFF header declares " + std::to_string(nVertices) +
@@ -591,7 +656,16 @@ bool StartsWithWord(const std::string& head, const char* word) {
 
 }  // namespace
 
-Result<TriangleMesh> LoadMesh(const fs::path& file) {
+std::string GroupedCount(unsigned long long n) {
+    std::string digits = std::to_string(n), out;
+    for (size_t i = 0; i < digits.size(); ++i) {
+        if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+        out += digits[i];
+    }
+    return out;
+}
+
+Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles) {
     const std::string where = file.string();
     {
         uint64_t size = 0;
@@ -604,7 +678,7 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         if (ext == ".off" || StartsWithWord(head, "OFF")) {
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckText(text, text.size(), where));
-            SPHOCC_TRY_STATUS(CheckOffStructure(text, where));
+            SPHOCC_TRY_STATUS(CheckOffStructure(text, where, maxTriangles));
         } else if (ext == ".ply" || StartsWithWord(head, "ply")) {
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckPlyStructure(text, where));
@@ -620,11 +694,11 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
 
     Assimp::Importer importer;
     importer.SetIOHandler(new RegularFilesOnly);  // the importer owns it
-    // Triangulate polygons, merge identical vertices, and drop points and lines.
+    // Triangulate polygons and drop points and lines (identical positions are merged below).
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                                 aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                           aiProcess_SortByPType | aiProcess_FindDegenerates;
+    const unsigned flags =
+        aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindDegenerates;
     const aiScene* scene = importer.ReadFile(file.string(), flags);
     if (!scene || !scene->mRootNode) {
         std::string msg = importer.GetErrorString();
@@ -635,6 +709,8 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
         return MakeError(where, "cannot read mesh: " + (msg.empty() ? std::string("unknown format")
                                                                     : Excerpt(msg, 200)));
     }
+    SPHOCC_TRY_STATUS(TriangleLimit(CountTriangles(scene, scene->mRootNode, maxTriangles, 0),
+                                    maxTriangles, where, ""));
     TriangleMesh mesh;
     mesh.name = file.stem().string();
     size_t nNonTriangles = 0;
@@ -645,6 +721,7 @@ Result<TriangleMesh> LoadMesh(const fs::path& file) {
     size_t nDropped = 0;
     SPHOCC_TRY_STATUS(ValidateMesh(mesh, where, &nDropped));
     if (nDropped > 0) LogWarning("%s: dropped %zu zero-area triangles", where.c_str(), nDropped);
+    WeldIdenticalPositions(mesh);
     return mesh;
 }
 
