@@ -4,5 +4,6 @@
 sphocc_module(spheres
     SOURCES estimators.cpp merge_tree.cpp mesh_prep.cpp sphere_file.cpp gssa.cpp generate.cpp refine.cpp
     HEADERS estimators.h merge_tree.h mesh_prep.h sphere_file.h gssa.h generate.h refine.h
+    INTERNAL_HEADERS merge_search.h
     DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_delaunay
          nlohmann_json::nlohmann_json)

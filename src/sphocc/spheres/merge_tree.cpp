@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <queue>
 
 #include <sphocc/core/error.h>
+#include <sphocc/spheres/merge_search.h>
 #include <sphocc/spheres/merge_tree.h>
 
 namespace sphocc {
@@ -110,7 +110,14 @@ class SphereKdTree {
         for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) nodes_[n].live--;
     }
 
-    uint32_t LeafOf(uint32_t id) const { return leafOf_[id]; }
+    // The merged sphere k takes the place of its larger parent (a on equal radii).
+    void Merged(uint32_t a, uint32_t b, uint32_t k) {
+        const uint32_t bigger = spheres_[a].radius >= spheres_[b].radius ? a : b;
+        const uint32_t leaf = leafOf_[bigger];
+        Remove(a);
+        Remove(b);
+        Insert(k, leaf);
+    }
 
     // Best partner of `id` among live spheres: smallest distance, ties to the smallest id.
     std::pair<uint32_t, double> Nearest(uint32_t id) {
@@ -128,15 +135,12 @@ class SphereKdTree {
             if (node.leaf != kNone) {
                 // All kLeafSize slots at once (empty ones are infinitely far), then the
                 // smallest in slot order with ties to the smallest id. The same arithmetic as
-                // SphereDistance, on the copy held in the leaf.
+                // the reference search (detail::PairDistance), on the copy held in the leaf.
                 const Leaf& l = leaves_[node.leaf];
                 alignas(64) double d[kLeafSize];
                 const double d2 = kind_ == MergeDistance::D2 ? 1.0 : 0.0;
                 for (size_t k = 0; k < kLeafSize; ++k) {
-                    const double dx = q.centre.x - l.x[k], dy = q.centre.y - l.y[k];
-                    const double dz = q.centre.z - l.z[k];
-                    d[k] =
-                        std::sqrt(dx * dx + dy * dy + dz * dz) - d2 * std::fabs(q.radius - l.r[k]);
+                    d[k] = detail::PairDistance(q, l.x[k], l.y[k], l.z[k], l.r[k], d2);
                 }
                 for (uint32_t k = 0; k < l.count; ++k) {
                     const uint32_t j = l.id[k];
@@ -179,12 +183,15 @@ class SphereKdTree {
         const double dist = BoxDistance(q.centre, node.box);
         if (kind_ == MergeDistance::D1) return dist;
         // D2 = d - |r - r_p|. Partners larger than q: d - r_p + r, where d - r_p is at least
-        // dist - rMax and, when q's centre lies outside the box of the balls, at least the
-        // distance to that box (q's centre is then outside every ball). Smaller partners:
+        // dist - rMax and at least the signed distance to the box of the balls: outside it the
+        // distance to the box (q's centre is then outside every ball), inside it minus the
+        // distance to its nearest face (for a face with outward normal u,
+        // d - r_p >= u.(q - c) - r_p >= u.q - max(u.c + r_p)). Smaller partners:
         // d + r_p - r >= dist + rMin - r. The smaller of the two cases that can occur.
         double bound = std::numeric_limits<double>::infinity();
         if (node.rMax >= q.radius) {
-            bound = std::max(dist - node.rMax, BoxDistance(q.centre, node.ballBox)) + q.radius;
+            bound =
+                std::max(dist - node.rMax, SignedBoxDistance(q.centre, node.ballBox)) + q.radius;
         }
         if (node.rMin < q.radius) bound = std::min(bound, dist + node.rMin - q.radius);
         return bound;
@@ -193,6 +200,13 @@ class SphereKdTree {
     static double BoxDistance(const Vec3d& p, const Bounds3d& box) {
         Vec3d lo = box.lower - p, hi = p - box.upper;
         return Length(Max(Max(lo, hi), Vec3d(0.0)));
+    }
+
+    // Outside the box: the distance to it. Inside: minus the distance to the nearest face.
+    static double SignedBoxDistance(const Vec3d& p, const Bounds3d& box) {
+        const Vec3d m = Max(box.lower - p, p - box.upper);
+        const double inside = std::max(std::max(m.x, m.y), m.z);
+        return inside > 0 ? Length(Max(m, Vec3d(0.0))) : inside;
     }
 
     uint32_t Build(std::vector<uint32_t>& ids, size_t begin, size_t end, uint32_t parent) {
@@ -258,87 +272,11 @@ class SphereKdTree {
     std::vector<std::pair<uint32_t, double>> stack_;
 };
 
-struct Candidate {
-    double distance;
-    uint32_t a, b;
-    // Min-heap order: smallest distance first, then smallest ids.
-    bool operator<(const Candidate& o) const {
-        if (distance != o.distance) return distance > o.distance;
-        if (a != o.a) return a > o.a;
-        return b > o.b;
-    }
-};
-
 }  // namespace
 
 MergeTree GreedyMerge(std::span<const SphereD> initial, MergeDistance distance,
                       AreaEstimator area) {
-    size_t n0 = initial.size();
-    std::vector<SphereD> spheres(initial.begin(), initial.end());
-    if (n0 < 2) return MergeTree(std::move(spheres), {}, distance, area);
-    size_t capacity = 2 * n0 - 1;
-    spheres.reserve(capacity);  // the tree holds a reference: never reallocate
-    SphereKdTree tree(spheres, capacity, distance);
-    std::vector<uint8_t> alive(capacity, 0);
-    std::fill(alive.begin(), alive.begin() + n0, 1);
-    std::vector<uint32_t> partner(capacity, 0);
-
-    // Initial best partners.
-    std::vector<Candidate> heap;
-    heap.reserve(2 * n0);
-    for (uint32_t i = 0; i < n0; ++i) {
-        auto [j, d] = tree.Nearest(i);
-        partner[i] = j;
-        heap.push_back({d, i, j});
-    }
-    std::make_heap(heap.begin(), heap.end());
-
-    std::vector<MergeTree::Merge> merges;
-    merges.reserve(n0 - 1);
-    size_t nAlive = n0, nBuilt = n0;
-    while (nAlive > 1 && !heap.empty()) {
-        std::pop_heap(heap.begin(), heap.end());
-        Candidate c = heap.back();
-        heap.pop_back();
-        if (!alive[c.a]) continue;
-        if (!alive[c.b] || partner[c.a] != c.b) {
-            // Lazy update: the partner disappeared since this sphere was searched.
-            auto [j, d] = tree.Nearest(c.a);
-            partner[c.a] = j;
-            heap.push_back({d, c.a, j});
-            std::push_heap(heap.begin(), heap.end());
-            continue;
-        }
-        // Merge: the new sphere takes the place of its larger parent in the tree.
-        uint32_t k = uint32_t(spheres.size());
-        uint32_t bigger = spheres[c.a].radius >= spheres[c.b].radius ? c.a : c.b;
-        uint32_t leaf = tree.LeafOf(bigger);
-        spheres.push_back(MergePair(spheres[c.a], spheres[c.b], area));
-        merges.push_back({c.a, c.b, spheres.back(), c.distance});
-        tree.Remove(c.a);
-        tree.Remove(c.b);
-        alive[c.a] = alive[c.b] = 0;
-        tree.Insert(k, leaf);
-        alive[k] = 1;
-        --nAlive;
-        if (nAlive > 1 && nAlive * 2 <= nBuilt && nAlive > 64) {
-            std::vector<uint32_t> live;
-            live.reserve(nAlive);
-            for (uint32_t id = 0; id < spheres.size(); ++id) {
-                if (alive[id]) live.push_back(id);
-            }
-            tree.Rebuild(std::move(live));
-            nBuilt = nAlive;
-        }
-        if (nAlive > 1) {
-            auto [j, d] = tree.Nearest(k);
-            partner[k] = j;
-            heap.push_back({d, k, j});
-            std::push_heap(heap.begin(), heap.end());
-        }
-    }
-    spheres.resize(n0);
-    return MergeTree(std::move(spheres), std::move(merges), distance, area);
+    return detail::LazyGreedyMerge<SphereKdTree>(initial, distance, area);
 }
 
 }  // namespace sphocc
