@@ -151,5 +151,35 @@ TEST(GenerateSpheres, DegenerateMeshesWarnOrFailClearly) {
     EXPECT_NE(g.error().Message().find("empty.off"), std::string::npos);
 }
 
+TEST(SearchCountForJaccard, FindsACountReachingTheTargetDeterministically) {
+    SphereGenParams p = Small(2000);
+    p.calibrate = false;
+    TriangleMesh knot = TorusKnot();
+    auto gen = GenerateSpheres(knot, p);
+    ASSERT_TRUE(gen.ok()) << gen.error().Message();
+    const MergeTree& tree = gen->tree;
+    JaccardSearchParams sp;
+    auto a = SearchCountForJaccard(knot, tree, 4, sp);
+    ASSERT_TRUE(a.ok()) << a.error().Message();
+    EXPECT_GT(a->count, 4u);
+    EXPECT_LT(a->count, 1000u);
+    EXPECT_GE(a->bestJaccard, sp.target);
+    auto b = SearchCountForJaccard(knot, tree, 4, sp);
+    ASSERT_TRUE(b.ok());
+    EXPECT_EQ(a->count, b->count);
+    // Starting at a count that already reaches it returns that count.
+    auto c = SearchCountForJaccard(knot, tree, a->count, sp);
+    ASSERT_TRUE(c.ok());
+    EXPECT_EQ(c->count, a->count);
+    // A target no set reaches: no count, and the best seen.
+    sp.target = 1.01;
+    sp.maxCount = 256;
+    auto none = SearchCountForJaccard(knot, tree, 4, sp);
+    ASSERT_TRUE(none.ok());
+    EXPECT_EQ(none->count, 0u);
+    EXPECT_GT(none->bestJaccard, 0.9);
+    EXPECT_LE(none->bestCount, 256u);
+}
+
 }  // namespace
 }  // namespace sphocc

@@ -195,6 +195,28 @@ int Run(const SpheresOptions& o) {
         nlohmann::json c = {{"requested", n},          {"spheres", spheres.size()},
                             {"radius_factor", factor}, {"gssa_ratio", q.ratio},
                             {"jaccard", q.jaccard},    {"p_spheres", q.pSpheres}};
+        if (q.jaccard < kLowJaccard) {
+            // One line naming the object, the figure and a count of the same tree that
+            // reaches kTargetJaccard on cheap lines (docs/cli.md, "sphocc spheres").
+            auto found = SearchCountForJaccard(*mesh, tree, spheres.size());
+            if (!found) return Fail(found.error());
+            if (found->count > 0) {
+                LogWarning(
+                    "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); about %zu "
+                    "spheres reach %.1f",
+                    mesh->name.c_str(), spheres.size(), q.jaccard, kLowJaccard, found->count,
+                    kTargetJaccard);
+                c["count_for_jaccard_0.9"] = found->count;
+            } else {
+                LogWarning(
+                    "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); no count "
+                    "up to %zu reaches %.1f (best %.3f at %zu spheres): try more "
+                    "--samples",
+                    mesh->name.c_str(), spheres.size(), q.jaccard, kLowJaccard,
+                    std::min(JaccardSearchParams{}.maxCount, tree.InitialCount()), kTargetJaccard,
+                    found->bestJaccard, found->bestCount);
+            }
+        }
         perCount.push_back(c);
         SphereFile file;
         file.mesh = mesh->name;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Sphere-set generation pipeline (paper section 3, steps 1-5).
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <string>
@@ -222,6 +223,48 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
     st.tTotal = total.Seconds();
     st.cpuTotal = ProcessCpuSeconds() - cpuStart;
     return result;
+}
+
+Result<JaccardSearch> SearchCountForJaccard(const TriangleMesh& mesh, const MergeTree& tree,
+                                            size_t from, const JaccardSearchParams& params) {
+    SPHOCC_TRY(GssaMeter calibration,
+               GssaMeter::Build(mesh, params.lines, HashCombine(params.seed, 0xca1ull)));
+    SPHOCC_TRY(GssaMeter meter,
+               GssaMeter::Build(mesh, params.lines, HashCombine(params.seed, 0x9551ull)));
+    JaccardSearch out;
+    auto jaccard = [&](size_t n) {
+        std::vector<Sphere> spheres = tree.Cut(n);
+        ScaleRadii(spheres,
+                   RadiusFactor(calibration.Lines(), spheres, calibration.MeshProbability()));
+        const double j = meter.Measure(spheres).jaccard;
+        if (j > out.bestJaccard) {
+            out.bestJaccard = j;
+            out.bestCount = spheres.size();
+        }
+        return j;
+    };
+    const size_t top = std::min(params.maxCount, tree.InitialCount());
+    size_t lo = std::clamp<size_t>(from, tree.MinCount(), top), hi = 0;
+    if (jaccard(lo) >= params.target) {
+        out.count = lo;
+        return out;
+    }
+    // Doubling: lo fails, hi (when found) passes.
+    for (size_t n = lo; n < top;) {
+        n = std::min(top, 2 * n);
+        if (jaccard(n) >= params.target) {
+            hi = n;
+            break;
+        }
+        lo = n;
+    }
+    if (hi == 0) return out;
+    while (hi - lo > std::max<size_t>(1, hi / 32)) {
+        const size_t mid = lo + (hi - lo) / 2;
+        (jaccard(mid) >= params.target ? hi : lo) = mid;
+    }
+    out.count = hi;
+    return out;
 }
 
 std::vector<Sphere> GeneratedSpheres::Spheres(size_t n, double* factor) const {

@@ -99,6 +99,27 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
                                   const TriangleMesh& filterMesh, const SphereGenParams& params,
                                   SphereGenStats* stats);
 
+// The quality check behind `sphocc spheres`' low-Jaccard warning (docs/sphere-generation.md,
+// "Low-Jaccard warning"): counts of one merge tree, each cut calibrated and measured on cheap
+// lines, searched for the smallest that reaches a line Jaccard of `target`.
+inline constexpr double kLowJaccard = 0.8;     // below this, `sphocc spheres` warns
+inline constexpr double kTargetJaccard = 0.9;  // the count it suggests reaches this
+struct JaccardSearch {
+    size_t count = 0;  // smallest count found reaching the target; 0 when none up to maxCount
+    size_t bestCount = 0;
+    double bestJaccard = 0;  // the best measured (at bestCount)
+};
+struct JaccardSearchParams {
+    double target = kTargetJaccard;
+    size_t lines = 20000;       // for the radius factor and, with another seed, for the Jaccard
+    size_t maxCount = 16384;    // counts above are not tried (a cut costs lines x count)
+    uint64_t seed = 0x1a55ull;  // the lines depend only on it
+};
+// Counts from `from` up by doubling (to min(maxCount, tree.InitialCount())), then bisection
+// between the last two on the integers (to within 3%). Errors: those of GssaMeter::Build.
+Result<JaccardSearch> SearchCountForJaccard(const TriangleMesh& mesh, const MergeTree& tree,
+                                            size_t from, const JaccardSearchParams& params = {});
+
 // Circumsphere of a tetrahedron, in double; a non-finite centre for a flat one.
 SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d);
 

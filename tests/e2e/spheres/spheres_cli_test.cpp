@@ -124,6 +124,33 @@ TEST_F(SpheresCli, OneCountWritesTheNamedFileAndTooManyWarns) {
     EXPECT_EQ(f->stats["initial_spheres"], f->spheres.size());
 }
 
+TEST_F(SpheresCli, LowJaccardWarnsWithTheObjectAndACountThatReachesPointNine) {
+    // 4 balls on a thin knotted tube: far below 0.8. 100 are well above it: no warning.
+    Outcome r = Sphocc("spheres " + knot_ + " -n 4,100 -o " + P("low.json") +
+                       " --samples 2000 --lines 20000 --stats " + P("low-stats.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string head = "warning: knot: 4 spheres give a line Jaccard of 0.";  // the object
+    const size_t at = r.err.find(head);
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+    EXPECT_NE(line.find("(below 0.8); about "), std::string::npos) << line;
+    EXPECT_NE(line.find(" spheres reach 0.9"), std::string::npos) << line;
+    EXPECT_EQ(r.err.find("100 spheres give"), std::string::npos) << r.err;
+    // The count named reaches 0.9 (on lines of its own; 0.88 allows for their noise).
+    auto stats = nlohmann::json::parse(ReadFile(P("low-stats.json")).value());
+    const size_t suggested = stats["counts"][0]["count_for_jaccard_0.9"].get<size_t>();
+    EXPECT_GT(suggested, 4u);
+    EXPECT_NE(line.find("about " + std::to_string(suggested) + " spheres"), std::string::npos);
+    EXPECT_FALSE(stats["counts"][1].contains("count_for_jaccard_0.9"));
+    Outcome check = Sphocc("spheres " + knot_ + " -n " + std::to_string(suggested) + " -o " +
+                           P("check.json") + " --samples 2000 --lines 20000");
+    ASSERT_EQ(check.code, 0) << check.err;
+    EXPECT_EQ(check.err.find("warning"), std::string::npos) << check.err;
+    auto f = ReadSphereFile(P("check.json"));
+    ASSERT_TRUE(f.ok()) << f.error().Message();
+    EXPECT_GE(f->stats["jaccard"].get<double>(), 0.88);
+}
+
 TEST_F(SpheresCli, BadUsageExitsTwoBadInputExitsOne) {
     const std::string out = " -o " + P("x.json");
     for (const std::string& args :
