@@ -49,7 +49,7 @@ struct MeshView {
 struct SphereOptions {
     uint64_t seed = 1;   // as `sphocc spheres --seed`: the same seed gives the same spheres
     int threads = 0;     // 0: all cores; the spheres are the same for every value
-    size_t samples = 0;  // surface samples; 0: the default (it scales with the mesh, at most 5000)
+    size_t samples = 0;  // surface samples; 0: the default (scales with the mesh, at most 7500)
     bool calibrate = true;  // scale each cut's radii to the mesh's random-line hit probability
 };
 

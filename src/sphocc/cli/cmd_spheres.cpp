@@ -259,8 +259,10 @@ const CommandRegistrar registrar(
                        "for viewing); with several counts each goes to OUT with the count before "
                        "the extension, e.g. out.100.json")
             ->required();
-        sub.add_option("--samples", o->samples,
-                       "Surface samples (default: scales with the mesh, at most 5000)");
+        sub.add_option(
+            "--samples", o->samples,
+            "Surface samples (default: scales with the mesh, at most 7500; 5000 above 25000 "
+            "triangles)");
         sub.add_option("--distance", o->distance, "Merge distance d1 or d2 (paper 3.2)")
             ->capture_default_str();
         sub.add_option("--area", o->area,

@@ -27,7 +27,10 @@ SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d
 }
 
 size_t DefaultSphereSamples(const TriangleMesh& mesh) {
-    return std::min<size_t>(kDefaultSphereSamples, DefaultSampleCount(mesh));
+    // A large mesh's own stages (loading, the filters' BVH) take the time more samples need.
+    const size_t cap = mesh.NumTriangles() > kLargeMeshTriangles ? kDefaultSphereSamplesLarge
+                                                                 : kDefaultSphereSamples;
+    return std::min<size_t>(cap, DefaultSampleCount(mesh));
 }
 
 void ScaleRadii(std::vector<Sphere>& spheres, double factor) {

@@ -17,10 +17,13 @@
 namespace sphocc {
 
 // Default surface samples: the mesh module's count (it scales with the triangles), capped at
-// 5000. More samples make more, tighter initial spheres but barely improve the merged sets
-// (docs/paper_map.md#sample-count; docs/sphere-generation.md), while merging time grows faster
-// than linearly.
-inline constexpr size_t kDefaultSphereSamples = 5000;
+// 7500, or at 5000 for meshes of more than kLargeMeshTriangles triangles. More samples fill the
+// thin parts (legs, horns) with inner spheres and raise the line Jaccard at 64-1000 spheres,
+// but merging time grows faster than linearly; the caps keep the whole pipeline from the mesh
+// file within about a second on one thread (docs/sphere-generation.md, "Sample count").
+inline constexpr size_t kDefaultSphereSamples = 7500;
+inline constexpr size_t kDefaultSphereSamplesLarge = 5000;
+inline constexpr size_t kLargeMeshTriangles = 25000;
 size_t DefaultSphereSamples(const TriangleMesh& mesh);
 
 struct SphereGenParams {

@@ -167,7 +167,7 @@ class SphereKdTree {
 
   private:
     static constexpr uint32_t kNone = 0xffffffffu;
-    static constexpr size_t kLeafSize = 8;
+    static constexpr size_t kLeafSize = 16;
     struct Node {
         Bounds3d box;      // of the centres
         Bounds3d ballBox;  // of the balls
