@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // `sphocc render SCENE -o OUT.exr|OUT.png`: renders a scene file (paper sections 1 and 4) with
 // exact, sphere or hybrid visibility, and writes the image and optionally the stats JSON.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -17,6 +18,7 @@
 #include <sphocc/core/timer.h>
 #include <sphocc/image/image_io.h>
 #include <sphocc/scene/animation.h>
+#include <sphocc/scene/gltf_scene.h>
 #include <sphocc/scene/limits.h>
 #include <sphocc/scene/scene_json.h>
 
@@ -39,6 +41,7 @@ struct RenderArgs {
     std::optional<std::string> pixelBounds, tile;  // at most one (CLI11 excludes the other)
     std::optional<int> frame;                      // at most one of frame and frames
     std::optional<std::string> frames;
+    std::string camera;  // a glTF scene's camera, by name
 };
 
 // "none" (no clamp) or a number > 0.
@@ -150,9 +153,22 @@ int RunRender(const RenderArgs& a) {
         return Fail(st.error());
     }
 
-    auto loaded = LoadScene(a.scene);
+    const bool gltf = IsGltfPath(a.scene);
+    if (!a.camera.empty() && !gltf) {
+        return UsageError("--camera: picks a camera of a glTF scene (.gltf, .glb), not of " +
+                          a.scene);
+    }
+    auto loaded = gltf ? LoadGltfScene(a.scene, {a.camera}) : LoadScene(a.scene);
     if (!loaded) return Fail(loaded.error());
     Scene scene = std::move(loaded).value();
+    if (gltf && (a.width.has_value() != a.height.has_value())) {
+        // One side given: the other follows the glTF camera's aspect ratio (docs/gltf.md).
+        const double aspect = double(scene.camera.width) / scene.camera.height;
+        const long side =
+            a.width ? std::lround(*a.width / aspect) : std::lround(*a.height * aspect);
+        (a.width ? scene.camera.height : scene.camera.width) =
+            int(std::clamp<long>(side, 1, kMaxImageSide));
+    }
     if (Status st = CheckDistinctPaths(SceneInputFiles(scene), outputs); !st) {
         return Fail(st.error());
     }
@@ -255,7 +271,10 @@ const CommandRegistrar kRegisterRender(
     10, "render", "Render a scene file to an EXR (linear) or PNG (sRGB) image",
     [](CLI::App& sub) -> std::function<int()> {
         auto a = std::make_shared<RenderArgs>();
-        sub.add_option("scene", a->scene, "Scene file (JSON, docs/scene-format.md)")->required();
+        sub.add_option("scene", a->scene,
+                       "Scene file (JSON, docs/scene-format.md; or glTF 2.0 .gltf/.glb, "
+                       "docs/gltf.md)")
+            ->required();
         sub.add_option("-o,--output", a->output, "Output image: .exr (linear float) or .png (sRGB)")
             ->required();
         sub.add_option("--width", a->width, "Image width in pixels (overrides the scene)")
@@ -309,6 +328,9 @@ const CommandRegistrar kRegisterRender(
                        "Render tile K of N (bands of rows; 0 <= K < N) as an EXR tile: K/N "
                        "(docs/distributed.md)")
             ->excludes(bounds);
+        sub.add_option("--camera", a->camera,
+                       "glTF scenes: the camera to look through, by name (default: the first "
+                       "perspective camera)");
         auto* frame =
             sub.add_option("--frame", a->frame,
                            "Render frame N of the scene's animation (docs/scene-format.md)")

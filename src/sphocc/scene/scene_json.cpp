@@ -20,6 +20,7 @@
 #include <sphocc/core/log.h>
 #include <sphocc/image/image_io.h>
 #include <sphocc/scene/builtin_scenes.h>
+#include <sphocc/scene/gltf_scene.h>
 #include <sphocc/scene/scene_json.h>
 
 namespace sphocc {
@@ -898,6 +899,7 @@ Result<Scene> ParseScene(std::string_view text, const fs::path& file) {
 }
 
 Result<Scene> LoadScene(const fs::path& file) {
+    if (IsGltfPath(file)) return LoadGltfScene(file);  // docs/gltf.md
     SPHOCC_TRY(std::string text, ReadFile(file, kMaxSceneFileBytes));
     return ParseScene(text, file);
 }

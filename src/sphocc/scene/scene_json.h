@@ -21,7 +21,7 @@ namespace sphocc {
 inline constexpr const char* kSceneFormatName = "sphocc-scene";
 inline constexpr int kSceneFormatVersion = 3;
 
-// Reads and parses a scene file; mesh and sphere files are resolved relative to its folder and
+// Reads and parses a scene file (a .gltf or .glb file: LoadGltfScene, gltf_scene.h); mesh and sphere files are resolved relative to its folder and
 // loaded. Errors name the scene file and the JSON field path (a value beyond one of limits.h's
 // limits names the limit), e.g.
 // "scene.json: objects[2].transform.scale: expected a number or an array of 3 numbers".

@@ -1,0 +1,806 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// The glTF scene reader behind gltf_scene.h. The document (the .gltf text or a .glb's JSON chunk)
+// is read and checked here: the node hierarchy and its transforms, materials, cameras and what is
+// not supported. Assimp decodes the geometry (buffers, accessors, primitive modes): read without
+// post-processing, it makes one mesh per primitive in the document's order, which is how its
+// meshes are matched to the document's.
+#include <algorithm>
+#include <array>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <sphocc/core/file.h>
+#include <sphocc/core/json_strict.h>
+#include <sphocc/core/log.h>
+#include <sphocc/scene/gltf_scene.h>
+#include <sphocc/scene/limits.h>
+#include <sphocc/scene/scene_json.h>
+
+namespace sphocc {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// glTF documents nest deeper than scene files (extras, extensions).
+constexpr int kMaxGltfJsonDepth = 64;
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+    throw JsonFieldError{path, what};
+}
+
+std::string Num(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.9g", v);
+    return buf;
+}
+
+std::string At(const std::string& path, size_t i) { return JsonPathIndex(path, i); }
+std::string Key(const std::string& path, const char* key) { return JsonPathJoin(path, key); }
+
+const json* Find(const json& obj, const char* key) {
+    if (!obj.is_object()) return nullptr;
+    auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+}
+
+const json& Object(const json& v, const std::string& path) {
+    if (!v.is_object()) Fail(path, "expected an object");
+    return v;
+}
+
+const json& Array(const json& v, const std::string& path) {
+    if (!v.is_array()) Fail(path, "expected an array");
+    return v;
+}
+
+// An array member of `obj` (empty when absent).
+const json& ArrayOf(const json& obj, const char* key, const std::string& path) {
+    static const json kEmpty = json::array();
+    const json* v = Find(obj, key);
+    return v ? Array(*v, Key(path, key)) : kEmpty;
+}
+
+double Number(const json& v, const std::string& path) {
+    if (!v.is_number()) Fail(path, "expected a finite number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) Fail(path, "expected a finite number");
+    return x;
+}
+
+// An index into an array of `n` elements.
+size_t Index(const json& v, const std::string& path, size_t n, const char* what) {
+    if (!v.is_number_integer() && !v.is_number_unsigned()) Fail(path, "expected an index");
+    const long long i = v.get<long long>();
+    if (i < 0 || size_t(i) >= n) {
+        Fail(path, "index " + std::to_string(i) + " is not in [0, " + std::to_string(n) + ") (" +
+                       what + ")");
+    }
+    return size_t(i);
+}
+
+template <size_t N>
+std::array<double, N> Numbers(const json& v, const std::string& path) {
+    if (!v.is_array() || v.size() != N) {
+        Fail(path, "expected an array of " + std::to_string(N) + " numbers");
+    }
+    std::array<double, N> out;
+    for (size_t i = 0; i < N; ++i) out[i] = Number(v[i], At(path, i));
+    return out;
+}
+
+std::string Name(const json& obj) {
+    const json* n = Find(obj, "name");
+    return n && n->is_string() ? EscapeControl(n->get<std::string>()) : std::string();
+}
+
+// A 4x4 matrix, row-major in memory: m[4 * row + col].
+using Mat4 = std::array<double, 16>;
+constexpr Mat4 kIdentity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+
+Mat4 Multiply(const Mat4& a, const Mat4& b) {
+    Mat4 c{};
+    for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 4; ++j) {
+            double s = 0;
+            for (int k = 0; k < 4; ++k) s += a[4 * i + k] * b[4 * k + j];
+            c[4 * i + j] = s;
+        }
+    }
+    return c;
+}
+
+// A node's local transform: its "matrix" (column-major, as glTF writes it) or T * R * S.
+Mat4 NodeMatrix(const json& node, const std::string& path) {
+    if (const json* m = Find(node, "matrix")) {
+        for (const char* k : {"translation", "rotation", "scale"}) {
+            if (Find(node, k)) Fail(Key(path, k), "not allowed with \"matrix\"");
+        }
+        const auto v = Numbers<16>(*m, Key(path, "matrix"));
+        Mat4 out;
+        for (int c = 0; c < 4; ++c) {
+            for (int r = 0; r < 4; ++r) out[4 * r + c] = v[4 * c + r];
+        }
+        if (out[12] != 0 || out[13] != 0 || out[14] != 0 || out[15] != 1) {
+            Fail(Key(path, "matrix"), "must be affine (its last row [0, 0, 0, 1])");
+        }
+        return out;
+    }
+    std::array<double, 3> t{0, 0, 0}, s{1, 1, 1};
+    std::array<double, 4> q{0, 0, 0, 1};  // x, y, z, w
+    if (const json* v = Find(node, "translation")) t = Numbers<3>(*v, Key(path, "translation"));
+    if (const json* v = Find(node, "scale")) s = Numbers<3>(*v, Key(path, "scale"));
+    if (const json* v = Find(node, "rotation")) {
+        q = Numbers<4>(*v, Key(path, "rotation"));
+        const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+        if (!(n > 1e-6)) Fail(Key(path, "rotation"), "is not a unit quaternion (length 0)");
+        for (double& c : q) c /= n;
+    }
+    const double x = q[0], y = q[1], z = q[2], w = q[3];
+    const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w),     2 * (x * z + y * w),
+                         2 * (x * y + z * w),     1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                         2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y)};
+    Mat4 out = kIdentity;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) out[4 * i + j] = r[3 * i + j] * s[size_t(j)];
+        out[4 * i + 3] = t[size_t(i)];
+    }
+    return out;
+}
+
+double Determinant3(const Mat4& m) {
+    return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) +
+           m[2] * (m[4] * m[9] - m[5] * m[8]);
+}
+
+Vec3d Linear(const Mat4& m, const Vec3d& v) {
+    return {m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
+            m[8] * v.x + m[9] * v.y + m[10] * v.z};
+}
+
+// A .glb's JSON chunk: the 12-byte header ("glTF", version 2, length), then the first chunk,
+// which must be JSON.
+std::string GlbJson(const std::string& bytes) {
+    auto u32 = [&](size_t at) {
+        uint32_t v = 0;
+        for (int i = 3; i >= 0; --i) v = (v << 8) | uint8_t(bytes[at + size_t(i)]);
+        return v;
+    };
+    if (bytes.size() < 20)
+        Fail("", "a GLB file of " + std::to_string(bytes.size()) +
+                     " bytes is too short for its headers");
+    if (bytes.compare(0, 4, "glTF") != 0)
+        Fail("", "not a GLB file (it does not start with \"glTF\")");
+    if (u32(4) != 2) Fail("", "GLB version " + std::to_string(u32(4)) + " (only 2 is read)");
+    if (u32(8) != bytes.size()) {
+        Fail("", "GLB header gives a length of " + std::to_string(u32(8)) +
+                     " bytes but the file has " + std::to_string(bytes.size()));
+    }
+    if (u32(16) != 0x4E4F534Au) Fail("", "the GLB file's first chunk is not JSON");
+    if (u32(12) > bytes.size() - 20) Fail("", "the GLB file's JSON chunk runs past its end");
+    return bytes.substr(20, u32(12));
+}
+
+// "name1, name2, ... (and N more)".
+std::string List(const std::vector<std::string>& names) {
+    constexpr size_t kShown = 8;
+    std::string s;
+    for (size_t i = 0; i < names.size() && i < kShown; ++i) s += (i ? ", " : "") + names[i];
+    if (names.size() > kShown) s += ", and " + std::to_string(names.size() - kShown) + " more";
+    return s;
+}
+
+// What a material gives an object, and what of it is not supported.
+struct Material {
+    std::string name;
+    Vec3f albedo{0.8f}, emission{0.0f};
+    bool clamped = false, textures = false, metallic = false, normalMap = false, alpha = false;
+};
+
+Material ReadMaterial(const json& m, const std::string& path) {
+    Object(m, path);
+    Material out;
+    out.name = Name(m);
+    if (const json* pbr = Find(m, "pbrMetallicRoughness")) {
+        const std::string pp = Key(path, "pbrMetallicRoughness");
+        Object(*pbr, pp);
+        if (const json* f = Find(*pbr, "baseColorFactor")) {
+            const auto c = Numbers<4>(*f, Key(pp, "baseColorFactor"));
+            for (int k = 0; k < 3; ++k) {
+                out.clamped = out.clamped || c[size_t(k)] < 0 || c[size_t(k)] > 1;
+                out.albedo[k] = float(std::clamp(c[size_t(k)], 0.0, 1.0));
+            }
+            out.alpha = out.alpha || c[3] < 1;
+        }
+        out.textures = Find(*pbr, "baseColorTexture") || Find(*pbr, "metallicRoughnessTexture");
+        if (const json* f = Find(*pbr, "metallicFactor")) {
+            out.metallic = Number(*f, Key(pp, "metallicFactor")) > 0;
+        }
+        out.metallic = out.metallic || Find(*pbr, "metallicRoughnessTexture");
+    }
+    if (const json* e = Find(m, "emissiveFactor")) {
+        const auto c = Numbers<3>(*e, Key(path, "emissiveFactor"));
+        for (int k = 0; k < 3; ++k) {
+            out.clamped = out.clamped || c[size_t(k)] < 0 || c[size_t(k)] > 1;
+            out.emission[k] = float(std::clamp(c[size_t(k)], 0.0, 1.0));
+        }
+    }
+    if (const json* ext = Find(m, "extensions")) {
+        if (const json* s = Find(*ext, "KHR_materials_emissive_strength")) {
+            const std::string sp =
+                Key(Key(Key(path, "extensions"), "KHR_materials_emissive_strength"),
+                    "emissiveStrength");
+            if (const json* v = Find(*s, "emissiveStrength")) {
+                const double k = Number(*v, sp);
+                if (k < 0) Fail(sp, Num(k) + " is negative");
+                if (k > 1e9) Fail(sp, Num(k) + " exceeds the limit of 1e+09");
+                out.emission = Vec3f(Vec3d(out.emission) * k);
+            }
+        }
+    }
+    out.textures = out.textures || Find(m, "emissiveTexture") || Find(m, "occlusionTexture");
+    out.normalMap = Find(m, "normalTexture") != nullptr;
+    if (const json* a = Find(m, "alphaMode"); a && a->is_string() && *a != "OPAQUE")
+        out.alpha = true;
+    return out;
+}
+
+struct GltfCamera {
+    std::string name;  // the camera's name, else its node's
+    std::string node;  // the node's name
+    bool perspective = false;
+    double yfov = 0, aspect = 0;  // aspect 0: not given
+    Mat4 world = kIdentity;
+};
+
+// Objects and warnings collected while reading.
+class GltfReader {
+  public:
+    GltfReader(const fs::path& file, const GltfSceneOptions& options)
+        : file_(file), options_(options) {}
+
+    void Read(const json& root) {
+        Object(root, "(top level)");
+        const json* asset = Find(root, "asset");
+        if (!asset) Fail("asset", "missing (every glTF file has one)");
+        const json* version = Find(Object(*asset, "asset"), "version");
+        if (!version || !version->is_string()) Fail("asset.version", "missing or not a string");
+        const std::string v = version->get<std::string>();
+        if (v.empty() || v[0] != '2') {
+            Fail("asset.version", "\"" + EscapeControl(v) + "\": only glTF 2.0 is read");
+        }
+        ReadMaterials(root);
+        ReadMeshes(root);
+        const json& cameras = ArrayOf(root, "cameras", "");
+        const json& nodes = ArrayOf(root, "nodes", "");
+        nodes_ = &nodes;
+        CheckGraph(nodes);
+        const json& scenes = ArrayOf(root, "scenes", "");
+        if (scenes.empty()) Fail("scenes", "missing or empty: the file holds no scene to render");
+        size_t s = 0;
+        if (const json* sc = Find(root, "scene")) s = Index(*sc, "scene", scenes.size(), "scenes");
+        const std::string sp = At("scenes", s);
+        for (const json& n : ArrayOf(Object(scenes[s], sp), "nodes", sp)) {
+            const size_t i = Index(n, Key(sp, "nodes"), nodes.size(), "nodes");
+            Visit(i, kIdentity, 0, cameras);
+        }
+        // A scene graph must be checked whole before assimp walks it (a cycle would not end).
+        for (size_t i = 0; i < scenes.size(); ++i) {
+            if (i == s) continue;
+            const std::string p = At("scenes", i);
+            for (const json& n : ArrayOf(Object(scenes[i], p), "nodes", p)) {
+                Index(n, Key(p, "nodes"), nodes.size(), "nodes");
+            }
+        }
+        animations_ = ArrayOf(root, "animations", "").size();
+        for (const json& e : ArrayOf(root, "extensionsUsed", "")) {
+            if (e.is_string() && e != "KHR_materials_emissive_strength" &&
+                e != "KHR_lights_punctual") {
+                extensions_.push_back(EscapeControl(e.get<std::string>()));
+            }
+        }
+    }
+
+    // The geometry, from assimp's import of the same file.
+    void TakeGeometry(const aiScene& ai) {
+        if (ai.mNumMeshes != primitives_.size()) {
+            Fail("meshes", "the importer made " + std::to_string(ai.mNumMeshes) +
+                               " meshes of the file's " + std::to_string(primitives_.size()) +
+                               " primitives");
+        }
+        geometry_ = &ai;
+    }
+
+  private:
+    struct Primitive {
+        size_t material = SIZE_MAX;  // SIZE_MAX: none (the default material)
+        bool triangles = true;       // mode 4, 5 or 6 (else points or lines)
+        size_t vertices = 0;         // the POSITION accessor's count
+    };
+    struct MeshNode {
+        size_t node = 0, mesh = 0;
+        Mat4 world;
+    };
+
+    void ReadMaterials(const json& root) {
+        const json& mats = ArrayOf(root, "materials", "");
+        for (size_t i = 0; i < mats.size(); ++i)
+            materials_.push_back(ReadMaterial(mats[i], At("materials", i)));
+    }
+
+    void ReadMeshes(const json& root) {
+        const json& meshes = ArrayOf(root, "meshes", "");
+        const json& accessors = ArrayOf(root, "accessors", "");
+        for (size_t m = 0; m < meshes.size(); ++m) {
+            const std::string mp = At("meshes", m);
+            meshOffsets_.push_back(primitives_.size());
+            meshNames_.push_back(Name(Object(meshes[m], mp)));
+            const json& prims = ArrayOf(meshes[m], "primitives", mp);
+            if (prims.empty()) Fail(Key(mp, "primitives"), "missing or empty");
+            for (size_t p = 0; p < prims.size(); ++p) {
+                const std::string pp = At(Key(mp, "primitives"), p);
+                const json& prim = Object(prims[p], pp);
+                Primitive out;
+                if (const json* mat = Find(prim, "material")) {
+                    out.material = Index(*mat, Key(pp, "material"), materials_.size(), "materials");
+                }
+                if (const json* mode = Find(prim, "mode")) {
+                    const size_t k = Index(*mode, Key(pp, "mode"), 7, "primitive modes");
+                    out.triangles = k >= 4;
+                }
+                const json* attrs = Find(prim, "attributes");
+                const json* pos = attrs ? Find(*attrs, "POSITION") : nullptr;
+                if (!pos) Fail(Key(pp, "attributes"), "has no POSITION");
+                const size_t a = Index(*pos, Key(Key(pp, "attributes"), "POSITION"),
+                                       accessors.size(), "accessors");
+                const json* count = Find(Object(accessors[a], At("accessors", a)), "count");
+                if (count && count->is_number_unsigned()) out.vertices = count->get<size_t>();
+                if (Find(prim, "targets")) morphed_.insert(m);
+                primitives_.push_back(out);
+            }
+        }
+        meshOffsets_.push_back(primitives_.size());
+    }
+
+    // Depth-first through the scene's nodes: world transforms, mesh nodes, cameras, lights.
+    void Visit(size_t i, const Mat4& parent, int depth, const json& cameras) {
+        const std::string path = At("nodes", i);
+        if (depth > 256) Fail(path, "the node hierarchy is more than 256 levels deep");
+        if (!visited_.insert(i).second) {
+            Fail(path, "is reached twice from the scene (a cycle, or a node with two parents)");
+        }
+        const json& node = Object((*nodes_)[i], path);
+        const Mat4 world = Multiply(parent, NodeMatrix(node, path));
+        for (double x : world) {
+            if (!std::isfinite(x) || std::abs(x) > 1e18) {
+                Fail(path, "the world transform (its ancestors' and its own) is not finite");
+            }
+        }
+        const std::string name = Name(node).empty() ? path : Name(node);
+        if (const json* m = Find(node, "mesh")) {
+            const size_t mesh = Index(*m, Key(path, "mesh"), meshNames_.size(), "meshes");
+            meshNodes_.push_back({i, mesh, world});
+            if (Find(node, "skin")) skinned_.push_back(name);
+            if (morphed_.count(mesh) || Find(node, "weights")) morphNodes_.push_back(name);
+        }
+        if (const json* c = Find(node, "camera")) {
+            const std::string cp =
+                At("cameras", Index(*c, Key(path, "camera"), cameras.size(), "cameras"));
+            const json& cam = Object(cameras[c->get<size_t>()], cp);
+            GltfCamera out;
+            out.node = name;
+            out.name = Name(cam).empty() ? name : Name(cam);
+            out.world = world;
+            const json* type = Find(cam, "type");
+            out.perspective = type && *type == "perspective";
+            if (out.perspective) {
+                const std::string pp = Key(cp, "perspective");
+                const json* p = Find(cam, "perspective");
+                if (!p) Fail(pp, "missing");
+                Object(*p, pp);
+                const json* yfov = Find(*p, "yfov");
+                if (!yfov) Fail(Key(pp, "yfov"), "missing");
+                out.yfov = Number(*yfov, Key(pp, "yfov"));
+                const double deg = out.yfov * 180 / M_PI;
+                if (!(deg >= 0.001 && deg <= 179)) {
+                    Fail(Key(pp, "yfov"), Num(out.yfov) + " radians is outside (0, 179] degrees");
+                }
+                if (const json* a = Find(*p, "aspectRatio")) {
+                    out.aspect = Number(*a, Key(pp, "aspectRatio"));
+                    if (!(out.aspect >= 1e-3 && out.aspect <= 1e3)) {
+                        Fail(Key(pp, "aspectRatio"), Num(out.aspect) + " is outside [0.001, 1000]");
+                    }
+                }
+            }
+            cameras_.push_back(out);
+        }
+        if (const json* ext = Find(node, "extensions"); ext && Find(*ext, "KHR_lights_punctual")) {
+            lights_.push_back(name);
+        }
+        for (const json& c : ArrayOf(node, "children", path)) {
+            Visit(Index(c, Key(path, "children"), nodes_->size(), "nodes"), world, depth + 1,
+                  cameras);
+        }
+    }
+
+    // Every node, also those outside the rendered scene, has children in range and at most one
+    // parent, and no node is its own ancestor (assimp's reader would not end on a cycle).
+    void CheckGraph(const json& nodes) {
+        constexpr size_t kRoot = SIZE_MAX;
+        std::vector<size_t> parent(nodes.size(), kRoot);
+        for (size_t i = 0; i < nodes.size(); ++i) {
+            const std::string path = At("nodes", i);
+            for (const json& c : ArrayOf(Object(nodes[i], path), "children", path)) {
+                const size_t k = Index(c, Key(path, "children"), nodes.size(), "nodes");
+                if (parent[k] != kRoot || k == i) {
+                    Fail(At("nodes", k), k == i ? "is its own child" : "has two parents");
+                }
+                parent[k] = i;
+            }
+        }
+        for (size_t i = 0; i < nodes.size(); ++i) {
+            size_t steps = 0;
+            for (size_t k = parent[i]; k != kRoot; k = parent[k]) {
+                if (++steps > nodes.size()) Fail(At("nodes", i), "is its own ancestor (a cycle)");
+            }
+        }
+    }
+
+  public:
+    // The scene, once the geometry is in; then Warn() says what was left out or simplified.
+    Scene Finish();
+    void Warn();
+
+  private:
+    void AddObjects(Scene& scene);
+    std::shared_ptr<const TriangleMesh> LocalMesh(size_t mesh, const std::vector<size_t>& prims,
+                                                  const std::string& name);
+    void ChooseCamera(Scene& scene);
+
+    fs::path file_;
+    GltfSceneOptions options_;
+    const json* nodes_ = nullptr;
+    std::vector<Material> materials_;
+    std::vector<std::string> meshNames_;
+    std::vector<size_t> meshOffsets_;
+    std::vector<Primitive> primitives_;
+    std::set<size_t> morphed_, visited_;
+    std::vector<MeshNode> meshNodes_;
+    std::vector<GltfCamera> cameras_;
+    std::vector<std::string> lights_, skinned_, morphNodes_;
+    std::vector<std::string> extensions_, textured_, metallic_, normalMapped_, alpha_, clamped_,
+        pointsLines_, hidden_, orthographic_;
+    size_t animations_ = 0;
+    bool defaultView_ = false;
+    const aiScene* geometry_ = nullptr;
+};
+
+}  // namespace
+namespace {
+
+// The parts of one mesh node that use one material become one object (one object, one albedo).
+Scene GltfReader::Finish() {
+    Scene scene;
+    scene.file = file_;
+    scene.frames = FrameRange{0, 0};  // a glTF scene renders as it stands: frame 0 only
+    AddObjects(scene);
+    if (scene.objects.empty()) Fail("", "the scene has no mesh node with triangles to render");
+    if (std::none_of(scene.objects.begin(), scene.objects.end(),
+                     [](const SceneObject& o) { return o.IsEmitter(); })) {
+        Fail("",
+             "no object emits light: sphocc lights a glTF scene by its emissive materials "
+             "(emissiveFactor, KHR_materials_emissive_strength)" +
+                 (lights_.empty() ? std::string()
+                                  : "; its " + std::to_string(lights_.size()) +
+                                        " punctual light(s) are not supported yet"));
+    }
+    ChooseCamera(scene);
+    return scene;
+}
+
+void GltfReader::AddObjects(Scene& scene) {
+    std::set<std::string> names;
+    std::map<std::pair<size_t, size_t>, std::shared_ptr<const TriangleMesh>> objectMeshes;
+    for (const MeshNode& mn : meshNodes_) {
+        const std::string path = At("nodes", mn.node);
+        std::string base = Name((*nodes_)[mn.node]);
+        if (base.empty()) base = meshNames_[mn.mesh].empty() ? path : meshNames_[mn.mesh];
+        // Its triangle primitives, grouped by material in order of first use.
+        std::vector<std::pair<size_t, std::vector<size_t>>> groups;
+        bool lines = false;
+        for (size_t p = meshOffsets_[mn.mesh]; p < meshOffsets_[mn.mesh + 1]; ++p) {
+            if (!primitives_[p].triangles) {
+                lines = true;
+                continue;
+            }
+            auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) {
+                return x.first == primitives_[p].material;
+            });
+            if (g == groups.end()) {
+                groups.push_back({primitives_[p].material, {p}});
+            } else {
+                g->second.push_back(p);
+            }
+        }
+        if (lines) pointsLines_.push_back(base);
+        // The world transform as a matrix; a scale of zero (a hidden node) leaves the node out.
+        AffineMatrix matrix;
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 4; ++c) matrix.m[size_t(4 * r + c)] = mn.world[size_t(4 * r + c)];
+        }
+        const double scale =
+            matrix.ColumnLength(0) * matrix.ColumnLength(1) * matrix.ColumnLength(2);
+        const double det = Determinant3(mn.world);
+        if (!groups.empty() && !(scale > 0 && std::abs(det) >= 1e-6 * scale)) {
+            hidden_.push_back(base);
+            continue;
+        }
+        for (const auto& [material, prims] : groups) {
+            const Material mat = material < materials_.size() ? materials_[material] : Material{};
+            std::string name = base;
+            if (groups.size() > 1) {
+                name +=
+                    "/" + (mat.name.empty() ? (material < materials_.size()
+                                                   ? "materials[" + std::to_string(material) + "]"
+                                                   : std::string("default"))
+                                            : mat.name);
+            }
+            for (int k = 2; !names.insert(name).second; ++k) {
+                name = base + (groups.size() > 1 ? name.substr(base.size()) : "") + "#" +
+                       std::to_string(k);
+            }
+            std::shared_ptr<const TriangleMesh>& local = objectMeshes[{mn.mesh, material}];
+            if (!local) local = LocalMesh(mn.mesh, prims, name);
+            SceneObject o;
+            o.name = name;
+            o.mesh = *local;
+            for (Vec3f& p : o.mesh.positions) p = matrix.Apply(p);
+            if (det < 0) {  // a mirroring transform reverses the winding (glTF 2.0, 3.7.4)
+                for (auto& t : o.mesh.triangles) std::swap(t[1], t[2]);
+            }
+            Status valid = ValidateMesh(o.mesh, name);
+            if (!valid) Fail(path, "after the node's transform: " + valid.error().Message());
+            o.matrix = matrix;
+            o.objectMesh = local;
+            o.source = file_.string();
+            o.albedo = mat.albedo;
+            o.emission = mat.emission;
+            // Emitters block light exactly; every other object is a sphere occluder, so that
+            // --visibility spheres|hybrid applies to the whole scene (docs/gltf.md).
+            o.occluder = o.IsEmitter() ? OccluderMode::Exact : OccluderMode::Spheres;
+            if (mat.textures) textured_.push_back(name);
+            if (mat.metallic) metallic_.push_back(name);
+            if (mat.normalMap) normalMapped_.push_back(name);
+            if (mat.alpha) alpha_.push_back(name);
+            if (mat.clamped) clamped_.push_back(name);
+            scene.objects.push_back(std::move(o));
+            if (scene.objects.size() > size_t(kMaxSceneObjects)) {
+                Fail("nodes", "more than " + std::to_string(kMaxSceneObjects) +
+                                  " objects, the limit of a scene");
+            }
+        }
+    }
+}
+
+std::shared_ptr<const TriangleMesh> GltfReader::LocalMesh(size_t mesh,
+                                                          const std::vector<size_t>& prims,
+                                                          const std::string& name) {
+    TriangleMesh out;
+    out.name = name;
+    for (size_t p : prims) {
+        const aiMesh& m = *geometry_->mMeshes[p];
+        const std::string pp = At(Key(At("meshes", mesh), "primitives"), p - meshOffsets_[mesh]);
+        if (primitives_[p].vertices != 0 && m.mNumVertices != primitives_[p].vertices) {
+            Fail(pp, "the importer read " + std::to_string(m.mNumVertices) +
+                         " vertices of its POSITION accessor's " +
+                         std::to_string(primitives_[p].vertices));
+        }
+        const uint32_t first = uint32_t(out.positions.size());
+        for (unsigned v = 0; v < m.mNumVertices; ++v) {
+            out.positions.push_back({m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z});
+        }
+        for (unsigned f = 0; f < m.mNumFaces; ++f) {
+            const aiFace& face = m.mFaces[f];
+            if (face.mNumIndices != 3) continue;
+            out.triangles.push_back(
+                {first + face.mIndices[0], first + face.mIndices[1], first + face.mIndices[2]});
+        }
+        if (out.triangles.size() > kMaxMeshTriangles) {
+            Fail(At("meshes", mesh), "more than " + std::to_string(kMaxMeshTriangles) +
+                                         " triangles, the limit of a mesh");
+        }
+    }
+    Status valid = ValidateMesh(out, name);
+    if (!valid) Fail(At("meshes", mesh), valid.error().Message());
+    return std::make_shared<const TriangleMesh>(std::move(out));
+}
+
+void GltfReader::ChooseCamera(Scene& scene) {
+    const GltfCamera* cam = nullptr;
+    std::vector<std::string> names, orthographic;
+    for (const GltfCamera& c : cameras_) {
+        names.push_back(c.name);
+        if (!c.perspective) orthographic.push_back(c.name);
+    }
+    if (!options_.camera.empty()) {
+        for (const GltfCamera& c : cameras_) {
+            if (c.name == options_.camera || c.node == options_.camera) {
+                cam = &c;
+                break;
+            }
+        }
+        const std::string flag = "--camera \"" + EscapeControl(options_.camera) + "\"";
+        if (!cam) {
+            Fail("", flag + ": no such camera (" +
+                         (names.empty() ? std::string("the file has none")
+                                        : "cameras: " + List(names)) +
+                         ")");
+        }
+        if (!cam->perspective)
+            Fail("", flag + ": an orthographic camera (only perspective ones are supported)");
+    } else {
+        for (const GltfCamera& c : cameras_) {
+            if (c.perspective) {
+                cam = &c;
+                break;
+            }
+        }
+        if (!orthographic.empty()) orthographic_ = orthographic;
+    }
+    Camera& out = scene.camera;
+    out.width = kGltfDefaultWidth;
+    out.height = kGltfDefaultWidth;
+    if (cam) {
+        // glTF cameras look down their node's -Z with +Y up.
+        const Mat4& w = cam->world;
+        const Vec3d position(w[3], w[7], w[11]);
+        const Vec3d forward = Linear(w, {0, 0, -1}), up = Linear(w, {0, 1, 0});
+        if (!(Length(forward) > 0) || !(Length(up) > 0) ||
+            Length(Cross(Normalize(forward), Normalize(up))) < 1e-6) {
+            Fail("", "camera \"" + cam->name + "\": its node's transform is singular");
+        }
+        // The look-at point a power of two along the view axis, far enough for float precision.
+        const double along = std::ldexp(1.0, std::ilogb(std::max(1.0, Length(position))) + 1);
+        out.position = Vec3f(position);
+        out.lookAt = Vec3f(position + Normalize(forward) * along);
+        out.up = Vec3f(Normalize(up));
+        out.fovYDeg = float(cam->yfov * 180 / M_PI);
+        if (cam->aspect > 0) {
+            out.height = int(
+                std::clamp<long>(std::lround(kGltfDefaultWidth / cam->aspect), 1, kMaxImageSide));
+        }
+        return;
+    }
+    // No camera: look down -Z at the centre of the scene's bounding box from where its bounding
+    // sphere just fills the vertical field of view.
+    Vec3d lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const SceneObject& o : scene.objects) {
+        for (const Vec3f& p : o.mesh.positions) {
+            for (int k = 0; k < 3; ++k) {
+                lo[k] = std::min(lo[k], double(p[k]));
+                hi[k] = std::max(hi[k], double(p[k]));
+            }
+        }
+    }
+    const Vec3d centre = (lo + hi) * 0.5;
+    const double radius = Length(hi - lo) * 0.5;
+    const double distance = radius / std::sin(out.fovYDeg * M_PI / 360);
+    out.position = Vec3f(centre + Vec3d(0, 0, distance));
+    out.lookAt = Vec3f(centre);
+    out.up = Vec3f(0, 1, 0);
+    defaultView_ = true;
+}
+
+void GltfReader::Warn() {
+    const std::string f = file_.string();
+    auto warn = [&](const std::vector<std::string>& names, const char* what, const char* why) {
+        if (names.empty()) return;
+        LogWarning("%s: %s on %zu object%s (%s): %s", f.c_str(), what, names.size(),
+                   names.size() == 1 ? "" : "s", List(names).c_str(), why);
+    };
+    if (!lights_.empty()) {
+        LogWarning(
+            "%s: %zu punctual light%s ignored (%s): not supported yet; emissive "
+            "materials light the scene",
+            f.c_str(), lights_.size(), lights_.size() == 1 ? "" : "s", List(lights_).c_str());
+    }
+    warn(textured_, "textures ignored",
+         "not supported yet; the base colour and emissive factors are used");
+    warn(metallic_, "metallic-roughness ignored", "rendered diffuse");
+    warn(normalMapped_, "normal maps ignored", "not supported");
+    warn(alpha_, "alpha ignored", "rendered opaque");
+    warn(clamped_, "colour factors outside [0, 1] clamped", "glTF's factors lie in [0, 1]");
+    warn(skinned_, "skins ignored", "rendered unskinned, as the mesh is stored");
+    warn(morphNodes_, "morph targets ignored", "rendered with the base mesh");
+    warn(pointsLines_, "points and lines left out", "only triangles are rendered");
+    warn(hidden_, "left out", "the node's transform scales it to nothing");
+    if (!orthographic_.empty()) {
+        LogWarning("%s: %zu orthographic camera%s ignored (%s): not supported", f.c_str(),
+                   orthographic_.size(), orthographic_.size() == 1 ? "" : "s",
+                   List(orthographic_).c_str());
+    }
+    if (animations_ > 0) {
+        LogWarning("%s: %zu animation%s ignored: the scene renders as it stands", f.c_str(),
+                   animations_, animations_ == 1 ? "" : "s");
+    }
+    if (!extensions_.empty()) {
+        LogWarning("%s: extensions ignored: %s", f.c_str(), List(extensions_).c_str());
+    }
+    if (defaultView_) {
+        LogInfo("%s: no perspective camera: a default view looking down -Z at the whole scene",
+                f.c_str());
+    }
+}
+
+// Every buffer a .gltf names by path must be a regular file (never a FIFO or a device).
+void CheckBuffers(const json& root, const fs::path& folder) {
+    const json& buffers = ArrayOf(root, "buffers", "");
+    for (size_t i = 0; i < buffers.size(); ++i) {
+        const json* uri = Find(buffers[i], "uri");
+        if (!uri || !uri->is_string()) continue;
+        const std::string u = uri->get<std::string>();
+        if (u.rfind("data:", 0) == 0) continue;
+        const fs::path p = folder.empty() ? fs::path(u) : folder / u;
+        Result<FileDescriptor> fd = OpenRegularFile(p, "buffer file");
+        if (!fd) Fail(Key(At("buffers", i), "uri"), fd.error().Message());
+    }
+}
+
+}  // namespace
+
+bool IsGltfPath(const fs::path& file) {
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".gltf" || ext == ".glb";
+}
+
+Result<Scene> LoadGltfScene(const fs::path& file, const GltfSceneOptions& options) {
+    const std::string where = file.string();
+    SPHOCC_TRY(std::string bytes, ReadFile(file));
+    if (bytes.empty()) return MakeError(where, "empty file");
+    try {
+        const bool glb = bytes.compare(0, 4, "glTF") == 0;
+        const std::string text = glb ? GlbJson(bytes) : std::move(bytes);
+        json root;
+        try {
+            JsonParseWatcher watcher(kMaxGltfJsonDepth);
+            root = json::parse(text.begin(), text.end(), std::ref(watcher));
+        } catch (const json::exception& e) {
+            Fail("", "malformed JSON: " + ShortenJsonError(e.what()));
+        }
+        GltfReader reader(file, options);
+        reader.Read(root);
+        CheckBuffers(root, file.parent_path());
+        // The geometry: assimp, without post-processing (one mesh per primitive, in order).
+        Assimp::Importer importer;
+        const aiScene* ai = importer.ReadFile(file.string(), 0);
+        if (!ai) {
+            std::string msg = importer.GetErrorString();
+            std::replace(msg.begin(), msg.end(), '\n', ' ');
+            std::replace(msg.begin(), msg.end(), '\r', ' ');
+            return MakeError(where,
+                             "cannot read the glTF geometry: " +
+                                 (msg.empty() ? std::string("unknown error") : Excerpt(msg, 200)));
+        }
+        reader.TakeGeometry(*ai);
+        Scene scene = reader.Finish();
+        SPHOCC_TRY_STATUS(ValidateSceneSettings(scene, where));
+        reader.Warn();
+        return scene;
+    } catch (const JsonFieldError& e) {
+        return MakeError(where, e.path.empty() ? e.what : e.path + ": " + e.what);
+    }
+}
+
+}  // namespace sphocc
