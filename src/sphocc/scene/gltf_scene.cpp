@@ -33,6 +33,9 @@ using nlohmann::json;
 
 namespace {
 
+// The entries of a world transform, like those of a scene file's "matrix".
+constexpr double kMaxMatrixEntry = 1e9;
+
 // glTF documents nest deeper than scene files (extras, extensions).
 constexpr int kMaxGltfJsonDepth = 64;
 
@@ -383,8 +386,9 @@ class GltfReader {
         const json& node = Object((*nodes_)[i], path);
         const Mat4 world = Multiply(parent, NodeMatrix(node, path));
         for (double x : world) {
-            if (!std::isfinite(x) || std::abs(x) > 1e18) {
-                Fail(path, "the world transform (its ancestors' and its own) is not finite");
+            if (!(std::abs(x) <= kMaxMatrixEntry)) {
+                Fail(path, "the world transform (its ancestors' and its own) has an entry " +
+                               Num(x) + ", beyond +-1e+09");
             }
         }
         const std::string name = Name(node).empty() ? path : Name(node);
@@ -776,8 +780,28 @@ Result<Scene> LoadGltfScene(const fs::path& file, const GltfSceneOptions& option
         try {
             JsonParseWatcher watcher(kMaxGltfJsonDepth);
             root = json::parse(text.begin(), text.end(), std::ref(watcher));
+        } catch (const json::parse_error& e) {
+            // "[json.exception.parse_error.101] parse error at line 3, column 14: what": the
+            // line and column go into the file name, like a scene file's.
+            std::string what = e.what();
+            if (size_t c = what.find("column "); c != std::string::npos) {
+                if (size_t colon = what.find(": ", c); colon != std::string::npos) {
+                    what = what.substr(colon + 2);
+                }
+            }
+            size_t line = 1, column = 1;
+            for (size_t i = 0; i + 1 < std::min<size_t>(e.byte, text.size() + 1); ++i) {
+                column = text[i] == '\n' ? 1 : column + 1;
+                line += text[i] == '\n';
+            }
+            return MakeError(where + ":" + std::to_string(line) + ":" + std::to_string(column),
+                             "malformed JSON: " + ShortenJsonError(what));
         } catch (const json::exception& e) {
-            Fail("", "malformed JSON: " + ShortenJsonError(e.what()));
+            std::string what = e.what();  // "[json.exception.out_of_range.406] what"
+            if (size_t close = what.find("] "); close != std::string::npos) {
+                what = what.substr(close + 2);
+            }
+            Fail("", "malformed JSON: " + ShortenJsonError(what));
         }
         GltfReader reader(file, options);
         reader.Read(root);

@@ -68,6 +68,10 @@ Case SceneFail(const std::string& file, std::vector<std::string> mention = {}) {
     mention.insert(mention.begin(), file);
     return {"scene_" + file, Render("{corpus}/scene/" + file), Expect::Fail, mention, {}};
 }
+Case GltfFail(const std::string& file, std::vector<std::string> mention = {}) {
+    mention.insert(mention.begin(), file);
+    return {"gltf_" + file, Render("{corpus}/gltf/" + file), Expect::Fail, mention, {}};
+}
 Case SpheresFail(const std::string& file, std::vector<std::string> mention = {}) {
     mention.insert(mention.begin(), file);
     return {"spheres_" + file, Gssa("{corpus}/spheres/" + file), Expect::Fail, mention, {}};
@@ -251,6 +255,42 @@ std::vector<Case> Cases() {
          {"img.png"}},
         {"scene_duplicate_triangles_mesh",
          Render("{corpus}/scene/duplicate_triangles_mesh.json"),
+         Expect::Succeed,
+         {},
+         {"img.png"}},
+
+        // glTF scenes (docs/gltf.md), through `sphocc render`. ----------------------------------
+        GltfFail("malformed.gltf", {"malformed.gltf:1:201", "malformed JSON"}),
+        GltfFail("nan_literal.gltf", {"malformed JSON"}),
+        GltfFail("inf_translation.gltf", {"number overflow"}),
+        GltfFail("matrix_overflow.gltf", {"nodes[0]", "world transform"}),
+        GltfFail("zero_yfov.gltf", {"cameras[0].perspective.yfov"}),
+        GltfFail("camera_scale_zero.gltf", {"camera \"main\"", "singular"}),
+        GltfFail("node_cycle.gltf", {"nodes[0]", "cycle"}),
+        GltfFail("mesh_index_out_of_range.gltf", {"nodes[0].mesh", "index 5"}),
+        GltfFail("no_emitter.gltf", {"no object emits light", "punctual"}),
+        GltfFail("version_1.gltf", {"asset.version"}),
+        GltfFail("missing_buffer.gltf", {"buffers[0].uri", "missing.bin"}),
+        GltfFail("accessor_past_buffer.gltf", {"out of range"}),
+        GltfFail("length_mismatch.glb", {"length of 999 bytes"}),
+        GltfFail("no_such_scene.glb", {"no such file"}),
+        {"gltf_unknown_camera",
+         {"render", "{corpus}/gltf/good_triangle.gltf", "-o", "{out}/img.png", "--camera", "nope"},
+         Expect::Fail,
+         {"good_triangle.gltf", "--camera \"nope\"", "cameras: main"},
+         {}},
+        {"gltf_camera_on_a_json_scene",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/img.png", "--camera", "main"},
+         Expect::Usage,
+         {"--camera"},
+         {}},
+        {"gltf_good_triangle",
+         Render("{corpus}/gltf/good_triangle.gltf"),
+         Expect::Succeed,
+         {},
+         {"img.png"}},
+        {"gltf_good_triangle_glb",
+         Render("{corpus}/gltf/good_triangle.glb"),
          Expect::Succeed,
          {},
          {"img.png"}},

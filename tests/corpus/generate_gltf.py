@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: 2026 The sphocc authors
+# Regenerates the glTF part of the bad-input corpus (tests/corpus/gltf/): small hostile glTF
+# scenes that tests/e2e/bad_input renders (docs/gltf.md). Deterministic; run from anywhere.
+import base64
+import copy
+import json
+import os
+import struct
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gltf")
+
+# One triangle facing +z, lit by itself (emissive): the smallest scene that renders.
+V = [(0, 0, 0), (1, 0, 0), (0, 1, 0)]
+BLOB = b"".join(struct.pack("<3f", *p) for p in V)
+GOOD = {
+    "asset": {"version": "2.0"},
+    "scene": 0,
+    "scenes": [{"nodes": [0, 1]}],
+    "nodes": [{"name": "tri", "mesh": 0}, {"name": "cam", "camera": 0, "translation": [0.3, 0.3, 3]}],
+    "cameras": [{"name": "main", "type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+    "materials": [{"emissiveFactor": [1, 1, 1]}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]}],
+    "bufferViews": [{"buffer": 0, "byteLength": len(BLOB)}],
+    "buffers": [{"byteLength": len(BLOB),
+                 "uri": "data:application/octet-stream;base64," + base64.b64encode(BLOB).decode()}],
+}
+
+
+def put(name, data):
+    os.makedirs(ROOT, exist_ok=True)
+    with open(os.path.join(ROOT, name), "wb" if isinstance(data, bytes) else "w") as f:
+        f.write(data)
+
+
+def variant(name, change):
+    doc = copy.deepcopy(GOOD)
+    change(doc)
+    put(name, json.dumps(doc) + "\n")
+
+
+def glb(doc, length=None):
+    """A GLB file: the document as its JSON chunk, the buffer as its BIN chunk."""
+    doc = copy.deepcopy(doc)
+    del doc["buffers"][0]["uri"]
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    blob = BLOB + b"\0" * (-len(BLOB) % 4)
+    body = (struct.pack("<II", len(text), 0x4E4F534A) + text +
+            struct.pack("<II", len(blob), 0x004E4942) + blob)
+    return struct.pack("<4sII", b"glTF", 2, length if length is not None else 12 + len(body)) + body
+
+
+put("good_triangle.gltf", json.dumps(GOOD) + "\n")
+put("malformed.gltf", json.dumps(GOOD)[:200])
+variant("zero_yfov.gltf", lambda d: d["cameras"][0]["perspective"].update(yfov=0))
+# JSON has no NaN: a number too large for a double is read as infinity.
+put("inf_translation.gltf",
+    json.dumps(GOOD).replace('"translation": [0.3, 0.3, 3]', '"translation": [1e999, 0.3, 3]'))
+put("nan_literal.gltf", json.dumps(GOOD).replace("[0.3, 0.3, 3]", "[NaN, 0.3, 3]"))
+
+
+def matrix_overflow(d):  # each matrix finite, their product not
+    big = [1e300, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+    d["nodes"][1] = {"name": "cam", "camera": 0, "matrix": big}
+    d["nodes"][0].update(matrix=big, children=[1])
+    d["scenes"][0]["nodes"] = [0]
+
+
+def node_cycle(d):
+    d["nodes"][0]["children"] = [1]
+    d["nodes"][1]["children"] = [0]
+
+
+def no_emitter(d):  # only a punctual light, which is not supported
+    del d["materials"][0]["emissiveFactor"]
+    d["nodes"].append({"name": "lamp", "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    d["scenes"][0]["nodes"].append(2)
+    d["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "point"}]}}
+
+
+variant("matrix_overflow.gltf", matrix_overflow)
+variant("node_cycle.gltf", node_cycle)
+variant("mesh_index_out_of_range.gltf", lambda d: d["nodes"][0].update(mesh=5))
+variant("camera_scale_zero.gltf", lambda d: d["nodes"][1].update(scale=[0, 0, 0]))
+variant("no_emitter.gltf", no_emitter)
+variant("version_1.gltf", lambda d: d["asset"].update(version="1.0"))
+variant("missing_buffer.gltf", lambda d: d["buffers"][0].update(uri="missing.bin"))
+variant("accessor_past_buffer.gltf", lambda d: d["accessors"][0].update(count=3000))
+put("length_mismatch.glb", glb(GOOD, length=999))
+put("good_triangle.glb", glb(GOOD))
