@@ -1,0 +1,288 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// Tests for gltf_scene.h: the test scenes of tests/scene/gltf against their JSON equivalents, the
+// mapping of materials and cameras, the default view, and a file written by assimp's exporter.
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include <sphocc/core/file.h>
+#include <sphocc/core/log.h>
+#include <sphocc/scene/gltf_scene.h>
+#include <sphocc/scene/scene_json.h>
+
+namespace sphocc {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kDir = fs::path(SPHOCC_SOURCE_DIR) / "tests" / "scene" / "gltf";
+
+fs::path WorkDir(const std::string& name) {
+    fs::path d = fs::path(SPHOCC_BINARY_DIR) / "test-work" / "gltf_scene" / name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+const SceneObject* Find(const Scene& s, const std::string& name) {
+    for (const auto& o : s.objects) {
+        if (o.name == name) return &o;
+    }
+    return nullptr;
+}
+
+// A copy of boxes.gltf changed by `edit`, written to a work folder.
+fs::path Edited(const std::string& name, void (*edit)(json&)) {
+    json doc = json::parse(std::ifstream(kDir / "boxes.gltf"));
+    edit(doc);
+    fs::path out = WorkDir(name) / (name + ".gltf");
+    std::ofstream(out) << doc.dump();
+    return out;
+}
+
+TEST(GltfScene, BoxesMapsObjectsMaterialsAndTheFirstCamera) {
+    EXPECT_TRUE(IsGltfPath("a/b.GLB"));
+    EXPECT_TRUE(IsGltfPath("b.gltf"));
+    EXPECT_FALSE(IsGltfPath("b.json"));
+    auto s = LoadScene(kDir / "boxes.gltf");  // LoadScene dispatches on the extension
+    ASSERT_TRUE(s) << s.error().Message();
+    ASSERT_EQ(s->objects.size(), 3u);
+    const SceneObject* red = Find(*s, "red_box");
+    const SceneObject* light = Find(*s, "light");
+    ASSERT_TRUE(red && light && Find(*s, "floor"));
+    EXPECT_EQ(red->albedo, Vec3f(0.8f, 0.05f, 0.05f));
+    EXPECT_FALSE(red->IsEmitter());
+    EXPECT_EQ(red->occluder, OccluderMode::Spheres);
+    EXPECT_EQ(light->emission, Vec3f(8.0f));  // emissiveFactor 1 x emissiveStrength 8
+    EXPECT_EQ(light->occluder, OccluderMode::Exact);
+    EXPECT_EQ(s->camera.position, Vec3f(0, 1, 6));
+    EXPECT_EQ(s->camera.lookAt, Vec3f(0, 1, -2));
+    EXPECT_EQ(s->camera.up, Vec3f(0, 1, 0));
+    EXPECT_FLOAT_EQ(s->camera.fovYDeg, float(0.7 * 180 / M_PI));
+    EXPECT_EQ(s->camera.width, kGltfDefaultWidth);
+    EXPECT_EQ(s->camera.height, 341);  // 512 / aspectRatio 1.5
+    ASSERT_TRUE(s->frames);
+    EXPECT_EQ(s->frames->end, 0);
+    EXPECT_EQ(s->file, kDir / "boxes.gltf");
+}
+
+TEST(GltfScene, CameraByNameAndUnknownNames) {
+    auto top = LoadGltfScene(kDir / "boxes.gltf", {"top"});
+    ASSERT_TRUE(top) << top.error().Message();
+    EXPECT_EQ(top->camera.position, Vec3f(0, 8, 0));
+    const Vec3f down = top->camera.lookAt - top->camera.position;
+    EXPECT_NEAR(down.x, 0, 1e-5);
+    EXPECT_LT(down.y, 0);
+    EXPECT_NEAR(down.z, 0, 1e-5);
+    EXPECT_EQ(top->camera.height, top->camera.width);               // no aspectRatio: square
+    auto byNode = LoadGltfScene(kDir / "boxes.gltf", {"top_cam"});  // its node's name
+    ASSERT_TRUE(byNode);
+    EXPECT_EQ(byNode->camera.position, top->camera.position);
+    auto unknown = LoadGltfScene(kDir / "boxes.gltf", {"side"});
+    ASSERT_FALSE(unknown);
+    EXPECT_NE(
+        unknown.error().Message().find("--camera \"side\": no such camera (cameras: main, top)"),
+        std::string::npos)
+        << unknown.error().Message();
+}
+
+// The glTF scene and its JSON equivalent put every vertex at the same float position.
+void ExpectSameGeometry(const std::string& name) {
+    auto g = LoadScene(kDir / (name + ".gltf"));
+    auto j = LoadScene(kDir / (name + ".json"));
+    ASSERT_TRUE(g) << g.error().Message();
+    ASSERT_TRUE(j) << j.error().Message();
+    ASSERT_EQ(g->objects.size(), j->objects.size());
+    for (size_t i = 0; i < g->objects.size(); ++i) {
+        const SceneObject &a = g->objects[i], &b = j->objects[i];
+        SCOPED_TRACE(a.name);
+        EXPECT_EQ(a.name, b.name);
+        EXPECT_EQ(a.albedo, b.albedo);
+        EXPECT_EQ(a.emission, b.emission);
+        EXPECT_EQ(a.occluder, b.occluder);
+        ASSERT_EQ(a.mesh.triangles.size(), b.mesh.triangles.size());
+        for (size_t t = 0; t < a.mesh.triangles.size(); ++t) {
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_EQ(a.mesh.positions[a.mesh.triangles[t][k]],
+                          b.mesh.positions[b.mesh.triangles[t][k]]);
+            }
+        }
+    }
+    EXPECT_EQ(g->camera.position, j->camera.position);
+    EXPECT_EQ(g->camera.lookAt, j->camera.lookAt);
+    EXPECT_EQ(g->camera.fovYDeg, j->camera.fovYDeg);
+    EXPECT_EQ(g->camera.width, j->camera.width);
+    EXPECT_EQ(g->camera.height, j->camera.height);
+}
+
+TEST(GltfScene, BoxesMatchesItsJsonScene) { ExpectSameGeometry("boxes"); }
+
+TEST(GltfScene, MatrixAndTrsHierarchyMatchesItsJsonScene) {
+    ExpectSameGeometry("hierarchy");
+    auto g = LoadScene(kDir / "hierarchy.gltf");
+    ASSERT_TRUE(g);
+    // Two nodes named "box": the second is made unique; the grandchild keeps its material.
+    ASSERT_TRUE(Find(*g, "box") && Find(*g, "box#2"));
+    EXPECT_EQ(Find(*g, "box")->albedo, Vec3f(0.8f));  // no material: 0.8
+    EXPECT_EQ(Find(*g, "box#2")->albedo, Vec3f(0.8f, 0.05f, 0.05f));
+    // A non-uniform scale: no similarity, so sphere sets come from the world-space mesh.
+    EXPECT_FALSE(Find(*g, "box")->UniformScale());
+    EXPECT_TRUE(Find(*g, "floor")->UniformScale());
+}
+
+TEST(GltfScene, WithoutACameraTheDefaultViewFramesTheScene) {
+    auto s = LoadScene(kDir / "no_camera.gltf");
+    ASSERT_TRUE(s) << s.error().Message();
+    // The floor (6 x 6 at y = 0) and the light (1 x 1 at y = 2.5): centre (0, 1.25, 0).
+    EXPECT_EQ(s->camera.lookAt, Vec3f(0, 1.25f, 0));
+    const double radius = 0.5 * std::sqrt(6 * 6 + 2.5 * 2.5 + 6 * 6);
+    EXPECT_NEAR(s->camera.position.z, radius / std::sin(39.3 * M_PI / 360), 1e-4);
+    EXPECT_EQ(s->camera.position.x, 0);
+    EXPECT_EQ(s->camera.width, 512);
+    EXPECT_EQ(s->camera.height, 512);
+}
+
+TEST(GltfScene, MirroringNodeKeepsTheEmittingSide) {
+    // scale (-1, 1, 1) on the light: glTF reverses the winding, so it still emits downwards.
+    fs::path f = Edited("mirrored", [](json& d) { d["nodes"][2]["scale"] = {-1, 1, 1}; });
+    auto s = LoadScene(f);
+    ASSERT_TRUE(s) << s.error().Message();
+    const TriangleMesh& m = Find(*s, "light")->mesh;
+    const auto& t = m.triangles[0];
+    const Vec3f n =
+        Cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+    EXPECT_LT(n.y, 0);
+}
+
+TEST(GltfScene, UnsupportedFeaturesAreLeftOutOrSimplifiedWithOneWarningEach) {
+    fs::path f = Edited("unsupported", [](json& d) {
+        d["images"] = {{{"uri", "texture.png"}}};
+        d["textures"] = {{{"source", 0}}};
+        d["materials"][1]["alphaMode"] = "BLEND";
+        d["materials"][1]["normalTexture"] = {{"index", 0}};
+        d["materials"][1]["pbrMetallicRoughness"]["metallicFactor"] = 1;
+        d["materials"][1]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+        d["materials"][2]["emissiveFactor"] = {2, 1, 1};
+        d["nodes"][0]["scale"] = {0, 0, 0};  // hidden
+        d["nodes"][1]["skin"] = 0;
+        d["animations"] = json::array({json::object()});
+        d["extensionsUsed"].push_back("KHR_materials_clearcoat");
+    });
+    std::vector<std::string> warnings;
+    SetLogSink([&](LogLevel level, const char* m) {
+        if (level == LogLevel::Warning) warnings.push_back(m);
+    });
+    auto s = LoadScene(f);
+    SetLogSink(nullptr);
+    ASSERT_TRUE(s) << s.error().Message();
+    EXPECT_FALSE(Find(*s, "floor"));  // scaled to nothing: left out
+    EXPECT_EQ(Find(*s, "red_box")->albedo, Vec3f(0.8f, 0.05f, 0.05f));  // rendered diffuse
+    EXPECT_EQ(Find(*s, "light")->emission, Vec3f(8.0f));                // clamped to 1, x 8
+    std::string all;
+    for (const std::string& w : warnings) all += w + "\n";
+    for (const char* expected :
+         {"1 punctual light ignored (lamp)", "textures ignored on 1 object (red_box)",
+          "metallic-roughness ignored on 1 object (red_box): rendered diffuse",
+          "normal maps ignored on 1 object (red_box)", "alpha ignored on 1 object (red_box)",
+          "clamped on 1 object (light)", "skins ignored on 1 object (red_box)",
+          "left out on 1 object (floor)", "1 animation ignored",
+          "extensions ignored: KHR_materials_clearcoat"}) {
+        EXPECT_NE(all.find(expected), std::string::npos) << expected << " not in:\n" << all;
+    }
+    EXPECT_EQ(warnings.size(), 10u) << all;  // one per kind
+}
+
+TEST(GltfScene, BadFilesNameTheField) {
+    struct Bad {
+        void (*edit)(json&);
+        const char* message;
+    };
+    const Bad bad[] = {
+        {[](json& d) { d["cameras"][0]["perspective"]["yfov"] = 0; },
+         "cameras[0].perspective.yfov"},
+        {[](json& d) {
+             d["nodes"][1]["rotation"] = {0, 0, 0, 0};
+         },
+         "nodes[1].rotation"},
+        {[](json& d) {
+             d["nodes"][1]["translation"] = {0, 1};
+         },
+         "nodes[1].translation"},
+        {[](json& d) {
+             d["nodes"][1].erase("translation");
+             d["nodes"][1]["matrix"] = json::array();
+         },
+         "nodes[1].matrix"},
+        {[](json& d) { d["nodes"][0]["children"] = {0}; }, "nodes[0]: is its own child"},
+        {[](json& d) {
+             d["scenes"][0]["nodes"] = {0, 0};
+         },
+         "nodes[0]: is reached twice"},
+        {[](json& d) { d["scene"] = 3; }, "scene: index 3"},
+        {[](json& d) {
+             d["materials"][2]["extensions"]["KHR_materials_emissive_strength"]
+              ["emissiveStrength"] = -1;
+         },
+         "materials[2].extensions.KHR_materials_emissive_strength.emissiveStrength"},
+        {[](json& d) { d["meshes"][0]["primitives"][0]["material"] = 9; },
+         "meshes[0].primitives[0].material"},
+    };
+    for (const Bad& b : bad) {
+        fs::path f = Edited("bad", b.edit);
+        auto s = LoadScene(f);
+        ASSERT_FALSE(s) << b.message;
+        EXPECT_NE(s.error().Message().find(f.string() + ": " + b.message), std::string::npos)
+            << s.error().Message();
+    }
+    auto missing = LoadScene("/nonexistent/scene.glb");
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.error().Message().find("/nonexistent/scene.glb"), std::string::npos);
+}
+
+// A GLB written by assimp's glTF 2.0 exporter (not by this project's tests), from an OBJ with
+// its MTL: a red box (Kd) on a floor under an emitting quad (Ke).
+TEST(GltfScene, ReadsAFileWrittenByAssimpsExporter) {
+    fs::path dir = WorkDir("assimp_export");
+    std::ofstream(dir / "scene.mtl") << "newmtl white\nKd 0.8 0.8 0.8\n"
+                                        "newmtl red\nKd 0.7 0.1 0.1\n"
+                                        "newmtl lamp\nKd 0.5 0.5 0.5\nKe 1 1 1\n";
+    std::ofstream(dir / "scene.obj")
+        << "mtllib scene.mtl\n"
+           "v -3 0 -3\nv 3 0 -3\nv 3 0 3\nv -3 0 3\n"
+           "v -0.5 2.5 -0.5\nv 0.5 2.5 -0.5\nv 0.5 2.5 0.5\nv -0.5 2.5 0.5\n"
+           "v -0.5 0 -0.5\nv 0.5 0 -0.5\nv 0.5 0 0.5\nv -0.5 0 0.5\n"
+           "v -0.5 1 -0.5\nv 0.5 1 -0.5\nv 0.5 1 0.5\nv -0.5 1 0.5\n"
+           "o floor\nusemtl white\nf 1 4 3\nf 1 3 2\n"
+           "o lamp\nusemtl lamp\nf 5 6 7\nf 5 7 8\n"
+           "o box\nusemtl red\nf 13 16 15\nf 13 15 14\nf 9 10 14\nf 9 14 13\n"
+           "f 10 11 15\nf 10 15 14\nf 11 12 16\nf 11 16 15\nf 12 9 13\nf 12 13 16\n";
+    Assimp::Importer importer;
+    const aiScene* in = importer.ReadFile((dir / "scene.obj").string(), 0);
+    ASSERT_TRUE(in) << importer.GetErrorString();
+    Assimp::Exporter exporter;
+    const fs::path glb = dir / "exported.glb";
+    ASSERT_EQ(exporter.Export(in, "glb2", glb.string()), AI_SUCCESS) << exporter.GetErrorString();
+
+    auto s = LoadScene(glb);
+    ASSERT_TRUE(s) << s.error().Message();
+    ASSERT_EQ(s->objects.size(), 3u);
+    int emitters = 0;
+    bool red = false;
+    for (const SceneObject& o : s->objects) {
+        emitters += o.IsEmitter();
+        red = red || (o.albedo == Vec3f(0.7f, 0.1f, 0.1f) && o.mesh.triangles.size() == 10);
+    }
+    EXPECT_EQ(emitters, 1);
+    EXPECT_TRUE(red);
+    EXPECT_EQ(s->camera.width, 512);  // no camera: the default view
+}
+
+}  // namespace
+}  // namespace sphocc
