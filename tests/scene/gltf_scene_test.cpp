@@ -62,6 +62,7 @@ TEST(GltfScene, BoxesMapsObjectsMaterialsAndTheFirstCamera) {
     EXPECT_EQ(red->occluder, OccluderMode::Spheres);
     EXPECT_EQ(light->emission, Vec3f(8.0f));  // emissiveFactor 1 x emissiveStrength 8
     EXPECT_EQ(light->occluder, OccluderMode::Exact);
+    EXPECT_EQ(Find(*s, "floor")->occluder, OccluderMode::Exact);  // flat
     EXPECT_EQ(s->camera.position, Vec3f(0, 1, 6));
     EXPECT_EQ(s->camera.lookAt, Vec3f(0, 1, -2));
     EXPECT_EQ(s->camera.up, Vec3f(0, 1, 0));

@@ -172,6 +172,31 @@ Vec3d Linear(const Mat4& m, const Vec3d& v) {
             m[8] * v.x + m[9] * v.y + m[10] * v.z};
 }
 
+// Whether every vertex lies in the plane of the mesh's largest triangle (within 1e-6 of the
+// bounding box's diagonal): a sphere set cannot be made of such a mesh.
+bool IsFlat(const TriangleMesh& mesh) {
+    Vec3d normal(0.0), origin(0.0), lo(mesh.positions[0]), hi(mesh.positions[0]);
+    for (const auto& t : mesh.triangles) {
+        const Vec3d a(mesh.positions[t[0]]), b(mesh.positions[t[1]]), c(mesh.positions[t[2]]);
+        const Vec3d n = Cross(b - a, c - a);
+        if (Length(n) > Length(normal)) {
+            normal = n;
+            origin = a;
+        }
+    }
+    for (const Vec3f& p : mesh.positions) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], double(p[k]));
+            hi[k] = std::max(hi[k], double(p[k]));
+        }
+    }
+    const Vec3d unit = Normalize(normal);
+    const double tolerance = 1e-6 * Length(hi - lo);
+    return std::all_of(mesh.positions.begin(), mesh.positions.end(), [&](const Vec3f& p) {
+        return std::abs(Dot(Vec3d(p) - origin, unit)) <= tolerance;
+    });
+}
+
 // A .glb's JSON chunk: the 12-byte header ("glTF", version 2, length), then the first chunk,
 // which must be JSON.
 std::string GlbJson(const std::string& bytes) {
@@ -580,9 +605,11 @@ void GltfReader::AddObjects(Scene& scene) {
             o.source = file_.string();
             o.albedo = mat.albedo;
             o.emission = mat.emission;
-            // Emitters block light exactly; every other object is a sphere occluder, so that
-            // --visibility spheres|hybrid applies to the whole scene (docs/gltf.md).
-            o.occluder = o.IsEmitter() ? OccluderMode::Exact : OccluderMode::Spheres;
+            // Emitters and flat objects (a floor, a wall: no volume for spheres to fill) block
+            // light exactly; every other object is a sphere occluder, so that --visibility
+            // spheres|hybrid applies to the scene's solid objects (docs/gltf.md).
+            o.occluder =
+                o.IsEmitter() || IsFlat(o.mesh) ? OccluderMode::Exact : OccluderMode::Spheres;
             if (mat.textures) textured_.push_back(name);
             if (mat.metallic) metallic_.push_back(name);
             if (mat.normalMap) normalMapped_.push_back(name);

@@ -119,11 +119,11 @@ def sphocc_scene(objects, camera, note):
     """objects: (name, shape, material, world matrix rows)."""
     out = []
     for name, shape, material, m in objects:
+        # The glTF reader's occluders: exact for emitters and flat objects, else spheres.
         o = {"name": name, "mesh": shape + ".obj", "matrix": m, "albedo": ALBEDO[material],
-             "occluder": "spheres"}
+             "occluder": "exact" if EMISSION[material] or shape == "quad" else "spheres"}
         if EMISSION[material]:
             o["emission"] = EMISSION[material]
-            o["occluder"] = "exact"
         out.append(o)
     return json.dumps({"format": "sphocc-scene", "version": 2, "description": note,
                        "camera": camera, "objects": out}, indent=1) + "\n"
