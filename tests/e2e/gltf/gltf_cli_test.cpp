@@ -98,6 +98,10 @@ TEST_F(GltfCli, GltfCameraFramesTheImageOfItsJsonScene) {
 TEST_F(GltfCli, MatrixAndTrsHierarchyGivesTheImageOfItsJsonScene) {
     ExpectSameImage(Render(kScenes / "hierarchy.gltf", "g.exr"),
                     Render(kScenes / "hierarchy.json", "j.exr", " --height 64"));
+    // Also with sphere sets: the same occluders, made from the same meshes and moved alike.
+    const std::string spheres = " --visibility spheres --spheres 16";
+    ExpectSameImage(Render(kScenes / "hierarchy.gltf", "gs.exr", spheres),
+                    Render(kScenes / "hierarchy.json", "js.exr", " --height 64" + spheres));
 }
 
 TEST_F(GltfCli, CameraPicksTheNamedCameraAndRefusesAnUnknownOne) {
