@@ -150,6 +150,25 @@ TEST(GltfScene, WithoutACameraTheDefaultViewFramesTheScene) {
     EXPECT_EQ(s->camera.height, 512);
 }
 
+TEST(GltfScene, OneObjectPerMaterialOfAMeshNode) {
+    // The box's mesh gets a second primitive (the same triangles, moved by nothing) in white, and
+    // a third without a material: three objects, named after the node and their materials.
+    fs::path f = Edited("materials", [](json& d) {
+        json& prims = d["meshes"][d["nodes"][1]["mesh"].get<size_t>()]["primitives"];
+        json white = prims[0], none = prims[0];
+        white["material"] = 0;
+        none.erase("material");
+        prims.push_back(white);
+        prims.push_back(none);
+    });
+    auto s = LoadScene(f);
+    ASSERT_TRUE(s) << s.error().Message();
+    ASSERT_TRUE(Find(*s, "red_box/red") && Find(*s, "red_box/white") &&
+                Find(*s, "red_box/default"));
+    EXPECT_EQ(Find(*s, "red_box/white")->albedo, Vec3f(0.8f));
+    EXPECT_EQ(Find(*s, "red_box/red")->mesh.triangles.size(), 12u);
+}
+
 TEST(GltfScene, MirroringNodeKeepsTheEmittingSide) {
     // scale (-1, 1, 1) on the light: glTF reverses the winding, so it still emits downwards.
     fs::path f = Edited("mirrored", [](json& d) { d["nodes"][2]["scale"] = {-1, 1, 1}; });
