@@ -23,6 +23,7 @@ endfunction()
 
 sphocc_fuzzer(fuzz_mesh DEPS sphocc_mesh)
 sphocc_fuzzer(fuzz_scene DEPS sphocc_scene)
+sphocc_fuzzer(fuzz_gltf DEPS sphocc_scene)
 sphocc_fuzzer(fuzz_spheres DEPS sphocc_spheres)
 sphocc_fuzzer(fuzz_sph DEPS sphocc_spheres)
 sphocc_fuzzer(fuzz_delaunay DEPS sphocc_delaunay)

@@ -3,7 +3,7 @@
 # SPDX-FileCopyrightText: 2026 The sphocc authors
 # Builds the libFuzzer targets (clang, ASan + UBSan, whole library instrumented) in build-fuzz/
 # and runs each for a bounded time from a seed corpus made of tests/corpus and data/.
-# Usage: fuzz/run.sh [seconds-per-target] [target...]   (default 15 s each, all five targets)
+# Usage: fuzz/run.sh [seconds-per-target] [target...]   (default 15 s each, all six targets)
 # Environment: SPHOCC_FUZZ_BUILD (build folder, default build-fuzz), SPHOCC_FUZZ_JOBS (build
 # parallelism, default 2), SPHOCC_FUZZ_SEED (libFuzzer's -seed; unset: a random seed per run, set
 # in CI so that a run explores the same inputs every time). A crash leaves crash-* files in build-fuzz/findings/<target>/ and
@@ -13,7 +13,7 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-15}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fuzz_mesh fuzz_scene fuzz_spheres fuzz_sph fuzz_delaunay)
+[ ${#targets[@]} -eq 0 ] && targets=(fuzz_mesh fuzz_scene fuzz_gltf fuzz_spheres fuzz_sph fuzz_delaunay)
 build="${SPHOCC_FUZZ_BUILD:-$here/build-fuzz}"
 jobs="${SPHOCC_FUZZ_JOBS:-2}"
 seed_flag=()
@@ -30,7 +30,7 @@ cmake --build "$build" --target "${targets[@]}" -- -j"$jobs"
 # Seed corpora: the committed bad inputs and the data files, by kind.
 seeds="$build/seeds"
 rm -rf "$seeds"
-mkdir -p "$seeds"/{fuzz_mesh,fuzz_scene,fuzz_spheres,fuzz_sph,fuzz_delaunay}
+mkdir -p "$seeds"/{fuzz_mesh,fuzz_scene,fuzz_gltf,fuzz_spheres,fuzz_sph,fuzz_delaunay}
 i=0
 for f in "$here"/tests/corpus/mesh/* "$here"/data/meshes/*; do
     # fuzz_mesh reads the extension from the first byte (fuzz_mesh.cpp: 0 off, 1 obj, 2 ply, 3 stl).
@@ -40,6 +40,11 @@ for f in "$here"/tests/corpus/mesh/* "$here"/data/meshes/*; do
     { printf "$b"; cat "$f"; } >"$seeds/fuzz_mesh/seed$((i++))"
 done
 cp "$here"/tests/corpus/scene/*.json "$here"/data/scenes/*.json "$seeds/fuzz_scene/"
+for f in "$here"/tests/corpus/gltf/* "$here"/tests/scene/gltf/*.gltf; do
+    # fuzz_gltf reads the extension from the first byte (fuzz_gltf.cpp: even .gltf, odd .glb).
+    case "$f" in *.glb) b='\x01' ;; *) b='\x00' ;; esac
+    { printf "$b"; cat "$f"; } >"$seeds/fuzz_gltf/seed$((i++))"
+done
 cp "$here"/tests/corpus/spheres/*.json "$seeds/fuzz_spheres/"
 cp "$here"/tests/corpus/spheres/*.sph "$seeds/fuzz_sph/"
 # Delaunay: a few grids and random sets in each input mode.
