@@ -181,6 +181,7 @@ int Run(const SpheresOptions& o) {
     // Every sphere file and the stats are staged and renamed into place together at the end:
     // a failed write or an interruption leaves all of them as they were.
     StagedOutputs staged;
+    std::vector<std::string> wrote;  // the per-file lines, printed once every output is in place
     for (size_t n : counts) {
         size_t nGot = std::min(n, tree.InitialCount());
         if (n > tree.InitialCount()) {
@@ -231,8 +232,10 @@ int Run(const SpheresOptions& o) {
         std::filesystem::path path = OutputFor(out, n, several);
         if (Status st = staged.Add([&] { return WriteSphereSet(path, file); }); !st)
             return Fail(st.error());
-        LogInfo("%s: %zu spheres, GSSA ratio %.3f, line Jaccard %.3f", path.string().c_str(),
-                file.spheres.size(), q.ratio, q.jaccard);
+        char line[1024];
+        std::snprintf(line, sizeof line, "%s: %zu spheres, GSSA ratio %.3f, line Jaccard %.3f",
+                      path.string().c_str(), file.spheres.size(), q.ratio, q.jaccard);
+        wrote.push_back(line);
     }
     stats["counts"] = perCount;
     stats["time_s"]["measure"] = tMeasure.Seconds();
@@ -240,6 +243,8 @@ int Run(const SpheresOptions& o) {
         if (Status st = staged.Add(o.stats, stats.dump(2) + "\n"); !st) return Fail(st.error());
     }
     if (Status st = staged.Commit(); !st) return Fail(st.error());
+    // Only now are the files in place (all of them renamed at the end, or none).
+    for (const std::string& l : wrote) LogInfo("%s", l.c_str());
     return kExitOk;
 }
 
