@@ -41,6 +41,13 @@ constexpr float kAskBand = 0.1f;
 // near the probe sees them below its own tangent plane.
 constexpr float kBelowCos = -0.3f;
 
+// The quantisation step of Build for a mesh and offset (Deserialize checks an entry's against it).
+float MapScale(const TriangleMesh& mesh, float offset, uint16_t far) {
+    const Bounds3f b = mesh.Bounds();
+    const float diag = Length(b.upper - b.lower) + 4.0f * offset;
+    return std::max(diag, 1e-30f) / float(far - 1);
+}
+
 struct Cluster {
     Vec3f normal{0.0f};
     double sx = 0, sy = 0, sz = 0;
@@ -102,16 +109,13 @@ std::vector<uint32_t> ClusterVertices(const TriangleMesh& mesh, const std::vecto
 
 }  // namespace
 
+// Without branches, so that Occluded's per-light pass vectorises with it inlined.
 Vec2f SelfVisibilityMap::Encode(const Vec3f& d) {
     const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
-    float px = d.x / s, py = d.y / s;
-    if (d.z < 0) {
-        const float ox = (1.0f - std::abs(py)) * SignNotZero(px);
-        const float oy = (1.0f - std::abs(px)) * SignNotZero(py);
-        px = ox;
-        py = oy;
-    }
-    return {px * 0.5f + 0.5f, py * 0.5f + 0.5f};
+    const float px = d.x / s, py = d.y / s;
+    const float ox = (1.0f - std::abs(py)) * SignNotZero(px);
+    const float oy = (1.0f - std::abs(px)) * SignNotZero(py);
+    return {(d.z < 0 ? ox : px) * 0.5f + 0.5f, (d.z < 0 ? oy : py) * 0.5f + 0.5f};
 }
 
 Vec3f SelfVisibilityMap::Decode(float u, float v) {
@@ -176,9 +180,7 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
         m.probeNormal_[k] = len > 0 ? cl[k].normal / len : Vec3f(0.0f);
     }
 
-    const Bounds3f b = mesh.Bounds();
-    const float diag = Length(b.upper - b.lower) + 4.0f * offset;
-    m.scale_ = std::max(diag, 1e-30f) / float(kFar - 1);
+    m.scale_ = MapScale(mesh, offset, kFar);
     const size_t texels = size_t(m.res_) * size_t(m.res_);
     m.dist_.assign(nProbes * texels, 0);
     std::vector<Vec3f> dirs(texels);
@@ -275,13 +277,8 @@ bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n
         for (size_t i = 0; i < m; ++i) {
             const Vec3f d(dx[i], dy[i], dz[i]);
             limit2[i] = LengthSquared(d) * k2;
-            // Encode(d), without branches.
-            const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
-            const float px = d.x / s, py = d.y / s;
-            const float ox = (1.0f - std::abs(py)) * (px < 0 ? -1.0f : 1.0f);
-            const float oy = (1.0f - std::abs(px)) * (py < 0 ? -1.0f : 1.0f);
-            const float ex = (d.z < 0 ? ox : px) * 0.5f + 0.5f;
-            const float ey = (d.z < 0 ? oy : py) * 0.5f + 0.5f;
+            const Vec2f e = Encode(d);
+            const float ex = e.x, ey = e.y;
             // Bilinear over the 4 texels around d (clamped at the map's border).
             const float fx = std::clamp(ex * res - 0.5f, 0.0f, resMax);
             const float fy = std::clamp(ey * res - 0.5f, 0.0f, resMax);
@@ -327,13 +324,6 @@ namespace {
 
 constexpr char kMapMagic[8] = {'S', 'P', 'H', 'O', 'C', 'C', 'S', 'V'};
 constexpr size_t kMapHeaderBytes = 8 + 4 + 32 + 4 + 4 + 8 + 8;
-
-// Build's quantisation step for a mesh and offset (Deserialize checks an entry's against it).
-float MapScale(const TriangleMesh& mesh, float offset, uint16_t far) {
-    const Bounds3f b = mesh.Bounds();
-    const float diag = Length(b.upper - b.lower) + 4.0f * offset;
-    return std::max(diag, 1e-30f) / float(far - 1);
-}
 
 template <typename T>
 void Put(std::string& out, const T& v) {
@@ -464,7 +454,7 @@ Result<SelfVisibilityMap> CachedSelfVisibilityMap(const TriangleMesh& mesh, cons
             Result<SelfVisibilityMap> m =
                 SelfVisibilityMap::Deserialize(*bytes, key, mesh, offset, file.string());
             if (m) {
-                fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // used
+                TouchCacheEntry(file);
                 if (hit) *hit = true;
                 return m;
             }
@@ -474,17 +464,7 @@ Result<SelfVisibilityMap> CachedSelfVisibilityMap(const TriangleMesh& mesh, cons
         }
     }
     SPHOCC_TRY(SelfVisibilityMap map, SelfVisibilityMap::Build(mesh, own, offset, opt));
-    const std::string bytes = map.Serialize(key);
-    if (bytes.size() > SphereCacheMaxBytes()) {
-        LogVerbose("not caching the self-visibility map: %zu bytes, more than the cache's bound",
-                   bytes.size());
-        return map;
-    }
-    if (Status st = WriteFileAtomic(file, bytes); !st) {
-        LogWarning("%s (the self-visibility map is not cached)", st.error().Message().c_str());
-        return map;
-    }
-    TrimSphereCache(dir, SphereCacheMaxBytes(), file);
+    StoreCacheEntry(file, map.Serialize(key), "the self-visibility map");
     return map;
 }
 

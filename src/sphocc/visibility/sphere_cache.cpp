@@ -67,9 +67,11 @@ bool IsCacheEntry(const fs::path& file) {
     return name.rfind("spheres-", 0) == 0 && (ext == ".bin" || ext == ".factor");
 }
 
+}  // namespace
+
 // Writes an entry and keeps the folder within SphereCacheMaxBytes(): an entry larger than the
 // bound is not written at all.
-void StoreEntry(const fs::path& file, const std::string& bytes, const char* what) {
+void StoreCacheEntry(const fs::path& file, const std::string& bytes, const char* what) {
     const uint64_t maxBytes = SphereCacheMaxBytes();
     if (bytes.size() > maxBytes) {
         LogVerbose("not caching %s: %zu bytes, more than the cache's %llu-byte bound", what,
@@ -86,12 +88,10 @@ void StoreEntry(const fs::path& file, const std::string& bytes, const char* what
 
 // A hit makes its entry the most recently used one (the modification time, which TrimSphereCache
 // orders by; access times are not kept on many file systems).
-void Touch(const fs::path& file) {
+void TouchCacheEntry(const fs::path& file) {
     std::error_code ec;
     fs::last_write_time(file, fs::file_time_type::clock::now(), ec);
 }
-
-}  // namespace
 
 std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params) {
     Hasher h;
@@ -428,7 +428,7 @@ Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenPara
                 }
             }
             if (tree) {
-                Touch(file);
+                TouchCacheEntry(file);
                 if (hit) *hit = true;
                 LogVerbose("sphere cache hit: %s", file.string().c_str());
                 return tree;
@@ -438,7 +438,7 @@ Result<MergeTree> CachedSphereTree(const TriangleMesh& mesh, const SphereGenPara
         }
     }
     SPHOCC_TRY(MergeTree tree, generate(mesh, params));
-    if (!file.empty()) StoreEntry(file, FormatSphereCache(tree, key, mesh.name), "spheres");
+    if (!file.empty()) StoreCacheEntry(file, FormatSphereCache(tree, key, mesh.name), "spheres");
     return tree;
 }
 
@@ -553,7 +553,7 @@ Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
                 }
             }
             if (factor) {
-                Touch(file);
+                TouchCacheEntry(file);
                 ScaleRadii(spheres, *factor);
                 if (source) *source = CalibrationSource::Cached;
                 LogVerbose("radius factor cache hit: %s", file.string().c_str());
@@ -569,7 +569,8 @@ Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
     const double factor = RadiusFactor(meter.Lines(), spheres, meter.MeshProbability());
     ScaleRadii(spheres, factor);
     if (source) *source = CalibrationSource::Computed;
-    if (!file.empty()) StoreEntry(file, FormatCalibrationCache(factor, key), "the radius factor");
+    if (!file.empty())
+        StoreCacheEntry(file, FormatCalibrationCache(factor, key), "the radius factor");
     return {};
 }
 

@@ -52,6 +52,14 @@ uint64_t SphereCacheMaxBytes();
 void TrimSphereCache(const std::filesystem::path& dir, uint64_t maxBytes,
                      const std::filesystem::path& keep = {});
 
+// Writes an entry of the cache folder atomically and trims the folder to SphereCacheMaxBytes()
+// (TrimSphereCache, keeping this entry); an entry larger than the bound is not written. A failed
+// write logs a warning naming `what`.
+void StoreCacheEntry(const std::filesystem::path& file, const std::string& bytes, const char* what);
+// Marks an entry just read as the most recently used (its modification time, which
+// TrimSphereCache orders by; access times are not kept on many file systems).
+void TouchCacheEntry(const std::filesystem::path& file);
+
 // The cache entry's file name for a key: <dir>/spheres-<key>.bin.
 std::filesystem::path SphereCachePath(const std::filesystem::path& dir, const std::string& key);
 
