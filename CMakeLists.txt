@@ -74,9 +74,11 @@ if(SPHOCC_BUILD_FUZZ)
 endif()
 
 # Installation: libraries, public headers, and a CMake package so that other projects can
-# find_package(sphocc) and link sphocc::core, sphocc::occlusion, ...
+# find_package(sphocc [COMPONENTS occlusion spheres ...]) and link sphocc::core,
+# sphocc::occlusion, ... (docs/api.md, "Building against sphocc"): one component per module,
+# each loading only the modules and the packages it needs.
 include(CMakePackageConfigHelpers)
-install(EXPORT sphoccTargets NAMESPACE sphocc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphocc)
+sphocc_write_package(SPHOCC_PACKAGE_COMPONENTS)
 configure_package_config_file(cmake/sphoccConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/sphoccConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphocc)

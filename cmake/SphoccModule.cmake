@@ -31,10 +31,79 @@ function(sphocc_module name)
     endif()
     set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
     add_library(sphocc::${name} ALIAS ${target})
-    install(TARGETS ${target} EXPORT sphoccTargets
+    # One export file per module, so that find_package(sphocc COMPONENTS ...) loads only the
+    # modules asked for and what they link (sphocc_write_package below).
+    install(TARGETS ${target} EXPORT sphocc_${name}Targets
             ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
             LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(EXPORT sphocc_${name}Targets NAMESPACE sphocc::
+            DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphocc)
     install(FILES ${M_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sphocc/${name})
+    set_property(GLOBAL APPEND PROPERTY SPHOCC_MODULES ${name})
+    set_property(GLOBAL PROPERTY SPHOCC_MODULE_DEPS_${name} ${M_DEPS} ${M_PRIVATE_DEPS})
+endfunction()
+
+# The package an imported dependency target comes from, as find_dependency's arguments joined
+# by "@" ("" for a sphocc module, which has no package of its own).
+function(_sphocc_package_of dep out)
+    if(dep MATCHES "^sphocc_")
+        set(pkg "")
+    elseif(dep STREQUAL "embree")
+        set(pkg "embree@3")
+    elseif(dep MATCHES "^TBB::")
+        set(pkg "TBB")
+    elseif(dep MATCHES "^assimp::")
+        set(pkg "assimp")
+    elseif(dep MATCHES "^OpenEXR::")
+        set(pkg "OpenEXR")
+    elseif(dep MATCHES "^PNG::")
+        set(pkg "PNG")
+    elseif(dep MATCHES "^nlohmann_json::")
+        set(pkg "nlohmann_json@3")
+    else()
+        message(FATAL_ERROR "sphocc_module: no package is known for the dependency '${dep}' "
+                            "(add it to _sphocc_package_of in cmake/SphoccModule.cmake)")
+    endif()
+    set(${out} "${pkg}" PARENT_SCOPE)
+endfunction()
+
+# Depth-first: `name`'s module dependencies before it, appended to `order`; packages to `pkgs`.
+function(_sphocc_visit name order pkgs)
+    set(o ${${order}})
+    set(p ${${pkgs}})
+    if(NOT name IN_LIST o)
+        get_property(deps GLOBAL PROPERTY SPHOCC_MODULE_DEPS_${name})
+        foreach(dep ${deps})
+            _sphocc_package_of(${dep} pkg)
+            if(pkg)
+                if(NOT pkg IN_LIST p)
+                    list(APPEND p ${pkg})
+                endif()
+            else()
+                string(REGEX REPLACE "^sphocc_" "" m ${dep})
+                _sphocc_visit(${m} o p)
+            endif()
+        endforeach()
+        list(APPEND o ${name})
+    endif()
+    set(${order} ${o} PARENT_SCOPE)
+    set(${pkgs} ${p} PARENT_SCOPE)
+endfunction()
+
+# sphocc_write_package(VAR): sets VAR to the CMake code that sphoccConfig.cmake.in runs to map
+# each component (one per module) to the modules it needs, dependencies first, and the packages
+# those link: static libraries carry their private dependencies to the consumer's link line.
+function(sphocc_write_package var)
+    get_property(modules GLOBAL PROPERTY SPHOCC_MODULES)
+    set(code "set(_sphocc_all_components ${modules})\n")
+    foreach(m ${modules})
+        set(m_order "")
+        set(m_pkgs "")
+        _sphocc_visit(${m} m_order m_pkgs)
+        string(APPEND code "set(_sphocc_modules_${m} ${m_order})\n")
+        string(APPEND code "set(_sphocc_packages_${m} ${m_pkgs})\n")
+    endforeach()
+    set(${var} "${code}" PARENT_SCOPE)
 endfunction()
 
 # sphocc_test(NAME SOURCES ... DEPS ... [LABELS smoke|slow])

@@ -13,8 +13,11 @@
 #include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/scene_json.h>
 
+#include "../gltf_triangle.h"
+
 namespace sphocc {
 namespace {
+using test::GltfTriangle;
 namespace fs = std::filesystem;
 
 const fs::path kScenes = fs::path(SPHOCC_SOURCE_DIR) / "data" / "scenes";
@@ -325,6 +328,25 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
         {"param absurd", WithObjects(R"([{"builtin": "torus_knot",
              "params": {"segments": 100000, "sides": 1000}}])"),
          "objects[0].params: segments x sides x 2 = 200000000 triangles exceeds the limit"},
+        // Geometry is counted before any is built (limits.h): one built-in shape, then the
+        // scene's total, over its objects in order.
+        {"cube subdivisions over the triangle limit",
+         WithObjects("[" + L + R"(, {"builtin": "cube", "params": {"subdivisions": 1000}}])"),
+         "objects[1].params.subdivisions: 1000 gives 12,000,000 triangles, over the limit of "
+         "10,000,000"},
+        {"scene over its triangle limit",
+         WithObjects("[" +
+                     [] {
+                         std::string o;
+                         for (int i = 0; i < 6; ++i) {
+                             o += std::string(i ? ", " : "") +
+                                  R"({"builtin": "cube", "params": {"subdivisions": 900}})";
+                         }
+                         return o;
+                     }() +
+                     "]"),
+         "objects[5].params.subdivisions: 9,720,000 triangles would bring the scene to "
+         "58,320,000, over its limit of 50,000,000"},
         {"cube subdivisions zero",
          WithObjects(R"([{"builtin": "cube", "params": {"subdivisions": 0}}])"),
          "objects[0].params.subdivisions: 0 is below the minimum of 1"},
@@ -437,21 +459,11 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
     EXPECT_GE(cases.size(), 60u);
 }
 
-// The minimal glTF file of the glTF tutorials (one triangle, its buffer as a data URI), with a
-// material whose baseColorFactor is given.
-const char* kGltfTriangle = R"({
+// One triangle (tests/gltf_triangle.h) with a material whose baseColorFactor is given.
+const std::string kGltfTriangle = GltfTriangle(R"(
   "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0, "material": 0}]}],
-  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": BASE}}],
-  "buffers": [{"uri": "data:application/octet-stream;base64,AAABAAIAAAAAAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAAAAAACAPwAAAAA=",
-               "byteLength": 44}],
-  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 6, "target": 34963},
-                  {"buffer": 0, "byteOffset": 8, "byteLength": 36, "target": 34962}],
-  "accessors": [{"bufferView": 0, "byteOffset": 0, "componentType": 5123, "count": 3,
-                 "type": "SCALAR", "max": [2], "min": [0]},
-                {"bufferView": 1, "byteOffset": 0, "componentType": 5126, "count": 3,
-                 "type": "VEC3", "max": [1, 1, 0], "min": [0, 0, 0]}],
-  "asset": {"version": "2.0"}})";
+  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": BASE}}],)");
 
 TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
     fs::path dir = fs::temp_directory_path() / ("sphocc-scene-mtl-" + std::to_string(getpid()));

@@ -181,6 +181,7 @@ int Run(const SpheresOptions& o) {
     // Every sphere file and the stats are staged and renamed into place together at the end:
     // a failed write or an interruption leaves all of them as they were.
     StagedOutputs staged;
+    std::vector<std::string> wrote;  // the per-file lines, printed once every output is in place
     for (size_t n : counts) {
         size_t nGot = std::min(n, tree.InitialCount());
         if (n > tree.InitialCount()) {
@@ -195,6 +196,28 @@ int Run(const SpheresOptions& o) {
         nlohmann::json c = {{"requested", n},          {"spheres", spheres.size()},
                             {"radius_factor", factor}, {"gssa_ratio", q.ratio},
                             {"jaccard", q.jaccard},    {"p_spheres", q.pSpheres}};
+        if (q.jaccard < kLowJaccard) {
+            // One line naming the object, the figure and a count of the same tree that
+            // reaches kTargetJaccard on cheap lines (docs/cli.md, "sphocc spheres").
+            auto found = SearchCountForJaccard(*mesh, tree, spheres.size());
+            if (!found) return Fail(found.error());
+            if (found->count > 0) {
+                LogWarning(
+                    "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); about %zu "
+                    "spheres reach %.1f",
+                    mesh->name.c_str(), spheres.size(), q.jaccard, kLowJaccard, found->count,
+                    kTargetJaccard);
+                c["count_for_jaccard_0.9"] = found->count;
+            } else {
+                LogWarning(
+                    "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); no count "
+                    "up to %zu reaches %.1f (best %.3f at %zu spheres): try more "
+                    "--samples",
+                    mesh->name.c_str(), spheres.size(), q.jaccard, kLowJaccard,
+                    std::min(JaccardSearchParams{}.maxCount, tree.InitialCount()), kTargetJaccard,
+                    found->bestJaccard, found->bestCount);
+            }
+        }
         perCount.push_back(c);
         SphereFile file;
         file.mesh = mesh->name;
@@ -209,8 +232,10 @@ int Run(const SpheresOptions& o) {
         std::filesystem::path path = OutputFor(out, n, several);
         if (Status st = staged.Add([&] { return WriteSphereSet(path, file); }); !st)
             return Fail(st.error());
-        LogInfo("%s: %zu spheres, GSSA ratio %.3f, line Jaccard %.3f", path.string().c_str(),
-                file.spheres.size(), q.ratio, q.jaccard);
+        char line[1024];
+        std::snprintf(line, sizeof line, "%s: %zu spheres, GSSA ratio %.3f, line Jaccard %.3f",
+                      path.string().c_str(), file.spheres.size(), q.ratio, q.jaccard);
+        wrote.push_back(line);
     }
     stats["counts"] = perCount;
     stats["time_s"]["measure"] = tMeasure.Seconds();
@@ -218,6 +243,8 @@ int Run(const SpheresOptions& o) {
         if (Status st = staged.Add(o.stats, stats.dump(2) + "\n"); !st) return Fail(st.error());
     }
     if (Status st = staged.Commit(); !st) return Fail(st.error());
+    // Only now are the files in place (all of them renamed at the end, or none).
+    for (const std::string& l : wrote) LogInfo("%s", l.c_str());
     return kExitOk;
 }
 
@@ -237,8 +264,10 @@ const CommandRegistrar registrar(
                        "for viewing); with several counts each goes to OUT with the count before "
                        "the extension, e.g. out.100.json")
             ->required();
-        sub.add_option("--samples", o->samples,
-                       "Surface samples (default: scales with the mesh, at most 5000)");
+        sub.add_option(
+            "--samples", o->samples,
+            "Surface samples (default: scales with the mesh, at most 7500; 5000 above 25000 "
+            "triangles)");
         sub.add_option("--distance", o->distance, "Merge distance d1 or d2 (paper 3.2)")
             ->capture_default_str();
         sub.add_option("--area", o->area,

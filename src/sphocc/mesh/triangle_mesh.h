@@ -32,14 +32,28 @@ struct TriangleMesh {
 
 // Limits enforced by the importers (documented in docs/robustness.md).
 inline constexpr size_t kMaxMeshTriangles = 50'000'000;
+// The supported coordinates (docs/robustness.md, Coordinates): every vertex within +-1e12, and a
+// mesh at least 1e-10 across (its bounding box's diagonal, over the triangles of non-zero area).
+// Measured on a subdivided cube: sphere generation and the random-line hit probabilities are
+// right from a side of 1e-12 to 1e13 and fail beyond (no line meets the mesh in Embree); the
+// limits keep a factor of 10 to 100 from those ends.
+inline constexpr double kMaxMeshCoordinate = 1e12;
+inline constexpr double kMinMeshSize = 1e-10;
 
 // Checks indices and coordinates; `where` names the file for the error. Drops zero-area
 // triangles (with a count in *nDropped when given). An empty result is an error.
 Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped = nullptr);
 
 // OBJ, PLY, OFF, STL, glTF/GLB and what else assimp reads; all meshes in the file merged, with
-// node transforms applied. Errors name the file.
-Result<TriangleMesh> LoadMesh(const std::filesystem::path& file);
+// node transforms applied. Errors name the file. A file that would give more than maxTriangles
+// triangles (counting every instance of a mesh that several nodes use, and an OFF file by its
+// header's face count) is refused before its triangles are copied out:
+// "m.off: 60,000,000 triangles, over the limit of 50,000,000".
+Result<TriangleMesh> LoadMesh(const std::filesystem::path& file,
+                              size_t maxTriangles = kMaxMeshTriangles);
+
+// "12,000,000": a count with its thousands grouped, as the limit messages write them.
+std::string GroupedCount(unsigned long long n);
 
 // Writes an ASCII OFF (used by tests and benchmarks).
 Status SaveOff(const TriangleMesh& mesh, const std::filesystem::path& file);

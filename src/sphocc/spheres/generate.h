@@ -17,10 +17,13 @@
 namespace sphocc {
 
 // Default surface samples: the mesh module's count (it scales with the triangles), capped at
-// 5000. More samples make more, tighter initial spheres but barely improve the merged sets
-// (docs/paper_map.md#sample-count; docs/sphere-generation.md), while merging time grows faster
-// than linearly.
-inline constexpr size_t kDefaultSphereSamples = 5000;
+// 7500, or at 5000 for meshes of more than kLargeMeshTriangles triangles. More samples fill the
+// thin parts (legs, horns) with inner spheres and raise the line Jaccard at 64-1000 spheres,
+// but merging time grows faster than linearly; the caps keep the whole pipeline from the mesh
+// file within about a second on one thread (docs/sphere-generation.md, "Sample count").
+inline constexpr size_t kDefaultSphereSamples = 7500;
+inline constexpr size_t kDefaultSphereSamplesLarge = 5000;
+inline constexpr size_t kLargeMeshTriangles = 25000;
 size_t DefaultSphereSamples(const TriangleMesh& mesh);
 
 struct SphereGenParams {
@@ -98,6 +101,27 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
                                   std::span<const std::array<uint32_t, 4>> tets,
                                   const TriangleMesh& filterMesh, const SphereGenParams& params,
                                   SphereGenStats* stats);
+
+// The quality check behind `sphocc spheres`' low-Jaccard warning (docs/sphere-generation.md,
+// "Low-Jaccard warning"): counts of one merge tree, each cut calibrated and measured on cheap
+// lines, searched for the smallest that reaches a line Jaccard of `target`.
+inline constexpr double kLowJaccard = 0.8;     // below this, `sphocc spheres` warns
+inline constexpr double kTargetJaccard = 0.9;  // the count it suggests reaches this
+struct JaccardSearch {
+    size_t count = 0;  // smallest count found reaching the target; 0 when none up to maxCount
+    size_t bestCount = 0;
+    double bestJaccard = 0;  // the best measured (at bestCount)
+};
+struct JaccardSearchParams {
+    double target = kTargetJaccard;
+    size_t lines = 20000;       // for the radius factor and, with another seed, for the Jaccard
+    size_t maxCount = 16384;    // counts above are not tried (a cut costs lines x count)
+    uint64_t seed = 0x1a55ull;  // the lines depend only on it
+};
+// Counts from `from` up by doubling (to min(maxCount, tree.InitialCount())), then bisection
+// between the last two on the integers (to within 3%). Errors: those of GssaMeter::Build.
+Result<JaccardSearch> SearchCountForJaccard(const TriangleMesh& mesh, const MergeTree& tree,
+                                            size_t from, const JaccardSearchParams& params = {});
 
 // Circumsphere of a tetrahedron, in double; a non-finite centre for a flat one.
 SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d);

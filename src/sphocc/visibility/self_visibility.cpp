@@ -30,6 +30,13 @@ float SignNotZero(float x) { return x < 0 ? -1.0f : 1.0f; }
 // near the probe sees them below its own tangent plane.
 constexpr float kBelowCos = -0.3f;
 
+// The quantisation step of Build for a mesh and offset (Deserialize checks an entry's against it).
+float MapScale(const TriangleMesh& mesh, float offset, uint16_t far) {
+    const Bounds3f b = mesh.Bounds();
+    const float diag = Length(b.upper - b.lower) + 4.0f * offset;
+    return std::max(diag, 1e-30f) / float(far - 1);
+}
+
 struct Cluster {
     Vec3f normal{0.0f};
     double sx = 0, sy = 0, sz = 0;
@@ -90,18 +97,6 @@ std::vector<uint32_t> ClusterVertices(const TriangleMesh& mesh, const std::vecto
 }
 
 }  // namespace
-
-Vec2f SelfVisibilityMap::Encode(const Vec3f& d) {
-    const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
-    float px = d.x / s, py = d.y / s;
-    if (d.z < 0) {
-        const float ox = (1.0f - std::abs(py)) * SignNotZero(px);
-        const float oy = (1.0f - std::abs(px)) * SignNotZero(py);
-        px = ox;
-        py = oy;
-    }
-    return {px * 0.5f + 0.5f, py * 0.5f + 0.5f};
-}
 
 Vec3f SelfVisibilityMap::Decode(float u, float v) {
     float px = 2.0f * u - 1.0f, py = 2.0f * v - 1.0f;
@@ -165,9 +160,7 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
         m.probeNormal_[k] = len > 0 ? cl[k].normal / len : Vec3f(0.0f);
     }
 
-    const Bounds3f b = mesh.Bounds();
-    const float diag = Length(b.upper - b.lower) + 4.0f * offset;
-    m.scale_ = std::max(diag, 1e-30f) / float(kFar - 1);
+    m.scale_ = MapScale(mesh, offset, kFar);
     const size_t texels = size_t(m.res_) * size_t(m.res_);
     m.dist_.assign(nProbes * texels, 0);
     std::vector<Vec3f> dirs(texels);
@@ -239,13 +232,6 @@ namespace {
 
 constexpr char kMapMagic[8] = {'S', 'P', 'H', 'O', 'C', 'C', 'S', 'V'};
 constexpr size_t kMapHeaderBytes = 8 + 4 + 32 + 4 + 4 + 8 + 8;
-
-// Build's quantisation step for a mesh and offset (Deserialize checks an entry's against it).
-float MapScale(const TriangleMesh& mesh, float offset, uint16_t far) {
-    const Bounds3f b = mesh.Bounds();
-    const float diag = Length(b.upper - b.lower) + 4.0f * offset;
-    return std::max(diag, 1e-30f) / float(far - 1);
-}
 
 template <typename T>
 void Put(std::string& out, const T& v) {
@@ -376,7 +362,7 @@ Result<SelfVisibilityMap> CachedSelfVisibilityMap(const TriangleMesh& mesh, cons
             Result<SelfVisibilityMap> m =
                 SelfVisibilityMap::Deserialize(*bytes, key, mesh, offset, file.string());
             if (m) {
-                fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // used
+                TouchCacheEntry(file);
                 if (hit) *hit = true;
                 return m;
             }
@@ -386,17 +372,7 @@ Result<SelfVisibilityMap> CachedSelfVisibilityMap(const TriangleMesh& mesh, cons
         }
     }
     SPHOCC_TRY(SelfVisibilityMap map, SelfVisibilityMap::Build(mesh, own, offset, opt));
-    const std::string bytes = map.Serialize(key);
-    if (bytes.size() > SphereCacheMaxBytes()) {
-        LogVerbose("not caching the self-visibility map: %zu bytes, more than the cache's bound",
-                   bytes.size());
-        return map;
-    }
-    if (Status st = WriteFileAtomic(file, bytes); !st) {
-        LogWarning("%s (the self-visibility map is not cached)", st.error().Message().c_str());
-        return map;
-    }
-    TrimSphereCache(dir, SphereCacheMaxBytes(), file);
+    StoreCacheEntry(file, map.Serialize(key), "the self-visibility map");
     return map;
 }
 

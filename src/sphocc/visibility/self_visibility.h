@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -71,8 +72,15 @@ class SelfVisibilityMap {
     size_t NumProbes() const { return probeNormal_.size(); }
     int Resolution() const { return res_; }
 
-    // Octahedral map of the unit sphere onto [0, 1]^2 and back (exposed for tests).
-    static Vec2f Encode(const Vec3f& d);
+    // Octahedral map of the unit sphere onto [0, 1]^2 and back (exposed for tests). Encode has
+    // no branches, so that the query's per-light pass vectorises with it inlined.
+    static Vec2f Encode(const Vec3f& d) {
+        const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
+        const float px = d.x / s, py = d.y / s;
+        const float ox = (1.0f - std::abs(py)) * (px < 0 ? -1.0f : 1.0f);
+        const float oy = (1.0f - std::abs(px)) * (py < 0 ? -1.0f : 1.0f);
+        return {(d.z < 0 ? ox : px) * 0.5f + 0.5f, (d.z < 0 ? oy : py) * 0.5f + 0.5f};
+    }
     static Vec3f Decode(float u, float v);
 
   private:

@@ -64,13 +64,8 @@ bool SelfVisibilityMap::OccludedAt(uint32_t prim, float u, float v, const Vec3f&
         for (size_t i = 0; i < m; ++i) {
             const Vec3f d(dx[i], dy[i], dz[i]);
             limit2[i] = LengthSquared(d) * k2;
-            // Encode(d), without branches.
-            const float s = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
-            const float px = d.x / s, py = d.y / s;
-            const float ox = (1.0f - std::abs(py)) * (px < 0 ? -1.0f : 1.0f);
-            const float oy = (1.0f - std::abs(px)) * (py < 0 ? -1.0f : 1.0f);
-            const float ex = (d.z < 0 ? ox : px) * 0.5f + 0.5f;
-            const float ey = (d.z < 0 ? oy : py) * 0.5f + 0.5f;
+            const Vec2f e = Encode(d);
+            const float ex = e.x, ey = e.y;
             // Bilinear over the 4 texels around d (clamped at the map's border).
             const float fx = std::clamp(ex * res - 0.5f, 0.0f, resMax);
             const float fy = std::clamp(ey * res - 0.5f, 0.0f, resMax);

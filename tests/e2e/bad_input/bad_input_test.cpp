@@ -29,7 +29,7 @@ constexpr double kTimeoutS = 20;
 const fs::path kCorpus = fs::path(SPHOCC_SOURCE_DIR) / "tests" / "corpus";
 const fs::path kData = fs::path(SPHOCC_SOURCE_DIR) / "data";
 const fs::path kWork = fs::path(SPHOCC_BINARY_DIR) / "test-work" / "bad_input";
-const fs::path kInputs = kWork / "inputs-2";  // inputs generated at test time (-2: the set grew)
+const fs::path kInputs = kWork / "inputs-3";  // inputs generated at test time (-3: the set grew)
 
 enum class Expect {
     Fail,     // exit 1, one line naming the input
@@ -68,6 +68,10 @@ Case SceneFail(const std::string& file, std::vector<std::string> mention = {}) {
     mention.insert(mention.begin(), file);
     return {"scene_" + file, Render("{corpus}/scene/" + file), Expect::Fail, mention, {}};
 }
+Case GltfFail(const std::string& file, std::vector<std::string> mention = {}) {
+    mention.insert(mention.begin(), file);
+    return {"gltf_" + file, Render("{corpus}/gltf/" + file), Expect::Fail, mention, {}};
+}
 Case SpheresFail(const std::string& file, std::vector<std::string> mention = {}) {
     mention.insert(mention.begin(), file);
     return {"spheres_" + file, Gssa("{corpus}/spheres/" + file), Expect::Fail, mention, {}};
@@ -101,7 +105,7 @@ std::vector<Case> Cases() {
         MeshFail("negative_index.obj"),
         MeshFail("nan_coord.off"),
         MeshFail("inf_coord.obj"),
-        MeshFail("coord_1e38.off", {"1e18"}),
+        MeshFail("coord_1e38.off", {"1e12"}),
         MeshFail("polygon_1_vertex.off"),
         MeshFail("polygon_2_vertices.off"),
         MeshFail("zero_area.off", {"non-zero area"}),
@@ -214,6 +218,19 @@ std::vector<Case> Cases() {
         SceneFail("objects_not_array.json", {"objects"}),
         SceneFail("unknown_builtin.json", {"teapot"}),
         SceneFail("builtin_over_limit.json", {"limit"}),
+        // Geometry counted before it is built (scene/limits.h): one shape, the scene's total (six
+        // cubes of 9.7 M, refused at the sixth before the first is built), and a mesh file by its
+        // header against what the built-in shapes leave.
+        SceneFail("cube_subdivisions_over_limit.json",
+                  {"objects[2].params.subdivisions: 1000 gives 12,000,000 triangles, over the "
+                   "limit of 10,000,000"}),
+        SceneFail("triangles_over_scene_limit.json",
+                  {"objects[7].params.subdivisions",
+                   "would bring the scene to 58,320,004, over its limit of 50,000,000"}),
+        SceneFail(
+            "mesh_over_triangles_left.json",
+            {"objects[0].mesh", "header_claims_60M_faces.off",
+             "at least 60,000,000 triangles, over the limit of 40,279,996", "after the 9,720,004"}),
         SceneFail("duplicate_name.json", {"floor"}),
         SceneFail("garbage.json"),
         SceneFail("spheres_file_missing.json", {"no_such_spheres.json"}),
@@ -255,6 +272,42 @@ std::vector<Case> Cases() {
          {},
          {"img.png"}},
 
+        // glTF scenes (docs/gltf.md), through `sphocc render`. ----------------------------------
+        GltfFail("malformed.gltf", {"malformed.gltf:1:201", "malformed JSON"}),
+        GltfFail("nan_literal.gltf", {"malformed JSON"}),
+        GltfFail("inf_translation.gltf", {"number overflow"}),
+        GltfFail("matrix_overflow.gltf", {"nodes[0]", "world transform"}),
+        GltfFail("zero_yfov.gltf", {"cameras[0].perspective.yfov"}),
+        GltfFail("camera_scale_zero.gltf", {"camera \"main\"", "singular"}),
+        GltfFail("node_cycle.gltf", {"nodes[0]", "cycle"}),
+        GltfFail("mesh_index_out_of_range.gltf", {"nodes[0].mesh", "index 5"}),
+        GltfFail("no_emitter.gltf", {"no object emits light", "punctual"}),
+        GltfFail("version_1.gltf", {"asset.version"}),
+        GltfFail("missing_buffer.gltf", {"buffers[0].uri", "missing.bin"}),
+        GltfFail("accessor_past_buffer.gltf", {"out of range"}),
+        GltfFail("length_mismatch.glb", {"length of 999 bytes"}),
+        GltfFail("no_such_scene.glb", {"no such file"}),
+        {"gltf_unknown_camera",
+         {"render", "{corpus}/gltf/good_triangle.gltf", "-o", "{out}/img.png", "--camera", "nope"},
+         Expect::Fail,
+         {"good_triangle.gltf", "--camera \"nope\"", "cameras: main"},
+         {}},
+        {"gltf_camera_on_a_json_scene",
+         {"render", "{corpus}/scene/good_small.json", "-o", "{out}/img.png", "--camera", "main"},
+         Expect::Usage,
+         {"--camera"},
+         {}},
+        {"gltf_good_triangle",
+         Render("{corpus}/gltf/good_triangle.gltf"),
+         Expect::Succeed,
+         {},
+         {"img.png"}},
+        {"gltf_good_triangle_glb",
+         Render("{corpus}/gltf/good_triangle.glb"),
+         Expect::Succeed,
+         {},
+         {"img.png"}},
+
         // Sphere files, through `sphocc gssa MESH SPHERES`. -------------------------------------
         SpheresFail("empty.json"),
         SpheresFail("malformed.json"),
@@ -285,6 +338,13 @@ std::vector<Case> Cases() {
         SpheresFail("garbage.sph"),
         {"spheres_good_sph", Gssa("{corpus}/spheres/good.sph"), Expect::Succeed, {}, {}},
         {"spheres_flat_sph", Gssa("{corpus}/spheres/flat.sph"), Expect::Succeed, {}, {}},
+        // `view` draws at most 10,416 spheres (960 triangles each, render/preview.h).
+        {"view_too_many_spheres",
+         {"view", "{in}/spheres_10417.json", "-o", "{out}/v.png"},
+         Expect::Fail,
+         {"spheres_10417.json: 10,417 spheres would be drawn as 10,000,320 triangles, over the "
+          "limit of 10,000,000"},
+         {}},
         {"spheres_missing_file",
          Gssa("{corpus}/spheres/no_such.json"),
          Expect::Fail,
@@ -487,6 +547,15 @@ void MakeGeneratedInputs() {
         f << R"({"camera": {"position": [0, 1, 4], "look_at": [0, 0, 0]}, "objects": [)";
         for (int i = 0; i < 10001; ++i) {
             f << (i ? ", " : "") << R"({"builtin": "quad", "emission": 1})";
+        }
+        f << "]}";
+    }
+    {
+        // One sphere more than `view` draws.
+        std::ofstream f(tmp / "spheres_10417.json");
+        f << R"({"format": "sphocc-spheres", "version": 1, "mesh": "m", "spheres": [)";
+        for (int i = 0; i < 10417; ++i) {
+            f << (i ? ", " : "") << "[" << i % 100 << ", " << i / 100 << ", 0, 0.4]";
         }
         f << "]}";
     }

@@ -13,7 +13,7 @@ if(SPHOCC_DISPATCH)
     if(Python3_Interpreter_FOUND)
         add_test(NAME e2e_isa_only_dispatch_calls_avx
             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/examples/isa_scan.py --linked
-                    ${CMAKE_OBJDUMP} $<TARGET_FILE:sphocc>)
+                    ${CMAKE_OBJDUMP} ${CMAKE_NM} $<TARGET_FILE:sphocc>)
         set_tests_properties(e2e_isa_only_dispatch_calls_avx PROPERTIES LABELS "smoke")
     endif()
 endif()

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <signal.h>
 #include <string>
 #include <thread>
@@ -432,6 +433,146 @@ TEST_P(DegenerateGeometry, RenderWithSphereVisibility) {
 INSTANTIATE_TEST_SUITE_P(Meshes, DegenerateGeometry,
                          testing::Values("cube", "quad", "one_triangle", "holes_and_flips",
                                          "far_apart"));
+
+// Coordinates (docs/robustness.md, Coordinates) ---------------------------------------------
+
+// relMSE of `a` against `b`: the mean over the pixel values of (a - b)^2 / (b^2 + 0.01).
+double RelMse(const Image& a, const Image& b) {
+    double e = 0;
+    for (size_t i = 0; i < b.rgb.size(); ++i) {
+        const double d = double(a.rgb[i]) - double(b.rgb[i]);
+        e += d * d / (double(b.rgb[i]) * b.rgb[i] + 0.01);
+    }
+    return e / double(b.rgb.size());
+}
+
+// `sphocc render dir/scene.json -o dir/img.exr`, read back; nullopt (and a test failure) when the
+// render or the read fails.
+std::optional<Image> RenderToImage(const fs::path& dir) {
+    const fs::path out = dir / "img.exr";
+    CliResult r = RunInFolder(
+        kExe, "render " + (dir / "scene.json").string() + " -o " + out.string(), dir, 120);
+    EXPECT_EQ(r.code, 0) << r.err;
+    if (r.code != 0) return std::nullopt;
+    auto img = ReadImage(out);
+    EXPECT_TRUE(img) << img.error().Message();
+    if (!img) return std::nullopt;
+    return std::move(*img);
+}
+
+// A cube of 4 x 4 squares a face, of side `side` centred at (0, centreY, 0), as an OFF file.
+fs::path CubeFile(const fs::path& dir, const std::string& name, double side, double centreY = 0) {
+    TriangleMesh cube = Cube(4);
+    for (Vec3f& p : cube.positions) {
+        p = Vec3f(Vec3d(p) * side + Vec3d(0, centreY, 0));
+    }
+    const fs::path file = dir / name;
+    EXPECT_TRUE(SaveOff(cube, file));
+    return file;
+}
+
+// The P(line hits mesh) figure of `sphocc gssa`, or -1.
+double HitProbability(const std::string& out) {
+    const std::string key = "P(line hits mesh)";
+    const size_t at = out.find(key);
+    return at == std::string::npos ? -1 : std::atof(out.c_str() + at + key.size());
+}
+
+// Both ends of the supported range give the unit cube's sphere set quality: a side of 1e-10
+// (a bounding-box diagonal of 1.7e-10, over the smallest supported 1e-10) and one of 1.9e12
+// (coordinates up to 9.5e11, within +-1e12). Before, a cube of side 1e15 met no random line (hit
+// probability 0) and one of side 1e-5 lost triangles to the importer's absolute vertex welding
+// ("dropped 11 zero-area triangles"). One beyond each end is refused naming the problem.
+TEST(CoordinateRange, SpheresAndHitProbabilitiesAtBothEnds) {
+    REQUIRE_COMMAND("spheres");
+    REQUIRE_COMMAND("gssa");
+    const fs::path dir = Fresh("coordinate_range");
+    double unit = -1;
+    for (double side : {1.0, 1e-10, 1.9e12}) {
+        SCOPED_TRACE("side " + std::to_string(side));
+        const fs::path mesh = CubeFile(dir, "cube.off", side);
+        const fs::path spheres = dir / "s.json";
+        CliResult s =
+            RunInFolder(kExe, "spheres " + mesh.string() + " -n 8 -o " + spheres.string(), dir, 60);
+        ASSERT_EQ(s.code, 0) << s.err;
+        EXPECT_EQ(s.err.find("warning"), std::string::npos) << s.err;
+        CliResult g = RunInFolder(
+            kExe, "gssa " + mesh.string() + " " + spheres.string() + " --lines 20000", dir, 60);
+        ASSERT_EQ(g.code, 0) << g.err;
+        const double p = HitProbability(g.out);
+        if (side == 1.0) unit = p;
+        EXPECT_GT(p, 0.55) << g.out;
+        EXPECT_NEAR(p, unit, 0.02) << g.out;
+    }
+    for (auto [side, why] : {std::pair<double, const char*>{2.2e12, "beyond +-1e12"},
+                             {5e-11, "below 1e-10, the smallest supported size"}}) {
+        const fs::path mesh = CubeFile(dir, "beyond.off", side);
+        CliResult s = RunInFolder(
+            kExe, "spheres " + mesh.string() + " -n 8 -o " + (dir / "b.json").string(), dir, 60);
+        EXPECT_EQ(s.code, 1) << s.err;
+        EXPECT_TRUE(IsOneErrorLine(s.err)) << s.err;
+        EXPECT_NE(s.err.find("beyond.off"), std::string::npos) << s.err;
+        EXPECT_NE(s.err.find(why), std::string::npos) << s.err;
+        EXPECT_FALSE(fs::exists(dir / "b.json"));
+    }
+}
+
+// A render is the same at every scale of the scene within the supported range: a grey cube lit
+// by an emitting cube above it, seen from the same direction, with sides 1e-9, 1 and 2e8 (the
+// camera at up to 8e8, within the scene's +-1e9). Radiance does not depend on the scale.
+TEST(CoordinateRange, RenderIsTheSameAtEveryScale) {
+    REQUIRE_COMMAND("render");
+    const fs::path dir = Fresh("coordinate_range_render");
+    std::vector<Image> images;
+    for (double s : {1.0, 1e-9, 2e8}) {
+        SCOPED_TRACE("side " + std::to_string(s));
+        CubeFile(dir, "lit.off", s);
+        CubeFile(dir, "lamp.off", 0.5 * s, 1.5 * s);
+        auto num = [&](double v) {
+            char b[32];
+            std::snprintf(b, sizeof(b), "%.9g", v * s);
+            return std::string(b);
+        };
+        WriteText(dir / "scene.json", R"({"camera": {"position": [)" + num(1.2) + ", " + num(1.5) +
+                                          ", " + num(4) +
+                                          R"(], "look_at": [0, 0, 0], "width": 48, "height": 36},
+ "objects": [{"name": "lit", "mesh": "lit.off", "albedo": 0.6},
+             {"name": "lamp", "mesh": "lamp.off", "albedo": 0, "emission": 4}],
+ "render": {"photons": 400, "light_samples": 16, "spp": 2, "seed": 9}})");
+        std::optional<Image> img = RenderToImage(dir);
+        ASSERT_TRUE(img);
+        double sum = 0;
+        for (float v : img->rgb) {
+            ASSERT_TRUE(std::isfinite(v) && v >= 0);
+            sum += v;
+        }
+        EXPECT_GT(sum, 0);
+        images.push_back(std::move(*img));
+    }
+    for (size_t k = 1; k < images.size(); ++k) {
+        EXPECT_LT(RelMse(images[k], images[0]), 1e-3) << "scale " << k;
+    }
+}
+
+// One object far outside the view does not change the image (docs/rendering.md, "Offsets and
+// the clamp"): the offsets and the VPL clamp follow the objects the camera sees and the emitters,
+// not the whole scene's box. Before, a cube 1e7 units away made both 1e7 times larger and the
+// image lost its indirect light and contact shadows (relMSE 0.076 against the scene without it).
+TEST(CoordinateRange, FarObjectDoesNotChangeTheImage) {
+    REQUIRE_COMMAND("render");
+    const fs::path dir = Fresh("far_object");
+    std::vector<Image> images;
+    for (const std::string& far : {std::string(), std::string(R"({"name": "far", "builtin": "cube",
+   "transform": {"translate": [10000000, 0, 0]}})")}) {
+        std::string scene = SceneWith(KnotObject("exact"), 48, 36, 1000, 32);
+        if (!far.empty()) scene.replace(scene.rfind("]"), 1, ", " + far + "]");
+        WriteText(dir / "scene.json", scene);
+        std::optional<Image> img = RenderToImage(dir);
+        ASSERT_TRUE(img);
+        images.push_back(std::move(*img));
+    }
+    EXPECT_LT(RelMse(images[1], images[0]), 1e-4);
+}
 
 }  // namespace
 }  // namespace sphocc::test
