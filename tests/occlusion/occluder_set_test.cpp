@@ -91,11 +91,44 @@ TEST(OccluderSet, TreeNodesContainTheirSpheresAndCoverAll) {
     for (int s : seen) EXPECT_EQ(s, 1);
 }
 
+TEST(OccluderSet, ClusterGroupsPartitionTheClustersAndContainTheirSpheres) {
+    // Groups of at most kGroupClusters consecutive clusters, covering every cluster once, in
+    // order; each group's ball contains every sphere of its clusters (the tile search skips a
+    // group's clusters on its cone alone); padded with radius 0.
+    for (size_t n : {1, 17, 1000}) {
+        Rng rng(6, n);
+        auto spheres = testing::RandomSpheres(rng, n, 0.001f, 0.1f);
+        auto set = OccluderSet::Create(spheres);
+        ASSERT_TRUE(set.ok());
+        const size_t nGroups = set->NumGroups();
+        ASSERT_GT(nGroups, 0u);
+        EXPECT_EQ(set->GroupFirst()[0], 0u);
+        EXPECT_EQ(set->GroupFirst()[nGroups], set->NumClusters());
+        for (size_t g = 0; g < nGroups; ++g) {
+            const uint32_t c0 = set->GroupFirst()[g], c1 = set->GroupFirst()[g + 1];
+            ASSERT_LT(c0, c1);
+            EXPECT_LE(c1 - c0, OccluderSet::kGroupClusters);
+            const Vec3d centre(set->GroupCx()[g], set->GroupCy()[g], set->GroupCz()[g]);
+            for (uint32_t c = c0; c < c1; ++c) {
+                EXPECT_EQ(set->ClusterGroup()[c], g);
+                for (size_t k = 0; k < OccluderSet::kClusterSize; ++k) {
+                    const size_t lane = c * OccluderSet::kClusterSize + k;
+                    if (set->ClusterSphereIndex()[lane] == kNoObject) continue;
+                    const Sphere& s = spheres[set->ClusterSphereIndex()[lane]];
+                    EXPECT_LE(Length(Vec3d(s.centre) - centre) + s.radius, set->GroupRadius()[g]);
+                }
+            }
+        }
+        for (size_t g = nGroups; g % 16 != 0; ++g) EXPECT_EQ(set->GroupRadius()[g], 0.0f);
+    }
+}
+
 TEST(OccluderSet, EmptySetIsValid) {
     auto set = OccluderSet::Create({});
     ASSERT_TRUE(set.ok());
     EXPECT_TRUE(set->Empty());
     EXPECT_TRUE(set->Nodes().empty());
+    EXPECT_EQ(set->NumGroups(), 0u);
 }
 
 }  // namespace

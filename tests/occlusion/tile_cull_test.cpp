@@ -71,9 +71,34 @@ RandomSphereSet MakeRandomSet(Rng& rng, size_t nSpheres) {
     return {std::move(spheres), std::move(set)};
 }
 
-void CheckTiles(size_t nSpheres, uint64_t seed) {
-    Rng rng(seed, nSpheres);
-    auto [spheres, set] = MakeRandomSet(rng, nSpheres);
+// Many small objects (the many-object scene's case: most clusters far from a tile, whole cluster
+// groups outside a point's cone): nObjects tight blobs of perObject spheres on a jittered grid
+// over the unit square, at random heights, object id = blob.
+RandomSphereSet MakeManyObjects(Rng& rng, size_t nObjects, size_t perObject) {
+    std::vector<Sphere> spheres;
+    std::vector<uint32_t> ids;
+    const size_t side = size_t(std::ceil(std::sqrt(float(nObjects))));
+    for (size_t o = 0; o < nObjects; ++o) {
+        const Vec3f centre(
+            (float(o % side) + 0.5f) / float(side) + 0.2f * (rng.Uniform() - 0.5f) / float(side),
+            (float(o / side) + 0.5f) / float(side), 0.5f * rng.Uniform());
+        const float extent = 0.4f / float(side);
+        for (size_t k = 0; k < perObject; ++k) {
+            const Vec3f c = centre + testing::RandomIn(rng, Vec3f(-extent), Vec3f(extent));
+            spheres.push_back({c, extent * (0.1f + 0.3f * rng.Uniform())});
+            ids.push_back(uint32_t(o));
+        }
+    }
+    auto set = OccluderSet::Create(spheres, ids);
+    return {std::move(spheres), std::move(set)};
+}
+
+// OccludedTile against the reference on tiles around and inside the set, every self-shadow
+// policy and search, random kept masks (objects 0 .. nObjects - 1).
+void CheckTileSet(const RandomSphereSet& made, uint32_t nObjects, Rng& rng) {
+    const std::vector<Sphere>& spheres = made.spheres;
+    const Result<OccluderSet>& set = made.set;
+    const size_t nSpheres = spheres.size();
     ASSERT_TRUE(bool(set));
     TileCull tile;
     OccluderQuery query;
@@ -92,7 +117,8 @@ void CheckTiles(size_t nSpheres, uint64_t seed) {
             const Vec3f n = p % 5 == 4 ? Vec3f(0.0f) : testing::RandomUnit(rng);
             QueryOptions o;
             o.selfShadow = SelfShadow(p % 3);
-            o.object = uint32_t(p % 4);
+            // An object of the set, or none (p % 4 == 3 with 3 objects).
+            o.object = nObjects == 3 ? uint32_t(p % 4) : rng.UniformInt(nObjects);
             o.search = OccluderSearch(p % 3);  // Linear, Tree, Auto: OccludedTile serves any
             o.tileOnly = p % 4 == 1;
             for (size_t w = 0; w < nWords; ++w) {
@@ -123,6 +149,11 @@ void CheckTiles(size_t nSpheres, uint64_t seed) {
     }
     EXPECT_GT(blocked, total / 50) << "the workload must block some lights";
     EXPECT_LT(blocked, total * 19 / 20) << "and leave some unblocked";
+}
+
+void CheckTiles(size_t nSpheres, uint64_t seed) {
+    Rng rng(seed, nSpheres);
+    CheckTileSet(MakeRandomSet(rng, nSpheres), 3, rng);
 }
 
 // OccludedTile against the reference for points of the ball (b, rho), every light kept.
@@ -178,6 +209,15 @@ TEST(TileCull, WordBallsOfOrderedReusedAndChangedLights) {
 TEST(TileCull, MatchesReference10Spheres) { CheckTiles(10, 1); }
 TEST(TileCull, MatchesReference100Spheres) { CheckTiles(100, 2); }
 TEST(TileCull, MatchesReference1000Spheres) { CheckTiles(1000, 3); }
+TEST(TileCull, MatchesReferenceManyObjects) {
+    // 100 objects of 40 spheres: the cluster groups' cones (OccludedTile's first level) must
+    // keep every light that a sphere of the group blocks.
+    Rng rng(4);
+    const RandomSphereSet made = MakeManyObjects(rng, 100, 40);
+    ASSERT_TRUE(bool(made.set));
+    EXPECT_GT(made.set->NumGroups(), 20u);
+    CheckTileSet(made, 100, rng);
+}
 
 TEST(TileCull, TightTileDropsMostPairs) {
     // Not a timing: a small tile among small spheres must leave far fewer candidate

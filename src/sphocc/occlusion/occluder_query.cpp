@@ -40,11 +40,11 @@ void OccluderQuery::Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryO
     autoSearch_ = options.search == OccluderSearch::Auto;
     linearReady_ = false;
     clustersReady_ = false;
+    tileClustersReady_ = false;
     nTerms_ = 0;
     sphereEpochReady_ = false;
     if (options.tileOnly) {
-        // OccludedTile only: the cluster cones (it derives the clusters' spheres on first use).
-        ResetClusters();
+        // OccludedTile and OccludedAmong only: both derive what they use on first use.
     } else if (search_ == OccluderSearch::Linear) {
         DeriveLinearTerms();
     } else {
@@ -181,7 +181,7 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
     const OccluderSet& set = *set_;
     constexpr size_t kLanes = OccluderSet::kClusterSize;
     const bool exclude = options_.selfShadow == SelfShadow::ExcludeObject;
-    const uint32_t* index = set.ClusterSphereIndex();
+    const uint32_t* object = set.ClusterSphereObject();
     float* base = clusterSpheres_.data();
     size_t stride = clusterLanes_;
     uint32_t kept = 0;
@@ -192,15 +192,17 @@ void OccluderQuery::DeriveCluster(uint32_t cluster) const {
             set.ClusterSphereRadius(), i,
             DoubleRadiusLanes(set.ClusterSphereObject() + i, options_), base + i, stride, true);
         // Rejected lanes (and the cluster's padding) are written as never blocking; the own
-        // object's spheres under ExcludeObject are neutralised here.
+        // object's spheres under ExcludeObject are neutralised here (the lanes' object ids, a
+        // loop without branches; padding lanes hold kNoObject, and are rejected already).
         if (exclude) {
-            for (uint32_t bits = keep; bits; bits &= bits - 1) {
-                int j = std::countr_zero(bits);
-                if (set.ObjectId(index[i + j]) == options_.object) {
-                    keep &= ~(1u << j);
-                    PadTerms(base, stride, i + size_t(j), i + size_t(j) + 1);
-                }
+            uint32_t own = 0;
+            for (int j = 0; j < N; ++j)
+                own |= uint32_t(object[i + size_t(j)] == options_.object) << j;
+            for (uint32_t bits = keep & own; bits; bits &= bits - 1) {
+                const int j = std::countr_zero(bits);
+                PadTerms(base, stride, i + size_t(j), i + size_t(j) + 1);
             }
+            keep &= ~own;
         }
         kept |= keep << o;
     }

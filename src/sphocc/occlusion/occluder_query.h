@@ -123,6 +123,11 @@ class OccluderQuery {
     void ResetClusters();
     void NewClusterEpoch();
     void DeriveCluster(uint32_t cluster) const;
+    // OccludedTile's steps (tile_cull.cpp).
+    void DeriveTileClusters();
+    void DeriveBallCones(const float* cx, const float* cy, const float* cz, const float* radius,
+                         size_t n, AlignedVector<float>& out) const;
+    uint32_t OccludedTileWord(const TileCull& tile, size_t word, uint32_t open);
 
     const OccluderSet* set_ = nullptr;
     Vec3f x_, n_;
@@ -156,10 +161,10 @@ class OccluderQuery {
     mutable AlignedVector<float> bucketTerms_;
     mutable size_t bucketStride_ = 0;
     mutable AlignedVector<uint32_t> bucketIndex_, blockedBits_;
-    // Tile culling: per tile light word, the lanes still open; per cluster, the light vectors to
-    // test (entry * vectors per word + vector) and their lanes (the list also serves for the
-    // words to derive).
-    mutable AlignedVector<uint32_t> wordOpen_, itemList_, itemBits_;
+    // Tile culling: the cones of this point's clusters and cluster groups, by index (5 arrays
+    // each: ux, uy, uz, the cone test's bound, tMin; DeriveBallCones).
+    AlignedVector<float> tileClusterTerms_, tileGroupTerms_;
+    bool tileClustersReady_ = false;
     bool clustersReady_ = false;
     bool sphereEpochReady_ = false;  // the per-cluster sphere terms belong to this point
     mutable uint64_t tests_ = 0;

@@ -81,6 +81,40 @@ void OccluderSet::BuildTree() {
         }
         ++c;
     }
+    // The cluster groups (BuildGroups), padded like the cluster balls.
+    gx_.clear(), gy_.clear(), gz_.clear(), gr_.clear();
+    groupFirst_.assign(1, 0u);
+    BuildGroups(0);
+    nGroups_ = gr_.size();
+    const size_t groupsPadded = (nGroups_ + kPad - 1) / kPad * kPad;
+    gx_.resize(groupsPadded, 0.0f), gy_.resize(groupsPadded, 0.0f);
+    gz_.resize(groupsPadded, 0.0f), gr_.resize(groupsPadded, 0.0f);
+    clusterGroup_.resize(nClusters_);
+    for (size_t g = 0; g < nGroups_; ++g) {
+        std::fill(clusterGroup_.begin() + groupFirst_[g],
+                  clusterGroup_.begin() + groupFirst_[g + 1], uint32_t(g));
+    }
+}
+
+// The groups below `node` (the node itself when its subtree has at most kGroupClusters leaves),
+// appended in depth-first order, so each group's clusters follow the previous group's. Returns
+// the number of leaves below the node.
+uint32_t OccluderSet::BuildGroups(uint32_t node) {
+    auto leaves = [&](auto&& self, uint32_t i) -> uint32_t {
+        const SphereNode& nd = nodes_[i];
+        return nd.count > 0 ? 1u : self(self, i + 1) + self(self, nd.first);
+    };
+    const uint32_t n = leaves(leaves, node);
+    if (n <= kGroupClusters) {
+        const SphereNode& nd = nodes_[node];
+        gx_.push_back(nd.cx), gy_.push_back(nd.cy), gz_.push_back(nd.cz);
+        gr_.push_back(nd.radius);
+        groupFirst_.push_back(groupFirst_.back() + n);
+        return n;
+    }
+    BuildGroups(node + 1);
+    BuildGroups(nodes_[node].first);
+    return n;
 }
 
 // Top-down median split of the centres along the widest axis. The node ball is centred on the

@@ -87,9 +87,25 @@ class OccluderSet {
     const float* ClusterCz() const { return bz_.data(); }
     const float* ClusterRadius() const { return br_.data(); }
 
+    // Cluster groups: the hierarchy's nodes of at most kGroupClusters clusters whose parent has
+    // more (or the root), in depth-first order: group g holds clusters [GroupFirst()[g],
+    // GroupFirst()[g + 1]) and its ball (the node's) contains their spheres. SoA balls padded to
+    // a multiple of 16 with radius 0. Used by the tile search (OccludedTile) to pass over a
+    // group's clusters with one cone test.
+    static constexpr size_t kGroupClusters = 8;
+    size_t NumGroups() const { return nGroups_; }
+    const uint32_t* GroupFirst() const { return groupFirst_.data(); }
+    // The group of each cluster.
+    const uint32_t* ClusterGroup() const { return clusterGroup_.data(); }
+    const float* GroupCx() const { return gx_.data(); }
+    const float* GroupCy() const { return gy_.data(); }
+    const float* GroupCz() const { return gz_.data(); }
+    const float* GroupRadius() const { return gr_.data(); }
+
   private:
     void BuildTree();
     uint32_t BuildNode(uint32_t begin, uint32_t end);
+    uint32_t BuildGroups(uint32_t node);
 
     size_t size_ = 0;
     AlignedVector<float> cx_, cy_, cz_, r_;
@@ -99,6 +115,9 @@ class OccluderSet {
     size_t nClusters_ = 0;
     AlignedVector<float> kcx_, kcy_, kcz_, kr_, bx_, by_, bz_, br_;
     std::vector<uint32_t> kIndex_, kObject_;
+    size_t nGroups_ = 0;
+    AlignedVector<float> gx_, gy_, gz_, gr_;
+    std::vector<uint32_t> groupFirst_, clusterGroup_;
 };
 
 }  // namespace sphocc

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include <sphocc/occlusion/hull_bound.h>
 #include <sphocc/occlusion/kernels.h>
@@ -60,10 +61,51 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
         CullCluster(c);
     }
     first_[nClusters] = uint32_t(entryWord_.size());
-    maxEntries_ = 0;
+    IndexByWord();
+}
+
+// The entries grouped by word (a counting sort, stable: cluster order within a word), the order
+// in which OccludedTile visits them: a point's words without kept lights are skipped whole, and
+// a word's search ends once its kept lights are all blocked.
+void TileCull::IndexByWord() {
+    const size_t nEntries = entryWord_.size();
+    wordFirst_.assign(nWords_ + 1, 0u);
+    for (size_t e = 0; e < nEntries; ++e) ++wordFirst_[entryWord_[e] + 1];
+    for (size_t w = 0; w < nWords_; ++w) wordFirst_[w + 1] += wordFirst_[w];
+    wordCluster_.resize(nEntries);
+    wordBits_.resize(nEntries);
+    wordSpheres_.resize(nEntries);
+    // first_ serves as the clusters' bound; the cursor per word runs from wordFirst_.
+    cursor_.assign(wordFirst_.begin(), wordFirst_.end() - 1);
+    const size_t nClusters = first_.size() - 1;
     for (size_t c = 0; c < nClusters; ++c) {
-        maxEntries_ = std::max<size_t>(maxEntries_, first_[c + 1] - first_[c]);
+        for (uint32_t e = first_[c]; e < first_[c + 1]; ++e) {
+            const uint32_t at = cursor_[entryWord_[e]]++;
+            wordCluster_[at] = uint32_t(c);
+            wordBits_[at] = entryBits_[e];
+            wordSpheres_[at] = entrySpheres_[e];
+        }
     }
+    // The runs: consecutive entries of a word whose clusters share a group.
+    const uint32_t* group = set_->ClusterGroup();
+    wordRuns_.assign(nWords_ + 1, 0u);
+    runFirst_.clear();
+    runGroup_.clear();
+    runBits_.clear();
+    for (size_t w = 0; w < nWords_; ++w) {
+        wordRuns_[w] = uint32_t(runGroup_.size());
+        for (uint32_t e = wordFirst_[w]; e < wordFirst_[w + 1]; ++e) {
+            const uint32_t g = group[wordCluster_[e]];
+            if (e == wordFirst_[w] || g != runGroup_.back()) {
+                runFirst_.push_back(e);
+                runGroup_.push_back(g);
+                runBits_.push_back(0u);
+            }
+            runBits_.back() |= wordBits_[e];
+        }
+    }
+    wordRuns_[nWords_] = uint32_t(runGroup_.size());
+    runFirst_.push_back(uint32_t(nEntries));
 }
 
 // The lights, SoA and padded, and per word a ball containing them. They depend on the lights
@@ -406,125 +448,173 @@ bool TileCull::MayBlock(size_t cluster, size_t light) const {
     return false;
 }
 
-// Per point: for each live cluster (not entirely behind the tangent plane), each of the tile's
-// entries (a word of 16 lights and the cluster's spheres that may block some of them): the
-// word's lights still open and kept against those spheres, whole light vectors at a time, no
-// gathering. The light terms are derived first for every word that some entry of the tile names
-// and that has kept lights (the same float operations as DeriveLights), the sphere terms per
-// cluster on first use (DeriveCluster: rejected spheres never block). Per cluster, the entries
-// with open lanes, then the light vectors with lanes inside the cluster's cone, are listed without
-// a branch per entry (the lists' lengths are the only data-dependent branches) before the sphere
-// tests.
+// Per point, word by word (the tile's entries grouped by word, TileCull::IndexByWord): only the
+// words with kept lights that some entry names, each until its kept lights are all blocked
+// (OccludedTileWord). The cluster cones are derived for this point first, by cluster id
+// (DeriveTileClusters), the clusters' sphere terms on first use (DeriveCluster: rejected spheres
+// never block).
 void OccluderQuery::OccludedTile(const TileCull& tile, std::span<const uint32_t> kept,
                                  std::span<uint32_t> blocked) {
-    using vf = vfloat<N>;
-    constexpr size_t kW = TileCull::kWord;
-    constexpr size_t kSub = kW / size_t(N);  // light vectors per word
-    static_assert(kW % size_t(N) == 0);
+    static_assert(TileCull::kWord % size_t(N) == 0);
     const size_t nWords = tile.NumWords();
     DCHECK(kept.size() >= nWords && blocked.size() >= nWords);
     std::fill_n(blocked.begin(), nWords, 0u);
     if (nWords == 0 || set_->Empty()) return;
-    // The clusters' spheres are derived on first use; the cluster cones are not needed (the
-    // tile's entries replace them) and the rejected spheres drop out per cluster.
-    if (!clustersReady_) ResetClusters();
-    const size_t padded = nWords * kW;
-    if (lightStride_ < padded) {
-        lightStride_ = RoundUp(padded);
-        lightTerms_.assign(4 * lightStride_, 0.0f);
-    }
-    if (wordOpen_.size() < nWords) wordOpen_.resize(nWords);
-    const size_t maxItems = tile.maxEntries_ * kSub;
-    if (itemList_.size() < std::max(nWords, maxItems)) itemList_.resize(std::max(nWords, maxItems));
-    if (itemBits_.size() < maxItems) itemBits_.resize(maxItems);
-    std::copy_n(kept.begin(), nWords, wordOpen_.begin());
-    float* lb = lightTerms_.data();
-    const size_t ls = lightStride_;
-    float *lvx = lb, *lvy = lb + ls, *lvz = lb + 2 * ls, *lz = lb + 3 * ls;
-    const vf hx = vf::Broadcast(x_.x), hy = vf::Broadcast(x_.y), hz = vf::Broadcast(x_.z);
-    // The words to derive: named by an entry and with kept lights, listed without branches.
-    uint32_t* list = itemList_.data();
-    size_t nDerive = 0;
     for (size_t w = 0; w < nWords; ++w) {
-        list[nDerive] = uint32_t(w);
-        nDerive += (tile.wordAny_[w] & kept[w]) != 0;
+        // Lights that no entry names cannot be blocked.
+        const uint32_t open = kept[w] & tile.wordAny_[w];
+        if (!open) continue;
+        if (!tileClustersReady_) DeriveTileClusters();
+        blocked[w] = OccludedTileWord(tile, w, open);
     }
-    for (size_t j = 0; j < nDerive; ++j) {
-        for (size_t o = size_t(list[j]) * kW, end = o + kW; o < end; o += N) {
-            StoreLightTerms(vf::Load(tile.px_.data() + o) - hx, vf::Load(tile.py_.data() + o) - hy,
-                            vf::Load(tile.pz_.data() + o) - hz, lvx + o, lvy + o, lvz + o, lz + o);
-        }
-    }
+}
 
+// The cones from this point of every cluster and of every cluster group (DeriveBallCones).
+void OccluderQuery::DeriveTileClusters() {
+    const OccluderSet& set = *set_;
+    if (!sphereEpochReady_) NewClusterEpoch();
+    DeriveBallCones(set.ClusterCx(), set.ClusterCy(), set.ClusterCz(), set.ClusterRadius(),
+                    set.NumClusters(), tileClusterTerms_);
+    DeriveBallCones(set.GroupCx(), set.GroupCy(), set.GroupCz(), set.GroupRadius(), set.NumGroups(),
+                    tileGroupTerms_);
+    tileClustersReady_ = true;
+}
+
+// The cones from this point of n balls (SoA, padded to a multiple of 16), as the Tree search's
+// cluster cones (DeriveClusterVector), stored by ball index in 5 arrays of RoundUp(n): ux, uy,
+// uz, the cone test's bound keep2 = sk^2 (1 + kConeCullAllowance) + 1e-30 and tMin; a ball
+// behind the tangent plane (and the padding) gets tMin = NaN, which fails every cone test.
+void OccluderQuery::DeriveBallCones(const float* cx, const float* cy, const float* cz,
+                                    const float* radius, size_t n,
+                                    AlignedVector<float>& out) const {
+    using vf = vfloat<N>;
+    const size_t stride = RoundUp(n);
+    if (out.size() != 5 * stride) out.assign(5 * stride, 0.0f);
+    const float nScale = std::max(1.0f, Length(n_)) * (1.0f + 1e-6f);
+    float* base = out.data();
+    const vf grow = vf::Broadcast(1.0f + kConeCullAllowance), tiny = vf::Broadcast(1e-30f);
+    const vf never = vf::Broadcast(std::numeric_limits<float>::quiet_NaN());
+    alignas(64) float lanes[5 * N];
+    for (size_t i = 0; i < stride; i += N) {
+        uint32_t keep = DeriveClusterVector<N>(x_, n_, nScale, cx, cy, cz, radius, i, lanes);
+        keep &= LowLanes<N>(int(std::min<size_t>(n - std::min(i, n), size_t(N))));
+        const vf sk = vf::Load(lanes + 3 * N);
+        vf::Load(lanes).Store(base + i);
+        vf::Load(lanes + N).Store(base + stride + i);
+        vf::Load(lanes + 2 * N).Store(base + 2 * stride + i);
+        Fma(sk * sk, grow, tiny).Store(base + 3 * stride + i);
+        Select(vbool<N>::FromBits(keep), vf::Load(lanes + 4 * N), never)
+            .Store(base + 4 * stride + i);
+    }
+}
+
+namespace {
+
+// The lanes of a word's light vector (v, z) inside the cone of ball b of a DeriveBallCones
+// array: the cluster cull of BucketTreeBatch's level 1 (conservative: a light that a sphere
+// inside the ball blocks passes).
+uint32_t ConeLanes(const float* cones, size_t stride, uint32_t b, vfloat<N> vx, vfloat<N> vy,
+                   vfloat<N> vz, vfloat<N> z) {
+    using vf = vfloat<N>;
+    const vf dx = vx - vf::Broadcast(cones[b]), dy = vy - vf::Broadcast(cones[stride + b]);
+    const vf dz = vz - vf::Broadcast(cones[2 * stride + b]);
+    const vf d2 = Fma(dz, dz, Fma(dy, dy, dx * dx));
+    return ((d2 <= vf::Broadcast(cones[3 * stride + b])) &
+            (vf::Broadcast(cones[4 * stride + b]) <= z))
+        .Bits();
+}
+
+}  // namespace
+
+// Word w's lights `open` (kept, and named by an entry) against the word's entries, one run of a
+// cluster group at a time: the group's cone first (its lanes: the light vectors with open lanes
+// inside it; none: the run is passed over), then per entry of the run the light vectors with
+// those lanes inside the cluster's cone (listed without a branch per entry), then those against
+// the entry's spheres (the test of blocking_rule.h on whole vectors, no gathering). Blocked lanes
+// leave the open set; the search ends when none is left. Returns the blocked lanes.
+uint32_t OccluderQuery::OccludedTileWord(const TileCull& tile, size_t w, uint32_t open) {
+    using vf = vfloat<N>;
+    constexpr size_t kW = TileCull::kWord;
+    constexpr size_t kSub = kW / size_t(N);  // light vectors per word
+    constexpr size_t kMaxItems = OccluderSet::kGroupClusters * kSub;
+    // The word's light terms (the float operations of DeriveLights).
+    alignas(64) float lt[4 * kW];
+    const vf hx = vf::Broadcast(x_.x), hy = vf::Broadcast(x_.y), hz = vf::Broadcast(x_.z);
+    for (size_t sub = 0; sub < kSub; ++sub) {
+        const size_t o = w * kW + sub * N, l = sub * N;
+        StoreLightTerms(vf::Load(tile.px_.data() + o) - hx, vf::Load(tile.py_.data() + o) - hy,
+                        vf::Load(tile.pz_.data() + o) - hz, lt + l, lt + kW + l, lt + 2 * kW + l,
+                        lt + 3 * kW + l);
+    }
+    vf vx[kSub], vy[kSub], vz[kSub], vzl[kSub];
+    for (size_t sub = 0; sub < kSub; ++sub) {
+        vx[sub] = vf::Load(lt + sub * N), vy[sub] = vf::Load(lt + kW + sub * N);
+        vz[sub] = vf::Load(lt + 2 * kW + sub * N), vzl[sub] = vf::Load(lt + 3 * kW + sub * N);
+    }
+    const float* clusterCones = tileClusterTerms_.data();
+    const size_t cs = tileClusterTerms_.size() / 5;
+    const float* groupCones = tileGroupTerms_.data();
+    const size_t gs = tileGroupTerms_.size() / 5;
     const float* sb = clusterSpheres_.data();
     const size_t ss = clusterLanes_;
-    uint32_t* open = wordOpen_.data();
-    const float* cb = clusterTerms_.data();
-    const size_t cs = clusterStride_;
-    const float *cux = cb, *cuy = cb + cs, *cuz = cb + 2 * cs, *csk = cb + 3 * cs;
-    const float* ctm = cb + 4 * cs;
-    const vf grow = vf::Broadcast(1.0f + kConeCullAllowance), tiny = vf::Broadcast(1e-30f);
-    const uint32_t* entryWord = tile.entryWord_.data();
-    const uint32_t* entryBits = tile.entryBits_.data();
-    const uint32_t* entrySpheres = tile.entrySpheres_.data();
-    uint32_t* item = list;  // per cluster: entry * kSub + sub of the light vectors to test
-    uint32_t* itemBits = itemBits_.data();
-    for (size_t h = 0; h < nLiveClusters_; ++h) {
-        const uint32_t cluster = clusterIds_[h];
-        const uint32_t e0 = tile.first_[cluster], e1 = tile.first_[cluster + 1];
-        if (e0 == e1) continue;
-        // The cluster's cone from this point (BucketTreeBatch's level 1), per light vector of the
-        // entries' open lanes.
-        const vf bx = vf::Broadcast(cux[h]), by = vf::Broadcast(cuy[h]), bz = vf::Broadcast(cuz[h]);
-        const vf bt = vf::Broadcast(ctm[h]), skv = vf::Broadcast(csk[h]);
-        const vf keep2 = Fma(skv * skv, grow, tiny);
+    const uint32_t* entryCluster = tile.wordCluster_.data();
+    const uint32_t* entryBits = tile.wordBits_.data();
+    const uint32_t* entrySpheres = tile.wordSpheres_.data();
+    const uint32_t* runFirst = tile.runFirst_.data();
+    uint32_t item[kMaxItems], itemBits[kMaxItems];
+    uint32_t blocked = 0;
+    for (uint32_t r = tile.wordRuns_[w], r1 = tile.wordRuns_[w + 1]; r < r1 && open; ++r) {
+        const uint32_t runOpen = tile.runBits_[r] & open;
+        if (!runOpen) continue;
+        uint32_t groupLanes = 0;
+        for (size_t sub = 0; sub < kSub; ++sub) {
+            groupLanes |=
+                ConeLanes(groupCones, gs, tile.runGroup_[r], vx[sub], vy[sub], vz[sub], vzl[sub])
+                << (sub * N);
+        }
+        groupLanes &= runOpen;
+        if (!groupLanes) continue;
         size_t nItems = 0;
-        for (uint32_t e = e0; e < e1; ++e) {
-            const size_t w = entryWord[e];
-            const uint32_t bits = entryBits[e] & open[w];
+        for (uint32_t e = runFirst[r]; e < runFirst[r + 1]; ++e) {
+            const uint32_t bits = entryBits[e] & groupLanes;
             for (size_t sub = 0; sub < kSub; ++sub) {
-                const size_t o = w * kW + sub * N;
-                const vf dx = vf::Load(lvx + o) - bx, dy = vf::Load(lvy + o) - by;
-                const vf dz = vf::Load(lvz + o) - bz;
-                const vf d2 = Fma(dz, dz, Fma(dy, dy, dx * dx));
-                // Words without open lanes were perhaps not derived: their lanes are masked out.
-                const uint32_t lanes = ((d2 <= keep2) & (bt <= vf::Load(lz + o))).Bits() &
+                const uint32_t lanes = ConeLanes(clusterCones, cs, entryCluster[e], vx[sub],
+                                                 vy[sub], vz[sub], vzl[sub]) &
                                        ((bits >> (sub * N)) & AllLanes<N>());
                 item[nItems] = uint32_t(e * kSub + sub);
                 itemBits[nItems] = lanes;
                 nItems += lanes != 0;
             }
         }
-        if (nItems == 0) continue;
-        if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
-        const uint32_t live = clusterKeep_[cluster];
-        const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
-        const float *sux = sb + first, *suy = sb + ss + first, *suz = sb + 2 * ss + first;
-        const float *sk = sb + 3 * ss + first, *st = sb + 4 * ss + first;
         for (size_t j = 0; j < nItems; ++j) {
             const uint32_t e = item[j] / kSub;
             const size_t sub = item[j] % kSub;
-            const uint32_t sphereBits = entrySpheres[e] & live;
-            const size_t w = entryWord[e];
-            const size_t o = w * kW + sub * N;
-            const vf vx = vf::Load(lvx + o), vy = vf::Load(lvy + o), vz = vf::Load(lvz + o);
-            const vf z = vf::Load(lz + o);
+            // Lanes blocked by an earlier item of the run need no test.
+            const uint32_t lanes = itemBits[j] & (open >> (sub * N));
+            if (!lanes) continue;
+            const uint32_t cluster = entryCluster[e];
+            if (derivedEpoch_[cluster] != epoch_) DeriveCluster(cluster);
+            const uint32_t sphereBits = entrySpheres[e] & clusterKeep_[cluster];
+            const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
+            const float *sux = sb + first, *suy = sb + ss + first, *suz = sb + 2 * ss + first;
+            const float *sk = sb + 3 * ss + first, *st = sb + 4 * ss + first;
             vf acc(-1.0f);
-            // The word's lights against the cluster's candidate spheres (rejected lanes have
-            // k = -1, t = inf: never blocked), the test of blocking_rule.h.
+            // The light vector against the entry's candidate spheres (rejected lanes have k = -1,
+            // t = inf: never blocked), the test of blocking_rule.h.
             for (uint32_t sbits = sphereBits; sbits; sbits &= sbits - 1) {
                 const int k = std::countr_zero(sbits);
-                const vf ex = vx - vf::Broadcast(sux[k]), ey = vy - vf::Broadcast(suy[k]);
-                const vf ez = vz - vf::Broadcast(suz[k]);
+                const vf ex = vx[sub] - vf::Broadcast(sux[k]), ey = vy[sub] - vf::Broadcast(suy[k]);
+                const vf ez = vz[sub] - vf::Broadcast(suz[k]);
                 const vf f = Fnma(ez, ez, Fnma(ey, ey, Fnma(ex, ex, vf::Broadcast(sk[k]))));
-                acc = AndOr(acc, f, z - vf::Broadcast(st[k]));
+                acc = AndOr(acc, f, vzl[sub] - vf::Broadcast(st[k]));
             }
             tests_ += uint64_t(N) * uint64_t(std::popcount(sphereBits));
-            const uint32_t hit = (SignClear(acc).Bits() & itemBits[j]) << (sub * N);
-            blocked[w] |= hit;
-            open[w] &= ~hit;
+            const uint32_t hit = (SignClear(acc).Bits() & lanes) << (sub * N);
+            blocked |= hit;
+            open &= ~hit;
         }
     }
+    return blocked;
 }
 
 }  // namespace sphocc

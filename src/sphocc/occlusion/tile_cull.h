@@ -62,6 +62,7 @@ class TileCull {
     uint32_t ShaftLanes(size_t word, Vec3f c, float r, uint32_t lanes) const;
     uint32_t SpheresNearWord(size_t cluster, size_t word) const;
     void AddEntry(size_t cluster, size_t word, uint32_t lights, uint32_t near);
+    void IndexByWord();
 
     const OccluderSet* set_ = nullptr;
     // The block's ball (b_, rho_) and the margins of the shaft and word tests, as last given.
@@ -81,10 +82,15 @@ class TileCull {
     // != 0 of the word that some sphere of the cluster may block, and those spheres (bit k =
     // cluster lane k).
     AlignedVector<uint32_t> first_, entryWord_, entryBits_, entrySpheres_;
-    // Per word: the lanes of all its entries (0: no cluster may block a light of the word); the
-    // most entries of one cluster.
+    // The same entries by word, for OccludedTile (IndexByWord): word w's are [wordFirst_[w],
+    // wordFirst_[w + 1]) of (cluster, lanes, spheres), in cluster order; and as runs of one
+    // cluster group each (OccluderSet::ClusterGroup): word w's runs are [wordRuns_[w],
+    // wordRuns_[w + 1]), run r holds entries [runFirst_[r], runFirst_[r + 1]) of group
+    // runGroup_[r], runBits_[r] the union of their lanes.
+    AlignedVector<uint32_t> wordFirst_, wordCluster_, wordBits_, wordSpheres_, cursor_;
+    AlignedVector<uint32_t> wordRuns_, runFirst_, runGroup_, runBits_;
+    // Per word: the lanes of all its entries (0: no cluster may block a light of the word).
     AlignedVector<uint32_t> wordAny_;
-    size_t maxEntries_ = 0;
 };
 
 }  // namespace sphocc
