@@ -356,7 +356,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
         return;
     }
     if (kind == LightKind::Direct && st.directAmong) {
-        // tileOnly: only the cluster cones in Reset; OccludedAmong derives its spheres.
+        // tileOnly: nothing derived in Reset; OccludedAmong derives its spheres.
         st.query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, true));
         st.query.OccludedAmong(st.directSpheres, lights, blocked);
         // The near-light rule (IsNearLight), as in SphereQuery.
