@@ -147,6 +147,20 @@ put("scene", "triangles_over_scene_limit.json", scene([FLOOR, LIGHT] + [CUBE900]
 put("scene", "mesh_over_triangles_left.json",
     scene([mesh_obj("../mesh/header_claims_60M_faces.off"), FLOOR, LIGHT, CUBE900]))
 put("scene", "duplicate_name.json", scene([FLOOR, LIGHT, FLOOR]))
+V4 = '"format": "sphocc-scene", "version": 4'
+POINT = '{"name": "bulb", "type": "point", "position": [0, 1, 0], "intensity": 3}'
+put("scene", "lights_need_version_4.json", scene(extra='"lights": [' + POINT + "]"))
+put("scene", "light_unknown_type.json",
+    scene(extra=V4 + ', "lights": [' + POINT.replace('"point"', '"sun"') + "]"))
+put("scene", "light_spot_no_direction.json",
+    scene(extra=V4 + ', "lights": [' + POINT.replace('"point"', '"spot"') + "]"))
+put("scene", "light_spot_cones_reversed.json",
+    scene(extra=V4 + ', "lights": [{"type": "spot", "position": [0, 1, 0], "intensity": 1, '
+          '"direction": [0, -1, 0], "inner_cone_deg": 40, "outer_cone_deg": 30}]'))
+put("scene", "light_negative_intensity.json",
+    scene(extra=V4 + ', "lights": [' + POINT.replace('"intensity": 3', '"intensity": [1, -1, 1]') + "]"))
+put("scene", "light_direction_on_point.json",
+    scene(extra=V4 + ', "lights": [' + POINT.replace("}", ', "direction": [0, -1, 0]}') + "]"))
 put("scene", "garbage.json", bytes(rng.getrandbits(8) for _ in range(2048)))
 put("scene", "spheres_file_missing.json",
     scene([FLOOR, LIGHT, '{"name": "rock", "mesh": "../../../data/meshes/rock.obj", '

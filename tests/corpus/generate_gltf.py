@@ -75,11 +75,16 @@ def node_cycle(d):
     d["nodes"][1]["children"] = [0]
 
 
-def no_emitter(d):  # only a punctual light, which is not supported
+def with_light(d, light, index=0):
+    d["nodes"].append({"name": "lamp", "translation": [0, 1, 0],
+                       "extensions": {"KHR_lights_punctual": {"light": index}}})
+    d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)
+    d["extensions"] = {"KHR_lights_punctual": {"lights": [light]}}
+
+
+def no_emitter(d):  # only a directional light, which is not supported
     del d["materials"][0]["emissiveFactor"]
-    d["nodes"].append({"name": "lamp", "extensions": {"KHR_lights_punctual": {"light": 0}}})
-    d["scenes"][0]["nodes"].append(2)
-    d["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "point"}]}}
+    with_light(d, {"type": "directional"})
 
 
 variant("matrix_overflow.gltf", matrix_overflow)
@@ -87,6 +92,12 @@ variant("node_cycle.gltf", node_cycle)
 variant("mesh_index_out_of_range.gltf", lambda d: d["nodes"][0].update(mesh=5))
 variant("camera_scale_zero.gltf", lambda d: d["nodes"][1].update(scale=[0, 0, 0]))
 variant("no_emitter.gltf", no_emitter)
+variant("light_index_out_of_range.gltf", lambda d: with_light(d, {"type": "point"}, index=4))
+variant("light_spot_cones_reversed.gltf", lambda d: with_light(
+    d, {"type": "spot", "spot": {"innerConeAngle": 0.8, "outerConeAngle": 0.5}}))
+variant("light_negative_intensity.gltf",
+        lambda d: with_light(d, {"type": "point", "intensity": -3}))
+variant("light_unknown_type.gltf", lambda d: with_light(d, {"type": "area"}))
 variant("version_1.gltf", lambda d: d["asset"].update(version="1.0"))
 variant("missing_buffer.gltf", lambda d: d["buffers"][0].update(uri="missing.bin"))
 variant("accessor_past_buffer.gltf", lambda d: d["accessors"][0].update(count=3000))

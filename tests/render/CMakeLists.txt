@@ -2,6 +2,7 @@
 # SPDX-FileCopyrightText: 2026 The sphocc authors
 sphocc_test(render_test
     SOURCES render_test.cpp photons_test.cpp visibility_test.cpp preview_test.cpp
+            punctual_light_test.cpp
     DEPS sphocc_render)
 sphocc_test(render_reference_test
     SOURCES reference_test.cpp

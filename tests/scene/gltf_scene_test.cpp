@@ -74,6 +74,40 @@ TEST(GltfScene, BoxesMapsObjectsMaterialsAndTheFirstCamera) {
     EXPECT_EQ(s->file, kDir / "boxes.gltf");
 }
 
+// KHR_lights_punctual: boxes.gltf's point light on a node with a translation and its spot light on
+// a node whose matrix turns -Z down are exactly the lights of boxes.json (the same scene written as
+// a sphocc scene file); the e2e test renders both to the same image.
+TEST(GltfScene, PunctualLightsMatchTheJsonScene) {
+    auto g = LoadScene(kDir / "boxes.gltf");
+    auto j = LoadScene(kDir / "boxes.json");
+    ASSERT_TRUE(g) << g.error().Message();
+    ASSERT_TRUE(j) << j.error().Message();
+    ASSERT_EQ(g->lights.size(), 2u);
+    ASSERT_EQ(j->lights.size(), 2u);
+    for (size_t i = 0; i < 2; ++i) {
+        const PunctualLight &a = g->lights[i], &b = j->lights[i];
+        EXPECT_EQ(a.name, b.name);
+        EXPECT_EQ(a.kind, b.kind);
+        EXPECT_EQ(a.position, b.position);
+        EXPECT_EQ(a.intensity, b.intensity);
+        if (a.kind == PunctualKind::Spot) {
+            EXPECT_EQ(a.direction, b.direction);
+            EXPECT_EQ(a.innerConeRad, b.innerConeRad);
+            EXPECT_EQ(a.outerConeRad, b.outerConeRad);
+        }
+    }
+    EXPECT_EQ(g->lights[0].intensity, Vec3f(10, 10, 5));  // colour x intensity
+    EXPECT_EQ(g->lights[1].kind, PunctualKind::Spot);
+    EXPECT_EQ(g->lights[1].direction, Vec3f(0, -1, 0));  // the node's -Z, turned down
+    EXPECT_EQ(g->lights[1].position, Vec3f(-1.5f, 2, 0.5f));
+    // A scene lit only by a point light loads (no emissive material needed).
+    fs::path f =
+        Edited("only_punctual", [](json& d) { d["materials"][2].erase("emissiveFactor"); });
+    auto only = LoadScene(f);
+    ASSERT_TRUE(only) << only.error().Message();
+    EXPECT_EQ(only->lights.size(), 2u);
+}
+
 TEST(GltfScene, CameraByNameAndUnknownNames) {
     auto top = LoadGltfScene(kDir / "boxes.gltf", {"top"});
     ASSERT_TRUE(top) << top.error().Message();
@@ -194,6 +228,11 @@ TEST(GltfScene, UnsupportedFeaturesAreLeftOutOrSimplifiedWithOneWarningEach) {
         d["nodes"][1]["skin"] = 0;
         d["animations"] = json::array({json::object()});
         d["extensionsUsed"].push_back("KHR_materials_clearcoat");
+        d["extensions"]["KHR_lights_punctual"]["lights"][0]["range"] = 5;
+        d["extensions"]["KHR_lights_punctual"]["lights"].push_back(
+            {{"name", "sun"}, {"type", "directional"}});
+        d["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 2}}}}}});
+        d["scenes"][0]["nodes"].push_back(d["nodes"].size() - 1);
     });
     std::vector<std::string> warnings;
     SetLogSink([&](LogLevel level, const char* m) {
@@ -208,7 +247,8 @@ TEST(GltfScene, UnsupportedFeaturesAreLeftOutOrSimplifiedWithOneWarningEach) {
     std::string all;
     for (const std::string& w : warnings) all += w + "\n";
     for (const char* expected :
-         {"1 punctual light ignored (lamp)", "textures ignored on 1 object (red_box)",
+         {"1 directional light ignored (sun)", "range ignored on 1 light (lamp)",
+          "textures ignored on 1 object (red_box)",
           "metallic-roughness ignored on 1 object (red_box): rendered diffuse",
           "normal maps ignored on 1 object (red_box)", "alpha ignored on 1 object (red_box)",
           "clamped on 1 object (light)", "skins ignored on 1 object (red_box)",
@@ -216,7 +256,8 @@ TEST(GltfScene, UnsupportedFeaturesAreLeftOutOrSimplifiedWithOneWarningEach) {
           "extensions ignored: KHR_materials_clearcoat"}) {
         EXPECT_NE(all.find(expected), std::string::npos) << expected << " not in:\n" << all;
     }
-    EXPECT_EQ(warnings.size(), 10u) << all;  // one per kind
+    EXPECT_EQ(warnings.size(), 11u) << all;  // one per kind
+    EXPECT_EQ(s->lights.size(), 2u);         // the directional light left out
 }
 
 TEST(GltfScene, BadFilesNameTheField) {
@@ -253,6 +294,26 @@ TEST(GltfScene, BadFilesNameTheField) {
          "materials[2].extensions.KHR_materials_emissive_strength.emissiveStrength"},
         {[](json& d) { d["meshes"][0]["primitives"][0]["material"] = 9; },
          "meshes[0].primitives[0].material"},
+        {[](json& d) { d["nodes"][5]["extensions"]["KHR_lights_punctual"]["light"] = 3; },
+         "nodes[5].extensions.KHR_lights_punctual.light: index 3 is not in [0, 2)"},
+        {[](json& d) { d["extensions"]["KHR_lights_punctual"]["lights"][1]["type"] = "area"; },
+         "extensions.KHR_lights_punctual.lights[1].type"},
+        {[](json& d) {
+             d["extensions"]["KHR_lights_punctual"]["lights"][1]["spot"]["innerConeAngle"] = 0.9;
+         },
+         "extensions.KHR_lights_punctual.lights[1].spot.innerConeAngle: 0.9 must be less"},
+        {[](json& d) {
+             d["extensions"]["KHR_lights_punctual"]["lights"][1]["spot"]["outerConeAngle"] = 2;
+         },
+         "extensions.KHR_lights_punctual.lights[1].spot.outerConeAngle"},
+        {[](json& d) { d["extensions"]["KHR_lights_punctual"]["lights"][0]["intensity"] = -1; },
+         "extensions.KHR_lights_punctual.lights[0].intensity"},
+        {[](json& d) {
+             d["extensions"]["KHR_lights_punctual"]["lights"][0]["color"] = {1, 2, 1};
+         },
+         "extensions.KHR_lights_punctual.lights[0].color[1]"},
+        {[](json& d) { d["extensions"]["KHR_lights_punctual"]["lights"][1].erase("spot"); },
+         "extensions.KHR_lights_punctual.lights[1].spot: missing"},
     };
     for (const Bad& b : bad) {
         fs::path f = Edited("bad", b.edit);

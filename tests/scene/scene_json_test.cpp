@@ -254,15 +254,15 @@ TEST(SceneJson, BadScenesNameTheFieldAndTheProblem) {
         {"NaN literal", WithObjects("[{\"builtin\": \"quad\", \"emission\": NaN}]"),
          "malformed JSON"},
         {"top level array", "[1, 2]", "expected an object, got an array"},
-        {"unknown top key", WithObjects("[" + L + "]", R"(, "lights": [])"), "lights: unknown key"},
+        {"unknown top key", WithObjects("[" + L + "]", R"(, "lamps": [])"), "lamps: unknown key"},
         {"duplicate key", R"({"camera": {"position": [0,0,1], "position": [0,0,2]}})",
          "camera.position: duplicate key"},
         {"deep nesting", "{\"description\": " + std::string(100, '[') + std::string(100, ']') + "}",
          "nested deeper than the limit of 32"},
         {"wrong format", WithObjects("[" + L + "]", R"(, "format": "mitsuba")"),
          "format: expected \"sphocc-scene\""},
-        {"future version", WithObjects("[" + L + "]", R"(, "version": 4)"),
-         "version: version 4 is newer than this sphocc reads (up to 3)"},
+        {"future version", WithObjects("[" + L + "]", R"(, "version": 5)"),
+         "version: version 5 is newer than this sphocc reads (up to 4)"},
         {"version zero", WithObjects("[" + L + "]", R"(, "version": 0)"), "version: 0 is below"},
         {"no camera", R"({"objects": [{"builtin": "quad", "emission": 1}]})", "camera: missing"},
         {"no objects", R"({"camera": {"position": [0,0,5], "look_at": [0,0,0]}})",
@@ -464,6 +464,72 @@ const std::string kGltfTriangle = GltfTriangle(R"(
   "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 1}, "indices": 0, "material": 0}]}],
   "materials": [{"pbrMetallicRoughness": {"baseColorFactor": BASE}}],)");
+
+// "lights" (version 4): point and spot lights, which light a scene without emitting objects.
+TEST(SceneJson, PointAndSpotLightsAreRead) {
+    auto s = Parse(WithObjects(R"([{"builtin": "cube"}])", R"(, "version": 4, "lights": [
+        {"type": "point", "position": [1, 2, 3], "intensity": 5},
+        {"name": "torch", "type": "spot", "position": [0, 4, 0], "direction": [0, -2, 0],
+         "intensity": [1, 2, 3], "inner_cone_deg": 10, "outer_cone_deg": 30},
+        {"type": "spot", "position": [0, 4, 0], "direction": [3, 0, 4], "intensity": 1}])"));
+    ASSERT_TRUE(s) << s.error().Message();
+    ASSERT_EQ(s->lights.size(), 3u);
+    const PunctualLight &p = s->lights[0], &t = s->lights[1], &d = s->lights[2];
+    EXPECT_EQ(p.name, "point#0");
+    EXPECT_EQ(p.kind, PunctualKind::Point);
+    EXPECT_EQ(p.position, Vec3f(1, 2, 3));
+    EXPECT_EQ(p.intensity, Vec3f(5.0f));
+    EXPECT_EQ(t.name, "torch");
+    EXPECT_EQ(t.kind, PunctualKind::Spot);
+    EXPECT_EQ(t.direction, Vec3f(0, -1, 0));  // normalised
+    EXPECT_EQ(t.intensity, Vec3f(1, 2, 3));
+    EXPECT_FLOAT_EQ(t.innerConeRad, float(10 * M_PI / 180));
+    EXPECT_FLOAT_EQ(t.outerConeRad, float(30 * M_PI / 180));
+    EXPECT_EQ(d.innerConeRad, 0.0f);  // glTF's defaults: 0 and 45 degrees
+    EXPECT_FLOAT_EQ(d.outerConeRad, float(M_PI / 4));
+    EXPECT_FLOAT_EQ(d.direction.x, 0.6f);
+
+    const std::string v4 = R"(, "version": 4, "lights": )";
+    const std::string cube = R"([{"builtin": "cube"}])";
+    const std::vector<BadCase> cases = {
+        {"not an array", WithObjects(cube, v4 + "{}"), "lights: expected an array"},
+        {"no type", WithObjects(cube, v4 + R"([{"position": [0, 1, 0], "intensity": 1}])"),
+         "lights[0].type: missing"},
+        {"no position", WithObjects(cube, v4 + R"([{"type": "point", "intensity": 1}])"),
+         "lights[0].position: missing"},
+        {"no intensity", WithObjects(cube, v4 + R"([{"type": "point", "position": [0, 1, 0]}])"),
+         "lights[0].intensity: missing"},
+        {"zero direction",
+         WithObjects(cube, v4 + R"([{"type": "spot", "position": [0, 1, 0], "intensity": 1,
+                                     "direction": [0, 0, 0]}])"),
+         "lights[0].direction: must not be the zero vector"},
+        {"outer past 90",
+         WithObjects(cube, v4 + R"([{"type": "spot", "position": [0, 1, 0], "intensity": 1,
+                                     "direction": [0, -1, 0], "outer_cone_deg": 100}])"),
+         "lights[0].outer_cone_deg: 100 is outside the allowed range [0, 90]"},
+        {"equal cones",
+         WithObjects(cube, v4 + R"([{"type": "spot", "position": [0, 1, 0], "intensity": 1,
+                                     "direction": [0, -1, 0], "inner_cone_deg": 45}])"),
+         "lights[0].inner_cone_deg: the inner cone (45 degrees) must be narrower"},
+        {"unknown key",
+         WithObjects(cube, v4 + R"([{"type": "point", "position": [0, 1, 0], "intensity": 1,
+                                     "range": 4}])"),
+         "lights[0].range: unknown key"},
+        {"duplicate name",
+         WithObjects(cube, v4 + R"([{"name": "a", "type": "point", "position": [0, 1, 0],
+                                     "intensity": 1}, {"name": "a", "type": "point",
+                                     "position": [0, 1, 0], "intensity": 1}])"),
+         "lights[1].name: \"a\" is already used by lights[0]"},
+        {"no light at all", WithObjects(cube, v4 + "[]"), "objects: no object emits light"},
+    };
+    for (const BadCase& c : cases) {
+        SCOPED_TRACE(c.label);
+        auto r = Parse(c.text);
+        ASSERT_FALSE(r);
+        const std::string m = r.error().Message();
+        EXPECT_NE(m.find("dir/bad.json: " + c.expect), std::string::npos) << "got: " << m;
+    }
+}
 
 TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
     fs::path dir = fs::temp_directory_path() / ("sphocc-scene-mtl-" + std::to_string(getpid()));

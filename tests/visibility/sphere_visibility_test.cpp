@@ -7,6 +7,7 @@
 
 #include <sphocc/math/rng.h>
 #include <sphocc/render/exact_visibility.h>
+#include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/visibility/sphere_visibility.h>
@@ -393,6 +394,50 @@ TEST(SphereVisibility, SpatialOrderGivesEveryLightItsOwnAnswer) {
     }
     EXPECT_GT(blocked, total / 20) << "the row must block some samples";
     EXPECT_LT(blocked, total - total / 20);
+}
+
+// A point light's direct light goes through the same Visibility as the area lights' samples:
+// the ball's sphere (at the origin's zenith; its mesh stands aside) shadows the floor under it
+// in sphere mode, and only there: exact rays (exact mode, and hybrid mode's direct light) see the
+// mesh, which is not in the way.
+TEST(SphereVisibility, SpheresShadowAPointLight) {
+    Scene scene;
+    Transform t;
+    t.scale = Vec3f(0.5f);
+    t.translate = Vec3f(3, 1, 0);
+    scene.objects.push_back(Floor(8));
+    scene.objects.push_back(Object("ball", UvSphere(16, 32), OccluderMode::Spheres, t));
+    PunctualLight lamp;
+    lamp.position = Vec3f(0, 3, 0);
+    lamp.intensity = Vec3f(5.0f);
+    scene.lights.push_back(lamp);
+    scene.camera.position = Vec3f(0, 0.6f, 2.5f);
+    scene.camera.lookAt = Vec3f(0, 0, 0);
+    scene.camera.fovYDeg = 20;
+    scene.camera.width = scene.camera.height = 9;
+    scene.render.photons = 0;
+    scene.render.lightSamples = 1;
+    std::vector<std::vector<Sphere>> spheres(2);
+    spheres[1] = {{{0, 1, 0}, 0.5f}};
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok()) << rs.error().Message();
+    auto centre = [&](const Visibility& vis) {
+        RenderStats stats;
+        auto image = Render(scene, *rs, vis, RenderOptions{}, &stats);
+        EXPECT_TRUE(image.ok()) << image.error().Message();
+        EXPECT_EQ(stats.directQueries, 81u);  // one connection per pixel
+        return image->At(4, 4).x;
+    };
+    // Lit: about I cos / r^2 x albedo / pi, r = 3 straight above.
+    const float lit = centre(*MakeExactVisibility(*rs));
+    EXPECT_NEAR(lit, 5.0f / 9.0f * 0.8f / kPi, 0.02f * lit);  // the pixel spans 0.4 along z
+    for (VisibilityMode mode : {VisibilityMode::Spheres, VisibilityMode::Hybrid}) {
+        VisibilityOptions opt;
+        opt.mode = mode;
+        auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+        ASSERT_TRUE(vis.ok()) << vis.error().Message();
+        EXPECT_EQ(centre(**vis), mode == VisibilityMode::Spheres ? 0.0f : lit) << ToString(mode);
+    }
 }
 
 }  // namespace

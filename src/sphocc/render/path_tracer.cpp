@@ -12,6 +12,7 @@
 #include <sphocc/math/sampling.h>
 #include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/path_tracer.h>
+#include <sphocc/render/punctual_light.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/render/tiles.h>
 
@@ -28,9 +29,29 @@ struct PtThreadState {
     CacheLineVector<Vec3f> points;
     CacheLineVector<Vec3f> contrib;
     CacheLineVector<uint8_t> blocked;
+    std::vector<float> pcx, pcy, pcz;  // punctual connections' contributions
     uint64_t queries = 0, blockedQueries = 0;
     double visibilityS = 0, shadeS = 0;
 };
+
+// The sum of ts.contrib over the connections to ts.points that the exact shadow rays leave
+// unblocked, counted in ts.
+Vec3f UnblockedSum(const Visibility& visibility, const ShadingPoint& x, PtThreadState& ts) {
+    ts.blocked.assign(ts.points.size(), 0);
+    Timer visTimer;
+    visibility.Occluded(x, ts.points, LightKind::Direct, ts.blocked);
+    ts.visibilityS += visTimer.Seconds();
+    ts.queries += ts.points.size();
+    Vec3f direct(0.0f);
+    for (size_t i = 0; i < ts.points.size(); ++i) {
+        if (ts.blocked[i]) {
+            ++ts.blockedQueries;
+        } else {
+            direct += ts.contrib[i];
+        }
+    }
+    return direct;
+}
 
 }  // namespace
 
@@ -60,8 +81,12 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
         const CameraRays rays(scene.camera);
         const int width = scene.camera.width;
         const int nLight = rs.HasEmitters() ? pt.lightSamples : 0;
+        const std::span<const PunctualLight> punctual = rs.Punctual();
         RenderTiles(image, options.progress, [&](int px, int py) {
             PtThreadState& ts = threadStates.local();
+            std::vector<float>& pcx = ts.pcx;
+            std::vector<float>& pcy = ts.pcy;
+            std::vector<float>& pcz = ts.pcz;
             Timer shadeTimer;
             Vec3d sum(0.0);
             const uint64_t pixel = uint64_t(py) * width + px;
@@ -96,21 +121,27 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
                             ts.contrib.push_back(e.radianceOverPdf * (cosX * cosY / d2));
                         }
                         if (!ts.points.empty()) {
-                            ts.blocked.assign(ts.points.size(), 0);
-                            Timer visTimer;
-                            visibility->Occluded({hit.p, n, hit.object}, ts.points,
-                                                 LightKind::Direct, ts.blocked);
-                            ts.visibilityS += visTimer.Seconds();
-                            ts.queries += ts.points.size();
-                            Vec3f direct(0.0f);
-                            for (size_t i = 0; i < ts.points.size(); ++i) {
-                                if (ts.blocked[i]) {
-                                    ++ts.blockedQueries;
-                                } else {
-                                    direct += ts.contrib[i];
-                                }
-                            }
+                            const Vec3f direct =
+                                UnblockedSum(*visibility, {hit.p, n, hit.object}, ts);
                             L += throughput * brdf * direct * (1.0f / nLight);
+                        }
+                    }
+                    // The punctual lights: one connection each (render/punctual_light.h).
+                    if (!punctual.empty()) {
+                        ts.points.resize(punctual.size());
+                        ts.contrib.resize(punctual.size());
+                        pcx.resize(punctual.size());
+                        pcy.resize(punctual.size());
+                        pcz.resize(punctual.size());
+                        const size_t m = PunctualConnections(punctual, hit.p, n, ts.points.data(),
+                                                             pcx.data(), pcy.data(), pcz.data());
+                        ts.points.resize(m);
+                        ts.contrib.resize(m);
+                        for (size_t i = 0; i < m; ++i)
+                            ts.contrib[i] = Vec3f(pcx[i], pcy[i], pcz[i]);
+                        if (m > 0) {
+                            L += throughput * brdf *
+                                 UnblockedSum(*visibility, {hit.p, n, hit.object}, ts);
                         }
                     }
                     if (depth == maxBounces) break;

@@ -11,6 +11,7 @@
 #include <sphocc/math/rng.h>
 #include <sphocc/math/sampling.h>
 #include <sphocc/render/photons.h>
+#include <sphocc/render/punctual_light.h>
 
 namespace sphocc {
 
@@ -37,10 +38,33 @@ double Rotate(double x, double shift) {
     return std::min(r, 0x1.fffffffffffffp-1);
 }
 
+// How photons are shared between the area lights and the punctual lights, by emitted flux (in
+// EmitterWeight units): the first coordinate u picks the area lights for u total < areaWeight
+// (remapped to u total / areaWeight for their CDF), else a punctual light through `dist`.
+struct PhotonSources {
+    double areaWeight = 0, total = 0;
+    std::vector<Vec3d> flux;  // PunctualFlux of each punctual light
+    Distribution1D dist;      // over EmitterWeight(flux)
+};
+
+PhotonSources SharePhotons(const RenderScene& rs) {
+    PhotonSources s;
+    s.areaWeight = kPiD * rs.EmitterWeightTotal();
+    std::vector<double> weights;
+    for (const PunctualLight& l : rs.Punctual()) {
+        s.flux.push_back(PunctualFlux(l));
+        const Vec3d& f = s.flux.back();
+        weights.push_back((f.x + f.y + f.z) / 3.0);
+    }
+    s.dist = Distribution1D(weights);
+    s.total = s.areaWeight + s.dist.Total();
+    return s;
+}
+
 }  // namespace
 
 std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounces, uint64_t seed) {
-    if (nPhotons <= 0 || !rs.HasEmitters() || maxBounces <= 0) return {};
+    if (nPhotons <= 0 || !rs.HasLights() || maxBounces <= 0) return {};
     const float eps = rs.Offset();
     const double invN = 1.0 / nPhotons;
     std::vector<std::vector<Vpl>> perPath(static_cast<size_t>(nPhotons));
@@ -54,6 +78,8 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
     Rng shiftRng(HashCombine(seed, kPhotonStream), kPhotonStream);
     double shift[4];
     for (double& s : shift) s = shiftRng.UniformD();
+    const PhotonSources sources = SharePhotons(rs);
+    const bool punctual = !rs.Punctual().empty();
 
     tbb::parallel_for(
         tbb::blocked_range<int>(0, nPhotons, 16), [&](const tbb::blocked_range<int>& r) {
@@ -67,11 +93,30 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
                 const float u2 = float(Rotate(RadicalInverse(2, uint64_t(i)), shift[1]));
                 const float u3 = float(Rotate(RadicalInverse(3, uint64_t(i)), shift[2]));
                 const float u4 = float(Rotate(RadicalInverse(5, uint64_t(i)), shift[3]));
-                EmitterSample y = rs.SampleEmitter(u, std::min(u2, 0x1.fffffep-1f));
-                Vec3f flux = y.radianceOverPdf * float(kPiD * invN);
-                Vec3f dir = Frame::FromZ(y.n).ToWorld(SampleCosineHemisphere(
-                    std::min(u3, 0x1.fffffep-1f), std::min(u4, 0x1.fffffep-1f)));
-                Vec3f org = y.p + y.n * eps;
+                Vec3f flux, dir, org;
+                const double target = u * sources.total;
+                if (!punctual || target < sources.areaWeight) {
+                    const double share = punctual ? sources.areaWeight / sources.total : 1.0;
+                    const double uArea =
+                        punctual ? std::min(target / sources.areaWeight, 0x1.fffffffffffffp-1) : u;
+                    EmitterSample y = rs.SampleEmitter(uArea, std::min(u2, 0x1.fffffep-1f));
+                    flux = y.radianceOverPdf * float(kPiD * invN / share);
+                    dir = Frame::FromZ(y.n).ToWorld(SampleCosineHemisphere(
+                        std::min(u3, 0x1.fffffep-1f), std::min(u4, 0x1.fffffep-1f)));
+                    org = y.p + y.n * eps;
+                } else {
+                    // A punctual light by flux, a direction by its intensity: the photon carries
+                    // flux / pdf(light) / N (docs/rendering.md, "Punctual lights").
+                    const double uP = std::min((target - sources.areaWeight) / sources.dist.Total(),
+                                               0x1.fffffffffffffp-1);
+                    const size_t k = sources.dist.Sample(uP);
+                    const PunctualLight& light = rs.Punctual()[k];
+                    const double pdf = sources.dist.Pdf(k) * sources.dist.Total() / sources.total;
+                    flux = Vec3f(sources.flux[k] * (invN / pdf));
+                    dir = SamplePunctualDirection(light, std::min(u3, 0x1.fffffep-1f),
+                                                  std::min(u4, 0x1.fffffep-1f));
+                    org = light.position;
+                }
 
                 // Diffuse bounces: every hit is a VPL re-emitting flux x albedo.
                 for (int depth = 1; depth <= maxBounces; ++depth) {

@@ -16,6 +16,7 @@
 #include <sphocc/image/image_io.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/render/photons.h>
+#include <sphocc/render/punctual_light.h>
 #include <sphocc/render/render.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/render/tiles.h>
@@ -174,6 +175,20 @@ void Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scal
     ts.count = m;
 }
 
+// The direct light of the punctual lights at sp, without the BRDF: one connection per light
+// (PunctualConnections), through Connect without the tile (its emitter ball holds only the
+// emitter triangles; Occluded gives the same answers).
+Vec3f ConnectPunctual(std::span<const PunctualLight> lights, const Visibility& visibility,
+                      const ShadingPoint& sp, ThreadState& ts) {
+    Reserve(ts, lights.size());
+    const size_t m = PunctualConnections(lights, sp.p, sp.n, ts.points.data(), ts.cx.data(),
+                                         ts.cy.data(), ts.cz.data());
+    for (auto* c : {&ts.cx, &ts.cy, &ts.cz})
+        std::fill_n(c->begin() + ptrdiff_t(m), kNativeWidth, 0.0f);
+    ts.count = m;
+    return Connect(visibility, sp, LightKind::Direct, ts);
+}
+
 // The ball centred on the bounding box of the points, of radius the largest distance from that
 // centre to a point (not the smallest enclosing ball, but close to it for compact sets, and
 // cheap); radius -1 when there are no points.
@@ -198,6 +213,7 @@ struct BlockShader {
     uint64_t seed;
     int width, spp, nLight;
     float clamp;
+    bool punctual;  // the punctual lights' direct light (with light samples > 0)
 
     bool Shaded(const SurfaceHit& hit) const {
         return MaxComponent(rs.MaterialOf(hit.object).albedo) > 0;
@@ -249,6 +265,8 @@ struct BlockShader {
             Gather(ts.emitterSamples, hit.p, n, kInf, 1.0f, ts);
             L += brdf * Connect(visibility, sp, LightKind::Direct, ts, tile) * (1.0f / nLight);
         }
+        // Direct light of the punctual lights: one connection each, intensity x cos / d^2.
+        if (punctual) L += brdf * ConnectPunctual(rs.Punctual(), visibility, sp, ts);
         // Indirect light: every VPL, geometry term clamped.
         if (vpls.n > 0) {
             Gather(vpls, hit.p, n, clamp, 1.0f / kPi, ts, tile != nullptr);
@@ -356,9 +374,17 @@ Result<Image> Render(const Scene& scene, std::shared_ptr<const RenderScene> rsPt
             emitterBall.radius =
                 emitterBall.radius * (1.0f + 1e-4f) + 1e-4f * Length(emitterBall.centre);
         }
-        const BlockShader shader{rs,        visibility,    rays,  emitterPattern,
-                                 vplArrays, settings.seed, width, spp,
-                                 nLight,    clamp};
+        const BlockShader shader{rs,
+                                 visibility,
+                                 rays,
+                                 emitterPattern,
+                                 vplArrays,
+                                 settings.seed,
+                                 width,
+                                 spp,
+                                 nLight,
+                                 clamp,
+                                 settings.lightSamples > 0 && !rs.Punctual().empty()};
         // Per block of kCullTile x kCullTile pixels: every camera ray first, then, when the
         // back-end culls per tile, the bound of the block's shading points for the VPLs, then
         // the shading (docs/rendering.md, "Tile culling"). Each pixel's value depends only on

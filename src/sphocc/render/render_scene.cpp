@@ -10,6 +10,7 @@
 #include <utility>
 
 #include <sphocc/core/log.h>
+#include <sphocc/render/punctual_light.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/simd/simd.h>
 
@@ -39,10 +40,10 @@ namespace {
 
 // The box of what the image depends on (docs/rendering.md, "Offsets and the clamp"): the
 // objects the camera sees, through the centres of a grid of at most kViewGrid x kViewGrid cells
-// over the image, and the emitters; the whole scene's box when that is empty. An object far
-// outside the view no longer widens it, and with it the self-intersection offset and the VPL
-// clamp distance (one object 1e7 units away made both 1e7 times larger: the offset lifted shadow
-// rays off every surface and the clamp removed all indirect light).
+// over the image, the emitters and the punctual lights; the whole scene's box when that is empty.
+// An object far outside the view no longer widens it, and with it the self-intersection offset and
+// the VPL clamp distance (one object 1e7 units away made both 1e7 times larger: the offset lifted
+// shadow rays off every surface and the clamp removed all indirect light).
 Bounds3f ViewBounds(const RenderScene& rs, const Scene& scene) {
     constexpr int kViewGrid = 128;
     const Camera& c = scene.camera;
@@ -61,6 +62,7 @@ Bounds3f ViewBounds(const RenderScene& rs, const Scene& scene) {
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         if (seen[i] || scene.objects[i].IsEmitter()) box.Extend(scene.objects[i].mesh.Bounds());
     }
+    for (const PunctualLight& l : scene.lights) box.Extend(l.position);
     return box.Empty() ? rs.Bounds() : box;
 }
 
@@ -86,6 +88,12 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
             if (!IsFinite(p))
                 return MakeError(ObjectWhere(scene, i), "mesh has a non-finite vertex");
         }
+    }
+    for (size_t i = 0; i < scene.lights.size(); ++i) {
+        std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
+        where += ": lights[" + std::to_string(i) + "]";
+        if (!scene.lights[i].name.empty()) where += " (\"" + scene.lights[i].name + "\")";
+        SPHOCC_TRY_STATUS(CheckPunctualLight(scene.lights[i], where));
     }
 
     // Embree scene, geomId = object index.
@@ -126,7 +134,13 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
     }
     rs->emitterDist_ = Distribution1D(weights);
     rs->weightTotal_ = rs->emitterDist_.Total();
-    if (rs->emitters_.empty())
+    // Punctual lights that emit (a black one would only cost connections).
+    for (const PunctualLight& l : scene.lights) {
+        if (!(EmitterWeight(l.intensity) > 0)) continue;
+        rs->punctual_.push_back(l);
+        rs->emittedPower_ += PunctualFlux(l);
+    }
+    if (!rs->HasLights())
         LogWarning("%s: the scene has no emitters; the image will be black",
                    scene.file.empty() ? "scene" : scene.file.c_str());
     return std::shared_ptr<const RenderScene>(std::move(rs));

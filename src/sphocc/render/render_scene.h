@@ -58,7 +58,8 @@ inline float EmitterWeight(const Vec3f& radiance) {
 class RenderScene;
 
 // Scene geometry prepared for rendering: an Embree scene of every object (geomId = object index)
-// used for camera rays and photon tracing whatever the visibility mode, plus light sampling data.
+// used for camera rays and photon tracing whatever the visibility mode, plus light sampling data
+// (emitter triangles and the punctual lights).
 Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene);
 
 class RenderScene {
@@ -73,10 +74,15 @@ class RenderScene {
     size_t NumObjects() const { return materials_.size(); }
     const Material& MaterialOf(uint32_t object) const { return materials_[object]; }
     std::span<const EmitterTriangle> Emitters() const { return emitters_; }
+    // Emitting triangles (area lights); HasLights: those or punctual lights.
     bool HasEmitters() const { return !emitters_.empty(); }
+    // The scene's point and spot lights (render/punctual_light.h), those that emit.
+    std::span<const PunctualLight> Punctual() const { return punctual_; }
+    bool HasLights() const { return HasEmitters() || !punctual_.empty(); }
     // Sum over emitter triangles of area x EmitterWeight(radiance).
     double EmitterWeightTotal() const { return weightTotal_; }
-    // Total power emitted, sum of area x pi x radiance (Lambertian emitters, one side).
+    // Total power emitted: the sum of area x pi x radiance (Lambertian emitters, one side) and
+    // the punctual lights' PunctualFlux.
     Vec3d EmittedPower() const { return emittedPower_; }
     Bounds3f Bounds() const { return bounds_; }
     // Length of the diagonal of the box around the objects the camera sees and the emitters
@@ -112,6 +118,7 @@ class RenderScene {
     std::vector<TriangleMesh> meshes_;
     std::vector<Material> materials_;
     std::vector<EmitterTriangle> emitters_;
+    std::vector<PunctualLight> punctual_;
     Distribution1D emitterDist_;
     double weightTotal_ = 0;
     Vec3d emittedPower_;

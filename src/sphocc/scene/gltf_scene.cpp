@@ -23,6 +23,7 @@
 #include <sphocc/core/file.h>
 #include <sphocc/core/json_strict.h>
 #include <sphocc/core/log.h>
+#include <sphocc/scene/gltf_lights.h>
 #include <sphocc/scene/gltf_scene.h>
 #include <sphocc/scene/limits.h>
 #include <sphocc/scene/scene_json.h>
@@ -308,6 +309,7 @@ class GltfReader {
         if (v.empty() || v[0] != '2') {
             Fail("asset.version", "\"" + EscapeControl(v) + "\": only glTF 2.0 is read");
         }
+        root_ = &root;
         ReadMaterials(root);
         ReadMeshes(root);
         const json& cameras = ArrayOf(root, "cameras", "");
@@ -455,7 +457,14 @@ class GltfReader {
             cameras_.push_back(out);
         }
         if (const json* ext = Find(node, "extensions"); ext && Find(*ext, "KHR_lights_punctual")) {
-            lights_.push_back(name);
+            GltfLight l =
+                ReadGltfLight(*root_, *Find(*ext, "KHR_lights_punctual"), world, path, name);
+            if (l.light) {
+                punctual_.push_back(*l.light);
+            } else {
+                directional_.push_back(l.name);
+            }
+            if (l.range) ranged_.push_back(l.name);
         }
         for (const json& c : ArrayOf(node, "children", path)) {
             Visit(Index(c, Key(path, "children"), nodes_->size(), "nodes"), world, depth + 1,
@@ -500,6 +509,7 @@ class GltfReader {
     fs::path file_;
     GltfSceneOptions options_;
     const json* nodes_ = nullptr;
+    const json* root_ = nullptr;
     std::vector<Material> materials_;
     std::vector<std::string> meshNames_;
     std::vector<size_t> meshOffsets_;
@@ -507,7 +517,8 @@ class GltfReader {
     std::set<size_t> morphed_, visited_;
     std::vector<MeshNode> meshNodes_;
     std::vector<GltfCamera> cameras_;
-    std::vector<std::string> lights_, skinned_, morphNodes_;
+    std::vector<PunctualLight> punctual_;
+    std::vector<std::string> directional_, ranged_, skinned_, morphNodes_;
     std::vector<std::string> extensions_, textured_, metallic_, normalMapped_, alpha_, clamped_,
         pointsLines_, hidden_, orthographic_;
     size_t animations_ = 0;
@@ -525,14 +536,20 @@ Scene GltfReader::Finish() {
     scene.frames = FrameRange{0, 0};  // a glTF scene renders as it stands: frame 0 only
     AddObjects(scene);
     if (scene.objects.empty()) Fail("", "the scene has no mesh node with triangles to render");
-    if (std::none_of(scene.objects.begin(), scene.objects.end(),
-                     [](const SceneObject& o) { return o.IsEmitter(); })) {
+    if (punctual_.size() > size_t(kMaxSceneLights)) {
+        Fail("nodes", "more than " + std::to_string(kMaxSceneLights) +
+                          " point and spot lights, the limit of a scene");
+    }
+    scene.lights = punctual_;
+    if (scene.lights.empty() && std::none_of(scene.objects.begin(), scene.objects.end(),
+                                             [](const SceneObject& o) { return o.IsEmitter(); })) {
         Fail("",
              "no object emits light: sphocc lights a glTF scene by its emissive materials "
-             "(emissiveFactor, KHR_materials_emissive_strength)" +
-                 (lights_.empty() ? std::string()
-                                  : "; its " + std::to_string(lights_.size()) +
-                                        " punctual light(s) are not supported yet"));
+             "(emissiveFactor, KHR_materials_emissive_strength) and its point and spot lights "
+             "(KHR_lights_punctual)" +
+                 (directional_.empty() ? std::string()
+                                       : "; its " + std::to_string(directional_.size()) +
+                                             " directional punctual light(s) are not supported"));
     }
     ChooseCamera(scene);
     return scene;
@@ -740,11 +757,18 @@ void GltfReader::Warn() {
         LogWarning("%s: %s on %zu object%s (%s): %s", f.c_str(), what, names.size(),
                    names.size() == 1 ? "" : "s", List(names).c_str(), why);
     };
-    if (!lights_.empty()) {
+    if (!directional_.empty()) {
         LogWarning(
-            "%s: %zu punctual light%s ignored (%s): not supported yet; emissive "
-            "materials light the scene",
-            f.c_str(), lights_.size(), lights_.size() == 1 ? "" : "s", List(lights_).c_str());
+            "%s: %zu directional light%s ignored (%s): not supported; point and spot "
+            "lights and emissive materials light the scene",
+            f.c_str(), directional_.size(), directional_.size() == 1 ? "" : "s",
+            List(directional_).c_str());
+    }
+    if (!ranged_.empty()) {
+        LogWarning(
+            "%s: range ignored on %zu light%s (%s): light falls off as 1 / d^2 at every "
+            "distance",
+            f.c_str(), ranged_.size(), ranged_.size() == 1 ? "" : "s", List(ranged_).c_str());
     }
     warn(textured_, "textures ignored",
          "not supported yet; the base colour and emissive factors are used");

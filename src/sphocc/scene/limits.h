@@ -15,6 +15,8 @@ namespace sphocc {
 inline constexpr size_t kMaxSceneFileBytes = size_t(16) << 20;
 inline constexpr int kMaxSceneJsonDepth = 32;
 inline constexpr int kMaxSceneObjects = 10000;
+// Punctual lights ("lights"): each is one connection per shading point.
+inline constexpr int kMaxSceneLights = 10000;
 inline constexpr int kMaxPhotons = 10'000'000;
 inline constexpr int kMaxLightSamples = 65536;
 inline constexpr int kMaxSpp = 65536;

@@ -120,6 +120,22 @@ struct RenderSettings {
     int maxBounces = 8;  // photon path length cap (Russian roulette decides before)
 };
 
+// A punctual light (docs/scene-format.md, "lights"; glTF's KHR_lights_punctual): a point that
+// radiates intensity(w) = intensity x falloff(w) towards direction w (W / sr in scene units, RGB;
+// glTF's candela read as the same number). A point light radiates alike in every direction; a
+// spot light towards `direction` (unit), at full intensity within innerConeRad of it, nothing
+// beyond outerConeRad, and glTF's smooth falloff between (render/punctual_light.h).
+enum class PunctualKind { Point, Spot };
+struct PunctualLight {
+    std::string name;
+    PunctualKind kind = PunctualKind::Point;
+    Vec3f position{0.0f};
+    Vec3f direction{0.0f, 0.0f, -1.0f};
+    Vec3f intensity{0.0f};
+    float innerConeRad = 0.0f;            // 0 <= inner < outer
+    float outerConeRad = 0.78539816339f;  // <= pi / 2; glTF's default pi / 4
+};
+
 // The frames of an animation, start..end inclusive ("frames" in the scene file).
 struct FrameRange {
     int start = 0, end = 0;
@@ -129,6 +145,7 @@ struct Scene {
     Camera camera;
     std::optional<FrameRange> frames;
     std::vector<SceneObject> objects;
+    std::vector<PunctualLight> lights;  // "lights" (version 4), glTF's punctual lights
     RenderSettings render;
     std::filesystem::path file;  // the scene file, when loaded from one (empty for built-ins)
 };

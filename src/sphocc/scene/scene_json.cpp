@@ -358,7 +358,8 @@ class SceneReader {
     Scene Read(const json& root) {
         Object(root, "(top level)");
         CheckKeys(root, "",
-                  {"format", "version", "description", "camera", "objects", "render", "frames"});
+                  {"format", "version", "description", "camera", "objects", "render", "frames",
+                   "lights"});
         if (const json* f = Find(root, "format")) {
             std::string format = String(*f, "format");
             if (format != kSceneFormatName) {
@@ -386,6 +387,11 @@ class SceneReader {
         const json* objects = Find(root, "objects");
         if (!objects) Fail("objects", "missing (every scene needs objects)");
         ReadObjects(*objects, "objects", scene);
+        if (const json* lights = Find(root, "lights")) ReadLights(*lights, "lights", scene);
+        bool anyLight = !scene.lights.empty() ||
+                        std::any_of(scene.objects.begin(), scene.objects.end(),
+                                    [](const SceneObject& o) { return o.IsEmitter(); });
+        if (!anyLight) Fail("objects", "no object emits light (give one an \"emission\")");
         if (const json* render = Find(root, "render")) {
             scene.render = ReadRender(*render, "render");
         }
@@ -469,6 +475,80 @@ class SceneReader {
             r.maxBounces = int(Integer(*x, Join(path, "max_bounces"), 1, kMaxBouncesLimit));
         }
         return r;
+    }
+
+    // "lights": point and spot lights (version 4). Intensity in W / sr (scene units), a spot's
+    // direction normalised and its cone angles in degrees, 0 <= inner < outer <= 90.
+    void ReadLights(const json& v, const std::string& path, Scene& scene) {
+        if (version_ < 4) Fail(path, "needs \"version\": 4 (lights are a version 4 feature)");
+        if (!v.is_array()) Fail(path, "expected an array of lights, got " + TypeName(v));
+        if (v.size() > size_t(kMaxSceneLights)) {
+            Fail(path, std::to_string(v.size()) + " lights exceed the limit of " +
+                           std::to_string(kMaxSceneLights));
+        }
+        std::map<std::string, std::string> names;  // name -> field path of its light
+        for (size_t i = 0; i < v.size(); ++i) {
+            const std::string lp = Index(path, i);
+            const json& o = Object(v[i], lp);
+            CheckKeys(o, lp,
+                      {"name", "type", "position", "intensity", "direction", "inner_cone_deg",
+                       "outer_cone_deg"});
+            PunctualLight light;
+            const json* type = Find(o, "type");
+            if (!type) Fail(Join(lp, "type"), "missing (\"point\" or \"spot\")");
+            const std::string kind = String(*type, Join(lp, "type"));
+            if (kind == "spot") {
+                light.kind = PunctualKind::Spot;
+            } else if (kind != "point") {
+                Fail(Join(lp, "type"), "\"" + kind + "\" is not one of: point, spot");
+            }
+            light.name = kind + "#" + std::to_string(i);
+            if (const json* n = Find(o, "name")) light.name = String(*n, Join(lp, "name"));
+            auto [it, fresh] = names.emplace(light.name, lp);
+            if (!fresh) {
+                Fail(Join(lp, "name"), "\"" + light.name + "\" is already used by " + it->second);
+            }
+            const json* position = Find(o, "position");
+            if (!position) Fail(Join(lp, "position"), "missing");
+            light.position = Vec3(*position, Join(lp, "position"), -kMaxCoordinate, kMaxCoordinate);
+            const json* intensity = Find(o, "intensity");
+            if (!intensity) Fail(Join(lp, "intensity"), "missing");
+            light.intensity = Vec3OrScalar(*intensity, Join(lp, "intensity"), 0.0, 1e15);
+            const json* direction = Find(o, "direction");
+            const json* inner = Find(o, "inner_cone_deg");
+            const json* outer = Find(o, "outer_cone_deg");
+            if (light.kind == PunctualKind::Point) {
+                for (auto [key, x] :
+                     {std::pair{"direction", direction}, std::pair{"inner_cone_deg", inner},
+                      std::pair{"outer_cone_deg", outer}}) {
+                    if (x) Fail(Join(lp, key), "is only for spot lights");
+                }
+            } else {
+                if (!direction) Fail(Join(lp, "direction"), "missing (a spot light needs one)");
+                const Vec3d d(
+                    Vec3(*direction, Join(lp, "direction"), -kMaxCoordinate, kMaxCoordinate));
+                if (!(Length(d) > 0)) Fail(Join(lp, "direction"), "must not be the zero vector");
+                light.direction = Vec3f(Normalize(d));
+                double innerDeg = 0, outerDeg = 45;
+                if (inner) innerDeg = Number(*inner, Join(lp, "inner_cone_deg"), 0.0, 90.0);
+                if (outer) outerDeg = Number(*outer, Join(lp, "outer_cone_deg"), 0.0, 90.0);
+                if (!(innerDeg < outerDeg)) {
+                    Fail(Join(lp, inner ? "inner_cone_deg" : "outer_cone_deg"),
+                         "the inner cone (" + Num(innerDeg) +
+                             " degrees) must be narrower than the outer cone (" + Num(outerDeg) +
+                             ")");
+                }
+                light.innerConeRad = float(innerDeg * M_PI / 180);
+                light.outerConeRad = float(outerDeg * M_PI / 180);
+                // Rounding must not make them equal or put outer past pi / 2.
+                light.outerConeRad = std::min(light.outerConeRad, float(M_PI / 2));
+                if (!(light.innerConeRad < light.outerConeRad)) {
+                    Fail(Join(lp, "inner_cone_deg"),
+                         "the inner and outer cones are too close to tell apart");
+                }
+            }
+            scene.lights.push_back(light);
+        }
     }
 
     Transform ReadTransform(const json& v, const std::string& path) {
@@ -857,9 +937,6 @@ class SceneReader {
                 scene.objects.push_back(std::move(obj));
             }
         }
-        bool anyLight = std::any_of(scene.objects.begin(), scene.objects.end(),
-                                    [](const SceneObject& o) { return o.IsEmitter(); });
-        if (!anyLight) Fail(path, "no object emits light (give one an \"emission\")");
     }
 
     // The object-coordinate mesh of a source: the one an earlier object of the same source kept

@@ -17,14 +17,14 @@ namespace sphocc {
 
 // The "format" value and the newest "version" this build reads. A file without "version" is 1.
 // Version 2 added an object's "matrix", version 3 rigid animation ("animation" keys on objects,
-// a top-level "frames" range).
+// a top-level "frames" range), version 4 point and spot lights (a top-level "lights" array).
 inline constexpr const char* kSceneFormatName = "sphocc-scene";
-inline constexpr int kSceneFormatVersion = 3;
+inline constexpr int kSceneFormatVersion = 4;
 
-// Reads and parses a scene file (a .gltf or .glb file: LoadGltfScene, gltf_scene.h); mesh and sphere files are resolved relative to its folder and
-// loaded. Errors name the scene file and the JSON field path (a value beyond one of limits.h's
-// limits names the limit), e.g.
-// "scene.json: objects[2].transform.scale: expected a number or an array of 3 numbers".
+// Reads and parses a scene file (a .gltf or .glb file: LoadGltfScene, gltf_scene.h); mesh and
+// sphere files are resolved relative to its folder and loaded. Errors name the scene file and the
+// JSON field path (a value beyond one of limits.h's limits names the limit), e.g. "scene.json:
+// objects[2].transform.scale: expected a number or an array of 3 numbers".
 Result<Scene> LoadScene(const std::filesystem::path& file);
 
 // The files a loaded scene was read from: the scene file and each object's mesh and sphere file,

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <string>
+#include <utility>
 
 #include <sphocc/image/image_io.h>
 
@@ -77,12 +78,17 @@ TEST_F(GltfCli, RedObjectRendersRedAndTheEmitterLightsTheFloor) {
     EXPECT_GT(floor.y, 0.002f);
     EXPECT_NEAR(floor.x / floor.y, 1.0, 0.2);
 
-    // Twice the emissive strength: twice the light on the floor (light transport is linear).
+    // Twice the emissive strength and the point and spot lights' intensity: twice the light on
+    // the floor (light transport is linear).
     std::ifstream in(kScenes / "boxes.gltf");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string from = "\"emissiveStrength\": 8", to = "\"emissiveStrength\": 16";
-    ASSERT_NE(text.find(from), std::string::npos);
-    text.replace(text.find(from), from.size(), to);
+    for (auto [from, to] : {std::pair{"\"emissiveStrength\": 8", "\"emissiveStrength\": 16"},
+                            std::pair{"\"intensity\": 10", "\"intensity\": 20"},
+                            std::pair{"\"intensity\": 12", "\"intensity\": 24"}}) {
+        const std::string f = from, t = to;
+        ASSERT_NE(text.find(f), std::string::npos) << f;
+        text.replace(text.find(f), f.size(), t);
+    }
     std::ofstream(dir_ / "brighter.gltf") << text;
     Image brighter = Render(dir_ / "brighter.gltf", "brighter.exr");
     const Vec3f floor2 = Mean(brighter, 2, 20, 56, 63);
@@ -91,8 +97,13 @@ TEST_F(GltfCli, RedObjectRendersRedAndTheEmitterLightsTheFloor) {
 
 TEST_F(GltfCli, GltfCameraFramesTheImageOfItsJsonScene) {
     // boxes.json: the same objects, with the camera written out as position, look_at and fov.
+    // Its point and spot lights too (KHR_lights_punctual and the scene file's "lights"), also
+    // shadowed by sphere sets.
     ExpectSameImage(Render(kScenes / "boxes.gltf", "g.exr"),
                     Render(kScenes / "boxes.json", "j.exr", " --height 64"));
+    const std::string spheres = " --visibility spheres --spheres 16";
+    ExpectSameImage(Render(kScenes / "boxes.gltf", "gs.exr", spheres),
+                    Render(kScenes / "boxes.json", "js.exr", " --height 64" + spheres));
 }
 
 TEST_F(GltfCli, MatrixAndTrsHierarchyGivesTheImageOfItsJsonScene) {
@@ -128,7 +139,7 @@ TEST_F(GltfCli, SphereVisibilityTilesStatsAndFrames) {
         Sphocc("render " + (kScenes / "boxes.gltf").string() + " -o " + (dir_ / "s.exr").string() +
                kSmall + " --visibility spheres --spheres 16 --stats " + (dir_ / "s.json").string());
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.err.find("1 punctual light ignored (lamp)"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("light ignored"), std::string::npos) << r.err;  // point and spot: read
     EXPECT_TRUE(fs::exists(dir_ / "s.json"));
     r = Sphocc("render " + (kScenes / "boxes.gltf").string() + " -o " + (dir_ / "t.exr").string() +
                kSmall + " --tile 1/2");

@@ -115,8 +115,8 @@ TOP = {"name": "top", "type": "perspective", "perspective": {"yfov": 0.9, "znear
 S45 = math.sqrt(0.5)
 
 
-def sphocc_scene(objects, camera, note):
-    """objects: (name, shape, material, world matrix rows)."""
+def sphocc_scene(objects, camera, note, lights=None):
+    """objects: (name, shape, material, world matrix rows); lights: the scene file's "lights"."""
     out = []
     for name, shape, material, m in objects:
         # The glTF reader's occluders: exact for emitters and flat objects, else spheres.
@@ -125,8 +125,11 @@ def sphocc_scene(objects, camera, note):
         if EMISSION[material]:
             o["emission"] = EMISSION[material]
         out.append(o)
-    return json.dumps({"format": "sphocc-scene", "version": 2, "description": note,
-                       "camera": camera, "objects": out}, indent=1) + "\n"
+    scene = {"format": "sphocc-scene", "version": 4 if lights else 2, "description": note,
+             "camera": camera, "objects": out}
+    if lights:
+        scene["lights"] = lights
+    return json.dumps(scene, indent=1) + "\n"
 
 
 def main_camera():
@@ -138,24 +141,32 @@ def main_camera():
 def main():
     for shape in SHAPES:
         write(shape + ".obj", obj(shape))
-    # boxes.gltf: a red box on a white floor under an emissive quad; two cameras, one point
-    # light (ignored, with a warning).
+    # boxes.gltf: a red box on a white floor under an emissive quad; two cameras, a point light
+    # and a spot light on a node whose matrix turns its -Z down (a quarter turn about x).
     nodes = [FLOOR, {"name": "red_box", "shape": "cube", "material": 1,
                      "translation": [0, 0.5, 0]}, LIGHT,
              {"name": "main_cam", "camera": 0, "translation": [0, 1, 6]},
              {"name": "top_cam", "camera": 1, "translation": [0, 8, 0],
               "rotation": [-S45, 0, 0, S45]},
              {"name": "lamp", "translation": [2, 2, 2],
-              "extensions": {"KHR_lights_punctual": {"light": 0}}}]
-    write("boxes.gltf", gltf(nodes, [0, 1, 2, 3, 4, 5], MATERIALS, [MAIN, TOP], {
+              "extensions": {"KHR_lights_punctual": {"light": 0}}},
+             {"name": "torch_node", "matrix": [1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, -1.5, 2, 0.5, 1],
+              "extensions": {"KHR_lights_punctual": {"light": 1}}}]
+    write("boxes.gltf", gltf(nodes, [0, 1, 2, 3, 4, 5, 6], MATERIALS, [MAIN, TOP], {
         "extensionsUsed": ["KHR_materials_emissive_strength", "KHR_lights_punctual"],
         "extensions": {"KHR_lights_punctual": {"lights": [
-            {"name": "lamp", "type": "point", "intensity": 10}]}}}))
+            {"name": "lamp", "type": "point", "color": [1, 1, 0.5], "intensity": 10},
+            {"name": "torch", "type": "spot", "intensity": 12,
+             "spot": {"innerConeAngle": 30 * math.pi / 180,
+                      "outerConeAngle": 45 * math.pi / 180}}]}}}))
     flo = trs(s=(6, 6, 6))
     light = trs(t=(0, 2.5, 0), q=(1, 0, 0, 0))
     write("boxes.json", sphocc_scene(
         [("floor", "quad", 0, flo), ("red_box", "cube", 1, trs(t=(0, 0.5, 0))),
-         ("light", "quad", 2, light)], main_camera(), "boxes.gltf written as a sphocc scene"))
+         ("light", "quad", 2, light)], main_camera(), "boxes.gltf written as a sphocc scene",
+        [{"name": "lamp", "type": "point", "position": [2, 2, 2], "intensity": [10, 10, 5]},
+         {"name": "torch", "type": "spot", "position": [-1.5, 2, 0.5], "direction": [0, -1, 0],
+          "intensity": 12, "inner_cone_deg": 30, "outer_cone_deg": 45}]))
 
     # hierarchy.gltf: a group node with a matrix (a quarter turn about y, scale 0.5, moved) whose
     # child box has a TRS (half turn about y, non-uniform scale) and a grandchild box of its own.
