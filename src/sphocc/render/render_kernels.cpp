@@ -21,8 +21,10 @@ namespace {
 // Emitter triangles up to which EmitterPattern::Sample finds the samples' bins eight at a time.
 [[maybe_unused]] constexpr size_t kVectorBins = 8;
 
-// Makes room for n connections plus a vector of padding at any width (never shrinks).
-void Reserve(ThreadState& ts, size_t n) {
+}  // namespace
+
+#if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
+void ReserveConnections(ThreadState& ts, size_t n) {
     const size_t room = n + 2 * kMaxWidth;
     if (ts.cx.size() < room) {
         ts.points.resize(room);
@@ -33,8 +35,7 @@ void Reserve(ThreadState& ts, size_t n) {
     }
     ts.count = 0;
 }
-
-}  // namespace
+#endif
 
 // The sum runs in 16 partial sums whatever the SIMD width (connection i into partial sum i mod
 // 16, in order: 16 / W vectors of W lanes; a blocked connection adds +0, which leaves a sum that
@@ -90,7 +91,7 @@ template <int W>
 void RenderKernels::Gather(const LightArrays& lights, Vec3f x, Vec3f n, float clamp, float scale,
                            ThreadState& ts, bool select) {
     using vf = vfloat<W>;
-    Reserve(ts, lights.n);
+    ReserveConnections(ts, lights.n);
     float* cx = ts.cx.data();
     float* cy = ts.cy.data();
     float* cz = ts.cz.data();

@@ -45,6 +45,11 @@ struct ThreadState {
     double shadeS = 0;
 };
 
+// Makes room in ts for n connections plus padding for any width (never shrinks); count = 0.
+// Compiled once, in the baseline: the kernels call it, and so does the baseline code that fills
+// connections itself (the punctual lights).
+void ReserveConnections(ThreadState& ts, size_t n);
+
 // The loops at width W (16: AVX-512, 8: AVX2, 1: the baseline); each instruction set's
 // compilation of render_kernels.cpp instantiates its own, render.cpp calls the active one. Every
 // width gives the same results bit for bit.
