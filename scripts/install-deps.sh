@@ -21,7 +21,7 @@ done
 packages=(
     build-essential g++ cmake ninja-build pkg-config git ca-certificates
     clang libclang-rt-14-dev clang-format
-    libembree-dev libtbb-dev libassimp-dev libopenexr-dev python3-imath libpng-dev zlib1g-dev
+    libembree-dev libtbb-dev libassimp-dev libopenexr-dev python3-imath libpng-dev libjpeg-dev zlib1g-dev
     nlohmann-json3-dev libcli11-dev
     libgtest-dev libgmock-dev googletest
     python3 python3-numpy python3-pytest pybind11-dev

@@ -254,3 +254,43 @@ put("mesh", "ply_malformed_vertex_count.ply",
 # Found by fuzz/fuzz_spheres: a number too large for a double threw nlohmann's out_of_range,
 # which escaped ParseSphereFile (only parse_error was caught).
 put("spheres", "number_overflow.json", spheres(["[0, 0, 0, 11111111111111e111222222]"]))
+
+# Materials of mesh files (docs/scene-format.md, "Materials of mesh files"), through scenes.
+def png(width, height, rgb=(200, 50, 20)):
+    """An 8-bit RGB PNG, every texel `rgb`."""
+    import zlib
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+    raw = b"".join(b"\0" + bytes(rgb) * width for _ in range(height))
+    return (b"\x89PNG\r\n\x1a\n" +
+            chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+UV_TRI = "v -1 0 -1\nv 1 0 -1\nv 0 0 1\nvt 0 0\nvt 1 0\nvt VT 1\nf 1/1 2/2 3/3\n"
+put("mesh", "texel.png", png(2, 2))
+put("mesh", "corrupt.png", png(2, 2)[:40])
+put("mesh", "huge.png", png(8193, 1))
+for name, image in [("missing", "none.png"), ("corrupt", "corrupt.png"), ("huge", "huge.png")]:
+    put("mesh", "mtl_texture_" + name + ".mtl", "newmtl t\nKd 1 1 1\nmap_Kd " + image + "\n")
+    put("mesh", "mtl_texture_" + name + ".obj",
+        "mtllib mtl_texture_" + name + ".mtl\nusemtl t\n" + UV_TRI.replace("VT", "0"))
+    put("scene", "mtl_texture_" + name + ".json",
+        scene([FLOOR, LIGHT, mesh_obj("../mesh/mtl_texture_" + name + ".obj")]))
+put("mesh", "mtl_nan_uv.mtl", "newmtl t\nmap_Kd texel.png\n")
+put("mesh", "mtl_nan_uv.obj", "mtllib mtl_nan_uv.mtl\nusemtl t\n" + UV_TRI.replace("VT", "nan"))
+put("scene", "mtl_nan_uv.json", scene([FLOOR, LIGHT, mesh_obj("../mesh/mtl_nan_uv.obj")]))
+put("mesh", "mtl_kd_out_of_range.mtl", "newmtl t\nKd 0.5 1.5 0\n")
+put("mesh", "mtl_kd_out_of_range.obj",
+    "mtllib mtl_kd_out_of_range.mtl\nusemtl t\n" + UV_TRI.replace("VT", "0"))
+put("scene", "mtl_kd_out_of_range.json",
+    scene([FLOOR, LIGHT, mesh_obj("../mesh/mtl_kd_out_of_range.obj")]))
+put("mesh", "ply_colour_out_of_range.ply",
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "property float red\nproperty float green\nproperty float blue\nelement face 1\n"
+    "property list uchar int vertex_indices\nend_header\n"
+    "-1 0 -1 0.5 0.5 0.5\n1 0 -1 2.5 0 0\n0 0 1 0 0 1\n3 0 1 2\n")
+put("scene", "ply_colour_out_of_range.json",
+    scene([FLOOR, LIGHT, mesh_obj("../mesh/ply_colour_out_of_range.ply")]))

@@ -92,3 +92,51 @@ variant("missing_buffer.gltf", lambda d: d["buffers"][0].update(uri="missing.bin
 variant("accessor_past_buffer.gltf", lambda d: d["accessors"][0].update(count=3000))
 put("length_mismatch.glb", glb(GOOD, length=999))
 put("good_triangle.glb", glb(GOOD))
+
+
+# Textures (docs/gltf.md, "Textures"): the triangle with texture coordinates and a 2 x 2 PNG.
+def png(width, height, rgb=(200, 50, 20)):
+    """An 8-bit RGB PNG, every texel `rgb`."""
+    import zlib
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+    raw = b"".join(b"\0" + bytes(rgb) * width for _ in range(height))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def data_uri(data, kind="image/png"):
+    return "data:" + kind + ";base64," + base64.b64encode(data).decode()
+
+
+UV = [(0, 0), (1, 0), (0, 1)]
+
+
+def textured(d, image=None, uv=UV):
+    blob = BLOB + b"".join(struct.pack("<2f", *t) for t in uv)
+    d["buffers"][0] = {"byteLength": len(blob), "uri": data_uri(blob, "application/octet-stream")}
+    d["bufferViews"] = [{"buffer": 0, "byteLength": len(BLOB)},
+                        {"buffer": 0, "byteOffset": len(BLOB), "byteLength": 8 * len(uv)}]
+    d["accessors"].append({"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"})
+    d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 1
+    d["materials"][0]["pbrMetallicRoughness"] = {"baseColorTexture": {"index": 0}}
+    d["textures"] = [{"source": 0, "sampler": 0}]
+    d["samplers"] = [{"wrapS": 33071, "wrapT": 33648}]
+    d["images"] = [{"uri": data_uri(image if image is not None else png(2, 2))}]
+
+
+variant("good_textured.gltf", textured)
+variant("texture_missing_file.gltf",
+        lambda d: (textured(d), d["images"][0].update(uri="missing.png")))
+variant("texture_corrupt_png.gltf", lambda d: textured(d, image=png(2, 2)[:40]))
+variant("texture_over_limit.gltf", lambda d: textured(d, image=png(8193, 1)))
+variant("texture_texcoord_out_of_range.gltf",
+        lambda d: (textured(d),
+                   d["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"].update(texCoord=1)))
+variant("texture_index_out_of_range.gltf",
+        lambda d: (textured(d),
+                   d["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"].update(index=3)))
+variant("texture_nan_uv.gltf", lambda d: textured(d, uv=[(0, 0), (float("nan"), 0), (0, 1)]))
+variant("texture_bad_wrap.gltf", lambda d: (textured(d), d["samplers"][0].update(wrapS=1234)))

@@ -22,14 +22,46 @@
 
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
+#include <sphocc/mesh/mesh_surface.h>
 #include <sphocc/mesh/triangle_mesh.h>
 
 namespace sphocc {
 namespace fs = std::filesystem;
 namespace {
 
+// Every node's meshes, with the node transforms, into `out`; with `surface`, also each
+// triangle's material and its corners' first texture coordinates and (with colours) vertex
+// colours, their absence filled with (0, 0) and white while another mesh of the file has them.
+// One triangle's surface data (the n-th triangle of the mesh being collected).
+void AddSurface(const aiMesh& mesh, const aiFace& face, bool colours, size_t n,
+                MeshSurface& surface) {
+    surface.material.push_back(mesh.mMaterialIndex);
+    const aiVector3D* uv = mesh.mTextureCoords[0];
+    if (uv && surface.uv.empty()) surface.uv.resize(n - 1, {});
+    if (uv || !surface.uv.empty()) {
+        std::array<Vec2f, 3> c{};
+        for (int k = 0; uv && k < 3; ++k) {
+            c[size_t(k)] = Vec2f(uv[face.mIndices[k]].x, uv[face.mIndices[k]].y);
+        }
+        surface.uv.push_back(c);
+    }
+    const aiColor4D* col = colours ? mesh.mColors[0] : nullptr;
+    if (col && surface.colour.empty()) {
+        surface.colour.resize(n - 1, {Vec3f(1.0f), Vec3f(1.0f), Vec3f(1.0f)});
+    }
+    if (col || !surface.colour.empty()) {
+        std::array<Vec3f, 3> c{Vec3f(1.0f), Vec3f(1.0f), Vec3f(1.0f)};
+        for (int k = 0; col && k < 3; ++k) {
+            const aiColor4D& v = col[face.mIndices[k]];
+            c[size_t(k)] = Vec3f(v.r, v.g, v.b);
+        }
+        surface.colour.push_back(c);
+    }
+}
+
 void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, TriangleMesh& out,
-             size_t* nNonTriangles, int depth) {
+             size_t* nNonTriangles, int depth, MeshSurface* surface = nullptr,
+             bool colours = false) {
     if (depth > 256) return;  // malformed node graphs cannot recurse without bound
     aiMatrix4x4 m = parent * node->mTransformation;
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
@@ -48,10 +80,11 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
             }
             out.triangles.push_back(
                 {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+            if (surface) AddSurface(*mesh, face, colours, out.triangles.size(), *surface);
         }
     }
     for (unsigned c = 0; c < node->mNumChildren; ++c) {
-        Collect(scene, node->mChildren[c], m, out, nNonTriangles, depth + 1);
+        Collect(scene, node->mChildren[c], m, out, nNonTriangles, depth + 1, surface, colours);
     }
 }
 
@@ -77,6 +110,18 @@ Status TriangleLimit(uint64_t n, size_t maxTriangles, const std::string& where,
     if (n <= maxTriangles) return {};
     return MakeError(where, what + GroupedCount(n) + " triangles, over the limit of " +
                                 GroupedCount(maxTriangles));
+}
+
+// The surface data of the triangles kept (their indices before, in order).
+void KeepSurface(MeshSurface& surface, const std::vector<uint32_t>& kept) {
+    auto keep = [&](auto& v) {
+        if (v.empty()) return;
+        for (size_t i = 0; i < kept.size(); ++i) v[i] = v[kept[i]];
+        v.resize(kept.size());
+    };
+    keep(surface.material);
+    keep(surface.uv);
+    keep(surface.colour);
 }
 
 // Vertices at the same position (exactly: +0 and -0 alike) become one, the first of them; the
@@ -580,6 +625,14 @@ Status CheckObjStructure(const std::string& text, const std::string& where) {
         const std::string line = "line " + std::to_string(lines.Line());
         if (tk[0] == "f") {
             SPHOCC_TRY_STATUS(polygons.Add(tk.size() - 1, where, line + ": face"));
+        } else if (tk[0] == "vt") {
+            // Assimp reads "nan" there as a number; a texture lookup needs finite ones.
+            for (size_t k = 1; k < tk.size(); ++k) {
+                if (!IsFiniteNumber(tk[k])) {
+                    return MakeError(
+                        where, line + ": vt: " + std::string(tk[k]) + " is not a finite number");
+                }
+            }
         } else if (tk[0] == "o" || tk[0] == "g" || tk[0] == "usemtl") {
             if (++parts > kMaxObjParts) {
                 return MakeError(where, line + ": more than " + std::to_string(kMaxObjParts) +
@@ -666,7 +719,12 @@ std::string GroupedCount(unsigned long long n) {
 }
 
 Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles) {
+    return LoadMesh(file, maxTriangles, nullptr);
+}
+
+Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles, MeshSurface* surface) {
     const std::string where = file.string();
+    bool ply = false;  // vertex colours are read from PLY files only
     {
         uint64_t size = 0;
         SPHOCC_TRY(FileDescriptor fd, OpenRegularFile(file, "mesh file", &size));
@@ -680,6 +738,7 @@ Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles) {
             SPHOCC_TRY_STATUS(CheckText(text, text.size(), where));
             SPHOCC_TRY_STATUS(CheckOffStructure(text, where, maxTriangles));
         } else if (ext == ".ply" || StartsWithWord(head, "ply")) {
+            ply = true;
             SPHOCC_TRY(std::string text, ReadFile(file));
             SPHOCC_TRY_STATUS(CheckPlyStructure(text, where));
         } else if (ext == ".stl") {
@@ -714,12 +773,22 @@ Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles) {
     TriangleMesh mesh;
     mesh.name = file.stem().string();
     size_t nNonTriangles = 0;
-    Collect(scene, scene->mRootNode, aiMatrix4x4(), mesh, &nNonTriangles, 0);
+    if (surface) {
+        *surface = {};
+        for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
+            aiString name;
+            scene->mMaterials[i]->Get(AI_MATKEY_NAME, name);
+            surface->materials.push_back(name.C_Str());
+        }
+    }
+    Collect(scene, scene->mRootNode, aiMatrix4x4(), mesh, &nNonTriangles, 0, surface, ply);
     if (nNonTriangles > 0) {
         LogWarning("%s: ignored %zu points or lines", where.c_str(), nNonTriangles);
     }
     size_t nDropped = 0;
-    SPHOCC_TRY_STATUS(ValidateMesh(mesh, where, &nDropped));
+    std::vector<uint32_t> kept;
+    SPHOCC_TRY_STATUS(ValidateMesh(mesh, where, &nDropped, surface ? &kept : nullptr));
+    if (surface) KeepSurface(*surface, kept);
     if (nDropped > 0) LogWarning("%s: dropped %zu zero-area triangles", where.c_str(), nDropped);
     WeldIdenticalPositions(mesh);
     return mesh;

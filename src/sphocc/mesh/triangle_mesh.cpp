@@ -40,7 +40,8 @@ void TriangleMesh::Append(const TriangleMesh& other) {
         triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
 }
 
-Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped) {
+Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped,
+                    std::vector<uint32_t>* keptIndices) {
     // Coordinates: reject non-finite and absurd magnitudes (squares must stay finite in float).
     constexpr float kMaxCoord = float(kMaxMeshCoordinate);
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
@@ -61,6 +62,7 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
     }
     size_t n = mesh.positions.size();
     size_t kept = 0;
+    if (keptIndices) keptIndices->clear();
     for (size_t i = 0; i < mesh.triangles.size(); ++i) {
         const auto& t = mesh.triangles[i];
         if (t[0] >= n || t[1] >= n || t[2] >= n) {
@@ -75,7 +77,9 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
         const Vec3d cross = Cross(Vec3d(mesh.positions[t[1]]) - a, Vec3d(mesh.positions[t[2]]) - a);
         bool degenerate = t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
                           (cross.x == 0.0 && cross.y == 0.0 && cross.z == 0.0);
-        if (!degenerate) mesh.triangles[kept++] = t;
+        if (degenerate) continue;
+        if (keptIndices) keptIndices->push_back(uint32_t(i));
+        mesh.triangles[kept++] = t;
     }
     size_t dropped = mesh.triangles.size() - kept;
     mesh.triangles.resize(kept);

@@ -41,8 +41,10 @@ inline constexpr double kMaxMeshCoordinate = 1e12;
 inline constexpr double kMinMeshSize = 1e-10;
 
 // Checks indices and coordinates; `where` names the file for the error. Drops zero-area
-// triangles (with a count in *nDropped when given). An empty result is an error.
-Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped = nullptr);
+// triangles (with a count in *nDropped when given, and the indices the kept ones had before, in
+// order, in *kept). An empty result is an error.
+Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropped = nullptr,
+                    std::vector<uint32_t>* kept = nullptr);
 
 // OBJ, PLY, OFF, STL, glTF/GLB and what else assimp reads; all meshes in the file merged, with
 // node transforms applied. Errors name the file. A file that would give more than maxTriangles

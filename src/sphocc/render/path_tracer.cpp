@@ -77,8 +77,9 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
                     const RenderScene::Material& m = rs.MaterialOf(hit.object);
                     if (depth == 0 && m.emitter && Dot(hit.ng, dir) < 0) L += m.emission;
                     const Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
-                    if (!(MaxComponent(m.albedo) > 0)) break;
-                    const Vec3f brdf = m.albedo * (1.0f / kPi);
+                    const Vec3f albedo = rs.AlbedoAt(hit);
+                    if (!(MaxComponent(albedo) > 0)) break;
+                    const Vec3f brdf = albedo * (1.0f / kPi);
 
                     // Next-event estimation.
                     if (nLight > 0) {
@@ -117,9 +118,9 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
 
                     // Cosine-sampled bounce: brdf x cos / pdf = albedo; Russian roulette by the
                     // largest albedo component.
-                    float q = std::min(1.0f, MaxComponent(m.albedo));
+                    float q = std::min(1.0f, MaxComponent(albedo));
                     if (rng.Uniform() >= q) break;
-                    throughput *= m.albedo * (1.0f / q);
+                    throughput *= albedo * (1.0f / q);
                     dir = Frame::FromZ(n).ToWorld(
                         SampleCosineHemisphere(rng.Uniform(), rng.Uniform()));
                     org = hit.p + n * eps;

@@ -78,7 +78,7 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
                     SurfaceHit hit;
                     if (!rs.Trace(org, dir, &hit)) break;
                     Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
-                    const Vec3f& albedo = rs.MaterialOf(hit.object).albedo;
+                    const Vec3f albedo = rs.AlbedoAt(hit);
                     Vec3f power = flux * albedo;
                     if (MaxComponent(power) > 0)
                         out.push_back({hit.p, n, power, hit.object, depth});

@@ -199,9 +199,7 @@ struct BlockShader {
     int width, spp, nLight;
     float clamp;
 
-    bool Shaded(const SurfaceHit& hit) const {
-        return MaxComponent(rs.MaterialOf(hit.object).albedo) > 0;
-    }
+    bool Shaded(const SurfaceHit& hit) const { return MaxComponent(rs.AlbedoAt(hit)) > 0; }
 
     // The camera samples of pixels [x0, x1) x [y0, y1) into ts.hits, pixel by pixel in rows,
     // samples in order; returns the BoxCentredBall of the hits that get shaded (radius -1 when
@@ -238,11 +236,12 @@ struct BlockShader {
         Vec3f L(0.0f);
         // Emitters are seen from their front side only.
         if (m.emitter && Dot(hit.ng, h.dir) < 0) L += m.emission;
-        if (!(MaxComponent(m.albedo) > 0)) return L;
+        const Vec3f albedo = rs.AlbedoAt(hit);
+        if (!(MaxComponent(albedo) > 0)) return L;
         // Two-sided Lambertian: shade the side facing the viewer.
         const Vec3f n = Dot(hit.ng, h.dir) > 0 ? -hit.ng : hit.ng;
         const ShadingPoint sp{hit.p, n, hit.object, hit.prim, hit.u, hit.v};
-        const Vec3f brdf = m.albedo * (1.0f / kPi);
+        const Vec3f brdf = albedo * (1.0f / kPi);
         // Direct light: area estimator over stratified emitter samples.
         if (nLight > 0) {
             emitterPattern.Sample(rng, ts.emitterSamples);

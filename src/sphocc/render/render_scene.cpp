@@ -79,6 +79,10 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
         if (!InUnitRange(o.albedo)) {
             return MakeError(ObjectWhere(scene, i), "albedo must be three numbers in [0, 1]");
         }
+        if (o.surfaceAlbedo) {
+            SPHOCC_TRY_STATUS(
+                o.surfaceAlbedo->Check(o.mesh.triangles.size(), ObjectWhere(scene, i)));
+        }
         if (!IsFinite(o.emission) || o.emission.x < 0 || o.emission.y < 0 || o.emission.z < 0) {
             return MakeError(ObjectWhere(scene, i), "emission must be three finite numbers >= 0");
         }
@@ -99,6 +103,7 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
     for (const SceneObject& o : scene.objects) {
         rs->meshes_.push_back(o.mesh);
         rs->materials_.push_back({o.albedo, o.emission, o.IsEmitter()});
+        rs->surfaces_.push_back(o.surfaceAlbedo);
         rs->bounds_.Extend(o.mesh.Bounds());
     }
     rs->scale_ = std::max(Length(ViewBounds(*rs, scene).Diagonal()), 1e-20f);

@@ -72,6 +72,12 @@ class RenderScene {
     const ExactScene& Exact() const { return exact_; }
     size_t NumObjects() const { return materials_.size(); }
     const Material& MaterialOf(uint32_t object) const { return materials_[object]; }
+    // The albedo at a hit (docs/rendering.md, "Albedo"): the object's constant albedo, or its
+    // SurfaceAlbedo at the hit's triangle and barycentrics.
+    Vec3f AlbedoAt(const SurfaceHit& hit) const {
+        const SurfaceAlbedo* s = surfaces_[hit.object].get();
+        return s ? s->At(hit.prim, hit.u, hit.v) : materials_[hit.object].albedo;
+    }
     std::span<const EmitterTriangle> Emitters() const { return emitters_; }
     bool HasEmitters() const { return !emitters_.empty(); }
     // Sum over emitter triangles of area x EmitterWeight(radiance).
@@ -111,6 +117,7 @@ class RenderScene {
     ExactScene exact_;
     std::vector<TriangleMesh> meshes_;
     std::vector<Material> materials_;
+    std::vector<std::shared_ptr<const SurfaceAlbedo>> surfaces_;  // per object, null: constant
     std::vector<EmitterTriangle> emitters_;
     Distribution1D emitterDist_;
     double weightTotal_ = 0;

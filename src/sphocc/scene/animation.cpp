@@ -45,7 +45,15 @@ Result<Scene> SceneAtFrame(const Scene& scene, int frame) {
         o.transform = TransformAtFrame(o.animation, frame);
         if (o.objectMesh) o.mesh = *o.objectMesh;  // else `mesh` is in object coordinates
         ApplyTransform(o.mesh, o.transform);
-        if (Status valid = ValidateMesh(o.mesh, o.name); !valid) {
+        const size_t before = o.mesh.triangles.size();
+        std::vector<uint32_t> kept;
+        Status valid = ValidateMesh(o.mesh, o.name, nullptr, &kept);
+        if (valid && o.surfaceAlbedo && kept.size() != before) {
+            valid = MakeError(o.name,
+                              "the transform makes triangles of zero area, which the "
+                              "mesh's per-face albedo cannot follow");
+        }
+        if (!valid) {
             return MakeError(
                 scene.file.string() + ": object '" + o.name + "' at frame " + std::to_string(frame),
                 valid.error().Message());

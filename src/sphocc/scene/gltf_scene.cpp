@@ -24,6 +24,7 @@
 #include <sphocc/core/json_strict.h>
 #include <sphocc/core/log.h>
 #include <sphocc/scene/gltf_scene.h>
+#include <sphocc/scene/gltf_textures.h>
 #include <sphocc/scene/limits.h>
 #include <sphocc/scene/scene_json.h>
 
@@ -220,6 +221,20 @@ std::string GlbJson(const std::string& bytes) {
     return bytes.substr(20, u32(12));
 }
 
+// A .glb's BIN chunk, the one after its JSON chunk (of jsonLength bytes), when it has one.
+std::string GlbBin(const std::string& bytes, size_t jsonLength) {
+    const size_t at = 20 + jsonLength;
+    if (at + 8 > bytes.size()) return {};
+    uint32_t length = 0, type = 0;
+    for (int i = 3; i >= 0; --i) {
+        length = (length << 8) | uint8_t(bytes[at + size_t(i)]);
+        type = (type << 8) | uint8_t(bytes[at + 4 + size_t(i)]);
+    }
+    if (type != 0x004E4942u) return {};  // "BIN\0"
+    if (length > bytes.size() - at - 8) Fail("", "the GLB file's BIN chunk runs past its end");
+    return bytes.substr(at + 8, length);
+}
+
 // "name1, name2, ... (and N more)".
 std::string List(const std::vector<std::string>& names) {
     constexpr size_t kShown = 8;
@@ -233,10 +248,14 @@ std::string List(const std::vector<std::string>& names) {
 struct Material {
     std::string name;
     Vec3f albedo{0.8f}, emission{0.0f};
+    // baseColorTexture (docs/gltf.md, "Textures"): null without one; its TEXCOORD_n set.
+    std::shared_ptr<const Texture> baseTexture;
+    size_t texCoord = 0;
+    std::string texturePath;  // "materials[k].pbrMetallicRoughness.baseColorTexture"
     bool clamped = false, textures = false, metallic = false, normalMap = false, alpha = false;
 };
 
-Material ReadMaterial(const json& m, const std::string& path) {
+Material ReadMaterial(const json& m, const std::string& path, GltfTextures& textures) {
     Object(m, path);
     Material out;
     out.name = Name(m);
@@ -251,7 +270,18 @@ Material ReadMaterial(const json& m, const std::string& path) {
             }
             out.alpha = out.alpha || c[3] < 1;
         }
-        out.textures = Find(*pbr, "baseColorTexture") || Find(*pbr, "metallicRoughnessTexture");
+        if (const json* t = Find(*pbr, "baseColorTexture")) {
+            out.texturePath = Key(pp, "baseColorTexture");
+            const json* index = Find(Object(*t, out.texturePath), "index");
+            if (!index) Fail(Key(out.texturePath, "index"), "missing");
+            out.baseTexture = textures.Get(*index, Key(out.texturePath, "index"));
+            if (const json* tc = Find(*t, "texCoord")) {
+                // Assimp reads TEXCOORD_0 .. TEXCOORD_7.
+                out.texCoord = Index(*tc, Key(out.texturePath, "texCoord"),
+                                     AI_MAX_NUMBER_OF_TEXTURECOORDS, "texture coordinate sets");
+            }
+        }
+        out.textures = Find(*pbr, "metallicRoughnessTexture") != nullptr;
         if (const json* f = Find(*pbr, "metallicFactor")) {
             out.metallic = Number(*f, Key(pp, "metallicFactor")) > 0;
         }
@@ -295,8 +325,8 @@ struct GltfCamera {
 // Objects and warnings collected while reading.
 class GltfReader {
   public:
-    GltfReader(const fs::path& file, const GltfSceneOptions& options)
-        : file_(file), options_(options) {}
+    GltfReader(const fs::path& file, const GltfSceneOptions& options, std::string bin)
+        : file_(file), options_(options), bin_(std::move(bin)) {}
 
     void Read(const json& root) {
         Object(root, "(top level)");
@@ -355,6 +385,7 @@ class GltfReader {
         size_t material = SIZE_MAX;  // SIZE_MAX: none (the default material)
         bool triangles = true;       // mode 4, 5 or 6 (else points or lines)
         size_t vertices = 0;         // the POSITION accessor's count
+        uint8_t texCoords = 0;       // bit n: it has TEXCOORD_n
     };
     struct MeshNode {
         size_t node = 0, mesh = 0;
@@ -363,8 +394,9 @@ class GltfReader {
 
     void ReadMaterials(const json& root) {
         const json& mats = ArrayOf(root, "materials", "");
+        GltfTextures textures(root, file_.parent_path(), bin_);
         for (size_t i = 0; i < mats.size(); ++i)
-            materials_.push_back(ReadMaterial(mats[i], At("materials", i)));
+            materials_.push_back(ReadMaterial(mats[i], At("materials", i), textures));
     }
 
     void ReadMeshes(const json& root) {
@@ -394,6 +426,11 @@ class GltfReader {
                                        accessors.size(), "accessors");
                 const json* count = Find(Object(accessors[a], At("accessors", a)), "count");
                 if (count && count->is_number_unsigned()) out.vertices = count->get<size_t>();
+                for (unsigned n = 0; n < AI_MAX_NUMBER_OF_TEXTURECOORDS; ++n) {
+                    if (Find(*attrs, ("TEXCOORD_" + std::to_string(n)).c_str())) {
+                        out.texCoords = uint8_t(out.texCoords | (1u << n));
+                    }
+                }
                 if (Find(prim, "targets")) morphed_.insert(m);
                 primitives_.push_back(out);
             }
@@ -493,12 +530,20 @@ class GltfReader {
 
   private:
     void AddObjects(Scene& scene);
-    std::shared_ptr<const TriangleMesh> LocalMesh(size_t mesh, const std::vector<size_t>& prims,
-                                                  const std::string& name);
+    // The mesh of one material's primitives, and (for a textured material) its surface albedo.
+    struct Local {
+        std::shared_ptr<const TriangleMesh> mesh;
+        std::shared_ptr<const SurfaceAlbedo> surface;
+    };
+    Local LocalMesh(size_t mesh, const std::vector<size_t>& prims, size_t material,
+                    const std::string& name);
     void ChooseCamera(Scene& scene);
+    const aiVector3D* TexCoords(const aiMesh& m, size_t p, const Material& material,
+                                const std::string& pp) const;
 
     fs::path file_;
     GltfSceneOptions options_;
+    std::string bin_;  // a GLB's BIN chunk
     const json* nodes_ = nullptr;
     std::vector<Material> materials_;
     std::vector<std::string> meshNames_;
@@ -540,7 +585,7 @@ Scene GltfReader::Finish() {
 
 void GltfReader::AddObjects(Scene& scene) {
     std::set<std::string> names;
-    std::map<std::pair<size_t, size_t>, std::shared_ptr<const TriangleMesh>> objectMeshes;
+    std::map<std::pair<size_t, size_t>, Local> objectMeshes;
     for (const MeshNode& mn : meshNodes_) {
         const std::string path = At("nodes", mn.node);
         std::string base = Name((*nodes_)[mn.node]);
@@ -589,19 +634,28 @@ void GltfReader::AddObjects(Scene& scene) {
                 name = base + (groups.size() > 1 ? name.substr(base.size()) : "") + "#" +
                        std::to_string(k);
             }
-            std::shared_ptr<const TriangleMesh>& local = objectMeshes[{mn.mesh, material}];
-            if (!local) local = LocalMesh(mn.mesh, prims, name);
+            Local& local = objectMeshes[{mn.mesh, material}];
+            if (!local.mesh) local = LocalMesh(mn.mesh, prims, material, name);
             SceneObject o;
             o.name = name;
-            o.mesh = *local;
+            o.mesh = *local.mesh;
             for (Vec3f& p : o.mesh.positions) p = matrix.Apply(p);
             if (det < 0) {  // a mirroring transform reverses the winding (glTF 2.0, 3.7.4)
                 for (auto& t : o.mesh.triangles) std::swap(t[1], t[2]);
             }
-            Status valid = ValidateMesh(o.mesh, name);
+            std::vector<uint32_t> kept;
+            Status valid = ValidateMesh(o.mesh, name, nullptr, &kept);
             if (!valid) Fail(path, "after the node's transform: " + valid.error().Message());
             o.matrix = matrix;
-            o.objectMesh = local;
+            o.objectMesh = local.mesh;
+            o.surfaceAlbedo = local.surface;
+            if (o.surfaceAlbedo && det < 0) {
+                o.surfaceAlbedo = std::make_shared<const SurfaceAlbedo>(local.surface->Mirrored());
+            }
+            if (o.surfaceAlbedo && kept.size() != local.mesh->triangles.size()) {
+                o.surfaceAlbedo =
+                    std::make_shared<const SurfaceAlbedo>(o.surfaceAlbedo->Kept(kept));
+            }
             o.source = file_.string();
             o.albedo = mat.albedo;
             o.emission = mat.emission;
@@ -624,11 +678,14 @@ void GltfReader::AddObjects(Scene& scene) {
     }
 }
 
-std::shared_ptr<const TriangleMesh> GltfReader::LocalMesh(size_t mesh,
-                                                          const std::vector<size_t>& prims,
-                                                          const std::string& name) {
+GltfReader::Local GltfReader::LocalMesh(size_t mesh, const std::vector<size_t>& prims,
+                                        size_t material, const std::string& name) {
     TriangleMesh out;
     out.name = name;
+    const Material* textured = material < materials_.size() && materials_[material].baseTexture
+                                   ? &materials_[material]
+                                   : nullptr;
+    std::vector<std::array<Vec2f, 3>> uv;
     for (size_t p : prims) {
         const aiMesh& m = *geometry_->mMeshes[p];
         const std::string pp = At(Key(At("meshes", mesh), "primitives"), p - meshOffsets_[mesh]);
@@ -641,20 +698,57 @@ std::shared_ptr<const TriangleMesh> GltfReader::LocalMesh(size_t mesh,
         for (unsigned v = 0; v < m.mNumVertices; ++v) {
             out.positions.push_back({m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z});
         }
+        const aiVector3D* tc = textured ? TexCoords(m, p, *textured, pp) : nullptr;
         for (unsigned f = 0; f < m.mNumFaces; ++f) {
             const aiFace& face = m.mFaces[f];
             if (face.mNumIndices != 3) continue;
             out.triangles.push_back(
                 {first + face.mIndices[0], first + face.mIndices[1], first + face.mIndices[2]});
+            if (!tc) continue;
+            std::array<Vec2f, 3> c;
+            // Assimp turns glTF's t (down from the image's top) into 1 - t; turned back here.
+            for (int k = 0; k < 3; ++k) {
+                const aiVector3D& t = tc[face.mIndices[k]];
+                c[size_t(k)] = Vec2f(t.x, 1.0f - t.y);
+            }
+            uv.push_back(c);
         }
         if (out.triangles.size() > kMaxMeshTriangles) {
             Fail(At("meshes", mesh), "more than " + std::to_string(kMaxMeshTriangles) +
                                          " triangles, the limit of a mesh");
         }
     }
-    Status valid = ValidateMesh(out, name);
+    std::vector<uint32_t> kept;
+    Status valid = ValidateMesh(out, name, nullptr, &kept);
     if (!valid) Fail(At("meshes", mesh), valid.error().Message());
-    return std::make_shared<const TriangleMesh>(std::move(out));
+    Local local{std::make_shared<const TriangleMesh>(std::move(out)), nullptr};
+    if (textured) {
+        SurfaceAlbedo surface;
+        surface.materials.push_back({textured->albedo, textured->baseTexture});
+        surface.uv = std::move(uv);
+        local.surface = std::make_shared<const SurfaceAlbedo>(surface.Kept(kept));
+    }
+    return local;
+}
+
+// The texture coordinates a textured material's primitive p uses: its TEXCOORD_n, each finite.
+const aiVector3D* GltfReader::TexCoords(const aiMesh& m, size_t p, const Material& material,
+                                        const std::string& pp) const {
+    const size_t n = material.texCoord;
+    const std::string attr = "TEXCOORD_" + std::to_string(n);
+    if (!(primitives_[p].texCoords >> n & 1u) || !m.mTextureCoords[n]) {
+        Fail(Key(pp, "attributes"), "has no " + attr + ", which its material's " +
+                                        Key(material.texturePath, "texCoord") + " (" +
+                                        std::to_string(n) + ") names");
+    }
+    const aiVector3D* tc = m.mTextureCoords[n];
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+        if (!std::isfinite(tc[v].x) || !std::isfinite(tc[v].y)) {
+            Fail(Key(Key(pp, "attributes"), attr.c_str()),
+                 "vertex " + std::to_string(v) + " has a texture coordinate that is not finite");
+        }
+    }
+    return tc;
 }
 
 void GltfReader::ChooseCamera(Scene& scene) {
@@ -747,7 +841,8 @@ void GltfReader::Warn() {
             f.c_str(), lights_.size(), lights_.size() == 1 ? "" : "s", List(lights_).c_str());
     }
     warn(textured_, "textures ignored",
-         "not supported yet; the base colour and emissive factors are used");
+         "emissive, occlusion and metallic-roughness textures are not supported; the emissive "
+         "factor is used");
     warn(metallic_, "metallic-roughness ignored", "rendered diffuse");
     warn(normalMapped_, "normal maps ignored", "not supported");
     warn(alpha_, "alpha ignored", "rendered opaque");
@@ -803,6 +898,7 @@ Result<Scene> LoadGltfScene(const fs::path& file, const GltfSceneOptions& option
     try {
         const bool glb = bytes.compare(0, 4, "glTF") == 0;
         const std::string text = glb ? GlbJson(bytes) : std::move(bytes);
+        const std::string bin = glb ? GlbBin(bytes, text.size()) : std::string();
         json root;
         try {
             JsonParseWatcher watcher(kMaxGltfJsonDepth);
@@ -830,7 +926,7 @@ Result<Scene> LoadGltfScene(const fs::path& file, const GltfSceneOptions& option
             }
             Fail("", "malformed JSON: " + ShortenJsonError(what));
         }
-        GltfReader reader(file, options);
+        GltfReader reader(file, options, bin);
         reader.Read(root);
         CheckBuffers(root, file.parent_path());
         // The geometry: assimp, without post-processing (one mesh per primitive, in order).

@@ -17,6 +17,7 @@
 #include <sphocc/math/sphere.h>
 #include <sphocc/math/vec.h>
 #include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/scene/surface_albedo.h>
 
 namespace sphocc {
 
@@ -76,8 +77,11 @@ struct SceneObject {
     // SceneAtFrame makes; null when `mesh` is all there is (no transform, or a scene built by
     // hand): then sets are generated from `mesh` as it stands.
     std::shared_ptr<const TriangleMesh> objectMesh;
-    std::string source;    // "builtin:torus_knot" or the mesh path, for cache keys
-    Vec3f albedo{0.8f};    // two-sided Lambertian reflectance, each in [0, 1]
+    std::string source;  // "builtin:torus_knot" or the mesh path, for cache keys
+    Vec3f albedo{0.8f};  // two-sided Lambertian reflectance, each in [0, 1]
+    // An albedo that varies over the surface (per-face materials, a texture, vertex colours),
+    // per triangle of `mesh`, instead of `albedo`; null: `albedo` everywhere.
+    std::shared_ptr<const SurfaceAlbedo> surfaceAlbedo;
     Vec3f emission{0.0f};  // radiance emitted from the front side; 0 = not a light
     OccluderMode occluder = OccluderMode::Exact;
     std::optional<int> nSpheres;        // "spheres": N

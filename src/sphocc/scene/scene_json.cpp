@@ -19,8 +19,10 @@
 #include <sphocc/core/json_strict.h>
 #include <sphocc/core/log.h>
 #include <sphocc/image/image_io.h>
+#include <sphocc/mesh/mesh_surface.h>
 #include <sphocc/scene/builtin_scenes.h>
 #include <sphocc/scene/gltf_scene.h>
+#include <sphocc/scene/mesh_materials.h>
 #include <sphocc/scene/scene_json.h>
 
 namespace sphocc {
@@ -186,70 +188,10 @@ fs::path ResolvePath(const std::string& name, const fs::path& base) {
 // Materials of mesh files
 // ---------------------------------------------------------------------------
 
-// Whitespace-separated words of one line.
-std::vector<std::string> Words(const std::string& line) {
-    std::vector<std::string> out;
-    size_t i = 0;
-    while (i < line.size()) {
-        while (i < line.size() && std::isspace((unsigned char)line[i])) ++i;
-        size_t j = i;
-        while (j < line.size() && !std::isspace((unsigned char)line[j])) ++j;
-        if (j > i) out.push_back(line.substr(i, j - i));
-        i = j;
-    }
-    return out;
-}
-
-// Calls f(line number, words) for every non-empty line of text.
-template <typename F>
-void ForEachLine(const std::string& text, F&& f) {
-    size_t pos = 0, n = 0;
-    while (pos <= text.size()) {
-        size_t end = text.find('\n', pos);
-        if (end == std::string::npos) end = text.size();
-        ++n;
-        std::vector<std::string> w = Words(text.substr(pos, end - pos));
-        if (!w.empty() && w[0][0] != '#') f(n, w);
-        pos = end + 1;
-    }
-}
-
-// The Kd of material `name` in the MTL file: "Kd r [g b]" (g and b default to r), each in
-// [0, 1]; nothing when the material or its Kd is absent. A malformed Kd names the file and line.
-std::optional<Vec3f> MtlKd(const fs::path& mtl, const std::string& name, const std::string& field) {
-    Result<std::string> text = ReadFile(mtl, size_t(64) << 20);
-    if (!text) return std::nullopt;
-    std::optional<Vec3f> kd;
-    bool in = false, found = false;
-    ForEachLine(*text, [&](size_t line, const std::vector<std::string>& w) {
-        if (w[0] == "newmtl") {
-            in = w.size() == 2 && w[1] == name;
-            found = found || in;
-        } else if (in && w[0] == "Kd") {
-            const std::string where = mtl.string() + ":" + std::to_string(line) + ": ";
-            if (w.size() != 2 && w.size() != 4) Fail(field, where + "Kd: expected 1 or 3 numbers");
-            Vec3f c;
-            for (int k = 0; k < 3; ++k) {
-                const std::string& t = w[w.size() == 2 ? 1 : 1 + k];
-                char* end = nullptr;
-                double x = std::strtod(t.c_str(), &end);
-                if (end == t.c_str() || *end != '\0' || !std::isfinite(x)) {
-                    Fail(field, where + "Kd: expected 1 or 3 numbers");
-                }
-                if (x < 0 || x > 1) Fail(field, where + "Kd " + Num(x) + " is outside [0, 1]");
-                c[k] = float(x);
-            }
-            kd = c;
-        }
-    });
-    if (!found) return std::nullopt;
-    return kd;
-}
-
-// The albedo a mesh file's material gives (docs/scene-format.md, "Materials of mesh files"):
-// the Kd of an OBJ's one material (usemtl, from its mtllib files) or the baseColorFactor of a
-// glTF's one material. Nothing when the file names no such material, or several (one object has
-// one albedo; a warning names the object). `field` names the mesh in errors.
+// The albedo a glTF mesh file's material gives (docs/scene-format.md, "Materials of mesh
+// files"): the baseColorFactor of its one material (OBJ and PLY files: mesh_materials.h). Nothing
+// when the file names no such material, or several (one object has one albedo; a warning names the
+// object). `field` names the mesh in errors.
 std::optional<Vec3f> MeshFileAlbedo(const fs::path& file, const std::string& object,
                                     const std::string& field) {
     std::string ext = file.extension().string();
@@ -262,31 +204,6 @@ std::optional<Vec3f> MeshFileAlbedo(const fs::path& file, const std::string& obj
             "supported, so it takes the default albedo 0.8 (give \"albedo\" to set one)",
             file.string().c_str(), object.c_str(), n, what);
     };
-    if (ext == ".obj") {
-        std::vector<std::string> libs;
-        std::set<std::string> used;
-        ForEachLine(*text, [&](size_t, const std::vector<std::string>& w) {
-            if (w[0] == "mtllib") libs.insert(libs.end(), w.begin() + 1, w.end());
-            if (w[0] == "usemtl" && w.size() == 2) used.insert(w[1]);
-        });
-        if (used.empty()) return std::nullopt;
-        if (used.size() > 1) {
-            several(used.size(), "materials");
-            return std::nullopt;
-        }
-        for (const std::string& lib : libs) {
-            if (auto kd = MtlKd(ResolvePath(lib, file.parent_path().empty() ? fs::path(".")
-                                                                            : file.parent_path()),
-                                *used.begin(), field)) {
-                return kd;
-            }
-        }
-        LogWarning(
-            "%s: object \"%s\": no Kd found for material \"%s\" in its mtllib files; "
-            "it takes the default albedo 0.8",
-            file.string().c_str(), object.c_str(), used.begin()->c_str());
-        return std::nullopt;
-    }
     if (ext != ".gltf" && ext != ".glb") return std::nullopt;
     std::string doc = *text;
     if (ext == ".glb") {  // the JSON chunk: 12-byte header, then length and type "JSON"
@@ -589,6 +506,8 @@ class SceneReader {
         TriangleMesh mesh;
         Vec3f albedo;
         bool emitter;
+        std::shared_ptr<const SurfaceAlbedo> surface = nullptr;  // a mesh file's varying albedo
+        std::optional<Vec3f> emission = std::nullopt;            // a mesh file's Ke
     };
 
     // With countOnly, checks the params and adds the shape's triangles to the scene's (Counted)
@@ -717,8 +636,9 @@ class SceneReader {
                 // The file may give at most what is left of the scene's triangles (and of one
                 // mesh's), refused by its count before its triangles are copied out.
                 const long long left = kMaxSceneTriangles - sceneTriangles_;
+                MeshSurface surface;
                 Result<TriangleMesh> loaded =
-                    LoadMesh(file, size_t(std::min<long long>(left, kMaxMeshTriangles)));
+                    LoadMesh(file, size_t(std::min<long long>(left, kMaxMeshTriangles)), &surface);
                 if (!loaded) {
                     std::string why = loaded.error().Message();
                     if (left < (long long)kMaxMeshTriangles) {
@@ -730,16 +650,20 @@ class SceneReader {
                 }
                 sceneTriangles_ += (long long)loaded->triangles.size();
                 // The file's material gives the albedo unless the object sets one.
-                std::optional<Vec3f> material;
+                MeshMaterials material;
                 if (!Find(o, "albedo")) {
                     std::string shown = fs::path(name).stem().string();
                     if (const json* n = Find(o, "name"); n && n->is_string()) {
                         shown = n->get<std::string>();
                     }
-                    material = MeshFileAlbedo(file, shown, Join(op, "mesh"));
+                    material = ReadMeshMaterials(file, shown, Join(op, "mesh"), surface);
+                    if (!material.albedo && !material.surface) {
+                        material.albedo = MeshFileAlbedo(file, shown, Join(op, "mesh"));
+                    }
                 }
-                parts.push_back(
-                    {"", std::move(loaded.value()), material.value_or(Vec3f(0.8f)), false});
+                parts.push_back({"", std::move(loaded.value()),
+                                 material.albedo.value_or(Vec3f(0.8f)), false, material.surface,
+                                 material.emission});
                 source = file.string();
                 defaultName = fs::path(name).stem().string();
             } else {
@@ -836,7 +760,9 @@ class SceneReader {
                 } else {
                     ApplyTransform(obj.mesh, transform);
                 }
-                Status valid = ValidateMesh(obj.mesh, name + part.suffix);
+                const size_t before = obj.mesh.triangles.size();
+                std::vector<uint32_t> kept;
+                Status valid = ValidateMesh(obj.mesh, name + part.suffix, nullptr, &kept);
                 if (!valid) {
                     Fail(mesh ? Join(op, "mesh") : op,
                          "after the transform: " + valid.error().Message());
@@ -844,12 +770,25 @@ class SceneReader {
                 obj.transform = transform;
                 obj.matrix = matrix;
                 obj.albedo = albedo.value_or(part.albedo);
+                if (!albedo && part.surface) {
+                    obj.surfaceAlbedo = part.surface;
+                    if (kept.size() != before) {
+                        // The per-triangle albedo follows the triangles the transform left.
+                        if (!animation.empty()) {
+                            Fail(Join(op, "animation"),
+                                 "the transform makes triangles of zero area, which the mesh's "
+                                 "per-face albedo cannot follow in an animation");
+                        }
+                        obj.surfaceAlbedo =
+                            std::make_shared<const SurfaceAlbedo>(part.surface->Kept(kept));
+                    }
+                }
                 if (multi) {
                     // cornell_box: "emission" sets the ceiling light's radiance.
                     obj.emission =
                         part.emitter ? emission.value_or(kCornellLightRadiance) : Vec3f(0.0f);
                 } else {
-                    obj.emission = emission.value_or(Vec3f(0.0f));
+                    obj.emission = emission.value_or(part.emission.value_or(Vec3f(0.0f)));
                 }
                 obj.occluder = occluder;
                 obj.nSpheres = nSpheres;

@@ -209,6 +209,16 @@ std::vector<Case> Cases() {
         SceneFail("image_side_over_limit.json", {"camera.width"}),
         SceneFail("missing_mesh_file.json", {"no_such_mesh.obj"}),
         SceneFail("bad_mesh_nan.json", {"objects[2]"}),
+        SceneFail(
+            "mtl_texture_missing.json",
+            {"objects[2].mesh", "mtl_texture_missing.mtl:3: map_Kd", "none.png", "no such file"}),
+        SceneFail("mtl_texture_corrupt.json",
+                  {"objects[2].mesh", "mtl_texture_corrupt.mtl:3: map_Kd", "cannot read PNG"}),
+        SceneFail("mtl_texture_huge.json", {"objects[2].mesh", "huge.png", "8193 x 1 texels"}),
+        SceneFail("mtl_nan_uv.json", {"objects[2].mesh", "mtl_nan_uv.obj", "vt: nan"}),
+        SceneFail("mtl_kd_out_of_range.json", {"mtl_kd_out_of_range.mtl:2: Kd 1.5"}),
+        SceneFail("ply_colour_out_of_range.json",
+                  {"ply_colour_out_of_range.ply", "vertex colour 2.5"}),
         SceneFail("nan_literal.json"),
         SceneFail("number_overflow.json"),
         SceneFail("coordinate_over_limit.json", {"camera.position"}),
@@ -287,6 +297,19 @@ std::vector<Case> Cases() {
         GltfFail("accessor_past_buffer.gltf", {"out of range"}),
         GltfFail("length_mismatch.glb", {"length of 999 bytes"}),
         GltfFail("no_such_scene.glb", {"no such file"}),
+        GltfFail("texture_missing_file.gltf", {"images[0].uri", "missing.png", "no such file"}),
+        GltfFail("texture_corrupt_png.gltf", {"images[0]", "cannot read PNG"}),
+        GltfFail("texture_over_limit.gltf", {"images[0]", "8193 x 1 texels", "8192"}),
+        GltfFail("texture_texcoord_out_of_range.gltf",
+                 {"meshes[0].primitives[0].attributes", "TEXCOORD_1", "baseColorTexture.texCoord"}),
+        GltfFail("texture_index_out_of_range.gltf", {"baseColorTexture.index", "index 3"}),
+        GltfFail("texture_nan_uv.gltf", {"TEXCOORD_0", "vertex 1", "not finite"}),
+        GltfFail("texture_bad_wrap.gltf", {"samplers[0].wrapS"}),
+        {"gltf_good_textured",
+         Render("{corpus}/gltf/good_textured.gltf"),
+         Expect::Succeed,
+         {},
+         {"img.png"}},
         {"gltf_unknown_camera",
          {"render", "{corpus}/gltf/good_triangle.gltf", "-o", "{out}/img.png", "--camera", "nope"},
          Expect::Fail,
@@ -679,6 +702,12 @@ TEST(BadInputCorpus, EveryFileHasACase) {
     }
     // Also referenced from scene files in the corpus.
     for (const auto& e : fs::directory_iterator(kCorpus / "scene")) all += SlurpFile(e.path());
+    // And from the OBJ and MTL files there (their materials and textures).
+    for (const auto& e : fs::directory_iterator(kCorpus / "mesh")) {
+        if (e.path().extension() == ".obj" || e.path().extension() == ".mtl") {
+            all += SlurpFile(e.path());
+        }
+    }
     size_t n = 0;
     for (const auto& e : fs::recursive_directory_iterator(kCorpus)) {
         if (!e.is_regular_file() || e.path().extension() == ".py" ||
