@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: 2026 The sphocc authors
 sphocc_test(render_test
-    SOURCES render_test.cpp photons_test.cpp visibility_test.cpp preview_test.cpp
+    SOURCES render_test.cpp photons_test.cpp visibility_test.cpp preview_test.cpp albedo_test.cpp
     DEPS sphocc_render)
 sphocc_test(render_reference_test
     SOURCES reference_test.cpp

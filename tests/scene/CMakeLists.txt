@@ -6,3 +6,4 @@ sphocc_test(scene_json_test SOURCES scene_json_test.cpp builtin_scenes_test.cpp 
     DEPS sphocc_scene)
 sphocc_test(gltf_scene_test SOURCES gltf_scene_test.cpp
     DEPS sphocc_scene assimp::assimp nlohmann_json::nlohmann_json)
+sphocc_test(materials_test SOURCES materials_test.cpp DEPS sphocc_scene assimp::assimp)

@@ -505,11 +505,20 @@ TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
     // "albedo" wins, and the file's material is then not read at all.
     EXPECT_EQ(albedo("red.obj", R"(, "albedo": 0.5)"), Vec3f(0.5f));
     EXPECT_EQ(albedo("bad.obj", R"(, "albedo": 0.5)"), Vec3f(0.5f));
-    // Several materials, or one that is not found: the default, with a warning.
-    for (const char* mesh : {"two.obj", "lost.obj"}) {
+    // A material that is not found: the default, with a warning.
+    {
         const int before = WarningCount();
-        EXPECT_EQ(albedo(mesh), Vec3f(0.8f)) << mesh;
-        EXPECT_EQ(WarningCount(), before + 1) << mesh;
+        EXPECT_EQ(albedo("lost.obj"), Vec3f(0.8f));
+        EXPECT_EQ(WarningCount(), before + 1);
+    }
+    // Several materials: one albedo per face (tests/scene/materials_test.cpp has more).
+    {
+        auto two = load("two.obj");
+        ASSERT_TRUE(two) << two.error().Message();
+        const auto& surface = two->objects[1].surfaceAlbedo;
+        ASSERT_TRUE(surface);
+        EXPECT_EQ(surface->At(0, 0.25f, 0.25f), Vec3f(0.8f, 0.1f, 0.05f));
+        EXPECT_EQ(surface->At(1, 0.25f, 0.25f), Vec3f(0, 0, 1));
     }
     // Out of range: an error naming the scene, the field, the material file and line.
     auto bad = load("bad.obj");

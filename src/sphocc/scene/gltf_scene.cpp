@@ -275,6 +275,9 @@ Material ReadMaterial(const json& m, const std::string& path, GltfTextures& text
             const json* index = Find(Object(*t, out.texturePath), "index");
             if (!index) Fail(Key(out.texturePath, "index"), "missing");
             out.baseTexture = textures.Get(*index, Key(out.texturePath, "index"));
+            // The texture times glTF's default factor, white, when none is given: the texture
+            // is the albedo.
+            if (!Find(*pbr, "baseColorFactor")) out.albedo = Vec3f(1.0f);
             if (const json* tc = Find(*t, "texCoord")) {
                 // Assimp reads TEXCOORD_0 .. TEXCOORD_7.
                 out.texCoord = Index(*tc, Key(out.texturePath, "texCoord"),
