@@ -2,8 +2,8 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // libFuzzer target: the glTF scene reader (LoadGltfScene, docs/gltf.md) as `sphocc render` uses
 // it. The first byte picks the extension (even: .gltf, odd: .glb), the rest is written to a
-// temporary file. A returned scene has objects with triangles, finite coordinates and an emitter;
-// an error is one line.
+// temporary file. A returned scene has objects with triangles, finite coordinates, a surface
+// albedo (textures) that fits their meshes and an emitter; an error is one line.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -45,6 +45,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             for (uint32_t i : t) {
                 if (i >= o.mesh.positions.size()) std::abort();
             }
+        }
+        // A base colour texture's albedo fits the mesh: one entry per triangle, all finite.
+        if (o.surfaceAlbedo && !o.surfaceAlbedo->Check(o.mesh.triangles.size(), o.name)) {
+            std::abort();
         }
         emitter = emitter || o.IsEmitter();
     }
