@@ -4,5 +4,6 @@
 sphocc_module(image
     SOURCES image_io.cpp metrics.cpp texture.cpp
     HEADERS image.h image_io.h metrics.h pixel_bounds.h texture.h
+    INTERNAL_HEADERS png_decode.h
     DEPS sphocc_core sphocc_math
     PRIVATE_DEPS OpenEXR::OpenEXR OpenEXR::OpenEXRUtil PNG::PNG JPEG::JPEG)

@@ -21,6 +21,7 @@
 
 #include <sphocc/core/file.h>
 #include <sphocc/image/image_io.h>
+#include <sphocc/image/png_decode.h>
 
 namespace sphocc {
 namespace fs = std::filesystem;
@@ -127,33 +128,17 @@ Result<Image> ReadExr(const std::string& bytes, const std::string& name,
 }
 
 Result<Image> ReadPng(const std::string& bytes, const std::string& name) {
-    png_image png;
-    std::memset(&png, 0, sizeof(png));
-    png.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) {
-        std::string msg = png.message;
-        png_image_free(&png);
-        return MakeError(name, "cannot read PNG: " + msg);
-    }
-    Status size = CheckImageSize(png.width, png.height, name);
-    if (!size) {
-        png_image_free(&png);
-        return size.error();
-    }
     // 8-bit sRGB RGB whatever the file holds (libpng converts grey, palette, 16-bit and alpha;
     // alpha is composited on black, i.e. ignored for opaque images).
-    png.format = PNG_FORMAT_RGB;
-    std::vector<uint8_t> buffer(PNG_IMAGE_SIZE(png));
-    if (!png_image_finish_read(&png, nullptr, buffer.data(), 0, nullptr)) {
-        std::string msg = png.message;
-        png_image_free(&png);
-        return MakeError(name, "cannot read PNG: " + msg);
-    }
+    uint32_t w = 0, h = 0;
+    std::vector<uint8_t> buffer;
+    SPHOCC_TRY_STATUS(DecodePng8(
+        bytes, name, 3, [&](uint32_t pw, uint32_t ph) { return CheckImageSize(pw, ph, name); }, &w,
+        &h, &buffer));
     std::array<float, 256> table;
     for (int i = 0; i < 256; ++i) table[i] = SrgbToLinear(float(i) / 255.0f);
-    Image image(static_cast<int>(png.width), static_cast<int>(png.height));
+    Image image(static_cast<int>(w), static_cast<int>(h));
     for (size_t i = 0; i < image.rgb.size(); ++i) image.rgb[i] = table[buffer[i]];
-    png_image_free(&png);
     return image;
 }
 
@@ -307,6 +292,35 @@ Result<Image> ReadImage(const fs::path& file) {
     }
     if (bytes.empty()) return MakeError(name, "file is empty, not an image");
     return MakeError(name, "not an EXR or PNG image (unknown magic number)");
+}
+
+Status DecodePng8(const std::string& bytes, const std::string& name, int channels,
+                  const std::function<Status(uint32_t, uint32_t)>& checkSize, uint32_t* width,
+                  uint32_t* height, std::vector<uint8_t>* pixels) {
+    png_image png;
+    std::memset(&png, 0, sizeof(png));
+    png.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) {
+        std::string msg = png.message;
+        png_image_free(&png);
+        return MakeError(name, "cannot read PNG: " + msg);
+    }
+    Status size = checkSize(png.width, png.height);
+    if (!size) {
+        png_image_free(&png);
+        return size;
+    }
+    png.format = channels == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
+    pixels->assign(PNG_IMAGE_SIZE(png), 0);
+    if (!png_image_finish_read(&png, nullptr, pixels->data(), 0, nullptr)) {
+        std::string msg = png.message;
+        png_image_free(&png);
+        return MakeError(name, "cannot read PNG: " + msg);
+    }
+    *width = png.width;
+    *height = png.height;
+    png_image_free(&png);
+    return {};
 }
 
 }  // namespace sphocc

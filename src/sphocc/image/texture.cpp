@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Texture decoding (libpng's simplified API, libjpeg) and bilinear lookup.
+// Texture decoding (PNG through png_decode.h, JPEG with libjpeg) and bilinear lookup.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <png.h>
 // jpeglib.h needs size_t and FILE declared first.
 #include <jpeglib.h>
 
 #include <sphocc/image/image_io.h>
+#include <sphocc/image/png_decode.h>
 #include <sphocc/image/texture.h>
 
 namespace sphocc {
@@ -37,33 +37,21 @@ bool TooLarge(long long w, long long h) {
 }
 
 Result<std::shared_ptr<Texture>> DecodePng(const std::string& bytes, const std::string& where) {
-    png_image png;
-    std::memset(&png, 0, sizeof(png));
-    png.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) {
-        std::string msg = png.message;
-        png_image_free(&png);
-        return MakeError(where, "cannot read PNG: " + msg);
-    }
-    if (TooLarge(png.width, png.height)) {
-        png_image_free(&png);
-        return MakeError(where, SizeError(png.width, png.height));
-    }
     // 8-bit sRGB with straight alpha, which is dropped (alpha is not supported).
-    png.format = PNG_FORMAT_RGBA;
-    std::vector<uint8_t> rgba(PNG_IMAGE_SIZE(png));
-    if (!png_image_finish_read(&png, nullptr, rgba.data(), 0, nullptr)) {
-        std::string msg = png.message;
-        png_image_free(&png);
-        return MakeError(where, "cannot read PNG: " + msg);
-    }
-    const int w = int(png.width), h = int(png.height);
-    png_image_free(&png);
+    uint32_t w = 0, h = 0;
+    std::vector<uint8_t> rgba;
+    SPHOCC_TRY_STATUS(DecodePng8(
+        bytes, where, 4,
+        [&](uint32_t pw, uint32_t ph) -> Status {
+            if (TooLarge(pw, ph)) return MakeError(where, SizeError(pw, ph));
+            return {};
+        },
+        &w, &h, &rgba));
     std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
     for (size_t i = 0, n = size_t(w) * size_t(h); i < n; ++i) {
         std::memcpy(&rgb[3 * i], &rgba[4 * i], 3);
     }
-    return std::make_shared<Texture>(w, h, std::move(rgb));
+    return std::make_shared<Texture>(int(w), int(h), std::move(rgb));
 }
 
 struct JpegError {
@@ -157,6 +145,7 @@ int Wrap(long long i, int n, TextureWrap mode) {
 // The lattice coordinate of s on an axis of n texels, reduced so that its floor fits an int.
 double Lattice(float s, int n, TextureWrap mode) {
     double x = double(s) * n - 0.5;
+    if (!std::isfinite(x)) x = 0;  // finite coordinates interpolated past the float range
     if (mode == TextureWrap::ClampToEdge) return std::clamp(x, -1.0, double(n));
     const double period = mode == TextureWrap::Repeat ? n : 2.0 * n;
     return std::fmod(x, period);
