@@ -21,10 +21,12 @@ seed_flag=()
 [ -n "${SPHOCC_FUZZ_RUNS:-}" ] && seed_flag+=(-runs="$SPHOCC_FUZZ_RUNS")
 
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g"
+# The configure log goes inside the build folder (not beside it, in the checkout).
+mkdir -p "$build"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="$flags" -DSPHOCC_NATIVE=OFF \
-    -DSPHOCC_BUILD_FUZZ=ON -DSPHOCC_BUILD_TESTS=OFF -DSPHOCC_BUILD_BENCH=OFF >"$build.configure.log" 2>&1 ||
-    { cat "$build.configure.log"; exit 1; }
+    -DSPHOCC_BUILD_FUZZ=ON -DSPHOCC_BUILD_TESTS=OFF -DSPHOCC_BUILD_BENCH=OFF >"$build/configure.log" 2>&1 ||
+    { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" --target "${targets[@]}" -- -j"$jobs"
 
 # Seed corpora: the committed bad inputs and the data files, by kind.

@@ -41,10 +41,11 @@ function(check_components tag want not_loaded absent program link)
     endif()
 endfunction()
 check_components(occlusion "occlusion" "mesh;exact;spheres;image;scene;render;visibility;api"
-                 "embree;assimp::assimp;OpenEXR::OpenEXR;PNG::PNG" occlusion_only.cpp
+                 "embree;assimp::assimp;OpenEXR::OpenEXR;PNG::PNG;JPEG::JPEG" occlusion_only.cpp
                  "sphocc::occlusion")
 check_components(spheres-occlusion "spheres;occlusion" "image;scene;render;visibility;api"
-                 "OpenEXR::OpenEXR;PNG::PNG" occlusion_only.cpp "sphocc::occlusion;sphocc::spheres")
+                 "OpenEXR::OpenEXR;PNG::PNG;JPEG::JPEG" occlusion_only.cpp
+                 "sphocc::occlusion;sphocc::spheres")
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/components
                         -B ${WORK_DIR}/components-unknown -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix
                         -DWANT=nosuchmodule -DPROGRAM=occlusion_only.cpp
