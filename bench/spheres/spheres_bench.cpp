@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     std::printf("# spheres_bench: compiler %s, %d thread(s), area %s, distance %s, lines %zu\n",
                 __VERSION__, threads, ToString(params.area), ToString(params.distance), nLines);
-    if (params.refine) std::printf("# refined (RefineSpheres) and calibrated again\n");
+    std::printf("# tree refinement (RefineTree) %s\n", params.refine ? "on" : "off");
     nlohmann::json all = nlohmann::json::array();
     const size_t counts[] = {1000, 450, 250, 100, 64, 25, 10};
     for (const std::string& path : meshes) {
@@ -131,15 +131,22 @@ int main(int argc, char** argv) {
             st.nOutside, st.nInitial);
         std::printf(
             "time (s): load %.3f prepare %.3f sample %.3f delaunay %.3f filter %.3f merge "
-            "%.3f calibrate %.3f | pipeline %.3f (+ load = %.3f), process CPU %.3f, cut(100) "
-            "%.4f\n",
-            tLoad, st.tPrepare, st.tSample, st.tDelaunay, st.tFilter, st.tMerge, st.tCalibrate,
-            st.tTotal, st.tTotal + tLoad, cpu, tCut);
+            "%.3f refine %.3f calibrate %.3f | pipeline %.3f (+ load = %.3f), process CPU %.3f, "
+            "cut(100) %.4f\n",
+            tLoad, st.tPrepare, st.tSample, st.tDelaunay, st.tFilter, st.tMerge, st.tRefine,
+            st.tCalibrate, st.tTotal, st.tTotal + tLoad, cpu, tCut);
         std::printf(
             "process CPU (s): prepare %.3f sample %.3f delaunay %.3f filter %.3f merge %.3f "
-            "calibrate %.3f | pipeline %.3f\n",
-            st.cpuPrepare, st.cpuSample, st.cpuDelaunay, st.cpuFilter, st.cpuMerge, st.cpuCalibrate,
-            cpu);
+            "refine %.3f calibrate %.3f | pipeline %.3f\n",
+            st.cpuPrepare, st.cpuSample, st.cpuDelaunay, st.cpuFilter, st.cpuMerge, st.cpuRefine,
+            st.cpuCalibrate, cpu);
+        if (params.refine) {
+            std::printf(
+                "refine: %zu rungs (%zu rejected), %zu nodes moved, %zu put back, %zu "
+                "moves\n",
+                st.refine.rungs, st.refine.rungsRejected, st.refine.nodesMoved,
+                st.refine.nodesReverted, st.refine.moves);
+        }
         auto meter = GssaMeter::Build(*mesh, nLines, 12345);
         if (!meter) return 1;
         nlohmann::json rec = {{"mesh", std::filesystem::path(path).stem().string()},
@@ -153,7 +160,8 @@ int main(int argc, char** argv) {
                               {"cpu_pipeline", cpu},
                               {"cpu_delaunay", st.cpuDelaunay},
                               {"cpu_filter", st.cpuFilter},
-                              {"cpu_merge", st.cpuMerge}};
+                              {"cpu_merge", st.cpuMerge},
+                              {"cpu_refine", st.cpuRefine}};
         GssaResult r0 = meter->Measure(gen->tree.Cut(gen->tree.InitialCount()));
         std::printf(
             "| count | GSSA ratio | Jaccard | miss rate | cut + calibrate (s) |\n"

@@ -80,7 +80,7 @@ TEST(GenerateSpheres, UvSphereInitialSetMatchesTheSphere) {
 
 TEST(GenerateSpheres, DeterministicForASeedWhateverTheThreadCount) {
     TriangleMesh knot = TorusKnot();
-    for (bool refine : {false, true}) {  // RefineSpheres too
+    for (bool refine : {false, true}) {  // RefineTree too
         SphereGenParams p = Small(2000);
         p.refine = refine;
         std::vector<Sphere> a, b;

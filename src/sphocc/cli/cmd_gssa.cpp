@@ -48,6 +48,8 @@ int Run(const GssaOptions& o) {
         j["p_spheres"] = r.pSpheres;
         j["ratio"] = r.ratio;
         j["jaccard"] = r.jaccard;
+        // Coverage gaps: the lines that hit the mesh and miss every sphere.
+        j["miss_rate"] = r.nMesh > 0 ? double(r.nMesh - r.nBoth) / double(r.nMesh) : 0.0;
         j["lines_both"] = r.nBoth;
     }
     if (o.json) {
@@ -61,6 +63,8 @@ int Run(const GssaOptions& o) {
                     set.spheres.size());
         std::printf("GSSA ratio            %.4f\n", j["ratio"].get<double>());
         std::printf("line Jaccard          %.4f\n", j["jaccard"].get<double>());
+        std::printf("miss rate             %.4f  (mesh lines missing every sphere)\n",
+                    j["miss_rate"].get<double>());
     }
     return kExitOk;
 }

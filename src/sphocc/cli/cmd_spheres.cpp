@@ -33,6 +33,7 @@ struct SpheresOptions {
     std::string stats;
     long long lines = 200000;
     bool noCalibrate = false;
+    bool refine = false;
     double protrusion = -2;
     int threads = 1;
 };
@@ -92,6 +93,7 @@ nlohmann::json StatsJson(const SphereGenStats& st) {
           {"delaunay", st.tDelaunay},
           {"filter", st.tFilter},
           {"merge", st.tMerge},
+          {"refine", st.tRefine},
           {"calibrate", st.tCalibrate},
           {"total", st.tTotal}}},
         {"cpu_s",
@@ -100,6 +102,7 @@ nlohmann::json StatsJson(const SphereGenStats& st) {
           {"delaunay", st.cpuDelaunay},
           {"filter", st.cpuFilter},
           {"merge", st.cpuMerge},
+          {"refine", st.cpuRefine},
           {"calibrate", st.cpuCalibrate},
           {"total", st.cpuTotal}}},
     };
@@ -131,6 +134,7 @@ int Run(const SpheresOptions& o) {
     params.nSamples = size_t(o.samples);
     params.seed = o.seed;
     params.calibrate = !o.noCalibrate;
+    params.refine = o.refine;
     params.threads = o.threads;
     if (o.protrusion > -2) params.protrusion = o.protrusion;
     const bool several = counts.size() > 1;
@@ -177,7 +181,8 @@ int Run(const SpheresOptions& o) {
     nlohmann::json parameters = {
         {"samples", gen->stats.nSamples},  {"distance", ToString(params.distance)},
         {"area", ToString(params.area)},   {"seed", params.seed},
-        {"protrusion", params.protrusion}, {"calibrated", params.calibrate}};
+        {"protrusion", params.protrusion}, {"calibrated", params.calibrate},
+        {"refined", params.refine}};
     // Every sphere file and the stats are staged and renamed into place together at the end:
     // a failed write or an interruption leaves all of them as they were.
     StagedOutputs staged;
@@ -279,6 +284,9 @@ const CommandRegistrar registrar(
             ->capture_default_str();
         sub.add_flag("--no-calibrate", o->noCalibrate,
                      "Do not scale each set's radii to the mesh's random-line hit probability");
+        sub.add_flag("--refine", o->refine,
+                     "Refine the merge tree's spheres for line Jaccard on random lines (beyond "
+                     "the paper; docs/sphere-generation.md, \"Refinement\")");
         sub.add_option("--protrusion", o->protrusion,
                        "Drop initial spheres reaching more than this fraction of r beyond the "
                        "surface (default 0.15; negative: off)");

@@ -205,6 +205,21 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
     st.tMerge = timer.Seconds();
     st.cpuMerge = lap();
 
+    // 5b. Refinement of the tree's nodes for line Jaccard (beyond the paper), on lines of its
+    // own seed against the mesh as given.
+    if (params.refine) {
+        timer.Reset();
+        auto lines = GssaMeter::Build(mesh, kRefineLines, HashCombine(params.seed, 0x2ef1ull));
+        if (lines) {
+            RefineTree(result.tree, lines->Lines(), lines->MeshHits(), {}, &st.refine);
+        } else {
+            LogWarning("%s: the tree is not refined (%s)", where.c_str(),
+                       lines.error().Message().c_str());
+        }
+        st.tRefine = timer.Seconds();
+        st.cpuRefine = lap();
+    }
+
     // Lines for the per-cut radius factor (against the mesh as given, holes and all: the factor
     // matches what a line test of the original mesh measures).
     if (params.calibrate) {
@@ -219,7 +234,6 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
                 hits, meter.Lines().Size(), kMinCalibrationHits);
         }
         result.calibration = std::make_shared<const GssaMeter>(std::move(meter));
-        result.refine = params.refine;
         st.tCalibrate = timer.Seconds();
         st.cpuCalibrate = lap();
     }
@@ -276,10 +290,6 @@ std::vector<Sphere> GeneratedSpheres::Spheres(size_t n, double* factor) const {
     if (calibration && !spheres.empty()) {
         f = RadiusFactor(calibration->Lines(), spheres, calibration->MeshProbability());
         ScaleRadii(spheres, f);
-        if (refine) {
-            spheres = RefineSpheres(calibration->Lines(), calibration->MeshHits(), spheres,
-                                    calibration->MeshProbability());
-        }
     }
     if (factor) *factor = f;
     return spheres;

@@ -24,6 +24,9 @@ namespace sphocc {
 inline constexpr size_t kDefaultSphereSamples = 7500;
 inline constexpr size_t kDefaultSphereSamplesLarge = 5000;
 inline constexpr size_t kLargeMeshTriangles = 25000;
+// Random lines of the tree refinement (half drive it, half check it), independent of the
+// calibration's and of any evaluation lines.
+inline constexpr size_t kRefineLines = 60000;
 size_t DefaultSphereSamples(const TriangleMesh& mesh);
 
 struct SphereGenParams {
@@ -44,10 +47,10 @@ struct SphereGenParams {
     // tree.
     bool calibrate = true;
     size_t calibrationLines = 100000;
-    // Beyond the paper (docs/sphere-generation.md, "Refinement"): each cut's centres and radii
-    // refined for line Jaccard on the calibration lines (RefineSpheres), then calibrated again.
-    // Needs `calibrate`. Off by default: the renderer's sphere cache keeps trees and radius
-    // factors, not refined sets.
+    // Beyond the paper (docs/sphere-generation.md, "Refinement"): the merge tree's nodes refined
+    // for line Jaccard (RefineTree) on kRefineLines random lines of their own seed, so that every
+    // cut of up to TreeRefineOptions::maxCount spheres sees them. Part of the tree (and of the
+    // sphere cache key). Off by default: it gains 0.001-0.006 of Jaccard for 0.3-0.8 s of CPU.
     bool refine = false;
     // Threads of the Delaunay tetrahedralisation (DelaunayOptions::threads: 0 all cores; it runs
     // in parallel from about 40 000 samples on). Its output, hence the tree, is the same for
@@ -68,12 +71,14 @@ struct SphereGenStats {
     size_t nProtruding = 0;  // ... reaching beyond the triangles by more than the bound
     size_t nOutside = 0;     // ... centre outside the mesh (winding number)
     size_t nInitial = 0;     // initial spheres = survivors
-    double tPrepare = 0, tSample = 0, tDelaunay = 0, tFilter = 0, tMerge = 0, tCalibrate = 0;
+    double tPrepare = 0, tSample = 0, tDelaunay = 0, tFilter = 0, tMerge = 0, tRefine = 0,
+           tCalibrate = 0;
     double tTotal = 0;
     // The same stages in process CPU seconds (all threads; on one thread, the work itself even
     // on a shared, loaded machine).
     double cpuPrepare = 0, cpuSample = 0, cpuDelaunay = 0, cpuFilter = 0, cpuMerge = 0,
-           cpuCalibrate = 0, cpuTotal = 0;
+           cpuRefine = 0, cpuCalibrate = 0, cpuTotal = 0;
+    TreeRefineReport refine;  // when SphereGenParams::refine
 };
 
 struct GeneratedSpheres {
@@ -81,11 +86,9 @@ struct GeneratedSpheres {
     SphereGenStats stats;
     // Lines and mesh hits for the radius calibration; null when params.calibrate is false.
     std::shared_ptr<const GssaMeter> calibration;
-    bool refine = false;  // SphereGenParams::refine
 
     // The set of n spheres cut from the tree (clamped to [tree.MinCount(), InitialCount()]),
-    // radii scaled by the calibration factor when there is one (*factor receives it, else 1),
-    // then refined when `refine` is set (*factor is then the factor before refining).
+    // radii scaled by the calibration factor when there is one (*factor receives it, else 1).
     std::vector<Sphere> Spheres(size_t n, double* factor = nullptr) const;
 };
 

@@ -16,7 +16,7 @@ MergeTree::MergeTree(std::vector<SphereD> initial, std::vector<Merge> merges,
                      MergeDistance distance, AreaEstimator area)
     : initial_(std::move(initial)), merges_(std::move(merges)), distance_(distance), area_(area) {}
 
-std::vector<SphereD> MergeTree::CutD(size_t n) const {
+std::vector<uint32_t> MergeTree::CutIds(size_t n) const {
     size_t n0 = initial_.size();
     n = std::clamp(n, MinCount(), n0);
     size_t nMerges = n0 - n;
@@ -25,13 +25,22 @@ std::vector<SphereD> MergeTree::CutD(size_t n) const {
         dead[merges_[k].a] = 1;
         dead[merges_[k].b] = 1;
     }
-    std::vector<SphereD> out;
+    std::vector<uint32_t> out;
     out.reserve(n);
     for (size_t id = 0; id < n0 + nMerges; ++id) {
-        if (dead[id]) continue;
-        out.push_back(id < n0 ? initial_[id] : merges_[id - n0].result);
+        if (!dead[id]) out.push_back(uint32_t(id));
     }
     return out;
+}
+
+std::vector<SphereD> MergeTree::CutD(size_t n) const {
+    std::vector<SphereD> out;
+    for (uint32_t id : CutIds(n)) out.push_back(Node(id));
+    return out;
+}
+
+void MergeTree::SetNode(uint32_t id, const SphereD& sphere) {
+    (id < initial_.size() ? initial_[id] : merges_[id - initial_.size()].result) = sphere;
 }
 
 std::vector<Sphere> MergeTree::Cut(size_t n) const { return ToFloat(CutD(n)); }

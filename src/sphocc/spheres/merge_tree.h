@@ -41,6 +41,14 @@ class MergeTree {
     // The set of min(max(n, MinCount()), InitialCount()) spheres, ordered by id (deterministic).
     std::vector<SphereD> CutD(size_t n) const;
     std::vector<Sphere> Cut(size_t n) const;
+    // The ids of that set, in the same order.
+    std::vector<uint32_t> CutIds(size_t n) const;
+    // The sphere with id `id` (initial or merged), and a replacement for it (RefineTree): every
+    // later cut that holds the id holds the new sphere. The merges themselves stay.
+    const SphereD& Node(uint32_t id) const {
+        return id < initial_.size() ? initial_[id] : merges_[id - initial_.size()].result;
+    }
+    void SetNode(uint32_t id, const SphereD& sphere);
 
   private:
     std::vector<SphereD> initial_;

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
-// Beyond the paper: coordinate descent on a cut's centres and radii that raises its line Jaccard
-// against the mesh on random lines, then the GSSA calibration again (docs/sphere-generation.md,
-// "Refinement").
+// Beyond the paper: coordinate descent on centres and radii that raises the line Jaccard of sphere
+// sets against the mesh on random lines, for one set (RefineSpheres) or for every node of a merge
+// tree that a cut of up to a given count holds (RefineTree), each checked on held-back lines
+// (docs/sphere-generation.md, "Refinement").
 #pragma once
 
 #include <cstddef>
@@ -12,6 +13,7 @@
 
 #include <sphocc/math/sphere.h>
 #include <sphocc/spheres/gssa.h>
+#include <sphocc/spheres/merge_tree.h>
 
 namespace sphocc {
 
@@ -39,5 +41,34 @@ std::vector<Sphere> RefineSpheres(const LineSet& lines, std::span<const uint8_t>
                                   std::span<const Sphere> spheres, double targetProbability,
                                   const RefineOptions& options = {},
                                   RefineReport* report = nullptr);
+
+// Refining the tree: cuts at a ladder of counts 1, 2, 3, 5, ... (each about `ladder` times the
+// last) up to maxCount; at each, only the nodes that no smaller rung held move (the others stay
+// as their rung left them), so a rung never changes the cuts below it.
+struct TreeRefineOptions {
+    size_t maxCount = 512;  // nodes first held by larger cuts are left as merged
+    double ladder = 1.5;
+    bool fineFirst = true;
+    RefineOptions descent = {3, 0.2};
+};
+
+struct TreeRefineReport {
+    size_t rungs = 0;          // cuts refined
+    size_t rungsRejected = 0;  // ... whose held-back Jaccard fell: their nodes were put back
+    size_t nodesMoved = 0;     // nodes that kept a new sphere
+    size_t nodesReverted = 0;  // moved nodes put back to keep the tree's merge bounds
+    size_t moves = 0;          // accepted descent moves
+};
+
+// RefineTree(tree, lines, meshHits, options): at each rung, the cut is calibrated (RadiusFactor
+// on the even lines to their mesh hit rate), the new nodes are refined as in RefineSpheres on the
+// even lines, divided by the factor again and written into the tree; the rung is kept only if the
+// cut, calibrated the same way, loses no Jaccard on the odd lines. The tree stays one the merge
+// could have made in the bounds the sphere cache checks: a node's radius between its larger
+// child's and its parent's, at most its children's radii plus their distance, its centre in the
+// box of the initial centres. Every later cut (and its calibration) sees the refined nodes.
+// Deterministic: the result depends only on the arguments, whatever the thread count.
+void RefineTree(MergeTree& tree, const LineSet& lines, std::span<const uint8_t> meshHits,
+                const TreeRefineOptions& options = {}, TreeRefineReport* report = nullptr);
 
 }  // namespace sphocc

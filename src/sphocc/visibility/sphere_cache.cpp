@@ -109,6 +109,7 @@ std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& para
     h.Value(params.protrusion);
     h.Value(uint8_t(params.insideTest));
     h.Value(uint8_t(params.capHoles));
+    h.Value(uint8_t(params.refine));
     // calibrate / calibrationLines: applied to each cut (CalibrateCut), not part of the tree.
     return h.Hex();
 }
