@@ -3,7 +3,7 @@
 // Beyond the paper: coordinate descent on centres and radii that raises the line Jaccard of sphere
 // sets against the mesh on random lines, for one set (RefineSpheres) or for every node of a merge
 // tree that a cut of up to a given count holds (RefineTree), each checked on held-back lines
-// (docs/sphere-generation.md, "Refinement").
+// (docs/sphere-generation.md, "Refinement of the tree").
 #pragma once
 
 #include <cstddef>
