@@ -47,11 +47,11 @@ struct SphereGenParams {
     // tree.
     bool calibrate = true;
     size_t calibrationLines = 100000;
-    // Beyond the paper (docs/sphere-generation.md, "Refinement"): the merge tree's nodes refined
-    // for line Jaccard (RefineTree) on kRefineLines random lines of their own seed, so that every
-    // cut of up to TreeRefineOptions::maxCount spheres sees them. Part of the tree (and of the
-    // sphere cache key). Off by default: up to 0.009 of Jaccard at 64-1000 spheres (none on
-    // some meshes) for 0.8-1.0 s of CPU, more than the pipeline's budget.
+    // Beyond the paper (docs/sphere-generation.md, "Refinement of the tree"): the merge tree's
+    // nodes refined for line Jaccard (RefineTree) on kRefineLines random lines of their own seed,
+    // so that every cut of up to TreeRefineOptions::maxCount spheres sees them. Part of the tree
+    // (and of the sphere cache key). Off by default: up to 0.009 of Jaccard at 64-1000 spheres
+    // (none on some meshes) for 0.8-1.0 s of CPU, more than the pipeline's budget.
     bool refine = false;
     // Threads of the Delaunay tetrahedralisation (DelaunayOptions::threads: 0 all cores; it runs
     // in parallel from about 40 000 samples on). Its output, hence the tree, is the same for
