@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Duplicate keys, nesting depth and short error texts for the JSON parsers (json_strict.h).
+#include <cstdio>
+
 #include <sphocc/core/error.h>
 #include <sphocc/core/json_strict.h>
 
@@ -12,6 +14,22 @@ std::string JsonPathJoin(const std::string& parent, const std::string& key) {
 
 std::string JsonPathIndex(const std::string& parent, size_t i) {
     return parent + "[" + std::to_string(i) + "]";
+}
+
+void JsonFail(const std::string& path, const std::string& what) {
+    throw JsonFieldError{path, what};
+}
+
+std::string JsonNumber(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.9g", v);
+    return buf;
+}
+
+const nlohmann::json* JsonFind(const nlohmann::json& obj, const char* key) {
+    if (!obj.is_object()) return nullptr;
+    auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
 }
 
 bool JsonParseWatcher::operator()(int, nlohmann::json::parse_event_t event,

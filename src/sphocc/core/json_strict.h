@@ -20,6 +20,13 @@ struct JsonFieldError {
 std::string JsonPathJoin(const std::string& parent, const std::string& key);
 std::string JsonPathIndex(const std::string& parent, size_t i);
 
+// The readers' one way to refuse a field: throws JsonFieldError{path, what}.
+[[noreturn]] void JsonFail(const std::string& path, const std::string& what);
+// A number as messages print it ("%.9g").
+std::string JsonNumber(double v);
+// obj's member `key`, or null when obj is not an object or has no such member.
+const nlohmann::json* JsonFind(const nlohmann::json& obj, const char* key);
+
 // Parser callback for nlohmann::json::parse: nlohmann keeps the last of duplicate keys silently
 // and builds documents of any depth, so this throws JsonFieldError for a duplicate key ("duplicate
 // key") or for containers nested deeper than `maxDepth` levels.

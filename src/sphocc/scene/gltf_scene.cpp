@@ -41,56 +41,40 @@ constexpr double kMaxMatrixEntry = 1e9;
 // glTF documents nest deeper than scene files (extras, extensions).
 constexpr int kMaxGltfJsonDepth = 64;
 
-[[noreturn]] void Fail(const std::string& path, const std::string& what) {
-    throw JsonFieldError{path, what};
-}
-
-std::string Num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.9g", v);
-    return buf;
-}
-
 std::string At(const std::string& path, size_t i) { return JsonPathIndex(path, i); }
 std::string Key(const std::string& path, const char* key) { return JsonPathJoin(path, key); }
 
-const json* Find(const json& obj, const char* key) {
-    if (!obj.is_object()) return nullptr;
-    auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-}
-
 const json& Object(const json& v, const std::string& path) {
-    if (!v.is_object()) Fail(path, "expected an object");
+    if (!v.is_object()) JsonFail(path, "expected an object");
     return v;
 }
 
 const json& Array(const json& v, const std::string& path) {
-    if (!v.is_array()) Fail(path, "expected an array");
+    if (!v.is_array()) JsonFail(path, "expected an array");
     return v;
 }
 
 // An array member of `obj` (empty when absent).
 const json& ArrayOf(const json& obj, const char* key, const std::string& path) {
     static const json kEmpty = json::array();
-    const json* v = Find(obj, key);
+    const json* v = JsonFind(obj, key);
     return v ? Array(*v, Key(path, key)) : kEmpty;
 }
 
 double Number(const json& v, const std::string& path) {
-    if (!v.is_number()) Fail(path, "expected a finite number");
+    if (!v.is_number()) JsonFail(path, "expected a finite number");
     const double x = v.get<double>();
-    if (!std::isfinite(x)) Fail(path, "expected a finite number");
+    if (!std::isfinite(x)) JsonFail(path, "expected a finite number");
     return x;
 }
 
 // An index into an array of `n` elements.
 size_t Index(const json& v, const std::string& path, size_t n, const char* what) {
-    if (!v.is_number_integer() && !v.is_number_unsigned()) Fail(path, "expected an index");
+    if (!v.is_number_integer() && !v.is_number_unsigned()) JsonFail(path, "expected an index");
     const long long i = v.get<long long>();
     if (i < 0 || size_t(i) >= n) {
-        Fail(path, "index " + std::to_string(i) + " is not in [0, " + std::to_string(n) + ") (" +
-                       what + ")");
+        JsonFail(path, "index " + std::to_string(i) + " is not in [0, " + std::to_string(n) +
+                           ") (" + what + ")");
     }
     return size_t(i);
 }
@@ -98,7 +82,7 @@ size_t Index(const json& v, const std::string& path, size_t n, const char* what)
 template <size_t N>
 std::array<double, N> Numbers(const json& v, const std::string& path) {
     if (!v.is_array() || v.size() != N) {
-        Fail(path, "expected an array of " + std::to_string(N) + " numbers");
+        JsonFail(path, "expected an array of " + std::to_string(N) + " numbers");
     }
     std::array<double, N> out;
     for (size_t i = 0; i < N; ++i) out[i] = Number(v[i], At(path, i));
@@ -106,7 +90,7 @@ std::array<double, N> Numbers(const json& v, const std::string& path) {
 }
 
 std::string Name(const json& obj) {
-    const json* n = Find(obj, "name");
+    const json* n = JsonFind(obj, "name");
     return n && n->is_string() ? EscapeControl(n->get<std::string>()) : std::string();
 }
 
@@ -128,9 +112,9 @@ Mat4 Multiply(const Mat4& a, const Mat4& b) {
 
 // A node's local transform: its "matrix" (column-major, as glTF writes it) or T * R * S.
 Mat4 NodeMatrix(const json& node, const std::string& path) {
-    if (const json* m = Find(node, "matrix")) {
+    if (const json* m = JsonFind(node, "matrix")) {
         for (const char* k : {"translation", "rotation", "scale"}) {
-            if (Find(node, k)) Fail(Key(path, k), "not allowed with \"matrix\"");
+            if (JsonFind(node, k)) JsonFail(Key(path, k), "not allowed with \"matrix\"");
         }
         const auto v = Numbers<16>(*m, Key(path, "matrix"));
         Mat4 out;
@@ -138,18 +122,18 @@ Mat4 NodeMatrix(const json& node, const std::string& path) {
             for (int r = 0; r < 4; ++r) out[4 * r + c] = v[4 * c + r];
         }
         if (out[12] != 0 || out[13] != 0 || out[14] != 0 || out[15] != 1) {
-            Fail(Key(path, "matrix"), "must be affine (its last row [0, 0, 0, 1])");
+            JsonFail(Key(path, "matrix"), "must be affine (its last row [0, 0, 0, 1])");
         }
         return out;
     }
     std::array<double, 3> t{0, 0, 0}, s{1, 1, 1};
     std::array<double, 4> q{0, 0, 0, 1};  // x, y, z, w
-    if (const json* v = Find(node, "translation")) t = Numbers<3>(*v, Key(path, "translation"));
-    if (const json* v = Find(node, "scale")) s = Numbers<3>(*v, Key(path, "scale"));
-    if (const json* v = Find(node, "rotation")) {
+    if (const json* v = JsonFind(node, "translation")) t = Numbers<3>(*v, Key(path, "translation"));
+    if (const json* v = JsonFind(node, "scale")) s = Numbers<3>(*v, Key(path, "scale"));
+    if (const json* v = JsonFind(node, "rotation")) {
         q = Numbers<4>(*v, Key(path, "rotation"));
         const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-        if (!(n > 1e-6)) Fail(Key(path, "rotation"), "is not a unit quaternion (length 0)");
+        if (!(n > 1e-6)) JsonFail(Key(path, "rotation"), "is not a unit quaternion (length 0)");
         for (double& c : q) c /= n;
     }
     const double x = q[0], y = q[1], z = q[2], w = q[3];
@@ -208,17 +192,17 @@ std::string GlbJson(const std::string& bytes) {
         return v;
     };
     if (bytes.size() < 20)
-        Fail("", "a GLB file of " + std::to_string(bytes.size()) +
-                     " bytes is too short for its headers");
+        JsonFail("", "a GLB file of " + std::to_string(bytes.size()) +
+                         " bytes is too short for its headers");
     if (bytes.compare(0, 4, "glTF") != 0)
-        Fail("", "not a GLB file (it does not start with \"glTF\")");
-    if (u32(4) != 2) Fail("", "GLB version " + std::to_string(u32(4)) + " (only 2 is read)");
+        JsonFail("", "not a GLB file (it does not start with \"glTF\")");
+    if (u32(4) != 2) JsonFail("", "GLB version " + std::to_string(u32(4)) + " (only 2 is read)");
     if (u32(8) != bytes.size()) {
-        Fail("", "GLB header gives a length of " + std::to_string(u32(8)) +
-                     " bytes but the file has " + std::to_string(bytes.size()));
+        JsonFail("", "GLB header gives a length of " + std::to_string(u32(8)) +
+                         " bytes but the file has " + std::to_string(bytes.size()));
     }
-    if (u32(16) != 0x4E4F534Au) Fail("", "the GLB file's first chunk is not JSON");
-    if (u32(12) > bytes.size() - 20) Fail("", "the GLB file's JSON chunk runs past its end");
+    if (u32(16) != 0x4E4F534Au) JsonFail("", "the GLB file's first chunk is not JSON");
+    if (u32(12) > bytes.size() - 20) JsonFail("", "the GLB file's JSON chunk runs past its end");
     return bytes.substr(20, u32(12));
 }
 
@@ -232,7 +216,7 @@ std::string GlbBin(const std::string& bytes, size_t jsonLength) {
         type = (type << 8) | uint8_t(bytes[at + 4 + size_t(i)]);
     }
     if (type != 0x004E4942u) return {};  // "BIN\0"
-    if (length > bytes.size() - at - 8) Fail("", "the GLB file's BIN chunk runs past its end");
+    if (length > bytes.size() - at - 8) JsonFail("", "the GLB file's BIN chunk runs past its end");
     return bytes.substr(at + 8, length);
 }
 
@@ -260,10 +244,10 @@ Material ReadMaterial(const json& m, const std::string& path, GltfTextures& text
     Object(m, path);
     Material out;
     out.name = Name(m);
-    if (const json* pbr = Find(m, "pbrMetallicRoughness")) {
+    if (const json* pbr = JsonFind(m, "pbrMetallicRoughness")) {
         const std::string pp = Key(path, "pbrMetallicRoughness");
         Object(*pbr, pp);
-        if (const json* f = Find(*pbr, "baseColorFactor")) {
+        if (const json* f = JsonFind(*pbr, "baseColorFactor")) {
             const auto c = Numbers<4>(*f, Key(pp, "baseColorFactor"));
             for (int k = 0; k < 3; ++k) {
                 out.clamped = out.clamped || c[size_t(k)] < 0 || c[size_t(k)] > 1;
@@ -271,49 +255,50 @@ Material ReadMaterial(const json& m, const std::string& path, GltfTextures& text
             }
             out.alpha = out.alpha || c[3] < 1;
         }
-        if (const json* t = Find(*pbr, "baseColorTexture")) {
+        if (const json* t = JsonFind(*pbr, "baseColorTexture")) {
             out.texturePath = Key(pp, "baseColorTexture");
-            const json* index = Find(Object(*t, out.texturePath), "index");
-            if (!index) Fail(Key(out.texturePath, "index"), "missing");
+            const json* index = JsonFind(Object(*t, out.texturePath), "index");
+            if (!index) JsonFail(Key(out.texturePath, "index"), "missing");
             out.baseTexture = textures.Get(*index, Key(out.texturePath, "index"));
             // The texture times glTF's default factor, white, when none is given: the texture
             // is the albedo.
-            if (!Find(*pbr, "baseColorFactor")) out.albedo = Vec3f(1.0f);
-            if (const json* tc = Find(*t, "texCoord")) {
+            if (!JsonFind(*pbr, "baseColorFactor")) out.albedo = Vec3f(1.0f);
+            if (const json* tc = JsonFind(*t, "texCoord")) {
                 // Assimp reads TEXCOORD_0 .. TEXCOORD_7.
                 out.texCoord = Index(*tc, Key(out.texturePath, "texCoord"),
                                      AI_MAX_NUMBER_OF_TEXTURECOORDS, "texture coordinate sets");
             }
         }
-        out.textures = Find(*pbr, "metallicRoughnessTexture") != nullptr;
-        if (const json* f = Find(*pbr, "metallicFactor")) {
+        out.textures = JsonFind(*pbr, "metallicRoughnessTexture") != nullptr;
+        if (const json* f = JsonFind(*pbr, "metallicFactor")) {
             out.metallic = Number(*f, Key(pp, "metallicFactor")) > 0;
         }
-        out.metallic = out.metallic || Find(*pbr, "metallicRoughnessTexture");
+        out.metallic = out.metallic || JsonFind(*pbr, "metallicRoughnessTexture");
     }
-    if (const json* e = Find(m, "emissiveFactor")) {
+    if (const json* e = JsonFind(m, "emissiveFactor")) {
         const auto c = Numbers<3>(*e, Key(path, "emissiveFactor"));
         for (int k = 0; k < 3; ++k) {
             out.clamped = out.clamped || c[size_t(k)] < 0 || c[size_t(k)] > 1;
             out.emission[k] = float(std::clamp(c[size_t(k)], 0.0, 1.0));
         }
     }
-    if (const json* ext = Find(m, "extensions")) {
-        if (const json* s = Find(*ext, "KHR_materials_emissive_strength")) {
+    if (const json* ext = JsonFind(m, "extensions")) {
+        if (const json* s = JsonFind(*ext, "KHR_materials_emissive_strength")) {
             const std::string sp =
                 Key(Key(Key(path, "extensions"), "KHR_materials_emissive_strength"),
                     "emissiveStrength");
-            if (const json* v = Find(*s, "emissiveStrength")) {
+            if (const json* v = JsonFind(*s, "emissiveStrength")) {
                 const double k = Number(*v, sp);
-                if (k < 0) Fail(sp, Num(k) + " is negative");
-                if (k > 1e9) Fail(sp, Num(k) + " exceeds the limit of 1e+09");
+                if (k < 0) JsonFail(sp, JsonNumber(k) + " is negative");
+                if (k > 1e9) JsonFail(sp, JsonNumber(k) + " exceeds the limit of 1e+09");
                 out.emission = Vec3f(Vec3d(out.emission) * k);
             }
         }
     }
-    out.textures = out.textures || Find(m, "emissiveTexture") || Find(m, "occlusionTexture");
-    out.normalMap = Find(m, "normalTexture") != nullptr;
-    if (const json* a = Find(m, "alphaMode"); a && a->is_string() && *a != "OPAQUE")
+    out.textures =
+        out.textures || JsonFind(m, "emissiveTexture") || JsonFind(m, "occlusionTexture");
+    out.normalMap = JsonFind(m, "normalTexture") != nullptr;
+    if (const json* a = JsonFind(m, "alphaMode"); a && a->is_string() && *a != "OPAQUE")
         out.alpha = true;
     return out;
 }
@@ -334,13 +319,13 @@ class GltfReader {
 
     void Read(const json& root) {
         Object(root, "(top level)");
-        const json* asset = Find(root, "asset");
-        if (!asset) Fail("asset", "missing (every glTF file has one)");
-        const json* version = Find(Object(*asset, "asset"), "version");
-        if (!version || !version->is_string()) Fail("asset.version", "missing or not a string");
+        const json* asset = JsonFind(root, "asset");
+        if (!asset) JsonFail("asset", "missing (every glTF file has one)");
+        const json* version = JsonFind(Object(*asset, "asset"), "version");
+        if (!version || !version->is_string()) JsonFail("asset.version", "missing or not a string");
         const std::string v = version->get<std::string>();
         if (v.empty() || v[0] != '2') {
-            Fail("asset.version", "\"" + EscapeControl(v) + "\": only glTF 2.0 is read");
+            JsonFail("asset.version", "\"" + EscapeControl(v) + "\": only glTF 2.0 is read");
         }
         root_ = &root;
         ReadMaterials(root);
@@ -350,9 +335,11 @@ class GltfReader {
         nodes_ = &nodes;
         CheckGraph(nodes);
         const json& scenes = ArrayOf(root, "scenes", "");
-        if (scenes.empty()) Fail("scenes", "missing or empty: the file holds no scene to render");
+        if (scenes.empty())
+            JsonFail("scenes", "missing or empty: the file holds no scene to render");
         size_t s = 0;
-        if (const json* sc = Find(root, "scene")) s = Index(*sc, "scene", scenes.size(), "scenes");
+        if (const json* sc = JsonFind(root, "scene"))
+            s = Index(*sc, "scene", scenes.size(), "scenes");
         const std::string sp = At("scenes", s);
         for (const json& n : ArrayOf(Object(scenes[s], sp), "nodes", sp)) {
             const size_t i = Index(n, Key(sp, "nodes"), nodes.size(), "nodes");
@@ -378,9 +365,9 @@ class GltfReader {
     // The geometry, from assimp's import of the same file.
     void TakeGeometry(const aiScene& ai) {
         if (ai.mNumMeshes != primitives_.size()) {
-            Fail("meshes", "the importer made " + std::to_string(ai.mNumMeshes) +
-                               " meshes of the file's " + std::to_string(primitives_.size()) +
-                               " primitives");
+            JsonFail("meshes", "the importer made " + std::to_string(ai.mNumMeshes) +
+                                   " meshes of the file's " + std::to_string(primitives_.size()) +
+                                   " primitives");
         }
         geometry_ = &ai;
     }
@@ -412,31 +399,31 @@ class GltfReader {
             meshOffsets_.push_back(primitives_.size());
             meshNames_.push_back(Name(Object(meshes[m], mp)));
             const json& prims = ArrayOf(meshes[m], "primitives", mp);
-            if (prims.empty()) Fail(Key(mp, "primitives"), "missing or empty");
+            if (prims.empty()) JsonFail(Key(mp, "primitives"), "missing or empty");
             for (size_t p = 0; p < prims.size(); ++p) {
                 const std::string pp = At(Key(mp, "primitives"), p);
                 const json& prim = Object(prims[p], pp);
                 Primitive out;
-                if (const json* mat = Find(prim, "material")) {
+                if (const json* mat = JsonFind(prim, "material")) {
                     out.material = Index(*mat, Key(pp, "material"), materials_.size(), "materials");
                 }
-                if (const json* mode = Find(prim, "mode")) {
+                if (const json* mode = JsonFind(prim, "mode")) {
                     const size_t k = Index(*mode, Key(pp, "mode"), 7, "primitive modes");
                     out.triangles = k >= 4;
                 }
-                const json* attrs = Find(prim, "attributes");
-                const json* pos = attrs ? Find(*attrs, "POSITION") : nullptr;
-                if (!pos) Fail(Key(pp, "attributes"), "has no POSITION");
+                const json* attrs = JsonFind(prim, "attributes");
+                const json* pos = attrs ? JsonFind(*attrs, "POSITION") : nullptr;
+                if (!pos) JsonFail(Key(pp, "attributes"), "has no POSITION");
                 const size_t a = Index(*pos, Key(Key(pp, "attributes"), "POSITION"),
                                        accessors.size(), "accessors");
-                const json* count = Find(Object(accessors[a], At("accessors", a)), "count");
+                const json* count = JsonFind(Object(accessors[a], At("accessors", a)), "count");
                 if (count && count->is_number_unsigned()) out.vertices = count->get<size_t>();
                 for (unsigned n = 0; n < AI_MAX_NUMBER_OF_TEXTURECOORDS; ++n) {
-                    if (Find(*attrs, ("TEXCOORD_" + std::to_string(n)).c_str())) {
+                    if (JsonFind(*attrs, ("TEXCOORD_" + std::to_string(n)).c_str())) {
                         out.texCoords = uint8_t(out.texCoords | (1u << n));
                     }
                 }
-                if (Find(prim, "targets")) morphed_.insert(m);
+                if (JsonFind(prim, "targets")) morphed_.insert(m);
                 primitives_.push_back(out);
             }
         }
@@ -446,26 +433,26 @@ class GltfReader {
     // Depth-first through the scene's nodes: world transforms, mesh nodes, cameras, lights.
     void Visit(size_t i, const Mat4& parent, int depth, const json& cameras) {
         const std::string path = At("nodes", i);
-        if (depth > 256) Fail(path, "the node hierarchy is more than 256 levels deep");
+        if (depth > 256) JsonFail(path, "the node hierarchy is more than 256 levels deep");
         if (!visited_.insert(i).second) {
-            Fail(path, "is reached twice from the scene (a cycle, or a node with two parents)");
+            JsonFail(path, "is reached twice from the scene (a cycle, or a node with two parents)");
         }
         const json& node = Object((*nodes_)[i], path);
         const Mat4 world = Multiply(parent, NodeMatrix(node, path));
         for (double x : world) {
             if (!(std::abs(x) <= kMaxMatrixEntry)) {
-                Fail(path, "the world transform (its ancestors' and its own) has an entry " +
-                               Num(x) + ", beyond +-1e+09");
+                JsonFail(path, "the world transform (its ancestors' and its own) has an entry " +
+                                   JsonNumber(x) + ", beyond +-1e+09");
             }
         }
         const std::string name = Name(node).empty() ? path : Name(node);
-        if (const json* m = Find(node, "mesh")) {
+        if (const json* m = JsonFind(node, "mesh")) {
             const size_t mesh = Index(*m, Key(path, "mesh"), meshNames_.size(), "meshes");
             meshNodes_.push_back({i, mesh, world});
-            if (Find(node, "skin")) skinned_.push_back(name);
-            if (morphed_.count(mesh) || Find(node, "weights")) morphNodes_.push_back(name);
+            if (JsonFind(node, "skin")) skinned_.push_back(name);
+            if (morphed_.count(mesh) || JsonFind(node, "weights")) morphNodes_.push_back(name);
         }
-        if (const json* c = Find(node, "camera")) {
+        if (const json* c = JsonFind(node, "camera")) {
             const std::string cp =
                 At("cameras", Index(*c, Key(path, "camera"), cameras.size(), "cameras"));
             const json& cam = Object(cameras[c->get<size_t>()], cp);
@@ -473,32 +460,35 @@ class GltfReader {
             out.node = name;
             out.name = Name(cam).empty() ? name : Name(cam);
             out.world = world;
-            const json* type = Find(cam, "type");
+            const json* type = JsonFind(cam, "type");
             out.perspective = type && *type == "perspective";
             if (out.perspective) {
                 const std::string pp = Key(cp, "perspective");
-                const json* p = Find(cam, "perspective");
-                if (!p) Fail(pp, "missing");
+                const json* p = JsonFind(cam, "perspective");
+                if (!p) JsonFail(pp, "missing");
                 Object(*p, pp);
-                const json* yfov = Find(*p, "yfov");
-                if (!yfov) Fail(Key(pp, "yfov"), "missing");
+                const json* yfov = JsonFind(*p, "yfov");
+                if (!yfov) JsonFail(Key(pp, "yfov"), "missing");
                 out.yfov = Number(*yfov, Key(pp, "yfov"));
                 const double deg = out.yfov * 180 / M_PI;
                 if (!(deg >= 0.001 && deg <= 179)) {
-                    Fail(Key(pp, "yfov"), Num(out.yfov) + " radians is outside (0, 179] degrees");
+                    JsonFail(Key(pp, "yfov"),
+                             JsonNumber(out.yfov) + " radians is outside (0, 179] degrees");
                 }
-                if (const json* a = Find(*p, "aspectRatio")) {
+                if (const json* a = JsonFind(*p, "aspectRatio")) {
                     out.aspect = Number(*a, Key(pp, "aspectRatio"));
                     if (!(out.aspect >= 1e-3 && out.aspect <= 1e3)) {
-                        Fail(Key(pp, "aspectRatio"), Num(out.aspect) + " is outside [0.001, 1000]");
+                        JsonFail(Key(pp, "aspectRatio"),
+                                 JsonNumber(out.aspect) + " is outside [0.001, 1000]");
                     }
                 }
             }
             cameras_.push_back(out);
         }
-        if (const json* ext = Find(node, "extensions"); ext && Find(*ext, "KHR_lights_punctual")) {
+        if (const json* ext = JsonFind(node, "extensions");
+            ext && JsonFind(*ext, "KHR_lights_punctual")) {
             GltfLight l =
-                ReadGltfLight(*root_, *Find(*ext, "KHR_lights_punctual"), world, path, name);
+                ReadGltfLight(*root_, *JsonFind(*ext, "KHR_lights_punctual"), world, path, name);
             if (l.light) {
                 punctual_.push_back(*l.light);
             } else {
@@ -522,7 +512,7 @@ class GltfReader {
             for (const json& c : ArrayOf(Object(nodes[i], path), "children", path)) {
                 const size_t k = Index(c, Key(path, "children"), nodes.size(), "nodes");
                 if (parent[k] != kRoot || k == i) {
-                    Fail(At("nodes", k), k == i ? "is its own child" : "has two parents");
+                    JsonFail(At("nodes", k), k == i ? "is its own child" : "has two parents");
                 }
                 parent[k] = i;
             }
@@ -530,7 +520,8 @@ class GltfReader {
         for (size_t i = 0; i < nodes.size(); ++i) {
             size_t steps = 0;
             for (size_t k = parent[i]; k != kRoot; k = parent[k]) {
-                if (++steps > nodes.size()) Fail(At("nodes", i), "is its own ancestor (a cycle)");
+                if (++steps > nodes.size())
+                    JsonFail(At("nodes", i), "is its own ancestor (a cycle)");
             }
         }
     }
@@ -583,21 +574,22 @@ Scene GltfReader::Finish() {
     scene.file = file_;
     scene.frames = FrameRange{0, 0};  // a glTF scene renders as it stands: frame 0 only
     AddObjects(scene);
-    if (scene.objects.empty()) Fail("", "the scene has no mesh node with triangles to render");
+    if (scene.objects.empty()) JsonFail("", "the scene has no mesh node with triangles to render");
     if (punctual_.size() > size_t(kMaxSceneLights)) {
-        Fail("nodes", "more than " + std::to_string(kMaxSceneLights) +
-                          " point and spot lights, the limit of a scene");
+        JsonFail("nodes", "more than " + std::to_string(kMaxSceneLights) +
+                              " point and spot lights, the limit of a scene");
     }
     scene.lights = punctual_;
     if (scene.lights.empty() && std::none_of(scene.objects.begin(), scene.objects.end(),
                                              [](const SceneObject& o) { return o.IsEmitter(); })) {
-        Fail("",
-             "no object emits light: sphocc lights a glTF scene by its emissive materials "
-             "(emissiveFactor, KHR_materials_emissive_strength) and its point and spot lights "
-             "(KHR_lights_punctual)" +
-                 (directional_.empty() ? std::string()
-                                       : "; its " + std::to_string(directional_.size()) +
-                                             " directional punctual light(s) are not supported"));
+        JsonFail(
+            "",
+            "no object emits light: sphocc lights a glTF scene by its emissive materials "
+            "(emissiveFactor, KHR_materials_emissive_strength) and its point and spot lights "
+            "(KHR_lights_punctual)" +
+                (directional_.empty() ? std::string()
+                                      : "; its " + std::to_string(directional_.size()) +
+                                            " directional punctual light(s) are not supported"));
     }
     ChooseCamera(scene);
     return scene;
@@ -665,7 +657,7 @@ void GltfReader::AddObjects(Scene& scene) {
             }
             std::vector<uint32_t> kept;
             Status valid = ValidateMesh(o.mesh, name, nullptr, &kept);
-            if (!valid) Fail(path, "after the node's transform: " + valid.error().Message());
+            if (!valid) JsonFail(path, "after the node's transform: " + valid.error().Message());
             o.matrix = matrix;
             o.objectMesh = local.mesh;
             o.surfaceAlbedo = local.surface;
@@ -691,8 +683,8 @@ void GltfReader::AddObjects(Scene& scene) {
             if (mat.clamped) clamped_.push_back(name);
             scene.objects.push_back(std::move(o));
             if (scene.objects.size() > size_t(kMaxSceneObjects)) {
-                Fail("nodes", "more than " + std::to_string(kMaxSceneObjects) +
-                                  " objects, the limit of a scene");
+                JsonFail("nodes", "more than " + std::to_string(kMaxSceneObjects) +
+                                      " objects, the limit of a scene");
             }
         }
     }
@@ -710,9 +702,9 @@ GltfReader::Local GltfReader::LocalMesh(size_t mesh, const std::vector<size_t>& 
         const aiMesh& m = *geometry_->mMeshes[p];
         const std::string pp = At(Key(At("meshes", mesh), "primitives"), p - meshOffsets_[mesh]);
         if (primitives_[p].vertices != 0 && m.mNumVertices != primitives_[p].vertices) {
-            Fail(pp, "the importer read " + std::to_string(m.mNumVertices) +
-                         " vertices of its POSITION accessor's " +
-                         std::to_string(primitives_[p].vertices));
+            JsonFail(pp, "the importer read " + std::to_string(m.mNumVertices) +
+                             " vertices of its POSITION accessor's " +
+                             std::to_string(primitives_[p].vertices));
         }
         const uint32_t first = uint32_t(out.positions.size());
         for (unsigned v = 0; v < m.mNumVertices; ++v) {
@@ -734,13 +726,13 @@ GltfReader::Local GltfReader::LocalMesh(size_t mesh, const std::vector<size_t>& 
             uv.push_back(c);
         }
         if (out.triangles.size() > kMaxMeshTriangles) {
-            Fail(At("meshes", mesh), "more than " + std::to_string(kMaxMeshTriangles) +
-                                         " triangles, the limit of a mesh");
+            JsonFail(At("meshes", mesh), "more than " + std::to_string(kMaxMeshTriangles) +
+                                             " triangles, the limit of a mesh");
         }
     }
     std::vector<uint32_t> kept;
     Status valid = ValidateMesh(out, name, nullptr, &kept);
-    if (!valid) Fail(At("meshes", mesh), valid.error().Message());
+    if (!valid) JsonFail(At("meshes", mesh), valid.error().Message());
     Local local{std::make_shared<const TriangleMesh>(std::move(out)), nullptr};
     if (textured) {
         SurfaceAlbedo surface;
@@ -757,15 +749,16 @@ const aiVector3D* GltfReader::TexCoords(const aiMesh& m, size_t p, const Materia
     const size_t n = material.texCoord;
     const std::string attr = "TEXCOORD_" + std::to_string(n);
     if (!(primitives_[p].texCoords >> n & 1u) || !m.mTextureCoords[n]) {
-        Fail(Key(pp, "attributes"), "has no " + attr + ", which its material's " +
-                                        Key(material.texturePath, "texCoord") + " (" +
-                                        std::to_string(n) + ") names");
+        JsonFail(Key(pp, "attributes"), "has no " + attr + ", which its material's " +
+                                            Key(material.texturePath, "texCoord") + " (" +
+                                            std::to_string(n) + ") names");
     }
     const aiVector3D* tc = m.mTextureCoords[n];
     for (unsigned v = 0; v < m.mNumVertices; ++v) {
         if (!std::isfinite(tc[v].x) || !std::isfinite(tc[v].y)) {
-            Fail(Key(Key(pp, "attributes"), attr.c_str()),
-                 "vertex " + std::to_string(v) + " has a texture coordinate that is not finite");
+            JsonFail(
+                Key(Key(pp, "attributes"), attr.c_str()),
+                "vertex " + std::to_string(v) + " has a texture coordinate that is not finite");
         }
     }
     return tc;
@@ -787,13 +780,13 @@ void GltfReader::ChooseCamera(Scene& scene) {
         }
         const std::string flag = "--camera \"" + EscapeControl(options_.camera) + "\"";
         if (!cam) {
-            Fail("", flag + ": no such camera (" +
-                         (names.empty() ? std::string("the file has none")
-                                        : "cameras: " + List(names)) +
-                         ")");
+            JsonFail("", flag + ": no such camera (" +
+                             (names.empty() ? std::string("the file has none")
+                                            : "cameras: " + List(names)) +
+                             ")");
         }
         if (!cam->perspective)
-            Fail("", flag + ": an orthographic camera (only perspective ones are supported)");
+            JsonFail("", flag + ": an orthographic camera (only perspective ones are supported)");
     } else {
         for (const GltfCamera& c : cameras_) {
             if (c.perspective) {
@@ -813,7 +806,7 @@ void GltfReader::ChooseCamera(Scene& scene) {
         const Vec3d forward = Linear(w, {0, 0, -1}), up = Linear(w, {0, 1, 0});
         if (!(Length(forward) > 0) || !(Length(up) > 0) ||
             Length(Cross(Normalize(forward), Normalize(up))) < 1e-6) {
-            Fail("", "camera \"" + cam->name + "\": its node's transform is singular");
+            JsonFail("", "camera \"" + cam->name + "\": its node's transform is singular");
         }
         // The look-at point a power of two along the view axis, far enough for float precision.
         const double along = std::ldexp(1.0, std::ilogb(std::max(1.0, Length(position))) + 1);
@@ -900,13 +893,13 @@ void GltfReader::Warn() {
 void CheckBuffers(const json& root, const fs::path& folder) {
     const json& buffers = ArrayOf(root, "buffers", "");
     for (size_t i = 0; i < buffers.size(); ++i) {
-        const json* uri = Find(buffers[i], "uri");
+        const json* uri = JsonFind(buffers[i], "uri");
         if (!uri || !uri->is_string()) continue;
         const std::string u = uri->get<std::string>();
         if (u.rfind("data:", 0) == 0) continue;
         const fs::path p = folder.empty() ? fs::path(u) : folder / u;
         Result<FileDescriptor> fd = OpenRegularFile(p, "buffer file");
-        if (!fd) Fail(Key(At("buffers", i), "uri"), fd.error().Message());
+        if (!fd) JsonFail(Key(At("buffers", i), "uri"), fd.error().Message());
     }
 }
 
@@ -951,7 +944,7 @@ Result<Scene> LoadGltfScene(const fs::path& file, const GltfSceneOptions& option
             if (size_t close = what.find("] "); close != std::string::npos) {
                 what = what.substr(close + 2);
             }
-            Fail("", "malformed JSON: " + ShortenJsonError(what));
+            JsonFail("", "malformed JSON: " + ShortenJsonError(what));
         }
         GltfReader reader(file, options, bin);
         reader.Read(root);

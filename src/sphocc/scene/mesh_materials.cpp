@@ -23,16 +23,6 @@ namespace {
 constexpr size_t kMaxMtlBytes = size_t(64) << 20;
 constexpr size_t kMaxTextureFileBytes = size_t(256) << 20;
 
-[[noreturn]] void Fail(const std::string& field, const std::string& what) {
-    throw JsonFieldError{field, what};
-}
-
-std::string Num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.9g", v);
-    return buf;
-}
-
 std::vector<std::string> Words(const std::string& line) {
     std::vector<std::string> out;
     size_t i = 0;
@@ -71,17 +61,18 @@ struct MtlMaterial {
 Vec3f Colour(const std::vector<std::string>& w, const std::string& where, const std::string& field,
              double hi) {
     const std::string& key = w[0];
-    if (w.size() != 2 && w.size() != 4) Fail(field, where + key + ": expected 1 or 3 numbers");
+    if (w.size() != 2 && w.size() != 4) JsonFail(field, where + key + ": expected 1 or 3 numbers");
     Vec3f c;
     for (int k = 0; k < 3; ++k) {
         const std::string& t = w[w.size() == 2 ? 1 : 1 + size_t(k)];
         char* end = nullptr;
         const double x = std::strtod(t.c_str(), &end);
         if (end == t.c_str() || *end != '\0' || !std::isfinite(x)) {
-            Fail(field, where + key + ": expected 1 or 3 numbers");
+            JsonFail(field, where + key + ": expected 1 or 3 numbers");
         }
         if (x < 0 || x > hi) {
-            Fail(field, where + key + " " + Num(x) + " is outside [0, " + Num(hi) + "]");
+            JsonFail(field,
+                     where + key + " " + JsonNumber(x) + " is outside [0, " + JsonNumber(hi) + "]");
         }
         c[k] = float(x);
     }
@@ -106,7 +97,7 @@ void ReadMtl(const fs::path& mtl, const std::string& field,
             cur->ke = Colour(w, where, field, 1e9);
         } else if (cur && w[0] == "map_Kd") {
             // Options (-o, -s, -bm, ...) are not read: the last word is the file.
-            if (w.size() < 2) Fail(field, where + "map_Kd: expected a file name");
+            if (w.size() < 2) JsonFail(field, where + "map_Kd: expected a file name");
             cur->mapKd = w.back();
             cur->folder = mtl.parent_path().empty() ? fs::path(".") : mtl.parent_path();
             cur->where = where;
@@ -118,9 +109,9 @@ void ReadMtl(const fs::path& mtl, const std::string& field,
 std::shared_ptr<const Texture> LoadTextureFile(const fs::path& path, const std::string& where,
                                                const std::string& field) {
     Result<std::string> bytes = ReadFile(path, kMaxTextureFileBytes);
-    if (!bytes) Fail(field, where + "map_Kd " + bytes.error().Message());
+    if (!bytes) JsonFail(field, where + "map_Kd " + bytes.error().Message());
     Result<std::shared_ptr<Texture>> tex = DecodeTexture(*bytes, path.string());
-    if (!tex) Fail(field, where + "map_Kd " + tex.error().Message());
+    if (!tex) JsonFail(field, where + "map_Kd " + tex.error().Message());
     return std::move(tex.value());
 }
 
@@ -199,8 +190,8 @@ MeshMaterials ObjMaterials(const fs::path& file, const std::string& object,
     for (uint32_t m : surface.material) albedo.material.push_back(slot[m]);
     if (textured) {
         if (surface.uv.empty()) {
-            Fail(field,
-                 file.string() + ": map_Kd needs texture coordinates (vt), and the file has none");
+            JsonFail(field, file.string() +
+                                ": map_Kd needs texture coordinates (vt), and the file has none");
         }
         albedo.uv = surface.uv;
         for (auto& c : albedo.uv) {
@@ -208,7 +199,7 @@ MeshMaterials ObjMaterials(const fs::path& file, const std::string& object,
         }
     }
     Status ok = albedo.Check(surface.material.size(), file.string());
-    if (!ok) Fail(field, ok.error().Message());
+    if (!ok) JsonFail(field, ok.error().Message());
     out.surface = std::make_shared<const SurfaceAlbedo>(std::move(albedo));
     return out;
 }
@@ -224,9 +215,9 @@ MeshMaterials PlyMaterials(const fs::path& file, const std::string& field,
         for (Vec3f& c : albedo.colour[i]) {
             for (int k = 0; k < 3; ++k) {
                 if (!(c[k] >= 0 && c[k] <= 1)) {
-                    Fail(field, file.string() + ": triangle " + std::to_string(i) +
-                                    ": vertex colour " + Num(c[k]) +
-                                    " is outside [0, 1] (255 for uchar)");
+                    JsonFail(field, file.string() + ": triangle " + std::to_string(i) +
+                                        ": vertex colour " + JsonNumber(c[k]) +
+                                        " is outside [0, 1] (255 for uchar)");
                 }
             }
             c = Vec3f(SrgbToLinear(c.x), SrgbToLinear(c.y), SrgbToLinear(c.z));
