@@ -8,7 +8,7 @@
 if(SPHOCC_SANITIZE)
     add_compile_definitions(SPHOCC_TEST_TIMEOUT_SCALE=4)
 endif()
-foreach(d bad_input gltf hardening isa kubernetes paths readme_tour render reproduce robustness
-        signals slurm spheres suite tiles)
+foreach(d bad_input gltf hardening isa kubernetes paths property readme_tour render reproduce
+        robustness signals slurm spheres suite tiles)
     add_subdirectory(${d})
 endforeach()
