@@ -139,6 +139,12 @@ int Run(const SpheresOptions& o) {
     if (o.protrusion > -2) params.protrusion = o.protrusion;
     const bool several = counts.size() > 1;
     std::filesystem::path out = o.out;
+    // With several counts the files are named after -o (out.100.json, beside it), and -o itself
+    // must still name a file: a device, FIFO or folder there (-o /dev/null) is refused as for one
+    // count, instead of writing /dev/null.100.json.
+    if (several) {
+        if (auto target = ResolveOutputPath(out); !target) return Fail(target.error());
+    }
     for (size_t n : counts) {
         if (Status st = CheckWritable(OutputFor(out, n, several)); !st) return Fail(st.error());
     }

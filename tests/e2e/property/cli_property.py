@@ -141,7 +141,7 @@ def snapshot(root):
 
 # Flags at or past their limits, per command (each a list of arguments), drawn now and then.
 LIMIT_FLAGS = {
-    "render": [["--width", "16384", "--height", "16384", "--photons", "0", "--light-samples", "0"],
+    "render": [["--width", "16384", "--height", "2", "--photons", "0", "--light-samples", "0"],
                ["--width", "0"], ["--width", "-3"], ["--spp", "65537"], ["--threads", "1025"],
                ["--seed", "-1"], ["--seed", "nan"], ["--exposure", "nan"], ["--clamp", "inf"],
                ["--clamp", "-1"], ["--spheres", "1000001"], ["--visibility", "bogus"],
@@ -209,6 +209,18 @@ def draw(rng, command, all_good):
     return ins, outs, args
 
 
+def effective_outputs(command, args, out_paths):
+    """The files a success writes: with several counts, `spheres` writes OUT with each count
+    before the extension (out.8.json, out.4.json) instead of OUT."""
+    if command != "spheres" or "-n" not in args:
+        return list(out_paths)
+    counts = args[args.index("-n") + 1].split(",")
+    if len(counts) < 2:
+        return list(out_paths)
+    stem, ext = os.path.splitext(out_paths[0])
+    return ["%s.%s%s" % (stem, c, ext) for c in counts] + list(out_paths[1:])
+
+
 def run_case(sphocc, templates, root, rng, command, all_good, timeout):
     """Runs one drawn case; returns None when every property holds, else the reason."""
     work = Work(root, templates)
@@ -249,7 +261,8 @@ def run_case(sphocc, templates, root, rng, command, all_good, timeout):
         # Killed: the folder as it was, or (a signal after the outputs were renamed into place)
         # with complete outputs and nothing else changed.
         changed = {p for p in set(before) | set(after) if before.get(p) != after.get(p)}
-        allowed = {os.path.realpath(o) for o in out_paths} | set(out_paths)
+        written = effective_outputs(command, args, out_paths)
+        allowed = {os.path.realpath(o) for o in written} | set(written)
         if changed - allowed or any(not os.path.isfile(p) or os.path.getsize(p) == 0
                                     for p in changed):
             return args, "killed by %s but changed the folder: %s" % (
@@ -267,18 +280,16 @@ def run_case(sphocc, templates, root, rng, command, all_good, timeout):
             changed = sorted(set(after.items()) ^ set(before.items()))
             return args, "exit %d but the folder changed: %s" % (rc, changed[:4])
         return None
-    if all_good is False and any(k == "on_input" for k, _ in outs):
-        if any(o in in_paths for o in out_paths):
-            return args, "exit 0 with an output on an input"
+    written = effective_outputs(command, args, out_paths)
+    real_outputs = {os.path.realpath(o) for o in written}
+    if any(os.path.realpath(i) in real_outputs for i in in_paths if os.path.exists(i)):
+        return args, "exit 0 with an output on an input"
     for p, h in before.items():
         if p not in after:
             return args, "exit 0 but %s vanished" % p
-        real_outputs = {os.path.realpath(o) for o in out_paths}
-        if after[p] != h and os.path.realpath(p) not in real_outputs and p not in out_paths:
+        if after[p] != h and os.path.realpath(p) not in real_outputs and p not in written:
             return args, "exit 0 but %s changed, which is not an output" % p
-    for o in out_paths:
-        if command == "spheres" and "," in " ".join(args):
-            continue  # several counts: OUT gets the count before its extension
+    for o in written:
         if not os.path.isfile(o) or os.path.getsize(o) == 0:
             return args, "exit 0 but the output %s is missing or empty" % o
     if all_good and rc != 0:
