@@ -88,8 +88,6 @@ struct BlockShader {
     float clamp;
     bool punctual;  // the punctual lights' direct light (with light samples > 0)
 
-    bool Shaded(const SurfaceHit& hit) const { return MaxComponent(rs.AlbedoAt(hit)) > 0; }
-
     // The camera samples of pixels [x0, x1) x [y0, y1) into ts.hits, pixel by pixel in rows,
     // samples in order; returns the BoxCentredBall of the hits that get shaded (radius -1 when
     // none).
@@ -106,7 +104,12 @@ struct BlockShader {
                     h.rng = rng;
                     h.dir = rays.Direction(px + jx, py + jy);
                     h.ok = rs.Trace(rays.Origin(), h.dir, &h.hit);
-                    if (h.ok && Shaded(h.hit)) ts.shadedPoints.push_back(h.hit.p);
+                    if (h.ok) {
+                        // The albedo once per hit: the block's bound takes the shaded hits, and
+                        // Shade reads it again.
+                        h.albedo = rs.AlbedoAt(h.hit);
+                        if (MaxComponent(h.albedo) > 0) ts.shadedPoints.push_back(h.hit.p);
+                    }
                     ts.hits.push_back(h);
                 }
             }
@@ -125,7 +128,7 @@ struct BlockShader {
         Vec3f L(0.0f);
         // Emitters are seen from their front side only.
         if (m.emitter && Dot(hit.ng, h.dir) < 0) L += m.emission;
-        const Vec3f albedo = rs.AlbedoAt(hit);
+        const Vec3f albedo = h.albedo;
         if (!(MaxComponent(albedo) > 0)) return L;
         // Two-sided Lambertian: shade the side facing the viewer.
         const Vec3f n = Dot(hit.ng, h.dir) > 0 ? -hit.ng : hit.ng;

@@ -20,7 +20,8 @@ namespace sphocc {
 struct PrimaryHit {
     SurfaceHit hit;
     Vec3f dir;
-    Rng rng;  // the sample's camera stream past the jitter, for its shading
+    Rng rng;             // the sample's camera stream past the jitter, for its shading
+    Vec3f albedo{0.0f};  // RenderScene::AlbedoAt(hit), looked up once when traced
     bool ok = false;
 };
 
