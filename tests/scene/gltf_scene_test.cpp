@@ -222,7 +222,7 @@ TEST(GltfScene, UnsupportedFeaturesAreLeftOutOrSimplifiedWithOneWarningEach) {
         d["materials"][1]["alphaMode"] = "BLEND";
         d["materials"][1]["normalTexture"] = {{"index", 0}};
         d["materials"][1]["pbrMetallicRoughness"]["metallicFactor"] = 1;
-        d["materials"][1]["emissiveTexture"] = {{"index", 0}};  // not read (only base colour's)
+        d["materials"][1]["occlusionTexture"] = {{"index", 0}};  // not read
         d["materials"][2]["emissiveFactor"] = {2, 1, 1};
         d["nodes"][0]["scale"] = {0, 0, 0};  // hidden
         d["nodes"][1]["skin"] = 0;

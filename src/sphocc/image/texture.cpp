@@ -175,6 +175,32 @@ Vec3f Texture::Sample(float s, float t) const {
     return top * (1 - fy) + bottom * fy;
 }
 
+Vec3f Texture::MeanOverTriangle(const std::array<Vec2f, 3>& uv) const {
+    double edge = 0;
+    for (int k = 0; k < 3; ++k) {
+        const Vec2f &a = uv[size_t(k)], &b = uv[size_t((k + 1) % 3)];
+        edge =
+            std::max(edge, std::hypot((double(b.x) - a.x) * width_, (double(b.y) - a.y) * height_));
+    }
+    const int n = int(std::clamp(std::ceil(2 * edge), 1.0, 64.0));
+    // Sub-triangle (i, j) has its corner at barycentrics (i, j) / n of corners 1 and 2; the
+    // upright ones (i + j < n) have their centroid at (i + 1/3, j + 1/3) / n, the inverted ones
+    // (i + j < n - 1) at (i + 2/3, j + 2/3) / n. All have the same area.
+    Vec3d sum(0.0);
+    auto add = [&](double a, double b) {
+        const double u = a / n, v = b / n, w = 1 - u - v;
+        sum += Vec3d(Sample(float(w * uv[0].x + u * uv[1].x + v * uv[2].x),
+                            float(w * uv[0].y + u * uv[1].y + v * uv[2].y)));
+    };
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; i + j < n; ++j) {
+            add(i + 1.0 / 3, j + 1.0 / 3);
+            if (i + j < n - 1) add(i + 2.0 / 3, j + 2.0 / 3);
+        }
+    }
+    return Vec3f(sum / (double(n) * n));
+}
+
 Result<std::shared_ptr<Texture>> DecodeTexture(const std::string& bytes, const std::string& where) {
     static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPng, 8) == 0) {

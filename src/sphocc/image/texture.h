@@ -4,6 +4,7 @@
 // a wrap mode per axis and bilinear filtering (docs/gltf.md, "Textures").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -36,6 +37,11 @@ class Texture {
     // ((x + 0.5) / width, (y + 0.5) / height); coordinates outside [0, 1] wrap by the axis' mode.
     // s and t must be finite.
     Vec3f Sample(float s, float t) const;
+    // The mean of Sample over the triangle whose corners have texture coordinates uv (uniform
+    // over its area, so also over the surface triangle they are the corners' coordinates of):
+    // Sample at the centroids of k x k equal sub-triangles, k twice the triangle's longest edge
+    // in texels, rounded up, within [1, 64]. Coordinates must be finite.
+    Vec3f MeanOverTriangle(const std::array<Vec2f, 3>& uv) const;
 
   private:
     int width_ = 0, height_ = 0;

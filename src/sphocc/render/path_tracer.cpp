@@ -100,7 +100,7 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
                     SurfaceHit hit;
                     if (!rs.Trace(org, dir, &hit)) break;
                     const RenderScene::Material& m = rs.MaterialOf(hit.object);
-                    if (depth == 0 && m.emitter && Dot(hit.ng, dir) < 0) L += m.emission;
+                    if (depth == 0 && m.emitter && Dot(hit.ng, dir) < 0) L += rs.EmissionAt(hit);
                     const Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
                     const Vec3f albedo = rs.AlbedoAt(hit);
                     if (!(MaxComponent(albedo) > 0)) break;

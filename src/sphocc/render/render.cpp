@@ -127,7 +127,7 @@ struct BlockShader {
         const RenderScene::Material& m = rs.MaterialOf(hit.object);
         Vec3f L(0.0f);
         // Emitters are seen from their front side only.
-        if (m.emitter && Dot(hit.ng, h.dir) < 0) L += m.emission;
+        if (m.emitter && Dot(hit.ng, h.dir) < 0) L += rs.EmissionAt(hit);
         const Vec3f albedo = h.albedo;
         if (!(MaxComponent(albedo) > 0)) return L;
         // Two-sided Lambertian: shade the side facing the viewer.

@@ -83,6 +83,19 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
         if (!IsFinite(o.emission) || o.emission.x < 0 || o.emission.y < 0 || o.emission.z < 0) {
             return MakeError(ObjectWhere(scene, i), "emission must be three finite numbers >= 0");
         }
+        if (o.triangleEmission) {
+            const std::vector<Vec3f>& e = *o.triangleEmission;
+            if (e.size() != o.mesh.triangles.size()) {
+                return MakeError(ObjectWhere(scene, i),
+                                 "the per-triangle emission does not match the mesh's triangles");
+            }
+            for (const Vec3f& c : e) {
+                if (!IsFinite(c) || c.x < 0 || c.y < 0 || c.z < 0) {
+                    return MakeError(ObjectWhere(scene, i),
+                                     "a triangle's emission is not three finite numbers >= 0");
+                }
+            }
+        }
         for (const Vec3f& p : o.mesh.positions) {
             if (!IsFinite(p))
                 return MakeError(ObjectWhere(scene, i), "mesh has a non-finite vertex");
@@ -107,17 +120,21 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
         rs->meshes_.push_back(o.mesh);
         rs->materials_.push_back({o.albedo, o.emission, o.IsEmitter()});
         rs->surfaces_.push_back(o.surfaceAlbedo);
+        rs->triangleEmission_.push_back(o.IsEmitter() ? o.triangleEmission : nullptr);
         rs->bounds_.Extend(o.mesh.Bounds());
     }
     rs->scale_ = std::max(Length(ViewBounds(*rs, scene).Diagonal()), 1e-20f);
     rs->offset_ = RenderScene::kOffsetRelative * rs->scale_;
 
-    // Emitter triangles, weighted by area x radiance (mean of RGB).
+    // Emitter triangles, weighted by area x radiance (mean of RGB); with per-triangle emission,
+    // those that emit nothing are left out.
     std::vector<double> weights;
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& o = scene.objects[i];
         if (!o.IsEmitter()) continue;
         for (size_t t = 0; t < o.mesh.triangles.size(); ++t) {
+            const Vec3f radiance = o.triangleEmission ? (*o.triangleEmission)[t] : o.emission;
+            if (o.triangleEmission && !(EmitterWeight(radiance) > 0)) continue;
             const auto& tri = o.mesh.triangles[t];
             Vec3f p0 = o.mesh.positions[tri[0]];
             Vec3f e1 = o.mesh.positions[tri[1]] - p0;
@@ -126,10 +143,10 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
             float len = Length(ng);
             if (!(len > 0)) continue;
             EmitterTriangle et{uint32_t(i), uint32_t(t), p0,         e1,
-                               e2,          ng / len,    0.5f * len, o.emission};
+                               e2,          ng / len,    0.5f * len, radiance};
             rs->emitters_.push_back(et);
-            weights.push_back(double(et.area) * EmitterWeight(o.emission));
-            rs->emittedPower_ += Vec3d(o.emission) * (double(et.area) * kPiD);
+            weights.push_back(double(et.area) * EmitterWeight(radiance));
+            rs->emittedPower_ += Vec3d(radiance) * (double(et.area) * kPiD);
         }
     }
     rs->emitterDist_ = Distribution1D(weights);

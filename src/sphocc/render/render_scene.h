@@ -22,7 +22,7 @@
 namespace sphocc {
 
 // One emitting triangle: world-space corner and edges, unit front normal (v1-v0)x(v2-v0), area
-// and the constant radiance it emits from its front side.
+// and the radiance it emits from its front side (constant over it).
 struct EmitterTriangle {
     uint32_t object = 0;
     uint32_t triangle = 0;
@@ -79,6 +79,12 @@ class RenderScene {
         const SurfaceAlbedo* s = surfaces_[hit.object].get();
         return s ? s->At(hit.prim, hit.u, hit.v) : materials_[hit.object].albedo;
     }
+    // The radiance an emitter's hit triangle emits from its front side: the object's emission,
+    // or its triangle's (SceneObject::triangleEmission).
+    Vec3f EmissionAt(const SurfaceHit& hit) const {
+        const std::vector<Vec3f>* e = triangleEmission_[hit.object].get();
+        return e ? (*e)[hit.prim] : materials_[hit.object].emission;
+    }
     std::span<const EmitterTriangle> Emitters() const { return emitters_; }
     // Emitting triangles (area lights); HasLights: those or punctual lights.
     bool HasEmitters() const { return !emitters_.empty(); }
@@ -124,6 +130,7 @@ class RenderScene {
     std::vector<TriangleMesh> meshes_;
     std::vector<Material> materials_;
     std::vector<std::shared_ptr<const SurfaceAlbedo>> surfaces_;  // per object, null: constant
+    std::vector<std::shared_ptr<const std::vector<Vec3f>>> triangleEmission_;  // null: constant
     std::vector<EmitterTriangle> emitters_;
     std::vector<PunctualLight> punctual_;
     Distribution1D emitterDist_;

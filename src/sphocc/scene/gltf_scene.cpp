@@ -229,14 +229,87 @@ std::string List(const std::vector<std::string>& names) {
     return s;
 }
 
+// The extensions sphocc reads: no warning when used, and allowed in extensionsRequired.
+constexpr const char* kSupportedExtensions[] = {
+    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform"};
+
+bool Supported(const json& extension) {
+    return std::any_of(std::begin(kSupportedExtensions), std::end(kSupportedExtensions),
+                       [&](const char* e) { return extension == e; });
+}
+
+// The largest offset and scale of a KHR_texture_transform, like a world transform's entries.
+constexpr double kMaxTextureTransform = 1e9;
+
+// A texture a material names (docs/gltf.md, "Textures"): null without one; the TEXCOORD_n set
+// it is looked up with and its KHR_texture_transform.
+struct TextureRef {
+    std::shared_ptr<const Texture> texture;
+    size_t texCoord = 0;
+    std::string path;           // "materials[k].pbrMetallicRoughness.baseColorTexture"
+    std::string texCoordPath;   // the field that chose texCoord
+    std::string transformPath;  // its KHR_texture_transform; empty without one
+    // The transform (s, t) -> (m[0] s + m[1] t + m[2], m[3] s + m[4] t + m[5]).
+    std::array<double, 6> m{1, 0, 0, 0, 1, 0};
+};
+
+// A textureInfo: its index, texCoord and KHR_texture_transform (offset, rotation, scale and a
+// texCoord that overrides the textureInfo's), T x R x S applied to (s, t).
+TextureRef ReadTextureRef(const json& t, const std::string& path, GltfTextures& textures) {
+    TextureRef out;
+    out.path = path;
+    const json* index = JsonFind(Object(t, path), "index");
+    if (!index) JsonFail(Key(path, "index"), "missing");
+    out.texture = textures.Get(*index, Key(path, "index"));
+    // Assimp reads TEXCOORD_0 .. TEXCOORD_7.
+    auto texCoord = [&](const json& v, const std::string& p) {
+        out.texCoord = Index(v, p, AI_MAX_NUMBER_OF_TEXTURECOORDS, "texture coordinate sets");
+        out.texCoordPath = p;
+    };
+    out.texCoordPath = Key(path, "texCoord");
+    if (const json* tc = JsonFind(t, "texCoord")) texCoord(*tc, out.texCoordPath);
+    const json* ext = JsonFind(t, "extensions");
+    const json* x =
+        ext ? JsonFind(Object(*ext, Key(path, "extensions")), "KHR_texture_transform") : nullptr;
+    if (!x) return out;
+    const std::string xp = Key(Key(path, "extensions"), "KHR_texture_transform");
+    out.transformPath = xp;
+    Object(*x, xp);
+    std::array<double, 2> offset{0, 0}, scale{1, 1};
+    double rotation = 0;
+    auto bounded = [&](double v, const std::string& p) {
+        if (!(std::abs(v) <= kMaxTextureTransform)) {
+            JsonFail(p, JsonNumber(v) + " is beyond +-1e+09");
+        }
+    };
+    if (const json* v = JsonFind(*x, "offset")) {
+        offset = Numbers<2>(*v, Key(xp, "offset"));
+        for (size_t i = 0; i < 2; ++i) bounded(offset[i], At(Key(xp, "offset"), i));
+    }
+    if (const json* v = JsonFind(*x, "scale")) {
+        scale = Numbers<2>(*v, Key(xp, "scale"));
+        for (size_t i = 0; i < 2; ++i) bounded(scale[i], At(Key(xp, "scale"), i));
+    }
+    if (const json* v = JsonFind(*x, "rotation")) {
+        rotation = Number(*v, Key(xp, "rotation"));
+        bounded(rotation, Key(xp, "rotation"));
+    }
+    if (const json* tc = JsonFind(*x, "texCoord")) texCoord(*tc, Key(xp, "texCoord"));
+    // The rotation turns (1, 0) towards (0, -1) for a positive angle, as the extension's
+    // example (offset [0, 1], rotation pi / 2, scale 0.5: the image's lower left quadrant) and
+    // its implementations have it (the matrix of its GLSL listing has the other sign).
+    const double c = std::cos(rotation), sn = std::sin(rotation);
+    out.m = {c * scale[0], sn * scale[1], offset[0], -sn * scale[0], c * scale[1], offset[1]};
+    return out;
+}
+
 // What a material gives an object, and what of it is not supported.
 struct Material {
     std::string name;
     Vec3f albedo{0.8f}, emission{0.0f};
-    // baseColorTexture (docs/gltf.md, "Textures"): null without one; its TEXCOORD_n set.
-    std::shared_ptr<const Texture> baseTexture;
-    size_t texCoord = 0;
-    std::string texturePath;  // "materials[k].pbrMetallicRoughness.baseColorTexture"
+    bool baseColorFactor = false;  // given (else albedo is the default)
+    TextureRef baseTexture;        // pbrMetallicRoughness.baseColorTexture
+    TextureRef emissiveTexture;
     bool clamped = false, textures = false, metallic = false, normalMap = false, alpha = false;
 };
 
@@ -254,20 +327,13 @@ Material ReadMaterial(const json& m, const std::string& path, GltfTextures& text
                 out.albedo[k] = float(std::clamp(c[size_t(k)], 0.0, 1.0));
             }
             out.alpha = out.alpha || c[3] < 1;
+            out.baseColorFactor = true;
         }
         if (const json* t = JsonFind(*pbr, "baseColorTexture")) {
-            out.texturePath = Key(pp, "baseColorTexture");
-            const json* index = JsonFind(Object(*t, out.texturePath), "index");
-            if (!index) JsonFail(Key(out.texturePath, "index"), "missing");
-            out.baseTexture = textures.Get(*index, Key(out.texturePath, "index"));
+            out.baseTexture = ReadTextureRef(*t, Key(pp, "baseColorTexture"), textures);
             // The texture times glTF's default factor, white, when none is given: the texture
             // is the albedo.
-            if (!JsonFind(*pbr, "baseColorFactor")) out.albedo = Vec3f(1.0f);
-            if (const json* tc = JsonFind(*t, "texCoord")) {
-                // Assimp reads TEXCOORD_0 .. TEXCOORD_7.
-                out.texCoord = Index(*tc, Key(out.texturePath, "texCoord"),
-                                     AI_MAX_NUMBER_OF_TEXTURECOORDS, "texture coordinate sets");
-            }
+            if (!out.baseColorFactor) out.albedo = Vec3f(1.0f);
         }
         out.textures = JsonFind(*pbr, "metallicRoughnessTexture") != nullptr;
         if (const json* f = JsonFind(*pbr, "metallicFactor")) {
@@ -295,8 +361,10 @@ Material ReadMaterial(const json& m, const std::string& path, GltfTextures& text
             }
         }
     }
-    out.textures =
-        out.textures || JsonFind(m, "emissiveTexture") || JsonFind(m, "occlusionTexture");
+    if (const json* t = JsonFind(m, "emissiveTexture")) {
+        out.emissiveTexture = ReadTextureRef(*t, Key(path, "emissiveTexture"), textures);
+    }
+    out.textures = out.textures || JsonFind(m, "occlusionTexture");
     out.normalMap = JsonFind(m, "normalTexture") != nullptr;
     if (const json* a = JsonFind(m, "alphaMode"); a && a->is_string() && *a != "OPAQUE")
         out.alpha = true;
@@ -328,6 +396,7 @@ class GltfReader {
             JsonFail("asset.version", "\"" + EscapeControl(v) + "\": only glTF 2.0 is read");
         }
         root_ = &root;
+        CheckRequired(root);
         ReadMaterials(root);
         ReadMeshes(root);
         const json& cameras = ArrayOf(root, "cameras", "");
@@ -355,9 +424,24 @@ class GltfReader {
         }
         animations_ = ArrayOf(root, "animations", "").size();
         for (const json& e : ArrayOf(root, "extensionsUsed", "")) {
-            if (e.is_string() && e != "KHR_materials_emissive_strength" &&
-                e != "KHR_lights_punctual") {
+            if (e.is_string() && !Supported(e)) {
                 extensions_.push_back(EscapeControl(e.get<std::string>()));
+            }
+        }
+    }
+
+    // An extension the file requires must be one sphocc reads (glTF 2.0: a loader that does not
+    // support a required extension fails to load the file).
+    static void CheckRequired(const json& root) {
+        const json& required = ArrayOf(root, "extensionsRequired", "");
+        for (size_t i = 0; i < required.size(); ++i) {
+            const json& e = required[i];
+            if (!e.is_string()) JsonFail(At("extensionsRequired", i), "expected a string");
+            if (!Supported(e)) {
+                JsonFail(At("extensionsRequired", i),
+                         "\"" + EscapeControl(e.get<std::string>()) +
+                             "\" is not supported (sphocc reads KHR_lights_punctual, "
+                             "KHR_materials_emissive_strength and KHR_texture_transform)");
             }
         }
     }
@@ -378,6 +462,7 @@ class GltfReader {
         bool triangles = true;       // mode 4, 5 or 6 (else points or lines)
         size_t vertices = 0;         // the POSITION accessor's count
         uint8_t texCoords = 0;       // bit n: it has TEXCOORD_n
+        bool colour = false;         // it has COLOR_0
     };
     struct MeshNode {
         size_t node = 0, mesh = 0;
@@ -418,6 +503,11 @@ class GltfReader {
                                        accessors.size(), "accessors");
                 const json* count = JsonFind(Object(accessors[a], At("accessors", a)), "count");
                 if (count && count->is_number_unsigned()) out.vertices = count->get<size_t>();
+                if (const json* c = JsonFind(*attrs, "COLOR_0")) {
+                    CheckColourAccessor(*c, Key(Key(pp, "attributes"), "COLOR_0"), accessors,
+                                        out.vertices);
+                    out.colour = true;
+                }
                 for (unsigned n = 0; n < AI_MAX_NUMBER_OF_TEXTURECOORDS; ++n) {
                     if (JsonFind(*attrs, ("TEXCOORD_" + std::to_string(n)).c_str())) {
                         out.texCoords = uint8_t(out.texCoords | (1u << n));
@@ -428,6 +518,36 @@ class GltfReader {
             }
         }
         meshOffsets_.push_back(primitives_.size());
+    }
+
+    // COLOR_0's accessor, as glTF 2.0 allows it: VEC3 or VEC4 (alpha is ignored) of FLOAT, or
+    // of UNSIGNED_BYTE or UNSIGNED_SHORT normalized, one per vertex.
+    static void CheckColourAccessor(const json& index, const std::string& path,
+                                    const json& accessors, size_t vertices) {
+        const size_t a = Index(index, path, accessors.size(), "accessors");
+        const std::string ap = At("accessors", a);
+        const json& acc = Object(accessors[a], ap);
+        const json* type = JsonFind(acc, "type");
+        if (!type || (*type != "VEC3" && *type != "VEC4")) {
+            JsonFail(path, ap + ".type " + (type ? Excerpt(type->dump(), 40) : "missing") +
+                               ": a colour is a VEC3 or a VEC4");
+        }
+        const json* ct = JsonFind(acc, "componentType");
+        const long long k = ct && ct->is_number_integer() ? ct->get<long long>() : -1;
+        const json* normalized = JsonFind(acc, "normalized");
+        const bool norm = normalized && normalized->is_boolean() && normalized->get<bool>();
+        if (!(k == 5126 || ((k == 5121 || k == 5123) && norm))) {
+            JsonFail(path, ap + ".componentType " + (ct ? Excerpt(ct->dump(), 40) : "missing") +
+                               (k == 5121 || k == 5123 ? " not normalized" : "") +
+                               ": a colour is 5126 (FLOAT), or 5121 (UNSIGNED_BYTE) or 5123 "
+                               "(UNSIGNED_SHORT) normalized");
+        }
+        const json* count = JsonFind(acc, "count");
+        if (!count || !count->is_number_unsigned() || count->get<size_t>() != vertices) {
+            JsonFail(path, ap + ".count " + (count ? Excerpt(count->dump(), 40) : "missing") +
+                               ": expected one colour per vertex (" + std::to_string(vertices) +
+                               ", POSITION's count)");
+        }
     }
 
     // Depth-first through the scene's nodes: world transforms, mesh nodes, cameras, lights.
@@ -533,16 +653,20 @@ class GltfReader {
 
   private:
     void AddObjects(Scene& scene);
-    // The mesh of one material's primitives, and (for a textured material) its surface albedo.
+    // The mesh of one material's primitives; for a textured material or vertex colours, its
+    // surface albedo; for an emissive texture, its triangles' emission.
     struct Local {
         std::shared_ptr<const TriangleMesh> mesh;
         std::shared_ptr<const SurfaceAlbedo> surface;
+        std::shared_ptr<const std::vector<Vec3f>> emission;
+        bool clamped = false;  // a vertex colour was clamped to [0, 1]
     };
     Local LocalMesh(size_t mesh, const std::vector<size_t>& prims, size_t material,
                     const std::string& name);
     void ChooseCamera(Scene& scene);
-    const aiVector3D* TexCoords(const aiMesh& m, size_t p, const Material& material,
-                                const std::string& pp) const;
+    std::vector<Vec2f> TexCoords(const aiMesh& m, size_t p, const TextureRef& texture,
+                                 const std::string& pp) const;
+    std::vector<Vec3f> Colours(const aiMesh& m, const std::string& pp, bool* clamped) const;
 
     fs::path file_;
     GltfSceneOptions options_;
@@ -664,13 +788,27 @@ void GltfReader::AddObjects(Scene& scene) {
             if (o.surfaceAlbedo && det < 0) {
                 o.surfaceAlbedo = std::make_shared<const SurfaceAlbedo>(local.surface->Mirrored());
             }
-            if (o.surfaceAlbedo && kept.size() != local.mesh->triangles.size()) {
+            const bool dropped = kept.size() != local.mesh->triangles.size();
+            if (o.surfaceAlbedo && dropped) {
                 o.surfaceAlbedo =
                     std::make_shared<const SurfaceAlbedo>(o.surfaceAlbedo->Kept(kept));
             }
             o.source = file_.string();
             o.albedo = mat.albedo;
             o.emission = mat.emission;
+            o.triangleEmission = local.emission;
+            if (o.triangleEmission && dropped) {
+                auto e = std::make_shared<std::vector<Vec3f>>();
+                for (uint32_t t : kept) e->push_back((*local.emission)[t]);
+                o.triangleEmission = std::move(e);
+            }
+            // An emissive texture black on every triangle: not a light.
+            if (o.triangleEmission &&
+                std::all_of(o.triangleEmission->begin(), o.triangleEmission->end(),
+                            [](const Vec3f& e) { return e == Vec3f(0.0f); })) {
+                o.emission = Vec3f(0.0f);
+                o.triangleEmission = nullptr;
+            }
             // Emitters and flat objects (a floor, a wall: no volume for spheres to fill) block
             // light exactly; every other object is a sphere occluder, so that --visibility
             // spheres|hybrid applies to the scene's solid objects (docs/gltf.md).
@@ -680,7 +818,7 @@ void GltfReader::AddObjects(Scene& scene) {
             if (mat.metallic) metallic_.push_back(name);
             if (mat.normalMap) normalMapped_.push_back(name);
             if (mat.alpha) alpha_.push_back(name);
-            if (mat.clamped) clamped_.push_back(name);
+            if (mat.clamped || local.clamped) clamped_.push_back(name);
             scene.objects.push_back(std::move(o));
             if (scene.objects.size() > size_t(kMaxSceneObjects)) {
                 JsonFail("nodes", "more than " + std::to_string(kMaxSceneObjects) +
@@ -694,10 +832,19 @@ GltfReader::Local GltfReader::LocalMesh(size_t mesh, const std::vector<size_t>& 
                                         size_t material, const std::string& name) {
     TriangleMesh out;
     out.name = name;
-    const Material* textured = material < materials_.size() && materials_[material].baseTexture
-                                   ? &materials_[material]
-                                   : nullptr;
+    const Material mat = material < materials_.size() ? materials_[material] : Material{};
+    const bool textured = mat.baseTexture.texture != nullptr;
+    const bool emissive = mat.emissiveTexture.texture && MaxComponent(mat.emission) > 0;
+    const bool coloured =
+        std::any_of(prims.begin(), prims.end(), [&](size_t p) { return primitives_[p].colour; });
+    // Without a baseColorFactor, COLOR_0 is multiplied by glTF's default white, and the
+    // primitives without it keep the default albedo.
+    const Vec3f factor = coloured && !textured && !mat.baseColorFactor ? Vec3f(1.0f) : mat.albedo;
+    const Vec3f plain = coloured && !textured && !mat.baseColorFactor ? mat.albedo : Vec3f(1.0f);
     std::vector<std::array<Vec2f, 3>> uv;
+    std::vector<std::array<Vec3f, 3>> colour;
+    std::vector<Vec3f> emission;
+    bool clamped = false;
     for (size_t p : prims) {
         const aiMesh& m = *geometry_->mMeshes[p];
         const std::string pp = At(Key(At("meshes", mesh), "primitives"), p - meshOffsets_[mesh]);
@@ -710,20 +857,29 @@ GltfReader::Local GltfReader::LocalMesh(size_t mesh, const std::vector<size_t>& 
         for (unsigned v = 0; v < m.mNumVertices; ++v) {
             out.positions.push_back({m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z});
         }
-        const aiVector3D* tc = textured ? TexCoords(m, p, *textured, pp) : nullptr;
+        const std::vector<Vec2f> tc =
+            textured ? TexCoords(m, p, mat.baseTexture, pp) : std::vector<Vec2f>();
+        const std::vector<Vec2f> etc =
+            emissive ? TexCoords(m, p, mat.emissiveTexture, pp) : std::vector<Vec2f>();
+        const std::vector<Vec3f> vc =
+            primitives_[p].colour ? Colours(m, pp, &clamped) : std::vector<Vec3f>();
         for (unsigned f = 0; f < m.mNumFaces; ++f) {
             const aiFace& face = m.mFaces[f];
             if (face.mNumIndices != 3) continue;
-            out.triangles.push_back(
-                {first + face.mIndices[0], first + face.mIndices[1], first + face.mIndices[2]});
-            if (!tc) continue;
-            std::array<Vec2f, 3> c;
-            // Assimp turns glTF's t (down from the image's top) into 1 - t; turned back here.
-            for (int k = 0; k < 3; ++k) {
-                const aiVector3D& t = tc[face.mIndices[k]];
-                c[size_t(k)] = Vec2f(t.x, 1.0f - t.y);
+            const std::array<uint32_t, 3> corner = {face.mIndices[0], face.mIndices[1],
+                                                    face.mIndices[2]};
+            out.triangles.push_back({first + corner[0], first + corner[1], first + corner[2]});
+            if (textured) uv.push_back({tc[corner[0]], tc[corner[1]], tc[corner[2]]});
+            if (coloured) {
+                colour.push_back(
+                    vc.empty() ? std::array<Vec3f, 3>{plain, plain, plain}
+                               : std::array<Vec3f, 3>{vc[corner[0]], vc[corner[1]], vc[corner[2]]});
             }
-            uv.push_back(c);
+            if (emissive) {
+                const Vec3f mean = mat.emissiveTexture.texture->MeanOverTriangle(
+                    {etc[corner[0]], etc[corner[1]], etc[corner[2]]});
+                emission.push_back(mat.emission * mean);
+            }
         }
         if (out.triangles.size() > kMaxMeshTriangles) {
             JsonFail(At("meshes", mesh), "more than " + std::to_string(kMaxMeshTriangles) +
@@ -733,35 +889,76 @@ GltfReader::Local GltfReader::LocalMesh(size_t mesh, const std::vector<size_t>& 
     std::vector<uint32_t> kept;
     Status valid = ValidateMesh(out, name, nullptr, &kept);
     if (!valid) JsonFail(At("meshes", mesh), valid.error().Message());
-    Local local{std::make_shared<const TriangleMesh>(std::move(out)), nullptr};
-    if (textured) {
+    Local local{std::make_shared<const TriangleMesh>(std::move(out)), nullptr, nullptr, clamped};
+    if (textured || coloured) {
         SurfaceAlbedo surface;
-        surface.materials.push_back({textured->albedo, textured->baseTexture});
+        surface.materials.push_back({factor, mat.baseTexture.texture});
         surface.uv = std::move(uv);
+        surface.colour = std::move(colour);
         local.surface = std::make_shared<const SurfaceAlbedo>(surface.Kept(kept));
+    }
+    if (emissive) {
+        auto e = std::make_shared<std::vector<Vec3f>>();
+        for (uint32_t t : kept) e->push_back(emission[t]);
+        local.emission = std::move(e);
     }
     return local;
 }
 
-// The texture coordinates a textured material's primitive p uses: its TEXCOORD_n, each finite.
-const aiVector3D* GltfReader::TexCoords(const aiMesh& m, size_t p, const Material& material,
-                                        const std::string& pp) const {
-    const size_t n = material.texCoord;
+// The texture coordinates of primitive p that `texture` is looked up with: its TEXCOORD_n in
+// glTF's convention (t down from the image's top), through the texture's KHR_texture_transform,
+// each finite.
+std::vector<Vec2f> GltfReader::TexCoords(const aiMesh& m, size_t p, const TextureRef& texture,
+                                         const std::string& pp) const {
+    const size_t n = texture.texCoord;
     const std::string attr = "TEXCOORD_" + std::to_string(n);
     if (!(primitives_[p].texCoords >> n & 1u) || !m.mTextureCoords[n]) {
         JsonFail(Key(pp, "attributes"), "has no " + attr + ", which its material's " +
-                                            Key(material.texturePath, "texCoord") + " (" +
-                                            std::to_string(n) + ") names");
+                                            texture.texCoordPath + " (" + std::to_string(n) +
+                                            ") names");
     }
     const aiVector3D* tc = m.mTextureCoords[n];
+    std::vector<Vec2f> out(m.mNumVertices);
     for (unsigned v = 0; v < m.mNumVertices; ++v) {
         if (!std::isfinite(tc[v].x) || !std::isfinite(tc[v].y)) {
             JsonFail(
                 Key(Key(pp, "attributes"), attr.c_str()),
                 "vertex " + std::to_string(v) + " has a texture coordinate that is not finite");
         }
+        // Assimp turns glTF's t (down from the image's top) into 1 - t; turned back here.
+        out[v] = Vec2f(tc[v].x, 1.0f - tc[v].y);
+        if (texture.transformPath.empty()) continue;
+        const std::array<double, 6>& a = texture.m;
+        const double s = out[v].x, t = out[v].y;
+        out[v] = Vec2f(float(a[0] * s + a[1] * t + a[2]), float(a[3] * s + a[4] * t + a[5]));
+        if (!std::isfinite(out[v].x) || !std::isfinite(out[v].y)) {
+            JsonFail(texture.transformPath, "turns vertex " + std::to_string(v) + "'s " + attr +
+                                                " of " + pp +
+                                                " into a texture coordinate that is not finite");
+        }
     }
-    return tc;
+    return out;
+}
+
+// A primitive's COLOR_0 (checked by CheckColourAccessor; the importer has normalized integer
+// components to [0, 1]), linear RGB, each finite and clamped to [0, 1].
+std::vector<Vec3f> GltfReader::Colours(const aiMesh& m, const std::string& pp,
+                                       bool* clamped) const {
+    const std::string path = Key(Key(pp, "attributes"), "COLOR_0");
+    if (!m.mColors[0]) JsonFail(path, "the importer read no colours");
+    std::vector<Vec3f> out(m.mNumVertices);
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+        const aiColor4D& c = m.mColors[0][v];
+        for (int k = 0; k < 3; ++k) {
+            const float x = k == 0 ? c.r : k == 1 ? c.g : c.b;
+            if (!std::isfinite(x)) {
+                JsonFail(path, "vertex " + std::to_string(v) + " has a colour that is not finite");
+            }
+            *clamped = *clamped || x < 0 || x > 1;
+            out[v][k] = std::clamp(x, 0.0f, 1.0f);
+        }
+    }
+    return out;
 }
 
 void GltfReader::ChooseCamera(Scene& scene) {
@@ -861,8 +1058,7 @@ void GltfReader::Warn() {
             f.c_str(), ranged_.size(), ranged_.size() == 1 ? "" : "s", List(ranged_).c_str());
     }
     warn(textured_, "textures ignored",
-         "emissive, occlusion and metallic-roughness textures are not supported; the emissive "
-         "factor is used");
+         "occlusion and metallic-roughness textures are not supported");
     warn(metallic_, "metallic-roughness ignored", "rendered diffuse");
     warn(normalMapped_, "normal maps ignored", "not supported");
     warn(alpha_, "alpha ignored", "rendered opaque");

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // A glTF 2.0 file (.gltf or .glb) read as a whole Scene (docs/gltf.md): one object per mesh node
-// and material, the node hierarchy's transforms, base colour (factor and texture) and emission,
-// and a camera.
+// and material, the node hierarchy's transforms, base colour (factor, texture and vertex colours)
+// and emission (factor and texture), and a camera.
 #pragma once
 
 #include <filesystem>

@@ -83,6 +83,10 @@ struct SceneObject {
     // per triangle of `mesh`, instead of `albedo`; null: `albedo` everywhere.
     std::shared_ptr<const SurfaceAlbedo> surfaceAlbedo;
     Vec3f emission{0.0f};  // radiance emitted from the front side; 0 = not a light
+    // Per triangle of `mesh`, the radiance it emits from its front side, each at most
+    // `emission` (a glTF emissive texture averaged over each triangle, docs/gltf.md); null:
+    // `emission` everywhere. Only an emitter has one.
+    std::shared_ptr<const std::vector<Vec3f>> triangleEmission;
     OccluderMode occluder = OccluderMode::Exact;
     std::optional<int> nSpheres;        // "spheres": N
     std::filesystem::path spheresFile;  // "spheres_file", resolved against the scene's folder
