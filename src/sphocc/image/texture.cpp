@@ -182,7 +182,7 @@ Vec3f Texture::MeanOverTriangle(const std::array<Vec2f, 3>& uv) const {
         edge =
             std::max(edge, std::hypot((double(b.x) - a.x) * width_, (double(b.y) - a.y) * height_));
     }
-    const int n = int(std::clamp(std::ceil(2 * edge), 1.0, 64.0));
+    const int n = int(std::clamp(std::ceil(4 * edge), 1.0, 64.0));
     // Sub-triangle (i, j) has its corner at barycentrics (i, j) / n of corners 1 and 2; the
     // upright ones (i + j < n) have their centroid at (i + 1/3, j + 1/3) / n, the inverted ones
     // (i + j < n - 1) at (i + 2/3, j + 2/3) / n. All have the same area.

@@ -39,8 +39,8 @@ class Texture {
     Vec3f Sample(float s, float t) const;
     // The mean of Sample over the triangle whose corners have texture coordinates uv (uniform
     // over its area, so also over the surface triangle they are the corners' coordinates of):
-    // Sample at the centroids of k x k equal sub-triangles, k twice the triangle's longest edge
-    // in texels, rounded up, within [1, 64]. Coordinates must be finite.
+    // Sample at the centroids of k x k equal sub-triangles, k four times the triangle's longest
+    // edge in texels, rounded up, within [1, 64]. Coordinates must be finite.
     Vec3f MeanOverTriangle(const std::array<Vec2f, 3>& uv) const;
 
   private:
