@@ -48,6 +48,23 @@ TEST(Texture, BilinearIsExactAtTexelCentresAndLinearBetween) {
     EXPECT_NEAR(t.Sample(0.375f, 0.25f).x, 0.75f * Lin(0) + 0.25f * Lin(85), 1e-6f);
 }
 
+// The mean over a triangle of texture coordinates: exact for a constant texture, and for one
+// that is linear over the triangle (the centroids of equal sub-triangles average a linear
+// function exactly); with REPEAT a black-and-white 2 x 1 texture is a triangle wave in s, whose
+// means over the two halves of the unit square (split along its diagonal) are 5/8 and 3/8.
+TEST(Texture, MeanOverATriangle) {
+    Texture grey(1, 1, {128, 128, 128});
+    EXPECT_EQ(grey.MeanOverTriangle({Vec2f(0, 0), Vec2f(3, 0), Vec2f(0, 7)}), grey.Texel(0, 0));
+    Texture wave(2, 1, {255, 255, 255, 0, 0, 0});
+    wave.wrapS = TextureWrap::ClampToEdge;
+    // s in [0.25, 0.75]: the texture is 1.5 - 2 s there, at the centroid s = 13 / 30: 19 / 30.
+    EXPECT_NEAR(wave.MeanOverTriangle({Vec2f(0.25f, 0), Vec2f(0.75f, 0), Vec2f(0.3f, 1)}).x,
+                19 / 30.0f, 1e-5f);
+    wave.wrapS = TextureWrap::Repeat;
+    EXPECT_NEAR(wave.MeanOverTriangle({Vec2f(0, 0), Vec2f(0, 1), Vec2f(1, 1)}).x, 0.625f, 0.005f);
+    EXPECT_NEAR(wave.MeanOverTriangle({Vec2f(0, 0), Vec2f(1, 1), Vec2f(1, 0)}).x, 0.375f, 0.005f);
+}
+
 TEST(Texture, WrapModesOutsideTheUnitSquare) {
     Texture t = Grey2x2();
     // REPEAT: s = 1.25 is s = 0.25; s = -0.25 is s = 0.75; between the last and the first texel

@@ -14,6 +14,7 @@
 
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
+#include <sphocc/image/image_io.h>
 #include <sphocc/scene/gltf_scene.h>
 #include <sphocc/scene/scene_json.h>
 
@@ -314,6 +315,31 @@ TEST(GltfScene, BadFilesNameTheField) {
          "extensions.KHR_lights_punctual.lights[0].color[1]"},
         {[](json& d) { d["extensions"]["KHR_lights_punctual"]["lights"][1].erase("spot"); },
          "extensions.KHR_lights_punctual.lights[1].spot: missing"},
+        // COLOR_0 as glTF 2.0 allows it, and only the extensions sphocc reads as required.
+        {[](json& d) { d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 99; },
+         "meshes[0].primitives[0].attributes.COLOR_0: index 99 is not in [0, 4) (accessors)"},
+        {[](json& d) { d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 1; },
+         "meshes[0].primitives[0].attributes.COLOR_0: accessors[1].type \"SCALAR\": a colour "
+         "is a VEC3 or a VEC4"},
+        {[](json& d) {
+             d["accessors"].push_back(d["accessors"][0]);
+             d["accessors"][4]["componentType"] = 5120;
+             d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 4;
+         },
+         "meshes[0].primitives[0].attributes.COLOR_0: accessors[4].componentType 5120: a colour "
+         "is 5126 (FLOAT), or 5121 (UNSIGNED_BYTE) or 5123 (UNSIGNED_SHORT) normalized"},
+        {[](json& d) {
+             d["accessors"].push_back(d["accessors"][0]);
+             d["accessors"][4]["componentType"] = 5121;
+             d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 4;
+         },
+         "meshes[0].primitives[0].attributes.COLOR_0: accessors[4].componentType 5121 not "
+         "normalized"},
+        {[](json& d) { d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 2; },
+         "meshes[0].primitives[0].attributes.COLOR_0: accessors[2].count 8: expected one colour "
+         "per vertex (4, POSITION's count)"},
+        {[](json& d) { d["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
+         "extensionsRequired[0]: \"KHR_draco_mesh_compression\" is not supported"},
     };
     for (const Bad& b : bad) {
         fs::path f = Edited("bad", b.edit);
@@ -363,6 +389,81 @@ TEST(GltfScene, ReadsAFileWrittenByAssimpsExporter) {
     EXPECT_EQ(emitters, 1);
     EXPECT_TRUE(red);
     EXPECT_EQ(s->camera.width, 512);  // no camera: the default view
+}
+
+// Vertex colours and an emissive texture in GLBs written by assimp's glTF 2.0 exporter: a PLY
+// with per-vertex colours (COLOR_0), and an OBJ whose lamp has Ke and map_Ke (emissiveFactor and
+// emissiveTexture).
+TEST(GltfScene, ReadsColoursAndEmissiveTexturesWrittenByAssimpsExporter) {
+    fs::path dir = WorkDir("assimp_export_materials");
+    std::ofstream(dir / "lamp.ply")
+        << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+           "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+           "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+           "0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n0 1 0 255 255 255\n3 0 1 2\n3 0 2 3\n";
+    Image half(2, 1);
+    half.Set(0, 0, Vec3f(1.0f));
+    half.Set(1, 0, Vec3f(0.0f));
+    PngWriteOptions raw;
+    raw.encodeSrgb = false;
+    ASSERT_TRUE(WritePng(dir / "half.png", half, raw));
+    std::ofstream(dir / "lamp.mtl") << "newmtl lamp\nKd 0 0 0\nKe 1 1 1\nmap_Ke half.png\n";
+    std::ofstream(dir / "lamp.obj") << "mtllib lamp.mtl\nv -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\n"
+                                       "vt 0 1\nvt 1 1\nvt 1 0\nvt 0 0\nusemtl lamp\n"
+                                       "f 1/1 4/4 3/3\nf 1/1 3/3 2/2\n";
+    for (const char* name : {"lamp.ply", "lamp.obj"}) {
+        SCOPED_TRACE(name);
+        Assimp::Importer importer;
+        const aiScene* in = importer.ReadFile((dir / name).string(), 0);
+        ASSERT_TRUE(in) << importer.GetErrorString();
+        Assimp::Exporter exporter;
+        const bool ply = std::string(name) == "lamp.ply";
+        const fs::path glb = dir / (std::string(name) + (ply ? ".gltf" : ".glb"));
+        ASSERT_EQ(exporter.Export(in, ply ? "gltf2" : "glb2", glb.string()), AI_SUCCESS)
+            << exporter.GetErrorString();
+        if (ply) {
+            // Lit by a point light added to the document (the exporter writes none).
+            json doc = json::parse(std::ifstream(glb));
+            ASSERT_TRUE(doc["meshes"][0]["primitives"][0]["attributes"].contains("COLOR_0"));
+            doc["extensions"]["KHR_lights_punctual"]["lights"] = {
+                {{"type", "point"}, {"intensity", 5}}};
+            doc["nodes"].push_back({{"translation", {0.5, 0.5, 2}},
+                                    {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+            doc["scenes"][0]["nodes"].push_back(doc["nodes"].size() - 1);
+            std::ofstream(glb) << doc.dump();
+            auto s = LoadScene(glb);
+            ASSERT_TRUE(s) << s.error().Message();
+            ASSERT_EQ(s->objects.size(), 1u);
+            const auto& surface = s->objects[0].surfaceAlbedo;
+            ASSERT_TRUE(surface);
+            ASSERT_EQ(surface->colour.size(), 2u);
+            // Each corner has its vertex's colour: the PLY's bytes / 255, linear as glTF's are.
+            const SceneObject& o = s->objects[0];
+            for (size_t t = 0; t < 2; ++t) {
+                for (size_t k = 0; k < 3; ++k) {
+                    const Vec3f p = o.mesh.positions[o.mesh.triangles[t][k]];
+                    const Vec3f expect = p.x == 0 && p.y == 0   ? Vec3f(1, 0, 0)
+                                         : p.x == 1 && p.y == 0 ? Vec3f(0, 1, 0)
+                                         : p.x == 1             ? Vec3f(0, 0, 1)
+                                                                : Vec3f(1, 1, 1);
+                    EXPECT_EQ(surface->colour[t][k], expect) << t << " " << k;
+                }
+            }
+            continue;
+        }
+        auto s = LoadScene(glb);
+        ASSERT_TRUE(s) << s.error().Message();
+        ASSERT_EQ(s->objects.size(), 1u);
+        const SceneObject& lamp = s->objects[0];
+        ASSERT_TRUE(lamp.IsEmitter());
+        ASSERT_TRUE(lamp.triangleEmission);
+        ASSERT_EQ(lamp.triangleEmission->size(), 2u);
+        // The 2 x 1 texture under the exporter's default sampler (REPEAT) is a triangle wave in
+        // s, white at s = 1/4 and black at 3/4: its means over the triangle with corners at
+        // x = -1, -1, 1 and over the other are 5/8 and 3/8 (Texture.MeanOverATriangle).
+        EXPECT_NEAR((*lamp.triangleEmission)[0].x, 0.625f, 0.005f);
+        EXPECT_NEAR((*lamp.triangleEmission)[1].x, 0.375f, 0.005f);
+    }
 }
 
 }  // namespace
