@@ -151,3 +151,49 @@ variant("texture_index_out_of_range.gltf",
                    d["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"].update(index=3)))
 variant("texture_nan_uv.gltf", lambda d: textured(d, uv=[(0, 0), (float("nan"), 0), (0, 1)]))
 variant("texture_bad_wrap.gltf", lambda d: (textured(d), d["samplers"][0].update(wrapS=1234)))
+
+
+# Vertex colours, texture transforms and emissive textures (docs/gltf.md).
+def coloured(d, colours=((1, 0, 0), (0, 1, 0), (0, 0, 1)), component="<3f", **accessor):
+    blob = BLOB + b"".join(struct.pack(component, *c) for c in colours)
+    d["buffers"][0] = {"byteLength": len(blob), "uri": data_uri(blob, "application/octet-stream")}
+    d["bufferViews"] = [{"buffer": 0, "byteLength": len(BLOB)},
+                        {"buffer": 0, "byteOffset": len(BLOB), "byteLength": len(blob) - len(BLOB)}]
+    d["accessors"].append(dict({"bufferView": 1, "componentType": 5126, "count": 3,
+                                "type": "VEC3"}, **accessor))
+    d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 1
+
+
+def transformed(d, **transform):
+    textured(d)
+    d["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+        "KHR_texture_transform": transform}
+    d["extensionsUsed"] = ["KHR_texture_transform"]
+
+
+variant("good_coloured.gltf", coloured)
+variant("colour_byte_component.gltf",
+        lambda d: coloured(d, ((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0)), "<4b",
+                           componentType=5120, normalized=True, type="VEC4"))
+variant("colour_not_normalized.gltf",
+        lambda d: coloured(d, ((255, 0, 0, 0), (0, 255, 0, 0), (0, 0, 255, 0)), "<4B",
+                           componentType=5121, type="VEC4"))
+variant("colour_index_out_of_range.gltf",
+        lambda d: (coloured(d), d["meshes"][0]["primitives"][0]["attributes"].update(COLOR_0=7)))
+variant("colour_nan.gltf", lambda d: coloured(d, ((1, 0, 0), (float("nan"), 0, 0), (0, 0, 1))))
+variant("good_texture_transform.gltf",
+        lambda d: transformed(d, offset=[0, 1], rotation=1.5707963, scale=[0.5, 0.5]))
+variant("texture_transform_offset_over_limit.gltf",
+        lambda d: transformed(d, offset=[1e10, 0]))
+variant("texture_transform_rotation_string.gltf", lambda d: transformed(d, rotation="x"))
+variant("extension_required_unsupported.gltf",
+        lambda d: d.update(extensionsUsed=["KHR_draco_mesh_compression"],
+                           extensionsRequired=["KHR_draco_mesh_compression"]))
+
+
+def emissive_textured(d):
+    textured(d)
+    d["materials"][0]["emissiveTexture"] = {"index": 0}
+
+
+variant("good_emissive_texture.gltf", emissive_textured)
