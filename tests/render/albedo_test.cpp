@@ -25,21 +25,6 @@ namespace sphocc {
 namespace {
 namespace fs = std::filesystem;
 
-std::string Base64(const std::string& in) {
-    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < in.size(); i += 3) {
-        uint32_t v = uint32_t(uint8_t(in[i])) << 16;
-        if (i + 1 < in.size()) v |= uint32_t(uint8_t(in[i + 1])) << 8;
-        if (i + 2 < in.size()) v |= uint32_t(uint8_t(in[i + 2]));
-        out += k[v >> 18 & 63];
-        out += k[v >> 12 & 63];
-        out += i + 1 < in.size() ? k[v >> 6 & 63] : '=';
-        out += i + 2 < in.size() ? k[v & 63] : '=';
-    }
-    return out;
-}
-
 template <typename T>
 void Put(std::string& blob, const std::vector<T>& values) {
     blob.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
@@ -73,13 +58,13 @@ fs::path WriteTexturedQuad(const fs::path& dir, const std::string& image) {
     if (image == "glb") blob += png;
     while (blob.size() % 4) blob += '\0';
     std::string imageJson = image == "uri"
-                                ? R"({"uri": "data:image/png;base64,)" + Base64(png) + "\"}"
+                                ? R"({"uri": "data:image/png;base64,)" + test::Base64(png) + "\"}"
                             : image == "file" ? R"({"uri": "checker.png"})"
                                               : R"({"bufferView": 4, "mimeType": "image/png"})";
     std::string buffer = image == "glb" ? "{\"byteLength\": " + std::to_string(blob.size()) + "}"
                                         : "{\"byteLength\": " + std::to_string(blob.size()) +
                                               R"(, "uri": "data:application/octet-stream;base64,)" +
-                                              Base64(blob) + "\"}";
+                                              test::Base64(blob) + "\"}";
     const std::string doc =
         R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1, 2]}],
   "nodes": [{"name": "quad", "mesh": 0}, {"name": "light", "mesh": 1},

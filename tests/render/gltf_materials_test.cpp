@@ -19,25 +19,12 @@
 #include <sphocc/render/render_scene.h>
 #include <sphocc/scene/gltf_scene.h>
 
+#include "test_scenes.h"
+
 namespace sphocc {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string Base64(const std::string& in) {
-    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < in.size(); i += 3) {
-        uint32_t v = uint32_t(uint8_t(in[i])) << 16;
-        if (i + 1 < in.size()) v |= uint32_t(uint8_t(in[i + 1])) << 8;
-        if (i + 2 < in.size()) v |= uint32_t(uint8_t(in[i + 2]));
-        out += k[v >> 18 & 63];
-        out += k[v >> 12 & 63];
-        out += i + 1 < in.size() ? k[v >> 6 & 63] : '=';
-        out += i + 2 < in.size() ? k[v & 63] : '=';
-    }
-    return out;
-}
 
 fs::path WorkDir() {
     const fs::path d =
@@ -111,7 +98,7 @@ struct Doc {
         PngWriteOptions raw;
         raw.encodeSrgb = false;
         EXPECT_TRUE(WritePng(png, tex, raw));
-        d["images"].push_back({{"uri", "data:image/png;base64," + Base64(*ReadFile(png))}});
+        d["images"].push_back({{"uri", "data:image/png;base64," + test::Base64(*ReadFile(png))}});
         d["samplers"].push_back({{"wrapS", wrap}, {"wrapT", wrap}});
         d["textures"].push_back(
             {{"source", d["images"].size() - 1}, {"sampler", d["samplers"].size() - 1}});
@@ -119,7 +106,7 @@ struct Doc {
     }
     fs::path Write(const std::string& name) {
         d["buffers"] = {{{"byteLength", blob.size()},
-                         {"uri", "data:application/octet-stream;base64," + Base64(blob)}}};
+                         {"uri", "data:application/octet-stream;base64," + test::Base64(blob)}}};
         const fs::path file = WorkDir() / (name + ".gltf");
         std::ofstream(file) << d.dump();
         return file;

@@ -4,12 +4,30 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <utility>
 
 #include <sphocc/mesh/triangle_mesh.h>
 #include <sphocc/scene/scene.h>
 
 namespace sphocc::test {
+
+// RFC 4648 base64 with padding, for data: URIs in glTF files written by tests.
+inline std::string Base64(const std::string& in) {
+    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < in.size(); i += 3) {
+        uint32_t v = uint32_t(uint8_t(in[i])) << 16;
+        if (i + 1 < in.size()) v |= uint32_t(uint8_t(in[i + 1])) << 8;
+        if (i + 2 < in.size()) v |= uint32_t(uint8_t(in[i + 2]));
+        out += k[v >> 18 & 63];
+        out += k[v >> 12 & 63];
+        out += i + 1 < in.size() ? k[v >> 6 & 63] : '=';
+        out += i + 2 < in.size() ? k[v & 63] : '=';
+    }
+    return out;
+}
 
 inline SceneObject MakeObject(const char* name, TriangleMesh mesh, Vec3f albedo, Vec3f emission) {
     SceneObject o;
