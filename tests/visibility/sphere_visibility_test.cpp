@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <random>
 
+#include <sphocc/exact/exact_scene.h>
 #include <sphocc/math/rng.h>
 #include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/render.h>
@@ -202,6 +203,105 @@ TEST(SphereVisibility, HybridUsesExactRaysForDirectAndSpheresForIndirect) {
     EXPECT_EQ(c.blocked, 2u);
 }
 
+// The "exact" objects' rays are cast only for segments that meet a box around them
+// (SphereVisibility::ExactObjects): every answer is the sphere answer or, where the spheres leave
+// a light open, an exact ray's, as when every open light cast its ray. Two small exact objects (a
+// thin quad and a cube) beside a sphere object; queries from the floor, from a wall beside the
+// quad and from points on the quad's own plane, to lights spread over the scene and to lights
+// just outside each box, on its faces and edges, inside the cube, and a NaN light.
+TEST(SphereVisibility, ExactObjectsCastRaysOnlyWhereTheirBoxesAreMet) {
+    Scene scene;
+    Transform tq, tc, tb;
+    tq.scale = Vec3f(0.6f, 1.0f, 0.6f);
+    tq.translate = Vec3f(0.8f, 1.7f, -0.8f);
+    tc.scale = Vec3f(0.4f);
+    tc.translate = Vec3f(-1.0f, 0.5f, 0.5f);
+    tb.translate = Vec3f(0.0f, 1.0f, 1.5f);
+    tb.scale = Vec3f(0.5f);
+    scene.objects.push_back(Object("floor", Quad(), OccluderMode::None, [] {
+        Transform t;
+        t.scale = Vec3f(8.0f, 1.0f, 8.0f);
+        return t;
+    }()));
+    scene.objects.push_back(Object("quad", Quad(), OccluderMode::Exact, tq));
+    scene.objects.push_back(Object("cube", Cube(), OccluderMode::Exact, tc));
+    scene.objects.push_back(Object("ball", UvSphere(16, 32), OccluderMode::Spheres, tb));
+    scene.objects.push_back(Lamp(3));
+    std::vector<std::vector<Sphere>> spheres(scene.objects.size());
+    spheres[3] = {{{0.0f, 1.0f, 1.5f}, 0.5f}};
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok()) << rs.error().Message();
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.selfShadow = SelfShadowMode::Exclude;
+    auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
+    ASSERT_TRUE(vis.ok()) << vis.error().Message();
+    ASSERT_NE((*vis)->NewTile(), nullptr) << "exact objects must not turn tile culling off";
+    // The spheres alone (the exact objects cast nothing), and the exact objects' own scene.
+    Scene noExact = scene;
+    noExact.objects[1].occluder = noExact.objects[2].occluder = OccluderMode::None;
+    auto rsNo = PrepareScene(noExact);
+    ASSERT_TRUE(rsNo.ok());
+    auto spheresOnly = SphereVisibility::Create(*rsNo, noExact, spheres, opt);
+    ASSERT_TRUE(spheresOnly.ok());
+    const TriangleMesh* meshes[] = {&scene.objects[1].mesh, &scene.objects[2].mesh};
+    auto exact = ExactScene::Build(meshes);
+    ASSERT_TRUE(exact.ok());
+    const float eps = (*rs)->Offset();
+    ASSERT_EQ(eps, (*rsNo)->Offset());
+
+    Rng rng(17);
+    auto uniform = [&](float lo, float hi) { return lo + (hi - lo) * rng.Uniform(); };
+    std::vector<Vec3f> lights;
+    for (int k = 0; k < 400; ++k) {
+        lights.push_back({uniform(-4, 4), uniform(0.05f, 3.5f), uniform(-4, 4)});
+    }
+    // On and around each box: its corners, face centres and edge midpoints, pushed out by
+    // -2 eps .. +2 eps, so that segments graze the boxes.
+    for (int o = 1; o <= 2; ++o) {
+        const Bounds3f b = scene.objects[o].mesh.Bounds();
+        for (int k = 0; k < 27; ++k) {
+            const Vec3f f(float(k % 3) * 0.5f, float(k / 3 % 3) * 0.5f, float(k / 9) * 0.5f);
+            const Vec3f p = b.lower + b.Diagonal() * f;
+            for (float push : {-2.0f, -0.5f, 0.0f, 0.5f, 2.0f}) {
+                lights.push_back(p + (p - b.Centre()) * (push * eps));
+            }
+        }
+    }
+    lights.push_back(Vec3f(std::nanf("")));
+    const ShadingPoint points[] = {
+        {{0.8f, 0.0f, -0.8f}, {0, 1, 0}, 0},   // under the quad
+        {{-1.0f, 0.0f, 0.9f}, {0, 1, 0}, 0},   // beside the cube
+        {{2.5f, 0.0f, 2.5f}, {0, 1, 0}, 0},    // far from both
+        {{0.3f, 1.7f, -0.8f}, {1, 0, 0}, 0},   // in the quad's plane, beside it
+        {{-1.8f, 0.5f, 0.5f}, {1, 0, 0}, 0}};  // level with the cube
+    size_t open = 0, blockedByExact = 0;
+    for (const ShadingPoint& x : points) {
+        std::vector<uint8_t> got(lights.size(), 9), base(lights.size(), 9);
+        (*vis)->Occluded(x, lights, LightKind::Indirect, got);
+        (*spheresOnly)->Occluded(x, lights, LightKind::Indirect, base);
+        const Vec3f org = x.p + x.n * eps;
+        for (size_t j = 0; j < lights.size(); ++j) {
+            uint8_t want = base[j];
+            const Vec3f d = lights[j] - org;
+            if (!want && LengthSquared(d) > 4.0f * eps * eps) {  // NaN: unblocked
+                const float tfar = 1.0f - eps / Length(d);
+                uint8_t ray = 0;
+                exact->OccludedBatch(org, std::span(&d, 1), std::span(&tfar, 1), 0.0f,
+                                     std::span(&ray, 1));
+                want = ray;
+                ++open;
+                blockedByExact += ray;
+            }
+            EXPECT_EQ(int(got[j]), int(want))
+                << "light " << j << " from (" << x.p.x << ", " << x.p.y << ", " << x.p.z << ")";
+        }
+    }
+    EXPECT_GT(blockedByExact, 50u);  // the exact objects do block
+    // Most open segments meet no box: far fewer rays than open lights.
+    EXPECT_LT((*vis)->Counters().exactRays, open / 2);
+}
+
 TEST(SphereVisibility, TransformSpheresUsesTheLargestScale) {
     Transform t;
     t.scale = Vec3f(2, -3, 1);
@@ -305,21 +405,32 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
         OccluderSearch search;
         int spp;
         VisibilityMode mode = VisibilityMode::Spheres;
-        bool padded = false;  // the 1140-sphere set
+        bool padded = false;      // the 1140-sphere set
+        bool exactBlock = false;  // the short block an "exact" object (its rays after the tile)
     };
     const Case cases[] = {
         {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1},
         {SelfShadowMode::None, OccluderSearch::Linear, 2},
         {SelfShadowMode::Exclude, OccluderSearch::Tree, 1},
         {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1, VisibilityMode::Hybrid},
-        {SelfShadowMode::Exclude, OccluderSearch::Auto, 1, VisibilityMode::Spheres, true}};
+        {SelfShadowMode::Exclude, OccluderSearch::Auto, 1, VisibilityMode::Spheres, true},
+        {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1, VisibilityMode::Spheres, false,
+         true}};
+    Scene exactScene = scene;
+    for (SceneObject& o : exactScene.objects) {
+        if (o.name == "short_block") o.occluder = OccluderMode::Exact;
+    }
+    auto rsExact = PrepareScene(exactScene);
+    ASSERT_TRUE(rsExact.ok());
     for (const Case& c : cases) {
-        scene.render.spp = c.spp;
+        Scene& sc = c.exactBlock ? exactScene : scene;
+        const std::shared_ptr<const RenderScene>& prepared = c.exactBlock ? *rsExact : *rs;
+        sc.render.spp = c.spp;
         VisibilityOptions opt;
         opt.mode = c.mode;
         opt.selfShadow = c.selfShadow;
         opt.search = c.search;
-        auto vis = SphereVisibility::Create(*rs, scene, c.padded ? padded : spheres, opt);
+        auto vis = SphereVisibility::Create(prepared, sc, c.padded ? padded : spheres, opt);
         ASSERT_TRUE(vis.ok()) << vis.error().Message();
         ASSERT_NE((*vis)->NewTile(), nullptr) << "this case must take the tile path";
         std::vector<Image> images;
@@ -329,7 +440,7 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
             ro.threads = k == 2 ? 2 : 1;
             ro.tileCulling = k != 0;
             RenderStats stats;
-            auto image = Render(scene, *rs, **vis, ro, &stats);
+            auto image = Render(sc, prepared, **vis, ro, &stats);
             ASSERT_TRUE(image.ok()) << image.error().Message();
             images.push_back(std::move(image).value());
             blocked.push_back(stats.blockedQueries);

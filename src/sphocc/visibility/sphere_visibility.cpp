@@ -222,6 +222,24 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     if (!exactMeshes.empty()) {
         SPHOCC_TRY(ExactScene exact, ExactScene::Build(exactMeshes));
         v->exactObjects_.emplace(std::move(exact));
+        // Grown by twice the offset (the rays start eps off the surface and end eps short) and
+        // by 1e-5 of the coordinates' magnitude, far above the segment arithmetic's rounding.
+        auto grown = [&](Bounds3f b) {
+            float mag = 1.0f;
+            for (int a = 0; a < 3; ++a) {
+                mag = std::max({mag, std::abs(b.lower[a]), std::abs(b.upper[a])});
+            }
+            const Vec3f pad(2.0f * rs->Offset() + 1e-5f * mag);
+            b.lower = b.lower - pad;
+            b.upper = b.upper + pad;
+            return b;
+        };
+        Bounds3f all;
+        for (const TriangleMesh* m : exactMeshes) all.Extend(m->Bounds());
+        v->exactBoxes_.push_back(grown(all));
+        if (exactMeshes.size() > 1 && exactMeshes.size() <= kMaxExactBoxes) {
+            for (const TriangleMesh* m : exactMeshes) v->exactBoxes_.push_back(grown(m->Bounds()));
+        }
     }
     v->rs_ = std::move(rs);
     return v;
@@ -300,10 +318,10 @@ struct alignas(kCacheLinePair) SphereTile final : VisibilityTile {
 }  // namespace
 
 std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
-    // The "map" policy's own-object lookups run after the tile paths; "exact" casts rays per
-    // point. At every sphere count (measured up to 5000 on the demo: docs/occlusion.md, "Tile
-    // culling").
-    if (set_.Empty() || exactObjects_ || opt_.selfShadow == SelfShadowMode::Exact) {
+    // The "exact" objects' rays and the "map" policy's own-object lookups run after the tile
+    // paths; the "exact" policy casts rays per point. At every sphere count (measured up to 5000
+    // on the demo: docs/occlusion.md, "Tile culling").
+    if (set_.Empty() || opt_.selfShadow == SelfShadowMode::Exact) {
         return nullptr;
     }
     return std::make_unique<SphereTile>();
@@ -338,11 +356,12 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     const float eps = rs_->Offset();
     const Vec3f org = x.p + x.n * eps;
     const float minD2 = NearLightLimit2(eps);
-    // The own object under the "map" policy, after the sphere answers (OwnObject).
+    // The "exact" objects' rays and the own object under the "map" policy, after the sphere
+    // answers (ExactObjects, OwnObject).
     auto own = [&](uint64_t n, uint64_t sphereQueries) {
         uint64_t lookups = 0;
         std::span<uint8_t> b = blocked.first(lights.size());
-        const uint64_t rays = OwnObject(x, org, lights, b, &lookups);
+        const uint64_t rays = ExactObjects(org, lights, b) + OwnObject(x, org, lights, b, &lookups);
         if (rays || lookups) {
             n = 0;
             for (uint8_t v : b) n += v;
@@ -401,9 +420,8 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     // One query object per thread: Reset() reuses its buffers for every shading point. The
     // buffers own their cache lines (AlignedVector), as the tile context's.
     thread_local OccluderQuery query;
-    thread_local AlignedVector<Vec3f> points, dirs;
-    thread_local AlignedVector<float> tfar;
-    thread_local AlignedVector<uint32_t> index, rayIndex;
+    thread_local AlignedVector<Vec3f> points;
+    thread_local AlignedVector<uint32_t> index;
     thread_local AlignedVector<uint8_t> result, sortedRes;
     thread_local AlignedVector<Vec3f> sorted;
     thread_local std::vector<uint64_t> keys;
@@ -459,28 +477,65 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     if (!allFar) {
         for (size_t j = 0; j < pts.size(); ++j) out(j) = res[j];
     }
-    uint64_t nRays = 0;
-    if (exactObjects_) {
-        dirs.clear();
-        tfar.clear();
-        rayIndex.clear();
-        for (size_t j = 0; j < pts.size(); ++j) {
-            if (res[j]) continue;
-            Vec3f d = pts[j] - org;
-            dirs.push_back(d);
-            tfar.push_back(1.0f - eps / Length(d));
-            rayIndex.push_back(allFar ? uint32_t(j) : index[j]);
-        }
-        if (!dirs.empty()) {
-            thread_local AlignedVector<uint8_t> rays;
-            rays.assign(dirs.size(), 0);
-            exactObjects_->OccludedBatch(org, dirs, tfar, 0.0f, rays);
-            nRays += dirs.size();
-            for (size_t k = 0; k < dirs.size(); ++k) blocked[rayIndex[k]] = rays[k];
-        }
-    }
+    uint64_t nRays = ExactObjects(org, lights, blocked);
     nRays += OwnObject(x, org, lights, blocked, lookups);
     return nRays;
+}
+
+namespace {
+
+// Whether the segment from o to o + d meets the box b (slabs; an axis with d = 0 keeps o's
+// coordinate). Non-finite input meets it (the caller then casts its ray, as without the test).
+bool SegmentMeetsBox(const Vec3f& o, const Vec3f& d, const Bounds3f& b) {
+    float t0 = 0.0f, t1 = 1.0f;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0f) {
+            if (o[a] < b.lower[a] || o[a] > b.upper[a]) return false;
+            continue;
+        }
+        const float inv = 1.0f / d[a];
+        float ta = (b.lower[a] - o[a]) * inv, tb = (b.upper[a] - o[a]) * inv;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+uint64_t SphereVisibility::ExactObjects(const Vec3f& org, std::span<const Vec3f> lights,
+                                        std::span<uint8_t> blocked) const {
+    if (!exactObjects_) return 0;
+    const float eps = rs_->Offset();
+    const float minD2 = NearLightLimit2(eps);
+    thread_local AlignedVector<Vec3f> dirs;
+    thread_local AlignedVector<float> tfar;
+    thread_local AlignedVector<uint32_t> rayIndex;
+    thread_local AlignedVector<uint8_t> rays;
+    dirs.clear();
+    tfar.clear();
+    rayIndex.clear();
+    const std::span<const Bounds3f> boxes(exactBoxes_);
+    const std::span<const Bounds3f> each = boxes.size() > 1 ? boxes.subspan(1) : boxes;
+    for (size_t j = 0; j < lights.size(); ++j) {
+        if (blocked[j] || IsNearLight(lights[j], org, minD2)) continue;
+        const Vec3f d = lights[j] - org;
+        if (!SegmentMeetsBox(org, d, boxes[0]) ||
+            std::none_of(each.begin(), each.end(),
+                         [&](const Bounds3f& b) { return SegmentMeetsBox(org, d, b); })) {
+            continue;
+        }
+        dirs.push_back(d);
+        tfar.push_back(1.0f - eps / Length(d));
+        rayIndex.push_back(uint32_t(j));
+    }
+    if (dirs.empty()) return 0;
+    rays.assign(dirs.size(), 0);
+    exactObjects_->OccludedBatch(org, dirs, tfar, 0.0f, rays);
+    for (size_t k = 0; k < dirs.size(); ++k) blocked[rayIndex[k]] = rays[k];
+    return dirs.size();
 }
 
 uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& org,

@@ -30,7 +30,8 @@ class SphereVisibility final : public Visibility {
 
     // Spheres mode, or Hybrid's Indirect queries: the sphere test (offset origin x.p + n eps, the
     // segment shorter than 2 eps unblocked, as the exact back-end), then for the lights it left
-    // unblocked an exact ray against the "exact" objects and, on a sphere object, the own object:
+    // unblocked an exact ray against the "exact" objects (only where the segment meets a box
+    // around them: the same answers, fewer rays) and, on a sphere object, the own object:
     // under SelfShadowMode::Exact rays against its own triangles, under Map its self-visibility
     // map (rays for split votes and for points it cannot answer). Hybrid's Direct queries: exact
     // rays against every object, as MakeExactVisibility.
@@ -39,8 +40,8 @@ class SphereVisibility final : public Visibility {
     const char* Name() const override;
 
     // Tile culling (docs/visibility.md, "Tile culling"): a context when the indirect queries are
-    // answered by the sphere test (no "exact" objects, not SelfShadowMode::Exact, hard
-    // occlusion, a non-empty set; under Map the own object's map answers after it); else null.
+    // answered by the sphere test (not SelfShadowMode::Exact, a non-empty set; the "exact"
+    // objects' rays and, under Map, the own object's map answer after it); else null.
     std::unique_ptr<VisibilityTile> NewTile() const override;
     void BeginTile(VisibilityTile& tile, const Sphere& bound, std::span<const Vec3f> lights,
                    const Sphere& emitters) const override;
@@ -65,12 +66,22 @@ class SphereVisibility final : public Visibility {
     VisibilityOptions opt_;
     OccluderSet set_;
     std::optional<ExactScene> exactObjects_;  // the "exact" objects only; absent when none
-    std::vector<uint8_t> hasSpheres_;         // per object: casts shadows through spheres
+    // Boxes around the "exact" objects (grown by the offset and by rounding): a segment that
+    // meets none of them meets no exact triangle, and casts no ray (ExactObjects). The first box
+    // holds all of them; per object boxes follow when there are at most kMaxExactBoxes objects.
+    std::vector<Bounds3f> exactBoxes_;
+    static constexpr size_t kMaxExactBoxes = 16;
+    std::vector<uint8_t> hasSpheres_;  // per object: casts shadows through spheres
     // Per sphere object, its triangles alone (SelfShadowMode::Exact and Map; else null), and
     // its self-visibility map (Map only; else null).
     std::vector<std::unique_ptr<ExactScene>> ownScenes_;
     std::vector<std::unique_ptr<SelfVisibilityMap>> ownMaps_;
     size_t mapCacheHits_ = 0, mapCacheMisses_ = 0;
+    // The "exact" objects' answer for the lights still 0 in `blocked` and farther from org than
+    // the near-light limit: an exact ray for each whose segment meets one of exactBoxes_.
+    // Returns the rays cast.
+    uint64_t ExactObjects(const Vec3f& org, std::span<const Vec3f> lights,
+                          std::span<uint8_t> blocked) const;
     // The own object's answer for the lights still 0 in `blocked`: the map when it answers for
     // x, else exact rays against the own triangles. Returns the rays cast; counts map lookups.
     uint64_t OwnObject(const ShadingPoint& x, const Vec3f& org, std::span<const Vec3f> lights,
