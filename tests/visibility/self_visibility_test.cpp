@@ -255,8 +255,11 @@ TEST(SelfVisibilityMap, MapPolicyOnConstructedCases) {
     ASSERT_EQ(f.object, 2u);
     EXPECT_EQ(query(f, {2.6f, 1.5f, -1.2f}), 1);
     const VisibilityCounters c = (*vis)->Counters();
-    // A, C, D and E went through a map (a split vote may still ask a ray).
-    EXPECT_GE(c.mapLookups, 4u);
+    // A and C went through the pair's map (a split vote may still ask a ray). D and E need
+    // neither map nor ray: the light lies in front of a supporting plane (SupportingPlanes; at
+    // D the top of the right ball, whose plane the left ball only touches; the lone ball is
+    // convex and gets no map at all).
+    EXPECT_EQ(c.mapLookups, 2u);
     EXPECT_LE(c.exactRays, c.mapLookups);
 }
 

@@ -328,6 +328,47 @@ constexpr uint32_t AllLanes() {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Texel quads of a row-major uint16 map (rows of `row` texels), for bilinear lookups: per lane,
+// at c = cell[lane], t[0..3] = the texels c, c + 1, c + row, c + row + 1 as floats (exact), and
+// live[q] = that texel differs from `skip`. Two 32-bit gathers at byte offset 2 c, each a texel
+// and its right neighbour, so map[c + row + 1] must be readable. cell: N int32, unaligned.
+template <int N>
+void TexelQuads(const uint16_t* map, int row, const int32_t* cell, uint16_t skip, vfloat<N> t[4],
+                vbool<N> live[4]);
+#if defined(SPHOCC_SIMD_HAS8)
+template <>
+inline void TexelQuads<8>(const uint16_t* map, int row, const int32_t* cell, uint16_t skip,
+                          vfloat<8> t[4], vbool<8> live[4]) {
+    const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cell));
+    const __m256i g0 = _mm256_i32gather_epi32(reinterpret_cast<const int*>(map), c, 2);
+    const __m256i g1 = _mm256_i32gather_epi32(reinterpret_cast<const int*>(map + row), c, 2);
+    const __m256i low = _mm256_set1_epi32(0xffff), s = _mm256_set1_epi32(skip);
+    const __m256i ts[4] = {_mm256_and_si256(g0, low), _mm256_srli_epi32(g0, 16),
+                           _mm256_and_si256(g1, low), _mm256_srli_epi32(g1, 16)};
+    for (int q = 0; q < 4; ++q) {
+        t[q] = vfloat<8>(_mm256_cvtepi32_ps(ts[q]));
+        live[q] = ~vbool<8>(_mm256_castsi256_ps(_mm256_cmpeq_epi32(ts[q], s)));
+    }
+}
+#endif
+#if defined(SPHOCC_SIMD_HAS16)
+template <>
+inline void TexelQuads<16>(const uint16_t* map, int row, const int32_t* cell, uint16_t skip,
+                           vfloat<16> t[4], vbool<16> live[4]) {
+    const __m512i c = _mm512_loadu_si512(cell);
+    const __m512i g0 = _mm512_i32gather_epi32(c, map, 2);
+    const __m512i g1 = _mm512_i32gather_epi32(c, map + row, 2);
+    const __m512i low = _mm512_set1_epi32(0xffff), s = _mm512_set1_epi32(skip);
+    const __m512i ts[4] = {_mm512_and_si512(g0, low), _mm512_srli_epi32(g0, 16),
+                           _mm512_and_si512(g1, low), _mm512_srli_epi32(g1, 16)};
+    for (int q = 0; q < 4; ++q) {
+        t[q] = vfloat<16>(_mm512_cvtepi32_ps(ts[q]));
+        live[q] = vbool<16>(_mm512_cmpneq_epi32_mask(ts[q], s));
+    }
+}
+#endif
+
+// ---------------------------------------------------------------------------------------------
 // Compression: the lanes set in `bits`, in lane order, packed to the front.
 
 // Whether CompressStore and CompressStoreIota are register compressions at width N (else loops

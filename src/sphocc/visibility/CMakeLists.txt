@@ -4,8 +4,9 @@
 # (paper sections 2 and 4).
 sphocc_module(visibility
     SOURCES visibility_factory.cpp sphere_visibility.cpp sphere_cache.cpp self_visibility.cpp
-            self_visibility_kernels.cpp
+            self_visibility_kernels.cpp supporting_planes.cpp
     HEADERS visibility_factory.h sphere_visibility.h sphere_cache.h self_visibility.h
+            supporting_planes.h
     DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_render sphocc_occlusion sphocc_spheres
          sphocc_scene sphocc_simd
     PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb)

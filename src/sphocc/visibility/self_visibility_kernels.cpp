@@ -2,9 +2,9 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // SelfVisibilityMap::Occluded's loops (self_visibility.h), compiled for the baseline and once more
 // for each higher instruction set (cmake/SphoccIsa.cmake); W names the compilation's width (the
-// loops are left to the compiler's vectorisation, but for the votes, whose texel gathers are
-// written out for AVX2 and AVX-512). Lane-wise float operations only and no fused multiply-add
-// the source does not spell (-ffp-contract=off), so every level answers the same.
+// loops are left to the compiler's vectorisation, but for the votes: vfloat<W> with TexelQuads'
+// gathers). Lane-wise float operations only and no fused multiply-add the source does not spell
+// (-ffp-contract=off), so every level answers the same.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -81,75 +81,34 @@ bool SelfVisibilityMap::OccludedAt(uint32_t prim, float u, float v, const Vec3f&
         // The votes, probe by probe in order (acc = ((0 + v0 w0) + v1 w1) + v2 w2 per light,
         // at every width), over the texels (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1).
         size_t i = 0;
-#if defined(SPHOCC_SIMD_HAS16)
-        if constexpr (W == 16) {
-            // Two 32-bit gathers per probe at byte offset 2 cell: each reads a texel and its
-            // right neighbour (x0 <= res - 2, y0 <= res - 2: inside the probe's map). The padding
-            // lanes (cell 0, limit 0, weights 0) are computed and dropped.
-            for (size_t k = m; k < (m + 15) / 16 * 16; ++k) {
+        if constexpr (W > 1) {
+            // W lights at a time (TexelQuads: x0 <= res - 2 and y0 <= res - 2 keep the quads
+            // inside the probe's map). The padding lanes (cell 0, limit 0, weights 0) are
+            // computed and dropped.
+            for (size_t k = m; k < (m + W - 1) / W * W; ++k) {
                 cell[k] = 0;
                 limit2[k] = ws0[k] = ws1[k] = ws2[k] = ws3[k] = 0;
             }
-            const __m512i low = _mm512_set1_epi32(0xffff);
-            for (; i < m; i += 16) {
-                const __m512i c = _mm512_load_si512(cell + i);
-                const __m512 lim = _mm512_load_ps(limit2 + i);
-                const __m512 wq[4] = {_mm512_load_ps(ws0 + i), _mm512_load_ps(ws1 + i),
-                                      _mm512_load_ps(ws2 + i), _mm512_load_ps(ws3 + i)};
-                __m512 sum = _mm512_setzero_ps();
+            using V = vfloat<W>;
+            const V zero(0.0f);
+            for (; i < m; i += W) {
+                const V lim = V::Load(limit2 + i);
+                const V wq[4] = {V::Load(ws0 + i), V::Load(ws1 + i), V::Load(ws2 + i),
+                                 V::Load(ws3 + i)};
+                V sum = zero;
                 for (int p = 0; p < nm; ++p) {
-                    const __m512i g0 = _mm512_i32gather_epi32(c, maps[p], 2);
-                    const __m512i g1 = _mm512_i32gather_epi32(c, maps[p] + res_, 2);
-                    const __m512i ts[4] = {_mm512_and_si512(g0, low), _mm512_srli_epi32(g0, 16),
-                                           _mm512_and_si512(g1, low), _mm512_srli_epi32(g1, 16)};
-                    __m512 vote = _mm512_setzero_ps();
+                    V t[4];
+                    vbool<W> live[4];
+                    TexelQuads<W>(maps[p], res_, cell + i, kFar, t, live);
+                    V vote = zero;
                     for (int q = 0; q < 4; ++q) {
-                        const __m512 tf = _mm512_cvtepi32_ps(ts[q]);
-                        const __mmask16 hit =
-                            _mm512_cmpneq_epi32_mask(ts[q], low) &
-                            _mm512_cmp_ps_mask(_mm512_mul_ps(tf, tf), lim, _CMP_LT_OQ);
-                        vote = _mm512_add_ps(vote, _mm512_maskz_mov_ps(hit, wq[q]));
+                        vote = vote + Select(live[q] & (t[q] * t[q] < lim), wq[q], zero);
                     }
-                    sum = _mm512_add_ps(sum, _mm512_mul_ps(vote, _mm512_set1_ps(w[p])));
+                    sum = sum + vote * V(w[p]);
                 }
-                _mm512_store_ps(acc + i, sum);
+                sum.Store(acc + i);
             }
         }
-#endif
-#if defined(SPHOCC_SIMD_HAS8)
-        if constexpr (W == 8) {
-            for (size_t k = m; k < (m + 7) / 8 * 8; ++k) {
-                cell[k] = 0;
-                limit2[k] = ws0[k] = ws1[k] = ws2[k] = ws3[k] = 0;
-            }
-            const __m256i low = _mm256_set1_epi32(0xffff);
-            for (; i < m; i += 8) {
-                const __m256i c = _mm256_load_si256(reinterpret_cast<const __m256i*>(cell + i));
-                const __m256 lim = _mm256_load_ps(limit2 + i);
-                const __m256 wq[4] = {_mm256_load_ps(ws0 + i), _mm256_load_ps(ws1 + i),
-                                      _mm256_load_ps(ws2 + i), _mm256_load_ps(ws3 + i)};
-                __m256 sum = _mm256_setzero_ps();
-                for (int p = 0; p < nm; ++p) {
-                    const int* base = reinterpret_cast<const int*>(maps[p]);
-                    const int* below = reinterpret_cast<const int*>(maps[p] + res_);
-                    const __m256i g0 = _mm256_i32gather_epi32(base, c, 2);
-                    const __m256i g1 = _mm256_i32gather_epi32(below, c, 2);
-                    const __m256i ts[4] = {_mm256_and_si256(g0, low), _mm256_srli_epi32(g0, 16),
-                                           _mm256_and_si256(g1, low), _mm256_srli_epi32(g1, 16)};
-                    __m256 vote = _mm256_setzero_ps();
-                    for (int q = 0; q < 4; ++q) {
-                        const __m256 tf = _mm256_cvtepi32_ps(ts[q]);
-                        const __m256 far = _mm256_castsi256_ps(_mm256_cmpeq_epi32(ts[q], low));
-                        const __m256 near = _mm256_andnot_ps(
-                            far, _mm256_cmp_ps(_mm256_mul_ps(tf, tf), lim, _CMP_LT_OQ));
-                        vote = _mm256_add_ps(vote, _mm256_and_ps(near, wq[q]));
-                    }
-                    sum = _mm256_add_ps(sum, _mm256_mul_ps(vote, _mm256_set1_ps(w[p])));
-                }
-                _mm256_store_ps(acc + i, sum);
-            }
-        }
-#endif
         for (; i < m; ++i) {
             const float wsq[4] = {ws0[i], ws1[i], ws2[i], ws3[i]};
             const float lim = limit2[i];

@@ -194,6 +194,7 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     // policy's maps, built with these scenes (and their rays for the points a map cannot answer).
     v->ownScenes_.resize(scene.objects.size());
     v->ownMaps_.resize(scene.objects.size());
+    v->ownSupport_.resize(scene.objects.size());
     const bool mapPolicy = opt.selfShadow == SelfShadowMode::Map;
     const std::vector<SelfVisibilityOptions> maps =
         mapPolicy ? MapBudget(*rs, scene, v->hasSpheres_) : std::vector<SelfVisibilityOptions>();
@@ -209,7 +210,10 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
             const TriangleMesh* mesh = &scene.objects[i].mesh;
             SPHOCC_TRY(ExactScene own, ExactScene::Build(std::span(&mesh, 1)));
             v->ownScenes_[i] = std::make_unique<ExactScene>(std::move(own));
-            if (mapPolicy && maps[i].maxProbes > 0) {
+            v->ownSupport_[i] = std::make_unique<SupportingPlanes>(SupportingPlanes::Build(*mesh));
+            // A convex mesh shadows itself only for the lights behind a point's own triangle
+            // (those in front of its shading normal's plane): a few rays, no map.
+            if (mapPolicy && maps[i].maxProbes > 0 && !v->ownSupport_[i]->Convex()) {
                 bool hit = false;
                 SPHOCC_TRY(SelfVisibilityMap map,
                            CachedSelfVisibilityMap(*mesh, *v->ownScenes_[i], rs->Offset(), maps[i],
@@ -544,6 +548,12 @@ uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& org,
     if (x.object >= ownScenes_.size() || !ownScenes_[x.object]) return 0;
     const float eps = rs_->Offset();
     const float minD2 = NearLightLimit2(eps);
+    // The lights in front of a supporting triangle: marked kFront while the map and the rays
+    // skip them (both skip lights that are not 0), then unblocked.
+    constexpr uint8_t kFront = 3;
+    const size_t front = x.prim == ShadingPoint::kNoPrim
+                             ? 0
+                             : ownSupport_[x.object]->Clear(x.prim, org, lights, blocked, kFront);
     const SelfVisibilityMap* map = ownMaps_[x.object].get();
     // With a map, rays only for the lights it marks kAsk; without one, for every open light.
     const bool mapped = map && x.prim != ShadingPoint::kNoPrim &&
@@ -565,6 +575,9 @@ uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& org,
         ownDirs.push_back(d);
         ownTfar.push_back(1.0f - eps / Length(d));
         ownIndex.push_back(uint32_t(j));
+    }
+    if (front > 0) {
+        for (uint8_t& b : blocked) b = b == kFront ? 0 : b;
     }
     if (ownDirs.empty()) return 0;
     ownRays.assign(ownDirs.size(), 0);

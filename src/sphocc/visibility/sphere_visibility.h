@@ -15,6 +15,7 @@
 #include <sphocc/occlusion/occluder_set.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/visibility/self_visibility.h>
+#include <sphocc/visibility/supporting_planes.h>
 #include <sphocc/visibility/visibility_factory.h>
 
 namespace sphocc {
@@ -76,14 +77,19 @@ class SphereVisibility final : public Visibility {
     // its self-visibility map (Map only; else null).
     std::vector<std::unique_ptr<ExactScene>> ownScenes_;
     std::vector<std::unique_ptr<SelfVisibilityMap>> ownMaps_;
+    // Per sphere object with an own scene, its triangles' supporting planes: the lights in front
+    // of a supporting triangle's plane need neither the map nor a ray.
+    std::vector<std::unique_ptr<SupportingPlanes>> ownSupport_;
     size_t mapCacheHits_ = 0, mapCacheMisses_ = 0;
     // The "exact" objects' answer for the lights still 0 in `blocked` and farther from org than
     // the near-light limit: an exact ray for each whose segment meets one of exactBoxes_.
     // Returns the rays cast.
     uint64_t ExactObjects(const Vec3f& org, std::span<const Vec3f> lights,
                           std::span<uint8_t> blocked) const;
-    // The own object's answer for the lights still 0 in `blocked`: the map when it answers for
-    // x, else exact rays against the own triangles. Returns the rays cast; counts map lookups.
+    // The own object's answer for the lights still 0 in `blocked`: none for the lights in front
+    // of x's triangle when it is supporting (SupportingPlanes); for the others the map when it
+    // answers for x, else exact rays against the own triangles. Returns the rays cast; counts map
+    // lookups.
     uint64_t OwnObject(const ShadingPoint& x, const Vec3f& org, std::span<const Vec3f> lights,
                        std::span<uint8_t> blocked, uint64_t* lookups) const;
     // Query counters, striped over slots of a 128-byte granule each (one per thread, modulo
