@@ -111,7 +111,21 @@ SupportingPlanes SupportingPlanes::Build(const TriangleMesh& mesh) {
     }
     const float tol = 1e-6f * (Length(box.Diagonal()) + maxAbs);
     sp.margin_ = 3.0f * tol;
-    const VertexTree tree(mesh.positions);
+    // The extreme vertices in 26 directions (the faces, edges and corners of a cube): most
+    // planes that do not support the mesh have one of them in front, found without the tree.
+    std::vector<Vec3f> extremes;
+    for (int k = 0; k < 27; ++k) {
+        const Vec3f dir(float(k % 3) - 1.0f, float(k / 3 % 3) - 1.0f, float(k / 9) - 1.0f);
+        if (k == 13) continue;  // (0, 0, 0)
+        size_t best = 0;
+        for (size_t v = 1; v < mesh.positions.size(); ++v) {
+            if (Dot(dir, mesh.positions[v]) > Dot(dir, mesh.positions[best])) best = v;
+        }
+        extremes.push_back(mesh.positions[best]);
+    }
+    // Pass 1: each triangle's plane against the extreme vertices; pass 2: the planes that
+    // passed, against every vertex through the tree (built only when some plane passed).
+    std::vector<uint8_t> candidate(mesh.triangles.size(), 0);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.triangles.size(), 256),
                       [&](const tbb::blocked_range<size_t>& r) {
                           for (size_t t = r.begin(); t < r.end(); ++t) {
@@ -123,9 +137,27 @@ SupportingPlanes SupportingPlanes::Build(const TriangleMesh& mesh) {
                               float d = Dot(n, mesh.positions[tri[0]]);
                               d = std::max(d, Dot(n, mesh.positions[tri[1]]));
                               d = std::max(d, Dot(n, mesh.positions[tri[2]]));
-                              if (!tree.AnyAbove(n, d + tol)) sp.planes_[t] = {n, d};
+                              sp.planes_[t] = {n, d};
+                              candidate[t] =
+                                  std::none_of(extremes.begin(), extremes.end(),
+                                               [&](const Vec3f& e) { return Dot(n, e) > d + tol; });
                           }
                       });
+    if (std::find(candidate.begin(), candidate.end(), uint8_t(1)) != candidate.end()) {
+        const VertexTree tree(mesh.positions);
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, mesh.triangles.size(), 256),
+            [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t t = r.begin(); t < r.end(); ++t) {
+                    if (candidate[t] && tree.AnyAbove(sp.planes_[t].n, sp.planes_[t].d + tol)) {
+                        candidate[t] = 0;
+                    }
+                }
+            });
+    }
+    for (size_t t = 0; t < candidate.size(); ++t) {
+        if (!candidate[t]) sp.planes_[t] = Plane{};
+    }
     for (const Plane& p : sp.planes_) sp.supporting_ += p.n != Vec3f(0.0f);
     return sp;
 }
