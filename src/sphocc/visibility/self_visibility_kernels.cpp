@@ -2,8 +2,9 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // SelfVisibilityMap::Occluded's loops (self_visibility.h), compiled for the baseline and once more
 // for each higher instruction set (cmake/SphoccIsa.cmake); W names the compilation's width (the
-// loops are left to the compiler's vectorisation). Lane-wise float operations only and no fused
-// multiply-add the source does not spell (-ffp-contract=off), so every level answers the same.
+// loops are left to the compiler's vectorisation, but for the votes: vfloat<W> with TexelQuads'
+// gathers). Lane-wise float operations only and no fused multiply-add the source does not spell
+// (-ffp-contract=off), so every level answers the same.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -47,8 +48,8 @@ bool SelfVisibilityMap::OccludedAt(uint32_t prim, float u, float v, const Vec3f&
     // The open lights in chunks: their texel coordinates in one branch-free pass (it
     // vectorises; Encode's operations, lane by lane), then the votes probe by probe.
     constexpr size_t kChunk = 64;
-    alignas(64) float dx[kChunk], dy[kChunk], dz[kChunk], limit2[kChunk], ax[kChunk], ay[kChunk],
-        acc[kChunk];
+    alignas(64) float dx[kChunk], dy[kChunk], dz[kChunk], limit2[kChunk], ws0[kChunk], ws1[kChunk],
+        ws2[kChunk], ws3[kChunk], acc[kChunk];
     alignas(64) int32_t cell[kChunk];
     alignas(64) uint32_t index[kChunk];
     uint64_t count = 0;
@@ -70,26 +71,59 @@ bool SelfVisibilityMap::OccludedAt(uint32_t prim, float u, float v, const Vec3f&
             const float fx = std::clamp(ex * res - 0.5f, 0.0f, resMax);
             const float fy = std::clamp(ey * res - 0.5f, 0.0f, resMax);
             const int x0 = std::min(int(fx), cellMax), y0 = std::min(int(fy), cellMax);
-            ax[i] = fx - float(x0);
-            ay[i] = fy - float(y0);
+            const float a = fx - float(x0), b = fy - float(y0);
+            ws0[i] = (1 - a) * (1 - b);
+            ws1[i] = a * (1 - b);
+            ws2[i] = (1 - a) * b;
+            ws3[i] = a * b;
             cell[i] = y0 * res_ + x0;
-            acc[i] = 0;
         }
-        for (int p = 0; p < nm; ++p) {
-            const uint16_t* map = maps[p];
-            const float wp = w[p];
-            for (size_t i = 0; i < m; ++i) {
-                const float a = ax[i], b = ay[i], lim = limit2[i];
-                const float ws[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
-                const uint16_t* t = map + cell[i];
+        // The votes, probe by probe in order (acc = ((0 + v0 w0) + v1 w1) + v2 w2 per light,
+        // at every width), over the texels (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1).
+        size_t i = 0;
+        if constexpr (W > 1) {
+            // W lights at a time (TexelQuads: x0 <= res - 2 and y0 <= res - 2 keep the quads
+            // inside the probe's map). The padding lanes (cell 0, limit 0, weights 0) are
+            // computed and dropped.
+            for (size_t k = m; k < (m + W - 1) / W * W; ++k) {
+                cell[k] = 0;
+                limit2[k] = ws0[k] = ws1[k] = ws2[k] = ws3[k] = 0;
+            }
+            using V = vfloat<W>;
+            const V zero(0.0f);
+            for (; i < m; i += W) {
+                const V lim = V::Load(limit2 + i);
+                const V wq[4] = {V::Load(ws0 + i), V::Load(ws1 + i), V::Load(ws2 + i),
+                                 V::Load(ws3 + i)};
+                V sum = zero;
+                for (int p = 0; p < nm; ++p) {
+                    V t[4];
+                    vbool<W> live[4];
+                    TexelQuads<W>(maps[p], res_, cell + i, kFar, t, live);
+                    V vote = zero;
+                    for (int q = 0; q < 4; ++q) {
+                        vote = vote + Select(live[q] & (t[q] * t[q] < lim), wq[q], zero);
+                    }
+                    sum = sum + vote * V(w[p]);
+                }
+                sum.Store(acc + i);
+            }
+        }
+        for (; i < m; ++i) {
+            const float wsq[4] = {ws0[i], ws1[i], ws2[i], ws3[i]};
+            const float lim = limit2[i];
+            float sum = 0;
+            for (int p = 0; p < nm; ++p) {
+                const uint16_t* t = maps[p] + cell[i];
                 const uint16_t ts[4] = {t[0], t[1], t[res_], t[res_ + 1]};
                 float vote = 0;
                 for (int q = 0; q < 4; ++q) {
                     const float tf = float(ts[q]);
-                    vote += ts[q] != kFar && tf * tf < lim ? ws[q] : 0.0f;
+                    vote += ts[q] != kFar && tf * tf < lim ? wsq[q] : 0.0f;
                 }
-                acc[i] += vote * wp;
+                sum += vote * w[p];
             }
+            acc[i] = sum;
         }
         // Clear votes answer; a split vote (near a self-shadow's edge) is left to a ray.
         for (size_t i = 0; i < m; ++i) {
