@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // TriangleMesh geometry helpers, validation and transforms.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -112,6 +113,29 @@ Vec3f Transform::Apply(const Vec3f& p) const {
     q = {std::cos(ay) * q.x + std::sin(ay) * q.z, q.y, -std::sin(ay) * q.x + std::cos(ay) * q.z};
     q = {std::cos(az) * q.x - std::sin(az) * q.y, std::sin(az) * q.x + std::cos(az) * q.y, q.z};
     return Vec3f(q) + translate;
+}
+
+bool IsPlanarMesh(const TriangleMesh& mesh) {
+    Vec3d normal(0.0), origin(0.0), lo(mesh.positions[0]), hi(mesh.positions[0]);
+    for (const auto& t : mesh.triangles) {
+        const Vec3d a(mesh.positions[t[0]]), b(mesh.positions[t[1]]), c(mesh.positions[t[2]]);
+        const Vec3d n = Cross(b - a, c - a);
+        if (Length(n) > Length(normal)) {
+            normal = n;
+            origin = a;
+        }
+    }
+    for (const Vec3f& p : mesh.positions) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], double(p[k]));
+            hi[k] = std::max(hi[k], double(p[k]));
+        }
+    }
+    const Vec3d unit = Normalize(normal);
+    const double tolerance = 1e-6 * Length(hi - lo);
+    return std::all_of(mesh.positions.begin(), mesh.positions.end(), [&](const Vec3f& p) {
+        return std::abs(Dot(Vec3d(p) - origin, unit)) <= tolerance;
+    });
 }
 
 double SignedVolume(const TriangleMesh& mesh) {

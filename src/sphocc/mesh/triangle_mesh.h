@@ -75,6 +75,10 @@ void ApplyTransform(TriangleMesh& mesh, const Transform& t);
 // origin. Summed in double precision.
 double SignedVolume(const TriangleMesh& mesh);
 
+// Whether every vertex lies in the plane of the mesh's largest triangle (within 1e-6 of the
+// bounding box's diagonal): a sphere set cannot be made of such a mesh (a floor, a wall, a quad).
+bool IsPlanarMesh(const TriangleMesh& mesh);
+
 // Built-in shapes. -------------------------------------------------------------------------------
 
 // A (p, q) torus knot tube. Default: 144 x 10 segments = 2880 triangles, like the paper's knot;

@@ -172,6 +172,15 @@ Vec3f Vec3OrScalar(const json& v, const std::string& path, double lo, double hi)
     return Vec3(v, path, lo, hi);
 }
 
+// "a, b, c", or the first eight and "and N more".
+std::string NameList(const std::vector<std::string>& names) {
+    constexpr size_t kShown = 8;
+    std::string s;
+    for (size_t i = 0; i < names.size() && i < kShown; ++i) s += (i ? ", " : "") + names[i];
+    if (names.size() > kShown) s += ", and " + std::to_string(names.size() - kShown) + " more";
+    return s;
+}
+
 // Coordinates: finite and within +-1e9 (so that products in the renderer stay finite in float).
 constexpr double kMaxCoordinate = 1e9;
 
@@ -276,7 +285,7 @@ class SceneReader {
         Object(root, "(top level)");
         CheckKeys(root, "",
                   {"format", "version", "description", "camera", "objects", "render", "frames",
-                   "lights"});
+                   "lights", "defaults"});
         if (const json* f = Find(root, "format")) {
             std::string format = String(*f, "format");
             if (format != kSceneFormatName) {
@@ -298,13 +307,24 @@ class SceneReader {
         }
         Scene scene;
         scene.file = file_;
+        // Without a camera of its own, a scene that imports a glTF file looks through the first
+        // import's camera (ReadImport).
         const json* camera = Find(root, "camera");
-        if (!camera) Fail("camera", "missing (every scene needs a camera)");
-        scene.camera = ReadCamera(*camera, "camera");
         const json* objects = Find(root, "objects");
+        if (!camera && !ImportsAny(objects)) Fail("camera", "missing (every scene needs a camera)");
+        if (camera) scene.camera = ReadCamera(*camera, "camera");
         if (!objects) Fail("objects", "missing (every scene needs objects)");
+        if (const json* d = Find(root, "defaults")) ReadDefaults(*d, "defaults");
         ReadObjects(*objects, "objects", scene);
+        if (!camera) scene.camera = *importCamera_;
         if (const json* lights = Find(root, "lights")) ReadLights(*lights, "lights", scene);
+        // The imports' point and spot lights, after the scene's own.
+        if (scene.lights.size() + importLights_.size() > size_t(kMaxSceneLights)) {
+            Fail("lights", std::to_string(scene.lights.size() + importLights_.size()) +
+                               " lights with the imported ones exceed the limit of " +
+                               std::to_string(kMaxSceneLights));
+        }
+        scene.lights.insert(scene.lights.end(), importLights_.begin(), importLights_.end());
         bool anyLight = !scene.lights.empty() ||
                         std::any_of(scene.objects.begin(), scene.objects.end(),
                                     [](const SceneObject& o) { return o.IsEmitter(); });
@@ -695,6 +715,10 @@ class SceneReader {
         for (size_t i = 0; i < v.size(); ++i) {
             const std::string op = Index(path, i);
             const json& o = Object(v[i], op);
+            if (Find(o, "import")) {
+                ReadImport(o, op, scene, names);
+                continue;
+            }
             CheckKeys(o, op,
                       {"name", "mesh", "builtin", "params", "transform", "matrix", "albedo",
                        "emission", "occluder", "spheres", "spheres_file", "animation"});
@@ -771,35 +795,16 @@ class SceneReader {
                 emission = Vec3OrScalar(*e, Join(op, "emission"), 0.0, 1e9);
             }
 
-            // Occluder (paper section 4: exact, spheres or none).
-            OccluderMode occluder = OccluderMode::Exact;
+            // Occluder (paper section 4: exact, spheres or none); "defaults" when not given.
+            std::optional<OccluderMode> occluder;
             if (const json* oc = Find(o, "occluder")) {
-                std::string mode = String(*oc, Join(op, "occluder"));
-                if (mode == "exact") {
-                    occluder = OccluderMode::Exact;
-                } else if (mode == "spheres") {
-                    occluder = OccluderMode::Spheres;
-                } else if (mode == "none") {
-                    occluder = OccluderMode::None;
-                } else {
-                    Fail(Join(op, "occluder"),
-                         "\"" + mode + "\" is not one of: exact, spheres, none");
-                }
+                occluder = ReadOccluder(*oc, Join(op, "occluder"));
             }
-            std::optional<int> nSpheres;
-            if (const json* s = Find(o, "spheres")) {
-                nSpheres = int(Integer(*s, Join(op, "spheres"), 1, kMaxSpheresPerObject));
-            }
+            std::optional<int> nSpheres = defaultSpheres_;
+            if (const json* s = Find(o, "spheres")) nSpheres = ReadSpheres(*s, Join(op, "spheres"));
             fs::path spheresFile;
             if (const json* sf = Find(o, "spheres_file")) {
-                spheresFile = ResolvePath(String(*sf, Join(op, "spheres_file")), base_);
-                std::error_code ec;
-                if (!fs::exists(spheresFile, ec)) {
-                    Fail(Join(op, "spheres_file"), spheresFile.string() + ": no such file");
-                }
-                if (!fs::is_regular_file(spheresFile, ec)) {
-                    Fail(Join(op, "spheres_file"), spheresFile.string() + ": not a regular file");
-                }
+                spheresFile = ReadSpheresFile(*sf, Join(op, "spheres_file"));
             }
 
             Transform transform;
@@ -870,10 +875,194 @@ class SceneReader {
                 } else {
                     obj.emission = emission.value_or(part.emission.value_or(Vec3f(0.0f)));
                 }
-                obj.occluder = occluder;
+                obj.occluder = occluder ? *occluder : DefaultOccluder(obj, OccluderMode::Exact);
                 obj.nSpheres = nSpheres;
                 obj.spheresFile = spheresFile;
                 scene.objects.push_back(std::move(obj));
+            }
+        }
+    }
+
+    // "occluder": exact, spheres or none.
+    OccluderMode ReadOccluder(const json& v, const std::string& path) {
+        const std::string mode = String(v, path);
+        if (mode == "exact") return OccluderMode::Exact;
+        if (mode == "spheres") return OccluderMode::Spheres;
+        if (mode == "none") return OccluderMode::None;
+        Fail(path, "\"" + mode + "\" is not one of: exact, spheres, none");
+    }
+
+    int ReadSpheres(const json& v, const std::string& path) {
+        return int(Integer(v, path, 1, kMaxSpheresPerObject));
+    }
+
+    // "spheres_file": resolved against the scene's folder; it must be a regular file.
+    fs::path ReadSpheresFile(const json& v, const std::string& path) {
+        const fs::path file = ResolvePath(String(v, path), base_);
+        std::error_code ec;
+        if (!fs::exists(file, ec)) Fail(path, file.string() + ": no such file");
+        if (!fs::is_regular_file(file, ec)) Fail(path, file.string() + ": not a regular file");
+        return file;
+    }
+
+    void RequireVersion5(const std::string& path, const char* what) {
+        if (version_ < 5) {
+            Fail(path, std::string("needs \"version\": 5 (") + what + " a version 5 feature)");
+        }
+    }
+
+    // "defaults": the occluder and sphere count of every object that does not give its own.
+    void ReadDefaults(const json& v, const std::string& path) {
+        RequireVersion5(path, "defaults are");
+        Object(v, path);
+        CheckKeys(v, path, {"occluder", "spheres"});
+        if (const json* oc = Find(v, "occluder")) {
+            defaultOccluder_ = ReadOccluder(*oc, Join(path, "occluder"));
+        }
+        if (const json* s = Find(v, "spheres"))
+            defaultSpheres_ = ReadSpheres(*s, Join(path, "spheres"));
+    }
+
+    // The occluder of an object that gives none: the "defaults" one, else `fallback`. A default
+    // of spheres leaves emitters and flat objects exact, as the glTF reader does: a sphere set
+    // needs a volume to fill.
+    OccluderMode DefaultOccluder(const SceneObject& o, OccluderMode fallback) const {
+        if (!defaultOccluder_) return fallback;
+        if (*defaultOccluder_ == OccluderMode::Spheres && (o.IsEmitter() || IsPlanarMesh(o.mesh))) {
+            return OccluderMode::Exact;
+        }
+        return *defaultOccluder_;
+    }
+
+    // Whether an entry of "objects" is an import (then the scene may leave out its camera).
+    static bool ImportsAny(const json* objects) {
+        if (!objects || !objects->is_array()) return false;
+        return std::any_of(objects->begin(), objects->end(),
+                           [](const json& o) { return o.is_object() && o.contains("import"); });
+    }
+
+    // An "objects" entry {"import": "file.glb", ...} (version 5): the objects of a glTF file as
+    // LoadGltfScene reads it (gltf_scene.h), with "overrides" by object name, the "defaults",
+    // and its point and spot lights unless "lights" is false. The first import's camera is the
+    // scene's when the scene has none.
+    void ReadImport(const json& o, const std::string& op, Scene& scene,
+                    std::map<std::string, std::string>& names) {
+        const std::string ip = Join(op, "import");
+        RequireVersion5(ip, "import is");
+        CheckKeys(o, op, {"import", "name", "overrides", "lights"});
+        const std::string given = String(*Find(o, "import"), ip);
+        const fs::path file = ResolvePath(given, base_);
+        std::string prefix;
+        if (const json* n = Find(o, "name")) prefix = String(*n, Join(op, "name")) + "/";
+        bool lights = true;
+        if (const json* l = Find(o, "lights")) lights = Bool(*l, Join(op, "lights"));
+        const json* overrides = Find(o, "overrides");
+        if (overrides) Object(*overrides, Join(op, "overrides"));
+        if (!IsGltfPath(file)) {
+            Fail(ip, file.string() +
+                         ": not a glTF file (expected .gltf or .glb; other mesh files are an "
+                         "object's \"mesh\")");
+        }
+        Result<Scene> loaded = LoadGltfScene(file);
+        if (!loaded) Fail(ip, loaded.error().Message());
+        std::vector<SceneObject>& objects = loaded->objects;
+
+        // Overrides, by the names the glTF reader gives (docs/gltf.md).
+        std::map<std::string, const json*> byName;
+        if (overrides) {
+            for (auto it = overrides->begin(); it != overrides->end(); ++it) {
+                const std::string at = Join(Join(op, "overrides"), it.key());
+                if (std::none_of(objects.begin(), objects.end(),
+                                 [&](const SceneObject& x) { return x.name == it.key(); })) {
+                    std::vector<std::string> known;
+                    for (const SceneObject& x : objects) known.push_back(x.name);
+                    Fail(at, "no object of that name in " + given +
+                                 " (its objects: " + NameList(known) + ")");
+                }
+                byName[it.key()] = &Object(*it, at);
+            }
+        }
+        long long triangles = 0;
+        for (SceneObject& obj : objects) {
+            auto ov = byName.find(obj.name);
+            const json* over = ov == byName.end() ? nullptr : ov->second;
+            const std::string at = over ? Join(Join(op, "overrides"), obj.name) : std::string();
+            if (over) ApplyOverride(*over, at, obj);
+            if (!over || !Find(*over, "occluder"))
+                obj.occluder = DefaultOccluder(obj, obj.occluder);
+            if (!over || !Find(*over, "spheres")) {
+                obj.nSpheres = defaultSpheres_ ? defaultSpheres_ : obj.nSpheres;
+            }
+            obj.name = prefix + obj.name;
+            auto [it, fresh] = names.emplace(obj.name, op);
+            if (!fresh) {
+                Fail(op, "\"" + obj.name + "\", an object of " + given + ", is already used by " +
+                             it->second +
+                             " (a \"name\" on the import prefixes its objects' names)");
+            }
+            triangles += (long long)obj.mesh.triangles.size();
+        }
+        if (sceneTriangles_ + triangles > kMaxSceneTriangles) {
+            Fail(ip, GroupedCount(triangles) + " triangles would bring the scene to " +
+                         GroupedCount(sceneTriangles_ + triangles) + ", over its limit of " +
+                         GroupedCount(kMaxSceneTriangles));
+        }
+        sceneTriangles_ += triangles;
+        if (scene.objects.size() + objects.size() > size_t(kMaxSceneObjects)) {
+            Fail(ip, std::to_string(scene.objects.size() + objects.size()) +
+                         " objects with the imported ones exceed the limit of " +
+                         std::to_string(kMaxSceneObjects));
+        }
+        for (SceneObject& obj : objects) scene.objects.push_back(std::move(obj));
+        if (lights) {
+            importLights_.insert(importLights_.end(), loaded->lights.begin(), loaded->lights.end());
+        }
+        if (!importCamera_) importCamera_ = loaded->camera;
+    }
+
+    // One entry of an import's "overrides" (`path` names it) on the imported object `o`: its
+    // occluder, sphere count, sphere file, albedo, and a "matrix" applied on top of its node's
+    // world transform.
+    void ApplyOverride(const json& v, const std::string& path, SceneObject& o) {
+        CheckKeys(v, path, {"occluder", "spheres", "spheres_file", "albedo", "matrix"});
+        if (const json* oc = Find(v, "occluder"))
+            o.occluder = ReadOccluder(*oc, Join(path, "occluder"));
+        if (const json* s = Find(v, "spheres")) o.nSpheres = ReadSpheres(*s, Join(path, "spheres"));
+        if (const json* sf = Find(v, "spheres_file")) {
+            o.spheresFile = ReadSpheresFile(*sf, Join(path, "spheres_file"));
+        }
+        if (const json* a = Find(v, "albedo")) {
+            o.albedo = Vec3OrScalar(*a, Join(path, "albedo"), 0.0, 1.0);
+            o.surfaceAlbedo = nullptr;  // the file's texture or per-vertex colours too
+        }
+        if (const json* m = Find(v, "matrix")) {
+            const std::string mp = Join(path, "matrix");
+            const AffineMatrix on = ReadMatrix(*m, mp);
+            const AffineMatrix node = o.matrix.value_or(AffineMatrix{});
+            AffineMatrix world;  // on x node, in double
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 4; ++c) {
+                    double x = c == 3 ? on.m[size_t(4 * r + 3)] : 0.0;
+                    for (int k = 0; k < 3; ++k) {
+                        x += on.m[size_t(4 * r + k)] * node.m[size_t(4 * k + c)];
+                    }
+                    world.m[size_t(4 * r + c)] = x;
+                }
+            }
+            o.matrix = world;
+            // The object's mesh again from its own coordinates (the triangles the reader kept,
+            // in their winding), then the triangles this transform rounds to nothing dropped.
+            const TriangleMesh& local = o.objectMesh ? *o.objectMesh : o.mesh;
+            for (size_t i = 0; i < o.mesh.positions.size(); ++i) {
+                o.mesh.positions[i] = world.Apply(local.positions[i]);
+            }
+            const size_t before = o.mesh.triangles.size();
+            std::vector<uint32_t> kept;
+            Status valid = ValidateMesh(o.mesh, o.name, nullptr, &kept);
+            if (!valid) Fail(mp, "after the transform: " + valid.error().Message());
+            if (o.surfaceAlbedo && kept.size() != before) {
+                o.surfaceAlbedo =
+                    std::make_shared<const SurfaceAlbedo>(o.surfaceAlbedo->Kept(kept));
             }
         }
     }
@@ -910,6 +1099,12 @@ class SceneReader {
     // files' as they are read.
     long long sceneTriangles_ = 0;
     int version_ = 1;
+    // "defaults" (version 5).
+    std::optional<OccluderMode> defaultOccluder_;
+    std::optional<int> defaultSpheres_;
+    // What the imports bring beside their objects: their lights, the first one's camera.
+    std::vector<PunctualLight> importLights_;
+    std::optional<Camera> importCamera_;
     std::map<std::string, std::shared_ptr<const TriangleMesh>> objectMeshes_;
 };
 

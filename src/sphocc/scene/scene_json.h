@@ -17,9 +17,10 @@ namespace sphocc {
 
 // The "format" value and the newest "version" this build reads. A file without "version" is 1.
 // Version 2 added an object's "matrix", version 3 rigid animation ("animation" keys on objects,
-// a top-level "frames" range), version 4 point and spot lights (a top-level "lights" array).
+// a top-level "frames" range), version 4 point and spot lights (a top-level "lights" array),
+// version 5 glTF imports (an "objects" entry {"import": "file.glb"}) and a top-level "defaults".
 inline constexpr const char* kSceneFormatName = "sphocc-scene";
-inline constexpr int kSceneFormatVersion = 4;
+inline constexpr int kSceneFormatVersion = 5;
 
 // Reads and parses a scene file (a .gltf or .glb file: LoadGltfScene, gltf_scene.h); mesh and
 // sphere files are resolved relative to its folder and loaded. Errors name the scene file and the
