@@ -176,6 +176,31 @@ put("scene", "duplicate_triangles_mesh.json",
     scene([FLOOR, LIGHT, mesh_obj("../mesh/duplicate_triangles.off",
                                   ', "transform": {"translate": [0, 0.2, 0], "scale": 0.5}')]))
 
+# glTF imports and defaults (version 5): the corpus' glTF triangle, whose node is "tri".
+V5 = '"format": "sphocc-scene", "version": 5'
+TRI = '{"import": "../gltf/good_triangle.gltf"'
+
+
+def imported(rest="}", extra=V5):
+    return scene([FLOOR, LIGHT, TRI + rest], extra=extra)
+
+
+put("scene", "import_good.json",
+    imported(', "overrides": {"tri": {"occluder": "none"}}}',
+             V5 + ', "defaults": {"occluder": "spheres", "spheres": 8}'))
+put("scene", "import_missing_file.json",
+    scene([FLOOR, LIGHT, '{"import": "no_such_scene.glb"}'], extra=V5))
+put("scene", "import_not_gltf.json",
+    scene([FLOOR, LIGHT, '{"import": "../mesh/polygon_100_vertices.off"}'], extra=V5))
+put("scene", "import_malformed_gltf.json",
+    scene([FLOOR, LIGHT, '{"import": "../gltf/malformed.gltf"}'], extra=V5))
+put("scene", "import_unknown_object.json", imported(', "overrides": {"triangle": {}}}'))
+put("scene", "import_override_wrong_type.json",
+    imported(', "overrides": {"tri": {"spheres": "many"}}}'))
+put("scene", "import_needs_version_5.json", imported(extra=V4))
+put("scene", "defaults_need_version_5.json", scene(extra=V4 + ', "defaults": {"spheres": 8}'))
+put("scene", "defaults_wrong_type.json", scene(extra=V5 + ', "defaults": {"occluder": 1}'))
+
 # Sphere files ------------------------------------------------------------------------------------
 HDR = '"format": "sphocc-spheres", "version": 1, "mesh": "rock"'
 

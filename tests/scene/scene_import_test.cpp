@@ -201,8 +201,10 @@ TEST(SceneImport, BadImportsNameTheFieldOnOneLine) {
          "objects[0].import: " + (kGltf / "../../corpus/gltf/malformed.gltf").string() +
              ":1:201: malformed JSON"},
         {"unknown object", V5(R"([{"import": "boxes.gltf", "overrides": {"tabel": {}}}])"),
-         "objects[0].overrides.tabel: no object of that name in boxes.gltf (its objects: floor, "
-         "red_box, light)"},
+         "objects[0].overrides.tabel: no object of that name in " +
+             (kGltf / "boxes.gltf").string() +
+             " (its objects: floor, "
+             "red_box, light)"},
         {"import not a string", V5(R"([{"import": 3}])"),
          "objects[0].import: expected a string, got an integer"},
         {"overrides not an object", V5(R"([{"import": "boxes.gltf", "overrides": []}])"),
@@ -230,7 +232,8 @@ TEST(SceneImport, BadImportsNameTheFieldOnOneLine) {
         {"mesh beside import", V5(R"([{"import": "boxes.gltf", "mesh": "cube.obj"}])"),
          "objects[0].mesh: unknown key (expected one of: import, name, overrides, lights)"},
         {"name used twice", V5(R"([{"import": "boxes.gltf"}, {"import": "boxes.gltf"}])"),
-         "objects[1]: \"floor\", an object of boxes.gltf, is already used by objects[0]"},
+         "objects[1]: \"floor\", an object of " + (kGltf / "boxes.gltf").string() +
+             ", is already used by objects[0]"},
         {"name of a later object", V5(R"([{"import": "boxes.gltf"}, {"name": "light",
              "builtin": "quad"}])"),
          "objects[1].name: \"light\" is already used by objects[0]"},

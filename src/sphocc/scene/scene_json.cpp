@@ -950,8 +950,7 @@ class SceneReader {
         const std::string ip = Join(op, "import");
         RequireVersion5(ip, "import is");
         CheckKeys(o, op, {"import", "name", "overrides", "lights"});
-        const std::string given = String(*Find(o, "import"), ip);
-        const fs::path file = ResolvePath(given, base_);
+        const fs::path file = ResolvePath(String(*Find(o, "import"), ip), base_);
         std::string prefix;
         if (const json* n = Find(o, "name")) prefix = String(*n, Join(op, "name")) + "/";
         bool lights = true;
@@ -976,7 +975,7 @@ class SceneReader {
                                  [&](const SceneObject& x) { return x.name == it.key(); })) {
                     std::vector<std::string> known;
                     for (const SceneObject& x : objects) known.push_back(x.name);
-                    Fail(at, "no object of that name in " + given +
+                    Fail(at, "no object of that name in " + file.string() +
                                  " (its objects: " + NameList(known) + ")");
                 }
                 byName[it.key()] = &Object(*it, at);
@@ -996,8 +995,8 @@ class SceneReader {
             obj.name = prefix + obj.name;
             auto [it, fresh] = names.emplace(obj.name, op);
             if (!fresh) {
-                Fail(op, "\"" + obj.name + "\", an object of " + given + ", is already used by " +
-                             it->second +
+                Fail(op, "\"" + obj.name + "\", an object of " + file.string() +
+                             ", is already used by " + it->second +
                              " (a \"name\" on the import prefixes its objects' names)");
             }
             triangles += (long long)obj.mesh.triangles.size();
