@@ -2,7 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // End-to-end tests of `sphocc render SCENE.gltf` on the scenes of tests/scene/gltf: a red object
 // renders red, an emitter lights the floor, and the glTF scenes give the images of their JSON
-// equivalents (hierarchy transforms, camera), bit for bit.
+// equivalents (hierarchy transforms, camera), bit for bit, as does a scene file importing one.
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -113,6 +113,37 @@ TEST_F(GltfCli, MatrixAndTrsHierarchyGivesTheImageOfItsJsonScene) {
     const std::string spheres = " --visibility spheres --spheres 16";
     ExpectSameImage(Render(kScenes / "hierarchy.gltf", "gs.exr", spheres),
                     Render(kScenes / "hierarchy.json", "js.exr", " --height 64" + spheres));
+}
+
+// A scene file that imports boxes.gltf with overrides and defaults (docs/scene-format.md,
+// "Imports") gives the image of the same scene written out, bit for bit: the same objects,
+// vertices, materials, lights and camera (scene_import_test), in exact visibility and with the
+// sphere sets whose occluders and counts come from the overrides and defaults.
+TEST_F(GltfCli, ImportWithOverridesRendersTheSceneWrittenOut) {
+    const std::string size = " --height 64";
+    ExpectSameImage(Render(kScenes / "import_boxes.json", "i.exr", size),
+                    Render(kScenes / "import_boxes_written.json", "w.exr", size));
+    const std::string spheres = size + " --visibility spheres";
+    const Image file = Render(kScenes / "import_boxes.json", "is.exr", spheres);
+    ExpectSameImage(file, Render(kScenes / "import_boxes_written.json", "ws.exr", spheres));
+    // --spheres N overrides the counts of the file's defaults and overrides, as for any scene.
+    const Image flag = Render(kScenes / "import_boxes.json", "if.exr", spheres + " --spheres 3");
+    ExpectSameImage(
+        flag, Render(kScenes / "import_boxes_written.json", "wf.exr", spheres + " --spheres 3"));
+    EXPECT_NE(flag.rgb, file.rgb);
+
+    // A bad override: one line naming the scene file and the field, exit 1, no output.
+    const fs::path scene = dir_ / "bad.json";
+    std::ofstream(scene) << R"({"version": 5, "objects": [{"import": ")" +
+                                (kScenes / "boxes.gltf").string() +
+                                R"(", "overrides": {"red_bx": {"spheres": 3}}}]})";
+    CliResult r = Sphocc("render " + scene.string() + " -o " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find(scene.string() + ": objects[0].overrides.red_bx: no object of that name"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
 TEST_F(GltfCli, CameraPicksTheNamedCameraAndRefusesAnUnknownOne) {
