@@ -60,9 +60,11 @@ uint64_t SpreadBits3(uint64_t v) {
     return v;
 }
 
-// The lights in Morton order of a 1024^3 grid over their bounding cube (its side the largest
-// extent): keys[k] = (code << 32) | index, sorted; sorted[k] = lights[uint32_t(keys[k])]. Ties
-// keep the input order, so the order is a function of the lights alone.
+// The lights in Morton order of an 8^3 grid over their bounding cube (its side the largest
+// extent), by a stable counting sort: keys[k] = the index of the k-th light in that order;
+// sorted[k] = lights[keys[k]]. Ties keep the input order, so the order is a function of the
+// lights alone. (A finer grid sorted fully costs as much as it saves on a query of 100 lights:
+// docs/visibility.md, "Spatial order".)
 void SpatialOrder(std::span<const Vec3f> lights, std::vector<uint64_t>& keys,
                   AlignedVector<Vec3f>& sorted) {
     Vec3f lo = lights[0], hi = lights[0];
@@ -71,20 +73,28 @@ void SpatialOrder(std::span<const Vec3f> lights, std::vector<uint64_t>& keys,
         hi = Vec3f(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
     }
     const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-    const float scale = extent > 0 && std::isfinite(extent) ? 1023.0f / extent : 0.0f;
+    constexpr int kBits = 3, kCells = 1 << kBits, kBuckets = 1 << (3 * kBits);
+    const float scale = extent > 0 && std::isfinite(extent) ? float(kCells) / extent : 0.0f;
     auto cell = [&](float v, float l) {
-        return uint64_t(std::clamp((v - l) * scale, 0.0f, 1023.0f));  // NaN: clamp keeps 0
+        // NaN: clamp keeps 0
+        return uint32_t(std::clamp((v - l) * scale, 0.0f, float(kCells - 1)));
     };
-    keys.resize(lights.size());
+    thread_local std::vector<uint16_t> code;
+    code.resize(lights.size());
+    uint32_t count[kBuckets + 1] = {};
     for (size_t i = 0; i < lights.size(); ++i) {
         const Vec3f& p = lights[i];
-        const uint64_t code = SpreadBits3(cell(p.x, lo.x)) | (SpreadBits3(cell(p.y, lo.y)) << 1) |
-                              (SpreadBits3(cell(p.z, lo.z)) << 2);
-        keys[i] = (code << 32) | uint64_t(i);
+        const uint32_t c =
+            uint32_t(SpreadBits3(cell(p.x, lo.x)) | (SpreadBits3(cell(p.y, lo.y)) << 1) |
+                     (SpreadBits3(cell(p.z, lo.z)) << 2));
+        code[i] = uint16_t(c);
+        ++count[c + 1];
     }
-    std::sort(keys.begin(), keys.end());
+    for (int b = 0; b < kBuckets; ++b) count[b + 1] += count[b];
+    keys.resize(lights.size());
+    for (size_t i = 0; i < lights.size(); ++i) keys[count[code[i]]++] = i;
     sorted.resize(lights.size());
-    for (size_t k = 0; k < lights.size(); ++k) sorted[k] = lights[uint32_t(keys[k])];
+    for (size_t k = 0; k < lights.size(); ++k) sorted[k] = lights[keys[k]];
 }
 
 // The self-visibility maps' probes (docs/visibility.md, "Self-visibility maps"), shared among
