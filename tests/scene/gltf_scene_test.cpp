@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Tests for gltf_scene.h: the test scenes of tests/scene/gltf against their JSON equivalents, the
 // mapping of materials and cameras, the default view, and a file written by assimp's exporter.
+#include <algorithm>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
@@ -183,6 +184,48 @@ TEST(GltfScene, WithoutACameraTheDefaultViewFramesTheScene) {
     EXPECT_EQ(s->camera.position.x, 0);
     EXPECT_EQ(s->camera.width, 512);
     EXPECT_EQ(s->camera.height, 512);
+}
+
+// A file without an emitter or a point or spot light is refused as a scene of its own, and read
+// with requireLight off (a JSON scene's import, whose scene lights it); the note about a default
+// view is given only while the file's camera is used.
+TEST(GltfScene, OptionsForImportsLeaveOutTheLightCheckAndTheDefaultViewNote) {
+    const fs::path dark = Edited("dark", [](json& d) {
+        d["materials"][2].erase("emissiveFactor");
+        d["nodes"][5].erase("extensions");  // lamp
+        d["nodes"][6].erase("extensions");  // torch_node
+    });
+    const LogLevel oldLevel = GetLogLevel();
+    SetLogLevel(LogLevel::Quiet);
+    auto refused = LoadGltfScene(dark);
+    ASSERT_FALSE(refused);
+    EXPECT_NE(refused.error().Message().find("no object emits light"), std::string::npos)
+        << refused.error().Message();
+    GltfSceneOptions unlit;
+    unlit.requireLight = false;
+    auto read = LoadGltfScene(dark, unlit);
+    ASSERT_TRUE(read) << read.error().Message();
+    EXPECT_TRUE(read->lights.empty());
+    EXPECT_EQ(read->objects.size(), 3u);
+
+    SetLogLevel(LogLevel::Info);
+    std::vector<std::string> infos;
+    SetLogSink([&](LogLevel level, const char* m) {
+        if (level == LogLevel::Info) infos.push_back(m);
+    });
+    auto note = [&](const GltfSceneOptions& options) {
+        infos.clear();
+        EXPECT_TRUE(LoadGltfScene(kDir / "no_camera.gltf", options));
+        return std::count_if(infos.begin(), infos.end(), [](const std::string& m) {
+            return m.find("no perspective camera: a default view") != std::string::npos;
+        });
+    };
+    EXPECT_EQ(note({}), 1);
+    GltfSceneOptions unused;
+    unused.cameraUsed = false;
+    EXPECT_EQ(note(unused), 0);
+    SetLogSink(nullptr);
+    SetLogLevel(oldLevel);
 }
 
 TEST(GltfScene, OneObjectPerMaterialOfAMeshNode) {

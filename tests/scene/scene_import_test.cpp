@@ -3,10 +3,12 @@
 // Tests for glTF imports and "defaults" in scene files (version 5, docs/scene-format.md): an
 // import with overrides gives the objects of the same scene written out, defaults apply to the
 // objects that give no value of their own, and bad imports name the field in one line.
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <string>
+#include <vector>
 
 #include <sphocc/core/log.h>
 #include <sphocc/scene/scene_json.h>
@@ -129,6 +131,71 @@ TEST(SceneImport, TheScenesCameraWinsAndLightsCanBeLeftOut) {
     ASSERT_EQ(t->lights.size(), 3u);
     EXPECT_EQ(t->lights[0].name, "bulb");
     EXPECT_EQ(t->lights[1].name, "lamp");
+}
+
+// A file without emitters or point and spot lights (no_emitter.gltf: a triangle, a camera and a
+// directional light, which sphocc does not render) can be dropped into a lit scene; a scene lit
+// by nothing is refused with one error, the scene's.
+TEST(SceneImport, AnUnlitFileJoinsALitScene) {
+    SetLogLevel(LogLevel::Quiet);
+    const std::string dark = R"({"import": "../../corpus/gltf/no_emitter.gltf"})";
+    auto lit =
+        Parse(V5("[" + dark + R"(, {"name": "lamp", "builtin": "quad", "emission": 1}])", kCamera));
+    ASSERT_TRUE(lit) << lit.error().Message();
+    EXPECT_EQ(lit->objects.size(), 2u);
+    EXPECT_EQ(lit->objects[0].name, "tri");
+    // Lit by a point light of the scene's own, and looking through the file's camera.
+    auto bulb = Parse(V5("[" + dark + "]", R"(, "lights": [
+        {"name": "bulb", "type": "point", "position": [0, 3, 0], "intensity": 1}])"));
+    ASSERT_TRUE(bulb) << bulb.error().Message();
+    EXPECT_EQ(bulb->camera.position, Vec3f(0.3f, 0.3f, 3));
+    // Nothing lights the scene: the scene's error, which says what the imports lack.
+    auto none = Parse(V5("[" + dark + "]", kCamera));
+    ASSERT_FALSE(none);
+    EXPECT_NE(none.error().Message().find(
+                  "in.json: objects: no object emits light (give one an \"emission\"; the "
+                  "imported files have no emissive material, and no point or spot light joins "
+                  "the scene)"),
+              std::string::npos)
+        << none.error().Message();
+    // A scene without imports keeps its message as it was.
+    auto plain = Parse(V5(R"([{"builtin": "cube"}])", kCamera));
+    ASSERT_FALSE(plain);
+    EXPECT_NE(
+        plain.error().Message().find("objects: no object emits light (give one an \"emission\")"),
+        std::string::npos)
+        << plain.error().Message();
+}
+
+// The glTF reader's note that it made a default view is given only when the scene looks through
+// the import's camera: not under the scene's own camera, and once for two imports.
+TEST(SceneImport, TheDefaultViewNoteOnlyForTheCameraUsed) {
+    const LogLevel oldLevel = GetLogLevel();
+    SetLogLevel(LogLevel::Info);
+    std::vector<std::string> infos;
+    SetLogSink([&](LogLevel level, const char* m) {
+        if (level == LogLevel::Info) infos.push_back(m);
+    });
+    auto notes = [&](const std::string& text) {
+        infos.clear();
+        auto s = Parse(text);
+        EXPECT_TRUE(s) << s.error().Message();
+        return std::count_if(infos.begin(), infos.end(), [](const std::string& m) {
+            return m.find("no perspective camera: a default view") != std::string::npos;
+        });
+    };
+    EXPECT_EQ(notes(V5(R"([{"import": "no_camera.gltf"}])", kCamera)), 0);
+    EXPECT_EQ(notes(V5(R"([{"import": "no_camera.gltf"}])")), 1);
+    EXPECT_EQ(notes(V5(R"([{"import": "no_camera.gltf", "name": "a"},
+                            {"import": "no_camera.gltf", "name": "b"}])")),
+              1);
+    // The note names the file, as for a glTF scene of its own.
+    notes(V5(R"([{"import": "no_camera.gltf"}])"));
+    ASSERT_FALSE(infos.empty());
+    EXPECT_NE(infos[0].find("no_camera.gltf: no perspective camera"), std::string::npos)
+        << infos[0];
+    SetLogSink(nullptr);
+    SetLogLevel(oldLevel);
 }
 
 TEST(SceneImport, DefaultsApplyToObjectsWithoutTheirOwn) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
@@ -554,6 +555,10 @@ TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
         std::ofstream(dir / "m" / "bad.obj") << "mtllib bad.mtl\n" + tri + "usemtl Red\nf 1 2 3\n";
         std::ofstream(dir / "m" / "red.gltf") << gltf("[0.9, 0.2, 0.1, 1]");
         std::ofstream(dir / "m" / "badbase.gltf") << gltf("[0.9, 2, 0.1, 1]");
+        std::string lamp = gltf("[0.9, 0.2, 0.1, 1]");
+        lamp.replace(lamp.find("\"materials\": [{"), 15,
+                     "\"materials\": [{\"emissiveFactor\": [1, 0.5, 0.5], ");
+        std::ofstream(dir / "m" / "lamp.gltf") << lamp;
     }
     auto load = [&](const std::string& mesh, const std::string& extra = "") {
         std::ofstream(dir / "s.json") << WithObjects(
@@ -568,6 +573,33 @@ TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
     EXPECT_EQ(albedo("red.obj"), Vec3f(0.8f, 0.1f, 0.05f));
     EXPECT_EQ(albedo("grey.obj"), Vec3f(0.25f));
     EXPECT_EQ(albedo("red.gltf"), Vec3f(0.9f, 0.2f, 0.1f));
+    // A glTF "mesh" gives its geometry and base colour factor only: what else its material has
+    // is named in one warning that points to an import (emission only without the object's own).
+    {
+        const LogLevel oldLevel = GetLogLevel();
+        SetLogLevel(LogLevel::Warning);
+        std::vector<std::string> warnings;
+        SetLogSink([&](LogLevel level, const char* m) {
+            if (level == LogLevel::Warning) warnings.push_back(m);
+        });
+        EXPECT_EQ(albedo("red.gltf"), Vec3f(0.9f, 0.2f, 0.1f));
+        EXPECT_TRUE(warnings.empty());
+        auto s = load("lamp.gltf");
+        ASSERT_TRUE(s) << s.error().Message();
+        EXPECT_EQ(s->objects[1].albedo, Vec3f(0.9f, 0.2f, 0.1f));
+        EXPECT_EQ(s->objects[1].emission, Vec3f(0.0f));
+        ASSERT_EQ(warnings.size(), 1u);
+        EXPECT_NE(warnings[0].find("lamp.gltf: object \"it\": a glTF \"mesh\" gives the object "
+                                   "its geometry and base colour factor only, not its emission "
+                                   "(an \"import\" of the file renders them)"),
+                  std::string::npos)
+            << warnings[0];
+        warnings.clear();
+        EXPECT_EQ(albedo("lamp.gltf", R"(, "emission": 2)"), Vec3f(0.9f, 0.2f, 0.1f));
+        EXPECT_TRUE(warnings.empty()) << warnings[0];
+        SetLogSink(nullptr);
+        SetLogLevel(oldLevel);
+    }
     // "albedo" wins, and the file's material is then not read at all.
     EXPECT_EQ(albedo("red.obj", R"(, "albedo": 0.5)"), Vec3f(0.5f));
     EXPECT_EQ(albedo("bad.obj", R"(, "albedo": 0.5)"), Vec3f(0.5f));

@@ -718,6 +718,14 @@ std::string GroupedCount(unsigned long long n) {
     return out;
 }
 
+std::string NameList(const std::vector<std::string>& names) {
+    constexpr size_t kShown = 8;
+    std::string s;
+    for (size_t i = 0; i < names.size() && i < kShown; ++i) s += (i ? ", " : "") + names[i];
+    if (names.size() > kShown) s += ", and " + std::to_string(names.size() - kShown) + " more";
+    return s;
+}
+
 Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles) {
     return LoadMesh(file, maxTriangles, nullptr);
 }

@@ -57,6 +57,9 @@ Result<TriangleMesh> LoadMesh(const std::filesystem::path& file,
 // "12,000,000": a count with its thousands grouped, as the limit messages write them.
 std::string GroupedCount(unsigned long long n);
 
+// "a, b, c": names as messages list them, the first eight and then ", and N more".
+std::string NameList(const std::vector<std::string>& names);
+
 // Writes an ASCII OFF (used by tests and benchmarks).
 Status SaveOff(const TriangleMesh& mesh, const std::filesystem::path& file);
 

@@ -158,31 +158,6 @@ Vec3d Linear(const Mat4& m, const Vec3d& v) {
             m[8] * v.x + m[9] * v.y + m[10] * v.z};
 }
 
-// Whether every vertex lies in the plane of the mesh's largest triangle (within 1e-6 of the
-// bounding box's diagonal): a sphere set cannot be made of such a mesh.
-bool IsFlat(const TriangleMesh& mesh) {
-    Vec3d normal(0.0), origin(0.0), lo(mesh.positions[0]), hi(mesh.positions[0]);
-    for (const auto& t : mesh.triangles) {
-        const Vec3d a(mesh.positions[t[0]]), b(mesh.positions[t[1]]), c(mesh.positions[t[2]]);
-        const Vec3d n = Cross(b - a, c - a);
-        if (Length(n) > Length(normal)) {
-            normal = n;
-            origin = a;
-        }
-    }
-    for (const Vec3f& p : mesh.positions) {
-        for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], double(p[k]));
-            hi[k] = std::max(hi[k], double(p[k]));
-        }
-    }
-    const Vec3d unit = Normalize(normal);
-    const double tolerance = 1e-6 * Length(hi - lo);
-    return std::all_of(mesh.positions.begin(), mesh.positions.end(), [&](const Vec3f& p) {
-        return std::abs(Dot(Vec3d(p) - origin, unit)) <= tolerance;
-    });
-}
-
 // A .glb's JSON chunk: the 12-byte header ("glTF", version 2, length), then the first chunk,
 // which must be JSON.
 std::string GlbJson(const std::string& bytes) {
@@ -218,15 +193,6 @@ std::string GlbBin(const std::string& bytes, size_t jsonLength) {
     if (type != 0x004E4942u) return {};  // "BIN\0"
     if (length > bytes.size() - at - 8) JsonFail("", "the GLB file's BIN chunk runs past its end");
     return bytes.substr(at + 8, length);
-}
-
-// "name1, name2, ... (and N more)".
-std::string List(const std::vector<std::string>& names) {
-    constexpr size_t kShown = 8;
-    std::string s;
-    for (size_t i = 0; i < names.size() && i < kShown; ++i) s += (i ? ", " : "") + names[i];
-    if (names.size() > kShown) s += ", and " + std::to_string(names.size() - kShown) + " more";
-    return s;
 }
 
 // The extensions sphocc reads: no warning when used, and allowed in extensionsRequired.
@@ -704,8 +670,9 @@ Scene GltfReader::Finish() {
                               " point and spot lights, the limit of a scene");
     }
     scene.lights = punctual_;
-    if (scene.lights.empty() && std::none_of(scene.objects.begin(), scene.objects.end(),
-                                             [](const SceneObject& o) { return o.IsEmitter(); })) {
+    if (options_.requireLight && scene.lights.empty() &&
+        std::none_of(scene.objects.begin(), scene.objects.end(),
+                     [](const SceneObject& o) { return o.IsEmitter(); })) {
         JsonFail(
             "",
             "no object emits light: sphocc lights a glTF scene by its emissive materials "
@@ -813,7 +780,7 @@ void GltfReader::AddObjects(Scene& scene) {
             // light exactly; every other object is a sphere occluder, so that --visibility
             // spheres|hybrid applies to the scene's solid objects (docs/gltf.md).
             o.occluder =
-                o.IsEmitter() || IsFlat(o.mesh) ? OccluderMode::Exact : OccluderMode::Spheres;
+                o.IsEmitter() || IsPlanarMesh(o.mesh) ? OccluderMode::Exact : OccluderMode::Spheres;
             if (mat.textures) textured_.push_back(name);
             if (mat.metallic) metallic_.push_back(name);
             if (mat.normalMap) normalMapped_.push_back(name);
@@ -979,7 +946,7 @@ void GltfReader::ChooseCamera(Scene& scene) {
         if (!cam) {
             JsonFail("", flag + ": no such camera (" +
                              (names.empty() ? std::string("the file has none")
-                                            : "cameras: " + List(names)) +
+                                            : "cameras: " + NameList(names)) +
                              ")");
         }
         if (!cam->perspective)
@@ -1042,20 +1009,20 @@ void GltfReader::Warn() {
     auto warn = [&](const std::vector<std::string>& names, const char* what, const char* why) {
         if (names.empty()) return;
         LogWarning("%s: %s on %zu object%s (%s): %s", f.c_str(), what, names.size(),
-                   names.size() == 1 ? "" : "s", List(names).c_str(), why);
+                   names.size() == 1 ? "" : "s", NameList(names).c_str(), why);
     };
     if (!directional_.empty()) {
         LogWarning(
             "%s: %zu directional light%s ignored (%s): not supported; point and spot "
             "lights and emissive materials light the scene",
             f.c_str(), directional_.size(), directional_.size() == 1 ? "" : "s",
-            List(directional_).c_str());
+            NameList(directional_).c_str());
     }
     if (!ranged_.empty()) {
         LogWarning(
             "%s: range ignored on %zu light%s (%s): light falls off as 1 / d^2 at every "
             "distance",
-            f.c_str(), ranged_.size(), ranged_.size() == 1 ? "" : "s", List(ranged_).c_str());
+            f.c_str(), ranged_.size(), ranged_.size() == 1 ? "" : "s", NameList(ranged_).c_str());
     }
     warn(textured_, "textures ignored",
          "occlusion and metallic-roughness textures are not supported");
@@ -1070,16 +1037,16 @@ void GltfReader::Warn() {
     if (!orthographic_.empty()) {
         LogWarning("%s: %zu orthographic camera%s ignored (%s): not supported", f.c_str(),
                    orthographic_.size(), orthographic_.size() == 1 ? "" : "s",
-                   List(orthographic_).c_str());
+                   NameList(orthographic_).c_str());
     }
     if (animations_ > 0) {
         LogWarning("%s: %zu animation%s ignored: the scene renders as it stands", f.c_str(),
                    animations_, animations_ == 1 ? "" : "s");
     }
     if (!extensions_.empty()) {
-        LogWarning("%s: extensions ignored: %s", f.c_str(), List(extensions_).c_str());
+        LogWarning("%s: extensions ignored: %s", f.c_str(), NameList(extensions_).c_str());
     }
-    if (defaultView_) {
+    if (defaultView_ && options_.cameraUsed) {
         LogInfo("%s: no perspective camera: a default view looking down -Z at the whole scene",
                 f.c_str());
     }

@@ -21,6 +21,13 @@ struct GltfSceneOptions {
     // The camera to look through, by its name or its node's name; empty: the scene's first
     // perspective camera (a default view framing the scene when there is none).
     std::string camera;
+    // Whether the file must light itself (an emissive material or a point or spot light), as a
+    // glTF scene rendered on its own must. A JSON scene that imports the file turns it off: its
+    // own emitters and lights may light the objects, and it checks the scene as a whole.
+    bool requireLight = true;
+    // Whether the scene looks through the file's camera. Off (an import into a scene that has a
+    // camera, or an import after the first), the reader does not say that it made a default view.
+    bool cameraUsed = true;
 };
 
 // True for a path ending in .gltf or .glb (any case): LoadScene reads such a file with

@@ -172,15 +172,6 @@ Vec3f Vec3OrScalar(const json& v, const std::string& path, double lo, double hi)
     return Vec3(v, path, lo, hi);
 }
 
-// "a, b, c", or the first eight and "and N more".
-std::string NameList(const std::vector<std::string>& names) {
-    constexpr size_t kShown = 8;
-    std::string s;
-    for (size_t i = 0; i < names.size() && i < kShown; ++i) s += (i ? ", " : "") + names[i];
-    if (names.size() > kShown) s += ", and " + std::to_string(names.size() - kShown) + " more";
-    return s;
-}
-
 // Coordinates: finite and within +-1e9 (so that products in the renderer stay finite in float).
 constexpr double kMaxCoordinate = 1e9;
 
@@ -200,9 +191,11 @@ fs::path ResolvePath(const std::string& name, const fs::path& base) {
 // The albedo a glTF mesh file's material gives (docs/scene-format.md, "Materials of mesh
 // files"): the baseColorFactor of its one material (OBJ and PLY files: mesh_materials.h). Nothing
 // when the file names no such material, or several (one object has one albedo; a warning names the
-// object). `field` names the mesh in errors.
+// object). What the reader of glTF scenes would also take from the file (a base colour texture,
+// vertex colours, emission when the object gives none) is not read: one warning names the object
+// and points to an "import". `field` names the mesh in errors.
 std::optional<Vec3f> MeshFileAlbedo(const fs::path& file, const std::string& object,
-                                    const std::string& field) {
+                                    const std::string& field, bool emissionGiven) {
     std::string ext = file.extension().string();
     for (char& c : ext) c = char(std::tolower((unsigned char)c));
     Result<std::string> text = ReadFile(file);
@@ -230,6 +223,7 @@ std::optional<Vec3f> MeshFileAlbedo(const fs::path& file, const std::string& obj
     json g = json::parse(doc, nullptr, false);
     if (g.is_discarded() || !g.is_object()) return std::nullopt;
     std::set<long long> used;  // material indices of the primitives; -1 = none
+    bool colours = false;      // a primitive has COLOR_0
     if (auto m = g.find("meshes"); m != g.end() && m->is_array()) {
         for (const json& mesh : *m) {
             if (!mesh.is_object() || !mesh.contains("primitives")) continue;
@@ -240,8 +234,41 @@ std::optional<Vec3f> MeshFileAlbedo(const fs::path& file, const std::string& obj
                 used.insert(p.is_object() && mat != p.end() && mat->is_number_integer()
                                 ? mat->get<long long>()
                                 : -1);
+                auto attrs = p.is_object() ? p.find("attributes") : p.end();
+                colours = colours ||
+                          (attrs != p.end() && attrs->is_object() && attrs->contains("COLOR_0"));
             }
         }
+    }
+    auto mats = g.find("materials");
+    const bool materials = mats != g.end() && mats->is_array();
+    // What a glTF scene's reader would render and a "mesh" leaves out (docs/scene-format.md).
+    bool texture = false, emission = false;
+    for (long long i : used) {
+        if (!materials || i < 0 || size_t(i) >= mats->size() || !(*mats)[size_t(i)].is_object())
+            continue;
+        const json& mat = (*mats)[size_t(i)];
+        auto pbr = mat.find("pbrMetallicRoughness");
+        texture =
+            texture || (pbr != mat.end() && pbr->is_object() && pbr->contains("baseColorTexture"));
+        auto e = mat.find("emissiveFactor");
+        if (e != mat.end() && e->is_array()) {
+            for (const json& x : *e) emission = emission || (x.is_number() && x.get<double>() > 0);
+        }
+    }
+    std::vector<std::string> unread;
+    if (texture) unread.push_back("its base colour texture");
+    if (colours) unread.push_back("its vertex colours (COLOR_0)");
+    if (emission && !emissionGiven) unread.push_back("its emission");
+    if (!unread.empty()) {
+        std::string list = unread[0];
+        for (size_t i = 1; i < unread.size(); ++i) {
+            list += (i + 1 == unread.size() ? " and " : ", ") + unread[i];
+        }
+        LogWarning(
+            "%s: object \"%s\": a glTF \"mesh\" gives the object its geometry and base colour "
+            "factor only, not %s (an \"import\" of the file renders them)",
+            file.string().c_str(), object.c_str(), list.c_str());
     }
     if (used.size() > 1) {
         several(used.size(), "materials (counting primitives without one)");
@@ -249,20 +276,13 @@ std::optional<Vec3f> MeshFileAlbedo(const fs::path& file, const std::string& obj
     }
     if (used.empty() || *used.begin() < 0) return std::nullopt;
     const long long index = *used.begin();
-    auto mats = g.find("materials");
-    if (mats == g.end() || !mats->is_array() || size_t(index) >= mats->size()) return std::nullopt;
+    if (!materials || size_t(index) >= mats->size()) return std::nullopt;
     const json& mat = (*mats)[size_t(index)];
     const std::string path = field + ": " + file.filename().string() + ": materials[" +
                              std::to_string(index) + "].pbrMetallicRoughness.baseColorFactor";
     if (!mat.is_object() || !mat.contains("pbrMetallicRoughness")) return std::nullopt;
     const json& pbr = mat["pbrMetallicRoughness"];
     if (!pbr.is_object()) return std::nullopt;
-    if (pbr.contains("baseColorTexture")) {
-        LogWarning(
-            "%s: object \"%s\": base colour textures are not supported; only the factor "
-            "is used",
-            file.string().c_str(), object.c_str());
-    }
     auto f = pbr.find("baseColorFactor");
     if (f == pbr.end()) return std::nullopt;
     if (!f->is_array() || f->size() != 4) Fail(path, "expected an array of 4 numbers");
@@ -313,6 +333,7 @@ class SceneReader {
         const json* objects = Find(root, "objects");
         if (!camera && !ImportsAny(objects)) Fail("camera", "missing (every scene needs a camera)");
         if (camera) scene.camera = ReadCamera(*camera, "camera");
+        ownCamera_ = camera != nullptr;
         if (!objects) Fail("objects", "missing (every scene needs objects)");
         if (const json* d = Find(root, "defaults")) ReadDefaults(*d, "defaults");
         ReadObjects(*objects, "objects", scene);
@@ -328,7 +349,14 @@ class SceneReader {
         bool anyLight = !scene.lights.empty() ||
                         std::any_of(scene.objects.begin(), scene.objects.end(),
                                     [](const SceneObject& o) { return o.IsEmitter(); });
-        if (!anyLight) Fail("objects", "no object emits light (give one an \"emission\")");
+        if (!anyLight) {
+            // The imported files need not light themselves (ReadImport): one error here.
+            Fail("objects", std::string("no object emits light (give one an \"emission\"") +
+                                (ImportsAny(objects)
+                                     ? "; the imported files have no emissive material, and no "
+                                       "point or spot light joins the scene)"
+                                     : ")"));
+        }
         if (const json* render = Find(root, "render")) {
             scene.render = ReadRender(*render, "render");
         }
@@ -762,7 +790,8 @@ class SceneReader {
                     }
                     material = ReadMeshMaterials(file, shown, Join(op, "mesh"), surface);
                     if (!material.albedo && !material.surface) {
-                        material.albedo = MeshFileAlbedo(file, shown, Join(op, "mesh"));
+                        material.albedo = MeshFileAlbedo(file, shown, Join(op, "mesh"),
+                                                         Find(o, "emission") != nullptr);
                     }
                 }
                 parts.push_back({"", std::move(loaded.value()),
@@ -962,7 +991,12 @@ class SceneReader {
                          ": not a glTF file (expected .gltf or .glb; other mesh files are an "
                          "object's \"mesh\")");
         }
-        Result<Scene> loaded = LoadGltfScene(file);
+        // The scene as a whole must be lit (Read), not each file it imports; the file's camera
+        // is the scene's only without a camera of its own and for the first import.
+        GltfSceneOptions options;
+        options.requireLight = false;
+        options.cameraUsed = !ownCamera_ && !importCamera_;
+        Result<Scene> loaded = LoadGltfScene(file, options);
         if (!loaded) Fail(ip, loaded.error().Message());
         std::vector<SceneObject>& objects = loaded->objects;
 
@@ -1104,6 +1138,7 @@ class SceneReader {
     // What the imports bring beside their objects: their lights, the first one's camera.
     std::vector<PunctualLight> importLights_;
     std::optional<Camera> importCamera_;
+    bool ownCamera_ = false;  // the scene file has a "camera"
     std::map<std::string, std::shared_ptr<const TriangleMesh>> objectMeshes_;
 };
 
