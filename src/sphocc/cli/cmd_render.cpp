@@ -161,8 +161,9 @@ int RunRender(const RenderArgs& a) {
     auto loaded = gltf ? LoadGltfScene(a.scene, {a.camera}) : LoadScene(a.scene);
     if (!loaded) return Fail(loaded.error());
     Scene scene = std::move(loaded).value();
-    if (gltf && (a.width.has_value() != a.height.has_value())) {
-        // One side given: the other follows the glTF camera's aspect ratio (docs/gltf.md).
+    if (a.width.has_value() != a.height.has_value()) {
+        // One side given: the other follows the scene camera's aspect ratio (its width and
+        // height, from the scene file, a glTF camera or an imported one: docs/cli.md).
         const double aspect = double(scene.camera.width) / scene.camera.height;
         const long side =
             a.width ? std::lround(*a.width / aspect) : std::lround(*a.height * aspect);
@@ -277,9 +278,13 @@ const CommandRegistrar kRegisterRender(
             ->required();
         sub.add_option("-o,--output", a->output, "Output image: .exr (linear float) or .png (sRGB)")
             ->required();
-        sub.add_option("--width", a->width, "Image width in pixels (overrides the scene)")
+        sub.add_option("--width", a->width,
+                       "Image width in pixels (overrides the scene; alone, the height follows the "
+                       "camera's aspect ratio)")
             ->check(CLI::Range(1, kMaxImageSide));
-        sub.add_option("--height", a->height, "Image height in pixels (overrides the scene)")
+        sub.add_option("--height", a->height,
+                       "Image height in pixels (overrides the scene; alone, the width follows the "
+                       "camera's aspect ratio)")
             ->check(CLI::Range(1, kMaxImageSide));
         sub.add_option("--photons", a->photons, "Photon paths (VPL sources); 0 = direct light only")
             ->check(CLI::Range(0, int(kMaxPhotons)));

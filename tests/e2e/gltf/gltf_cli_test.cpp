@@ -146,6 +146,31 @@ TEST_F(GltfCli, ImportWithOverridesRendersTheSceneWrittenOut) {
     EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
+// With one of --width and --height the other follows the scene camera's aspect ratio, for every
+// scene (docs/cli.md): a glTF file, a JSON scene with its own camera, one whose camera comes from
+// an import. So a lone --width gives boxes.json the image of boxes.gltf.
+TEST_F(GltfCli, OneSideGivenFollowsTheCamerasAspectRatioInEveryScene) {
+    ExpectSameImage(Render(kScenes / "boxes.gltf", "g.exr"),
+                    Render(kScenes / "boxes.json", "j.exr"));  // 96 x 64, both 512 x 341
+    const Image imported = Render(kScenes / "import_boxes.json", "i.exr");
+    EXPECT_EQ(imported.width, 96);
+    EXPECT_EQ(imported.height, 64);
+    // --height alone, and a JSON camera of 320 x 240; both sides still set both.
+    const fs::path rock = fs::path(SPHOCC_SOURCE_DIR) / "data" / "scenes" / "rock_on_floor.json";
+    auto size = [&](const fs::path& scene, const std::string& flags) {
+        const fs::path out = dir_ / "size.exr";
+        CliResult r = Sphocc("render " + scene.string() + " -o " + out.string() +
+                             " --photons 0 --light-samples 1 --threads 2" + flags);
+        EXPECT_EQ(r.code, 0) << r.err;
+        auto img = ReadImage(out);
+        return img ? std::pair{img->width, img->height} : std::pair{0, 0};
+    };
+    EXPECT_EQ(size(kScenes / "import_boxes.json", " --height 32"), std::pair(48, 32));
+    EXPECT_EQ(size(rock, " --width 40"), std::pair(40, 30));
+    EXPECT_EQ(size(rock, " --height 15"), std::pair(20, 15));
+    EXPECT_EQ(size(rock, " --width 40 --height 10"), std::pair(40, 10));
+}
+
 TEST_F(GltfCli, CameraPicksTheNamedCameraAndRefusesAnUnknownOne) {
     Image main = Render(kScenes / "boxes.gltf", "main.exr", " --camera main");
     Image top = Render(kScenes / "boxes.gltf", "top.exr", " --camera top");
