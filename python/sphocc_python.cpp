@@ -320,8 +320,11 @@ py::array RenderPy(py::object sceneArg, std::optional<long long> width,
         throw py::type_error("scene: expected a path or a dict in the scene JSON format");
     }
     Scene scene = Take(std::move(loaded));
-    Override(width, &scene.camera.width, "width", 1, kMaxImageSide);
-    Override(height, &scene.camera.height, "height", 1, kMaxImageSide);
+    // One side given: the other follows the camera's aspect ratio, as in sphocc render.
+    int newWidth = 0, newHeight = 0;
+    Override(width, &newWidth, "width", 1, kMaxImageSide);
+    Override(height, &newHeight, "height", 1, kMaxImageSide);
+    SetImageSize(scene.camera, newWidth, newHeight, kMaxImageSide);
     Override(photons, &scene.render.photons, "photons", 0, kMaxPhotons);
     Override(lightSamples, &scene.render.lightSamples, "light_samples", 0, kMaxLightSamples);
     Override(spp, &scene.render.spp, "spp", 1, kMaxSpp);

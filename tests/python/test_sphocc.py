@@ -95,6 +95,19 @@ def test_render_equals_the_cli(tmp_path, cache_env):
     with open(KNOT_SCENE) as f:
         scene = json.load(f)
     assert np.array_equal(sphocc.render(scene, threads=1, **kw), image)
+    # A lone width: the other side follows the camera's aspect ratio (64 x 48 here), as in the
+    # CLI.
+    scene["camera"].update(width=64, height=48)
+    with open(tmp_path / "wide.json", "w") as f:
+        json.dump(scene, f)
+    run_cli("render", tmp_path / "wide.json", "-o", tmp_path / "cli1.exr", "--width", 40,
+            *opts[4:], "--visibility", "spheres", "--spheres", 20, env=cache_env)
+    del kw["height"]
+    kw["width"] = 40
+    lone = sphocc.render(scene, output=tmp_path / "py1.exr", threads=2, **kw)
+    assert lone.shape == (30, 40, 3)
+    with open(tmp_path / "cli1.exr", "rb") as a, open(tmp_path / "py1.exr", "rb") as b:
+        assert a.read() == b.read()
 
 
 def test_render_errors():

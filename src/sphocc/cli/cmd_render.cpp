@@ -161,20 +161,12 @@ int RunRender(const RenderArgs& a) {
     auto loaded = gltf ? LoadGltfScene(a.scene, {a.camera}) : LoadScene(a.scene);
     if (!loaded) return Fail(loaded.error());
     Scene scene = std::move(loaded).value();
-    if (a.width.has_value() != a.height.has_value()) {
-        // One side given: the other follows the scene camera's aspect ratio (its width and
-        // height, from the scene file, a glTF camera or an imported one: docs/cli.md).
-        const double aspect = double(scene.camera.width) / scene.camera.height;
-        const long side =
-            a.width ? std::lround(*a.width / aspect) : std::lround(*a.height * aspect);
-        (a.width ? scene.camera.height : scene.camera.width) =
-            int(std::clamp<long>(side, 1, kMaxImageSide));
-    }
+    // One side given: the other follows the scene camera's aspect ratio (its width and height,
+    // from the scene file, a glTF camera or an imported one: docs/cli.md).
+    SetImageSize(scene.camera, a.width.value_or(0), a.height.value_or(0), kMaxImageSide);
     if (Status st = CheckDistinctPaths(SceneInputFiles(scene), outputs); !st) {
         return Fail(st.error());
     }
-    if (a.width) scene.camera.width = *a.width;
-    if (a.height) scene.camera.height = *a.height;
     if (a.photons) scene.render.photons = *a.photons;
     if (a.lightSamples) scene.render.lightSamples = *a.lightSamples;
     if (a.spp) scene.render.spp = *a.spp;

@@ -32,6 +32,20 @@ struct Camera {
     int height = 256;
 };
 
+// The image size for a width and a height either of which may be absent (0): both given, as
+// given; one given, the other follows the camera's aspect ratio (its width / height, rounded,
+// at least 1 and at most maxSide); none, the camera's own (docs/cli.md, `--width`).
+inline void SetImageSize(Camera& camera, int width, int height, int maxSide) {
+    if ((width > 0) != (height > 0)) {
+        const double aspect = double(camera.width) / double(camera.height);
+        const double side = width > 0 ? double(width) / aspect : double(height) * aspect;
+        const int other = int(std::clamp(std::lround(side), 1L, long(maxSide)));
+        (width > 0 ? camera.height : camera.width) = other;
+    }
+    if (width > 0) camera.width = width;
+    if (height > 0) camera.height = height;
+}
+
 // How an object blocks light in the sphere and hybrid visibility modes (docs/visibility.md).
 enum class OccluderMode { Exact, Spheres, None };
 
