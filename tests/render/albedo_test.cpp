@@ -120,30 +120,11 @@ double Block(const Image& image, int x0, int y0, int n) {
     return sum / (n * n);
 }
 
-Image RenderFile(const fs::path& file, size_t* vpls = nullptr) {
-    Result<Scene> scene = LoadGltfScene(file);
-    EXPECT_TRUE(scene) << scene.error().Message();
-    scene->camera.width = scene->camera.height = 64;
-    scene->render.photons = 200;
-    scene->render.lightSamples = 64;
-    scene->render.spp = 4;
-    auto rs = PrepareScene(*scene);
-    EXPECT_TRUE(rs) << rs.error().Message();
-    auto vis = MakeExactVisibility(*rs);
-    RenderOptions options;
-    options.threads = 2;
-    RenderStats stats;
-    auto image = Render(*scene, *rs, *vis, options, &stats);
-    EXPECT_TRUE(image) << image.error().Message();
-    if (vpls) *vpls = stats.vpls;
-    return std::move(image).value();
-}
-
 TEST(AlbedoRender, TexturedQuadShowsItsTextureInPlaceAndInRatio) {
     const fs::path dir =
         fs::temp_directory_path() / ("sphocc-albedo-render-" + std::to_string(getpid()));
     size_t vpls = 0;
-    const Image image = RenderFile(WriteTexturedQuad(dir, "uri"), &vpls);
+    const Image image = test::RenderGltfFile(WriteTexturedQuad(dir, "uri"), 64, &vpls);
     EXPECT_GT(vpls, 0u);  // the photons' bounces on the quad
     // The quad spans pixels ~2..62 (a 30-degree view at distance 4 of a side of 2); the quadrant
     // centres, (+-0.5, +-0.5) on the quad, are at pixels ~17 and ~46, in mirrored 6 x 6 blocks
@@ -158,7 +139,7 @@ TEST(AlbedoRender, TexturedQuadShowsItsTextureInPlaceAndInRatio) {
     EXPECT_NEAR(br / tl, lin(kQuadrant[3]) / lin(kQuadrant[0]), 0.02 * br / tl);
     // The same scene with its image beside the file, and in a GLB's BIN chunk: the same image.
     for (const char* how : {"file", "glb"}) {
-        const Image other = RenderFile(WriteTexturedQuad(dir, how));
+        const Image other = test::RenderGltfFile(WriteTexturedQuad(dir, how));
         EXPECT_EQ(other.rgb, image.rgb) << how;
     }
     fs::remove_all(dir);

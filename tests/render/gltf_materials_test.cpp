@@ -138,24 +138,6 @@ Doc QuadScene(const json& quadMaterial) {
     return doc;
 }
 
-Image RenderFile(const fs::path& file, int size = 64) {
-    Result<Scene> scene = LoadGltfScene(file);
-    EXPECT_TRUE(scene) << scene.error().Message();
-    if (!scene) return Image(1, 1);
-    scene->camera.width = scene->camera.height = size;
-    scene->render.photons = 200;
-    scene->render.lightSamples = 64;
-    scene->render.spp = 4;
-    auto rs = PrepareScene(*scene);
-    EXPECT_TRUE(rs) << rs.error().Message();
-    auto vis = MakeExactVisibility(*rs);
-    RenderOptions options;
-    options.threads = 2;
-    auto image = Render(*scene, *rs, *vis, options);
-    EXPECT_TRUE(image) << image.error().Message();
-    return std::move(image).value();
-}
-
 // The mean colour of an n x n block of pixels.
 Vec3d Block(const Image& image, int x0, int y0, int n) {
     Vec3d sum(0.0);
@@ -200,7 +182,7 @@ TEST(GltfMaterials, VertexColoursMultiplyTheBaseColour) {
         doc.Node("quad", {{"POSITION", 0}, {"COLOR_0", c}}, 2, 0);
         return doc.Write("colour_" + form);
     };
-    const Image image = RenderFile(file("float3", json::object()));
+    const Image image = test::RenderGltfFile(file("float3", json::object()));
     const auto q = Quadrants(image);
     // At x = -0.5 the colour is 3/4 red and 1/4 blue; never any green.
     for (const Vec3d& b : q) EXPECT_EQ(b.y, 0.0);
@@ -209,10 +191,10 @@ TEST(GltfMaterials, VertexColoursMultiplyTheBaseColour) {
     EXPECT_NEAR(q[1].z / q[1].x, 3.0, 0.15);
     EXPECT_NEAR(q[2].x / q[2].z, 3.0, 0.15);
     for (const char* form : {"float4", "ubyte4", "ushort3"}) {
-        EXPECT_EQ(RenderFile(file(form, json::object())).rgb, image.rgb) << form;
+        EXPECT_EQ(test::RenderGltfFile(file(form, json::object())).rgb, image.rgb) << form;
     }
     // Times baseColorFactor.
-    const Image half = RenderFile(file(
+    const Image half = test::RenderGltfFile(file(
         "float3", json::parse(R"({"pbrMetallicRoughness": {"baseColorFactor": [0.5, 1, 1, 1]}})")));
     const auto h = Quadrants(half);
     EXPECT_NEAR(h[0].x / q[0].x, 0.5, 0.01);
@@ -222,7 +204,7 @@ TEST(GltfMaterials, VertexColoursMultiplyTheBaseColour) {
     const size_t c = red.Accessor(std::vector<float>{1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0}, 5126, 4,
                                   "VEC3", false, 12);
     red.Node("quad", {{"POSITION", 0}, {"COLOR_0", c}}, 2, 0);
-    for (const Vec3d& b : Quadrants(RenderFile(red.Write("red")))) {
+    for (const Vec3d& b : Quadrants(test::RenderGltfFile(red.Write("red")))) {
         EXPECT_GT(b.x, 0.05);
         EXPECT_EQ(b.y, 0.0);
         EXPECT_EQ(b.z, 0.0);
@@ -270,7 +252,7 @@ TEST(GltfMaterials, TextureTransformMovesTheQuadrants) {
     };
     auto seen = [&](const fs::path& f) {
         std::array<Colour, 4> out;
-        const auto q = Quadrants(RenderFile(f));
+        const auto q = Quadrants(test::RenderGltfFile(f));
         for (size_t i = 0; i < 4; ++i) out[i] = Classify(q[i]);
         return out;
     };
@@ -367,7 +349,7 @@ TEST(GltfMaterials, EmissiveTextureLightsTheFloorUnderItsBrightHalf) {
     EXPECT_EQ((*rs)->EmissionAt(hit), (*light.triangleEmission)[hit.prim]);
     EXPECT_LT((*rs)->EmissionAt(hit).x, 1.0f);  // the dark half
 
-    const Image image = RenderFile(file);
+    const Image image = test::RenderGltfFile(file);
     const double left = Block(image, 8, 26, 12).x, right = Block(image, 44, 26, 12).x;
     EXPECT_GT(left, 2 * right) << left << " " << right;
 

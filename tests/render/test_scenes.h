@@ -5,10 +5,16 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <gtest/gtest.h>
 #include <string>
 #include <utility>
 
 #include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/render/exact_visibility.h>
+#include <sphocc/render/render.h>
+#include <sphocc/render/render_scene.h>
+#include <sphocc/scene/gltf_scene.h>
 #include <sphocc/scene/scene.h>
 
 namespace sphocc::test {
@@ -27,6 +33,31 @@ inline std::string Base64(const std::string& in) {
         out += i + 2 < in.size() ? k[v & 63] : '=';
     }
     return out;
+}
+
+// A glTF scene file rendered with exact visibility at size x size (200 photons, 64 light
+// samples, 4 spp, 2 threads), its VPL count in *vpls; a failure is reported and gives 1 x 1.
+inline Image RenderGltfFile(const std::filesystem::path& file, int size = 64,
+                            size_t* vpls = nullptr) {
+    Result<Scene> scene = LoadGltfScene(file);
+    EXPECT_TRUE(scene) << scene.error().Message();
+    if (!scene) return Image(1, 1);
+    scene->camera.width = scene->camera.height = size;
+    scene->render.photons = 200;
+    scene->render.lightSamples = 64;
+    scene->render.spp = 4;
+    auto rs = PrepareScene(*scene);
+    EXPECT_TRUE(rs) << rs.error().Message();
+    if (!rs) return Image(1, 1);
+    auto vis = MakeExactVisibility(*rs);
+    RenderOptions options;
+    options.threads = 2;
+    RenderStats stats;
+    auto image = Render(*scene, *rs, *vis, options, &stats);
+    EXPECT_TRUE(image) << image.error().Message();
+    if (!image) return Image(1, 1);
+    if (vpls) *vpls = stats.vpls;
+    return std::move(image).value();
 }
 
 inline SceneObject MakeObject(const char* name, TriangleMesh mesh, Vec3f albedo, Vec3f emission) {
