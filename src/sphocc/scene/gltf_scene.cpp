@@ -1066,6 +1066,32 @@ void CheckBuffers(const json& root, const fs::path& folder) {
     }
 }
 
+// The files a .gltf names by path (buffers and images), for SceneInputFiles.
+std::vector<RolePath> ExternalFiles(const json& root, const fs::path& file) {
+    std::vector<RolePath> out;
+    const fs::path folder = file.parent_path();
+    for (const char* key : {"buffers", "images"}) {
+        const json* list = JsonFind(root, key);
+        if (!list || !list->is_array()) continue;
+        for (size_t i = 0; i < list->size(); ++i) {
+            const json* uri = JsonFind((*list)[i], "uri");
+            if (!uri || !uri->is_string()) continue;
+            const std::string u = uri->get<std::string>();
+            if (u.rfind("data:", 0) == 0) continue;
+            // As they are read: buffers by the URI as written (CheckBuffers, assimp), images
+            // percent-decoded (GltfTextures).
+            const std::string name = std::string(key) == "images" ? PercentDecode(u) : u;
+            const fs::path p = folder.empty() ? fs::path(name) : folder / name;
+            std::error_code ec;
+            if (!fs::exists(p, ec)) continue;  // an image no texture uses may be missing
+            out.push_back({std::string(key == std::string("buffers") ? "a buffer" : "an image") +
+                               " of " + file.string(),
+                           p});
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 bool IsGltfPath(const fs::path& file) {
@@ -1125,6 +1151,7 @@ Result<Scene> LoadGltfScene(const fs::path& file, const GltfSceneOptions& option
         }
         reader.TakeGeometry(*ai);
         Scene scene = reader.Finish();
+        scene.inputs = ExternalFiles(root, file);
         SPHOCC_TRY_STATUS(ValidateSceneSettings(scene, where));
         reader.Warn();
         return scene;

@@ -80,26 +80,6 @@ bool DecodeBase64(const std::string& in, size_t from, std::string& out) {
     return true;
 }
 
-// "%20" and the like in a relative URI.
-std::string PercentDecode(const std::string& uri) {
-    std::string out;
-    for (size_t i = 0; i < uri.size(); ++i) {
-        auto hex = [](char c) {
-            return c >= '0' && c <= '9'   ? c - '0'
-                   : c >= 'a' && c <= 'f' ? c - 'a' + 10
-                   : c >= 'A' && c <= 'F' ? c - 'A' + 10
-                                          : -1;
-        };
-        if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
-            out.push_back(char(hex(uri[i + 1]) * 16 + hex(uri[i + 2])));
-            i += 2;
-        } else {
-            out.push_back(uri[i]);
-        }
-    }
-    return out;
-}
-
 // The bytes a "uri" names: a base64 data URI, or a file relative to `folder`.
 std::string UriBytes(const json& uri, const std::string& path, const fs::path& folder) {
     if (!uri.is_string()) JsonFail(path, "expected a string");
@@ -132,6 +112,26 @@ TextureWrap Wrap(const json& sampler, const char* key, const std::string& path) 
 }
 
 }  // namespace
+
+// "%20" and the like in a relative URI.
+std::string PercentDecode(const std::string& uri) {
+    std::string out;
+    for (size_t i = 0; i < uri.size(); ++i) {
+        auto hex = [](char c) {
+            return c >= '0' && c <= '9'   ? c - '0'
+                   : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                   : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                          : -1;
+        };
+        if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+            out.push_back(char(hex(uri[i + 1]) * 16 + hex(uri[i + 2])));
+            i += 2;
+        } else {
+            out.push_back(uri[i]);
+        }
+    }
+    return out;
+}
 
 std::string GltfTextures::BufferBytes(size_t buffer, const std::string& path) {
     if (auto it = buffers_.find(buffer); it != buffers_.end()) return it->second;

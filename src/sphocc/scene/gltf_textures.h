@@ -15,6 +15,9 @@
 
 namespace sphocc {
 
+// A relative URI's path: "%20" and the like decoded (glTF's buffer and image URIs).
+std::string PercentDecode(const std::string& uri);
+
 class GltfTextures {
   public:
     // `root` is the document, `folder` the .gltf's folder, `bin` a GLB's BIN chunk (empty

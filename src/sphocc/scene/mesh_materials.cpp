@@ -81,10 +81,11 @@ Vec3f Colour(const std::vector<std::string>& w, const std::string& where, const 
 
 // Every material of an MTL file by name (the first definition of a name wins); an unreadable
 // file gives none.
-void ReadMtl(const fs::path& mtl, const std::string& field,
+// Returns whether the file was read.
+bool ReadMtl(const fs::path& mtl, const std::string& field,
              std::map<std::string, MtlMaterial>& out) {
     Result<std::string> text = ReadFile(mtl, kMaxMtlBytes);
-    if (!text) return;
+    if (!text) return false;
     std::map<std::string, MtlMaterial> here;
     MtlMaterial* cur = nullptr;
     ForEachLine(*text, [&](size_t line, const std::vector<std::string>& w) {
@@ -104,6 +105,7 @@ void ReadMtl(const fs::path& mtl, const std::string& field,
         }
     });
     for (auto& [name, m] : here) out.emplace(name, std::move(m));
+    return true;
 }
 
 std::shared_ptr<const Texture> LoadTextureFile(const fs::path& path, const std::string& where,
@@ -126,7 +128,8 @@ MeshMaterials ObjMaterials(const fs::path& file, const std::string& object,
         if (w[0] != "mtllib") return;
         for (size_t k = 1; k < w.size(); ++k) {
             fs::path p(w[k]);
-            ReadMtl(p.is_relative() ? folder / p : p, field, mtl);
+            if (p.is_relative()) p = folder / p;
+            if (ReadMtl(p, field, mtl)) out.files.push_back(p);
         }
     });
     // The materials the triangles use, in order of first use.
@@ -165,6 +168,7 @@ MeshMaterials ObjMaterials(const fs::path& file, const std::string& object,
             fs::path p(mm.mapKd);
             if (p.is_relative()) p = mm.folder / p;
             am.texture = LoadTextureFile(p, mm.where, field);
+            out.files.push_back(p);
             textured = true;
         }
         emission.push_back(mm.ke);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <sphocc/math/vec.h>
 #include <sphocc/mesh/mesh_surface.h>
@@ -19,6 +20,7 @@ struct MeshMaterials {
     std::optional<Vec3f> albedo;                   // one constant albedo
     std::shared_ptr<const SurfaceAlbedo> surface;  // or one that varies over the surface
     std::optional<Vec3f> emission;                 // the Ke every face's material shares
+    std::vector<std::filesystem::path> files;      // the MTL files and textures read
 };
 
 // What the OBJ or PLY `file`, loaded with `surface` (for its triangles), gives object `object`:

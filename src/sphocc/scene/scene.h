@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <sphocc/core/file.h>
 #include <sphocc/math/sphere.h>
 #include <sphocc/math/vec.h>
 #include <sphocc/mesh/triangle_mesh.h>
@@ -170,6 +171,10 @@ struct Scene {
     std::vector<PunctualLight> lights;  // "lights" (version 4), glTF's punctual lights
     RenderSettings render;
     std::filesystem::path file;  // the scene file, when loaded from one (empty for built-ins)
+    // The other files the scene was read from, beside `file` and the objects' meshes and sphere
+    // files: an OBJ's MTL file and textures, a glTF's external buffers and images, an imported
+    // glTF (SceneInputFiles lists them all).
+    std::vector<RolePath> inputs;
 };
 
 }  // namespace sphocc

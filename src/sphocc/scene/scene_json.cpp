@@ -346,6 +346,7 @@ class SceneReader {
                                std::to_string(kMaxSceneLights));
         }
         scene.lights.insert(scene.lights.end(), importLights_.begin(), importLights_.end());
+        scene.inputs = std::move(inputs_);
         bool anyLight = !scene.lights.empty() ||
                         std::any_of(scene.objects.begin(), scene.objects.end(),
                                     [](const SceneObject& o) { return o.IsEmitter(); });
@@ -789,6 +790,9 @@ class SceneReader {
                         shown = n->get<std::string>();
                     }
                     material = ReadMeshMaterials(file, shown, Join(op, "mesh"), surface);
+                    for (const fs::path& f : material.files) {
+                        inputs_.push_back({"a material file of object '" + shown + "'", f});
+                    }
                     if (!material.albedo && !material.surface) {
                         material.albedo = MeshFileAlbedo(file, shown, Join(op, "mesh"),
                                                          Find(o, "emission") != nullptr);
@@ -1047,6 +1051,7 @@ class SceneReader {
                          std::to_string(kMaxSceneObjects));
         }
         for (SceneObject& obj : objects) scene.objects.push_back(std::move(obj));
+        inputs_.insert(inputs_.end(), loaded->inputs.begin(), loaded->inputs.end());
         if (lights) {
             importLights_.insert(importLights_.end(), loaded->lights.begin(), loaded->lights.end());
         }
@@ -1137,6 +1142,7 @@ class SceneReader {
     std::optional<int> defaultSpheres_;
     // What the imports bring beside their objects: their lights, the first one's camera.
     std::vector<PunctualLight> importLights_;
+    std::vector<RolePath> inputs_;  // Scene::inputs: MTL files, textures, imports' buffers
     std::optional<Camera> importCamera_;
     bool ownCamera_ = false;  // the scene file has a "camera"
     std::map<std::string, std::shared_ptr<const TriangleMesh>> objectMeshes_;
@@ -1217,6 +1223,7 @@ std::vector<RolePath> SceneInputFiles(const Scene& scene) {
             files.push_back({"the sphere file of object '" + o.name + "'", o.spheresFile});
         }
     }
+    files.insert(files.end(), scene.inputs.begin(), scene.inputs.end());
     return files;
 }
 

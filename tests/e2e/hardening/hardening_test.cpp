@@ -73,6 +73,25 @@ void SceneWithMesh(const fs::path& w) {
      "transform": {"scale": [1.5, 1, 1.5], "rotate_deg": [180, 0, 0], "translate": [0, 3, 0]}}],
   "render": {"photons": 10, "light_samples": 2}})");
 }
+// SceneWithMesh with a tetrahedron for the rock, textured through an MTL file (map_Kd tex.png).
+void SceneWithTexturedMesh(const fs::path& w) {
+    SceneWithMesh(w);
+    Write(w / "m.obj",
+          "mtllib lib.mtl\nusemtl stone\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 0\nvt 1 0\n"
+          "vt 0 1\nvt 1 1\nf 1/1 3/3 2/2\nf 1/1 2/2 4/4\nf 1/1 4/4 3/3\nf 2/2 3/3 4/4\n");
+    Write(w / "lib.mtl", "newmtl stone\nKd 1 1 1\nmap_Kd tex.png\n");
+    Copy(kCorpus / "image" / "good_8x8.png", w / "tex.png");
+}
+// A glTF triangle whose buffer is the file tri.bin.
+void GltfWithBufferFile(const fs::path& w) {
+    const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    Write(w / "tri.bin", std::string(reinterpret_cast<const char*>(v), sizeof v));
+    std::string g = SlurpFile(kCorpus / "gltf" / "good_triangle.gltf");
+    const std::string data = "data:application/octet-stream;base64,";
+    const size_t at = g.find(data), end = g.find('"', at);
+    g.replace(at, end - at, "tri.bin");
+    Write(w / "t.gltf", g);
+}
 void Mesh(const fs::path& w) { Copy(kData / "meshes" / "rock.obj", w / "m.obj"); }
 void MeshOff(const fs::path& w) {
     Write(w / "m.off",
@@ -292,6 +311,21 @@ std::vector<Case> Cases() {
          Render({"-o", "{w}/x.png", "--stats", "{w}/st.json"}),
          1,
          {"st.json", "the scene"}},
+        {"render_output_is_texture",
+         SceneWithTexturedMesh,
+         Render({"-o", "{w}/tex.png"}),
+         1,
+         {"-o is the same file as a material file of object 'rock'", "tex.png"}},
+        {"stats_overwrites_material_library",
+         SceneWithTexturedMesh,
+         Render({"-o", "{w}/x.png", "--stats", "{w}/lib.mtl"}),
+         1,
+         {"--stats is the same file as a material file of object 'rock'", "lib.mtl"}},
+        {"stats_overwrites_gltf_buffer",
+         GltfWithBufferFile,
+         {"render", "{w}/t.gltf", "-o", "{w}/x.png", "--stats", "{w}/tri.bin"},
+         1,
+         {"--stats is the same file as a buffer of", "tri.bin"}},
         {"spheres_output_is_mesh",
          MeshOff,
          {"spheres", "{w}/m.off", "-n", "8", "-o", "{w}/m.off"},
