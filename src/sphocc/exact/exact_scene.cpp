@@ -53,12 +53,33 @@ struct ExactScene::Impl {
     ErrorSink errors;
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
-    std::vector<RTCScene> single;  // one scene per geometry, for OccludedGeometry
+    std::vector<RTCGeometry> geometries;  // retained, for the scenes of one geometry
+    // One scene per geometry for OccludedGeometry, built on its first use (null until then): most
+    // scenes never need them, and building them with the scene doubled every build.
+    std::mutex singleMutex;
+    std::vector<RTCScene> single;
     size_t nGeometries = 0;
 
+    RTCScene Single(uint32_t geomId) {
+        std::lock_guard<std::mutex> lock(singleMutex);
+        if (single.empty()) single.assign(geometries.size(), nullptr);
+        if (!single[geomId]) {
+            RTCScene s = rtcNewScene(device);
+            if (!s) return nullptr;
+            rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+            rtcAttachGeometryByID(s, geometries[geomId], 0);
+            rtcCommitScene(s);
+            single[geomId] = s;
+        }
+        return single[geomId];
+    }
+
     ~Impl() {
-        for (RTCScene s : single) rtcReleaseScene(s);
+        for (RTCScene s : single) {
+            if (s) rtcReleaseScene(s);
+        }
         if (scene) rtcReleaseScene(scene);
+        for (RTCGeometry g : geometries) rtcReleaseGeometry(g);
         if (device) rtcReleaseDevice(device);
     }
 };
@@ -118,20 +139,10 @@ Result<ExactScene> ExactScene::Build(std::span<const TriangleMesh* const> meshes
         RTCGeometry geom = makeGeometry(*meshes[i]);
         if (!geom) return fail("cannot create geometry " + std::to_string(i));
         rtcAttachGeometryByID(impl->scene, geom, static_cast<unsigned>(i));
-        rtcReleaseGeometry(geom);
-
-        RTCScene s = rtcNewScene(impl->device);
-        if (!s) return fail("cannot create scene");
-        rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
-        RTCGeometry g2 = makeGeometry(*meshes[i]);
-        if (!g2) return fail("cannot create geometry " + std::to_string(i));
-        rtcAttachGeometryByID(s, g2, 0);
-        rtcReleaseGeometry(g2);
-        impl->single.push_back(s);
+        impl->geometries.push_back(geom);  // the reference of rtcNewGeometry, kept
     }
     impl->nGeometries = meshes.size();
     rtcCommitScene(impl->scene);
-    for (RTCScene s : impl->single) rtcCommitScene(s);
     if (rtcGetDeviceError(impl->device) != RTC_ERROR_NONE || !impl->errors.message.empty()) {
         return fail("scene build failed");
     }
@@ -193,8 +204,10 @@ bool ExactScene::Occluded(const Vec3f& org, const Vec3f& dir, float tnear, float
 
 bool ExactScene::OccludedGeometry(uint32_t geomId, const Vec3f& org, const Vec3f& dir, float tnear,
                                   float tfar) const {
-    if (geomId >= impl_->single.size()) return false;
-    return OccludedIn(impl_->single[geomId], org, dir, tnear, tfar);
+    if (geomId >= impl_->nGeometries) return false;
+    if (impl_->nGeometries == 1) return OccludedIn(impl_->scene, org, dir, tnear, tfar);
+    RTCScene single = impl_->Single(geomId);
+    return single && OccludedIn(single, org, dir, tnear, tfar);
 }
 
 namespace {

@@ -52,7 +52,9 @@ class ExactScene {
     // distance of org + t dir[i] in (tnear, tfar), or +inf when nothing is hit.
     void IntersectBatch(const Vec3f& org, std::span<const Vec3f> dirs, float tnear, float tfar,
                         std::span<float> t) const;
-    // Same, but only against one geometry (self-shadowing "exact" mode, paper section 4.2).
+    // Same, but only against one geometry (self-shadowing "exact" mode, paper section 4.2). A
+    // scene of that geometry alone is built on the first call for it (thread-safe; a lock per
+    // call): for occasional use, not for hot loops.
     bool OccludedGeometry(uint32_t geomId, const Vec3f& org, const Vec3f& dir, float tnear,
                           float tfar) const;
 
