@@ -770,8 +770,8 @@ class SceneReader {
                 // mesh's), refused by its count before its triangles are copied out.
                 const long long left = kMaxSceneTriangles - sceneTriangles_;
                 MeshSurface surface;
-                Result<TriangleMesh> loaded =
-                    LoadMesh(file, size_t(std::min<long long>(left, kMaxMeshTriangles)), &surface);
+                const size_t limit = size_t(std::min<long long>(left, kMaxMeshTriangles));
+                Result<TriangleMesh> loaded = LoadMeshOnce(file, limit, &surface);
                 if (!loaded) {
                     std::string why = loaded.error().Message();
                     if (left < (long long)kMaxMeshTriangles) {
@@ -1108,6 +1108,22 @@ class SceneReader {
     // The object-coordinate mesh of a source: the one an earlier object of the same source kept
     // when its positions and triangles are the same bit for bit (instances share it, and so their
     // sphere sets' cache entry), else a new one.
+    // LoadMesh, each file read once per scene: the objects that name one file (instances) get
+    // copies of its first load (its warnings printed once). A copy larger than `maxTriangles`
+    // loads the file again, for LoadMesh's own error.
+    Result<TriangleMesh> LoadMeshOnce(const fs::path& file, size_t maxTriangles,
+                                      MeshSurface* surface) {
+        const std::string key = file.lexically_normal().string();
+        if (auto it = loadedFiles_.find(key);
+            it != loadedFiles_.end() && it->second.first.triangles.size() <= maxTriangles) {
+            *surface = it->second.second;
+            return it->second.first;
+        }
+        Result<TriangleMesh> loaded = LoadMesh(file, maxTriangles, surface);
+        if (loaded) loadedFiles_[key] = {*loaded, *surface};
+        return loaded;
+    }
+
     std::shared_ptr<const TriangleMesh> SharedObjectMesh(const std::string& source,
                                                          const TriangleMesh& mesh) {
         std::shared_ptr<const TriangleMesh>& kept = objectMeshes_[source];
@@ -1146,6 +1162,7 @@ class SceneReader {
     std::optional<Camera> importCamera_;
     bool ownCamera_ = false;  // the scene file has a "camera"
     std::map<std::string, std::shared_ptr<const TriangleMesh>> objectMeshes_;
+    std::map<std::string, std::pair<TriangleMesh, MeshSurface>> loadedFiles_;  // LoadMeshOnce
 };
 
 // "[json.exception.parse_error.101] parse error at line 3, column 14: syntax error ..." ->
