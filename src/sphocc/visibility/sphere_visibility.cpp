@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <optional>
+#include <tbb/parallel_for.h>
 
 #include <sphocc/occlusion/occluder_query.h>
 #include <sphocc/occlusion/tile_cull.h>
@@ -215,12 +217,25 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
         mapCache = ResolveSphereCacheDir(opt.cacheDir, scene.file);
     }
     if (opt.selfShadow == SelfShadowMode::Exact || mapPolicy) {
+        // Each object's scene and supporting planes, objects in parallel (each its own).
+        std::vector<std::optional<Error>> failed(scene.objects.size());
+        tbb::parallel_for(size_t(0), scene.objects.size(), [&](size_t i) {
+            if (!v->hasSpheres_[i]) return;
+            const TriangleMesh* mesh = &scene.objects[i].mesh;
+            Result<ExactScene> own = ExactScene::Build(std::span(&mesh, 1));
+            if (!own) {
+                failed[i] = own.error();
+                return;
+            }
+            v->ownScenes_[i] = std::make_unique<ExactScene>(std::move(*own));
+            v->ownSupport_[i] = std::make_unique<SupportingPlanes>(SupportingPlanes::Build(*mesh));
+        });
+        for (const std::optional<Error>& e : failed) {
+            if (e) return *e;
+        }
         for (size_t i = 0; i < scene.objects.size(); ++i) {
             if (!v->hasSpheres_[i]) continue;
             const TriangleMesh* mesh = &scene.objects[i].mesh;
-            SPHOCC_TRY(ExactScene own, ExactScene::Build(std::span(&mesh, 1)));
-            v->ownScenes_[i] = std::make_unique<ExactScene>(std::move(own));
-            v->ownSupport_[i] = std::make_unique<SupportingPlanes>(SupportingPlanes::Build(*mesh));
             // A convex mesh shadows itself only for the lights behind a point's own triangle
             // (those in front of its shading normal's plane): a few rays, no map.
             if (mapPolicy && maps[i].maxProbes > 0 && !v->ownSupport_[i]->Convex()) {
