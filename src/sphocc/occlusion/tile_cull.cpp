@@ -16,7 +16,6 @@
 #include <sphocc/simd/simd.h>
 
 namespace sphocc {
-
 namespace {
 
 constexpr int N = kNativeWidth;
@@ -41,7 +40,7 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
     SetLights<N>(lights);
     const float far = DeriveShafts<N>();
     const size_t nClusters = set.NumClusters();
-    first_.assign(nClusters + 1, 0);
+    entryCluster_.clear();
     entryWord_.clear();
     entryBits_.clear();
     entrySpheres_.clear();
@@ -57,15 +56,39 @@ void TileCull::Reset(const OccluderSet& set, Vec3f b, float rho, std::span<const
     if (!std::isfinite(extent)) extent = kInfinity;
     margin_ = 1e-4f * extent;
     DeriveWordTerms<N>(extent);
-    for (size_t c = 0; c < nClusters; ++c) {
-        first_[c] = uint32_t(entryWord_.size());
-        CullCluster<N>(c);
-    }
-    first_[nClusters] = uint32_t(entryWord_.size());
+    OrderClusters();
+    for (uint32_t c : clusterOrder_) CullCluster<N>(c);
     IndexByWord();
 }
 
 #if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
+// The order in which the entries are made, and so searched (OccludedTileWord stops a word once
+// its lights are all blocked): the cluster groups nearest the block's ball first, by the distance
+// from b to the group's ball (a blocker near the shading points subtends a wide cone from them
+// and blocks many lights at once; on many objects the search ended about N times sooner), a
+// group's clusters in their set order (the runs of OccludedTileWord stay whole). The answers do
+// not depend on the order.
+void TileCull::OrderClusters() {
+    const OccluderSet& set = *set_;
+    const size_t nGroups = set.NumGroups();
+    groupKey_.resize(nGroups);
+    groupOrder_.resize(nGroups);
+    for (size_t g = 0; g < nGroups; ++g) {
+        const Vec3f gc(set.GroupCx()[g], set.GroupCy()[g], set.GroupCz()[g]);
+        const float key = Length(gc - b_) - set.GroupRadius()[g];
+        groupKey_[g] = std::isnan(key) ? kInfinity : key;
+        groupOrder_[g] = uint32_t(g);
+    }
+    std::sort(groupOrder_.begin(), groupOrder_.end(), [&](uint32_t a, uint32_t b) {
+        return groupKey_[a] < groupKey_[b] || (groupKey_[a] == groupKey_[b] && a < b);
+    });
+    clusterOrder_.clear();
+    const uint32_t* first = set.GroupFirst();
+    for (uint32_t g : groupOrder_) {
+        for (uint32_t c = first[g]; c < first[g + 1]; ++c) clusterOrder_.push_back(c);
+    }
+}
+
 // The entries grouped by word (a counting sort, stable: cluster order within a word), the order
 // in which OccludedTile visits them: a point's words without kept lights are skipped whole, and
 // a word's search ends once its kept lights are all blocked.
@@ -77,16 +100,13 @@ void TileCull::IndexByWord() {
     wordCluster_.resize(nEntries);
     wordBits_.resize(nEntries);
     wordSpheres_.resize(nEntries);
-    // first_ serves as the clusters' bound; the cursor per word runs from wordFirst_.
+    // The cursor per word runs from wordFirst_; entries keep the order they were made in.
     cursor_.assign(wordFirst_.begin(), wordFirst_.end() - 1);
-    const size_t nClusters = first_.size() - 1;
-    for (size_t c = 0; c < nClusters; ++c) {
-        for (uint32_t e = first_[c]; e < first_[c + 1]; ++e) {
-            const uint32_t at = cursor_[entryWord_[e]]++;
-            wordCluster_[at] = uint32_t(c);
-            wordBits_[at] = entryBits_[e];
-            wordSpheres_[at] = entrySpheres_[e];
-        }
+    for (size_t e = 0; e < nEntries; ++e) {
+        const uint32_t at = cursor_[entryWord_[e]]++;
+        wordCluster_[at] = entryCluster_[e];
+        wordBits_[at] = entryBits_[e];
+        wordSpheres_[at] = entrySpheres_[e];
     }
     // The runs: consecutive entries of a word whose clusters share a group.
     const uint32_t* group = set_->ClusterGroup();
@@ -351,6 +371,7 @@ void TileCull::AddEntry(size_t c, size_t w, uint32_t bits, uint32_t near) {
         }
     }
     if (!any) return;
+    entryCluster_.push_back(uint32_t(c));
     entryWord_.push_back(uint32_t(w));
     entryBits_.push_back(any);
     entrySpheres_.push_back(spheres);
@@ -458,8 +479,10 @@ size_t TileCull::Scatter(std::span<const uint32_t> kept, std::span<const uint32_
 
 #if !defined(SPHOCC_ISA_KERNELS_ONLY)  // once, in the baseline compilation
 bool TileCull::MayBlock(size_t cluster, size_t light) const {
-    for (uint32_t e = first_[cluster]; e < first_[cluster + 1]; ++e) {
-        if (entryWord_[e] == light / kWord) return (entryBits_[e] >> (light % kWord)) & 1u;
+    for (size_t e = 0; e < entryWord_.size(); ++e) {
+        if (entryCluster_[e] == cluster && entryWord_[e] == light / kWord) {
+            return (entryBits_[e] >> (light % kWord)) & 1u;
+        }
     }
     return false;
 }
@@ -559,6 +582,7 @@ uint32_t OccluderQuery::OccludedTileWord(const TileCull& tile, size_t w, uint32_
     constexpr size_t kW = TileCull::kWord;
     constexpr size_t kSub = kW / size_t(N);  // light vectors per word
     constexpr size_t kMaxItems = OccluderSet::kGroupClusters * kSub;
+    constexpr int kClusterVectors = int(OccluderSet::kClusterSize / size_t(N));
     // The word's light terms (the float operations of DeriveLights).
     alignas(64) float lt[4 * kW];
     const vf hx = vf::Broadcast(x_.x), hy = vf::Broadcast(x_.y), hz = vf::Broadcast(x_.z);
@@ -620,6 +644,35 @@ uint32_t OccluderQuery::OccludedTileWord(const TileCull& tile, size_t w, uint32_
             const size_t first = size_t(cluster) * OccluderSet::kClusterSize;
             const float *sux = sb + first, *suy = sb + ss + first, *suz = sb + 2 * ss + first;
             const float *sk = sb + 3 * ss + first, *st = sb + 4 * ss + first;
+            if (std::popcount(lanes) * kClusterVectors < std::popcount(sphereBits)) {
+                // Fewer open lights than candidate spheres: each light against the cluster's
+                // spheres at once (the same operations on the same operands, the roles of
+                // broadcast and vector swapped: the same answers).
+                uint32_t hit = 0;
+                for (uint32_t lb = lanes; lb; lb &= lb - 1) {
+                    const int l = std::countr_zero(lb);
+                    const size_t li = sub * N + size_t(l);
+                    const vf lx = vf::Broadcast(lt[li]), ly = vf::Broadcast(lt[kW + li]);
+                    const vf lz = vf::Broadcast(lt[2 * kW + li]);
+                    const vf lzl = vf::Broadcast(lt[3 * kW + li]);
+                    for (size_t k0 = 0; k0 < OccluderSet::kClusterSize; k0 += N) {
+                        const uint32_t sm = (sphereBits >> k0) & AllLanes<N>();
+                        if (!sm) continue;
+                        const vf ex = lx - vf::Load(sux + k0), ey = ly - vf::Load(suy + k0);
+                        const vf ez = lz - vf::Load(suz + k0);
+                        const vf f = Fnma(ez, ez, Fnma(ey, ey, Fnma(ex, ex, vf::Load(sk + k0))));
+                        const vf g = lzl - vf::Load(st + k0);
+                        if (SignClear(AndOr(vf(-1.0f), f, g)).Bits() & sm) {
+                            hit |= 1u << l;
+                            break;
+                        }
+                    }
+                }
+                tests_ += uint64_t(N) * uint64_t(std::popcount(lanes)) * kClusterVectors;
+                blocked |= hit << (sub * N);
+                open &= ~(hit << (sub * N));
+                continue;
+            }
             vf acc(-1.0f);
             // The light vector against the entry's candidate spheres (rejected lanes have k = -1,
             // t = inf: never blocked), the test of blocking_rule.h.

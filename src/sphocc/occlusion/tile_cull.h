@@ -75,6 +75,7 @@ class TileCull {
     uint32_t SpheresNearWord(size_t cluster, size_t word) const;
     template <int N>
     void AddEntry(size_t cluster, size_t word, uint32_t lights, uint32_t near);
+    void OrderClusters();
     void IndexByWord();
 
     const OccluderSet* set_ = nullptr;
@@ -91,10 +92,13 @@ class TileCull {
     AlignedVector<float> wordTerms_;
     // Per light, for the shaft test: y - b, |y - b|^2, its inverse, |y - b|^2 - rho^2.
     AlignedVector<float> dx_, dy_, dz_, dd_, inv_, lw_;
-    // Per cluster c: entries [first_[c], first_[c + 1]) of (word, lanes, spheres): the lanes
-    // != 0 of the word that some sphere of the cluster may block, and those spheres (bit k =
-    // cluster lane k).
-    AlignedVector<uint32_t> first_, entryWord_, entryBits_, entrySpheres_;
+    // The clusters in search order (OrderClusters), and the cluster groups' keys and order.
+    AlignedVector<uint32_t> clusterOrder_, groupOrder_;
+    AlignedVector<float> groupKey_;
+    // The entries, cluster by cluster in clusterOrder_: (cluster, word, lanes, spheres), the
+    // lanes != 0 of the word that some sphere of the cluster may block, and those spheres (bit
+    // k = cluster lane k).
+    AlignedVector<uint32_t> entryCluster_, entryWord_, entryBits_, entrySpheres_;
     // The same entries by word, for OccludedTile (IndexByWord): word w's are [wordFirst_[w],
     // wordFirst_[w + 1]) of (cluster, lanes, spheres), in cluster order; and as runs of one
     // cluster group each (OccluderSet::ClusterGroup): word w's runs are [wordRuns_[w],
