@@ -180,7 +180,10 @@ TEST(Photons, EmitterPatternSamplesAreaTimesRadianceUnbiased) {
         const Vec3f p = out.Position(i);
         EXPECT_NEAR(p.x, e.p.x, 1e-5f);
         EXPECT_NEAR(p.z, e.p.z, 1e-5f);
-        EXPECT_EQ(p.y, 0.0f);
+        // Lifted off the quads (y = 0, front normal +y) by their triangles' offset: 1e-6 x the
+        // largest vertex coordinate, 0.5 on the dim quad and 5.5 on the bright one.
+        EXPECT_EQ(p.y, e.p.y);
+        EXPECT_EQ(p.y, RenderScene::kOffsetPerMagnitude * (p.x > 2.5f ? 5.5f : 0.5f));
         EXPECT_NEAR(out.wx[i], e.radianceOverPdf.x, 1e-5f);
         EXPECT_EQ(out.ny[i], 1.0f);
         bright += p.x > 2.5f;

@@ -59,14 +59,16 @@ std::vector<SurfacePoint> RandomSurfacePoints(const Scene& scene, int n, Rng& rn
     return out;
 }
 
-// Brute force on the same segment the back-end tests: origin offset along n, end pulled back.
+// Brute force on the same segment the back-end tests: origin offset along n by the offset of x
+// (its object's largest: x is given without its triangle), end pulled back by the same.
 bool BruteForceBlocked(const Scene& scene, const RenderScene& rs, const SurfacePoint& x,
                        const Vec3f& y) {
-    Vec3d o = Vec3d(x.p) + Vec3d(x.n) * double(rs.Offset());
+    const double eps = rs.ObjectOffset(x.object);
+    Vec3d o = Vec3d(x.p) + Vec3d(x.n) * eps;
     Vec3d d = Vec3d(y) - o;
     double len = Length(d);
-    if (len <= 2 * rs.Offset()) return false;
-    d *= 1 - rs.Offset() / len;
+    if (len <= 2 * eps) return false;
+    d *= 1 - eps / len;
     for (const SceneObject& obj : scene.objects) {
         for (const auto& t : obj.mesh.triangles) {
             if (SegmentHitsTriangle(o, d, Vec3d(obj.mesh.positions[t[0]]),

@@ -247,8 +247,9 @@ TEST(SphereVisibility, ExactObjectsCastRaysOnlyWhereTheirBoxesAreMet) {
     const TriangleMesh* meshes[] = {&scene.objects[1].mesh, &scene.objects[2].mesh};
     auto exact = ExactScene::Build(meshes);
     ASSERT_TRUE(exact.ok());
-    const float eps = (*rs)->Offset();
-    ASSERT_EQ(eps, (*rsNo)->Offset());
+    // The shading points below lie on object 0 (no triangle given): its largest offset.
+    const float eps = (*rs)->ObjectOffset(0);
+    ASSERT_EQ(eps, (*rsNo)->ObjectOffset(0));
 
     Rng rng(17);
     auto uniform = [&](float lo, float hi) { return lo + (hi - lo) * rng.Uniform(); };

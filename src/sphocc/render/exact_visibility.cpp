@@ -12,16 +12,18 @@ namespace sphocc {
 namespace {
 
 // Both ends of a connection lie on surfaces. The origin moves off its surface along the shading
-// normal by rs.Offset(); the far end is pulled back along the segment by the same distance
-// (tfar = 1 - offset / length with the unnormalised direction y - origin). Segments shorter than
-// twice the offset are reported unblocked. See docs/rendering.md, "Self-intersection offsets".
+// normal by the shading point's offset (RenderScene::OffsetAt); the light points come lifted off
+// theirs by their own (VPLs, emitter samples), and the far end is pulled back along the segment
+// by the origin's offset as well (tfar = 1 - offset / length with the unnormalised direction
+// y - origin), for a light point given on a surface. Segments shorter than twice the offset are
+// reported unblocked. See docs/rendering.md, "Self-intersection offsets".
 class ExactVisibility final : public Visibility {
   public:
     explicit ExactVisibility(std::shared_ptr<const RenderScene> rs) : rs_(std::move(rs)) {}
 
     void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind,
                   std::span<uint8_t> blocked) const override {
-        OccludedExact(rs_->Exact(), rs_->Offset(), x, lights, blocked);
+        OccludedExact(rs_->Exact(), rs_->OffsetAt(x), x, lights, blocked);
     }
 
     const char* Name() const override { return "exact"; }

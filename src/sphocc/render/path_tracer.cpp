@@ -69,7 +69,6 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
     const int maxBounces =
         pt.directOnly ? 0 : (pt.maxBounces < 0 ? scene.render.maxBounces : pt.maxBounces);
     const uint64_t seed = scene.render.seed;
-    const float eps = rs.Offset();
 
     Image image(scene.camera.width, scene.camera.height);
     tbb::enumerable_thread_specific<PtThreadState> threadStates;
@@ -105,6 +104,7 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
                     const Vec3f albedo = rs.AlbedoAt(hit);
                     if (!(MaxComponent(albedo) > 0)) break;
                     const Vec3f brdf = albedo * (1.0f / kPi);
+                    const ShadingPoint x{hit.p, n, hit.object, hit.prim, hit.u, hit.v};
 
                     // Next-event estimation.
                     if (nLight > 0) {
@@ -122,8 +122,7 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
                             ts.contrib.push_back(e.radianceOverPdf * (cosX * cosY / d2));
                         }
                         if (!ts.points.empty()) {
-                            const Vec3f direct =
-                                UnblockedSum(*visibility, {hit.p, n, hit.object}, ts);
+                            const Vec3f direct = UnblockedSum(*visibility, x, ts);
                             L += throughput * brdf * direct * (1.0f / nLight);
                         }
                     }
@@ -141,8 +140,7 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
                         for (size_t i = 0; i < m; ++i)
                             ts.contrib[i] = Vec3f(pcx[i], pcy[i], pcz[i]);
                         if (m > 0) {
-                            L += throughput * brdf *
-                                 UnblockedSum(*visibility, {hit.p, n, hit.object}, ts);
+                            L += throughput * brdf * UnblockedSum(*visibility, x, ts);
                         }
                     }
                     if (depth == maxBounces) break;
@@ -154,7 +152,7 @@ Result<Image> RenderPathTraced(const Scene& scene, std::shared_ptr<const RenderS
                     throughput *= albedo * (1.0f / q);
                     dir = Frame::FromZ(n).ToWorld(
                         SampleCosineHemisphere(rng.Uniform(), rng.Uniform()));
-                    org = hit.p + n * eps;
+                    org = hit.p + n * rs.OffsetAt(x);
                 }
                 sum += Vec3d(L);
             }

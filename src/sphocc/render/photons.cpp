@@ -65,7 +65,6 @@ PhotonSources SharePhotons(const RenderScene& rs) {
 
 std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounces, uint64_t seed) {
     if (nPhotons <= 0 || !rs.HasLights() || maxBounces <= 0) return {};
-    const float eps = rs.Offset();
     const double invN = 1.0 / nPhotons;
     std::vector<std::vector<Vpl>> perPath(static_cast<size_t>(nPhotons));
 
@@ -103,7 +102,7 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
                     flux = y.radianceOverPdf * float(kPiD * invN / share);
                     dir = Frame::FromZ(y.n).ToWorld(SampleCosineHemisphere(
                         std::min(u3, 0x1.fffffep-1f), std::min(u4, 0x1.fffffep-1f)));
-                    org = y.p + y.n * eps;
+                    org = y.p;  // lifted off the emitter (SampleEmitter)
                 } else {
                     // A punctual light by flux, a direction by its intensity: the photon carries
                     // flux / pdf(light) / N (docs/rendering.md, "Punctual lights").
@@ -123,10 +122,13 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
                     SurfaceHit hit;
                     if (!rs.Trace(org, dir, &hit)) break;
                     Vec3f n = Dot(hit.ng, dir) > 0 ? -hit.ng : hit.ng;
+                    // The VPL and the next segment's origin: the hit lifted off its surface by its
+                    // offset, to the side the photon arrived from.
+                    const Vec3f lifted = hit.p + n * rs.OffsetAt(hit.object, hit.prim);
                     const Vec3f albedo = rs.AlbedoAt(hit);
                     Vec3f power = flux * albedo;
                     if (MaxComponent(power) > 0)
-                        out.push_back({hit.p, n, power, hit.object, depth});
+                        out.push_back({lifted, n, power, hit.object, depth});
                     if (depth == maxBounces) break;
                     // Russian roulette by the largest albedo component; survivors carry flux x
                     // albedo / q.
@@ -135,7 +137,7 @@ std::vector<Vpl> TracePhotons(const RenderScene& rs, int nPhotons, int maxBounce
                     flux = power / q;
                     dir = Frame::FromZ(n).ToWorld(
                         SampleCosineHemisphere(rng.Uniform(), rng.Uniform()));
-                    org = hit.p + n * eps;
+                    org = lifted;
                 }
             }
         });

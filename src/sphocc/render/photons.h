@@ -12,10 +12,11 @@
 
 namespace sphocc {
 
-// A VPL: a diffuse hit of a photon path. `power` is the flux it re-emits (the photon's incident
-// flux times the surface albedo, already divided by the number of photon paths), radiated with
-// intensity power x cos / pi around `n`, the unit geometric normal facing the side the photon
-// arrived from. `depth` is 1 for a photon's first hit.
+// A VPL: a diffuse hit of a photon path, `p` lifted off the surface by its offset along `n`
+// (RenderScene::OffsetAt; docs/rendering.md, "Self-intersection offsets"). `power` is the flux it
+// re-emits (the photon's incident flux times the surface albedo, already divided by the number of
+// photon paths), radiated with intensity power x cos / pi around `n`, the unit geometric normal
+// facing the side the photon arrived from. `depth` is 1 for a photon's first hit.
 struct Vpl {
     Vec3f p;
     Vec3f n;

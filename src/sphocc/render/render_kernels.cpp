@@ -201,15 +201,16 @@ void EmitterPattern::SampleAt(Rng& rng, LightArrays& out) const {
 
     // Pass 2 (SIMD, W lanes), run by run of samples on one triangle: the point in it as
     // SampleEmitter (barycentrics (1 - sqrt(r), v sqrt(r)) of SampleUniformTriangle, p = p0 + e1 b1
-    // + e2 b2). Vector stores run up to W - 1 lanes past a run's end; the next run (or
-    // ClearPadding) overwrites them.
+    // + e2 b2, p0 lifted by the triangle's offset). Vector stores run up to W - 1 lanes past a
+    // run's end; the next run (or ClearPadding) overwrites them.
     const vf one(1.0f), vMax(0x1.fffffep-1f), tV(t);
     for (int a = 0; a < n_;) {
         int b = a + 1;
         while (b < n_ && triangle[b] == triangle[a]) ++b;
         const EmitterTriangle& et = emitters[triangle[a]];
         const Vec3f& w = weight_[triangle[a]];
-        const vf p0x(et.p0.x), p0y(et.p0.y), p0z(et.p0.z);
+        const Vec3f p0 = et.LiftedP0();
+        const vf p0x(p0.x), p0y(p0.y), p0z(p0.z);
         const vf e1x(et.e1.x), e1y(et.e1.y), e1z(et.e1.z);
         const vf e2x(et.e2.x), e2y(et.e2.y), e2z(et.e2.z);
         const vf nx(et.normal.x), ny(et.normal.y), nz(et.normal.z), wx(w.x), wy(w.y), wz(w.z);

@@ -4,6 +4,8 @@
 // emitter sampling.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -33,32 +35,57 @@ bool InUnitRange(const Vec3f& v) {
 
 namespace {
 
-// The box of what the image depends on (docs/rendering.md, "Offsets and the clamp"): the
-// objects the camera sees, through the centres of a grid of at most kViewGrid x kViewGrid cells
-// over the image, the emitters and the punctual lights; the whole scene's box when that is empty.
-// An object far outside the view no longer widens it, and with it the self-intersection offset and
-// the VPL clamp distance (one object 1e7 units away made both 1e7 times larger: the offset lifted
-// shadow rays off every surface and the clamp removed all indirect light).
-Bounds3f ViewBounds(const RenderScene& rs, const Scene& scene) {
+// The boxes of what the image depends on (docs/rendering.md, "The VPL clamp"), from the camera
+// rays through the centres of a grid of at most kViewGrid x kViewGrid cells over the image, the
+// emitters and the punctual lights. view: the objects those rays hit (whole), the emitters and the
+// lights; the whole scene's box when that is empty. An object far outside the view no longer
+// widens it (one object 1e7 units away made the offset and the VPL clamp distance 1e7 times
+// larger: the offset lifted shadow rays off every surface and the clamp removed all indirect
+// light). lit: the points those rays hit, the emitters and the lights; empty when that is. A
+// seen object far larger than what the camera frames (a 10 km ground plane under a rock) widens
+// view, not lit.
+struct ViewBoxes {
+    Bounds3f view, lit;
+};
+
+ViewBoxes ViewBounds(const RenderScene& rs, const Scene& scene) {
     constexpr int kViewGrid = 128;
     const Camera& c = scene.camera;
     const int nx = std::min(c.width, kViewGrid), ny = std::min(c.height, kViewGrid);
     std::vector<bool> seen(scene.objects.size(), false);
+    ViewBoxes b;
     CameraRays rays(c);
     for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
             SurfaceHit hit;
             const float x = (float(i) + 0.5f) * float(c.width) / float(nx);
             const float y = (float(j) + 0.5f) * float(c.height) / float(ny);
-            if (rs.Trace(rays.Origin(), rays.Direction(x, y), &hit)) seen[hit.object] = true;
+            if (rs.Trace(rays.Origin(), rays.Direction(x, y), &hit)) {
+                seen[hit.object] = true;
+                b.lit.Extend(hit.p);
+            }
         }
     }
-    Bounds3f box;
     for (size_t i = 0; i < scene.objects.size(); ++i) {
-        if (seen[i] || scene.objects[i].IsEmitter()) box.Extend(scene.objects[i].mesh.Bounds());
+        if (scene.objects[i].IsEmitter()) b.lit.Extend(scene.objects[i].mesh.Bounds());
+        if (seen[i] || scene.objects[i].IsEmitter()) b.view.Extend(scene.objects[i].mesh.Bounds());
     }
-    for (const PunctualLight& l : scene.lights) box.Extend(l.position);
-    return box.Empty() ? rs.Bounds() : box;
+    for (const PunctualLight& l : scene.lights) {
+        b.view.Extend(l.position);
+        b.lit.Extend(l.position);
+    }
+    if (b.view.Empty()) b.view = rs.Bounds();
+    return b;
+}
+
+// The largest magnitude of a triangle's vertex coordinates.
+float TriangleMagnitude(const TriangleMesh& mesh, size_t t) {
+    float m = 0;
+    for (uint32_t v : mesh.triangles[t]) {
+        const Vec3f& p = mesh.positions[v];
+        m = std::max({m, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    }
+    return m;
 }
 
 }  // namespace
@@ -123,8 +150,31 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
         rs->triangleEmission_.push_back(o.IsEmitter() ? o.triangleEmission : nullptr);
         rs->bounds_.Extend(o.mesh.Bounds());
     }
-    rs->scale_ = std::max(Length(ViewBounds(*rs, scene).Diagonal()), 1e-20f);
-    rs->offset_ = RenderScene::kOffsetRelative * rs->scale_;
+    const ViewBoxes boxes = ViewBounds(*rs, scene);
+    rs->viewScale_ = std::max(Length(boxes.view.Diagonal()), 1e-20f);
+    rs->offset_ = RenderScene::kOffsetRelative * rs->viewScale_;
+    rs->scale_ = rs->viewScale_;
+    if (!boxes.lit.Empty()) {
+        rs->scale_ = std::max(
+            std::min(rs->scale_, RenderScene::kLitScaleFactor * Length(boxes.lit.Diagonal())),
+            1e-20f);
+    }
+    // Per-triangle offsets, object by object (RenderScene::OffsetAt).
+    for (const SceneObject& o : scene.objects) {
+        rs->triangleBase_.push_back(rs->triangleOffset_.size());
+        float largest = 0;
+        for (size_t t = 0; t < o.mesh.triangles.size(); ++t) {
+            const float eps = std::min(
+                RenderScene::kOffsetPerMagnitude * TriangleMagnitude(o.mesh, t), rs->offset_);
+            rs->triangleOffset_.push_back(eps);
+            largest = std::max(largest, eps);
+        }
+        rs->objectOffset_.push_back(largest);
+    }
+    if (std::getenv("SPHOCC_DEBUG_SCALE")) {
+        std::fprintf(stderr, "scale view %.9g lit %.9g clamp-scale %.9g\n", rs->viewScale_,
+                     Length(boxes.lit.Diagonal()), rs->scale_);
+    }
 
     // Emitter triangles, weighted by area x radiance (mean of RGB); with per-triangle emission,
     // those that emit nothing are left out.
@@ -142,8 +192,9 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
             Vec3f ng = Cross(e1, e2);
             float len = Length(ng);
             if (!(len > 0)) continue;
-            EmitterTriangle et{uint32_t(i), uint32_t(t), p0,         e1,
-                               e2,          ng / len,    0.5f * len, radiance};
+            EmitterTriangle et{uint32_t(i), uint32_t(t), p0,
+                               e1,          e2,          ng / len,
+                               0.5f * len,  radiance,    rs->OffsetAt(uint32_t(i), uint32_t(t))};
             rs->emitters_.push_back(et);
             weights.push_back(double(et.area) * EmitterWeight(radiance));
             rs->emittedPower_ += Vec3d(radiance) * (double(et.area) * kPiD);
@@ -168,10 +219,10 @@ EmitterSample RenderScene::SampleEmitter(double u, float u2) const {
     size_t i = emitterDist_.Sample(u, &remapped);
     const EmitterTriangle& et = emitters_[i];
     Vec2f b = SampleUniformTriangle(float(remapped), u2);
-    // p = b0 p0 + b1 p1 + b2 p2 with p1 = p0 + e1, p2 = p0 + e2.
+    // p = b0 p0 + b1 p1 + b2 p2 with p1 = p0 + e1, p2 = p0 + e2, lifted by the offset.
     float b2 = 1.0f - b.x - b.y;
     EmitterSample s;
-    s.p = et.p0 + et.e1 * b.y + et.e2 * b2;
+    s.p = et.LiftedP0() + et.e1 * b.y + et.e2 * b2;
     s.n = et.normal;
     // pdf(area) = weight(radiance) / weightTotal: the triangle's area cancels.
     s.radianceOverPdf = et.radiance * float(weightTotal_ / EmitterWeight(et.radiance));

@@ -17,12 +17,14 @@
 #include <sphocc/math/sampling.h>
 #include <sphocc/math/vec.h>
 #include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/render/visibility.h>
 #include <sphocc/scene/scene.h>
 
 namespace sphocc {
 
-// One emitting triangle: world-space corner and edges, unit front normal (v1-v0)x(v2-v0), area
-// and the radiance it emits from its front side (constant over it).
+// One emitting triangle: world-space corner and edges, unit front normal (v1-v0)x(v2-v0), area,
+// the radiance it emits from its front side (constant over it) and its self-intersection offset
+// (RenderScene::OffsetAt).
 struct EmitterTriangle {
     uint32_t object = 0;
     uint32_t triangle = 0;
@@ -30,10 +32,16 @@ struct EmitterTriangle {
     Vec3f normal;
     float area = 0;
     Vec3f radiance;
+    float offset = 0;
+    // The corner the samples are built from: p0 lifted off the triangle by `offset` along the
+    // front normal, so that every sample lies that far in front of it (docs/rendering.md,
+    // "Self-intersection offsets").
+    Vec3f LiftedP0() const { return p0 + normal * offset; }
 };
 
-// A point sampled on the emitters: position, unit front normal, and radiance / pdf(area), the
-// per-sample weight of the area estimator (pdf is per unit area over all emitters).
+// A point sampled on the emitters: position (lifted off the emitter by its triangle's offset
+// along the front normal), unit front normal, and radiance / pdf(area), the per-sample weight of
+// the area estimator (pdf is per unit area over all emitters).
 struct EmitterSample {
     Vec3f p;
     Vec3f n;
@@ -97,11 +105,34 @@ class RenderScene {
     // the punctual lights' PunctualFlux.
     Vec3d EmittedPower() const { return emittedPower_; }
     Bounds3f Bounds() const { return bounds_; }
-    // Length of the diagonal of the box around the objects the camera sees and the emitters
-    // (the whole scene's when that is empty; docs/rendering.md).
+    // The length that sets the default VPL clamp (docs/rendering.md, "The VPL clamp"): the
+    // diagonal of the box around the objects the camera sees and the emitters (the whole scene's
+    // when that is empty), but at most kLitScaleFactor x the diagonal of the lit region's box.
     float Scale() const { return scale_; }
-    // Self-intersection offset, in scene units: kOffsetRelative x Scale() (docs/rendering.md).
-    float Offset() const { return offset_; }
+    // The diagonal of the box around the objects the camera sees and the emitters (the whole
+    // scene's when that is empty): the bound of every offset (MaxOffset).
+    float ViewScale() const { return viewScale_; }
+    static constexpr float kLitScaleFactor = 2.0f;
+
+    // Self-intersection offsets, in scene units (docs/rendering.md, "Self-intersection
+    // offsets"): a point on triangle `prim` of `object` is lifted off its surface by
+    // kOffsetPerMagnitude x the largest coordinate magnitude of the triangle's vertices (a bound
+    // of the float rounding in the point and in a ray's intersection with that triangle), never
+    // more than MaxOffset(). prim = ShadingPoint::kNoPrim (a point of unknown triangle): the
+    // object's largest (ObjectOffset); an object out of range: MaxOffset().
+    float OffsetAt(uint32_t object, uint32_t prim) const {
+        if (object >= objectOffset_.size()) return offset_;
+        if (prim == ShadingPoint::kNoPrim) return objectOffset_[object];
+        return triangleOffset_[triangleBase_[object] + prim];
+    }
+    float OffsetAt(const ShadingPoint& x) const { return OffsetAt(x.object, x.prim); }
+    // The largest offset of the object's points.
+    float ObjectOffset(uint32_t object) const {
+        return object < objectOffset_.size() ? objectOffset_[object] : offset_;
+    }
+    // The bound of every offset: kOffsetRelative x ViewScale().
+    float MaxOffset() const { return offset_; }
+    static constexpr float kOffsetPerMagnitude = 1e-6f;
     static constexpr float kOffsetRelative = 1e-4f;
 
     // A point on the emitters chosen by area x radiance: u picks the triangle through the CDF
@@ -137,7 +168,10 @@ class RenderScene {
     double weightTotal_ = 0;
     Vec3d emittedPower_;
     Bounds3f bounds_;
-    float scale_ = 1, offset_ = 1e-4f;
+    float scale_ = 1, viewScale_ = 1, offset_ = 1e-4f;
+    std::vector<float> triangleOffset_;  // per triangle of every object, object by object
+    std::vector<size_t> triangleBase_;   // per object: its first triangle's index there
+    std::vector<float> objectOffset_;    // per object: its triangles' largest
 };
 
 // A pinhole camera ray generator (image x along forward x up, image y along -up, pixel (0,0)

@@ -38,7 +38,9 @@ class Visibility {
   public:
     virtual ~Visibility() = default;
     // blocked[i] = 1 when the segment from x to lights[i] is blocked, else 0. The light points lie
-    // on surfaces too; implementations offset both ends (documented in docs/rendering.md).
+    // on surfaces too (the renderer's come lifted off theirs by their own offsets);
+    // implementations lift x by its offset and pull the far end back (docs/rendering.md,
+    // "Self-intersection offsets").
     virtual void Occluded(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
                           std::span<uint8_t> blocked) const = 0;
 

@@ -191,9 +191,13 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     std::vector<Sphere> all;
     std::vector<uint32_t> ids;
     std::vector<const TriangleMesh*> exactMeshes;
+    std::vector<float> exactEps;  // per exact mesh: its largest offset (RenderScene::ObjectOffset)
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& o = scene.objects[i];
-        if (o.occluder == OccluderMode::Exact) exactMeshes.push_back(&o.mesh);
+        if (o.occluder == OccluderMode::Exact) {
+            exactMeshes.push_back(&o.mesh);
+            exactEps.push_back(rs->ObjectOffset(uint32_t(i)));
+        }
         if (o.occluder != OccluderMode::Spheres || i >= spheres.size() || spheres[i].empty()) {
             continue;
         }
@@ -241,8 +245,10 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
             if (mapPolicy && maps[i].maxProbes > 0 && !v->ownSupport_[i]->Convex()) {
                 bool hit = false;
                 SPHOCC_TRY(SelfVisibilityMap map,
-                           CachedSelfVisibilityMap(*mesh, *v->ownScenes_[i], rs->Offset(), maps[i],
-                                                   mapCache, &hit));
+                           CachedSelfVisibilityMap(
+                               *mesh, *v->ownScenes_[i],
+                               v->OwnOffset(uint32_t(i), rs->ObjectOffset(uint32_t(i))), maps[i],
+                               mapCache, &hit));
                 (hit ? v->mapCacheHits_ : v->mapCacheMisses_)++;
                 v->ownMaps_[i] = std::make_unique<SelfVisibilityMap>(std::move(map));
             }
@@ -251,23 +257,26 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     if (!exactMeshes.empty()) {
         SPHOCC_TRY(ExactScene exact, ExactScene::Build(exactMeshes));
         v->exactObjects_.emplace(std::move(exact));
-        // Grown by twice the offset (the rays start eps off the surface and end eps short) and
-        // by 1e-5 of the coordinates' magnitude, far above the segment arithmetic's rounding.
-        auto grown = [&](Bounds3f b) {
+        // Grown by twice the largest offset of the meshes inside (a conservative bound of the
+        // points' per-triangle offsets) and by 1e-5 of the coordinates' magnitude, far above the
+        // segment arithmetic's rounding.
+        auto grown = [&](Bounds3f b, float eps) {
             float mag = 1.0f;
             for (int a = 0; a < 3; ++a) {
                 mag = std::max({mag, std::abs(b.lower[a]), std::abs(b.upper[a])});
             }
-            const Vec3f pad(2.0f * rs->Offset() + 1e-5f * mag);
+            const Vec3f pad(2.0f * eps + 1e-5f * mag);
             b.lower = b.lower - pad;
             b.upper = b.upper + pad;
             return b;
         };
         Bounds3f all;
         for (const TriangleMesh* m : exactMeshes) all.Extend(m->Bounds());
-        v->exactBoxes_.push_back(grown(all));
+        v->exactBoxes_.push_back(grown(all, *std::max_element(exactEps.begin(), exactEps.end())));
         if (exactMeshes.size() > 1 && exactMeshes.size() <= kMaxExactBoxes) {
-            for (const TriangleMesh* m : exactMeshes) v->exactBoxes_.push_back(grown(m->Bounds()));
+            for (size_t m = 0; m < exactMeshes.size(); ++m) {
+                v->exactBoxes_.push_back(grown(exactMeshes[m]->Bounds(), exactEps[m]));
+            }
         }
     }
     v->rs_ = std::move(rs);
@@ -301,7 +310,7 @@ void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> li
                                 LightKind kind, std::span<uint8_t> blocked) const {
     uint64_t sphereTests = 0, rays = 0, lookups = 0;
     if (opt_.mode == VisibilityMode::Hybrid && kind == LightKind::Direct) {
-        rays = OccludedExact(rs_->Exact(), rs_->Offset(), x, lights, blocked);
+        rays = OccludedExact(rs_->Exact(), rs_->OffsetAt(x), x, lights, blocked);
     } else {
         rays = SphereQuery(x, lights, blocked, &sphereTests, &lookups);
     }
@@ -359,8 +368,9 @@ std::unique_ptr<VisibilityTile> SphereVisibility::NewTile() const {
 void SphereVisibility::BeginTile(VisibilityTile& tile, const Sphere& bound,
                                  std::span<const Vec3f> lights, const Sphere& emitters) const {
     SphereTile& st = static_cast<SphereTile&>(tile);
-    // The queries start at x + n eps (|n| = 1 up to rounding): the ball grows by eps.
-    const float eps = rs_->Offset();
+    // The queries start at x + n eps (|n| = 1 up to rounding): the ball grows by eps, here the
+    // bound of every point's offset (the tile's points are not known yet).
+    const float eps = rs_->MaxOffset();
     const bool finite = std::isfinite(bound.radius) && IsFinite(bound.centre);
     const Sphere origins{bound.centre, bound.radius + 1.01f * eps};
     st.ready = finite;
@@ -382,7 +392,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
                                       std::span<const uint32_t> selected, LightKind kind,
                                       std::span<uint8_t> blocked) const {
     SphereTile& st = static_cast<SphereTile&>(tile);
-    const float eps = rs_->Offset();
+    const float eps = rs_->OffsetAt(x);
     const Vec3f org = x.p + x.n * eps;
     const float minD2 = NearLightLimit2(eps);
     // The "exact" objects' rays and the own object under the "map" policy, after the sphere
@@ -390,7 +400,8 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     auto own = [&](uint64_t n, uint64_t sphereQueries) {
         uint64_t lookups = 0;
         std::span<uint8_t> b = blocked.first(lights.size());
-        const uint64_t rays = ExactObjects(org, lights, b) + OwnObject(x, org, lights, b, &lookups);
+        const uint64_t rays =
+            ExactObjects(org, eps, lights, b) + OwnObject(x, org, lights, b, &lookups);
         if (rays || lookups) {
             n = 0;
             for (uint8_t v : b) n += v;
@@ -455,7 +466,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     thread_local AlignedVector<Vec3f> sorted;
     thread_local std::vector<uint64_t> keys;
 
-    const float eps = rs_->Offset();
+    const float eps = rs_->OffsetAt(x);
     const Vec3f org = x.p + x.n * eps;
     const float minD2 = NearLightLimit2(eps);
     // The near-light rule (IsNearLight, occluder_query.h). Usually every light is farther than
@@ -506,7 +517,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     if (!allFar) {
         for (size_t j = 0; j < pts.size(); ++j) out(j) = res[j];
     }
-    uint64_t nRays = ExactObjects(org, lights, blocked);
+    uint64_t nRays = ExactObjects(org, eps, lights, blocked);
     nRays += OwnObject(x, org, lights, blocked, lookups);
     return nRays;
 }
@@ -534,10 +545,9 @@ bool SegmentMeetsBox(const Vec3f& o, const Vec3f& d, const Bounds3f& b) {
 
 }  // namespace
 
-uint64_t SphereVisibility::ExactObjects(const Vec3f& org, std::span<const Vec3f> lights,
+uint64_t SphereVisibility::ExactObjects(const Vec3f& org, float eps, std::span<const Vec3f> lights,
                                         std::span<uint8_t> blocked) const {
     if (!exactObjects_) return 0;
-    const float eps = rs_->Offset();
     const float minD2 = NearLightLimit2(eps);
     thread_local AlignedVector<Vec3f> dirs;
     thread_local AlignedVector<float> tfar;
@@ -567,11 +577,16 @@ uint64_t SphereVisibility::ExactObjects(const Vec3f& org, std::span<const Vec3f>
     return dirs.size();
 }
 
-uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& org,
+float SphereVisibility::OwnOffset(uint32_t object, float eps) const {
+    return std::max(eps, 2.0f * ownSupport_[object]->Margin());
+}
+
+uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& pointOrg,
                                      std::span<const Vec3f> lights, std::span<uint8_t> blocked,
                                      uint64_t* lookups) const {
     if (x.object >= ownScenes_.size() || !ownScenes_[x.object]) return 0;
-    const float eps = rs_->Offset();
+    const float pointEps = rs_->OffsetAt(x), eps = OwnOffset(x.object, pointEps);
+    const Vec3f org = eps == pointEps ? pointOrg : x.p + x.n * eps;
     const float minD2 = NearLightLimit2(eps);
     // The lights in front of a supporting triangle: marked kFront while the map and the rays
     // skip them (both skip lights that are not 0), then unblocked.

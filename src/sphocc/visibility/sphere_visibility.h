@@ -82,9 +82,9 @@ class SphereVisibility final : public Visibility {
     std::vector<std::unique_ptr<SupportingPlanes>> ownSupport_;
     size_t mapCacheHits_ = 0, mapCacheMisses_ = 0;
     // The "exact" objects' answer for the lights still 0 in `blocked` and farther from org than
-    // the near-light limit: an exact ray for each whose segment meets one of exactBoxes_.
-    // Returns the rays cast.
-    uint64_t ExactObjects(const Vec3f& org, std::span<const Vec3f> lights,
+    // the near-light limit: an exact ray for each whose segment meets one of exactBoxes_. eps:
+    // the offset of the shading point org was lifted from. Returns the rays cast.
+    uint64_t ExactObjects(const Vec3f& org, float eps, std::span<const Vec3f> lights,
                           std::span<uint8_t> blocked) const;
     // The own object's answer for the lights still 0 in `blocked`: none for the lights in front
     // of x's triangle when it is supporting (SupportingPlanes); for the others the map when it
@@ -92,6 +92,11 @@ class SphereVisibility final : public Visibility {
     // lookups.
     uint64_t OwnObject(const ShadingPoint& x, const Vec3f& org, std::span<const Vec3f> lights,
                        std::span<uint8_t> blocked, uint64_t* lookups) const;
+    // The offset of the own object's queries (OwnObject, and its map's probes) from a point of
+    // offset eps: at least twice the supporting planes' margin (SupportingPlanes::Margin, a
+    // bound of the mesh's own rounding), so that their shortcut applies; the per-point offset
+    // alone is smaller (docs/rendering.md, "Self-intersection offsets").
+    float OwnOffset(uint32_t object, float eps) const;
     // Query counters, striped over slots of a 128-byte granule each (one per thread, modulo
     // kSlots; two 64-byte lines, as the adjacent-line prefetchers fetch them in pairs) so
     // concurrent threads do not contend for one line on every call; Counters() sums them.
