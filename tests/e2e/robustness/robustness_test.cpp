@@ -448,10 +448,11 @@ double RelMse(const Image& a, const Image& b) {
 
 // `sphocc render dir/scene.json -o dir/img.exr`, read back; nullopt (and a test failure) when the
 // render or the read fails.
-std::optional<Image> RenderToImage(const fs::path& dir) {
+std::optional<Image> RenderToImage(const fs::path& dir, const std::string& options = "") {
     const fs::path out = dir / "img.exr";
     CliResult r = RunInFolder(
-        kExe, "render " + (dir / "scene.json").string() + " -o " + out.string(), dir, 120);
+        kExe, "render " + (dir / "scene.json").string() + " -o " + out.string() + options, dir,
+        120);
     EXPECT_EQ(r.code, 0) << r.err;
     if (r.code != 0) return std::nullopt;
     auto img = ReadImage(out);
@@ -572,6 +573,52 @@ TEST(CoordinateRange, FarObjectDoesNotChangeTheImage) {
         images.push_back(std::move(*img));
     }
     EXPECT_LT(RelMse(images[1], images[0]), 1e-4);
+}
+
+// A ground plane far larger than what the camera frames does not change the image
+// (docs/rendering.md, "Self-intersection offsets" and "The VPL clamp"): a 1 m rock (a sphere
+// resting on the plane) under an area light, on a 10 km plane and on a 20 m one. The offsets
+// follow each point's own coordinates and the clamp the lit region, so both renders agree (relMSE
+// 8e-6, 8e-6 and 2e-6 in the three cases below: the photons that land beyond 10 m, and the
+// rounding of the hit points on the larger triangles). With one offset and one clamp for the whole view, the 10 km plane set them from its
+// 14 km diagonal: shadow rays left the plane 1.4 m up, above the rock, and its shadow vanished
+// (relMSE 0.084 with exact and 0.085 with sphere visibility). The horizon case sees the big plane
+// to the horizon: the lit region then reaches far (the clamp rule does not cover it; the scene
+// sets its clamp), and the offsets alone keep the image (relMSE 0.051 before).
+TEST(CoordinateRange, HugeGroundPlaneKeepsTheContactShadow) {
+    REQUIRE_COMMAND("render");
+    struct Case {
+        std::string name, camera, lookAt, occluder, clamp, options;
+    };
+    const Case cases[] = {
+        {"exact", "[0, 2.5, 2.5]", "[0, 0.3, 0]", "exact", "", ""},
+        {"spheres", "[0, 2.5, 2.5]", "[0, 0.3, 0]", "spheres", "", " --visibility spheres"},
+        {"horizon", "[0, 1.2, 4]", "[0, 0.4, 0]", "exact", R"(, "clamp": 4)", ""},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        std::vector<Image> images;
+        const fs::path dir = Fresh("huge_plane_" + c.name);  // one sphere cache for both
+        for (const char* side : {"10000", "20"}) {
+            WriteText(dir / "scene.json", R"({"camera": {"position": )" + c.camera +
+                                              R"(, "look_at": )" + c.lookAt +
+                                              R"(, "width": 64, "height": 48},
+ "objects": [{"name": "ground", "builtin": "quad", "transform": {"scale": [)" +
+                                              side + ", 1, " + side + R"(]}, "albedo": 0.6},
+  {"name": "rock", "builtin": "sphere", "params": {"stacks": 16, "slices": 32},
+   "transform": {"scale": 0.5, "translate": [0, 0.5, 0]}, "albedo": [0.7, 0.6, 0.5],
+   "occluder": ")" + c.occluder + R"(", "spheres": 24},
+  {"name": "light", "builtin": "quad", "transform": {"scale": [0.8, 1, 0.8],
+   "rotate_deg": [180, 0, 0], "translate": [0.6, 2.5, 0.4]}, "albedo": 0,
+   "emission": [10, 10, 10], "occluder": "none"}],
+ "render": {"photons": 2000, "light_samples": 32, "spp": 2, "seed": 5)" +
+                                              c.clamp + "}}");
+            std::optional<Image> img = RenderToImage(dir, c.options);
+            ASSERT_TRUE(img);
+            images.push_back(std::move(*img));
+        }
+        EXPECT_LT(RelMse(images[0], images[1]), 1e-4);
+    }
 }
 
 }  // namespace
