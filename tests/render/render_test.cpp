@@ -298,5 +298,62 @@ TEST(Render, BadInputIsAnError) {
     EXPECT_FALSE(Render(scene, nullptr, *vis, {}).ok());
 }
 
+// The offsets (docs/rendering.md, "Self-intersection offsets"): 1e-6 x the largest vertex
+// coordinate of the point's triangle, never more than 1e-4 x the view's diagonal; a point given
+// without its triangle takes its object's largest. The clamp's scale: the view's diagonal, but
+// at most twice the lit region's (a 10 km ground plane under a 1 m cube sets the first, not the
+// second).
+TEST(RenderScene, OffsetsFollowTheTrianglesAndTheClampTheLitRegion) {
+    Scene scene;
+    TriangleMesh ground = Quad();
+    Transform big;
+    big.scale = Vec3f(10000.0f, 1.0f, 10000.0f);
+    ApplyTransform(ground, big);
+    TriangleMesh rock = Cube(), light = Quad(), far = Quad();
+    Transform tr, tl, tf;
+    tr.translate = Vec3f(0.0f, 0.5f, 0.0f);
+    tl.rotateDeg = Vec3f(180.0f, 0.0f, 0.0f);
+    tl.translate = Vec3f(0.0f, 2.5f, 0.0f);
+    tf.translate = Vec3f(3000.0f, 0.0f, 0.0f);  // on the ground, out of the view
+    ApplyTransform(rock, tr);
+    ApplyTransform(light, tl);
+    ApplyTransform(far, tf);
+    scene.objects.push_back(MakeObject("ground", ground, Vec3f(0.5f), Vec3f(0.0f)));
+    scene.objects.push_back(MakeObject("rock", rock, Vec3f(0.5f), Vec3f(0.0f)));
+    scene.objects.push_back(MakeObject("light", light, Vec3f(0.0f), Vec3f(5.0f)));
+    scene.objects.push_back(MakeObject("far", far, Vec3f(0.5f), Vec3f(0.0f)));
+    scene.camera.position = Vec3f(0.0f, 2.5f, 2.5f);
+    scene.camera.lookAt = Vec3f(0.0f, 0.3f, 0.0f);
+    scene.camera.width = scene.camera.height = 32;
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    const RenderScene& r = **rs;
+    // The view: the ground (the far quad is not seen), 14 km across.
+    EXPECT_NEAR(r.ViewScale(), 10000.0f * std::sqrt(2.0f), 1.0f);
+    EXPECT_EQ(r.MaxOffset(), RenderScene::kOffsetRelative * r.ViewScale());
+    const float k = RenderScene::kOffsetPerMagnitude;
+    EXPECT_EQ(r.OffsetAt(0, 0), k * 5000.0f);  // the ground's triangles reach 5000
+    EXPECT_EQ(r.OffsetAt(1, 0), k * 1.0f);     // the cube's bottom face: y in [0, 1]
+    EXPECT_EQ(r.OffsetAt(1, ShadingPoint::kNoPrim), k * 1.0f);
+    EXPECT_EQ(r.ObjectOffset(3), k * 3000.5f);
+    EXPECT_EQ(r.OffsetAt(9, 0), r.MaxOffset());  // no such object
+    EXPECT_EQ(r.Emitters()[0].offset, k * 2.5f);
+    // The clamp's scale follows the lit region: the ground the camera sees near the cube.
+    EXPECT_LT(r.Scale(), 30.0f);
+    EXPECT_GT(r.Scale(), 2 * 2.5f);
+
+    // The cap: a scene far from the origin for its size.
+    Scene off;
+    TriangleMesh q = Quad();
+    Transform t;
+    t.translate = Vec3f(1e6f, 0.0f, 0.0f);
+    ApplyTransform(q, t);
+    off.objects.push_back(MakeObject("quad", q, Vec3f(0.5f), Vec3f(1.0f)));
+    auto rsOff = PrepareScene(off);
+    ASSERT_TRUE(rsOff.ok());
+    EXPECT_EQ((*rsOff)->OffsetAt(0, 0), (*rsOff)->MaxOffset());
+    EXPECT_LT((*rsOff)->MaxOffset(), k * 1e6f);
+}
+
 }  // namespace
 }  // namespace sphocc

@@ -4,8 +4,6 @@
 // emitter sampling.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -38,12 +36,12 @@ namespace {
 // The boxes of what the image depends on (docs/rendering.md, "The VPL clamp"), from the camera
 // rays through the centres of a grid of at most kViewGrid x kViewGrid cells over the image, the
 // emitters and the punctual lights. view: the objects those rays hit (whole), the emitters and the
-// lights; the whole scene's box when that is empty. An object far outside the view no longer
-// widens it (one object 1e7 units away made the offset and the VPL clamp distance 1e7 times
-// larger: the offset lifted shadow rays off every surface and the clamp removed all indirect
-// light). lit: the points those rays hit, the emitters and the lights; empty when that is. A
-// seen object far larger than what the camera frames (a 10 km ground plane under a rock) widens
-// view, not lit.
+// lights, or the whole scene's box when that is empty; it bounds the offsets (MaxOffset) and the
+// clamp's scale. An object far outside the view does not widen it (one object 1e7 units away once
+// made the offset and the clamp distance 1e7 times larger: shadow rays left every surface far up
+// and the clamp removed all indirect light). lit: the points those rays hit, the emitters and the
+// lights (empty when there are none); the clamp's scale follows it, so that a seen object far
+// larger than what the camera frames (a 10 km ground plane under a rock) does not set the clamp.
 struct ViewBoxes {
     Bounds3f view, lit;
 };
@@ -170,10 +168,6 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
             largest = std::max(largest, eps);
         }
         rs->objectOffset_.push_back(largest);
-    }
-    if (std::getenv("SPHOCC_DEBUG_SCALE")) {
-        std::fprintf(stderr, "scale view %.9g lit %.9g clamp-scale %.9g\n", rs->viewScale_,
-                     Length(boxes.lit.Diagonal()), rs->scale_);
     }
 
     // Emitter triangles, weighted by area x radiance (mean of RGB); with per-triangle emission,
