@@ -304,24 +304,22 @@ TEST(Render, BadInputIsAnError) {
 // at most twice the lit region's (a 10 km ground plane under a 1 m cube sets the first, not the
 // second).
 TEST(RenderScene, OffsetsFollowTheTrianglesAndTheClampTheLitRegion) {
+    auto placed = [](TriangleMesh mesh, Vec3f scale, Vec3f rotateDeg, Vec3f translate) {
+        ApplyTransform(mesh, Transform{scale, rotateDeg, translate});
+        return mesh;
+    };
+    const Vec3f one(1.0f), none(0.0f);
     Scene scene;
-    TriangleMesh ground = Quad();
-    Transform big;
-    big.scale = Vec3f(10000.0f, 1.0f, 10000.0f);
-    ApplyTransform(ground, big);
-    TriangleMesh rock = Cube(), light = Quad(), far = Quad();
-    Transform tr, tl, tf;
-    tr.translate = Vec3f(0.0f, 0.5f, 0.0f);
-    tl.rotateDeg = Vec3f(180.0f, 0.0f, 0.0f);
-    tl.translate = Vec3f(0.0f, 2.5f, 0.0f);
-    tf.translate = Vec3f(3000.0f, 0.0f, 0.0f);  // on the ground, out of the view
-    ApplyTransform(rock, tr);
-    ApplyTransform(light, tl);
-    ApplyTransform(far, tf);
-    scene.objects.push_back(MakeObject("ground", ground, Vec3f(0.5f), Vec3f(0.0f)));
-    scene.objects.push_back(MakeObject("rock", rock, Vec3f(0.5f), Vec3f(0.0f)));
-    scene.objects.push_back(MakeObject("light", light, Vec3f(0.0f), Vec3f(5.0f)));
-    scene.objects.push_back(MakeObject("far", far, Vec3f(0.5f), Vec3f(0.0f)));
+    scene.objects.push_back(MakeObject(
+        "ground", placed(Quad(), Vec3f(10000.0f, 1.0f, 10000.0f), none, none), Vec3f(0.5f), none));
+    scene.objects.push_back(
+        MakeObject("rock", placed(Cube(), one, none, Vec3f(0.0f, 0.5f, 0.0f)), Vec3f(0.5f), none));
+    scene.objects.push_back(
+        MakeObject("light", placed(Quad(), one, Vec3f(180.0f, 0.0f, 0.0f), Vec3f(0.0f, 2.5f, 0.0f)),
+                   none, Vec3f(5.0f)));
+    // On the ground, out of the view.
+    scene.objects.push_back(MakeObject("far", placed(Quad(), one, none, Vec3f(3000.0f, 0.0f, 0.0f)),
+                                       Vec3f(0.5f), none));
     scene.camera.position = Vec3f(0.0f, 2.5f, 2.5f);
     scene.camera.lookAt = Vec3f(0.0f, 0.3f, 0.0f);
     scene.camera.width = scene.camera.height = 32;
@@ -344,11 +342,8 @@ TEST(RenderScene, OffsetsFollowTheTrianglesAndTheClampTheLitRegion) {
 
     // The cap: a scene far from the origin for its size.
     Scene off;
-    TriangleMesh q = Quad();
-    Transform t;
-    t.translate = Vec3f(1e6f, 0.0f, 0.0f);
-    ApplyTransform(q, t);
-    off.objects.push_back(MakeObject("quad", q, Vec3f(0.5f), Vec3f(1.0f)));
+    off.objects.push_back(MakeObject("quad", placed(Quad(), one, none, Vec3f(1e6f, 0.0f, 0.0f)),
+                                     Vec3f(0.5f), Vec3f(1.0f)));
     auto rsOff = PrepareScene(off);
     ASSERT_TRUE(rsOff.ok());
     EXPECT_EQ((*rsOff)->OffsetAt(0, 0), (*rsOff)->MaxOffset());

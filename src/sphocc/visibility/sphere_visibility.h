@@ -88,9 +88,9 @@ class SphereVisibility final : public Visibility {
                           std::span<uint8_t> blocked) const;
     // The own object's answer for the lights still 0 in `blocked`: none for the lights in front
     // of x's triangle when it is supporting (SupportingPlanes); for the others the map when it
-    // answers for x, else exact rays against the own triangles. Returns the rays cast; counts map
-    // lookups.
-    uint64_t OwnObject(const ShadingPoint& x, const Vec3f& org, std::span<const Vec3f> lights,
+    // answers for x, else exact rays against the own triangles, from x lifted by OwnOffset
+    // (pointOrg: x lifted by its own offset). Returns the rays cast; counts map lookups.
+    uint64_t OwnObject(const ShadingPoint& x, const Vec3f& pointOrg, std::span<const Vec3f> lights,
                        std::span<uint8_t> blocked, uint64_t* lookups) const;
     // The offset of the own object's queries (OwnObject, and its map's probes) from a point of
     // offset eps: at least twice the supporting planes' margin (SupportingPlanes::Margin, a
