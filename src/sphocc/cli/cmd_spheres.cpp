@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <sphocc/cli/command.h>
+#include <sphocc/cli/component_quality.h>
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
@@ -175,7 +176,8 @@ int Run(const SpheresOptions& o) {
 
     // Quality on lines independent of the calibration lines.
     Timer tMeasure;
-    auto meter = GssaMeter::Build(*mesh, size_t(o.lines), HashCombine(o.seed, 0x9551ull));
+    auto meter = GssaMeter::Build(*mesh, size_t(o.lines), HashCombine(o.seed, 0x9551ull),
+                                  /*perComponent=*/true);
     if (!meter) return Fail(meter.error());
 
     nlohmann::json stats = StatsJson(gen->stats);
@@ -229,6 +231,10 @@ int Run(const SpheresOptions& o) {
                     found->bestJaccard, found->bestCount);
             }
         }
+        // A part left without spheres can hide behind a good whole-mesh figure.
+        std::vector<ComponentQuality> parts = meter->MeasureComponents(spheres);
+        WarnMissedComponents(mesh->name, parts);
+        c["components"] = ComponentsJson(parts);
         perCount.push_back(c);
         SphereFile file;
         file.mesh = mesh->name;

@@ -3,6 +3,7 @@
 // Random-line quality measurement of sphere sets (GSSA ratio and line Jaccard, paper 3.3.5).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <tbb/blocked_range.h>
@@ -161,7 +162,8 @@ GssaResult CompareHits(std::span<const uint8_t> meshHits, std::span<const uint8_
     return r;
 }
 
-Result<GssaMeter> GssaMeter::Build(const TriangleMesh& mesh, size_t nLines, uint64_t seed) {
+Result<GssaMeter> GssaMeter::Build(const TriangleMesh& mesh, size_t nLines, uint64_t seed,
+                                   bool perComponent) {
     const TriangleMesh* meshes[] = {&mesh};
     SPHOCC_TRY(ExactScene scene, ExactScene::Build(meshes, BuildQuality::Medium));
     GssaMeter m;
@@ -176,7 +178,116 @@ Result<GssaMeter> GssaMeter::Build(const TriangleMesh& mesh, size_t nLines, uint
             m.meshHits_[i] = scene.Occluded(a, m.lines_.b[i] - a, 0.0f, 1.0f) ? 1 : 0;
         }
     });
+    if (perComponent) m.FindLineComponents(mesh, scene);
     return m;
+}
+
+void GssaMeter::FindLineComponents(const TriangleMesh& mesh, const ExactScene& scene) {
+    components_ = FindComponents(mesh);
+    const size_t n = lines_.Size();
+    lineStart_.assign(n + 1, 0);
+    lineComponents_.clear();
+    if (components_.count <= 1) {
+        // One component: every mesh line is its line.
+        for (size_t i = 0; i < n; ++i) {
+            if (meshHits_[i]) lineComponents_.push_back(0);
+            lineStart_[i + 1] = uint32_t(lineComponents_.size());
+        }
+        return;
+    }
+    triangles_ = std::make_shared<const TriangleBvh>(mesh);
+    // Fixed blocks of lines (the same for any thread count), concatenated in order.
+    constexpr size_t kBlock = 4096;
+    const size_t nBlocks = (n + kBlock - 1) / kBlock;
+    std::vector<std::vector<uint32_t>> found(nBlocks), counts(nBlocks);
+    tbb::parallel_for(size_t(0), nBlocks, [&](size_t block) {
+        std::vector<uint32_t> hits;
+        for (size_t i = block * kBlock; i < std::min(n, (block + 1) * kBlock); ++i) {
+            hits.clear();
+            if (meshHits_[i]) {
+                // Successive closest hits, each search starting just past the last.
+                const Vec3f a = lines_.a[i], d = lines_.b[i] - a;
+                float t = 0.0f;
+                for (int k = 0; k < kMaxLineHits; ++k) {
+                    RayHit h = scene.Intersect(a, d, t, 1.0f);
+                    if (!h.Hit()) break;
+                    hits.push_back(components_.ofTriangle[h.primId]);
+                    t = std::nextafter(h.t, 2.0f);
+                }
+                std::sort(hits.begin(), hits.end());
+                hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+            }
+            counts[block].push_back(uint32_t(hits.size()));
+            found[block].insert(found[block].end(), hits.begin(), hits.end());
+        }
+    });
+    for (size_t block = 0, i = 0; block < nBlocks; ++block) {
+        lineComponents_.insert(lineComponents_.end(), found[block].begin(), found[block].end());
+        for (uint32_t c : counts[block]) {
+            lineStart_[i + 1] = lineStart_[i] + c;
+            ++i;
+        }
+    }
+}
+
+std::string MissedComponentWarning(const std::string& object, const ComponentQuality& q,
+                                   size_t nComponents) {
+    const Bounds3f& b = q.bounds;
+    char line[1024];
+    std::snprintf(line, sizeof line,
+                  "%s: component %zu of %zu (%zu triangles, box (%.4g, %.4g, %.4g) - (%.4g, "
+                  "%.4g, %.4g)) is left uncovered: %.1f%% of the %zu lines meeting it miss every "
+                  "sphere (it takes %.1f%% of the mesh's line hits; %zu spheres near it)",
+                  object.c_str(), q.component, nComponents, q.triangles, b.lower.x, b.lower.y,
+                  b.lower.z, b.upper.x, b.upper.y, b.upper.z, 100.0 * q.missRate, q.nLines,
+                  100.0 * q.share, q.nSpheres);
+    return line;
+}
+
+std::vector<ComponentQuality> GssaMeter::MeasureComponents(std::span<const Sphere> spheres) const {
+    std::vector<ComponentQuality> q(components_.count);
+    if (q.empty()) return q;
+    const size_t n = lines_.Size();
+    std::vector<uint8_t> sphereHits = SphereHits(lines_, spheres);
+    // The spheres of each component: that of the triangle nearest the centre.
+    std::vector<std::vector<Sphere>> own(q.size());
+    for (const Sphere& s : spheres) {
+        uint32_t c =
+            triangles_ ? components_.ofTriangle[triangles_->NearestTriangle(Vec3d(s.centre))] : 0;
+        own[c].push_back(s);
+    }
+    std::vector<SphereBvh> bvhs;
+    bvhs.reserve(q.size());
+    for (const auto& set : own) bvhs.emplace_back(set);
+    size_t nMesh = 0;
+    std::vector<size_t> falseHits(q.size(), 0);
+    std::vector<uint32_t> falseLines;
+    for (size_t i = 0; i < n; ++i) {
+        nMesh += meshHits_[i];
+        for (uint32_t k = lineStart_[i]; k < lineStart_[i + 1]; ++k) {
+            ComponentQuality& c = q[lineComponents_[k]];
+            c.nLines++;
+            c.nBoth += sphereHits[i];
+        }
+        if (sphereHits[i] && !meshHits_[i]) falseLines.push_back(uint32_t(i));
+    }
+    // A false hit counts for every component whose spheres the line meets.
+    for (size_t c = 0; c < q.size(); ++c) {
+        if (own[c].empty()) continue;
+        for (uint32_t i : falseLines) q[c].nFalse += bvhs[c].AnyHit(lines_.a[i], lines_.b[i]);
+    }
+    for (size_t c = 0; c < q.size(); ++c) {
+        ComponentQuality& r = q[c];
+        r.component = c;
+        r.triangles = components_.triangles[c];
+        r.bounds = components_.bounds[c];
+        r.nSpheres = own[c].size();
+        r.share = nMesh > 0 ? double(r.nLines) / double(nMesh) : 0.0;
+        r.missRate = r.nLines > 0 ? double(r.nLines - r.nBoth) / double(r.nLines) : 0.0;
+        size_t either = r.nLines + r.nFalse;
+        r.jaccard = either > 0 ? double(r.nBoth) / double(either) : 1.0;
+    }
+    return q;
 }
 
 GssaResult GssaMeter::Measure(std::span<const Sphere> spheres) const {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <sphocc/core/error.h>
@@ -14,6 +15,7 @@
 #include <sphocc/math/sphere.h>
 #include <sphocc/math/vec.h>
 #include <sphocc/mesh/triangle_mesh.h>
+#include <sphocc/spheres/mesh_prep.h>
 
 namespace sphocc {
 
@@ -43,19 +45,63 @@ struct GssaResult {
 };
 GssaResult CompareHits(std::span<const uint8_t> meshHits, std::span<const uint8_t> sphereHits);
 
+// A sphere set's quality on one connected component c of the mesh (FindComponents;
+// docs/sphere-generation.md, "Quality per component"). A line belongs to c when it meets one
+// of c's triangles (a line can belong to several components); spheres belong to the component
+// of the triangle nearest their centre.
+struct ComponentQuality {
+    size_t component = 0;
+    size_t triangles = 0;
+    Bounds3f bounds;
+    size_t nLines = 0;    // lines meeting c's triangles
+    size_t nBoth = 0;     // of those, the lines that meet some sphere of the whole set
+    size_t nFalse = 0;    // lines missing the whole mesh that meet one of c's spheres
+    size_t nSpheres = 0;  // c's spheres
+    double share = 0;     // nLines / the lines meeting the mesh
+    double missRate = 0;  // (nLines - nBoth) / nLines: c's lines that no sphere blocks
+    double jaccard = 0;   // nBoth / (nLines + nFalse); 1 when both are 0
+};
+// A component is reported as missed (warned about) when it holds at least kComponentMinShare of
+// the mesh's line hits and more than kComponentMaxMissRate of its lines miss every sphere.
+inline constexpr double kComponentMinShare = 0.01;
+inline constexpr double kComponentMaxMissRate = 0.5;
+inline bool ComponentMissed(const ComponentQuality& q) {
+    return q.share >= kComponentMinShare && q.missRate > kComponentMaxMissRate;
+}
+
+// The one-line warning for a missed component (ComponentMissed) of `object` (a mesh or scene
+// object's name), without the log prefix: its index, triangles, bounding box and miss rate.
+std::string MissedComponentWarning(const std::string& object, const ComponentQuality& q,
+                                   size_t nComponents);
+
 // Measures sphere sets against one mesh on a fixed line set (mesh hits computed once, in
 // parallel; results independent of thread count).
 class GssaMeter {
   public:
-    static Result<GssaMeter> Build(const TriangleMesh& mesh, size_t nLines, uint64_t seed);
+    // perComponent: also find each line's components (FindComponents; the successive closest
+    // hits along the line, for a mesh of several components), for MeasureComponents.
+    static Result<GssaMeter> Build(const TriangleMesh& mesh, size_t nLines, uint64_t seed,
+                                   bool perComponent = false);
     GssaResult Measure(std::span<const Sphere> spheres) const;
+    // One entry per component, in component order; empty unless built perComponent. For a mesh
+    // of one component its figures are Measure's (the same counts).
+    std::vector<ComponentQuality> MeasureComponents(std::span<const Sphere> spheres) const;
     const LineSet& Lines() const { return lines_; }
     const std::vector<uint8_t>& MeshHits() const { return meshHits_; }
+    const MeshComponents& Components() const { return components_; }
     double MeshProbability() const;
 
   private:
+    // Closest hits searched per line before its components are taken as found.
+    static constexpr int kMaxLineHits = 1024;
+    void FindLineComponents(const TriangleMesh& mesh, const ExactScene& scene);
+
     LineSet lines_;
     std::vector<uint8_t> meshHits_;
+    // With perComponent: line i meets components lineComponents_[lineStart_[i] .. lineStart_[i+1]).
+    MeshComponents components_;
+    std::vector<uint32_t> lineStart_, lineComponents_;
+    std::shared_ptr<const TriangleBvh> triangles_;  // nearest triangles, several components only
 };
 
 // Fewest line hits a target probability must stand for before RadiusFactor trusts it (the

@@ -40,29 +40,72 @@ std::vector<EdgeUse> SortedEdges(const TriangleMesh& mesh) {
 
 Vec3d ToD(const Vec3f& v) { return Vec3d(v); }
 
+// remap[v] = the first vertex (in sorted order) at v's exact position; *nWelded counts the others.
+std::vector<uint32_t> WeldIdenticalPositions(const TriangleMesh& mesh, size_t* nWelded) {
+    std::vector<uint32_t> order(mesh.positions.size());
+    std::iota(order.begin(), order.end(), 0u);
+    auto less = [&](uint32_t a, uint32_t b) {
+        const Vec3f &p = mesh.positions[a], &q = mesh.positions[b];
+        if (p.x != q.x) return p.x < q.x;
+        if (p.y != q.y) return p.y < q.y;
+        if (p.z != q.z) return p.z < q.z;
+        return a < b;
+    };
+    std::sort(order.begin(), order.end(), less);
+    std::vector<uint32_t> remap(mesh.positions.size());
+    for (size_t i = 0; i < order.size(); ++i) {
+        bool same = i > 0 && mesh.positions[order[i]] == mesh.positions[order[i - 1]];
+        remap[order[i]] = same ? remap[order[i - 1]] : order[i];
+        if (same) ++*nWelded;
+    }
+    return remap;
+}
+
 }  // namespace
+
+MeshComponents FindComponents(const TriangleMesh& mesh) {
+    size_t nWelded = 0;
+    std::vector<uint32_t> remap = WeldIdenticalPositions(mesh, &nWelded);
+    // Union-find over the welded vertices, joined along every triangle.
+    std::vector<uint32_t> parent(mesh.positions.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](uint32_t v) {
+        while (parent[v] != v) v = parent[v] = parent[parent[v]];
+        return v;
+    };
+    for (const auto& t : mesh.triangles) {
+        uint32_t a = find(remap[t[0]]);
+        for (int k = 1; k < 3; ++k) {
+            uint32_t b = find(remap[t[k]]);
+            if (a != b) parent[std::max(a, b)] = std::min(a, b);
+            a = std::min(a, b);
+        }
+    }
+    MeshComponents c;
+    c.ofTriangle.resize(mesh.triangles.size());
+    std::unordered_map<uint32_t, uint32_t> number;  // root -> component, by first triangle
+    for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+        const auto& t = mesh.triangles[i];
+        auto [it, added] = number.emplace(find(remap[t[0]]), uint32_t(c.count));
+        if (added) {
+            ++c.count;
+            c.triangles.push_back(0);
+            c.bounds.emplace_back();
+        }
+        uint32_t id = it->second;
+        c.ofTriangle[i] = id;
+        c.triangles[id]++;
+        for (uint32_t v : t) c.bounds[id].Extend(mesh.positions[v]);
+    }
+    return c;
+}
 
 TriangleMesh OrientOutward(const TriangleMesh& input, OrientationReport* report) {
     OrientationReport rep;
     TriangleMesh mesh = input;
     // Weld identical positions (STL-like input repeats them per triangle).
     {
-        std::vector<uint32_t> order(mesh.positions.size());
-        std::iota(order.begin(), order.end(), 0u);
-        auto less = [&](uint32_t a, uint32_t b) {
-            const Vec3f &p = mesh.positions[a], &q = mesh.positions[b];
-            if (p.x != q.x) return p.x < q.x;
-            if (p.y != q.y) return p.y < q.y;
-            if (p.z != q.z) return p.z < q.z;
-            return a < b;
-        };
-        std::sort(order.begin(), order.end(), less);
-        std::vector<uint32_t> remap(mesh.positions.size());
-        for (size_t i = 0; i < order.size(); ++i) {
-            bool same = i > 0 && mesh.positions[order[i]] == mesh.positions[order[i - 1]];
-            remap[order[i]] = same ? remap[order[i - 1]] : order[i];
-            if (same) rep.nWelded++;
-        }
+        std::vector<uint32_t> remap = WeldIdenticalPositions(mesh, &rep.nWelded);
         for (auto& t : mesh.triangles) {
             for (auto& v : t) v = remap[v];
         }
@@ -242,6 +285,8 @@ double SolidAngle(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
 TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
     size_t n = mesh.triangles.size();
     tris_.resize(n);
+    ids_.resize(n);
+    std::iota(ids_.begin(), ids_.end(), 0u);
     std::vector<Vec3f> centroids(n);
     for (size_t i = 0; i < n; ++i) {
         const auto& t = mesh.triangles[i];
@@ -298,19 +343,23 @@ uint32_t TriangleBvh::Build(uint32_t begin, uint32_t end, std::vector<Vec3f>& ce
                      });
     std::vector<std::array<Vec3f, 3>> tmpT(end - begin);
     std::vector<Vec3f> tmpC(end - begin);
+    std::vector<uint32_t> tmpI(end - begin);
     for (size_t k = 0; k < perm.size(); ++k) {
         tmpT[k] = tris_[perm[k]];
         tmpC[k] = centroids[perm[k]];
+        tmpI[k] = ids_[perm[k]];
     }
     std::copy(tmpT.begin(), tmpT.end(), tris_.begin() + begin);
     std::copy(tmpC.begin(), tmpC.end(), centroids.begin() + begin);
+    std::copy(tmpI.begin(), tmpI.end(), ids_.begin() + begin);
     Build(begin, mid, centroids);
     uint32_t right = Build(mid, end, centroids);
     nodes_[index].right = right;
     return index;
 }
 
-double TriangleBvh::Nearest(const Vec3d& p, double bound, bool firstBelow) const {
+double TriangleBvh::Nearest(const Vec3d& p, double bound, bool firstBelow,
+                            uint32_t* nearest) const {
     double best = bound;
     if (nodes_.empty()) return best;
     uint32_t stack[128];
@@ -323,7 +372,11 @@ double TriangleBvh::Nearest(const Vec3d& p, double bound, bool firstBelow) const
             for (uint32_t i = node.first; i < node.first + node.count; ++i) {
                 Vec3d q =
                     ClosestPointOnTriangle(p, ToD(tris_[i][0]), ToD(tris_[i][1]), ToD(tris_[i][2]));
-                best = std::min(best, LengthSquared(q - p));
+                double d2 = LengthSquared(q - p);
+                if (d2 < best) {
+                    best = d2;
+                    if (nearest) *nearest = ids_[i];
+                }
                 if (firstBelow && best < bound) return best;
             }
             continue;
@@ -343,6 +396,12 @@ double TriangleBvh::Nearest(const Vec3d& p, double bound, bool firstBelow) const
 
 double TriangleBvh::SquaredDistance(const Vec3d& p) const {
     return Nearest(p, std::numeric_limits<double>::infinity(), false);
+}
+
+uint32_t TriangleBvh::NearestTriangle(const Vec3d& p) const {
+    uint32_t nearest = 0;
+    Nearest(p, std::numeric_limits<double>::infinity(), false, &nearest);
+    return nearest;
 }
 
 bool TriangleBvh::AnyCloserThan(const Vec3d& p, double r2) const {

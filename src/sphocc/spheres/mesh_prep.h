@@ -35,6 +35,17 @@ TriangleMesh OrientOutward(const TriangleMesh& mesh, OrientationReport* report);
 // escape through the holes.
 TriangleMesh CapHoles(const TriangleMesh& oriented, size_t* nHoles);
 
+// Connected components of a mesh: triangles sharing a vertex, after identical positions are
+// welded (as OrientOutward welds them), belong to one component. Components are numbered in the
+// order of their first triangle, so a mesh of one piece has the single component 0.
+struct MeshComponents {
+    size_t count = 0;
+    std::vector<uint32_t> ofTriangle;  // the component of each triangle
+    std::vector<size_t> triangles;     // triangles per component
+    std::vector<Bounds3f> bounds;      // bounding box per component
+};
+MeshComponents FindComponents(const TriangleMesh& mesh);
+
 // A bounding-volume hierarchy over a mesh's triangles. Thread-safe for queries.
 class TriangleBvh {
   public:
@@ -43,6 +54,8 @@ class TriangleBvh {
     double SquaredDistance(const Vec3d& p) const;
     // Whether some triangle is closer to p than sqrt(r2) (early exit: cheaper than the distance).
     bool AnyCloserThan(const Vec3d& p, double r2) const;
+    // The index (in the mesh given) of a triangle closest to p; 0 for an empty mesh.
+    uint32_t NearestTriangle(const Vec3d& p) const;
     // Generalised winding number (Jacobson et al. 2013): the signed solid angle of the surface
     // seen from p over 4 pi, 1 inside a closed outward surface, 0 outside. Clusters farther than
     // `beta` times their radius use the dipole (first-order) expansion (Barill et al. 2018).
@@ -50,8 +63,10 @@ class TriangleBvh {
 
   private:
     // The smallest squared distance from p to a triangle if it is below `bound`, else `bound`;
-    // with firstBelow, returns as soon as any triangle is closer than `bound`.
-    double Nearest(const Vec3d& p, double bound, bool firstBelow) const;
+    // with firstBelow, returns as soon as any triangle is closer than `bound`. *nearest (when
+    // given) receives the index of the closest triangle found below `bound`.
+    double Nearest(const Vec3d& p, double bound, bool firstBelow,
+                   uint32_t* nearest = nullptr) const;
 
     struct Node {
         Bounds3f box;
@@ -64,6 +79,7 @@ class TriangleBvh {
     uint32_t Build(uint32_t begin, uint32_t end, std::vector<Vec3f>& centroids);
     std::vector<Node> nodes_;
     std::vector<std::array<Vec3f, 3>> tris_;  // in leaf order
+    std::vector<uint32_t> ids_;               // each one's index in the mesh
 };
 
 }  // namespace sphocc
