@@ -115,6 +115,52 @@ TEST(TriangleBvh, DistanceMatchesBruteForce) {
     }
 }
 
+TEST(TriangleBvh, NearestTriangleIsAClosestOne) {
+    TriangleMesh m = UvSphere(12, 24);
+    ApplyTransform(m, Transform{{1.0f, 0.5f, 2.0f}, {10.0f, 20.0f, 30.0f}, {0.3f, 0, 0}});
+    TriangleBvh bvh(m);
+    Rng rng(6);
+    for (int i = 0; i < 200; ++i) {
+        Vec3d p(rng.UniformD() * 6 - 3, rng.UniformD() * 6 - 3, rng.UniformD() * 6 - 3);
+        uint32_t t = bvh.NearestTriangle(p);
+        ASSERT_LT(t, m.triangles.size());
+        TriangleMesh one;
+        one.positions = {m.positions[m.triangles[t][0]], m.positions[m.triangles[t][1]],
+                         m.positions[m.triangles[t][2]]};
+        one.triangles = {{0, 1, 2}};
+        EXPECT_EQ(TriangleBvh(one).SquaredDistance(p), bvh.SquaredDistance(p)) << i;
+    }
+}
+
+TEST(FindComponents, SharedVerticesAfterWeldingJoin) {
+    // Two spheres apart, unwelded (every triangle its own vertices): two components, numbered by
+    // their first triangle, with their boxes.
+    TriangleMesh a = UvSphere(6, 12), b = UvSphere(6, 12);
+    ApplyTransform(b, Transform{{0.5f, 0.5f, 0.5f}, {0, 0, 0}, {5.0f, 0, 0}});
+    TriangleMesh two = b;
+    two.Append(a);
+    two = Unwelded(two);
+    MeshComponents c = FindComponents(two);
+    ASSERT_EQ(c.count, 2u);
+    ASSERT_EQ(c.ofTriangle.size(), two.triangles.size());
+    for (size_t t = 0; t < two.triangles.size(); ++t) {
+        EXPECT_EQ(c.ofTriangle[t], t < b.triangles.size() ? 0u : 1u) << t;
+    }
+    EXPECT_EQ(c.triangles[0], b.triangles.size());
+    EXPECT_EQ(c.triangles[1], a.triangles.size());
+    EXPECT_NEAR(c.bounds[0].lower.x, 4.5f, 1e-5f);
+    EXPECT_NEAR(c.bounds[1].upper.x, 1.0f, 1e-5f);
+    // Touching at one vertex is one component; a lone triangle is its own.
+    TriangleMesh bow;
+    bow.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0},
+                     {9, 9, 9}, {9, 8, 9}, {8, 9, 9}, {0, 0, 0}};
+    bow.triangles = {{0, 1, 2}, {8, 3, 4}, {5, 6, 7}};
+    MeshComponents d = FindComponents(bow);
+    EXPECT_EQ(d.count, 2u);
+    EXPECT_EQ(d.ofTriangle, (std::vector<uint32_t>{0, 0, 1}));
+    EXPECT_EQ(FindComponents(UvSphere(8, 16)).count, 1u);
+}
+
 TEST(TriangleBvh, PointToTriangleDistanceIsExactOnKnownCases) {
     TriangleMesh one;
     one.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};

@@ -151,6 +151,62 @@ TEST_F(SpheresCli, LowJaccardWarnsWithTheObjectAndACountThatReachesPointNine) {
     EXPECT_GE(f->stats["jaccard"].get<double>(), 0.88);
 }
 
+TEST_F(SpheresCli, AComponentLeftWithoutSpheresIsWarnedAboutByName) {
+    // A unit sphere and a detached one of radius 0.25: one sphere leaves the small part
+    // uncovered while the whole set's Jaccard stays above 0.8 (no low-Jaccard warning); 64
+    // cover it.
+    TriangleMesh mesh = UvSphere(16, 32), part = UvSphere(16, 32);
+    ApplyTransform(part, Transform{{0.25f, 0.25f, 0.25f}, {0, 0, 0}, {3.0f, 0, 0}});
+    mesh.Append(part);
+    const std::string two = P("two.off");
+    ASSERT_TRUE(SaveOff(mesh, two).ok());
+    Outcome r = Sphocc("spheres " + two + " -n 1,64 -o " + P("two.json") +
+                       " --samples 3000 --lines 40000 --stats " + P("two-stats.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string head = "warning: two: component 1 of 2 (960 triangles, box (2.75, -0.25, ";
+    const size_t at = r.err.find(head);
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+    EXPECT_NE(line.find("is left uncovered: "), std::string::npos) << line;
+    EXPECT_NE(line.find("lines meeting it miss every sphere"), std::string::npos) << line;
+    EXPECT_EQ(r.err.find("component", at + head.size()), std::string::npos) << r.err;  // once
+    EXPECT_EQ(r.err.find("line Jaccard of"), std::string::npos) << r.err;
+    auto stats = nlohmann::json::parse(ReadFile(P("two-stats.json")).value());
+    const auto& c1 = stats["counts"][0]["components"];
+    ASSERT_EQ(c1.size(), 2u);
+    EXPECT_TRUE(c1[1]["missed"].get<bool>());
+    EXPECT_GT(c1[1]["miss_rate"].get<double>(), 0.7);
+    EXPECT_EQ(c1[1]["spheres"], 0);
+    const auto& c64 = stats["counts"][1]["components"];
+    EXPECT_FALSE(c64[1]["missed"].get<bool>());
+    EXPECT_LT(c64[1]["miss_rate"].get<double>(), 0.2);
+
+    // gssa reports the same per component, text and JSON, and warns for the one-sphere set.
+    Outcome g = Sphocc("gssa " + two + " " + P("two.1.json") + " --lines 40000");
+    ASSERT_EQ(g.code, 0) << g.err;
+    EXPECT_NE(g.err.find(head), std::string::npos) << g.err;
+    EXPECT_NE(g.out.find("components            2 "), std::string::npos) << g.out;
+    EXPECT_NE(g.out.find("(missed)"), std::string::npos) << g.out;
+    Outcome j = Sphocc("gssa " + two + " " + P("two.64.json") + " --lines 40000 --json");
+    ASSERT_EQ(j.code, 0) << j.err;
+    EXPECT_EQ(j.err.find("warning"), std::string::npos) << j.err;
+    auto gj = nlohmann::json::parse(j.out);
+    ASSERT_EQ(gj["components"].size(), 2u);
+    EXPECT_EQ(gj["components"][1]["triangles"], 960);
+    EXPECT_LT(gj["components"][1]["miss_rate"].get<double>(), 0.2);
+    // One component: its figures are the whole mesh's, and the text shows no component table.
+    Outcome k = Sphocc("spheres " + knot_ + " -n 20 -o " + P("k.json") + " --samples 1000");
+    ASSERT_EQ(k.code, 0) << k.err;
+    Outcome kj = Sphocc("gssa " + knot_ + " " + P("k.json") + " --lines 20000 --json");
+    ASSERT_EQ(kj.code, 0) << kj.err;
+    auto kjj = nlohmann::json::parse(kj.out);
+    ASSERT_EQ(kjj["components"].size(), 1u);
+    EXPECT_EQ(kjj["components"][0]["jaccard"], kjj["jaccard"]);
+    EXPECT_EQ(kjj["components"][0]["miss_rate"], kjj["miss_rate"]);
+    Outcome kt = Sphocc("gssa " + knot_ + " " + P("k.json") + " --lines 20000");
+    EXPECT_EQ(kt.out.find("components"), std::string::npos) << kt.out;
+}
+
 TEST_F(SpheresCli, BadUsageExitsTwoBadInputExitsOne) {
     const std::string out = " -o " + P("x.json");
     for (const std::string& args :
