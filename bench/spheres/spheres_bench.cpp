@@ -2,7 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Validating speed run of sphere-set generation (paper section 3) on the meshes of --data DIR
 // (default $SPHOCC_DATA; none when unset): per-stage times on one thread, and the GSSA ratio and
-// line Jaccard and miss rate
+// line Jaccard and miss rate (per connected component too, for a mesh of several)
 // (mesh hits that miss every sphere) of the sets cut at 1000, 450, 250, 100, 64, 25 and 10 spheres.
 //   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
 //                 [--lines L] [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE]
@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
             continue;
         }
         double tLoad = load.Seconds();
+        if (mesh->name.empty()) mesh->name = std::filesystem::path(path).filename().string();
         double cpu0 = ProcessCpuSeconds();
         auto gen = GenerateSpheres(*mesh, params);
         double cpu = ProcessCpuSeconds() - cpu0;
@@ -147,7 +148,7 @@ int main(int argc, char** argv) {
                 st.refine.rungs, st.refine.rungsRejected, st.refine.nodesMoved,
                 st.refine.nodesReverted, st.refine.moves);
         }
-        auto meter = GssaMeter::Build(*mesh, nLines, 12345);
+        auto meter = GssaMeter::Build(*mesh, nLines, 12345, /*perComponent=*/true);
         if (!meter) return 1;
         nlohmann::json rec = {{"mesh", std::filesystem::path(path).stem().string()},
                               {"triangles", st.nTriangles},
@@ -175,6 +176,20 @@ int main(int argc, char** argv) {
             GssaResult r = meter->Measure(set);
             std::printf("| %zu | %.3f | %.3f | %.4f | %.3f |\n", n, r.ratio, r.jaccard, MissRate(r),
                         cpuCut);
+            if (meter->Components().count > 1) {
+                // Per component (docs/sphere-generation.md, "Quality per component").
+                for (const ComponentQuality& c : meter->MeasureComponents(set)) {
+                    if (c.share < kComponentMinShare) continue;
+                    std::printf(
+                        "|   component %zu (%zu triangles, share %.3f) | | %.3f | %.4f | %s |\n",
+                        c.component, c.triangles, c.share, c.jaccard, c.missRate,
+                        ComponentMissed(c) ? "missed" : "");
+                    rec["components"][std::to_string(n)].push_back({{"component", c.component},
+                                                                    {"share", c.share},
+                                                                    {"jaccard", c.jaccard},
+                                                                    {"miss_rate", c.missRate}});
+                }
+            }
             rec["ratio"][std::to_string(n)] = r.ratio;
             rec["jaccard"][std::to_string(n)] = r.jaccard;
             rec["miss_rate"][std::to_string(n)] = MissRate(r);

@@ -106,7 +106,7 @@ std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const
                                   const TriangleMesh& filterMesh, const SphereGenParams& params,
                                   SphereGenStats* stats);
 
-// The quality check behind `sphocc spheres`' low-Jaccard warning (docs/sphere-generation.md,
+// The quality check behind `sphocc spheres`' low-Jaccard warning (docs/cli.md,
 // "Low-Jaccard warning"): counts of one merge tree, each cut calibrated and measured on cheap
 // lines, searched for the smallest that reaches a line Jaccard of `target`.
 inline constexpr double kLowJaccard = 0.8;     // below this, `sphocc spheres` warns
