@@ -4,7 +4,7 @@
 // (default $SPHOCC_DATA; none when unset): per-stage times on one thread, and the GSSA ratio and
 // line Jaccard and miss rate (per connected component too, for a mesh of several)
 // (mesh hits that miss every sphere) of the sets cut at 1000, 450, 250, 100, 64, 25 and 10 spheres.
-//   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
+//   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--seed N] [--threads T]
 //                 [--lines L] [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE]
 //                 [MESH...]
 #include <cstdio>
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
         if (a == "--help" || a == "-h") {
             std::printf(
                 "usage: spheres_bench [--data DIR] [--area min|sum|union|hull|fit|exact]\n"
-                "       [--distance d1|d2] [--samples S] [--threads T] [--lines L]\n"
+                "       [--distance d1|d2] [--samples S] [--seed N] [--threads T] [--lines L]\n"
                 "       [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE] [MESH...]\n"
                 "Generates sphere sets (1000, 450, 250, 100, 64, 25, 10) from each mesh (default: "
                 "the\n"
@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
             if (!ParseMergeDistance(next(), &params.distance)) return 2;
         } else if (a == "--samples")
             params.nSamples = std::strtoull(next(), nullptr, 10);
+        else if (a == "--seed")
+            params.seed = std::strtoull(next(), nullptr, 10);
         else if (a == "--threads")
             threads = std::atoi(next());
         else if (a == "--lines")
