@@ -24,22 +24,20 @@ TriangleMesh BigAndSmall(float small, int stacks = 8, int slices = 16) {
     return big;
 }
 
-// Segment a-b against triangle (p, q, r), double precision (Moller-Trumbore, t in [0, 1]).
+// Six times the signed volume of the tetrahedron (a, b, c, d).
+double Volume(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d) {
+    return Dot(b - a, Cross(c - a, d - a));
+}
+
+// Segment a-b against triangle (p, q, r) by signed volumes, in double: the end points on
+// opposite sides of the triangle's plane, and the segment's line on the same side of the three
+// edges.
 bool SegmentHitsTriangle(const Vec3d& a, const Vec3d& b, const Vec3d& p, const Vec3d& q,
                          const Vec3d& r) {
-    Vec3d d = b - a, e1 = q - p, e2 = r - p;
-    Vec3d h = Cross(d, e2);
-    double det = Dot(e1, h);
-    if (std::fabs(det) < 1e-300) return false;
-    double inv = 1.0 / det;
-    Vec3d s = a - p;
-    double u = Dot(s, h) * inv;
-    if (u < 0 || u > 1) return false;
-    Vec3d qv = Cross(s, e1);
-    double v = Dot(d, qv) * inv;
-    if (v < 0 || u + v > 1) return false;
-    double t = Dot(e2, qv) * inv;
-    return t >= 0 && t <= 1;
+    double va = Volume(a, p, q, r), vb = Volume(b, p, q, r);
+    if ((va > 0) == (vb > 0) || va == 0 || vb == 0) return false;
+    double e0 = Volume(a, b, p, q), e1 = Volume(a, b, q, r), e2 = Volume(a, b, r, p);
+    return (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
 }
 
 bool SegmentHitsSphere(const Vec3d& a, const Vec3d& b, const Sphere& s) {

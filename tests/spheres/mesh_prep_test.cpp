@@ -91,7 +91,7 @@ TEST(CapHoles, ClosesAnOpenCube) {
     EXPECT_LT(openBvh.WindingNumber({0, 0.45, 0}), 0.8);
 }
 
-TEST(TriangleBvh, DistanceMatchesBruteForce) {
+TEST(TriangleBvh, DistanceAndNearestTriangleMatchBruteForce) {
     TriangleMesh m = UvSphere(12, 24);
     ApplyTransform(m, Transform{{1.0f, 0.5f, 2.0f}, {10.0f, 20.0f, 30.0f}, {0.3f, 0, 0}});
     TriangleBvh bvh(m);
@@ -102,33 +102,22 @@ TEST(TriangleBvh, DistanceMatchesBruteForce) {
         // bound; the vertex-free check uses the BVH's own per-triangle routine via a one-triangle
         // BVH.
         double best = std::numeric_limits<double>::infinity();
+        std::vector<double> each(m.triangles.size());
         for (size_t t = 0; t < m.triangles.size(); ++t) {
             TriangleMesh one;
             one.positions = {m.positions[m.triangles[t][0]], m.positions[m.triangles[t][1]],
                              m.positions[m.triangles[t][2]]};
             one.triangles = {{0, 1, 2}};
-            best = std::min(best, TriangleBvh(one).SquaredDistance(p));
+            each[t] = TriangleBvh(one).SquaredDistance(p);
+            best = std::min(best, each[t]);
         }
         EXPECT_NEAR(bvh.SquaredDistance(p), best, 1e-9 * (1 + best));
+        // NearestTriangle names a triangle at that distance.
+        uint32_t nearest = bvh.NearestTriangle(p);
+        ASSERT_LT(nearest, m.triangles.size());
+        EXPECT_EQ(each[nearest], bvh.SquaredDistance(p)) << i;
         EXPECT_TRUE(bvh.AnyCloserThan(p, best * 1.001 + 1e-12));
         EXPECT_FALSE(bvh.AnyCloserThan(p, best * 0.999));
-    }
-}
-
-TEST(TriangleBvh, NearestTriangleIsAClosestOne) {
-    TriangleMesh m = UvSphere(12, 24);
-    ApplyTransform(m, Transform{{1.0f, 0.5f, 2.0f}, {10.0f, 20.0f, 30.0f}, {0.3f, 0, 0}});
-    TriangleBvh bvh(m);
-    Rng rng(6);
-    for (int i = 0; i < 200; ++i) {
-        Vec3d p(rng.UniformD() * 6 - 3, rng.UniformD() * 6 - 3, rng.UniformD() * 6 - 3);
-        uint32_t t = bvh.NearestTriangle(p);
-        ASSERT_LT(t, m.triangles.size());
-        TriangleMesh one;
-        one.positions = {m.positions[m.triangles[t][0]], m.positions[m.triangles[t][1]],
-                         m.positions[m.triangles[t][2]]};
-        one.triangles = {{0, 1, 2}};
-        EXPECT_EQ(TriangleBvh(one).SquaredDistance(p), bvh.SquaredDistance(p)) << i;
     }
 }
 
