@@ -2,9 +2,9 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // Validating speed run of sphere-set generation (paper section 3) on the meshes of --data DIR
 // (default $SPHOCC_DATA; none when unset): per-stage times on one thread, and the GSSA ratio and
-// line Jaccard and miss rate
+// line Jaccard and miss rate (per connected component too, for a mesh of several)
 // (mesh hits that miss every sphere) of the sets cut at 1000, 450, 250, 100, 64, 25 and 10 spheres.
-//   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--threads T]
+//   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--seed N] [--threads T]
 //                 [--lines L] [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE]
 //                 [MESH...]
 #include <cstdio>
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
         if (a == "--help" || a == "-h") {
             std::printf(
                 "usage: spheres_bench [--data DIR] [--area min|sum|union|hull|fit|exact]\n"
-                "       [--distance d1|d2] [--samples S] [--threads T] [--lines L]\n"
+                "       [--distance d1|d2] [--samples S] [--seed N] [--threads T] [--lines L]\n"
                 "       [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE] [MESH...]\n"
                 "Generates sphere sets (1000, 450, 250, 100, 64, 25, 10) from each mesh (default: "
                 "the\n"
@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
             if (!ParseMergeDistance(next(), &params.distance)) return 2;
         } else if (a == "--samples")
             params.nSamples = std::strtoull(next(), nullptr, 10);
+        else if (a == "--seed")
+            params.seed = std::strtoull(next(), nullptr, 10);
         else if (a == "--threads")
             threads = std::atoi(next());
         else if (a == "--lines")
@@ -111,6 +113,7 @@ int main(int argc, char** argv) {
             continue;
         }
         double tLoad = load.Seconds();
+        if (mesh->name.empty()) mesh->name = std::filesystem::path(path).filename().string();
         double cpu0 = ProcessCpuSeconds();
         auto gen = GenerateSpheres(*mesh, params);
         double cpu = ProcessCpuSeconds() - cpu0;
@@ -147,7 +150,7 @@ int main(int argc, char** argv) {
                 st.refine.rungs, st.refine.rungsRejected, st.refine.nodesMoved,
                 st.refine.nodesReverted, st.refine.moves);
         }
-        auto meter = GssaMeter::Build(*mesh, nLines, 12345);
+        auto meter = GssaMeter::Build(*mesh, nLines, 12345, /*perComponent=*/true);
         if (!meter) return 1;
         nlohmann::json rec = {{"mesh", std::filesystem::path(path).stem().string()},
                               {"triangles", st.nTriangles},
@@ -175,6 +178,20 @@ int main(int argc, char** argv) {
             GssaResult r = meter->Measure(set);
             std::printf("| %zu | %.3f | %.3f | %.4f | %.3f |\n", n, r.ratio, r.jaccard, MissRate(r),
                         cpuCut);
+            if (meter->Components().count > 1) {
+                // Per component (docs/sphere-generation.md, "Quality per component").
+                for (const ComponentQuality& c : meter->MeasureComponents(set)) {
+                    if (c.share < kComponentMinShare) continue;
+                    std::printf(
+                        "|   component %zu (%zu triangles, share %.3f) | | %.3f | %.4f | %s |\n",
+                        c.component, c.triangles, c.share, c.jaccard, c.missRate,
+                        ComponentMissed(c) ? "missed" : "");
+                    rec["components"][std::to_string(n)].push_back({{"component", c.component},
+                                                                    {"share", c.share},
+                                                                    {"jaccard", c.jaccard},
+                                                                    {"miss_rate", c.missRate}});
+                }
+            }
             rec["ratio"][std::to_string(n)] = r.ratio;
             rec["jaccard"][std::to_string(n)] = r.jaccard;
             rec["miss_rate"][std::to_string(n)] = MissRate(r);

@@ -91,7 +91,7 @@ TEST(CapHoles, ClosesAnOpenCube) {
     EXPECT_LT(openBvh.WindingNumber({0, 0.45, 0}), 0.8);
 }
 
-TEST(TriangleBvh, DistanceMatchesBruteForce) {
+TEST(TriangleBvh, DistanceAndNearestTriangleMatchBruteForce) {
     TriangleMesh m = UvSphere(12, 24);
     ApplyTransform(m, Transform{{1.0f, 0.5f, 2.0f}, {10.0f, 20.0f, 30.0f}, {0.3f, 0, 0}});
     TriangleBvh bvh(m);
@@ -102,17 +102,52 @@ TEST(TriangleBvh, DistanceMatchesBruteForce) {
         // bound; the vertex-free check uses the BVH's own per-triangle routine via a one-triangle
         // BVH.
         double best = std::numeric_limits<double>::infinity();
+        std::vector<double> each(m.triangles.size());
         for (size_t t = 0; t < m.triangles.size(); ++t) {
             TriangleMesh one;
             one.positions = {m.positions[m.triangles[t][0]], m.positions[m.triangles[t][1]],
                              m.positions[m.triangles[t][2]]};
             one.triangles = {{0, 1, 2}};
-            best = std::min(best, TriangleBvh(one).SquaredDistance(p));
+            each[t] = TriangleBvh(one).SquaredDistance(p);
+            best = std::min(best, each[t]);
         }
         EXPECT_NEAR(bvh.SquaredDistance(p), best, 1e-9 * (1 + best));
+        // NearestTriangle names a triangle at that distance.
+        uint32_t nearest = bvh.NearestTriangle(p);
+        ASSERT_LT(nearest, m.triangles.size());
+        EXPECT_EQ(each[nearest], bvh.SquaredDistance(p)) << i;
         EXPECT_TRUE(bvh.AnyCloserThan(p, best * 1.001 + 1e-12));
         EXPECT_FALSE(bvh.AnyCloserThan(p, best * 0.999));
     }
+}
+
+TEST(FindComponents, SharedVerticesAfterWeldingJoin) {
+    // Two spheres apart, unwelded (every triangle its own vertices): two components, numbered by
+    // their first triangle, with their boxes.
+    TriangleMesh a = UvSphere(6, 12), b = UvSphere(6, 12);
+    ApplyTransform(b, Transform{{0.5f, 0.5f, 0.5f}, {0, 0, 0}, {5.0f, 0, 0}});
+    TriangleMesh two = b;
+    two.Append(a);
+    two = Unwelded(two);
+    MeshComponents c = FindComponents(two);
+    ASSERT_EQ(c.count, 2u);
+    ASSERT_EQ(c.ofTriangle.size(), two.triangles.size());
+    for (size_t t = 0; t < two.triangles.size(); ++t) {
+        EXPECT_EQ(c.ofTriangle[t], t < b.triangles.size() ? 0u : 1u) << t;
+    }
+    EXPECT_EQ(c.triangles[0], b.triangles.size());
+    EXPECT_EQ(c.triangles[1], a.triangles.size());
+    EXPECT_NEAR(c.bounds[0].lower.x, 4.5f, 1e-5f);
+    EXPECT_NEAR(c.bounds[1].upper.x, 1.0f, 1e-5f);
+    // Touching at one vertex is one component; a lone triangle is its own.
+    TriangleMesh bow;
+    bow.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0},
+                     {9, 9, 9}, {9, 8, 9}, {8, 9, 9}, {0, 0, 0}};
+    bow.triangles = {{0, 1, 2}, {8, 3, 4}, {5, 6, 7}};
+    MeshComponents d = FindComponents(bow);
+    EXPECT_EQ(d.count, 2u);
+    EXPECT_EQ(d.ofTriangle, (std::vector<uint32_t>{0, 0, 1}));
+    EXPECT_EQ(FindComponents(UvSphere(8, 16)).count, 1u);
 }
 
 TEST(TriangleBvh, PointToTriangleDistanceIsExactOnKnownCases) {
