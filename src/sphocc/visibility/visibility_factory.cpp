@@ -9,7 +9,10 @@
 
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
+#include <sphocc/math/rng.h>
 #include <sphocc/render/exact_visibility.h>
+#include <sphocc/spheres/generate.h>
+#include <sphocc/spheres/gssa.h>
 #include <sphocc/spheres/sphere_file.h>
 #include <sphocc/visibility/sphere_cache.h>
 #include <sphocc/visibility/sphere_visibility.h>
@@ -123,6 +126,40 @@ const char* ToString(VisibilityMode mode) { return NameOf(mode, kModes); }
 const char* ToString(SelfShadowMode mode) { return NameOf(mode, kSelfShadows); }
 const char* ToString(OccluderSearch search) { return NameOf(search, kSearches); }
 
+namespace {
+
+// The low-Jaccard check of `sphocc spheres` (docs/cli.md, "Low-Jaccard warning") for a set a
+// render has just made: measured on JaccardSearchParams' cheap lines (seeded independently of
+// the calibration's), one warning naming the object when below kLowJaccard, with the count of
+// the same tree that reaches kTargetJaccard. A set read back calibrated from the cache is not
+// measured again (docs/visibility.md, "Cache").
+Status WarnIfLowJaccard(const TriangleMesh& mesh, const MergeTree& tree,
+                        std::span<const Sphere> spheres, const std::string& where) {
+    if (spheres.empty()) return {};
+    const JaccardSearchParams params;
+    SPHOCC_TRY(GssaMeter meter,
+               GssaMeter::Build(mesh, params.lines, HashCombine(params.seed, 0x9551ull)));
+    const double jaccard = meter.Measure(spheres).jaccard;
+    if (!(jaccard < kLowJaccard)) return {};
+    SPHOCC_TRY(JaccardSearch found, SearchCountForJaccard(mesh, tree, spheres.size(), params));
+    if (found.count > 0) {
+        LogWarning(
+            "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); about %zu spheres reach "
+            "%.1f (\"spheres\": N)",
+            where.c_str(), spheres.size(), jaccard, kLowJaccard, found.count, kTargetJaccard);
+    } else {
+        LogWarning(
+            "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); no count up to %zu "
+            "reaches %.1f (best %.3f at %zu spheres)",
+            where.c_str(), spheres.size(), jaccard, kLowJaccard,
+            std::min(params.maxCount, tree.InitialCount()), kTargetJaccard, found.bestJaccard,
+            found.bestCount);
+    }
+    return {};
+}
+
+}  // namespace
+
 Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                                                         const VisibilityOptions& opt,
                                                         VisibilityInfo& inf, SphereSetMemo* memo) {
@@ -197,6 +234,10 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                     if (!cal) return MakeError(ow, cal.error().Message());
                     if (source == CalibrationSource::Cached) inf.calibrationHits++;
                     if (source == CalibrationSource::Computed) inf.calibrationMisses++;
+                    if (source != CalibrationSource::Cached) {
+                        Status q = WarnIfLowJaccard(mesh, *tree, cut.spheres, ow);
+                        if (!q) return MakeError(ow, q.error().Message());
+                    }
                     sets.Add(setKey, std::move(cut));
                     set = sets.Find(setKey);
                 }

@@ -116,6 +116,43 @@ TEST_F(RenderCli, RenderWritesImageAndStats) {
 
 // The path tracer (references for the VPL renderer): the same light transport without the VPL
 // clamp, so the mean radiance agrees within the noise of a small image; it is exact-only.
+TEST_F(RenderCli, ALowJaccardSetWarnsWithTheObjectsNameWhenMade) {
+    // 2 spheres on a torus knot: far below a line Jaccard of 0.8. The render that makes the set
+    // warns once, naming the scene object and a count that reaches 0.9; a render that reads the
+    // calibrated set back from the cache does not measure it again. 100 spheres: no warning.
+    auto scene = [&](int spheres) {
+        std::ofstream(dir_ / "lowj.json") << R"({"format": "sphocc-scene", "version": 1,
+ "camera": {"position": [0, 1.5, 4], "look_at": [0, 0.3, 0], "fov_y_deg": 45,
+            "width": 16, "height": 16},
+ "render": {"photons": 20, "light_samples": 2},
+ "objects": [
+  {"name": "floor", "builtin": "quad", "transform": {"scale": [6, 1, 6]}, "occluder": "none"},
+  {"name": "lamp", "builtin": "quad", "transform": {"rotate_deg": [180, 0, 0],
+   "translate": [0, 3, 0]}, "emission": [5, 5, 5], "occluder": "none"},
+  {"name": "knotty", "builtin": "torus_knot", "transform": {"translate": [0, 0.6, 0],
+   "scale": [0.4, 0.4, 0.4]}, "occluder": "spheres", "spheres": )"
+                                          << spheres << "}]}";
+    };
+    scene(2);
+    CliResult first =
+        Sphocc("render " + P("lowj.json") + " -o " + P("a.exr") + " --visibility spheres");
+    ASSERT_EQ(first.code, 0) << first.err;
+    const std::string head = "lowj.json: object \"knotty\": 2 spheres give a line Jaccard of 0.";
+    const size_t at = first.err.find(head);
+    ASSERT_NE(at, std::string::npos) << first.err;
+    const std::string line = first.err.substr(at, first.err.find('\n', at) - at);
+    EXPECT_NE(line.find("spheres reach 0.9"), std::string::npos) << line;
+    CliResult again =
+        Sphocc("render " + P("lowj.json") + " -o " + P("b.exr") + " --visibility spheres");
+    ASSERT_EQ(again.code, 0) << again.err;
+    EXPECT_EQ(again.err.find("line Jaccard"), std::string::npos) << again.err;
+    scene(100);
+    CliResult good =
+        Sphocc("render " + P("lowj.json") + " -o " + P("c.exr") + " --visibility spheres");
+    ASSERT_EQ(good.code, 0) << good.err;
+    EXPECT_EQ(good.err.find("line Jaccard"), std::string::npos) << good.err;
+}
+
 TEST_F(RenderCli, PathIntegratorRendersAReference) {
     const std::string scene = ScenePath("cornell_box.json");
     CliResult r =
