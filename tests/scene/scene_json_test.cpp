@@ -634,6 +634,48 @@ TEST(SceneJson, MeshFileMaterialsGiveTheObjectsAlbedo) {
     fs::remove_all(dir);
 }
 
+TEST(SceneJson, AFileNamedByManyObjectsIsReadOnceAndEachGetsItsOwnTransform) {
+    // Three objects of one OFF file (with a zero-area triangle, dropped with a warning): each
+    // object has the file's triangles under its own transform, one mesh in object coordinates is
+    // shared, the file's warning comes once (also for another spelling of its path), and the
+    // scene's triangle count covers every copy.
+    fs::path dir = fs::temp_directory_path() / ("sphocc-scene-once-" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / "t.off") << "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n2 0 0\n"
+                                    "3 0 1 2\n3 0 2 3\n3 0 1 4\n";
+    std::ofstream(dir / "s.json") << WithObjects("[" + kLight +
+                                                 R"(, {"name": "a", "mesh": "t.off"},
+             {"name": "b", "mesh": "t.off", "transform": {"translate": [5, 0, 0]}},
+             {"name": "c", "mesh": "t.off", "transform": {"scale": 2}},
+             {"name": "d", "mesh": "./t.off"}])");
+    const LogLevel oldLevel = GetLogLevel();
+    SetLogLevel(LogLevel::Warning);
+    std::vector<std::string> warnings;
+    SetLogSink([&](LogLevel level, const char* m) {
+        if (level == LogLevel::Warning) warnings.push_back(m);
+    });
+    auto s = LoadScene(dir / "s.json");
+    SetLogSink(nullptr);
+    SetLogLevel(oldLevel);
+    ASSERT_TRUE(s) << s.error().Message();
+    ASSERT_EQ(warnings.size(), 1u) << warnings[0];
+    EXPECT_NE(warnings[0].find("dropped 1 zero-area triangles"), std::string::npos) << warnings[0];
+    const SceneObject &a = *Find(*s, "a"), &b = *Find(*s, "b"), &c = *Find(*s, "c");
+    ASSERT_EQ(a.mesh.NumTriangles(), 2u);
+    EXPECT_EQ(b.mesh.triangles, a.mesh.triangles);
+    EXPECT_EQ(c.mesh.triangles, a.mesh.triangles);
+    ASSERT_EQ(b.mesh.positions.size(), a.mesh.positions.size());
+    for (size_t i = 0; i < a.mesh.positions.size(); ++i) {
+        EXPECT_EQ(b.mesh.positions[i], a.mesh.positions[i] + Vec3f(5.0f, 0.0f, 0.0f)) << i;
+        EXPECT_EQ(c.mesh.positions[i], a.mesh.positions[i] * 2.0f) << i;
+    }
+    ASSERT_TRUE(b.objectMesh && c.objectMesh);
+    EXPECT_EQ(b.objectMesh.get(), c.objectMesh.get());
+    EXPECT_EQ(b.objectMesh->positions, a.mesh.positions);
+    EXPECT_EQ(Find(*s, "d")->mesh.positions, a.mesh.positions);  // "./t.off": the same file
+    fs::remove_all(dir);
+}
+
 TEST(SceneJson, MeshesWithNoTrianglesAreRejectedNamingBothFiles) {
     fs::path dir = fs::temp_directory_path() / ("sphocc-scene-test-" + std::to_string(getpid()));
     fs::create_directories(dir);
