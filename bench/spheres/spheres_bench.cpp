@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
             std::printf(
                 "usage: spheres_bench [--data DIR] [--area min|sum|union|hull|fit|exact]\n"
                 "       [--distance d1|d2] [--samples S] [--seed N] [--threads T] [--lines L]\n"
-                "       [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE] [MESH...]\n"
+                "       [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--adaptive 0|1]\n"
+                "       [--json FILE] [MESH...]\n"
                 "Generates sphere sets (1000, 450, 250, 100, 64, 25, 10) from each mesh (default: "
                 "the\n"
                 "OFF meshes in --data, default $SPHOCC_DATA) and prints per-stage CPU times, GSSA "
@@ -80,6 +81,8 @@ int main(int argc, char** argv) {
             params.calibrate = std::atoi(next()) != 0;
         else if (a == "--refine")
             params.refine = std::atoi(next()) != 0;
+        else if (a == "--adaptive")
+            params.adaptiveSampling = std::atoi(next()) != 0;
         else if (a == "--json")
             jsonOut = next();
         else if (a.size() > 1 && a[0] == '-') {
@@ -102,7 +105,8 @@ int main(int argc, char** argv) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     std::printf("# spheres_bench: compiler %s, %d thread(s), area %s, distance %s, lines %zu\n",
                 __VERSION__, threads, ToString(params.area), ToString(params.distance), nLines);
-    std::printf("# tree refinement (RefineTree) %s\n", params.refine ? "on" : "off");
+    std::printf("# tree refinement (RefineTree) %s, adaptive sampling %s\n",
+                params.refine ? "on" : "off", params.adaptiveSampling ? "on" : "off");
     nlohmann::json all = nlohmann::json::array();
     const size_t counts[] = {1000, 450, 250, 100, 64, 25, 10};
     for (const std::string& path : meshes) {

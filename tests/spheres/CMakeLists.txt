@@ -10,4 +10,6 @@ if(TARGET sphocc_delaunay)
     sphocc_test(spheres_refine_test SOURCES refine_test.cpp DEPS sphocc_spheres)
     sphocc_test(spheres_merge_equality_test SOURCES merge_equality_test.cpp DEPS sphocc_spheres)
     sphocc_test(spheres_components_test SOURCES components_test.cpp DEPS sphocc_spheres)
+    sphocc_test(spheres_adaptive_sampling_test SOURCES adaptive_sampling_test.cpp
+                DEPS sphocc_spheres)
 endif()

@@ -161,6 +161,31 @@ TEST(TriangleBvh, PointToTriangleDistanceIsExactOnKnownCases) {
     EXPECT_NEAR(bvh.SquaredDistance({1, 1, 0}), 0.5, 1e-12);      // hypotenuse
 }
 
+TEST(TriangleBvh, RayDistanceOnKnownCases) {
+    TriangleMesh one;
+    one.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    one.triangles = {{0, 1, 2}};
+    TriangleBvh tri(one);
+    EXPECT_NEAR(tri.RayDistance({0.2, 0.2, 3}, {0, 0, -1}, 1), 3.0, 1e-12);  // either side
+    EXPECT_NEAR(tri.RayDistance({0.2, 0.2, -2}, {0, 0, 1}, 1), 2.0, 1e-12);
+    EXPECT_TRUE(std::isinf(tri.RayDistance({0.2, 0.2, 3}, {0, 0, 1}, 1)));   // behind
+    EXPECT_TRUE(std::isinf(tri.RayDistance({0.8, 0.8, 3}, {0, 0, -1}, 1)));  // beside
+    EXPECT_TRUE(std::isinf(tri.RayDistance({0.2, 0.2, 3}, {0, 0, -1}, 0)));  // skipped
+    // From inside a unit sphere every ray meets it after a distance within the tessellation's
+    // sag (1 - cos(pi / 24) for 24 stacks and 48 slices) of 1, with the nearest of the crossings.
+    TriangleMesh sphere = UvSphere(24, 48);
+    TriangleBvh bvh(sphere);
+    Rng rng(5, 0);
+    for (int i = 0; i < 200; ++i) {
+        Vec3d d(rng.UniformD() - 0.5, rng.UniformD() - 0.5, rng.UniformD() - 0.5);
+        d = d / Length(d);
+        Vec3d o = d * (-0.3 * rng.UniformD());  // behind the centre: a far hit ahead
+        double t = bvh.RayDistance(o, d, uint32_t(-1)) - Length(o);
+        EXPECT_LE(t, 1.0 + 1e-6) << i;
+        EXPECT_GE(t, std::cos(kPiD / 24) - 1e-6) << i;
+    }
+}
+
 TEST(TriangleBvh, WindingNumberInsideAndOutside) {
     TriangleMesh sphere = UvSphere(24, 48);
     TriangleBvh bvh(sphere);

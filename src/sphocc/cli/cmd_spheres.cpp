@@ -35,6 +35,7 @@ struct SpheresOptions {
     long long lines = 200000;
     bool noCalibrate = false;
     bool refine = false;
+    bool noAdaptiveSampling = false;
     double protrusion = -2;
     int threads = 1;
 };
@@ -136,6 +137,7 @@ int Run(const SpheresOptions& o) {
     params.seed = o.seed;
     params.calibrate = !o.noCalibrate;
     params.refine = o.refine;
+    params.adaptiveSampling = !o.noAdaptiveSampling;
     params.threads = o.threads;
     if (o.protrusion > -2) params.protrusion = o.protrusion;
     const bool several = counts.size() > 1;
@@ -299,6 +301,9 @@ const CommandRegistrar registrar(
         sub.add_flag("--refine", o->refine,
                      "Refine the merge tree's spheres for line Jaccard on random lines (beyond "
                      "the paper; docs/sphere-generation.md, \"Refinement\")");
+        sub.add_flag("--no-adaptive-sampling", o->noAdaptiveSampling,
+                     "Place the surface samples by area alone, not weighted up on thin parts "
+                     "(docs/sphere-generation.md, \"Adaptive sampling\")");
         sub.add_option("--protrusion", o->protrusion,
                        "Drop initial spheres reaching more than this fraction of r beyond the "
                        "surface (default 0.15; negative: off)");

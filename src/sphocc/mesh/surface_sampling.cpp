@@ -15,14 +15,19 @@ size_t DefaultSampleCount(const TriangleMesh& mesh) {
     return std::clamp<size_t>(2 * mesh.NumTriangles(), 10000, 30000);
 }
 
-std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, size_t nSamples, uint64_t seed) {
+std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, size_t nSamples, uint64_t seed,
+                                         std::span<const double> weights) {
     std::vector<SurfaceSample> out;
     if (mesh.triangles.empty() || nSamples == 0) return out;
     // A stratified sweep over the cumulative area: sample k sits at (k + u_k) / n of the total, so
     // every triangle gets its share of samples to within one, and no region is left empty by
     // chance as with independent sampling. Positions inside each triangle are random.
     std::vector<double> cdf(mesh.triangles.size() + 1, 0.0);
-    for (size_t i = 0; i < mesh.triangles.size(); ++i) cdf[i + 1] = cdf[i] + mesh.TriangleArea(i);
+    for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+        double share = mesh.TriangleArea(i);
+        if (!weights.empty()) share *= weights[i];
+        cdf[i + 1] = cdf[i] + share;
+    }
     double total = cdf.back();
     if (!(total > 0)) return out;
     Rng rng(seed, 0x5a3e11ull);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <sphocc/math/vec.h>
@@ -19,8 +20,10 @@ struct SurfaceSample {
 
 // nSamples area-weighted samples, stratified: the samples are placed by a 1D stratified sweep
 // over the triangles' cumulative area (so every triangle gets its share to within one sample)
-// and a random point inside each triangle. Deterministic for a seed.
-std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, size_t nSamples, uint64_t seed);
+// and a random point inside each triangle. Deterministic for a seed. With `weights` (one per
+// triangle, >= 0) the sweep runs over area x weight instead of area.
+std::vector<SurfaceSample> SampleSurface(const TriangleMesh& mesh, size_t nSamples, uint64_t seed,
+                                         std::span<const double> weights = {});
 
 // Default sample count: scales with the mesh's triangle count, clamped to [10k, 30k].
 size_t DefaultSampleCount(const TriangleMesh& mesh);

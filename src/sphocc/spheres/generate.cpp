@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <limits>
+#include <optional>
 #include <string>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -33,6 +35,59 @@ size_t DefaultSphereSamples(const TriangleMesh& mesh) {
     return std::min<size_t>(cap, DefaultSampleCount(mesh));
 }
 
+std::vector<double> LocalThickness(const TriangleMesh& oriented, const TriangleBvh& bvh) {
+    std::vector<double> thickness(oriented.NumTriangles(), std::numeric_limits<double>::infinity());
+    // One ray per triangle, each written to its own slot (the same for every thread count),
+    // issued in the BVH's leaf order so that consecutive rays share most of their nodes.
+    const std::vector<uint32_t>& order = bvh.LeafOrder();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, order.size(), 1024), [&](const auto& r) {
+        for (size_t k = r.begin(); k < r.end(); ++k) {
+            const uint32_t t = order[k];
+            if (t >= thickness.size()) continue;  // a cap's triangle
+            const auto& tri = oriented.triangles[t];
+            Vec3d a(oriented.positions[tri[0]]), b(oriented.positions[tri[1]]),
+                c(oriented.positions[tri[2]]);
+            Vec3d n = Cross(b - a, c - a);
+            double len = Length(n);
+            if (!(len > 0)) continue;
+            thickness[t] = bvh.RayDistance((a + b + c) / 3.0, n / -len, t);
+        }
+    });
+    return thickness;
+}
+
+std::vector<double> ThicknessWeights(const TriangleMesh& oriented,
+                                     std::span<const double> thickness) {
+    std::vector<double> weights(thickness.size(), 1.0);
+    // The area-weighted median of the finite thicknesses (ties by index: deterministic).
+    std::vector<uint32_t> order;
+    double total = 0;
+    for (uint32_t t = 0; t < thickness.size(); ++t) {
+        if (std::isfinite(thickness[t])) {
+            order.push_back(t);
+            total += oriented.TriangleArea(t);
+        }
+    }
+    if (order.empty() || !(total > 0)) return weights;
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+        return thickness[a] < thickness[b] || (thickness[a] == thickness[b] && a < b);
+    });
+    double below = 0, median = thickness[order.back()];
+    for (uint32_t t : order) {
+        below += oriented.TriangleArea(t);
+        if (below >= 0.5 * total) {
+            median = thickness[t];
+            break;
+        }
+    }
+    for (uint32_t t : order) {
+        double m = kThinScale * median / thickness[t];
+        if (kThinExponent != 1.0) m = std::pow(m, kThinExponent);
+        weights[t] = std::clamp(m, 1.0, kThinWeightCap);
+    }
+    return weights;
+}
+
 void ScaleRadii(std::vector<Sphere>& spheres, double factor) {
     for (Sphere& s : spheres) s.radius = float(s.radius * factor);
 }
@@ -40,11 +95,13 @@ void ScaleRadii(std::vector<Sphere>& spheres, double factor) {
 std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const Vec3f> normals,
                                   std::span<const std::array<uint32_t, 4>> tets,
                                   const TriangleMesh& filterMesh, const SphereGenParams& params,
-                                  SphereGenStats* stats) {
+                                  SphereGenStats* stats, const TriangleBvh* filterBvh) {
     enum Verdict : uint8_t { kRejected, kKept, kNonFinite, kOutsideBox, kProtruding, kOutside };
     Bounds3f fb = filterMesh.Bounds();
     Bounds3d box{Vec3d(fb.lower), Vec3d(fb.upper)};
-    TriangleBvh bvh(filterMesh);
+    std::optional<TriangleBvh> own;
+    if (!filterBvh) filterBvh = &own.emplace(filterMesh);
+    const TriangleBvh& bvh = *filterBvh;
     std::vector<SphereD> spheres(tets.size());
     std::vector<uint8_t> verdict(tets.size(), kRejected);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tets.size(), 512), [&](const auto& range) {
@@ -154,13 +211,19 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
         LogWarning("%s: %zu edges join triangles that cannot be oriented consistently",
                    where.c_str(), o.nConflicts);
     }
+    // The filters' BVH, over the capped mesh (its first triangles are `oriented`'s).
+    const TriangleBvh bvh(filterMesh);
     st.tPrepare = timer.Seconds();
     st.cpuPrepare = lap();
 
-    // 1. Surface samples with (now outward) normals.
+    // 1. Surface samples with (now outward) normals, weighted by local thickness (beyond the
+    // paper) or by area alone.
     timer.Reset();
     size_t nSamples = params.nSamples > 0 ? params.nSamples : DefaultSphereSamples(oriented);
-    std::vector<SurfaceSample> samples = SampleSurface(oriented, nSamples, params.seed);
+    std::vector<double> weights;
+    if (params.adaptiveSampling)
+        weights = ThicknessWeights(oriented, LocalThickness(oriented, bvh));
+    std::vector<SurfaceSample> samples = SampleSurface(oriented, nSamples, params.seed, weights);
     st.nSamples = samples.size();
     std::vector<Vec3d> points(samples.size());
     std::vector<Vec3f> normals(samples.size());
@@ -190,7 +253,7 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
     // 3-4. Inner tetrahedra and their circumspheres, filtered.
     timer.Reset();
     std::vector<SphereD> initial =
-        InnerSpheres(points, normals, del->tets, filterMesh, params, &st);
+        InnerSpheres(points, normals, del->tets, filterMesh, params, &st, &bvh);
     st.tFilter = timer.Seconds();
     st.cpuFilter = lap();
     if (initial.empty()) {

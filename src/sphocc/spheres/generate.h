@@ -29,6 +29,23 @@ inline constexpr size_t kLargeMeshTriangles = 25000;
 inline constexpr size_t kRefineLines = 60000;
 size_t DefaultSphereSamples(const TriangleMesh& mesh);
 
+// Adaptive sampling (beyond the paper; docs/sphere-generation.md, "Adaptive sampling"): each
+// triangle's share of the samples is its area x clamp((kThinScale x median thickness /
+// thickness)^kThinExponent, 1, kThinWeightCap), so triangles on parts thinner than half the
+// mesh's median thickness get up to four times their area's share, at the same total count.
+inline constexpr double kThinScale = 0.5;
+inline constexpr double kThinExponent = 1.0;
+inline constexpr double kThinWeightCap = 4.0;
+// Local thickness of each triangle of `oriented` (wound outward): the distance from its centroid
+// along its inward normal to the nearest other triangle of `bvh`, which holds the triangles of
+// `oriented` under the same indices (and may hold more after them: the caps of CapHoles).
+// Infinity when the ray escapes or the triangle has no normal (zero area).
+std::vector<double> LocalThickness(const TriangleMesh& oriented, const TriangleBvh& bvh);
+// The factor each triangle's area is weighted by (see above); the median is weighted by area
+// over the triangles of finite thickness; a triangle of infinite thickness gets 1.
+std::vector<double> ThicknessWeights(const TriangleMesh& oriented,
+                                     std::span<const double> thickness);
+
 struct SphereGenParams {
     size_t nSamples = 0;                         // 0: DefaultSphereSamples(mesh)
     MergeDistance distance = MergeDistance::D2;  // D2 beat D1 in every measurement
@@ -41,6 +58,9 @@ struct SphereGenParams {
     double protrusion = 0.15;
     bool insideTest = true;
     bool capHoles = true;
+    // Beyond the paper (docs/sphere-generation.md, "Adaptive sampling"): samples weighted by
+    // local thickness (ThicknessWeights) instead of by area alone, at the same total count.
+    bool adaptiveSampling = true;
     // docs/paper_map.md#radius-calibration: one global radius factor per cut, chosen so that the
     // set's hit probability on `calibrationLines` isotropic random lines (independent of any
     // evaluation lines) equals the mesh's. Applied by GeneratedSpheres::Spheres, not stored in the
@@ -100,11 +120,12 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
 
 // The inner-sphere stage alone (steps 3-4 and the filters), for tests and benchmarks: the
 // circumspheres of the tetrahedra of `points` (with unit outward `normals`) that pass the
-// normal test and the filters against `filterMesh` (oriented, holes capped).
+// normal test and the filters against `filterMesh` (oriented, holes capped), whose BVH is `bvh`
+// (built here when not given).
 std::vector<SphereD> InnerSpheres(std::span<const Vec3d> points, std::span<const Vec3f> normals,
                                   std::span<const std::array<uint32_t, 4>> tets,
                                   const TriangleMesh& filterMesh, const SphereGenParams& params,
-                                  SphereGenStats* stats);
+                                  SphereGenStats* stats, const TriangleBvh* bvh = nullptr);
 
 // The quality check behind `sphocc spheres`' low-Jaccard warning (docs/cli.md,
 // "Low-Jaccard warning"): counts of one merge tree, each cut calibrated and measured on cheap

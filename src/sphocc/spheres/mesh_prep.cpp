@@ -280,6 +280,52 @@ double SolidAngle(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
     return 2.0 * std::atan2(num, den);
 }
 
+// A ray in single precision for the box tests: origin and inverse direction (finite: a zero
+// component's inverse is large, so that a box face through the origin gives 0, not 0 x inf).
+struct BoxRay {
+    float ox, oy, oz, ix, iy, iz;
+    BoxRay(const Vec3d& o, const Vec3d& dir)
+        : ox(float(o.x)),
+          oy(float(o.y)),
+          oz(float(o.z)),
+          ix(Inverse(dir.x)),
+          iy(Inverse(dir.y)),
+          iz(Inverse(dir.z)) {}
+    static float Inverse(double d) { return float(1.0 / (d != 0 ? d : 1e-30)); }
+};
+
+// Entry distance of the ray into the box, or infinity when it misses the box or enters it beyond
+// tMax (the slab test). Single precision, widened by a few ulps so that no box the ray meets in
+// exact arithmetic is missed.
+inline float RayBoxEntry(const Bounds3f& box, const BoxRay& r, float tMax) {
+    float x0 = (box.lower.x - r.ox) * r.ix, x1 = (box.upper.x - r.ox) * r.ix;
+    float y0 = (box.lower.y - r.oy) * r.iy, y1 = (box.upper.y - r.oy) * r.iy;
+    float z0 = (box.lower.z - r.oz) * r.iz, z1 = (box.upper.z - r.oz) * r.iz;
+    float t0 = std::max(std::max(std::min(x0, x1), std::min(y0, y1)), std::min(z0, z1));
+    float t1 = std::min(std::min(std::max(x0, x1), std::max(y0, y1)), std::max(z0, z1));
+    t0 = std::max(t0 * (1.0f - 4e-7f), 0.0f);
+    t1 = std::min(t1 * (1.0f + 4e-7f), tMax);
+    return t0 <= t1 ? t0 : std::numeric_limits<float>::infinity();
+}
+
+// Distance along the ray to triangle abc (Moller-Trumbore, both sides), or infinity.
+double RayTriangle(const Vec3d& o, const Vec3d& dir, const Vec3d& a, const Vec3d& b,
+                   const Vec3d& c) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    Vec3d e1 = b - a, e2 = c - a, p = Cross(dir, e2);
+    double det = Dot(e1, p);
+    if (det == 0) return kInf;
+    double inv = 1.0 / det;
+    Vec3d s = o - a;
+    double u = Dot(s, p) * inv;
+    if (u < 0 || u > 1) return kInf;
+    Vec3d q = Cross(s, e1);
+    double v = Dot(dir, q) * inv;
+    if (v < 0 || u + v > 1) return kInf;
+    double t = Dot(e2, q) * inv;
+    return t > 0 ? t : kInf;
+}
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
@@ -437,6 +483,42 @@ double TriangleBvh::WindingNumber(const Vec3d& p, double beta) const {
         }
     }
     return omega / (4.0 * kPiD);
+}
+
+double TriangleBvh::RayDistance(const Vec3d& o, const Vec3d& dir, uint32_t skip) const {
+    double best = std::numeric_limits<double>::infinity();
+    if (nodes_.empty()) return best;
+    const BoxRay ray(o, dir);
+    // Nodes waiting with the distance at which the ray enters their box: a node is opened only
+    // while that is below the nearest hit so far, and neither box is tested twice.
+    struct Pending {
+        uint32_t node;
+        float entry;
+    };
+    Pending stack[128];
+    int top = 0;
+    if (float t = RayBoxEntry(nodes_[0].box, ray, float(best)); t < best) stack[top++] = {0, t};
+    while (top > 0) {
+        const Pending p = stack[--top];
+        if (p.entry >= best) continue;
+        const Node& node = nodes_[p.node];
+        if (node.count > 0) {
+            for (uint32_t i = node.first; i < node.first + node.count; ++i) {
+                if (ids_[i] == skip) continue;
+                best = std::min(best, RayTriangle(o, dir, ToD(tris_[i][0]), ToD(tris_[i][1]),
+                                                  ToD(tris_[i][2])));
+            }
+            continue;
+        }
+        const uint32_t left = p.node + 1;
+        Pending near{left, RayBoxEntry(nodes_[left].box, ray, float(best))};
+        Pending far{node.right, RayBoxEntry(nodes_[node.right].box, ray, float(best))};
+        if (far.entry < near.entry) std::swap(near, far);
+        // The nearer child on top of the stack.
+        if (far.entry < best && top < 128) stack[top++] = far;
+        if (near.entry < best && top < 128) stack[top++] = near;
+    }
+    return best;
 }
 
 }  // namespace sphocc

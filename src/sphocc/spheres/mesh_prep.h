@@ -60,6 +60,13 @@ class TriangleBvh {
     // seen from p over 4 pi, 1 inside a closed outward surface, 0 outside. Clusters farther than
     // `beta` times their radius use the dipole (first-order) expansion (Barill et al. 2018).
     double WindingNumber(const Vec3d& p, double beta = 2.0) const;
+    // Distance t > 0 along the ray o + t dir (dir of unit length) to the nearest triangle it
+    // meets, the triangle `skip` (an index in the mesh given) left out; infinity when it meets
+    // none.
+    double RayDistance(const Vec3d& o, const Vec3d& dir, uint32_t skip) const;
+    // The triangles' indices (in the mesh given) in the order of the leaves: neighbours in space
+    // are near in it, so queries issued in this order reuse the cache.
+    const std::vector<uint32_t>& LeafOrder() const { return ids_; }
 
   private:
     // The smallest squared distance from p to a triangle if it is below `bound`, else `bound`;
