@@ -110,6 +110,7 @@ std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& para
     h.Value(uint8_t(params.insideTest));
     h.Value(uint8_t(params.capHoles));
     h.Value(uint8_t(params.refine));
+    h.Value(uint8_t(params.adaptiveSampling));
     // calibrate / calibrationLines: applied to each cut (CalibrateCut), not part of the tree.
     return h.Hex();
 }
