@@ -192,7 +192,7 @@ int Run(const SpheresOptions& o) {
         {"samples", gen->stats.nSamples},  {"distance", ToString(params.distance)},
         {"area", ToString(params.area)},   {"seed", params.seed},
         {"protrusion", params.protrusion}, {"calibrated", params.calibrate},
-        {"refined", params.refine}};
+        {"refined", params.refine},        {"adaptive_sampling", params.adaptiveSampling}};
     // Every sphere file and the stats are staged and renamed into place together at the end:
     // a failed write or an interruption leaves all of them as they were.
     StagedOutputs staged;

@@ -121,6 +121,7 @@ TEST_F(SpheresCli, OneCountWritesTheNamedFileAndTooManyWarns) {
     EXPECT_LT(f->spheres.size(), 100000u);
     EXPECT_EQ(f->parameters["area"], "min");
     EXPECT_EQ(f->parameters["distance"], "d1");
+    EXPECT_EQ(f->parameters["adaptive_sampling"], true);
     EXPECT_EQ(f->stats["initial_spheres"], f->spheres.size());
 }
 
