@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // libFuzzer target: the scene JSON parser (ParseScene + ValidateSceneSettings). Relative mesh and
-// sphere paths resolve in an empty temporary folder, so only built-in shapes load.
+// sphere paths resolve in an empty temporary folder, so only built-in shapes load, and the
+// scene's triangle budget is a million (SceneReadOptions).
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -22,7 +23,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }();
     sphocc::SetLogLevel(sphocc::LogLevel::Quiet);
     std::string_view text(reinterpret_cast<const char*>(data), size);
-    auto scene = sphocc::ParseScene(text, file);
+    // At most a million triangles: within every documented limit a few hundred bytes can ask for
+    // 50 million (five subdivided cubes), seconds of work that would only time the run out.
+    sphocc::SceneReadOptions options;
+    options.maxTriangles = 1'000'000;
+    auto scene = sphocc::ParseScene(text, file, options);
     if (scene) {
         auto st = sphocc::ValidateSceneSettings(*scene, file.string());
         if (!st && st.error().Message().find('\n') != std::string::npos) std::abort();

@@ -676,6 +676,21 @@ TEST(SceneJson, AFileNamedByManyObjectsIsReadOnceAndEachGetsItsOwnTransform) {
     fs::remove_all(dir);
 }
 
+TEST(SceneJson, ASmallerTriangleBudgetRefusesBeforeBuilding) {
+    // 12 x 300^2 = 1,080,000 triangles: within kMaxSceneTriangles, past a budget of a million
+    // (refused from the params, naming the field and the budget).
+    const std::string text =
+        WithObjects("[" + kLight + R"(, {"builtin": "cube", "params": {"subdivisions": 300}}])");
+    ASSERT_TRUE(ParseScene(text, "s.json"));
+    SceneReadOptions small;
+    small.maxTriangles = 1'000'000;
+    auto r = ParseScene(text, "s.json", small);
+    ASSERT_FALSE(r);
+    const std::string m = r.error().Message();
+    EXPECT_NE(m.find("objects[1].params.subdivisions"), std::string::npos) << m;
+    EXPECT_NE(m.find("over its limit of 1,000,000"), std::string::npos) << m;
+}
+
 TEST(SceneJson, MeshesWithNoTrianglesAreRejectedNamingBothFiles) {
     fs::path dir = fs::temp_directory_path() / ("sphocc-scene-test-" + std::to_string(getpid()));
     fs::create_directories(dir);

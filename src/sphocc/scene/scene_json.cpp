@@ -296,7 +296,8 @@ std::optional<Vec3f> MeshFileAlbedo(const fs::path& file, const std::string& obj
 
 class SceneReader {
   public:
-    SceneReader(const fs::path& file) : file_(file) {
+    SceneReader(const fs::path& file, long long maxTriangles)
+        : file_(file), maxTriangles_(maxTriangles) {
         base_ = file.parent_path();
         if (base_.empty()) base_ = ".";
     }
@@ -768,14 +769,14 @@ class SceneReader {
                 fs::path file = ResolvePath(name, base_);
                 // The file may give at most what is left of the scene's triangles (and of one
                 // mesh's), refused by its count before its triangles are copied out.
-                const long long left = kMaxSceneTriangles - sceneTriangles_;
+                const long long left = maxTriangles_ - sceneTriangles_;
                 MeshSurface surface;
                 const size_t limit = size_t(std::min<long long>(left, kMaxMeshTriangles));
                 Result<TriangleMesh> loaded = LoadMeshOnce(file, limit, &surface);
                 if (!loaded) {
                     std::string why = loaded.error().Message();
                     if (left < (long long)kMaxMeshTriangles) {
-                        why += " (what is left of the scene's " + GroupedCount(kMaxSceneTriangles) +
+                        why += " (what is left of the scene's " + GroupedCount(maxTriangles_) +
                                " after the " + GroupedCount(sceneTriangles_) +
                                " of its built-in shapes and the mesh files before it)";
                     }
@@ -1039,10 +1040,10 @@ class SceneReader {
             }
             triangles += (long long)obj.mesh.triangles.size();
         }
-        if (sceneTriangles_ + triangles > kMaxSceneTriangles) {
+        if (sceneTriangles_ + triangles > maxTriangles_) {
             Fail(ip, GroupedCount(triangles) + " triangles would bring the scene to " +
                          GroupedCount(sceneTriangles_ + triangles) + ", over its limit of " +
-                         GroupedCount(kMaxSceneTriangles));
+                         GroupedCount(maxTriangles_));
         }
         sceneTriangles_ += triangles;
         if (scene.objects.size() + objects.size() > size_t(kMaxSceneObjects)) {
@@ -1136,13 +1137,13 @@ class SceneReader {
     }
 
     // In the counting pass, adds a built-in shape's triangles to the scene's, refusing them past
-    // kMaxSceneTriangles, and returns true (the caller returns before building the shape).
+    // maxTriangles_, and returns true (the caller returns before building the shape).
     bool Counted(long long triangles, const std::string& path, bool countOnly) {
         if (!countOnly) return false;
-        if (sceneTriangles_ + triangles > kMaxSceneTriangles) {
+        if (sceneTriangles_ + triangles > maxTriangles_) {
             Fail(path, GroupedCount(triangles) + " triangles would bring the scene to " +
                            GroupedCount(sceneTriangles_ + triangles) + ", over its limit of " +
-                           GroupedCount(kMaxSceneTriangles));
+                           GroupedCount(maxTriangles_));
         }
         sceneTriangles_ += triangles;
         return true;
@@ -1152,6 +1153,7 @@ class SceneReader {
     // The built-in shapes' triangles (all counted before any object is built), then the mesh
     // files' as they are read.
     long long sceneTriangles_ = 0;
+    long long maxTriangles_ = kMaxSceneTriangles;  // SceneReadOptions::maxTriangles
     int version_ = 1;
     // "defaults" (version 5).
     std::optional<OccluderMode> defaultOccluder_;
@@ -1184,6 +1186,11 @@ std::string ParseErrorText(const std::string& what) {
 }  // namespace
 
 Result<Scene> ParseScene(std::string_view text, const fs::path& file) {
+    return ParseScene(text, file, SceneReadOptions{});
+}
+
+Result<Scene> ParseScene(std::string_view text, const fs::path& file,
+                         const SceneReadOptions& options) {
     const std::string where = file.empty() ? std::string("(scene)") : file.string();
     if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
         return MakeError(where, "file is empty, expected a JSON scene description");
@@ -1212,7 +1219,7 @@ Result<Scene> ParseScene(std::string_view text, const fs::path& file) {
         return MakeError(where, "malformed JSON: " + ParseErrorText(e.what()));
     }
     try {
-        SceneReader reader(file);
+        SceneReader reader(file, std::min(options.maxTriangles, kMaxSceneTriangles));
         Scene scene = reader.Read(root);
         SPHOCC_TRY_STATUS(ValidateSceneSettings(scene, where));
         return scene;

@@ -35,6 +35,14 @@ std::vector<RolePath> SceneInputFiles(const Scene& scene);
 // Parses scene text; `file` names it in errors and its folder anchors relative paths (the current
 // folder when `file` is empty).
 Result<Scene> ParseScene(std::string_view text, const std::filesystem::path& file);
+// The same with a smaller budget: a scene whose triangles (built-in shapes counted from their
+// parameters before any is built, mesh files by their counts) would pass maxTriangles is refused
+// as one past kMaxSceneTriangles is. For harnesses that must bound their work (the fuzzers).
+struct SceneReadOptions {
+    long long maxTriangles = kMaxSceneTriangles;
+};
+Result<Scene> ParseScene(std::string_view text, const std::filesystem::path& file,
+                         const SceneReadOptions& options);
 
 // Checks camera and render settings against limits.h (the CLI calls it after applying
 // command-line overrides); `where` names the scene for the error.
