@@ -732,10 +732,17 @@ class SceneReader {
                            std::to_string(kMaxSceneObjects));
         }
         // Every built-in shape's triangles, counted from its params before any geometry is
-        // built (malformed objects are left to the loop below, which names what is wrong).
+        // built, and how many objects name each mesh file (LoadMeshOnce); malformed objects are
+        // left to the loop below, which names what is wrong.
         for (size_t i = 0; i < v.size(); ++i) {
             const std::string op = Index(path, i);
-            if (!v[i].is_object() || Find(v[i], "mesh")) continue;
+            if (!v[i].is_object()) continue;
+            if (const json* mesh = Find(v[i], "mesh")) {
+                if (mesh->is_string()) {
+                    ++meshUses_[MeshFileKey(ResolvePath(mesh->get<std::string>(), base_))];
+                }
+                continue;
+            }
             const json* builtin = Find(v[i], "builtin");
             if (!builtin || !builtin->is_string()) continue;
             ReadBuiltin(builtin->get<std::string>(), Find(v[i], "params"), Join(op, "builtin"),
@@ -1106,25 +1113,39 @@ class SceneReader {
         }
     }
 
-    // The object-coordinate mesh of a source: the one an earlier object of the same source kept
-    // when its positions and triangles are the same bit for bit (instances share it, and so their
-    // sphere sets' cache entry), else a new one.
+    // The key of a mesh file in meshUses_ and loadedFiles_.
+    static std::string MeshFileKey(const fs::path& file) {
+        return file.lexically_normal().string();
+    }
+
     // LoadMesh, each file read once per scene: the objects that name one file (instances) get
-    // copies of its first load (its warnings printed once). A copy larger than `maxTriangles`
-    // loads the file again, for LoadMesh's own error.
+    // copies of its first load (its warnings printed once), kept only while a later object
+    // names it (meshUses_, counted before any file is read; the last one takes the kept load
+    // itself). A copy larger than `maxTriangles` loads the file again, for LoadMesh's own error.
     Result<TriangleMesh> LoadMeshOnce(const fs::path& file, size_t maxTriangles,
                                       MeshSurface* surface) {
-        const std::string key = file.lexically_normal().string();
+        const std::string key = MeshFileKey(file);
+        int& uses = meshUses_[key];
+        const bool later = --uses > 0;
         if (auto it = loadedFiles_.find(key);
             it != loadedFiles_.end() && it->second.first.triangles.size() <= maxTriangles) {
-            *surface = it->second.second;
-            return it->second.first;
+            if (later) {
+                *surface = it->second.second;
+                return it->second.first;
+            }
+            TriangleMesh mesh = std::move(it->second.first);
+            *surface = std::move(it->second.second);
+            loadedFiles_.erase(it);
+            return mesh;
         }
         Result<TriangleMesh> loaded = LoadMesh(file, maxTriangles, surface);
-        if (loaded) loadedFiles_[key] = {*loaded, *surface};
+        if (loaded && later) loadedFiles_[key] = {*loaded, *surface};
         return loaded;
     }
 
+    // The object-coordinate mesh of a source: the one an earlier object of the same source kept
+    // when its positions and triangles are the same bit for bit (instances share it, and so their
+    // sphere sets' cache entry), else a new one.
     std::shared_ptr<const TriangleMesh> SharedObjectMesh(const std::string& source,
                                                          const TriangleMesh& mesh) {
         std::shared_ptr<const TriangleMesh>& kept = objectMeshes_[source];
@@ -1165,6 +1186,7 @@ class SceneReader {
     bool ownCamera_ = false;  // the scene file has a "camera"
     std::map<std::string, std::shared_ptr<const TriangleMesh>> objectMeshes_;
     std::map<std::string, std::pair<TriangleMesh, MeshSurface>> loadedFiles_;  // LoadMeshOnce
+    std::map<std::string, int> meshUses_;  // objects still to load each file (LoadMeshOnce)
 };
 
 // "[json.exception.parse_error.101] parse error at line 3, column 14: syntax error ..." ->
