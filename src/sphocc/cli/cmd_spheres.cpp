@@ -216,22 +216,12 @@ int Run(const SpheresOptions& o) {
             // reaches kTargetJaccard on cheap lines (docs/cli.md, "sphocc spheres").
             auto found = SearchCountForJaccard(*mesh, tree, spheres.size());
             if (!found) return Fail(found.error());
-            if (found->count > 0) {
-                LogWarning(
-                    "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); about %zu "
-                    "spheres reach %.1f",
-                    mesh->name.c_str(), spheres.size(), q.jaccard, kLowJaccard, found->count,
-                    kTargetJaccard);
-                c["count_for_jaccard_0.9"] = found->count;
-            } else {
-                LogWarning(
-                    "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); no count "
-                    "up to %zu reaches %.1f (best %.3f at %zu spheres): try more "
-                    "--samples",
-                    mesh->name.c_str(), spheres.size(), q.jaccard, kLowJaccard,
-                    std::min(JaccardSearchParams{}.maxCount, tree.InitialCount()), kTargetJaccard,
-                    found->bestJaccard, found->bestCount);
-            }
+            const std::string text =
+                LowJaccardText(spheres.size(), q.jaccard, *found,
+                               std::min(JaccardSearchParams{}.maxCount, tree.InitialCount()));
+            LogWarning("%s: %s%s", mesh->name.c_str(), text.c_str(),
+                       found->count > 0 ? "" : ": try more --samples");
+            if (found->count > 0) c["count_for_jaccard_0.9"] = found->count;
         }
         // A part left without spheres can hide behind a good whole-mesh figure.
         std::vector<ComponentQuality> parts = meter->MeasureComponents(spheres);

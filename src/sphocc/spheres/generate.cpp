@@ -3,6 +3,7 @@
 // Sphere-set generation pipeline (paper section 3, steps 1-5).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <limits>
 #include <optional>
@@ -303,6 +304,24 @@ Result<GeneratedSpheres> GenerateSpheres(const TriangleMesh& mesh, const SphereG
     st.tTotal = total.Seconds();
     st.cpuTotal = ProcessCpuSeconds() - cpuStart;
     return result;
+}
+
+std::string LowJaccardText(size_t spheres, double jaccard, const JaccardSearch& found,
+                           size_t maxTried) {
+    char text[256];
+    if (found.count > 0) {
+        std::snprintf(text, sizeof text,
+                      "%zu spheres give a line Jaccard of %.3f (below %.1f); about %zu spheres "
+                      "reach %.1f",
+                      spheres, jaccard, kLowJaccard, found.count, kTargetJaccard);
+    } else {
+        std::snprintf(text, sizeof text,
+                      "%zu spheres give a line Jaccard of %.3f (below %.1f); no count up to %zu "
+                      "reaches %.1f (best %.3f at %zu spheres)",
+                      spheres, jaccard, kLowJaccard, maxTried, kTargetJaccard, found.bestJaccard,
+                      found.bestCount);
+    }
+    return text;
 }
 
 Result<JaccardSearch> SearchCountForJaccard(const TriangleMesh& mesh, const MergeTree& tree,

@@ -147,6 +147,12 @@ struct JaccardSearchParams {
 // between the last two on the integers (to within 3%). Errors: those of GssaMeter::Build.
 Result<JaccardSearch> SearchCountForJaccard(const TriangleMesh& mesh, const MergeTree& tree,
                                             size_t from, const JaccardSearchParams& params = {});
+// The low-Jaccard warning's text after its object's name: "N spheres give a line Jaccard of J
+// (below 0.8); about M spheres reach 0.9", or, when the search found no count (up to
+// `maxTried`), "...; no count up to K reaches 0.9 (best B at C spheres)". Shared by
+// `sphocc spheres` and the renders (docs/cli.md, "Low-Jaccard warning").
+std::string LowJaccardText(size_t spheres, double jaccard, const JaccardSearch& found,
+                           size_t maxTried);
 
 // Circumsphere of a tetrahedron, in double; a non-finite centre for a flat one.
 SphereD Circumsphere(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d);

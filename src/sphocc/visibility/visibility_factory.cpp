@@ -142,19 +142,9 @@ Status WarnIfLowJaccard(const TriangleMesh& mesh, const MergeTree& tree,
     const double jaccard = meter.Measure(spheres).jaccard;
     if (!(jaccard < kLowJaccard)) return {};
     SPHOCC_TRY(JaccardSearch found, SearchCountForJaccard(mesh, tree, spheres.size(), params));
-    if (found.count > 0) {
-        LogWarning(
-            "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); about %zu spheres reach "
-            "%.1f (\"spheres\": N)",
-            where.c_str(), spheres.size(), jaccard, kLowJaccard, found.count, kTargetJaccard);
-    } else {
-        LogWarning(
-            "%s: %zu spheres give a line Jaccard of %.3f (below %.1f); no count up to %zu "
-            "reaches %.1f (best %.3f at %zu spheres)",
-            where.c_str(), spheres.size(), jaccard, kLowJaccard,
-            std::min(params.maxCount, tree.InitialCount()), kTargetJaccard, found.bestJaccard,
-            found.bestCount);
-    }
+    const std::string text = LowJaccardText(spheres.size(), jaccard, found,
+                                            std::min(params.maxCount, tree.InitialCount()));
+    LogWarning("%s: %s%s", where.c_str(), text.c_str(), found.count > 0 ? " (\"spheres\": N)" : "");
     return {};
 }
 
