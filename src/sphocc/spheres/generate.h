@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include <sphocc/core/error.h>
 #include <sphocc/mesh/triangle_mesh.h>
