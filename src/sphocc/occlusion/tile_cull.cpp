@@ -20,6 +20,12 @@ namespace {
 
 constexpr int N = kNativeWidth;
 
+// An entry whose cluster keeps at least this many of a word's 16 lights skips the per-sphere
+// shafts (TileCull::AddEntry): in callgrind instruction counts of the renders, 12 gave 3-5% fewer
+// on the scenes of several objects (many, row, small-light) and 1% more on the demo; 8 gave
+// 4-8% fewer there and 2% more on the demo (docs/journal/rendering.md).
+constexpr int kEntryKeepsWord = 12;
+
 }  // namespace
 
 // Tile culling (docs/occlusion.md, "Tile culling"): per cluster, the shaft test of its ball
@@ -329,7 +335,8 @@ uint32_t TileCull::SpheresNearWord(size_t c, size_t w) const {
 
 // Entry (word w, cluster c): of the word's lights `bits` (their shafts meet the cluster's ball),
 // those whose shafts meet a sphere of `near` (the cluster's spheres near the word), and those
-// spheres; nothing when there are none.
+// spheres; nothing when there are none. Where the cluster keeps kEntryKeepsWord lights or more,
+// `bits` and `near` as they are.
 template <int N>
 void TileCull::AddEntry(size_t c, size_t w, uint32_t bits, uint32_t near) {
     using vf = vfloat<N>;
@@ -339,7 +346,12 @@ void TileCull::AddEntry(size_t c, size_t w, uint32_t bits, uint32_t near) {
     const float *kcx = set.ClusterSphereCx(), *kcy = set.ClusterSphereCy();
     const float *kcz = set.ClusterSphereCz(), *kr = set.ClusterSphereRadius();
     uint32_t any = 0, spheres = 0;
-    if (std::popcount(bits) * kSphereVectors < std::popcount(near)) {
+    if (std::popcount(bits) >= kEntryKeepsWord) {
+        // The cluster's shafts keep most of the word's lights: its spheres' would drop few,
+        // for a pass over each of them (the entry is as the cluster's, its near spheres all).
+        if (!near) return;
+        any = bits, spheres = near;
+    } else if (std::popcount(bits) * kSphereVectors < std::popcount(near)) {
         // Fewer lights than spheres: each light's shaft against the spheres at once (the same
         // bound, the roles of broadcast and vector swapped).
         const vf bx(b_.x), by(b_.y), bz(b_.z), rhoV(rho_), sigma(-rho_);
