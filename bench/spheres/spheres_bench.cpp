@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
         if (a == "--help" || a == "-h") {
             std::printf(
                 "usage: spheres_bench [--data DIR] [--area min|sum|union|hull|fit|exact]\n"
-                "       [--distance d1|d2] [--samples S] [--seed N] [--threads T] [--lines L]\n"
+                "       [--distance d1|d2|cover] [--samples S] [--seed N] [--threads T] [--lines "
+                "L]\n"
                 "       [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--adaptive 0|1]\n"
                 "       [--json FILE] [MESH...]\n"
                 "Generates sphere sets (1000, 450, 250, 100, 64, 25, 10) from each mesh (default: "

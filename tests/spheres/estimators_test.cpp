@@ -3,6 +3,7 @@
 // GSSA estimators against Monte-Carlo line counts (Cauchy-Crofton) and the merge rule.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <gtest/gtest.h>
 #include <vector>
 
@@ -209,6 +210,30 @@ TEST(MergeDistance, D1AndD2) {
     EXPECT_DOUBLE_EQ(SphereDistance(MergeDistance::D2, b, a), 1.5);
 }
 
+TEST(MergeDistance, Cover) {
+    // Two unit spheres 4 apart: by `min` (the sum here) the merged sphere has radius sqrt(2) at
+    // the midpoint, so each reaches 2 + 1 - sqrt(2) beyond it; plus half of D2 = 4.
+    SphereD a{{0, 0, 0}, 1.0}, b{{4, 0, 0}, 1.0};
+    EXPECT_NEAR(SphereDistance(MergeDistance::Cover, a, b), 3.0 - std::sqrt(2.0) + 2.0, 1e-12);
+    // Nested: the merge is the larger sphere, nothing is left uncovered: half of D2 (< 0).
+    SphereD big{{0, 0, 0}, 2.0}, inner{{0.5, 0, 0}, 0.5};
+    EXPECT_DOUBLE_EQ(SphereDistance(MergeDistance::Cover, big, inner), 0.5 * -1.0);
+    // Never below half of D2 (the k-d tree's bound), the same both ways to the bit, for every
+    // estimator.
+    Rng rng(7);
+    for (int i = 0; i < 2000; ++i) {
+        SphereD p{{rng.UniformD(), rng.UniformD(), rng.UniformD()}, 0.01 + 0.5 * rng.UniformD()};
+        SphereD q{{rng.UniformD(), rng.UniformD(), rng.UniformD()}, 0.01 + 0.5 * rng.UniformD()};
+        if (i % 3 == 0) q.radius = p.radius;
+        for (AreaEstimator e : {AreaEstimator::Min, AreaEstimator::Fit, AreaEstimator::Exact}) {
+            const double pq = SphereDistance(MergeDistance::Cover, p, q, e);
+            const double qp = SphereDistance(MergeDistance::Cover, q, p, e);
+            ASSERT_EQ(std::memcmp(&pq, &qp, sizeof pq), 0) << i;
+            ASSERT_GE(pq, kCoverD2Weight * SphereDistance(MergeDistance::D2, p, q)) << i;
+        }
+    }
+}
+
 TEST(Parse, NamesRoundTrip) {
     AreaEstimator a;
     MergeDistance d;
@@ -217,6 +242,9 @@ TEST(Parse, NamesRoundTrip) {
     EXPECT_FALSE(ParseAreaEstimator("max", &a));
     EXPECT_TRUE(ParseMergeDistance("d1", &d));
     EXPECT_EQ(d, MergeDistance::D1);
+    EXPECT_TRUE(ParseMergeDistance("cover", &d));
+    EXPECT_EQ(d, MergeDistance::Cover);
+    EXPECT_STREQ(ToString(d), "cover");
     EXPECT_FALSE(ParseMergeDistance("d3", &d));
 }
 

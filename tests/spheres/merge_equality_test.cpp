@@ -33,10 +33,10 @@ void ExpectSameTree(const MergeTree& got, const MergeTree& ref, const std::strin
 }
 
 void ExpectSameAsReference(const std::vector<SphereD>& spheres, const std::string& what) {
-    for (MergeDistance kind : {MergeDistance::D2, MergeDistance::D1}) {
+    for (MergeDistance kind : {MergeDistance::D2, MergeDistance::D1, MergeDistance::Cover}) {
         MergeTree got = GreedyMerge(spheres, kind, AreaEstimator::Min);
         MergeTree ref = detail::ReferenceGreedyMerge(spheres, kind, AreaEstimator::Min);
-        ExpectSameTree(got, ref, what + (kind == MergeDistance::D2 ? " d2" : " d1"));
+        ExpectSameTree(got, ref, what + " " + ToString(kind));
     }
 }
 
@@ -86,15 +86,15 @@ TEST(GreedyMergeReference, SameTreeOnMeshInitialSpheres) {
     }
 }
 
-TEST(GreedyMergeReference, EachMergeIsTheClosestLivePairOnMeshSpheres) {
-    // Property: on a medial-ball set (not only uniform random spheres), each merge joins the
-    // closest live pair by brute force, ties to the smaller ids.
+void ExpectEachMergeTheClosestLivePair(MergeDistance kind) {
     SphereGenParams p;
     p.nSamples = 300;
+    p.distance = kind;
     p.calibrate = false;
     auto gen = GenerateSpheres(TorusKnot(), p);
     ASSERT_TRUE(gen.ok()) << gen.error().Message();
     const MergeTree& tree = gen->tree;
+    ASSERT_EQ(tree.Distance(), kind);
     std::vector<SphereD> all = tree.Initial();
     std::vector<uint8_t> alive(all.size(), 1);
     for (const MergeTree::Merge& m : tree.Merges()) {
@@ -103,15 +103,24 @@ TEST(GreedyMergeReference, EachMergeIsTheClosestLivePairOnMeshSpheres) {
             if (!alive[i]) continue;
             for (size_t j = i + 1; j < all.size(); ++j) {
                 if (alive[j])
-                    best = std::min(best, SphereDistance(tree.Distance(), all[i], all[j]));
+                    best = std::min(best, SphereDistance(kind, all[i], all[j], tree.Area()));
             }
         }
         ASSERT_TRUE(alive[m.a] && alive[m.b]);
-        ASSERT_EQ(m.distance, SphereDistance(tree.Distance(), all[m.a], all[m.b]));
+        ASSERT_EQ(m.distance, SphereDistance(kind, all[m.a], all[m.b], tree.Area()));
         ASSERT_EQ(m.distance, best);
         alive[m.a] = alive[m.b] = 0;
         all.push_back(m.result);
         alive.push_back(1);
+    }
+}
+
+TEST(GreedyMergeReference, EachMergeIsTheClosestLivePairOnMeshSpheres) {
+    // Property: on a medial-ball set (not only uniform random spheres), each merge joins the
+    // closest live pair by brute force, ties to the smaller ids.
+    for (MergeDistance kind : {MergeDistance::D2, MergeDistance::Cover}) {
+        SCOPED_TRACE(ToString(kind));
+        ExpectEachMergeTheClosestLivePair(kind);
     }
 }
 

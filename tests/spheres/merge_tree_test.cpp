@@ -33,7 +33,7 @@ std::vector<MergeTree::Merge> BruteForce(std::vector<SphereD> s, MergeDistance k
         uint32_t bi = 0, bj = 0;
         for (size_t x = 0; x < alive.size(); ++x) {
             for (size_t y = x + 1; y < alive.size(); ++y) {
-                double d = SphereDistance(kind, s[alive[x]], s[alive[y]]);
+                double d = SphereDistance(kind, s[alive[x]], s[alive[y]], area);
                 if (d < best) {
                     best = d;
                     bi = alive[x];
@@ -51,7 +51,7 @@ std::vector<MergeTree::Merge> BruteForce(std::vector<SphereD> s, MergeDistance k
 }
 
 TEST(GreedyMerge, MatchesBruteForceGreedyOrder) {
-    for (MergeDistance kind : {MergeDistance::D1, MergeDistance::D2}) {
+    for (MergeDistance kind : {MergeDistance::D1, MergeDistance::D2, MergeDistance::Cover}) {
         for (uint64_t seed : {1, 2, 3}) {
             auto spheres = RandomSpheres(150, seed);
             MergeTree tree = GreedyMerge(spheres, kind, AreaEstimator::Min);

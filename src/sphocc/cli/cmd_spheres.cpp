@@ -118,7 +118,7 @@ int Run(const SpheresOptions& o) {
     }
     SphereGenParams params;
     if (!ParseMergeDistance(o.distance.c_str(), &params.distance)) {
-        return UsageError("--distance: expected d1 or d2, got '" + o.distance + "'");
+        return UsageError("--distance: expected d1, d2 or cover, got '" + o.distance + "'");
     }
     if (!o.area.empty() && !ParseAreaEstimator(o.area.c_str(), &params.area)) {
         return UsageError("--area: expected min, sum, union, hull, fit or exact, got '" + o.area +
@@ -277,7 +277,7 @@ const CommandRegistrar registrar(
             "--samples", o->samples,
             "Surface samples (default: scales with the mesh, at most 7500; 5000 above 25000 "
             "triangles)");
-        sub.add_option("--distance", o->distance, "Merge distance d1 or d2 (paper 3.2)")
+        sub.add_option("--distance", o->distance, "Merge distance d1, d2 (paper 3.2) or cover")
             ->capture_default_str();
         sub.add_option("--area", o->area,
                        "Merged radius estimator: min, sum, union, hull, fit or exact (paper 3.3; "

@@ -116,7 +116,17 @@ struct ExactTable {
 
 }  // namespace
 
-const char* ToString(MergeDistance d) { return d == MergeDistance::D1 ? "d1" : "d2"; }
+const char* ToString(MergeDistance d) {
+    switch (d) {
+        case MergeDistance::D1:
+            return "d1";
+        case MergeDistance::D2:
+            return "d2";
+        case MergeDistance::Cover:
+            return "cover";
+    }
+    return "?";
+}
 
 const char* ToString(AreaEstimator a) {
     switch (a) {
@@ -137,13 +147,13 @@ const char* ToString(AreaEstimator a) {
 }
 
 bool ParseMergeDistance(const char* s, MergeDistance* out) {
-    if (std::strcmp(s, "d1") == 0)
-        *out = MergeDistance::D1;
-    else if (std::strcmp(s, "d2") == 0)
-        *out = MergeDistance::D2;
-    else
-        return false;
-    return true;
+    for (MergeDistance d : {MergeDistance::D1, MergeDistance::D2, MergeDistance::Cover}) {
+        if (std::strcmp(s, ToString(d)) == 0) {
+            *out = d;
+            return true;
+        }
+    }
+    return false;
 }
 
 bool ParseAreaEstimator(const char* s, AreaEstimator* out) {
@@ -253,10 +263,20 @@ double Gssa(AreaEstimator estimator, double R, double r, double d) {
     return GssaMin(R, r, d);
 }
 
-double SphereDistance(MergeDistance kind, const SphereD& a, const SphereD& b) {
+double SphereDistance(MergeDistance kind, const SphereD& a, const SphereD& b, AreaEstimator area) {
     double d = Distance(a.centre, b.centre);
     if (kind == MergeDistance::D1) return d;
-    return d - std::fabs(a.radius - b.radius);
+    const double d2 = d - std::fabs(a.radius - b.radius);
+    if (kind == MergeDistance::D2) return d2;
+    return CoverDistance(a, b, d2, area);
+}
+
+double CoverDistance(const SphereD& a, const SphereD& b, double d2, AreaEstimator area) {
+    if (d2 <= 0) return kCoverD2Weight * d2;
+    const SphereD m = MergePair(a, b, area);
+    const double reach =
+        std::max(Distance(m.centre, a.centre) + a.radius, Distance(m.centre, b.centre) + b.radius);
+    return std::max(reach - m.radius, 0.0) + kCoverD2Weight * d2;
 }
 
 SphereD MergePair(const SphereD& a, const SphereD& b, AreaEstimator estimator) {

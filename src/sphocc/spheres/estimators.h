@@ -16,7 +16,13 @@ struct SphereD {
 // Distance between two spheres that greedy merging minimises (paper section 3.2). With R >= r the
 // larger and smaller radius and d the centre distance: D1 = d, D2 = d + r - R (how much the larger
 // sphere must grow to contain the smaller; negative when it already does).
-enum class MergeDistance { D1, D2 };
+// Cover (beyond the paper; docs/sphere-generation.md, "Merge order"): what the merge leaves
+// uncovered as well as what it must grow, max(0, u) + kCoverD2Weight x D2, where u is how far
+// the farther of the two reaches beyond their merged sphere (MergePair with the run's area
+// estimator): max(|c - c_a| + r_a, |c - c_b| + r_b) - R_merged. kCoverD2Weight x D2 when one
+// contains the other (the merge is the larger sphere, u = 0).
+enum class MergeDistance { D1, D2, Cover };
+inline constexpr double kCoverD2Weight = 0.5;
 
 // How the radius of a merged sphere is chosen (paper section 3.3): 4 pi R_new^2 = A(R, r, d).
 //   Sum, Union, Hull: the paper's geometric estimators (3.3.2-3.3.4), all over-estimates.
@@ -32,7 +38,7 @@ enum class AreaEstimator { Min, Sum, Union, Hull, Fit, Exact };
 
 const char* ToString(MergeDistance d);
 const char* ToString(AreaEstimator a);
-// Parses "d1"/"d2" and "min"/"sum"/"union"/"hull"/"fit"/"exact"; false when unknown.
+// Parses "d1"/"d2"/"cover" and "min"/"sum"/"union"/"hull"/"fit"/"exact"; false when unknown.
 bool ParseMergeDistance(const char* s, MergeDistance* out);
 bool ParseAreaEstimator(const char* s, AreaEstimator* out);
 
@@ -54,11 +60,18 @@ double GssaExactQuadrature(double R, double r, double d);
 double GssaExact(double R, double r, double d);
 double Gssa(AreaEstimator estimator, double R, double r, double d);
 
-double SphereDistance(MergeDistance kind, const SphereD& a, const SphereD& b);
+// The merge distance of a and b; `area` (the estimator of the merge) matters for Cover only.
+double SphereDistance(MergeDistance kind, const SphereD& a, const SphereD& b,
+                      AreaEstimator area = AreaEstimator::Min);
 
 // The sphere replacing a and b (paper 3.3 radius, 3.4 centre): radius sqrt(A / (4 pi)); centre the
 // average of the two centres weighted by the convex-hull cap areas S_R and S_r. When one sphere
 // contains the other the result is the larger one. The radius never falls below the larger input.
 SphereD MergePair(const SphereD& a, const SphereD& b, AreaEstimator estimator);
+
+// The Cover distance of a and b given their D2 `d2` (computed by the caller, so that every search
+// uses the same bits): at least kCoverD2Weight x d2, which the k-d tree's bound relies on.
+// Symmetric in a and b to the bit.
+double CoverDistance(const SphereD& a, const SphereD& b, double d2, AreaEstimator area);
 
 }  // namespace sphocc

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The greedy merging loop of GreedyMerge (paper section 3.2), generic in its best-partner
-// search, and the linear-scan search that serves as its exact reference (tests, spheres_bench
-// --check-merge). Internal: not installed.
+// search, and the linear-scan search that serves as its exact reference
+// (tests/spheres/merge_equality_test.cpp). Internal: not installed.
 #pragma once
 
 #include <algorithm>
@@ -16,15 +16,17 @@
 
 namespace sphocc::detail {
 
-// The merge distance of query q to a sphere (x, y, z, r), d2 = 1 for D2 and 0 for D1: the one
-// expression every search uses, so that they agree to the bit.
+// The merge distance of query q to a sphere (x, y, z, r), d2 = 1 for D2 (and Cover, whose
+// CoverDistance takes it from here) and 0 for D1: the one expression every search uses, so that
+// they agree to the bit.
 inline double PairDistance(const SphereD& q, double x, double y, double z, double r, double d2) {
     const double dx = q.centre.x - x, dy = q.centre.y - y, dz = q.centre.z - z;
     return std::sqrt(dx * dx + dy * dy + dz * dz) - d2 * std::fabs(q.radius - r);
 }
 
-// A best-partner search over the live spheres. `spheres` grows by one per merge (reserved, never
-// reallocated). Interface used by LazyGreedyMerge:
+// A best-partner search over the live spheres, constructed as Search(spheres, capacity, distance,
+// area). `spheres` grows by one per merge (reserved, never reallocated). Interface used by
+// LazyGreedyMerge:
 //   Nearest(id) -> {partner, distance}: the live sphere other than id with the smallest distance,
 //     ties to the smallest id (kNoPartner and +inf when there is none);
 //   Merged(a, b, k): a and b left, k (their merge, spheres[k]) joined;
@@ -34,8 +36,13 @@ inline constexpr uint32_t kNoPartner = 0xffffffffu;
 // The reference: every live sphere is looked at. O(n) per search.
 class LinearSearch {
   public:
-    LinearSearch(const std::vector<SphereD>& spheres, size_t capacity, MergeDistance kind)
-        : spheres_(spheres), d2_(kind == MergeDistance::D2 ? 1.0 : 0.0), slot_(capacity, 0) {
+    LinearSearch(const std::vector<SphereD>& spheres, size_t capacity, MergeDistance kind,
+                 AreaEstimator area)
+        : spheres_(spheres),
+          d2_(kind == MergeDistance::D1 ? 0.0 : 1.0),
+          cover_(kind == MergeDistance::Cover),
+          area_(area),
+          slot_(capacity, 0) {
         for (uint32_t i = 0; i < spheres.size(); ++i) Add(i);
     }
     std::pair<uint32_t, double> Nearest(uint32_t id) const {
@@ -45,7 +52,8 @@ class LinearSearch {
         for (uint32_t j : live_) {
             if (j == id) continue;
             const SphereD& p = spheres_[j];
-            const double d = PairDistance(q, p.centre.x, p.centre.y, p.centre.z, p.radius, d2_);
+            double d = PairDistance(q, p.centre.x, p.centre.y, p.centre.z, p.radius, d2_);
+            if (cover_) d = CoverDistance(q, p, d, area_);
             if (d < bestD || (d == bestD && j < best)) {
                 bestD = d;
                 best = j;
@@ -73,6 +81,8 @@ class LinearSearch {
     }
     const std::vector<SphereD>& spheres_;
     double d2_;
+    bool cover_;
+    AreaEstimator area_;
     std::vector<uint32_t> slot_;
     std::vector<uint32_t> live_;
 };
@@ -99,7 +109,7 @@ MergeTree LazyGreedyMerge(std::span<const SphereD> initial, MergeDistance distan
     if (n0 < 2) return MergeTree(std::move(spheres), {}, distance, area);
     const size_t capacity = 2 * n0 - 1;
     spheres.reserve(capacity);  // the search holds a reference: never reallocate
-    Search search(spheres, capacity, distance);
+    Search search(spheres, capacity, distance, area);
     std::vector<uint8_t> alive(capacity, 0);
     std::fill(alive.begin(), alive.begin() + n0, 1);
     std::vector<uint32_t> partner(capacity, 0);

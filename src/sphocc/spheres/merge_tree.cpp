@@ -62,8 +62,9 @@ namespace {
 // valid lower bounds for the search. Live counts let the search skip emptied subtrees.
 class SphereKdTree {
   public:
-    SphereKdTree(const std::vector<SphereD>& spheres, size_t capacity, MergeDistance kind)
-        : spheres_(spheres), kind_(kind), leafOf_(capacity, kNone) {
+    SphereKdTree(const std::vector<SphereD>& spheres, size_t capacity, MergeDistance kind,
+                 AreaEstimator area)
+        : spheres_(spheres), kind_(kind), area_(area), leafOf_(capacity, kNone) {
         std::vector<uint32_t> ids(spheres.size());
         std::iota(ids.begin(), ids.end(), 0u);
         Rebuild(std::move(ids));
@@ -147,15 +148,24 @@ class SphereKdTree {
                 // the reference search (detail::PairDistance), on the copy held in the leaf.
                 const Leaf& l = leaves_[node.leaf];
                 alignas(64) double d[kLeafSize];
-                const double d2 = kind_ == MergeDistance::D2 ? 1.0 : 0.0;
+                const double d2 = kind_ == MergeDistance::D1 ? 0.0 : 1.0;
                 for (size_t k = 0; k < kLeafSize; ++k) {
                     d[k] = detail::PairDistance(q, l.x[k], l.y[k], l.z[k], l.r[k], d2);
                 }
+                const bool cover = kind_ == MergeDistance::Cover;
                 for (uint32_t k = 0; k < l.count; ++k) {
                     const uint32_t j = l.id[k];
                     if (j == id) continue;
-                    if (d[k] < bestD || (d[k] == bestD && j < best)) {
-                        bestD = d[k];
+                    double dk = d[k];
+                    if (cover) {
+                        // Cover >= kCoverD2Weight x D2: the trial merge (the costly part) only
+                        // for partners that this bound does not rule out.
+                        const double low = kCoverD2Weight * dk;
+                        if (low > bestD || (low == bestD && j > best)) continue;
+                        dk = CoverDistance(q, {Vec3d(l.x[k], l.y[k], l.z[k]), l.r[k]}, dk, area_);
+                    }
+                    if (dk < bestD || (dk == bestD && j < best)) {
+                        bestD = dk;
                         best = j;
                     }
                 }
@@ -191,6 +201,13 @@ class SphereKdTree {
         if (node.live == 0) return std::numeric_limits<double>::infinity();
         const double dist = BoxDistance(q.centre, node.box);
         if (kind_ == MergeDistance::D1) return dist;
+        if (kind_ == MergeDistance::Cover) return kCoverD2Weight * BoundD2(q, node, dist);
+        return BoundD2(q, node, dist);
+    }
+
+    // A lower bound of D2 from q to the node's spheres (dist: from q's centre to their centres'
+    // box).
+    static double BoundD2(const SphereD& q, const Node& node, double dist) {
         // D2 = d - |r - r_p|. Partners larger than q: d - r_p + r, where d - r_p is at least
         // dist - rMax and at least the signed distance to the box of the balls: outside it the
         // distance to the box (q's centre is then outside every ball), inside it minus the
@@ -240,7 +257,7 @@ class SphereKdTree {
         }
         Vec3d ext = box.Diagonal();
         int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
-        if (kind_ == MergeDistance::D2 && rHi - rLo > ext[axis]) axis = 3;
+        if (kind_ != MergeDistance::D1 && rHi - rLo > ext[axis]) axis = 3;
         auto key = [&](uint32_t i) {
             return axis == 3 ? spheres_[i].radius : spheres_[i].centre[axis];
         };
@@ -259,6 +276,7 @@ class SphereKdTree {
 
     const std::vector<SphereD>& spheres_;
     MergeDistance kind_;
+    AreaEstimator area_;
     std::vector<Node> nodes_;
     // Live spheres per leaf, copied in as structure of arrays so that a leaf scan is a few
     // vector operations on one contiguous block. Free slots hold a far-away centre.

@@ -22,7 +22,7 @@ class MergeTree {
     struct Merge {
         uint32_t a = 0, b = 0;  // ids of the merged spheres
         SphereD result;         // the sphere with id InitialCount() + (index of this merge)
-        double distance = 0;    // D1 or D2 of the pair when it was merged
+        double distance = 0;    // the merge distance of the pair when it was merged
     };
 
     MergeTree() = default;
