@@ -218,18 +218,24 @@ TEST(MergeDistance, Cover) {
     // Nested: the merge is the larger sphere, nothing is left uncovered: half of D2 (< 0).
     SphereD big{{0, 0, 0}, 2.0}, inner{{0.5, 0, 0}, 0.5};
     EXPECT_DOUBLE_EQ(SphereDistance(MergeDistance::Cover, big, inner), 0.5 * -1.0);
-    // Never below half of D2 (the k-d tree's bound), the same both ways to the bit, for every
-    // estimator.
+    // Never below half of D2 nor below D2 - r / 2 (the k-d tree's bounds), the same both ways to
+    // the bit.
     Rng rng(7);
     for (int i = 0; i < 2000; ++i) {
         SphereD p{{rng.UniformD(), rng.UniformD(), rng.UniformD()}, 0.01 + 0.5 * rng.UniformD()};
         SphereD q{{rng.UniformD(), rng.UniformD(), rng.UniformD()}, 0.01 + 0.5 * rng.UniformD()};
+        if (i % 5 == 0) q.centre = p.centre + (q.centre - p.centre) * 10.0;  // far apart
+        if (i % 7 == 0) q.radius *= 0.01;                                    // very unequal
         if (i % 3 == 0) q.radius = p.radius;
-        for (AreaEstimator e : {AreaEstimator::Min, AreaEstimator::Fit, AreaEstimator::Exact}) {
+        for (AreaEstimator e : {AreaEstimator::Min, AreaEstimator::Sum, AreaEstimator::Union,
+                                AreaEstimator::Fit, AreaEstimator::Exact}) {
             const double pq = SphereDistance(MergeDistance::Cover, p, q, e);
             const double qp = SphereDistance(MergeDistance::Cover, q, p, e);
             ASSERT_EQ(std::memcmp(&pq, &qp, sizeof pq), 0) << i;
-            ASSERT_GE(pq, kCoverD2Weight * SphereDistance(MergeDistance::D2, p, q)) << i;
+            const double d2 = SphereDistance(MergeDistance::D2, p, q);
+            ASSERT_GE(pq, kCoverD2Weight * d2) << i;
+            // The k-d tree's tighter bound for estimators no larger than the sum.
+            ASSERT_GE(pq, d2 - 0.5 * std::min(p.radius, q.radius)) << i;
         }
     }
 }

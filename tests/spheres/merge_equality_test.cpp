@@ -53,6 +53,22 @@ TEST(GreedyMergeReference, SameTreeOnRandomSets) {
     }
 }
 
+TEST(GreedyMergeReference, CoverSameTreeForEveryEstimator) {
+    // Cover depends on the merged sphere, hence on the estimator; hull's areas can exceed the
+    // sum, for which the k-d tree falls back to its weaker bound.
+    Rng rng(5);
+    std::vector<SphereD> s(1200);
+    for (auto& x : s) {
+        x.centre = Vec3d(rng.UniformD(), rng.UniformD(), rng.UniformD() * 0.3);
+        x.radius = 0.002 + 0.2 * std::pow(rng.UniformD(), 4.0);
+    }
+    for (AreaEstimator area : {AreaEstimator::Hull, AreaEstimator::Exact, AreaEstimator::Sum}) {
+        MergeTree got = GreedyMerge(s, MergeDistance::Cover, area);
+        MergeTree ref = detail::ReferenceGreedyMerge(s, MergeDistance::Cover, area);
+        ExpectSameTree(got, ref, std::string("cover ") + ToString(area));
+    }
+}
+
 TEST(GreedyMergeReference, SameTreeWithTiesDuplicatesAndNesting) {
     // A lattice of equal spheres: every distance ties, and the order rests on the ids alone.
     std::vector<SphereD> s;

@@ -64,7 +64,11 @@ class SphereKdTree {
   public:
     SphereKdTree(const std::vector<SphereD>& spheres, size_t capacity, MergeDistance kind,
                  AreaEstimator area)
-        : spheres_(spheres), kind_(kind), area_(area), leafOf_(capacity, kNone) {
+        : spheres_(spheres),
+          kind_(kind),
+          area_(area),
+          sumBounded_(area != AreaEstimator::Hull),
+          leafOf_(capacity, kNone) {
         std::vector<uint32_t> ids(spheres.size());
         std::iota(ids.begin(), ids.end(), 0u);
         Rebuild(std::move(ids));
@@ -158,9 +162,9 @@ class SphereKdTree {
                     if (j == id) continue;
                     double dk = d[k];
                     if (cover) {
-                        // Cover >= kCoverD2Weight x D2: the trial merge (the costly part) only
-                        // for partners that this bound does not rule out.
-                        const double low = kCoverD2Weight * dk;
+                        // The trial merge (the costly part) only for partners that the bound
+                        // does not rule out.
+                        const double low = CoverBound(dk, std::min(q.radius, l.r[k]), l.r[k]);
                         if (low > bestD || (low == bestD && j > best)) continue;
                         dk = CoverDistance(q, {Vec3d(l.x[k], l.y[k], l.z[k]), l.r[k]}, dk, area_);
                     }
@@ -201,8 +205,27 @@ class SphereKdTree {
         if (node.live == 0) return std::numeric_limits<double>::infinity();
         const double dist = BoxDistance(q.centre, node.box);
         if (kind_ == MergeDistance::D1) return dist;
-        if (kind_ == MergeDistance::Cover) return kCoverD2Weight * BoundD2(q, node, dist);
-        return BoundD2(q, node, dist);
+        const double d2 = BoundD2(q, node, dist);
+        if (kind_ == MergeDistance::Cover) {
+            return CoverBound(d2, std::min(q.radius, node.rMax), node.rMax);
+        }
+        return d2;
+    }
+
+    // A lower bound of Cover from one of D2 (d2) and the smaller radius's largest value (rSmall;
+    // rOther: the partner's largest). Cover >= kCoverD2Weight x D2 always. With R >= r and an
+    // estimator no larger than the sum (all but hull), the merged radius is at most
+    // sqrt(R^2 + r^2) and its centre lies between the two, so the farther one reaches at least
+    // (d + R + r) / 2 and u >= D2 / 2 + R - sqrt(R^2 + r^2) >= D2 / 2 - r / 2: Cover >= D2 - r / 2
+    // (with kCoverD2Weight = 1/2). In exact arithmetic Cover exceeds that by at least about
+    // min(r (R - r) / (2R), 0.08 R, D2 / 2) where D2 > 0; the slack, far below that, keeps the
+    // bound below the rounded Cover.
+    double CoverBound(double d2, double rSmall, double rOther) const {
+        static_assert(kCoverD2Weight == 0.5);
+        const double half = kCoverD2Weight * d2;
+        if (!sumBounded_) return half;
+        const double slack = 1e-9 * (std::fabs(d2) + rSmall + rOther);
+        return std::max(half, d2 - 0.5 * rSmall - slack);
     }
 
     // A lower bound of D2 from q to the node's spheres (dist: from q's centre to their centres'
@@ -277,6 +300,7 @@ class SphereKdTree {
     const std::vector<SphereD>& spheres_;
     MergeDistance kind_;
     AreaEstimator area_;
+    bool sumBounded_;  // the estimator's area is at most the sum of the two (CoverBound)
     std::vector<Node> nodes_;
     // Live spheres per leaf, copied in as structure of arrays so that a leaf scan is a few
     // vector operations on one contiguous block. Free slots hold a far-away centre.
