@@ -23,7 +23,7 @@ constexpr int N = kNativeWidth;
 // An entry whose cluster keeps at least this many of a word's 16 lights skips the per-sphere
 // shafts (TileCull::AddEntry): in callgrind instruction counts of the renders, 12 gave 3-5% fewer
 // on the scenes of several objects (many, row, small-light) and 1% more on the demo; 8 gave
-// 4-8% fewer there and 2% more on the demo (docs/journal/rendering.md).
+// 4-8% fewer there and 2% more on the demo (docs/journal/occlusion.md).
 constexpr int kEntryKeepsWord = 12;
 
 }  // namespace
