@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 namespace sphocc {
@@ -22,6 +23,21 @@ class ContentHasher {
             a_ = (a_ ^ p[i]) * 0x100000001b3ull;
             b_ = std::rotl(b_ ^ p[i], 23) * 0x9e3779b97f4a7c15ull;
         }
+    }
+    // The same two streams fed 8 bytes at a time (little-endian words; the last n % 8 bytes as
+    // by Bytes): about 8 times faster on large arrays, and another hash than Bytes of the same
+    // data (a caller picks one per field, for good).
+    void Words(const void* data, size_t n) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        size_t i = 0;
+        for (; i + 8 <= n; i += 8) {
+            uint64_t w;
+            std::memcpy(&w, p + i, 8);
+            if constexpr (std::endian::native == std::endian::big) w = ByteSwap(w);
+            a_ = (a_ ^ w) * 0x100000001b3ull;
+            b_ = std::rotl(b_ ^ w, 23) * 0x9e3779b97f4a7c15ull;
+        }
+        Bytes(p + i, n - i);
     }
     template <typename T>
     void Value(const T& v) {
@@ -42,6 +58,11 @@ class ContentHasher {
     uint64_t Low64() const { return Mix(a_); }
 
   private:
+    static uint64_t ByteSwap(uint64_t v) {
+        uint64_t r = 0;
+        for (int k = 0; k < 8; ++k) r = (r << 8) | ((v >> (8 * k)) & 0xffu);
+        return r;
+    }
     static uint64_t Mix(uint64_t z) {
         z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
         z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;

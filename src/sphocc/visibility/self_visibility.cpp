@@ -227,7 +227,7 @@ bool SelfVisibilityMap::Occluded(uint32_t prim, float u, float v, const Vec3f& n
 //   32 bytes  the key (hex digits)
 //   i32 res, f32 scale, u64 probes P, u64 triangles T
 //   P x 3 f32 probe normals, P x res^2 u16 distances, T x 3 u32 corner probes
-//   u64       checksum: ContentHasher::Low64 of every byte before it
+//   u64       checksum: ContentHasher::Low64 of every byte before it (Words)
 namespace {
 
 constexpr char kMapMagic[8] = {'S', 'P', 'H', 'O', 'C', 'C', 'S', 'V'};
@@ -246,9 +246,9 @@ std::string SelfVisibilityMap::CacheKey(const TriangleMesh& mesh, float offset,
     h.String("sphocc-self-visibility-cache");
     h.Value(kSelfVisibilityCacheVersion);
     h.Value(uint64_t(mesh.positions.size()));
-    if (!mesh.positions.empty()) h.Bytes(mesh.positions.data(), mesh.positions.size() * 12);
+    if (!mesh.positions.empty()) h.Words(mesh.positions.data(), mesh.positions.size() * 12);
     h.Value(uint64_t(mesh.triangles.size()));
-    if (!mesh.triangles.empty()) h.Bytes(mesh.triangles.data(), mesh.triangles.size() * 12);
+    if (!mesh.triangles.empty()) h.Words(mesh.triangles.data(), mesh.triangles.size() * 12);
     h.Value(offset);
     h.Value(opt.resolution);
     h.Value(uint64_t(opt.maxProbes));
@@ -273,7 +273,7 @@ std::string SelfVisibilityMap::Serialize(const std::string& key) const {
     out.append(reinterpret_cast<const char*>(dist_.data()), dist_.size() * 2);
     out.append(reinterpret_cast<const char*>(cornerProbes_.data()), nTriangles * 12);
     ContentHasher h;
-    h.Bytes(out.data(), out.size());
+    h.Words(out.data(), out.size());
     Put(out, h.Low64());
     return out;
 }
@@ -319,7 +319,7 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Deserialize(std::string_view bytes,
     uint64_t checksum = 0;
     std::memcpy(&checksum, bytes.data() + want - 8, 8);
     ContentHasher h;
-    h.Bytes(bytes.data(), want - 8);
+    h.Words(bytes.data(), want - 8);
     if (h.Low64() != checksum) return bad("checksum mismatch");
     if (!(scale == MapScale(mesh, offset, kFar))) return bad("scale does not fit the mesh");
     SelfVisibilityMap m;

@@ -113,7 +113,7 @@ class SelfVisibilityMap {
 
 // Bumped whenever the map's cache layout or Build's output for the same inputs changes, so old
 // entries miss instead of being trusted.
-inline constexpr int kSelfVisibilityCacheVersion = 1;
+inline constexpr int kSelfVisibilityCacheVersion = 2;
 
 // Build through the cache folder `dir` (docs/visibility.md, "Cache"): the entry
 // <dir>/spheres-map-<CacheKey>.bin when it is valid (*hit = true; the entry is touched), else

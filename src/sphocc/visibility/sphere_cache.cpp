@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <system_error>
 
 #include <sphocc/core/file.h>
@@ -28,19 +29,11 @@ namespace {
 
 using Hasher = ContentHasher;  // core/hash.h
 
-std::string TreeChecksum(const MergeTree& tree) {
+// The checksum of an entry: every byte before it (header and numbers), 8 bytes at a time (a
+// cached tree of 20000 spheres is about 1.7 MB, checked on every hit).
+std::string BodyChecksum(std::string_view body) {
     Hasher h;
-    h.Value(uint64_t(tree.InitialCount()));
-    for (const SphereD& s : tree.Initial()) {
-        h.Value(s.centre.x), h.Value(s.centre.y), h.Value(s.centre.z), h.Value(s.radius);
-    }
-    h.Value(uint64_t(tree.NumMerges()));
-    for (const MergeTree::Merge& m : tree.Merges()) {
-        h.Value(m.a), h.Value(m.b), h.Value(m.distance);
-        h.Value(m.result.centre.x), h.Value(m.result.centre.y), h.Value(m.result.centre.z);
-        h.Value(m.result.radius);
-    }
-    h.Value(int(tree.Distance())), h.Value(int(tree.Area()));
+    h.Words(body.data(), body.size());
     return h.Hex();
 }
 
@@ -99,9 +92,9 @@ std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& para
     h.Value(kSphereCacheVersion);
     h.Value(kSphereFormatVersion);
     h.Value(uint64_t(mesh.positions.size()));
-    if (!mesh.positions.empty()) h.Bytes(mesh.positions.data(), mesh.positions.size() * 12);
+    if (!mesh.positions.empty()) h.Words(mesh.positions.data(), mesh.positions.size() * 12);
     h.Value(uint64_t(mesh.triangles.size()));
-    if (!mesh.triangles.empty()) h.Bytes(mesh.triangles.data(), mesh.triangles.size() * 12);
+    if (!mesh.triangles.empty()) h.Words(mesh.triangles.data(), mesh.triangles.size() * 12);
     h.Value(uint64_t(params.nSamples));
     h.Value(int(params.distance));
     h.Value(int(params.area));
@@ -268,7 +261,7 @@ std::string FormatSphereCache(const MergeTree& tree, const std::string& key,
         Put(out, m.result.centre.x), Put(out, m.result.centre.y), Put(out, m.result.centre.z);
         Put(out, m.result.radius), Put(out, m.distance);
     }
-    out += TreeChecksum(tree);
+    out += BodyChecksum(out);
     return out;
 }
 
@@ -324,7 +317,8 @@ Result<MergeTree> ParseSphereCache(const std::string& bytes, const std::string& 
     }
     MergeTree tree(std::move(initial), std::move(merges), MergeDistance(distance),
                    AreaEstimator(area));
-    if (r.Bytes(kChecksumBytes) != TreeChecksum(tree)) {
+    if (r.Bytes(kChecksumBytes) !=
+        BodyChecksum(std::string_view(bytes).substr(0, bytes.size() - kChecksumBytes))) {
         return MakeError(where, "checksum mismatch");
     }
     return tree;

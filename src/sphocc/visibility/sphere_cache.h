@@ -23,7 +23,7 @@ namespace sphocc {
 
 // Bumped whenever the cache file layout or the generator's output for the same parameters
 // changes, so old entries miss instead of being trusted.
-inline constexpr int kSphereCacheVersion = 5;
+inline constexpr int kSphereCacheVersion = 6;
 inline constexpr const char* kSphereCacheFormat = "sphocc-sphere-cache";
 
 // 128-bit key (32 hex digits) of a mesh (positions and triangles, bit for bit) and every field
