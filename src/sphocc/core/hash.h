@@ -25,7 +25,7 @@ class ContentHasher {
         }
     }
     // The same two streams fed 8 bytes at a time (little-endian words; the last n % 8 bytes as
-    // by Bytes): about 8 times faster on large arrays, and another hash than Bytes of the same
+    // by Bytes): 8 times fewer steps on large arrays, and another hash than Bytes of the same
     // data (a caller picks one per field, for good).
     void Words(const void* data, size_t n) {
         const auto* p = static_cast<const unsigned char*>(data);
