@@ -552,5 +552,82 @@ TEST(SphereVisibility, SpheresShadowAPointLight) {
     }
 }
 
+// Instances of one mesh (a shared objectMesh under similarities, one of them mirrored) share
+// one own-object BVH and one set of supporting planes; their own-object answers ("exact"
+// policy: the own triangles by ray, no spheres of their own in the way) are those of the same
+// scene whose objects each build their own, but for rays grazing an edge.
+TEST(SphereVisibility, InstancesShareTheirOwnObjectAndAnswerAlike) {
+    TorusKnotParams kp;
+    kp.segments = 96;
+    kp.sides = 12;
+    const auto knot = std::make_shared<const TriangleMesh>(TorusKnot(kp));
+    Scene shared;
+    shared.objects.push_back(Floor(8));
+    Transform ts[3];
+    ts[0].scale = Vec3f(0.8f);
+    ts[0].translate = Vec3f(-3, 1.2f, 0);
+    ts[1].scale = Vec3f(1.1f);
+    ts[1].rotateDeg = Vec3f(30, 50, -20);
+    ts[1].translate = Vec3f(1, 1.5f, 2);
+    ts[2].scale = Vec3f(-0.9f, 0.9f, 0.9f);  // a mirror
+    ts[2].rotateDeg = Vec3f(90, 0, 0);
+    ts[2].translate = Vec3f(3, 1.2f, -2);
+    for (int k = 0; k < 3; ++k) {
+        SceneObject o = Object("knot" + std::to_string(k), *knot, OccluderMode::Spheres, ts[k]);
+        o.objectMesh = knot;
+        shared.objects.push_back(std::move(o));
+    }
+    shared.objects.push_back(Lamp(9));
+    Scene own = shared;
+    for (SceneObject& o : own.objects) o.objectMesh = nullptr;
+    // One small sphere per knot, far below the floor: the sphere test never blocks here.
+    std::vector<std::vector<Sphere>> spheres(shared.objects.size());
+    for (int k = 1; k <= 3; ++k) spheres[size_t(k)] = {{{0, -50, 0}, 0.01f}};
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.selfShadow = SelfShadowMode::Exact;
+    auto rsShared = PrepareScene(shared), rsOwn = PrepareScene(own);
+    ASSERT_TRUE(rsShared.ok() && rsOwn.ok());
+    auto a = SphereVisibility::Create(*rsShared, shared, spheres, opt);
+    auto b = SphereVisibility::Create(*rsOwn, own, spheres, opt);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ((*a)->OwnMeshesShared(), 1u);
+    EXPECT_EQ((*b)->OwnMeshesShared(), 0u);
+    Rng rng(17);
+    size_t queries = 0, agree = 0, blocked = 0;
+    for (uint32_t k = 1; k <= 3; ++k) {
+        const TriangleMesh& m = shared.objects[k].mesh;
+        for (int i = 0; i < 300; ++i) {
+            const uint32_t prim =
+                uint32_t(rng.Uniform() * float(m.NumTriangles())) % uint32_t(m.NumTriangles());
+            const auto& tri = m.triangles[prim];
+            const float u = rng.Uniform(), v = rng.Uniform() * (1 - u);
+            ShadingPoint x;
+            x.p = m.positions[tri[0]] * (1 - u - v) + m.positions[tri[1]] * u +
+                  m.positions[tri[2]] * v;
+            x.n = Normalize(m.GeometricNormal(prim));
+            x.object = k;
+            x.prim = prim;
+            x.u = u;
+            x.v = v;
+            std::vector<Vec3f> lights;
+            for (int j = 0; j < 16; ++j) {
+                lights.push_back(x.p + Vec3f(6 * rng.Uniform() - 3, 6 * rng.Uniform() - 3,
+                                             6 * rng.Uniform() - 3));
+            }
+            std::vector<uint8_t> ba(lights.size(), 9), bb(lights.size(), 9);
+            (*a)->Occluded(x, lights, LightKind::Indirect, ba);
+            (*b)->Occluded(x, lights, LightKind::Indirect, bb);
+            for (size_t j = 0; j < lights.size(); ++j) {
+                ++queries;
+                agree += ba[j] == bb[j];
+                blocked += bb[j];
+            }
+        }
+    }
+    EXPECT_GT(blocked, queries / 10);  // the knots do shadow themselves
+    EXPECT_GE(agree, queries - queries / 500);
+}
+
 }  // namespace
 }  // namespace sphocc

@@ -139,5 +139,92 @@ TEST(SupportingPlanes, ClearedLightsAreNeverBlocked) {
     EXPECT_GT(blocked, 0u);
 }
 
+// The planes of a mesh moved by a similarity (Moved) on the moved mesh, against exact rays: a
+// light they clear is never blocked, under a rotation with scale and translation and under a
+// mirror; about the same triangles support as a Build on the moved mesh finds.
+TEST(SupportingPlanes, MovedPlanesClearOnlyUnblockedLights) {
+    TorusKnotParams kp;
+    kp.segments = 96;
+    kp.sides = 12;
+    TriangleMesh boxes = Cube(2);
+    Transform shift;
+    shift.translate = Vec3f(0.6f, 0.0f, 0.0f);
+    TriangleMesh b2 = Cube(2);
+    ApplyTransform(b2, shift);
+    boxes.Append(b2);
+    Transform similar, mirror;
+    similar.scale = Vec3f(2.5f);
+    similar.rotateDeg = Vec3f(20, 30, 40);
+    similar.translate = Vec3f(100, -50, 7);
+    mirror.scale = Vec3f(-0.4f, 0.4f, 0.4f);
+    mirror.rotateDeg = Vec3f(0, 75, 0);
+    mirror.translate = Vec3f(-3, 1, 2);
+    Rng rng(11);
+    for (const TriangleMesh& local : {TorusKnot(kp), boxes}) {
+        const SupportingPlanes base = SupportingPlanes::Build(local);
+        for (const Transform& t : {similar, mirror}) {
+            const bool mirrored = t.scale.x < 0;
+            TriangleMesh m = local;
+            ApplyTransform(m, t);
+            const double s = std::abs(t.scale.y);
+            const SupportingPlanes sp = SupportingPlanes::Moved(base, t.RowMajor(), s, m);
+            const SupportingPlanes built = SupportingPlanes::Build(m);
+            EXPECT_EQ(sp.NumSupporting(), base.NumSupporting());
+            EXPECT_GE(sp.Margin(), built.Margin());
+            EXPECT_GE(sp.Margin(), float(s) * base.Margin());
+            const double diff =
+                std::abs(double(built.NumSupporting()) - double(sp.NumSupporting()));
+            EXPECT_LE(diff, 0.01 * double(m.NumTriangles()));
+            const TriangleMesh* meshes[] = {&m};
+            auto exact = ExactScene::Build(meshes);
+            ASSERT_TRUE(exact.ok());
+            const float eps = 1e-4f * Length(m.Bounds().Diagonal());
+            const float far = 10.0f * Length(m.Bounds().Diagonal());
+            size_t found = 0, cleared = 0;
+            for (size_t i = 0; i < m.NumTriangles(); ++i) {
+                const auto& tri = m.triangles[i];
+                const Vec3f g = Normalize(m.GeometricNormal(i));
+                for (const float side : {1.0f, -1.0f}) {
+                    const Vec3f n = g * side;
+                    const Vec3f ahead = m.positions[tri[0]] + n * far;
+                    uint8_t probe = 0;
+                    if (sp.Clear(uint32_t(i), m.positions[tri[0]] + n * (100 * eps),
+                                 std::span(&ahead, 1), {&probe, 1}, 1) == 0) {
+                        continue;
+                    }
+                    ++found;
+                    const float a = rng.Uniform(), b = rng.Uniform() * (1 - a);
+                    const Vec3f p = m.positions[tri[0]] * (1 - a - b) + m.positions[tri[1]] * a +
+                                    m.positions[tri[2]] * b;
+                    const Vec3f org = p + n * eps;
+                    std::vector<Vec3f> lights;
+                    const Vec3f c = m.Bounds().Centre();
+                    for (int k = 0; k < 16; ++k) {
+                        const float r = (k < 8 ? 1.0f : 20.0f) * Length(m.Bounds().Diagonal());
+                        lights.push_back(c + Vec3f(r * (2 * rng.Uniform() - 1),
+                                                   r * (2 * rng.Uniform() - 1),
+                                                   r * (2 * rng.Uniform() - 1)));
+                    }
+                    std::vector<uint8_t> mark(lights.size(), 0);
+                    sp.Clear(uint32_t(i), org, lights, mark, 1);
+                    for (size_t j = 0; j < lights.size(); ++j) {
+                        if (!mark[j]) continue;
+                        ++cleared;
+                        const Vec3f d = lights[j] - org;
+                        const float tfar = 1.0f - eps / Length(d);
+                        uint8_t ray = 0;
+                        exact->OccludedBatch(org, std::span(&d, 1), std::span(&tfar, 1), 0.0f,
+                                             std::span(&ray, 1));
+                        EXPECT_EQ(ray, 0) << "triangle " << i << ", light " << j;
+                    }
+                }
+            }
+            // Every moved supporting plane is found on one side of its triangle.
+            EXPECT_EQ(found, sp.NumSupporting()) << (mirrored ? "mirror" : "similarity");
+            EXPECT_GT(cleared, found);
+        }
+    }
+}
+
 }  // namespace
 }  // namespace sphocc

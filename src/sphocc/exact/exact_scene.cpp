@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // ExactScene on Embree 3: device and scene lifetime, error conversion, ray queries.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <embree3/rtcore.h>
 #include <limits>
@@ -50,6 +51,11 @@ void OnEmbreeError(void* user, RTCError code, const char* str) {
 }  // namespace
 
 struct ExactScene::Impl {
+    // An instance's scene (ExactScene::Instance): kept alive while this one lives.
+    std::shared_ptr<const ExactScene> base;
+    // An instance's cofactor matrix det(A) A^-T of its linear part A, row-major: it takes the
+    // cross product of base's triangle edges to the world triangle's. Identity otherwise.
+    std::array<float, 9> cofactor{1, 0, 0, 0, 1, 0, 0, 0, 1};
     ErrorSink errors;
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
@@ -149,6 +155,52 @@ Result<ExactScene> ExactScene::Build(std::span<const TriangleMesh* const> meshes
     return ExactScene(std::move(impl));
 }
 
+Result<ExactScene> ExactScene::Instance(std::shared_ptr<const ExactScene> base,
+                                        const std::array<double, 12>& m) {
+    if (!base || base->impl_->nGeometries != 1) {
+        return MakeError("embree", "an instance needs a scene of one geometry");
+    }
+    // The cofactor matrix of the linear part: row r, column c = the (r, c) cofactor.
+    auto a = [&](int r, int c) { return m[size_t(4 * r + c)]; };
+    std::array<double, 9> cof{};
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+            cof[size_t(3 * r + c)] = a(r1, c1) * a(r2, c2) - a(r1, c2) * a(r2, c1);
+        }
+    }
+    const double det = a(0, 0) * cof[0] + a(0, 1) * cof[1] + a(0, 2) * cof[2];
+    const bool finite = std::all_of(m.begin(), m.end(), [](double x) { return std::isfinite(x); });
+    if (!finite || !std::isfinite(det) || det == 0.0) {
+        return MakeError("embree", "an instance needs a finite, invertible transform");
+    }
+    auto impl = std::make_unique<Impl>();
+    impl->device = base->impl_->device;
+    rtcRetainDevice(impl->device);
+    for (size_t k = 0; k < 9; ++k) impl->cofactor[k] = float(cof[k]);
+    // Errors go to base's device callback; the code names them here.
+    auto fail = [&](const std::string& what) -> Error {
+        return MakeError("embree", what + ": " + EmbreeErrorName(rtcGetDeviceError(impl->device)));
+    };
+    RTCGeometry geom = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_INSTANCE);
+    if (!geom) return fail("cannot create an instance");
+    impl->geometries.push_back(geom);
+    rtcSetGeometryInstancedScene(geom, base->impl_->scene);
+    std::array<float, 12> xfm{};
+    for (size_t k = 0; k < 12; ++k) xfm[k] = float(m[k]);
+    rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xfm.data());
+    rtcCommitGeometry(geom);
+    impl->scene = rtcNewScene(impl->device);
+    if (!impl->scene) return fail("cannot create scene");
+    rtcSetSceneFlags(impl->scene, RTC_SCENE_FLAG_ROBUST);
+    rtcAttachGeometryByID(impl->scene, geom, 0);
+    impl->nGeometries = 1;
+    impl->base = std::move(base);
+    rtcCommitScene(impl->scene);
+    if (rtcGetDeviceError(impl->device) != RTC_ERROR_NONE) return fail("instance build failed");
+    return ExactScene(std::move(impl));
+}
+
 namespace {
 
 void FillRay(RTCRay& ray, const Vec3f& org, const Vec3f& dir, float tnear, float tfar) {
@@ -193,7 +245,11 @@ RayHit ExactScene::Intersect(const Vec3f& org, const Vec3f& dir, float tnear, fl
         hit.primId = rh.hit.primID;
         hit.u = rh.hit.u;
         hit.v = rh.hit.v;
-        hit.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+        // An instance's hit normal is in base's coordinates (Embree does not move it).
+        const std::array<float, 9>& c = impl_->cofactor;
+        const float x = rh.hit.Ng_x, y = rh.hit.Ng_y, z = rh.hit.Ng_z;
+        hit.ng = {c[0] * x + c[1] * y + c[2] * z, c[3] * x + c[4] * y + c[5] * z,
+                  c[6] * x + c[7] * y + c[8] * z};
     }
     return hit;
 }

@@ -4,6 +4,7 @@
 // meshes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -36,6 +37,13 @@ class ExactScene {
     // reported as Error values, never thrown.
     static Result<ExactScene> Build(std::span<const TriangleMesh* const> meshes,
                                     BuildQuality quality = BuildQuality::High);
+    // The scene `base` moved by an affine map: world = M [x, y, z, 1]^T, `rowMajor` the rows of
+    // M's upper 3 x 4 part (an Embree instance of base's BVH: nothing is rebuilt, base is kept
+    // alive by the result). Queries take and return world-space rays; their t is base's t (an
+    // affine map keeps it), and Intersect's ng is the world triangle's (v1-v0)x(v2-v0). Errors:
+    // a null or multi-geometry base, a non-finite or singular map, an Embree failure.
+    static Result<ExactScene> Instance(std::shared_ptr<const ExactScene> base,
+                                       const std::array<double, 12>& rowMajor);
     ExactScene(ExactScene&&) noexcept;
     ExactScene& operator=(ExactScene&&) noexcept;
     ~ExactScene();

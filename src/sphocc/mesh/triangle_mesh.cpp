@@ -104,15 +104,34 @@ Status ValidateMesh(TriangleMesh& mesh, const std::string& where, size_t* nDropp
     return {};
 }
 
-Vec3f Transform::Apply(const Vec3f& p) const {
-    Vec3d q(p * scale);
+namespace {
+
+// Rotates about x, then y, then z (right-handed, counter-clockwise looking down the axis).
+Vec3d RotateXyz(Vec3d q, const Vec3f& deg) {
     const double d2r = kPiD / 180.0;
-    double ax = rotateDeg.x * d2r, ay = rotateDeg.y * d2r, az = rotateDeg.z * d2r;
-    // Rotate about x, then y, then z (right-handed, counter-clockwise looking down the axis).
+    const double ax = deg.x * d2r, ay = deg.y * d2r, az = deg.z * d2r;
     q = {q.x, std::cos(ax) * q.y - std::sin(ax) * q.z, std::sin(ax) * q.y + std::cos(ax) * q.z};
     q = {std::cos(ay) * q.x + std::sin(ay) * q.z, q.y, -std::sin(ay) * q.x + std::cos(ay) * q.z};
     q = {std::cos(az) * q.x - std::sin(az) * q.y, std::sin(az) * q.x + std::cos(az) * q.y, q.z};
-    return Vec3f(q) + translate;
+    return q;
+}
+
+}  // namespace
+
+Vec3f Transform::Apply(const Vec3f& p) const {
+    return Vec3f(RotateXyz(Vec3d(p * scale), rotateDeg)) + translate;
+}
+
+std::array<double, 12> Transform::RowMajor() const {
+    std::array<double, 12> m{};
+    for (int c = 0; c < 3; ++c) {
+        Vec3d axis(0.0);
+        axis[c] = double(scale[c]);
+        const Vec3d col = RotateXyz(axis, rotateDeg);
+        for (int r = 0; r < 3; ++r) m[size_t(4 * r + c)] = col[r];
+    }
+    for (int r = 0; r < 3; ++r) m[size_t(4 * r + 3)] = double(translate[r]);
+    return m;
 }
 
 bool IsPlanarMesh(const TriangleMesh& mesh) {

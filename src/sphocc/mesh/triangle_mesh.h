@@ -70,6 +70,8 @@ struct Transform {
     Vec3f rotateDeg{0.0f};
     Vec3f translate{0.0f};
     Vec3f Apply(const Vec3f& p) const;
+    // The same map as world = M [x, y, z, 1]^T: the rows of M's upper 3 x 4 part, in double.
+    std::array<double, 12> RowMajor() const;
 };
 void ApplyTransform(TriangleMesh& mesh, const Transform& t);
 

@@ -106,6 +106,11 @@ struct SceneObject {
     std::optional<int> nSpheres;        // "spheres": N
     std::filesystem::path spheresFile;  // "spheres_file", resolved against the scene's folder
     bool IsEmitter() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
+    // The map from objectMesh's coordinates to `mesh`'s as the rows of a 3 x 4 matrix
+    // (AffineMatrix's layout): `matrix`, else `transform`'s.
+    std::array<double, 12> ObjectToWorld() const {
+        return matrix ? matrix->m : transform.RowMajor();
+    }
     // The factor by which the object's transform scales every length when it scales all
     // directions alike (rotations, translations and one scale factor, within
     // kUniformScaleTolerance: the largest factor is returned); nothing for a non-uniform scale or

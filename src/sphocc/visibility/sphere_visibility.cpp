@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <tbb/parallel_for.h>
 
@@ -165,6 +166,44 @@ std::vector<SelfVisibilityOptions> MapBudget(const RenderScene& rs, const Scene&
     return maps;
 }
 
+// Per object, the index of the mesh whose own-object BVH and supporting planes it shares, or -1
+// for an object that builds its own: a sphere object with an objectMesh under a similarity
+// (UniformScale), whose `mesh` has that mesh's triangles (up to the winding a mirror flips), and
+// whose objectMesh two or more such objects share. Indices in the order of each mesh's first
+// object.
+std::vector<int> SharedOwnMeshes(const Scene& scene, const std::vector<uint8_t>& hasSpheres) {
+    std::vector<int> shared(scene.objects.size(), -1);
+    std::map<const TriangleMesh*, std::vector<size_t>> users;
+    std::vector<const TriangleMesh*> order;
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& o = scene.objects[i];
+        if (!hasSpheres[i] || !o.objectMesh || !o.UniformScale()) continue;
+        const TriangleMesh& m = *o.objectMesh;
+        // The same triangles (a mirroring transform swaps two corners of each: the same
+        // triangle to a ray).
+        const auto same = [](const auto& a, const auto& b) {
+            return a[0] == b[0] &&
+                   ((a[1] == b[1] && a[2] == b[2]) || (a[1] == b[2] && a[2] == b[1]));
+        };
+        if (m.positions.size() != o.mesh.positions.size() ||
+            !std::equal(m.triangles.begin(), m.triangles.end(), o.mesh.triangles.begin(),
+                        o.mesh.triangles.end(), same)) {
+            continue;
+        }
+        auto [it, fresh] = users.try_emplace(&m);
+        if (fresh) order.push_back(&m);
+        it->second.push_back(i);
+    }
+    int next = 0;
+    for (const TriangleMesh* m : order) {
+        const std::vector<size_t>& objects = users[m];
+        if (objects.size() < 2) continue;
+        for (size_t i : objects) shared[i] = next;
+        ++next;
+    }
+    return shared;
+}
+
 }  // namespace
 
 std::vector<Sphere> TransformSpheres(std::span<const Sphere> spheres, const Transform& t) {
@@ -221,11 +260,48 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
         mapCache = ResolveSphereCacheDir(opt.cacheDir, scene.file);
     }
     if (opt.selfShadow == SelfShadowMode::Exact || mapPolicy) {
-        // Each object's scene and supporting planes, objects in parallel (each its own).
-        std::vector<std::optional<Error>> failed(scene.objects.size());
+        // Each object's scene and supporting planes. The instances of one mesh (two or more
+        // sphere objects with the same objectMesh under a similarity) share one BVH and one
+        // plane test, built in the mesh's coordinates and moved; any other object builds its
+        // own. Meshes, then objects, in parallel.
+        const std::vector<int> shared = SharedOwnMeshes(scene, v->hasSpheres_);
+        const int nShared =
+            shared.empty() ? 0 : *std::max_element(shared.begin(), shared.end()) + 1;
+        std::vector<const TriangleMesh*> sharedMesh(size_t(nShared), nullptr);
+        for (size_t i = 0; i < shared.size(); ++i) {
+            if (shared[i] >= 0) sharedMesh[size_t(shared[i])] = scene.objects[i].objectMesh.get();
+        }
+        v->ownMeshesShared_ = size_t(nShared);
+        auto sharedScene = std::vector<std::shared_ptr<const ExactScene>>(size_t(nShared));
+        auto sharedSupport = std::vector<std::optional<SupportingPlanes>>(size_t(nShared));
+        std::vector<std::optional<Error>> failed(scene.objects.size() + size_t(nShared));
+        tbb::parallel_for(size_t(0), size_t(nShared), [&](size_t k) {
+            Result<ExactScene> base = ExactScene::Build(std::span(&sharedMesh[k], 1));
+            if (!base) {
+                failed[scene.objects.size() + k] = base.error();
+                return;
+            }
+            sharedScene[k] = std::make_shared<const ExactScene>(std::move(*base));
+            sharedSupport[k] = SupportingPlanes::Build(*sharedMesh[k]);
+        });
         tbb::parallel_for(size_t(0), scene.objects.size(), [&](size_t i) {
             if (!v->hasSpheres_[i]) return;
-            const TriangleMesh* mesh = &scene.objects[i].mesh;
+            const SceneObject& o = scene.objects[i];
+            const int k = shared[i];
+            if (k >= 0 && sharedScene[size_t(k)]) {
+                const std::array<double, 12> m = o.ObjectToWorld();
+                Result<ExactScene> own = ExactScene::Instance(sharedScene[size_t(k)], m);
+                if (!own) {
+                    failed[i] = own.error();
+                    return;
+                }
+                v->ownScenes_[i] = std::make_unique<ExactScene>(std::move(*own));
+                v->ownSupport_[i] = std::make_unique<SupportingPlanes>(SupportingPlanes::Moved(
+                    *sharedSupport[size_t(k)], m, *o.UniformScale(), o.mesh));
+                return;
+            }
+            if (k >= 0) return;  // its mesh's build failed (reported below)
+            const TriangleMesh* mesh = &o.mesh;
             Result<ExactScene> own = ExactScene::Build(std::span(&mesh, 1));
             if (!own) {
                 failed[i] = own.error();

@@ -55,6 +55,8 @@ class SphereVisibility final : public Visibility {
     // Self-visibility maps read from the cache folder / built (and written there) by Create.
     size_t MapCacheHits() const { return mapCacheHits_; }
     size_t MapCacheMisses() const { return mapCacheMisses_; }
+    // How many meshes' own-object BVHs and supporting planes instances share (Create).
+    size_t OwnMeshesShared() const { return ownMeshesShared_; }
 
   private:
     SphereVisibility() = default;
@@ -80,6 +82,7 @@ class SphereVisibility final : public Visibility {
     // Per sphere object with an own scene, its triangles' supporting planes: the lights in front
     // of a supporting triangle's plane need neither the map nor a ray.
     std::vector<std::unique_ptr<SupportingPlanes>> ownSupport_;
+    size_t ownMeshesShared_ = 0;
     size_t mapCacheHits_ = 0, mapCacheMisses_ = 0;
     // The "exact" objects' answer for the lights still 0 in `blocked` and farther from org than
     // the near-light limit: an exact ray for each whose segment meets one of exactBoxes_. eps:

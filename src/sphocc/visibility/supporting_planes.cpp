@@ -98,18 +98,24 @@ class VertexTree {
     std::vector<Node> nodes_;
 };
 
+// How far a vertex may stand in front of its plane and still count as on it: 1e-6 of the
+// mesh's extent plus its largest coordinate.
+float Tolerance(const TriangleMesh& mesh) {
+    const Bounds3f box = mesh.Bounds();
+    float maxAbs = 0;
+    for (int a = 0; a < 3; ++a) {
+        maxAbs = std::max({maxAbs, std::abs(box.lower[a]), std::abs(box.upper[a])});
+    }
+    return 1e-6f * (Length(box.Diagonal()) + maxAbs);
+}
+
 }  // namespace
 
 SupportingPlanes SupportingPlanes::Build(const TriangleMesh& mesh) {
     SupportingPlanes sp;
     sp.planes_.resize(mesh.triangles.size());
     if (mesh.positions.empty() || mesh.triangles.empty()) return sp;
-    const Bounds3f box = mesh.Bounds();
-    float maxAbs = 0;
-    for (int a = 0; a < 3; ++a) {
-        maxAbs = std::max({maxAbs, std::abs(box.lower[a]), std::abs(box.upper[a])});
-    }
-    const float tol = 1e-6f * (Length(box.Diagonal()) + maxAbs);
+    const float tol = Tolerance(mesh);
     sp.margin_ = 3.0f * tol;
     // The extreme vertices in 26 directions (the faces, edges and corners of a cube): most
     // planes that do not support the mesh have one of them in front, found without the tree.
@@ -159,6 +165,29 @@ SupportingPlanes SupportingPlanes::Build(const TriangleMesh& mesh) {
         if (!candidate[t]) sp.planes_[t] = Plane{};
     }
     for (const Plane& p : sp.planes_) sp.supporting_ += p.n != Vec3f(0.0f);
+    return sp;
+}
+
+SupportingPlanes SupportingPlanes::Moved(const SupportingPlanes& base,
+                                         const std::array<double, 12>& m, double scale,
+                                         const TriangleMesh& moved) {
+    SupportingPlanes sp;
+    sp.planes_.resize(base.planes_.size());
+    sp.supporting_ = base.supporting_;
+    const double s = scale > 0 ? scale : 1.0;
+    sp.margin_ = float(s * double(base.margin_)) +
+                 (moved.positions.empty() ? 0.0f : 3.0f * Tolerance(moved));
+    const Vec3d t(m[3], m[7], m[11]);
+    for (size_t i = 0; i < base.planes_.size(); ++i) {
+        const Plane& p = base.planes_[i];
+        if (p.n == Vec3f(0.0f)) continue;
+        const Vec3d n(p.n);
+        // Q n = (s Q) n / s; normalised again against the matrix's rounding.
+        Vec3d q(m[0] * n.x + m[1] * n.y + m[2] * n.z, m[4] * n.x + m[5] * n.y + m[6] * n.z,
+                m[8] * n.x + m[9] * n.y + m[10] * n.z);
+        q = q / Length(q);
+        sp.planes_[i] = {Vec3f(q), float(s * double(p.d) + Dot(q, t))};
+    }
     return sp;
 }
 

@@ -7,6 +7,7 @@
 // docs/visibility.md, "Supporting planes"). Every triangle of a convex mesh is supporting.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -22,6 +23,15 @@ class SupportingPlanes {
     // Tests every triangle's plane against the mesh's vertices (a vertex tree prunes the vertices
     // that lie far behind it). Deterministic; about 50 ms for 100k triangles of a convex mesh.
     static SupportingPlanes Build(const TriangleMesh& mesh);
+    // The planes of `base` (built on a mesh) for that mesh moved by a similarity world = s Q p +
+    // t (Q orthogonal, a mirror allowed; `rowMajor` = s Q and t as the rows of a 3 x 4 matrix,
+    // `scale` = s) onto `moved`, the moved mesh as stored: the same triangles supporting, each
+    // plane moved (n' = Q n, d' = s d + n'.t) instead of retested against the vertices. Margin:
+    // s times base's plus three times the tolerance of `moved`'s own coordinates (Build's), which
+    // covers the rounding of the moved planes and of `moved`'s vertices.
+    static SupportingPlanes Moved(const SupportingPlanes& base,
+                                  const std::array<double, 12>& rowMajor, double scale,
+                                  const TriangleMesh& moved);
 
     // Marks `mark` into clear[j] (for the j still 0 there) when the segment from org to lights[j]
     // cannot meet the mesh: prim is a supporting triangle and org and lights[j] both lie farther
