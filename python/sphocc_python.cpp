@@ -338,7 +338,8 @@ py::array RenderPy(py::object sceneArg, std::optional<long long> width,
     const std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
     if (Status st = ValidateSceneSettings(scene, where); !st) Raise(st.error());
     Image image = Take(WithoutGil([&]() -> Result<Image> {
-        SPHOCC_TRY(std::shared_ptr<const RenderScene> rs, PrepareScene(scene));
+        SPHOCC_TRY(std::shared_ptr<const RenderScene> rs,
+                   PrepareScene(scene, RenderSceneQuality(vis.mode)));
         SPHOCC_TRY(std::unique_ptr<Visibility> v, MakeVisibility(rs, scene, vis));
         return Render(scene, rs, *v, options);
     }));

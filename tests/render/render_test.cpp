@@ -20,8 +20,9 @@ namespace {
 using test::FurnaceBox;
 using test::MakeObject;
 
-Image RenderOrDie(const Scene& scene, int threads = 2, RenderStats* stats = nullptr) {
-    auto rs = PrepareScene(scene);
+Image RenderOrDie(const Scene& scene, int threads = 2, RenderStats* stats = nullptr,
+                  BuildQuality quality = BuildQuality::High) {
+    auto rs = PrepareScene(scene, quality);
     EXPECT_TRUE(rs.ok()) << (rs.ok() ? "" : rs.error().Message());
     auto vis = MakeExactVisibility(*rs);
     RenderOptions options;
@@ -148,6 +149,29 @@ TEST(Render, BitIdenticalForAnyThreadCount) {
     scene.render.seed = 2;
     Image d = RenderOrDie(scene, 2);
     EXPECT_NE(std::memcmp(a.rgb.data(), d.rgb.data(), a.rgb.size() * sizeof(float)), 0);
+}
+
+// The render scene's BVH quality (Low for sphere renders) changes build and trace times, never
+// a hit: camera, photon and exact shadow rays through a Low and a Medium BVH give the High
+// one's image bit for bit.
+TEST(Render, AnyBvhQualityGivesTheSameImage) {
+    CornellSceneOptions co;
+    co.width = 24;
+    co.height = 20;
+    co.torusKnot = true;
+    Scene scene = MakeCornellScene(co);
+    scene.render.photons = 60;
+    scene.render.lightSamples = 8;
+    RenderStats sh, sl;
+    const Image high = RenderOrDie(scene, 2, &sh, BuildQuality::High);
+    const Image low = RenderOrDie(scene, 2, &sl, BuildQuality::Low);
+    const Image medium = RenderOrDie(scene, 2, nullptr, BuildQuality::Medium);
+    ASSERT_EQ(high.rgb.size(), low.rgb.size());
+    EXPECT_EQ(std::memcmp(high.rgb.data(), low.rgb.data(), high.rgb.size() * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(high.rgb.data(), medium.rgb.data(), high.rgb.size() * sizeof(float)), 0);
+    EXPECT_EQ(sh.blockedQueries, sl.blockedQueries);
+    EXPECT_EQ(sh.vpls, sl.vpls);
+    EXPECT_GT(sh.blockedQueries, 0u);
 }
 
 TEST(Render, PathTracerBitIdenticalForAnyThreadCount) {

@@ -65,7 +65,8 @@ Result<RenderOutcome> RunRenderJob(const Scene& scene, const RenderJob& job) {
     vis.seed = scene.render.seed;
     RenderOutcome out;
     Timer prepare;
-    SPHOCC_TRY(std::shared_ptr<const RenderScene> rs, PrepareScene(scene));
+    SPHOCC_TRY(std::shared_ptr<const RenderScene> rs,
+               PrepareScene(scene, RenderSceneQuality(vis.mode)));
     out.timePrepareS = prepare.Seconds();
     Timer spheres;
     SPHOCC_TRY(std::unique_ptr<Visibility> visibility,

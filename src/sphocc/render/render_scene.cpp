@@ -88,7 +88,7 @@ float TriangleMagnitude(const TriangleMesh& mesh, size_t t) {
 
 }  // namespace
 
-Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
+Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene, BuildQuality quality) {
     // Validate what the renderer relies on.
     if (scene.objects.empty()) {
         return MakeError(scene.file.empty() ? "scene" : scene.file.string(),
@@ -137,7 +137,7 @@ Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene) {
     std::vector<const TriangleMesh*> meshPtrs;
     meshPtrs.reserve(scene.objects.size());
     for (const SceneObject& o : scene.objects) meshPtrs.push_back(&o.mesh);
-    SPHOCC_TRY(ExactScene exact, ExactScene::Build(meshPtrs, BuildQuality::High));
+    SPHOCC_TRY(ExactScene exact, ExactScene::Build(meshPtrs, quality));
 
     std::shared_ptr<RenderScene> rs(new RenderScene(std::move(exact)));
     rs->meshes_.reserve(scene.objects.size());

@@ -66,9 +66,13 @@ inline float EmitterWeight(const Vec3f& radiance) {
 class RenderScene;
 
 // Scene geometry prepared for rendering: an Embree scene of every object (geomId = object index)
-// used for camera rays and photon tracing whatever the visibility mode, plus light sampling data
-// (emitter triangles and the punctual lights).
-Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene);
+// used for camera rays and photon tracing whatever the visibility mode (and for the shadow rays
+// of exact visibility), plus light sampling data (emitter triangles and the punctual lights).
+// `quality`: the BVH's. High for exact shadow rays; a back-end that casts none through this
+// scene (sphere visibility) builds Low, about 4 times cheaper to build and within 0-20% of
+// High's speed for the camera and photon rays (docs/rendering.md, "Preparation").
+Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene,
+                                                        BuildQuality quality = BuildQuality::High);
 
 class RenderScene {
   public:
@@ -154,7 +158,8 @@ class RenderScene {
     std::vector<uint32_t> PixelObjects(const Camera& camera, bool interiorOnly = true) const;
 
   private:
-    friend Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene);
+    friend Result<std::shared_ptr<const RenderScene>> PrepareScene(const Scene& scene,
+                                                                   BuildQuality quality);
     explicit RenderScene(ExactScene exact) : exact_(std::move(exact)) {}
 
     ExactScene exact_;

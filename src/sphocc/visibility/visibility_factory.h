@@ -133,18 +133,25 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                                                         VisibilityInfo& inf,
                                                         SphereSetMemo* memo = nullptr);
 
-// Builds the back-end. rs must be PrepareScene(scene). Exact mode needs no sphere sets and returns
-// MakeExactVisibility(rs). Spheres and Hybrid (MakeSphereSets): every "spheres" object gets its set
-// from "spheres_file" (read relative to the scene file, in mesh coordinates, transformed by the
-// object's transform; refused with an error when that scales non-uniformly) or, when it
-// gives "spheres": N (or opt.spheresOverride >= 0, or neither: kDefaultSpheresPerObject), cut
-// from the merge tree of GenerateSpheres, cached on disk (docs/visibility.md): on the object's
-// mesh in its own coordinates (objectMesh) when its transform is a similarity (UniformScale),
-// the cut then moved like a sphere file's; else on its world-space mesh. Sets already in `memo`
-// are reused without a cut, and new ones added to it; a null memo stands for an empty one kept
-// for this call only (instances in one scene still share). Errors name the scene file and
-// object, or the sphere file. The returned object is thread-safe and deterministic (the answer
-// depends only on the query). info may be null.
+// The BVH quality of PrepareScene for a mode: Low for spheres, whose shadow rays never go
+// through the render scene (only camera and photon rays do), High for exact and hybrid.
+inline BuildQuality RenderSceneQuality(VisibilityMode mode) {
+    return mode == VisibilityMode::Spheres ? BuildQuality::Low : BuildQuality::High;
+}
+
+// Builds the back-end. rs must be PrepareScene(scene, RenderSceneQuality(opt.mode)) (any quality
+// answers the same; that one is the cheapest for the mode). Exact mode needs no sphere sets and
+// returns MakeExactVisibility(rs). Spheres and Hybrid (MakeSphereSets): every "spheres" object gets
+// its set from "spheres_file" (read relative to the scene file, in mesh coordinates, transformed by
+// the object's transform; refused with an error when that scales non-uniformly) or, when it gives
+// "spheres": N (or opt.spheresOverride >= 0, or neither: kDefaultSpheresPerObject), cut from the
+// merge tree of GenerateSpheres, cached on disk (docs/visibility.md): on the object's mesh in its
+// own coordinates (objectMesh) when its transform is a similarity (UniformScale), the cut then
+// moved like a sphere file's; else on its world-space mesh. Sets already in `memo` are reused
+// without a cut, and new ones added to it; a null memo stands for an empty one kept for this call
+// only (instances in one scene still share). Errors name the scene file and object, or the sphere
+// file. The returned object is thread-safe and deterministic (the answer depends only on the
+// query). info may be null.
 Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,
                                                    const Scene& scene, const VisibilityOptions& opt,
                                                    VisibilityInfo* info = nullptr,
