@@ -245,10 +245,7 @@ std::string SelfVisibilityMap::CacheKey(const TriangleMesh& mesh, float offset,
     ContentHasher h;
     h.String("sphocc-self-visibility-cache");
     h.Value(kSelfVisibilityCacheVersion);
-    h.Value(uint64_t(mesh.positions.size()));
-    if (!mesh.positions.empty()) h.Words(mesh.positions.data(), mesh.positions.size() * 12);
-    h.Value(uint64_t(mesh.triangles.size()));
-    if (!mesh.triangles.empty()) h.Words(mesh.triangles.data(), mesh.triangles.size() * 12);
+    HashMesh(h, mesh);
     h.Value(offset);
     h.Value(opt.resolution);
     h.Value(uint64_t(opt.maxProbes));

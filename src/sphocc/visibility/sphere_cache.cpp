@@ -86,15 +86,20 @@ void TouchCacheEntry(const fs::path& file) {
     fs::last_write_time(file, fs::file_time_type::clock::now(), ec);
 }
 
+void HashMesh(ContentHasher& h, const TriangleMesh& mesh) {
+    static_assert(sizeof(Vec3f) == 12 && sizeof(mesh.triangles[0]) == 12);
+    h.Value(uint64_t(mesh.positions.size()));
+    if (!mesh.positions.empty()) h.Words(mesh.positions.data(), mesh.positions.size() * 12);
+    h.Value(uint64_t(mesh.triangles.size()));
+    if (!mesh.triangles.empty()) h.Words(mesh.triangles.data(), mesh.triangles.size() * 12);
+}
+
 std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params) {
     Hasher h;
     h.String(kSphereCacheFormat);
     h.Value(kSphereCacheVersion);
     h.Value(kSphereFormatVersion);
-    h.Value(uint64_t(mesh.positions.size()));
-    if (!mesh.positions.empty()) h.Words(mesh.positions.data(), mesh.positions.size() * 12);
-    h.Value(uint64_t(mesh.triangles.size()));
-    if (!mesh.triangles.empty()) h.Words(mesh.triangles.data(), mesh.triangles.size() * 12);
+    HashMesh(h, mesh);
     h.Value(uint64_t(params.nSamples));
     h.Value(int(params.distance));
     h.Value(int(params.area));

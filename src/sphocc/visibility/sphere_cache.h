@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <sphocc/core/error.h>
+#include <sphocc/core/hash.h>
 #include <sphocc/mesh/triangle_mesh.h>
 #include <sphocc/spheres/generate.h>
 #include <sphocc/spheres/merge_tree.h>
@@ -30,6 +31,10 @@ inline constexpr const char* kSphereCacheFormat = "sphocc-sphere-cache";
 // of params that shapes the tree (all but calibrate and calibrationLines), plus
 // kSphereCacheVersion and kSphereFormatVersion.
 std::string SphereCacheKey(const TriangleMesh& mesh, const SphereGenParams& params);
+
+// The mesh's part of a cache key (this cache's and the self-visibility maps'): the vertex count,
+// the positions bit for bit, the triangle count and the triangles' indices.
+void HashMesh(ContentHasher& h, const TriangleMesh& mesh);
 
 // The cache directory to use: `requested` when not empty; else $SPHOCC_CACHE_DIR when set; else
 // <dir of sceneFile>/.sphocc-cache when sceneFile is not empty and that folder can be created and
