@@ -6,7 +6,10 @@
 // (mesh hits that miss every sphere) of the sets cut at 1000, 450, 250, 100, 64, 25 and 10 spheres.
 //   spheres_bench [--data DIR] [--area A] [--distance D] [--samples S] [--seed N] [--threads T]
 //                 [--lines L] [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--json FILE]
-//                 [MESH...]
+//                 [--merge-repeat N] [MESH...]
+// --merge-repeat N: the merge alone again N times on the same initial spheres (each checked to
+// give the same tree), its smallest and median CPU time: a steadier figure on a loaded machine.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -31,6 +34,20 @@ static double MissRate(const GssaResult& r) {
     return r.nMesh > 0 ? double(r.nMesh - r.nBoth) / double(r.nMesh) : 0.0;
 }
 
+// Whether two merge trees hold the same merges, bit for bit.
+static bool SameMerges(const MergeTree& a, const MergeTree& b) {
+    auto same = [](const SphereD& x, const SphereD& y) {
+        return std::memcmp(&x, &y, sizeof(SphereD)) == 0;
+    };
+    if (a.Merges().size() != b.Merges().size()) return false;
+    for (size_t k = 0; k < a.Merges().size(); ++k) {
+        const auto &p = a.Merges()[k], &q = b.Merges()[k];
+        if (p.a != q.a || p.b != q.b || p.distance != q.distance || !same(p.result, q.result))
+            return false;
+    }
+    return true;
+}
+
 int main(int argc, char** argv) {
     const char* env = std::getenv("SPHOCC_DATA");  // the development meshes, when given
     std::filesystem::path data = env ? env : "";
@@ -39,6 +56,7 @@ int main(int argc, char** argv) {
     int threads = 1;
     size_t nLines = 200000;
     std::string jsonOut;
+    int mergeRepeat = 0;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
         auto next = [&]() -> const char* {
@@ -54,12 +72,14 @@ int main(int argc, char** argv) {
                 "       [--distance d1|d2|cover] [--samples S] [--seed N] [--threads T] [--lines "
                 "L]\n"
                 "       [--protrusion P] [--calibrate 0|1] [--refine 0|1] [--adaptive 0|1]\n"
-                "       [--json FILE] [MESH...]\n"
+                "       [--json FILE] [--merge-repeat N] [MESH...]\n"
                 "Generates sphere sets (1000, 450, 250, 100, 64, 25, 10) from each mesh (default: "
                 "the\n"
                 "OFF meshes in --data, default $SPHOCC_DATA) and prints per-stage CPU times, GSSA "
                 "ratio, line\n"
-                "Jaccard and miss rate (mesh hits missing every sphere) on L random lines.\n");
+                "Jaccard and miss rate (mesh hits missing every sphere) on L random lines.\n"
+                "--merge-repeat N: runs the merge alone N more times on the same initial spheres\n"
+                "(checked to give the same tree) and prints its smallest and median CPU time.\n");
             return 0;
         }
         if (a == "--data")
@@ -86,6 +106,8 @@ int main(int argc, char** argv) {
             params.adaptiveSampling = std::atoi(next()) != 0;
         else if (a == "--json")
             jsonOut = next();
+        else if (a == "--merge-repeat")
+            mergeRepeat = std::atoi(next());
         else if (a.size() > 1 && a[0] == '-') {
             std::fprintf(stderr, "spheres_bench: unknown option %s (see --help)\n", a.c_str());
             return 2;
@@ -148,6 +170,20 @@ int main(int argc, char** argv) {
             "refine %.3f calibrate %.3f | pipeline %.3f\n",
             st.cpuPrepare, st.cpuSample, st.cpuDelaunay, st.cpuFilter, st.cpuMerge, st.cpuRefine,
             st.cpuCalibrate, cpu);
+        if (mergeRepeat > 0 && !params.refine) {
+            std::vector<double> times;
+            bool same = true;
+            for (int k = 0; k < mergeRepeat; ++k) {
+                double t0 = ProcessCpuSeconds();
+                MergeTree again = GreedyMerge(gen->tree.Initial(), params.distance, params.area);
+                times.push_back(ProcessCpuSeconds() - t0);
+                same = same && SameMerges(again, gen->tree);
+            }
+            std::sort(times.begin(), times.end());
+            std::printf("merge again x%d: CPU min %.4f median %.4f (s), %s tree\n", mergeRepeat,
+                        times.front(), times[times.size() / 2], same ? "the same" : "ANOTHER");
+            if (!same) return 1;
+        }
         if (params.refine) {
             std::printf(
                 "refine: %zu rungs (%zu rejected), %zu nodes moved, %zu put back, %zu "

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <sphocc/core/error.h>
 #include <sphocc/spheres/merge_search.h>
@@ -56,10 +59,25 @@ std::vector<Sphere> ToFloat(std::span<const SphereD> spheres) {
 
 namespace {
 
+// Outward rounding of the float copies of the node bounds: Down(v) <= v <= Up(v).
+float Down(double v) {
+    const float f = float(v);
+    return double(f) > v ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+float Up(double v) {
+    const float f = float(v);
+    return double(f) < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
 // A k-d tree whose topology is built once over the initial centres; leaves hold the live sphere
 // ids that fall in them. A merged sphere joins the leaf of its larger parent and the bounds
 // (centre box, radius range) grow along the path to the root; they never shrink, so they stay
 // valid lower bounds for the search. Live counts let the search skip emptied subtrees.
+//
+// The search reads only the nodes' Bound records: one cache line each, the two children of a
+// node side by side, the boxes and radii as floats rounded outward. A bound from these is
+// never above the one from the doubles (every operation it takes is monotone in the box ends
+// and the radii), so it prunes a subset of the nodes the doubles would: the same answers.
 class SphereKdTree {
   public:
     SphereKdTree(const std::vector<SphereD>& spheres, size_t capacity, MergeDistance kind,
@@ -77,11 +95,16 @@ class SphereKdTree {
     // A fresh topology over the given live ids: the grown bounds of a long run of merges
     // would otherwise make every search slower (measured: superlinear total time).
     void Rebuild(std::vector<uint32_t> ids) {
-        nodes_.clear();
+        bounds_.clear();
+        parent_.clear();
         leaves_.clear();
-        nodes_.reserve(2 * ids.size() / kLeafSize + 2);
-        leaves_.reserve(2 * ids.size() / kLeafSize + 2);
-        if (!ids.empty()) Build(ids, 0, ids.size(), kNone);
+        const size_t nodes = 4 * ids.size() / kLeafSize + 2;
+        bounds_.reserve(nodes);
+        parent_.reserve(nodes);
+        leaves_.reserve(nodes);
+        if (ids.empty()) return;
+        NewNode(kNone);
+        Build(ids, 0, ids.size(), 0);
     }
 
     // A leaf never holds more than it was built with: a merged sphere goes into the leaf its
@@ -89,7 +112,7 @@ class SphereKdTree {
     void Insert(uint32_t id, uint32_t leaf) {
         leafOf_[id] = leaf;
         const SphereD& s = spheres_[id];
-        Leaf& l = leaves_[nodes_[leaf].leaf];
+        Leaf& l = leaves_[bounds_[leaf].child & ~kLeafBit];
         CHECK(l.count < kLeafSize);
         const uint32_t k = l.count++;
         l.x[k] = s.centre.x;
@@ -97,20 +120,31 @@ class SphereKdTree {
         l.z[k] = s.centre.z;
         l.r[k] = s.radius;
         l.id[k] = id;
-        for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) {
-            Node& node = nodes_[n];
-            node.box.Extend(s.centre);
-            node.ballBox.Extend(s.centre - Vec3d(s.radius));
-            node.ballBox.Extend(s.centre + Vec3d(s.radius));
-            node.rMin = std::min(node.rMin, s.radius);
-            node.rMax = std::max(node.rMax, s.radius);
-            node.live++;
+        float lo[3], hi[3], ballLo[3], ballHi[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = Down(s.centre[a]);
+            hi[a] = Up(s.centre[a]);
+            ballLo[a] = Down(s.centre[a] - s.radius);
+            ballHi[a] = Up(s.centre[a] + s.radius);
+        }
+        const float rLo = Down(s.radius), rHi = Up(s.radius);
+        for (uint32_t n = leaf; n != kNone; n = parent_[n]) {
+            Bound& b = bounds_[n];
+            for (int a = 0; a < 3; ++a) {
+                b.lo[a] = std::min(b.lo[a], lo[a]);
+                b.hi[a] = std::max(b.hi[a], hi[a]);
+                b.ballLo[a] = std::min(b.ballLo[a], ballLo[a]);
+                b.ballHi[a] = std::max(b.ballHi[a], ballHi[a]);
+            }
+            b.rMin = std::min(b.rMin, rLo);
+            b.rMax = std::max(b.rMax, rHi);
+            b.live++;
         }
     }
 
     void Remove(uint32_t id) {
         uint32_t leaf = leafOf_[id];
-        Leaf& l = leaves_[nodes_[leaf].leaf];
+        Leaf& l = leaves_[bounds_[leaf].child & ~kLeafBit];
         uint32_t k = 0;
         while (k < l.count && l.id[k] != id) ++k;
         DCHECK(k < l.count);
@@ -121,7 +155,7 @@ class SphereKdTree {
         l.r[k] = l.r[last];
         l.id[k] = l.id[last];
         l.Clear(last);
-        for (uint32_t n = leaf; n != kNone; n = nodes_[n].parent) nodes_[n].live--;
+        for (uint32_t n = leaf; n != kNone; n = parent_[n]) bounds_[n].live--;
     }
 
     // The merged sphere k takes the place of its larger parent (a on equal radii).
@@ -134,6 +168,8 @@ class SphereKdTree {
     }
 
     // Best partner of `id` among live spheres: smallest distance, ties to the smallest id.
+    // Nodes are pruned only when their bound exceeds the best so far, so any visiting order
+    // gives the same answer.
     std::pair<uint32_t, double> Nearest(uint32_t id) {
         const SphereD& q = spheres_[id];
         uint32_t best = kNone;
@@ -144,20 +180,50 @@ class SphereKdTree {
             auto [n, bound] = stack_.back();
             stack_.pop_back();
             if (bound > bestD) continue;
-            const Node& node = nodes_[n];
+            const Bound& node = bounds_[n];
             if (node.live == 0) continue;
-            if (node.leaf != kNone) {
-                // All kLeafSize slots at once (empty ones are infinitely far), then the
-                // smallest in slot order with ties to the smallest id. The same arithmetic as
-                // the reference search (detail::PairDistance), on the copy held in the leaf.
-                const Leaf& l = leaves_[node.leaf];
+            if (node.child & kLeafBit) {
+                // The live slots, then the smallest in slot order with ties to the smallest
+                // id. The same arithmetic as the reference search (detail::PairDistance), on the
+                // copy held in the leaf.
+                // A leaf's live count is its number of spheres, so the leaf's own count (a
+                // cache line of its own) is not read here.
+                const Leaf& l = leaves_[node.child & ~kLeafBit];
+                const uint32_t count = node.live;
+                DCHECK(count == l.count);
                 alignas(64) double d[kLeafSize];
                 const double d2 = kind_ == MergeDistance::D1 ? 0.0 : 1.0;
-                for (size_t k = 0; k < kLeafSize; ++k) {
+#if defined(__SSE2__) && !defined(__FMA__)
+                // Two slots at a time (a free slot past the count is infinitely far): the same
+                // operations in the same order as PairDistance, each rounded alike (no fused
+                // multiply-add where the scalar code has none).
+                const __m128d qx = _mm_set1_pd(q.centre.x), qy = _mm_set1_pd(q.centre.y);
+                const __m128d qz = _mm_set1_pd(q.centre.z), qr = _mm_set1_pd(q.radius);
+                const __m128d w = _mm_set1_pd(d2), sign = _mm_set1_pd(-0.0);
+                __m128d lowest = _mm_set1_pd(std::numeric_limits<double>::infinity());
+                for (size_t k = 0; k < count; k += 2) {
+                    const __m128d dx = _mm_sub_pd(qx, _mm_load_pd(l.x + k));
+                    const __m128d dy = _mm_sub_pd(qy, _mm_load_pd(l.y + k));
+                    const __m128d dz = _mm_sub_pd(qz, _mm_load_pd(l.z + k));
+                    const __m128d len2 = _mm_add_pd(
+                        _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+                    const __m128d dr = _mm_andnot_pd(sign, _mm_sub_pd(qr, _mm_load_pd(l.r + k)));
+                    const __m128d dk = _mm_sub_pd(_mm_sqrt_pd(len2), _mm_mul_pd(w, dr));
+                    _mm_store_pd(d + k, dk);
+                    lowest = _mm_min_pd(lowest, dk);
+                }
+                // D1 and D2: no slot can take the best (the query's own included) when the
+                // smallest is above it. (Cover's trial merge can be below the D2.)
+                const double low =
+                    std::min(_mm_cvtsd_f64(lowest), _mm_cvtsd_f64(_mm_unpackhi_pd(lowest, lowest)));
+                if (kind_ != MergeDistance::Cover && low > bestD) continue;
+#else
+                for (size_t k = 0; k < count; ++k) {
                     d[k] = detail::PairDistance(q, l.x[k], l.y[k], l.z[k], l.r[k], d2);
                 }
+#endif
                 const bool cover = kind_ == MergeDistance::Cover;
-                for (uint32_t k = 0; k < l.count; ++k) {
+                for (uint32_t k = 0; k < count; ++k) {
                     const uint32_t j = l.id[k];
                     if (j == id) continue;
                     double dk = d[k];
@@ -175,14 +241,16 @@ class SphereKdTree {
                 }
                 continue;
             }
-            double b0 = Bound(q, nodes_[node.left]), b1 = Bound(q, nodes_[node.right]);
+            const uint32_t left = node.child, right = node.child + 1;
+            double b0, b1;
+            ChildBounds(q, left, &b0, &b1);
             // Push the farther child first so the nearer one is searched first.
             if (b0 <= b1) {
-                stack_.push_back({node.right, b1});
-                stack_.push_back({node.left, b0});
+                if (b1 <= bestD) stack_.push_back({right, b1});
+                if (b0 <= bestD) stack_.push_back({left, b0});
             } else {
-                stack_.push_back({node.left, b0});
-                stack_.push_back({node.right, b1});
+                if (b0 <= bestD) stack_.push_back({left, b0});
+                if (b1 <= bestD) stack_.push_back({right, b1});
             }
         }
         return {best, bestD};
@@ -190,24 +258,90 @@ class SphereKdTree {
 
   private:
     static constexpr uint32_t kNone = 0xffffffffu;
+    static constexpr uint32_t kLeafBit = 0x80000000u;
     static constexpr size_t kLeafSize = 16;
-    struct Node {
-        Bounds3d box;      // of the centres
-        Bounds3d ballBox;  // of the balls
-        double rMin = std::numeric_limits<double>::infinity();
-        double rMax = -std::numeric_limits<double>::infinity();
+    // What the search reads of a node: the box of the centres (lo, hi), the box of the balls
+    // (ballLo, ballHi), the radius range, all rounded outward; the live count; the first of
+    // the two children (the second follows it), or the leaf's index with kLeafBit.
+    struct alignas(64) Bound {
+        float lo[3] = {kFloatMax, kFloatMax, kFloatMax};
+        float hi[3] = {-kFloatMax, -kFloatMax, -kFloatMax};
+        float ballLo[3] = {kFloatMax, kFloatMax, kFloatMax};
+        float ballHi[3] = {-kFloatMax, -kFloatMax, -kFloatMax};
+        float rMin = std::numeric_limits<float>::infinity();
+        float rMax = -std::numeric_limits<float>::infinity();
         uint32_t live = 0;
-        uint32_t left = kNone, right = kNone, parent = kNone;
-        uint32_t leaf = kNone;  // index into leafItems_ for leaves
+        uint32_t child = kNone;
     };
+    static constexpr float kFloatMax = std::numeric_limits<float>::max();
+    static_assert(sizeof(Bound) == 64);
 
-    double Bound(const SphereD& q, const Node& node) const {
+    // NodeBound of the two children first and first + 1, with SSE2 the two side by side: the
+    // same operations in the same order, so the same values (up to the sign of a zero, which no
+    // sum or comparison below sees).
+    void ChildBounds(const SphereD& q, uint32_t first, double* b0, double* b1) const {
+#if defined(__SSE2__)
+        const Bound &n0 = bounds_[first], &n1 = bounds_[first + 1];
+        auto pair = [](float a, float b) { return _mm_set_pd(double(b), double(a)); };
+        const __m128d zero = _mm_setzero_pd();
+        const __m128d px = _mm_set1_pd(q.centre.x), py = _mm_set1_pd(q.centre.y),
+                      pz = _mm_set1_pd(q.centre.z), r = _mm_set1_pd(q.radius);
+        auto offset = [&](int a, const __m128d& p) {
+            return _mm_max_pd(_mm_sub_pd(pair(n0.lo[a], n1.lo[a]), p),
+                              _mm_sub_pd(p, pair(n0.hi[a], n1.hi[a])));
+        };
+        const __m128d ox = _mm_max_pd(offset(0, px), zero), oy = _mm_max_pd(offset(1, py), zero),
+                      oz = _mm_max_pd(offset(2, pz), zero);
+        const __m128d dist = _mm_sqrt_pd(
+            _mm_add_pd(_mm_add_pd(_mm_mul_pd(ox, ox), _mm_mul_pd(oy, oy)), _mm_mul_pd(oz, oz)));
+        __m128d bound = dist;
+        if (kind_ != MergeDistance::D1) {
+            auto ballOffset = [&](int a, const __m128d& p) {
+                return _mm_max_pd(_mm_sub_pd(pair(n0.ballLo[a], n1.ballLo[a]), p),
+                                  _mm_sub_pd(p, pair(n0.ballHi[a], n1.ballHi[a])));
+            };
+            const __m128d mx = ballOffset(0, px), my = ballOffset(1, py), mz = ballOffset(2, pz);
+            const __m128d inside = _mm_max_pd(_mm_max_pd(mx, my), mz);
+            const __m128d ux = _mm_max_pd(mx, zero), uy = _mm_max_pd(my, zero),
+                          uz = _mm_max_pd(mz, zero);
+            const __m128d outside = _mm_sqrt_pd(
+                _mm_add_pd(_mm_add_pd(_mm_mul_pd(ux, ux), _mm_mul_pd(uy, uy)), _mm_mul_pd(uz, uz)));
+            auto select = [](const __m128d& m, const __m128d& a, const __m128d& b) {
+                return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
+            };
+            const __m128d signedBall = select(_mm_cmpgt_pd(inside, zero), outside, inside);
+            const __m128d rMin = pair(n0.rMin, n1.rMin), rMax = pair(n0.rMax, n1.rMax);
+            const __m128d inf = _mm_set1_pd(std::numeric_limits<double>::infinity());
+            const __m128d larger = _mm_add_pd(_mm_max_pd(_mm_sub_pd(dist, rMax), signedBall), r);
+            const __m128d smaller = _mm_sub_pd(_mm_add_pd(dist, rMin), r);
+            bound = _mm_min_pd(select(_mm_cmpge_pd(rMax, r), larger, inf),
+                               select(_mm_cmplt_pd(rMin, r), smaller, inf));
+        }
+        alignas(16) double out[2];
+        _mm_store_pd(out, bound);
+        const Bound* n[2] = {&n0, &n1};
+        for (int k = 0; k < 2; ++k) {
+            if (n[k]->live == 0) {
+                out[k] = std::numeric_limits<double>::infinity();
+            } else if (kind_ == MergeDistance::Cover) {
+                out[k] = CoverBound(out[k], std::min(q.radius, double(n[k]->rMax)), n[k]->rMax);
+            }
+        }
+        *b0 = out[0];
+        *b1 = out[1];
+#else
+        *b0 = NodeBound(q, bounds_[first]);
+        *b1 = NodeBound(q, bounds_[first + 1]);
+#endif
+    }
+
+    double NodeBound(const SphereD& q, const Bound& node) const {
         if (node.live == 0) return std::numeric_limits<double>::infinity();
-        const double dist = BoxDistance(q.centre, node.box);
+        const double dist = BoxDistance(q.centre, node.lo, node.hi);
         if (kind_ == MergeDistance::D1) return dist;
         const double d2 = BoundD2(q, node, dist);
         if (kind_ == MergeDistance::Cover) {
-            return CoverBound(d2, std::min(q.radius, node.rMax), node.rMax);
+            return CoverBound(d2, std::min(q.radius, double(node.rMax)), node.rMax);
         }
         return d2;
     }
@@ -230,7 +364,7 @@ class SphereKdTree {
 
     // A lower bound of D2 from q to the node's spheres (dist: from q's centre to their centres'
     // box).
-    static double BoundD2(const SphereD& q, const Node& node, double dist) {
+    static double BoundD2(const SphereD& q, const Bound& node, double dist) {
         // D2 = d - |r - r_p|. Partners larger than q: d - r_p + r, where d - r_p is at least
         // dist - rMax and at least the signed distance to the box of the balls: outside it the
         // distance to the box (q's centre is then outside every ball), inside it minus the
@@ -240,33 +374,44 @@ class SphereKdTree {
         double bound = std::numeric_limits<double>::infinity();
         if (node.rMax >= q.radius) {
             bound =
-                std::max(dist - node.rMax, SignedBoxDistance(q.centre, node.ballBox)) + q.radius;
+                std::max(dist - node.rMax, SignedBoxDistance(q.centre, node.ballLo, node.ballHi)) +
+                q.radius;
         }
         if (node.rMin < q.radius) bound = std::min(bound, dist + node.rMin - q.radius);
         return bound;
     }
 
-    static double BoxDistance(const Vec3d& p, const Bounds3d& box) {
-        Vec3d lo = box.lower - p, hi = p - box.upper;
-        return Length(Max(Max(lo, hi), Vec3d(0.0)));
+    static double BoxDistance(const Vec3d& p, const float* lo, const float* hi) {
+        const double x = std::max(std::max(lo[0] - p.x, p.x - hi[0]), 0.0);
+        const double y = std::max(std::max(lo[1] - p.y, p.y - hi[1]), 0.0);
+        const double z = std::max(std::max(lo[2] - p.z, p.z - hi[2]), 0.0);
+        return std::sqrt(x * x + y * y + z * z);
     }
 
     // Outside the box: the distance to it. Inside: minus the distance to the nearest face.
-    static double SignedBoxDistance(const Vec3d& p, const Bounds3d& box) {
-        const Vec3d m = Max(box.lower - p, p - box.upper);
-        const double inside = std::max(std::max(m.x, m.y), m.z);
-        return inside > 0 ? Length(Max(m, Vec3d(0.0))) : inside;
+    static double SignedBoxDistance(const Vec3d& p, const float* lo, const float* hi) {
+        const double x = std::max(lo[0] - p.x, p.x - hi[0]);
+        const double y = std::max(lo[1] - p.y, p.y - hi[1]);
+        const double z = std::max(lo[2] - p.z, p.z - hi[2]);
+        const double inside = std::max(std::max(x, y), z);
+        if (!(inside > 0)) return inside;
+        const double ox = std::max(x, 0.0), oy = std::max(y, 0.0), oz = std::max(z, 0.0);
+        return std::sqrt(ox * ox + oy * oy + oz * oz);
     }
 
-    uint32_t Build(std::vector<uint32_t>& ids, size_t begin, size_t end, uint32_t parent) {
-        uint32_t n = uint32_t(nodes_.size());
-        nodes_.push_back({});
-        nodes_[n].parent = parent;
+    uint32_t NewNode(uint32_t parent) {
+        bounds_.emplace_back();
+        parent_.push_back(parent);
+        return uint32_t(bounds_.size() - 1);
+    }
+
+    // Fills node n with ids[begin, end): a leaf, or two children made side by side.
+    void Build(std::vector<uint32_t>& ids, size_t begin, size_t end, uint32_t n) {
         if (end - begin <= kLeafSize) {
-            nodes_[n].leaf = uint32_t(leaves_.size());
+            bounds_[n].child = uint32_t(leaves_.size()) | kLeafBit;
             leaves_.emplace_back();
             for (size_t i = begin; i < end; ++i) Insert(ids[i], n);
-            return n;
+            return;
         }
         // Split in (x, y, z, r): D2 counts a radius difference like a centre distance, so
         // nodes with a narrow radius range give tight bounds (a node holding one large sphere
@@ -290,18 +435,19 @@ class SphereKdTree {
                              double ca = key(a), cb = key(b);
                              return ca < cb || (ca == cb && a < b);
                          });
-        uint32_t left = Build(ids, begin, mid, n);
-        uint32_t right = Build(ids, mid, end, n);
-        nodes_[n].left = left;
-        nodes_[n].right = right;
-        return n;
+        const uint32_t left = NewNode(n);
+        NewNode(n);
+        bounds_[n].child = left;
+        Build(ids, begin, mid, left);
+        Build(ids, mid, end, left + 1);
     }
 
     const std::vector<SphereD>& spheres_;
     MergeDistance kind_;
     AreaEstimator area_;
     bool sumBounded_;  // the estimator's area is at most the sum of the two (CoverBound)
-    std::vector<Node> nodes_;
+    std::vector<Bound> bounds_;
+    std::vector<uint32_t> parent_;
     // Live spheres per leaf, copied in as structure of arrays so that a leaf scan is a few
     // vector operations on one contiguous block. Free slots hold a far-away centre.
     struct alignas(64) Leaf {
