@@ -259,7 +259,10 @@ class SphereKdTree {
   private:
     static constexpr uint32_t kNone = 0xffffffffu;
     static constexpr uint32_t kLeafBit = 0x80000000u;
-    static constexpr size_t kLeafSize = 16;
+    // Large leaves: a leaf's scan is cheap (two distances at a time, skipped after one minimum
+    // when none can take the best), its bound no better than its parent's by much. Merge CPU
+    // with 16, 32, 64, 128: docs/journal/sphere-generation.md, "A faster exact merge search".
+    static constexpr size_t kLeafSize = 64;
     // What the search reads of a node: the box of the centres (lo, hi), the box of the balls
     // (ballLo, ballHi), the radius range, all rounded outward; the live count; the first of
     // the two children (the second follows it), or the leaf's index with kLeafBit.
