@@ -7,3 +7,9 @@ sphocc_module(spheres
     INTERNAL_HEADERS merge_search.h
     DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_delaunay
          nlohmann_json::nlohmann_json)
+# The merge search's leaf scan (merge_tree.cpp) is a plain loop with a square root that the
+# compiler vectorises only when sqrt need not set errno; the values are the same either way
+# (the square root is correctly rounded), no other result of the file depends on errno.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    set_source_files_properties(merge_tree.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+endif()

@@ -5,9 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include <sphocc/core/error.h>
 #include <sphocc/spheres/merge_search.h>
@@ -193,35 +190,19 @@ class SphereKdTree {
                 DCHECK(count == l.count);
                 alignas(64) double d[kLeafSize];
                 const double d2 = kind_ == MergeDistance::D1 ? 0.0 : 1.0;
-#if defined(__SSE2__) && !defined(__FMA__)
-                // Two slots at a time (a free slot past the count is infinitely far): the same
-                // operations in the same order as PairDistance, each rounded alike (no fused
-                // multiply-add where the scalar code has none).
-                const __m128d qx = _mm_set1_pd(q.centre.x), qy = _mm_set1_pd(q.centre.y);
-                const __m128d qz = _mm_set1_pd(q.centre.z), qr = _mm_set1_pd(q.radius);
-                const __m128d w = _mm_set1_pd(d2), sign = _mm_set1_pd(-0.0);
-                __m128d lowest = _mm_set1_pd(std::numeric_limits<double>::infinity());
-                for (size_t k = 0; k < count; k += 2) {
-                    const __m128d dx = _mm_sub_pd(qx, _mm_load_pd(l.x + k));
-                    const __m128d dy = _mm_sub_pd(qy, _mm_load_pd(l.y + k));
-                    const __m128d dz = _mm_sub_pd(qz, _mm_load_pd(l.z + k));
-                    const __m128d len2 = _mm_add_pd(
-                        _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
-                    const __m128d dr = _mm_andnot_pd(sign, _mm_sub_pd(qr, _mm_load_pd(l.r + k)));
-                    const __m128d dk = _mm_sub_pd(_mm_sqrt_pd(len2), _mm_mul_pd(w, dr));
-                    _mm_store_pd(d + k, dk);
-                    lowest = _mm_min_pd(lowest, dk);
-                }
-                // D1 and D2: no slot can take the best (the query's own included) when the
-                // smallest is above it. (Cover's trial merge can be below the D2.)
-                const double low =
-                    std::min(_mm_cvtsd_f64(lowest), _mm_cvtsd_f64(_mm_unpackhi_pd(lowest, lowest)));
-                if (kind_ != MergeDistance::Cover && low > bestD) continue;
-#else
+                // A plain loop over the live slots, which the compiler turns into vector
+                // operations (this file is compiled without errno for sqrt): the same
+                // operations in the same order as the reference's, each rounded alike.
                 for (size_t k = 0; k < count; ++k) {
                     d[k] = detail::PairDistance(q, l.x[k], l.y[k], l.z[k], l.r[k], d2);
                 }
-#endif
+                // D1 and D2: no slot can take the best (the query's own included) when the
+                // smallest is above it. (Cover's trial merge can be below the D2.)
+                if (kind_ != MergeDistance::Cover) {
+                    double low = d[0];
+                    for (size_t k = 1; k < count; ++k) low = std::min(low, d[k]);
+                    if (low > bestD) continue;
+                }
                 const bool cover = kind_ == MergeDistance::Cover;
                 for (uint32_t k = 0; k < count; ++k) {
                     const uint32_t j = l.id[k];
@@ -242,8 +223,7 @@ class SphereKdTree {
                 continue;
             }
             const uint32_t left = node.child, right = node.child + 1;
-            double b0, b1;
-            ChildBounds(q, left, &b0, &b1);
+            const double b0 = NodeBound(q, bounds_[left]), b1 = NodeBound(q, bounds_[right]);
             // Push the farther child first so the nearer one is searched first.
             if (b0 <= b1) {
                 if (b1 <= bestD) stack_.push_back({right, b1});
@@ -278,65 +258,6 @@ class SphereKdTree {
     };
     static constexpr float kFloatMax = std::numeric_limits<float>::max();
     static_assert(sizeof(Bound) == 64);
-
-    // NodeBound of the two children first and first + 1, with SSE2 the two side by side: the
-    // same operations in the same order, so the same values (up to the sign of a zero, which no
-    // sum or comparison below sees).
-    void ChildBounds(const SphereD& q, uint32_t first, double* b0, double* b1) const {
-#if defined(__SSE2__)
-        const Bound &n0 = bounds_[first], &n1 = bounds_[first + 1];
-        auto pair = [](float a, float b) { return _mm_set_pd(double(b), double(a)); };
-        const __m128d zero = _mm_setzero_pd();
-        const __m128d px = _mm_set1_pd(q.centre.x), py = _mm_set1_pd(q.centre.y),
-                      pz = _mm_set1_pd(q.centre.z), r = _mm_set1_pd(q.radius);
-        auto offset = [&](int a, const __m128d& p) {
-            return _mm_max_pd(_mm_sub_pd(pair(n0.lo[a], n1.lo[a]), p),
-                              _mm_sub_pd(p, pair(n0.hi[a], n1.hi[a])));
-        };
-        const __m128d ox = _mm_max_pd(offset(0, px), zero), oy = _mm_max_pd(offset(1, py), zero),
-                      oz = _mm_max_pd(offset(2, pz), zero);
-        const __m128d dist = _mm_sqrt_pd(
-            _mm_add_pd(_mm_add_pd(_mm_mul_pd(ox, ox), _mm_mul_pd(oy, oy)), _mm_mul_pd(oz, oz)));
-        __m128d bound = dist;
-        if (kind_ != MergeDistance::D1) {
-            auto ballOffset = [&](int a, const __m128d& p) {
-                return _mm_max_pd(_mm_sub_pd(pair(n0.ballLo[a], n1.ballLo[a]), p),
-                                  _mm_sub_pd(p, pair(n0.ballHi[a], n1.ballHi[a])));
-            };
-            const __m128d mx = ballOffset(0, px), my = ballOffset(1, py), mz = ballOffset(2, pz);
-            const __m128d inside = _mm_max_pd(_mm_max_pd(mx, my), mz);
-            const __m128d ux = _mm_max_pd(mx, zero), uy = _mm_max_pd(my, zero),
-                          uz = _mm_max_pd(mz, zero);
-            const __m128d outside = _mm_sqrt_pd(
-                _mm_add_pd(_mm_add_pd(_mm_mul_pd(ux, ux), _mm_mul_pd(uy, uy)), _mm_mul_pd(uz, uz)));
-            auto select = [](const __m128d& m, const __m128d& a, const __m128d& b) {
-                return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
-            };
-            const __m128d signedBall = select(_mm_cmpgt_pd(inside, zero), outside, inside);
-            const __m128d rMin = pair(n0.rMin, n1.rMin), rMax = pair(n0.rMax, n1.rMax);
-            const __m128d inf = _mm_set1_pd(std::numeric_limits<double>::infinity());
-            const __m128d larger = _mm_add_pd(_mm_max_pd(_mm_sub_pd(dist, rMax), signedBall), r);
-            const __m128d smaller = _mm_sub_pd(_mm_add_pd(dist, rMin), r);
-            bound = _mm_min_pd(select(_mm_cmpge_pd(rMax, r), larger, inf),
-                               select(_mm_cmplt_pd(rMin, r), smaller, inf));
-        }
-        alignas(16) double out[2];
-        _mm_store_pd(out, bound);
-        const Bound* n[2] = {&n0, &n1};
-        for (int k = 0; k < 2; ++k) {
-            if (n[k]->live == 0) {
-                out[k] = std::numeric_limits<double>::infinity();
-            } else if (kind_ == MergeDistance::Cover) {
-                out[k] = CoverBound(out[k], std::min(q.radius, double(n[k]->rMax)), n[k]->rMax);
-            }
-        }
-        *b0 = out[0];
-        *b1 = out[1];
-#else
-        *b0 = NodeBound(q, bounds_[first]);
-        *b1 = NodeBound(q, bounds_[first + 1]);
-#endif
-    }
 
     double NodeBound(const SphereD& q, const Bound& node) const {
         if (node.live == 0) return std::numeric_limits<double>::infinity();
