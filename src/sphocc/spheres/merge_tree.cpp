@@ -239,7 +239,7 @@ class SphereKdTree {
   private:
     static constexpr uint32_t kNone = 0xffffffffu;
     static constexpr uint32_t kLeafBit = 0x80000000u;
-    // Large leaves: a leaf's scan is cheap (two distances at a time, skipped after one minimum
+    // Large leaves: a leaf's scan is cheap (a vectorised loop, skipped after one minimum
     // when none can take the best), its bound no better than its parent's by much. Merge CPU
     // with 16, 32, 64, 128: docs/journal/sphere-generation.md, "A faster exact merge search".
     static constexpr size_t kLeafSize = 64;
