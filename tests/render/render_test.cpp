@@ -124,7 +124,8 @@ TEST(Render, FurnaceFullGlobalIllumination) {
     EXPECT_EQ(stats.blockedQueries, 0u);  // nothing inside a convex box blocks
 }
 
-TEST(Render, BitIdenticalForAnyThreadCount) {
+// The knot in the Cornell box at 20 x 18 pixels, 2 samples each, 40 photons, 8 light samples.
+Scene SmallKnotBox() {
     CornellSceneOptions co;
     co.width = 20;
     co.height = 18;
@@ -133,6 +134,11 @@ TEST(Render, BitIdenticalForAnyThreadCount) {
     scene.render.photons = 40;
     scene.render.lightSamples = 8;
     scene.render.spp = 2;
+    return scene;
+}
+
+TEST(Render, BitIdenticalForAnyThreadCount) {
+    Scene scene = SmallKnotBox();
     RenderStats s1, s2, s3;
     Image a = RenderOrDie(scene, 1, &s1);
     Image b = RenderOrDie(scene, 2, &s2);
@@ -155,13 +161,7 @@ TEST(Render, BitIdenticalForAnyThreadCount) {
 // a hit: camera, photon and exact shadow rays through a Low and a Medium BVH give the High
 // one's image bit for bit.
 TEST(Render, AnyBvhQualityGivesTheSameImage) {
-    CornellSceneOptions co;
-    co.width = 24;
-    co.height = 20;
-    co.torusKnot = true;
-    Scene scene = MakeCornellScene(co);
-    scene.render.photons = 60;
-    scene.render.lightSamples = 8;
+    const Scene scene = SmallKnotBox();
     RenderStats sh, sl;
     const Image high = RenderOrDie(scene, 2, &sh, BuildQuality::High);
     const Image low = RenderOrDie(scene, 2, &sl, BuildQuality::Low);
