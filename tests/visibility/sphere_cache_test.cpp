@@ -695,12 +695,129 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
                 << i;
         }
     }
+    // The first render wrote the calibrated cut; the second read it (no tree, no factor).
+    EXPECT_EQ(i1.cutCacheHits, 0u);
+    EXPECT_EQ(i2.cutCacheHits, 1u);
     opt.spheresOverride = 2;
     auto v3 = MakeVisibility(*rs, scene, opt, &i3);
     ASSERT_TRUE(v3.ok());
     EXPECT_EQ(i3.cacheHits, 1u);
+    EXPECT_EQ(i3.cutCacheHits, 0u);       // another count, another cut: from the tree
     EXPECT_EQ(i3.calibrationMisses, 1u);  // another cut, another factor
     EXPECT_EQ(i3.spheresPerObject[0].second, 2u);
+
+    // A bad cut entry (a radius made NaN, then a truncated one) is not trusted: a warning, the
+    // set cut from the tree again (the same bits), and the entry written whole again.
+    opt.spheresOverride = -1;
+    const fs::path cache = dir.Path() / ".sphocc-cache";
+    auto slurp = [](const fs::path& f) {
+        auto r = ReadFile(f);
+        return r ? *r : std::string();
+    };
+    const std::string mark = "\nspheres " + std::to_string(i1.spheresPerObject[0].second) + " of";
+    fs::path cutFile;
+    for (const auto& e : fs::directory_iterator(cache)) {
+        if (e.path().extension() == ".cut" && slurp(e.path()).find(mark) != std::string::npos) {
+            cutFile = e.path();
+        }
+    }
+    ASSERT_FALSE(cutFile.empty()) << "no cut entry for the 8-sphere set in " << cache;
+    const std::string whole = slurp(cutFile);
+    std::string nanRadius = whole;
+    nanRadius.replace(nanRadius.size() - 9, 8, "7fc00000");  // the last sphere's radius
+    for (const std::string& bad : {nanRadius, whole.substr(0, whole.size() / 2)}) {
+        ASSERT_TRUE(WriteFileAtomic(cutFile, bad).ok());
+        std::vector<std::string> warnings;
+        SetLogSink([&](LogLevel level, const char* m) {
+            if (level == LogLevel::Warning) warnings.push_back(m);
+        });
+        VisibilityInfo i4;
+        auto v4 = MakeVisibility(*rs, scene, opt, &i4);
+        SetLogSink(nullptr);
+        ASSERT_TRUE(v4.ok()) << v4.error().Message();
+        EXPECT_EQ(i4.cutCacheHits, 0u);
+        EXPECT_EQ(i4.cacheHits, 1u);
+        EXPECT_EQ(i4.calibrationHits, 1u);
+        ASSERT_EQ(warnings.size(), 1u);
+        EXPECT_NE(warnings[0].find("bad sphere cut cache entry"), std::string::npos) << warnings[0];
+        EXPECT_NE(warnings[0].find(cutFile.string()), std::string::npos) << warnings[0];
+        const auto* sv4 = dynamic_cast<const SphereVisibility*>(v4->get());
+        ASSERT_NE(sv4, nullptr);
+        ASSERT_EQ(sv4->Set().Size(), expected.size());
+        for (size_t i = 0; i < expected.size(); ++i) {
+            EXPECT_EQ(sv4->Set().At(i).centre, expected[i].centre) << i;
+            EXPECT_EQ(std::bit_cast<uint32_t>(sv4->Set().At(i).radius),
+                      std::bit_cast<uint32_t>(expected[i].radius))
+                << i;
+        }
+        EXPECT_EQ(slurp(cutFile), whole);
+    }
+}
+
+// The cut entry's text: written and read back bit for bit (negative zero, subnormals and the
+// largest float included), refused when off its form, and checked against the mesh.
+TEST(SphereCache, CutEntriesRoundTripAndRefuseBadText) {
+    const std::string key(32, 'a');
+    CachedCut cut;
+    cut.available = 40;
+    cut.spheres = {{Vec3f(-0.0f, 1e-40f, 0.25f), 0.5f},
+                   {Vec3f(-0.3f, 0.1f, std::numeric_limits<float>::max()), 1e-30f},
+                   {Vec3f(0.1f, -0.2f, 0.3f), 0.125f}};
+    const std::string text = FormatCutCache(cut, key);
+    auto back = ParseCutCache(text, key, "c.cut");
+    ASSERT_TRUE(back.ok()) << back.error().Message();
+    EXPECT_EQ(back->available, 40u);
+    ExpectSameBits(back->spheres, cut.spheres);
+
+    auto refused = [&](const std::string& bad, const std::string& why) {
+        auto r = ParseCutCache(bad, key, "c.cut");
+        ASSERT_FALSE(r.ok()) << why;
+        EXPECT_NE(r.error().Message().find("c.cut"), std::string::npos) << why;
+    };
+    refused("", "empty");
+    refused(text.substr(0, text.size() - 1), "no final newline");
+    refused(text.substr(0, text.rfind('\n', text.size() - 2) + 1), "a sphere line missing");
+    refused(text + "00000000 00000000 00000000 3f800000\n", "a sphere line extra");
+    refused("sphocc-sphere-cut 2" + text.substr(text.find('\n')), "another version");
+    refused("sphocc-sphere-cat 1" + text.substr(text.find('\n')), "another format");
+    EXPECT_FALSE(ParseCutCache(text, std::string(32, 'b'), "c.cut").ok()) << "another key";
+    std::string upper = text;
+    upper.replace(upper.size() - 9, 8, "3E000000");
+    refused(upper, "upper-case hex");
+    std::string spaced = text;
+    spaced.replace(spaced.size() - 10, 1, "  ");
+    refused(spaced, "two spaces");
+    std::string counts = text;
+    counts.replace(counts.find("spheres 3 of 40"), 15, "spheres 3 of +40");
+    refused(counts, "a count off the canonical form");
+
+    // Plausible for a cube of side 2: min(count, available) spheres near it, radii in range.
+    const TriangleMesh cube = Cube(2);
+    CachedCut fits;
+    fits.available = 40;
+    fits.spheres = {{Vec3f(0.5f, 0, 0), 0.7f}, {Vec3f(-0.5f, 0, 0), 0.7f}, {Vec3f(0), 0.2f}};
+    EXPECT_TRUE(CheckCutPlausible(fits, 3, cube, "c.cut").ok());
+    EXPECT_FALSE(CheckCutPlausible(fits, 4, cube, "c.cut").ok()) << "fewer than asked";
+    CachedCut few = fits;
+    few.available = 3;
+    EXPECT_TRUE(CheckCutPlausible(few, 8, cube, "c.cut").ok()) << "all the tree has";
+    auto implausible = [&](Sphere s, const std::string& why) {
+        CachedCut c = fits;
+        c.spheres[1] = s;
+        auto st = CheckCutPlausible(c, 3, cube, "c.cut");
+        ASSERT_FALSE(st.ok()) << why;
+        EXPECT_NE(st.error().Message().find("c.cut"), std::string::npos) << why;
+        EXPECT_NE(st.error().Message().find("sphere 1"), std::string::npos) << why;
+    };
+    implausible({Vec3f(0), std::numeric_limits<float>::quiet_NaN()}, "NaN radius");
+    implausible({Vec3f(0), 0.0f}, "zero radius");
+    implausible({Vec3f(0), 40.0f}, "a radius of 11 diagonals");
+    implausible({Vec3f(5, 0, 0), 0.5f}, "a centre beyond the box grown by the diagonal");
+    implausible({Vec3f(std::numeric_limits<float>::infinity(), 0, 0), 0.5f}, "infinite centre");
+    CachedCut none = fits;
+    none.spheres.clear();
+    none.available = 0;
+    EXPECT_FALSE(CheckCutPlausible(none, 3, cube, "c.cut").ok()) << "empty";
 }
 
 }  // namespace

@@ -138,6 +138,7 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     v["time_backend_s"] = o.visibility.tBackendS;
     v["sphere_cache_hits"] = o.visibility.cacheHits;
     v["sphere_cache_misses"] = o.visibility.cacheMisses;
+    v["sphere_cut_cache_hits"] = o.visibility.cutCacheHits;
     v["sphere_set_memory_hits"] = o.visibility.setsReused;
     v["time_move_spheres_s"] = o.visibility.tMoveSpheresS;
     v["radius_factor_cache_hits"] = o.visibility.calibrationHits;

@@ -54,10 +54,11 @@ bool Writable(const fs::path& dir, int levels = 1) {
     return bool(CheckWritable(dir / "probe"));
 }
 
-// A cache entry's file (the trees' .bin and the factors' .factor files), for the size bound.
+// A cache entry's file (the trees' .bin, the factors' .factor and the cuts' .cut files), for the
+// size bound.
 bool IsCacheEntry(const fs::path& file) {
     const std::string name = file.filename().string(), ext = file.extension().string();
-    return name.rfind("spheres-", 0) == 0 && (ext == ".bin" || ext == ".factor");
+    return name.rfind("spheres-", 0) == 0 && (ext == ".bin" || ext == ".factor" || ext == ".cut");
 }
 
 }  // namespace
@@ -573,6 +574,170 @@ Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
     if (!file.empty())
         StoreCacheEntry(file, FormatCalibrationCache(factor, key), "the radius factor");
     return {};
+}
+
+std::string CutCacheKey(const std::string& treeKey, size_t count, const SphereGenParams& params) {
+    Hasher h;
+    h.String(kCutCacheFormat);
+    h.Value(kCutCacheVersion);
+    h.Value(kCalibrationCacheVersion);
+    h.String(treeKey);  // the mesh and every tree parameter
+    h.Value(uint64_t(count));
+    h.Value(uint8_t(params.calibrate ? 1 : 0));
+    h.Value(uint64_t(params.calibrationLines));
+    h.Value(params.seed);
+    return h.Hex();
+}
+
+fs::path CutCachePath(const fs::path& dir, const std::string& treeKey, const std::string& cutKey) {
+    return dir / ("spheres-" + treeKey + "-" + cutKey + ".cut");
+}
+
+// Text layout, '\n' after each line (docs/visibility.md):
+//   sphocc-sphere-cut <version>
+//   key <32 hex digits>
+//   spheres <k> of <available>
+//   then k lines "<x> <y> <z> <r>": each float's IEEE 754 bits as 8 lowercase hex digits.
+std::string FormatCutCache(const CachedCut& cut, const std::string& key) {
+    std::string out = std::string(kCutCacheFormat) + " " + std::to_string(kCutCacheVersion) +
+                      "\nkey " + key + "\nspheres " + std::to_string(cut.spheres.size()) + " of " +
+                      std::to_string(cut.available) + "\n";
+    char line[64];
+    for (const Sphere& s : cut.spheres) {
+        std::snprintf(line, sizeof line, "%08x %08x %08x %08x\n",
+                      std::bit_cast<uint32_t>(s.centre.x), std::bit_cast<uint32_t>(s.centre.y),
+                      std::bit_cast<uint32_t>(s.centre.z), std::bit_cast<uint32_t>(s.radius));
+        out += line;
+    }
+    return out;
+}
+
+Result<CachedCut> ParseCutCache(const std::string& text, const std::string& key,
+                                const std::string& where) {
+    std::vector<std::string_view> lines;
+    for (size_t at = 0; at < text.size();) {
+        const size_t end = text.find('\n', at);
+        if (end == std::string::npos) return MakeError(where, "truncated (no final newline)");
+        lines.push_back(std::string_view(text).substr(at, end - at));
+        at = end + 1;
+    }
+    if (lines.empty()) return MakeError(where, "empty");
+    const std::string format = std::string(kCutCacheFormat) + " ";
+    if (lines[0].substr(0, format.size()) != format) {
+        return MakeError(where, "line 1: not a sphocc sphere cut entry");
+    }
+    if (lines[0] != format + std::to_string(kCutCacheVersion)) {
+        return MakeError(where, "line 1: version '" + std::string(lines[0].substr(format.size())) +
+                                    "' is not " + std::to_string(kCutCacheVersion));
+    }
+    if (lines.size() < 3) {
+        return MakeError(where, "truncated after line " + std::to_string(lines.size()));
+    }
+    if (lines[1] != "key " + key) return MakeError(where, "line 2: key does not match");
+    unsigned long long k = 0, available = 0;
+    char tail = 0;
+    const std::string counts(lines[2]);
+    if (std::sscanf(counts.c_str(), "spheres %llu of %llu%c", &k, &available, &tail) != 2) {
+        return MakeError(where, "line 3: expected 'spheres K of N'");
+    }
+    if (k != lines.size() - 3) {
+        return MakeError(where, "holds " + std::to_string(lines.size() - 3) +
+                                    " sphere lines, line 3 says " + std::to_string(k));
+    }
+    auto hex8 = [](std::string_view v, uint32_t& bits) {
+        if (v.size() != 8 || v.find_first_not_of("0123456789abcdef") != std::string_view::npos) {
+            return false;
+        }
+        bits = 0;
+        for (char c : v) bits = bits * 16 + uint32_t(c <= '9' ? c - '0' : c - 'a' + 10);
+        return true;
+    };
+    CachedCut cut;
+    cut.available = size_t(available);
+    cut.spheres.reserve(size_t(k));
+    for (size_t i = 3; i < lines.size(); ++i) {
+        const std::string_view l = lines[i];
+        uint32_t b[4];
+        bool ok = l.size() == 35;
+        for (int j = 0; ok && j < 4; ++j) {
+            ok = hex8(l.substr(size_t(9 * j), 8), b[j]) && (j == 3 || l[size_t(9 * j + 8)] == ' ');
+        }
+        if (!ok) {
+            return MakeError(
+                where, "line " + std::to_string(i + 1) + ": expected 4 numbers of 8 hex digits");
+        }
+        cut.spheres.push_back({Vec3f(std::bit_cast<float>(b[0]), std::bit_cast<float>(b[1]),
+                                     std::bit_cast<float>(b[2])),
+                               std::bit_cast<float>(b[3])});
+    }
+    if (text != FormatCutCache(cut, key)) {
+        return MakeError(where, "not in the form this version writes");
+    }
+    return cut;
+}
+
+Status CheckCutPlausible(const CachedCut& cut, size_t count, const TriangleMesh& mesh,
+                         const std::string& where) {
+    const size_t want = std::min(count, cut.available);
+    if (cut.spheres.empty() || cut.spheres.size() != want) {
+        return MakeError(where, std::to_string(cut.spheres.size()) + " spheres for a cut of " +
+                                    std::to_string(count) + " from " +
+                                    std::to_string(cut.available));
+    }
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    Vec3f lo(inf), hi(-inf);
+    for (const Vec3f& p : mesh.positions) {
+        lo = Vec3f(std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z));
+        hi = Vec3f(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
+    }
+    const float diag = Length(hi - lo);
+    if (!std::isfinite(diag)) return MakeError(where, "the mesh has no finite bounding box");
+    const Vec3f grow(diag);
+    const Vec3f glo = lo - grow, ghi = hi + grow;
+    for (size_t i = 0; i < cut.spheres.size(); ++i) {
+        const Sphere& s = cut.spheres[i];
+        const Vec3f c = s.centre;
+        const bool inside = c.x >= glo.x && c.y >= glo.y && c.z >= glo.z && c.x <= ghi.x &&
+                            c.y <= ghi.y && c.z <= ghi.z;
+        if (!inside || !(s.radius > 0) || !(s.radius <= 10 * diag)) {
+            return MakeError(where, "sphere " + std::to_string(i) +
+                                        " does not fit the mesh (centre outside its box grown "
+                                        "by its diagonal, or a radius outside (0, 10 diagonals])");
+        }
+    }
+    return {};
+}
+
+std::optional<CachedCut> ReadCutCache(const fs::path& dir, const std::string& treeKey, size_t count,
+                                      const SphereGenParams& params, const TriangleMesh& mesh) {
+    if (dir.empty()) return std::nullopt;
+    const std::string key = CutCacheKey(treeKey, count, params);
+    const fs::path file = CutCachePath(dir, treeKey, key);
+    std::error_code ec;
+    if (!fs::exists(file, ec) && !fs::is_symlink(file, ec)) return std::nullopt;
+    Result<std::string> text = ReadFile(file, size_t(1) << 26);
+    Result<CachedCut> cut =
+        text ? ParseCutCache(*text, key, file.string()) : Result<CachedCut>(text.error());
+    if (cut) {
+        if (Status plausible = CheckCutPlausible(*cut, count, mesh, file.string()); !plausible) {
+            cut = plausible.error();
+        }
+    }
+    if (!cut) {
+        LogWarning("ignoring a bad sphere cut cache entry (%s); cutting again",
+                   cut.error().Message().c_str());
+        return std::nullopt;
+    }
+    TouchCacheEntry(file);
+    LogVerbose("sphere cut cache hit: %s", file.string().c_str());
+    return std::move(*cut);
+}
+
+void StoreCutCache(const fs::path& dir, const std::string& treeKey, size_t count,
+                   const SphereGenParams& params, const CachedCut& cut) {
+    if (dir.empty() || cut.spheres.empty()) return;
+    const std::string key = CutCacheKey(treeKey, count, params);
+    StoreCacheEntry(CutCachePath(dir, treeKey, key), FormatCutCache(cut, key), "the sphere cut");
 }
 
 Result<MergeTree> GenerateSphereTree(const TriangleMesh& mesh, const SphereGenParams& params) {

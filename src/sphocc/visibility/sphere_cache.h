@@ -2,14 +2,16 @@
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // The on-disk cache of generated sphere sets: merge trees keyed by mesh content and
 // generation parameters, so a second render cuts its count from the cached tree instead of
-// running the paper's section 3 pipeline again, and the radius factor of each cut
-// (docs/paper_map.md#radius-calibration), so it skips the calibration's line meter too.
+// running the paper's section 3 pipeline again, the radius factor of each cut
+// (docs/paper_map.md#radius-calibration), so it skips the calibration's line meter too, and the
+// calibrated cuts themselves, so a render with a count met before reads neither tree nor factor.
 // docs/visibility.md describes the files.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,13 +46,13 @@ void HashMesh(ContentHasher& h, const TriangleMesh& mesh);
 std::filesystem::path ResolveSphereCacheDir(const std::filesystem::path& requested,
                                             const std::filesystem::path& sceneFile);
 
-// The bound on a cache folder's entries (trees and radius factors together), 1 GiB unless
+// The bound on a cache folder's entries (trees, radius factors and cuts together), 1 GiB unless
 // $SPHOCC_CACHE_MAX gives another: bytes, or a number with a K, M or G suffix (binary units);
 // 0 keeps nothing. A malformed value logs a warning (once) and the default holds.
 inline constexpr uint64_t kDefaultSphereCacheMaxBytes = uint64_t(1) << 30;
 uint64_t SphereCacheMaxBytes();
 
-// Removes the least recently used entries of `dir` (spheres-*.bin and spheres-*.factor, oldest
+// Removes the least recently used entries of `dir` (spheres-*.bin, *.factor and *.cut, oldest
 // modification time first: a hit touches its entry) until they hold at most maxBytes; `keep` (the
 // entry just written) is never removed. Every write of an entry calls it with
 // SphereCacheMaxBytes(); an entry larger than the bound is not written.
@@ -152,6 +154,47 @@ enum class CalibrationSource {
 Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
                     std::vector<Sphere>& spheres, const std::filesystem::path& dir = {},
                     const std::string& treeKey = {}, CalibrationSource* source = nullptr);
+
+// The calibrated cut itself, so that a render whose sets are all cached reads neither the tree
+// (megabytes for thousands of initial spheres) nor the factor:
+// <dir>/spheres-<treeKey>-<cutKey>.cut, a text file (layout in sphere_cache.cpp) holding the cut's
+// spheres after CalibrateCut, every float bit for bit, and the tree's initial count. Written after
+// a cut is calibrated; read before the tree. Bumped with the layout, or whenever the same inputs
+// give another cut.
+inline constexpr int kCutCacheVersion = 1;
+inline constexpr const char* kCutCacheFormat = "sphocc-sphere-cut";
+
+struct CachedCut {
+    std::vector<Sphere> spheres;  // calibrated (CalibrateCut applied), in the mesh's coordinates
+    size_t available = 0;         // the tree's initial count (MergeTree::InitialCount)
+};
+
+// 128-bit key of the cut of `count` spheres from the tree treeKey (SphereCacheKey(mesh, params):
+// the mesh and every tree parameter), with params' calibration settings (calibrate,
+// calibrationLines, seed), kCutCacheVersion and kCalibrationCacheVersion.
+std::string CutCacheKey(const std::string& treeKey, size_t count, const SphereGenParams& params);
+std::filesystem::path CutCachePath(const std::filesystem::path& dir, const std::string& treeKey,
+                                   const std::string& cutKey);
+std::string FormatCutCache(const CachedCut& cut, const std::string& key);
+// Fails on a truncated or extended entry, another format or version, a key other than `key`,
+// numbers that are not 8 lowercase hex digits, or any text off the form FormatCutCache writes;
+// the error names `where`.
+Result<CachedCut> ParseCutCache(const std::string& text, const std::string& key,
+                                const std::string& where);
+// Whether a well-formed cut is one the cache can have written for a cut of `count` spheres of
+// `mesh`: min(count, available) spheres, at least one, finite centres within the mesh's bounding
+// box grown by its diagonal, radii > 0 and at most 10 diagonals.
+Status CheckCutPlausible(const CachedCut& cut, size_t count, const TriangleMesh& mesh,
+                         const std::string& where);
+// The cut from `dir` when a valid entry exists (touched as used); nothing when `dir` is empty or
+// the entry is missing. A bad entry (ParseCutCache, CheckCutPlausible, unreadable) logs a
+// warning and gives nothing: the caller cuts and calibrates again and StoreCutCache overwrites it.
+std::optional<CachedCut> ReadCutCache(const std::filesystem::path& dir, const std::string& treeKey,
+                                      size_t count, const SphereGenParams& params,
+                                      const TriangleMesh& mesh);
+// Writes the entry (StoreCacheEntry: atomic, the folder trimmed); nothing when `dir` is empty.
+void StoreCutCache(const std::filesystem::path& dir, const std::string& treeKey, size_t count,
+                   const SphereGenParams& params, const CachedCut& cut);
 
 // GenerateSpheres(mesh, params).tree (calibration off: it is per cut), or an error when this build
 // has no sphere generation (the delaunay module absent).

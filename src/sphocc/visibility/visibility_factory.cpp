@@ -157,7 +157,7 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
     SphereSetMemo callMemo;
     SphereSetMemo& sets = memo ? *memo : callMemo;
     inf.spheresPerObject.clear();
-    inf.cacheHits = inf.cacheMisses = inf.setsReused = 0;
+    inf.cacheHits = inf.cacheMisses = inf.setsReused = inf.cutCacheHits = 0;
     inf.calibrationHits = inf.calibrationMisses = 0;
     inf.tMoveSpheresS = 0;
     Timer timer;
@@ -212,23 +212,35 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                                     : (" (" + opt.cacheDir.string() + ")").c_str());
                         }
                     }
-                    bool hit = false;
-                    Result<MergeTree> tree =
-                        CachedSphereTree(mesh, params, *cacheDir, GenerateSphereTree, &hit);
-                    if (!tree) return MakeError(ow, tree.error().Message());
-                    (hit ? inf.cacheHits : inf.cacheMisses)++;
-                    SphereSetMemo::Set cut{tree->Cut(size_t(n)), tree->InitialCount()};
-                    CalibrationSource source = CalibrationSource::None;
-                    Status cal =
-                        CalibrateCut(mesh, params, cut.spheres, *cacheDir, treeKey, &source);
-                    if (!cal) return MakeError(ow, cal.error().Message());
-                    if (source == CalibrationSource::Cached) inf.calibrationHits++;
-                    if (source == CalibrationSource::Computed) inf.calibrationMisses++;
-                    if (source != CalibrationSource::Cached) {
-                        Status q = WarnIfLowJaccard(mesh, *tree, cut.spheres, ow);
-                        if (!q) return MakeError(ow, q.error().Message());
+                    // The calibrated cut itself first: on a hit neither the tree nor the
+                    // factor is read (it counts as both a tree and a factor cache hit).
+                    if (std::optional<CachedCut> cached =
+                            ReadCutCache(*cacheDir, treeKey, size_t(n), params, mesh)) {
+                        inf.cacheHits++;
+                        inf.cutCacheHits++;
+                        if (params.calibrate) inf.calibrationHits++;
+                        sets.Add(setKey, {std::move(cached->spheres), cached->available});
+                    } else {
+                        bool hit = false;
+                        Result<MergeTree> tree =
+                            CachedSphereTree(mesh, params, *cacheDir, GenerateSphereTree, &hit);
+                        if (!tree) return MakeError(ow, tree.error().Message());
+                        (hit ? inf.cacheHits : inf.cacheMisses)++;
+                        SphereSetMemo::Set cut{tree->Cut(size_t(n)), tree->InitialCount()};
+                        CalibrationSource source = CalibrationSource::None;
+                        Status cal =
+                            CalibrateCut(mesh, params, cut.spheres, *cacheDir, treeKey, &source);
+                        if (!cal) return MakeError(ow, cal.error().Message());
+                        if (source == CalibrationSource::Cached) inf.calibrationHits++;
+                        if (source == CalibrationSource::Computed) inf.calibrationMisses++;
+                        if (source != CalibrationSource::Cached) {
+                            Status q = WarnIfLowJaccard(mesh, *tree, cut.spheres, ow);
+                            if (!q) return MakeError(ow, q.error().Message());
+                        }
+                        StoreCutCache(*cacheDir, treeKey, size_t(n), params,
+                                      CachedCut{cut.spheres, cut.available});
+                        sets.Add(setKey, std::move(cut));
                     }
-                    sets.Add(setKey, std::move(cut));
                     set = sets.Find(setKey);
                 }
                 if (set->available < size_t(n)) {

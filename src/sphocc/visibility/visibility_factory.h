@@ -77,6 +77,9 @@ struct VisibilityInfo {
     // "exact" and "map" self-shadow policies and the self-visibility maps.
     double tBackendS = 0;
     size_t cacheHits = 0, cacheMisses = 0;  // merge trees read from / written to the cache
+    // Of cacheHits, the sets read as calibrated cuts (.cut entries: no tree and no factor read;
+    // each also counts as a calibration hit when calibrated).
+    size_t cutCacheHits = 0;
     // Generated sets taken, already cut and calibrated, from the SphereSetMemo (an instance of a
     // mesh met before in the scene, or an object of an earlier frame): no tree read, no cut.
     size_t setsReused = 0;
