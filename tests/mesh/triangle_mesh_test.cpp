@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include <sphocc/core/log.h>
 #include <sphocc/mesh/surface_sampling.h>
 #include <sphocc/mesh/triangle_mesh.h>
 
@@ -152,6 +153,38 @@ TEST(LoadMesh, TriangleLimitCountsInstancesAndOffHeaders) {
         << claims.error().Message();
     std::filesystem::remove(gltf);
     std::filesystem::remove(off);
+}
+
+// Degenerate faces, without the importer's degenerate-face pass: a repeated index, two corners
+// at one position (the positions are welded), three collinear corners and a quad with a repeated
+// corner (triangulated into one proper and one degenerate triangle) are dropped with one warning
+// that counts them; the proper triangles stay, in order.
+TEST(LoadMesh, DegenerateFacesAreDroppedWithAWarning) {
+    auto path = TempPath("degenerate.off");
+    std::ofstream(path) << "OFF\n7 6 0\n0 0 0\n1 0 0\n0 1 0\n2 0 0\n1 0 0\n0 0 1\n1 1 0\n"
+                           "3 0 1 2\n"    // proper
+                           "3 0 0 2\n"    // a repeated index
+                           "3 1 4 2\n"    // vertices 1 and 4 at one position
+                           "3 0 1 3\n"    // collinear
+                           "4 0 1 1 6\n"  // a quad with a repeated corner
+                           "3 0 2 5\n";   // proper
+    const LogLevel oldLevel = GetLogLevel();
+    SetLogLevel(LogLevel::Warning);
+    std::vector<std::string> warnings;
+    SetLogSink([&](LogLevel level, const char* m) {
+        if (level == LogLevel::Warning) warnings.push_back(m);
+    });
+    auto loaded = LoadMesh(path);
+    SetLogSink(nullptr);
+    SetLogLevel(oldLevel);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().Message();
+    // The proper triangles: (0 1 2), the quad's non-degenerate half, (0 2 5).
+    EXPECT_EQ(loaded->NumTriangles(), 3u);
+    EXPECT_NEAR(loaded->Area(), 0.5 + 0.5 + 0.5, 1e-6);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("degenerate.off"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("dropped 4 zero-area triangles"), std::string::npos) << warnings[0];
+    std::filesystem::remove(path);
 }
 
 TEST(LoadMesh, ObjWithQuadsIsTriangulated) {

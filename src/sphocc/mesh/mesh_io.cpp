@@ -762,10 +762,12 @@ Result<TriangleMesh> LoadMesh(const fs::path& file, size_t maxTriangles, MeshSur
     Assimp::Importer importer;
     importer.SetIOHandler(new RegularFilesOnly);  // the importer owns it
     // Triangulate polygons and drop points and lines (identical positions are merged below).
+    // Degenerate triangles are left to ValidateMesh, which drops every zero-area triangle with
+    // a warning: assimp's aiProcess_FindDegenerates found none of them that ValidateMesh misses
+    // and took 8 ms of a 75k-triangle mesh's 34 ms load (its pow calls).
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                                 aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const unsigned flags =
-        aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindDegenerates;
+    const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType;
     const aiScene* scene = importer.ReadFile(file.string(), flags);
     if (!scene || !scene->mRootNode) {
         std::string msg = importer.GetErrorString();
