@@ -686,7 +686,8 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
     // The first render computed the factor, the second read it: the same sets bit for bit.
     const auto* sv1 = dynamic_cast<const SphereVisibility*>(v1->get());
     ASSERT_NE(sv1, nullptr);
-    for (const SphereVisibility* s : {sv, sv1}) {
+    auto expectSet = [&](const SphereVisibility* s) {
+        ASSERT_NE(s, nullptr);
         ASSERT_EQ(s->Set().Size(), expected.size());
         for (size_t i = 0; i < expected.size(); ++i) {
             EXPECT_EQ(s->Set().At(i).centre, expected[i].centre) << i;
@@ -694,7 +695,9 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
                       std::bit_cast<uint32_t>(expected[i].radius))
                 << i;
         }
-    }
+    };
+    expectSet(sv);
+    expectSet(sv1);
     // The first render wrote the calibrated cut; the second read it (no tree, no factor).
     EXPECT_EQ(i1.cutCacheHits, 0u);
     EXPECT_EQ(i2.cutCacheHits, 1u);
@@ -741,15 +744,7 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
         ASSERT_EQ(warnings.size(), 1u);
         EXPECT_NE(warnings[0].find("bad sphere cut cache entry"), std::string::npos) << warnings[0];
         EXPECT_NE(warnings[0].find(cutFile.string()), std::string::npos) << warnings[0];
-        const auto* sv4 = dynamic_cast<const SphereVisibility*>(v4->get());
-        ASSERT_NE(sv4, nullptr);
-        ASSERT_EQ(sv4->Set().Size(), expected.size());
-        for (size_t i = 0; i < expected.size(); ++i) {
-            EXPECT_EQ(sv4->Set().At(i).centre, expected[i].centre) << i;
-            EXPECT_EQ(std::bit_cast<uint32_t>(sv4->Set().At(i).radius),
-                      std::bit_cast<uint32_t>(expected[i].radius))
-                << i;
-        }
+        expectSet(dynamic_cast<const SphereVisibility*>(v4->get()));
         EXPECT_EQ(slurp(cutFile), whole);
     }
 }

@@ -54,6 +54,35 @@ bool Writable(const fs::path& dir, int levels = 1) {
     return bool(CheckWritable(dir / "probe"));
 }
 
+// A text entry's lines (views into `text`), each of which must end in '\n', after checking its
+// head: line 1 "<format> <version>", at least minLines lines, line 2 "key <key>".
+Result<std::vector<std::string_view>> EntryLines(const std::string& text, const std::string& where,
+                                                 const std::string& format, int version,
+                                                 const char* what, const std::string& key,
+                                                 size_t minLines) {
+    std::vector<std::string_view> lines;
+    for (size_t at = 0; at < text.size();) {
+        const size_t end = text.find('\n', at);
+        if (end == std::string::npos) return MakeError(where, "truncated (no final newline)");
+        lines.push_back(std::string_view(text).substr(at, end - at));
+        at = end + 1;
+    }
+    if (lines.empty()) return MakeError(where, "empty");
+    const std::string head = format + " ";
+    if (lines[0].substr(0, head.size()) != head) {
+        return MakeError(where, std::string("line 1: not a sphocc ") + what + " entry");
+    }
+    if (lines[0] != head + std::to_string(version)) {
+        return MakeError(where, "line 1: version '" + std::string(lines[0].substr(head.size())) +
+                                    "' is not " + std::to_string(version));
+    }
+    if (lines.size() < minLines) {
+        return MakeError(where, "truncated after line " + std::to_string(lines.size()));
+    }
+    if (lines[1] != "key " + key) return MakeError(where, "line 2: key does not match");
+    return lines;
+}
+
 // A cache entry's file (the trees' .bin, the factors' .factor and the cuts' .cut files), for the
 // size bound.
 bool IsCacheEntry(const fs::path& file) {
@@ -480,29 +509,12 @@ std::string FormatCalibrationCache(double factor, const std::string& key) {
 
 Result<double> ParseCalibrationCache(const std::string& text, const std::string& key,
                                      const std::string& where) {
-    std::vector<std::string> lines;
-    for (size_t at = 0; at < text.size();) {
-        const size_t end = text.find('\n', at);
-        if (end == std::string::npos) return MakeError(where, "truncated (no final newline)");
-        lines.push_back(text.substr(at, end - at));
-        at = end + 1;
-    }
-    if (lines.empty()) return MakeError(where, "empty");
-    const std::string format = std::string(kCalibrationCacheFormat) + " ";
-    if (lines[0].compare(0, format.size(), format) != 0) {
-        return MakeError(where, "line 1: not a sphocc radius factor entry");
-    }
-    if (lines[0] != format + std::to_string(kCalibrationCacheVersion)) {
-        return MakeError(where, "line 1: version '" + lines[0].substr(format.size()) + "' is not " +
-                                    std::to_string(kCalibrationCacheVersion));
-    }
-    if (lines.size() < 4) {
-        return MakeError(where, "truncated after line " + std::to_string(lines.size()));
-    }
+    SPHOCC_TRY(std::vector<std::string_view> lines,
+               EntryLines(text, where, kCalibrationCacheFormat, kCalibrationCacheVersion,
+                          "radius factor", key, 4));
     if (lines.size() > 4) return MakeError(where, "line 5: unexpected content after the factor");
-    if (lines[1] != "key " + key) return MakeError(where, "line 2: key does not match");
     // The bits: exactly 16 lowercase hex digits.
-    const std::string& b = lines[2];
+    const std::string b(lines[2]);
     if (b.size() != 5 + 16 || b.compare(0, 5, "bits ") != 0 ||
         b.find_first_not_of("0123456789abcdef", 5) != std::string::npos) {
         return MakeError(where, "line 3: expected 'bits' and 16 hex digits");
@@ -510,7 +522,7 @@ Result<double> ParseCalibrationCache(const std::string& text, const std::string&
     const double factor =
         std::bit_cast<double>(uint64_t(std::strtoull(b.c_str() + 5, nullptr, 16)));
     // The hex float, read back whole; it must be the same double.
-    const std::string& f = lines[3];
+    const std::string f(lines[3]);
     if (f.compare(0, 7, "factor ") != 0 || f.size() == 7) {
         return MakeError(where, "line 4: expected 'factor' and a hex float");
     }
@@ -614,26 +626,8 @@ std::string FormatCutCache(const CachedCut& cut, const std::string& key) {
 
 Result<CachedCut> ParseCutCache(const std::string& text, const std::string& key,
                                 const std::string& where) {
-    std::vector<std::string_view> lines;
-    for (size_t at = 0; at < text.size();) {
-        const size_t end = text.find('\n', at);
-        if (end == std::string::npos) return MakeError(where, "truncated (no final newline)");
-        lines.push_back(std::string_view(text).substr(at, end - at));
-        at = end + 1;
-    }
-    if (lines.empty()) return MakeError(where, "empty");
-    const std::string format = std::string(kCutCacheFormat) + " ";
-    if (lines[0].substr(0, format.size()) != format) {
-        return MakeError(where, "line 1: not a sphocc sphere cut entry");
-    }
-    if (lines[0] != format + std::to_string(kCutCacheVersion)) {
-        return MakeError(where, "line 1: version '" + std::string(lines[0].substr(format.size())) +
-                                    "' is not " + std::to_string(kCutCacheVersion));
-    }
-    if (lines.size() < 3) {
-        return MakeError(where, "truncated after line " + std::to_string(lines.size()));
-    }
-    if (lines[1] != "key " + key) return MakeError(where, "line 2: key does not match");
+    SPHOCC_TRY(std::vector<std::string_view> lines,
+               EntryLines(text, where, kCutCacheFormat, kCutCacheVersion, "sphere cut", key, 3));
     unsigned long long k = 0, available = 0;
     char tail = 0;
     const std::string counts(lines[2]);
