@@ -218,7 +218,8 @@ TEST(SphereCache, GeneratedTreesArePlausible) {
 }
 
 // The cache folder keeps to its size bound by removing the least recently used entries (oldest
-// modification time; a hit touches its entry), never the one just written nor other files.
+// modification time; a hit touches its entry: trees, factors and cuts alike), never the one just
+// written nor other files.
 TEST(SphereCache, SizeBoundRemovesTheLeastRecentlyUsedEntries) {
     TempDir dir("lru");
     const auto now = fs::file_time_type::clock::now();
@@ -227,6 +228,7 @@ TEST(SphereCache, SizeBoundRemovesTheLeastRecentlyUsedEntries) {
         fs::last_write_time(dir.Path() / name, now - std::chrono::seconds(ageS));
     };
     entry("spheres-a.bin", 50);
+    entry("spheres-a-g.cut", 45);
     entry("spheres-a-f.factor", 40);
     entry("spheres-b.bin", 30);
     entry("spheres-c.bin", 20);
