@@ -1408,7 +1408,9 @@ def section_readme_table(rep, sphocc, runner, build, work, s, mods):
                              "%sx render" % fmt(exact_t / st["render_s"], 3),
                              "relMSE %s, SSIM %s" % (fmt(m.get("relmse"), 2),
                                                      fmt(m.get("ssim"), 4))])
-    # Sphere generation: one mesh to 100 spheres (the spheres module runs on one thread).
+    # Sphere generation: one mesh to 100 spheres, `sphocc spheres` as a user runs it (its
+    # Delaunay on one thread, the default; Embree's BVH builds and the calibration's line meter
+    # may use both cores, hence CPU above wall).
     gen = mods.get("bunny00") or mods.get("rock")
     if gen:
         try:
@@ -1420,7 +1422,7 @@ def section_readme_table(rep, sphocc, runner, build, work, s, mods):
             e = count_entries(st).get(100, {})
             cpu = getk(getk(st, "cpu_s", default={}), "total")
             wall = getk(getk(st, "time_s", default={}), "total")
-            rows.append(["%s (%s triangles) to 100 spheres, one thread" %
+            rows.append(["%s (%s triangles) to 100 spheres, `sphocc spheres` defaults" %
                          (gen.name, fmt(getk(st, "triangles") or gen.triangles)), "",
                          "%s s generation (%s s CPU)" % (fmt_s(wall), fmt_s(cpu)), "",
                          "GSSA ratio %s, line Jaccard %s" % (fmt(getk(e, "gssa_ratio"), 3),
