@@ -362,8 +362,8 @@ TEST(SelfVisibilityMap, CacheEntryRoundTripsAndRefusesDamage) {
     EXPECT_EQ(SelfVisibilityMap::CacheKey(k->mesh, 1e-4f, threads), key);  // not an input
 }
 
-// Through a cache folder: built and written, then read (the same map bit for bit); a damaged
-// entry is rebuilt with a warning and overwritten; no folder: built every time.
+// Through a cache folder: built and written, then read (the same map bit for bit, answering
+// alike); a damaged entry is rebuilt with a warning and overwritten; no folder: built every time.
 TEST(SelfVisibilityMap, CachedBuildHitsAndRebuildsDamagedEntries) {
     const auto k = MapOf(TorusKnot(), 1e-4f);
     ASSERT_TRUE(k);
@@ -393,6 +393,26 @@ TEST(SelfVisibilityMap, CachedBuildHitsAndRebuildsDamagedEntries) {
     auto fourth = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, dir.Path(), &hit);
     ASSERT_TRUE(fourth.ok());
     EXPECT_TRUE(hit);  // the damaged entry was overwritten
+    // Read into the map's own words: one byte short (an odd size) is refused too, and a whole
+    // entry read that way answers as the built map.
+    const std::string whole = k->map.Serialize(key);
+    {
+        std::ofstream f(entry, std::ios::binary | std::ios::trunc);
+        f << whole.substr(0, whole.size() - 1);
+    }
+    const int before = WarningCount();
+    auto fifth = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, dir.Path(), &hit);
+    ASSERT_TRUE(fifth.ok());
+    EXPECT_FALSE(hit);
+    EXPECT_EQ(WarningCount(), before + 1);
+    auto sixth = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, dir.Path(), &hit);
+    ASSERT_TRUE(sixth.ok());
+    EXPECT_TRUE(hit);
+    const Agreement built = Compare(k->mesh, k->map, k->own, 1e-4f, 0.0f, 31);
+    const Agreement read = Compare(k->mesh, *sixth, k->own, 1e-4f, 0.0f, 31);
+    EXPECT_EQ(built.agree, read.agree);
+    EXPECT_EQ(built.asked, read.asked);
+    EXPECT_EQ(built.falseBlocks, read.falseBlocks);
     auto none = CachedSelfVisibilityMap(k->mesh, k->own, 1e-4f, {}, fs::path(), &hit);
     ASSERT_TRUE(none.ok());
     EXPECT_FALSE(hit);

@@ -3,6 +3,7 @@
 // The precomputed self-visibility map (docs/visibility.md, "Self-visibility maps").
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -10,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <unistd.h>
 #include <unordered_map>
 
 #include <sphocc/core/file.h>
@@ -162,7 +164,9 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
 
     m.scale_ = MapScale(mesh, offset, kFar);
     const size_t texels = size_t(m.res_) * size_t(m.res_);
-    m.dist_.assign(nProbes * texels, 0);
+    m.words_.assign(nProbes * texels, 0);
+    m.distAt_ = 0;
+    m.distCount_ = m.words_.size();
     std::vector<Vec3f> dirs(texels);
     for (int j = 0; j < m.res_; ++j) {
         for (int i = 0; i < m.res_; ++i) {
@@ -173,7 +177,7 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
     const float inf = std::numeric_limits<float>::infinity();
     auto probe = [&](size_t k) {
         const Vec3f n = m.probeNormal_[k];
-        uint16_t* out = &m.dist_[k * texels];
+        uint16_t* out = m.words_.data() + k * texels;
         if (!(LengthSquared(n) > 0)) return;  // no normal: every direction blocked (unused)
         const Vec3f org = mesh.positions[cl[k].rep] + n * offset;
         // The directions above kBelowCos, cast in one batch.
@@ -238,6 +242,34 @@ void Put(std::string& out, const T& v) {
     out.append(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 
+// A cache entry read whole into 16-bit words (*nBytes: its size in bytes), one buffer that the
+// map then keeps: a map of several megabytes is not copied a second time. Errors are
+// OpenRegularFile's, a read error, a file over 2 GiB or one that grew while it was read.
+Result<std::vector<uint16_t>> ReadEntryWords(const std::filesystem::path& file, size_t* nBytes) {
+    const std::string where = file.string();
+    uint64_t size = 0;
+    SPHOCC_TRY(FileDescriptor fd, OpenRegularFile(file, "file", &size));
+    if (size > (uint64_t(1) << 31)) return MakeError(where, "file is over 2 GiB");
+    std::vector<uint16_t> words((size_t(size) + 1) / 2);
+    char* out = reinterpret_cast<char*>(words.data());
+    size_t got = 0;
+    while (got < size_t(size)) {
+        const ssize_t n = read(fd.Get(), out + got, size_t(size) - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) return MakeError(where, "read error");
+        if (n == 0) break;  // shorter if the file shrank meanwhile
+        got += size_t(n);
+    }
+    char more = 0;
+    ssize_t extra = 0;
+    do {
+        extra = read(fd.Get(), &more, 1);
+    } while (extra < 0 && errno == EINTR);
+    if (extra > 0) return MakeError(where, "the file grew while it was read");
+    *nBytes = got;
+    return words;
+}
+
 }  // namespace
 
 std::string SelfVisibilityMap::CacheKey(const TriangleMesh& mesh, float offset,
@@ -257,7 +289,7 @@ std::string SelfVisibilityMap::CacheKey(const TriangleMesh& mesh, float offset,
 std::string SelfVisibilityMap::Serialize(const std::string& key) const {
     std::string out;
     const uint64_t nProbes = probeNormal_.size(), nTriangles = cornerProbes_.size();
-    out.reserve(kMapHeaderBytes + nProbes * 12 + dist_.size() * 2 + nTriangles * 12 + 8);
+    out.reserve(kMapHeaderBytes + nProbes * 12 + distCount_ * 2 + nTriangles * 12 + 8);
     out.append(kMapMagic, 8);
     Put(out, uint32_t(kSelfVisibilityCacheVersion));
     out.append(key.data(), std::min<size_t>(key.size(), 32));
@@ -267,7 +299,7 @@ std::string SelfVisibilityMap::Serialize(const std::string& key) const {
     Put(out, nProbes);
     Put(out, nTriangles);
     out.append(reinterpret_cast<const char*>(probeNormal_.data()), nProbes * 12);
-    out.append(reinterpret_cast<const char*>(dist_.data()), dist_.size() * 2);
+    out.append(reinterpret_cast<const char*>(Dist()), distCount_ * 2);
     out.append(reinterpret_cast<const char*>(cornerProbes_.data()), nTriangles * 12);
     ContentHasher h;
     h.Words(out.data(), out.size());
@@ -279,6 +311,18 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Deserialize(std::string_view bytes,
                                                          const std::string& key,
                                                          const TriangleMesh& mesh, float offset,
                                                          const std::string& where) {
+    std::vector<uint16_t> words((bytes.size() + 1) / 2);
+    if (!bytes.empty()) std::memcpy(words.data(), bytes.data(), bytes.size());
+    return FromEntry(std::move(words), bytes.size(), key, mesh, offset, where);
+}
+
+Result<SelfVisibilityMap> SelfVisibilityMap::FromEntry(std::vector<uint16_t>&& words, size_t nBytes,
+                                                       const std::string& key,
+                                                       const TriangleMesh& mesh, float offset,
+                                                       const std::string& where) {
+    if (nBytes > words.size() * 2) nBytes = words.size() * 2;
+    // The entry's bytes (a char view of the words is allowed).
+    const std::string_view bytes(reinterpret_cast<const char*>(words.data()), nBytes);
     auto bad = [&](const std::string& what) {
         return MakeError(where, "self-visibility map cache entry: " + what);
     };
@@ -331,8 +375,10 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Deserialize(std::string_view bytes,
             return bad("a probe normal is not a unit vector");
         }
     }
-    m.dist_.resize(nProbes * texels);
-    std::memcpy(m.dist_.data(), bytes.data() + at, nProbes * texels * 2);
+    // The distances stay where they are: the header and the normals take an even number of
+    // bytes (kMapHeaderBytes and 12 per probe), so they start on a word.
+    static_assert(kMapHeaderBytes % 2 == 0);
+    const size_t distAt = at / 2;
     at += nProbes * texels * 2;
     m.cornerProbes_.resize(nTriangles);
     std::memcpy(m.cornerProbes_.data(), bytes.data() + at, nTriangles * 12);
@@ -341,6 +387,9 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Deserialize(std::string_view bytes,
             return bad("a probe index is out of range");
         }
     }
+    m.words_ = std::move(words);
+    m.distAt_ = distAt;
+    m.distCount_ = nProbes * texels;
     return m;
 }
 
@@ -354,10 +403,11 @@ Result<SelfVisibilityMap> CachedSelfVisibilityMap(const TriangleMesh& mesh, cons
     const fs::path file = dir / ("spheres-map-" + key + ".bin");
     std::error_code ec;
     if (fs::is_regular_file(file, ec)) {
-        Result<std::string> bytes = ReadFile(file);
+        size_t nBytes = 0;
+        Result<std::vector<uint16_t>> bytes = ReadEntryWords(file, &nBytes);
         if (bytes) {
-            Result<SelfVisibilityMap> m =
-                SelfVisibilityMap::Deserialize(*bytes, key, mesh, offset, file.string());
+            Result<SelfVisibilityMap> m = SelfVisibilityMap::FromEntry(
+                std::move(*bytes), nBytes, key, mesh, offset, file.string());
             if (m) {
                 TouchCacheEntry(file);
                 if (hit) *hit = true;

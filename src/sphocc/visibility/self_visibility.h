@@ -64,6 +64,11 @@ class SelfVisibilityMap {
     static Result<SelfVisibilityMap> Deserialize(std::string_view bytes, const std::string& key,
                                                  const TriangleMesh& mesh, float offset,
                                                  const std::string& where);
+    // The same from an entry read into 16-bit words (nBytes of them used), whose storage the map
+    // keeps for its distances instead of copying them.
+    static Result<SelfVisibilityMap> FromEntry(std::vector<uint16_t>&& words, size_t nBytes,
+                                               const std::string& key, const TriangleMesh& mesh,
+                                               float offset, const std::string& where);
     // 128-bit key (32 hex digits) of Build(mesh, own, offset, opt): the mesh bit for bit, offset,
     // resolution and maxProbes, the build's constants and kSelfVisibilityCacheVersion.
     static std::string CacheKey(const TriangleMesh& mesh, float offset,
@@ -106,7 +111,11 @@ class SelfVisibilityMap {
     int res_ = 0;
     float scale_ = 0;                 // distance per quantisation step
     std::vector<Vec3f> probeNormal_;  // per probe, unit
-    std::vector<uint16_t> dist_;      // per probe, res x res quantised hit distances
+    // Per probe, res x res quantised hit distances: words_[distAt_ ...] (Build's own array, or a
+    // whole cache entry read into 16-bit words, so that a read map holds its bytes once).
+    std::vector<uint16_t> words_;
+    size_t distAt_ = 0, distCount_ = 0;
+    const uint16_t* Dist() const { return words_.data() + distAt_; }
     std::vector<std::array<uint32_t, 3>> cornerProbes_;  // per triangle, its corners' probes
     static constexpr uint16_t kFar = 0xffff;
 };

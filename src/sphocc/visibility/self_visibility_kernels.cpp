@@ -33,7 +33,7 @@ bool SelfVisibilityMap::OccludedAt(uint32_t prim, float u, float v, const Vec3f&
     for (int i = 0; i < 3; ++i) {
         const uint32_t p = probes[i];
         if (!(Dot(probeNormal_[p], n) > 0)) continue;
-        maps[nm] = &dist_[p * texels];
+        maps[nm] = Dist() + p * texels;
         w[nm] = std::max(bary[i], 0.0f) + 1e-6f;
         wsum += w[nm];
         ++nm;
