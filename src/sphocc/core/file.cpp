@@ -257,6 +257,18 @@ Result<FileDescriptor> OpenRegularFile(const fs::path& file, const char* kind, u
     return fd;
 }
 
+Result<size_t> ReadUpTo(const FileDescriptor& fd, char* out, size_t n, const std::string& where) {
+    size_t got = 0;
+    while (got < n) {
+        const ssize_t r = read(fd.Get(), out + got, n - got);
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) return MakeError(where, "read error");
+        if (r == 0) break;
+        got += size_t(r);
+    }
+    return got;
+}
+
 Result<std::string> ReadFile(const fs::path& file, size_t maxBytes) {
     const std::string where = file.string();
     auto tooLarge = [&](uintmax_t bytes) {
@@ -269,15 +281,8 @@ Result<std::string> ReadFile(const fs::path& file, size_t maxBytes) {
     // One read into a string of the file's size; then, if bytes remain (a file that grew, or
     // one that reports no size), reads in chunks, never past the limit.
     std::string text(size_t(size), '\0');
-    size_t got = 0;
-    while (got < text.size()) {
-        ssize_t n = read(fd.Get(), text.data() + got, text.size() - got);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) return MakeError(where, "read error");
-        if (n == 0) break;  // shorter if the file shrank meanwhile
-        got += size_t(n);
-    }
-    text.resize(got);
+    SPHOCC_TRY(size_t got, ReadUpTo(fd, text.data(), text.size(), where));
+    text.resize(got);  // shorter if the file shrank meanwhile
     char chunk[65536];
     for (;;) {
         ssize_t n = read(fd.Get(), chunk, sizeof chunk);

@@ -43,6 +43,10 @@ class FileDescriptor {
 Result<FileDescriptor> OpenRegularFile(const std::filesystem::path& file, const char* kind = "file",
                                        uint64_t* size = nullptr);
 
+// Reads from `fd` into out[0, n) until n bytes or the end of the file (retrying EINTR); returns
+// the bytes read. Error: "read error", naming `where`.
+Result<size_t> ReadUpTo(const FileDescriptor& fd, char* out, size_t n, const std::string& where);
+
 // Whole file as bytes, through OpenRegularFile; also "file is N bytes, more than the L-byte limit".
 // Never reads more than maxBytes + 1 bytes.
 Result<std::string> ReadFile(const std::filesystem::path& file, size_t maxBytes = size_t(1) << 31);

@@ -3,7 +3,6 @@
 // The precomputed self-visibility map (docs/visibility.md, "Self-visibility maps").
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -11,7 +10,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
-#include <unistd.h>
 #include <unordered_map>
 
 #include <sphocc/core/file.h>
@@ -166,7 +164,6 @@ Result<SelfVisibilityMap> SelfVisibilityMap::Build(const TriangleMesh& mesh, con
     const size_t texels = size_t(m.res_) * size_t(m.res_);
     m.words_.assign(nProbes * texels, 0);
     m.distAt_ = 0;
-    m.distCount_ = m.words_.size();
     std::vector<Vec3f> dirs(texels);
     for (int j = 0; j < m.res_; ++j) {
         for (int i = 0; i < m.res_; ++i) {
@@ -251,20 +248,11 @@ Result<std::vector<uint16_t>> ReadEntryWords(const std::filesystem::path& file, 
     SPHOCC_TRY(FileDescriptor fd, OpenRegularFile(file, "file", &size));
     if (size > (uint64_t(1) << 31)) return MakeError(where, "file is over 2 GiB");
     std::vector<uint16_t> words((size_t(size) + 1) / 2);
-    char* out = reinterpret_cast<char*>(words.data());
-    size_t got = 0;
-    while (got < size_t(size)) {
-        const ssize_t n = read(fd.Get(), out + got, size_t(size) - got);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) return MakeError(where, "read error");
-        if (n == 0) break;  // shorter if the file shrank meanwhile
-        got += size_t(n);
-    }
+    // Shorter if the file shrank meanwhile (then refused by its size).
+    SPHOCC_TRY(size_t got,
+               ReadUpTo(fd, reinterpret_cast<char*>(words.data()), size_t(size), where));
     char more = 0;
-    ssize_t extra = 0;
-    do {
-        extra = read(fd.Get(), &more, 1);
-    } while (extra < 0 && errno == EINTR);
+    SPHOCC_TRY(size_t extra, ReadUpTo(fd, &more, 1, where));
     if (extra > 0) return MakeError(where, "the file grew while it was read");
     *nBytes = got;
     return words;
@@ -289,7 +277,8 @@ std::string SelfVisibilityMap::CacheKey(const TriangleMesh& mesh, float offset,
 std::string SelfVisibilityMap::Serialize(const std::string& key) const {
     std::string out;
     const uint64_t nProbes = probeNormal_.size(), nTriangles = cornerProbes_.size();
-    out.reserve(kMapHeaderBytes + nProbes * 12 + distCount_ * 2 + nTriangles * 12 + 8);
+    const size_t nDist = nProbes * size_t(res_) * size_t(res_);
+    out.reserve(kMapHeaderBytes + nProbes * 12 + nDist * 2 + nTriangles * 12 + 8);
     out.append(kMapMagic, 8);
     Put(out, uint32_t(kSelfVisibilityCacheVersion));
     out.append(key.data(), std::min<size_t>(key.size(), 32));
@@ -299,7 +288,7 @@ std::string SelfVisibilityMap::Serialize(const std::string& key) const {
     Put(out, nProbes);
     Put(out, nTriangles);
     out.append(reinterpret_cast<const char*>(probeNormal_.data()), nProbes * 12);
-    out.append(reinterpret_cast<const char*>(Dist()), distCount_ * 2);
+    out.append(reinterpret_cast<const char*>(Dist()), nDist * 2);
     out.append(reinterpret_cast<const char*>(cornerProbes_.data()), nTriangles * 12);
     ContentHasher h;
     h.Words(out.data(), out.size());
@@ -389,7 +378,6 @@ Result<SelfVisibilityMap> SelfVisibilityMap::FromEntry(std::vector<uint16_t>&& w
     }
     m.words_ = std::move(words);
     m.distAt_ = distAt;
-    m.distCount_ = nProbes * texels;
     return m;
 }
 

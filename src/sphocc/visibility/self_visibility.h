@@ -114,7 +114,7 @@ class SelfVisibilityMap {
     // Per probe, res x res quantised hit distances: words_[distAt_ ...] (Build's own array, or a
     // whole cache entry read into 16-bit words, so that a read map holds its bytes once).
     std::vector<uint16_t> words_;
-    size_t distAt_ = 0, distCount_ = 0;
+    size_t distAt_ = 0;
     const uint16_t* Dist() const { return words_.data() + distAt_; }
     std::vector<std::array<uint32_t, 3>> cornerProbes_;  // per triangle, its corners' probes
     static constexpr uint16_t kFar = 0xffff;

@@ -678,16 +678,12 @@ Status CheckCutPlausible(const CachedCut& cut, size_t count, const TriangleMesh&
                                     std::to_string(count) + " from " +
                                     std::to_string(cut.available));
     }
-    constexpr float inf = std::numeric_limits<float>::infinity();
-    Vec3f lo(inf), hi(-inf);
-    for (const Vec3f& p : mesh.positions) {
-        lo = Vec3f(std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z));
-        hi = Vec3f(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
+    const Bounds3f box = mesh.Bounds();
+    const float diag = Length(box.Diagonal());
+    if (box.Empty() || !std::isfinite(diag)) {
+        return MakeError(where, "the mesh has no finite bounding box");
     }
-    const float diag = Length(hi - lo);
-    if (!std::isfinite(diag)) return MakeError(where, "the mesh has no finite bounding box");
-    const Vec3f grow(diag);
-    const Vec3f glo = lo - grow, ghi = hi + grow;
+    const Vec3f glo = box.lower - Vec3f(diag), ghi = box.upper + Vec3f(diag);
     for (size_t i = 0; i < cut.spheres.size(); ++i) {
         const Sphere& s = cut.spheres[i];
         const Vec3f c = s.centre;
