@@ -752,11 +752,14 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
 }
 
 // The cut entry's text: written and read back bit for bit (negative zero, subnormals and the
-// largest float included), refused when off its form, and checked against the mesh.
+// largest float included, and the quality's doubles), refused when off its form, and checked
+// against the mesh.
 TEST(SphereCache, CutEntriesRoundTripAndRefuseBadText) {
     const std::string key(32, 'a');
     CachedCut cut;
     cut.available = 40;
+    cut.jaccard = 0.1 + 0.2;  // not a short decimal
+    cut.bestJaccard = 0.93;
     cut.spheres = {{Vec3f(-0.0f, 1e-40f, 0.25f), 0.5f},
                    {Vec3f(-0.3f, 0.1f, std::numeric_limits<float>::max()), 1e-30f},
                    {Vec3f(0.1f, -0.2f, 0.3f), 0.125f}};
@@ -764,6 +767,8 @@ TEST(SphereCache, CutEntriesRoundTripAndRefuseBadText) {
     auto back = ParseCutCache(text, key, "c.cut");
     ASSERT_TRUE(back.ok()) << back.error().Message();
     EXPECT_EQ(back->available, 40u);
+    EXPECT_EQ(std::bit_cast<uint64_t>(back->jaccard), std::bit_cast<uint64_t>(cut.jaccard));
+    EXPECT_EQ(back->bestJaccard, 0.93);
     ExpectSameBits(back->spheres, cut.spheres);
 
     auto refused = [&](const std::string& bad, const std::string& why) {
@@ -775,7 +780,23 @@ TEST(SphereCache, CutEntriesRoundTripAndRefuseBadText) {
     refused(text.substr(0, text.size() - 1), "no final newline");
     refused(text.substr(0, text.rfind('\n', text.size() - 2) + 1), "a sphere line missing");
     refused(text + "00000000 00000000 00000000 3f800000\n", "a sphere line extra");
-    refused("sphocc-sphere-cut 2" + text.substr(text.find('\n')), "another version");
+    refused("sphocc-sphere-cut 1" + text.substr(text.find('\n')), "another version");
+    {
+        // The quality line: missing, short, upper-case, or a Jaccard outside [0, 1].
+        const size_t at = text.find("jaccard "), end = text.find('\n', at);
+        const std::string line = text.substr(at, end - at);
+        auto with = [&](const std::string& l) { return text.substr(0, at) + l + text.substr(end); };
+        refused(text.substr(0, at) + text.substr(end + 1), "no quality line");
+        refused(with(line.substr(0, line.size() - 1)), "a short quality number");
+        std::string upper = line;
+        upper[10] = 'D';
+        refused(with(upper), "upper-case quality");
+        CachedCut over = cut;
+        over.bestJaccard = 1.5;
+        refused(FormatCutCache(over, key), "a Jaccard above 1");
+        over.bestJaccard = std::numeric_limits<double>::quiet_NaN();
+        refused(FormatCutCache(over, key), "a NaN Jaccard");
+    }
     refused("sphocc-sphere-cat 1" + text.substr(text.find('\n')), "another format");
     EXPECT_FALSE(ParseCutCache(text, std::string(32, 'b'), "c.cut").ok()) << "another key";
     std::string upper = text;

@@ -6,6 +6,8 @@
 
 #include <sphocc/core/file.h>
 #include <sphocc/core/log.h>
+#include <sphocc/math/rng.h>
+#include <sphocc/render/exact_visibility.h>
 #include <sphocc/render/render_scene.h>
 #include <sphocc/scene/animation.h>
 #include <sphocc/visibility/sphere_cache.h>
@@ -324,7 +326,9 @@ TEST(MakeVisibility, AnimatedObjectIsCutOnceAndMovedToEachFrame) {
         ASSERT_TRUE(still.ok());
         EXPECT_EQ(alone.cacheHits, 1u);
         ExpectSameSpheres((*sets)[1], (*still)[1], "frame " + std::to_string(f));
-        if (f > 0 && f < 5) EXPECT_NE((*sets)[1][0].centre, previous[0].centre) << f;
+        if (f > 0 && f < 5) {
+            EXPECT_NE((*sets)[1][0].centre, previous[0].centre) << f;
+        }
         previous = (*sets)[1];
     }
 }
@@ -423,6 +427,108 @@ TEST(MakeVisibility, ObjectsMarkedNoneCastNothingAndExactObjectsCastExactly) {
     EXPECT_EQ(blocked[0], 0);  // through the ball, which is "none"
     EXPECT_EQ(blocked[1], 1);  // through the exact slab
     EXPECT_EQ(blocked[2], 0);
+}
+
+// A wavy open sheet (a cloth, a leaf, a terrain patch): n x n quads over [-0.5, 0.5]^2, height
+// `amplitude` sin(6x) cos(5z), at y = 0 in its own coordinates.
+TriangleMesh WavySheet(int n, float amplitude) {
+    TriangleMesh m;
+    m.name = "sheet";
+    for (int i = 0; i <= n; ++i) {
+        for (int j = 0; j <= n; ++j) {
+            const float x = float(i) / float(n) - 0.5f, z = float(j) / float(n) - 0.5f;
+            m.positions.push_back({x, amplitude * std::sin(6 * x) * std::cos(5 * z), z});
+        }
+    }
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            const uint32_t a = uint32_t(i * (n + 1) + j), b = a + 1, c = a + uint32_t(n + 1),
+                           d = c + 1;
+            m.triangles.push_back({a, b, d});
+            m.triangles.push_back({a, d, c});
+        }
+    }
+    return m;
+}
+
+// Objects whose sphere set cannot stand for them block light by exact rays instead, with a
+// warning naming them (docs/visibility.md, "Exact fallback"): a wavy open sheet, whose only
+// sphere has a line Jaccard near 0.37, and a flat panel, which gives no sphere set at all. Their
+// answers are then the exact back-end's on segments through and around them (the sheet's one
+// calibrated ball would block many of these wrongly); the decision is the same when the cut comes
+// back from the cache. A knot asked for a single sphere (a poor set, but its tree reaches far
+// better) keeps its sphere.
+TEST(MakeVisibility, ObjectsSpheresCannotStandForBlockByExactRays) {
+    TempDir dir("fallback");
+    Transform up;
+    up.translate = Vec3f(0, 1, 0);
+    Transform panelAt;
+    panelAt.scale = Vec3f(0.6f, 1, 0.6f);
+    panelAt.rotateDeg = Vec3f(90, 0, 0);
+    panelAt.translate = Vec3f(1.5f, 1, 0);
+    Scene scene;
+    scene.objects.push_back(Floor(4));
+    scene.objects.push_back(Object("sheet", WavySheet(20, 0.05f), OccluderMode::Spheres, up));
+    scene.objects.push_back(Object("panel", Quad(), OccluderMode::Spheres, panelAt));
+    scene.objects.push_back(Lamp(6));
+    auto rs = PrepareScene(scene);
+    ASSERT_TRUE(rs.ok());
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.cacheDir = dir.Path() / "cache";
+    std::unique_ptr<Visibility> exact = MakeExactVisibility(*rs);
+    Rng rng(7);
+    auto uniform = [&rng](float lo, float hi) { return lo + (hi - lo) * rng.Uniform(); };
+    std::vector<ShadingPoint> points;
+    std::vector<Vec3f> lights;
+    for (int k = 0; k < 64; ++k) {
+        points.push_back({{uniform(-1, 2.5f), 0.01f, uniform(-1, 1)}, {0, 1, 0}, 0});
+        lights.push_back({uniform(-1, 2.5f), 2.5f, uniform(-1, 1)});
+    }
+    for (int pass = 0; pass < 2; ++pass) {
+        VisibilityInfo info;
+        const int warnings = WarningCount();
+        auto vis = MakeVisibility(*rs, scene, opt, &info);
+        ASSERT_TRUE(vis.ok()) << vis.error().Message();
+        EXPECT_EQ(info.exactFallbacks, (std::vector<std::string>{"sheet", "panel"})) << pass;
+        EXPECT_GE(WarningCount(), warnings + 2) << pass;
+        ASSERT_EQ(info.spheresPerObject.size(), 2u);
+        EXPECT_EQ(info.spheresPerObject[0].second, 0u);
+        if (pass == 1) EXPECT_EQ(info.cutCacheHits, 1u);  // the sheet's cut, with its quality
+        size_t blockedCount = 0;
+        for (const ShadingPoint& x : points) {
+            std::vector<uint8_t> got(lights.size(), 9), want(lights.size(), 9);
+            (*vis)->Occluded(x, lights, LightKind::Direct, got);
+            exact->Occluded(x, lights, LightKind::Direct, want);
+            EXPECT_EQ(got, want) << pass;
+            for (uint8_t b : want) blockedCount += b;
+        }
+        // Both objects stand between many of the segments, and not between all of them.
+        EXPECT_GT(blockedCount, points.size() * lights.size() / 10);
+        EXPECT_LT(blockedCount, points.size() * lights.size() * 9 / 10);
+    }
+
+    Scene knot;
+    knot.objects.push_back(Floor(4));
+    knot.objects.push_back(Object("knot", TorusKnot(), OccluderMode::Spheres, up));
+    knot.objects.back().nSpheres = 1;
+    knot.objects.push_back(Lamp(6));
+    VisibilityInfo info;
+    auto sets = MakeSphereSets(knot, opt, info);
+    ASSERT_TRUE(sets.ok()) << sets.error().Message();
+    EXPECT_TRUE(info.exactFallbacks.empty());
+    EXPECT_EQ((*sets)[1].size(), 1u);
+}
+
+// The rule on its own: a poor set falls back only when no count of its tree does well.
+TEST(MakeVisibility, ExactFallbackReasonNeedsAPoorSetAndAPoorTree) {
+    EXPECT_FALSE(ExactFallbackReason(1, 0.37, 0.37).empty());
+    EXPECT_NE(ExactFallbackReason(1, 0.37, 0.37).find("0.370"), std::string::npos);
+    EXPECT_TRUE(ExactFallbackReason(1, 0.37, 0.95).empty()) << "more spheres would do";
+    EXPECT_TRUE(ExactFallbackReason(100, 0.6, 0.6).empty()) << "poor, not useless";
+    EXPECT_FALSE(ExactFallbackReason(100, 0.49, 0.79).empty());
+    EXPECT_TRUE(ExactFallbackReason(100, 0.5, 0.5).empty());
+    EXPECT_TRUE(ExactFallbackReason(100, 0.49, 0.8).empty());
 }
 
 }  // namespace

@@ -133,6 +133,7 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     nlohmann::json per = nlohmann::json::object();
     for (const auto& [name, n] : o.visibility.spheresPerObject) per[name] = n;
     v["spheres_per_object"] = per;
+    v["exact_fallback_objects"] = o.visibility.exactFallbacks;
     v["spheres_override"] = vis.spheresOverride;
     v["time_spheres_s"] = o.visibility.tSpheresS;
     v["time_backend_s"] = o.visibility.tBackendS;

@@ -609,12 +609,17 @@ fs::path CutCachePath(const fs::path& dir, const std::string& treeKey, const std
 //   sphocc-sphere-cut <version>
 //   key <32 hex digits>
 //   spheres <k> of <available>
+//   jaccard <cut> <best>: each double's IEEE 754 bits as 16 lowercase hex digits
 //   then k lines "<x> <y> <z> <r>": each float's IEEE 754 bits as 8 lowercase hex digits.
 std::string FormatCutCache(const CachedCut& cut, const std::string& key) {
     std::string out = std::string(kCutCacheFormat) + " " + std::to_string(kCutCacheVersion) +
                       "\nkey " + key + "\nspheres " + std::to_string(cut.spheres.size()) + " of " +
                       std::to_string(cut.available) + "\n";
     char line[64];
+    std::snprintf(line, sizeof line, "jaccard %016llx %016llx\n",
+                  static_cast<unsigned long long>(std::bit_cast<uint64_t>(cut.jaccard)),
+                  static_cast<unsigned long long>(std::bit_cast<uint64_t>(cut.bestJaccard)));
+    out += line;
     for (const Sphere& s : cut.spheres) {
         std::snprintf(line, sizeof line, "%08x %08x %08x %08x\n",
                       std::bit_cast<uint32_t>(s.centre.x), std::bit_cast<uint32_t>(s.centre.y),
@@ -627,29 +632,49 @@ std::string FormatCutCache(const CachedCut& cut, const std::string& key) {
 Result<CachedCut> ParseCutCache(const std::string& text, const std::string& key,
                                 const std::string& where) {
     SPHOCC_TRY(std::vector<std::string_view> lines,
-               EntryLines(text, where, kCutCacheFormat, kCutCacheVersion, "sphere cut", key, 3));
+               EntryLines(text, where, kCutCacheFormat, kCutCacheVersion, "sphere cut", key, 4));
     unsigned long long k = 0, available = 0;
     char tail = 0;
     const std::string counts(lines[2]);
     if (std::sscanf(counts.c_str(), "spheres %llu of %llu%c", &k, &available, &tail) != 2) {
         return MakeError(where, "line 3: expected 'spheres K of N'");
     }
-    if (k != lines.size() - 3) {
-        return MakeError(where, "holds " + std::to_string(lines.size() - 3) +
+    constexpr size_t kHead = 4;  // lines before the spheres
+    if (k != lines.size() - kHead) {
+        return MakeError(where, "holds " + std::to_string(lines.size() - kHead) +
                                     " sphere lines, line 3 says " + std::to_string(k));
     }
-    auto hex8 = [](std::string_view v, uint32_t& bits) {
-        if (v.size() != 8 || v.find_first_not_of("0123456789abcdef") != std::string_view::npos) {
+    // Exactly `digits` lowercase hex digits.
+    auto hex = [](std::string_view v, size_t digits, uint64_t& bits) {
+        if (v.size() != digits ||
+            v.find_first_not_of("0123456789abcdef") != std::string_view::npos) {
             return false;
         }
         bits = 0;
-        for (char c : v) bits = bits * 16 + uint32_t(c <= '9' ? c - '0' : c - 'a' + 10);
+        for (char c : v) bits = bits * 16 + uint64_t(c <= '9' ? c - '0' : c - 'a' + 10);
         return true;
+    };
+    auto hex8 = [&](std::string_view v, uint32_t& bits) {
+        uint64_t b = 0;
+        const bool ok = hex(v, 8, b);
+        bits = uint32_t(b);
+        return ok;
     };
     CachedCut cut;
     cut.available = size_t(available);
+    const std::string_view q = lines[3];
+    uint64_t jBits = 0, bBits = 0;
+    if (q.size() != 41 || q.substr(0, 8) != "jaccard " || !hex(q.substr(8, 16), 16, jBits) ||
+        q[24] != ' ' || !hex(q.substr(25, 16), 16, bBits)) {
+        return MakeError(where, "line 4: expected 'jaccard' and two numbers of 16 hex digits");
+    }
+    cut.jaccard = std::bit_cast<double>(jBits);
+    cut.bestJaccard = std::bit_cast<double>(bBits);
+    if (!(cut.jaccard >= 0 && cut.jaccard <= 1 && cut.bestJaccard >= 0 && cut.bestJaccard <= 1)) {
+        return MakeError(where, "line 4: a line Jaccard outside [0, 1]");
+    }
     cut.spheres.reserve(size_t(k));
-    for (size_t i = 3; i < lines.size(); ++i) {
+    for (size_t i = kHead; i < lines.size(); ++i) {
         const std::string_view l = lines[i];
         uint32_t b[4];
         bool ok = l.size() == 35;

@@ -158,15 +158,19 @@ Status CalibrateCut(const TriangleMesh& mesh, const SphereGenParams& params,
 // The calibrated cut itself, so that a render whose sets are all cached reads neither the tree
 // (megabytes for thousands of initial spheres) nor the factor:
 // <dir>/spheres-<treeKey>-<cutKey>.cut, a text file (layout in sphere_cache.cpp) holding the cut's
-// spheres after CalibrateCut, every float bit for bit, and the tree's initial count. Written after
-// a cut is calibrated; read before the tree. Bumped with the layout, or whenever the same inputs
-// give another cut.
-inline constexpr int kCutCacheVersion = 1;
+// spheres after CalibrateCut, every float bit for bit, the tree's initial count and the cut's
+// measured quality (what decides whether the object falls back to exact rays: visibility_factory.h,
+// ExactFallbackReason). Written after a cut is calibrated; read before the tree. Bumped with the
+// layout, or whenever the same inputs give another cut.
+inline constexpr int kCutCacheVersion = 2;
 inline constexpr const char* kCutCacheFormat = "sphocc-sphere-cut";
 
 struct CachedCut {
     std::vector<Sphere> spheres;  // calibrated (CalibrateCut applied), in the mesh's coordinates
     size_t available = 0;         // the tree's initial count (MergeTree::InitialCount)
+    // The cut's line Jaccard on JaccardSearchParams' lines, and the best any count of its tree
+    // reaches there (SearchCountForJaccard; the cut's own when it is at least kLowJaccard).
+    double jaccard = 0, bestJaccard = 0;
 };
 
 // 128-bit key of the cut of `count` spheres from the tree treeKey (SphereCacheKey(mesh, params):
@@ -177,8 +181,8 @@ std::filesystem::path CutCachePath(const std::filesystem::path& dir, const std::
                                    const std::string& cutKey);
 std::string FormatCutCache(const CachedCut& cut, const std::string& key);
 // Fails on a truncated or extended entry, another format or version, a key other than `key`,
-// numbers that are not 8 lowercase hex digits, or any text off the form FormatCutCache writes;
-// the error names `where`.
+// numbers that are not 8 (floats) or 16 (the quality's doubles) lowercase hex digits, a quality
+// outside [0, 1], or any text off the form FormatCutCache writes; the error names `where`.
 Result<CachedCut> ParseCutCache(const std::string& text, const std::string& key,
                                 const std::string& where);
 // Whether a well-formed cut is one the cache can have written for a cut of `count` spheres of

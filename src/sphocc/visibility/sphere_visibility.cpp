@@ -216,7 +216,8 @@ std::vector<Sphere> TransformSpheres(std::span<const Sphere> spheres, const Tran
 
 Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     std::shared_ptr<const RenderScene> rs, const Scene& scene,
-    const std::vector<std::vector<Sphere>>& spheres, const VisibilityOptions& opt) {
+    const std::vector<std::vector<Sphere>>& spheres, const VisibilityOptions& opt,
+    std::span<const uint8_t> asExact) {
     const std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
     if (!rs) return MakeError(where, "no prepared scene");
     if (rs->NumObjects() != scene.objects.size()) {
@@ -233,11 +234,13 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     std::vector<float> exactEps;  // per exact mesh: its largest offset (RenderScene::ObjectOffset)
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& o = scene.objects[i];
-        if (o.occluder == OccluderMode::Exact) {
+        const bool fallback = i < asExact.size() && asExact[i];
+        if (o.occluder == OccluderMode::Exact || fallback) {
             exactMeshes.push_back(&o.mesh);
             exactEps.push_back(rs->ObjectOffset(uint32_t(i)));
         }
-        if (o.occluder != OccluderMode::Spheres || i >= spheres.size() || spheres[i].empty()) {
+        if (fallback || o.occluder != OccluderMode::Spheres || i >= spheres.size() ||
+            spheres[i].empty()) {
             continue;
         }
         v->hasSpheres_[i] = 1;

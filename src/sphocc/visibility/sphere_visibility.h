@@ -8,6 +8,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <sphocc/exact/exact_scene.h>
@@ -23,11 +24,14 @@ namespace sphocc {
 class SphereVisibility final : public Visibility {
   public:
     // spheres[i]: the world-space sphere set of scene object i (ignored unless its occluder is
-    // "spheres"; empty: it casts no sphere shadows). opt.mode must be Spheres or Hybrid.
-    // rs must be PrepareScene(scene). Errors: non-finite spheres, Embree failures.
+    // "spheres"; empty: it casts no sphere shadows). asExact[i] = 1 (MakeSphereSets'
+    // exactFallback; missing entries are 0): object i blocks light as an "exact" object does,
+    // whatever its occluder. opt.mode must be Spheres or Hybrid. rs must be PrepareScene(scene).
+    // Errors: non-finite spheres, Embree failures.
     static Result<std::unique_ptr<SphereVisibility>> Create(
         std::shared_ptr<const RenderScene> rs, const Scene& scene,
-        const std::vector<std::vector<Sphere>>& spheres, const VisibilityOptions& opt);
+        const std::vector<std::vector<Sphere>>& spheres, const VisibilityOptions& opt,
+        std::span<const uint8_t> asExact = {});
 
     // Spheres mode, or Hybrid's Indirect queries: the sphere test (offset origin x.p + n eps, the
     // segment shorter than 2 eps unblocked, as the exact back-end), then for the lights it left

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: 2026 The sphocc authors
 // MakeVisibility and the CLI parse helpers.
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <optional>
@@ -126,23 +127,38 @@ const char* ToString(VisibilityMode mode) { return NameOf(mode, kModes); }
 const char* ToString(SelfShadowMode mode) { return NameOf(mode, kSelfShadows); }
 const char* ToString(OccluderSearch search) { return NameOf(search, kSearches); }
 
+std::string ExactFallbackReason(size_t count, double jaccard, double bestJaccard) {
+    if (!(jaccard < kExactFallbackJaccard) || !(bestJaccard < kLowJaccard)) return {};
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "its %zu spheres give a line Jaccard of %.3f and no count of its tree reaches "
+                  "%.1f (best %.3f): a thin or open surface",
+                  count, jaccard, kLowJaccard, bestJaccard);
+    return text;
+}
+
 namespace {
 
-// The low-Jaccard check of `sphocc spheres` (docs/cli.md, "Low-Jaccard warning") for a set a
-// render has just made: measured on JaccardSearchParams' cheap lines (seeded independently of
-// the calibration's), one warning naming the object when below kLowJaccard, with the count of
-// the same tree that reaches kTargetJaccard. A set read back calibrated from the cache is not
-// measured again (docs/visibility.md, "Cache").
-Status WarnIfLowJaccard(const TriangleMesh& mesh, const MergeTree& tree,
-                        std::span<const Sphere> spheres, const std::string& where) {
-    if (spheres.empty()) return {};
+// The cut's quality on JaccardSearchParams' cheap lines (seeded independently of the
+// calibration's): its line Jaccard and, when that is below kLowJaccard, the best any count of
+// the same tree reaches (with the low-Jaccard check of `sphocc spheres`, docs/cli.md,
+// "Low-Jaccard warning": one warning naming the object, with the count that reaches
+// kTargetJaccard, when `warn`). A cut read back from the cache is not measured again: its
+// entry holds these figures (docs/visibility.md, "Cache").
+Status MeasureCut(const TriangleMesh& mesh, const MergeTree& tree, CachedCut& cut,
+                  const std::string& where, bool warn) {
+    cut.jaccard = cut.bestJaccard = 1;
+    if (cut.spheres.empty()) return {};
     const JaccardSearchParams params;
     SPHOCC_TRY(GssaMeter meter,
                GssaMeter::Build(mesh, params.lines, HashCombine(params.seed, 0x9551ull)));
-    const double jaccard = meter.Measure(spheres).jaccard;
+    const double jaccard = meter.Measure(cut.spheres).jaccard;
+    cut.jaccard = cut.bestJaccard = std::clamp(jaccard, 0.0, 1.0);
     if (!(jaccard < kLowJaccard)) return {};
-    SPHOCC_TRY(JaccardSearch found, SearchCountForJaccard(mesh, tree, spheres.size(), params));
-    const std::string text = LowJaccardText(spheres.size(), jaccard, found,
+    SPHOCC_TRY(JaccardSearch found, SearchCountForJaccard(mesh, tree, cut.spheres.size(), params));
+    cut.bestJaccard = std::clamp(std::max(found.bestJaccard, jaccard), 0.0, 1.0);
+    if (!warn) return {};
+    const std::string text = LowJaccardText(cut.spheres.size(), jaccard, found,
                                             std::min(params.maxCount, tree.InitialCount()));
     LogWarning("%s: %s%s", where.c_str(), text.c_str(), found.count > 0 ? " (\"spheres\": N)" : "");
     return {};
@@ -152,11 +168,14 @@ Status WarnIfLowJaccard(const TriangleMesh& mesh, const MergeTree& tree,
 
 Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                                                         const VisibilityOptions& opt,
-                                                        VisibilityInfo& inf, SphereSetMemo* memo) {
+                                                        VisibilityInfo& inf, SphereSetMemo* memo,
+                                                        std::vector<uint8_t>* exactFallback) {
     const std::string where = scene.file.empty() ? std::string("scene") : scene.file.string();
     SphereSetMemo callMemo;
     SphereSetMemo& sets = memo ? *memo : callMemo;
     inf.spheresPerObject.clear();
+    inf.exactFallbacks.clear();
+    if (exactFallback) exactFallback->assign(scene.objects.size(), 0);
     inf.cacheHits = inf.cacheMisses = inf.setsReused = inf.cutCacheHits = 0;
     inf.calibrationHits = inf.calibrationMisses = 0;
     inf.tMoveSpheresS = 0;
@@ -219,29 +238,49 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                         inf.cacheHits++;
                         inf.cutCacheHits++;
                         if (params.calibrate) inf.calibrationHits++;
-                        sets.Add(setKey, {std::move(cached->spheres), cached->available});
+                        std::string why = ExactFallbackReason(cached->spheres.size(),
+                                                              cached->jaccard, cached->bestJaccard);
+                        sets.Add(setKey,
+                                 {std::move(cached->spheres), cached->available, std::move(why)});
                     } else {
                         bool hit = false;
                         Result<MergeTree> tree =
                             CachedSphereTree(mesh, params, *cacheDir, GenerateSphereTree, &hit);
-                        if (!tree) return MakeError(ow, tree.error().Message());
-                        (hit ? inf.cacheHits : inf.cacheMisses)++;
-                        SphereSetMemo::Set cut{tree->Cut(size_t(n)), tree->InitialCount()};
-                        CalibrationSource source = CalibrationSource::None;
-                        Status cal =
-                            CalibrateCut(mesh, params, cut.spheres, *cacheDir, treeKey, &source);
-                        if (!cal) return MakeError(ow, cal.error().Message());
-                        if (source == CalibrationSource::Cached) inf.calibrationHits++;
-                        if (source == CalibrationSource::Computed) inf.calibrationMisses++;
-                        if (source != CalibrationSource::Cached) {
-                            Status q = WarnIfLowJaccard(mesh, *tree, cut.spheres, ow);
+                        if (!tree) {
+                            // No set at all (the generator's errors on a valid mesh: no
+                            // interior, every sample in one plane): exact rays instead.
+                            inf.cacheMisses++;
+                            sets.Add(setKey, {{}, 0, "no sphere set (" + tree.error().what + ")"});
+                        } else {
+                            (hit ? inf.cacheHits : inf.cacheMisses)++;
+                            CachedCut cut{tree->Cut(size_t(n)), tree->InitialCount()};
+                            CalibrationSource source = CalibrationSource::None;
+                            Status cal = CalibrateCut(mesh, params, cut.spheres, *cacheDir, treeKey,
+                                                      &source);
+                            if (!cal) return MakeError(ow, cal.error().Message());
+                            if (source == CalibrationSource::Cached) inf.calibrationHits++;
+                            if (source == CalibrationSource::Computed) inf.calibrationMisses++;
+                            Status q = MeasureCut(mesh, *tree, cut, ow,
+                                                  source != CalibrationSource::Cached);
                             if (!q) return MakeError(ow, q.error().Message());
+                            StoreCutCache(*cacheDir, treeKey, size_t(n), params, cut);
+                            std::string why = ExactFallbackReason(cut.spheres.size(), cut.jaccard,
+                                                                  cut.bestJaccard);
+                            sets.Add(setKey,
+                                     {std::move(cut.spheres), cut.available, std::move(why)});
                         }
-                        StoreCutCache(*cacheDir, treeKey, size_t(n), params,
-                                      CachedCut{cut.spheres, cut.available});
-                        sets.Add(setKey, std::move(cut));
                     }
                     set = sets.Find(setKey);
+                    if (!set->fallback.empty()) {
+                        LogWarning("%s: %s; it blocks light by exact rays instead", ow.c_str(),
+                                   set->fallback.c_str());
+                    }
+                }
+                if (!set->fallback.empty()) {
+                    inf.exactFallbacks.push_back(o.name);
+                    if (exactFallback) (*exactFallback)[i] = 1;
+                    inf.spheresPerObject.emplace_back(o.name, 0);
+                    continue;
                 }
                 if (set->available < size_t(n)) {
                     LogWarning("%s: only %zu spheres available (asked for %d)", ow.c_str(),
@@ -277,9 +316,11 @@ Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderS
         return std::unique_ptr<Visibility>(MakeExactVisibility(std::move(rs)));
     }
     // One sphere set per "spheres" object, in world space.
-    SPHOCC_TRY(std::vector<std::vector<Sphere>> spheres, MakeSphereSets(scene, opt, inf, memo));
+    std::vector<uint8_t> asExact;
+    SPHOCC_TRY(std::vector<std::vector<Sphere>> spheres,
+               MakeSphereSets(scene, opt, inf, memo, &asExact));
     Timer backend;
-    SPHOCC_TRY(auto v, SphereVisibility::Create(std::move(rs), scene, spheres, opt));
+    SPHOCC_TRY(auto v, SphereVisibility::Create(std::move(rs), scene, spheres, opt, asExact));
     inf.tBackendS = backend.Seconds();
     inf.mapCacheHits = v->MapCacheHits();
     inf.mapCacheMisses = v->MapCacheMisses();

@@ -90,7 +90,21 @@ struct VisibilityInfo {
     size_t calibrationHits = 0, calibrationMisses = 0;
     // Self-visibility maps ("map" policy) read from the cache / built and written there.
     size_t mapCacheHits = 0, mapCacheMisses = 0;
+    // The "spheres" objects that block light by exact rays instead, in scene order: no set could
+    // be generated, or the set cannot stand for the object (ExactFallbackReason).
+    std::vector<std::string> exactFallbacks;
 };
+
+// A "spheres" object whose sphere set cannot stand for it blocks light by exact rays instead
+// (docs/visibility.md, "Exact fallback"): when its mesh gives no sphere set at all (no volume: a
+// flat or nearly flat surface), or when its set's line Jaccard is below kExactFallbackJaccard and
+// no count of its tree reaches kLowJaccard (a thin open sheet: cloth, a leaf, terrain). A set
+// that is poor only because few spheres were asked for keeps its spheres (the low-Jaccard
+// warning names a count that does better).
+inline constexpr double kExactFallbackJaccard = 0.5;
+// Why a cut of `count` spheres with line Jaccard `jaccard`, whose tree reaches at best
+// `bestJaccard`, cannot stand for its object; empty when it can.
+std::string ExactFallbackReason(size_t count, double jaccard, double bestJaccard);
 
 // Query counters of a back-end made by MakeVisibility, summed over threads (relaxed atomics).
 // The renderer's RenderStats counts queries itself; these add the split of sphere vs exact work.
@@ -112,6 +126,9 @@ class SphereSetMemo {
     struct Set {
         std::vector<Sphere> spheres;
         size_t available = 0;  // the tree's initial count (fewer than asked: a warning)
+        // Non-empty: the object blocks light by exact rays instead, for this reason
+        // (ExactFallbackReason, or the generator's error); `spheres` is then unused.
+        std::string fallback;
     };
     // SphereCacheKey(*mesh, params), hashed once per (mesh, parameters): a shared object mesh
     // is immutable and held here, so its address stands for its content.
@@ -130,11 +147,12 @@ class SphereSetMemo {
 
 // The world-space sphere set of every object (empty for objects whose occluder is not
 // "spheres"), as MakeVisibility gives them to SphereVisibility::Create; sets inf's sphere
-// fields (spheresPerObject, tSpheresS, tMoveSpheresS and the counts) and leaves the others.
-Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
-                                                        const VisibilityOptions& opt,
-                                                        VisibilityInfo& inf,
-                                                        SphereSetMemo* memo = nullptr);
+// fields (spheresPerObject, exactFallbacks, tSpheresS, tMoveSpheresS and the counts) and leaves
+// the others. `exactFallback`, when given, gets one flag per scene object: 1 for a "spheres"
+// object that blocks light by exact rays instead (its set is then empty; a warning names it).
+Result<std::vector<std::vector<Sphere>>> MakeSphereSets(
+    const Scene& scene, const VisibilityOptions& opt, VisibilityInfo& inf,
+    SphereSetMemo* memo = nullptr, std::vector<uint8_t>* exactFallback = nullptr);
 
 // The BVH quality of PrepareScene for a mode: Low for spheres, whose shadow rays never go
 // through the render scene (only camera and photon rays do), High for exact and hybrid.
@@ -152,9 +170,10 @@ inline BuildQuality RenderSceneQuality(VisibilityMode mode) {
 // own coordinates (objectMesh) when its transform is a similarity (UniformScale), the cut then
 // moved like a sphere file's; else on its world-space mesh. Sets already in `memo` are reused
 // without a cut, and new ones added to it; a null memo stands for an empty one kept for this call
-// only (instances in one scene still share). Errors name the scene file and object, or the sphere
-// file. The returned object is thread-safe and deterministic (the answer depends only on the
-// query). info may be null.
+// only (instances in one scene still share). A generated set that cannot stand for its object
+// (kExactFallbackJaccard above) is replaced by exact rays against that object, with a warning.
+// Errors name the scene file and object, or the sphere file. The returned object is thread-safe and
+// deterministic (the answer depends only on the query). info may be null.
 Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,
                                                    const Scene& scene, const VisibilityOptions& opt,
                                                    VisibilityInfo* info = nullptr,
