@@ -520,15 +520,17 @@ TEST(MakeVisibility, ObjectsSpheresCannotStandForBlockByExactRays) {
     EXPECT_EQ((*sets)[1].size(), 1u);
 }
 
-// The rule on its own: a poor set falls back only when no count of its tree does well.
+// The rule on its own: a poor set falls back only when no count of its tree does well either.
 TEST(MakeVisibility, ExactFallbackReasonNeedsAPoorSetAndAPoorTree) {
     EXPECT_FALSE(ExactFallbackReason(1, 0.37, 0.37).empty());
     EXPECT_NE(ExactFallbackReason(1, 0.37, 0.37).find("0.370"), std::string::npos);
     EXPECT_TRUE(ExactFallbackReason(1, 0.37, 0.95).empty()) << "more spheres would do";
-    EXPECT_TRUE(ExactFallbackReason(100, 0.6, 0.6).empty()) << "poor, not useless";
-    EXPECT_FALSE(ExactFallbackReason(100, 0.49, 0.79).empty());
-    EXPECT_TRUE(ExactFallbackReason(100, 0.5, 0.5).empty());
-    EXPECT_TRUE(ExactFallbackReason(100, 0.49, 0.8).empty());
+    EXPECT_FALSE(ExactFallbackReason(100, 0.72, 0.73).empty()) << "a curved open panel";
+    EXPECT_TRUE(ExactFallbackReason(100, 0.72, 0.93).empty()) << "more spheres would do";
+    EXPECT_TRUE(ExactFallbackReason(100, 0.8, 0.8).empty());
+    EXPECT_TRUE(ExactFallbackReason(100, 0.79, 0.8).empty());
+    EXPECT_FALSE(ExactFallbackReason(100, 0.79, 0.799).empty());
+    EXPECT_TRUE(ExactFallbackReason(100, 0.95, 0.95).empty());
 }
 
 }  // namespace

@@ -128,7 +128,7 @@ const char* ToString(SelfShadowMode mode) { return NameOf(mode, kSelfShadows); }
 const char* ToString(OccluderSearch search) { return NameOf(search, kSearches); }
 
 std::string ExactFallbackReason(size_t count, double jaccard, double bestJaccard) {
-    if (!(jaccard < kExactFallbackJaccard) || !(bestJaccard < kLowJaccard)) return {};
+    if (!(jaccard < kLowJaccard) || !(bestJaccard < kLowJaccard)) return {};
     char text[200];
     std::snprintf(text, sizeof text,
                   "its %zu spheres give a line Jaccard of %.3f and no count of its tree reaches "

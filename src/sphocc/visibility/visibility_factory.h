@@ -97,11 +97,10 @@ struct VisibilityInfo {
 
 // A "spheres" object whose sphere set cannot stand for it blocks light by exact rays instead
 // (docs/visibility.md, "Exact fallback"): when its mesh gives no sphere set at all (no volume: a
-// flat or nearly flat surface), or when its set's line Jaccard is below kExactFallbackJaccard and
-// no count of its tree reaches kLowJaccard (a thin open sheet: cloth, a leaf, terrain). A set
-// that is poor only because few spheres were asked for keeps its spheres (the low-Jaccard
-// warning names a count that does better).
-inline constexpr double kExactFallbackJaccard = 0.5;
+// flat or nearly flat surface), or when its set's line Jaccard is below kLowJaccard and no count
+// of its tree reaches kLowJaccard either (a thin open sheet: cloth, a leaf, a curved panel). A set
+// that is poor only because few spheres were asked for keeps its spheres (the low-Jaccard warning
+// names a count that does better).
 // Why a cut of `count` spheres with line Jaccard `jaccard`, whose tree reaches at best
 // `bestJaccard`, cannot stand for its object; empty when it can.
 std::string ExactFallbackReason(size_t count, double jaccard, double bestJaccard);
@@ -171,7 +170,7 @@ inline BuildQuality RenderSceneQuality(VisibilityMode mode) {
 // moved like a sphere file's; else on its world-space mesh. Sets already in `memo` are reused
 // without a cut, and new ones added to it; a null memo stands for an empty one kept for this call
 // only (instances in one scene still share). A generated set that cannot stand for its object
-// (kExactFallbackJaccard above) is replaced by exact rays against that object, with a warning.
+// (ExactFallbackReason above) is replaced by exact rays against that object, with a warning.
 // Errors name the scene file and object, or the sphere file. The returned object is thread-safe and
 // deterministic (the answer depends only on the query). info may be null.
 Result<std::unique_ptr<Visibility>> MakeVisibility(std::shared_ptr<const RenderScene> rs,
