@@ -520,6 +520,114 @@ TEST(MakeVisibility, ObjectsSpheresCannotStandForBlockByExactRays) {
     EXPECT_EQ((*sets)[1].size(), 1u);
 }
 
+// The same answers as the exact back-end for points spread over [lo, hi] facing up, to lights
+// spread over [llo, lhi]; returns how many of the segments the exact back-end finds open.
+size_t ExpectExactAnswers(const Visibility& vis, const Visibility& exact, Vec3f lo, Vec3f hi,
+                          Vec3f llo, Vec3f lhi, const std::string& what) {
+    Rng rng(11);
+    auto at = [&rng](Vec3f a, Vec3f b) {
+        return Vec3f(a.x + (b.x - a.x) * rng.Uniform(), a.y + (b.y - a.y) * rng.Uniform(),
+                     a.z + (b.z - a.z) * rng.Uniform());
+    };
+    std::vector<Vec3f> lights;
+    for (int k = 0; k < 32; ++k) lights.push_back(at(llo, lhi));
+    size_t open = 0;
+    for (int k = 0; k < 32; ++k) {
+        const ShadingPoint x{at(lo, hi), {0, 1, 0}, 0};
+        std::vector<uint8_t> got(lights.size(), 9), want(lights.size(), 9);
+        vis.Occluded(x, lights, LightKind::Indirect, got);
+        exact.Occluded(x, lights, LightKind::Indirect, want);
+        EXPECT_EQ(got, want) << what;
+        for (uint8_t b : want) open += b == 0;
+    }
+    return open;
+}
+
+// A generated set that holds other geometry blocks light by exact rays instead (docs/visibility.md,
+// "Exact fallback"): an open box with a coaster lying in it (the capped box's spheres fill it),
+// and a closed room seen from inside with its lamp inside (the spheres enclose the camera). Light
+// reaches the box's inside through its opening and the room's air from its lamp, as the exact
+// back-end says (the spheres would block all of it). A ball standing on a floor keeps its spheres.
+TEST(MakeVisibility, SetsThatHoldOtherGeometryBlockByExactRays) {
+    TempDir dir("enclosed");
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.cacheDir = dir.Path() / "cache";
+    {
+        TriangleMesh box = Cube(8);
+        box.name = "box";
+        std::vector<std::array<uint32_t, 3>> sides;
+        for (const auto& t : box.triangles) {
+            bool top = true;
+            for (uint32_t v : t) top = top && box.positions[v].y > 0.49f;
+            if (!top) sides.push_back(t);
+        }
+        box.triangles = sides;  // no lid
+        Transform boxAt, coasterAt;
+        boxAt.translate = Vec3f(0, 0.5f, 0);
+        coasterAt.scale = Vec3f(0.4f, 1, 0.4f);
+        coasterAt.translate = Vec3f(0, 0.02f, 0);
+        Scene scene;
+        scene.camera.position = Vec3f(0, 4, 6);
+        scene.objects.push_back(Floor(4));
+        scene.objects.push_back(Object("box", box, OccluderMode::Spheres, boxAt));
+        scene.objects.push_back(Object("coaster", Quad(), OccluderMode::None, coasterAt));
+        scene.objects.push_back(Lamp(6));
+        auto rs = PrepareScene(scene);
+        ASSERT_TRUE(rs.ok());
+        VisibilityInfo info;
+        const int warnings = WarningCount();
+        auto vis = MakeVisibility(*rs, scene, opt, &info);
+        ASSERT_TRUE(vis.ok()) << vis.error().Message();
+        EXPECT_EQ(info.exactFallbacks, std::vector<std::string>{"box"});
+        EXPECT_GT(WarningCount(), warnings);
+        ASSERT_EQ(info.spheresPerObject.size(), 1u);
+        EXPECT_EQ(info.spheresPerObject[0].second, 0u);
+        std::unique_ptr<Visibility> exact = MakeExactVisibility(*rs);
+        const size_t open =
+            ExpectExactAnswers(**vis, *exact, {-0.4f, 0.05f, -0.4f}, {0.4f, 0.3f, 0.4f},
+                               {-0.3f, 3, -0.3f}, {0.3f, 3, 0.3f}, "open box");
+        EXPECT_GT(open, 100u);  // through the opening
+    }
+    {
+        Transform roomAt, lampAt;
+        roomAt.scale = Vec3f(4, 2.5f, 4);
+        roomAt.translate = Vec3f(0, 1.25f, 0);
+        TriangleMesh room = Cube(4);
+        room.name = "room";
+        Scene scene;
+        scene.camera.position = Vec3f(0, 1.5f, 1.8f);
+        scene.objects.push_back(Object("room", room, OccluderMode::Spheres, roomAt));
+        scene.objects.push_back(Lamp(2.2f));
+        auto rs = PrepareScene(scene);
+        ASSERT_TRUE(rs.ok());
+        VisibilityInfo info;
+        auto vis = MakeVisibility(*rs, scene, opt, &info);
+        ASSERT_TRUE(vis.ok()) << vis.error().Message();
+        EXPECT_EQ(info.exactFallbacks, std::vector<std::string>{"room"});
+        std::unique_ptr<Visibility> exact = MakeExactVisibility(*rs);
+        const size_t open =
+            ExpectExactAnswers(**vis, *exact, {-1.5f, 0.2f, -1.5f}, {1.5f, 1.5f, 1.5f},
+                               {-0.2f, 2.1f, -0.2f}, {0.2f, 2.1f, 0.2f}, "room");
+        EXPECT_EQ(open, 32u * 32u);  // nothing in the room's air
+    }
+    {
+        Transform ballAt;
+        ballAt.scale = Vec3f(0.5f);
+        ballAt.translate = Vec3f(0, 0.5f, 0);  // standing on the floor
+        Scene scene;
+        scene.camera.position = Vec3f(0, 4, 6);
+        scene.objects.push_back(Floor(2));
+        scene.objects.push_back(Object("ball", UvSphere(16, 32), OccluderMode::Spheres, ballAt));
+        scene.objects.push_back(Lamp(6));
+        VisibilityInfo info;
+        auto sets = MakeSphereSets(scene, opt, info);
+        ASSERT_TRUE(sets.ok()) << sets.error().Message();
+        EXPECT_TRUE(info.exactFallbacks.empty());
+        EXPECT_FALSE((*sets)[1].empty());
+    }
+}
+
 // The rule on its own: a poor set falls back only when no count of its tree does well either.
 TEST(MakeVisibility, ExactFallbackReasonNeedsAPoorSetAndAPoorTree) {
     EXPECT_FALSE(ExactFallbackReason(1, 0.37, 0.37).empty());

@@ -11,6 +11,7 @@
 #include <sphocc/core/log.h>
 #include <sphocc/core/timer.h>
 #include <sphocc/math/rng.h>
+#include <sphocc/mesh/surface_sampling.h>
 #include <sphocc/render/exact_visibility.h>
 #include <sphocc/spheres/generate.h>
 #include <sphocc/spheres/gssa.h>
@@ -164,6 +165,56 @@ Status MeasureCut(const TriangleMesh& mesh, const MergeTree& tree, CachedCut& cu
     return {};
 }
 
+// Whether p lies well inside a sphere of `set` (more than kEnclosedDepth of its radius deep).
+constexpr float kEnclosedDepth = 0.05f;
+bool InsideSet(Vec3f p, std::span<const Sphere> set) {
+    for (const Sphere& s : set) {
+        const float r = (1.0f - kEnclosedDepth) * s.radius;
+        if (LengthSquared(p - s.centre) < r * r) return true;
+    }
+    return false;
+}
+
+// The containment check of the exact fallback (docs/visibility.md, "Exact fallback"): a
+// generated set that encloses the camera, or at least kEnclosedShare of another object's surface
+// (of its kEnclosedSamples area-weighted samples, fixed seed), holds other geometry in its
+// filled spheres (a room seen from inside, an open box or a bowl with things in it, a lampshade
+// around its lamp) and would cut off its light. `samples` caches each object's samples.
+constexpr size_t kEnclosedSamples = 256;
+constexpr double kEnclosedShare = 0.25;
+std::string EnclosureReason(const Scene& scene, size_t b, std::span<const Sphere> set,
+                            std::vector<std::vector<SurfaceSample>>& samples) {
+    if (set.empty()) return {};
+    if (InsideSet(scene.camera.position, set)) return "its spheres enclose the camera";
+    Bounds3f box;
+    for (const Sphere& s : set) {
+        box.Extend(s.centre - Vec3f(s.radius));
+        box.Extend(s.centre + Vec3f(s.radius));
+    }
+    auto overlaps = [&box](const Bounds3f& m) {
+        return !m.Empty() && m.lower.x <= box.upper.x && m.lower.y <= box.upper.y &&
+               m.lower.z <= box.upper.z && box.lower.x <= m.upper.x && box.lower.y <= m.upper.y &&
+               box.lower.z <= m.upper.z;
+    };
+    for (size_t a = 0; a < scene.objects.size(); ++a) {
+        const TriangleMesh& mesh = scene.objects[a].mesh;
+        if (a == b || mesh.triangles.empty() || !overlaps(mesh.Bounds())) continue;
+        if (samples[a].empty()) samples[a] = SampleSurface(mesh, kEnclosedSamples, 0xe5c105edull);
+        size_t inside = 0;
+        for (const SurfaceSample& x : samples[a]) inside += InsideSet(x.position, set);
+        const double share = double(inside) / double(std::max<size_t>(1, samples[a].size()));
+        if (share >= kEnclosedShare) {
+            char text[256];
+            std::snprintf(text, sizeof text,
+                          "its spheres enclose %.0f%% of object \"%s\" (a room, a container or a "
+                          "shade: the spheres fill what it holds)",
+                          100.0 * share, scene.objects[a].name.c_str());
+            return text;
+        }
+    }
+    return {};
+}
+
 }  // namespace
 
 Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
@@ -175,7 +226,8 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
     SphereSetMemo& sets = memo ? *memo : callMemo;
     inf.spheresPerObject.clear();
     inf.exactFallbacks.clear();
-    if (exactFallback) exactFallback->assign(scene.objects.size(), 0);
+    // Per object: 1 = blocks by exact rays instead; 1 = its set was generated (not a file's).
+    std::vector<uint8_t> fallback(scene.objects.size(), 0), generatedSet(scene.objects.size(), 0);
     inf.cacheHits = inf.cacheMisses = inf.setsReused = inf.cutCacheHits = 0;
     inf.calibrationHits = inf.calibrationMisses = 0;
     inf.tMoveSpheresS = 0;
@@ -186,6 +238,7 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
         const SceneObject& o = scene.objects[i];
         if (o.occluder != OccluderMode::Spheres) continue;
         const std::string ow = where + ": object \"" + o.name + "\"";
+        bool generated = false;  // the set is cut from a generated tree
         // Spheres in mesh coordinates stay spheres only under a similarity (one scale factor).
         const std::optional<double> scale = o.UniformScale();
         if (opt.spheresOverride < 0 && !o.spheresFile.empty()) {
@@ -277,8 +330,7 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                     }
                 }
                 if (!set->fallback.empty()) {
-                    inf.exactFallbacks.push_back(o.name);
-                    if (exactFallback) (*exactFallback)[i] = 1;
+                    fallback[i] = 1;
                     inf.spheresPerObject.emplace_back(o.name, 0);
                     continue;
                 }
@@ -286,6 +338,7 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                     LogWarning("%s: only %zu spheres available (asked for %d)", ow.c_str(),
                                set->available, n);
                 }
+                generated = true;
                 if (meshSpace) {
                     Timer move;
                     spheres[i] = MoveToWorld(set->spheres, o, *scale);
@@ -296,7 +349,27 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
             }
         }
         inf.spheresPerObject.emplace_back(o.name, spheres[i].size());
+        if (generated) generatedSet[i] = 1;
     }
+    // Generated sets that hold other geometry (EnclosureReason), with every set in world space.
+    std::vector<std::vector<SurfaceSample>> samples(scene.objects.size());
+    size_t entry = 0;
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        if (scene.objects[i].occluder != OccluderMode::Spheres) continue;
+        const size_t at = entry++;
+        if (!generatedSet[i]) continue;
+        const std::string why = EnclosureReason(scene, i, spheres[i], samples);
+        if (why.empty()) continue;
+        LogWarning("%s: object \"%s\": %s; it blocks light by exact rays instead", where.c_str(),
+                   scene.objects[i].name.c_str(), why.c_str());
+        spheres[i].clear();
+        fallback[i] = 1;
+        inf.spheresPerObject[at].second = 0;
+    }
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+        if (fallback[i]) inf.exactFallbacks.push_back(scene.objects[i].name);
+    }
+    if (exactFallback) *exactFallback = fallback;
     inf.tSpheresS = timer.Seconds();
     return spheres;
 }

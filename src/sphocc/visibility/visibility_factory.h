@@ -100,7 +100,8 @@ struct VisibilityInfo {
 // flat or nearly flat surface), or when its set's line Jaccard is below kLowJaccard and no count
 // of its tree reaches kLowJaccard either (a thin open sheet: cloth, a leaf, a curved panel). A set
 // that is poor only because few spheres were asked for keeps its spheres (the low-Jaccard warning
-// names a count that does better).
+// names a count that does better). Generated sets that enclose the camera or a quarter of another
+// object's surface (a room seen from inside, a container with things in it) fall back too.
 // Why a cut of `count` spheres with line Jaccard `jaccard`, whose tree reaches at best
 // `bestJaccard`, cannot stand for its object; empty when it can.
 std::string ExactFallbackReason(size_t count, double jaccard, double bestJaccard);
