@@ -53,21 +53,16 @@ constexpr auto kRelaxed = std::memory_order_relaxed;
 constexpr size_t kSpatialOrderMinLights = 32;
 constexpr size_t kSpatialOrderMinWork = 4096;
 
-// Bits 0..9 of v spread to every third bit (the Morton code's interleave).
-uint64_t SpreadBits3(uint64_t v) {
-    v &= 0x3ff;
-    v = (v | (v << 16)) & 0x030000ffull;
-    v = (v | (v << 8)) & 0x0300f00full;
-    v = (v | (v << 4)) & 0x030c30c3ull;
-    v = (v | (v << 2)) & 0x09249249ull;
-    return v;
-}
+// Bits 0..2 of v spread to every third bit (the Morton code's interleave): 0, 1, 8, 9, 64, ...
+constexpr uint16_t kSpread3[8] = {0, 1, 8, 9, 64, 65, 72, 73};
 
 // The lights in Morton order of an 8^3 grid over their bounding cube (its side the largest
-// extent), by a stable counting sort: keys[k] = the index of the k-th light in that order;
-// sorted[k] = lights[keys[k]]. Ties keep the input order, so the order is a function of the
-// lights alone. (A finer grid sorted fully costs as much as it saves on a query of 100 lights:
-// docs/visibility.md, "Spatial order".)
+// extent), stable: keys[k] = the index of the k-th light in that order; sorted[k] =
+// lights[keys[k]]. Ties keep the input order, so the order is a function of the lights alone.
+// (A finer grid sorted fully costs as much as it saves on a query of 100 lights:
+// docs/visibility.md, "Spatial order".) The 9-bit codes are sorted by two stable counting
+// passes, on their low 5 and high 4 bits (32 and 16 buckets: one pass over 512 buckets cost a
+// third of this function on 100 lights), which gives the same order as one stable pass.
 void SpatialOrder(std::span<const Vec3f> lights, std::vector<uint64_t>& keys,
                   AlignedVector<Vec3f>& sorted) {
     Vec3f lo = lights[0], hi = lights[0];
@@ -76,28 +71,38 @@ void SpatialOrder(std::span<const Vec3f> lights, std::vector<uint64_t>& keys,
         hi = Vec3f(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
     }
     const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-    constexpr int kBits = 3, kCells = 1 << kBits, kBuckets = 1 << (3 * kBits);
+    constexpr int kBits = 3, kCells = 1 << kBits;
+    constexpr uint32_t kLowBits = 5, kLow = 1u << kLowBits, kHigh = 1u << (3 * kBits - kLowBits);
     const float scale = extent > 0 && std::isfinite(extent) ? float(kCells) / extent : 0.0f;
     auto cell = [&](float v, float l) {
         // NaN: clamp keeps 0
         return uint32_t(std::clamp((v - l) * scale, 0.0f, float(kCells - 1)));
     };
+    const size_t n = lights.size();
     thread_local std::vector<uint16_t> code;
-    code.resize(lights.size());
-    uint32_t count[kBuckets + 1] = {};
-    for (size_t i = 0; i < lights.size(); ++i) {
+    thread_local std::vector<uint32_t> byLow;
+    code.resize(n);
+    byLow.resize(n);
+    uint32_t low[kLow + 1] = {}, high[kHigh + 1] = {};
+    for (size_t i = 0; i < n; ++i) {
         const Vec3f& p = lights[i];
-        const uint32_t c =
-            uint32_t(SpreadBits3(cell(p.x, lo.x)) | (SpreadBits3(cell(p.y, lo.y)) << 1) |
-                     (SpreadBits3(cell(p.z, lo.z)) << 2));
+        const uint32_t c = uint32_t(kSpread3[cell(p.x, lo.x)]) |
+                           (uint32_t(kSpread3[cell(p.y, lo.y)]) << 1) |
+                           (uint32_t(kSpread3[cell(p.z, lo.z)]) << 2);
         code[i] = uint16_t(c);
-        ++count[c + 1];
+        ++low[(c & (kLow - 1)) + 1];
+        ++high[(c >> kLowBits) + 1];
     }
-    for (int b = 0; b < kBuckets; ++b) count[b + 1] += count[b];
-    keys.resize(lights.size());
-    for (size_t i = 0; i < lights.size(); ++i) keys[count[code[i]]++] = i;
-    sorted.resize(lights.size());
-    for (size_t k = 0; k < lights.size(); ++k) sorted[k] = lights[keys[k]];
+    for (uint32_t b = 0; b < kLow; ++b) low[b + 1] += low[b];
+    for (uint32_t b = 0; b < kHigh; ++b) high[b + 1] += high[b];
+    for (size_t i = 0; i < n; ++i) byLow[low[code[i] & (kLow - 1)]++] = uint32_t(i);
+    keys.resize(n);
+    for (size_t k = 0; k < n; ++k) {
+        const uint32_t i = byLow[k];
+        keys[high[code[i] >> kLowBits]++] = i;
+    }
+    sorted.resize(n);
+    for (size_t k = 0; k < n; ++k) sorted[k] = lights[keys[k]];
 }
 
 // The self-visibility maps' probes (docs/visibility.md, "Self-visibility maps"), shared among
