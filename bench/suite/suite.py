@@ -76,6 +76,57 @@ def write_cube_off(path):
             f.write("3 %d %d %d\n3 %d %d %d\n" % (a, b, c, a, c, d))
 
 
+def write_grid_off(path, point, nu, nv, drop=None):
+    """An nu x nv grid of quads (two triangles each) over point(u, v), u and v in [0, 1], as an
+    OFF file; `drop(i, j)` leaves out quad (i, j)."""
+    verts = [point(i / nu, j / nv) for i in range(nu + 1) for j in range(nv + 1)]
+    tris = []
+    for i in range(nu):
+        for j in range(nv):
+            if drop and drop(i, j):
+                continue
+            a = i * (nv + 1) + j
+            b, c = a + 1, a + nv + 1
+            tris += [(a, b, c + 1), (a, c + 1, c)]
+    with open(path, "w") as f:
+        f.write("OFF\n%d %d 0\n" % (len(verts), len(tris)))
+        f.writelines("%.6f %.6f %.6f\n" % p for p in verts)
+        f.writelines("3 %d %d %d\n" % t for t in tris)
+
+
+def write_open_meshes(folder):
+    """The two open meshes of the open-sheet and container scenes: a folded curtain (1.2 x 1,
+    four folds of depth 0.12, in the xy plane) and a box without its lid (1 x 0.6 x 1, its five
+    faces of 8 x 8 quads each, open at y = 0.6)."""
+    write_grid_off(os.path.join(folder, "curtain.off"),
+                   lambda u, v: (1.2 * (u - 0.5), v, 0.06 * math.sin(8 * math.pi * u)), 96, 16)
+    # The box as one surface: u runs around the four walls and then across the floor.
+    faces = []
+    n = 8
+    corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
+    verts, tris = [], []
+
+    def quad(p0, du, dv):
+        base = len(verts)
+        for i in range(n + 1):
+            for j in range(n + 1):
+                verts.append(tuple(p0[k] + du[k] * i / n + dv[k] * j / n for k in range(3)))
+        for i in range(n):
+            for j in range(n):
+                a = base + i * (n + 1) + j
+                b, c = a + 1, a + n + 1
+                tris.extend([(a, c, c + 1), (a, c + 1, b)])
+
+    for k in range(4):
+        (x0, z0), (x1, z1) = corners[k], corners[(k + 1) % 4]
+        quad((x0, 0.0, z0), (x1 - x0, 0.0, z1 - z0), (0.0, 0.6, 0.0))
+    quad((-0.5, 0.0, -0.5), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0))
+    with open(os.path.join(folder, "openbox.off"), "w") as f:
+        f.write("OFF\n%d %d 0\n" % (len(verts), len(tris)))
+        f.writelines("%.6f %.6f %.6f\n" % p for p in verts)
+        f.writelines("3 %d %d %d\n" % t for t in tris)
+
+
 def suite_meshes(work, data):
     """The built-in knot, cube and sphere, the repository's data/meshes, and every OFF/OBJ mesh
     of --data (copied to WORK/meshes so the scenes are self-contained). The knot and the cube are
@@ -85,6 +136,7 @@ def suite_meshes(work, data):
     knot_off, cube_off = os.path.join(folder, "knot.off"), os.path.join(folder, "cube.off")
     write_torus_knot_off(knot_off)
     write_cube_off(cube_off)
+    write_open_meshes(folder)
     meshes = [Mesh("knot", mesh_vertices(knot_off), builtin="torus_knot", rotation=(-30, 20, 0),
                    file="meshes/knot.off", triangles=2880),
               Mesh("cube", mesh_vertices(cube_off), builtin="cube", rotation=(0, 30, 0),
@@ -249,6 +301,33 @@ def small_light(meshes, s):
                  {"position": [0, 1.8, 3.2], "look_at": [0, 0.3, 0]}, objs, s)
 
 
+def open_sheet(mesh, s):
+    """A folded curtain (an open sheet: spheres cannot fill it, so it blocks light by exact
+    rays, docs/visibility.md "Exact fallback") hanging behind a mesh on a floor."""
+    curtain = {"name": "curtain", "mesh": "meshes/curtain.off",
+               "transform": {"rotate_deg": [0, 15, 0], "translate": [0.1, 0.15, -0.45]},
+               "albedo": 0.7, "occluder": "spheres", "spheres": s["spheres"]}
+    return scene("A folded curtain (an open sheet, 1.2 x 1) hanging behind a mesh on a floor "
+                 "under a 2 x 2 area light; both are sphere occluders.",
+                 {"position": [0, 1.3, 2.6], "look_at": [0, 0.4, 0]},
+                 [floor(8), curtain, placed(mesh, 0.7, at=(0.0, 0.2), spheres=s["spheres"]),
+                  down_light(2, [0.6, 2.5, 0.9], 4)], s)
+
+
+def container(mesh, s):
+    """An open box (no lid) holding a mesh, both sphere occluders: the box's spheres would fill
+    it and darken what it holds, so the box blocks light by exact rays (docs/visibility.md,
+    "Exact fallback")."""
+    box = {"name": "box", "mesh": "meshes/openbox.off",
+           "transform": {"rotate_deg": [0, 20, 0], "translate": [0, 0.001, 0]},
+           "albedo": 0.7, "occluder": "spheres", "spheres": s["spheres"]}
+    return scene("An open box (1 x 0.6 x 1, no lid) holding a mesh, on a floor under a 2 x 2 "
+                 "area light; both are sphere occluders.",
+                 {"position": [0, 2.2, 1.7], "look_at": [0, 0.2, 0]},
+                 [floor(8), box, placed(mesh, 0.45, at=(0.05, 0.0), spheres=s["spheres"]),
+                  down_light(2, [0.3, 2.5, 0.3], 4)], s)
+
+
 SCENE_NOTES = {
     "floor": "self-shadowing of one mesh and its contact shadow on the floor",
     "row": "meshes shadowing each other (the sphere test between objects)",
@@ -256,6 +335,8 @@ SCENE_NOTES = {
     "room": "indirect light (VPLs on the ceiling) and an exact occluder beside the spheres",
     "many": "100 sphere objects, thousands of spheres per query",
     "small-light": "hard shadows from a nearly point-like light",
+    "open-sheet": "an open sheet that spheres cannot fill (exact fallback) beside a mesh",
+    "container": "an open box holding a mesh: its spheres would fill it (exact fallback)",
 }
 
 
@@ -272,6 +353,8 @@ def suite_scenes(meshes, s):
     out.append(("small-light", small_light([by["knot"], by["cube"]] +
                                            [m for m in meshes if not m.builtin], s),
                 SCENE_NOTES["small-light"]))
+    out.append(("open-sheet", open_sheet(by["knot"], s), SCENE_NOTES["open-sheet"]))
+    out.append(("container", container(by["knot"], s), SCENE_NOTES["container"]))
     return out
 
 

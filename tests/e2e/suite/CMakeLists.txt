@@ -11,6 +11,12 @@
 # 0.037 and SSIM 0.83, and `--policies exclude` (no self-shadowing) with 0.018 and 0.975.
 # e2e_suite_headline_can_fail runs it with `--policies none` and expects that failure.
 #
+# e2e_suite_open holds the same bounds on the two scenes of objects that spheres cannot stand
+# for (docs/visibility.md, "Exact fallback"): a folded open curtain behind a knot, and an open box
+# holding a knot. Without the fallback (the build before it) both fail: the box's spheres fill
+# it and black out the knot (relMSE 0.037, SSIM 0.83), and the curtain's set (line Jaccard 0.68)
+# casts a lens-shaped shadow (SSIM 0.974); with it, 0.0001 / 0.998 and 0.0002 / 0.998.
+#
 # e2e_suite_quick runs `suite.py --quick` (two scenes, tiny images, one thread; a few seconds of
 # CPU): every scene writer, render, comparison and the table. e2e_suite_equal_time adds the
 # equal-time pass (a 16-paths-per-pixel reference: it checks that the pass runs and writes its
@@ -30,6 +36,11 @@ add_test(NAME e2e_suite_headline_can_fail
                  --max-relmse 0.01 --min-ssim 0.98 --policies none)
 set_tests_properties(e2e_suite_headline_can_fail PROPERTIES
                      PASS_REGULAR_EXPRESSION "FAILED: floor-knot \\(none\\): relMSE")
+add_test(NAME e2e_suite_open
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
+                 --sphocc $<TARGET_FILE:sphocc> --scenes open-sheet,container --size 64
+                 --photons 100 --light-samples 16 --threads 1 --repeat 1 --out none
+                 --max-relmse 0.01 --min-ssim 0.98)
 add_test(NAME e2e_suite_quick
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/suite/suite.py
                  --sphocc $<TARGET_FILE:sphocc> --quick)
@@ -39,6 +50,6 @@ add_test(NAME e2e_suite_equal_time
                  --reference-spp 16)
 set_tests_properties(e2e_suite_equal_time PROPERTIES
                      PASS_REGULAR_EXPRESSION "closer to the reference than the exact render on [01] of 1 scenes")
-set_tests_properties(e2e_suite_headline e2e_suite_headline_can_fail e2e_suite_quick
+set_tests_properties(e2e_suite_headline e2e_suite_headline_can_fail e2e_suite_open e2e_suite_quick
                      e2e_suite_equal_time PROPERTIES
                      TIMEOUT 300 LABELS "e2e;suite;smoke")
