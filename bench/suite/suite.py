@@ -76,55 +76,41 @@ def write_cube_off(path):
             f.write("3 %d %d %d\n3 %d %d %d\n" % (a, b, c, a, c, d))
 
 
-def write_grid_off(path, point, nu, nv, drop=None):
-    """An nu x nv grid of quads (two triangles each) over point(u, v), u and v in [0, 1], as an
-    OFF file; `drop(i, j)` leaves out quad (i, j)."""
-    verts = [point(i / nu, j / nv) for i in range(nu + 1) for j in range(nv + 1)]
-    tris = []
-    for i in range(nu):
-        for j in range(nv):
-            if drop and drop(i, j):
-                continue
-            a = i * (nv + 1) + j
-            b, c = a + 1, a + nv + 1
-            tris += [(a, b, c + 1), (a, c + 1, c)]
+def write_off(path, verts, tris):
     with open(path, "w") as f:
         f.write("OFF\n%d %d 0\n" % (len(verts), len(tris)))
         f.writelines("%.6f %.6f %.6f\n" % p for p in verts)
         f.writelines("3 %d %d %d\n" % t for t in tris)
 
 
+def grid_quads(verts, tris, point, nu, nv, flip=False):
+    """Appends an nu x nv grid of quads (two triangles each) over point(u, v), u and v in
+    [0, 1], to verts and tris; `flip` turns the triangles' winding."""
+    base = len(verts)
+    verts.extend(point(i / nu, j / nv) for i in range(nu + 1) for j in range(nv + 1))
+    for i in range(nu):
+        for j in range(nv):
+            a = base + i * (nv + 1) + j
+            b, c = a + 1, a + nv + 1
+            tris.extend([(a, c, c + 1), (a, c + 1, b)] if flip else [(a, b, c + 1), (a, c + 1, c)])
+
+
 def write_open_meshes(folder):
     """The two open meshes of the open-sheet and container scenes: a folded curtain (1.2 x 1,
     four folds of depth 0.12, in the xy plane) and a box without its lid (1 x 0.6 x 1, its five
     faces of 8 x 8 quads each, open at y = 0.6)."""
-    write_grid_off(os.path.join(folder, "curtain.off"),
-                   lambda u, v: (1.2 * (u - 0.5), v, 0.06 * math.sin(8 * math.pi * u)), 96, 16)
-    # The box as one surface: u runs around the four walls and then across the floor.
-    faces = []
-    n = 8
-    corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
     verts, tris = [], []
-
-    def quad(p0, du, dv):
-        base = len(verts)
-        for i in range(n + 1):
-            for j in range(n + 1):
-                verts.append(tuple(p0[k] + du[k] * i / n + dv[k] * j / n for k in range(3)))
-        for i in range(n):
-            for j in range(n):
-                a = base + i * (n + 1) + j
-                b, c = a + 1, a + n + 1
-                tris.extend([(a, c, c + 1), (a, c + 1, b)])
-
-    for k in range(4):
+    grid_quads(verts, tris, lambda u, v: (1.2 * (u - 0.5), v, 0.06 * math.sin(8 * math.pi * u)),
+               96, 16)
+    write_off(os.path.join(folder, "curtain.off"), verts, tris)
+    verts, tris = [], []
+    corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
+    for k in range(4):  # the walls, then the bottom
         (x0, z0), (x1, z1) = corners[k], corners[(k + 1) % 4]
-        quad((x0, 0.0, z0), (x1 - x0, 0.0, z1 - z0), (0.0, 0.6, 0.0))
-    quad((-0.5, 0.0, -0.5), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0))
-    with open(os.path.join(folder, "openbox.off"), "w") as f:
-        f.write("OFF\n%d %d 0\n" % (len(verts), len(tris)))
-        f.writelines("%.6f %.6f %.6f\n" % p for p in verts)
-        f.writelines("3 %d %d %d\n" % t for t in tris)
+        grid_quads(verts, tris, lambda u, v, x0=x0, z0=z0, x1=x1, z1=z1:
+                   (x0 + (x1 - x0) * u, 0.6 * v, z0 + (z1 - z0) * u), 8, 8, flip=True)
+    grid_quads(verts, tris, lambda u, v: (-0.5 + v, 0.0, -0.5 + u), 8, 8, flip=True)
+    write_off(os.path.join(folder, "openbox.off"), verts, tris)
 
 
 def suite_meshes(work, data):
