@@ -226,7 +226,8 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
     SphereSetMemo& sets = memo ? *memo : callMemo;
     inf.spheresPerObject.clear();
     inf.exactFallbacks.clear();
-    // Per object: 1 = blocks by exact rays instead; 1 = its set was generated (not a file's).
+    // Per object: whether it blocks light by exact rays instead, and whether its set was cut
+    // from a generated tree (not read from a sphere file).
     std::vector<uint8_t> fallback(scene.objects.size(), 0), generatedSet(scene.objects.size(), 0);
     inf.cacheHits = inf.cacheMisses = inf.setsReused = inf.cutCacheHits = 0;
     inf.calibrationHits = inf.calibrationMisses = 0;
@@ -238,7 +239,6 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
         const SceneObject& o = scene.objects[i];
         if (o.occluder != OccluderMode::Spheres) continue;
         const std::string ow = where + ": object \"" + o.name + "\"";
-        bool generated = false;  // the set is cut from a generated tree
         // Spheres in mesh coordinates stay spheres only under a similarity (one scale factor).
         const std::optional<double> scale = o.UniformScale();
         if (opt.spheresOverride < 0 && !o.spheresFile.empty()) {
@@ -338,7 +338,7 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                     LogWarning("%s: only %zu spheres available (asked for %d)", ow.c_str(),
                                set->available, n);
                 }
-                generated = true;
+                generatedSet[i] = 1;
                 if (meshSpace) {
                     Timer move;
                     spheres[i] = MoveToWorld(set->spheres, o, *scale);
@@ -349,7 +349,6 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
             }
         }
         inf.spheresPerObject.emplace_back(o.name, spheres[i].size());
-        if (generated) generatedSet[i] = 1;
     }
     // Generated sets that hold other geometry (EnclosureReason), with every set in world space.
     std::vector<std::vector<SurfaceSample>> samples(scene.objects.size());
