@@ -547,7 +547,8 @@ size_t ExpectExactAnswers(const Visibility& vis, const Visibility& exact, Vec3f 
 // "Exact fallback"): an open box with a coaster lying in it (the capped box's spheres fill it),
 // and a closed room seen from inside with its lamp inside (the spheres enclose the camera). Light
 // reaches the box's inside through its opening and the room's air from its lamp, as the exact
-// back-end says (the spheres would block all of it). A ball standing on a floor keeps its spheres.
+// back-end says (the spheres would block all of it). A ball standing on a floor, and a ball sunk
+// half into a cube (the sunk half hidden in the cube), keep their spheres.
 TEST(MakeVisibility, SetsThatHoldOtherGeometryBlockByExactRays) {
     TempDir dir("enclosed");
     VisibilityOptions opt;
@@ -610,6 +611,24 @@ TEST(MakeVisibility, SetsThatHoldOtherGeometryBlockByExactRays) {
             ExpectExactAnswers(**vis, *exact, {-1.5f, 0.2f, -1.5f}, {1.5f, 1.5f, 1.5f},
                                {-0.2f, 2.1f, -0.2f}, {0.2f, 2.1f, 0.2f}, "room");
         EXPECT_EQ(open, 32u * 32u);  // nothing in the room's air
+    }
+    {
+        // A ball sunk half into a cube: half its surface is inside the cube's spheres, but
+        // hidden inside the cube, not in the open.
+        Transform cubeAt, ballAt;
+        cubeAt.translate = Vec3f(0, 0.5f, 0);
+        ballAt.scale = Vec3f(0.45f);
+        ballAt.translate = Vec3f(0, 1.0f, 0);
+        Scene scene;
+        scene.camera.position = Vec3f(0, 4, 6);
+        scene.objects.push_back(Floor(2));
+        scene.objects.push_back(Object("cube", Cube(6), OccluderMode::Spheres, cubeAt));
+        scene.objects.push_back(Object("ball", UvSphere(16, 32), OccluderMode::Spheres, ballAt));
+        scene.objects.push_back(Lamp(6));
+        VisibilityInfo info;
+        auto sets = MakeSphereSets(scene, opt, info);
+        ASSERT_TRUE(sets.ok()) << sets.error().Message();
+        EXPECT_TRUE(info.exactFallbacks.empty());
     }
     {
         Transform ballAt;

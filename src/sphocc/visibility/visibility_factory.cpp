@@ -3,6 +3,7 @@
 // MakeVisibility and the CLI parse helpers.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <span>
@@ -15,6 +16,7 @@
 #include <sphocc/render/exact_visibility.h>
 #include <sphocc/spheres/generate.h>
 #include <sphocc/spheres/gssa.h>
+#include <sphocc/spheres/mesh_prep.h>
 #include <sphocc/spheres/sphere_file.h>
 #include <sphocc/visibility/sphere_cache.h>
 #include <sphocc/visibility/sphere_visibility.h>
@@ -177,11 +179,15 @@ bool InsideSet(Vec3f p, std::span<const Sphere> set) {
 
 // The containment check of the exact fallback (docs/visibility.md, "Exact fallback"): a
 // generated set that encloses the camera, or at least kEnclosedShare of another object's surface
-// (of its kEnclosedSamples area-weighted samples, fixed seed), holds other geometry in its
-// filled spheres (a room seen from inside, an open box or a bowl with things in it, a lampshade
-// around its lamp) and would cut off its light. `samples` caches each object's samples.
+// in the open, holds other geometry in its filled spheres (a room seen from inside, an open box
+// or a bowl with things in it, a lampshade around its lamp) and would cut off its light. Of the
+// other object's kEnclosedSamples area-weighted samples (fixed seed), a sample counts when it is
+// inside a sphere of the set and one of kEscapeDirections rays from it leaves the object's own
+// mesh: the part of a ball sunk into a cube is inside the cube's spheres too, but hidden in the
+// cube, so it does not count. `samples` caches each object's samples.
 constexpr size_t kEnclosedSamples = 256;
 constexpr double kEnclosedShare = 0.25;
+constexpr int kEscapeDirections = 14;  // the 6 axes and the 8 diagonals
 std::string EnclosureReason(const Scene& scene, size_t b, std::span<const Sphere> set,
                             std::vector<std::vector<SurfaceSample>>& samples) {
     if (set.empty()) return {};
@@ -196,13 +202,36 @@ std::string EnclosureReason(const Scene& scene, size_t b, std::span<const Sphere
                m.lower.z <= box.upper.z && box.lower.x <= m.upper.x && box.lower.y <= m.upper.y &&
                box.lower.z <= m.upper.z;
     };
+    std::optional<TriangleBvh> own;  // the object's mesh, built when first needed
+    std::array<Vec3d, kEscapeDirections> dirs;
+    for (int k = 0; k < 6; ++k) {
+        dirs[size_t(k)] = Vec3d(0.0);
+        dirs[size_t(k)][k / 2] = k % 2 ? -1.0 : 1.0;
+    }
+    for (int k = 0; k < 8; ++k) {
+        dirs[size_t(6 + k)] = Normalize(Vec3d(k & 1 ? -1 : 1, k & 2 ? -1 : 1, k & 4 ? -1 : 1));
+    }
     for (size_t a = 0; a < scene.objects.size(); ++a) {
         const TriangleMesh& mesh = scene.objects[a].mesh;
         if (a == b || mesh.triangles.empty() || !overlaps(mesh.Bounds())) continue;
         if (samples[a].empty()) samples[a] = SampleSurface(mesh, kEnclosedSamples, 0xe5c105edull);
-        size_t inside = 0;
-        for (const SurfaceSample& x : samples[a]) inside += InsideSet(x.position, set);
-        const double share = double(inside) / double(std::max<size_t>(1, samples[a].size()));
+        std::vector<Vec3d> inside;
+        for (const SurfaceSample& x : samples[a]) {
+            if (InsideSet(x.position, set)) inside.push_back(Vec3d(x.position));
+        }
+        const size_t n = std::max<size_t>(1, samples[a].size());
+        if (double(inside.size()) < kEnclosedShare * double(n)) continue;
+        if (!own) own.emplace(scene.objects[b].mesh);
+        size_t open = 0;
+        for (const Vec3d& p : inside) {
+            for (const Vec3d& d : dirs) {
+                if (std::isinf(own->RayDistance(p, d, ~uint32_t(0)))) {
+                    ++open;
+                    break;
+                }
+            }
+        }
+        const double share = double(open) / double(n);
         if (share >= kEnclosedShare) {
             char text[256];
             std::snprintf(text, sizeof text,
