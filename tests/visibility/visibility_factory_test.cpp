@@ -612,39 +612,31 @@ TEST(MakeVisibility, SetsThatHoldOtherGeometryBlockByExactRays) {
                                {-0.2f, 2.1f, -0.2f}, {0.2f, 2.1f, 0.2f}, "room");
         EXPECT_EQ(open, 32u * 32u);  // nothing in the room's air
     }
-    {
-        // A ball sunk half into a cube: half its surface is inside the cube's spheres, but
-        // hidden inside the cube, not in the open.
-        Transform cubeAt, ballAt;
-        cubeAt.translate = Vec3f(0, 0.5f, 0);
-        ballAt.scale = Vec3f(0.45f);
-        ballAt.translate = Vec3f(0, 1.0f, 0);
+    // Sets that hold nothing: on a floor, with `extra` beside the ball, nothing falls back.
+    auto expectNoFallback = [&](Transform ballAt, const std::vector<SceneObject>& extra,
+                                const std::string& what) {
         Scene scene;
         scene.camera.position = Vec3f(0, 4, 6);
         scene.objects.push_back(Floor(2));
-        scene.objects.push_back(Object("cube", Cube(6), OccluderMode::Spheres, cubeAt));
+        for (const SceneObject& o : extra) scene.objects.push_back(o);
         scene.objects.push_back(Object("ball", UvSphere(16, 32), OccluderMode::Spheres, ballAt));
         scene.objects.push_back(Lamp(6));
         VisibilityInfo info;
         auto sets = MakeSphereSets(scene, opt, info);
         ASSERT_TRUE(sets.ok()) << sets.error().Message();
-        EXPECT_TRUE(info.exactFallbacks.empty());
-    }
-    {
-        Transform ballAt;
-        ballAt.scale = Vec3f(0.5f);
-        ballAt.translate = Vec3f(0, 0.5f, 0);  // standing on the floor
-        Scene scene;
-        scene.camera.position = Vec3f(0, 4, 6);
-        scene.objects.push_back(Floor(2));
-        scene.objects.push_back(Object("ball", UvSphere(16, 32), OccluderMode::Spheres, ballAt));
-        scene.objects.push_back(Lamp(6));
-        VisibilityInfo info;
-        auto sets = MakeSphereSets(scene, opt, info);
-        ASSERT_TRUE(sets.ok()) << sets.error().Message();
-        EXPECT_TRUE(info.exactFallbacks.empty());
-        EXPECT_FALSE((*sets)[1].empty());
-    }
+        EXPECT_TRUE(info.exactFallbacks.empty()) << what;
+        EXPECT_FALSE((*sets)[scene.objects.size() - 2].empty()) << what;
+    };
+    Transform onFloor, sunk, cubeAt;
+    onFloor.scale = Vec3f(0.5f);
+    onFloor.translate = Vec3f(0, 0.5f, 0);
+    expectNoFallback(onFloor, {}, "a ball standing on the floor");
+    // Half the sunk ball's surface is inside the cube's spheres, but hidden in the cube.
+    cubeAt.translate = Vec3f(0, 0.5f, 0);
+    sunk.scale = Vec3f(0.45f);
+    sunk.translate = Vec3f(0, 1.0f, 0);
+    expectNoFallback(sunk, {Object("cube", Cube(6), OccluderMode::Spheres, cubeAt)},
+                     "a ball sunk half into a cube");
 }
 
 // The rule on its own: a poor set falls back only when no count of its tree does well either.
