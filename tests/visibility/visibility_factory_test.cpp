@@ -494,7 +494,9 @@ TEST(MakeVisibility, ObjectsSpheresCannotStandForBlockByExactRays) {
         EXPECT_GE(WarningCount(), warnings + 2) << pass;
         ASSERT_EQ(info.spheresPerObject.size(), 2u);
         EXPECT_EQ(info.spheresPerObject[0].second, 0u);
-        if (pass == 1) EXPECT_EQ(info.cutCacheHits, 1u);  // the sheet's cut, with its quality
+        if (pass == 1) {
+            EXPECT_EQ(info.cutCacheHits, 1u);  // the sheet's cut, with its quality
+        }
         size_t blockedCount = 0;
         for (const ShadingPoint& x : points) {
             std::vector<uint8_t> got(lights.size(), 9), want(lights.size(), 9);
