@@ -54,6 +54,17 @@ bool Writable(const fs::path& dir, int levels = 1) {
     return bool(CheckWritable(dir / "probe"));
 }
 
+// The IEEE 754 bits a text entry writes as exactly `digits` lowercase hex digits (the factor's
+// double, the cut's Jaccards and floats); false on any other spelling.
+bool ParseHexBits(std::string_view v, size_t digits, uint64_t& bits) {
+    if (v.size() != digits || v.find_first_not_of("0123456789abcdef") != std::string_view::npos) {
+        return false;
+    }
+    bits = 0;
+    for (char c : v) bits = bits * 16 + uint64_t(c <= '9' ? c - '0' : c - 'a' + 10);
+    return true;
+}
+
 // A text entry's lines (views into `text`), each of which must end in '\n', after checking its
 // head: line 1 "<format> <version>", at least minLines lines, line 2 "key <key>".
 Result<std::vector<std::string_view>> EntryLines(const std::string& text, const std::string& where,
@@ -514,13 +525,12 @@ Result<double> ParseCalibrationCache(const std::string& text, const std::string&
                           "radius factor", key, 4));
     if (lines.size() > 4) return MakeError(where, "line 5: unexpected content after the factor");
     // The bits: exactly 16 lowercase hex digits.
-    const std::string b(lines[2]);
-    if (b.size() != 5 + 16 || b.compare(0, 5, "bits ") != 0 ||
-        b.find_first_not_of("0123456789abcdef", 5) != std::string::npos) {
+    const std::string_view b = lines[2];
+    uint64_t bits = 0;
+    if (b.substr(0, 5) != "bits " || !ParseHexBits(b.substr(5), 16, bits)) {
         return MakeError(where, "line 3: expected 'bits' and 16 hex digits");
     }
-    const double factor =
-        std::bit_cast<double>(uint64_t(std::strtoull(b.c_str() + 5, nullptr, 16)));
+    const double factor = std::bit_cast<double>(bits);
     // The hex float, read back whole; it must be the same double.
     const std::string f(lines[3]);
     if (f.compare(0, 7, "factor ") != 0 || f.size() == 7) {
@@ -644,28 +654,13 @@ Result<CachedCut> ParseCutCache(const std::string& text, const std::string& key,
         return MakeError(where, "holds " + std::to_string(lines.size() - kHead) +
                                     " sphere lines, line 3 says " + std::to_string(k));
     }
-    // Exactly `digits` lowercase hex digits.
-    auto hex = [](std::string_view v, size_t digits, uint64_t& bits) {
-        if (v.size() != digits ||
-            v.find_first_not_of("0123456789abcdef") != std::string_view::npos) {
-            return false;
-        }
-        bits = 0;
-        for (char c : v) bits = bits * 16 + uint64_t(c <= '9' ? c - '0' : c - 'a' + 10);
-        return true;
-    };
-    auto hex8 = [&](std::string_view v, uint32_t& bits) {
-        uint64_t b = 0;
-        const bool ok = hex(v, 8, b);
-        bits = uint32_t(b);
-        return ok;
-    };
     CachedCut cut;
     cut.available = size_t(available);
     const std::string_view q = lines[3];
     uint64_t jBits = 0, bBits = 0;
-    if (q.size() != 41 || q.substr(0, 8) != "jaccard " || !hex(q.substr(8, 16), 16, jBits) ||
-        q[24] != ' ' || !hex(q.substr(25, 16), 16, bBits)) {
+    if (q.size() != 41 || q.substr(0, 8) != "jaccard " ||
+        !ParseHexBits(q.substr(8, 16), 16, jBits) || q[24] != ' ' ||
+        !ParseHexBits(q.substr(25, 16), 16, bBits)) {
         return MakeError(where, "line 4: expected 'jaccard' and two numbers of 16 hex digits");
     }
     cut.jaccard = std::bit_cast<double>(jBits);
@@ -676,18 +671,18 @@ Result<CachedCut> ParseCutCache(const std::string& text, const std::string& key,
     cut.spheres.reserve(size_t(k));
     for (size_t i = kHead; i < lines.size(); ++i) {
         const std::string_view l = lines[i];
-        uint32_t b[4];
+        uint64_t b[4];
         bool ok = l.size() == 35;
         for (int j = 0; ok && j < 4; ++j) {
-            ok = hex8(l.substr(size_t(9 * j), 8), b[j]) && (j == 3 || l[size_t(9 * j + 8)] == ' ');
+            ok = ParseHexBits(l.substr(size_t(9 * j), 8), 8, b[j]) &&
+                 (j == 3 || l[size_t(9 * j + 8)] == ' ');
         }
         if (!ok) {
             return MakeError(
                 where, "line " + std::to_string(i + 1) + ": expected 4 numbers of 8 hex digits");
         }
-        cut.spheres.push_back({Vec3f(std::bit_cast<float>(b[0]), std::bit_cast<float>(b[1]),
-                                     std::bit_cast<float>(b[2])),
-                               std::bit_cast<float>(b[3])});
+        auto f = [&b](int j) { return std::bit_cast<float>(uint32_t(b[j])); };
+        cut.spheres.push_back({Vec3f(f(0), f(1), f(2)), f(3)});
     }
     if (text != FormatCutCache(cut, key)) {
         return MakeError(where, "not in the form this version writes");
