@@ -651,6 +651,7 @@ TEST(SphereCache, MakeVisibilityGeneratesOnceThenHits) {
     VisibilityOptions opt;
     opt.mode = VisibilityMode::Spheres;
     opt.nSamples = 1500;
+    opt.smallMeshTriangles = 0;  // spheres for the 48-triangle cube (not a small mesh)
     VisibilityInfo i1, i2, i3;
     auto v1 = MakeVisibility(*rs, scene, opt, &i1);
     ASSERT_TRUE(v1.ok()) << v1.error().Message();

@@ -234,6 +234,9 @@ TEST(SphereVisibility, ExactObjectsCastRaysOnlyWhereTheirBoxesAreMet) {
     VisibilityOptions opt;
     opt.mode = VisibilityMode::Spheres;
     opt.selfShadow = SelfShadowMode::Exclude;
+    // Embree rays for the two exact objects, small as they are (the triangle test of small
+    // meshes rounds its own way, and the lights below graze the boxes within a few ulps).
+    opt.smallMeshTriangles = 0;
     auto vis = SphereVisibility::Create(*rs, scene, spheres, opt);
     ASSERT_TRUE(vis.ok()) << vis.error().Message();
     ASSERT_NE((*vis)->NewTile(), nullptr) << "exact objects must not turn tile culling off";
@@ -408,6 +411,9 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
         VisibilityMode mode = VisibilityMode::Spheres;
         bool padded = false;      // the 1140-sphere set
         bool exactBlock = false;  // the short block an "exact" object (its rays after the tile)
+        // The short block's 10 triangles as a small mesh (TriangleOccluder, culled per tile)
+        // or, with 0, through Embree rays; under Map, the tall block's own triangles too.
+        size_t smallMesh = kSmallMeshTriangles;
     };
     const Case cases[] = {
         {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1},
@@ -416,7 +422,11 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
         {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1, VisibilityMode::Hybrid},
         {SelfShadowMode::Exclude, OccluderSearch::Auto, 1, VisibilityMode::Spheres, true},
         {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1, VisibilityMode::Spheres, false,
-         true}};
+         true},
+        {SelfShadowMode::DoubleRadius, OccluderSearch::Auto, 1, VisibilityMode::Spheres, false,
+         true, 0},
+        {SelfShadowMode::Map, OccluderSearch::Auto, 1, VisibilityMode::Spheres, false, true},
+        {SelfShadowMode::Map, OccluderSearch::Auto, 1, VisibilityMode::Hybrid, false, true}};
     Scene exactScene = scene;
     for (SceneObject& o : exactScene.objects) {
         if (o.name == "short_block") o.occluder = OccluderMode::Exact;
@@ -431,6 +441,7 @@ TEST(SphereVisibility, TileCullingGivesTheSameImage) {
         opt.mode = c.mode;
         opt.selfShadow = c.selfShadow;
         opt.search = c.search;
+        opt.smallMeshTriangles = c.smallMesh;
         auto vis = SphereVisibility::Create(prepared, sc, c.padded ? padded : spheres, opt);
         ASSERT_TRUE(vis.ok()) << vis.error().Message();
         ASSERT_NE((*vis)->NewTile(), nullptr) << "this case must take the tile path";

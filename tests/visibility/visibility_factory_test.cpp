@@ -476,6 +476,8 @@ TEST(MakeVisibility, ObjectsSpheresCannotStandForBlockByExactRays) {
     VisibilityOptions opt;
     opt.mode = VisibilityMode::Spheres;
     opt.cacheDir = dir.Path() / "cache";
+    opt.smallMeshTriangles =
+        0;  // the 2-triangle panel goes to the generator, not the small-mesh test
     std::unique_ptr<Visibility> exact = MakeExactVisibility(*rs);
     Rng rng(7);
     auto uniform = [&rng](float lo, float hi) { return lo + (hi - lo) * rng.Uniform(); };
@@ -520,6 +522,84 @@ TEST(MakeVisibility, ObjectsSpheresCannotStandForBlockByExactRays) {
     ASSERT_TRUE(sets.ok()) << sets.error().Message();
     EXPECT_TRUE(info.exactFallbacks.empty());
     EXPECT_EQ((*sets)[1].size(), 1u);
+}
+
+// A "spheres" object of a few triangles blocks light exactly, triangle by triangle, without a
+// sphere set (docs/visibility.md, "Small meshes"): a cube standing on the floor (12 triangles)
+// answers as the exact back-end does, and is listed in smallMeshObjects without a warning; a knot
+// keeps its spheres. With smallMeshTriangles = 0 the cube gets spheres, and their answers differ.
+TEST(MakeVisibility, SmallMeshesBlockExactlyWithoutSpheres) {
+    TempDir dir("small");
+    Transform cubeAt, knotAt;
+    cubeAt.scale = Vec3f(0.8f);
+    cubeAt.rotateDeg = Vec3f(0, 30, 0);
+    cubeAt.translate = Vec3f(0.6f, 0.4f, -0.6f);  // away from the default camera's position
+    knotAt.scale = Vec3f(0.3f);
+    knotAt.translate = Vec3f(2.5f, 1, 2.5f);
+    Scene scene;
+    scene.objects.push_back(Floor(4));
+    scene.objects.push_back(Object("cube", Cube(), OccluderMode::Spheres, cubeAt));
+    scene.objects.push_back(Object("knot", TorusKnot(), OccluderMode::Spheres, knotAt));
+    scene.objects.push_back(Lamp(6));
+    Scene cubeOnly = scene;
+    cubeOnly.objects[2].occluder = OccluderMode::None;  // the knot far away, and casting nothing
+    auto rs = PrepareScene(cubeOnly);
+    ASSERT_TRUE(rs.ok());
+    VisibilityOptions opt;
+    opt.mode = VisibilityMode::Spheres;
+    opt.cacheDir = dir.Path() / "cache";
+    std::unique_ptr<Visibility> exact = MakeExactVisibility(*rs);
+
+    VisibilityInfo info;
+    const int warnings = WarningCount();
+    auto sets = MakeSphereSets(scene, opt, info);
+    ASSERT_TRUE(sets.ok()) << sets.error().Message();
+    EXPECT_EQ(info.smallMeshObjects, std::vector<std::string>{"cube"});
+    EXPECT_TRUE(info.exactFallbacks.empty());
+    EXPECT_EQ(WarningCount(), warnings);
+    ASSERT_EQ(info.spheresPerObject.size(), 2u);
+    EXPECT_EQ(info.spheresPerObject[0], (std::pair<std::string, size_t>{"cube", 0}));
+    EXPECT_GT(info.spheresPerObject[1].second, 0u);
+    EXPECT_TRUE((*sets)[1].empty());
+
+    // Floor points around the cube, lights on the lamp and around the cube's top.
+    Rng rng(3);
+    auto uniform = [&rng](float lo, float hi) { return lo + (hi - lo) * rng.Uniform(); };
+    std::vector<ShadingPoint> points;
+    std::vector<Vec3f> lights;
+    for (int k = 0; k < 64; ++k) {
+        points.push_back({{uniform(-2, 2), 0.0f, uniform(-2, 2)}, {0, 1, 0}, 0});
+        lights.push_back(
+            k % 2 ? Vec3f(uniform(-1, 1), 2.5f, uniform(-1, 1))
+                  : Vec3f(uniform(-0.9f, 2.1f), uniform(0.1f, 1.5f), uniform(-2.1f, 0.9f)));
+    }
+    size_t differ[2] = {0, 0}, blockedCount = 0;
+    for (size_t small : {kSmallMeshTriangles, size_t(0)}) {
+        VisibilityOptions o = opt;
+        o.smallMeshTriangles = small;
+        VisibilityInfo inf;
+        auto vis = MakeVisibility(*rs, cubeOnly, o, &inf);
+        ASSERT_TRUE(vis.ok()) << vis.error().Message();
+        EXPECT_EQ(inf.smallMeshObjects.size(), small ? 1u : 0u);
+        EXPECT_TRUE(inf.exactFallbacks.empty());
+        for (const ShadingPoint& x : points) {
+            std::vector<uint8_t> got(lights.size(), 9), want(lights.size(), 9);
+            (*vis)->Occluded(x, lights, LightKind::Indirect, got);
+            exact->Occluded(x, lights, LightKind::Indirect, want);
+            for (size_t j = 0; j < lights.size(); ++j) {
+                differ[small ? 0 : 1] += got[j] != want[j];
+                if (small) blockedCount += want[j];
+            }
+        }
+        const VisibilityCounters c = GetVisibilityCounters(**vis);
+        if (small) {
+            EXPECT_GT(c.smallMeshSegments, 0u);
+            EXPECT_EQ(c.exactRays, 0u);  // the floor and the cube: no Embree ray at all
+        }
+    }
+    EXPECT_EQ(differ[0], 0u) << "the small-mesh test must give the exact back-end's answers";
+    EXPECT_GT(differ[1], 0u) << "the cube's spheres should not be exact";
+    EXPECT_GT(blockedCount, points.size() * lights.size() / 20);
 }
 
 // The same answers as the exact back-end for points spread over [lo, hi] facing up, to lights

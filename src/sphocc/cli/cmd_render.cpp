@@ -35,6 +35,7 @@ struct RenderArgs {
     float exposure = 0;
     std::string visibility = "exact", selfShadow, search = "auto";
     std::optional<int> spheres;
+    std::optional<int> smallMesh;
     bool soft = false;  // the removed --soft, refused with a pointer to why
     bool noTileCulling = false;
     std::string integrator = "vpl";
@@ -83,6 +84,7 @@ int RunRender(const RenderArgs& a) {
             if (!ss) return UsageError(ss.error().Message());
             vis.selfShadow = *ss;
         }
+        if (a.smallMesh) vis.smallMeshTriangles = size_t(*a.smallMesh);
         auto search = ParseOccluderSearch(a.search);
         if (!search) return UsageError(search.error().Message());
         vis.search = *search;
@@ -304,6 +306,12 @@ const CommandRegistrar kRegisterRender(
                        "Sphere count of every object with occluder \"spheres\" (0 = no sphere "
                        "shadows)")
             ->check(CLI::Range(0, int(kMaxSpheresPerObject)));
+        sub.add_option("--small-mesh", a->smallMesh,
+                       "Objects of at most N triangles block light exactly, triangle by triangle, "
+                       "instead of through spheres or rays (default " +
+                           std::to_string(kSmallMeshTriangles) +
+                           "; 0 = never; docs/visibility.md, \"Small meshes\")")
+            ->check(CLI::Range(0, int(kMaxSmallMeshTriangles)));
         sub.add_option(
             "--self-shadow", a->selfShadow,
             "none | exclude | exact | double-radius | map (paper 4.2 and beyond; default map)");

@@ -134,6 +134,8 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     for (const auto& [name, n] : o.visibility.spheresPerObject) per[name] = n;
     v["spheres_per_object"] = per;
     v["exact_fallback_objects"] = o.visibility.exactFallbacks;
+    v["small_mesh_objects"] = o.visibility.smallMeshObjects;
+    v["small_mesh_triangles"] = vis.smallMeshTriangles;
     v["spheres_override"] = vis.spheresOverride;
     v["time_spheres_s"] = o.visibility.tSpheresS;
     v["time_backend_s"] = o.visibility.tBackendS;
@@ -149,6 +151,7 @@ nlohmann::json RenderStatsJson(const Scene& scene, const RenderOutcome& o, const
     v["sphere_queries"] = o.counters.sphereQueries;
     v["exact_rays"] = o.counters.exactRays;
     v["self_map_lookups"] = o.counters.mapLookups;
+    v["small_mesh_segments"] = o.counters.smallMeshSegments;
     j["visibility"] = v;
     return j;
 }

@@ -47,6 +47,9 @@ class TileCull {
     // Returns the count of ones.
     size_t Scatter(std::span<const uint32_t> kept, std::span<const uint32_t> blocked, Vec3f org,
                    float minD2, std::span<uint8_t> out) const;
+    // The lanes of word w (lights w * kWord + lane) that some sphere may block from some
+    // origin of the ball: 0 when none.
+    uint32_t WordLanes(size_t w) const { return wordAny_[w]; }
     // Candidate (light, cluster) pairs after the cull, for stats and tests.
     size_t Candidates() const { return nCandidates_; }
     // Whether light i may be blocked by a sphere of cluster c (tests).

@@ -235,14 +235,18 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
     // Gather every sphere object's set into one OccluderSet (object id = scene object index).
     std::vector<Sphere> all;
     std::vector<uint32_t> ids;
-    std::vector<const TriangleMesh*> exactMeshes;
+    std::vector<const TriangleMesh*> exactMeshes, smallMeshes;
     std::vector<float> exactEps;  // per exact mesh: its largest offset (RenderScene::ObjectOffset)
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneObject& o = scene.objects[i];
         const bool fallback = i < asExact.size() && asExact[i];
         if (o.occluder == OccluderMode::Exact || fallback) {
-            exactMeshes.push_back(&o.mesh);
-            exactEps.push_back(rs->ObjectOffset(uint32_t(i)));
+            if (o.mesh.NumTriangles() <= opt.smallMeshTriangles) {
+                smallMeshes.push_back(&o.mesh);
+            } else {
+                exactMeshes.push_back(&o.mesh);
+                exactEps.push_back(rs->ObjectOffset(uint32_t(i)));
+            }
         }
         if (fallback || o.occluder != OccluderMode::Spheres || i >= spheres.size() ||
             spheres[i].empty()) {
@@ -253,11 +257,16 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
         ids.insert(ids.end(), spheres[i].size(), uint32_t(i));
     }
     SPHOCC_TRY(v->set_, OccluderSet::Create(all, ids, where));
+    v->smallExact_ = TriangleOccluder::Build(smallMeshes);
+    if (!v->smallExact_.Empty()) {
+        SPHOCC_TRY(v->smallBounds_, OccluderSet::Create(v->smallExact_.GroupSpheres(), {}, where));
+    }
     // The "exact" self-shadow policy's rays: one Embree scene per sphere object; the "map"
     // policy's maps, built with these scenes (and their rays for the points a map cannot answer).
     v->ownScenes_.resize(scene.objects.size());
     v->ownMaps_.resize(scene.objects.size());
     v->ownSupport_.resize(scene.objects.size());
+    v->ownSmall_.resize(scene.objects.size());
     const bool mapPolicy = opt.selfShadow == SelfShadowMode::Map;
     const std::vector<SelfVisibilityOptions> maps =
         mapPolicy ? MapBudget(*rs, scene, v->hasSpheres_) : std::vector<SelfVisibilityOptions>();
@@ -324,6 +333,10 @@ Result<std::unique_ptr<SphereVisibility>> SphereVisibility::Create(
         for (size_t i = 0; i < scene.objects.size(); ++i) {
             if (!v->hasSpheres_[i]) continue;
             const TriangleMesh* mesh = &scene.objects[i].mesh;
+            if (mesh->NumTriangles() <= opt.smallMeshTriangles) {
+                v->ownSmall_[i] = std::make_unique<TriangleOccluder>(
+                    TriangleOccluder::Build(std::span(&mesh, 1)));
+            }
             // A convex mesh shadows itself only for the lights behind a point's own triangle
             // (those in front of its shading normal's plane): a few rays, no map.
             if (mapPolicy && maps[i].maxProbes > 0 && !v->ownSupport_[i]->Convex()) {
@@ -386,31 +399,34 @@ VisibilityCounters SphereVisibility::Counters() const {
         c.sphereQueries += s.sphereQueries.load(kRelaxed);
         c.exactRays += s.exactRays.load(kRelaxed);
         c.mapLookups += s.mapLookups.load(kRelaxed);
+        c.smallMeshSegments += s.smallMeshSegments.load(kRelaxed);
     }
     return c;
 }
 
 void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> lights,
                                 LightKind kind, std::span<uint8_t> blocked) const {
-    uint64_t sphereTests = 0, rays = 0, lookups = 0;
+    uint64_t sphereTests = 0, rays = 0, lookups = 0, segments = 0;
     if (opt_.mode == VisibilityMode::Hybrid && kind == LightKind::Direct) {
         rays = OccludedExact(rs_->Exact(), rs_->OffsetAt(x), x, lights, blocked);
     } else {
-        rays = SphereQuery(x, lights, blocked, &sphereTests, &lookups);
+        rays = SphereQuery(x, lights, blocked, &sphereTests, &lookups, &segments);
     }
     uint64_t n = 0;
     for (size_t i = 0; i < lights.size(); ++i) n += blocked[i];
-    Count(kind, lights.size(), n, sphereTests, rays, lookups);
+    Count(kind, lights.size(), n, sphereTests, rays, lookups, segments);
 }
 
 void SphereVisibility::Count(LightKind kind, uint64_t queries, uint64_t blocked,
-                             uint64_t sphereQueries, uint64_t rays, uint64_t lookups) const {
+                             uint64_t sphereQueries, uint64_t rays, uint64_t lookups,
+                             uint64_t segments) const {
     CounterSlot& slot = Slot();
     (kind == LightKind::Direct ? slot.direct : slot.indirect).fetch_add(queries, kRelaxed);
     if (blocked) slot.blocked.fetch_add(blocked, kRelaxed);
     if (sphereQueries) slot.sphereQueries.fetch_add(sphereQueries, kRelaxed);
     if (rays) slot.exactRays.fetch_add(rays, kRelaxed);
     if (lookups) slot.mapLookups.fetch_add(lookups, kRelaxed);
+    if (segments) slot.smallMeshSegments.fetch_add(segments, kRelaxed);
 }
 
 namespace {
@@ -435,6 +451,13 @@ struct alignas(kCacheLinePair) SphereTile final : VisibilityTile {
     bool directAmong = false;
     AlignedVector<uint32_t> directSpheres;
     AlignedVector<uint32_t> kept, blocked;  // per word of TileCull::kWord lights
+    // The small "exact" meshes (TriangleOccluder): the tile's lights their groups may block,
+    // and whether they may block a Direct query of the tile; the candidates of one query.
+    TileCull smallCull;
+    bool smallDirect = true;
+    AlignedVector<Vec3f> smallLights;
+    AlignedVector<uint8_t> smallBlocked;
+    AlignedVector<uint32_t> smallIndex;
 };
 
 }  // namespace
@@ -458,7 +481,16 @@ void SphereVisibility::BeginTile(VisibilityTile& tile, const Sphere& bound,
     const bool finite = std::isfinite(bound.radius) && IsFinite(bound.centre);
     const Sphere origins{bound.centre, bound.radius + 1.01f * eps};
     st.ready = finite;
-    if (st.ready) st.cull.Reset(set_, origins.centre, origins.radius, lights);
+    if (st.ready) {
+        st.cull.Reset(set_, origins.centre, origins.radius, lights);
+        // A segment that meets a small mesh's triangle meets its group's ball: the same cull.
+        if (!smallBounds_.Empty()) {
+            st.smallCull.Reset(smallBounds_, origins.centre, origins.radius, lights);
+        }
+    }
+    st.smallDirect = !finite || smallBounds_.Empty() || !(emitters.radius >= 0) ||
+                     !IsFinite(emitters.centre) || !std::isfinite(emitters.radius) ||
+                     AnySphereMayBlock(smallBounds_, origins, emitters);
     // Hybrid answers Direct queries with exact rays: no culling there.
     const bool direct = finite && opt_.mode != VisibilityMode::Hybrid && emitters.radius >= 0 &&
                         IsFinite(emitters.centre) && std::isfinite(emitters.radius);
@@ -481,21 +513,23 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     const float minD2 = NearLightLimit2(eps);
     // The "exact" objects' rays and the own object under the "map" policy, after the sphere
     // answers (ExactObjects, OwnObject).
-    auto own = [&](uint64_t n, uint64_t sphereQueries) {
-        uint64_t lookups = 0;
+    // small: whether the small "exact" meshes are tested on every light (else by the tile's
+    // cull, or not at all).
+    auto own = [&](uint64_t n, uint64_t sphereQueries, bool small) {
+        uint64_t lookups = 0, segments = 0;
         std::span<uint8_t> b = blocked.first(lights.size());
-        const uint64_t rays =
-            ExactObjects(org, eps, lights, b) + OwnObject(x, org, lights, b, &lookups);
-        if (rays || lookups) {
+        const uint64_t rays = ExactObjects(org, eps, lights, b, &segments, small) +
+                              OwnObject(x, org, lights, b, &lookups, &segments);
+        if (rays || lookups || segments) {
             n = 0;
             for (uint8_t v : b) n += v;
         }
-        Count(kind, lights.size(), n, sphereQueries, rays, lookups);
+        Count(kind, lights.size(), n, sphereQueries, rays, lookups, segments);
     };
     if (kind == LightKind::Direct && st.directFree) {
         // No sphere meets the hull of the tile's origins and the emitters.
         std::fill(blocked.begin(), blocked.begin() + lights.size(), uint8_t(0));
-        own(0, lights.size());
+        own(0, lights.size(), st.smallDirect);
         return;
     }
     if (kind == LightKind::Direct && st.directAmong) {
@@ -508,11 +542,21 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
             if (blocked[j] && IsNearLight(lights[j], org, minD2)) blocked[j] = 0;
             n += blocked[j];
         }
-        own(n, lights.size());
+        own(n, lights.size(), st.smallDirect);
         return;
     }
     if (!st.ready || kind == LightKind::Direct) {
-        Occluded(x, lights, kind, blocked);
+        if (kind == LightKind::Direct && opt_.mode != VisibilityMode::Hybrid) {
+            // Occluded, with the tile's cull of the small meshes.
+            uint64_t sphereTests = 0, lookups = 0, segments = 0;
+            const uint64_t rays =
+                SphereQuery(x, lights, blocked, &sphereTests, &lookups, &segments, st.smallDirect);
+            uint64_t n = 0;
+            for (size_t i = 0; i < lights.size(); ++i) n += blocked[i];
+            Count(kind, lights.size(), n, sphereTests, rays, lookups, segments);
+        } else {
+            Occluded(x, lights, kind, blocked);
+        }
         return;
     }
     const size_t nWords = st.cull.NumWords();
@@ -533,14 +577,51 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     st.query.OccludedTile(st.cull, st.kept, st.blocked);
     // Back to the caller's compacted order (lights[j] = the j-th selected tile light), with the
     // near-light rule (IsNearLight), as in SphereQuery.
-    const uint64_t n =
-        st.cull.Scatter(st.kept, st.blocked, org, minD2, blocked.first(lights.size()));
-    own(n, lights.size());
+    uint64_t n = st.cull.Scatter(st.kept, st.blocked, org, minD2, blocked.first(lights.size()));
+    uint64_t segments = 0;
+    if (!smallBounds_.Empty()) {
+        // The small meshes, on the lights their groups may block from the tile (still open).
+        st.smallLights.clear();
+        st.smallIndex.clear();
+        size_t base = 0;
+        for (size_t w = 0; w < nWords; ++w) {
+            const uint32_t kb = kept[w];
+            if (!kb) continue;
+            for (uint32_t c = kb & st.smallCull.WordLanes(w); c; c &= c - 1) {
+                const uint32_t j = uint32_t(base) +
+                                   uint32_t(std::popcount(kb & ((1u << std::countr_zero(c)) - 1u)));
+                if (j < lights.size() && !blocked[j]) {
+                    st.smallLights.push_back(lights[j]);
+                    st.smallIndex.push_back(j);
+                }
+            }
+            base += size_t(std::popcount(kb));
+        }
+        if (!st.smallIndex.empty()) {
+            st.smallBlocked.assign(st.smallIndex.size(), 0);
+            segments = smallExact_.Occluded(org, eps, st.smallLights, st.smallBlocked, minD2);
+            for (size_t k = 0; k < st.smallIndex.size(); ++k) {
+                if (st.smallBlocked[k]) {
+                    blocked[st.smallIndex[k]] = 1;
+                    ++n;
+                }
+            }
+        }
+    }
+    uint64_t lookups = 0;
+    std::span<uint8_t> b = blocked.first(lights.size());
+    const uint64_t rays = ExactObjects(org, eps, lights, b, &segments, false) +
+                          OwnObject(x, org, lights, b, &lookups, &segments);
+    if (rays || lookups) {
+        n = 0;
+        for (uint8_t v : b) n += v;
+    }
+    Count(kind, lights.size(), n, lights.size(), rays, lookups, segments);
 }
 
 uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
                                        std::span<uint8_t> blocked, uint64_t* sphereTests,
-                                       uint64_t* lookups) const {
+                                       uint64_t* lookups, uint64_t* segments, bool small) const {
     // One query object per thread: Reset() reuses its buffers for every shading point. The
     // buffers own their cache lines (AlignedVector), as the tile context's.
     thread_local OccluderQuery query;
@@ -552,6 +633,13 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
 
     const float eps = rs_->OffsetAt(x);
     const Vec3f org = x.p + x.n * eps;
+    if (set_.Empty()) {
+        // No spheres: the exact objects and the own object alone (each applies the near-light
+        // rule itself).
+        std::fill(blocked.begin(), blocked.begin() + lights.size(), uint8_t(0));
+        return ExactObjects(org, eps, lights, blocked, segments, small) +
+               OwnObject(x, org, lights, blocked, lookups, segments);
+    }
     const float minD2 = NearLightLimit2(eps);
     // The near-light rule (IsNearLight, occluder_query.h). Usually every light is farther than
     // 2 eps: then query the caller's arrays in place. (No early exit: the count vectorises, and
@@ -579,7 +667,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     std::fill(res.begin(), res.end(), uint8_t(0));
 
     // Sphere test (section 2), with the section 4.2 self-shadowing policy.
-    if (!set_.Empty()) {
+    {
         query.Reset(set_, org, x.n, PointQueryOptions(opt_, x, false));
         if (query.Search() == OccluderSearch::Tree && pts.size() >= kSpatialOrderMinLights &&
             set_.Size() * ((pts.size() + 15) / 16) >= kSpatialOrderMinWork) {
@@ -601,8 +689,8 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     if (!allFar) {
         for (size_t j = 0; j < pts.size(); ++j) out(j) = res[j];
     }
-    uint64_t nRays = ExactObjects(org, eps, lights, blocked);
-    nRays += OwnObject(x, org, lights, blocked, lookups);
+    uint64_t nRays = ExactObjects(org, eps, lights, blocked, segments, small);
+    nRays += OwnObject(x, org, lights, blocked, lookups, segments);
     return nRays;
 }
 
@@ -630,9 +718,11 @@ bool SegmentMeetsBox(const Vec3f& o, const Vec3f& d, const Bounds3f& b) {
 }  // namespace
 
 uint64_t SphereVisibility::ExactObjects(const Vec3f& org, float eps, std::span<const Vec3f> lights,
-                                        std::span<uint8_t> blocked) const {
-    if (!exactObjects_) return 0;
+                                        std::span<uint8_t> blocked, uint64_t* segments,
+                                        bool small) const {
     const float minD2 = NearLightLimit2(eps);
+    if (small) *segments += smallExact_.Occluded(org, eps, lights, blocked, minD2);
+    if (!exactObjects_) return 0;
     thread_local AlignedVector<Vec3f> dirs;
     thread_local AlignedVector<float> tfar;
     thread_local AlignedVector<uint32_t> rayIndex;
@@ -667,7 +757,7 @@ float SphereVisibility::OwnOffset(uint32_t object, float eps) const {
 
 uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& pointOrg,
                                      std::span<const Vec3f> lights, std::span<uint8_t> blocked,
-                                     uint64_t* lookups) const {
+                                     uint64_t* lookups, uint64_t* segments) const {
     if (x.object >= ownScenes_.size() || !ownScenes_[x.object]) return 0;
     const float pointEps = rs_->OffsetAt(x), eps = OwnOffset(x.object, pointEps);
     const Vec3f org = eps == pointEps ? pointOrg : x.p + x.n * eps;
@@ -678,6 +768,14 @@ uint64_t SphereVisibility::OwnObject(const ShadingPoint& x, const Vec3f& pointOr
     const size_t front = x.prim == ShadingPoint::kNoPrim
                              ? 0
                              : ownSupport_[x.object]->Clear(x.prim, org, lights, blocked, kFront);
+    if (const TriangleOccluder* small = ownSmall_[x.object].get()) {
+        // A small mesh (no map): its triangles, for the lights still 0.
+        *segments += small->Occluded(org, eps, lights, blocked, minD2);
+        if (front > 0) {
+            for (uint8_t& b : blocked) b = b == kFront ? 0 : b;
+        }
+        return 0;
+    }
     const SelfVisibilityMap* map = ownMaps_[x.object].get();
     // With a map, rays only for the lights it marks kAsk; without one, for every open light.
     const bool mapped = map && x.prim != ShadingPoint::kNoPrim &&

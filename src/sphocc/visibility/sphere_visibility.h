@@ -17,6 +17,7 @@
 #include <sphocc/render/render_scene.h>
 #include <sphocc/visibility/self_visibility.h>
 #include <sphocc/visibility/supporting_planes.h>
+#include <sphocc/visibility/triangle_occluder.h>
 #include <sphocc/visibility/visibility_factory.h>
 
 namespace sphocc {
@@ -64,15 +65,25 @@ class SphereVisibility final : public Visibility {
 
   private:
     SphereVisibility() = default;
-    // Returns the exact rays it shot and adds its sphere tests to *sphereTests.
+    // Returns the exact rays it shot and adds its sphere tests to *sphereTests, its map
+    // lookups to *lookups and its small-mesh segments to *segments.
+    // small = false: the small "exact" meshes cannot block any of the lights (a tile's cull),
+    // and are not tested.
     uint64_t SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,
-                         std::span<uint8_t> blocked, uint64_t* sphereTests,
-                         uint64_t* lookups) const;
+                         std::span<uint8_t> blocked, uint64_t* sphereTests, uint64_t* lookups,
+                         uint64_t* segments, bool small = true) const;
 
     std::shared_ptr<const RenderScene> rs_;
     VisibilityOptions opt_;
     OccluderSet set_;
-    std::optional<ExactScene> exactObjects_;  // the "exact" objects only; absent when none
+    // The "exact" objects of more than opt.smallMeshTriangles triangles (Embree); absent when
+    // none.
+    std::optional<ExactScene> exactObjects_;
+    // The other "exact" objects, tested triangle by triangle (docs/visibility.md, "Small
+    // meshes"): cheaper than their rays.
+    TriangleOccluder smallExact_;
+    // Its groups' bounding spheres, for the tile path's culling (empty when none).
+    OccluderSet smallBounds_;
     // Boxes around the "exact" objects (grown by the offset and by rounding): a segment that
     // meets none of them meets no exact triangle, and casts no ray (ExactObjects). The first box
     // holds all of them; per object boxes follow when there are at most kMaxExactBoxes objects.
@@ -86,19 +97,24 @@ class SphereVisibility final : public Visibility {
     // Per sphere object with an own scene, its triangles' supporting planes: the lights in front
     // of a supporting triangle's plane need neither the map nor a ray.
     std::vector<std::unique_ptr<SupportingPlanes>> ownSupport_;
+    // Per sphere object of at most opt.smallMeshTriangles triangles under the exact and map
+    // policies: its triangles, tested without rays (OwnObject; else null).
+    std::vector<std::unique_ptr<TriangleOccluder>> ownSmall_;
     size_t ownMeshesShared_ = 0;
     size_t mapCacheHits_ = 0, mapCacheMisses_ = 0;
     // The "exact" objects' answer for the lights still 0 in `blocked` and farther from org than
-    // the near-light limit: an exact ray for each whose segment meets one of exactBoxes_. eps:
-    // the offset of the shading point org was lifted from. Returns the rays cast.
+    // the near-light limit: the small ones' triangle test (smallExact_), then an exact ray for
+    // each segment still open that meets one of exactBoxes_. eps: the offset of the shading
+    // point org was lifted from. Returns the rays cast; adds the segments tested against the
+    // small meshes to *segments.
     uint64_t ExactObjects(const Vec3f& org, float eps, std::span<const Vec3f> lights,
-                          std::span<uint8_t> blocked) const;
+                          std::span<uint8_t> blocked, uint64_t* segments, bool small = true) const;
     // The own object's answer for the lights still 0 in `blocked`: none for the lights in front
     // of x's triangle when it is supporting (SupportingPlanes); for the others the map when it
     // answers for x, else exact rays against the own triangles, from x lifted by OwnOffset
     // (pointOrg: x lifted by its own offset). Returns the rays cast; counts map lookups.
     uint64_t OwnObject(const ShadingPoint& x, const Vec3f& pointOrg, std::span<const Vec3f> lights,
-                       std::span<uint8_t> blocked, uint64_t* lookups) const;
+                       std::span<uint8_t> blocked, uint64_t* lookups, uint64_t* segments) const;
     // The offset of the own object's queries (OwnObject, and its map's probes) from a point of
     // offset eps: at least twice the supporting planes' margin (SupportingPlanes::Margin, a
     // bound of the mesh's own rounding), so that their shortcut applies; the per-point offset
@@ -109,13 +125,13 @@ class SphereVisibility final : public Visibility {
     // concurrent threads do not contend for one line on every call; Counters() sums them.
     struct alignas(kCacheLinePair) CounterSlot {
         std::atomic<uint64_t> direct{0}, indirect{0}, blocked{0}, sphereQueries{0}, exactRays{0},
-            mapLookups{0};
+            mapLookups{0}, smallMeshSegments{0};
     };
     static constexpr size_t kSlots = 32;
     CounterSlot& Slot() const;
     // Adds one call's counts to this thread's slot.
     void Count(LightKind kind, uint64_t queries, uint64_t blocked, uint64_t sphereQueries,
-               uint64_t rays = 0, uint64_t lookups = 0) const;
+               uint64_t rays = 0, uint64_t lookups = 0, uint64_t segments = 0) const;
     mutable std::array<CounterSlot, kSlots> counters_;
 };
 

@@ -255,9 +255,11 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
     SphereSetMemo& sets = memo ? *memo : callMemo;
     inf.spheresPerObject.clear();
     inf.exactFallbacks.clear();
-    // Per object: whether it blocks light by exact rays instead, and whether its set was cut
-    // from a generated tree (not read from a sphere file).
-    std::vector<uint8_t> fallback(scene.objects.size(), 0), generatedSet(scene.objects.size(), 0);
+    inf.smallMeshObjects.clear();
+    // Per object: whether it blocks light by exact rays instead, whether its set was cut from a
+    // generated tree (not read from a sphere file), and whether it is tested as a small mesh.
+    std::vector<uint8_t> fallback(scene.objects.size(), 0), generatedSet(scene.objects.size(), 0),
+        small(scene.objects.size(), 0);
     inf.cacheHits = inf.cacheMisses = inf.setsReused = inf.cutCacheHits = 0;
     inf.calibrationHits = inf.calibrationMisses = 0;
     inf.tMoveSpheresS = 0;
@@ -288,6 +290,13 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
                                                    : o.nSpheres.value_or(kDefaultSpheresPerObject);
             if (n == 0) {
                 LogWarning("%s: 0 spheres: it casts no sphere shadows", ow.c_str());
+            } else if (o.mesh.NumTriangles() <= opt.smallMeshTriangles) {
+                // A few triangles: tested exactly, cheaper than spheres (docs/visibility.md,
+                // "Small meshes"). No set is generated.
+                small[i] = 1;
+                inf.smallMeshObjects.push_back(o.name);
+                inf.spheresPerObject.emplace_back(o.name, 0);
+                continue;
             } else {
                 // Under a similarity, the set of the mesh in its own coordinates (shared by
                 // instances and frames), then moved; else the world-space mesh's.
@@ -397,7 +406,10 @@ Result<std::vector<std::vector<Sphere>>> MakeSphereSets(const Scene& scene,
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         if (fallback[i]) inf.exactFallbacks.push_back(scene.objects[i].name);
     }
-    if (exactFallback) *exactFallback = fallback;
+    if (exactFallback) {
+        *exactFallback = fallback;
+        for (size_t i = 0; i < small.size(); ++i) (*exactFallback)[i] |= small[i];
+    }
     inf.tSpheresS = timer.Seconds();
     return spheres;
 }

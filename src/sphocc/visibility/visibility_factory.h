@@ -46,6 +46,11 @@ enum class SelfShadowMode {
 // Sphere count of a "spheres" object that gives neither "spheres" nor "spheres_file".
 inline constexpr int kDefaultSpheresPerObject = 100;
 
+// The default of VisibilityOptions::smallMeshTriangles (measured on the scene suite:
+// docs/visibility.md, "Small meshes"), and the most it may be (kMaxSmallMeshTriangles).
+inline constexpr size_t kSmallMeshTriangles = 64;
+inline constexpr size_t kMaxSmallMeshTriangles = 4096;
+
 struct VisibilityOptions {
     VisibilityMode mode = VisibilityMode::Exact;
     // >= 0: the sphere count of every "spheres" object, overriding "spheres" and "spheres_file"
@@ -64,6 +69,12 @@ struct VisibilityOptions {
     // the cache key.
     uint64_t seed = 1;
     size_t nSamples = 0;
+    // A "spheres" object whose mesh has at most this many triangles, and whose set would be
+    // generated (no spheres_file, or --spheres N), blocks light exactly, triangle by triangle,
+    // instead of through spheres: cheaper and exact (docs/visibility.md, "Small meshes"); so do
+    // the "exact" objects that small, instead of by Embree rays, and a small sphere object's own
+    // triangles under the exact and map policies. 0: never (Embree rays for all of them).
+    size_t smallMeshTriangles = kSmallMeshTriangles;
 };
 
 // What MakeVisibility did, for the render stats (JSON).
@@ -93,6 +104,9 @@ struct VisibilityInfo {
     // The "spheres" objects that block light by exact rays instead, in scene order: no set could
     // be generated, or the set cannot stand for the object (ExactFallbackReason).
     std::vector<std::string> exactFallbacks;
+    // The "spheres" objects tested exactly as small meshes instead (at most
+    // VisibilityOptions::smallMeshTriangles triangles), in scene order; no warning.
+    std::vector<std::string> smallMeshObjects;
 };
 
 // A "spheres" object whose sphere set cannot stand for it blocks light by exact rays instead
@@ -114,6 +128,9 @@ struct VisibilityCounters {
     uint64_t sphereQueries = 0;                       // answered by the sphere test
     uint64_t exactRays = 0;                           // Embree rays cast (own-object ones too)
     uint64_t mapLookups = 0;  // light points answered by a self-visibility map (policy `map`)
+    // Segments tested triangle by triangle against small meshes (TriangleOccluder: the small
+    // "exact" objects, and small sphere objects' own triangles), without rays.
+    uint64_t smallMeshSegments = 0;
 };
 
 // Generated sphere sets in the coordinates they were generated in, cut from their merge trees
@@ -149,7 +166,8 @@ class SphereSetMemo {
 // "spheres"), as MakeVisibility gives them to SphereVisibility::Create; sets inf's sphere
 // fields (spheresPerObject, exactFallbacks, tSpheresS, tMoveSpheresS and the counts) and leaves
 // the others. `exactFallback`, when given, gets one flag per scene object: 1 for a "spheres"
-// object that blocks light by exact rays instead (its set is then empty; a warning names it).
+// object that blocks light exactly instead (its set is then empty): a fallback (a warning
+// names it) or a small mesh (smallMeshObjects).
 Result<std::vector<std::vector<Sphere>>> MakeSphereSets(
     const Scene& scene, const VisibilityOptions& opt, VisibilityInfo& inf,
     SphereSetMemo* memo = nullptr, std::vector<uint8_t>* exactFallback = nullptr);

@@ -30,13 +30,21 @@ set(common --width 48 --height 36 --photons 3000 --threads 2 -q)
 # name:arguments, the arguments separated by commas.
 set(cases "exact:--visibility,exact" "spheres:--visibility,spheres,--spheres,64"
           "spheres-nocull:--visibility,spheres,--spheres,64,--no-tile-culling"
-          "spheres-linear:--visibility,spheres,--spheres,64,--occluder-search,linear")
+          "spheres-linear:--visibility,spheres,--spheres,64,--occluder-search,linear"
+          "small-mesh:--visibility,spheres,--small-mesh,128")
+# The small-mesh case renders the rock on the floor, its 80 triangles tested as a small mesh
+# (TriangleOccluder, docs/visibility.md, "Small meshes").
+set(small_scene ${SOURCE_DIR}/data/scenes/rock_on_floor.json)
 foreach(case ${cases})
     string(REPLACE ":" ";" parts "${case}")
     string(REPLACE "," ";" parts "${parts}")
     list(POP_FRONT parts name)
+    set(case_scene ${scene})
+    if(name STREQUAL "small-mesh")
+        set(case_scene ${small_scene})
+    endif()
     foreach(isa avx512 avx2 scalar)
-        run_sphocc(${isa} rc render ${scene} -o ${name}-${isa}.exr ${common} ${parts})
+        run_sphocc(${isa} rc render ${case_scene} -o ${name}-${isa}.exr ${common} ${parts})
         if(NOT rc EQUAL 0)
             message(FATAL_ERROR "render ${name} at ${isa} failed (${rc}): ${rc_err}")
         endif()

@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: 2026 The sphocc authors
+// TriangleOccluder::Occluded's loops (triangle_occluder.h), compiled for the baseline and once
+// more for each higher instruction set (cmake/SphoccIsa.cmake); W names the compilation's width.
+// Lane-wise float operations in one order and no fused multiply-add (-ffp-contract=off), so every
+// level answers the same.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <span>
+
+#include <sphocc/occlusion/occluder_query.h>
+#include <sphocc/simd/simd.h>
+#include <sphocc/visibility/triangle_occluder.h>
+
+namespace sphocc {
+
+// The segment-triangle test is Moller and Trumbore's with the triangle's half hoisted out of
+// the light loop. For the segment o + t d and a triangle (v0, e1, e2) with n = e1 x e2 and
+// s = o - v0, every determinant is a dot product with d: D = d.n, u D = d.(s x e2),
+// v D = d.(e1 x s), and t D = e2.(e1 x s) does not depend on d at all. So per point and
+// triangle: A = s x e2, Q = e1 x s, TQ = e2.Q (scalars); per light: three dot products and the
+// comparisons, in the sign of D (multiplying by +-1 is exact). A hit: D != 0, u >= 0, v >= 0,
+// u + v <= 1, 0 <= t <= tfar.
+template <int W>
+uint64_t TriangleOccluder::OccludedAt(const Vec3f& org, float eps, std::span<const Vec3f> lights,
+                                      std::span<uint8_t> blocked, float nearLimit2) const {
+    using V = vfloat<W>;
+    using B = vbool<W>;
+    // The lights in chunks of kChunk, W to a vector, in place (no compaction: which lights are
+    // open follows no pattern, and most segments meet no group), on the stack (a call holds a
+    // few dozen lights on average: buffers of its own would cost more than the tests); the
+    // near-light rule is applied to the hits only (a near light is never blocked, whatever it
+    // meets).
+    constexpr size_t kChunk = 128, kVectors = kChunk / W;
+    static_assert(kChunk % 16 == 0);
+    alignas(64) float dx[kChunk], dy[kChunk], dz[kChunk], ddv[kChunk], tf[kChunk];
+    uint32_t open[kVectors], done[kVectors], cull[kVectors];
+    bool far[kVectors];  // whether tf is formed (for the vectors that meet a group)
+    // The per-point half of the test for the triangles of group termsOf.
+    alignas(64) float ax[kGroupTriangles], ay[kGroupTriangles], az[kGroupTriangles],
+        qx[kGroupTriangles], qy[kGroupTriangles], qz[kGroupTriangles], tq[kGroupTriangles];
+    size_t termsOf = groups_.size();
+    const V zero(0.0f), one(1.0f), minusOne(-1.0f), veps(eps);
+    uint64_t tested = 0;
+    for (size_t first = 0; first < lights.size(); first += kChunk) {
+        const size_t nl = std::min(kChunk, lights.size() - first);
+        const size_t nv = (nl + W - 1) / W, padded = nv * W;
+        const Vec3f* y = lights.data() + first;
+        uint8_t* out = blocked.data() + first;
+        for (size_t k = 0; k < nl; ++k) {
+            dx[k] = y[k].x - org.x, dy[k] = y[k].y - org.y, dz[k] = y[k].z - org.z;
+        }
+        for (size_t k = nl; k < padded; ++k) dx[k] = dy[k] = dz[k] = 0.0f;
+        // Per vector: the open lanes (blocked still 0) and |d|^2.
+        uint32_t anyOpen = 0;
+        for (size_t v = 0; v < nv; ++v) {
+            const size_t k = v * W;
+            const V x = V::Load(dx + k), yy = V::Load(dy + k), z = V::Load(dz + k);
+            (x * x + yy * yy + z * z).Store(ddv + k);
+            uint32_t bits = 0;
+            if (k + W <= nl) {
+                bits = NonZeroBytes<W>(out + k);
+            } else {
+                for (size_t j = k; j < padded; ++j) bits |= uint32_t(j >= nl || out[j]) << (j - k);
+            }
+            open[v] = ~bits & LowLanes<W>(W);
+            anyOpen |= open[v];
+            tested += uint64_t(std::popcount(open[v]));
+            done[v] = 0;
+            far[v] = false;
+        }
+        if (!anyOpen) continue;
+        for (size_t gi = 0; gi < groups_.size(); ++gi) {
+            const Group& g = groups_[gi];
+            // The group's bounding sphere against each whole segment o + t d, 0 <= t <= 1 (a
+            // superset of the tested part), without a division: with w = c - o, the closest
+            // point is o when w.d <= 0, the light when w.d >= |d|^2 (then |w - d|^2 <= R^2),
+            // else the line's, |w|^2 |d|^2 - (w.d)^2 <= R^2 |d|^2. R^2 is grown by 2e-6 |w|^2,
+            // which covers the rounding of those products (about 10 units of 2^-24 of
+            // |w|^2 |d|^2) and of |w - d|^2 (|d| <= 2 |w| when the light is in a ball that does
+            // not hold o).
+            const float wx = g.centre.x - org.x, wy = g.centre.y - org.y, wz = g.centre.z - org.z;
+            const float ww = wx * wx + wy * wy + wz * wz;
+            const float r2 = g.radius * g.radius + 2e-6f * ww;
+            const bool inside = !(ww > r2);  // the origin in the ball (or NaN): every open lane
+            const V vwx(wx), vwy(wy), vwz(wz), vww(ww), vr2(r2);
+            uint32_t any = 0;
+            for (size_t v = 0; v < nv; ++v) {
+                cull[v] = 0;
+                const uint32_t live = open[v] & ~done[v];
+                if (!live) continue;
+                if (inside) {
+                    any |= cull[v] = live;
+                    continue;
+                }
+                const V ddx = V::Load(dx + v * W), ddy = V::Load(dy + v * W),
+                        ddz = V::Load(dz + v * W), dd = V::Load(ddv + v * W);
+                const V wd = ddx * vwx + ddy * vwy + ddz * vwz;
+                const V ex = vwx - ddx, ey = vwy - ddy, ez = vwz - ddz;
+                const B atLight = (wd >= dd) & ((ex * ex + ey * ey + ez * ez) <= vr2);
+                const B alongLine = (wd > zero) & (wd < dd) & ((vww * dd - wd * wd) <= vr2 * dd);
+                cull[v] = (atLight | alongLine).Bits() & live;
+                any |= cull[v];
+            }
+            if (!any) continue;
+            const uint32_t n = g.end - g.begin;
+            if (termsOf != gi) {
+                termsOf = gi;
+                for (uint32_t i = 0; i < n; ++i) {
+                    const uint32_t t = g.begin + i;
+                    const float sx = org.x - v0x_[t], sy = org.y - v0y_[t], sz = org.z - v0z_[t];
+                    ax[i] = sy * e2z_[t] - sz * e2y_[t];
+                    ay[i] = sz * e2x_[t] - sx * e2z_[t];
+                    az[i] = sx * e2y_[t] - sy * e2x_[t];
+                    qx[i] = e1y_[t] * sz - e1z_[t] * sy;
+                    qy[i] = e1z_[t] * sx - e1x_[t] * sz;
+                    qz[i] = e1x_[t] * sy - e1y_[t] * sx;
+                    tq[i] = e2x_[t] * qx[i] + e2y_[t] * qy[i] + e2z_[t] * qz[i];
+                }
+            }
+            for (size_t v = 0; v < nv; ++v) {
+                const uint32_t want = cull[v];
+                if (!want) continue;
+                if (!far[v]) {
+                    (one - veps / Sqrt(V::Load(ddv + v * W))).Store(tf + v * W);
+                    far[v] = true;
+                }
+                const V ddx = V::Load(dx + v * W), ddy = V::Load(dy + v * W),
+                        ddz = V::Load(dz + v * W), vtf = V::Load(tf + v * W);
+                B hit = B::FromBits(0);
+                for (uint32_t i = 0; i < n; ++i) {
+                    // Every 8 triangles: stop once every wanted lane is blocked (a check per
+                    // triangle costs more than it saves).
+                    if (i % 8 == 0 && i > 0 && (hit.Bits() & want) == want) break;
+                    const uint32_t t = g.begin + i;
+                    const V det = ddx * V(nx_[t]) + ddy * V(ny_[t]) + ddz * V(nz_[t]);
+                    const V sgn = Select(det < zero, minusOne, one);
+                    const V ad = det * sgn;
+                    const V us = (ddx * V(ax[i]) + ddy * V(ay[i]) + ddz * V(az[i])) * sgn;
+                    const V vs = (ddx * V(qx[i]) + ddy * V(qy[i]) + ddz * V(qz[i])) * sgn;
+                    const V ts = V(tq[i]) * sgn;
+                    hit = hit | ((ad > zero) & (us >= zero) & (vs >= zero) & ((us + vs) <= ad) &
+                                 (ts >= zero) & (ts <= vtf * ad));
+                }
+                done[v] |= hit.Bits() & want;
+            }
+        }
+        for (size_t v = 0; v < nv; ++v) {
+            for (uint32_t bits = done[v]; bits; bits &= bits - 1) {
+                const size_t j = v * W + size_t(std::countr_zero(bits));
+                if (!IsNearLight(y[j], org, nearLimit2)) out[j] = 1;
+            }
+        }
+    }
+    return tested;
+}
+
+// The loops at this compilation's width: each instruction set's compilation of this file
+// instantiates its own (triangle_occluder.cpp calls the active one).
+template uint64_t TriangleOccluder::OccludedAt<kNativeWidth>(const Vec3f&, float,
+                                                             std::span<const Vec3f>,
+                                                             std::span<uint8_t>, float) const;
+
+}  // namespace sphocc
