@@ -196,6 +196,46 @@ TEST_F(RenderCli, RemovedSoftFlagIsRefusedByName) {
     EXPECT_EQ(r.out.find("--soft"), std::string::npos) << r.out;
 }
 
+// --small-mesh N: the rock on the floor (80 triangles) blocks light as a small mesh at N = 128,
+// through spheres at the default 64 and at 0, and the stats say which; out of range is refused
+// (exit 2, the flag named, no image).
+TEST_F(RenderCli, SmallMeshFlagPicksTheTriangleTest) {
+    // A copy of the scene and its mesh (the sphere cache goes beside the scene file).
+    fs::create_directories(dir_ / "scenes");
+    fs::create_directories(dir_ / "meshes");
+    fs::copy_file(fs::path(SPHOCC_SOURCE_DIR) / "data/scenes/rock_on_floor.json",
+                  dir_ / "scenes/rock_on_floor.json");
+    fs::copy_file(fs::path(SPHOCC_SOURCE_DIR) / "data/meshes/rock.obj", dir_ / "meshes/rock.obj");
+    const std::string scene = P("scenes/rock_on_floor.json");
+    for (int n : {128, 64, 0}) {
+        const std::string name = "m" + std::to_string(n) + ".json";
+        CliResult r = Sphocc("render " + scene + " -o " + P("m.exr") + " " + kSmall +
+                             " --visibility spheres --small-mesh " + std::to_string(n) +
+                             " --stats " + P(name.c_str()));
+        ASSERT_EQ(r.code, 0) << r.err;
+        auto j = nlohmann::json::parse(test::SlurpFile(dir_ / name))["visibility"];
+        EXPECT_EQ(j["small_mesh_triangles"], n);
+        if (n == 128) {
+            EXPECT_EQ(j["small_mesh_objects"], nlohmann::json::array({"rock"}));
+            EXPECT_EQ(j["spheres_per_object"]["rock"], 0);
+            EXPECT_GT(j["small_mesh_segments"].get<double>(), 0);
+        } else {
+            EXPECT_TRUE(j["small_mesh_objects"].empty());
+            EXPECT_GT(j["spheres_per_object"]["rock"].get<int>(), 0);
+            // The floor, an "exact" quad, is a small mesh too unless N = 0.
+            if (n == 0) {
+                EXPECT_EQ(j["small_mesh_segments"], 0);
+            }
+        }
+    }
+    for (const char* bad : {"-1", "4097", "many"}) {
+        CliResult r = Sphocc("render " + scene + " -o " + P("bad.exr") + " --small-mesh " + bad);
+        EXPECT_EQ(r.code, 2) << bad;
+        EXPECT_NE(r.err.find("--small-mesh"), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(dir_ / "bad.exr"));
+    }
+}
+
 TEST_F(RenderCli, FlagsOverrideTheScene) {
     CliResult r = Sphocc(
         std::string("render ") + ScenePath("knot_in_box.json") + " -o " + P("k.exr") +
