@@ -208,7 +208,9 @@ TEST_F(RenderCli, SmallMeshFlagPicksTheTriangleTest) {
     fs::copy_file(fs::path(SPHOCC_SOURCE_DIR) / "data/meshes/rock.obj", dir_ / "meshes/rock.obj");
     const std::string scene = P("scenes/rock_on_floor.json");
     for (int n : {128, 64, 0}) {
-        const std::string name = "m" + std::to_string(n) + ".json";
+        std::string name = "m";  // (one string built by appends: GCC 12 misreads "m" + ...)
+        name += std::to_string(n);
+        name += ".json";
         CliResult r = Sphocc("render " + scene + " -o " + P("m.exr") + " " + kSmall +
                              " --visibility spheres --small-mesh " + std::to_string(n) +
                              " --stats " + P(name.c_str()));
