@@ -201,6 +201,32 @@ void CheckRandomScenes(size_t nSpheres, int nPoints, uint64_t seed) {
     EXPECT_LT(blocked, total * 19 / 20) << "and leave some unblocked";
 }
 
+// CountNearLights counts what IsNearLight calls near, at the active instruction set (this test
+// also runs under SPHOCC_ISA=avx2 and scalar): lights on both sides of the limit, on it, NaN.
+TEST(OccluderQuery, CountNearLightsCountsWhatIsNearLightSays) {
+    Rng rng(4);
+    const Vec3f org(0.3f, -0.2f, 1.1f);
+    const float eps = 1e-3f, limit2 = NearLightLimit2(eps);
+    std::vector<Vec3f> lights;
+    for (int k = 0; k < 333; ++k) {
+        const Vec3f d(rng.Uniform() - 0.5f, rng.Uniform() - 0.5f, rng.Uniform() - 0.5f);
+        const float len = k % 3 == 0 ? 2 * eps : (k % 3 == 1 ? 1.9f : 2.1f) * eps;
+        lights.push_back(org + d * (len / Length(d)));
+    }
+    lights.push_back(Vec3f(std::nanf("")));
+    lights.push_back(org);
+    size_t want = 0;
+    for (const Vec3f& y : lights) want += IsNearLight(y, org, limit2);
+    EXPECT_GT(want, lights.size() / 4);
+    EXPECT_LT(want, lights.size());
+    EXPECT_EQ(OccluderQuery::CountNearLights(lights, org, limit2), want);
+    for (size_t n : {size_t(0), size_t(1), size_t(17)}) {
+        size_t part = 0;
+        for (size_t j = 0; j < n; ++j) part += IsNearLight(lights[j], org, limit2);
+        EXPECT_EQ(OccluderQuery::CountNearLights(std::span(lights).first(n), org, limit2), part);
+    }
+}
+
 TEST(OccluderQuery, TreeAndLinearMatchReferenceFewSpheres) { CheckRandomScenes(10, 300, 1); }
 TEST(OccluderQuery, TreeAndLinearMatchReference100Spheres) { CheckRandomScenes(100, 300, 2); }
 TEST(OccluderQuery, TreeAndLinearMatchReferenceManySpheres) { CheckRandomScenes(3000, 60, 3); }

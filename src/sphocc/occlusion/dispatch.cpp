@@ -29,6 +29,11 @@ void OccluderQuery::OccludedAmong(std::span<const uint32_t> spheres, std::span<c
     AtActiveWidth([&](auto w) { OccludedAmong<decltype(w)::value>(spheres, lights, blocked); });
 }
 
+size_t OccluderQuery::CountNearLights(std::span<const Vec3f> lights, Vec3f org, float limit2) {
+    return AtActiveWidth(
+        [&](auto w) { return CountNearLights<decltype(w)::value>(lights, org, limit2); });
+}
+
 float OccluderQuery::Transmittance(Vec3f y) const {
     return AtActiveWidth([&](auto w) { return Transmittance<decltype(w)::value>(y); });
 }

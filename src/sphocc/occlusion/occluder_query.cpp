@@ -268,6 +268,15 @@ bool OccludedReference(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOpti
 }
 #endif
 
+template <int N>
+size_t OccluderQuery::CountNearLights(std::span<const Vec3f> lights, Vec3f org, float limit2) {
+    // IsNearLight itself: at AVX2 and AVX-512 its std::fma is one instruction (in the baseline
+    // compilation a call into the C library).
+    size_t n = 0;
+    for (const Vec3f& y : lights) n += IsNearLight(y, org, limit2);
+    return n;
+}
+
 // The kernels at this compilation's width: each instruction set's compilation of this file
 // instantiates its own (isa.h; the public members dispatch in dispatch.cpp).
 template void OccluderQuery::Reset<kNativeWidth>(const OccluderSet&, Vec3f, Vec3f,
@@ -275,6 +284,7 @@ template void OccluderQuery::Reset<kNativeWidth>(const OccluderSet&, Vec3f, Vec3
 template void OccluderQuery::Occluded<kNativeWidth>(std::span<const Vec3f>,
                                                     std::span<uint8_t>) const;
 template float OccluderQuery::Transmittance<kNativeWidth>(Vec3f) const;
+template size_t OccluderQuery::CountNearLights<kNativeWidth>(std::span<const Vec3f>, Vec3f, float);
 template void OccluderQuery::DeriveLinearTerms<kNativeWidth>() const;
 template void OccluderQuery::DeriveLights<kNativeWidth>(std::span<const Vec3f>) const;
 template void OccluderQuery::ResetClusters<kNativeWidth>();

@@ -81,6 +81,10 @@ class OccluderQuery {
     }
     void Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options = {});
 
+    // How many of the lights IsNearLight(y, org, limit2) calls near (the same answer, with the
+    // fused multiply-adds inlined at every instruction set but the baseline's).
+    static size_t CountNearLights(std::span<const Vec3f> lights, Vec3f org, float limit2);
+
     // Whether the segment from x to light y is blocked (the test of blocking_rule.h).
     bool Occluded(Vec3f y) const;
     // blocked[i] = 1 if lights[i] is blocked, else 0; blocked.size() >= lights.size(). Lights are
@@ -123,6 +127,8 @@ class OccluderQuery {
     // AVX-512, AVX2, baseline); the public members above call the one of ActiveIsa() (isa.h).
     template <int N>
     void Reset(const OccluderSet& set, Vec3f x, Vec3f n, const QueryOptions& options);
+    template <int N>
+    static size_t CountNearLights(std::span<const Vec3f> lights, Vec3f org, float limit2);
     template <int N>
     void Occluded(std::span<const Vec3f> lights, std::span<uint8_t> blocked) const;
     template <int N>

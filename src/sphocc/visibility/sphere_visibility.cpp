@@ -644,9 +644,7 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     // The near-light rule (IsNearLight, occluder_query.h). Usually every light is farther than
     // 2 eps: then query the caller's arrays in place. (No early exit: the count vectorises, and
     // the check is cheaper than a branch per light.)
-    uint32_t nNear = 0;
-    for (const Vec3f& y : lights) nNear += IsNearLight(y, org, minD2);
-    const bool allFar = nNear == 0;
+    const bool allFar = OccluderQuery::CountNearLights(lights, org, minD2) == 0;
     std::span<const Vec3f> pts = lights;
     std::span<uint8_t> res = blocked.first(lights.size());
     if (!allFar) {
