@@ -61,7 +61,7 @@ int BruteForce(const std::vector<const TriangleMesh*>& meshes, const Vec3f& org,
 }
 
 // A scene of small meshes: a rotated, stretched cube, a low UV sphere, 40 random triangles, and
-// a UV sphere of 960 triangles (several groups of TriangleOccluder::kGroupTriangles).
+// a UV sphere of 960 triangles (30 groups of TriangleOccluder::kGroupTriangles).
 std::vector<TriangleMesh> Meshes() {
     std::vector<TriangleMesh> m;
     Transform t;
@@ -127,7 +127,7 @@ TEST(TriangleOccluder, MatchesADoubleBruteForceAwayFromEdges) {
     }
     const TriangleOccluder occ = TriangleOccluder::Build(ptrs);
     EXPECT_EQ(occ.NumTriangles(), triangles);
-    EXPECT_GE(occ.NumGroups(), 7u);  // 1 + 1 + 1 + the big sphere's 4
+    EXPECT_GE(occ.NumGroups(), 34u);  // 1 + 2 + 2 + the big sphere's 30
     const float eps = 1e-4f;
     size_t hits = 0, misses = 0, unsure = 0;
     for (const Segments& s : RandomSegments(3, 60)) {

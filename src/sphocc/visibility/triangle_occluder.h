@@ -48,10 +48,10 @@ class TriangleOccluder {
                         std::span<uint8_t> blocked, float nearLimit2) const;
 
   private:
-    // A group holds at most this many triangles (a larger mesh is split into several, each
-    // culled by its own bounding sphere): the kernel keeps a group's per-point terms on the
-    // stack.
-    static constexpr uint32_t kGroupTriangles = 256;
+    // A group holds at most this many triangles, neighbours in the Morton order of their
+    // centroids (a larger mesh is split into several, each culled by its own bounding ball);
+    // the kernel keeps a group's per-point terms on the stack.
+    static constexpr uint32_t kGroupTriangles = 32;
     struct Group {
         uint32_t begin = 0, end = 0;  // its triangles [begin, end)
         Vec3f centre;
