@@ -19,10 +19,11 @@ namespace sphocc {
 // The segment-triangle test is Moller and Trumbore's with the triangle's half hoisted out of
 // the light loop. For the segment o + t d and a triangle (v0, e1, e2) with n = e1 x e2 and
 // s = o - v0, every determinant is a dot product with d: D = d.n, u D = d.(s x e2),
-// v D = d.(e1 x s), and t D = e2.(e1 x s) does not depend on d at all. So per point and
-// triangle: A = s x e2, Q = e1 x s, TQ = e2.Q (scalars); per light: three dot products and the
-// comparisons, in the sign of D (multiplying by +-1 is exact). A hit: D != 0, u >= 0, v >= 0,
-// u + v <= 1, 0 <= t <= tfar.
+// v D = d.(e1 x s), and t D = e2.(e1 x s) does not depend on d at all. A hit (u, v >= 0,
+// u + v <= 1, 0 <= t <= tfar) needs D of the sign of t D, known per point: so per point and
+// triangle the vectors n, s x e2, e1 x s and the scalar t D are multiplied by that sign (exact),
+// and per light the test is three dot products and D > 0, u D >= 0, v D >= 0, (u + v) D <= D,
+// t D <= tfar D.
 template <int W>
 uint64_t TriangleOccluder::OccludedAt(const Vec3f& org, float eps, std::span<const Vec3f> lights,
                                       std::span<uint8_t> blocked, float nearLimit2) const {
@@ -39,10 +40,14 @@ uint64_t TriangleOccluder::OccludedAt(const Vec3f& org, float eps, std::span<con
     uint32_t open[kVectors], done[kVectors], cull[kVectors];
     bool far[kVectors];  // whether tf is formed (for the vectors that meet a group)
     // The per-point half of the test for the triangles of group termsOf.
-    alignas(64) float ax[kGroupTriangles], ay[kGroupTriangles], az[kGroupTriangles],
-        qx[kGroupTriangles], qy[kGroupTriangles], qz[kGroupTriangles], tq[kGroupTriangles];
+    // Per entry (a triangle, turned so that a hit has D > 0; two for a triangle whose plane holds
+    // the origin): n, s x e2, e1 x s and e2.(e1 x s), each times the turn's sign.
+    constexpr uint32_t kEntries = 2 * kGroupTriangles;
+    alignas(64) float nx[kEntries], ny[kEntries], nz[kEntries], ax[kEntries], ay[kEntries],
+        az[kEntries], qx[kEntries], qy[kEntries], qz[kEntries], tq[kEntries];
+    uint32_t m = 0;
     size_t termsOf = groups_.size();
-    const V zero(0.0f), one(1.0f), minusOne(-1.0f), veps(eps);
+    const V zero(0.0f), one(1.0f), veps(eps);
     uint64_t tested = 0;
     for (size_t first = 0; first < lights.size(); first += kChunk) {
         const size_t nl = std::min(kChunk, lights.size() - first);
@@ -105,19 +110,28 @@ uint64_t TriangleOccluder::OccludedAt(const Vec3f& org, float eps, std::span<con
                 any |= cull[v];
             }
             if (!any) continue;
-            const uint32_t n = g.end - g.begin;
             if (termsOf != gi) {
                 termsOf = gi;
-                for (uint32_t i = 0; i < n; ++i) {
-                    const uint32_t t = g.begin + i;
+                m = 0;
+                for (uint32_t t = g.begin; t < g.end; ++t) {
                     const float sx = org.x - v0x_[t], sy = org.y - v0y_[t], sz = org.z - v0z_[t];
-                    ax[i] = sy * e2z_[t] - sz * e2y_[t];
-                    ay[i] = sz * e2x_[t] - sx * e2z_[t];
-                    az[i] = sx * e2y_[t] - sy * e2x_[t];
-                    qx[i] = e1y_[t] * sz - e1z_[t] * sy;
-                    qy[i] = e1z_[t] * sx - e1x_[t] * sz;
-                    qz[i] = e1x_[t] * sy - e1y_[t] * sx;
-                    tq[i] = e2x_[t] * qx[i] + e2y_[t] * qy[i] + e2z_[t] * qz[i];
+                    const float qqx = e1y_[t] * sz - e1z_[t] * sy;
+                    const float qqy = e1z_[t] * sx - e1x_[t] * sz;
+                    const float qqz = e1x_[t] * sy - e1y_[t] * sx;
+                    const float tqq = e2x_[t] * qqx + e2y_[t] * qqy + e2z_[t] * qqz;
+                    // t D = tqq: a hit has D of tqq's sign, so the terms are turned to make it
+                    // positive (sign -1), and the test asks D > 0. tqq = 0 (the origin in the
+                    // triangle's plane) allows either sign: two entries.
+                    for (const float sg : {tqq < 0.0f ? -1.0f : 1.0f, -1.0f}) {
+                        nx[m] = nx_[t] * sg, ny[m] = ny_[t] * sg, nz[m] = nz_[t] * sg;
+                        ax[m] = (sy * e2z_[t] - sz * e2y_[t]) * sg;
+                        ay[m] = (sz * e2x_[t] - sx * e2z_[t]) * sg;
+                        az[m] = (sx * e2y_[t] - sy * e2x_[t]) * sg;
+                        qx[m] = qqx * sg, qy[m] = qqy * sg, qz[m] = qqz * sg;
+                        tq[m] = tqq * sg;
+                        ++m;
+                        if (!(tqq == 0.0f)) break;
+                    }
                 }
             }
             for (size_t v = 0; v < nv; ++v) {
@@ -130,19 +144,15 @@ uint64_t TriangleOccluder::OccludedAt(const Vec3f& org, float eps, std::span<con
                 const V ddx = V::Load(dx + v * W), ddy = V::Load(dy + v * W),
                         ddz = V::Load(dz + v * W), vtf = V::Load(tf + v * W);
                 B hit = B::FromBits(0);
-                for (uint32_t i = 0; i < n; ++i) {
-                    // Every 8 triangles: stop once every wanted lane is blocked (a check per
+                for (uint32_t i = 0; i < m; ++i) {
+                    // Every 8 entries: stop once every wanted lane is blocked (a check per
                     // triangle costs more than it saves).
                     if (i % 8 == 0 && i > 0 && (hit.Bits() & want) == want) break;
-                    const uint32_t t = g.begin + i;
-                    const V det = ddx * V(nx_[t]) + ddy * V(ny_[t]) + ddz * V(nz_[t]);
-                    const V sgn = Select(det < zero, minusOne, one);
-                    const V ad = det * sgn;
-                    const V us = (ddx * V(ax[i]) + ddy * V(ay[i]) + ddz * V(az[i])) * sgn;
-                    const V vs = (ddx * V(qx[i]) + ddy * V(qy[i]) + ddz * V(qz[i])) * sgn;
-                    const V ts = V(tq[i]) * sgn;
-                    hit = hit | ((ad > zero) & (us >= zero) & (vs >= zero) & ((us + vs) <= ad) &
-                                 (ts >= zero) & (ts <= vtf * ad));
+                    const V det = ddx * V(nx[i]) + ddy * V(ny[i]) + ddz * V(nz[i]);
+                    const V us = ddx * V(ax[i]) + ddy * V(ay[i]) + ddz * V(az[i]);
+                    const V vs = ddx * V(qx[i]) + ddy * V(qy[i]) + ddz * V(qz[i]);
+                    hit = hit | ((det > zero) & (us >= zero) & (vs >= zero) & ((us + vs) <= det) &
+                                 (V(tq[i]) <= vtf * det));
                 }
                 done[v] |= hit.Bits() & want;
             }
