@@ -205,6 +205,14 @@ TEST(TriangleOccluder, KeepsSetEntriesAndNeverBlocksNearOrNanLights) {
     std::vector<uint8_t> b(1, 0);
     occ.Occluded(org, eps, past, b, NearLightLimit2(eps));
     EXPECT_EQ(b[0], 1);
+    // An origin on the wall itself (t = 0, the plane holds it): blocked towards either side,
+    // as t = 0 is in [0, tfar]; beside the wall in its plane, nothing is.
+    const std::vector<Vec3f> sides = {{0.2f, 1.0f, 0.3f}, {-0.2f, -1.0f, 0.1f}};
+    std::vector<uint8_t> on(2, 0), beside(2, 0);
+    occ.Occluded(Vec3f(0.1f, 0.0f, 0.1f), eps, sides, on, NearLightLimit2(eps));
+    EXPECT_EQ(on, (std::vector<uint8_t>{1, 1}));
+    occ.Occluded(Vec3f(2.0f, 0.0f, 0.1f), eps, sides, beside, NearLightLimit2(eps));
+    EXPECT_EQ(beside, (std::vector<uint8_t>{0, 0}));
     // An empty occluder blocks nothing and tests nothing.
     const TriangleOccluder none = TriangleOccluder::Build({});
     EXPECT_TRUE(none.Empty());
