@@ -642,8 +642,8 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     }
     const float minD2 = NearLightLimit2(eps);
     // The near-light rule (IsNearLight, occluder_query.h). Usually every light is farther than
-    // 2 eps: then query the caller's arrays in place. (No early exit: the count vectorises, and
-    // the check is cheaper than a branch per light.)
+    // 2 eps: then query the caller's arrays in place. (Counted at the active instruction set:
+    // IsNearLight's fused multiply-adds are calls into libm in this baseline code.)
     const bool allFar = OccluderQuery::CountNearLights(lights, org, minD2) == 0;
     std::span<const Vec3f> pts = lights;
     std::span<uint8_t> res = blocked.first(lights.size());
