@@ -10,10 +10,10 @@ NAME.avx512.cpp.o: cmake/SphoccIsa.cmake) has any.
 
 isa_scan.py --linked OBJDUMP NM PROGRAM: in a linked program, fails when baseline code has AVX
 instructions: a global function other than the kernels' entry points (the width-8 and width-16
-member templates of OccluderQuery, TileCull, RenderKernels, EmitterPattern, SelfVisibilityMap
-and TriangleOccluder, called by the dispatch), or anything such a function calls directly without
-passing through an entry. That would be the baseline running an AVX copy of an inline function,
-a crash on a CPU without the instruction set. Functions are identified by address, since the
+member templates of OccluderQuery, TileCull, RenderKernels, EmitterPattern, SelfVisibilityMap,
+TriangleOccluder and SegmentBoxFilter, called by the dispatch), or anything such a function
+calls directly without passing through an entry. That would be the baseline running an AVX copy
+of an inline function, a crash on a CPU without the instruction set. Functions are identified by address, since the
 kernel objects' local copies share their names with the baseline's."""
 import re
 import subprocess
@@ -40,7 +40,8 @@ def scan(objdump, lib):
 
 
 ENTRY = re.compile(r"^_ZNK?6sphocc(13OccluderQuery|8TileCull|13RenderKernels|14EmitterPattern|"
-                   r"17SelfVisibilityMap|16TriangleOccluder)[0-9]+[A-Za-z]+ILi(8|16)EE")
+                   r"17SelfVisibilityMap|16TriangleOccluder|16SegmentBoxFilter)"
+                   r"[0-9]+[A-Za-z]+ILi(8|16)EE")
 
 
 def scan_linked(objdump, nm, program):

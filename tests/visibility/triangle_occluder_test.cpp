@@ -5,6 +5,7 @@
 // (entries already set, near lights, NaN, short segments), and answers that do not depend on
 // how the lights are batched.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <limits>
@@ -245,6 +246,96 @@ TEST(TriangleOccluder, AnswersDoNotDependOnTheBatch) {
         }
         EXPECT_EQ(pieces, all);
     }
+}
+
+// The scalar slab test SegmentBoxFilter reproduces (as SphereVisibility::ExactObjects had it):
+// whether o + t d, 0 <= t <= 1, meets b; an axis with d = 0 keeps o's coordinate; non-finite
+// input meets it.
+bool SegmentMeetsBox(const Vec3f& o, const Vec3f& d, const Bounds3f& b) {
+    float t0 = 0.0f, t1 = 1.0f;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0f) {
+            if (o[a] < b.lower[a] || o[a] > b.upper[a]) return false;
+            continue;
+        }
+        const float inv = 1.0f / d[a];
+        float ta = (b.lower[a] - o[a]) * inv, tb = (b.upper[a] - o[a]) * inv;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+// SegmentBoxFilter selects what the scalar loop did, bit for bit (the same segments, directions
+// and far ends, in light order), with one box and with a box around several, for lights spread
+// around the boxes, on their faces and corners, level with the origin on an axis (d = 0 there),
+// blocked already, near the origin, NaN and infinite.
+TEST(SegmentBoxFilter, SelectsWhatTheScalarSlabTestSelects) {
+    const std::vector<Bounds3f> one = {{Vec3f(-0.5f, 0.0f, -0.5f), Vec3f(0.5f, 1.0f, 0.5f)}};
+    const std::vector<Bounds3f> three = {{Vec3f(-2.0f, 0.0f, -1.0f), Vec3f(2.0f, 1.0f, 1.0f)},
+                                         {Vec3f(-2.0f, 0.0f, -1.0f), Vec3f(-1.0f, 1.0f, 1.0f)},
+                                         {Vec3f(1.0f, 0.2f, -0.5f), Vec3f(2.0f, 0.8f, 0.5f)}};
+    Rng rng(29);
+    auto u = [&](float lo, float hi) { return lo + (hi - lo) * rng.Uniform(); };
+    const float eps = 1e-3f, limit2 = NearLightLimit2(eps);
+    size_t total = 0, kept = 0;
+    for (const std::vector<Bounds3f>* boxes : {&one, &three}) {
+        for (int o = 0; o < 40; ++o) {
+            const Vec3f org = o % 10 == 3 ? Vec3f(0.5f, u(0, 1), u(-0.5f, 0.5f))  // on a face
+                                          : Vec3f(u(-3, 3), u(-0.5f, 2), u(-3, 3));
+            std::vector<Vec3f> lights;
+            for (int k = 0; k < 150; ++k) lights.push_back({u(-3, 3), u(-0.5f, 2.5f), u(-3, 3)});
+            for (const Bounds3f& b : *boxes) {
+                lights.push_back(b.lower);
+                lights.push_back(b.upper);
+                lights.push_back({b.lower.x, b.upper.y, b.lower.z});
+            }
+            lights.push_back({org.x, org.y, org.z + 2.0f});  // d = (0, 0, 2)
+            lights.push_back({org.x + 1.5f, org.y, org.z});  // d = (1.5, 0, 0)
+            lights.push_back(org + Vec3f(eps, 0, 0));        // near
+            lights.push_back(Vec3f(std::nanf("")));
+            lights.push_back(Vec3f(std::numeric_limits<float>::infinity(), 1.0f, 0.0f));
+            std::vector<uint8_t> blocked(lights.size(), 0);
+            for (size_t j = 0; j < lights.size(); j += 7) blocked[j] = 1;
+            // The scalar selection.
+            std::vector<Vec3f> wantDirs;
+            std::vector<float> wantTfar;
+            std::vector<uint32_t> wantIndex;
+            const std::span<const Bounds3f> all(*boxes);
+            const std::span<const Bounds3f> each = all.size() > 1 ? all.subspan(1) : all;
+            for (size_t j = 0; j < lights.size(); ++j) {
+                if (blocked[j] || IsNearLight(lights[j], org, limit2)) continue;
+                const Vec3f d = lights[j] - org;
+                if (!SegmentMeetsBox(org, d, all[0]) ||
+                    std::none_of(each.begin(), each.end(),
+                                 [&](const Bounds3f& b) { return SegmentMeetsBox(org, d, b); })) {
+                    continue;
+                }
+                wantDirs.push_back(d);
+                wantTfar.push_back(1.0f - eps / Length(d));
+                wantIndex.push_back(uint32_t(j));
+            }
+            std::vector<Vec3f> dirs(lights.size() + SegmentBoxFilter::kSlack);
+            std::vector<float> tfar(dirs.size());
+            std::vector<uint32_t> index(dirs.size());
+            const size_t n = SegmentBoxFilter::Candidates(org, eps, lights, blocked, limit2, all,
+                                                          dirs.data(), tfar.data(), index.data());
+            ASSERT_EQ(n, wantIndex.size()) << "origin " << o;
+            for (size_t k = 0; k < n; ++k) {
+                ASSERT_EQ(index[k], wantIndex[k]) << k;
+                EXPECT_EQ(dirs[k], wantDirs[k]) << k;
+                EXPECT_EQ(std::bit_cast<uint32_t>(tfar[k]), std::bit_cast<uint32_t>(wantTfar[k]))
+                    << k;
+            }
+            total += lights.size();
+            kept += n;
+        }
+    }
+    // Both outcomes occur often.
+    EXPECT_GT(kept, total / 10);
+    EXPECT_LT(kept, total * 9 / 10);
 }
 
 }  // namespace

@@ -15,6 +15,6 @@ sphocc_module(visibility
 # set (cmake/SphoccIsa.cmake).
 sphocc_isa_kernels(sphocc_visibility
     SOURCES self_visibility_kernels.cpp triangle_occluder_kernels.cpp
-    CLASSES SelfVisibilityMap TriangleOccluder
+    CLASSES SelfVisibilityMap TriangleOccluder SegmentBoxFilter
     DEPS sphocc_core sphocc_math sphocc_mesh sphocc_exact sphocc_render sphocc_occlusion
          sphocc_spheres sphocc_scene sphocc_simd TBB::tbb)

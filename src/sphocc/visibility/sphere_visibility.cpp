@@ -692,29 +692,6 @@ uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Ve
     return nRays;
 }
 
-namespace {
-
-// Whether the segment from o to o + d meets the box b (slabs; an axis with d = 0 keeps o's
-// coordinate). Non-finite input meets it (the caller then casts its ray, as without the test).
-bool SegmentMeetsBox(const Vec3f& o, const Vec3f& d, const Bounds3f& b) {
-    float t0 = 0.0f, t1 = 1.0f;
-    for (int a = 0; a < 3; ++a) {
-        if (d[a] == 0.0f) {
-            if (o[a] < b.lower[a] || o[a] > b.upper[a]) return false;
-            continue;
-        }
-        const float inv = 1.0f / d[a];
-        float ta = (b.lower[a] - o[a]) * inv, tb = (b.upper[a] - o[a]) * inv;
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-        if (t0 > t1) return false;
-    }
-    return true;
-}
-
-}  // namespace
-
 uint64_t SphereVisibility::ExactObjects(const Vec3f& org, float eps, std::span<const Vec3f> lights,
                                         std::span<uint8_t> blocked, uint64_t* segments,
                                         bool small) const {
@@ -725,28 +702,23 @@ uint64_t SphereVisibility::ExactObjects(const Vec3f& org, float eps, std::span<c
     thread_local AlignedVector<float> tfar;
     thread_local AlignedVector<uint32_t> rayIndex;
     thread_local AlignedVector<uint8_t> rays;
-    dirs.clear();
-    tfar.clear();
-    rayIndex.clear();
-    const std::span<const Bounds3f> boxes(exactBoxes_);
-    const std::span<const Bounds3f> each = boxes.size() > 1 ? boxes.subspan(1) : boxes;
-    for (size_t j = 0; j < lights.size(); ++j) {
-        if (blocked[j] || IsNearLight(lights[j], org, minD2)) continue;
-        const Vec3f d = lights[j] - org;
-        if (!SegmentMeetsBox(org, d, boxes[0]) ||
-            std::none_of(each.begin(), each.end(),
-                         [&](const Bounds3f& b) { return SegmentMeetsBox(org, d, b); })) {
-            continue;
-        }
-        dirs.push_back(d);
-        tfar.push_back(1.0f - eps / Length(d));
-        rayIndex.push_back(uint32_t(j));
+    // The open segments that meet the boxes (SegmentBoxFilter: the slab test of SegmentMeetsBox,
+    // lane-wise at the active instruction set).
+    // (The buffers only grow: no fill per call.)
+    const size_t need = lights.size() + SegmentBoxFilter::kSlack;
+    if (dirs.size() < need) {
+        dirs.resize(need);
+        tfar.resize(need);
+        rayIndex.resize(need);
     }
-    if (dirs.empty()) return 0;
-    rays.assign(dirs.size(), 0);
-    exactObjects_->OccludedBatch(org, dirs, tfar, 0.0f, rays);
-    for (size_t k = 0; k < dirs.size(); ++k) blocked[rayIndex[k]] = rays[k];
-    return dirs.size();
+    const size_t n = SegmentBoxFilter::Candidates(org, eps, lights, blocked, minD2, exactBoxes_,
+                                                  dirs.data(), tfar.data(), rayIndex.data());
+    if (n == 0) return 0;
+    rays.assign(n, 0);
+    exactObjects_->OccludedBatch(org, std::span(dirs.data(), n), std::span(tfar.data(), n), 0.0f,
+                                 rays);
+    for (size_t k = 0; k < n; ++k) blocked[rayIndex[k]] = rays[k];
+    return n;
 }
 
 float SphereVisibility::OwnOffset(uint32_t object, float eps) const {

@@ -104,4 +104,15 @@ uint64_t TriangleOccluder::Occluded(const Vec3f& org, float eps, std::span<const
     });
 }
 
+size_t SegmentBoxFilter::Candidates(const Vec3f& org, float eps, std::span<const Vec3f> lights,
+                                    std::span<const uint8_t> blocked, float nearLimit2,
+                                    std::span<const Bounds3f> boxes, Vec3f* dirs, float* tfar,
+                                    uint32_t* index) {
+    if (lights.empty() || boxes.empty()) return 0;
+    return AtActiveWidth([&](auto w) {
+        return CandidatesAt<decltype(w)::value>(org, eps, lights, blocked, nearLimit2, boxes, dirs,
+                                                tfar, index);
+    });
+}
+
 }  // namespace sphocc

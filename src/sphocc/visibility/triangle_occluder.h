@@ -64,4 +64,27 @@ class TriangleOccluder {
     size_t triangles_ = 0;
 };
 
+// The segments of a batch that an exact ray must be cast for, against objects inside boxes
+// (SphereVisibility::ExactObjects): the lights still 0 in `blocked`, farther from org than the
+// near-light limit (IsNearLight), whose segment org -> light meets boxes[0] and one of boxes[1..]
+// (boxes[0] alone when there is no other), by the slab test with its rounding, in light order:
+// dirs[k] = light - org, tfar[k] = 1 - eps / |light - org| (the exact back-end's segment), and
+// index[k] = the light's index. A segment with a non-finite coordinate counts as meeting a box
+// (its ray is cast). Each array must hold lights.size() + kSlack entries (vector stores run past
+// the last). Returns the count. The same selection as the scalar tests, at every
+// instruction set (the same float operations in the same order).
+class SegmentBoxFilter {
+  public:
+    static constexpr size_t kSlack = 16;  // the widest vector (AVX-512's 16 lanes)
+    static size_t Candidates(const Vec3f& org, float eps, std::span<const Vec3f> lights,
+                             std::span<const uint8_t> blocked, float nearLimit2,
+                             std::span<const Bounds3f> boxes, Vec3f* dirs, float* tfar,
+                             uint32_t* index);
+    template <int W>
+    static size_t CandidatesAt(const Vec3f& org, float eps, std::span<const Vec3f> lights,
+                               std::span<const uint8_t> blocked, float nearLimit2,
+                               std::span<const Bounds3f> boxes, Vec3f* dirs, float* tfar,
+                               uint32_t* index);
+};
+
 }  // namespace sphocc

@@ -167,10 +167,88 @@ uint64_t TriangleOccluder::OccludedAt(const Vec3f& org, float eps, std::span<con
     return tested;
 }
 
+template <int W>
+size_t SegmentBoxFilter::CandidatesAt(const Vec3f& org, float eps, std::span<const Vec3f> lights,
+                                      std::span<const uint8_t> blocked, float nearLimit2,
+                                      std::span<const Bounds3f> boxes, Vec3f* dirs, float* tfar,
+                                      uint32_t* index) {
+    using V = vfloat<W>;
+    using B = vbool<W>;
+    const V zero(0.0f), one(1.0f), veps(eps), limit(nearLimit2);
+    // The slab test of one box, lane by lane as the scalar one (std::max, std::min, the swap):
+    // a lane dies once t0 > t1 (t0 only grows and t1 only shrinks after); an axis with d = 0
+    // keeps the lane when o lies within the box's slab, else kills it.
+    auto meets = [&](const Bounds3f& b, const V* d) {
+        V t0 = zero, t1 = one;
+        B dead = B::FromBits(0);
+        for (int a = 0; a < 3; ++a) {
+            const B flat = (d[a] >= zero) & (d[a] <= zero);
+            const bool outside = org[a] < b.lower[a] || org[a] > b.upper[a];
+            if (outside) dead = dead | flat;
+            const V inv = one / d[a];
+            const V ta = V(b.lower[a] - org[a]) * inv, tb = V(b.upper[a] - org[a]) * inv;
+            const B swap = ta > tb;
+            const V lo = Select(swap, tb, ta), hi = Select(swap, ta, tb);
+            t0 = Select(~flat & (t0 < lo), lo, t0);
+            t1 = Select(~flat & (hi < t1), hi, t1);
+            dead = dead | (t0 > t1);
+        }
+        return ~dead;
+    };
+    const std::span<const Bounds3f> each = boxes.size() > 1 ? boxes.subspan(1) : boxes;
+    constexpr size_t kChunk = 128;
+    alignas(64) float px[kChunk], py[kChunk], pz[kChunk];
+    size_t m = 0;
+    for (size_t first = 0; first < lights.size(); first += kChunk) {
+        const size_t nl = std::min(kChunk, lights.size() - first);
+        const size_t padded = (nl + W - 1) / W * W;
+        const Vec3f* y = lights.data() + first;
+        for (size_t k = 0; k < nl; ++k) {
+            px[k] = y[k].x - org.x, py[k] = y[k].y - org.y, pz[k] = y[k].z - org.z;
+        }
+        for (size_t k = nl; k < padded; ++k) px[k] = py[k] = pz[k] = 0.0f;
+        for (size_t k = 0; k < nl; k += W) {
+            uint32_t bits = 0;
+            if (k + W <= nl) {
+                bits = ~NonZeroBytes<W>(blocked.data() + first + k) & LowLanes<W>(W);
+            } else {
+                for (size_t j = k; j < nl; ++j) bits |= uint32_t(!blocked[first + j]) << (j - k);
+            }
+            if (!bits) continue;
+            const V d[3] = {V::Load(px + k), V::Load(py + k), V::Load(pz + k)};
+            // IsNearLight's arithmetic (a NaN distance is near).
+            const V d2 = Fma(d[2], d[2], Fma(d[0], d[0], d[1] * d[1]));
+            bits &= (d2 > limit).Bits();
+            if (!bits) continue;
+            B in = meets(boxes[0], d);
+            if (each.data() != boxes.data()) {
+                B any = B::FromBits(0);
+                for (const Bounds3f& b : each) any = any | meets(b, d);
+                in = in & any;
+            }
+            bits &= in.Bits();
+            if (!bits) continue;
+            // tfar = 1 - eps / Length(d), Length's operations (no fused multiply-add).
+            const V len = Sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            CompressStore3(reinterpret_cast<float*>(dirs + m), d[0], d[1], d[2], bits);
+            CompressStore(tfar + m, one - veps / len, bits);
+            CompressStoreIota<W>(index + m, uint32_t(first + k), bits);
+            m += size_t(std::popcount(bits));
+        }
+    }
+    return m;
+}
+
 // The loops at this compilation's width: each instruction set's compilation of this file
 // instantiates its own (triangle_occluder.cpp calls the active one).
 template uint64_t TriangleOccluder::OccludedAt<kNativeWidth>(const Vec3f&, float,
                                                              std::span<const Vec3f>,
                                                              std::span<uint8_t>, float) const;
+
+template size_t SegmentBoxFilter::CandidatesAt<kNativeWidth>(const Vec3f&, float,
+                                                             std::span<const Vec3f>,
+                                                             std::span<const uint8_t>, float,
+                                                             std::span<const Bounds3f>, Vec3f*,
+                                                             float*, uint32_t*);
 
 }  // namespace sphocc
