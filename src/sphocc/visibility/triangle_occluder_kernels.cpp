@@ -39,9 +39,9 @@ uint64_t TriangleOccluder::OccludedAt(const Vec3f& org, float eps, std::span<con
     alignas(64) float dx[kChunk], dy[kChunk], dz[kChunk], ddv[kChunk], tf[kChunk];
     uint32_t open[kVectors], done[kVectors], cull[kVectors];
     bool far[kVectors];  // whether tf is formed (for the vectors that meet a group)
-    // The per-point half of the test for the triangles of group termsOf.
-    // Per entry (a triangle, turned so that a hit has D > 0; two for a triangle whose plane holds
-    // the origin): n, s x e2, e1 x s and e2.(e1 x s), each times the turn's sign.
+    // The per-point half of the test for the m entries of group termsOf. Per entry (a triangle,
+    // turned so that a hit has D > 0; two for a triangle whose plane holds the origin): n,
+    // s x e2, e1 x s and e2.(e1 x s), each times the turn's sign.
     constexpr uint32_t kEntries = 2 * kGroupTriangles;
     alignas(64) float nx[kEntries], ny[kEntries], nz[kEntries], ax[kEntries], ay[kEntries],
         az[kEntries], qx[kEntries], qy[kEntries], qz[kEntries], tq[kEntries];
