@@ -406,11 +406,17 @@ VisibilityCounters SphereVisibility::Counters() const {
 
 void SphereVisibility::Occluded(const ShadingPoint& x, std::span<const Vec3f> lights,
                                 LightKind kind, std::span<uint8_t> blocked) const {
+    OccludedCounted(x, lights, kind, blocked, true);
+}
+
+void SphereVisibility::OccludedCounted(const ShadingPoint& x, std::span<const Vec3f> lights,
+                                       LightKind kind, std::span<uint8_t> blocked,
+                                       bool small) const {
     uint64_t sphereTests = 0, rays = 0, lookups = 0, segments = 0;
     if (opt_.mode == VisibilityMode::Hybrid && kind == LightKind::Direct) {
         rays = OccludedExact(rs_->Exact(), rs_->OffsetAt(x), x, lights, blocked);
     } else {
-        rays = SphereQuery(x, lights, blocked, &sphereTests, &lookups, &segments);
+        rays = SphereQuery(x, lights, blocked, &sphereTests, &lookups, &segments, small);
     }
     uint64_t n = 0;
     for (size_t i = 0; i < lights.size(); ++i) n += blocked[i];
@@ -514,9 +520,9 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
     // The "exact" objects' rays and the own object under the "map" policy, after the sphere
     // answers (ExactObjects, OwnObject).
     // small: whether the small "exact" meshes are tested on every light (else by the tile's
-    // cull, or not at all).
-    auto own = [&](uint64_t n, uint64_t sphereQueries, bool small) {
-        uint64_t lookups = 0, segments = 0;
+    // cull, or not at all); segments: those already tested against them.
+    auto own = [&](uint64_t n, uint64_t sphereQueries, bool small, uint64_t segments = 0) {
+        uint64_t lookups = 0;
         std::span<uint8_t> b = blocked.first(lights.size());
         const uint64_t rays = ExactObjects(org, eps, lights, b, &segments, small) +
                               OwnObject(x, org, lights, b, &lookups, &segments);
@@ -546,17 +552,8 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
         return;
     }
     if (!st.ready || kind == LightKind::Direct) {
-        if (kind == LightKind::Direct && opt_.mode != VisibilityMode::Hybrid) {
-            // Occluded, with the tile's cull of the small meshes.
-            uint64_t sphereTests = 0, lookups = 0, segments = 0;
-            const uint64_t rays =
-                SphereQuery(x, lights, blocked, &sphereTests, &lookups, &segments, st.smallDirect);
-            uint64_t n = 0;
-            for (size_t i = 0; i < lights.size(); ++i) n += blocked[i];
-            Count(kind, lights.size(), n, sphereTests, rays, lookups, segments);
-        } else {
-            Occluded(x, lights, kind, blocked);
-        }
+        // Occluded, with the tile's cull of the small meshes for its Direct queries.
+        OccludedCounted(x, lights, kind, blocked, kind != LightKind::Direct || st.smallDirect);
         return;
     }
     const size_t nWords = st.cull.NumWords();
@@ -608,15 +605,7 @@ void SphereVisibility::OccludedInTile(VisibilityTile& tile, const ShadingPoint& 
             }
         }
     }
-    uint64_t lookups = 0;
-    std::span<uint8_t> b = blocked.first(lights.size());
-    const uint64_t rays = ExactObjects(org, eps, lights, b, &segments, false) +
-                          OwnObject(x, org, lights, b, &lookups, &segments);
-    if (rays || lookups) {
-        n = 0;
-        for (uint8_t v : b) n += v;
-    }
-    Count(kind, lights.size(), n, lights.size(), rays, lookups, segments);
+    own(n, lights.size(), false, segments);
 }
 
 uint64_t SphereVisibility::SphereQuery(const ShadingPoint& x, std::span<const Vec3f> lights,

@@ -65,6 +65,9 @@ class SphereVisibility final : public Visibility {
 
   private:
     SphereVisibility() = default;
+    // Occluded, and its counts; small as SphereQuery's.
+    void OccludedCounted(const ShadingPoint& x, std::span<const Vec3f> lights, LightKind kind,
+                         std::span<uint8_t> blocked, bool small) const;
     // Returns the exact rays it shot and adds its sphere tests to *sphereTests, its map
     // lookups to *lookups and its small-mesh segments to *segments.
     // small = false: the small "exact" meshes cannot block any of the lights (a tile's cull),
