@@ -476,8 +476,8 @@ TEST(MakeVisibility, ObjectsSpheresCannotStandForBlockByExactRays) {
     VisibilityOptions opt;
     opt.mode = VisibilityMode::Spheres;
     opt.cacheDir = dir.Path() / "cache";
-    opt.smallMeshTriangles =
-        0;  // the 2-triangle panel goes to the generator, not the small-mesh test
+    // The 2-triangle panel goes to the generator, not to the small-mesh test.
+    opt.smallMeshTriangles = 0;
     std::unique_ptr<Visibility> exact = MakeExactVisibility(*rs);
     Rng rng(7);
     auto uniform = [&rng](float lo, float hi) { return lo + (hi - lo) * rng.Uniform(); };
